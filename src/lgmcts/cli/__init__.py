@@ -1,0 +1,80 @@
+"""The ``lgmcts`` command line.
+
+Each command lives in its own module under :mod:`lgmcts.cli` and exposes
+``register(subparsers)``, which adds its sub-parser and sets ``func`` to a handler
+``handler(args) -> int`` (the exit code). Modules import heavy dependencies inside their
+handlers so that ``lgmcts --help`` and light commands start fast.
+
+Exit codes: 0 success, 1 the job ran but did not succeed (unsolved, execution failed),
+2 bad input (with a message that says how to fix it), 3 an internal error (a bug).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import importlib.util
+import os
+import sys
+
+from lgmcts.errors import LgmctsError
+
+# Order shown in `lgmcts --help`. A module missing from the installation is skipped.
+COMMAND_MODULES = ("parse", "plan", "validate", "execute", "show", "show_prior", "schema", "bench")
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="lgmcts",
+        description="Rearrange tabletop objects as a natural-language instruction asks, with executable plans.",
+    )
+    parser.add_argument("--debug", action="store_true", help="show full tracebacks on errors")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMAND_MODULES:
+        modname = f"lgmcts.cli.{name}"
+        if importlib.util.find_spec(modname) is None:
+            continue
+        importlib.import_module(modname).register(sub)
+    return parser
+
+
+def format_error(exc: LgmctsError) -> str:
+    text = f"error: {exc.message}"
+    if exc.remedy:
+        text += f"\n  fix: {exc.remedy}"
+    return text
+
+
+def main(argv: list[str] | None = None) -> int:
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    os.environ.setdefault("HF_HUB_OFFLINE", "1")
+    os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return EXIT_BAD_INPUT if args.command is None and argv else EXIT_OK
+    try:
+        return int(args.func(args) or 0)
+    except LgmctsError as exc:
+        if args.debug:
+            raise
+        print(format_error(exc), file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return EXIT_OK
+    except Exception as exc:  # noqa: BLE001 - the last line of defence: never a bare traceback
+        if args.debug:
+            raise
+        print(f"internal error: {type(exc).__name__}: {exc}\n  this is a bug in lgmcts; rerun with "
+              f"`lgmcts --debug ...` for the traceback and report it.", file=sys.stderr)
+        return EXIT_INTERNAL
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,5 @@
+import sys
+
+from lgmcts.cli import main
+
+sys.exit(main())

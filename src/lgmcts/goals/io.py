@@ -1,0 +1,105 @@
+"""The ``lgmcts.goal/1`` file format: load, save, JSON Schema.
+
+Structural validation happens here; validation against a scene and the pattern registry
+is :func:`lgmcts.patterns.validate.validate_goals`.
+
+>>> gs = goals_from_dict({"format": "lgmcts.goal/1", "goals": [{"pattern": "line", "objects": [0, 1]}]})
+>>> gs.goals[0].objects
+(0, 1)
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from lgmcts.errors import GoalError
+from lgmcts.goals.model import Goal, GoalSet
+
+GOAL_FORMAT = "lgmcts.goal/1"
+
+
+class GoalSpec(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    pattern: Annotated[str, Field(min_length=1, description="pattern name: line, circle, rectangle, tower, spatial, ...")]
+    objects: Annotated[list[Annotated[int, Field(ge=0)]], Field(min_length=1, description="object ids; tower: bottom to top")]
+    relation: Annotated[
+        list[Annotated[str, Field(pattern="^(left|right|front|behind)$")]] | None,
+        Field(min_length=1, max_length=2, description="spatial only: one or two of left, right, front, behind"),
+    ] = None
+    anchor: Annotated[int | None, Field(ge=0, description="spatial only: id of the reference object")] = None
+
+
+class GoalFileSpec(BaseModel):
+    """JSON document of format ``lgmcts.goal/1``."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    format: Annotated[str, Field(pattern="^lgmcts\\.goal/1$")] = GOAL_FORMAT
+    goals: Annotated[list[GoalSpec], Field(min_length=1)]
+
+
+def goal_json_schema(patterns: list[str] | None = None) -> dict:
+    """The JSON Schema of ``lgmcts.goal/1``.
+
+    Args:
+        patterns: if given, restrict ``pattern`` to these names (for LLM structured output).
+    """
+    schema = GoalFileSpec.model_json_schema()
+    schema["title"] = "lgmcts.goal/1"
+    if patterns:
+        schema["$defs"]["GoalSpec"]["properties"]["pattern"]["enum"] = list(patterns)
+    return schema
+
+
+def goals_from_dict(raw, *, source: str | None = None) -> GoalSet:
+    """Build a :class:`GoalSet` from decoded JSON; raises :class:`GoalError` naming the field."""
+    w = f"{source}: " if source else ""
+    if not isinstance(raw, dict):
+        raise GoalError(f"{w}the goal file must be a JSON object, got {type(raw).__name__}.",
+                        remedy='Start it with {"format": "lgmcts.goal/1", "goals": [...]}.')
+    if raw.get("format", GOAL_FORMAT) != GOAL_FORMAT:
+        raise GoalError(f"{w}field 'format' is {raw.get('format')!r}, expected {GOAL_FORMAT!r}.",
+                        remedy=f'Set "format": "{GOAL_FORMAT}".')
+    try:
+        spec = GoalFileSpec.model_validate(raw)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        loc = list(err["loc"])
+        where = f"field '{'.'.join(str(p) for p in loc)}'"
+        if len(loc) >= 2 and loc[0] == "goals" and isinstance(loc[1], int):
+            where = f"goal #{loc[1] + 1}, field '{'.'.join(str(p) for p in loc[2:]) or '(goal)'}'"
+        raise GoalError(f"{w}{where}: {err['msg']} (got {err.get('input')!r}).",
+                        remedy="See `lgmcts schema goal` for the expected fields.") from None
+    goals = tuple(
+        Goal(g.pattern.strip().lower(), tuple(g.objects), tuple(g.relation or ()), g.anchor) for g in spec.goals
+    )
+    return GoalSet(goals)
+
+
+def goals_to_dict(goals: GoalSet) -> dict:
+    """The ``lgmcts.goal/1`` JSON document (round-trips through goals_from_dict)."""
+    return {"format": GOAL_FORMAT, "goals": [g.to_dict() for g in goals.goals]}
+
+
+def load_goals(path: str | Path) -> GoalSet:
+    """Load a ``lgmcts.goal/1`` file (structure only; see validate_goals for the scene)."""
+    p = Path(path)
+    try:
+        raw = json.loads(p.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise GoalError(f"goal file {str(p)!r} does not exist.", remedy="Check the path.") from None
+    except json.JSONDecodeError as exc:
+        raise GoalError(f"{p}: not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg}).",
+                        remedy="Fix the JSON syntax; `lgmcts schema goal` shows the format.") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise GoalError(f"cannot read goal file {str(p)!r}: {exc}.", remedy="Check the path.") from None
+    return goals_from_dict(raw, source=str(p))
+
+
+def save_goals(goals: GoalSet, path: str | Path) -> None:
+    Path(path).write_text(json.dumps(goals_to_dict(goals), indent=1) + "\n", encoding="utf-8")
