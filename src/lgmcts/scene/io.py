@@ -155,7 +155,7 @@ def scene_from_dict(raw, *, source: str | None = None, check_overlaps: bool = Tr
     for o in spec.objects:
         label = f"object {o.id} ({o.name})"
         if o.id in seen:
-            raise SceneError(f"{w}{label}: id {o.id} is already used by object ({seen[o.id]}).",
+            raise SceneError(f"{w}{label}: id {o.id} is already used by another object ({seen[o.id]}).",
                              remedy="Give every object a unique non-negative integer id.")
         seen[o.id] = o.name
         if not all(math.isfinite(v) for v in o.pose):
