@@ -1,0 +1,362 @@
+"""Free space f_free on the workspace grid, and sampling from ``density x f_free``.
+
+For an object ``obj_id`` at yaw ``yaw`` (rad), :func:`free_mask` marks the cells of a
+:class:`~lgmcts.scene.grid.Grid` (shape ``(ny, nx)``, cell ``(i, j)`` centred at
+``(grid.xs[j], grid.ys[i])``) where the object's footprint, centred at the cell centre,
+lies inside the workspace and touches no other object's footprint (dilated by
+``clearance_m``). The *obstacles* are every object except ``obj_id``, the objects stacked on
+it (``scene.above(obj_id)``, they move with it) and ``ignore``.
+
+How the mask is computed (all rasters are conservative, so a True centre is guaranteed free
+up to floating-point rounding; the price is a margin of about one cell around obstacles):
+
+* occupancy: every grid cell whose closed square meets an obstacle's footprint (buffered by
+  the clearance) is occupied. Footprints are split into convex pieces and each piece's
+  edges are clipped to every row strip at once (numpy), which gives the exact run of cells.
+* kernel: the cell offsets whose square meets the moved object's footprint at the yaw. Yaws
+  are binned (``YAW_BINS``); the kernel of a bin is the footprint at the bin centre buffered
+  by the largest displacement a rotation within the bin can cause, so it covers every yaw
+  in the bin. Kernels are cached per (shape, yaw bin, cell size).
+* f_free = (cells in which every position keeps the footprint's exact bounds at ``yaw``
+  inside the workspace) AND NOT (occupancy correlated with the kernel), the correlation by
+  FFT. The workspace test covers the whole cell so that positions jittered inside a True
+  cell stay on the table; the obstacle test is made for the centre, and its rasterisation
+  margin makes jittered positions free in practice (>99%, see the tests).
+
+Sampling (:func:`sample_pose`) draws a cell with probability proportional to
+``density * f_free``, a continuous position uniformly inside it, and returns a pose only
+after the exact polygon check (:func:`exact_free`) passes.
+
+>>> from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
+>>> from lgmcts.scene.grid import Grid
+>>> import numpy as np
+>>> s = Scene(Workspace((0.3, 0.7), (-0.4, 0.4)),
+...           (SceneObject(0, "block", "red", Box((0.05, 0.05, 0.05)), Pose2D(0.5, 0.0)),
+...            SceneObject(1, "block", "blue", Box((0.05, 0.05, 0.05)), Pose2D(0.4, 0.2))))
+>>> g = Grid(s.workspace)
+>>> m = free_mask(s, 0, 0.0, g)
+>>> bool(m[g.index_of(0.4, 0.2)]), bool(m[g.index_of(0.6, -0.2)])
+(False, True)
+>>> p = sample_pose(s, 0, g, np.random.default_rng(0), yaw=0.0)
+>>> exact_free(s, 0, p)
+True
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+import shapely
+from scipy.signal import fftconvolve
+from shapely.geometry import Point, Polygon
+
+from lgmcts.scene.geometry import CONTAINMENT_TOL, OVERLAP_AREA_TOL, footprint_inside, object_footprint_at
+from lgmcts.scene.grid import Grid
+from lgmcts.scene.model import Scene
+from lgmcts.scene.pose import Pose2D, wrap_angle
+from lgmcts.scene.shapes import Cylinder, Shape, bounding_radius
+
+YAW_BINS = 360  # kernel cache resolution: 1 degree bins
+DEFAULT_MAX_TRIES = 32  # cells drawn by sample_pose before it gives up
+CLEARANCE_TOL = 1e-9  # m: with a clearance, distances this much below it still count as clear
+_BUFFER_SEGS = 8  # quarter-circle segments of shapely buffers
+_BUFFER_INFLATE = 1.0 / math.cos(math.pi / (4 * _BUFFER_SEGS))  # chords of the buffer stay outside the arc
+_RASTER_EPS = 1e-9  # cells: rounding slack that keeps rasters conservative
+
+
+# ----------------------------------------------------------------------------- obstacles
+
+
+def obstacle_ids(scene: Scene, obj_id: int, ignore=()) -> tuple[int, ...]:
+    """Ids that ``obj_id`` must not overlap: all but itself, ``scene.above(obj_id)`` and ``ignore``."""
+    skip = {obj_id, *scene.above(obj_id), *ignore}
+    return tuple(o.id for o in scene.objects if o.id not in skip)
+
+
+def _conservative_buffer(poly: Polygon, distance_m: float) -> Polygon:
+    """``poly`` grown by at least ``distance_m`` everywhere (the polygonal arcs circumscribe)."""
+    if distance_m <= 0.0:
+        return poly
+    return poly.buffer(distance_m * _BUFFER_INFLATE, quad_segs=_BUFFER_SEGS)
+
+
+# ----------------------------------------------------------------------------- rasters
+
+
+def _convex_pieces(poly: Polygon) -> list[np.ndarray]:
+    """Vertex arrays ``(k, 2)`` of convex polygons whose union is ``poly`` (triangles if non-convex)."""
+    if poly.area >= poly.convex_hull.area * (1.0 - 1e-12):
+        return [np.asarray(poly.exterior.coords)[:-1]]
+    tris = shapely.get_parts(shapely.constrained_delaunay_triangles(poly))
+    return [np.asarray(shapely.get_coordinates(tris)).reshape(len(tris), 4, 2)[:, :3]]
+
+
+def _raster_cells(poly: Polygon, x0: float, y0: float, dx: float, dy: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(rows, cols)`` of every cell whose closed square meets ``poly`` (conservative).
+
+    Cells are ``[x0 + j dx, x0 + (j+1) dx] x [y0 + i dy, y0 + (i+1) dy]``; indices are not
+    clipped (may be negative). ``poly`` is split into convex pieces; within the strip of
+    row ``i`` a convex piece is one connected set whose x-extent (found by clipping its edges
+    to the strip) is exactly the run of cells it meets.
+    """
+    return _raster_pieces(_convex_pieces(poly), x0, y0, dx, dy)
+
+
+def _raster_pieces(pieces, x0: float, y0: float, dx: float, dy: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_raster_cells` for convex pieces given as vertex arrays ``(k, 2)`` or ``(P, k, 2)``."""
+    rows_out, cols_out = [], []
+    for verts in pieces:
+        v = verts.reshape(-1, verts.shape[-2], 2)  # (P, k, 2): P pieces of k vertices
+        p1, p2 = v, np.roll(v, -1, axis=1)
+        miny, maxy = float(v[..., 1].min()), float(v[..., 1].max())
+        i_lo = math.floor((miny - y0) / dy - _RASTER_EPS)
+        i_hi = math.floor((maxy - y0) / dy + _RASTER_EPS)
+        rows = np.arange(i_lo, i_hi + 1)
+        pad = _RASTER_EPS * dy
+        lo = (y0 + rows * dy - pad)[None, :, None]  # (1, R, 1)
+        hi = (y0 + (rows + 1) * dy + pad)[None, :, None]
+        y1, ey = p1[:, None, :, 1], (p2 - p1)[:, None, :, 1]  # (P, 1, k)
+        x1, ex = p1[:, None, :, 0], (p2 - p1)[:, None, :, 0]
+        flat = ey == 0.0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ta_, tb_ = (lo - y1) / ey, (hi - y1) / ey
+        ta = np.where(flat, 0.0, np.maximum(0.0, np.minimum(ta_, tb_)))
+        tb = np.where(flat, 1.0, np.minimum(1.0, np.maximum(ta_, tb_)))
+        ok = np.where(flat, (y1 >= lo) & (y1 <= hi), ta <= tb)  # (P, R, k)
+        xa, xb = x1 + ta * ex, x1 + tb * ex
+        xmin = np.where(ok, np.minimum(xa, xb), np.inf).min(axis=2)  # (P, R)
+        xmax = np.where(ok, np.maximum(xa, xb), -np.inf).max(axis=2)
+        hit = np.isfinite(xmin)
+        j_lo = np.floor((xmin[hit] - x0) / dx - _RASTER_EPS).astype(int)
+        j_hi = np.floor((xmax[hit] - x0) / dx + _RASTER_EPS).astype(int)
+        counts = j_hi - j_lo + 1
+        offsets = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+        rows_out.append(np.repeat(np.broadcast_to(rows, hit.shape)[hit], counts))
+        cols_out.append(np.repeat(j_lo, counts) + offsets)
+    return np.concatenate(rows_out), np.concatenate(cols_out)
+
+
+def _grid_key(grid: Grid) -> tuple:
+    ws = grid.workspace
+    return (ws.x[0], ws.y[0], grid.dx, grid.dy, grid.nx, grid.ny)
+
+
+@lru_cache(maxsize=1024)
+def _shape_pieces(shape: Shape) -> tuple[np.ndarray, ...]:
+    """Convex pieces of the footprint in the object frame (pose-invariant, cached)."""
+    return tuple(_convex_pieces(shape.footprint))
+
+
+@lru_cache(maxsize=16384)
+def _obstacle_cells(shape: Shape, pose_xyyaw: tuple, clearance_m: float, gkey: tuple):
+    """Grid cells (clipped) occupied by ``shape`` at pose, grown by the clearance. Pure, cached."""
+    x0, y0, dx, dy, nx, ny = gkey
+    pose = Pose2D(*pose_xyyaw)
+    if clearance_m > 0.0:
+        coords = np.asarray(shape.footprint.exterior.coords)[:-1]
+        poly = _conservative_buffer(Polygon(pose.transform_points(coords)), clearance_m)
+        pieces = _convex_pieces(poly)
+    else:
+        pieces = [pose.transform_points(v).reshape(v.shape) for v in _shape_pieces(shape)]
+    rows, cols = _raster_pieces(pieces, x0, y0, dx, dy)
+    keep = (rows >= 0) & (rows < ny) & (cols >= 0) & (cols < nx)
+    return rows[keep], cols[keep]
+
+
+def yaw_bin(yaw_rad: float) -> int:
+    """Index in ``[0, YAW_BINS)`` of the kernel bin holding ``yaw_rad``."""
+    w = 2.0 * math.pi / YAW_BINS
+    return int(math.floor((wrap_angle(yaw_rad) + math.pi) / w)) % YAW_BINS
+
+
+@lru_cache(maxsize=8192)
+def footprint_kernel(shape: Shape, bin_index: int, dx: float, dy: float) -> np.ndarray:
+    """Bool kernel of shape ``(2a+1, 2b+1)``: offset ``(di, dj)`` is ``K[a+di, b+dj]``.
+
+    ``K[a+di, b+dj]`` is True when the cell of side ``(dx, dy)`` centred at
+    ``(dj dx, di dy)`` meets the footprint of ``shape`` centred at the origin at any yaw of
+    bin ``bin_index``. Cylinders use one rotation-invariant disc for every bin. Pure, cached.
+    """
+    if isinstance(shape, Cylinder):
+        r = bounding_radius(shape)
+        poly = Point(0.0, 0.0).buffer(r * _BUFFER_INFLATE, quad_segs=_BUFFER_SEGS)
+    else:
+        w = 2.0 * math.pi / YAW_BINS
+        centre = -math.pi + (bin_index + 0.5) * w
+        coords = np.asarray(shape.footprint.exterior.coords)[:-1]
+        rotated = Polygon(Pose2D(0.0, 0.0, centre).transform_points(coords))
+        # A rotation by |d| <= w/2 moves a point at radius r by 2 r sin(|d|/2) <= r w / 2.
+        poly = _conservative_buffer(rotated, bounding_radius(shape) * w / 2.0)
+    rows, cols = _raster_cells(poly, -0.5 * dx, -0.5 * dy, dx, dy)
+    a = int(np.max(np.abs(rows)))
+    b = int(np.max(np.abs(cols)))
+    kernel = np.zeros((2 * a + 1, 2 * b + 1), dtype=bool)
+    kernel[rows + a, cols + b] = True
+    kernel.setflags(write=False)
+    return kernel
+
+
+def _workspace_erosion(shape: Shape, yaw: float, grid: Grid) -> np.ndarray:
+    """Cells anywhere inside which the footprint at ``yaw`` stays in the workspace (exact)."""
+    coords = np.asarray(shape.footprint.exterior.coords)[:-1]
+    pts = Pose2D(0.0, 0.0, yaw).transform_points(coords)
+    (fminx, fminy), (fmaxx, fmaxy) = pts.min(axis=0), pts.max(axis=0)
+    ws, t = grid.workspace, CONTAINMENT_TOL
+    hx, hy = grid.dx / 2.0, grid.dy / 2.0
+    ok_x = (grid.xs - hx + fminx >= ws.x[0] - t) & (grid.xs + hx + fmaxx <= ws.x[1] + t)
+    ok_y = (grid.ys - hy + fminy >= ws.y[0] - t) & (grid.ys + hy + fmaxy <= ws.y[1] + t)
+    return ok_y[:, None] & ok_x[None, :]
+
+
+# ----------------------------------------------------------------------------- f_free
+
+
+def occupancy(scene: Scene, obstacles, grid: Grid, *, clearance_m: float = 0.0) -> np.ndarray:
+    """Bool array ``grid.shape``: cells meeting any of the ``obstacles`` (ids), grown by the clearance."""
+    occ = np.zeros(grid.shape, dtype=bool)
+    gkey = _grid_key(grid)
+    for oid in obstacles:
+        o = scene.obj(oid)
+        rows, cols = _obstacle_cells(o.shape, (o.pose.x, o.pose.y, o.pose.yaw), float(clearance_m), gkey)
+        occ[rows, cols] = True
+    return occ
+
+
+def free_mask(scene: Scene, obj_id: int, yaw: float, grid: Grid, *, ignore=(), clearance_m: float = 0.0) -> np.ndarray:
+    """f_free of ``obj_id`` at ``yaw``: bool array of shape ``grid.shape`` (ny, nx).
+
+    Args:
+        scene: the current scene.
+        obj_id: the object to place (its current pose does not matter).
+        yaw: yaw (rad, world frame) the object would have.
+        grid: cells over the workspace.
+        ignore: ids that do not count as obstacles (e.g. objects about to be relocated).
+        clearance_m: required gap (m) to every obstacle (not to the workspace border).
+
+    Returns:
+        ``mask[i, j]`` True when the footprint centred at ``(grid.xs[j], grid.ys[i])`` meets
+        no obstacle and, centred anywhere in the cell, lies in the workspace. Conservative:
+        a True centre is guaranteed free.
+    """
+    obj = scene.obj(obj_id)
+    mask = _workspace_erosion(obj.shape, yaw, grid)
+    occ = occupancy(scene, obstacle_ids(scene, obj_id, ignore), grid, clearance_m=clearance_m)
+    if not occ.any():
+        return mask
+    kernel = footprint_kernel(obj.shape, yaw_bin(yaw), grid.dx, grid.dy)
+    a, b = kernel.shape[0] // 2, kernel.shape[1] // 2
+    # forbidden[i, j] = any_{(di, dj) in K} occ[i + di, j + dj]  (correlation = convolution with K flipped)
+    corr = fftconvolve(occ.astype(np.float64), kernel[::-1, ::-1].astype(np.float64), mode="full")
+    forbidden = corr[a:a + grid.ny, b:b + grid.nx] > 0.5
+    return mask & ~forbidden
+
+
+# ----------------------------------------------------------------------------- exact checks
+
+
+def _obstacle_polys(scene: Scene, obj_id: int, ignore) -> tuple[tuple[int, ...], np.ndarray]:
+    ids = obstacle_ids(scene, obj_id, ignore)
+    return ids, np.array([scene.obj(i).footprint for i in ids], dtype=object)
+
+
+def _hits(poly: Polygon, polys: np.ndarray, clearance_m: float) -> np.ndarray:
+    """Bool per obstacle polygon: overlaps ``poly`` (area) or comes closer than the clearance."""
+    out = np.zeros(len(polys), dtype=bool)
+    if len(polys) == 0:
+        return out
+    minx, miny, maxx, maxy = poly.bounds
+    b = shapely.bounds(polys)
+    c = max(clearance_m, 0.0)
+    near = (b[:, 0] <= maxx + c) & (b[:, 2] >= minx - c) & (b[:, 1] <= maxy + c) & (b[:, 3] >= miny - c)
+    idx = np.flatnonzero(near)
+    if len(idx) == 0:
+        return out
+    cand = polys[idx]
+    if c > 0.0:
+        out[idx] = shapely.distance(poly, cand) < c - CLEARANCE_TOL
+    else:
+        touching = shapely.intersects(poly, cand)
+        sub = idx[touching]
+        if len(sub):
+            out[sub] = shapely.area(shapely.intersection(poly, polys[sub])) > OVERLAP_AREA_TOL
+    return out
+
+
+def exact_free(scene: Scene, obj_id: int, pose: Pose2D, *, ignore=(), clearance_m: float = 0.0) -> bool:
+    """Exact check: ``obj_id`` at ``pose`` is inside the workspace and clear of every obstacle.
+
+    Clear means an intersection area of at most ``OVERLAP_AREA_TOL`` (m^2) with
+    ``clearance_m == 0``, otherwise a distance of at least ``clearance_m`` (m).
+    """
+    poly = object_footprint_at(scene.obj(obj_id), pose)
+    if not footprint_inside(scene.workspace, poly):
+        return False
+    _, polys = _obstacle_polys(scene, obj_id, ignore)
+    return not bool(_hits(poly, polys, clearance_m).any())
+
+
+def colliders(scene: Scene, obj_id: int, pose: Pose2D, *, ignore=()) -> tuple[int, ...]:
+    """Ids (scene order) of obstacles that ``obj_id``'s footprint at ``pose`` overlaps.
+
+    The overlap test is exact (area above ``OVERLAP_AREA_TOL``); ``obj_id``, the objects on
+    it and ``ignore`` never count. Workspace containment is not checked here.
+    """
+    poly = object_footprint_at(scene.obj(obj_id), pose)
+    ids, polys = _obstacle_polys(scene, obj_id, ignore)
+    hits = _hits(poly, polys, 0.0)
+    return tuple(i for i, h in zip(ids, hits) if h)
+
+
+# ----------------------------------------------------------------------------- sampling
+
+
+def sample_pose(
+    scene: Scene,
+    obj_id: int,
+    grid: Grid,
+    rng: np.random.Generator,
+    *,
+    yaw: float,
+    density: np.ndarray | None = None,
+    ignore=(),
+    clearance_m: float = 0.0,
+    max_tries: int = DEFAULT_MAX_TRIES,
+) -> Pose2D | None:
+    """Draw a collision-free pose for ``obj_id`` from ``density x f_free``.
+
+    Each try draws a cell with probability proportional to ``density * free_mask`` and a
+    position uniformly inside it; if that position fails the exact check, the cell centre
+    (free by construction of the mask) is tried. Every returned pose passes
+    :func:`exact_free` with the same ``ignore`` and ``clearance_m``.
+
+    Args:
+        density: non-negative array of shape ``grid.shape`` (unnormalised), or None (uniform).
+        yaw: yaw (rad) of the returned pose.
+        max_tries: cells drawn before giving up.
+
+    Returns:
+        A :class:`Pose2D`, or None when the product is zero everywhere or every try failed.
+        Consumes ``rng`` (same state, same result).
+    """
+    weights = free_mask(scene, obj_id, yaw, grid, ignore=ignore, clearance_m=clearance_m).astype(np.float64)
+    if density is not None:
+        d = np.asarray(density, dtype=np.float64)
+        if d.shape != grid.shape:
+            raise ValueError(f"density has shape {d.shape}, expected the grid shape {grid.shape}")
+        weights *= np.where(np.isfinite(d) & (d > 0.0), d, 0.0)
+    cdf = np.cumsum(weights.ravel())
+    total = cdf[-1] if len(cdf) else 0.0
+    if not total > 0.0:
+        return None
+    cells = np.searchsorted(cdf, rng.random(max_tries) * total, side="right")
+    jitter = rng.random((max_tries, 2))
+    x0, y0 = grid.workspace.x[0], grid.workspace.y[0]
+    for flat, (u, v) in zip(np.minimum(cells, len(cdf) - 1), jitter):
+        i, j = divmod(int(flat), grid.nx)
+        for fx, fy in ((u, v), (0.5, 0.5)):
+            pose = Pose2D(float(x0 + (j + fx) * grid.dx), float(y0 + (i + fy) * grid.dy), float(yaw))
+            if exact_free(scene, obj_id, pose, ignore=ignore, clearance_m=clearance_m):
+                return pose
+    return None
