@@ -52,7 +52,7 @@ import shapely
 from scipy.signal import fftconvolve
 from shapely.geometry import Point, Polygon
 
-from lgmcts.scene.geometry import CONTAINMENT_TOL, OVERLAP_AREA_TOL, footprint_inside, object_footprint_at
+from lgmcts.scene.geometry import CONTAINMENT_TOL, OVERLAP_AREA_TOL, footprint_inside
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D, wrap_angle
@@ -144,6 +144,19 @@ def _grid_key(grid: Grid) -> tuple:
 
 
 @lru_cache(maxsize=1024)
+def _shape_vertices(shape: Shape) -> np.ndarray:
+    """Footprint vertices ``(k, 2)`` in the object frame (m), without the closing repeat."""
+    v = np.asarray(shape.footprint.exterior.coords)[:-1]
+    v.setflags(write=False)
+    return v
+
+
+def footprint_at(shape: Shape, pose: Pose2D) -> Polygon:
+    """World-frame footprint of ``shape`` at ``pose`` (same as ``object_footprint_at``, faster)."""
+    return shapely.polygons(pose.transform_points(_shape_vertices(shape)))
+
+
+@lru_cache(maxsize=1024)
 def _shape_pieces(shape: Shape) -> tuple[np.ndarray, ...]:
     """Convex pieces of the footprint in the object frame (pose-invariant, cached)."""
     return tuple(_convex_pieces(shape.footprint))
@@ -155,8 +168,7 @@ def _obstacle_cells(shape: Shape, pose_xyyaw: tuple, clearance_m: float, gkey: t
     x0, y0, dx, dy, nx, ny = gkey
     pose = Pose2D(*pose_xyyaw)
     if clearance_m > 0.0:
-        coords = np.asarray(shape.footprint.exterior.coords)[:-1]
-        poly = _conservative_buffer(Polygon(pose.transform_points(coords)), clearance_m)
+        poly = _conservative_buffer(footprint_at(shape, pose), clearance_m)
         pieces = _convex_pieces(poly)
     else:
         pieces = [pose.transform_points(v).reshape(v.shape) for v in _shape_pieces(shape)]
@@ -200,8 +212,7 @@ def footprint_kernel(shape: Shape, bin_index: int, dx: float, dy: float) -> np.n
 
 def _workspace_erosion(shape: Shape, yaw: float, grid: Grid) -> np.ndarray:
     """Cells anywhere inside which the footprint at ``yaw`` stays in the workspace (exact)."""
-    coords = np.asarray(shape.footprint.exterior.coords)[:-1]
-    pts = Pose2D(0.0, 0.0, yaw).transform_points(coords)
+    pts = Pose2D(0.0, 0.0, yaw).transform_points(_shape_vertices(shape))
     (fminx, fminy), (fmaxx, fmaxy) = pts.min(axis=0), pts.max(axis=0)
     ws, t = grid.workspace, CONTAINMENT_TOL
     hx, hy = grid.dx / 2.0, grid.dy / 2.0
@@ -290,7 +301,7 @@ def exact_free(scene: Scene, obj_id: int, pose: Pose2D, *, ignore=(), clearance_
     Clear means an intersection area of at most ``OVERLAP_AREA_TOL`` (m^2) with
     ``clearance_m == 0``, otherwise a distance of at least ``clearance_m`` (m).
     """
-    poly = object_footprint_at(scene.obj(obj_id), pose)
+    poly = footprint_at(scene.obj(obj_id).shape, pose)
     if not footprint_inside(scene.workspace, poly):
         return False
     _, polys = _obstacle_polys(scene, obj_id, ignore)
@@ -303,7 +314,7 @@ def colliders(scene: Scene, obj_id: int, pose: Pose2D, *, ignore=()) -> tuple[in
     The overlap test is exact (area above ``OVERLAP_AREA_TOL``); ``obj_id``, the objects on
     it and ``ignore`` never count. Workspace containment is not checked here.
     """
-    poly = object_footprint_at(scene.obj(obj_id), pose)
+    poly = footprint_at(scene.obj(obj_id).shape, pose)
     ids, polys = _obstacle_polys(scene, obj_id, ignore)
     hits = _hits(poly, polys, 0.0)
     return tuple(i for i, h in zip(ids, hits) if h)
