@@ -79,12 +79,18 @@ class PatternSpec:
         min_objects: fewest members a goal of this pattern may have.
         ordered: members must be placed in the goal's list order (towers), or need an
             anchor placed first (spatial).
+        anchored: goals of this pattern need ``relation`` and ``anchor`` (spatial); goals of
+            other patterns must not give them.
+        stacks: members above the first rest on another member (towers); :meth:`support`
+            names it. Used by goal validation to find contradictions between goals.
     """
 
     name: str = ""
     key_phrases: tuple[str, ...] = ()
     min_objects: int = 1
     ordered: bool = False
+    anchored: bool = False
+    stacks: bool = False
 
     def check(self, goal: Goal, scene: Scene) -> CheckResult:
         """Judge the finished arrangement of ``goal`` in ``scene``."""
@@ -112,6 +118,15 @@ class PatternSpec:
     def yaw(self, ctx: PriorContext, x: float, y: float, rng: np.random.Generator) -> float:
         """Yaw (rad) for the next member placed at ``(x, y)``: the curve tangent, or random."""
         return float(rng.uniform(-np.pi, np.pi))
+
+    def yaw_hint(self, ctx: PriorContext) -> float | None:
+        """Yaw (rad) of the next member when it is known before its position, else None.
+
+        For members placed on a fitted curve (``k >= 2``) and stacked members the yaw does
+        not depend on the sampled position, so a caller can compute f_free at this yaw
+        before sampling. None: the yaw depends on the position (call :meth:`yaw`) or is free.
+        """
+        return None
 
     def sample(self, ctx: PriorContext, rng: np.random.Generator) -> Pose2D:
         """Draw a pose for the next member directly from the prior (ignoring collisions)."""

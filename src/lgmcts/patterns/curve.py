@@ -1,0 +1,287 @@
+"""Planar patterns as parametric curves ``gamma(t_k, kappa(p0, p1))`` (paper IV-B).
+
+A :class:`CurvePattern` subclass supplies three small pure functions and inherits the
+sequentially conditioned prior:
+
+* :meth:`CurvePattern.positions` ``(p0, p1, n) -> (..., n, 2)``: the nominal centres of all
+  ``n`` members given the first two (this is ``gamma(t_k, kappa(p0, p1))`` for ``k = 0..n-1``;
+  rows 0 and 1 are ``p0`` and ``p1`` themselves);
+* :meth:`CurvePattern.tangents` ``(p0, p1, n) -> (..., n)``: the yaw (rad) of each member,
+  the curve tangent there;
+* :meth:`CurvePattern.spacing_band` ``(n, radius_m) -> (d_min, d_max)``: the band of
+  ``|p1 - p0|`` (m) for which members never overlap and the pattern passes its check.
+
+The prior of the next member, given ``k`` members already placed (``ctx.placed``):
+
+* ``k == 0``: uniform over the positions from which a pattern of ``n`` members of this size
+  can still fit inside the workspace (the paper's uniform, minus dead ends);
+* ``k == 1``: uniform over ``d_min <= |p - p0| <= d_max`` restricted to the positions for
+  which every nominal member lies inside the workspace; both tests hold for the whole cell,
+  so any continuous point drawn in a positive cell satisfies them;
+* ``k >= 2``: a Gaussian of standard deviation ``PRIOR_NOISE_SIGMA_M`` around
+  ``positions(p0, p1, n)[k]``, truncated at ``PRIOR_NOISE_TRUNC`` sigmas.
+
+Densities are cached (pure functions of the pattern, the member count, the largest member
+radius, the placed positions and the grid) and returned read-only: multiply, do not modify.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+
+from lgmcts.errors import GoalError
+from lgmcts.patterns.base import PatternSpec, PriorContext
+from lgmcts.scene.grid import Grid
+from lgmcts.scene.model import Workspace
+from lgmcts.scene.pose import Pose2D, wrap_angle
+
+PRIOR_NOISE_SIGMA_M = 0.002  # m: Gaussian noise around the curve for members k >= 2
+PRIOR_NOISE_TRUNC = 3.0  # sigmas: the noise is truncated at this radius
+SPACING_CLEARANCE_M = 0.012  # m: gap between bounding circles of neighbouring members
+FIT_MARGIN_M = 0.01  # m: nominal members stay this far (plus their radius) inside the workspace
+FIRST_FIT_DIRECTIONS = 72  # directions tried when deciding whether a first position can work
+SECOND_SAMPLE_BATCH = 512  # candidates drawn at once when sampling the second member directly
+
+
+def placed_without(ctx: PriorContext) -> tuple[tuple[int, Pose2D], ...]:
+    """``ctx.placed`` without the member being placed (defensive: it should not be there)."""
+    return tuple((i, p) for i, p in ctx.placed if i != ctx.obj_id)
+
+
+def member_radius(ctx: PriorContext) -> float:
+    """Largest bounding radius (m) among the goal's members, rounded to 0.1 mm for caching."""
+    r = max(ctx.scene.obj(i).radius for i in ctx.goal.objects)
+    return math.ceil(r * 1e4) / 1e4
+
+
+def frozen(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
+
+
+def inside_box(pts: np.ndarray, ws: Workspace, margin: float) -> np.ndarray:
+    """Boolean ``(...)``: every point along the second-to-last axis of ``pts (..., n, 2)``
+    lies inside the workspace shrunk by ``margin`` (m)."""
+    x, y = pts[..., 0], pts[..., 1]
+    ok = (x >= ws.x[0] + margin) & (x <= ws.x[1] - margin) & (y >= ws.y[0] + margin) & (y <= ws.y[1] - margin)
+    return ok.all(axis=-1)
+
+
+def gaussian_density(grid: Grid, centre_xy: tuple[float, float], sigma: float, trunc: float) -> np.ndarray:
+    """Truncated isotropic Gaussian on ``grid`` (evaluated at cell centres), shape ``grid.shape``.
+
+    Only a window around the centre is evaluated. When no cell centre lies within the
+    truncation radius (coarse grids), the cell containing the centre gets all the mass; when
+    the centre is off the grid, the density is zero everywhere.
+    """
+    out = np.zeros(grid.shape)
+    cx, cy = centre_xy
+    ws = grid.workspace
+    if not (ws.x[0] <= cx <= ws.x[1] and ws.y[0] <= cy <= ws.y[1]):
+        return out
+    reach = trunc * sigma
+    j0 = max(0, int(math.floor((cx - reach - ws.x[0]) / grid.dx)))
+    j1 = min(grid.nx, int(math.ceil((cx + reach - ws.x[0]) / grid.dx)) + 1)
+    i0 = max(0, int(math.floor((cy - reach - ws.y[0]) / grid.dy)))
+    i1 = min(grid.ny, int(math.ceil((cy + reach - ws.y[0]) / grid.dy)) + 1)
+    dx = grid.xs[j0:j1][None, :] - cx
+    dy = grid.ys[i0:i1][:, None] - cy
+    d2 = dx * dx + dy * dy
+    win = np.where(d2 <= reach * reach, np.exp(-0.5 * d2 / (sigma * sigma)), 0.0)
+    out[i0:i1, j0:j1] = win
+    if not win.any():
+        i, j = grid.index_of(cx, cy)
+        out[i, j] = 1.0
+    return out
+
+
+def sample_from_density(density: np.ndarray, grid: Grid, rng: np.random.Generator) -> tuple[float, float] | None:
+    """A continuous point drawn from a grid density: a cell by weight, then uniform inside it."""
+    flat = density.ravel()
+    total = float(flat.sum())
+    if not total > 0.0:
+        return None
+    idx = int(np.searchsorted(np.cumsum(flat), rng.random() * total, side="right"))
+    idx = min(idx, flat.size - 1)
+    i, j = divmod(idx, grid.nx)
+    return grid.sample_in_cell(i, j, rng)
+
+
+def truncated_noise(rng: np.random.Generator, sigma: float, trunc: float) -> np.ndarray:
+    """A 2-D Gaussian offset of norm at most ``trunc * sigma`` (rejection), shape (2,)."""
+    while True:
+        e = rng.normal(0.0, sigma, size=2)
+        if e @ e <= (trunc * sigma) ** 2:
+            return e
+
+
+class CurvePattern(PatternSpec):
+    """Base class of planar patterns defined by ``gamma`` and ``kappa`` (see module docstring)."""
+
+    def positions(self, p0: np.ndarray, p1: np.ndarray, n: int) -> np.ndarray:
+        """Nominal centres of the ``n`` members, shape ``broadcast(p0, p1)[:-1] + (n, 2)`` (m)."""
+        raise NotImplementedError
+
+    def tangents(self, p0: np.ndarray, p1: np.ndarray, n: int) -> np.ndarray:
+        """Yaw (rad) of each member, shape ``broadcast(p0, p1)[:-1] + (n,)``."""
+        raise NotImplementedError
+
+    def spacing_band(self, n: int, radius_m: float) -> tuple[float, float]:
+        """``(d_min, d_max)`` (m) for ``|p1 - p0|`` given ``n`` members of bounding radius ``radius_m``."""
+        raise NotImplementedError
+
+    # -- the sequential prior -------------------------------------------------------------
+
+    def density(self, ctx: PriorContext, grid: Grid) -> np.ndarray:
+        placed = placed_without(ctx)
+        n, r = ctx.n_total, member_radius(ctx)
+        if len(placed) == 0:
+            return _first_density(self, n, r, grid)
+        p0 = placed[0][1]
+        if len(placed) == 1:
+            return _second_density(self, n, r, (p0.x, p0.y), grid)
+        p1 = placed[1][1]
+        return _curve_density(self, n, len(placed), (p0.x, p0.y), (p1.x, p1.y), grid)
+
+    def nominal(self, ctx: PriorContext) -> np.ndarray | None:
+        """Nominal centre (m, shape (2,)) of the next member when ``k >= 2``, else None."""
+        placed = placed_without(ctx)
+        k = len(placed)
+        if k < 2 or k >= ctx.n_total:
+            return None
+        return self.positions(placed[0][1].xy, placed[1][1].xy, ctx.n_total)[k]
+
+    def yaw_hint(self, ctx: PriorContext) -> float | None:
+        placed = placed_without(ctx)
+        k = len(placed)
+        if k < 2 or k >= ctx.n_total:
+            return None
+        return float(wrap_angle(float(self.tangents(placed[0][1].xy, placed[1][1].xy, ctx.n_total)[k])))
+
+    def yaw(self, ctx: PriorContext, x: float, y: float, rng: np.random.Generator) -> float:
+        placed = placed_without(ctx)
+        k = len(placed)
+        if k == 0 or k >= ctx.n_total:
+            return float(rng.uniform(-np.pi, np.pi))
+        p0 = placed[0][1].xy
+        p1 = np.array([x, y]) if k == 1 else placed[1][1].xy
+        if k == 1 and np.allclose(p1, p0):
+            return float(rng.uniform(-np.pi, np.pi))
+        return float(wrap_angle(float(self.tangents(p0, p1, ctx.n_total)[k])))
+
+    def sample(self, ctx: PriorContext, rng: np.random.Generator) -> Pose2D:
+        placed = placed_without(ctx)
+        k = len(placed)
+        n, r = ctx.n_total, member_radius(ctx)
+        grid = Grid(ctx.scene.workspace)
+        if k == 0:
+            xy = sample_from_density(self.density(ctx, grid), grid, rng)
+            if xy is None:  # the pattern cannot fit anywhere: any position is as bad
+                xy = _uniform_xy(ctx.scene.workspace, r, rng)
+        elif k == 1:
+            xy = self._sample_second(placed[0][1].xy, n, r, ctx.scene.workspace, rng)
+        else:
+            nominal = self.positions(placed[0][1].xy, placed[1][1].xy, n)[min(k, n - 1)]
+            xy = tuple(nominal + truncated_noise(rng, PRIOR_NOISE_SIGMA_M, PRIOR_NOISE_TRUNC))
+        return Pose2D(float(xy[0]), float(xy[1]), self.yaw(ctx, xy[0], xy[1], rng))
+
+    def _sample_second(self, p0, n, r, ws, rng) -> tuple[float, float]:
+        d_min, d_max = self.spacing_band(n, r)
+        d = np.sqrt(rng.uniform(d_min**2, d_max**2, SECOND_SAMPLE_BATCH))
+        phi = rng.uniform(-np.pi, np.pi, SECOND_SAMPLE_BATCH)
+        cand = p0 + np.c_[d * np.cos(phi), d * np.sin(phi)]
+        ok = inside_box(self.positions(p0, cand, n), ws, r + FIT_MARGIN_M)
+        if ok.any():
+            pick = int(np.argmax(ok))
+            return float(cand[pick, 0]), float(cand[pick, 1])
+        grid = Grid(ws)  # a small feasible region: the grid finds it
+        xy = sample_from_density(_second_density(self, n, r, (float(p0[0]), float(p0[1])), grid), grid, rng)
+        return xy if xy is not None else (float(cand[0, 0]), float(cand[0, 1]))  # no fit: the band alone
+
+
+def _uniform_xy(ws: Workspace, r: float, rng: np.random.Generator) -> tuple[float, float]:
+    lo_x, hi_x = ws.x[0] + r, max(ws.x[0] + r, ws.x[1] - r)
+    lo_y, hi_y = ws.y[0] + r, max(ws.y[0] + r, ws.y[1] - r)
+    return float(rng.uniform(lo_x, hi_x)), float(rng.uniform(lo_y, hi_y))
+
+
+def _amplification(pattern: CurvePattern, n: int) -> float:
+    """Largest ``|p_k - p_k'|`` per metre that ``p1`` moves with ``p0`` fixed (the patterns are
+    affine in ``p1``: ``p_k = p0 + M_k (p1 - p0)``; this bounds ``max_k ||M_k||``)."""
+    cols = pattern.positions(np.zeros(2), np.eye(2), n)  # (2, n, 2): M_k e_x and M_k e_y
+    mats = np.transpose(cols, (1, 2, 0))  # (n, 2, 2): M_k
+    return float(np.max(np.linalg.norm(mats, ord=2, axis=(1, 2))))
+
+
+@lru_cache(maxsize=256)
+def _first_density(pattern: CurvePattern, n: int, r: float, grid: Grid) -> np.ndarray:
+    """1 where some direction keeps every member inside the workspace, robustly enough that
+    the second member's density (cells wholly inside the band and the fit) is not empty.
+
+    Tested at the spacing ``d_min + 2 h`` (``h`` the half cell diagonal: the nearest band whose
+    cells pass the second-member test), which is the loosest test for convex curves that grow
+    with the spacing (lines, circles and rectangles through p0 nest as they shrink). The
+    margin covers ``p0`` anywhere in its cell (``h``) and ``p1`` anywhere in its cell (``h``
+    times the pattern's amplification).
+    """
+    d_min, _ = pattern.spacing_band(n, r)
+    half = 0.5 * math.hypot(grid.dx, grid.dy)
+    d = d_min + 2.0 * half
+    X, Y = grid.mesh
+    p0 = np.stack([X, Y], axis=-1)
+    margin = r + FIT_MARGIN_M + half * (1.0 + _amplification(pattern, n))
+    ok = np.zeros(grid.shape, dtype=bool)
+    for phi in np.linspace(-np.pi, np.pi, FIRST_FIT_DIRECTIONS, endpoint=False):
+        todo = ~ok
+        if not todo.any():
+            break
+        q0 = p0[todo]
+        q1 = q0 + d * np.array([math.cos(phi), math.sin(phi)])
+        ok[todo] = inside_box(pattern.positions(q0, q1, n), grid.workspace, margin)
+    return frozen(ok.astype(float))
+
+
+@lru_cache(maxsize=4096)
+def _second_density(pattern: CurvePattern, n: int, r: float, p0: tuple[float, float], grid: Grid) -> np.ndarray:
+    """1 on cells entirely inside the spacing band around ``p0`` whose four corners (and so,
+    since every pattern here is affine in p1, the whole cell) keep all members inside."""
+    d_min, d_max = pattern.spacing_band(n, r)
+    X, Y = grid.mesh
+    half = 0.5 * math.hypot(grid.dx, grid.dy)
+    dist = np.hypot(X - p0[0], Y - p0[1])
+    band = (dist - half >= d_min) & (dist + half <= d_max)
+    out = np.zeros(grid.shape)
+    ii, jj = np.nonzero(band)
+    if len(ii) == 0:
+        return frozen(out)
+    centres = np.c_[X[ii, jj], Y[ii, jj]]
+    ok = np.ones(len(ii), dtype=bool)
+    p0a = np.asarray(p0)
+    for sx in (-0.5, 0.5):
+        for sy in (-0.5, 0.5):
+            corner = centres + np.array([sx * grid.dx, sy * grid.dy])
+            ok &= inside_box(pattern.positions(p0a, corner, n), grid.workspace, r + FIT_MARGIN_M)
+    out[ii[ok], jj[ok]] = 1.0
+    return frozen(out)
+
+
+@lru_cache(maxsize=4096)
+def _curve_density(pattern: CurvePattern, n: int, k: int, p0: tuple[float, float], p1: tuple[float, float],
+                   grid: Grid) -> np.ndarray:
+    if k >= n:
+        return frozen(np.zeros(grid.shape))
+    nominal = pattern.positions(np.asarray(p0), np.asarray(p1), n)[k]
+    return frozen(gaussian_density(grid, (float(nominal[0]), float(nominal[1])), PRIOR_NOISE_SIGMA_M,
+                                   PRIOR_NOISE_TRUNC))
+
+
+def member_centres(goal, scene) -> np.ndarray:
+    """Centres (m) of the goal's objects in the scene, shape (n, 2), in goal order."""
+    missing = [i for i in goal.objects if not scene.has(i)]
+    if missing:
+        raise GoalError(f"goal '{goal.describe()}' names objects {missing} that are not in the scene.",
+                        remedy=f"Use ids of the scene: {list(scene.ids)}.")
+    return np.array([[scene.pose(i).x, scene.pose(i).y] for i in goal.objects], dtype=float).reshape(-1, 2)
