@@ -1,0 +1,151 @@
+"""Words: normalisation, plurals, category synonyms, colours, numbers, verbs and fillers.
+
+Everything here is plain data and pure functions over strings; the scene-specific part
+(which names and colours a scene has) is :mod:`lgmcts.language.grounding`.
+
+>>> tokenize("Put the red blocks into a 'line'; please!")
+['put', 'the', 'red', 'blocks', 'into', 'a', 'line', ';', 'please', '!']
+>>> singular("boxes"), singular("cups"), plural("box")
+('box', 'cup', 'boxes')
+"""
+
+from __future__ import annotations
+
+import re
+import unicodedata
+
+# Clause separators kept as their own tokens by tokenize().
+PUNCT_TOKENS = (";", ".", ",", "!", "?", ":")
+
+_TOKEN_RE = re.compile(r"[a-z0-9]+|[;.,!?:]")
+
+# Category synonyms: every word of a group names the same kind of object.
+SYNONYM_GROUPS: tuple[frozenset[str], ...] = tuple(frozenset(g) for g in (
+    {"block", "cube", "brick"},
+    {"cup", "mug"},
+    {"phone", "cellphone", "cell phone", "mobile phone", "smartphone", "mobile"},
+    {"bowl", "dish"},
+    {"bottle", "flask"},
+    {"box", "carton"},
+    {"can", "tin"},
+    {"letter", "character"},
+    {"pan", "frying pan", "skillet"},
+    {"spoon", "teaspoon"},
+))
+
+# Words that refer to objects of any kind ("all red objects", "the yellow things").
+GENERIC_NOUNS_SG = ("object", "thing", "item", "one", "piece", "toy")
+GENERIC_NOUNS_PL = ("objects", "things", "items", "ones", "pieces", "toys")
+EVERYTHING_WORDS = ("everything", "anything")
+
+# Colours the parser knows even when the scene has none of them, so it can say
+# "no green object in the scene" instead of failing to place the word.
+KNOWN_COLORS = (
+    "red", "green", "blue", "yellow", "white", "black", "orange", "purple", "pink", "brown",
+    "gray", "grey", "cyan", "magenta", "violet", "olive", "gold", "silver", "beige", "tan",
+)
+
+NUMBER_WORDS = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7,
+                "eight": 8, "nine": 9, "ten": 10, "eleven": 11, "twelve": 12, "single": 1,
+                "a": 1, "an": 1}
+
+# Verbs that only say "rearrange"; the pattern comes from other words.
+VERBS = frozenset((
+    "put", "move", "place", "arrange", "set", "formulate", "organize", "organise", "position",
+    "rearrange", "lay", "get", "bring", "gather", "relocate", "shift", "reposition", "drop",
+    "leave", "keep", "sort", "order", "push", "slide", "carry", "take", "transfer", "rest",
+    "putting", "moving", "placing", "arranging", "setting", "formulating", "organizing", "organising",
+    "positioning", "rearranging", "laying", "getting", "bringing", "gathering", "relocating", "shifting",
+    "sorting", "pushing", "sliding", "taking", "transferring", "keeping", "leaving", "dropping",
+    "formulate", "align", "aligning",
+))
+
+# Words that carry no meaning for the goal. Dropping them never changes which objects move.
+FILLERS = frozenset((
+    "please", "kindly", "can", "could", "would", "will", "you", "i", "we", "want", "like", "need",
+    "wish", "to", "the", "now", "so", "that", "they", "them", "it", "its", "neatly", "nicely",
+    "carefully", "together", "tidily", "just", "be", "are", "is", "should", "must", "let", "us",
+    "lets", "me", "for", "do", "go", "ahead", "and", "also", "too", "as", "well", "then",
+    "okay", "ok", "hey", "robot", "thanks", "thank", "up", "down", "all", "of", "them",
+    "there", "here", "table", "on", "in", "into", "at", "a", "an", "some", "make", "sure",
+    "finally", "first", "next", "afterwards", "after", "that", "way", "while", "tabletop",
+    "workspace", "area", "their", "positions", "position", "located", "placed", "put", "moved",
+))
+_ = PUNCT_TOKENS  # punctuation is filler too, handled by is_filler
+
+# Spatial direction words and the relation they name (front = towards the robot).
+DIRECTION_WORDS = {"left": "left", "right": "right", "front": "front", "before": "front",
+                   "behind": "behind", "back": "behind", "rear": "behind", "beyond": "behind"}
+# Words that may sit inside a relation phrase around the direction words.
+RELATION_GLUE = frozenset(("to", "the", "on", "at", "in", "of", "and", "side", "hand", "directly",
+                           "just", "slightly", "immediately", "towards", "toward", "its"))
+
+_IRREGULAR_PLURALS = {"knife": "knives", "leaf": "leaves", "mouse": "mice", "person": "people",
+                      "child": "children", "tooth": "teeth", "foot": "feet", "man": "men",
+                      "woman": "women", "die": "dice", "dice": "dice", "sheep": "sheep",
+                      "fish": "fish", "glasses": "glasses", "scissors": "scissors"}
+_IRREGULAR_SINGULARS = {v: k for k, v in _IRREGULAR_PLURALS.items()}
+
+
+def normalize(text: str) -> str:
+    """Lower-case, strip accents, turn hyphens/underscores/slashes into spaces."""
+    text = unicodedata.normalize("NFKD", text)
+    text = "".join(c for c in text if not unicodedata.combining(c))
+    text = text.lower().replace("'s ", " ").replace("’", "'")
+    return re.sub(r"[-_/]+", " ", text)
+
+
+def tokenize(text: str) -> list[str]:
+    """Words (``[a-z0-9]+``) and clause punctuation, in order; everything else is dropped."""
+    return _TOKEN_RE.findall(normalize(text))
+
+
+def name_tokens(name: str) -> tuple[str, ...]:
+    """Tokens of an object name or colour, without punctuation ("Letter-L" -> ("letter", "l"))."""
+    return tuple(t for t in tokenize(name) if t not in PUNCT_TOKENS)
+
+
+def plural(word: str) -> str:
+    """English plural of one word ("box" -> "boxes", "strawberry" -> "strawberries")."""
+    if word in _IRREGULAR_PLURALS:
+        return _IRREGULAR_PLURALS[word]
+    if re.search(r"(s|x|z|ch|sh)$", word):
+        return word + "es"
+    if re.search(r"[^aeiou]y$", word):
+        return word[:-1] + "ies"
+    return word + "s"
+
+
+def singular(word: str) -> str:
+    """English singular of one word; the word itself when it does not look plural."""
+    if word in _IRREGULAR_SINGULARS:
+        return _IRREGULAR_SINGULARS[word]
+    if re.search(r"[^aeiou]ies$", word) and len(word) > 4:
+        return word[:-3] + "y"
+    if re.search(r"(ss|x|z|ch|sh)es$", word) or re.search(r"[^aeiou]oes$", word):
+        return word[:-2]
+    if word.endswith("s") and not word.endswith("ss") and len(word) > 2:
+        return word[:-1]
+    return word
+
+
+def synonyms(noun: str) -> frozenset[str]:
+    """The noun and every word of its synonym group ("mug" -> {"mug", "cup"})."""
+    out = {noun}
+    for g in SYNONYM_GROUPS:
+        if noun in g:
+            out |= g
+    return frozenset(out)
+
+
+def is_filler(token: str) -> bool:
+    return token in FILLERS or token in PUNCT_TOKENS
+
+
+def parse_number(token: str) -> int | None:
+    """``"3"`` -> 3, ``"three"`` -> 3, else None (articles are not numbers here)."""
+    if token.isdigit():
+        return int(token)
+    if token in ("a", "an"):
+        return None
+    return NUMBER_WORDS.get(token)
