@@ -219,3 +219,35 @@ def render_instruction(clauses: list[Clause] | tuple[Clause, ...], rng: np.rando
         text = join.format(a=first, b=second)
     text = ("please " + text) if please else text
     return _capitalise(text) + "."
+
+
+def denotation(ref: ObjectRef, scene, *, exclude: tuple[int, ...] = ()) -> tuple[int, ...]:
+    """The ids ``ref`` denotes in ``scene`` (scene order), the meaning the templates give it.
+
+    ``same_color`` excludes its reference object; ``unique`` and the reference of
+    ``same_color`` / the excluded object of ``except`` must each be exactly one object, else
+    the reference is ill-formed and the empty tuple is returned. ``exclude`` removes ids
+    (for ``any_name``: the object being placed).
+    """
+    objs = scene.objects
+    if ref.kind == "color_all":
+        out = [o.id for o in objs if o.color == ref.color]
+    elif ref.kind == "all_name":
+        out = [o.id for o in objs if o.name == ref.name]
+    elif ref.kind == "same_color":
+        refs = [o for o in objs if o.name == ref.name]
+        if len(refs) != 1:
+            return ()
+        out = [o.id for o in objs if o.color == refs[0].color and o.id != refs[0].id]
+    elif ref.kind == "except":
+        excluded = [o for o in objs if o.name == ref.name and o.color == ref.color]
+        if len(excluded) != 1:
+            return ()
+        out = [o.id for o in objs if o.name == ref.name and o.color != ref.color]
+    elif ref.kind == "unique":
+        out = [o.id for o in objs if o.name == ref.name and o.color == ref.color]
+        if len(out) != 1:
+            return ()
+    else:  # any_name
+        out = [o.id for o in objs if o.name == ref.name]
+    return tuple(i for i in out if i not in exclude)

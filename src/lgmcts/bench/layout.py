@@ -1,0 +1,142 @@
+"""Exact placement bookkeeping for the generators: footprints at poses, free-pose sampling.
+
+A :class:`Layout` is the set of footprints already placed on one table (a start or a
+target arrangement); generators ask it whether a footprint fits and for random free poses.
+Checks are exact (shapely polygons, the same tolerances as the scene validation).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from shapely.geometry import Polygon
+
+from lgmcts.scene.geometry import OVERLAP_AREA_TOL, footprint_inside, overlap_area
+from lgmcts.scene.model import Workspace
+from lgmcts.scene.pose import Pose2D
+from lgmcts.scene.shapes import Shape, bounding_radius
+
+FREE_POSE_TRIES = 300  # random draws before a free-pose search gives up
+CIRCLE_MIN_RADIUS_M = 0.06  # ground-truth circles are at least this large (the check needs 0.04 m)
+
+
+def footprint_at(shape: Shape, pose: Pose2D) -> Polygon:
+    """World-frame footprint of ``shape`` at ``pose``."""
+    return Polygon(pose.transform_points(list(shape.footprint.exterior.coords)[:-1]))
+
+
+class Layout:
+    """Footprints placed on one table, keyed by draft object index.
+
+    Mutable bookkeeping used only inside a generator call (never shared).
+    """
+
+    def __init__(self, workspace: Workspace) -> None:
+        self.workspace = workspace
+        self.polys: dict[int, Polygon] = {}
+
+    def fits(self, poly: Polygon, ignore: tuple[int, ...] = ()) -> bool:
+        """Inside the workspace and overlapping no placed footprint (except ``ignore``)."""
+        if not footprint_inside(self.workspace, poly):
+            return False
+        for k, other in self.polys.items():
+            if k in ignore:
+                continue
+            if poly.intersects(other) and overlap_area(poly, other) > OVERLAP_AREA_TOL:
+                return False
+        return True
+
+    def hits(self, poly: Polygon) -> list[int]:
+        """Keys of placed footprints that ``poly`` overlaps."""
+        return [k for k, other in self.polys.items()
+                if poly.intersects(other) and overlap_area(poly, other) > OVERLAP_AREA_TOL]
+
+    def add(self, key: int, poly: Polygon) -> None:
+        self.polys[key] = poly
+
+    def random_free_pose(self, shape: Shape, rng: np.random.Generator, *, margin_m: float = 0.0) -> Pose2D | None:
+        """A uniformly random pose where ``shape`` fits, or None after ``FREE_POSE_TRIES`` draws.
+
+        ``margin_m`` keeps the footprint's bounding circle this far from every placed footprint.
+        """
+        ws, r = self.workspace, bounding_radius(shape)
+        for _ in range(FREE_POSE_TRIES):
+            pose = Pose2D(float(rng.uniform(ws.x[0] + r, ws.x[1] - r)), float(rng.uniform(ws.y[0] + r, ws.y[1] - r)),
+                          float(rng.uniform(-math.pi, math.pi)))
+            poly = footprint_at(shape, pose)
+            if margin_m > 0.0:
+                poly_test = poly.buffer(margin_m)
+                if not footprint_inside(ws, poly) or self.hits(poly_test):
+                    continue
+                return pose
+            if self.fits(poly):
+                return pose
+        return None
+
+
+def pattern_offsets(pattern: str, radii: list[float], rng: np.random.Generator,
+                    gap_m: tuple[float, float]) -> list[tuple[float, float, float]]:
+    """Member positions ``(dx, dy)`` (m) and tangent yaw (rad) relative to the pattern centre.
+
+    Neighbours are spaced by their bounding radii plus a gap drawn from ``gap_m``, so
+    members never overlap at any yaw. Lines run along +x; circles are centred on the origin
+    with at least ``CIRCLE_MIN_RADIUS_M``; rectangles put the corners first, then (n = 5, 6)
+    midpoints of the long sides.
+    """
+    n = len(radii)
+    gaps = rng.uniform(*gap_m, size=n + 1)
+    if pattern == "line":
+        s = [0.0]
+        for k in range(1, n):
+            s.append(s[-1] + radii[k - 1] + radii[k] + gaps[k])
+        mid = (s[0] + s[-1]) / 2.0
+        return [(v - mid, 0.0, 0.0) for v in s]
+    if pattern == "circle":
+        need = max((radii[k] + radii[(k + 1) % n] + gaps[k]) / (2.0 * math.sin(math.pi / n)) for k in range(n))
+        radius = max(need, CIRCLE_MIN_RADIUS_M) * float(rng.uniform(1.0, 1.25))
+        return [(radius * math.cos(2 * math.pi * k / n), radius * math.sin(2 * math.pi * k / n),
+                 2 * math.pi * k / n + math.pi / 2) for k in range(n)]
+    if pattern != "rectangle":
+        raise ValueError(f"no layout for pattern {pattern!r}")
+    r = max(radii)
+    short = 2 * r + float(rng.uniform(*gap_m))
+    long_min = (4 * r + 2 * float(rng.uniform(*gap_m))) if n > 4 else short
+    w = max(long_min, short) * float(rng.uniform(1.0, 1.4))
+    h = short * float(rng.uniform(1.0, 1.3))
+    pts = [(-w / 2, -h / 2, 0.0), (w / 2, -h / 2, 0.0), (w / 2, h / 2, 0.0), (-w / 2, h / 2, 0.0)]
+    mids = [(0.0, -h / 2, 0.0), (0.0, h / 2, 0.0)]
+    if rng.random() < 0.5:
+        mids = mids[::-1]
+    return (pts + mids)[:n]
+
+
+def place_pattern(pattern: str, shapes: list[Shape], keys: list[int], layout: Layout, rng: np.random.Generator, *,
+                  gap_m: tuple[float, float], tries: int) -> list[Pose2D] | None:
+    """Place a line, circle or rectangle of ``shapes`` at a random spot, rotation and size.
+
+    On success the footprints are added to ``layout`` under ``keys`` and the poses returned;
+    None when ``tries`` random placements all left the table or hit placed footprints.
+    """
+    radii = [bounding_radius(s) for s in shapes]
+    ws = layout.workspace
+    for _ in range(tries):
+        offsets = pattern_offsets(pattern, radii, rng, gap_m)
+        theta = float(rng.uniform(-math.pi, math.pi))
+        c, s = math.cos(theta), math.sin(theta)
+        cx, cy = float(rng.uniform(*ws.x)), float(rng.uniform(*ws.y))
+        poses = [Pose2D(cx + c * dx - s * dy, cy + s * dx + c * dy, theta + yaw) for dx, dy, yaw in offsets]
+        polys = [footprint_at(shape, p) for shape, p in zip(shapes, poses)]
+        if all(layout.fits(p) for p in polys) and not _mutual_overlap(polys):
+            for k, poly in zip(keys, polys):
+                layout.add(k, poly)
+            return poses
+    return None
+
+
+def _mutual_overlap(polys: list[Polygon]) -> bool:
+    for a in range(len(polys)):
+        for b in range(a + 1, len(polys)):
+            if polys[a].intersects(polys[b]) and overlap_area(polys[a], polys[b]) > OVERLAP_AREA_TOL:
+                return True
+    return False
