@@ -148,7 +148,7 @@ def execute_plan(scene: Scene, plan, *, goals=None, mode: str = "gripper", video
         report = check_goals(goals, final_scene)
         goals_checked = True
         if not report.ok:
-            goal_problems = tuple(report.problems) or tuple(r.reason for r in report.results if not r.ok)
+            goal_problems = tuple(report.failure_lines(goals))
             code, reason = "goals_not_met", "the settled end fails the goal check: " + "; ".join(goal_problems)
 
     if camera is not None:
