@@ -100,10 +100,10 @@ def check_circle(goal: Goal, scene: Scene, tol_m: float = CIRCLE_TOL_M) -> Check
     metrics = {"max_residual_m": err, "radius_m": fit.radius, "centre": [float(v) for v in fit.centre],
                "max_gap_rad": gap}
     if err > tol_m:
-        return CheckResult(False, f"object {goal.objects[worst]} is {err:.3f} m from the fitted circle "
-                                  f"(radius {fit.radius:.3f} m, tolerance {tol_m:.3f} m)", metrics)
+        return CheckResult(False, f"object {goal.objects[worst]} is {err:.4f} m from the fitted circle "
+                                  f"(radius {fit.radius:.4f} m, tolerance {tol_m:.3f} m)", metrics)
     if fit.radius < CIRCLE_MIN_RADIUS_M:
-        return CheckResult(False, f"the fitted circle has radius {fit.radius:.3f} m, below the minimum "
+        return CheckResult(False, f"the fitted circle has radius {fit.radius:.4f} m, below the minimum "
                                   f"{CIRCLE_MIN_RADIUS_M:.3f} m", metrics)
     if gap > max_gap:
         return CheckResult(False, f"the objects are not spread around the circle: the largest angular gap "

@@ -74,6 +74,6 @@ def check_line(goal: Goal, scene: Scene, tol_m: float = LINE_TOL_M) -> CheckResu
     err = float(fit.residuals[worst])
     metrics = {"max_residual_m": err, "direction_rad": float(np.arctan2(fit.direction[1], fit.direction[0]))}
     if err > tol_m:
-        return CheckResult(False, f"object {goal.objects[worst]} is {err:.3f} m from the fitted line "
+        return CheckResult(False, f"object {goal.objects[worst]} is {err:.4f} m from the fitted line "
                                   f"(tolerance {tol_m:.3f} m)", metrics)
     return CheckResult(True, "", metrics)

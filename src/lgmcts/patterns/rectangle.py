@@ -168,25 +168,46 @@ def _candidate_angles(pts: np.ndarray) -> list[float]:
     return sorted({round(a, 12) for a in angles})
 
 
+class _GoodEnough(Exception):
+    def __init__(self, x: np.ndarray) -> None:
+        self.x = x
+
+
+def _polish(start: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
+    """Nelder-Mead from ``start``, stopping as soon as the objective is within ``tol_m``."""
+
+    def fun(x):
+        f = _objective(x, pts)
+        if f <= tol_m:
+            raise _GoodEnough(np.array(x))
+        return f
+
+    x = np.asarray(start, dtype=float)
+    try:
+        for _ in range(2):  # a restart escapes premature simplex collapse on the max objective
+            simplex = np.vstack([x, x + np.diag([0.05, 0.01, 0.01, 0.01, 0.01])])
+            res = minimize(fun, x, method="Nelder-Mead",
+                           options={"initial_simplex": simplex, "xatol": 1e-6, "fatol": 1e-7, "maxiter": 600})
+            x = res.x
+    except _GoodEnough as done:
+        x = done.x
+    return _objective(x, pts), x
+
+
 def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     """The rectangle minimising the worst boundary/corner distance of ``points`` (n, 2), n >= 1.
 
-    Deterministic. Fits already within ``tol_m`` are returned unpolished; fits worse than
-    ``_POLISH_FACTOR * tol_m`` are clear failures and not polished either.
+    Deterministic. Polishing stops as soon as the score is within ``tol_m`` (so the returned
+    score of a passing set is not the minimum, only small enough); fits worse than
+    ``_POLISH_FACTOR * tol_m`` are clear failures and are not polished.
     """
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     cands = sorted(((_objective(p, pts), k, p) for k, p in
                     enumerate(_box_at(a, pts) for a in _candidate_angles(pts))), key=lambda t: (t[0], t[1]))
     best_f, _, best = cands[0]
     if tol_m < best_f <= _POLISH_FACTOR * tol_m:
-        for _, _, start in cands[:3]:
-            x = start
-            for _ in range(2):  # a restart escapes premature simplex collapse on the max objective
-                simplex = np.vstack([x, x + np.diag([0.05, 0.01, 0.01, 0.01, 0.01])])
-                res = minimize(_objective, x, args=(pts,), method="Nelder-Mead",
-                               options={"initial_simplex": simplex, "xatol": 1e-7, "fatol": 1e-8, "maxiter": 3000})
-                x = res.x
-            f = _objective(x, pts)
+        for _, _, start in cands[:2]:
+            f, x = _polish(start, pts, tol_m)
             if f < best_f:
                 best_f, best = f, x
             if best_f <= tol_m:
@@ -208,16 +229,16 @@ def check_rectangle(goal: Goal, scene: Scene, tol_m: float = RECT_TOL_M) -> Chec
     metrics = {"score_m": fit.score, "sides_m": list(fit.sides), "angle_rad": fit.angle,
                "max_boundary_m": float(fit.boundary.max()), "max_corner_gap_m": float(fit.corner_gaps.max())}
     if min(fit.sides) < RECT_MIN_SIDE_M - 1e-9:
-        return CheckResult(False, f"the centres span only {min(fit.sides):.3f} m across; a rectangle needs sides "
+        return CheckResult(False, f"the centres span only {min(fit.sides):.4f} m across; a rectangle needs sides "
                                   f"of at least {RECT_MIN_SIDE_M:.3f} m", metrics)
     worst = int(np.argmax(fit.boundary))
-    if fit.boundary[worst] > tol_m:
-        return CheckResult(False, f"object {goal.objects[worst]} is {fit.boundary[worst]:.3f} m from the boundary "
-                                  f"of the best-fitting rectangle (tolerance {tol_m:.3f} m)", metrics)
     corner = int(np.argmax(fit.corner_gaps))
+    if fit.boundary[worst] > tol_m and fit.boundary[worst] >= fit.corner_gaps[corner]:
+        return CheckResult(False, f"object {goal.objects[worst]} is {fit.boundary[worst]:.4f} m from the boundary "
+                                  f"of the best-fitting rectangle (tolerance {tol_m:.3f} m)", metrics)
     if fit.corner_gaps[corner] > tol_m:
         cx, cy = fit.corners[corner]
         return CheckResult(False, f"no object is within {tol_m:.3f} m of the rectangle corner at "
                                   f"({cx:.3f}, {cy:.3f}); the nearest, object {goal.objects[int(fit.nearest[corner])]}, "
-                                  f"is {fit.corner_gaps[corner]:.3f} m away", metrics)
+                                  f"is {fit.corner_gaps[corner]:.4f} m away", metrics)
     return CheckResult(True, "", metrics)

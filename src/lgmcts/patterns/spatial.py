@@ -161,7 +161,7 @@ def check_spatial(goal: Goal, scene: Scene) -> CheckResult:
             failure = (f"object {oid} is {math.degrees(angle):.0f} deg off the direction '{label}' of object "
                        f"{goal.anchor} (at most {math.degrees(SPATIAL_MAX_ANGLE_RAD):.0f} deg)")
         elif gap > SPATIAL_MAX_GAP_M:
-            failure = (f"object {oid} is {gap:.3f} m from object {goal.anchor} (footprint to footprint; "
+            failure = (f"object {oid} is {gap:.4f} m from object {goal.anchor} (footprint to footprint; "
                        f"at most {SPATIAL_MAX_GAP_M:.3f} m)")
     metrics = {"max_angle_rad": worst_angle, "max_gap_m": worst_gap}
     return CheckResult(not failure, failure, metrics)

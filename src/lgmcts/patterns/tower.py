@@ -119,6 +119,6 @@ def check_tower(goal: Goal, scene: Scene, tol_m: float = TOWER_TOL_M) -> CheckRe
             return CheckResult(False, f"object {ids[k]} rests on {where}, not on object {ids[k - 1]} below it "
                                       "in the tower", metrics)
         if offsets[k - 1] > tol_m:
-            return CheckResult(False, f"object {ids[k]} is {offsets[k - 1]:.3f} m off the centre of object "
+            return CheckResult(False, f"object {ids[k]} is {offsets[k - 1]:.4f} m off the centre of object "
                                       f"{ids[k - 1]} below it (tolerance {tol_m:.3f} m)", metrics)
     return CheckResult(True, "", metrics)
