@@ -1,0 +1,71 @@
+"""``lgmcts execute``: run a plan in MuJoCo and check that it achieves what it should.
+
+Exit codes: 0 the plan executed successfully, 1 execution failed (the first failing action
+and why are printed), 2 bad input (unreadable scene/plan/goal, a scene that cannot stand).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "execute", help="execute a plan in MuJoCo and check the result",
+        description="Execute a plan in the MuJoCo simulator (suction gripper or fast kinematic mode), "
+                    "check every action and, with --goal, the final arrangement.")
+    p.add_argument("--scene", required=True, metavar="S", help="start scene (lgmcts.scene/1 JSON)")
+    p.add_argument("--plan", required=True, metavar="P", help="plan to execute (lgmcts.plan/1 JSON)")
+    p.add_argument("--goal", metavar="G", help="goals the end must satisfy (lgmcts.goal/1 JSON)")
+    p.add_argument("--mode", choices=["gripper", "fast"], default="gripper",
+                   help="gripper: physical suction pick and place (default); fast: kinematic placement")
+    p.add_argument("--video", metavar="FILE", help="write a video of the execution (.mp4 or .gif)")
+    p.add_argument("--out", metavar="DIR", help="write start.png, end.png, final_scene.json and result.json here")
+    p.add_argument("--seed", type=int, default=0, help="seed of the optional placement noise (default 0)")
+    p.add_argument("--json", action="store_true", help="print the execution result as JSON")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from lgmcts.errors import ExecutionError
+    from lgmcts.physics import execute_plan
+    from lgmcts.planner.plan import load_plan
+    from lgmcts.scene import load_scene, save_scene
+
+    if args.video and Path(args.video).suffix.lower() not in (".mp4", ".gif"):
+        raise ExecutionError(f"cannot write a video to {args.video!r}: unknown file type.",
+                             remedy="Name the video file with .mp4 or .gif.")
+    scene = load_scene(args.scene)
+    plan = load_plan(args.plan, scene=scene)
+    goals = None
+    if args.goal:
+        from lgmcts.goals import load_goals
+
+        goals = load_goals(args.goal)
+    out = Path(args.out) if args.out else None
+    result = execute_plan(scene, plan, goals=goals, mode=args.mode, video=args.video,
+                          images_dir=out, seed=args.seed)
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        save_scene(result.final_scene, out / "final_scene.json")
+        (out / "result.json").write_text(json.dumps(result.to_dict(), indent=1) + "\n", encoding="utf-8")
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=1))
+    else:
+        print(result.summary())
+        for a in result.actions:
+            mark = "ok  " if a.ok else "FAIL"
+            print(f"  {mark} action {a.index}: object {a.object} ({a.purpose}) landed "
+                  f"{a.position_error_m * 1000:.1f} mm from target" + ("" if a.ok else f" - {a.reason}"))
+        if result.goal_problems:
+            for line in result.goal_problems:
+                print(f"  goal: {line}")
+        for p in result.pictures:
+            print(f"  picture: {p}")
+        if result.video:
+            print(f"  video: {result.video}")
+        if result.render_note:
+            print(f"  note: {result.render_note}", file=sys.stderr)
+    return 0 if result.success else 1
