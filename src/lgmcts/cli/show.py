@@ -1,0 +1,72 @@
+"""``lgmcts show SCENE [--goal G] [--out scene.png]``: draw the table from above.
+
+The picture is in the robot view (+x up the page, +y to the left, the robot below the
+table): footprints in their colours, ids and names, stacks, and with ``--goal`` each goal
+overlaid. The default output is ``<scene file stem>.png`` in the current directory.
+Exit codes: 0 written, 2 bad input (unreadable scene or goal file, goals that do not fit).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+IMAGE_SUFFIXES = (".png", ".svg", ".pdf", ".jpg", ".jpeg")
+
+
+def register(sub) -> None:
+    p = sub.add_parser("show", help="draw a scene (and goals) from above as a picture",
+                       description="Draw the table from above as the robot sees it: footprints, ids, names, "
+                                   "colours, stacks, and optionally the goals of a goal file.")
+    p.add_argument("scene", metavar="SCENE", help="scene file (lgmcts.scene/1 JSON)")
+    p.add_argument("--goal", metavar="G", help="goal file (lgmcts.goal/1 JSON) to overlay")
+    p.add_argument("--out", metavar="FILE", help="picture to write (.png, .svg, .pdf; default: <scene stem>.png)")
+    p.add_argument("--title", help="title of the picture (default: the scene file name)")
+    p.set_defaults(func=run)
+
+
+def output_path(out: str | None, source: str, default_suffix: str) -> Path:
+    """``out`` checked for a known image suffix, or ``<stem of source><default_suffix>`` in the cwd."""
+    from lgmcts.errors import LgmctsError
+
+    path = Path(out) if out else Path(Path(source).stem + default_suffix)
+    if path.suffix.lower() not in IMAGE_SUFFIXES:
+        raise LgmctsError(f"cannot write a picture to {str(path)!r}: unknown file type {path.suffix or '(none)'!r}.",
+                          remedy=f"Name the output with one of {', '.join(IMAGE_SUFFIXES)}.")
+    return path
+
+
+def load_scene_and_goals(scene_path: str, goal_path: str | None):
+    """The scene and (if given) the goals, validated against the scene; raises SceneError/GoalError."""
+    from lgmcts.scene import load_scene
+
+    scene = load_scene(scene_path)
+    goals = None
+    if goal_path:
+        from lgmcts.goals import load_goals
+        from lgmcts.patterns import validate_goals
+
+        goals = load_goals(goal_path)
+        validate_goals(goals, scene)
+    return scene, goals
+
+
+def write_figure(save, path: Path) -> Path:
+    """Call ``save(path)``; turn file-system failures into a typed error."""
+    from lgmcts.errors import LgmctsError
+
+    try:
+        return save(path)
+    except OSError as exc:
+        raise LgmctsError(f"cannot write {str(path)!r}: {exc.strerror or exc}.",
+                          remedy="Choose a writable location with --out.") from None
+
+
+def run(args) -> int:
+    from lgmcts.viz.scene_plot import save_scene_png
+
+    out = output_path(args.out, args.scene, ".png")
+    scene, goals = load_scene_and_goals(args.scene, args.goal)
+    title = args.title or f"{Path(args.scene).name}: {len(scene.objects)} objects"
+    written = write_figure(lambda p: save_scene_png(scene, p, goals=goals, title=title), out)
+    print(f"wrote {written}")
+    return 0
