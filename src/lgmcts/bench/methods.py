@@ -1,0 +1,244 @@
+"""The methods compared on the suites, behind one interface, and the evaluation of one task.
+
+A method is a function ``method(task, config) -> MethodOutcome`` registered under a name:
+
+* ``lgmcts``: parse the instruction (offline parser; ``config.llm`` for a model), plan with
+  MCTS (:func:`lgmcts.planner.plan`). Suites with given goals skip the parser.
+* ``pmcts``: the ground-truth goal poses of ``target.scene.json`` are given; MCTS only orders
+  the moves and clears the way (:func:`lgmcts.planner.plan_to_poses`).
+* ``sequential``: the ground-truth goal through the same priors, sampled greedily with no
+  tree, no relocation and no unstacking (:mod:`lgmcts.bench.sequential`).
+* ``lfsp``: an LLM gives object ids and goal poses directly (:mod:`lgmcts.bench.lfsp`);
+  not run without an endpoint.
+
+:func:`evaluate` runs a method on a task, executes its plan (``config.execute``), judges the
+final scene against the ground truth and returns the fixed record of
+:mod:`lgmcts.bench.results`. It never raises: a crash becomes a failure record.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+from lgmcts.bench.results import goals_match, make_record, truth_holds
+from lgmcts.errors import BenchmarkError, LgmctsError
+from lgmcts.goals import GoalSet
+
+EXECUTE_MODES = ("gripper", "fast", "none")
+
+
+@dataclass(frozen=True, kw_only=True)
+class RunConfig:
+    """How to evaluate: execution mode, planner budget, seed, LLM endpoint (never the key).
+
+    Attributes:
+        execute: "gripper", "fast" or "none" (plans are then judged geometrically).
+        max_iter: planner iteration budget (paper: 10,000).
+        seed: seed of every method's random generator.
+        llm: model name for the LLM parser (lgmcts) and LFSP; None: offline / LFSP not run.
+        base_url: OpenAI-compatible endpoint root; None: ``OPENAI_BASE_URL``.
+    """
+
+    execute: str = "fast"
+    max_iter: int = 10_000
+    seed: int = 0
+    llm: str | None = None
+    base_url: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.execute not in EXECUTE_MODES:
+            raise BenchmarkError(f"unknown execution mode {self.execute!r}.", remedy=f"Use one of {list(EXECUTE_MODES)}.")
+
+
+@dataclass(frozen=True)
+class MethodOutcome:
+    """What a method produced before execution.
+
+    Attributes:
+        goals: the goals the plan pursues (for the executor's own check); may be empty.
+        plan: the plan (None: no plan).
+        plan_ok: a complete plan within budget (SR_p); None: the method did not run.
+        parse_ok, goal_match: see :data:`lgmcts.bench.results.RECORD_FIELDS` (None: no parsing).
+        iterations: search iterations, or None.
+        plan_time_s: wall time (s) of parsing and planning.
+        failure: short reason when plan_ok is not True.
+    """
+
+    goals: GoalSet = field(default_factory=GoalSet)
+    plan: object | None = None
+    plan_ok: bool | None = False
+    parse_ok: bool | None = None
+    goal_match: bool | None = None
+    iterations: int | None = None
+    plan_time_s: float | None = None
+    failure: str | None = None
+
+
+MethodFn = Callable[[object, RunConfig], MethodOutcome]
+_METHODS: dict[str, MethodFn] = {}
+
+
+def register_method(name: str, fn: MethodFn) -> None:
+    """Make ``fn(task, config) -> MethodOutcome`` available as ``--method name``."""
+    _METHODS[name] = fn
+
+
+def method_names() -> list[str]:
+    return list(_METHODS)
+
+
+def get_method(name: str) -> MethodFn:
+    if name not in _METHODS:
+        raise BenchmarkError(f"unknown method {name!r}.", remedy=f"Use one of {list(_METHODS)}.")
+    return _METHODS[name]
+
+
+def _parsed(task) -> bool:
+    from lgmcts.bench.suite import get_suite
+
+    return get_suite(task.suite).parsed
+
+
+def _planner_outcome(result, goals, t0, **kw) -> MethodOutcome:
+    ok = result.status == "solved"
+    message = result.message or f"goals not met: {list(result.remaining_goals)}"
+    if message.startswith(f"{result.status}:"):
+        message = message.split(":", 1)[1].strip()
+    failure = None if ok else f"{result.status}: {message}"
+    return MethodOutcome(goals, result.plan if ok else None, ok, iterations=result.iterations,
+                         plan_time_s=time.perf_counter() - t0, failure=failure, **kw)
+
+
+def run_lgmcts(task, config: RunConfig) -> MethodOutcome:
+    from lgmcts.planner import PlannerConfig, plan
+
+    t0 = time.perf_counter()
+    parse_ok = goal_match = None
+    goals = task.goals
+    if _parsed(task):
+        from lgmcts.language import parse
+
+        try:
+            goals = parse(task.instruction, task.scene, llm=config.llm, base_url=config.base_url).goals
+        except LgmctsError as exc:
+            return MethodOutcome(plan_ok=False, parse_ok=False, plan_time_s=time.perf_counter() - t0,
+                                 failure=f"parse: {exc.message}")
+        parse_ok = True
+        goal_match = goals_match(goals, task.goals, task.anchor_choices)
+    try:
+        result = plan(task.scene, goals, PlannerConfig(max_iter=config.max_iter), seed=config.seed)
+    except LgmctsError as exc:
+        return MethodOutcome(goals, None, False, parse_ok, goal_match, plan_time_s=time.perf_counter() - t0,
+                             failure=f"goal: {exc.message}")
+    return _planner_outcome(result, goals, t0, parse_ok=parse_ok, goal_match=goal_match)
+
+
+def run_pmcts(task, config: RunConfig) -> MethodOutcome:
+    from lgmcts.planner import PlannerConfig, plan_to_poses
+
+    t0 = time.perf_counter()
+    moved = task.goals.moved_objects
+    targets = {i: task.target.pose(i) for i in moved}
+    on = {i: task.target.obj(i).on for i in moved if task.target.obj(i).on is not None}
+    result = plan_to_poses(task.scene, targets, PlannerConfig(max_iter=config.max_iter), seed=config.seed, on=on)
+    return _planner_outcome(result, task.goals, t0)
+
+
+def run_sequential(task, config: RunConfig) -> MethodOutcome:
+    from lgmcts.bench.sequential import sequential_plan
+
+    res = sequential_plan(task.scene, task.goals, seed=config.seed)
+    return MethodOutcome(task.goals, res.plan if res.ok else None, res.ok, plan_time_s=res.time_s,
+                         failure=None if res.ok else f"sequential {res.failure}")
+
+
+def run_lfsp(task, config: RunConfig) -> MethodOutcome:
+    from lgmcts.bench.lfsp import FEW_SHOT, lfsp_plan
+    from lgmcts.bench.suite import get_suite
+
+    base_url = config.base_url or os.environ.get("OPENAI_BASE_URL")
+    if not config.llm or not base_url:
+        return MethodOutcome(plan_ok=None, failure="not run: no LLM endpoint configured (use --llm MODEL "
+                                                   "with --base-url URL or OPENAI_BASE_URL)")
+    suite = get_suite(task.suite)
+    examples = [suite.generate((task.index + k + 1) % suite.size) for k in range(FEW_SHOT)]
+    t0 = time.perf_counter()
+    plan, failure = lfsp_plan(task, examples, model=config.llm, base_url=base_url, parsed=suite.parsed)
+    return MethodOutcome(task.goals, plan, plan is not None, plan_time_s=time.perf_counter() - t0, failure=failure)
+
+
+for _name, _fn in (("lgmcts", run_lgmcts), ("pmcts", run_pmcts), ("sequential", run_sequential),
+                   ("lfsp", run_lfsp)):
+    register_method(_name, _fn)
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """A record plus what the report's gallery needs: the plan and the final scene (or None)."""
+
+    record: dict
+    plan: object | None = None
+    final_scene: object | None = None
+
+
+def evaluate(task, method: str, config: RunConfig) -> Evaluation:
+    """Run ``method`` on ``task``, execute, judge against the ground truth. Never raises."""
+    base = {"task": task.id, "suite": task.suite, "method": method}
+    try:
+        out = get_method(method)(task, config)
+    except Exception as exc:  # noqa: BLE001 - a crashed task is a failure record, never an aborted run
+        return Evaluation(make_record(**base, plan_ok=False, exec_ok=False if config.execute != "none" else None,
+                                      failure=f"crash: {type(exc).__name__}: {exc}"))
+    plan = out.plan
+    acts = plan.actions if plan is not None else ()
+    fields = dict(base, parse_ok=out.parse_ok, goal_match=out.goal_match, plan_ok=out.plan_ok,
+                  n_actions=len(acts) if plan is not None else None,
+                  n_relocations=sum(a.purpose == "relocate" for a in acts) if plan is not None else None,
+                  n_unstack=sum(a.purpose == "unstack" for a in acts) if plan is not None else None,
+                  iterations=out.iterations, plan_time_s=out.plan_time_s, failure=out.failure)
+    if out.plan_ok is None:  # not run
+        return Evaluation(make_record(**fields))
+    if not out.plan_ok:
+        fields["exec_ok"] = False if config.execute != "none" else None
+        return Evaluation(make_record(**fields))
+    try:
+        final, failure, exec_ok = _judge(task, plan, out, config, fields)
+    except Exception as exc:  # noqa: BLE001
+        fields.update(exec_ok=False if config.execute != "none" else None,
+                      failure=f"crash: {type(exc).__name__}: {exc}")
+        return Evaluation(make_record(**fields), plan)
+    fields.update(exec_ok=exec_ok, failure=failure)
+    return Evaluation(make_record(**fields), plan, final)
+
+
+def _judge(task, plan, out: MethodOutcome, config: RunConfig, fields: dict):
+    """Execute (or replay) the plan and check the ground truth. Returns (final scene, failure, exec_ok)."""
+    from lgmcts.planner import apply_plan
+
+    if config.execute == "none":
+        final = apply_plan(task.scene, plan)
+        ok, problems = truth_holds(task, final)
+        return final, None if ok else _wrong(out, problems), None
+    from lgmcts.physics import execute_plan
+
+    t0 = time.perf_counter()
+    try:
+        res = execute_plan(task.scene, plan, goals=out.goals if len(out.goals) else None, mode=config.execute,
+                           seed=config.seed)
+    except LgmctsError as exc:
+        fields["exec_time_s"] = time.perf_counter() - t0
+        return None, f"exec error: {exc.message}", False
+    fields["exec_time_s"] = res.wall_time_s
+    if not res.success:
+        where = f"action {res.failed_action} " if res.failed_action else ""
+        return res.final_scene, f"exec {res.code or 'failed'}: {where}{res.reason}", False
+    ok, problems = truth_holds(task, res.final_scene)
+    return res.final_scene, None if ok else _wrong(out, problems), ok
+
+
+def _wrong(out: MethodOutcome, problems: list[str]) -> str:
+    label = "wrong goal" if out.goal_match is False else "semantic"
+    return f"{label}: {'; '.join(problems)}"

@@ -1,0 +1,146 @@
+"""The fixed per-task result record, goal equality, and the ``results.jsonl`` file.
+
+One JSON line per (task, method) with exactly the fields of ``RECORD_FIELDS``:
+
+====================  ==========================================================================
+task, suite, method   identifiers (``elgr-v1-000123``, ``elgr-v1``, ``lgmcts``)
+parse_ok              the instruction was parsed into a valid goal; null when the method is
+                      given the goal (PMCTS, sequential, StructFormer suites, LFSP)
+goal_match            the parsed goal equals the ground truth (see :func:`goals_match`); null
+                      when nothing was parsed
+plan_ok               SR_p: the method produced a complete plan within its budget (planners:
+                      a solved, validated search; LFSP: a well-formed answer)
+exec_ok               SR_ep: the plan was executed and the final scene passes every
+                      ground-truth goal check (:func:`truth_holds`); false when execution was
+                      requested but there was no plan; null when execution is off
+n_actions, n_relocations, n_unstack   plan length and its relocate / unstack actions
+iterations            search iterations (null for methods without a search)
+plan_time_s, exec_time_s              wall time (s) of planning and of execution
+failure               null on full success, else a short reason "<class>: <detail>"
+====================  ==========================================================================
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+from pathlib import Path
+
+from lgmcts.errors import BenchmarkError
+from lgmcts.goals import Goal, GoalSet
+
+RECORD_FIELDS = ("task", "suite", "method", "parse_ok", "goal_match", "plan_ok", "exec_ok", "n_actions",
+                 "n_relocations", "n_unstack", "iterations", "plan_time_s", "exec_time_s", "failure")
+RESULTS_FILE = "results.jsonl"
+TASKS_FILE = "tasks.jsonl"  # sidecar: family, n_objects, crowded, stacked per task
+FAILURE_MAX_CHARS = 300
+
+
+def make_record(**fields) -> dict:
+    """A record with exactly ``RECORD_FIELDS`` (missing ones null); unknown names are an error."""
+    unknown = set(fields) - set(RECORD_FIELDS)
+    if unknown:
+        raise BenchmarkError(f"unknown result fields {sorted(unknown)}.", remedy=f"Use only {list(RECORD_FIELDS)}.")
+    rec = {k: fields.get(k) for k in RECORD_FIELDS}
+    if isinstance(rec["failure"], str) and len(rec["failure"]) > FAILURE_MAX_CHARS:
+        rec["failure"] = rec["failure"][:FAILURE_MAX_CHARS - 3] + "..."
+    for k in ("plan_time_s", "exec_time_s"):
+        if rec[k] is not None:
+            rec[k] = round(float(rec[k]), 6)
+    return rec
+
+
+def failure_class(failure: str | None) -> str:
+    """The class of a failure reason: the text before the first colon ("parse", "unsolved", ...)."""
+    if not failure:
+        return "ok"
+    return failure.split(":", 1)[0].strip() or "other"
+
+
+def _same_goal(parsed: Goal, truth: Goal, anchors: tuple[int, ...]) -> bool:
+    if parsed.pattern != truth.pattern:
+        return False
+    if truth.pattern == "tower":
+        if tuple(parsed.objects) != tuple(truth.objects):
+            return False
+    elif set(parsed.objects) != set(truth.objects):
+        return False
+    if set(parsed.relation) != set(truth.relation):
+        return False
+    return parsed.anchor in anchors if truth.anchor is not None else parsed.anchor is None
+
+
+def goals_match(parsed: GoalSet, truth: GoalSet, anchor_choices: dict[int, tuple[int, ...]] | None = None) -> bool:
+    """Whether a parsed goal equals the ground truth.
+
+    Equal means a one-to-one pairing of goals (their order is irrelevant) with the same
+    pattern, the same object set (towers: the same bottom-to-top order), the same set of
+    relation labels and the same anchor; for a "one X" anchor, ``anchor_choices[k]`` lists
+    every id the k-th ground-truth goal accepts (any X).
+    """
+    choices = anchor_choices or {}
+    if len(parsed) != len(truth):
+        return False
+    t = truth.goals
+    anchors = [tuple(choices.get(k, (g.anchor,))) for k, g in enumerate(t)]
+    for perm in itertools.permutations(range(len(t))):
+        if all(_same_goal(parsed.goals[i], t[j], anchors[j]) for i, j in enumerate(perm)):
+            return True
+    return False
+
+
+def truth_holds(task, scene) -> tuple[bool, list[str]]:
+    """Whether ``scene`` satisfies the task's ground-truth goal and is physically valid.
+
+    A "one X" anchor is satisfied by any of its ``anchor_choices``. Returns the verdict and
+    the problems found.
+    """
+    from lgmcts.patterns import check_goal
+    from lgmcts.scene import arrangement_problems
+
+    problems = list(arrangement_problems(scene))
+    choices = task.anchor_choices
+    for k, g in enumerate(task.goals.goals):
+        options = choices.get(k, (g.anchor,)) if g.anchor is not None else (None,)
+        reasons = []
+        for a in options:
+            res = check_goal(Goal(g.pattern, g.objects, g.relation, a), scene)
+            if res.ok:
+                break
+            reasons.append(res.reason)
+        else:
+            problems.append(f"goal {k + 1} ({g.describe()}): {reasons[0]}")
+    return not problems, problems
+
+
+def append_record(path: str | Path, record: dict) -> None:
+    """Append one record as a JSON line (flushed, so an interrupted run keeps it)."""
+    with open(path, "a", encoding="utf-8") as fh:
+        fh.write(json.dumps(record, sort_keys=False) + "\n")
+        fh.flush()
+
+
+def read_jsonl(path: str | Path) -> list[dict]:
+    """Every well-formed JSON line of ``path`` (a torn last line from a crash is skipped)."""
+    p = Path(path)
+    if not p.exists():
+        return []
+    out = []
+    for line in p.read_text(encoding="utf-8").splitlines():
+        line = line.strip()
+        if not line:
+            continue
+        try:
+            out.append(json.loads(line))
+        except json.JSONDecodeError:
+            continue
+    return out
+
+
+def read_results(run_dir: str | Path) -> list[dict]:
+    """The records of ``run_dir/results.jsonl``; raises if the file is missing."""
+    p = Path(run_dir) / RESULTS_FILE
+    if not p.exists():
+        raise BenchmarkError(f"no {RESULTS_FILE} in {str(run_dir)!r}.",
+                             remedy="Run `lgmcts bench run SUITE --out DIR` first, or check the directory.")
+    return read_jsonl(p)

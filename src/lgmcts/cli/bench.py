@@ -1,0 +1,86 @@
+"""``lgmcts bench generate|run|report``: benchmark suites, evaluation and reports."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("bench", help="generate benchmark tasks, evaluate methods, write reports",
+                              description="Benchmarks of paper V: elgr-v1 and structformer-v1.")
+    sub = p.add_subparsers(dest="bench_command", metavar="SUBCOMMAND")
+
+    g = sub.add_parser("generate", help="write the tasks of a suite as files")
+    g.add_argument("suite", help="suite id: elgr-v1 or structformer-v1")
+    g.add_argument("--limit", type=int, default=None, help="only the first N tasks")
+    g.add_argument("--out", required=True, help="directory; each task goes to OUT/<task id>/")
+    g.set_defaults(func=_generate)
+
+    r = sub.add_parser("run", help="evaluate methods on a suite (results.jsonl)")
+    r.add_argument("suite")
+    r.add_argument("--method", default="lgmcts",
+                   help="lgmcts, pmcts, sequential, lfsp, or a comma-separated list (default lgmcts)")
+    r.add_argument("--limit", type=int, default=None, help="only the first N tasks")
+    r.add_argument("--every", type=int, default=1, help="only every k-th task (a deterministic subset)")
+    r.add_argument("--workers", type=int, default=None, help="processes (default: the number of cores)")
+    r.add_argument("--execute", choices=("gripper", "fast", "none"), default=None,
+                   help="execution mode (default: the suite's, fast for elgr-v1, none for structformer-v1)")
+    r.add_argument("--max-iter", type=int, default=10_000, help="planner iteration budget (default 10000)")
+    r.add_argument("--seed", type=int, default=0)
+    r.add_argument("--llm", default=None, help="model for the LLM parser (lgmcts) and for lfsp")
+    r.add_argument("--base-url", default=None, help="OpenAI-compatible endpoint (default OPENAI_BASE_URL)")
+    r.add_argument("--out", required=True, help="run directory")
+    r.add_argument("--resume", action="store_true", help="skip tasks already in OUT/results.jsonl")
+    r.add_argument("--dask", default=None, metavar="ADDRESS",
+                   help="run on Dask: 'local' (a LocalCluster on 127.0.0.1) or tcp://HOST:PORT")
+    r.add_argument("--no-progress", action="store_true", help="no progress bar")
+    r.set_defaults(func=_run)
+
+    rep = sub.add_parser("report", help="tables, CSV, Markdown and plots of a run directory")
+    rep.add_argument("run_dirs", nargs="+", metavar="DIR")
+    rep.add_argument("--out", default=None, help="where to write report files (default DIR/report)")
+    rep.add_argument("--markdown", default=None, help="also write the Markdown report to this path")
+    rep.add_argument("--command", default=None, help="command line to quote in the Markdown report")
+    rep.add_argument("--no-plots", action="store_true")
+    rep.set_defaults(func=_report)
+    p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
+
+
+def _generate(args: argparse.Namespace) -> int:
+    from lgmcts.bench import get_suite, write_task
+
+    suite = get_suite(args.suite)
+    n = min(args.limit, suite.size) if args.limit is not None else suite.size
+    for i in range(n):
+        write_task(suite.generate(i), args.out)
+    print(f"wrote {n} task(s) of {suite.id} to {args.out}")
+    return 0
+
+
+def _run(args: argparse.Namespace) -> int:
+    from lgmcts.bench import get_suite
+    from lgmcts.bench.methods import RunConfig
+    from lgmcts.bench.runner import default_workers, run_suite
+
+    suite = get_suite(args.suite)
+    config = RunConfig(execute=args.execute or suite.default_execute, max_iter=args.max_iter, seed=args.seed,
+                       llm=args.llm, base_url=args.base_url)
+    n = min(args.limit, suite.size) if args.limit is not None else suite.size
+    indices = range(0, n, max(1, args.every))
+    methods = tuple(m.strip() for m in args.method.split(",") if m.strip())
+    summary = run_suite(suite.id, methods=methods, out_dir=args.out, indices=indices,
+                        workers=args.workers or default_workers(), config=config, resume=args.resume,
+                        dask=args.dask, progress=not args.no_progress)
+    rate = 100.0 * summary.successes / max(1, summary.done)
+    print(f"{summary.done} record(s) written, {summary.skipped} task(s) skipped (already done); "
+          f"success {summary.successes}/{summary.done} ({rate:.1f}%) in {summary.wall_time_s:.1f} s -> {args.out}")
+    return 0
+
+
+def _report(args: argparse.Namespace) -> int:
+    from lgmcts.bench.report import write_report
+
+    text = write_report(args.run_dirs, out_dir=args.out, markdown_path=args.markdown, command=args.command,
+                        plots=not args.no_plots)
+    print(text)
+    return 0
