@@ -25,7 +25,7 @@ import numpy as np
 from lgmcts.errors import GoalError
 from lgmcts.goals.model import RELATION_DIRECTIONS, RELATIONS, Goal
 from lgmcts.patterns.base import CheckResult, PatternSpec, PriorContext
-from lgmcts.patterns.curve import frozen
+from lgmcts.patterns.curve import frozen, sample_from_density
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
@@ -110,8 +110,14 @@ class SpatialPattern(PatternSpec):
         x, y = a.x + rho * np.cos(phi), a.y + rho * np.sin(phi)
         ws, r = ctx.scene.workspace, ctx.scene.obj(ctx.obj_id).radius
         ok = (x >= ws.x[0] + r) & (x <= ws.x[1] - r) & (y >= ws.y[0] + r) & (y <= ws.y[1] - r)
-        k = int(np.argmax(ok)) if ok.any() else 0  # no room inside: the sector alone
-        return Pose2D(float(x[k]), float(y[k]), self.yaw(ctx, float(x[k]), float(y[k]), rng))
+        if ok.any():
+            k = int(np.argmax(ok))
+            px, py = float(x[k]), float(y[k])
+        else:  # little room inside the workspace: the grid finds it; none: the sector alone
+            grid = Grid(ws)
+            xy = sample_from_density(self.density(ctx, grid), grid, rng)
+            px, py = xy if xy is not None else (float(x[0]), float(y[0]))
+        return Pose2D(px, py, self.yaw(ctx, px, py, rng))
 
     def check(self, goal: Goal, scene: Scene) -> CheckResult:
         return check_spatial(goal, scene)
