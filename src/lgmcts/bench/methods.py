@@ -143,7 +143,11 @@ def run_pmcts(task, config: RunConfig) -> MethodOutcome:
     moved = task.goals.moved_objects
     targets = {i: task.target.pose(i) for i in moved}
     on = {i: task.target.obj(i).on for i in moved if task.target.obj(i).on is not None}
-    result = plan_to_poses(task.scene, targets, PlannerConfig(max_iter=config.max_iter), seed=config.seed, on=on)
+    try:
+        result = plan_to_poses(task.scene, targets, PlannerConfig(max_iter=config.max_iter), seed=config.seed, on=on)
+    except LgmctsError as exc:
+        return MethodOutcome(task.goals, None, False, plan_time_s=time.perf_counter() - t0,
+                             failure=f"targets: {exc.message}")
     return _planner_outcome(result, task.goals, t0)
 
 
@@ -152,7 +156,7 @@ def run_sequential(task, config: RunConfig) -> MethodOutcome:
 
     res = sequential_plan(task.scene, task.goals, seed=config.seed)
     return MethodOutcome(task.goals, res.plan if res.ok else None, res.ok, plan_time_s=res.time_s,
-                         failure=None if res.ok else f"sequential {res.failure}")
+                         failure=None if res.ok else res.failure)
 
 
 def run_lfsp(task, config: RunConfig) -> MethodOutcome:

@@ -1,0 +1,200 @@
+"""Reports of run directories: the paper's Table I and Table II, breakdowns, CSV, plots, gallery.
+
+Definitions (every rate is over all recorded tasks of the suite and method):
+
+* success: the record's ``failure`` is null (parsed, planned, executed or, with execution
+  off, geometrically replayed, and the ground-truth goal holds). Table I uses it.
+* SR_p: ``plan_ok`` true. SR_ep: ``exec_ok`` true ("n/a" when execution was off).
+* goal match: ``goal_match`` true among parsed tasks.
+
+Files written to ``OUT`` (default ``<first run dir>/report``): ``report.md``,
+``table1.csv``, ``table2.csv``, ``failures.csv``, and with plots ``success_vs_budget.png``,
+``plan_time.png``, ``time_vs_objects.png``, ``gallery.png``.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+from collections import Counter, defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from lgmcts.bench.results import TASKS_FILE, failure_class, read_jsonl, read_results
+from lgmcts.bench.suite import get_suite, index_of_task
+
+GALLERY_SUCCESSES = 3  # successful examples in the gallery (per run)
+PAPER_TABLE1 = {"StructDiffusion (paper)": {"line": 61.49, "circle": 81.41, "tower": 98.95, "dinner": 69.38},
+                "LGMCTS (paper)": {"line": 95.99, "circle": 95.25, "tower": 100.0, "dinner": 100.0}}
+PAPER_TABLE2 = {"LFSP (paper)": (100.0, 45.2), "PMCTS (paper)": (82.9, 74.1), "LGMCTS (paper)": (90.9, 79.2)}
+
+
+def _pct(values) -> str:
+    vals = [v for v in values if v is not None]
+    if not vals:
+        return "n/a"
+    return f"{100.0 * sum(bool(v) for v in vals) / len(vals):.2f}%"
+
+
+def _load(run_dirs) -> tuple[list[dict], dict[str, dict], list[dict]]:
+    records, tasks, runs = [], {}, []
+    for d in run_dirs:
+        records += read_results(d)
+        for t in read_jsonl(Path(d) / TASKS_FILE):
+            tasks[t["task"]] = t
+        p = Path(d) / "run.json"
+        runs.append(json.loads(p.read_text()) if p.exists() else {})
+    return records, tasks, runs
+
+
+def _md_table(header: list[str], rows: list[list]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def _write_csv(path: Path, header: list[str], rows: list[list]) -> None:
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        w.writerows(rows)
+
+
+def _family(rec: dict, tasks: dict) -> str:
+    info = tasks.get(rec["task"])
+    if info and info.get("family"):
+        return info["family"]
+    return get_suite(rec["suite"]).family_of(index_of_task(rec["task"]))
+
+
+def table1(records, tasks) -> tuple[list[str], list[list]]:
+    """Success per StructFormer family and method (paper Table I), with the paper's rows."""
+    recs = [r for r in records if r["suite"].startswith("structformer")]
+    families = ["line", "circle", "tower", "dinner"]
+    by = defaultdict(list)
+    counts = Counter()
+    for r in recs:
+        f = _family(r, tasks)
+        by[(r["method"], f)].append(r["failure"] is None)
+    for t in {r["task"]: _family(r, tasks) for r in recs}.values():
+        counts[t] += 1
+    header = ["method"] + [f"{f} ({counts[f]})" for f in families]
+    rows = [[m] + [_pct(by[(m, f)]) for f in families] for m in sorted({r["method"] for r in recs})]
+    rows += [[name] + [f"{vals[f]:.2f}%" for f in families] for name, vals in PAPER_TABLE1.items()]
+    return header, rows
+
+
+def table2(records, suite_prefix: str = "elgr") -> tuple[list[str], list[list]]:
+    """SR_p and SR_ep per method (paper Table II) with parse and plan statistics."""
+    recs = [r for r in records if r["suite"].startswith(suite_prefix)]
+    header = ["method", "tasks", "SR_p", "SR_ep", "success", "goal match", "mean actions", "mean relocations",
+              "mean unstack", "median plan s", "p90 plan s", "median exec s"]
+    rows = []
+    for m in sorted({r["method"] for r in recs}):
+        rs = [r for r in recs if r["method"] == m]
+        if all(r["plan_ok"] is None for r in rs):
+            rows.append([m, len(rs), "not run", "not run", "not run"] + ["-"] * 7)
+            continue
+        ok = [r for r in rs if r["plan_ok"]]
+        pt = [r["plan_time_s"] for r in rs if r["plan_time_s"] is not None]
+        et = [r["exec_time_s"] for r in rs if r["exec_time_s"] is not None]
+
+        def mean(key):
+            vals = [r[key] for r in ok if r[key] is not None]
+            return f"{np.mean(vals):.2f}" if vals else "-"
+
+        rows.append([m, len(rs), _pct([r["plan_ok"] for r in rs]), _pct([r["exec_ok"] for r in rs]),
+                     _pct([r["failure"] is None for r in rs]), _pct([r["goal_match"] for r in rs]),
+                     mean("n_actions"), mean("n_relocations"), mean("n_unstack"),
+                     f"{np.median(pt):.3f}" if pt else "-", f"{np.percentile(pt, 90):.3f}" if pt else "-",
+                     f"{np.median(et):.3f}" if et else "-"])
+    if suite_prefix == "elgr":
+        rows += [[name, "-", f"{p:.1f}%", f"{e:.1f}%"] + ["-"] * 8 for name, (p, e) in PAPER_TABLE2.items()]
+    return header, rows
+
+
+def breakdown(records, tasks, key: str) -> tuple[list[str], list[list]]:
+    """Success per method by ``key``: "family" or "start" (plain, crowded, stacked, both)."""
+    recs = [r for r in records if r["suite"].startswith("elgr") and r["plan_ok"] is not None]
+
+    def group(r):
+        if key == "family":
+            return _family(r, tasks)
+        info = tasks.get(r["task"], {})
+        c, s = bool(info.get("crowded")), bool(info.get("stacked"))
+        return {(False, False): "plain", (True, False): "crowded", (False, True): "stacked"}.get((c, s), "both")
+
+    groups = sorted({group(r) for r in recs})
+    methods = sorted({r["method"] for r in recs})
+    by = defaultdict(list)
+    for r in recs:
+        by[(r["method"], group(r))].append(r["failure"] is None)
+    n = Counter(group(r) for r in recs if r["method"] == methods[0]) if methods else Counter()
+    header = [key] + [f"{m} success" for m in methods]
+    rows = [[f"{g} ({n[g]})"] + [_pct(by[(m, g)]) for m in methods] for g in groups]
+    return header, rows
+
+
+def failure_table(records) -> tuple[list[str], list[list]]:
+    """Count of failure classes per (suite, method), with one example reason each."""
+    rows = []
+    by = defaultdict(list)
+    for r in records:
+        if r["failure"] is not None and r["plan_ok"] is not None:
+            by[(r["suite"], r["method"], failure_class(r["failure"]))].append(r)
+    for (suite, m, cls), rs in sorted(by.items(), key=lambda kv: (kv[0][0], kv[0][1], -len(kv[1]))):
+        rows.append([suite, m, cls, len(rs), rs[0]["task"], rs[0]["failure"][:160]])
+    return ["suite", "method", "class", "count", "example task", "example reason"], rows
+
+
+def write_report(run_dirs, *, out_dir=None, markdown_path=None, command: str | None = None,
+                 plots: bool = True) -> str:
+    """Write the report files and return the Markdown text (also printed by the CLI)."""
+    run_dirs = [Path(d) for d in run_dirs]
+    records, tasks, runs = _load(run_dirs)
+    out = Path(out_dir) if out_dir else run_dirs[0] / "report"
+    out.mkdir(parents=True, exist_ok=True)
+    parts = ["# Benchmark results", ""]
+    if command:
+        parts += ["Generated by:", "", "```", command, "```", ""]
+    for run in runs:
+        if run:
+            parts.append(f"- run: suite `{run.get('suite')}`, methods {run.get('methods')}, "
+                         f"settings `{json.dumps(run.get('config'))}`, workers {run.get('workers')}")
+    parts.append("")
+    parts += ["Success = the record has no failure (ground-truth goal holds after execution, or after geometric "
+              "replay when execution is off). SR_p = a complete plan within the budget; SR_ep = executed in "
+              "MuJoCo and the settled scene passes every ground-truth goal check.", ""]
+    if any(r["suite"].startswith("structformer") for r in records):
+        h, rows = table1(records, tasks)
+        _write_csv(out / "table1.csv", h, rows)
+        parts += ["## Table I: StructFormer-style families (structformer-v1)", "", _md_table(h, rows), ""]
+    if any(r["suite"].startswith("elgr") for r in records):
+        h, rows = table2(records)
+        _write_csv(out / "table2.csv", h, rows)
+        parts += ["## Table II: ELGR-style multi-pattern tasks (elgr-v1)", "", _md_table(h, rows), ""]
+        for key in ("start", "family"):
+            h, rows = breakdown(records, tasks, key)
+            if rows:
+                parts += [f"### elgr-v1 success by {key}", "", _md_table(h, rows), ""]
+    if any(r["suite"].startswith("structformer") for r in records):
+        h, rows = table2(records, "structformer")
+        parts += ["### structformer-v1 plan statistics", "", _md_table(h, rows), ""]
+    h, rows = failure_table(records)
+    _write_csv(out / "failures.csv", h, rows)
+    parts += ["## Failure classes", "", _md_table(h, rows) if rows else "No failures.", ""]
+    if plots and records:
+        from lgmcts.bench.plots import draw_plots
+
+        names = draw_plots(records, tasks, runs, run_dirs, out)
+        parts += ["## Plots", ""] + [f"![{n}]({{img}}{n})" for n in names] + [""]
+    text = "\n".join(parts)
+    (out / "report.md").write_text(text.replace("{img}", ""), encoding="utf-8")
+    if markdown_path:
+        md = Path(markdown_path)
+        md.parent.mkdir(parents=True, exist_ok=True)
+        prefix = Path(os.path.relpath(out.resolve(), md.parent.resolve())).as_posix() + "/"
+        md.write_text(text.replace("{img}", prefix), encoding="utf-8")
+    return text.replace("{img}", "")
