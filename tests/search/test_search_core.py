@@ -128,6 +128,7 @@ def test_select_ucb_skips_dead_and_prefers_oldest_on_ties():
 
 def test_widening_allowance_grows_with_visits_and_respects_width():
     assert widening_allowance(0, 5, 1.0, 0.5) == 1
+    assert widening_allowance(3, 5, 1.0, 0.5) == 1
     assert widening_allowance(9, 5, 1.0, 0.5) == 3
     assert widening_allowance(10_000, 5, 1.0, 0.5) == 5
     assert widening_allowance(3, 10, 1.0, 1.0) == 3  # alpha 1: expand-all-first

@@ -86,7 +86,7 @@ class SearchConfig:
             time is not reproducible; leave None when determinism matters.
         ucb_c: exploration constant C of UCB (paper eq. 1), for rewards in [0, 1].
         pw_c, pw_alpha: progressive widening: a node visited ``n`` times may hold up to
-            ``max(1, ceil(pw_c * n ** pw_alpha))`` live children (bounded by ``width``).
+            ``max(1, floor(pw_c * n ** pw_alpha))`` live children (bounded by ``width``).
         dead_after: consecutive failed samples after which a node stops widening; a node
             that cannot widen and has no live child is a dead end.
         max_depth: actions per path at most (None: unbounded). Nodes this deep never widen.

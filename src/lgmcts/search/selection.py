@@ -55,13 +55,15 @@ def select_greedy(tree: Tree, node: int, c: float) -> int:
 
 
 def widening_allowance(visits: int, width: int, pw_c: float, pw_alpha: float) -> int:
-    """Live children a node visited ``visits`` times may hold: ``ceil(pw_c * n^alpha)``.
+    """Live children a node visited ``visits`` times may hold: ``floor(pw_c * n^alpha)``.
 
-    At least 1, at most ``width``. With ``pw_alpha = 1`` and ``pw_c >= 1`` this degenerates
-    to expanding every child before going deeper, as the authors' code does.
+    At least 1, at most ``width``. With the defaults (``pw_c = 1``, ``alpha = 1/2``) the k-th
+    child needs k^2 visits, so a promising branch is followed deep before its ancestors
+    widen. With ``pw_alpha = 1`` and ``pw_c >= 1`` this degenerates to expanding every child
+    before going deeper, as the authors' code does.
 
-    >>> [widening_allowance(n, 10, 1.0, 0.5) for n in (0, 1, 4, 5, 100)]
-    [1, 1, 2, 3, 10]
+    >>> [widening_allowance(n, 10, 1.0, 0.5) for n in (0, 1, 3, 4, 9, 100, 10_000)]
+    [1, 1, 1, 2, 3, 10, 10]
     """
-    allowed = max(1, math.ceil(pw_c * max(visits, 0) ** pw_alpha))
+    allowed = max(1, math.floor(pw_c * max(visits, 0) ** pw_alpha + 1e-9))
     return min(allowed, width)

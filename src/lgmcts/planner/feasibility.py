@@ -1,0 +1,63 @@
+"""Cheap necessary conditions checked before searching: a goal set that fails one is infeasible.
+
+These only ever say "impossible" when it is: they never reject a goal set the search could
+solve. Everything subtler is left to the search's dead-end detection.
+
+* area: the footprints that must stand on the table at the end (everything except tower
+  members above the base and objects already stacked that no goal moves) cannot cover
+  more than the workspace;
+* fit: a goal whose first member has an all-zero prior cannot fit in the workspace at all
+  (the curve priors put zero mass on first positions from which the pattern cannot fit);
+* stacking: an object cannot rest on two different objects, nor on a shape whose centre
+  (where the tower prior puts the next member) is off its own footprint (an L, say).
+"""
+
+from __future__ import annotations
+
+from shapely.geometry import Point
+
+from lgmcts.goals.model import GoalSet
+from lgmcts.patterns.base import PriorContext
+from lgmcts.scene.grid import Grid
+from lgmcts.scene.model import Scene
+from lgmcts.planner.targets import SUPPORT_TOL_M
+
+
+def infeasibility(scene: Scene, goals: GoalSet, grid: Grid) -> str | None:
+    """A sentence explaining why ``goals`` cannot be met in ``scene``, or None if no reason was found."""
+    from lgmcts.patterns import get_pattern
+
+    stacked: set[int] = set()
+    wants_on: dict[int, int] = {}
+    for g in goals.goals:
+        spec = get_pattern(g.pattern)
+        if getattr(spec, "stacks", False):
+            for below, above in zip(g.objects, g.objects[1:]):
+                if wants_on.setdefault(above, below) != below:
+                    return (f"object {above} would have to rest on both object {wants_on[above]} and "
+                            f"object {below}.")
+                stacked.add(above)
+                if not scene.obj(below).shape.footprint.buffer(SUPPORT_TOL_M).contains(Point(0.0, 0.0)):
+                    return (f"{scene.obj(below).describe()} cannot carry {scene.obj(above).describe()}: "
+                            "a tower member rests on the centre of the one below, and this shape's centre "
+                            "is not on its footprint.")
+    moved = set(goals.moved_objects)
+    table_area = 0.0
+    for o in scene.objects:
+        stays_stacked = o.on is not None and o.id not in moved
+        if o.id not in stacked and not stays_stacked:
+            table_area += o.shape.footprint.area
+    if table_area > scene.workspace.area:
+        return (f"the objects that must stand on the table cover {table_area:.3f} m^2, more than the "
+                f"workspace's {scene.workspace.area:.3f} m^2.")
+    for k, g in enumerate(goals.goals, start=1):
+        spec = get_pattern(g.pattern)
+        if getattr(spec, "anchored", False) or g.anchor is not None:
+            continue  # the region depends on where the anchor will be
+        ctx = PriorContext(g, g.objects[0], (), scene)
+        if spec.support(ctx) is not None:
+            continue
+        if not float(spec.density(ctx, grid).sum()) > 0.0:
+            return (f"goal #{k} ({g.describe()}) cannot fit in the workspace x {list(scene.workspace.x)}, "
+                    f"y {list(scene.workspace.y)} with objects of these sizes.")
+    return None

@@ -1,0 +1,184 @@
+"""Entry points: :func:`plan` (LGMCTS, pattern goals) and :func:`plan_to_poses` (PMCTS baseline).
+
+Both validate their input, run the search core on the rearrangement domain, and replay a
+solution with :func:`~lgmcts.planner.validate.validate_plan` before reporting it solved: a
+solution that fails validation is a bug and raises :class:`PlanValidationError`.
+
+>>> from lgmcts.goals import Goal, GoalSet
+>>> from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
+>>> blk = Box((0.04, 0.04, 0.04))
+>>> s = Scene(Workspace(), tuple(SceneObject(i, "block", "red", blk, Pose2D(0.4 + 0.1 * i, 0.2 * i)) for i in range(3)))
+>>> r = plan(s, GoalSet((Goal("line", (0, 1, 2)),)), seed=0)
+>>> r.status, all(a.purpose == "goal" for a in r.plan.actions)
+('solved', True)
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Callable, Mapping
+
+import numpy as np
+
+from lgmcts.errors import GoalError
+from lgmcts.goals.model import GoalSet
+from lgmcts.planner.config import PlannerConfig, PlanResult
+from lgmcts.planner.domain import RearrangementProblem
+from lgmcts.planner.feasibility import infeasibility
+from lgmcts.planner.plan import Plan, apply_plan
+from lgmcts.planner.targets import PatternTargets, PoseTargets
+from lgmcts.planner.validate import validate_plan
+from lgmcts.scene.grid import Grid
+from lgmcts.scene.model import Scene
+from lgmcts.scene.pose import Pose2D
+from lgmcts.search import SearchResult, run_search
+
+ProgressFn = Callable[[int, int, float], None]  # (iteration, nodes, best reward in [0, 1])
+
+
+class PlanValidationError(RuntimeError):
+    """The planner produced a plan that its own validator rejects: a bug in lgmcts."""
+
+
+def plan(scene: Scene, goals: GoalSet, config: PlannerConfig | None = None, *, seed: int = 0,
+         progress: ProgressFn | None = None) -> PlanResult:
+    """Plan pick-and-place actions that arrange ``scene`` as ``goals`` ask.
+
+    Args:
+        scene: the start scene.
+        goals: the goal set (validated against the scene first).
+        config: planner knobs; default :class:`PlannerConfig` (10,000 iterations, K = 5).
+        seed: seed of the only random generator; same inputs and seed give the same plan.
+        progress: optional callback ``(iteration, nodes, best_reward)`` for long searches.
+
+    Returns:
+        A :class:`PlanResult`: ``solved`` with a validated plan, ``unsolved`` with the best
+        partial plan, or ``infeasible`` with the reason in ``message``.
+
+    Raises:
+        GoalError: the goals do not fit the scene.
+        PlanValidationError: a found plan failed validation (a bug).
+    """
+    from lgmcts.patterns import check_goals, validate_goals
+
+    config = config or PlannerConfig()
+    t0 = time.perf_counter()
+    validate_goals(goals, scene)
+    grid = Grid(scene.workspace, config.cell_m)
+    reason = infeasibility(scene, goals, grid)
+    if reason is not None:
+        return _stopped(scene, goals, "infeasible", f"infeasible: {reason}", t0, config, seed)
+    if check_goals(goals, scene).ok:
+        return _stopped(scene, goals, "solved", "the scene already meets every goal; nothing to move.", t0,
+                        config, seed)
+    model = PatternTargets(goals, grid)
+    return _search(scene, goals, model, grid, config, seed, progress, t0)
+
+
+def plan_to_poses(scene: Scene, targets: Mapping[int, Pose2D], config: PlannerConfig | None = None, *,
+                  seed: int = 0, on: Mapping[int, int] | None = None,
+                  progress: ProgressFn | None = None) -> PlanResult:
+    """PMCTS baseline: goal poses are given; MCTS orders the moves and clears the way.
+
+    Args:
+        scene: the start scene.
+        targets: goal pose (world frame) of each object to move.
+        on: for stacked targets, the object each one must rest on.
+        config, seed, progress: as for :func:`plan`.
+
+    Returns:
+        A :class:`PlanResult` (its ``goals`` is empty; success means every object reached its
+        target pose and support, and the plan passed geometric validation).
+
+    Raises:
+        GoalError: a target names an unknown object, leaves the workspace, or two targets overlap.
+    """
+    config = config or PlannerConfig()
+    t0 = time.perf_counter()
+    on = dict(on or {})
+    _check_targets(scene, targets, on)
+    grid = Grid(scene.workspace, config.cell_m)
+    model = PoseTargets(scene, targets, on, grid)
+    return _search(scene, GoalSet(), model, grid, config, seed, progress, t0)
+
+
+def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult:
+    problem = RearrangementProblem(model, grid, config)
+    max_depth = config.max_actions or 2 * (model.n_requirements + len(scene.objects)) + 4
+    res: SearchResult = run_search(problem, model.root(scene), config.search_config(max_depth=max_depth),
+                                   np.random.default_rng(seed), progress=progress)
+    stats = {"iterations": res.iterations, "nodes": res.nodes, "time_s": 0.0, "seed": seed,
+             "samples": config.samples, "max_iter": config.max_iter}
+    if res.solved:
+        plan_ = Plan("solved", tuple(res.actions), stats)
+        report = validate_plan(scene, goals if len(goals) else None, plan_)
+        if not report.ok:
+            raise PlanValidationError(f"the planner produced a plan that fails validation "
+                                      f"({report.describe()}); this is a bug in lgmcts, please report it "
+                                      f"with the scene, goals and seed {seed}.")
+        final = res.states[-1].scene
+        status, message = "solved", ""
+    else:
+        status = "infeasible" if res.status == "exhausted" else "unsolved"
+        plan_ = Plan(status, tuple(res.best_actions), stats)
+        final = res.best_states[-1].scene
+        message = ("infeasible: every branch of the search ended in a dead end (no collision-free way to "
+                   "continue); check that the goal fits the table." if status == "infeasible" else
+                   f"unsolved: the budget of {config.max_iter} iterations ran out; the best partial plan "
+                   f"meets {res.best_reward:.0%} of the requirements. Try --max-iter or another --seed.")
+    if isinstance(model, PoseTargets) and not res.solved:
+        message = message.replace("the goal fits", "the target poses fit")
+    if not res.solved and problem.dead_ends:
+        (why, obj), n = problem.dead_ends.most_common(1)[0]
+        what = {"empty-prior": "its goals' prior is empty there (no position satisfies them)",
+                "no-target": "it cannot be stacked as asked (conflicting supports, or the support's "
+                             "centre is not on its footprint)"}[why]
+        message += f" Most frequent dead end ({n} time(s)): object {obj} has nowhere to go: {what}."
+    time_s = time.perf_counter() - t0
+    stats["time_s"] = round(time_s, 6)
+    remaining = () if res.solved else _remaining(goals, final)
+    return PlanResult(status, plan_, final, res.iterations, res.nodes, time_s, remaining, goals, message)
+
+
+def _remaining(goals: GoalSet, scene: Scene) -> tuple[int, ...]:
+    if not len(goals):
+        return ()
+    from lgmcts.patterns import check_goals
+
+    report = check_goals(goals, scene)
+    return tuple(k for k, r in enumerate(report.results) if not r.ok)
+
+
+def _stopped(scene, goals, status, message, t0, config, seed) -> PlanResult:
+    time_s = time.perf_counter() - t0
+    stats = {"iterations": 0, "nodes": 0, "time_s": round(time_s, 6), "seed": seed, "samples": config.samples,
+             "max_iter": config.max_iter}
+    remaining = () if status == "solved" else tuple(range(len(goals)))
+    return PlanResult(status, Plan(status, (), stats), scene, 0, 0, time_s, remaining, goals, message)
+
+
+def _check_targets(scene: Scene, targets: Mapping[int, Pose2D], on: Mapping[int, int]) -> None:
+    from lgmcts.scene.geometry import footprint_inside, object_footprint_at, overlap_area, OVERLAP_AREA_TOL
+
+    polys = {}
+    for oid, pose in targets.items():
+        if not scene.has(oid):
+            raise GoalError(f"target for object {oid}, which is not in the scene.",
+                            remedy=f"Use ids from the scene: {list(scene.ids)}.")
+        poly = object_footprint_at(scene.obj(oid), pose)
+        if not footprint_inside(scene.workspace, poly):
+            raise GoalError(f"the target pose {pose.as_list()} of object {oid} leaves the workspace.",
+                            remedy="Give target poses whose footprint lies on the table.")
+        polys[oid] = poly
+    for oid, s in on.items():
+        if oid not in targets or not scene.has(s) or s == oid:
+            raise GoalError(f"'on' for object {oid} names {s}, but needs a target and another scene object.",
+                            remedy="Give 'on' only for objects with a target, naming the object below.")
+    ids = sorted(polys)
+    for i, a in enumerate(ids):
+        for b in ids[i + 1:]:
+            if on.get(a) == b or on.get(b) == a:
+                continue
+            if polys[a].intersects(polys[b]) and overlap_area(polys[a], polys[b]) > OVERLAP_AREA_TOL:
+                raise GoalError(f"the target poses of objects {a} and {b} overlap.",
+                                remedy="Give non-overlapping targets, or 'on' for a stacked pair.")

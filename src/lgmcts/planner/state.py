@@ -1,0 +1,128 @@
+"""Search states of the rearrangement domain and the exact geometric queries on them.
+
+A :class:`PlanState` is a scene (poses and ``on`` support relations) plus, for each
+requirement group (a goal), the members already at their goal pose in this branch, in the
+order they were placed. Everything not yet placed is the remaining requirement list of the
+paper. States are immutable and share their scene with the parent except for the moved
+object; derived data (obstacle footprints, bounds) is computed once per state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+
+from lgmcts.scene.geometry import OVERLAP_AREA_TOL, footprint_inside, object_footprint_at
+from lgmcts.scene.model import Scene
+from lgmcts.scene.pose import Pose2D
+
+CLEARANCE_TOL_M = 1e-9  # m: distances this much below the clearance still count as clear
+
+Placed = tuple[tuple[tuple[int, Pose2D], ...], ...]  # per group: ((id, goal pose), ...) in placement order
+
+
+@dataclass(frozen=True, eq=False)
+class PlanState:
+    """A node's state: the scene and, per requirement group, the placed members in order.
+
+    Attributes:
+        scene: the current scene (world frame, metres, radians).
+        placed: ``placed[g]`` lists ``(id, pose)`` of group ``g``'s members at their goal pose,
+            in placement order (the first two define a curve pattern's kappa).
+        memo: per-state cache owned by the domain (groups that can be worked on, ...).
+    """
+
+    scene: Scene
+    placed: Placed
+    memo: dict = field(default_factory=dict, repr=False)
+
+    @cached_property
+    def n_placed(self) -> int:
+        return sum(len(p) for p in self.placed)
+
+    @cached_property
+    def placed_ids(self) -> tuple[frozenset[int], ...]:
+        return tuple(frozenset(i for i, _ in p) for p in self.placed)
+
+    @cached_property
+    def key(self) -> tuple:
+        """Exact identity: every pose and support, and the placed members of every group."""
+        poses = tuple((o.id, o.pose.x, o.pose.y, o.pose.yaw, o.on) for o in self.scene.objects)
+        return poses, tuple(tuple(i for i, _ in p) for p in self.placed)
+
+    @cached_property
+    def obstacle_table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(ids (n,), footprints (n,) object array, bounds (n, 4))`` of every object."""
+        objs = self.scene.objects
+        ids = np.array([o.id for o in objs], dtype=int)
+        polys = np.array([o.footprint for o in objs], dtype=object)
+        bounds = shapely.bounds(polys) if len(polys) else np.zeros((0, 4))
+        return ids, polys, bounds
+
+
+def close_to(poly: Polygon, polys: np.ndarray, bounds: np.ndarray, clearance_m: float) -> np.ndarray:
+    """Bool per polygon of ``polys``: overlaps ``poly`` or is closer than ``clearance_m`` (m).
+
+    With ``clearance_m == 0`` touching is allowed (overlap area up to ``OVERLAP_AREA_TOL``).
+    """
+    out = np.zeros(len(polys), dtype=bool)
+    if len(polys) == 0:
+        return out
+    minx, miny, maxx, maxy = poly.bounds
+    c = max(clearance_m, 0.0)
+    near = (bounds[:, 0] <= maxx + c) & (bounds[:, 2] >= minx - c) & (bounds[:, 1] <= maxy + c) & (
+        bounds[:, 3] >= miny - c)
+    idx = np.flatnonzero(near)
+    if len(idx) == 0:
+        return out
+    if c > 0.0:
+        out[idx] = shapely.distance(poly, polys[idx]) < c - CLEARANCE_TOL_M
+    else:
+        sub = idx[shapely.intersects(poly, polys[idx])]
+        if len(sub):
+            out[sub] = shapely.area(shapely.intersection(poly, polys[sub])) > OVERLAP_AREA_TOL
+    return out
+
+
+def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearance_m: float,
+             ghosts: tuple[Polygon, ...] = ()) -> tuple[int, ...] | None:
+    """Objects in the way of placing ``obj_id`` at ``pose``.
+
+    Args:
+        state: the current state.
+        obj_id: the object to place (it and whatever rests on it never count).
+        pose: the candidate pose (world frame).
+        ignore: ids that may overlap (the support chain of a stacked placement).
+        clearance_m: required gap (m) to every other footprint.
+        ghosts: extra keep-out footprints (e.g. where another object is about to go); any of
+            them being too close makes the pose unusable (returns None).
+
+    Returns:
+        None when the footprint leaves the workspace or meets a ghost; otherwise the ids (in
+        scene order) of the objects that overlap it or come closer than ``clearance_m``.
+    """
+    scene = state.scene
+    poly = object_footprint_at(scene.obj(obj_id), pose)
+    if not footprint_inside(scene.workspace, poly):
+        return None
+    if ghosts:
+        gp = np.array(ghosts, dtype=object)
+        if close_to(poly, gp, shapely.bounds(gp), clearance_m).any():
+            return None
+    ids, polys, bounds = state.obstacle_table
+    hits = close_to(poly, polys, bounds, clearance_m)
+    if not hits.any():
+        return ()
+    skip = {obj_id, *ignore}
+    skip.update(scene.above(obj_id))
+    return tuple(int(i) for i in ids[hits] if int(i) not in skip)
+
+
+def top_of_pile(scene: Scene, obj_id: int, exclude: int | None = None) -> tuple[int, ...]:
+    """Objects above ``obj_id`` that can be picked now (nothing on them), scene order."""
+    above = set(scene.above(obj_id))
+    return tuple(o.id for o in scene.objects if o.id in above and o.id != exclude and scene.is_clear(o.id))

@@ -1,0 +1,327 @@
+"""Where objects must go: pattern goals (LGMCTS) and given goal poses (the PMCTS baseline).
+
+A *target model* tells the rearrangement domain, for a state,
+
+* ``groups(state)``: the requirement groups that can be worked on now, each with the
+  members that may be placed next (respecting ``ready``, towers bottom-up, and spatial goals
+  waiting for an anchor that other goals still have to move);
+* ``target(state, obj)``: a :class:`Target` for one member: a support to stack on, a grid
+  density to sample from (the product of the priors of every goal the object belongs to),
+  or a fixed pose; None when the object has nowhere to go from this state;
+* ``apply(state, obj, pose, on, purpose)``: the next state, with requirement bookkeeping: a
+  moved object leaves every group it was placed in (and so does every member placed after
+  it, whose prior was conditioned on it); a moved anchor resets the goals anchored on it;
+  a goal move then appends the object to each of its groups;
+* ``accepts(old, new)``: the success checks of the goals the move completed;
+* ``keep_out(state, moving)``: footprints a relocated object must stay clear of.
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+from typing import Callable, Mapping
+
+import numpy as np
+from shapely.geometry import Point, Polygon
+
+from lgmcts.goals.model import GoalSet
+from lgmcts.patterns.base import PriorContext
+from lgmcts.scene.geometry import object_footprint_at
+from lgmcts.scene.grid import Grid
+from lgmcts.scene.model import Scene
+from lgmcts.scene.pose import Pose2D
+from lgmcts.planner.state import PlanState
+
+DENSITY_CACHE_MAX = 8192  # product densities kept per planner run
+DENSITY_FLOOR = 1e-12  # product density values below this count as zero
+SUPPORT_TOL_M = 1e-6  # m: a stacked centre may be this far outside its support's footprint
+KEEP_OUT_MAX_FRACTION = 0.5  # a prior region larger than this share of the table is not kept free
+
+
+class Target:
+    """Where one object may go next.
+
+    Exactly one of ``support`` (stack on that object, at ``fixed``), ``fixed`` (this pose) or
+    a prior (sample a table position) decides the position. The prior's grid density is
+    computed only when asked for (f_free sampling, relocation regions, emptiness tests):
+    an object in a single goal draws candidates from the pattern's own sampler instead.
+
+    Attributes:
+        obj: the object.
+        support: id to rest on, or None for the table.
+        fixed: the pose, when given.
+        yaw_hint: yaw (rad) known before the position, or None.
+    """
+
+    def __init__(self, obj: int, *, support: int | None = None, fixed: Pose2D | None = None,
+                 sampler: Callable[[np.random.Generator], Pose2D] | None = None,
+                 density_fn: Callable[[], tuple] | None = None, yaw_hint: float | None = None,
+                 yaw_ctx: tuple | None = None):
+        self.obj, self.support, self.fixed = obj, support, fixed
+        self.sampler, self._density_fn = sampler, density_fn
+        self.yaw_hint, self.yaw_ctx = yaw_hint, yaw_ctx
+
+    @property
+    def has_prior(self) -> bool:
+        return self._density_fn is not None
+
+    @cached_property
+    def _grid_prior(self) -> tuple:
+        return self._density_fn() if self._density_fn is not None else (None, None, 0.0)
+
+    @property
+    def density(self) -> np.ndarray | None:
+        """Unnormalised product density ``(ny, nx)`` of the goals' priors (None: no prior)."""
+        return self._grid_prior[0]
+
+    @property
+    def total(self) -> float:
+        """Sum of the density (0: the prior is empty, the object has nowhere to go)."""
+        return self._grid_prior[2]
+
+    def draw(self, grid: Grid, rng: np.random.Generator, n: int) -> list[Pose2D]:
+        """``n`` candidate goal poses from the prior (ignoring collisions)."""
+        if self.sampler is not None:
+            return [self.sampler(rng) for _ in range(n)]
+        d, cdf, total = self._grid_prior
+        if cdf is None or not total > 0:
+            return []
+        cells = np.searchsorted(cdf, rng.random(n) * total, side="right")
+        jitter = rng.random((n, 2))
+        out = []
+        x0, y0 = grid.workspace.x[0], grid.workspace.y[0]
+        for flat, (u, v) in zip(np.minimum(cells, len(cdf) - 1), jitter):
+            i, j = divmod(int(flat), grid.nx)
+            x, y = float(x0 + (j + u) * grid.dx), float(y0 + (i + v) * grid.dy)
+            out.append(Pose2D(x, y, self.yaw_at(x, y, rng)))
+        return out
+
+    def yaw_at(self, x: float, y: float, rng: np.random.Generator) -> float:
+        if self.yaw_hint is not None:
+            return self.yaw_hint
+        if self.yaw_ctx is not None:
+            spec, ctx = self.yaw_ctx
+            return float(spec.yaw(ctx, x, y, rng))
+        return float(rng.uniform(-np.pi, np.pi))
+
+    def region(self) -> np.ndarray | None:
+        """Bool mask ``(ny, nx)`` of cells where the density is positive, the region a
+        relocated obstacle should stay out of. None when there is no prior or it covers more
+        than ``KEEP_OUT_MAX_FRACTION`` of the table (a uniform prior: nothing to keep out of)."""
+        d = self.density
+        if d is None:
+            return None
+        mask = d > DENSITY_FLOOR
+        return mask if mask.mean() <= KEEP_OUT_MAX_FRACTION else None
+
+
+def over_support(scene: Scene, support: int, x: float, y: float) -> bool:
+    """True when the point ``(x, y)`` (m) lies over ``support``'s footprint (within 1 um)."""
+    return bool(scene.obj(support).footprint.buffer(SUPPORT_TOL_M).contains(Point(x, y)))
+
+
+def _truncate(placed, obj: int):
+    """``placed`` up to (excluding) ``obj``; unchanged when ``obj`` is not in it."""
+    for k, (i, _) in enumerate(placed):
+        if i == obj:
+            return placed[:k]
+    return placed
+
+
+class PatternTargets:
+    """Targets from pattern goals: one requirement group per goal, priors from the registry."""
+
+    def __init__(self, goals: GoalSet, grid: Grid):
+        from lgmcts.patterns import get_pattern
+
+        self.goalset = goals
+        self.goals = tuple(goals.goals)
+        self.specs = tuple(get_pattern(g.pattern) for g in self.goals)
+        self.grid = grid
+        self.n_requirements = sum(len(g.objects) for g in self.goals)
+        self.goals_of: dict[int, tuple[int, ...]] = {}
+        for k, g in enumerate(self.goals):
+            for o in g.objects:
+                self.goals_of[o] = self.goals_of.get(o, ()) + (k,)
+        self._density_cache: dict = {}
+
+    def root(self, scene: Scene) -> PlanState:
+        return PlanState(scene, tuple(() for _ in self.goals))
+
+    # -- which members can be placed now ------------------------------------------------
+
+    def outstanding(self, state: PlanState, obj: int) -> bool:
+        return any(obj not in state.placed_ids[k] for k in self.goals_of.get(obj, ()))
+
+    def workable(self, state: PlanState, obj: int) -> bool:
+        for k in self.goals_of[obj]:
+            g, spec = self.goals[k], self.specs[k]
+            prefix = _truncate(state.placed[k], obj)
+            if not spec.ready(g, obj, tuple(i for i, _ in prefix), state.scene):
+                return False
+            if g.anchor is not None and g.anchor in self.goals_of and self.outstanding(state, g.anchor):
+                return False
+        return True
+
+    def groups(self, state: PlanState) -> list[tuple[int, ...]]:
+        cached = state.memo.get("groups")
+        if cached is not None:
+            return cached
+        out = []
+        for k, g in enumerate(self.goals):
+            members = tuple(o for o in g.objects if o not in state.placed_ids[k] and self.workable(state, o))
+            if members:
+                out.append(members)
+        state.memo["groups"] = out
+        return out
+
+    # -- where a member goes ------------------------------------------------------------
+
+    def _contexts(self, state: PlanState, obj: int):
+        for k in self.goals_of[obj]:
+            prefix = _truncate(state.placed[k], obj)
+            yield k, PriorContext(self.goals[k], obj, prefix, state.scene)
+
+    def target(self, state: PlanState, obj: int) -> Target | None:
+        supports, planar = set(), []
+        yaw_hint, yaw_ctx = None, None
+        key_parts: list = [obj]
+        for k, ctx in self._contexts(state, obj):
+            spec = self.specs[k]
+            s = spec.support(ctx)
+            if s is not None:
+                supports.add(s)
+                if yaw_hint is None:
+                    yaw_hint = spec.yaw_hint(ctx)
+                continue
+            planar.append((k, ctx))
+            anchor = self.goals[k].anchor
+            apose = tuple(state.scene.pose(anchor).as_list()) if anchor is not None else ()
+            key_parts.append((k, tuple((i, p.x, p.y, p.yaw) for i, p in ctx.placed), apose))
+            if yaw_hint is None:
+                yaw_hint = spec.yaw_hint(ctx)
+            if yaw_ctx is None:
+                yaw_ctx = (spec, ctx)
+        if len(supports) > 1:
+            return None  # two goals want it on different objects
+        density_fn = (lambda: self._product_density(tuple(key_parts), planar)) if planar else None
+        if supports:
+            support = next(iter(supports))
+            sp = state.scene.pose(support)
+            if density_fn is not None:
+                d = density_fn()[0]
+                if not d[self.grid.index_of(sp.x, sp.y)] > 0:
+                    return None  # the other goals forbid the top of the support
+            if not over_support(state.scene, support, sp.x, sp.y):
+                return None  # e.g. an L-shaped support whose centre is not on its footprint
+            yaw = yaw_hint if yaw_hint is not None else sp.yaw
+            return Target(obj, support=support, fixed=Pose2D(sp.x, sp.y, yaw))
+        sampler = None
+        if len(planar) == 1:
+            spec, ctx = self.specs[planar[0][0]], planar[0][1]
+            sampler = lambda rng: spec.sample(ctx, rng)  # noqa: E731 - the pattern's own prior sampler
+        return Target(obj, sampler=sampler, density_fn=density_fn, yaw_hint=yaw_hint, yaw_ctx=yaw_ctx)
+
+    def _product_density(self, key: tuple, planar) -> tuple:
+        """``(density, cdf, total)`` of the product of the planar goals' priors (cached)."""
+        hit = self._density_cache.get(key)
+        if hit is None:
+            d = None
+            for k, ctx in planar:
+                dk = np.asarray(self.specs[k].density(ctx, self.grid), dtype=float)
+                d = dk.copy() if d is None else d * dk
+            d[~(d > DENSITY_FLOOR)] = 0.0
+            c = np.cumsum(d.ravel())
+            hit = (d, c, float(c[-1]) if len(c) else 0.0)
+            if len(self._density_cache) >= DENSITY_CACHE_MAX:
+                self._density_cache.clear()
+            self._density_cache[key] = hit
+        return hit
+
+    # -- bookkeeping --------------------------------------------------------------------
+
+    def apply(self, state: PlanState, obj: int, pose: Pose2D, on: int | None, purpose: str) -> PlanState:
+        placed = list(state.placed)
+        for k, g in enumerate(self.goals):
+            p = placed[k]
+            if g.anchor == obj:
+                p = ()
+            else:
+                p = _truncate(p, obj)
+            if purpose == "goal" and k in self.goals_of.get(obj, ()):
+                p = p + ((obj, pose),)
+            placed[k] = p
+        return PlanState(state.scene.with_pose(obj, pose, on), tuple(placed))
+
+    def accepts(self, old: PlanState, new: PlanState) -> bool:
+        """Success checks of every goal completed by the move; the full check when all are met."""
+        for k, g in enumerate(self.goals):
+            if len(new.placed[k]) == len(g.objects) and new.placed[k] != old.placed[k]:
+                if not self.specs[k].check(g, new.scene).ok:
+                    return False
+        if new.n_placed == self.n_requirements:
+            from lgmcts.patterns import check_goals
+
+            return bool(check_goals(self.goalset, new.scene).ok)
+        return True
+
+    def keep_out(self, state: PlanState, moving: int) -> tuple[Polygon, ...]:
+        return ()
+
+
+class PoseTargets:
+    """Targets given as poses (the PMCTS baseline): MCTS only orders moves and clears the way.
+
+    One requirement group per object; an object to be stacked (``on``) waits for its
+    support when the support has a target of its own.
+    """
+
+    def __init__(self, scene: Scene, targets: Mapping[int, Pose2D], on: Mapping[int, int] | None, grid: Grid):
+        self.order = tuple(o for o in scene.ids if o in targets)
+        self.targets = {o: targets[o] for o in self.order}
+        self.on = dict(on or {})
+        self.index = {o: k for k, o in enumerate(self.order)}
+        self.grid = grid
+        self.n_requirements = len(self.order)
+
+    def root(self, scene: Scene) -> PlanState:
+        return PlanState(scene, tuple(() for _ in self.order))
+
+    def groups(self, state: PlanState) -> list[tuple[int, ...]]:
+        cached = state.memo.get("groups")
+        if cached is not None:
+            return cached
+        out = []
+        for k, o in enumerate(self.order):
+            if state.placed[k]:
+                continue
+            s = self.on.get(o)
+            if s is not None and s in self.index and not state.placed[self.index[s]]:
+                continue
+            out.append((o,))
+        state.memo["groups"] = out
+        return out
+
+    def target(self, state: PlanState, obj: int) -> Target | None:
+        support, pose = self.on.get(obj), self.targets[obj]
+        if support is not None and not over_support(state.scene, support, pose.x, pose.y):
+            return None
+        return Target(obj, support=support, fixed=pose)
+
+    def apply(self, state: PlanState, obj: int, pose: Pose2D, on: int | None, purpose: str) -> PlanState:
+        placed = list(state.placed)
+        k = self.index.get(obj)
+        if k is not None:
+            placed[k] = ((obj, pose),) if purpose == "goal" else ()
+        return PlanState(state.scene.with_pose(obj, pose, on), tuple(placed))
+
+    def accepts(self, old: PlanState, new: PlanState) -> bool:
+        return True
+
+    def keep_out(self, state: PlanState, moving: int) -> tuple[Polygon, ...]:
+        """Footprints of every target not yet reached (except the moving object's own)."""
+        out = []
+        for k, o in enumerate(self.order):
+            if o != moving and not state.placed[k]:
+                out.append(object_footprint_at(state.scene.obj(o), self.targets[o]))
+        return tuple(out)
