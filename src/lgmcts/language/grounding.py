@@ -345,6 +345,15 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
                     raise ParseError(f"cannot tell what '{' '.join(tokens[end:k + 3])}' excludes.",
                                      remedy="Say e.g. 'all blocks except the red one' or 'except object 3'.")
                 removed = frozenset(ex.candidates) & cands
+                while True:  # "except the blocks and the bowls": more exclusions of members
+                    k2 = ex.end
+                    while k2 < len(tokens) and tokens[k2] in _CONJ:
+                        k2 += 1
+                    more = match_reference(tokens, k2, v, allow_postmodifiers=False) if k2 > ex.end else None
+                    if more is None or not frozenset(more.candidates) or not frozenset(more.candidates) <= cands:
+                        break
+                    removed |= frozenset(more.candidates)
+                    ex = more
                 if not removed:
                     raise ParseError(f"'{' '.join(tokens[end:ex.end])}' excludes nothing: no such object among "
                                      f"{sorted(cands)}.", remedy="Check the colour or name after 'except'.")

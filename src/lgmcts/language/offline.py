@@ -55,6 +55,7 @@ _ARTICLE_BEFORE_NOUN_KEY = frozenset(("a", "an", "another", "in", "into", "as", 
 _RELATION_START = frozenset(("to", "on", "at", "in", "directly", "just", "slightly", "immediately",
                              "towards", "toward"))
 _RELATION_END = frozenset(("of", "side"))
+_RELATION_ADVERBS = frozenset(("directly", "just", "slightly", "immediately", "exactly", "somewhere"))
 _ON_PHRASES = (("on", "top", "of"), ("on", "to"), ("onto",), ("atop",), ("upon",), ("on",), ("over",))
 _CONJ_WORDS = frozenset((",", "and", "plus", "with"))
 _DETERMINERS = frozenset(("the", "all", "every", "each", "any", "a", "an", "both", "these", "those"))
@@ -165,7 +166,7 @@ class OfflineParser:
         left_over = [(k, t) for k, t in enumerate(tokens) if not covered[k]]
         unplaced = [(k, t) for k, t in left_over if not lx.is_filler(t) and t not in lx.VERBS]
 
-        matched: list[tuple[int, int, PriorMatch, str]] = []  # (start, end, match, words)
+        matched: list[tuple[int, int, PriorMatch, str]] = []  # (start, end, match, words), in order
         for s, e, m in pattern_spans:
             matched.append((s, e, m, _words(tokens[s:e])))
         if unplaced and not pattern_spans and not relation_spans and pair is None:
@@ -189,7 +190,8 @@ class OfflineParser:
                                  ) if clause else ParseError("empty clause.", remedy=db.remedy())
             raise ParseError(f"'{clause}' names objects but no pattern for them.", remedy=db.remedy())
         distinct = {(m.pattern, m.relation) for _, _, m, _ in matched}
-        if len(distinct) > 1:
+        separated = any(a[1] <= r.start and r.end <= b[0] for a, b in zip(matched, matched[1:]) for r in refs)
+        if len(distinct) > 1 or separated:
             raise ParseError(f"'{clause}' names several patterns ({', '.join(w for *_, w in matched)}) "
                              f"for the same objects.",
                              remedy="Give each pattern its own objects, e.g. 'put the bowls in a line, "
@@ -208,6 +210,14 @@ class OfflineParser:
             before = tuple(r for r in refs if r.end <= s)
             after = tuple(r for r in refs if r.start >= e)
             rel_words = _words(tokens[s:e])
+            if pair is not None and all(pm.pattern == "tower" for _, _, pm, _ in matched):
+                matched = []  # "stack the red block on the blue block": the pair is the tower
+            if matched:
+                p_start, p_end = min(m[0] for m in matched), max(m[1] for m in matched)
+                if p_start > s or any(p_end <= r.start < s for r in refs) or any(r.start < p_start < r.end for r in refs):
+                    raise ParseError(f"'{clause}' mixes a pattern and a relation for different objects.",
+                                     remedy="Give each its own clause: 'put the blocks in a line, and put "
+                                            "the cup behind the bowl'.")
             if not after:
                 raise ParseError(f"'{clause}': '{rel_words}' needs an object after it ({rel_words} what?).",
                                  remedy=f"Name the reference object, e.g. '{rel_words} the bowl'.")
@@ -249,10 +259,11 @@ def _is_missing_pattern(err: ParseError) -> bool:
 
 
 def _inherit(left: list[_Draft], right: list[_Draft]) -> list[_Draft]:
-    """A right-hand clause without moved objects moves the previous clause's objects."""
+    """A spatial clause without moved objects moves the previous clause's objects
+    ("put the cup left of the bowl and in front of the plate")."""
     out = []
     for d in right:
-        if not d.moved and left:
+        if not d.moved and left and d.anchor is not None:
             d = replace(d, moved=left[-1].moved)
         out.append(d)
     return out
@@ -275,8 +286,9 @@ def _find_pattern_keys(tokens, vocab: SceneVocabulary, db: PriorDatabase, reserv
                     or (i > 0 and tokens[i - 1] in _ARTICLE_BEFORE_NOUN_KEY)):
                 continue  # "the ring" is an object; "in a ring" is the pattern
             s, e = i, i + L
-            while s > 0 and not reserved[s - 1] and tokens[s - 1] in _PATTERN_PREFIX:
-                s -= 1
+            while s > 0 and not reserved[s - 1] and (tokens[s - 1] in _PATTERN_PREFIX
+                                                      or (s == i and L == 1 and tokens[s - 1] == "one")):
+                s -= 1  # "in a line", "into one row"
             while e < n and not reserved[e] and tokens[e] in _PATTERN_SUFFIX:
                 if tokens[e] == "of" and e + 1 < n and tokens[e + 1] == "each":
                     break
@@ -302,9 +314,12 @@ def _find_relations(tokens, reserved: list[bool], db: PriorDatabase):
                 e = i + L
                 while e < n and tokens[e] in ("of", "than") and not reserved[e]:
                     e += 1
-                for k in range(i, e):
+                s = i
+                while s > 0 and tokens[s - 1] in _RELATION_ADVERBS and not reserved[s - 1]:
+                    s -= 1
+                for k in range(s, e):
                     reserved[k] = True
-                out.append((i, e, key.relation, PriorMatch("spatial", key.relation, key.phrase, 1.0, True)))
+                out.append((s, e, key.relation, PriorMatch("spatial", key.relation, key.phrase, 1.0, True)))
     i = 0
     while i < n:
         if reserved[i] or tokens[i] not in lx.DIRECTION_WORDS:
@@ -458,9 +473,9 @@ def _resolve(drafts: list[_Draft], scene: Scene) -> ParseResult:
             goal = Goal("tower", (anchor, *ids))
             notes[k].append(f"tower bottom to top: {anchor} (the object below), then {list(ids)}")
         elif d.pattern == "spatial":
-            goal = Goal("spatial", ids, d.relation, anchor)
+            goal = Goal("spatial", tuple(sorted(ids)), d.relation, anchor)
         else:
-            goal = Goal(d.pattern, tuple(sorted(ids)) if d.pattern == "tower" else ids)
+            goal = Goal(d.pattern, tuple(sorted(ids)))
             if d.pattern == "tower" and len(ids) > 1:
                 notes[k].append("tower bottom to top in id order (the instruction gives no order)")
         goals.append(goal)

@@ -38,13 +38,14 @@ MODEL_NAME = "all-MiniLM-L6-v2"
 PATTERN_PARAPHRASES: dict[str, tuple[str, ...]] = {
     "line": ("line", "row", "column", "straight line", "queue", "line up", "align", "file", "single file",
              "lined up", "straight row", "horizontal line", "vertical line", "in a line", "in a row",
-             "in line", "in a column"),
+             "in line", "in a column", "lining up", "aligned"),
     "circle": ("circle", "ring", "round", "circular shape", "circular", "around in a circle", "in a circle",
                "circle shape", "in a ring"),
     "rectangle": ("rectangle", "square", "box shape", "frame", "rectangular shape", "rectangular",
                   "in a rectangle", "in a square", "square shape", "rectangle shape"),
     "tower": ("tower", "stack", "pile", "on top of each other", "on top of one another", "stack up",
-              "pile up", "stacked", "piled", "one on top of the other", "a stack", "in a tower", "heap"),
+              "pile up", "stacked", "piled", "one on top of the other", "a stack", "in a tower", "heap",
+              "stacking", "piling", "piling up", "stacking up", "on top of one another"),
 }
 # Relation phrases of the spatial pattern, by relation tuple (combined relations too).
 BUILTIN_RELATION_PHRASES: dict[tuple[str, ...], tuple[str, ...]] = {
