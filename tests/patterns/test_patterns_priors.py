@@ -132,3 +132,72 @@ def test_prism_members_use_their_bounding_radius():
     spec = get_pattern("circle")
     lo, _ = spec.spacing_band(4, s.obj(0).radius)
     assert lo >= 2 * s.obj(0).radius
+
+
+@pytest.mark.parametrize("pattern", ["line", "circle", "rectangle"])
+@pytest.mark.parametrize("n", [4, 7])
+def test_affine_fast_path_matches_the_generic_tests(pattern, n, monkeypatch):
+    from lgmcts.patterns import curve
+
+    spec = get_pattern(pattern)
+    grid = Grid(WS)
+    r, starts = 0.03, ((0.4, -0.3), (0.5, 0.0), (0.62, 0.3))
+
+    def masks(margin):
+        monkeypatch.setattr(curve, "FIT_MARGIN_M", margin)
+        first = curve._first_density.__wrapped__(spec, n, r, grid)
+        return [first] + [curve._second_density.__wrapped__(spec, n, r, p0, grid) for p0 in starts]
+
+    m = curve.FIT_MARGIN_M
+    fast, fast_strict = masks(m), masks(m + 1e-7)
+    monkeypatch.setattr(curve, "_affine_maps", lambda *_: None)
+    slow, slow_strict = masks(m), masks(m + 1e-7)
+    assert sum(f.sum() for f in fast) > 0
+    for f, fs, s, ss in zip(fast, fast_strict, slow, slow_strict):
+        # equal up to floating-point ties on the boundary: each strict mask lies inside the other
+        assert np.all(fs <= s) and np.all(ss <= f)
+
+
+class FixedSpacingLine(__import__("lgmcts.patterns", fromlist=["CurvePattern"]).CurvePattern):
+    """A user pattern that is not affine in p1: members 0.1 m apart along p0 -> p1."""
+
+    name = "fixed_line"
+    key_phrases = ("a line with 10 cm gaps",)
+    min_objects = 2
+
+    def positions(self, p0, p1, n):
+        p0, p1 = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
+        u = p1 - p0
+        u = u / np.maximum(np.linalg.norm(u, axis=-1, keepdims=True), 1e-12)
+        return p0[..., None, :] + 0.1 * np.arange(n)[:, None] * u[..., None, :]
+
+    def tangents(self, p0, p1, n):
+        u = np.asarray(p1, dtype=float) - np.asarray(p0, dtype=float)
+        return np.repeat(np.arctan2(u[..., 1], u[..., 0])[..., None], n, axis=-1)
+
+    def spacing_band(self, n, radius_m):
+        return 0.098, 0.102
+
+    def check(self, goal, scene):
+        return get_pattern("line").check(goal, scene)
+
+
+def test_non_affine_user_curve_uses_the_generic_path():
+    from lgmcts.patterns import curve
+
+    spec = FixedSpacingLine()
+    assert curve._affine_maps(spec, 5) is None
+    grid = Grid(WS)
+    goal = Goal("fixed_line", tuple(range(5)))
+    s = empty_table(5, (CAN,))
+    rng = np.random.default_rng(5)
+    placed = []
+    for oid in goal.objects:
+        ctx = PriorContext(goal, oid, tuple(placed), s)
+        d = spec.density(ctx, grid)
+        assert d.sum() > 0
+        pose = spec.sample(ctx, rng)
+        s = s.with_pose(oid, pose)
+        placed.append((oid, pose))
+    assert spec.check(goal, s).ok
+    assert check_goals(GoalSet((Goal("line", goal.objects),)), s).ok

@@ -208,11 +208,31 @@ def _uniform_xy(ws: Workspace, r: float, rng: np.random.Generator) -> tuple[floa
     return float(rng.uniform(lo_x, hi_x)), float(rng.uniform(lo_y, hi_y))
 
 
+@lru_cache(maxsize=256)
+def _affine_maps(pattern: CurvePattern, n: int) -> np.ndarray | None:
+    """``M`` of shape (n, 2, 2) with ``positions(p0, p1)[k] = p0 + M[k] (p1 - p0)``, or None.
+
+    Every built-in pattern is translation-equivariant and linear in ``p1 - p0`` (a similarity
+    of a fixed template); user patterns that are not fall back to slower generic tests.
+    """
+    cols = pattern.positions(np.zeros((2, 2)), np.eye(2), n)  # (2, n, 2): M_k e_x and M_k e_y
+    mats = np.transpose(cols, (1, 2, 0))
+    probe_rng = np.random.default_rng(12345)  # a fixed probe: the answer is a pure function of the pattern
+    t, u = probe_rng.uniform(-1.0, 1.0, size=(2, 3, 2))
+    expect = t[:, None, :] + np.einsum("kij,mj->mki", mats, u)
+    got = pattern.positions(t, t + u, n)
+    if got.shape != expect.shape or not np.allclose(got, expect, atol=1e-9):
+        return None
+    return mats
+
+
 def _amplification(pattern: CurvePattern, n: int) -> float:
-    """Largest ``|p_k - p_k'|`` per metre that ``p1`` moves with ``p0`` fixed (the patterns are
-    affine in ``p1``: ``p_k = p0 + M_k (p1 - p0)``; this bounds ``max_k ||M_k||``)."""
-    cols = pattern.positions(np.zeros(2), np.eye(2), n)  # (2, n, 2): M_k e_x and M_k e_y
-    mats = np.transpose(cols, (1, 2, 0))  # (n, 2, 2): M_k
+    """Largest ``|p_k - p_k'|`` per metre that ``p1`` moves with ``p0`` fixed (``max_k ||M_k||``;
+    estimated by probing when the pattern is not affine)."""
+    mats = _affine_maps(pattern, n)
+    if mats is None:
+        cols = pattern.positions(np.zeros((2, 2)), np.eye(2), n)
+        mats = np.transpose(cols, (1, 2, 0))
     return float(np.max(np.linalg.norm(mats, ord=2, axis=(1, 2))))
 
 
@@ -223,48 +243,84 @@ def _first_density(pattern: CurvePattern, n: int, r: float, grid: Grid) -> np.nd
 
     Tested at the spacing ``d_min + 2 h`` (``h`` the half cell diagonal: the nearest band whose
     cells pass the second-member test), which is the loosest test for convex curves that grow
-    with the spacing (lines, circles and rectangles through p0 nest as they shrink). The
-    margin covers ``p0`` anywhere in its cell (``h``) and ``p1`` anywhere in its cell (``h``
-    times the pattern's amplification).
+    with the spacing (lines, circles and rectangles through p0 nest as they shrink), in
+    ``FIRST_FIT_DIRECTIONS`` directions. The margin covers ``p0`` anywhere in its cell (``h``)
+    and ``p1`` anywhere in its cell (``h`` times the pattern's amplification).
     """
     d_min, _ = pattern.spacing_band(n, r)
     half = 0.5 * math.hypot(grid.dx, grid.dy)
     d = d_min + 2.0 * half
+    margin = r + FIT_MARGIN_M + half * (1.0 + _amplification(pattern, n))
+    phis = np.linspace(-np.pi, np.pi, FIRST_FIT_DIRECTIONS, endpoint=False)
+    u = d * np.c_[np.cos(phis), np.sin(phis)]  # (F, 2)
+    ws = grid.workspace
+    mats = _affine_maps(pattern, n)
+    if mats is not None:  # every member is p0 + offset(phi): p0 must lie in a box per direction
+        offs = np.einsum("kij,fj->fki", mats, u)  # (F, n, 2)
+        lo = np.array([ws.x[0], ws.y[0]]) + margin - offs.min(axis=1)  # (F, 2)
+        hi = np.array([ws.x[1], ws.y[1]]) - margin - offs.max(axis=1)
+        ok_x = (grid.xs[None, :] >= lo[:, :1]) & (grid.xs[None, :] <= hi[:, :1])  # (F, nx)
+        ok_y = (grid.ys[None, :] >= lo[:, 1:]) & (grid.ys[None, :] <= hi[:, 1:])  # (F, ny)
+        ok = np.einsum("fi,fj->ij", ok_y.astype(float), ok_x.astype(float)) > 0.0
+        return frozen(ok.astype(float))
     X, Y = grid.mesh
     p0 = np.stack([X, Y], axis=-1)
-    margin = r + FIT_MARGIN_M + half * (1.0 + _amplification(pattern, n))
     ok = np.zeros(grid.shape, dtype=bool)
-    for phi in np.linspace(-np.pi, np.pi, FIRST_FIT_DIRECTIONS, endpoint=False):
+    for uf in u:
         todo = ~ok
         if not todo.any():
             break
         q0 = p0[todo]
-        q1 = q0 + d * np.array([math.cos(phi), math.sin(phi)])
-        ok[todo] = inside_box(pattern.positions(q0, q1, n), grid.workspace, margin)
+        ok[todo] = inside_box(pattern.positions(q0, q0 + uf, n), ws, margin)
     return frozen(ok.astype(float))
 
 
 @lru_cache(maxsize=4096)
 def _second_density(pattern: CurvePattern, n: int, r: float, p0: tuple[float, float], grid: Grid) -> np.ndarray:
-    """1 on cells entirely inside the spacing band around ``p0`` whose four corners (and so,
-    since every pattern here is affine in p1, the whole cell) keep all members inside."""
+    """1 on cells entirely inside the spacing band around ``p0`` (bands narrower than a cell:
+    the cells nearest its middle) for which every point of the
+    cell keeps all members inside the workspace (exact for affine patterns: the extreme of a
+    linear map over a cell is its centre value plus the absolute coefficients times the
+    half-widths; other patterns test the cell's four corners)."""
     d_min, d_max = pattern.spacing_band(n, r)
-    X, Y = grid.mesh
+    ws = grid.workspace
     half = 0.5 * math.hypot(grid.dx, grid.dy)
-    dist = np.hypot(X - p0[0], Y - p0[1])
-    band = (dist - half >= d_min) & (dist + half <= d_max)
     out = np.zeros(grid.shape)
-    ii, jj = np.nonzero(band)
+    i0, j0 = grid.index_of(p0[0] - d_max, p0[1] - d_max)
+    i1, j1 = grid.index_of(p0[0] + d_max, p0[1] + d_max)
+    ux = grid.xs[j0:j1 + 1][None, :] - p0[0]
+    uy = grid.ys[i0:i1 + 1][:, None] - p0[1]
+    dist = np.hypot(ux, uy)
+    if d_max - d_min >= 2.0 * half:
+        ok = (dist - half >= d_min) & (dist + half <= d_max)
+    else:  # a band narrower than a cell: the ring of cells whose centres are nearest its middle
+        ok = np.abs(dist - 0.5 * (d_min + d_max)) <= half
+    m = r + FIT_MARGIN_M
+    mats = _affine_maps(pattern, n)
+    if mats is not None:
+        hx, hy = 0.5 * grid.dx, 0.5 * grid.dy
+        for (a, b), (c, d) in mats[2:] if n > 2 else ():
+            px = p0[0] + a * ux + b * uy
+            ex = abs(a) * hx + abs(b) * hy
+            py = p0[1] + c * ux + d * uy
+            ey = abs(c) * hx + abs(d) * hy
+            ok &= (px >= ws.x[0] + m + ex) & (px <= ws.x[1] - m - ex) & (py >= ws.y[0] + m + ey) & (py <= ws.y[1] - m - ey)
+        # members 0 (p0, placed) and 1 (the cell itself) need only their own footprint inside
+        px, py = p0[0] + ux, p0[1] + uy
+        ok &= (px >= ws.x[0] + m + hx) & (px <= ws.x[1] - m - hx) & (py >= ws.y[0] + m + hy) & (py <= ws.y[1] - m - hy)
+        out[i0:i1 + 1, j0:j1 + 1] = ok
+        return frozen(out)
+    ii, jj = np.nonzero(ok)
     if len(ii) == 0:
         return frozen(out)
-    centres = np.c_[X[ii, jj], Y[ii, jj]]
-    ok = np.ones(len(ii), dtype=bool)
+    centres = np.c_[grid.xs[j0 + jj], grid.ys[i0 + ii]]
+    keep = np.ones(len(ii), dtype=bool)
     p0a = np.asarray(p0)
     for sx in (-0.5, 0.5):
         for sy in (-0.5, 0.5):
             corner = centres + np.array([sx * grid.dx, sy * grid.dy])
-            ok &= inside_box(pattern.positions(p0a, corner, n), grid.workspace, r + FIT_MARGIN_M)
-    out[ii[ok], jj[ok]] = 1.0
+            keep &= inside_box(pattern.positions(p0a, corner, n), ws, m)
+    out[i0 + ii[keep], j0 + jj[keep]] = 1.0
     return frozen(out)
 
 
