@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 import zlib
 from dataclasses import dataclass
+from functools import lru_cache
 
 import mujoco
 import numpy as np
@@ -119,6 +120,12 @@ class SimModel:
         return self.scene.obj(obj_id).height
 
 
+@lru_cache(maxsize=1024)
+def prism_pieces(polygon: tuple[tuple[float, float], ...]) -> tuple[tuple[tuple[float, float], ...], ...]:
+    """Convex pieces of a prism footprint (cached: benchmark scenes reuse a few shapes)."""
+    return tuple(tuple(p) for p in convex_pieces(polygon))
+
+
 def _add_object(spec: mujoco.MjSpec, obj: SceneObject, z_center: float) -> None:
     body = spec.worldbody.add_body(name=f"obj{obj.id}", pos=[obj.pose.x, obj.pose.y, z_center],
                                    quat=yaw_quat(obj.pose.yaw).tolist())
@@ -134,7 +141,7 @@ def _add_object(spec: mujoco.MjSpec, obj: SceneObject, z_center: float) -> None:
                       size=[shape.radius, shape.height / 2, 0.0], **common)
     elif isinstance(shape, Prism):
         hz = shape.height / 2
-        for k, piece in enumerate(convex_pieces(shape.polygon)):
+        for k, piece in enumerate(prism_pieces(tuple(shape.polygon))):
             verts = [[x, y, z] for z in (-hz, hz) for x, y in piece]
             spec.add_mesh(name=f"obj{obj.id}_m{k}", uservert=np.asarray(verts).ravel().tolist())
             body.add_geom(name=f"obj{obj.id}_g{k}", type=mujoco.mjtGeom.mjGEOM_MESH,
