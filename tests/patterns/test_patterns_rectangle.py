@@ -67,3 +67,25 @@ def test_fit_is_deterministic():
     pts = np.array(RECT8) + rng.normal(0, 0.012, size=(8, 2))
     a, b = fit_rectangle(pts), fit_rectangle(pts)
     assert a.score == b.score and np.array_equal(a.corners, b.corners)
+
+
+@pytest.mark.parametrize("noise_m", [0.009, 0.018])
+def test_no_false_negatives_when_a_witness_rectangle_exists(noise_m):
+    # Members on a random rectangle, each moved by at most noise_m: that rectangle scores at most
+    # noise_m <= RECT_TOL_M, so the check must find a rectangle within tolerance.
+    rng = np.random.default_rng(int(noise_m * 1e4))
+    for _ in range(150):
+        n = int(rng.integers(4, 11))
+        w, h = rng.uniform(0.08, 0.35, size=2)
+        corners = np.array([(0, 0), (w, 0), (w, h), (0, h)])
+        extra = []
+        for _ in range(n - 4):
+            side = int(rng.integers(4))
+            a, b = corners[side], corners[(side + 1) % 4]
+            extra.append(a + rng.uniform(0.2, 0.8) * (b - a))
+        pts = np.vstack([corners, np.array(extra).reshape(-1, 2)])
+        ang = rng.uniform(0, 2 * np.pi, size=n)
+        pts = pts + (noise_m * np.sqrt(rng.uniform(0, 1, size=n)))[:, None] * np.c_[np.cos(ang), np.sin(ang)]
+        pts = rot(pts - pts.mean(axis=0) + (0.5, 0.0), rng.uniform(0, np.pi))
+        r = check_rectangle(goal(n), scene_at(pts))
+        assert r.ok, (r.reason, pts.tolist())

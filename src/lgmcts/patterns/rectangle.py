@@ -145,11 +145,26 @@ def _objective(params: np.ndarray, pts: np.ndarray) -> float:
     return float(max(boundary.max(), gaps.max()) + 10.0 * short)
 
 
-def _box_at(theta: float, pts: np.ndarray) -> np.ndarray:
-    c, s = math.cos(theta), math.sin(theta)
-    pu = pts[:, 0] * c + pts[:, 1] * s
-    pv = -pts[:, 0] * s + pts[:, 1] * c
-    return np.array([theta, pu.min(), pu.max(), pv.min(), pv.max()])
+def _boxes_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Bounding boxes ``(theta, u0, u1, v0, v1)`` of ``pts`` in each frame, shape (A, 5)."""
+    c, s = np.cos(thetas)[:, None], np.sin(thetas)[:, None]
+    pu = pts[None, :, 0] * c + pts[None, :, 1] * s
+    pv = -pts[None, :, 0] * s + pts[None, :, 1] * c
+    return np.c_[thetas, pu.min(axis=1), pu.max(axis=1), pv.min(axis=1), pv.max(axis=1)]
+
+
+def _objectives(boxes: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """:func:`_objective` of bounding boxes (every centre inside), vectorised, shape (A,)."""
+    theta, u0, u1, v0, v1 = (boxes[:, i:i + 1] for i in range(5))
+    c, s = np.cos(theta), np.sin(theta)
+    pu = pts[None, :, 0] * c + pts[None, :, 1] * s
+    pv = -pts[None, :, 0] * s + pts[None, :, 1] * c
+    boundary = np.minimum(np.minimum(pu - u0, u1 - pu), np.minimum(pv - v0, v1 - pv)).max(axis=1)
+    cu = np.concatenate([u0, u1, u1, u0], axis=1)[:, :, None]  # (A, 4, 1)
+    cv = np.concatenate([v0, v0, v1, v1], axis=1)[:, :, None]
+    gaps = np.hypot(pu[:, None, :] - cu, pv[:, None, :] - cv).min(axis=2).max(axis=1)
+    short = (np.maximum(0.0, RECT_MIN_SIDE_M - (u1 - u0)) + np.maximum(0.0, RECT_MIN_SIDE_M - (v1 - v0)))[:, 0]
+    return np.maximum(boundary, gaps) + 10.0 * short
 
 
 def _candidate_angles(pts: np.ndarray) -> list[float]:
@@ -187,7 +202,7 @@ def _polish(start: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np
         for _ in range(2):  # a restart escapes premature simplex collapse on the max objective
             simplex = np.vstack([x, x + np.diag([0.05, 0.01, 0.01, 0.01, 0.01])])
             res = minimize(fun, x, method="Nelder-Mead",
-                           options={"initial_simplex": simplex, "xatol": 1e-6, "fatol": 1e-7, "maxiter": 600})
+                           options={"initial_simplex": simplex, "xatol": 1e-6, "fatol": 1e-7, "maxiter": 400})
             x = res.x
     except _GoodEnough as done:
         x = done.x
@@ -202,11 +217,12 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     ``_POLISH_FACTOR * tol_m`` are clear failures and are not polished.
     """
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    cands = sorted(((_objective(p, pts), k, p) for k, p in
-                    enumerate(_box_at(a, pts) for a in _candidate_angles(pts))), key=lambda t: (t[0], t[1]))
-    best_f, _, best = cands[0]
+    boxes = _boxes_at(np.array(_candidate_angles(pts)), pts)
+    scores = _objectives(boxes, pts)
+    order = np.argsort(scores, kind="stable")
+    best_f, best = float(scores[order[0]]), boxes[order[0]]
     if tol_m < best_f <= _POLISH_FACTOR * tol_m:
-        for _, _, start in cands[:2]:
+        for start in boxes[order[:2]]:
             f, x = _polish(start, pts, tol_m)
             if f < best_f:
                 best_f, best = f, x
