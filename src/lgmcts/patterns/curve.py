@@ -44,6 +44,9 @@ SPACING_CLEARANCE_M = 0.012  # m: gap between bounding circles of neighbouring m
 FIT_MARGIN_M = 0.01  # m: nominal members stay this far (plus their radius) inside the workspace
 FIRST_FIT_DIRECTIONS = 72  # directions tried when deciding whether a first position can work
 SECOND_SAMPLE_BATCH = 512  # candidates drawn at once when sampling the second member directly
+# Entries per density cache; a density on the default 160 x 80 grid is 100 kB, so a full
+# cache holds about 25 MB.
+DENSITY_CACHE_SIZE = 256
 
 
 def placed_without(ctx: PriorContext) -> tuple[tuple[int, Pose2D], ...]:
@@ -236,7 +239,7 @@ def _amplification(pattern: CurvePattern, n: int) -> float:
     return float(np.max(np.linalg.norm(mats, ord=2, axis=(1, 2))))
 
 
-@lru_cache(maxsize=256)
+@lru_cache(maxsize=64)
 def _first_density(pattern: CurvePattern, n: int, r: float, grid: Grid) -> np.ndarray:
     """1 where some direction keeps every member inside the workspace, robustly enough that
     the second member's density (cells wholly inside the band and the fit) is not empty.
@@ -275,7 +278,7 @@ def _first_density(pattern: CurvePattern, n: int, r: float, grid: Grid) -> np.nd
     return frozen(ok.astype(float))
 
 
-@lru_cache(maxsize=4096)
+@lru_cache(maxsize=DENSITY_CACHE_SIZE)
 def _second_density(pattern: CurvePattern, n: int, r: float, p0: tuple[float, float], grid: Grid) -> np.ndarray:
     """1 on cells entirely inside the spacing band around ``p0`` (bands narrower than a cell:
     the cells nearest its middle) for which every point of the
@@ -324,7 +327,7 @@ def _second_density(pattern: CurvePattern, n: int, r: float, p0: tuple[float, fl
     return frozen(out)
 
 
-@lru_cache(maxsize=4096)
+@lru_cache(maxsize=DENSITY_CACHE_SIZE)
 def _curve_density(pattern: CurvePattern, n: int, k: int, p0: tuple[float, float], p1: tuple[float, float],
                    grid: Grid) -> np.ndarray:
     if k >= n:

@@ -25,7 +25,7 @@ import numpy as np
 from lgmcts.errors import GoalError
 from lgmcts.goals.model import RELATION_DIRECTIONS, RELATIONS, Goal
 from lgmcts.patterns.base import CheckResult, PatternSpec, PriorContext
-from lgmcts.patterns.curve import frozen, sample_from_density
+from lgmcts.patterns.curve import DENSITY_CACHE_SIZE, frozen, sample_from_density
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
@@ -123,7 +123,7 @@ class SpatialPattern(PatternSpec):
         return check_spatial(goal, scene)
 
 
-@lru_cache(maxsize=4096)
+@lru_cache(maxsize=DENSITY_CACHE_SIZE)
 def _sector_density(anchor_xy, relation, lo, hi, radius_m, grid: Grid) -> np.ndarray:
     """1 on cells inside the sector (distance margins hold for the whole cell) and the workspace."""
     d = relation_direction(relation)

@@ -19,7 +19,7 @@ import numpy as np
 
 from lgmcts.goals.model import Goal
 from lgmcts.patterns.base import CheckResult, PatternSpec, PriorContext
-from lgmcts.patterns.curve import frozen, member_centres
+from lgmcts.patterns.curve import DENSITY_CACHE_SIZE, frozen, member_centres
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
@@ -82,7 +82,7 @@ class TowerPattern(PatternSpec):
         return check_tower(goal, scene)
 
 
-@lru_cache(maxsize=256)
+@lru_cache(maxsize=64)
 def _table_density(radius_m: float, grid: Grid) -> np.ndarray:
     """1 on cells whose every point keeps a disc of ``radius_m`` inside the workspace."""
     ws = grid.workspace
@@ -92,7 +92,7 @@ def _table_density(radius_m: float, grid: Grid) -> np.ndarray:
     return frozen((ok_y[:, None] & ok_x[None, :]).astype(float))
 
 
-@lru_cache(maxsize=4096)
+@lru_cache(maxsize=DENSITY_CACHE_SIZE)
 def _delta_density(x: float, y: float, grid: Grid) -> np.ndarray:
     out = np.zeros(grid.shape)
     ws = grid.workspace
