@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from lgmcts.goals import Goal, GoalSet
-from lgmcts.patterns import PriorContext, check_goals, get_pattern
+from lgmcts.patterns import CurvePattern, PriorContext, check_goals, get_pattern
 from lgmcts.patterns.curve import PRIOR_NOISE_SIGMA_M, PRIOR_NOISE_TRUNC
 from lgmcts.scene import Pose2D
 from lgmcts.scene.grid import Grid
@@ -158,7 +158,7 @@ def test_affine_fast_path_matches_the_generic_tests(pattern, n, monkeypatch):
         assert np.all(fs <= s) and np.all(ss <= f)
 
 
-class FixedSpacingLine(__import__("lgmcts.patterns", fromlist=["CurvePattern"]).CurvePattern):
+class FixedSpacingLine(CurvePattern):
     """A user pattern that is not affine in p1: members 0.1 m apart along p0 -> p1."""
 
     name = "fixed_line"

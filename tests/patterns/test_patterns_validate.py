@@ -111,6 +111,7 @@ def test_stacked_object_in_a_planar_pattern():
               "placed on the table by goal #2")
     assert "bottom of the tower" in e.remedy
     validate_goals(gs(Goal("tower", (0, 1)), Goal("line", (0, 2, 3))), SCENE)  # the bottom may be in a line
+    validate_goals(gs(Goal("tower", (0, 1)), sp(1, ["left"], 5)), SCENE)  # a stacked object may be left of one
 
 
 def test_spatial_two_cycle():

@@ -54,7 +54,7 @@ def _check_one(k: int, goal: Goal, scene: Scene, reg: PatternRegistry) -> None:
                         remedy="Use ids of objects in the scene (see `lgmcts show SCENE`).")
     if len(goal.objects) < spec.min_objects:
         raise GoalError(f"{w}: a {goal.pattern} needs at least {spec.min_objects} objects, got {len(goal.objects)}.",
-                        remedy=f"Add objects to the goal or choose another pattern.")
+                        remedy="Add objects to the goal or choose another pattern.")
     if not spec.anchored:
         if goal.relation or goal.anchor is not None:
             raise GoalError(f"{w}: 'relation' and 'anchor' only apply to spatial goals "
@@ -109,7 +109,8 @@ def _check_supports(goals: GoalSet, scene: Scene, reg: PatternRegistry) -> None:
                             remedy="Only one object can be centred on another: stack one on the other instead.")
         on_top[below] = o
     for k, g in enumerate(goals.goals):
-        if reg.get(g.pattern).stacks:
+        spec = reg.get(g.pattern)
+        if spec.stacks or spec.anchored:  # a stacked object can still be left of something
             continue
         for o in g.objects:
             if o in support and support[o][0] is not None:
