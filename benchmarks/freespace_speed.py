@@ -3,8 +3,10 @@
 Run: ``.venv/bin/python benchmarks/freespace_speed.py [--repeat N]``. Prints one JSON line
 per scene size with median times: ``free_mask_ms`` (obstacle rasters cached, as in the
 planner's hot loop where most objects stay put), ``free_mask_cold_ms`` (all caches
-cleared), ``sample_pose_ms`` (mask + draw + exact confirmation), ``exact_free_us`` and
-``colliders_us``; plus the fraction of exactly free cell centres the mask marks.
+cleared), ``free_mask_exact_ms`` (``exact=True``, warm caches), ``sample_pose_ms`` (mask +
+draw + exact confirmation), ``exact_free_us`` and ``colliders_us``; plus the fraction of
+exactly free cell centres the fast mask marks (``mask_recall``) and how many of 1000 sampled
+centres it marks free wrongly (``mask_false_free``, must be 0).
 Grid: the default 5 mm cells on a 0.4 m x 0.8 m table (160 x 80 cells).
 """
 
@@ -72,6 +74,8 @@ def measure(n: int, repeat: int) -> dict:
         "free_mask_ms": _median_ms(lambda k: fs.free_mask(scene, movers[k], yaws[k], grid), repeat),
         "free_mask_cold_ms": _median_ms(cold, repeat),
     }
+    row["free_mask_exact_ms"] = _median_ms(
+        lambda k: fs.free_mask(scene, movers[k], yaws[k], grid, exact=True), max(10, repeat // 10))
     for k in range(repeat):
         fs.free_mask(scene, movers[k], yaws[k], grid)
     row["sample_pose_ms"] = _median_ms(lambda k: fs.sample_pose(scene, movers[k], grid, rng, yaw=yaws[k]), repeat)

@@ -235,7 +235,15 @@ def occupancy(scene: Scene, obstacles, grid: Grid, *, clearance_m: float = 0.0) 
     return occ
 
 
-def free_mask(scene: Scene, obj_id: int, yaw: float, grid: Grid, *, ignore=(), clearance_m: float = 0.0) -> np.ndarray:
+def _correlate(occ: np.ndarray, kernel: np.ndarray) -> np.ndarray:
+    """``out[i, j] = any_{(di, dj) in K} occ[i + di, j + dj]`` (K centred), by FFT; shape ``occ.shape``."""
+    a, b = kernel.shape[0] // 2, kernel.shape[1] // 2
+    corr = fftconvolve(occ.astype(np.float64), kernel[::-1, ::-1].astype(np.float64), mode="full")
+    return corr[a:a + occ.shape[0], b:b + occ.shape[1]] > 0.5
+
+
+def free_mask(scene: Scene, obj_id: int, yaw: float, grid: Grid, *, ignore=(), clearance_m: float = 0.0,
+              exact: bool = False) -> np.ndarray:
     """f_free of ``obj_id`` at ``yaw``: bool array of shape ``grid.shape`` (ny, nx).
 
     Args:
@@ -245,23 +253,110 @@ def free_mask(scene: Scene, obj_id: int, yaw: float, grid: Grid, *, ignore=(), c
         grid: cells over the workspace.
         ignore: ids that do not count as obstacles (e.g. objects about to be relocated).
         clearance_m: required gap (m) to every obstacle (not to the workspace border).
+        exact: decide the cells the rasters cannot by the exact polygon check (slower, see below).
 
     Returns:
-        ``mask[i, j]`` True when the footprint centred at ``(grid.xs[j], grid.ys[i])`` meets
-        no obstacle and, centred anywhere in the cell, lies in the workspace. Conservative:
-        a True centre is guaranteed free.
+        Default (fast, conservative): ``mask[i, j]`` True when the footprint centred at
+        ``(grid.xs[j], grid.ys[i])`` meets no obstacle and, centred anywhere in the cell, lies
+        in the workspace; a True centre is guaranteed free, and a centre whose footprint keeps
+        more than one cell diagonal from every obstacle is True.
+        ``exact=True``: ``mask[i, j] == exact_free(scene, obj_id, Pose2D(xs[j], ys[i], yaw))``
+        for every cell; cells between the outer and an inner (surely colliding) raster are
+        checked with shapely, vectorised.
     """
     obj = scene.obj(obj_id)
+    obstacles = obstacle_ids(scene, obj_id, ignore)
+    if exact:
+        return _exact_mask(scene, obj_id, obstacles, yaw, grid, clearance_m)
     mask = _workspace_erosion(obj.shape, yaw, grid)
-    occ = occupancy(scene, obstacle_ids(scene, obj_id, ignore), grid, clearance_m=clearance_m)
+    occ = occupancy(scene, obstacles, grid, clearance_m=clearance_m)
     if not occ.any():
         return mask
-    kernel = footprint_kernel(obj.shape, yaw_bin(yaw), grid.dx, grid.dy)
-    a, b = kernel.shape[0] // 2, kernel.shape[1] // 2
-    # forbidden[i, j] = any_{(di, dj) in K} occ[i + di, j + dj]  (correlation = convolution with K flipped)
-    corr = fftconvolve(occ.astype(np.float64), kernel[::-1, ::-1].astype(np.float64), mode="full")
-    forbidden = corr[a:a + grid.ny, b:b + grid.nx] > 0.5
-    return mask & ~forbidden
+    return mask & ~_correlate(occ, footprint_kernel(obj.shape, yaw_bin(yaw), grid.dx, grid.dy))
+
+
+# ----------------------------------------------------------------------------- exact masks
+
+
+@lru_cache(maxsize=16384)
+def _inner_obstacle_cells(shape: Shape, pose_xyyaw: tuple, clearance_m: float, gkey: tuple):
+    """Grid cells whose centre lies in the interior of ``shape`` at pose grown by (strictly less
+    than) the clearance: a footprint covering such a centre surely collides. Cached."""
+    x0, y0, dx, dy, nx, ny = gkey
+    poly = footprint_at(shape, Pose2D(*pose_xyyaw))
+    if clearance_m > 0.0:
+        poly = poly.buffer(clearance_m, quad_segs=_BUFFER_SEGS)  # arc vertices on the true offset: inside it
+    minx, miny, maxx, maxy = poly.bounds
+    j = np.arange(max(0, math.floor((minx - x0) / dx)), min(nx, math.ceil((maxx - x0) / dx) + 1))
+    i = np.arange(max(0, math.floor((miny - y0) / dy)), min(ny, math.ceil((maxy - y0) / dy) + 1))
+    if len(i) == 0 or len(j) == 0:
+        return np.zeros(0, int), np.zeros(0, int)
+    jj, ii = np.meshgrid(j, i)
+    inside = shapely.contains_xy(poly, x0 + (jj + 0.5) * dx, y0 + (ii + 0.5) * dy)
+    return ii[inside], jj[inside]
+
+
+@lru_cache(maxsize=8192)
+def inner_footprint_kernel(shape: Shape, bin_index: int, dx: float, dy: float) -> np.ndarray:
+    """Like :func:`footprint_kernel`, but True only for offsets whose cell centre lies in the
+    interior of the footprint at every yaw of the bin (the footprint surely covers it)."""
+    if isinstance(shape, Cylinder):
+        poly = Point(0.0, 0.0).buffer(shape.radius, quad_segs=_BUFFER_SEGS)  # vertices on the inscribed circle
+    else:
+        w = 2.0 * math.pi / YAW_BINS
+        rotated = footprint_at(shape, Pose2D(0.0, 0.0, -math.pi + (bin_index + 0.5) * w))
+        shrink = bounding_radius(shape) * w / 2.0 * _BUFFER_INFLATE
+        poly = rotated.buffer(-shrink, quad_segs=_BUFFER_SEGS)
+    outer = footprint_kernel(shape, bin_index, dx, dy)
+    a, b = outer.shape[0] // 2, outer.shape[1] // 2
+    jj, ii = np.meshgrid(np.arange(-b, b + 1), np.arange(-a, a + 1))
+    kernel = np.zeros(outer.shape, dtype=bool)
+    if not poly.is_empty:
+        kernel = shapely.contains_xy(poly, jj * dx, ii * dy) & outer
+    kernel.setflags(write=False)
+    return kernel
+
+
+def _exact_mask(scene: Scene, obj_id: int, obstacles, yaw: float, grid: Grid, clearance_m: float) -> np.ndarray:
+    """``exact_free`` at every cell centre: sure cells from rasters, the rest from shapely."""
+    shape = scene.obj(obj_id).shape
+    pts = Pose2D(0.0, 0.0, yaw).transform_points(_shape_vertices(shape))
+    ws, t = grid.workspace, CONTAINMENT_TOL
+    ok_x = (grid.xs + pts[:, 0].min() >= ws.x[0] - t) & (grid.xs + pts[:, 0].max() <= ws.x[1] + t)
+    ok_y = (grid.ys + pts[:, 1].min() >= ws.y[0] - t) & (grid.ys + pts[:, 1].max() <= ws.y[1] + t)
+    inside = ok_y[:, None] & ok_x[None, :]
+    occ = occupancy(scene, obstacles, grid, clearance_m=clearance_m)
+    if not occ.any() or not inside.any():
+        return inside
+    bin_index = yaw_bin(yaw)
+    maybe = _correlate(occ, footprint_kernel(shape, bin_index, grid.dx, grid.dy))
+    sure = np.zeros(grid.shape, dtype=bool)
+    gkey = _grid_key(grid)
+    inner = np.zeros(grid.shape, dtype=bool)
+    for oid in obstacles:
+        o = scene.obj(oid)
+        rows, cols = _inner_obstacle_cells(o.shape, (o.pose.x, o.pose.y, o.pose.yaw), float(clearance_m), gkey)
+        inner[rows, cols] = True
+    if inner.any():
+        sure = _correlate(inner, inner_footprint_kernel(shape, bin_index, grid.dx, grid.dy))
+    mask = inside & ~maybe
+    ii, jj = np.nonzero(inside & maybe & ~sure)
+    if len(ii) == 0:
+        return mask
+    centres = np.c_[grid.xs[jj], grid.ys[ii]]
+    polys = shapely.polygons(pts[None, :, :] + centres[:, None, :])
+    others = np.array([scene.obj(i).footprint for i in obstacles], dtype=object)
+    tree = shapely.STRtree(others)
+    if clearance_m > 0.0:
+        a, b = tree.query(polys, predicate="dwithin", distance=clearance_m)
+        bad = shapely.distance(polys[a], others[b]) < clearance_m - CLEARANCE_TOL
+    else:
+        a, b = tree.query(polys, predicate="intersects")
+        bad = shapely.area(shapely.intersection(polys[a], others[b])) > OVERLAP_AREA_TOL
+    colliding = np.zeros(len(ii), dtype=bool)
+    colliding[a[bad]] = True
+    mask[ii[~colliding], jj[~colliding]] = True
+    return mask
 
 
 # ----------------------------------------------------------------------------- exact checks
@@ -334,34 +429,48 @@ def sample_pose(
     ignore=(),
     clearance_m: float = 0.0,
     max_tries: int = DEFAULT_MAX_TRIES,
+    exact_fallback: bool = True,
 ) -> Pose2D | None:
     """Draw a collision-free pose for ``obj_id`` from ``density x f_free``.
 
     Each try draws a cell with probability proportional to ``density * free_mask`` and a
     position uniformly inside it; if that position fails the exact check, the cell centre
-    (free by construction of the mask) is tried. Every returned pose passes
-    :func:`exact_free` with the same ``ignore`` and ``clearance_m``.
+    (free by construction of the mask) is tried. When the product with the fast,
+    conservative mask is zero everywhere and ``exact_fallback`` is set, the exact mask
+    (``free_mask(..., exact=True)``, some 10-50 ms) is tried once, so that narrow gaps the
+    rasters miss are still found. Every returned pose passes :func:`exact_free` with the
+    same ``ignore`` and ``clearance_m``.
 
     Args:
         density: non-negative array of shape ``grid.shape`` (unnormalised), or None (uniform).
         yaw: yaw (rad) of the returned pose.
         max_tries: cells drawn before giving up.
+        exact_fallback: retry with the exact mask when the conservative product is empty.
 
     Returns:
         A :class:`Pose2D`, or None when the product is zero everywhere or every try failed.
         Consumes ``rng`` (same state, same result).
     """
-    weights = free_mask(scene, obj_id, yaw, grid, ignore=ignore, clearance_m=clearance_m).astype(np.float64)
+    d = None
     if density is not None:
         d = np.asarray(density, dtype=np.float64)
         if d.shape != grid.shape:
             raise ValueError(f"density has shape {d.shape}, expected the grid shape {grid.shape}")
-        weights *= np.where(np.isfinite(d) & (d > 0.0), d, 0.0)
-    cdf = np.cumsum(weights.ravel())
-    total = cdf[-1] if len(cdf) else 0.0
-    if not total > 0.0:
-        return None
-    cells = np.searchsorted(cdf, rng.random(max_tries) * total, side="right")
+        d = np.where(np.isfinite(d) & (d > 0.0), d, 0.0)
+        if not d.any():
+            return None
+    for exact in (False, True) if exact_fallback else (False,):
+        mask = free_mask(scene, obj_id, yaw, grid, ignore=ignore, clearance_m=clearance_m, exact=exact)
+        weights = mask.astype(np.float64) if d is None else mask * d
+        cdf = np.cumsum(weights.ravel())
+        if cdf[-1] > 0.0:
+            return _draw(scene, obj_id, grid, rng, yaw, cdf, ignore, clearance_m, max_tries)
+    return None
+
+
+def _draw(scene, obj_id, grid, rng, yaw, cdf, ignore, clearance_m, max_tries) -> Pose2D | None:
+    """Up to ``max_tries`` cells from the cumulative weights ``cdf``; the first exactly free pose."""
+    cells = np.searchsorted(cdf, rng.random(max_tries) * cdf[-1], side="right")
     jitter = rng.random((max_tries, 2))
     x0, y0 = grid.workspace.x[0], grid.workspace.y[0]
     for flat, (u, v) in zip(np.minimum(cells, len(cdf) - 1), jitter):

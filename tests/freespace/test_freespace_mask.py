@@ -212,3 +212,22 @@ def test_full_table_has_no_free_cell():
     assert not free_mask(big, 99, 0.0, GRID).any()
     assert free_mask(scene, 0, 0.0, GRID).any()
 
+
+
+@pytest.mark.parametrize("name", sorted(CATALOGUE))
+@pytest.mark.parametrize("clearance", [0.0, 0.015])
+def test_exact_mask_is_exact_free_at_every_centre(name, clearance):
+    scene = CATALOGUE[name]()
+    rng = np.random.default_rng(11)
+    for oid, yaw in ((scene.objects[0].id, 0.37), (scene.objects[-1].id, -2.0)):
+        mask = free_mask(scene, oid, yaw, GRID, exact=True, clearance_m=clearance)
+        fast = free_mask(scene, oid, yaw, GRID, clearance_m=clearance)
+        assert not (fast & ~mask).any(), "the fast mask must be a subset of the exact one"
+        # every cell the rasters could not decide, plus a random sample of the rest
+        undecided = np.argwhere(mask != fast)
+        sample = np.argwhere(np.ones(GRID.shape, bool))[rng.choice(GRID.ny * GRID.nx, 400, replace=False)]
+        cells = np.concatenate([undecided[:600], sample])
+        want = []
+        for i, j in cells:
+            want.append(exact_free(scene, oid, Pose2D(GRID.xs[j], GRID.ys[i], yaw), clearance_m=clearance))
+        np.testing.assert_array_equal(mask[cells[:, 0], cells[:, 1]], np.array(want))

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from freespace_scenes import BLOCK, CATALOGUE, WS, full_scene, nearly_full_scene, obj, stacked_scene
+from lgmcts.scene import Box
 from lgmcts.freespace import colliders, exact_free, free_mask, obstacle_ids, sample_pose
 from lgmcts.scene import Pose2D, Scene, collides_with, find_overlaps, footprint_inside, object_footprint_at
 from lgmcts.scene.grid import Grid
@@ -77,7 +78,7 @@ def test_density_is_respected():
     pose = sample_pose(scene, 0, GRID, np.random.default_rng(0), yaw=0.0, density=density)
     assert GRID.index_of(pose.x, pose.y) == (i, j)
     # Density only where the object cannot go: nothing to sample.
-    blocked = np.where(mask, 0.0, 1.0)
+    blocked = np.where(free_mask(scene, 0, 0.0, GRID, exact=True), 0.0, 1.0)
     assert sample_pose(scene, 0, GRID, np.random.default_rng(0), yaw=0.0, density=blocked) is None
     with pytest.raises(ValueError, match="grid shape"):
         sample_pose(scene, 0, GRID, np.random.default_rng(0), yaw=0.0, density=np.ones((3, 3)))
@@ -139,3 +140,23 @@ def test_clearance_semantics():
     two = Scene(WS, (obj(0, BLOCK, 0.5, 0.0), obj(1, BLOCK, 0.4, 0.0)))
     assert exact_free(two, 0, Pose2D(0.46, 0.0, 0.0), clearance_m=0.01)
     assert not exact_free(two, 0, Pose2D(0.45, 0.0, 0.0), clearance_m=0.01)
+
+
+def _channel_scene() -> Scene:
+    """Two slabs leave a 5.6 cm channel along x for a 5 cm block: 3 mm each side."""
+    left = obj(1, Box((0.4, 0.372, 0.01)), 0.5, 0.214)
+    right = obj(2, Box((0.4, 0.372, 0.01)), 0.5, -0.214)
+    return Scene(WS, (obj(0, BLOCK, 0.5, 0.0, on=1), left, right))
+
+
+def test_exact_fallback_finds_gaps_the_rasters_miss():
+    scene = _channel_scene()
+    assert not free_mask(scene, 0, 0.0, GRID).any()
+    exact = free_mask(scene, 0, 0.0, GRID, exact=True)
+    assert exact.any()
+    assert sample_pose(scene, 0, GRID, np.random.default_rng(0), yaw=0.0, exact_fallback=False) is None
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        pose = sample_pose(scene, 0, GRID, rng, yaw=0.0)
+        assert pose is not None and _independent_free(scene, 0, pose)
+        assert abs(pose.y) <= 0.003 + 1e-9
