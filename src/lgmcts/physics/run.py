@@ -152,6 +152,8 @@ def execute_plan(scene: Scene, plan, *, goals=None, mode: str = "gripper", video
             code, reason = "goals_not_met", "the settled end fails the goal check: " + "; ".join(goal_problems)
 
     if camera is not None:
+        sim.park_gripper()  # out of the way of the end picture
+        sim.forward()
         img = camera.image(sim)
         if img is not None:
             pictures.append(save_image(img, Path(images_dir) / "end.png"))
