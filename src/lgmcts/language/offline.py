@@ -58,7 +58,6 @@ _RELATION_END = frozenset(("of", "side"))
 _RELATION_ADVERBS = frozenset(("directly", "just", "slightly", "immediately", "exactly", "somewhere"))
 _ON_PHRASES = (("on", "top", "of"), ("on", "to"), ("onto",), ("atop",), ("upon",), ("on",), ("over",))
 _CONJ_WORDS = frozenset((",", "and", "plus", "with"))
-_DETERMINERS = frozenset(("the", "all", "every", "each", "any", "a", "an", "both", "these", "those"))
 
 
 @dataclass(frozen=True)
@@ -182,6 +181,8 @@ class OfflineParser:
             else:
                 matched.append((s, e, m, phrase))
             unplaced = []
+        if unplaced and len(matched) == 1 and not relation_spans:
+            matched, unplaced = _widen_pattern(matched[0], unplaced, tokens, covered, db)
         if unplaced:
             _raise_unplaced(unplaced, tokens, vocab, clause)
         if not matched and not relation_spans and pair is None:
@@ -402,18 +403,36 @@ def _find_on_pair(tokens, refs: list[ObjectRef], reserved: list[bool]) -> tuple[
     return None
 
 
+def _widen_pattern(span, unplaced, tokens, covered, db: PriorDatabase):
+    """Words stuck to a pattern phrase ("in a lengthwise queue"): match the whole phrase with
+    the prior database; keep it only when it names the same prior. Returns (matched, unplaced)."""
+    s, e, m, words = span
+    idx = sorted({k for k, _ in unplaced} | set(range(s, e)))
+    lo, hi = idx[0], idx[-1] + 1
+    gap = [k for k in range(lo, hi) if k not in idx]
+    if any(covered[k] and not (s <= k < e) and not lx.is_filler(tokens[k]) for k in gap) or \
+            any(not lx.is_filler(tokens[k]) for k in gap if not covered[k]):
+        return [span], unplaced
+    if any(covered[k] and not (s <= k < e) for k in range(lo, hi) if k not in {i for i, _ in unplaced}):
+        return [span], unplaced  # an object reference sits between the words and the pattern
+    phrase = _words(tokens[lo:hi])
+    try:
+        wide = db.match(phrase)
+    except ParseError:
+        return [span], unplaced
+    if (wide.pattern, wide.relation) != (m.pattern, m.relation):
+        return [span], unplaced
+    return [(lo, hi, wide, phrase)], []
+
+
 def _raise_unplaced(unplaced, tokens, vocab: SceneVocabulary, clause: str) -> None:
     words = [t for _, t in unplaced]
-    k0 = unplaced[0][0]
-    after_det = k0 > 0 and tokens[k0 - 1] in _DETERMINERS
-    if after_det or any(t in lx.KNOWN_COLORS for t in words):
-        names = sorted({o.name for o in vocab.scene.objects})
-        raise ParseError(f"could not place the words {words} in '{clause}': they name no object in the scene.",
-                         remedy=f"The scene has: {', '.join(names) or 'no objects'}; refer to objects by "
-                                f"name, colour or id.")
-    raise ParseError(f"could not place the words {words} in '{clause}'.",
-                     remedy="Rephrase with a pattern (in a line, in a circle, in a rectangle, stack, "
-                            "left of, behind, ...) and objects of the scene.")
+    names = sorted({o.name for o in vocab.scene.objects})
+    raise ParseError(f"could not place the words {words} in '{clause}': they are no object name, colour or "
+                     f"pattern word the parser knows.",
+                     remedy=f"Refer to objects by name, colour or id (the scene has: {', '.join(names) or 'no objects'})"
+                            f" and use a pattern such as 'in a line', 'in a circle', 'in a rectangle', 'stack', "
+                            f"'left of', 'behind'.")
 
 
 # -- resolution ----------------------------------------------------------------------------

@@ -149,8 +149,9 @@ class PriorDatabase:
     def __init__(self, keys: tuple[PriorKey, ...], embedder: "SentenceEmbedder | None" = None) -> None:
         self.keys = keys
         self._exact: dict[str, PriorKey] = {}
-        for k in keys:
+        for k in keys:  # a key's own phrase wins over another key's normalised form
             self._exact.setdefault(k.phrase, k)
+        for k in keys:
             self._exact.setdefault(normalize_phrase(k.phrase), k)
         self._embedder = embedder
 

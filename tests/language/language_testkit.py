@@ -1,0 +1,125 @@
+"""Test kit of the language tests: the case files and a real loopback chat-completions server.
+
+:class:`ScriptedChatServer` is a stdlib ``http.server`` on 127.0.0.1 (ephemeral port) that
+speaks ``POST /v1/chat/completions`` and answers from a script: a list of steps consumed in
+order, or a responder function of the request. A step is a dict with any of
+
+* ``content``: the assistant message text (HTTP 200);
+* ``status`` + ``error``: an HTTP error with an OpenAI-style error body;
+* ``delay_s``: sleep before answering (for timeouts);
+* ``reject_response_format``: answer HTTP 400 when the request has ``response_format``
+  (and fall through to the next step when it has none).
+
+Every request (decoded JSON body and headers) is recorded in ``server.requests``.
+"""
+
+from __future__ import annotations
+
+import json
+import threading
+import time
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from pathlib import Path
+
+from lgmcts.scene import scene_from_dict
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+
+
+def load_case_scenes() -> dict:
+    raw = json.loads((DATA / "parse_cases_scenes.json").read_text())
+    return {k: scene_from_dict(v) for k, v in raw.items()}
+
+
+def load_cases() -> list[dict]:
+    return [json.loads(line) for line in (DATA / "parse_cases.jsonl").read_text().splitlines() if line.strip()]
+
+
+def goal_from_compact(c):
+    from lgmcts.goals import Goal
+
+    if c[0] == "spatial":
+        return Goal("spatial", tuple(c[1]), tuple(c[2]), c[3])
+    return Goal(c[0], tuple(c[1]))
+
+
+def goals_doc(compact) -> dict:
+    return {"format": "lgmcts.goal/1", "goals": [goal_from_compact(c).to_dict() for c in compact]}
+
+
+def completion(content: str, model: str = "scripted") -> dict:
+    return {"id": "chatcmpl-test", "object": "chat.completion", "created": 0, "model": model,
+            "choices": [{"index": 0, "message": {"role": "assistant", "content": content},
+                         "finish_reason": "stop"}],
+            "usage": {"prompt_tokens": 1, "completion_tokens": 1, "total_tokens": 2}}
+
+
+class ScriptedChatServer:
+    def __init__(self) -> None:
+        self.steps: list[dict] = []
+        self.responder = None
+        self.requests: list[dict] = []
+        self._lock = threading.Lock()
+        server = self
+
+        class Handler(BaseHTTPRequestHandler):
+            def log_message(self, *args):  # keep test output clean
+                pass
+
+            def _send(self, status: int, body: dict) -> None:
+                data = json.dumps(body).encode()
+                try:
+                    self.send_response(status)
+                    self.send_header("Content-Type", "application/json")
+                    self.send_header("Content-Length", str(len(data)))
+                    self.end_headers()
+                    self.wfile.write(data)
+                except (BrokenPipeError, ConnectionResetError):
+                    pass
+
+            def do_POST(self):  # noqa: N802 - http.server API
+                length = int(self.headers.get("Content-Length", 0))
+                body = json.loads(self.rfile.read(length) or b"{}")
+                if not self.path.endswith("/chat/completions"):
+                    self._send(404, {"error": {"message": f"no route {self.path}", "type": "not_found"}})
+                    return
+                with server._lock:
+                    server.requests.append({"body": body, "headers": {k.lower(): v for k, v in self.headers.items()}})
+                    step = server._next(body)
+                if step.get("delay_s"):
+                    time.sleep(step["delay_s"])
+                if step.get("status", 200) != 200:
+                    self._send(step["status"], {"error": {"message": step.get("error", "error"),
+                                                          "type": "server_error", "code": None}})
+                    return
+                self._send(200, completion(step.get("content", ""), body.get("model", "scripted")))
+
+        self.httpd = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+        self.httpd.daemon_threads = True
+        self.thread = threading.Thread(target=self.httpd.serve_forever, daemon=True)
+        self.thread.start()
+
+    def _next(self, body: dict) -> dict:
+        while self.steps:
+            step = self.steps[0]
+            if step.get("reject_response_format"):
+                if "response_format" in body:
+                    return {"status": 400, "error": "response_format is not supported by this server"}
+                self.steps.pop(0)
+                continue
+            return self.steps.pop(0)
+        if self.responder is not None:
+            return self.responder(body)
+        return {"status": 500, "error": "script exhausted"}
+
+    @property
+    def base_url(self) -> str:
+        return f"http://127.0.0.1:{self.httpd.server_address[1]}/v1"
+
+    def script(self, *steps: dict) -> None:
+        self.steps = list(steps)
+        self.requests = []
+
+    def close(self) -> None:
+        self.httpd.shutdown()
+        self.httpd.server_close()
