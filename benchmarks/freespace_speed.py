@@ -4,7 +4,8 @@ Run: ``.venv/bin/python benchmarks/freespace_speed.py [--repeat N]``. Prints one
 per scene size with median times: ``free_mask_ms`` (obstacle rasters cached, as in the
 planner's hot loop where most objects stay put), ``free_mask_cold_ms`` (all caches
 cleared), ``free_mask_exact_ms`` (``exact=True``, warm caches), ``sample_pose_ms`` (mask +
-draw + exact confirmation), ``exact_free_us`` and ``colliders_us``; plus the fraction of
+draw + exact confirmation), ``exact_free_us`` and ``colliders_us``, ``sample_pose_blocked_ms`` (a 2 mm Gaussian prior on top of another
+object, so the fast product is empty and the exact fallback runs); plus the fraction of
 exactly free cell centres the fast mask marks (``mask_recall``) and how many of 1000 sampled
 centres it marks free wrongly (``mask_false_free``, must be 0).
 Grid: the default 5 mm cells on a 0.4 m x 0.8 m table (160 x 80 cells).
@@ -21,6 +22,7 @@ import time
 import numpy as np
 
 from lgmcts import freespace as fs
+from lgmcts.patterns.curve import gaussian_density
 from lgmcts.scene import Box, Cylinder, Pose2D, Prism, Scene, SceneObject, Workspace, footprint_inside
 from lgmcts.scene.grid import Grid
 
@@ -79,6 +81,11 @@ def measure(n: int, repeat: int) -> dict:
     for k in range(repeat):
         fs.free_mask(scene, movers[k], yaws[k], grid)
     row["sample_pose_ms"] = _median_ms(lambda k: fs.sample_pose(scene, movers[k], grid, rng, yaw=yaws[k]), repeat)
+    # A concentrated prior (sigma 2 mm) centred on another object: the fast product is empty,
+    # so this is the cost of a failed goal sample including the exact fallback.
+    blocked = [gaussian_density(grid, (scene.pose(m).x, scene.pose(m).y), 0.002, 3.0) for m in range(n)]
+    row["sample_pose_blocked_ms"] = _median_ms(
+        lambda k: fs.sample_pose(scene, (k + 1) % n, grid, rng, yaw=yaws[k], density=blocked[k % n]), repeat)
     row["exact_free_us"] = 1e3 * _median_ms(lambda k: fs.exact_free(scene, movers[k], poses[k]), repeat)
     row["colliders_us"] = 1e3 * _median_ms(lambda k: fs.colliders(scene, movers[k], poses[k]), repeat)
     # How much exactly free space the conservative mask keeps (cell centres, one object, one yaw).

@@ -64,6 +64,7 @@ CLEARANCE_TOL = 1e-9  # m: with a clearance, distances this much below it still 
 _BUFFER_SEGS = 8  # quarter-circle segments of shapely buffers
 _BUFFER_INFLATE = 1.0 / math.cos(math.pi / (4 * _BUFFER_SEGS))  # chords of the buffer stay outside the arc
 _RASTER_EPS = 1e-9  # cells: rounding slack that keeps rasters conservative
+_GATHER_MAX_CELLS = 512  # exact masks over at most this many cells skip the full-grid FFTs
 
 
 # ----------------------------------------------------------------------------- obstacles
@@ -317,30 +318,52 @@ def inner_footprint_kernel(shape: Shape, bin_index: int, dx: float, dy: float) -
     return kernel
 
 
-def _exact_mask(scene: Scene, obj_id: int, obstacles, yaw: float, grid: Grid, clearance_m: float) -> np.ndarray:
-    """``exact_free`` at every cell centre: sure cells from rasters, the rest from shapely."""
+def _correlate_at(occ: np.ndarray, kernel: np.ndarray, ii: np.ndarray, jj: np.ndarray) -> np.ndarray:
+    """:func:`_correlate` evaluated only at cells ``(ii[n], jj[n])``; bool array of their length."""
+    a, b = kernel.shape[0] // 2, kernel.shape[1] // 2
+    off = np.argwhere(kernel) - (a, b)  # (K, 2)
+    rows, cols = ii[:, None] + off[None, :, 0], jj[:, None] + off[None, :, 1]
+    valid = (rows >= 0) & (rows < occ.shape[0]) & (cols >= 0) & (cols < occ.shape[1])
+    hit = occ[np.clip(rows, 0, occ.shape[0] - 1), np.clip(cols, 0, occ.shape[1] - 1)] & valid
+    return hit.any(axis=1)
+
+
+def _exact_mask(scene: Scene, obj_id: int, obstacles, yaw: float, grid: Grid, clearance_m: float,
+                where: np.ndarray | None = None) -> np.ndarray:
+    """``exact_free`` at every cell centre (only where ``where`` is True, if given; False
+    elsewhere): sure cells from the rasters, the undecided band from shapely."""
     shape = scene.obj(obj_id).shape
     pts = Pose2D(0.0, 0.0, yaw).transform_points(_shape_vertices(shape))
     ws, t = grid.workspace, CONTAINMENT_TOL
     ok_x = (grid.xs + pts[:, 0].min() >= ws.x[0] - t) & (grid.xs + pts[:, 0].max() <= ws.x[1] + t)
     ok_y = (grid.ys + pts[:, 1].min() >= ws.y[0] - t) & (grid.ys + pts[:, 1].max() <= ws.y[1] + t)
     inside = ok_y[:, None] & ok_x[None, :]
+    if where is not None:
+        inside &= where
     occ = occupancy(scene, obstacles, grid, clearance_m=clearance_m)
     if not occ.any() or not inside.any():
         return inside
     bin_index = yaw_bin(yaw)
-    maybe = _correlate(occ, footprint_kernel(shape, bin_index, grid.dx, grid.dy))
-    sure = np.zeros(grid.shape, dtype=bool)
     gkey = _grid_key(grid)
     inner = np.zeros(grid.shape, dtype=bool)
     for oid in obstacles:
         o = scene.obj(oid)
         rows, cols = _inner_obstacle_cells(o.shape, (o.pose.x, o.pose.y, o.pose.yaw), float(clearance_m), gkey)
         inner[rows, cols] = True
-    if inner.any():
-        sure = _correlate(inner, inner_footprint_kernel(shape, bin_index, grid.dx, grid.dy))
-    mask = inside & ~maybe
-    ii, jj = np.nonzero(inside & maybe & ~sure)
+    outer_k = footprint_kernel(shape, bin_index, grid.dx, grid.dy)
+    inner_k = inner_footprint_kernel(shape, bin_index, grid.dx, grid.dy)
+    ii, jj = np.nonzero(inside)
+    if len(ii) <= _GATHER_MAX_CELLS:  # few cells (a concentrated density): test them directly
+        maybe = _correlate_at(occ, outer_k, ii, jj)
+        todo = maybe & ~_correlate_at(inner, inner_k, ii, jj)
+        mask = np.zeros(grid.shape, dtype=bool)
+        mask[ii[~maybe], jj[~maybe]] = True
+        ii, jj = ii[todo], jj[todo]
+    else:
+        maybe = _correlate(occ, outer_k)
+        sure = _correlate(inner, inner_k) if inner.any() else np.zeros(grid.shape, dtype=bool)
+        mask = inside & ~maybe
+        ii, jj = np.nonzero(inside & maybe & ~sure)
     if len(ii) == 0:
         return mask
     centres = np.c_[grid.xs[jj], grid.ys[ii]]
@@ -437,8 +460,9 @@ def sample_pose(
     position uniformly inside it; if that position fails the exact check, the cell centre
     (free by construction of the mask) is tried. When the product with the fast,
     conservative mask is zero everywhere and ``exact_fallback`` is set, the exact mask
-    (``free_mask(..., exact=True)``, some 10-50 ms) is tried once, so that narrow gaps the
-    rasters miss are still found. Every returned pose passes :func:`exact_free` with the
+    (``free_mask(..., exact=True)``) restricted to the density's support is tried once, so
+    that narrow gaps the rasters miss are still found (about 1 ms for a concentrated
+    density, 10-30 ms for a uniform one). Every returned pose passes :func:`exact_free` with the
     same ``ignore`` and ``clearance_m``.
 
     Args:
@@ -460,7 +484,11 @@ def sample_pose(
         if not d.any():
             return None
     for exact in (False, True) if exact_fallback else (False,):
-        mask = free_mask(scene, obj_id, yaw, grid, ignore=ignore, clearance_m=clearance_m, exact=exact)
+        if exact:  # only where the density lives: cheap for the concentrated priors of k >= 2
+            mask = _exact_mask(scene, obj_id, obstacle_ids(scene, obj_id, ignore), yaw, grid, clearance_m,
+                               where=None if d is None else d > 0.0)
+        else:
+            mask = free_mask(scene, obj_id, yaw, grid, ignore=ignore, clearance_m=clearance_m)
         weights = mask.astype(np.float64) if d is None else mask * d
         cdf = np.cumsum(weights.ravel())
         if cdf[-1] > 0.0:

@@ -231,3 +231,21 @@ def test_exact_mask_is_exact_free_at_every_centre(name, clearance):
         for i, j in cells:
             want.append(exact_free(scene, oid, Pose2D(GRID.xs[j], GRID.ys[i], yaw), clearance_m=clearance))
         np.testing.assert_array_equal(mask[cells[:, 0], cells[:, 1]], np.array(want))
+
+
+@pytest.mark.parametrize("name", ["crowded", "stacked", "concave", "nearly_full"])
+def test_exact_mask_on_a_few_cells_matches_the_full_grid(name):
+    """The direct-gather path (few cells, used for concentrated densities) equals the FFT path."""
+    from lgmcts.freespace import _exact_mask
+
+    scene = CATALOGUE[name]()
+    rng = np.random.default_rng(2)
+    oid, yaw = scene.objects[0].id, 0.9
+    full = free_mask(scene, oid, yaw, GRID, exact=True)
+    obstacles = obstacle_ids(scene, oid)
+    for _ in range(5):
+        where = np.zeros(GRID.shape, bool)
+        i, j = rng.integers(0, GRID.ny - 12), rng.integers(0, GRID.nx - 12)
+        where[i:i + 12, j:j + 12] = True
+        part = _exact_mask(scene, oid, obstacles, yaw, GRID, 0.0, where=where)
+        np.testing.assert_array_equal(part, full & where)

@@ -160,3 +160,13 @@ def test_exact_fallback_finds_gaps_the_rasters_miss():
         pose = sample_pose(scene, 0, GRID, rng, yaw=0.0)
         assert pose is not None and _independent_free(scene, 0, pose)
         assert abs(pose.y) <= 0.003 + 1e-9
+
+
+def test_exact_fallback_with_a_concentrated_density():
+    scene = _channel_scene()
+    density = np.zeros(GRID.shape)
+    i, j = GRID.index_of(0.5, 0.0025)
+    density[i - 1:i + 2, j - 1:j + 2] = 1.0  # 3 x 3 cells around the channel's only free centres
+    pose = sample_pose(scene, 0, GRID, np.random.default_rng(0), yaw=0.0, density=density)
+    assert pose is not None and _independent_free(scene, 0, pose)
+    assert abs(pose.x - 0.5) < 0.01
