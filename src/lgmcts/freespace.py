@@ -23,9 +23,17 @@ up to floating-point rounding; the price is a margin of about one cell around ob
   cell stay on the table; the obstacle test is made for the centre, and its rasterisation
   margin makes jittered positions free in practice (>99%, see the tests).
 
+``free_mask(..., exact=True)`` is exact at every cell centre: an *inner* raster (obstacle
+cells whose centre is surely covered, kernel offsets surely inside the footprint) decides the
+cells that surely collide, and only the band between the two rasters is checked with
+shapely, vectorised.
+
 Sampling (:func:`sample_pose`) draws a cell with probability proportional to
 ``density * f_free``, a continuous position uniformly inside it, and returns a pose only
-after the exact polygon check (:func:`exact_free`) passes.
+after the exact polygon check (:func:`exact_free`) passes. :func:`colliders` lists the
+objects a pose overlaps (Algorithm 1 relocates them).
+
+Units: metres, radians, world frame. Measured speed: ``benchmarks/freespace_speed.py``.
 
 >>> from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
 >>> from lgmcts.scene.grid import Grid
