@@ -34,12 +34,12 @@ from collections import Counter
 import numpy as np
 from shapely.geometry import Polygon
 
-from lgmcts.freespace import sample_pose
+from lgmcts.freespace import footprint_at, sample_pose
 from lgmcts.planner.config import PlannerConfig
 from lgmcts.planner.plan import Action
 from lgmcts.planner.state import PlanState, blockers, top_of_pile
 from lgmcts.planner.targets import Target
-from lgmcts.scene.geometry import object_footprint_at, support_chain
+from lgmcts.scene.geometry import support_chain
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene, SceneObject
 from lgmcts.scene.pose import Pose2D
@@ -145,7 +145,7 @@ class RearrangementProblem:
         mover = blk[int(rng.integers(len(blk)))] if len(blk) > 1 else blk[0]
         if not state.scene.is_clear(mover):
             return self._clear_pile(state, mover, rng)
-        ghost = object_footprint_at(state.scene.obj(obj), pose)
+        ghost = footprint_at(state.scene.obj(obj).shape, pose)
         return self._move_away(state, mover, "relocate", (ghost,), target.region(), rng)
 
     def _move_away(self, state: PlanState, mover: int, purpose: str, ghosts: tuple[Polygon, ...],

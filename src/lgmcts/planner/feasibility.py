@@ -8,6 +8,7 @@ solve. Everything subtler is left to the search's dead-end detection.
   more than the workspace;
 * fit: a goal whose first member has an all-zero prior cannot fit in the workspace at all
   (the curve priors put zero mass on first positions from which the pattern cannot fit);
+  a spatial goal whose anchor no goal moves has no room when its region is empty;
 * stacking: an object cannot rest on two different objects, nor on a shape whose centre
   (where the tower prior puts the next member) is off its own footprint (an L, say).
 """
@@ -52,8 +53,16 @@ def infeasibility(scene: Scene, goals: GoalSet, grid: Grid) -> str | None:
                 f"workspace's {scene.workspace.area:.3f} m^2.")
     for k, g in enumerate(goals.goals, start=1):
         spec = get_pattern(g.pattern)
-        if getattr(spec, "anchored", False) or g.anchor is not None:
-            continue  # the region depends on where the anchor will be
+        if g.anchor is not None:
+            if g.anchor in moved:
+                continue  # the region depends on where another goal puts the anchor
+            for o in g.objects:
+                if not float(spec.density(PriorContext(g, o, (), scene), grid).sum()) > 0.0:
+                    return (f"goal #{k} ({g.describe()}) has no room: no position for "
+                            f"{scene.obj(o).describe()} {' and '.join(g.relation)} of "
+                            f"{scene.obj(g.anchor).describe()} lies inside the workspace (the anchor is "
+                            "not moved by any goal).")
+            continue
         ctx = PriorContext(g, g.objects[0], (), scene)
         if spec.support(ctx) is not None:
             continue

@@ -9,14 +9,15 @@ object; derived data (obstacle footprints, bounds) is computed once per state.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from lgmcts.scene.geometry import OVERLAP_AREA_TOL, footprint_inside, object_footprint_at
+from lgmcts.scene.geometry import CONTAINMENT_TOL, OVERLAP_AREA_TOL
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
 
@@ -63,6 +64,21 @@ class PlanState:
         bounds = shapely.bounds(polys) if len(polys) else np.zeros((0, 4))
         return ids, polys, bounds
 
+    @cached_property
+    def discs(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(centres (n, 2), bounding radii (n,))`` of every object (m), scene order."""
+        objs = self.scene.objects
+        return (np.array([(o.pose.x, o.pose.y) for o in objs], dtype=float).reshape(-1, 2),
+                np.array([o.radius for o in objs], dtype=float))
+
+
+@lru_cache(maxsize=4096)
+def _vertices(shape) -> np.ndarray:
+    """Footprint vertices ``(k, 2)`` of ``shape`` in the object frame (m), read-only."""
+    v = np.asarray(shape.footprint.exterior.coords)[:-1].copy()
+    v.setflags(write=False)
+    return v
+
 
 def close_to(poly: Polygon, polys: np.ndarray, bounds: np.ndarray, clearance_m: float) -> np.ndarray:
     """Bool per polygon of ``polys``: overlaps ``poly`` or is closer than ``clearance_m`` (m).
@@ -106,20 +122,38 @@ def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearanc
         scene order) of the objects that overlap it or come closer than ``clearance_m``.
     """
     scene = state.scene
-    poly = object_footprint_at(scene.obj(obj_id), pose)
-    if not footprint_inside(scene.workspace, poly):
+    obj = scene.obj(obj_id)
+    c, s_ = math.cos(pose.yaw), math.sin(pose.yaw)
+    v = _vertices(obj.shape)
+    world = np.empty_like(v)
+    world[:, 0] = pose.x + c * v[:, 0] - s_ * v[:, 1]
+    world[:, 1] = pose.y + s_ * v[:, 0] + c * v[:, 1]
+    ws, t = scene.workspace, CONTAINMENT_TOL
+    lo, hi = world.min(axis=0), world.max(axis=0)
+    if lo[0] < ws.x[0] - t or hi[0] > ws.x[1] + t or lo[1] < ws.y[0] - t or hi[1] > ws.y[1] + t:
         return None
+    poly = None
     if ghosts:
+        poly = shapely.polygons(world)
         gp = np.array(ghosts, dtype=object)
         if close_to(poly, gp, shapely.bounds(gp), clearance_m).any():
             return None
-    ids, polys, bounds = state.obstacle_table
-    hits = close_to(poly, polys, bounds, clearance_m)
-    if not hits.any():
+    # bounding discs first: most candidates are nowhere near most objects
+    centres, radii = state.discs
+    d = np.hypot(centres[:, 0] - pose.x, centres[:, 1] - pose.y)
+    near = np.flatnonzero(d < radii + obj.radius + clearance_m + CLEARANCE_TOL_M)
+    if len(near):
+        skip = {obj_id, *ignore}
+        skip.update(scene.above(obj_id))
+        ids = state.obstacle_table[0]
+        near = np.array([k for k in near if int(ids[k]) not in skip], dtype=int)
+    if len(near) == 0:
         return ()
-    skip = {obj_id, *ignore}
-    skip.update(scene.above(obj_id))
-    return tuple(int(i) for i in ids[hits] if int(i) not in skip)
+    ids, polys, bounds = state.obstacle_table
+    if poly is None:
+        poly = shapely.polygons(world)
+    hits = close_to(poly, polys[near], bounds[near], clearance_m)
+    return tuple(int(i) for i in ids[near][hits])
 
 
 def top_of_pile(scene: Scene, obj_id: int, exclude: int | None = None) -> tuple[int, ...]:

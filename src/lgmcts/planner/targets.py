@@ -19,14 +19,14 @@ A *target model* tells the rearrangement domain, for a state,
 from __future__ import annotations
 
 from functools import cached_property
-from typing import Callable, Mapping
+from typing import Callable, Iterator, Mapping
 
 import numpy as np
 from shapely.geometry import Point, Polygon
 
 from lgmcts.goals.model import GoalSet
 from lgmcts.patterns.base import PriorContext
-from lgmcts.scene.geometry import object_footprint_at
+from lgmcts.freespace import footprint_at
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
@@ -79,22 +79,23 @@ class Target:
         """Sum of the density (0: the prior is empty, the object has nowhere to go)."""
         return self._grid_prior[2]
 
-    def draw(self, grid: Grid, rng: np.random.Generator, n: int) -> list[Pose2D]:
-        """``n`` candidate goal poses from the prior (ignoring collisions)."""
+    def draw(self, grid: Grid, rng: np.random.Generator, n: int) -> Iterator[Pose2D]:
+        """Up to ``n`` candidate goal poses from the prior (ignoring collisions), lazily: a
+        caller that stops at the first free one draws no more (fixed order of ``rng`` use)."""
         if self.sampler is not None:
-            return [self.sampler(rng) for _ in range(n)]
+            for _ in range(n):
+                yield self.sampler(rng)
+            return
         d, cdf, total = self._grid_prior
         if cdf is None or not total > 0:
-            return []
+            return
         cells = np.searchsorted(cdf, rng.random(n) * total, side="right")
         jitter = rng.random((n, 2))
-        out = []
         x0, y0 = grid.workspace.x[0], grid.workspace.y[0]
         for flat, (u, v) in zip(np.minimum(cells, len(cdf) - 1), jitter):
             i, j = divmod(int(flat), grid.nx)
             x, y = float(x0 + (j + u) * grid.dx), float(y0 + (i + v) * grid.dy)
-            out.append(Pose2D(x, y, self.yaw_at(x, y, rng)))
-        return out
+            yield Pose2D(x, y, self.yaw_at(x, y, rng))
 
     def yaw_at(self, x: float, y: float, rng: np.random.Generator) -> float:
         if self.yaw_hint is not None:
@@ -255,14 +256,14 @@ class PatternTargets:
 
     def accepts(self, old: PlanState, new: PlanState) -> bool:
         """Success checks of every goal completed by the move; the full check when all are met."""
-        for k, g in enumerate(self.goals):
-            if len(new.placed[k]) == len(g.objects) and new.placed[k] != old.placed[k]:
-                if not self.specs[k].check(g, new.scene).ok:
-                    return False
         if new.n_placed == self.n_requirements:
             from lgmcts.patterns import check_goals
 
             return bool(check_goals(self.goalset, new.scene).ok)
+        for k, g in enumerate(self.goals):
+            if len(new.placed[k]) == len(g.objects) and new.placed[k] != old.placed[k]:
+                if not self.specs[k].check(g, new.scene).ok:
+                    return False
         return True
 
     def keep_out(self, state: PlanState, moving: int) -> tuple[Polygon, ...]:
@@ -323,5 +324,5 @@ class PoseTargets:
         out = []
         for k, o in enumerate(self.order):
             if o != moving and not state.placed[k]:
-                out.append(object_footprint_at(state.scene.obj(o), self.targets[o]))
+                out.append(footprint_at(state.scene.obj(o).shape, self.targets[o]))
         return tuple(out)

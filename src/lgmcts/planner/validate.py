@@ -25,6 +25,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+import shapely
 from shapely.geometry import Point
 
 from lgmcts.goals.model import GoalSet
@@ -34,7 +36,6 @@ from lgmcts.scene.geometry import (
     arrangement_problems,
     footprint_inside,
     object_footprint_at,
-    overlap_area,
     support_chain,
 )
 from lgmcts.scene.model import Scene
@@ -116,24 +117,27 @@ def validate_plan(scene: Scene, goals: GoalSet | None, plan: Plan) -> Validation
         if not footprint_inside(ws, footprint):
             return _fail(k, f"{label} placed at {_fmt(a.to_pose.as_list())} leaves the workspace "
                             f"x {list(ws.x)}, y {list(ws.y)}")
-        for other in scene.objects:
-            if other.id == a.object or other.id in chain:
-                continue
-            if footprint.intersects(other.footprint):
-                area = overlap_area(footprint, other.footprint)
-                if area > OVERLAP_AREA_TOL:
-                    return _fail(k, f"{label} placed at {_fmt(a.to_pose.as_list())} overlaps "
-                                    f"{other.describe()} by {area * 1e6:.1f} mm^2")
+        others = [o for o in scene.objects if o.id != a.object and o.id not in chain]
+        if others:
+            polys = np.array([o.footprint for o in others], dtype=object)
+            touching = np.flatnonzero(shapely.intersects(footprint, polys))
+            if len(touching):
+                areas = shapely.area(shapely.intersection(footprint, polys[touching]))
+                for idx, area in zip(touching, areas):
+                    if area > OVERLAP_AREA_TOL:
+                        return _fail(k, f"{label} placed at {_fmt(a.to_pose.as_list())} overlaps "
+                                        f"{others[idx].describe()} by {area * 1e6:.1f} mm^2")
         scene = scene.with_pose(a.object, a.to_pose, a.on)
-    problems = arrangement_problems(scene)
-    if problems:
-        return _fail(None, problems[0])
     if goals is not None and len(goals):
         from lgmcts.patterns import check_goals
 
-        report = check_goals(goals, scene)
+        report = check_goals(goals, scene)  # the goals' checks and the arrangement's physical validity
         if not report.ok:
             return _fail(None, _first_problem(goals, report))
+        return ValidationReport(True)
+    problems = arrangement_problems(scene)
+    if problems:
+        return _fail(None, problems[0])
     return ValidationReport(True)
 
 

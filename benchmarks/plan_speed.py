@@ -1,0 +1,169 @@
+"""Planner speed: plan time and iterations over seeded scenes, and overlap counts.
+
+Run: ``.venv/bin/python benchmarks/plan_speed.py [--seeds N] [--profile SETTING] [--json FILE]``.
+
+Settings (objects drawn from a fixed catalogue of six object types, as in the benchmark
+suites, on the default 0.4 m x 0.8 m table; 5 mm grid; K = 5; 10,000 iterations):
+
+* ``reference``: a line over 4 objects plus one spatial relation, among 6 to 10 objects (the
+  authors' code: median 0.26 s and about 480 iterations on a 40 x 80 grid, K = 5, with small
+  overlaps in up to half of its plans);
+* ``n6``, ``n10``, ``n20``, ``n30``: that many objects and two patterns each, drawn from
+  line / circle / rectangle / tower / spatial pairs over disjoint objects.
+
+Per setting it prints the share solved and, over solved plans, the plan time (ms) and
+iterations (median, p90, max), plan lengths, and the number of plans with overlaps (the
+planner validates its plans, so this must be 0). The first plan of the process (cold
+caches: imports, kernels, pattern priors) is timed separately.
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import json
+import math
+import pstats
+import time
+import zlib
+
+import numpy as np
+
+from lgmcts.goals import Goal, GoalSet
+from lgmcts.planner import PlannerConfig, plan, validate_plan
+from lgmcts.scene import Box, Cylinder, Pose2D, Prism, Scene, SceneObject, Workspace, find_overlaps, footprint_inside
+
+CATALOGUE = (  # (name, shape): a fixed object library, as benchmark suites use
+    ("block", Box((0.045, 0.045, 0.045))),
+    ("block", Box((0.05, 0.03, 0.04))),
+    ("bowl", Cylinder(0.03, 0.04)),
+    ("cup", Cylinder(0.022, 0.06)),
+    ("letter L", Prism(((-0.02, -0.02), (0.02, -0.02), (0.02, -0.01), (-0.01, -0.01), (-0.01, 0.02),
+                        (-0.02, 0.02)), 0.02)),
+    ("box", Box((0.06, 0.04, 0.03))),
+)
+COLORS = ("red", "green", "blue", "yellow", "purple", "orange", "white", "black")
+PAIRS = (("line", "spatial"), ("circle", "spatial"), ("line", "tower"), ("rectangle", "spatial"),
+         ("circle", "line"), ("rectangle", "line"), ("tower", "spatial"), ("line", "line"))
+SIZES = {"line": (3, 5), "circle": (3, 5), "rectangle": (4, 5), "tower": (2, 3), "spatial": (1, 1)}
+MIN_GAP_M = 0.005  # m between objects of a generated scene
+
+
+def random_scene(rng: np.random.Generator, n: int, ws: Workspace = Workspace()) -> Scene:
+    objs: list[SceneObject] = []
+    while len(objs) < n:
+        name, shape = CATALOGUE[int(rng.integers(len(CATALOGUE)))]
+        o = SceneObject(len(objs), name, COLORS[len(objs) % len(COLORS)], shape,
+                        Pose2D(float(rng.uniform(*ws.x)), float(rng.uniform(*ws.y)), float(rng.uniform(-math.pi, math.pi))))
+        if footprint_inside(ws, o.footprint) and all(o.footprint.distance(q.footprint) >= MIN_GAP_M for q in objs):
+            objs.append(o)
+    return Scene(ws, tuple(objs))
+
+
+def _goal(rng, pattern: str, pool: list[int], scene: Scene, reserve: int = 0) -> Goal:
+    """A goal over objects of ``pool``, leaving at least ``reserve`` of them unused."""
+    lo, hi = SIZES[pattern]
+    k = max(lo, min(int(rng.integers(lo, hi + 1)), len(pool) - reserve))
+    if pattern == "spatial":
+        obj, anchor = (int(i) for i in rng.choice(pool, 2, replace=False))
+        rel = (("left",), ("right",), ("front",), ("behind",), ("left", "front"), ("right", "behind"))[int(rng.integers(6))]
+        return Goal("spatial", (obj,), rel, anchor)
+    if pattern == "tower":  # stack on shapes whose centre is on their footprint
+        pool = [i for i in pool if scene.obj(i).name != "letter L"]
+    return Goal(pattern, tuple(int(i) for i in rng.choice(pool, k, replace=False)))
+
+
+def case(setting: str, seed: int) -> tuple[Scene, GoalSet]:
+    rng = np.random.default_rng([zlib.crc32(setting.encode()), seed])
+    if setting == "reference":
+        n = int(rng.integers(6, 11))
+        scene = random_scene(rng, n)
+        ids = list(scene.ids)
+        line = tuple(int(i) for i in rng.choice(ids, 4, replace=False))
+        rest = [i for i in ids if i not in line]
+        obj = int(rng.choice(rest))
+        anchor = int(rng.choice([i for i in ids if i != obj]))
+        rel = (("left",), ("right",), ("front",), ("behind",))[int(rng.integers(4))]
+        return scene, GoalSet((Goal("line", line), Goal("spatial", (obj,), rel, anchor)))
+    n = int(setting[1:])
+    scene = random_scene(rng, n)
+    ids = list(scene.ids)
+    while True:  # redraw pairs that do not fit the object count (e.g. rectangle + line among 6)
+        a, b = PAIRS[int(rng.integers(len(PAIRS)))]
+        try:
+            g1 = _goal(rng, a, ids, scene, reserve=SIZES[b][0] + 2)
+            used = set(g1.objects) | ({g1.anchor} if g1.anchor is not None else set())
+            g2 = _goal(rng, b, [i for i in ids if i not in used], scene)
+        except ValueError:
+            continue
+        return scene, GoalSet((g1, g2))
+
+
+def pct(values, q):
+    return float(np.percentile(values, q)) if values else float("nan")
+
+
+def run_setting(setting: str, seeds: int, config: PlannerConfig) -> dict:
+    times, iters, lengths, statuses, overlaps = [], [], [], {}, 0
+    for seed in range(seeds):
+        scene, goals = case(setting, seed)
+        t0 = time.perf_counter()
+        res = plan(scene, goals, config, seed=seed)
+        dt = time.perf_counter() - t0
+        statuses[res.status] = statuses.get(res.status, 0) + 1
+        if res.status == "solved":
+            times.append(dt * 1e3)
+            iters.append(res.iterations)
+            lengths.append(len(res.plan.actions))
+            if not validate_plan(scene, goals, res.plan).ok or find_overlaps(res.final_scene):
+                overlaps += 1
+    return {
+        "setting": setting, "seeds": seeds, "statuses": statuses,
+        "solved": statuses.get("solved", 0) / seeds,
+        "time_ms": {"median": pct(times, 50), "p90": pct(times, 90), "max": max(times, default=float("nan"))},
+        "iterations": {"median": pct(iters, 50), "p90": pct(iters, 90), "max": max(iters, default=0)},
+        "actions": {"median": pct(lengths, 50), "max": max(lengths, default=0)},
+        "plans_with_overlaps": overlaps,
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--seeds", type=int, default=50, help="scenes per setting (default 50)")
+    ap.add_argument("--settings", default="reference,n6,n10,n20,n30", help="comma-separated settings")
+    ap.add_argument("--profile", metavar="SETTING", help="cProfile one setting and print the top functions")
+    ap.add_argument("--json", metavar="FILE", help="also write one JSON line per setting here")
+    args = ap.parse_args()
+    config = PlannerConfig()
+
+    scene, goals = case("reference", 10_000)
+    t0 = time.perf_counter()
+    plan(scene, goals, config, seed=0)
+    print(f"cold first plan (imports, kernels and priors uncached): {(time.perf_counter() - t0) * 1e3:.1f} ms")
+
+    if args.profile:
+        prof = cProfile.Profile()
+        prof.enable()
+        run_setting(args.profile, args.seeds, config)
+        prof.disable()
+        pstats.Stats(prof).sort_stats("cumulative").print_stats(30)
+        return
+
+    rows = []
+    print(f"{'setting':10s} {'solved':>7s} {'t med':>8s} {'t p90':>8s} {'t max':>9s} {'it med':>7s} {'it p90':>7s} "
+          f"{'it max':>7s} {'acts':>5s} {'overlaps':>8s}")
+    for setting in args.settings.split(","):
+        r = run_setting(setting, args.seeds, config)
+        rows.append(r)
+        t, it = r["time_ms"], r["iterations"]
+        print(f"{setting:10s} {r['solved']:7.0%} {t['median']:7.1f}ms {t['p90']:7.1f}ms {t['max']:8.1f}ms "
+              f"{it['median']:7.0f} {it['p90']:7.0f} {it['max']:7d} {r['actions']['median']:5.0f} "
+              f"{r['plans_with_overlaps']:8d}   {r['statuses']}")
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as fh:
+            for r in rows:
+                fh.write(json.dumps(r) + "\n")
+
+
+if __name__ == "__main__":
+    main()
