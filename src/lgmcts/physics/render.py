@@ -17,13 +17,14 @@ from pathlib import Path  # noqa: E402
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
-from lgmcts.physics.sim import FRAME_INTERVAL_S, Simulation  # noqa: E402
+from lgmcts.physics.sim import Simulation  # noqa: E402
 
 IMAGE_WIDTH_PX, IMAGE_HEIGHT_PX = 640, 480
 VIDEO_WIDTH_PX, VIDEO_HEIGHT_PX = 480, 360
 CAMERA_ELEVATION_DEG = -55.0  # looking down at the table
 CAMERA_AZIMUTH_DEG = 0.0  # from the robot's side (small x) towards +x
 CAMERA_DISTANCE_M = 0.95
+VIDEO_FPS = 25.0  # played at 2x real time (frames are FRAME_INTERVAL_S = 80 ms of simulation apart)
 
 
 class Camera:
@@ -85,7 +86,10 @@ def save_image(image: np.ndarray, path: str | Path) -> str:
 
 
 class VideoRecorder:
-    """Collects frames (``recorder(sim)`` callback of :class:`Simulation`) and writes mp4 or gif."""
+    """Collects frames (``recorder(sim)`` callback of :class:`Simulation`) and writes mp4 or gif.
+
+    Frames are ``FRAME_INTERVAL_S`` of simulated time apart and play at ``VIDEO_FPS``; a GIF
+    keeps every second frame (same speed, half the size)."""
 
     def __init__(self, sim: Simulation) -> None:
         self.camera = Camera(sim, VIDEO_WIDTH_PX, VIDEO_HEIGHT_PX)
@@ -109,7 +113,7 @@ class VideoRecorder:
 
         p = Path(path)
         p.parent.mkdir(parents=True, exist_ok=True)
-        fps = 1.0 / FRAME_INTERVAL_S
+        fps = VIDEO_FPS
         if p.suffix.lower() == ".gif":
             imageio.mimsave(str(p), self.frames[::2], duration=2.0 / fps, loop=0)
         else:

@@ -15,7 +15,7 @@ import numpy as np
 
 from lgmcts.physics.model import GRIPPER_PARK_Z_M, SimModel, yaw_quat
 
-FRAME_INTERVAL_S = 1.0 / 25.0  # video frames are taken every 40 ms of simulated time
+FRAME_INTERVAL_S = 0.08  # video frames are taken every 80 ms of simulated time
 
 
 class Simulation:
