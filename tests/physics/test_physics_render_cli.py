@@ -45,6 +45,11 @@ def test_video_mp4_and_gif(tmp_path):
         if r.render_note:
             pytest.skip(r.render_note)
         assert r.success and r.video == str(tmp_path / name) and (tmp_path / name).stat().st_size > 1000
+    from PIL import Image
+
+    gif = Image.open(tmp_path / "run.gif")
+    gif.seek(1)
+    assert gif.n_frames > 10 and gif.info["duration"] == 80  # ms per frame
 
 
 def test_cli_success_json(tmp_path, capsys):

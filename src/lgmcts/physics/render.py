@@ -115,7 +115,9 @@ class VideoRecorder:
         p.parent.mkdir(parents=True, exist_ok=True)
         fps = VIDEO_FPS
         if p.suffix.lower() == ".gif":
-            imageio.mimsave(str(p), self.frames[::2], duration=2.0 / fps, loop=0)
+            import imageio.v3 as iio
+
+            iio.imwrite(str(p), np.stack(self.frames[::2]), duration=int(round(2000.0 / fps)), loop=0)  # ms
         else:
             with imageio.get_writer(str(p), fps=fps, codec="libx264", quality=6, macro_block_size=8) as w:
                 for f in self.frames:
