@@ -200,3 +200,23 @@ def test_pmcts_rejects_overlapping_targets():
     scene = Scene(WS, (obj(0, 0.4, 0.0), obj(1, 0.6, 0.0)))
     with pytest.raises(GoalError):
         plan_to_poses(scene, {0: Pose2D(0.5, 0.0, 0.0), 1: Pose2D(0.51, 0.0, 0.0)})
+
+
+def test_moving_a_placed_member_puts_its_requirements_back():
+    from lgmcts.planner.targets import PatternTargets
+    from lgmcts.scene.grid import Grid
+
+    scene = Scene(WS, tuple(obj(i, 0.35 + 0.08 * i, -0.3 + 0.1 * i) for i in range(5)))
+    goals = GoalSet((Goal("line", (0, 1, 2)), Goal("spatial", (3,), ("left",), 0)))
+    model = PatternTargets(goals, Grid(WS))
+    s = model.root(scene)
+    for oid, (x, y) in zip((0, 1, 2), ((0.4, 0.0), (0.5, 0.0), (0.6, 0.0))):
+        s = model.apply(s, oid, Pose2D(x, y), None, "goal")
+    s = model.apply(s, 3, Pose2D(0.4, 0.1), None, "goal")
+    assert s.n_placed == 4 and [i for i, _ in s.placed[0]] == [0, 1, 2]
+    moved = model.apply(s, 1, Pose2D(0.6, 0.3), None, "relocate")
+    assert [i for i, _ in moved.placed[0]] == [0]  # 1 and everything placed after it are off the list
+    assert [i for i, _ in moved.placed[1]] == [3]
+    anchor_moved = model.apply(s, 0, Pose2D(0.35, -0.3), None, "relocate")
+    assert anchor_moved.placed[1] == ()  # the spatial goal is reset with its anchor
+    assert anchor_moved.placed[0] == ()

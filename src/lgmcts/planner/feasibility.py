@@ -1,7 +1,10 @@
 """Cheap necessary conditions checked before searching: a goal set that fails one is infeasible.
 
-These only ever say "impossible" when it is: they never reject a goal set the search could
-solve. Everything subtler is left to the search's dead-end detection.
+These say "impossible" only when it is, with one documented exception: a spatial goal whose
+anchor no goal moves and whose region is empty where the anchor stands is reported
+infeasible, although moving the anchor first would make room (the planner never moves an
+anchor to make room; it moves obstacles only to clear collisions, as Algorithm 1 does).
+Everything subtler is left to the search's dead-end detection.
 
 * area: the footprints that must stand on the table at the end (everything except tower
   members above the base and objects already stacked that no goal moves) cannot cover
@@ -60,8 +63,9 @@ def infeasibility(scene: Scene, goals: GoalSet, grid: Grid) -> str | None:
                 if not float(spec.density(PriorContext(g, o, (), scene), grid).sum()) > 0.0:
                     return (f"goal #{k} ({g.describe()}) has no room: no position for "
                             f"{scene.obj(o).describe()} {' and '.join(g.relation)} of "
-                            f"{scene.obj(g.anchor).describe()} lies inside the workspace (the anchor is "
-                            "not moved by any goal).")
+                            f"{scene.obj(g.anchor).describe()} lies inside the workspace while the anchor "
+                            "stands where it is (no goal moves it, and the planner moves anchors only to "
+                            "clear collisions, never to make room).")
             continue
         ctx = PriorContext(g, g.objects[0], (), scene)
         if spec.support(ctx) is not None:
