@@ -42,6 +42,7 @@ STAY_PUT_POS_TOL_M = 0.01  # objects not moved may shift this much per action (m
 STAY_PUT_YAW_TOL_RAD = math.radians(8.0)  # ... and turn this much
 PENETRATION_TOL_M = 0.002  # deepest allowed overlap of two bodies at rest (m)
 TABLE_EDGE_TOL_M = 0.002  # footprints may poke this far past the workspace edge (m)
+FELL_BELOW_M = -0.01  # an object whose bottom is below this height (m) fell off the table
 SYMMETRY_AREA_RTOL = 1e-3  # a rotation is a symmetry when it moves < this share of the area
 
 FAILURE_CODES = ("covered_pick", "collision", "grasp_failed", "outside_table", "toppled", "wrong_support",
@@ -128,8 +129,8 @@ def check_action(scene: Scene, action, before: dict[int, ObjectState], after: di
     minx, miny, maxx, maxy = footprint.bounds
     t = TABLE_EDGE_TOL_M
     outside = minx < ws.x[0] - t or maxx > ws.x[1] + t or miny < ws.y[0] - t or maxy > ws.y[1] + t
-    if st.bottom_z < -PENETRATION_TOL_M - 0.01 or outside:
-        where = "fell off the table" if st.bottom_z < -0.01 else "ends partly outside the table"
+    if st.bottom_z < FELL_BELOW_M or outside:
+        where = "fell off the table" if st.bottom_z < FELL_BELOW_M else "ends partly outside the table"
         return ActionCheck("outside_table", f"{name} {where} (centre at x {st.pose.x:.3f} m, y {st.pose.y:.3f} m; "
                                             f"workspace x {list(ws.x)}, y {list(ws.y)}).", metrics)
     if after[worst_tilt].tilt_rad > TOPPLE_TILT_TOL_RAD:

@@ -116,9 +116,6 @@ class SimModel:
     table_geom: int
     cup_geom: int
 
-    def height(self, obj_id: int) -> float:
-        return self.scene.obj(obj_id).height
-
 
 @lru_cache(maxsize=1024)
 def prism_pieces(polygon: tuple[tuple[float, float], ...]) -> tuple[tuple[tuple[float, float], ...], ...]:
