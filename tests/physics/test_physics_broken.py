@@ -107,3 +107,12 @@ def test_goal_check_says_no_when_the_plan_misses_the_goal(mode):
     assert r.goal_problems
     good = Plan("solved", (_move(s, 1, 0.4, 0.0),))
     assert execute_plan(s, good, goals=goals, mode=mode).success
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_placing_off_the_supports_edge_topples(mode):
+    s = _scene(make_obj(0, "post", Cylinder(0.012, 0.04), 0.45, 0.0), make_obj(1, "bar", BAR, 0.6, 0.2))
+    centred = Plan("solved", (_move(s, 1, 0.45, 0.0, on=0),))
+    assert execute_plan(s, centred, mode=mode).success
+    off = Plan("solved", (_move(s, 1, 0.47, 0.0, on=0),))
+    _fails(execute_plan(s, off, mode=mode), "toppled", 1, "toppled", "deg")
