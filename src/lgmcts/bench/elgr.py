@@ -18,7 +18,8 @@ Construction, for one attempt's random stream:
    within 15 deg of the direction; anchors that no goal moves keep their start pose.
 3. The start: with ``CROWDED_RATE`` one to three non-goal objects sit on goal slots of the
    ground truth; with ``STACKED_RATE`` a non-goal object rests on a goal object (with
-   ``DOUBLE_STACK_RATE`` a second one on top of it). Flags record what was realised.
+   ``DOUBLE_STACK_RATE`` a second one on top of it), centre of mass over the contact region
+   (``STACK_STABILITY_MARGIN_M`` inside it) so that the stack stands. Flags record what was realised.
 4. Verification: the start loads with full validation, the target is collision-free and
    passes ``check_goals``, the start does not already pass. A failed attempt moves on to
    the next sub-seed.
@@ -30,6 +31,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from shapely.geometry import Point
 
 from lgmcts.bench import templates as T
 from lgmcts.bench.layout import Layout, footprint_at, place_pattern
@@ -60,7 +62,8 @@ EXTRA_DISTRACTORS = (0, 2)  # inclusive range of plain distractors
 SPACING_GAP_M = (0.006, 0.03)  # gap between bounding circles of pattern neighbours (m)
 SPATIAL_GAP_M = (0.006, 0.035)  # gap between bounding circles of object and anchor (m)
 SPATIAL_JITTER_RAD = math.radians(15.0)  # ground-truth spatial direction jitter
-STACK_OFFSET_M = 0.003  # largest horizontal offset of a stacked object from its support's origin
+STACK_OFFSET_M = 0.003  # largest offset (m) of a stacked object's centroid from its support's centroid
+STACK_STABILITY_MARGIN_M = 0.004  # centre of mass at least this far inside the contact region
 STACK_RADIUS_RATIO = 1.25  # a stacked object's bounding radius at most this times its support's
 LAYOUT_TRIES = 60
 
@@ -303,11 +306,10 @@ def _layout(objs: list[_Draft], goals: list[_GoalDraft], rng: np.random.Generato
                 continue
             chain = _chain(objs, int(b))
             for _ in range(10):
-                pose = Pose2D(base.start.x + float(rng.uniform(-STACK_OFFSET_M, STACK_OFFSET_M)),
-                              base.start.y + float(rng.uniform(-STACK_OFFSET_M, STACK_OFFSET_M)),
-                              float(rng.uniform(-math.pi, math.pi)))
+                pose = _centred_on(o.shape, start.polys[int(b)], rng)
                 poly = footprint_at(o.shape, pose)
-                if start.fits(poly, ignore=tuple(chain)):
+                if (start.fits(poly, ignore=tuple(chain)) and start.polys[int(b)].contains(Point(pose.x, pose.y))
+                        and _stable(objs, start, k, poly, int(b))):
                     o.start, o.start_on = pose, int(b)
                     start.add(k, poly)
                     placed, below, realised_stacked = True, k, True
@@ -338,6 +340,36 @@ def _layout(objs: list[_Draft], goals: list[_GoalDraft], rng: np.random.Generato
             o.target = pose
             target.add(k, footprint_at(o.shape, pose))
     return realised_crowded, realised_stacked
+
+
+def _centred_on(shape: Shape, base_poly, rng: np.random.Generator) -> Pose2D:
+    """A random-yaw pose whose footprint centroid (the prism's centre of mass) sits over the
+    centroid of ``base_poly``, within ``STACK_OFFSET_M``."""
+    yaw = float(rng.uniform(-math.pi, math.pi))
+    c_local = shape.footprint.centroid
+    c, s = math.cos(yaw), math.sin(yaw)
+    gx = base_poly.centroid.x + float(rng.uniform(-STACK_OFFSET_M, STACK_OFFSET_M))
+    gy = base_poly.centroid.y + float(rng.uniform(-STACK_OFFSET_M, STACK_OFFSET_M))
+    return Pose2D(gx - (c * c_local.x - s * c_local.y), gy - (s * c_local.x + c * c_local.y), yaw)
+
+
+def _supported(top_poly, base_poly, com) -> bool:
+    """The centre of mass ``com`` lies inside the contact region's convex hull, with margin."""
+    contact = top_poly.intersection(base_poly).convex_hull.buffer(-STACK_STABILITY_MARGIN_M)
+    return contact.contains(com)
+
+
+def _stable(objs: list[_Draft], start: Layout, k: int, poly, b: int) -> bool:
+    """Object ``k`` at ``poly`` resting on ``b`` stands, and so does the stack below it."""
+    if not _supported(poly, start.polys[b], poly.centroid):
+        return False
+    below = objs[b].start_on
+    if below is None:
+        return True
+    upper = [start.polys[b], poly]
+    area = sum(p.area for p in upper)  # equal heights and densities: area-weighted centroid
+    com = Point(sum(p.centroid.x * p.area for p in upper) / area, sum(p.centroid.y * p.area for p in upper) / area)
+    return _supported(start.polys[b], start.polys[below], com)
 
 
 def _chain(objs: list[_Draft], k: int) -> list[int]:
