@@ -122,8 +122,9 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
         status = "infeasible" if res.status == "exhausted" else "unsolved"
         plan_ = Plan(status, tuple(res.best_actions), stats)
         final = res.best_states[-1].scene
-        message = ("infeasible: every branch of the search ended in a dead end (no collision-free way to "
-                   "continue); check that the goal fits the table." if status == "infeasible" else
+        message = ("infeasible: every branch of the search ended in a dead end (given the goals' priors, no "
+                   "collision-free way to continue); check that the goals fit the table and agree with "
+                   "each other." if status == "infeasible" else
                    f"unsolved: the budget of {config.max_iter} iterations ran out; the best partial plan "
                    f"meets {res.best_reward:.0%} of the requirements. Try --max-iter or another --seed.")
     if isinstance(model, PoseTargets) and not res.solved:
