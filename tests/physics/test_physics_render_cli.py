@@ -77,3 +77,18 @@ def test_cli_bad_input_exits_2(tmp_path, capsys):
     assert main(["execute", "--scene", str(tmp_path / "scene.json"), "--plan", str(tmp_path / "plan.json"),
                  "--video", str(tmp_path / "v.avi")]) == 2
     assert ".mp4 or .gif" in capsys.readouterr().err
+
+
+def test_without_rendering_the_check_still_runs_and_says_so(tmp_path, monkeypatch):
+    import mujoco
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("no OpenGL context")
+
+    monkeypatch.setattr(mujoco, "Renderer", broken)
+    s, plan = _case(tmp_path)
+    r = execute_plan(s, plan, mode="fast", images_dir=tmp_path / "pics", video=tmp_path / "v.mp4")
+    assert r.success and r.pictures == () and r.video is None
+    assert "no picture was made" in r.render_note and "no OpenGL context" in r.render_note
+    assert "no video was made" in r.render_note
+    assert r.to_dict()["render_note"] == r.render_note

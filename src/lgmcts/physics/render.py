@@ -31,7 +31,7 @@ class Camera:
     """A fixed camera over the table, from the robot's side.
 
     Attributes:
-        note: empty when rendering works; otherwise why no picture can be made.
+        note: empty when rendering works; otherwise why not (e.g. "offscreen rendering is unavailable (...)").
     """
 
     def __init__(self, sim: Simulation, width: int = IMAGE_WIDTH_PX, height: int = IMAGE_HEIGHT_PX) -> None:
@@ -40,7 +40,7 @@ class Camera:
         try:
             self._renderer = mujoco.Renderer(sim.model, height=height, width=width)
         except Exception as exc:  # noqa: BLE001 - any GL failure means "no pictures", never a crash
-            self.note = f"no picture was made: offscreen rendering is unavailable ({type(exc).__name__}: {exc})"
+            self.note = f"offscreen rendering is unavailable ({type(exc).__name__}: {exc})"
             return
         ws = sim.sm.scene.workspace
         cam = mujoco.MjvCamera()
@@ -66,7 +66,7 @@ class Camera:
             scn.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
             return self._renderer.render().copy()
         except Exception as exc:  # noqa: BLE001
-            self.note = f"no picture was made: rendering failed ({type(exc).__name__}: {exc})"
+            self.note = f"rendering failed ({type(exc).__name__}: {exc})"
             self.close()
             return None
 

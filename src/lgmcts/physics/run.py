@@ -157,17 +157,17 @@ def execute_plan(scene: Scene, plan, *, goals=None, mode: str = "gripper", video
         img = camera.image(sim)
         if img is not None:
             pictures.append(save_image(img, Path(images_dir) / "end.png"))
-        notes.append(camera.note)
+        if camera.note:
+            notes.append(f"no picture was made: {camera.note}")
         camera.close()
     video_path = None
     if recorder is not None:
         video_path = recorder.write(video)
-        notes.append(recorder.note if video_path is None and recorder.note else "")
-        if video_path is None and not recorder.note:
-            notes.append("no video was made: no frames were recorded")
+        if video_path is None:
+            notes.append(f"no video was made: {recorder.note or 'no frames were recorded'}")
     return ExecutionResult(success=code is None, failed_action=failed_action, code=code, reason=reason,
                            actions=tuple(reports), final_scene=final_scene, goal_problems=goal_problems,
                            goals_checked=goals_checked, sim_time_s=sim.time_s,
                            wall_time_s=time.perf_counter() - wall0, mode=mode, seed=seed,
                            pictures=tuple(pictures), video=video_path,
-                           render_note="; ".join(n for n in notes if n))
+                           render_note="; ".join(notes))
