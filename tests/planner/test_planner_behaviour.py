@@ -220,3 +220,12 @@ def test_moving_a_placed_member_puts_its_requirements_back():
     anchor_moved = model.apply(s, 0, Pose2D(0.35, -0.3), None, "relocate")
     assert anchor_moved.placed[1] == ()  # the spatial goal is reset with its anchor
     assert anchor_moved.placed[0] == ()
+
+
+def test_pmcts_leaves_objects_already_on_target_alone():
+    scene = Scene(WS, (obj(0, 0.4, 0.0), obj(1, 0.6, 0.0)))
+    res = plan_to_poses(scene, {0: Pose2D(0.4, 0.0, 0.0), 1: Pose2D(0.6, 0.3, 0.0)}, seed=0)
+    assert res.status == "solved"
+    assert [a.object for a in res.plan.actions] == [1]
+    done = plan_to_poses(scene, {0: Pose2D(0.4, 0.0, 0.0)}, seed=0)
+    assert done.status == "solved" and done.plan.actions == ()

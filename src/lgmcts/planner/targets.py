@@ -286,7 +286,13 @@ class PoseTargets:
         self.n_requirements = len(self.order)
 
     def root(self, scene: Scene) -> PlanState:
-        return PlanState(scene, tuple(() for _ in self.order))
+        """The start state; objects already exactly at their target (and support) count as placed."""
+        placed = []
+        for o in self.order:
+            obj = scene.obj(o)
+            done = obj.pose == self.targets[o] and obj.on == self.on.get(o)
+            placed.append(((o, obj.pose),) if done else ())
+        return PlanState(scene, tuple(placed))
 
     def groups(self, state: PlanState) -> list[tuple[int, ...]]:
         cached = state.memo.get("groups")
