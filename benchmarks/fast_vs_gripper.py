@@ -1,8 +1,9 @@
 """How often the fast (kinematic) mode's verdict differs from the suction gripper's.
 
-Run: ``.venv/bin/python benchmarks/fast_vs_gripper.py [--tasks N] [--seed S]``.
+Run: ``.venv/bin/python benchmarks/fast_vs_gripper.py [--suite ID] [--tasks N] [--seed S]``.
 
-Tasks are ``elgr-v1`` tasks (evenly spaced indices). For each, the planner's plan is
+Tasks are evenly spaced tasks of a suite (default ``elgr-v1``; ``structformer-v1`` adds
+towers of household objects). For each, the planner's plan is
 executed in both modes with the task's goals (the success check includes the final goal
 check). Since valid plans should pass in both modes, each plan also gets a *perturbed*
 twin: every target shifted by a random offset of 0 to 4 cm and turned by up to 0.6 rad
@@ -47,10 +48,11 @@ def perturbed(plan: Plan, rng: np.random.Generator) -> Plan:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--tasks", type=int, default=40, help="number of elgr-v1 tasks (default 40)")
+    ap.add_argument("--suite", default="elgr-v1", help="benchmark suite id (default elgr-v1)")
+    ap.add_argument("--tasks", type=int, default=40, help="number of tasks (default 40)")
     ap.add_argument("--seed", type=int, default=0, help="planner and perturbation seed (default 0)")
     args = ap.parse_args()
-    suite = get_suite("elgr-v1")
+    suite = get_suite(args.suite)
     stride = max(1, suite.size // args.tasks)
     rng = np.random.default_rng(args.seed)
     sets: dict[str, list] = {"planner": [], "perturbed": []}
@@ -79,7 +81,7 @@ def main() -> None:
                 disagreements.append({"task": idx, "fast": v["fast"][1], "gripper": v["gripper"][1]})
         n = len(rows)
         print(json.dumps({
-            "plans": name, "n": n, "unsolved_tasks_skipped": unsolved,
+            "suite": args.suite, "plans": name, "n": n, "unsolved_tasks_skipped": unsolved,
             "fast_ok": sum(v["fast"][0] for _, v in rows), "gripper_ok": sum(v["gripper"][0] for _, v in rows),
             "agreement": round(1 - len(disagreements) / n, 4) if n else None,
             "confusion": dict(sorted(confusion.items())),
