@@ -133,8 +133,13 @@ def main() -> None:
     ap.add_argument("--settings", default="reference,n6,n10,n20,n30", help="comma-separated settings")
     ap.add_argument("--profile", metavar="SETTING", help="cProfile one setting and print the top functions")
     ap.add_argument("--json", metavar="FILE", help="also write one JSON line per setting here")
+    ap.add_argument("--samples", type=int, default=5, help="K, samples per goal and node (default 5)")
+    ap.add_argument("--cell", type=float, default=0.005, help="grid cell (m); 0.01 gives the authors' 40 x 80 grid")
+    ap.add_argument("--refine", action="store_true", help="refine for shorter plans (200 extra iterations)")
     args = ap.parse_args()
-    config = PlannerConfig()
+    config = PlannerConfig(samples=args.samples, cell_m=args.cell, refine=args.refine, refine_iter=200)
+    print(f"config: K = {config.samples}, cell {config.cell_m * 1000:.0f} mm, max_iter {config.max_iter}, "
+          f"refine {config.refine}")
 
     scene, goals = case("reference", 10_000)
     t0 = time.perf_counter()

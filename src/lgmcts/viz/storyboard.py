@@ -59,6 +59,16 @@ def save_storyboard(scene: Scene, plan: Plan, path, *, goals: GoalSet | None = N
         goals: drawn on the final panel when given.
         title: figure title (default: status and action counts).
     """
+    fig = storyboard_figure(scene, plan, goals=goals, title=title)
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=dpi, bbox_inches="tight")
+    return out
+
+
+def storyboard_figure(scene: Scene, plan: Plan, *, goals: GoalSet | None = None, title: str | None = None):
+    """The storyboard as a :class:`matplotlib.figure.Figure`: ``len(plan.actions) + 1`` panels
+    (one per action, then the end), at most ``MAX_COLUMNS`` per row; unused cells are hidden."""
     actions = plan.actions
     n_panels = len(actions) + 1
     ncols = min(MAX_COLUMNS, n_panels)
@@ -83,7 +93,4 @@ def save_storyboard(scene: Scene, plan: Plan, path, *, goals: GoalSet | None = N
     handles = [Line2D([0], [0], color=c, linewidth=2, linestyle=PURPOSE_STYLES[p], label=p)
                for p, c in PURPOSE_COLORS.items()]
     fig.legend(handles=handles, loc="upper right", fontsize=9, title="purpose")
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=dpi, bbox_inches="tight")
-    return out
+    return fig
