@@ -24,6 +24,8 @@ from typing import Protocol, runtime_checkable
 from lgmcts.goals import GoalSet, goals_to_dict
 from lgmcts.scene.model import Scene
 
+_RELATION_WORDS = {"left": "left of", "right": "right of", "front": "in front of", "behind": "behind"}
+
 
 @dataclass(frozen=True)
 class GoalEvidence:
@@ -111,8 +113,9 @@ class ParseResult:
         lines: list[str] = []
         for k, g in enumerate(self.goals.goals):
             head = f"goal {k + 1}: "
-            if g.pattern == "spatial" and g.anchor is not None:
-                head += f"{label(g.objects)} {' and '.join(g.relation)} of {label([g.anchor])}"
+            if g.relation and g.anchor is not None:
+                rel = " and ".join(_RELATION_WORDS.get(r, r) for r in g.relation)
+                head += f"{label(g.objects)} {rel} {label([g.anchor])}"
             else:
                 head += f"{g.pattern} of {'objects ' if scene is None else ''}{label(g.objects)}"
             lines.append(head)

@@ -41,6 +41,7 @@ from lgmcts.language.priors_db import PriorDatabase, PriorMatch, SentenceEmbedde
 from lgmcts.scene.model import Scene
 
 MAX_INSTRUCTION_CHARS = 4000  # longer instructions are refused, not truncated
+MAX_SPLIT_POINTS = 24  # commas/"and" per sentence; the clause search is quadratic in them
 _SPLIT_WORDS = ("then", "while", "also", "meanwhile", "additionally", "afterwards", "simultaneously")
 _HARD_PUNCT = (";", ".", "!", "?", ":")
 _PATTERN_PREFIX = frozenset(("in", "into", "as", "to", "form", "forming", "make", "making", "create", "creating",
@@ -73,6 +74,7 @@ class _Draft:
     moved: tuple[ObjectRef, ...]
     anchor: ObjectRef | None = None
     pair_tower: bool = False  # "A on top of B": tower (B, A...)
+    inherited: bool = False  # the moved objects come from the previous clause
 
 
 def _words(tokens) -> str:
@@ -120,6 +122,10 @@ class OfflineParser:
     def _parse_piece(self, tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase) -> list[_Draft]:
         memo: dict[tuple[int, int], list[_Draft] | ParseError] = {}
         splits = [k for k, t in enumerate(tokens) if t in (",", "and")]
+        if len(splits) > MAX_SPLIT_POINTS:
+            raise ParseError(f"one sentence joins {len(splits)} parts with commas or 'and' "
+                             f"(limit {MAX_SPLIT_POINTS}): '{_words(tokens)[:80]}...'.",
+                             remedy="Separate the clauses with ';' or '.'.")
 
         def span(a: int, b: int) -> list[_Draft] | ParseError:
             if (a, b) in memo:
@@ -265,7 +271,7 @@ def _inherit(left: list[_Draft], right: list[_Draft]) -> list[_Draft]:
     out = []
     for d in right:
         if not d.moved and left and d.anchor is not None:
-            d = replace(d, moved=left[-1].moved)
+            d = replace(d, moved=left[-1].moved, inherited=True)
         out.append(d)
     return out
 
@@ -488,6 +494,8 @@ def _resolve(drafts: list[_Draft], scene: Scene) -> ParseResult:
             if not ids:
                 raise ParseError(f"'{d.clause}': nothing is left to move once the reference object {anchor} "
                                  f"is taken out.", remedy="Name other objects to move than the reference.")
+        if d.inherited:
+            notes[k].append(f"'{d.clause}' names no objects to move: it moves those of the clause before")
         if d.pair_tower:
             goal = Goal("tower", (anchor, *ids))
             notes[k].append(f"tower bottom to top: {anchor} (the object below), then {list(ids)}")
@@ -498,9 +506,12 @@ def _resolve(drafts: list[_Draft], scene: Scene) -> ParseResult:
             if d.pattern == "tower" and len(ids) > 1:
                 notes[k].append("tower bottom to top in id order (the instruction gives no order)")
         goals.append(goal)
-        evidence.append(GoalEvidence(k, d.clause, goal.pattern, d.pattern_words, d.match,
-                                     " + ".join(r.words for r in d.moved), goal.objects, goal.relation,
-                                     d.relation_words, goal.anchor, d.anchor.words if d.anchor else "",
+        object_words = " + ".join(r.words for r in d.moved)
+        if d.pair_tower:
+            object_words = f"{object_words} on {d.anchor.words}"
+        evidence.append(GoalEvidence(k, d.clause, goal.pattern, d.pattern_words, d.match, object_words,
+                                     goal.objects, goal.relation, d.relation_words, goal.anchor,
+                                     d.anchor.words if d.anchor is not None and not d.pair_tower else "",
                                      tuple(dict.fromkeys(notes[k]))))
     gs = GoalSet(tuple(goals))
     try:
