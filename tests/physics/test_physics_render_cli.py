@@ -92,3 +92,15 @@ def test_without_rendering_the_check_still_runs_and_says_so(tmp_path, monkeypatc
     assert "no picture was made" in r.render_note and "no OpenGL context" in r.render_note
     assert "no video was made" in r.render_note
     assert r.to_dict()["render_note"] == r.render_note
+
+
+def test_cli_goal_not_met_exits_1(tmp_path, capsys):
+    from lgmcts.goals import Goal, GoalSet, goals_to_dict
+
+    _case(tmp_path)
+    (tmp_path / "goal.json").write_text(json.dumps(goals_to_dict(GoalSet((Goal("tower", (0, 1)),)))))
+    code = main(["execute", "--scene", str(tmp_path / "scene.json"), "--plan", str(tmp_path / "plan.json"),
+                 "--goal", str(tmp_path / "goal.json"), "--mode", "fast", "--json"])
+    d = json.loads(capsys.readouterr().out)
+    assert code == 1 and d["success"] is False and d["code"] == "goals_not_met" and d["failed_action"] is None
+    assert any("tower" in line for line in d["goal_problems"])

@@ -97,7 +97,7 @@ def execute_plan(scene: Scene, plan, *, goals=None, mode: str = "gripper", video
         sim.recorder = recorder
     else:
         sim = Simulation(sm)
-    settle_start(sim, scene)
+    start = settle_start(sim, scene)
     pictures: list[str] = []
     notes: list[str] = []
     camera = None
@@ -170,4 +170,7 @@ def execute_plan(scene: Scene, plan, *, goals=None, mode: str = "gripper", video
                            goals_checked=goals_checked, sim_time_s=sim.time_s,
                            wall_time_s=time.perf_counter() - wall0, mode=mode, seed=seed,
                            pictures=tuple(pictures), video=video_path,
-                           render_note="; ".join(notes))
+                           render_note="; ".join(notes),
+                           stats={"start_settle_s": start.steps * sim.dt, "timestep_s": sim.dt,
+                                  "steps": int(round(sim.time_s / sim.dt)), "bodies": int(sm.model.nbody),
+                                  "geoms": int(sm.model.ngeom)})
