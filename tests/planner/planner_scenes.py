@@ -49,12 +49,19 @@ def random_scene(rng: np.random.Generator, n: int, *, workspace: Workspace = WID
         if any(fp.distance(o.footprint) < 0.004 for o in objs):
             continue
         objs.append(cand)
-    for k in range(stacked):
-        base = objs[int(rng.integers(len(objs)))]
-        while base.id in {o.on for o in objs if o.on is not None} or base.on is not None and k % 2 == 0:
+    for k in range(stacked):  # a small cube on a clear object, overhanging nothing else
+        for _ in range(200):
             base = objs[int(rng.integers(len(objs)))]
-        shape = Box((0.03, 0.03, 0.02))
-        objs.append(SceneObject(len(objs), "cube", COLORS[len(objs) % len(COLORS)], shape, base.pose, base.id))
+            if base.id in {o.on for o in objs if o.on is not None} or (base.on is not None and k % 2 == 0):
+                continue
+            cube = SceneObject(len(objs), "cube", COLORS[len(objs) % len(COLORS)], Box((0.03, 0.03, 0.02)),
+                               base.pose, base.id)
+            below = {base.id, base.on}
+            if footprint_inside(workspace, cube.footprint) and base.footprint.contains(
+                    cube.footprint.centroid) and all(
+                    o.id in below or cube.footprint.intersection(o.footprint).area <= 1e-9 for o in objs):
+                objs.append(cube)
+                break
     return Scene(workspace, tuple(objs))
 
 

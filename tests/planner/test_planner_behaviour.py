@@ -229,3 +229,11 @@ def test_pmcts_leaves_objects_already_on_target_alone():
     assert [a.object for a in res.plan.actions] == [1]
     done = plan_to_poses(scene, {0: Pose2D(0.4, 0.0, 0.0)}, seed=0)
     assert done.status == "solved" and done.plan.actions == ()
+
+
+def test_invalid_start_that_no_goal_touches_is_infeasible():
+    big = Box((0.06, 0.06, 0.02))
+    scene = Scene(WS, (obj(0, 0.4, 0.0), obj(1, 0.41, 0.0, big, on=0, name="tray"), obj(2, 0.455, 0.0),
+                       obj(3, 0.6, -0.2), obj(4, 0.6, 0.2)))  # the tray overhangs block 2
+    res = plan(scene, GoalSet((Goal("line", (3, 4)),)), seed=0)
+    assert res.status == "infeasible" and "tray" in res.message and "overlaps" in res.message

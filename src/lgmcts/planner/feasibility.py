@@ -6,6 +6,7 @@ infeasible, although moving the anchor first would make room (the planner never 
 anchor to make room; it moves obstacles only to clear collisions, as Algorithm 1 does).
 Everything subtler is left to the search's dead-end detection.
 
+* start: an overlap or an object outside the workspace that no goal moves stays forever;
 * area: the footprints that must stand on the table at the end (everything except tower
   members above the base and objects already stacked that no goal moves) cannot cover
   more than the workspace;
@@ -23,6 +24,7 @@ from shapely.geometry import Point
 from lgmcts.goals.model import GoalSet
 from lgmcts.patterns.base import PriorContext
 from lgmcts.scene.grid import Grid
+from lgmcts.scene.geometry import find_overlaps, objects_outside
 from lgmcts.scene.model import Scene
 from lgmcts.planner.targets import SUPPORT_TOL_M
 
@@ -46,6 +48,15 @@ def infeasibility(scene: Scene, goals: GoalSet, grid: Grid) -> str | None:
                             "a tower member rests on the centre of the one below, and this shape's centre "
                             "is not on its footprint.")
     moved = set(goals.moved_objects)
+    for a, b, area in find_overlaps(scene):
+        if a not in moved and b not in moved:
+            return (f"the start scene is not a valid arrangement and no goal moves the objects involved: "
+                    f"{scene.obj(a).describe()} overlaps {scene.obj(b).describe()} by {area * 1e6:.1f} mm^2 "
+                    "(every success check needs a valid final arrangement).")
+    for oid in objects_outside(scene):
+        if oid not in moved:
+            return (f"{scene.obj(oid).describe()} lies outside the workspace and no goal moves it (every "
+                    "success check needs every footprint on the table).")
     table_area = 0.0
     for o in scene.objects:
         stays_stacked = o.on is not None and o.id not in moved
