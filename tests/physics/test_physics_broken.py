@@ -116,3 +116,25 @@ def test_placing_off_the_supports_edge_topples(mode):
     assert execute_plan(s, centred, mode=mode).success
     off = Plan("solved", (_move(s, 1, 0.47, 0.0, on=0),))
     _fails(execute_plan(s, off, mode=mode), "toppled", 1, "toppled", "deg")
+
+
+def _overhang_scene():
+    # A wide plate balanced on a post overhangs a small square beside the post.
+    return _scene(make_obj(0, "post", Cylinder(0.015, 0.05), 0.5, 0.0),
+                  make_obj(1, "plate", Box((0.16, 0.16, 0.005)), 0.5, 0.0, on=0),
+                  make_obj(2, "square", Box((0.03, 0.03, KIT_H)), 0.5, 0.045),
+                  make_obj(3, "square", Box((0.03, 0.03, KIT_H)), 0.4, 0.25))
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_picking_an_object_under_an_overhang_fails(mode):
+    s = _overhang_scene()
+    _fails(execute_plan(s, Plan("solved", (_move(s, 2, 0.4, -0.2),)), mode=mode), "grasp_failed", 1,
+           "(id 2)", "(id 1)")
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_placing_under_an_overhang_collides(mode):
+    s = _overhang_scene()
+    _fails(execute_plan(s, Plan("solved", (_move(s, 3, 0.5, -0.045),)), mode=mode), "collision", 1,
+           "(id 3)", "(id 1)")

@@ -21,19 +21,16 @@ Grazing side contacts (normal within 60 deg of horizontal and shallower than
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
 import mujoco
 import numpy as np
-import shapely
-import shapely.ops
 
 from lgmcts.physics.base import MoveOutcome
+from lgmcts.physics.grasp import suction_point
 from lgmcts.physics.model import CUP_CONAFFINITY, CUP_CONTYPE, GRIPPER
 from lgmcts.physics.sim import Simulation
 from lgmcts.physics.state import ObjectState, object_state, owner_name
 from lgmcts.scene.pose import wrap_angle
-from lgmcts.scene.shapes import Shape
 
 TRAVEL_SPEED_M_S = 1.0  # empty gripper in free space
 CARRY_SPEED_M_S = 0.4  # horizontal and vertical speed while carrying
@@ -48,18 +45,6 @@ LOWER_OVERSHOOT_M = 0.006  # lower at most this far below the expected support t
 LAND_Z_TOL_M = 0.004  # bottom vs support top when the first touch happens
 GRAZE_DEPTH_M = 0.001  # side contacts shallower than this are grazes
 RETREAT_M = 0.04  # rise after release
-GRASP_MARGIN_M = 0.008  # the grasp point prefers the object origin when it is this far inside
-
-
-@lru_cache(maxsize=256)
-def suction_point(shape: Shape) -> tuple[float, float]:
-    """Where the cup grasps the top face, in the object frame (m): the footprint's most
-    interior point (pole of inaccessibility), so an L or a ring is grasped on material."""
-    fp = shape.footprint
-    if fp.contains(shapely.Point(0.0, 0.0)) and fp.exterior.distance(shapely.Point(0.0, 0.0)) > 0.5 * GRASP_MARGIN_M:
-        return (0.0, 0.0)
-    p = shapely.ops.polylabel(fp, tolerance=1e-4)
-    return (float(p.x), float(p.y))
 
 
 class GripperExecutor:
@@ -159,10 +144,11 @@ class GripperExecutor:
         here = sim.gripper_pos
         self._go(sim, [here[0], here[1], travel_z], self._yaw, TRAVEL_SPEED_M_S)
         self._go(sim, [gx, gy, travel_z], st.pose.yaw, TRAVEL_SPEED_M_S)
-        self._go(sim, [gx, gy, st.top_z + HOVER_M], st.pose.yaw, TRAVEL_SPEED_M_S)
         cup_touch = lambda: bool(self._touches(sim, GRIPPER, skip=(GRIPPER,)))  # noqa: E731
-        touched = self._go(sim, [gx, gy, st.top_z - GRASP_REACH_M], st.pose.yaw,
-                           DESCEND_SPEED_M_S, stop=cup_touch)
+        touched = self._go(sim, [gx, gy, st.top_z + HOVER_M], st.pose.yaw, TRAVEL_SPEED_M_S, stop=cup_touch)
+        if not touched:
+            touched = self._go(sim, [gx, gy, st.top_z - GRASP_REACH_M], st.pose.yaw,
+                               DESCEND_SPEED_M_S, stop=cup_touch)
         others = sorted({o for o, _ in self._touches(sim, GRIPPER)} - {oid})
         if not touched or others:
             what = f"touched {owner_name(scene, others[0])} first" if others else "found nothing to grasp"

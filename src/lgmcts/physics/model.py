@@ -47,6 +47,7 @@ GRIPPER_PARK_Z_M = 0.45  # the cup waits this high when idle
 WELD_SOLREF = (0.006, 1.0)  # suction: stiff (6 ms time constant, >= 2 timesteps), critically damped
 WELD_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
 
+OBJECT_GEOM_GROUP, GRIPPER_GEOM_GROUP = 1, 2  # geom groups (rays look at objects only)
 CUP_CONTYPE, CUP_CONAFFINITY = 2, 1  # the cup touches objects and the table, not itself
 
 # geom_owner codes for geoms that are not objects
@@ -128,7 +129,8 @@ def _add_object(spec: mujoco.MjSpec, obj: SceneObject, z_center: float) -> None:
                                    quat=yaw_quat(obj.pose.yaw).tolist())
     body.add_freejoint(name=f"obj{obj.id}_free")
     rgba = list(color_rgba(obj.color))
-    common = dict(rgba=rgba, density=DENSITY_KG_M3, friction=list(FRICTION), contype=1, conaffinity=1, condim=3)
+    common = dict(rgba=rgba, density=DENSITY_KG_M3, friction=list(FRICTION), contype=1, conaffinity=1, condim=3,
+                  group=OBJECT_GEOM_GROUP)
     shape = obj.shape
     if isinstance(shape, Box):
         body.add_geom(name=f"obj{obj.id}_g0", type=mujoco.mjtGeom.mjGEOM_BOX,
@@ -179,10 +181,10 @@ def build_spec(scene: Scene) -> mujoco.MjSpec:
     grip.add_geom(name="gripper_cup", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
                   size=[GRIPPER_CUP_RADIUS_M, GRIPPER_CUP_HEIGHT_M / 2, 0.0],
                   pos=[0.0, 0.0, GRIPPER_CUP_HEIGHT_M / 2], rgba=[0.2, 0.2, 0.22, 1.0], contype=CUP_CONTYPE,
-                  conaffinity=CUP_CONAFFINITY)
+                  conaffinity=CUP_CONAFFINITY, group=GRIPPER_GEOM_GROUP)
     grip.add_geom(name="gripper_rod", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.006, 0.15, 0.0],
                   pos=[0.0, 0.0, GRIPPER_CUP_HEIGHT_M + 0.15], rgba=[0.6, 0.6, 0.65, 1.0],
-                  contype=0, conaffinity=0)
+                  contype=0, conaffinity=0, group=GRIPPER_GEOM_GROUP)
     for obj in scene.objects:
         spec.add_equality(name=f"weld{obj.id}", type=mujoco.mjtEq.mjEQ_WELD, name1="gripper",
                           name2=f"obj{obj.id}", objtype=mujoco.mjtObj.mjOBJ_BODY, active=False,
