@@ -54,3 +54,14 @@ def test_planned_plans_execute_with_the_gripper(seed):
         pytest.skip(f"planner did not solve {kind} (status {result.status})")
     r = execute_plan(scene, result.plan, goals=goals, mode="gripper")
     assert r.success, f"{kind}: {r.summary()} {r.goal_problems}"
+
+
+def test_a_plan_result_is_accepted_and_a_wrong_type_is_a_typed_error():
+    from lgmcts.errors import PlanFileError
+
+    kind, scene, goals = _task(1)
+    result = planner.plan(scene, goals, seed=1)
+    assert result.status == "solved"
+    assert execute_plan(scene, result, goals=goals, mode="fast").success
+    with pytest.raises(PlanFileError, match="expected a Plan"):
+        execute_plan(scene, [1, 2], mode="fast")

@@ -41,7 +41,13 @@ class ExecutionConfig:
     place_noise_m: float = 0.0
 
 
-def _check_inputs(scene: Scene, plan, mode: str) -> None:
+def _check_inputs(scene: Scene, plan, mode: str):
+    """The plan to run (a ``PlanResult`` gives its ``.plan``), after checking ids and mode."""
+    if not hasattr(plan, "actions") and hasattr(plan, "plan"):
+        plan = plan.plan
+    if not hasattr(plan, "actions"):
+        raise PlanFileError(f"expected a Plan, got {type(plan).__name__}.",
+                            remedy="Pass lgmcts.planner.plan.Plan (e.g. PlanResult.plan or load_plan(path)).")
     if mode not in MODES:
         raise ExecutionError(f"unknown execution mode {mode!r}.", remedy=f"Use one of {list(MODES)}.")
     for k, a in enumerate(plan.actions, start=1):
@@ -53,6 +59,7 @@ def _check_inputs(scene: Scene, plan, mode: str) -> None:
                                 remedy=f"Use one of the scene's ids {list(scene.ids)} or null for the table.")
         if a.on == a.object:
             raise PlanFileError(f"action {k} puts object {a.object} on itself.", remedy="Name another support.")
+    return plan
 
 
 def _executor(mode: str, seed: int, config: ExecutionConfig):
@@ -67,7 +74,9 @@ def execute_plan(scene: Scene, plan, *, goals=None, mode: str = "gripper", video
 
     Args:
         scene: the start (validated ``lgmcts.scene/1`` scene; world frame, metres).
-        plan: a :class:`lgmcts.planner.plan.Plan`; actions run in order.
+        plan: a :class:`lgmcts.planner.plan.Plan` (or a ``PlanResult``, whose ``.plan`` is
+            used); actions run in order. Objects are picked where they actually are in the
+            simulation; the actions' ``from_pose`` is not used.
         goals: optional :class:`lgmcts.goals.GoalSet`; the settled end goes through
             :func:`lgmcts.patterns.check_goals`.
         mode: ``"gripper"`` (suction gripper, physical pick and place) or ``"fast"``
@@ -85,7 +94,7 @@ def execute_plan(scene: Scene, plan, *, goals=None, mode: str = "gripper", video
         PlanFileError: an action names an object that is not in the scene.
     """
     config = config or ExecutionConfig()
-    _check_inputs(scene, plan, mode)
+    plan = _check_inputs(scene, plan, mode)
     wall0 = time.perf_counter()
     sm = build_model(scene)
     recorder = None
