@@ -12,8 +12,9 @@ suites, on the default 0.4 m x 0.8 m table; 5 mm grid; K = 5; 10,000 iterations)
   line / circle / rectangle / tower / spatial pairs over disjoint objects.
 
 Per setting it prints the share solved and, over solved plans, the plan time (ms) and
-iterations (median, p90, max), plan lengths, and the number of plans with overlaps (the
-planner validates its plans, so this must be 0). The first plan of the process (cold
+iterations (median, p90, max), plan lengths, the number of plans with overlaps (the
+planner validates its plans, so this must be 0), and the median CPU time (less sensitive
+than wall time to other processes on a busy machine). The first plan of the process (cold
 caches: imports, kernels, pattern priors) is timed separately.
 """
 
@@ -104,15 +105,16 @@ def pct(values, q):
 
 
 def run_setting(setting: str, seeds: int, config: PlannerConfig) -> dict:
-    times, iters, lengths, statuses, overlaps = [], [], [], {}, 0
+    times, cpu, iters, lengths, statuses, overlaps = [], [], [], [], {}, 0
     for seed in range(seeds):
         scene, goals = case(setting, seed)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         res = plan(scene, goals, config, seed=seed)
-        dt = time.perf_counter() - t0
+        dt, dc = time.perf_counter() - t0, time.process_time() - c0
         statuses[res.status] = statuses.get(res.status, 0) + 1
         if res.status == "solved":
             times.append(dt * 1e3)
+            cpu.append(dc * 1e3)
             iters.append(res.iterations)
             lengths.append(len(res.plan.actions))
             if not validate_plan(scene, goals, res.plan).ok or find_overlaps(res.final_scene):
@@ -121,6 +123,7 @@ def run_setting(setting: str, seeds: int, config: PlannerConfig) -> dict:
         "setting": setting, "seeds": seeds, "statuses": statuses,
         "solved": statuses.get("solved", 0) / seeds,
         "time_ms": {"median": pct(times, 50), "p90": pct(times, 90), "max": max(times, default=float("nan"))},
+        "cpu_ms": {"median": pct(cpu, 50), "p90": pct(cpu, 90)},
         "iterations": {"median": pct(iters, 50), "p90": pct(iters, 90), "max": max(iters, default=0)},
         "actions": {"median": pct(lengths, 50), "max": max(lengths, default=0)},
         "plans_with_overlaps": overlaps,
@@ -156,14 +159,14 @@ def main() -> None:
 
     rows = []
     print(f"{'setting':10s} {'solved':>7s} {'t med':>8s} {'t p90':>8s} {'t max':>9s} {'it med':>7s} {'it p90':>7s} "
-          f"{'it max':>7s} {'acts':>5s} {'overlaps':>8s}")
+          f"{'it max':>7s} {'acts':>5s} {'overlaps':>8s} {'cpu med':>8s}")
     for setting in args.settings.split(","):
         r = run_setting(setting, args.seeds, config)
         rows.append(r)
         t, it = r["time_ms"], r["iterations"]
         print(f"{setting:10s} {r['solved']:7.0%} {t['median']:7.1f}ms {t['p90']:7.1f}ms {t['max']:8.1f}ms "
               f"{it['median']:7.0f} {it['p90']:7.0f} {it['max']:7d} {r['actions']['median']:5.0f} "
-              f"{r['plans_with_overlaps']:8d}   {r['statuses']}")
+              f"{r['plans_with_overlaps']:8d} {r['cpu_ms']['median']:6.1f}ms   {r['statuses']}")
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:
             for r in rows:
