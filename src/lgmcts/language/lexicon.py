@@ -62,16 +62,14 @@ VERBS = frozenset((
 
 # Words that carry no meaning for the goal. Dropping them never changes which objects move.
 FILLERS = frozenset((
-    "please", "kindly", "can", "could", "would", "will", "you", "i", "we", "want", "like", "need",
-    "wish", "to", "the", "now", "so", "that", "they", "them", "it", "its", "neatly", "nicely",
-    "carefully", "together", "tidily", "just", "be", "are", "is", "should", "must", "let", "us",
-    "lets", "me", "for", "do", "go", "ahead", "and", "also", "too", "as", "well", "then",
-    "okay", "ok", "hey", "robot", "thanks", "thank", "up", "down", "all", "of", "them",
-    "there", "here", "table", "on", "in", "into", "at", "a", "an", "some", "make", "sure",
-    "finally", "first", "next", "afterwards", "after", "that", "way", "while", "tabletop",
+    "please", "kindly", "can", "could", "would", "will", "you", "i", "we", "want", "like", "need", "wish",
+    "to", "the", "now", "so", "that", "they", "them", "it", "its", "neatly", "nicely", "carefully",
+    "together", "tidily", "just", "be", "are", "is", "should", "must", "let", "us", "lets", "me", "for", "do",
+    "go", "ahead", "and", "also", "too", "as", "well", "then", "okay", "ok", "hey", "robot", "thanks",
+    "thank", "up", "down", "all", "of", "there", "here", "table", "on", "in", "into", "at", "a", "an", "some",
+    "make", "sure", "finally", "first", "next", "afterwards", "after", "way", "while", "tabletop",
     "workspace", "area", "their", "positions", "position", "located", "placed", "put", "moved",
 ))
-_ = PUNCT_TOKENS  # punctuation is filler too, handled by is_filler
 
 # Spatial direction words and the relation they name (front = towards the robot).
 DIRECTION_WORDS = {"left": "left", "right": "right", "front": "front", "before": "front",

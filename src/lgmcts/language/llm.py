@@ -145,8 +145,9 @@ def chat_text(config: LLMConfig, messages: list[dict], schema: dict | None = Non
             raise LLMError(f"{where} answered HTTP {exc.status_code} after {config.max_retries} retries: "
                            f"{_scrub(str(exc), config)[:MAX_QUOTED_CHARS]}",
                            remedy="Retry later or check the server logs.") from None
-        with _FORMAT_LOCK:
-            _FORMAT_SUPPORT[where] = mode
+        if last_400:  # remember a downgrade, so later requests skip the rejected formats
+            with _FORMAT_LOCK:
+                _FORMAT_SUPPORT[where] = mode
         choices = getattr(resp, "choices", None) or []
         text = (choices[0].message.content if choices and choices[0].message else None) or ""
         if not text.strip():

@@ -38,6 +38,7 @@ from lgmcts.language import lexicon as lx
 from lgmcts.language.base import GoalEvidence, ParseResult
 from lgmcts.language.grounding import ObjectRef, SceneVocabulary, match_reference
 from lgmcts.language.priors_db import PriorDatabase, PriorMatch, SentenceEmbedder, prior_database
+from lgmcts.patterns import validate_goals
 from lgmcts.scene.model import Scene
 
 MAX_INSTRUCTION_CHARS = 4000  # longer instructions are refused, not truncated
@@ -442,18 +443,6 @@ def _raise_unplaced(unplaced, tokens, vocab: SceneVocabulary, clause: str) -> No
 
 
 # -- resolution ----------------------------------------------------------------------------
-def _validate(goals: GoalSet, scene: Scene) -> None:
-    try:
-        from lgmcts.patterns import validate_goals
-    except ImportError:  # the pattern registry is not installed yet: ids and anchors only
-        for g in goals:
-            for i in (*g.objects, *((g.anchor,) if g.anchor is not None else ())):
-                if not scene.has(i):
-                    raise GoalError(f"object {i} is not in the scene.", remedy="Use the scene's ids.")
-        return
-    validate_goals(goals, scene)
-
-
 def _resolve(drafts: list[_Draft], scene: Scene) -> ParseResult:
     notes: list[list[str]] = [[] for _ in drafts]
     fixed: set[int] = set()  # ids named definitely by some moved reference
@@ -515,7 +504,7 @@ def _resolve(drafts: list[_Draft], scene: Scene) -> ParseResult:
                                      tuple(dict.fromkeys(notes[k]))))
     gs = GoalSet(tuple(goals))
     try:
-        _validate(gs, scene)
+        validate_goals(gs, scene)
     except GoalError as exc:
         raise ParseError(f"the instruction gives goals that do not fit the scene: {exc.message}",
                          remedy=exc.remedy or "Name more objects or another pattern.") from None

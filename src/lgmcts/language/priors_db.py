@@ -120,23 +120,16 @@ def normalize_phrase(phrase: str) -> str:
 
 
 def _registry():
-    """``(get_pattern, pattern_names)`` of :mod:`lgmcts.patterns.registry`."""
-    try:
-        from lgmcts.patterns.registry import get_pattern, pattern_names
-    except ImportError:  # the registry is not installed yet: the five built-in names, no own keys
-        from types import SimpleNamespace
+    """``(get_pattern, pattern_names)`` of the default pattern registry."""
+    from lgmcts.patterns import get_pattern, pattern_names
 
-        builtin = ("line", "circle", "rectangle", "tower", "spatial")
-        return (lambda name: SimpleNamespace(name=name, key_phrases=())), (lambda: builtin)
     return get_pattern, pattern_names
 
 
 def _relation_phrases() -> dict[tuple[str, ...], tuple[str, ...]]:
     out = {k: tuple(v) for k, v in BUILTIN_RELATION_PHRASES.items()}
-    try:
-        from lgmcts.patterns import RELATION_PHRASES  # type: ignore[attr-defined]
-    except ImportError:
-        RELATION_PHRASES = {}
+    from lgmcts.patterns import RELATION_PHRASES
+
     for rel, phrases in dict(RELATION_PHRASES).items():
         key = tuple(rel) if not isinstance(rel, str) else (rel,)
         out[key] = tuple(dict.fromkeys((*out.get(key, ()), *phrases)))
@@ -210,9 +203,31 @@ class PriorDatabase:
         return f"Use a pattern phrase such as {shown}{more}."
 
 
+_DB_CACHE: dict[tuple, PriorDatabase] = {}
+_DB_CACHE_SIZE = 8
+
+
 def prior_database(embedder: "SentenceEmbedder | None" = None) -> PriorDatabase:
-    """The database of the currently registered patterns (see module docstring)."""
+    """The database of the currently registered patterns (see module docstring).
+
+    Cached on the registry's contents (names and key phrases), so registering or removing
+    a pattern gives a new database on the next call.
+    """
     get_pattern, pattern_names = _registry()
+    names = list(pattern_names())
+    signature = (tuple((n, tuple(get_pattern(n).key_phrases)) for n in names),
+                 tuple(sorted((k, tuple(v)) for k, v in _relation_phrases().items())), embedder)
+    hit = _DB_CACHE.get(signature)
+    if hit is not None:
+        return hit
+    db = _build_database(names, get_pattern, embedder)
+    if len(_DB_CACHE) >= _DB_CACHE_SIZE:
+        _DB_CACHE.pop(next(iter(_DB_CACHE)))
+    _DB_CACHE[signature] = db
+    return db
+
+
+def _build_database(names, get_pattern, embedder) -> PriorDatabase:
     keys: list[PriorKey] = []
     seen: set[tuple[str, str]] = set()
 
@@ -222,7 +237,6 @@ def prior_database(embedder: "SentenceEmbedder | None" = None) -> PriorDatabase:
             seen.add((norm, pattern))
             keys.append(PriorKey(norm, pattern, relation))
 
-    names = list(pattern_names())
     for name in names:
         if name == "spatial":
             continue

@@ -1,0 +1,124 @@
+"""Speed of the offline parser and cold start of ``lgmcts parse``.
+
+    .venv/bin/python benchmarks/parse_speed.py [--repeats 50] [--cold 3]
+
+Measures, and prints as text and one JSON line (fixed metric names, times in ms):
+
+* ``warm_exact_ms``: offline parse of typical instructions whose pattern words are exact
+  keys (the embedding model already loaded), median and p95 over instructions x repeats;
+* ``warm_embedding_ms``: the same for instructions that need a Sentence-BERT match of a
+  new phrase (the phrase embedding is cached after its first use; the first-use time is
+  ``first_embedding_ms``);
+* ``model_load_ms``: loading all-MiniLM-L6-v2 in this process (imports included);
+* ``cold_exact_ms`` / ``cold_embedding_ms``: wall time of a fresh ``lgmcts parse`` process
+  that does not / does need the embedding model (median of ``--cold`` runs).
+
+Target: warm parses well under 50 ms.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENE_FILE = ROOT / "examples" / "scenes" / "format-example.json"
+CASE_SCENES = ROOT / "tests" / "data" / "parse_cases_scenes.json"
+
+EXACT = [
+    "Move all blocks into a circle; while put the white bottle behind one block;",
+    "Put the bowls in a line, the phones in a row, and the cups in a ring.",
+    "Put everything that has the same color as the star in a line.",
+    "Put all blocks except the red one in a line.",
+    "Move the red heart behind and to the right of the blue bowl.",
+    "Put the red block on top of the blue block.",
+    "Put the cups in a circle; put the bowls in a line; then put the bottle behind the yellow cup.",
+    "Put two of the cups in a line.",
+]
+EMBEDDING = [
+    "Put the cups in a lengthwise queue.",
+    "Arrange the blocks in a horizontal row formation.",
+    "Put the blocks vertically stacked up.",
+]
+
+
+def _percentile(xs, q):
+    xs = sorted(xs)
+    return xs[min(len(xs) - 1, int(round(q * (len(xs) - 1))))]
+
+
+def _time_parses(parser, scene, texts, repeats):
+    out = []
+    for _ in range(repeats):
+        for t in texts:
+            t0 = time.perf_counter()
+            parser.parse(t, scene)
+            out.append((time.perf_counter() - t0) * 1e3)
+    return out
+
+
+def _cold(args_list, runs):
+    env = dict(os.environ, HF_HUB_OFFLINE="1", TRANSFORMERS_OFFLINE="1")
+    times = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-m", "lgmcts.cli", "parse", "--scene", str(SCENE_FILE), *args_list],
+                              capture_output=True, text=True, env=env, cwd=ROOT)
+        times.append((time.perf_counter() - t0) * 1e3)
+        if proc.returncode != 0:
+            raise SystemExit(f"lgmcts parse failed: {proc.stderr}")
+    return statistics.median(times)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=50)
+    ap.add_argument("--cold", type=int, default=3)
+    args = ap.parse_args()
+    os.environ.setdefault("HF_HUB_OFFLINE", "1")
+    os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
+
+    from lgmcts.language.offline import OfflineParser
+    from lgmcts.language.priors_db import default_embedder, prior_database
+    from lgmcts.scene import scene_from_dict
+
+    scene = scene_from_dict(json.loads(CASE_SCENES.read_text())["mixed"])
+    parser = OfflineParser()
+    t0 = time.perf_counter()
+    default_embedder().encode(tuple(k.phrase for k in prior_database().keys))
+    model_load_ms = (time.perf_counter() - t0) * 1e3
+    t0 = time.perf_counter()
+    for t in EMBEDDING:
+        parser.parse(t, scene)
+    first_embedding_ms = (time.perf_counter() - t0) * 1e3 / len(EMBEDDING)
+    exact = _time_parses(parser, scene, EXACT, args.repeats)
+    emb = _time_parses(parser, scene, EMBEDDING, args.repeats)
+    cold_exact = _cold(["put the block to the left of the bowl"], args.cold)
+    cold_emb = _cold(["put the block and the letter L in a lengthwise queue"], args.cold)
+    result = {
+        "benchmark": "parse_speed/1",
+        "warm_exact_ms": {"median": round(statistics.median(exact), 2), "p95": round(_percentile(exact, 0.95), 2)},
+        "warm_embedding_ms": {"median": round(statistics.median(emb), 2), "p95": round(_percentile(emb, 0.95), 2)},
+        "first_embedding_ms": round(first_embedding_ms, 1),
+        "model_load_ms": round(model_load_ms, 0),
+        "cold_exact_ms": round(cold_exact, 0),
+        "cold_embedding_ms": round(cold_emb, 0),
+    }
+    print(f"offline parse, model loaded: exact keys median {result['warm_exact_ms']['median']} ms "
+          f"(p95 {result['warm_exact_ms']['p95']}), Sentence-BERT phrases median "
+          f"{result['warm_embedding_ms']['median']} ms (p95 {result['warm_embedding_ms']['p95']}), "
+          f"first use of a new phrase {result['first_embedding_ms']} ms")
+    print(f"model load in process: {result['model_load_ms']:.0f} ms")
+    print(f"cold `lgmcts parse`: without embedding {result['cold_exact_ms']:.0f} ms, "
+          f"with embedding {result['cold_embedding_ms']:.0f} ms")
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main()
