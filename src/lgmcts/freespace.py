@@ -64,7 +64,7 @@ from lgmcts.scene.geometry import CONTAINMENT_TOL, OVERLAP_AREA_TOL, footprint_i
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D, wrap_angle
-from lgmcts.scene.shapes import Cylinder, Shape, bounding_radius
+from lgmcts.scene.shapes import Cylinder, Shape, bounding_radius, footprint_at, footprint_vertices
 
 YAW_BINS = 360  # kernel cache resolution: 1 degree bins
 DEFAULT_MAX_TRIES = 32  # cells drawn by sample_pose before it gives up
@@ -153,19 +153,6 @@ def _grid_key(grid: Grid) -> tuple:
 
 
 @lru_cache(maxsize=1024)
-def _shape_vertices(shape: Shape) -> np.ndarray:
-    """Footprint vertices ``(k, 2)`` in the object frame (m), without the closing repeat."""
-    v = np.asarray(shape.footprint.exterior.coords)[:-1]
-    v.setflags(write=False)
-    return v
-
-
-def footprint_at(shape: Shape, pose: Pose2D) -> Polygon:
-    """World-frame footprint of ``shape`` at ``pose`` (same as ``object_footprint_at``, faster)."""
-    return shapely.polygons(pose.transform_points(_shape_vertices(shape)))
-
-
-@lru_cache(maxsize=1024)
 def _shape_pieces(shape: Shape) -> tuple[np.ndarray, ...]:
     """Convex pieces of the footprint in the object frame (pose-invariant, cached)."""
     return tuple(_convex_pieces(shape.footprint))
@@ -221,7 +208,7 @@ def footprint_kernel(shape: Shape, bin_index: int, dx: float, dy: float) -> np.n
 
 def _workspace_erosion(shape: Shape, yaw: float, grid: Grid) -> np.ndarray:
     """Cells anywhere inside which the footprint at ``yaw`` stays in the workspace (exact)."""
-    pts = Pose2D(0.0, 0.0, yaw).transform_points(_shape_vertices(shape))
+    pts = Pose2D(0.0, 0.0, yaw).transform_points(footprint_vertices(shape))
     (fminx, fminy), (fmaxx, fmaxy) = pts.min(axis=0), pts.max(axis=0)
     ws, t = grid.workspace, CONTAINMENT_TOL
     hx, hy = grid.dx / 2.0, grid.dy / 2.0
@@ -341,7 +328,7 @@ def _exact_mask(scene: Scene, obj_id: int, obstacles, yaw: float, grid: Grid, cl
     """``exact_free`` at every cell centre (only where ``where`` is True, if given; False
     elsewhere): sure cells from the rasters, the undecided band from shapely."""
     shape = scene.obj(obj_id).shape
-    pts = Pose2D(0.0, 0.0, yaw).transform_points(_shape_vertices(shape))
+    pts = Pose2D(0.0, 0.0, yaw).transform_points(footprint_vertices(shape))
     ws, t = grid.workspace, CONTAINMENT_TOL
     ok_x = (grid.xs + pts[:, 0].min() >= ws.x[0] - t) & (grid.xs + pts[:, 0].max() <= ws.x[1] + t)
     ok_y = (grid.ys + pts[:, 1].min() >= ws.y[0] - t) & (grid.ys + pts[:, 1].max() <= ws.y[1] + t)

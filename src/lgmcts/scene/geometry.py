@@ -12,6 +12,7 @@ import shapely
 from shapely.geometry import Polygon
 
 from lgmcts.scene.model import Scene, SceneObject, Workspace
+from lgmcts.scene.shapes import footprint_at
 
 OVERLAP_AREA_TOL = 1e-8  # m^2 (0.01 mm^2): intersection areas below this count as touching
 CONTAINMENT_TOL = 1e-6  # m: footprints may poke this far outside the workspace (rounding)
@@ -110,5 +111,4 @@ def arrangement_problems(scene: Scene) -> list[str]:
 
 def object_footprint_at(obj: SceneObject, pose) -> Polygon:
     """Footprint of ``obj`` if it stood at ``pose`` (world frame)."""
-    coords = list(obj.shape.footprint.exterior.coords)[:-1]
-    return Polygon(pose.transform_points(coords))
+    return footprint_at(obj.shape, pose)

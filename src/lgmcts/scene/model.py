@@ -19,7 +19,7 @@ from shapely.geometry import Polygon, box as shapely_box
 
 from lgmcts.errors import SceneError
 from lgmcts.scene.pose import Pose2D
-from lgmcts.scene.shapes import Shape, bounding_radius
+from lgmcts.scene.shapes import Shape, bounding_radius, footprint_at
 
 
 @dataclass(frozen=True)
@@ -72,8 +72,7 @@ class SceneObject:
     @cached_property
     def footprint(self) -> Polygon:
         """The footprint in the world frame at the current pose."""
-        coords = self.shape.footprint.exterior.coords
-        return Polygon(self.pose.transform_points(list(coords)[:-1]))
+        return footprint_at(self.shape, self.pose)
 
     @property
     def height(self) -> float:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import Union
 
 import numpy as np
@@ -77,6 +77,19 @@ class Prism:
 
 
 Shape = Union[Box, Cylinder, Prism]
+
+
+@lru_cache(maxsize=4096)
+def footprint_vertices(shape: Shape) -> np.ndarray:
+    """Footprint vertices ``(k, 2)`` in the object frame (m), without the closing repeat (read-only)."""
+    v = np.asarray(shape.footprint.exterior.coords)[:-1]
+    v.setflags(write=False)
+    return v
+
+
+def footprint_at(shape: Shape, pose) -> Polygon:
+    """World-frame footprint of ``shape`` at ``pose`` (a :class:`Pose2D`)."""
+    return shapely.polygons(pose.transform_points(footprint_vertices(shape)))
 
 
 def bounding_radius(shape: Shape) -> float:
