@@ -7,8 +7,12 @@ checked kinematically instead:
 
 * ``grasp_failed``: another object is straight above the object's suction point (it lies
   under an overhang and a cup from above cannot reach it);
-* ``collision``: at the target the object would overlap another body deeper than
-  :data:`~lgmcts.physics.checks.PENETRATION_TOL_M`, or another object is straight above
+* ``collision``: the target footprint overlaps (by more than the scene's
+  ``OVERLAP_AREA_TOL``) the footprint of an object whose top is above the support's top, so
+  an object lowered from above would land on it; or at the target the object would overlap
+  another body deeper than
+  :data:`~lgmcts.physics.checks.PLACE_OVERLAP_TOL_M` (what the gripper tolerates as a
+  graze while lowering), or another object is straight above
   its suction point there (the way down is blocked).
 
 Otherwise the caller settles the world and checks the result exactly as for the gripper.
@@ -17,10 +21,11 @@ Otherwise the caller settles the world and checks the result exactly as for the 
 from __future__ import annotations
 
 from lgmcts.physics.base import MoveOutcome
-from lgmcts.physics.checks import PENETRATION_TOL_M
+from lgmcts.physics.checks import LAND_Z_TOL_M, PLACE_OVERLAP_TOL_M
 from lgmcts.physics.grasp import object_above, suction_point
 from lgmcts.physics.sim import Simulation
 from lgmcts.physics.state import ObjectState, deepest_penetration, owner_name
+from lgmcts.scene.geometry import OVERLAP_AREA_TOL, object_footprint_at, overlap_area
 
 FAST_DROP_GAP_M = 0.0005  # released this far above the support (m)
 RAY_START_ABOVE_M = 1e-4  # rays start this far above the top face (m)
@@ -43,15 +48,24 @@ class FastExecutor:
             return MoveOutcome("grasp_failed", f"the gripper cannot reach {obj.describe()} from above: "
                                                f"{owner_name(scene, over)} is over it.")
         support_top = 0.0 if action.on is None else states[action.on].top_z
+        target_fp = object_footprint_at(obj, action.to_pose)
+        for i, other in states.items():
+            if i == oid or other.top_z <= support_top + LAND_Z_TOL_M:
+                continue
+            fp = object_footprint_at(scene.obj(i), other.pose)
+            if target_fp.intersects(fp) and (area := overlap_area(target_fp, fp)) > OVERLAP_AREA_TOL:
+                return MoveOutcome("collision", f"{obj.describe()} lowered onto its target would hit "
+                                                f"{owner_name(scene, i)}: their footprints overlap by "
+                                                f"{area * 1e6:.2f} mm^2.")
         z = support_top + obj.height / 2 + FAST_DROP_GAP_M
         sim.set_object_pose(oid, action.to_pose.x, action.to_pose.y, z, action.to_pose.yaw)
         sim.frame()
         depth, a, b = deepest_penetration(sim, among=(oid,))
-        if depth > PENETRATION_TOL_M:
+        if depth > PLACE_OVERLAP_TOL_M:
             other = b if a == oid else a
             return MoveOutcome("collision", f"{obj.describe()} placed at its target overlaps "
                                             f"{owner_name(scene, other)} by {depth * 1000:.1f} mm "
-                                            f"(limit {PENETRATION_TOL_M * 1000:.0f} mm).")
+                                            f"(limit {PLACE_OVERLAP_TOL_M * 1000:.0f} mm).")
         tx, ty = action.to_pose.transform_points([grasp])[0]
         over = object_above(sim, oid, tx, ty, z + obj.height / 2 + RAY_START_ABOVE_M)
         if over is not None:

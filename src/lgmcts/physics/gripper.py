@@ -14,8 +14,8 @@ One move, in the world frame (m, s):
    object first (``collision``). Any touch during the carry is also a ``collision``;
 6. release (weld off) and retreat ``RETREAT_M`` upwards.
 
-Grazing side contacts (normal within 60 deg of horizontal and shallower than
-``GRAZE_DEPTH_M``) with neighbours do not stop the descent: objects may be placed touching.
+Grazing contacts (normal more than ~25 deg from vertical, ``GRAZE_NORMAL_Z``, and shallower than
+:data:`~lgmcts.physics.checks.PLACE_OVERLAP_TOL_M`) with neighbours do not stop the descent: objects may be placed touching.
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ import mujoco
 import numpy as np
 
 from lgmcts.physics.base import MoveOutcome
+from lgmcts.physics.checks import LAND_Z_TOL_M, PLACE_OVERLAP_TOL_M
 from lgmcts.physics.grasp import suction_point
 from lgmcts.physics.model import CUP_CONAFFINITY, CUP_CONTYPE, GRIPPER
 from lgmcts.physics.sim import Simulation
@@ -42,9 +43,8 @@ GRASP_REACH_M = 0.004  # descend at most this far below the expected top face
 CARRY_CLEARANCE_M = 0.03  # carried object's bottom stays this far above everything
 PRE_PLACE_M = 0.012  # fast descent stops this far above the support top
 LOWER_OVERSHOOT_M = 0.006  # lower at most this far below the expected support top
-LAND_Z_TOL_M = 0.004  # bottom vs support top when the first touch happens
-GRAZE_DEPTH_M = 0.001  # side contacts shallower than this are grazes
 RETREAT_M = 0.04  # rise after release
+GRAZE_NORMAL_Z = 0.9  # contacts whose normal is over ~25 deg from vertical may be grazes
 
 
 class GripperExecutor:
@@ -94,7 +94,7 @@ class GripperExecutor:
             other = int(own[r, 1] if own[r, 0] == owner_id else own[r, 0])
             if other in skip:
                 continue
-            if allow_graze and abs(d.contact.frame[r, 2]) < 0.5 and -d.contact.dist[r] < GRAZE_DEPTH_M:
+            if allow_graze and abs(d.contact.frame[r, 2]) < GRAZE_NORMAL_Z and -d.contact.dist[r] < PLACE_OVERLAP_TOL_M:
                 continue
             out.append((other, float(d.contact.pos[r, 2])))
         return out
