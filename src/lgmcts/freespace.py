@@ -57,7 +57,6 @@ from functools import lru_cache
 
 import numpy as np
 import shapely
-from scipy.signal import fftconvolve
 from shapely.geometry import Point, Polygon
 
 from lgmcts.scene.geometry import CONTAINMENT_TOL, OVERLAP_AREA_TOL, footprint_inside
@@ -234,6 +233,8 @@ def occupancy(scene: Scene, obstacles, grid: Grid, *, clearance_m: float = 0.0) 
 def _correlate(occ: np.ndarray, kernel: np.ndarray) -> np.ndarray:
     """``out[i, j] = any_{(di, dj) in K} occ[i + di, j + dj]`` (K centred), by FFT; shape ``occ.shape``."""
     a, b = kernel.shape[0] // 2, kernel.shape[1] // 2
+    from scipy.signal import fftconvolve  # deferred: scipy.signal costs ~0.4 s to import
+
     corr = fftconvolve(occ.astype(np.float64), kernel[::-1, ::-1].astype(np.float64), mode="full")
     return corr[a:a + occ.shape[0], b:b + occ.shape[1]] > 0.5
 

@@ -25,7 +25,6 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy.optimize import minimize
 
 from lgmcts.goals.model import Goal
 from lgmcts.patterns.base import CheckResult
@@ -201,6 +200,7 @@ def _polish(start: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np
     try:
         for _ in range(2):  # a restart escapes premature simplex collapse on the max objective
             simplex = np.vstack([x, x + np.diag([0.05, 0.01, 0.01, 0.01, 0.01])])
+            from scipy.optimize import minimize  # deferred: scipy.optimize is slow to import
             res = minimize(fun, x, method="Nelder-Mead",
                            options={"initial_simplex": simplex, "xatol": 1e-6, "fatol": 1e-7, "maxiter": 400})
             x = res.x

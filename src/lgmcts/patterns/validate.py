@@ -23,7 +23,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import linprog
 
 from lgmcts.errors import GoalError
 from lgmcts.goals.model import CONTRADICTORY, RELATIONS, Goal, GoalSet
@@ -148,6 +147,7 @@ def _feasible(cons) -> bool:
             row[col[a]:col[a] + 2] -= vec
             rows.append(row)
             rhs.append(b)
+    from scipy.optimize import linprog  # deferred: scipy.optimize is slow to import
     res = linprog(np.zeros(2 * len(ids)), A_ub=np.array(rows), b_ub=np.array(rhs),
                   bounds=[(None, None)] * (2 * len(ids)), method="highs")
     return res.status != 2
