@@ -233,9 +233,11 @@ def occupancy(scene: Scene, obstacles, grid: Grid, *, clearance_m: float = 0.0) 
 def _correlate(occ: np.ndarray, kernel: np.ndarray) -> np.ndarray:
     """``out[i, j] = any_{(di, dj) in K} occ[i + di, j + dj]`` (K centred), by FFT; shape ``occ.shape``."""
     a, b = kernel.shape[0] // 2, kernel.shape[1] // 2
-    from scipy.signal import fftconvolve  # deferred: scipy.signal costs ~0.4 s to import
-
-    corr = fftconvolve(occ.astype(np.float64), kernel[::-1, ::-1].astype(np.float64), mode="full")
+    # Full linear convolution with the flipped kernel, by real FFTs of a common padded size.
+    # (numpy.fft rather than scipy.signal: the latter costs 0.4-1.3 s to import.)
+    shape = (occ.shape[0] + kernel.shape[0] - 1, occ.shape[1] + kernel.shape[1] - 1)
+    spec = np.fft.rfft2(occ.astype(np.float64), shape) * np.fft.rfft2(kernel[::-1, ::-1].astype(np.float64), shape)
+    corr = np.fft.irfft2(spec, shape)
     return corr[a:a + occ.shape[0], b:b + occ.shape[1]] > 0.5
 
 
