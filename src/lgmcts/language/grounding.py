@@ -19,13 +19,13 @@ Supported forms (``REF``):
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> objs = tuple(SceneObject(i, n, c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
-...              for i, (n, c) in enumerate([("block", "red"), ("cube", "blue"), ("bowl", "red")]))
+...              for i, (n, c) in enumerate([("block", "red"), ("block", "blue"), ("cube", "green")]))
 >>> v = SceneVocabulary(Scene(Workspace(), objs))
 >>> ref = match_reference("all blocks except the blue one".split(), 0, v)
 >>> ref.candidates, ref.mode
 ((0,), 'all')
 >>> match_reference("the cubes".split(), 0, v).candidates  # own name first
-(1,)
+(2,)
 """
 
 from __future__ import annotations

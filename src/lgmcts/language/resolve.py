@@ -1,0 +1,160 @@
+"""From drafts to goals: resolving references to ids, quantifier choices, validation.
+
+A :class:`Draft` is one goal as the clause parser read it: the pattern, the words, and
+the object references not yet turned into ids. :func:`resolve` turns all drafts of an
+instruction into goals at once, because choices depend on the whole instruction:
+
+* ``two of the X`` (moved objects): the lowest ids among the candidates not named by
+  another reference of the instruction;
+* ``one X`` as an anchor: the lowest id among the candidates this goal does not move,
+  preferring objects that no goal moves (an anchor that stays put is easiest to plan
+  around); the choice and the alternatives are recorded in the evidence;
+* an anchor that is among its goal's moved objects is removed from them.
+
+The goals are checked with :func:`lgmcts.patterns.validate_goals`; a failure becomes a
+:class:`ParseError`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from lgmcts.errors import GoalError, ParseError
+from lgmcts.goals import Goal, GoalSet
+from lgmcts.language.base import GoalEvidence, ParseResult
+from lgmcts.language.grounding import ObjectRef
+from lgmcts.patterns import validate_goals
+from lgmcts.scene.model import Scene
+
+
+@dataclass(frozen=True)
+class Draft:
+    """One goal before its references are resolved to ids (see module docstring)."""
+
+    clause: str
+    pattern: str
+    relation: tuple[str, ...]
+    pattern_words: str
+    match: str
+    relation_words: str
+    moved: tuple[ObjectRef, ...]
+    anchor: ObjectRef | None = None
+    pair_tower: bool = False  # "A on top of B": tower (B, A...)
+    inherited: bool = False  # the moved objects come from the previous clause
+
+
+def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
+    notes: list[list[str]] = [[] for _ in drafts]
+    fixed: set[int] = set()  # ids named definitely by some moved reference
+    for d in drafts:
+        for r in d.moved:
+            if r.mode != "choose":
+                fixed |= set(_definite_ids(r, scene))
+    moved_ids: list[tuple[int, ...]] = []
+    used = set(fixed)
+    for k, d in enumerate(drafts):
+        if not d.moved:
+            raise ParseError(f"'{d.clause}' does not say which objects to move.",
+                             remedy="Name the objects, e.g. 'put the red block left of the bowl'.")
+        ids: list[int] = []
+        for r in d.moved:
+            if r.mode == "choose":
+                pick = _choose(r, prefer_not=used | set(ids))
+                notes[k].append(f"'{r.words}' -> chose {_labels(scene, pick)} (any {r.count} of "
+                                f"{list(r.candidates)} would do; chose deterministically: lowest ids not "
+                                f"named elsewhere)")
+                used |= set(pick)
+            else:
+                pick = _definite_ids(r, scene)
+            notes[k].extend(r.notes)
+            ids.extend(i for i in pick if i not in ids)
+        moved_ids.append(tuple(ids))
+    all_moved = {i for ids in moved_ids for i in ids}
+    goals: list[Goal] = []
+    evidence: list[GoalEvidence] = []
+    for k, d in enumerate(drafts):
+        ids = moved_ids[k]
+        anchor = None
+        if d.anchor is not None:
+            anchor = _anchor(d.anchor, ids, all_moved, scene, notes[k])
+            if anchor in ids:
+                ids = tuple(i for i in ids if i != anchor)
+                notes[k].append(f"the anchor {anchor} is not moved by this goal (removed from its objects)")
+            if not ids:
+                raise ParseError(f"'{d.clause}': nothing is left to move once the reference object {anchor} "
+                                 f"is taken out.", remedy="Name other objects to move than the reference.")
+        if d.inherited:
+            notes[k].append(f"'{d.clause}' names no objects to move: it moves those of the clause before")
+        if d.pair_tower:
+            goal = Goal("tower", (anchor, *ids))
+            notes[k].append(f"tower bottom to top: {anchor} (the object below), then {list(ids)}")
+        elif d.pattern == "spatial":
+            goal = Goal("spatial", tuple(sorted(ids)), d.relation, anchor)
+        else:
+            goal = Goal(d.pattern, tuple(sorted(ids)))
+            if d.pattern == "tower" and len(ids) > 1:
+                notes[k].append("tower bottom to top in id order (the instruction gives no order)")
+        goals.append(goal)
+        object_words = " + ".join(r.words for r in d.moved)
+        if d.pair_tower:
+            object_words = f"{object_words} on {d.anchor.words}"
+        evidence.append(GoalEvidence(k, d.clause, goal.pattern, d.pattern_words, d.match, object_words,
+                                     goal.objects, goal.relation, d.relation_words, goal.anchor,
+                                     d.anchor.words if d.anchor is not None and not d.pair_tower else "",
+                                     tuple(dict.fromkeys(notes[k]))))
+    gs = GoalSet(tuple(goals))
+    try:
+        validate_goals(gs, scene)
+    except GoalError as exc:
+        raise ParseError(f"the instruction gives goals that do not fit the scene: {exc.message}",
+                         remedy=exc.remedy or "Name more objects or another pattern.") from None
+    return ParseResult(gs, tuple(evidence), "offline")
+
+
+def _labels(scene: Scene, ids) -> str:
+    return ", ".join(scene.obj(i).describe() for i in ids)
+
+
+def _definite_ids(r: ObjectRef, scene: Scene) -> tuple[int, ...]:
+    if not r.candidates:
+        raise ParseError(f"no object in the scene is '{r.words}'.",
+                         remedy=f"The scene has: {scene.describe() or 'no objects'}.")
+    if r.mode == "the" and r.count is not None and len(r.candidates) != r.count:
+        if len(r.candidates) < r.count:
+            raise ParseError(f"'{r.words}' asks for {r.count} objects but the scene has only "
+                             f"{len(r.candidates)}: {list(r.candidates)}.", remedy="Check the number.")
+        raise ParseError(f"'{r.words}' is ambiguous: it could be any of {_labels(scene, r.candidates)}.",
+                         remedy="Add a colour, use an id ('object 3'), say 'all ...', or say 'one ...' "
+                                "to let the parser choose.")
+    return r.candidates
+
+
+def _choose(r: ObjectRef, *, prefer_not: set[int]) -> tuple[int, ...]:
+    n = r.count or 1
+    if len(r.candidates) < n:
+        raise ParseError(f"'{r.words}' asks for {n} objects but the scene has only {len(r.candidates)} "
+                         f"such: {list(r.candidates)}.", remedy="Ask for fewer objects.")
+    order = sorted(r.candidates, key=lambda i: (i in prefer_not, i))
+    return tuple(sorted(order[:n]))
+
+
+def _anchor(r: ObjectRef, moved: tuple[int, ...], all_moved: set[int], scene: Scene, notes: list[str]) -> int:
+    if r.mode == "choose":
+        if (r.count or 1) != 1:
+            raise ParseError(f"'{r.words}' names {r.count} reference objects; a relation has one.",
+                             remedy="Say 'one ...' or name a single object.")
+        if not r.candidates:
+            raise ParseError(f"no object in the scene is '{r.words}'.",
+                             remedy=f"The scene has: {scene.describe() or 'no objects'}.")
+        pool = [i for i in r.candidates if i not in moved] or list(r.candidates)
+        best = min(pool, key=lambda i: (i in all_moved, i))
+        why = "lowest id not moved by any goal" if best not in all_moved else \
+            "lowest id not moved by this goal (every candidate is moved by some goal)"
+        notes.append(f"'{r.words}' -> chose {_labels(scene, [best])} (the planner may use any of "
+                     f"{list(r.candidates)}; chose deterministically: {why})")
+        return best
+    ids = _definite_ids(r, scene)
+    if len(ids) != 1:
+        raise ParseError(f"the reference object '{r.words}' is {len(ids)} objects ({list(ids)}); a relation "
+                         f"needs one.", remedy=f"Say 'one {r.words.split()[-1]}' or name a single object.")
+    return ids[0]
