@@ -7,6 +7,7 @@ order, or a responder function of the request. A step is a dict with any of
 * ``content``: the assistant message text (HTTP 200);
 * ``status`` + ``error``: an HTTP error with an OpenAI-style error body;
 * ``delay_s``: sleep before answering (for timeouts);
+* ``raw_body``: HTTP 200 with this body instead of a chat completion;
 * ``reject_response_format``: answer HTTP 400 when the request has ``response_format``
   (and fall through to the next step when it has none).
 
@@ -88,6 +89,14 @@ class ScriptedChatServer:
                     step = server._next(body)
                 if step.get("delay_s"):
                     time.sleep(step["delay_s"])
+                if "raw_body" in step:  # not a chat completion at all
+                    data = step["raw_body"].encode()
+                    self.send_response(200)
+                    self.send_header("Content-Type", step.get("content_type", "application/json"))
+                    self.send_header("Content-Length", str(len(data)))
+                    self.end_headers()
+                    self.wfile.write(data)
+                    return
                 if step.get("status", 200) != 200:
                     self._send(step["status"], {"error": {"message": step.get("error", "error"),
                                                           "type": "server_error", "code": None}})

@@ -143,6 +143,14 @@ def test_rejected_response_format_falls_back_to_plain_json(chat_server, case_sce
     assert formats == ["json_schema", "json_object", None]
 
 
+@pytest.mark.parametrize("body,ctype", [('{"not": "a completion"}', "application/json"),
+                                        ("<html>proxy login</html>", "text/html")])
+def test_answers_that_are_not_chat_completions_are_llm_errors(chat_server, case_scenes, body, ctype):
+    chat_server.script({"raw_body": body, "content_type": ctype})
+    with pytest.raises(LLMError):
+        _parser(chat_server, max_reasks=0).parse(TEXT, case_scenes["mixed"])
+
+
 def test_connection_refused_is_an_llm_error(case_scenes):
     cfg = LLMConfig(model="m", base_url="http://127.0.0.1:9/v1", api_key=KEY, timeout_s=1.0, max_retries=0)
     with pytest.raises(LLMError) as info:

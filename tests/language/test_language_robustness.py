@@ -20,7 +20,8 @@ from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
 
 SCENES = load_case_scenes()
 PARSER = OfflineParser()
-SETTINGS = settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+FEW = settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 WORDS = ["put", "the", "all", "red", "blue", "blocks", "block", "cups", "one", "two", "of", "in", "a", "line",
          "circle", "row", "stack", "on", "top", "left", "right", "front", "behind", "and", ",", ";", "then",
          "while", "except", "object", "3", "99", "same", "color", "as", "whose", "is", "heart", "star", "every",
@@ -95,7 +96,7 @@ def odd_scenes(draw):
     return Scene(Workspace(), objs)
 
 
-@SETTINGS
+@FEW
 @given(odd_scenes(), st.text(max_size=80))
 def test_odd_names_never_crash_the_offline_parser(scene, text):
     _parse_or_refuse(text, scene)

@@ -145,6 +145,10 @@ def chat_text(config: LLMConfig, messages: list[dict], schema: dict | None = Non
             raise LLMError(f"{where} answered HTTP {exc.status_code} after {config.max_retries} retries: "
                            f"{_scrub(str(exc), config)[:MAX_QUOTED_CHARS]}",
                            remedy="Retry later or check the server logs.") from None
+        except openai.APIError as exc:  # e.g. a 200 answer that is not a chat completion
+            raise LLMError(f"{where} gave an answer that is not a chat completion: "
+                           f"{_scrub(str(exc), config)[:MAX_QUOTED_CHARS]}",
+                           remedy="Check that --base-url points at an OpenAI-compatible /v1 endpoint.") from None
         if last_400:  # remember a downgrade, so later requests skip the rejected formats
             with _FORMAT_LOCK:
                 _FORMAT_SUPPORT[where] = mode
