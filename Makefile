@@ -1,4 +1,4 @@
-# make demo : plan and execute the bundled example, write pictures to demo-out/
+# make demo : parse an instruction, plan, execute in MuJoCo, write pictures to demo-out/
 # make test : run the test suite
 # Both create .venv and install the package into it when needed.
 
@@ -10,6 +10,10 @@ STAMP := $(VENV)/.installed
 export MUJOCO_GL ?= egl
 export HF_HUB_OFFLINE := 1
 export TRANSFORMERS_OFFLINE := 1
+
+DEMO_SCENE := examples/scenes/demo-unstack-relocate.json
+DEMO_INSTRUCTION := put the red blocks in a line and put the green bowl to the left of the white plate
+DEMO_OUT := demo-out
 
 .PHONY: demo test install clean
 
@@ -23,7 +27,12 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/python examples/demo.py --out demo-out
+	@mkdir -p $(DEMO_OUT)
+	$(BIN)/lgmcts parse --scene $(DEMO_SCENE) "$(DEMO_INSTRUCTION)"
+	$(BIN)/lgmcts plan --scene $(DEMO_SCENE) "$(DEMO_INSTRUCTION)" --out $(DEMO_OUT) \
+	    --execute --mode gripper --video $(DEMO_OUT)/execution.mp4
+	$(BIN)/lgmcts show-prior $(DEMO_SCENE) --goal $(DEMO_OUT)/goal.json --index 0 --out $(DEMO_OUT)/prior.png
+	@echo "pictures and video in $(DEMO_OUT)/: start.png end.png storyboard.png prior.png sim/ execution.mp4"
 
 test: $(STAMP)
 	$(BIN)/python -m pytest

@@ -125,7 +125,8 @@ def run_setting(setting: str, seeds: int, config: PlannerConfig) -> dict:
         "time_ms": {"median": pct(times, 50), "p90": pct(times, 90), "max": max(times, default=float("nan"))},
         "cpu_ms": {"median": pct(cpu, 50), "p90": pct(cpu, 90)},
         "iterations": {"median": pct(iters, 50), "p90": pct(iters, 90), "max": max(iters, default=0)},
-        "actions": {"median": pct(lengths, 50), "max": max(lengths, default=0)},
+        "actions": {"median": pct(lengths, 50), "mean": float(np.mean(lengths)) if lengths else float("nan"),
+                    "max": max(lengths, default=0)},
         "plans_with_overlaps": overlaps,
     }
 

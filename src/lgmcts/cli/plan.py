@@ -167,7 +167,12 @@ def run(args) -> int:
     if args.execute and result.solved:
         from lgmcts.physics import execute_plan
 
-        execution = execute_plan(scene, result.plan, goals=goals, mode=args.mode, video=args.video, seed=args.seed)
+        sim_dir = out / "sim" if out is not None else None
+        execution = execute_plan(scene, result.plan, goals=goals, mode=args.mode, video=args.video,
+                                 images_dir=sim_dir, seed=args.seed)
+        written.extend(execution.pictures)
+        if execution.video:
+            written.append(str(execution.video))
     if args.json:
         doc = result.to_plan_dict()
         if args.execute:
