@@ -40,6 +40,11 @@ class ExecutionConfig:
 
     place_noise_m: float = 0.0
 
+    def __post_init__(self) -> None:
+        if not (self.place_noise_m >= 0.0):
+            raise ExecutionError(f"place_noise_m is {self.place_noise_m!r}.",
+                                 remedy="Give a standard deviation >= 0 in metres (0 for exact placement).")
+
 
 def _check_inputs(scene: Scene, plan, mode: str):
     """The plan to run (a ``PlanResult`` gives its ``.plan``), after checking ids and mode."""
