@@ -77,6 +77,9 @@ def test_cli_bad_input_exits_2(tmp_path, capsys):
     assert main(["execute", "--scene", str(tmp_path / "scene.json"), "--plan", str(tmp_path / "plan.json"),
                  "--video", str(tmp_path / "v.avi")]) == 2
     assert ".mp4 or .gif" in capsys.readouterr().err
+    assert main(["execute", "--scene", str(tmp_path / "scene.json"), "--plan", str(tmp_path / "plan.json"),
+                 "--place-noise", "-0.1"]) == 2
+    assert "place_noise_m" in capsys.readouterr().err
 
 
 def test_without_rendering_the_check_still_runs_and_says_so(tmp_path, monkeypatch):

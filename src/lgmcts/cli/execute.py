@@ -23,14 +23,16 @@ def register(sub) -> None:
                    help="gripper: physical suction pick and place (default); fast: kinematic placement")
     p.add_argument("--video", metavar="FILE", help="write a video of the execution (.mp4 or .gif)")
     p.add_argument("--out", metavar="DIR", help="write start.png, end.png, final_scene.json and result.json here")
-    p.add_argument("--seed", type=int, default=0, help="seed of the optional placement noise (default 0)")
+    p.add_argument("--place-noise", type=float, default=0.0, metavar="M",
+                   help="gripper mode: std. dev. (m) of Gaussian noise on target x, y (default 0: exact)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the placement noise (default 0)")
     p.add_argument("--json", action="store_true", help="print the execution result as JSON")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     from lgmcts.errors import ExecutionError
-    from lgmcts.physics import execute_plan
+    from lgmcts.physics import ExecutionConfig, execute_plan
     from lgmcts.planner.plan import load_plan
     from lgmcts.scene import load_scene, save_scene
 
@@ -46,7 +48,7 @@ def run(args) -> int:
         goals = load_goals(args.goal)
     out = Path(args.out) if args.out else None
     result = execute_plan(scene, plan, goals=goals, mode=args.mode, video=args.video,
-                          images_dir=out, seed=args.seed)
+                          images_dir=out, seed=args.seed, config=ExecutionConfig(place_noise_m=args.place_noise))
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         save_scene(result.final_scene, out / "final_scene.json")
