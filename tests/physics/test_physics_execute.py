@@ -46,14 +46,14 @@ def test_same_scene_and_plan_same_result(catalogue):
 
 
 def test_result_json_and_final_scene_round_trip(catalogue, tmp_path):
-    label, scene, plan = catalogue[4]
-    r = execute_plan(scene, plan, mode="fast")
-    d = json.loads(json.dumps(r.to_dict()))
-    assert d["success"] is True and d["mode"] == "fast" and d["format"] == "lgmcts.execution/1"
-    assert len(d["actions"]) == len(plan.actions) and d["sim_time_s"] > 0 and d["wall_time_s"] > 0
-    save_scene(r.final_scene, tmp_path / "end.json")
-    back = load_scene(tmp_path / "end.json")
-    assert [(o.id, o.on) for o in back.objects] == [(o.id, o.on) for o in r.final_scene.objects]
+    for label, scene, plan in catalogue:
+        r = execute_plan(scene, plan, mode="fast")
+        d = json.loads(json.dumps(r.to_dict()))
+        assert d["success"] is True and d["mode"] == "fast" and d["format"] == "lgmcts.execution/1"
+        assert len(d["actions"]) == len(plan.actions) and d["sim_time_s"] > 0 and d["wall_time_s"] > 0
+        save_scene(r.final_scene, tmp_path / "end.json")
+        back = load_scene(tmp_path / "end.json")  # a valid lgmcts.scene/1 file
+        assert [(o.id, o.on) for o in back.objects] == [(o.id, o.on) for o in r.final_scene.objects], label
 
 
 def test_gripper_noise_is_seeded_and_checked(catalogue):
