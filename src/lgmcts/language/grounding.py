@@ -47,6 +47,7 @@ _SAME_COLOR_RE = re.compile(
     r"|(?:that |which )?(?:are |is )?(?:colou?red )?like)(?= )"
 )
 _EXCEPT_RE = re.compile(r"^(?:except for|except|but not|but|other than|apart from|excluding|besides|save for)(?= )")
+_THAT_ARE_RE = re.compile(r"^(?:that|which|who) (?:are|is)(?: colou?red| in| of colou?r)?(?= )")
 _ID_WORDS = ("object", "objects", "obj", "id", "ids", "item", "items", "number")
 _CONJ = (",", "and", "or")
 # Names of a multi-word object that may stand for it alone must be at least this long.
@@ -330,6 +331,22 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
         count = 1 if number == "sg" else None
         if count is None:
             mode = "all"
+    if not generic and number == "sg" and end < len(tokens) and tokens[end].isdigit():
+        oid = int(tokens[end])  # "block 3": the block with id 3
+        if oid not in cands:
+            raise ParseError(f"'{' '.join(tokens[i:end + 1])}': object {oid} is not "
+                             f"{'in the scene' if not v.scene.has(oid) else 'one of ' + str(sorted(cands))}.",
+                             remedy=f"Use an id of such an object: {sorted(cands)}.")
+        cands, mode, count, end = frozenset({oid}), "the", 1, end + 1
+    m = _THAT_ARE_RE.match(" ".join(tokens[end:]) + " ")
+    if m:  # "the cups that are white"
+        k = end + len(m.group(0).split())
+        col = _color_list(tokens, k, v)
+        if col[1]:
+            cands = cands & frozenset().union(*(ids for _, ids in col[1]))
+            end = col[0]
+            if end < len(tokens) and tokens[end] in ("ones", "one", "colored", "coloured"):
+                end += 1
     if allow_postmodifiers:
         while True:
             sc = _same_color(tokens, end, v, cands)

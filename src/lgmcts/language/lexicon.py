@@ -5,6 +5,8 @@ Everything here is plain data and pure functions over strings; the scene-specifi
 
 >>> tokenize("Put the red blocks into a 'line'; please!")
 ['put', 'the', 'red', 'blocks', 'into', 'a', 'line', ';', 'please', '!']
+>>> tokenize("I'd like the robot's cups")
+['i', 'would', 'like', 'the', 'robot', 'cups']
 >>> singular("boxes"), singular("cups"), plural("box")
 ('box', 'cup', 'boxes')
 """
@@ -68,7 +70,7 @@ FILLERS = frozenset((
     "go", "ahead", "and", "also", "too", "as", "well", "then", "okay", "ok", "hey", "robot", "thanks",
     "thank", "up", "down", "all", "of", "there", "here", "table", "on", "in", "into", "at", "a", "an", "some",
     "make", "sure", "finally", "first", "next", "afterwards", "after", "way", "while", "tabletop",
-    "workspace", "area", "their", "positions", "position", "located", "placed", "put", "moved",
+    "workspace", "area", "their", "positions", "position", "located", "placed", "put", "moved", "am", "have",
 ))
 
 # Spatial direction words and the relation they name (front = towards the robot).
@@ -85,11 +87,18 @@ _IRREGULAR_PLURALS = {"knife": "knives", "leaf": "leaves", "mouse": "mice", "per
 _IRREGULAR_SINGULARS = {v: k for k, v in _IRREGULAR_PLURALS.items()}
 
 
+_CONTRACTIONS = ((r"n't\b", " not"), (r"'d\b", " would"), (r"'ll\b", " will"), (r"'m\b", " am"),
+                 (r"'re\b", " are"), (r"'ve\b", " have"), (r"'s\b", ""))
+
+
 def normalize(text: str) -> str:
-    """Lower-case, strip accents, turn hyphens/underscores/slashes into spaces."""
+    """Lower-case, strip accents, expand contractions ("I'd" -> "i would", "don't" -> "do not"),
+    turn hyphens/underscores/slashes into spaces."""
     text = unicodedata.normalize("NFKD", text)
     text = "".join(c for c in text if not unicodedata.combining(c))
-    text = text.lower().replace("'s ", " ").replace("’", "'")
+    text = text.lower().replace("\u2019", "'")
+    for pattern, repl in _CONTRACTIONS:
+        text = re.sub(pattern, repl, text)
     return re.sub(r"[-_/]+", " ", text)
 
 
