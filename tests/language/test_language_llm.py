@@ -104,6 +104,14 @@ def test_invented_relation_pattern_name_becomes_spatial(chat_server, case_scenes
     assert r.goals.goals == (Goal("spatial", (9,), ("left",), 6),)
 
 
+def test_paper_style_spatial_names_are_understood(chat_server, case_scenes):
+    doc = {"goals": [{"pattern": "spatial:left", "objects": [9], "anchor": 6},
+                     {"pattern": "spatial_front_right", "objects": [12], "anchor": 4}]}
+    chat_server.script({"content": json.dumps(doc)})
+    r = _parser(chat_server).parse("whatever", case_scenes["mixed"])
+    assert r.goals.goals == (Goal("spatial", (9,), ("left",), 6), Goal("spatial", (12,), ("right", "front"), 4))
+
+
 def test_unmatched_invented_pattern_is_re_asked(chat_server, case_scenes):
     doc = {"goals": [{"pattern": "teleport", "objects": [4, 5]}]}
     chat_server.script({"content": json.dumps(doc)}, {"content": GOOD})

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 
 from lgmcts.errors import GoalError, LLMError, MissingDependencyError, ParseError
 from lgmcts.goals import GoalSet, goal_json_schema, goals_from_dict
+from lgmcts.language import lexicon as lx
 from lgmcts.language.base import GoalEvidence, ParseResult
 from lgmcts.language.priors_db import PriorDatabase, prior_database
 from lgmcts.language.prompt import build_messages, repair_message
@@ -265,7 +266,15 @@ def _check_answer(text: str, scene: Scene, db: PriorDatabase, names: tuple[str, 
             raise ValueError(f"goal #{k + 1} is not a JSON object")
         g = dict(g)
         name = str(g.get("pattern", "")).strip().lower()
-        if name and name not in names:
+        head, _, suffix = re.sub(r"[\s_\-]+", " ", name).partition(" ") if ":" not in name else name.partition(":")
+        if "spatial" in names and head == "spatial" and suffix:  # the paper's "spatial:left"
+            dirs = [lx.DIRECTION_WORDS[w] for w in re.split(r"[\s:_+\-,]+", suffix) if w in lx.DIRECTION_WORDS]
+            if dirs and not g.get("relation"):
+                g["relation"] = dirs
+            notes.append((k, f"the model said pattern '{name}' -> 'spatial' with relation {dirs}"))
+            renamed[k] = name
+            g["pattern"] = "spatial"
+        elif name and name not in names:
             m = db.match(name.replace("_", " ").replace("-", " "))
             notes.append((k, f"the model said pattern '{name}' -> '{m.pattern}' ({m.describe()})"))
             renamed[k] = name
