@@ -6,9 +6,10 @@ Measures, and prints as text and one JSON line (fixed metric names, times in ms)
 
 * ``warm_exact_ms``: offline parse of typical instructions whose pattern words are exact
   keys (the embedding model already loaded), median and p95 over instructions x repeats;
-* ``warm_embedding_ms``: the same for instructions that need a Sentence-BERT match of a
-  new phrase (the phrase embedding is cached after its first use; the first-use time is
-  ``first_embedding_ms``);
+* ``warm_embedding_ms``: the same for instructions that need a Sentence-BERT match (the
+  phrase embedding is cached after its first use);
+* ``new_phrase_ms``: instructions whose phrase was never embedded before (one model call
+  each), median and max over ten;
 * ``model_load_ms``: loading all-MiniLM-L6-v2 in this process (imports included);
 * ``cold_exact_ms`` / ``cold_embedding_ms``: wall time of a fresh ``lgmcts parse`` process
   that does not / does need the embedding model (median of ``--cold`` runs).
@@ -45,6 +46,13 @@ EMBEDDING = [
     "Put the cups in a lengthwise queue.",
     "Arrange the blocks in a horizontal row formation.",
     "Put the blocks vertically stacked up.",
+]
+# Each needs a Sentence-BERT match of a phrase not embedded before (timed once each).
+NEW_PHRASES = [
+    "Put the cups in a sideways queue.", "Put the cups in a sideways row.", "Put the cups in a wide circle.",
+    "Put the blocks in a tall stack.", "Put the cups in a tight circle.", "Put the cups in a long queue.",
+    "Put the blocks in a neat rectangle frame.", "Put the cups in an even row.",
+    "Put the cups in an orderly row.", "Put the cups in a single straight file.",
 ]
 
 
@@ -84,6 +92,7 @@ def main() -> None:
     os.environ.setdefault("HF_HUB_OFFLINE", "1")
     os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
 
+    from lgmcts.errors import ParseError
     from lgmcts.language.offline import OfflineParser
     from lgmcts.language.priors_db import default_embedder, prior_database
     from lgmcts.scene import scene_from_dict
@@ -93,10 +102,14 @@ def main() -> None:
     t0 = time.perf_counter()
     default_embedder().encode(tuple(k.phrase for k in prior_database().keys))
     model_load_ms = (time.perf_counter() - t0) * 1e3
-    t0 = time.perf_counter()
-    for t in EMBEDDING:
-        parser.parse(t, scene)
-    first_embedding_ms = (time.perf_counter() - t0) * 1e3 / len(EMBEDDING)
+    new = []
+    for t in NEW_PHRASES:
+        t0 = time.perf_counter()
+        try:
+            parser.parse(t, scene)
+        except ParseError:  # a refused match costs the same model call
+            pass
+        new.append((time.perf_counter() - t0) * 1e3)
     exact = _time_parses(parser, scene, EXACT, args.repeats)
     emb = _time_parses(parser, scene, EMBEDDING, args.repeats)
     cold_exact = _cold(["put the block to the left of the bowl"], args.cold)
@@ -105,7 +118,7 @@ def main() -> None:
         "benchmark": "parse_speed/1",
         "warm_exact_ms": {"median": round(statistics.median(exact), 2), "p95": round(_percentile(exact, 0.95), 2)},
         "warm_embedding_ms": {"median": round(statistics.median(emb), 2), "p95": round(_percentile(emb, 0.95), 2)},
-        "first_embedding_ms": round(first_embedding_ms, 1),
+        "new_phrase_ms": {"median": round(statistics.median(new), 1), "max": round(max(new), 1)},
         "model_load_ms": round(model_load_ms, 0),
         "cold_exact_ms": round(cold_exact, 0),
         "cold_embedding_ms": round(cold_emb, 0),
@@ -113,7 +126,7 @@ def main() -> None:
     print(f"offline parse, model loaded: exact keys median {result['warm_exact_ms']['median']} ms "
           f"(p95 {result['warm_exact_ms']['p95']}), Sentence-BERT phrases median "
           f"{result['warm_embedding_ms']['median']} ms (p95 {result['warm_embedding_ms']['p95']}), "
-          f"first use of a new phrase {result['first_embedding_ms']} ms")
+          f"never-seen phrase median {result['new_phrase_ms']['median']} ms (max {result['new_phrase_ms']['max']})")
     print(f"model load in process: {result['model_load_ms']:.0f} ms")
     print(f"cold `lgmcts parse`: without embedding {result['cold_exact_ms']:.0f} ms, "
           f"with embedding {result['cold_embedding_ms']:.0f} ms")
