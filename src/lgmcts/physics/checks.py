@@ -16,9 +16,15 @@ After an action settles, in this order (the first failure is the reason reported
 6. ``penetration``: two objects (or an object and the table) overlap deeper than
    ``PENETRATION_TOL_M``.
 
+7. ``unsettled``: the world was still moving when the settle cap was reached.
+
 Executors report their own failures before these checks run: ``covered_pick`` (something
-rests on the object to pick), ``collision`` (the object met another object before reaching
-its support, or, in fast mode, would overlap one at the target) and ``grasp_failed``.
+rests on the object to pick), ``grasp_failed`` (the cup cannot reach the object from
+above) and ``collision`` (the object met another object before reaching its support:
+its bottom was more than ``LAND_Z_TOL_M`` above the support's top at the first touch that
+is not a graze shallower than ``PLACE_OVERLAP_TOL_M``; fast mode checks the same
+kinematically). After the last action, ``goals_not_met`` means the settled end fails
+:func:`lgmcts.patterns.check_goals`.
 """
 
 from __future__ import annotations
