@@ -3,8 +3,16 @@
 >>> from lgmcts.bench import get_suite
 >>> get_suite("elgr-v1").size
 1600
+>>> get_suite("structformer-v1").family_of(9046)
+'dinner'
 """
 
+from lgmcts.bench.methods import RunConfig, evaluate, method_names, register_method
+from lgmcts.bench.report import write_report
+from lgmcts.bench.results import RECORD_FIELDS, goals_match
+from lgmcts.bench.runner import RunSummary, run_suite
 from lgmcts.bench.suite import SuiteSpec, Task, get_suite, read_task, register_suite, suite_ids, task_id, write_task
 
-__all__ = ["SuiteSpec", "Task", "get_suite", "read_task", "register_suite", "suite_ids", "task_id", "write_task"]
+__all__ = ["RECORD_FIELDS", "RunConfig", "RunSummary", "SuiteSpec", "Task", "evaluate", "get_suite", "goals_match",
+           "method_names", "read_task", "register_method", "register_suite", "run_suite", "suite_ids", "task_id",
+           "write_task", "write_report"]

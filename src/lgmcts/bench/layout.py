@@ -125,7 +125,8 @@ def place_pattern(pattern: str, shapes: list[Shape], keys: list[int], layout: La
         theta = float(rng.uniform(-math.pi, math.pi))
         c, s = math.cos(theta), math.sin(theta)
         cx, cy = float(rng.uniform(*ws.x)), float(rng.uniform(*ws.y))
-        poses = [Pose2D(cx + c * dx - s * dy, cy + s * dx + c * dy, theta + yaw) for dx, dy, yaw in offsets]
+        poses = [Pose2D(float(cx + c * dx - s * dy), float(cy + s * dx + c * dy), float(theta + yaw))
+                 for dx, dy, yaw in offsets]
         polys = [footprint_at(shape, p) for shape, p in zip(shapes, poses)]
         if all(layout.fits(p) for p in polys) and not _mutual_overlap(polys):
             for k, poly in zip(keys, polys):

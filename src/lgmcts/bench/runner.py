@@ -4,7 +4,7 @@ Output directory layout::
 
     OUT/results.jsonl      one record per (task, method), fields of lgmcts.bench.results
     OUT/tasks.jsonl        one line per task: family, n_objects, crowded, stacked (for reports)
-    OUT/run.json           the command's settings (suite, methods, budget, execute mode)
+    OUT/run.json           every invocation's settings (suite, methods, budget, execute mode, tasks)
     OUT/artifacts/<method>/<task>/plan.json, final.scene.json
                            for every failed task and every ``GALLERY_EVERY``-th task (gallery)
 
@@ -141,8 +141,18 @@ def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None 
     todo = [(i, tuple(m for m in methods if (task_id(suite_id, i), m) not in done_pairs)) for i in indices]
     todo = [(i, ms) for i, ms in todo if ms]
     skipped = len(indices) - len(todo)
-    (out / "run.json").write_text(json.dumps({"suite": suite_id, "methods": list(methods), "config": asdict(config),
-                                              "limit": limit, "workers": workers, "dask": dask}, indent=1) + "\n")
+    history = []
+    if (out / "run.json").exists():
+        try:
+            prev = json.loads((out / "run.json").read_text())
+            history = prev if isinstance(prev, list) else [prev]
+        except json.JSONDecodeError:
+            history = []
+    history.append({"suite": suite_id, "methods": list(methods), "config": asdict(config), "limit": limit,
+                    "tasks": len(indices), "first": indices[0] if indices else None,
+                    "step": (indices[1] - indices[0]) if len(indices) > 1 else 1, "resume": resume,
+                    "workers": workers, "dask": dask})
+    (out / "run.json").write_text(json.dumps(history, indent=1) + "\n")
     bar = None
     if progress:
         from tqdm import tqdm
