@@ -16,6 +16,7 @@ from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from lgmcts.jsonfile import read_json_file
 from lgmcts.errors import GoalError
 from lgmcts.goals.model import Goal, GoalSet
 
@@ -88,17 +89,8 @@ def goals_to_dict(goals: GoalSet) -> dict:
 
 def load_goals(path: str | Path) -> GoalSet:
     """Load a ``lgmcts.goal/1`` file (structure only; see validate_goals for the scene)."""
-    p = Path(path)
-    try:
-        raw = json.loads(p.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise GoalError(f"goal file {str(p)!r} does not exist.", remedy="Check the path.") from None
-    except json.JSONDecodeError as exc:
-        raise GoalError(f"{p}: not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg}).",
-                        remedy="Fix the JSON syntax; `lgmcts schema goal` shows the format.") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise GoalError(f"cannot read goal file {str(p)!r}: {exc}.", remedy="Check the path.") from None
-    return goals_from_dict(raw, source=str(p))
+    raw = read_json_file(path, GoalError, "goal", schema_hint="lgmcts schema goal")
+    return goals_from_dict(raw, source=str(path))
 
 
 def save_goals(goals: GoalSet, path: str | Path) -> None:

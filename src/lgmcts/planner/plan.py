@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
 
+from lgmcts.jsonfile import read_json_file
 from lgmcts.errors import PlanFileError
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
@@ -119,16 +120,8 @@ def plan_from_dict(raw, *, source: str | None = None, scene: Scene | None = None
 
 
 def load_plan(path: str | Path, scene: Scene | None = None) -> Plan:
-    p = Path(path)
-    try:
-        raw = json.loads(p.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise PlanFileError(f"plan file {str(p)!r} does not exist.", remedy="Check the path.") from None
-    except json.JSONDecodeError as exc:
-        raise PlanFileError(f"{p}: not valid JSON (line {exc.lineno}: {exc.msg}).", remedy="Fix the JSON.") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise PlanFileError(f"cannot read plan file {str(p)!r}: {exc}.", remedy="Check the path.") from None
-    return plan_from_dict(raw, source=str(p), scene=scene)
+    raw = read_json_file(path, PlanFileError, "plan")
+    return plan_from_dict(raw, source=str(path), scene=scene)
 
 
 def save_plan(plan: Plan, path: str | Path) -> None:

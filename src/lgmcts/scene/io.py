@@ -21,6 +21,7 @@ from typing import Annotated, Literal, Union
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from shapely.geometry import Point
 
+from lgmcts.jsonfile import read_json_file
 from lgmcts.errors import SceneError
 from lgmcts.scene.geometry import find_overlaps, footprint_inside
 from lgmcts.scene.model import Scene, SceneObject, Workspace
@@ -225,19 +226,8 @@ def load_scene(path: str | Path) -> Scene:
     Raises:
         SceneError: missing file, invalid JSON, or any validation problem.
     """
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise SceneError(f"scene file {str(p)!r} does not exist.", remedy="Check the path.") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SceneError(f"cannot read scene file {str(p)!r}: {exc}.", remedy="Check the path and permissions.") from None
-    try:
-        raw = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise SceneError(f"{p}: not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg}).",
-                         remedy="Fix the JSON syntax; `lgmcts schema scene` shows the format.") from None
-    return scene_from_dict(raw, source=str(p))
+    raw = read_json_file(path, SceneError, "scene", schema_hint="lgmcts schema scene")
+    return scene_from_dict(raw, source=str(path))
 
 
 def save_scene(scene: Scene, path: str | Path) -> None:
