@@ -123,3 +123,16 @@ def test_generate_cli_writes_loadable_task_files(tmp_path):
         assert _task_key(task) == _task_key(get_suite("elgr-v1").generate(task.index))
     write_task(get_suite("structformer-v1").generate(7711), tmp_path)
     assert read_task(tmp_path / "structformer-v1-007711").family == "tower"
+
+
+def test_dinner_tasks_are_table_settings():
+    suite = get_suite("structformer-v1")
+    for i in range(9046, 11486, 61):
+        task = suite.generate(i)
+        patterns = [g.pattern for g in task.goals]
+        assert patterns[:2] == ["tower", "line"] and set(patterns[2:]) == {"spatial"}
+        line = task.goals.goals[1]
+        assert 2 <= len(line.objects) <= 3
+        names = {task.scene.obj(o).name for o in line.objects}
+        assert names <= {"fork", "knife", "spoon"}
+        assert len(patterns) == 2 + len(line.objects)

@@ -74,7 +74,8 @@ def _structure(family: str, rng: np.random.Generator) -> tuple[list[dict], list[
     objs = _new_objects(names, rng)
     objs.sort(key=lambda o: -bounding_radius(o["shape"]))
     k = 3 if rng.random() < 0.5 else 2
-    utensils = [u for u in UTENSILS if u in set(rng.choice(UTENSILS, size=k, replace=False).tolist())]
+    chosen = set(rng.choice(len(UTENSILS), size=k, replace=False).tolist())
+    utensils = [u for j, u in enumerate(UTENSILS) if j in chosen]  # fork, knife, spoon order
     first = len(objs)
     objs += _new_objects(utensils, rng)
     idx = list(range(first, len(objs)))
