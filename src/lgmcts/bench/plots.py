@@ -101,8 +101,19 @@ def _gallery_examples(records, run_dirs):
     return (successes + picks)[:GALLERY_MAX_ROWS]
 
 
+def _lenient_final(start, path: Path):
+    """The final scene of a failed run may be invalid (that is why it failed): apply its poses
+    and supports to the start scene without validation, so it can still be drawn."""
+    from lgmcts.scene import Pose2D
+
+    scene = start
+    for o in json.loads(path.read_text()).get("objects", []):
+        if scene.has(o["id"]):
+            scene = scene.with_pose(o["id"], Pose2D.from_list(o["pose"]), o.get("on"))
+    return scene
+
+
 def _gallery(records, run_dirs, path: Path) -> bool:
-    from lgmcts.scene import load_scene
     from lgmcts.viz.scene_plot import draw_scene, new_figure
 
     examples = _gallery_examples(records, run_dirs)
@@ -119,13 +130,13 @@ def _gallery(records, run_dirs, path: Path) -> bool:
         for d in run_dirs:
             p = Path(d) / "artifacts" / r["method"] / r["task"] / "final.scene.json"
             if p.exists():
-                final = load_scene(p)
+                final = _lenient_final(task.scene, p)
                 break
         if final is not None:
             draw_scene(axes[row, 1], final, goals=task.goals, title=f"{r['method']}: {verdict}", labels=True)
-        else:
-            axes[row, 1].axis("off")
-            axes[row, 1].set_title(f"{r['method']}: {verdict}", fontsize=8)
+        else:  # no plan: show the ground-truth arrangement the method did not reach
+            draw_scene(axes[row, 1], task.target, goals=task.goals,
+                       title=f"ground truth; {r['method']}: {verdict}", labels=True)
         axes[row, 0].text(0.0, -0.08, task.instruction[:120], transform=axes[row, 0].transAxes, fontsize=7)
     fig.savefig(path, dpi=90, bbox_inches="tight")
     return True
@@ -139,5 +150,4 @@ def draw_plots(records, tasks, runs, run_dirs, out: Path) -> list[str]:
     _objects_plot(records, tasks, out / names[2])
     if _gallery(records, run_dirs, out / "gallery.png"):
         names.append("gallery.png")
-    (out / "plots.json").write_text(json.dumps(names) + "\n")
     return names
