@@ -21,7 +21,9 @@ def register(subparsers) -> None:
     r.add_argument("--method", default="lgmcts",
                    help="lgmcts, pmcts, sequential, lfsp, or a comma-separated list (default lgmcts)")
     r.add_argument("--limit", type=int, default=None, help="only the first N tasks")
-    r.add_argument("--every", type=int, default=1, help="only every k-th task (a deterministic subset)")
+    r.add_argument("--every", type=int, default=1,
+                   help="only every k-th task, a deterministic subset (elgr-v1 cycles its 10 pattern pairs by "
+                        "index: use a k coprime with 10, e.g. 3 or 7, to keep every pair)")
     r.add_argument("--workers", type=int, default=None, help="processes (default: the number of cores)")
     r.add_argument("--execute", choices=("gripper", "fast", "none"), default=None,
                    help="execution mode (default: the suite's, fast for elgr-v1, none for structformer-v1)")
