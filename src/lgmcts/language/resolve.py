@@ -8,7 +8,10 @@ instruction into goals at once, because choices depend on the whole instruction:
   another reference of the instruction;
 * ``one X`` as an anchor: the lowest id among the candidates this goal does not move,
   preferring objects that no goal moves (an anchor that stays put is easiest to plan
-  around); the choice and the alternatives are recorded in the evidence;
+  around) and, among those, objects with room beyond them in the relation's direction for
+  the moved objects (their largest diameter plus ``ANCHOR_ROOM_MARGIN_M``: an anchor at the
+  table edge leaves no room for "left of");
+  the choice and the alternatives are recorded in the evidence;
 * an anchor that is among its goal's moved objects is removed from them.
 
 The goals are checked with :func:`lgmcts.patterns.validate_goals`; a failure becomes a
@@ -25,6 +28,9 @@ from lgmcts.language.base import GoalEvidence, ParseResult
 from lgmcts.language.grounding import ObjectRef
 from lgmcts.patterns import validate_goals
 from lgmcts.scene.model import Scene
+
+
+ANCHOR_ROOM_MARGIN_M = 0.01  # m: slack beyond the moved objects' diameter wanted next to a chosen anchor
 
 
 @dataclass(frozen=True)
@@ -76,7 +82,7 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
         ids = moved_ids[k]
         anchor = None
         if d.anchor is not None:
-            anchor = _anchor(d.anchor, ids, all_moved, scene, notes[k])
+            anchor = _anchor(d.anchor, ids, all_moved, scene, notes[k], d.relation)
             if anchor in ids:
                 ids = tuple(i for i in ids if i != anchor)
                 notes[k].append(f"the anchor {anchor} is not moved by this goal (removed from its objects)")
@@ -138,7 +144,15 @@ def _choose(r: ObjectRef, *, prefer_not: set[int]) -> tuple[int, ...]:
     return tuple(sorted(order[:n]))
 
 
-def _anchor(r: ObjectRef, moved: tuple[int, ...], all_moved: set[int], scene: Scene, notes: list[str]) -> int:
+def _room_m(scene: Scene, obj_id: int, relation: tuple[str, ...]) -> float:
+    """Table (m) between the object's footprint and the workspace edge in the relation's direction(s)."""
+    p, ws = scene.pose(obj_id), scene.workspace
+    beyond = {"left": ws.y[1] - p.y, "right": p.y - ws.y[0], "front": p.x - ws.x[0], "behind": ws.x[1] - p.x}
+    return min(beyond[r] for r in relation) - scene.obj(obj_id).radius if relation else float("inf")
+
+
+def _anchor(r: ObjectRef, moved: tuple[int, ...], all_moved: set[int], scene: Scene, notes: list[str],
+            relation: tuple[str, ...] = ()) -> int:
     if r.mode == "choose":
         if (r.count or 1) != 1:
             raise ParseError(f"'{r.words}' names {r.count} reference objects; a relation has one.",
@@ -147,9 +161,19 @@ def _anchor(r: ObjectRef, moved: tuple[int, ...], all_moved: set[int], scene: Sc
             raise ParseError(f"no object in the scene is '{r.words}'.",
                              remedy=f"The scene has: {scene.describe() or 'no objects'}.")
         pool = [i for i in r.candidates if i not in moved] or list(r.candidates)
-        best = min(pool, key=lambda i: (i in all_moved, i))
-        why = "lowest id not moved by any goal" if best not in all_moved else \
-            "lowest id not moved by this goal (every candidate is moved by some goal)"
+
+        need = 2.0 * max((scene.obj(i).radius for i in moved), default=0.0) + ANCHOR_ROOM_MARGIN_M
+
+        def cramped(i: int) -> bool:  # known to stand by the edge (objects other goals move: unknown)
+            return i not in all_moved and _room_m(scene, i, relation) < need
+
+        best = min(pool, key=lambda i: (i in all_moved, cramped(i), i))
+        if best in all_moved:
+            why = "lowest id not moved by this goal (every candidate is moved by some goal)"
+        elif cramped(best):
+            why = f"lowest id not moved by any goal (none has {need:.2f} m of table in that direction)"
+        else:
+            why = f"lowest id not moved by any goal with {need:.2f} m of table in that direction"
         notes.append(f"'{r.words}' -> chose {_labels(scene, [best])} (the planner may use any of "
                      f"{list(r.candidates)}; chose deterministically: {why})")
         return best
