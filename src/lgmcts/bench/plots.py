@@ -8,6 +8,7 @@ first solution and is deterministic, so one run at the largest budget gives the 
 from __future__ import annotations
 
 import json
+import textwrap
 from collections import defaultdict
 from pathlib import Path
 
@@ -113,6 +114,10 @@ def _lenient_final(start, path: Path):
     return scene
 
 
+def _wrap(text: str, width: int = 70) -> str:
+    return textwrap.fill(text, width)
+
+
 def _gallery(records, run_dirs, path: Path) -> bool:
     from lgmcts.viz.scene_plot import draw_scene, new_figure
 
@@ -124,8 +129,8 @@ def _gallery(records, run_dirs, path: Path) -> bool:
     fig, axes = new_figure(ws, ncols=2, nrows=len(examples), width_in=10.0)
     for row, r in enumerate(examples):
         task = get_suite(r["suite"]).generate(index_of_task(r["task"]))
-        verdict = "success" if r["failure"] is None else r["failure"][:90]
-        draw_scene(axes[row, 0], task.scene, title=f"{r['task']} start", labels=True)
+        verdict = "success" if r["failure"] is None else r["failure"][:150]
+        draw_scene(axes[row, 0], task.scene, title=_wrap(f"{r['task']} start: \"{task.instruction}\""), labels=True)
         final = None
         for d in run_dirs:
             p = Path(d) / "artifacts" / r["method"] / r["task"] / "final.scene.json"
@@ -133,11 +138,13 @@ def _gallery(records, run_dirs, path: Path) -> bool:
                 final = _lenient_final(task.scene, p)
                 break
         if final is not None:
-            draw_scene(axes[row, 1], final, goals=task.goals, title=f"{r['method']}: {verdict}", labels=True)
+            draw_scene(axes[row, 1], final, goals=task.goals, title=_wrap(f"{r['method']}: {verdict}"), labels=True)
         else:  # no plan: show the ground-truth arrangement the method did not reach
             draw_scene(axes[row, 1], task.target, goals=task.goals,
-                       title=f"ground truth; {r['method']}: {verdict}", labels=True)
-        axes[row, 0].text(0.0, -0.08, task.instruction[:120], transform=axes[row, 0].transAxes, fontsize=7)
+                       title=_wrap(f"ground truth; {r['method']}: {verdict}"), labels=True)
+        for ax in axes[row]:
+            ax.title.set_fontsize(8)
+    fig.subplots_adjust(hspace=0.75)
     fig.savefig(path, dpi=90, bbox_inches="tight")
     return True
 
