@@ -1,10 +1,37 @@
-"""The ``line`` pattern: object centres on a straight line of any orientation.
+"""The ``line`` pattern: object centres on a straight line of any orientation, evenly gapped.
 
-Curve: ``kappa(p0, p1) = (p0, u = p1 - p0)`` and ``gamma(t_k) = p0 + k u`` for member
-``k = 0..n-1`` (``t_k = k / (n - 1)`` along the segment ``p0 -> p0 + (n - 1) u``), so members
-are evenly spaced with the spacing of the first two; every member's yaw is the direction
-of ``u``. Spacing band: ``2 r + SPACING_CLEARANCE_M <= |u| <= that + LINE_SPACING_SPAN_M``
-where ``r`` is the largest bounding radius among the members.
+Curve: ``kappa(p0, p1) = (p0, u = (p1 - p0) / |p1 - p0|, g)`` and
+``gamma(t_k) = p0 + s_k u`` for the ``k``-th member placed, with ``s_0 = 0``, ``s_1 = |p1 - p0|``
+and ``s_k = s_{k-1} + e_{k-1} + e_k + g'`` for ``k >= 2``: members are *evenly gapped*, not
+evenly spaced, so a plate among cups or a row of forks gets the room its own size needs.
+
+* ``e_j`` is member ``j``'s half-extent along ``u`` (:func:`~lgmcts.patterns.extents.half_extent`
+  of its footprint at its yaw), not its bounding radius;
+* ``g = |p1 - p0| - e_0 - e_1`` is the gap between the first two footprints along the line,
+  and ``g' = g`` the gap repeated between later neighbours when ``g`` lies in the usual band
+  (``g <= LINE_REPEAT_GAP_MAX_M``); when the first two are farther apart (the band's tail: they
+  straddle something, e.g. a fork and a knife on both sides of a plate) the rest follow at
+  ``g' = LINE_TAIL_REPEAT_GAP_M``.
+* Yaw: the first member's is random; every later member's is the direction of ``u`` plus a
+  per-shape constant (:func:`~lgmcts.patterns.extents.side_by_side_offset`): ``pi / 2`` for
+  elongated footprints (a fork, a knife: side by side, narrow side along the row), else 0.
+
+The prior, given ``k`` members placed:
+
+* ``k == 0``: 1 where, in some of ``FIRST_FIT_DIRECTIONS`` directions, the whole row fits at the
+  smallest gap: the first member (bounding radius ``r_0``) at the cell, every other centre on
+  the segment ``s in [g + min e, r_0 + (n - 1) g + 2 sum e - min e]`` (``e`` the others'
+  side-by-side half-extents; the last centre lies there whatever the order) with the others'
+  largest bounding radius as margin;
+* ``k == 1``: 1 where ``SPACING_CLEARANCE_M <= g <= SPACING_CLEARANCE_M + LINE_SPACING_SPAN_M``
+  (the usual band), ``LINE_TAIL_WEIGHT`` where the gap is wider, up to ``LINE_MAX_GAP_M`` (so
+  a row can straddle another object), both only where the rest of the row still fits (the
+  same segment test, with ``g'``); the band holds for the whole cell;
+* ``k >= 2``: a Gaussian of ``PRIOR_NOISE_SIGMA_M`` around ``gamma(t_k)``, truncated.
+
+For members of equal size, :meth:`LinePattern.positions` (``p0 + k (p1 - p0)``, evenly spaced)
+and :meth:`LinePattern.spacing_band` describe the same row (the generic
+:class:`~lgmcts.patterns.curve.CurvePattern` interface).
 
 Success: every centre within ``LINE_TOL_M`` of the total-least-squares line.
 
@@ -18,16 +45,28 @@ True
 
 from __future__ import annotations
 
+import math
+from functools import lru_cache
+
 import numpy as np
 
 from lgmcts.goals.model import Goal
-from lgmcts.patterns.base import CheckResult
-from lgmcts.patterns.curve import SPACING_CLEARANCE_M, CurvePattern, member_centres
+from lgmcts.patterns.base import CheckResult, PriorContext
+from lgmcts.patterns.curve import (DENSITY_CACHE_SIZE, FIRST_FIT_DIRECTIONS, FIT_MARGIN_M, PRIOR_NOISE_SIGMA_M,
+                                   PRIOR_NOISE_TRUNC, SPACING_CLEARANCE_M, CurvePattern, frozen, gaussian_density,
+                                   member_centres, placed_without, sample_from_density, truncated_noise)
+from lgmcts.patterns.extents import along_extent, half_extent, half_extents_at, side_by_side_offset
 from lgmcts.patterns.fitting import fit_line
-from lgmcts.scene.model import Scene
+from lgmcts.scene.grid import Grid
+from lgmcts.scene.model import Scene, Workspace
+from lgmcts.scene.pose import Pose2D, wrap_angle
 
 LINE_TOL_M = 0.02  # m: largest distance of a centre from the fitted line
-LINE_SPACING_SPAN_M = 0.06  # m: width of the prior's spacing band above its minimum
+LINE_SPACING_SPAN_M = 0.06  # m: width of the prior's usual gap band above SPACING_CLEARANCE_M
+LINE_MAX_GAP_M = 0.40  # m: widest gap between the first two footprints (the band's tail)
+LINE_TAIL_WEIGHT = 0.01  # prior density of the tail, relative to the usual band
+LINE_REPEAT_GAP_MAX_M = SPACING_CLEARANCE_M + LINE_SPACING_SPAN_M  # m: the usual band's widest gap
+LINE_TAIL_REPEAT_GAP_M = 0.02  # m: gap g' between later members when the first two straddle (tail gap)
 
 LINE_PHRASES = (
     "line", "a line", "in a line", "put them in a line", "arrange the objects in a line",
@@ -38,12 +77,27 @@ LINE_PHRASES = (
 )
 
 
+def _r4(v: float) -> float:
+    return math.ceil(v * 1e4) / 1e4
+
+
+def _row_stats(scene: Scene, ids) -> tuple[float, float, float]:
+    """``(sum e, min e, max bounding radius)`` (m) of members ``ids`` in their side-by-side yaw."""
+    ids = tuple(ids)
+    if not ids:
+        return 0.0, 0.0, 0.0
+    es = [along_extent(scene.obj(i).shape) for i in ids]
+    return _r4(sum(es)), math.floor(min(es) * 1e4) / 1e4, _r4(max(scene.obj(i).radius for i in ids))
+
+
 class LinePattern(CurvePattern):
-    """Members evenly spaced along a straight line through the first two."""
+    """Members evenly gapped along a straight line through the first two (module docstring)."""
 
     name = "line"
     key_phrases = LINE_PHRASES
     min_objects = 2
+
+    # -- equal-size members: the generic curve interface ----------------------------------
 
     def positions(self, p0, p1, n):
         p0, p1 = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
@@ -60,8 +114,166 @@ class LinePattern(CurvePattern):
         d_min = 2.0 * radius_m + SPACING_CLEARANCE_M
         return d_min, d_min + LINE_SPACING_SPAN_M
 
+    # -- the evenly gapped prior ------------------------------------------------------------
+
+    def _direction(self, placed) -> tuple[np.ndarray, float, float]:
+        """``(p0, angle of u, |p1 - p0|)`` of the first two placed members."""
+        p0, p1 = placed[0][1], placed[1][1]
+        dx, dy = p1.x - p0.x, p1.y - p0.y
+        return np.array([p0.x, p0.y]), math.atan2(dy, dx), math.hypot(dx, dy)
+
+    def nominal(self, ctx: PriorContext) -> np.ndarray | None:
+        """``gamma(t_k)`` (m, shape (2,)) for the next member when ``k >= 2``, else None."""
+        placed = placed_without(ctx)
+        k = len(placed)
+        if k < 2 or k >= ctx.n_total:
+            return None
+        p0, ang, dist = self._direction(placed)
+        ext = [half_extent(ctx.scene.obj(i).shape, p.yaw, ang) for i, p in placed]
+        gap = repeat_gap(dist - ext[0] - ext[1])
+        ext.append(along_extent(ctx.scene.obj(ctx.obj_id).shape))
+        s = dist
+        for j in range(2, k + 1):
+            s += ext[j - 1] + ext[j] + gap
+        return p0 + s * np.array([math.cos(ang), math.sin(ang)])
+
+    def _offset(self, ctx: PriorContext) -> float:
+        return side_by_side_offset(ctx.scene.obj(ctx.obj_id).shape)
+
+    def yaw_hint(self, ctx: PriorContext) -> float | None:
+        placed = placed_without(ctx)
+        k = len(placed)
+        if k < 2 or k >= ctx.n_total:
+            return None
+        return float(wrap_angle(self._direction(placed)[1] + self._offset(ctx)))
+
+    def yaw(self, ctx: PriorContext, x: float, y: float, rng: np.random.Generator) -> float:
+        placed = placed_without(ctx)
+        k = len(placed)
+        if k == 0 or k >= ctx.n_total:
+            return float(rng.uniform(-np.pi, np.pi))
+        if k == 1:
+            p0 = placed[0][1]
+            if math.hypot(x - p0.x, y - p0.y) == 0.0:
+                return float(rng.uniform(-np.pi, np.pi))
+            return float(wrap_angle(math.atan2(y - p0.y, x - p0.x) + self._offset(ctx)))
+        return self.yaw_hint(ctx)
+
+    def _first_key(self, ctx: PriorContext) -> tuple:
+        others = [i for i in ctx.goal.objects if i != ctx.obj_id]
+        return (ctx.n_total, _r4(ctx.scene.obj(ctx.obj_id).radius)) + _row_stats(ctx.scene, others)
+
+    def _second_key(self, ctx: PriorContext, placed) -> tuple:
+        i0, p0 = placed[0]
+        rest = [i for i in ctx.goal.objects if i not in (i0, ctx.obj_id)]
+        shp = ctx.scene.obj(ctx.obj_id).shape
+        return ((p0.x, p0.y, p0.yaw), ctx.scene.obj(i0).shape, _r4(ctx.scene.obj(i0).radius),
+                along_extent(shp), _r4(ctx.scene.obj(ctx.obj_id).radius), len(rest)) + _row_stats(ctx.scene, rest)
+
+    def density(self, ctx: PriorContext, grid: Grid) -> np.ndarray:
+        placed = placed_without(ctx)
+        k = len(placed)
+        if k == 0:
+            return _first_density(self._first_key(ctx), grid)
+        if k == 1:
+            return _second_density(self._second_key(ctx, placed), grid)
+        if k >= ctx.n_total:
+            return frozen(np.zeros(grid.shape))
+        c = self.nominal(ctx)
+        return _gaussian(float(c[0]), float(c[1]), grid)
+
+    def sample(self, ctx: PriorContext, rng: np.random.Generator) -> Pose2D:
+        placed = placed_without(ctx)
+        k = len(placed)
+        ws = ctx.scene.workspace
+        if k >= 2 and k < ctx.n_total:
+            xy = tuple(self.nominal(ctx) + truncated_noise(rng, PRIOR_NOISE_SIGMA_M, PRIOR_NOISE_TRUNC))
+        else:
+            grid = Grid(ws)
+            xy = sample_from_density(self.density(ctx, grid), grid, rng) if k < 2 else None
+            if xy is None:  # the row cannot fit: any position is as bad
+                r = ctx.scene.obj(ctx.obj_id).radius
+                xy = (float(rng.uniform(ws.x[0] + r, max(ws.x[0] + r, ws.x[1] - r))),
+                      float(rng.uniform(ws.y[0] + r, max(ws.y[0] + r, ws.y[1] - r))))
+        return Pose2D(float(xy[0]), float(xy[1]), self.yaw(ctx, xy[0], xy[1], rng))
+
     def check(self, goal: Goal, scene: Scene) -> CheckResult:
         return check_line(goal, scene)
+
+
+def repeat_gap(gap):
+    """``g'`` (m) for a gap ``g`` (m) between the first two footprints (scalar or array)."""
+    g = np.maximum(gap, 0.0)
+    out = np.where(g <= LINE_REPEAT_GAP_MAX_M, g, LINE_TAIL_REPEAT_GAP_M)
+    return float(out) if np.ndim(out) == 0 else out
+
+
+def _inside(x, y, ws: Workspace, m):
+    return (x >= ws.x[0] + m) & (x <= ws.x[1] - m) & (y >= ws.y[0] + m) & (y <= ws.y[1] - m)
+
+
+@lru_cache(maxsize=DENSITY_CACHE_SIZE)
+def _gaussian(cx: float, cy: float, grid: Grid) -> np.ndarray:
+    return frozen(gaussian_density(grid, (cx, cy), PRIOR_NOISE_SIGMA_M, PRIOR_NOISE_TRUNC))
+
+
+@lru_cache(maxsize=64)
+def _first_density(key: tuple, grid: Grid) -> np.ndarray:
+    """1 where some direction fits the whole row at the smallest gap (module docstring, ``k == 0``).
+
+    The gap tested is ``SPACING_CLEARANCE_M + 2 h`` (``h`` the half cell diagonal: the nearest
+    gap whose cells pass the second member's test); margins add ``h`` per cell the positions
+    depend on."""
+    n, r0, sum_e, min_e, r_max = key
+    half = 0.5 * math.hypot(grid.dx, grid.dy)
+    g = SPACING_CLEARANCE_M + 2.0 * half
+    s_lo = g + min_e  # the first member's own extent (<= r0) may be 0 at its random yaw
+    s_hi = r0 + (n - 1) * g + 2.0 * sum_e - min_e
+    ws = grid.workspace
+    X, Y = grid.mesh
+    ok0 = _inside(X, Y, ws, r0 + FIT_MARGIN_M + half)
+    m = r_max + FIT_MARGIN_M + half * (2.0 + s_hi / max(s_lo, 1e-6))
+    fits = np.zeros(grid.shape, dtype=bool)
+    for phi in np.linspace(-np.pi, np.pi, FIRST_FIT_DIRECTIONS, endpoint=False):
+        c, s = math.cos(phi), math.sin(phi)
+        todo = ok0 & ~fits
+        if not todo.any():
+            break
+        fits |= todo & _inside(X + s_lo * c, Y + s_lo * s, ws, m) & _inside(X + s_hi * c, Y + s_hi * s, ws, m)
+    return frozen(fits.astype(float))
+
+
+@lru_cache(maxsize=DENSITY_CACHE_SIZE)
+def _second_density(key: tuple, grid: Grid) -> np.ndarray:
+    """The second member's band and fit (module docstring, ``k == 1``), shape ``grid.shape``."""
+    (x0, y0, yaw0), shape0, r0, e1, r1, n_rest, sum_e, min_e, r_max = key
+    ws = grid.workspace
+    half = 0.5 * math.hypot(grid.dx, grid.dy)
+    reach = r0 + e1 + LINE_MAX_GAP_M + half
+    out = np.zeros(grid.shape)
+    i0, j0 = grid.index_of(x0 - reach, y0 - reach)
+    i1, j1 = grid.index_of(x0 + reach, y0 + reach)
+    ux = grid.xs[j0:j1 + 1][None, :] - x0
+    uy = grid.ys[i0:i1 + 1][:, None] - y0
+    ux, uy = np.broadcast_arrays(ux, uy)
+    dist = np.hypot(ux, uy)
+    ang = np.arctan2(uy, ux)
+    e0 = half_extents_at(shape0, yaw0, ang)
+    safe = np.maximum(dist, 1e-9)
+    slack = half * (1.0 + r0 / safe)  # the gap's change over the cell (position and direction)
+    gap = dist - e0 - e1
+    ok = (gap - slack >= SPACING_CLEARANCE_M) & (gap + slack <= LINE_MAX_GAP_M)
+    ok &= _inside(x0 + ux, y0 + uy, ws, r1 + FIT_MARGIN_M + half)
+    if n_rest:
+        rep = repeat_gap(gap)
+        s_lo = dist + e1 + rep + min_e
+        s_hi = dist + e1 + n_rest * rep + 2.0 * sum_e - min_e
+        m = r_max + FIT_MARGIN_M + half * (1.0 + s_hi / safe) + slack
+        c, s = np.cos(ang), np.sin(ang)
+        ok &= _inside(x0 + s_lo * c, y0 + s_lo * s, ws, m) & _inside(x0 + s_hi * c, y0 + s_hi * s, ws, m)
+    weight = np.where(gap <= LINE_REPEAT_GAP_MAX_M, 1.0, LINE_TAIL_WEIGHT)
+    out[i0:i1 + 1, j0:j1 + 1] = np.where(ok, weight, 0.0)
+    return frozen(out)
 
 
 def check_line(goal: Goal, scene: Scene, tol_m: float = LINE_TOL_M) -> CheckResult:

@@ -3,10 +3,20 @@
 World frame: +y is left, -x is front (towards the robot), +x is behind. A goal names one or
 two non-contradictory labels; two labels mean the diagonal between them.
 
-Prior: for each moved object, uniform over the annular sector around the anchor's centre
-within ``SPATIAL_PRIOR_HALF_ANGLE_RAD`` of the direction (a margin inside the check's 45 deg)
-at centre distances from ``r_anchor + r_obj + SPATIAL_CLEARANCE_M`` (never overlapping) to
-``max(SPATIAL_PRIOR_MAX_CENTRE_M, that + SPATIAL_PRIOR_MIN_SPAN_M)``, inside the workspace.
+Prior: for each moved object, uniform over the cells within ``SPATIAL_PRIOR_HALF_ANGLE_RAD``
+of the direction seen from the anchor's centre (a margin inside the check's 45 deg) where the
+gap between the two *footprints* lies between ``SPATIAL_CLEARANCE_M`` and
+``SPATIAL_PRIOR_MAX_GAP_M`` (a margin under the check's ``SPATIAL_MAX_GAP_M``), inside the
+workspace; both bounds hold for the whole cell. The gap is bounded from measured extents, not
+centre distances, so a long object can lie right next to an anchor:
+
+* below: the larger of ``dist(anchor footprint, centre) - r_obj`` and the distance from the
+  anchor's bounding disc to the object's footprint box at its yaw;
+* above: ``dist(anchor footprint, centre) + dist(centre, own footprint)``.
+
+Yaw: elongated objects (:func:`~lgmcts.patterns.extents.is_elongated`) lie with their narrow
+side towards the anchor (yaw = direction + ``side_by_side_offset``, known before the
+position); other objects get a random yaw and are bounded by their bounding radius.
 The prior reads the anchor's current pose, so the planner must place an anchor that other
 goals move first (the pattern is ``ordered``).
 
@@ -21,22 +31,24 @@ import math
 from functools import lru_cache
 
 import numpy as np
+import shapely
+from shapely.geometry import Point
 
 from lgmcts.errors import GoalError
 from lgmcts.goals.model import RELATION_DIRECTIONS, RELATIONS, Goal
 from lgmcts.patterns.base import CheckResult, PatternSpec, PriorContext
 from lgmcts.patterns.curve import DENSITY_CACHE_SIZE, frozen, sample_from_density
+from lgmcts.patterns.extents import half_extent, is_elongated, side_by_side_offset
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
-from lgmcts.scene.pose import Pose2D
+from lgmcts.scene.pose import Pose2D, wrap_angle
+from lgmcts.scene.shapes import bounding_radius, footprint_at
 
 SPATIAL_MAX_ANGLE_RAD = math.pi / 4.0  # rad: largest angle between anchor->object and the direction
 SPATIAL_MAX_GAP_M = 0.15  # m: largest distance between the two footprints
 SPATIAL_PRIOR_HALF_ANGLE_RAD = math.radians(35.0)  # rad: half-angle of the prior's sector
-SPATIAL_CLEARANCE_M = 0.01  # m: gap between bounding circles at the prior's nearest distance
-SPATIAL_PRIOR_MAX_CENTRE_M = 0.13  # m: the prior's farthest centre distance (below SPATIAL_MAX_GAP_M)
-SPATIAL_PRIOR_MIN_SPAN_M = 0.03  # m: the sector is at least this deep, even for large objects
-_SAMPLE_BATCH = 256
+SPATIAL_CLEARANCE_M = 0.01  # m: smallest footprint gap the prior allows
+SPATIAL_PRIOR_MAX_GAP_M = 0.13  # m: largest footprint gap the prior allows (below SPATIAL_MAX_GAP_M)
 
 RELATION_PHRASES: dict[tuple[str, ...], tuple[str, ...]] = {
     ("left",): ("left of", "to the left of", "on the left of", "on the left side of", "at the left of",
@@ -89,54 +101,82 @@ class SpatialPattern(PatternSpec):
     ordered = True
     anchored = True
 
-    def _band(self, ctx: PriorContext) -> tuple[float, float]:
-        r = ctx.scene.obj(ctx.goal.anchor).radius + ctx.scene.obj(ctx.obj_id).radius
-        lo = r + SPATIAL_CLEARANCE_M
-        return lo, max(SPATIAL_PRIOR_MAX_CENTRE_M, lo + SPATIAL_PRIOR_MIN_SPAN_M)
+    def _geometry(self, ctx: PriorContext) -> tuple:
+        """Hashable ``(anchor pose, anchor shape, object shape, object yaw or None)``."""
+        a = ctx.scene.obj(ctx.goal.anchor)
+        shp = ctx.scene.obj(ctx.obj_id).shape
+        return (a.pose.x, a.pose.y, a.pose.yaw), a.shape, shp, self.yaw_hint(ctx)
+
+    def yaw_hint(self, ctx: PriorContext) -> float | None:
+        shp = ctx.scene.obj(ctx.obj_id).shape
+        if not is_elongated(shp):
+            return None
+        d = relation_direction(ctx.goal.relation)
+        return float(wrap_angle(math.atan2(d[1], d[0]) + side_by_side_offset(shp)))
+
+    def yaw(self, ctx: PriorContext, x: float, y: float, rng: np.random.Generator) -> float:
+        hint = self.yaw_hint(ctx)
+        return hint if hint is not None else float(rng.uniform(-np.pi, np.pi))
 
     def density(self, ctx: PriorContext, grid: Grid) -> np.ndarray:
-        a = ctx.scene.pose(ctx.goal.anchor)
-        lo, hi = self._band(ctx)
-        return _sector_density((a.x, a.y), canonical_relation(ctx.goal.relation), lo, hi,
-                               ctx.scene.obj(ctx.obj_id).radius, grid)
+        return _sector_density(*self._geometry(ctx), canonical_relation(ctx.goal.relation), grid)
 
     def sample(self, ctx: PriorContext, rng: np.random.Generator) -> Pose2D:
-        a = ctx.scene.pose(ctx.goal.anchor)
-        lo, hi = self._band(ctx)
-        d = relation_direction(ctx.goal.relation)
-        base = math.atan2(d[1], d[0])
-        rho = np.sqrt(rng.uniform(lo * lo, hi * hi, _SAMPLE_BATCH))
-        phi = base + rng.uniform(-SPATIAL_PRIOR_HALF_ANGLE_RAD, SPATIAL_PRIOR_HALF_ANGLE_RAD, _SAMPLE_BATCH)
-        x, y = a.x + rho * np.cos(phi), a.y + rho * np.sin(phi)
-        ws, r = ctx.scene.workspace, ctx.scene.obj(ctx.obj_id).radius
-        ok = (x >= ws.x[0] + r) & (x <= ws.x[1] - r) & (y >= ws.y[0] + r) & (y <= ws.y[1] - r)
-        if ok.any():
-            k = int(np.argmax(ok))
-            px, py = float(x[k]), float(y[k])
-        else:  # little room inside the workspace: the grid finds it; none: the sector alone
-            grid = Grid(ws)
-            xy = sample_from_density(self.density(ctx, grid), grid, rng)
-            px, py = xy if xy is not None else (float(x[0]), float(y[0]))
-        return Pose2D(px, py, self.yaw(ctx, px, py, rng))
+        grid = Grid(ctx.scene.workspace)
+        xy = sample_from_density(self.density(ctx, grid), grid, rng)
+        if xy is None:  # no room inside the workspace: the direction alone, just clear of the anchor
+            a = ctx.scene.pose(ctx.goal.anchor)
+            d = relation_direction(ctx.goal.relation)
+            rho = ctx.scene.obj(ctx.goal.anchor).radius + ctx.scene.obj(ctx.obj_id).radius + SPATIAL_CLEARANCE_M
+            xy = (a.x + rho * float(d[0]), a.y + rho * float(d[1]))
+        return Pose2D(float(xy[0]), float(xy[1]), self.yaw(ctx, xy[0], xy[1], rng))
 
     def check(self, goal: Goal, scene: Scene) -> CheckResult:
         return check_spatial(goal, scene)
 
 
 @lru_cache(maxsize=DENSITY_CACHE_SIZE)
-def _sector_density(anchor_xy, relation, lo, hi, radius_m, grid: Grid) -> np.ndarray:
-    """1 on cells inside the sector (distance margins hold for the whole cell) and the workspace."""
+def _sector_density(anchor_pose, anchor_shape, obj_shape, obj_yaw, relation, grid: Grid) -> np.ndarray:
+    """1 on cells inside the sector whose footprint gap bounds (module docstring) hold for the
+    whole cell and whose object stays inside the workspace."""
     d = relation_direction(relation)
-    X, Y = grid.mesh
-    vx, vy = X - anchor_xy[0], Y - anchor_xy[1]
-    rho = np.hypot(vx, vy)
+    ax, ay, ayaw = anchor_pose
+    anchor_fp = footprint_at(anchor_shape, Pose2D(ax, ay, ayaw))
+    r_a, r_o = bounding_radius(anchor_shape), bounding_radius(obj_shape)
+    own = float(obj_shape.footprint.distance(Point(0.0, 0.0)))  # 0 when the origin is on the footprint
     half = 0.5 * math.hypot(grid.dx, grid.dy)
+    reach = r_a + SPATIAL_PRIOR_MAX_GAP_M + half
+    out = np.zeros(grid.shape)
+    i0, j0 = grid.index_of(ax - reach, ay - reach)
+    i1, j1 = grid.index_of(ax + reach, ay + reach)
+    xs, ys = np.broadcast_arrays(grid.xs[j0:j1 + 1][None, :], grid.ys[i0:i1 + 1][:, None])
+    vx, vy = xs - ax, ys - ay
+    rho = np.hypot(vx, vy)
     cos_ang = (vx * d[0] + vy * d[1]) / np.maximum(rho, 1e-12)
+    ok = cos_ang >= math.cos(SPATIAL_PRIOR_HALF_ANGLE_RAD)
+    ok &= rho > 0.0
+    to_fp = np.zeros(xs.shape)
+    if ok.any():
+        to_fp[ok] = shapely.distance(anchor_fp, shapely.points(xs[ok], ys[ok]))
+    ok &= to_fp + own + half <= SPATIAL_PRIOR_MAX_GAP_M
+    lower = to_fp - r_o
     ws = grid.workspace
-    m = radius_m + half
-    ok = ((rho - half >= lo) & (rho + half <= hi) & (cos_ang >= math.cos(SPATIAL_PRIOR_HALF_ANGLE_RAD))
-          & (X >= ws.x[0] + m) & (X <= ws.x[1] - m) & (Y >= ws.y[0] + m) & (Y <= ws.y[1] - m))
-    return frozen(ok.astype(float))
+    if obj_yaw is None:
+        mx = my = r_o
+    else:  # the footprint's box at its yaw: half-extents along and across the direction
+        a_ext = half_extent(obj_shape, obj_yaw, math.atan2(d[1], d[0]))
+        b_ext = half_extent(obj_shape, obj_yaw, math.atan2(d[0], -d[1]))
+        qd = np.abs(-vx * d[0] - vy * d[1]) - a_ext
+        qp = np.abs(vx * d[1] - vy * d[0]) - b_ext
+        box_gap = np.hypot(np.maximum(qd, 0.0), np.maximum(qp, 0.0)) - r_a
+        lower = np.maximum(lower, box_gap)
+        mx = min(r_o, half_extent(obj_shape, obj_yaw, 0.0))
+        my = min(r_o, half_extent(obj_shape, obj_yaw, math.pi / 2.0))
+    ok &= lower - half >= SPATIAL_CLEARANCE_M
+    ok &= ((xs >= ws.x[0] + mx + half) & (xs <= ws.x[1] - mx - half)
+           & (ys >= ws.y[0] + my + half) & (ys <= ws.y[1] - my - half))
+    out[i0:i1 + 1, j0:j1 + 1] = ok
+    return frozen(out)
 
 
 def check_spatial(goal: Goal, scene: Scene) -> CheckResult:
