@@ -175,11 +175,23 @@ def _check_targets(scene: Scene, targets: Mapping[int, Pose2D], on: Mapping[int,
         if oid not in targets or not scene.has(s) or s == oid:
             raise GoalError(f"'on' for object {oid} names {s}, but needs a target and another scene object.",
                             remedy="Give 'on' only for objects with a target, naming the object below.")
+    below = {oid: _support_chain(oid, on) for oid in polys}
     ids = sorted(polys)
     for i, a in enumerate(ids):
         for b in ids[i + 1:]:
-            if on.get(a) == b or on.get(b) == a:
-                continue
+            if b in below[a] or a in below[b]:
+                continue  # one rests (directly or through others) on the other: a stack
             if polys[a].intersects(polys[b]) and overlap_area(polys[a], polys[b]) > OVERLAP_AREA_TOL:
                 raise GoalError(f"the target poses of objects {a} and {b} overlap.",
                                 remedy="Give non-overlapping targets, or 'on' for a stacked pair.")
+
+
+def _support_chain(oid: int, on: Mapping[int, int]) -> set[int]:
+    """Every object below ``oid`` in the target ``on`` relation (its support, the support's
+    support, ...); a cycle stops the walk."""
+    out: set[int] = set()
+    s = on.get(oid)
+    while s is not None and s not in out and s != oid:
+        out.add(s)
+        s = on.get(s)
+    return out
