@@ -19,10 +19,10 @@ evenly spaced, so a plate among cups or a row of forks gets the room its own siz
 The prior, given ``k`` members placed:
 
 * ``k == 0``: 1 where, in some of ``FIRST_FIT_DIRECTIONS`` directions, the whole row fits at the
-  smallest gap: the first member (bounding radius ``r_0``) at the cell, every other centre on
-  the segment ``s in [g + min e, r_0 + (n - 1) g + 2 sum e - min e]`` (``e`` the others'
-  side-by-side half-extents; the last centre lies there whatever the order) with the others'
-  largest bounding radius as margin;
+  smallest gap whatever the order of the rest: the first member (bounding radius ``r_0``) at
+  the cell, and every other member ``j`` (side-by-side half-extent ``e_j``, bounding radius
+  ``r_j``) anywhere from next to the first (``s = g + e_j``) to last
+  (``s = r_0 + (n - 1) g + 2 sum e - e_j``), its bounding disc inside the workspace;
 * ``k == 1``: 1 where ``SPACING_CLEARANCE_M <= g <= SPACING_CLEARANCE_M + LINE_SPACING_SPAN_M``
   (the usual band), ``LINE_TAIL_WEIGHT`` where the gap is wider, up to ``LINE_MAX_GAP_M`` (so
   a row can straddle another object), both only where the rest of the row still fits (the
@@ -81,13 +81,11 @@ def _r4(v: float) -> float:
     return math.ceil(v * 1e4) / 1e4
 
 
-def _row_stats(scene: Scene, ids) -> tuple[float, float, float]:
-    """``(sum e, min e, max bounding radius)`` (m) of members ``ids`` in their side-by-side yaw."""
-    ids = tuple(ids)
-    if not ids:
-        return 0.0, 0.0, 0.0
-    es = [along_extent(scene.obj(i).shape) for i in ids]
-    return _r4(sum(es)), math.floor(min(es) * 1e4) / 1e4, _r4(max(scene.obj(i).radius for i in ids))
+def _row_stats(scene: Scene, ids) -> tuple[float, tuple[tuple[float, float], ...]]:
+    """``(sum e, ((e_j, r_j), ...))`` (m) of members ``ids``: half-extents along the row in their
+    side-by-side yaw and bounding radii (distinct pairs, sorted: a cache key)."""
+    pairs = [(along_extent(scene.obj(i).shape), scene.obj(i).radius) for i in ids]
+    return _r4(sum(e for e, _ in pairs)), tuple(sorted({(math.floor(e * 1e4) / 1e4, _r4(r)) for e, r in pairs}))
 
 
 class LinePattern(CurvePattern):
@@ -224,29 +222,31 @@ def _first_density(key: tuple, grid: Grid) -> np.ndarray:
     The gap tested is ``SPACING_CLEARANCE_M + 2 h`` (``h`` the half cell diagonal: the nearest
     gap whose cells pass the second member's test); margins add ``h`` per cell the positions
     depend on."""
-    n, r0, sum_e, min_e, r_max = key
+    n, r0, sum_e, pairs = key
     half = 0.5 * math.hypot(grid.dx, grid.dy)
     g = SPACING_CLEARANCE_M + 2.0 * half
-    s_lo = g + min_e  # the first member's own extent (<= r0) may be 0 at its random yaw
-    s_hi = r0 + (n - 1) * g + 2.0 * sum_e - min_e
+    full = r0 + (n - 1) * g + 2.0 * sum_e  # the row's far end along the line (the first member's extent <= r0)
+    # member j's centre: next to the first (the first's extent may be 0 at its random yaw) up to last
+    segs = [(g + e, full - e, r + FIT_MARGIN_M + half * (2.0 + full / max(g + e, 1e-6))) for e, r in pairs]
     ws = grid.workspace
     X, Y = grid.mesh
     ok0 = _inside(X, Y, ws, r0 + FIT_MARGIN_M + half)
-    m = r_max + FIT_MARGIN_M + half * (2.0 + s_hi / max(s_lo, 1e-6))
     fits = np.zeros(grid.shape, dtype=bool)
     for phi in np.linspace(-np.pi, np.pi, FIRST_FIT_DIRECTIONS, endpoint=False):
         c, s = math.cos(phi), math.sin(phi)
         todo = ok0 & ~fits
         if not todo.any():
             break
-        fits |= todo & _inside(X + s_lo * c, Y + s_lo * s, ws, m) & _inside(X + s_hi * c, Y + s_hi * s, ws, m)
+        for lo, hi, m in segs:
+            todo &= _inside(X + lo * c, Y + lo * s, ws, m) & _inside(X + hi * c, Y + hi * s, ws, m)
+        fits |= todo
     return frozen(fits.astype(float))
 
 
 @lru_cache(maxsize=DENSITY_CACHE_SIZE)
 def _second_density(key: tuple, grid: Grid) -> np.ndarray:
     """The second member's band and fit (module docstring, ``k == 1``), shape ``grid.shape``."""
-    (x0, y0, yaw0), shape0, r0, e1, r1, n_rest, sum_e, min_e, r_max = key
+    (x0, y0, yaw0), shape0, r0, e1, r1, n_rest, sum_e, pairs = key
     ws = grid.workspace
     half = 0.5 * math.hypot(grid.dx, grid.dy)
     reach = r0 + e1 + LINE_MAX_GAP_M + half
@@ -266,11 +266,12 @@ def _second_density(key: tuple, grid: Grid) -> np.ndarray:
     ok &= _inside(x0 + ux, y0 + uy, ws, r1 + FIT_MARGIN_M + half)
     if n_rest:
         rep = repeat_gap(gap)
-        s_lo = dist + e1 + rep + min_e
-        s_hi = dist + e1 + n_rest * rep + 2.0 * sum_e - min_e
-        m = r_max + FIT_MARGIN_M + half * (1.0 + s_hi / safe) + slack
+        full = dist + e1 + n_rest * rep + 2.0 * sum_e
         c, s = np.cos(ang), np.sin(ang)
-        ok &= _inside(x0 + s_lo * c, y0 + s_lo * s, ws, m) & _inside(x0 + s_hi * c, y0 + s_hi * s, ws, m)
+        for e, r in pairs:  # member j's centre: right after member 1 up to last
+            lo, hi = dist + e1 + rep + e, full - e
+            m = r + FIT_MARGIN_M + half * (1.0 + hi / safe) + slack
+            ok &= _inside(x0 + lo * c, y0 + lo * s, ws, m) & _inside(x0 + hi * c, y0 + hi * s, ws, m)
     weight = np.where(gap <= LINE_REPEAT_GAP_MAX_M, 1.0, LINE_TAIL_WEIGHT)
     out[i0:i1 + 1, j0:j1 + 1] = np.where(ok, weight, 0.0)
     return frozen(out)

@@ -109,14 +109,22 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
                                    np.random.default_rng(seed), progress=progress)
     stats = {"iterations": res.iterations, "nodes": res.nodes, "time_s": 0.0, "seed": seed,
              "samples": config.samples, "max_iter": config.max_iter}
-    if res.solved:
-        plan_ = Plan("solved", tuple(res.actions), stats)
+    solved, actions = res.solved, res.actions
+    if not solved and len(goals) and res.best_actions:
+        from lgmcts.patterns import check_goals
+
+        # the best partial plan may already meet every goal (an object that was never moved
+        # happens to stand where its goals want it): that is a solution, validated like any other
+        if check_goals(goals, res.best_states[-1].scene).ok:
+            solved, actions = True, res.best_actions
+    if solved:
+        plan_ = Plan("solved", tuple(actions), stats)
         report = validate_plan(scene, goals if len(goals) else None, plan_)
         if not report.ok:
             raise PlanValidationError(f"the planner produced a plan that fails validation "
                                       f"({report.describe()}); this is a bug in lgmcts, please report it "
                                       f"with the scene, goals and seed {seed}.")
-        final = res.states[-1].scene
+        final = res.states[-1].scene if res.solved else res.best_states[-1].scene
         status, message = "solved", ""
     else:
         status = "infeasible" if res.status == "exhausted" else "unsolved"
@@ -127,9 +135,9 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
                    "each other." if status == "infeasible" else
                    f"unsolved: the budget of {config.max_iter} iterations ran out; the best partial plan "
                    f"meets {res.best_reward:.0%} of the requirements. Try --max-iter or another --seed.")
-    if isinstance(model, PoseTargets) and not res.solved:
+    if isinstance(model, PoseTargets) and not solved:
         message = message.replace("the goal fits", "the target poses fit")
-    if not res.solved and problem.dead_ends:
+    if not solved and problem.dead_ends:
         (why, obj), n = problem.dead_ends.most_common(1)[0]
         what = {"empty-prior": "its goals' prior is empty there (no position satisfies them)",
                 "no-target": "it cannot be stacked as asked (conflicting supports, or the support's "
@@ -137,7 +145,7 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
         message += f" Most frequent dead end ({n} time(s)): object {obj} has nowhere to go: {what}."
     time_s = time.perf_counter() - t0
     stats["time_s"] = round(time_s, 6)
-    remaining = () if res.solved else _remaining(goals, final)
+    remaining = () if solved else _remaining(goals, final)
     return PlanResult(status, plan_, final, res.iterations, res.nodes, time_s, remaining, goals, message)
 
 
