@@ -4,7 +4,8 @@
 (one child of a node) is drawn as follows:
 
 1. Pick a requirement group that can be worked on now, uniformly, then one of its members
-   ``o`` that may be placed next (``width = K x groups``, so K samples per such goal).
+   ``o`` that may be placed next (``width = K x (groups + waiting goals)``: K samples per such
+   goal, and K more per goal that cannot be worked on until an anchor is placed).
 2. Algorithm 1 (simulation):
 
    * ``o`` has something on it: unstack a reachable blocker (a clear object of the pile on
@@ -67,7 +68,11 @@ class RearrangementProblem:
         return state.n_placed == self.model.n_requirements
 
     def width(self, state: PlanState) -> int:
-        return self.config.samples * len(self.model.groups(state))
+        """K children per goal that can be worked on now, and per goal that waits for them
+        (a spatial goal whose anchor is being placed: that placement decides its room)."""
+        n = len(self.model.groups(state))
+        waiting = getattr(self.model, "n_waiting", None)
+        return self.config.samples * (n + (waiting(state) if waiting is not None and n else 0))
 
     def key(self, state: PlanState):
         return state.key

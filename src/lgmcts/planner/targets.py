@@ -5,6 +5,8 @@ A *target model* tells the rearrangement domain, for a state,
 * ``groups(state)``: the requirement groups that can be worked on now, each with the
   members that may be placed next (respecting ``ready``, towers bottom-up, and spatial goals
   waiting for an anchor that other goals still have to move);
+* ``n_waiting(state)`` (optional; pattern goals): goals that cannot be worked on until an
+  anchor is placed, which widen the node (the anchor's placement decides their room);
 * ``target(state, obj)``: a :class:`Target` for one member: a support to stack on, a grid
   density to sample from (the product of the priors of every goal the object belongs to),
   or a fixed pose; None when the object has nowhere to go from this state;
@@ -175,6 +177,19 @@ class PatternTargets:
                 out.append(members)
         state.memo["groups"] = out
         return out
+
+    def n_waiting(self, state: PlanState) -> int:
+        """Goals with members still to place of which none can be placed now (waiting for an anchor)."""
+        cached = state.memo.get("waiting")
+        if cached is not None:
+            return cached
+        n = 0
+        for k, g in enumerate(self.goals):
+            todo = [o for o in g.objects if o not in state.placed_ids[k]]
+            if todo and not any(self.workable(state, o) for o in todo):
+                n += 1
+        state.memo["waiting"] = n
+        return n
 
     # -- where a member goes ------------------------------------------------------------
 
