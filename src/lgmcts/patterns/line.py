@@ -68,6 +68,8 @@ LINE_TAIL_WEIGHT = 0.01  # prior density of the tail, relative to the usual band
 LINE_REPEAT_GAP_MAX_M = SPACING_CLEARANCE_M + LINE_SPACING_SPAN_M  # m: the usual band's widest gap
 LINE_TAIL_REPEAT_GAP_M = 0.02  # m: gap g' between later members when the first two straddle (tail gap)
 
+_EXTENT_TABLE_SIZE = 720  # directions at which the first member's extent is tabulated for the band
+
 LINE_PHRASES = (
     "line", "a line", "in a line", "put them in a line", "arrange the objects in a line",
     "line them up", "line up the objects", "a straight line", "in a straight line", "a row", "in a row",
@@ -229,17 +231,19 @@ def _first_density(key: tuple, grid: Grid) -> np.ndarray:
     # member j's centre: next to the first (the first's extent may be 0 at its random yaw) up to last
     segs = [(g + e, full - e, r + FIT_MARGIN_M + half * (2.0 + full / max(g + e, 1e-6))) for e, r in pairs]
     ws = grid.workspace
-    X, Y = grid.mesh
-    ok0 = _inside(X, Y, ws, r0 + FIT_MARGIN_M + half)
-    fits = np.zeros(grid.shape, dtype=bool)
-    for phi in np.linspace(-np.pi, np.pi, FIRST_FIT_DIRECTIONS, endpoint=False):
-        c, s = math.cos(phi), math.sin(phi)
-        todo = ok0 & ~fits
-        if not todo.any():
-            break
-        for lo, hi, m in segs:
-            todo &= _inside(X + lo * c, Y + lo * s, ws, m) & _inside(X + hi * c, Y + hi * s, ws, m)
-        fits |= todo
+    phis = np.linspace(-np.pi, np.pi, FIRST_FIT_DIRECTIONS, endpoint=False)
+    c, s = np.cos(phis), np.sin(phis)
+    # every test "p0 + t (c, s) inside the workspace shrunk by m" bounds p0 to a box per direction
+    ts = np.array([0.0] + [t for lo, hi, _ in segs for t in (lo, hi)])
+    ms = np.array([r0 + FIT_MARGIN_M + half] + [m for _, _, m in segs for _ in (0, 1)])
+    ox, oy = ts[None, :] * c[:, None], ts[None, :] * s[:, None]  # (F, T)
+    lo_x = (ws.x[0] + ms[None, :] - ox).max(axis=1)
+    hi_x = (ws.x[1] - ms[None, :] - ox).min(axis=1)
+    lo_y = (ws.y[0] + ms[None, :] - oy).max(axis=1)
+    hi_y = (ws.y[1] - ms[None, :] - oy).min(axis=1)
+    ok_x = (grid.xs[None, :] >= lo_x[:, None]) & (grid.xs[None, :] <= hi_x[:, None])  # (F, nx)
+    ok_y = (grid.ys[None, :] >= lo_y[:, None]) & (grid.ys[None, :] <= hi_y[:, None])  # (F, ny)
+    fits = np.einsum("fi,fj->ij", ok_y.astype(float), ok_x.astype(float)) > 0.0
     return frozen(fits.astype(float))
 
 
@@ -258,9 +262,11 @@ def _second_density(key: tuple, grid: Grid) -> np.ndarray:
     ux, uy = np.broadcast_arrays(ux, uy)
     dist = np.hypot(ux, uy)
     ang = np.arctan2(uy, ux)
-    e0 = half_extents_at(shape0, yaw0, ang)
+    step = 2.0 * math.pi / _EXTENT_TABLE_SIZE  # e0 from a table of directions; it changes <= r0 per rad
+    table = half_extents_at(shape0, yaw0, -math.pi + step * np.arange(_EXTENT_TABLE_SIZE + 1))
+    e0 = table[np.rint((ang + math.pi) / step).astype(int)]
     safe = np.maximum(dist, 1e-9)
-    slack = half * (1.0 + r0 / safe)  # the gap's change over the cell (position and direction)
+    slack = half * (1.0 + r0 / safe) + 0.5 * step * r0  # the gap's change over the cell (position and direction)
     gap = dist - e0 - e1
     ok = (gap - slack >= SPACING_CLEARANCE_M) & (gap + slack <= LINE_MAX_GAP_M)
     ok &= _inside(x0 + ux, y0 + uy, ws, r1 + FIT_MARGIN_M + half)
