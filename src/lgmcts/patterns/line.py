@@ -29,9 +29,10 @@ The prior, given ``k`` members placed:
   same segment test, with ``g'``); the band holds for the whole cell;
 * ``k >= 2``: a Gaussian of ``PRIOR_NOISE_SIGMA_M`` around ``gamma(t_k)``, truncated.
 
-For members of equal size, :meth:`LinePattern.positions` (``p0 + k (p1 - p0)``, evenly spaced)
-and :meth:`LinePattern.spacing_band` describe the same row (the generic
-:class:`~lgmcts.patterns.curve.CurvePattern` interface).
+:meth:`LinePattern.positions` (``p0 + k (p1 - p0)``, evenly spaced), :meth:`LinePattern.tangents`
+and :meth:`LinePattern.spacing_band` (``2 r + SPACING_CLEARANCE_M`` for members of one bounding
+radius ``r``) remain the generic :class:`~lgmcts.patterns.curve.CurvePattern` interface; the
+prior above does not use them. For equal round members both give the same row.
 
 Success: every centre within ``LINE_TOL_M`` of the total-least-squares line.
 
