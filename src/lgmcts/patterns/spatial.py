@@ -3,7 +3,7 @@
 World frame: +y is left, -x is front (towards the robot), +x is behind. A goal names one or
 two non-contradictory labels; two labels mean the diagonal between them.
 
-Prior: for each moved object, uniform over the cells within ``SPATIAL_PRIOR_HALF_ANGLE_RAD``
+Prior: for each moved object, uniform over the cells lying wholly within ``SPATIAL_PRIOR_HALF_ANGLE_RAD``
 of the direction seen from the anchor's centre (a margin inside the check's 45 deg) where the
 gap between the two *footprints* lies between ``SPATIAL_CLEARANCE_M`` and
 ``SPATIAL_PRIOR_MAX_GAP_M`` (a margin under the check's ``SPATIAL_MAX_GAP_M``), inside the
@@ -46,7 +46,7 @@ from lgmcts.scene.shapes import bounding_radius, footprint_at
 
 SPATIAL_MAX_ANGLE_RAD = math.pi / 4.0  # rad: largest angle between anchor->object and the direction
 SPATIAL_MAX_GAP_M = 0.15  # m: largest distance between the two footprints
-SPATIAL_PRIOR_HALF_ANGLE_RAD = math.radians(35.0)  # rad: half-angle of the prior's sector
+SPATIAL_PRIOR_HALF_ANGLE_RAD = math.radians(42.0)  # rad: half-angle of the prior's sector (whole cells inside)
 SPATIAL_CLEARANCE_M = 0.01  # m: smallest footprint gap the prior allows
 SPATIAL_PRIOR_MAX_GAP_M = 0.13  # m: largest footprint gap the prior allows (below SPATIAL_MAX_GAP_M)
 
@@ -153,7 +153,10 @@ def _sector_density(anchor_pose, anchor_shape, obj_shape, obj_yaw, relation, gri
     vx, vy = xs - ax, ys - ay
     rho = np.hypot(vx, vy)
     cos_ang = (vx * d[0] + vy * d[1]) / np.maximum(rho, 1e-12)
-    ok = cos_ang >= math.cos(SPATIAL_PRIOR_HALF_ANGLE_RAD)
+    # Every point of the cell within the sector: the centre's angle plus the angle the cell's
+    # half-diagonal subtends from the anchor centre.
+    spread = np.arcsin(np.minimum(1.0, half / np.maximum(rho, 1e-12)))
+    ok = np.arccos(np.clip(cos_ang, -1.0, 1.0)) + spread <= SPATIAL_PRIOR_HALF_ANGLE_RAD
     ok &= rho > 0.0
     to_fp = np.zeros(xs.shape)
     if ok.any():
