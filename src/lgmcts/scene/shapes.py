@@ -98,11 +98,6 @@ def bounding_radius(shape: Shape) -> float:
     return float(np.max(np.hypot(coords[:, 0], coords[:, 1])))
 
 
-def footprint_area(shape: Shape) -> float:
-    """Footprint area (m^2)."""
-    return float(shape.footprint.area)
-
-
 def is_valid_polygon(points) -> bool:
     """True when ``points`` form a simple polygon of positive area."""
     poly = Polygon(points)
