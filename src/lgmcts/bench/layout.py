@@ -12,18 +12,13 @@ import math
 import numpy as np
 from shapely.geometry import Polygon
 
-from lgmcts.scene.geometry import OVERLAP_AREA_TOL, footprint_inside, overlap_area
+from lgmcts.scene.geometry import footprint_at, footprint_inside, overlaps
 from lgmcts.scene.model import Workspace
 from lgmcts.scene.pose import Pose2D
 from lgmcts.scene.shapes import Shape, bounding_radius
 
 FREE_POSE_TRIES = 300  # random draws before a free-pose search gives up
 CIRCLE_MIN_RADIUS_M = 0.06  # ground-truth circles are at least this large (the check needs 0.04 m)
-
-
-def footprint_at(shape: Shape, pose: Pose2D) -> Polygon:
-    """World-frame footprint of ``shape`` at ``pose``."""
-    return Polygon(pose.transform_points(list(shape.footprint.exterior.coords)[:-1]))
 
 
 class Layout:
@@ -40,17 +35,13 @@ class Layout:
         """Inside the workspace and overlapping no placed footprint (except ``ignore``)."""
         if not footprint_inside(self.workspace, poly):
             return False
-        for k, other in self.polys.items():
-            if k in ignore:
-                continue
-            if poly.intersects(other) and overlap_area(poly, other) > OVERLAP_AREA_TOL:
-                return False
-        return True
+        others = [other for k, other in self.polys.items() if k not in ignore]
+        return not overlaps(poly, others).any()
 
     def hits(self, poly: Polygon) -> list[int]:
         """Keys of placed footprints that ``poly`` overlaps."""
-        return [k for k, other in self.polys.items()
-                if poly.intersects(other) and overlap_area(poly, other) > OVERLAP_AREA_TOL]
+        keys = list(self.polys)
+        return [k for k, h in zip(keys, overlaps(poly, [self.polys[k] for k in keys])) if h]
 
     def add(self, key: int, poly: Polygon) -> None:
         self.polys[key] = poly
@@ -136,8 +127,4 @@ def place_pattern(pattern: str, shapes: list[Shape], keys: list[int], layout: La
 
 
 def _mutual_overlap(polys: list[Polygon]) -> bool:
-    for a in range(len(polys)):
-        for b in range(a + 1, len(polys)):
-            if polys[a].intersects(polys[b]) and overlap_area(polys[a], polys[b]) > OVERLAP_AREA_TOL:
-                return True
-    return False
+    return any(overlaps(polys[a], polys[a + 1:]).any() for a in range(len(polys) - 1))

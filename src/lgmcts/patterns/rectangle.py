@@ -13,9 +13,12 @@ neighbours is ``2 r + SPACING_CLEARANCE_M`` and the short side is at least
 
 Success: some rectangle (any orientation, both sides at least ``RECT_MIN_SIDE_M``) has every
 centre within ``RECT_TOL_M`` of its boundary and a centre within ``RECT_TOL_M`` of each of its
-four corners. :func:`fit_rectangle` finds the rectangle minimising the worst of those
-distances: candidate orientations from every pair of centres, the principal axis and the
-edges of the convex hull (bounding box in each), then Nelder-Mead polishing.
+four corners. :func:`fit_rectangle` looks for the rectangle minimising the worst of those
+distances with a bounded, vectorised search (well under a millisecond): bounding boxes at
+candidate orientations (every pair of centres, the principal axis); unless that settles it
+(a clear pass or failure, or a centre too deep inside the hull for any rectangle), a scan of
+orientations with per-side minimax offsets and a short evolution strategy in all five
+parameters. A pass is always witnessed by the rectangle returned.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+import shapely
 
 from lgmcts.goals.model import Goal
 from lgmcts.patterns.base import CheckResult
@@ -36,7 +40,18 @@ RECT_MIN_SIDE_M = 0.05  # m: shortest side of a rectangle (> 2 * RECT_TOL_M: no 
 RECT_ASPECT = 2.0 / 3.0  # prior: second side length as a fraction of |p1 - p0|
 RECT_PRIOR_SIDE_MARGIN_M = 0.01  # m: the prior's short side stays this far above RECT_MIN_SIDE_M
 RECT_SIDE_SPAN_M = 0.08  # m: width of the prior's band on |p1 - p0|
-_POLISH_FACTOR = 3.0  # fits worse than this many tolerances are not polished (clear failures)
+_POLISH_FACTOR = 3.0  # fits worse than this many tolerances are not refined (clear failures)
+_SCAN_ANGLES = 90  # orientations of the coarse scan over [0, pi/2) (1 deg apart)
+_SCAN_FINE = 21  # orientations of the fine scan across one coarse step either side of a kept one
+_OFFSET_PASSES = 2  # member/side alternations of the per-side fit
+_SCAN_KEEP = 4  # orientations of the coarse scan refined (each gives one start)
+_BOX_KEEP = 2  # best bounding boxes that also start the evolution strategy
+_ES_ITERATIONS = 25  # generations of the evolution strategy
+_ES_OFFSPRING = 40  # offspring per start and generation
+_ES_SIGMA0 = np.array([0.01, 0.003, 0.003, 0.003, 0.003])  # initial steps (rad, m, m, m, m)
+_ES_SEED = 20240611  # fixed: the fit is a deterministic function of the centres
+_CORNER_U = np.array([0, 1, 1, 0])  # side index (u0, u1) of each corner's u coordinate
+_CORNER_V = np.array([2, 2, 3, 3])  # side index (v0, v1) of each corner's v coordinate
 
 RECTANGLE_PHRASES = (
     "rectangle", "a rectangle", "in a rectangle", "arrange them in a rectangle", "form a rectangle",
@@ -123,6 +138,8 @@ class RectangleFit:
 
 
 def _measure(params: np.ndarray, pts: np.ndarray):
+    """Boundary distance of each centre (n,), each corner's gap to its nearest centre (4,), that
+    centre's index (4,) and the corners in the frame of ``params = (theta, u0, u1, v0, v1)``."""
     theta, u0, u1, v0, v1 = params
     c, s = math.cos(theta), math.sin(theta)
     pu = pts[:, 0] * c + pts[:, 1] * s
@@ -138,12 +155,6 @@ def _measure(params: np.ndarray, pts: np.ndarray):
     return boundary, d.min(axis=1), d.argmin(axis=1), cu, cv
 
 
-def _objective(params: np.ndarray, pts: np.ndarray) -> float:
-    boundary, gaps, _, _, _ = _measure(params, pts)
-    short = max(0.0, RECT_MIN_SIDE_M - (params[2] - params[1])) + max(0.0, RECT_MIN_SIDE_M - (params[4] - params[3]))
-    return float(max(boundary.max(), gaps.max()) + 10.0 * short)
-
-
 def _boxes_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
     """Bounding boxes ``(theta, u0, u1, v0, v1)`` of ``pts`` in each frame, shape (A, 5)."""
     c, s = np.cos(thetas)[:, None], np.sin(thetas)[:, None]
@@ -153,7 +164,8 @@ def _boxes_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
 
 
 def _objectives(boxes: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """:func:`_objective` of bounding boxes (every centre inside), vectorised, shape (A,)."""
+    """Scores of bounding boxes (every centre inside), vectorised, shape (A,); short sides
+    are penalised by ``10 * (RECT_MIN_SIDE_M - side)``."""
     theta, u0, u1, v0, v1 = (boxes[:, i:i + 1] for i in range(5))
     c, s = np.cos(theta), np.sin(theta)
     pu = pts[None, :, 0] * c + pts[None, :, 1] * s
@@ -166,68 +178,136 @@ def _objectives(boxes: np.ndarray, pts: np.ndarray) -> np.ndarray:
     return np.maximum(boundary, gaps) + 10.0 * short
 
 
-def _candidate_angles(pts: np.ndarray) -> list[float]:
-    angles = []
-    n = len(pts)
-    for i in range(n):
-        for j in range(i + 1, n):
-            d = pts[j] - pts[i]
-            if d @ d > 1e-12:
-                angles.append(math.atan2(d[1], d[0]) % (math.pi / 2.0))
+def _scores(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Scores of arbitrary rectangles ``x`` (K, 5) (centres may lie outside), shape (K,).
+
+    The same quantity as :func:`_measure` (``max(boundary.max(), corner_gaps.max())``) plus
+    the short-side penalty of :func:`_objectives`.
+    """
+    c, s = np.cos(x[:, :1]), np.sin(x[:, :1])
+    pu = pts[None, :, 0] * c + pts[None, :, 1] * s
+    pv = pts[None, :, 1] * c - pts[None, :, 0] * s
+    lo_u, hi_u, lo_v, hi_v = pu - x[:, 1:2], x[:, 2:3] - pu, pv - x[:, 3:4], x[:, 4:5] - pv
+    du, dv = np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)  # >= 0 inside the slab
+    out_u, out_v = np.maximum(-du, 0.0), np.maximum(-dv, 0.0)
+    boundary = np.where((du >= 0.0) & (dv >= 0.0), np.minimum(du, dv), np.sqrt(out_u * out_u + out_v * out_v))
+    gap2 = np.stack([(lo_u * lo_u + lo_v * lo_v).min(axis=1), (hi_u * hi_u + lo_v * lo_v).min(axis=1),
+                     (hi_u * hi_u + hi_v * hi_v).min(axis=1), (lo_u * lo_u + hi_v * hi_v).min(axis=1)], axis=1)
+    short = np.maximum(0.0, RECT_MIN_SIDE_M - (x[:, 2] - x[:, 1])) + np.maximum(0.0, RECT_MIN_SIDE_M - (x[:, 4] - x[:, 3]))
+    return np.maximum(boundary.max(axis=1), np.sqrt(gap2.max(axis=1))) + 10.0 * short
+
+
+def _candidate_angles(pts: np.ndarray) -> np.ndarray:
+    """Orientations (rad, in [0, pi/2)) worth a bounding box: every pair of distinct centres,
+    the principal axis, and 0; sorted, duplicates (to 1e-12) removed."""
+    i, j = np.triu_indices(len(pts), k=1)
+    d = pts[j] - pts[i]
+    d = d[(d * d).sum(axis=1) > 1e-12]
+    angles = [np.arctan2(d[:, 1], d[:, 0]) % (math.pi / 2.0)]
     centred = pts - pts.mean(axis=0)
     if np.any(centred):
         _, _, vt = np.linalg.svd(centred, full_matrices=False)
-        angles.append(math.atan2(vt[0, 1], vt[0, 0]) % (math.pi / 2.0))
-    angles.append(0.0)
-    return sorted({round(a, 12) for a in angles})
+        angles.append(np.array([math.atan2(vt[0, 1], vt[0, 0]) % (math.pi / 2.0)]))
+    angles.append(np.zeros(1))
+    return np.unique(np.round(np.concatenate(angles), 12))
 
 
-class _GoodEnough(Exception):
-    def __init__(self, x: np.ndarray) -> None:
-        self.x = x
+def _hull_depth(pts: np.ndarray) -> float:
+    """Largest distance (m) of a centre inside the convex hull of all centres from the hull's boundary.
+
+    A lower bound: any rectangle scoring ``t`` has ``hull(pts) within t of the rectangle``, so a
+    centre at depth ``D`` lies at least ``D - t`` inside it, and ``D - t <= t``: score >= D / 2.
+    """
+    hull = shapely.MultiPoint(pts).convex_hull
+    if hull.geom_type != "Polygon":
+        return 0.0
+    inner = shapely.contains_xy(hull, pts[:, 0], pts[:, 1])
+    if not inner.any():
+        return 0.0
+    return float(shapely.distance(hull.exterior, shapely.points(pts[inner])).max())
 
 
-def _polish(start: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
-    """Nelder-Mead from ``start``, stopping as soon as the objective is within ``tol_m``."""
+def _offsets_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Rectangles ``(theta, u0, u1, v0, v1)`` (A, 5) at fixed angles, each side put midway
+    between the extreme coordinates of its members: the centres nearest to it (from the
+    bounding box) and the centres nearest to its two corners (a minimax fit per side)."""
+    c, s = np.cos(thetas)[:, None], np.sin(thetas)[:, None]
+    pu = pts[None, :, 0] * c + pts[None, :, 1] * s
+    pv = pts[None, :, 1] * c - pts[None, :, 0] * s
+    vals = np.stack([pu, pu, pv, pv], axis=1)  # (A, side, n)
+    off = np.stack([pu.min(axis=1), pu.max(axis=1), pv.min(axis=1), pv.max(axis=1)], axis=1)
+    rows = np.arange(len(thetas))[:, None]
+    for _ in range(_OFFSET_PASSES):  # members from the current sides, then the sides from the members
+        dist = np.abs(vals - off[:, :, None])
+        member = dist == dist.min(axis=1, keepdims=True)
+        cu, cv = off[:, _CORNER_U][:, :, None], off[:, _CORNER_V][:, :, None]
+        near = ((pu[:, None, :] - cu) ** 2 + (pv[:, None, :] - cv) ** 2).argmin(axis=2)  # (A, 4)
+        member[rows, _CORNER_U[None, :], near] = True
+        member[rows, _CORNER_V[None, :], near] = True
+        off = 0.5 * (np.where(member, vals, -np.inf).max(axis=2) + np.where(member, vals, np.inf).min(axis=2))
+    return np.c_[thetas, off]
 
-    def fun(x):
-        f = _objective(x, pts)
-        if f <= tol_m:
-            raise _GoodEnough(np.array(x))
-        return f
 
-    x = np.asarray(start, dtype=float)
-    try:
-        for _ in range(2):  # a restart escapes premature simplex collapse on the max objective
-            simplex = np.vstack([x, x + np.diag([0.05, 0.01, 0.01, 0.01, 0.01])])
-            from scipy.optimize import minimize  # deferred: scipy.optimize is slow to import
-            res = minimize(fun, x, method="Nelder-Mead",
-                           options={"initial_simplex": simplex, "xatol": 1e-6, "fatol": 1e-7, "maxiter": 400})
-            x = res.x
-    except _GoodEnough as done:
-        x = done.x
-    return _objective(x, pts), x
+def _evolve(starts: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
+    """A (1 + lambda) evolution strategy from each start (S, 5), all starts in one batch:
+    ``_ES_ITERATIONS`` generations of ``_ES_OFFSPRING`` Gaussian steps, step sizes x1.3 after
+    a success and x0.6 after a failure; stops once a score is within ``tol_m``. Deterministic
+    (a fixed seed): the same centres always give the same fit."""
+    rng = np.random.default_rng(_ES_SEED)
+    x = np.array(starts, dtype=float)
+    f = _scores(x, pts)
+    sigma = np.tile(_ES_SIGMA0, (len(x), 1))
+    rows = np.arange(len(x))
+    for _ in range(_ES_ITERATIONS):
+        if f.min() <= tol_m:
+            break
+        cand = x[:, None, :] + sigma[:, None, :] * rng.standard_normal((len(x), _ES_OFFSPRING, 5))
+        fc = _scores(cand.reshape(-1, 5), pts).reshape(len(x), _ES_OFFSPRING)
+        k = fc.argmin(axis=1)
+        better = fc[rows, k] < f
+        x = np.where(better[:, None], cand[rows, k], x)
+        f = np.where(better, fc[rows, k], f)
+        sigma *= np.where(better, 1.3, 0.6)[:, None]
+    i = int(f.argmin())
+    return float(f[i]), x[i]
+
+
+def _refine(boxes: np.ndarray, order: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
+    """The best rectangle found by a bounded search: a scan of ``_SCAN_ANGLES`` orientations
+    with per-side minimax offsets (:func:`_offsets_at`), a finer scan around the best
+    ``_SCAN_KEEP``, then :func:`_evolve` from those and the ``_BOX_KEEP`` best bounding boxes."""
+    step = math.pi / 2.0 / _SCAN_ANGLES
+    x = _offsets_at(np.arange(_SCAN_ANGLES) * step, pts)
+    top = x[np.argsort(_scores(x, pts), kind="stable")[:_SCAN_KEEP], 0]
+    x = _offsets_at((top[:, None] + np.linspace(-step, step, _SCAN_FINE)[None, :]).ravel(), pts)
+    f = _scores(x, pts).reshape(_SCAN_KEEP, _SCAN_FINE)
+    starts = np.vstack([boxes[order[:_BOX_KEEP]], x.reshape(_SCAN_KEEP, _SCAN_FINE, 5)[np.arange(_SCAN_KEEP), f.argmin(axis=1)]])
+    return _evolve(starts, pts, tol_m)
 
 
 def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
-    """The rectangle minimising the worst boundary/corner distance of ``points`` (n, 2), n >= 1.
+    """The rectangle minimising (approximately) the worst boundary/corner distance of ``points`` (n, 2), n >= 1.
 
-    Deterministic. Polishing stops as soon as the score is within ``tol_m`` (so the returned
-    score of a passing set is not the minimum, only small enough); fits worse than
-    ``_POLISH_FACTOR * tol_m`` are clear failures and are not polished.
+    Bounded and deterministic: bounding boxes at the candidate orientations first; a best box
+    within ``tol_m`` or worse than ``_POLISH_FACTOR * tol_m`` is the answer (a clear pass or a
+    clear failure); so is the box when a centre lies so deep inside the hull that no rectangle
+    can score within ``tol_m`` (:func:`_hull_depth`). Otherwise :func:`_refine` searches; its
+    result replaces the box if it scores lower. Every returned score is measured on the
+    returned rectangle, so a passing fit is a witness.
+
+    >>> fit = fit_rectangle([[0.4, -0.1], [0.6, -0.1], [0.6, 0.1], [0.4, 0.1]])
+    >>> [round(v, 6) for v in fit.sides], round(fit.score, 9)
+    ([0.2, 0.2], 0.0)
     """
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    boxes = _boxes_at(np.array(_candidate_angles(pts)), pts)
+    boxes = _boxes_at(_candidate_angles(pts), pts)
     scores = _objectives(boxes, pts)
     order = np.argsort(scores, kind="stable")
     best_f, best = float(scores[order[0]]), boxes[order[0]]
-    if tol_m < best_f <= _POLISH_FACTOR * tol_m:
-        for start in boxes[order[:2]]:
-            f, x = _polish(start, pts, tol_m)
-            if f < best_f:
-                best_f, best = f, x
-            if best_f <= tol_m:
-                break
+    if tol_m < best_f <= _POLISH_FACTOR * tol_m and _hull_depth(pts) <= 2.0 * tol_m:
+        f, x = _refine(boxes, order, pts, tol_m)
+        if f < best_f:
+            best_f, best = f, x
     boundary, gaps, nearest, cu, cv = _measure(best, pts)
     theta = float(best[0])
     c, s = math.cos(theta), math.sin(theta)

@@ -25,7 +25,7 @@ from lgmcts.physics.checks import LAND_Z_TOL_M, PLACE_OVERLAP_TOL_M
 from lgmcts.physics.grasp import object_above, suction_point
 from lgmcts.physics.sim import Simulation
 from lgmcts.physics.state import ObjectState, deepest_penetration, owner_name
-from lgmcts.scene.geometry import OVERLAP_AREA_TOL, object_footprint_at, overlap_area
+from lgmcts.scene.geometry import object_footprint_at, overlap_area, overlaps
 
 FAST_DROP_GAP_M = 0.0005  # released this far above the support (m)
 RAY_START_ABOVE_M = 1e-4  # rays start this far above the top face (m)
@@ -49,14 +49,13 @@ class FastExecutor:
                                                f"{owner_name(scene, over)} is over it.")
         support_top = 0.0 if action.on is None else states[action.on].top_z
         target_fp = object_footprint_at(obj, action.to_pose)
-        for i, other in states.items():
-            if i == oid or other.top_z <= support_top + LAND_Z_TOL_M:
-                continue
-            fp = object_footprint_at(scene.obj(i), other.pose)
-            if target_fp.intersects(fp) and (area := overlap_area(target_fp, fp)) > OVERLAP_AREA_TOL:
+        higher = [i for i, other in states.items() if i != oid and other.top_z > support_top + LAND_Z_TOL_M]
+        fps = [object_footprint_at(scene.obj(i), states[i].pose) for i in higher]
+        for i, fp, hit in zip(higher, fps, overlaps(target_fp, fps)):
+            if hit:
                 return MoveOutcome("collision", f"{obj.describe()} lowered onto its target would hit "
                                                 f"{owner_name(scene, i)}: their footprints overlap by "
-                                                f"{area * 1e6:.2f} mm^2.")
+                                                f"{overlap_area(target_fp, fp) * 1e6:.2f} mm^2.")
         z = support_top + obj.height / 2 + FAST_DROP_GAP_M
         sim.set_object_pose(oid, action.to_pose.x, action.to_pose.y, z, action.to_pose.yaw)
         sim.frame()

@@ -18,8 +18,9 @@ from typing import Iterable
 from shapely.geometry import Polygon, box as shapely_box
 
 from lgmcts.errors import SceneError
+from lgmcts.scene.geometry import footprint_at
 from lgmcts.scene.pose import Pose2D
-from lgmcts.scene.shapes import Shape, bounding_radius, footprint_at
+from lgmcts.scene.shapes import Shape, bounding_radius
 
 
 @dataclass(frozen=True)

@@ -87,11 +87,6 @@ def footprint_vertices(shape: Shape) -> np.ndarray:
     return v
 
 
-def footprint_at(shape: Shape, pose) -> Polygon:
-    """World-frame footprint of ``shape`` at ``pose`` (a :class:`Pose2D`)."""
-    return shapely.polygons(pose.transform_points(footprint_vertices(shape)))
-
-
 def bounding_radius(shape: Shape) -> float:
     """Radius (m) of the smallest origin-centred circle containing the footprint."""
     coords = np.asarray(shape.footprint.exterior.coords)
@@ -102,3 +97,11 @@ def is_valid_polygon(points) -> bool:
     """True when ``points`` form a simple polygon of positive area."""
     poly = Polygon(points)
     return bool(shapely.is_valid(poly)) and poly.area > 0.0
+
+
+def __getattr__(name: str):
+    # footprint_at lives in lgmcts.scene.geometry (which imports this module); kept importable from here
+    if name == "footprint_at":
+        from lgmcts.scene.geometry import footprint_at
+        return footprint_at
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
