@@ -8,8 +8,11 @@ The front door: the few names a user needs. Everything else is internal.
 >>> lgmcts.execute_plan(scene, result.plan, goals=result.goals, mode="fast").success  # doctest: +SKIP
 True
 
-``parse`` (language, loads Sentence-BERT on demand), ``execute_plan`` (MuJoCo) and the
-benchmark entry points are imported lazily so that ``import lgmcts`` stays light.
+``parse`` / ``ParseResult`` (language, loads Sentence-BERT on demand), ``execute_plan`` /
+``ExecutionConfig`` / ``ExecutionResult`` (MuJoCo) and the benchmark entry points
+``get_suite`` / ``run_suite`` / ``evaluate`` are imported lazily so that ``import lgmcts``
+stays light. Errors are typed (:mod:`lgmcts.errors`): each has a ``message`` and a ``remedy``;
+:class:`PlanValidationError` alone signals a bug in lgmcts rather than bad input.
 """
 
 from __future__ import annotations
@@ -17,13 +20,15 @@ from __future__ import annotations
 import importlib
 
 from lgmcts.errors import (
+    BenchmarkError,
+    ConfigError,
     ExecutionError,
     GoalError,
-    InfeasibleGoalError,
     LgmctsError,
     LLMError,
     ParseError,
     PlanFileError,
+    PlanValidationError,
     SceneError,
 )
 from lgmcts.goals import Goal, GoalSet, goals_from_dict, goals_to_dict, load_goals, save_goals
@@ -37,7 +42,11 @@ _LAZY = {
     "parse": ("lgmcts.language", "parse"),
     "ParseResult": ("lgmcts.language", "ParseResult"),
     "execute_plan": ("lgmcts.physics", "execute_plan"),
+    "ExecutionConfig": ("lgmcts.physics", "ExecutionConfig"),
     "ExecutionResult": ("lgmcts.physics", "ExecutionResult"),
+    "get_suite": ("lgmcts.bench", "get_suite"),
+    "run_suite": ("lgmcts.bench", "run_suite"),
+    "evaluate": ("lgmcts.bench", "evaluate"),
 }
 
 
@@ -49,10 +58,15 @@ def __getattr__(name: str):
 
 
 __all__ = [
-    "Action", "ExecutionError", "ExecutionResult", "Goal", "GoalError", "GoalSet", "InfeasibleGoalError",
-    "LLMError", "LgmctsError", "ParseError", "ParseResult", "PatternSpec", "Plan", "PlanFileError", "PlanResult",
-    "PlannerConfig", "Pose2D", "Scene", "SceneError", "SceneObject", "Workspace", "check_goals", "execute_plan",
-    "goals_from_dict", "goals_to_dict", "load_goals", "load_plan", "load_scene", "parse", "plan", "plan_to_poses",
-    "register_pattern", "save_goals", "save_plan", "save_scene", "scene_from_dict", "scene_to_dict",
-    "validate_goals", "validate_plan",
+    "Action", "BenchmarkError", "ConfigError", "ExecutionConfig", "ExecutionError", "ExecutionResult", "Goal",
+    "GoalError", "GoalSet", "LLMError", "LgmctsError", "ParseError", "ParseResult", "PatternSpec", "Plan",
+    "PlanFileError", "PlanResult", "PlanValidationError", "PlannerConfig", "Pose2D", "Scene", "SceneError",
+    "SceneObject", "Workspace", "check_goals", "evaluate", "execute_plan", "get_suite", "goals_from_dict",
+    "goals_to_dict", "load_goals", "load_plan", "load_scene", "parse", "plan", "plan_to_poses", "register_pattern",
+    "run_suite", "save_goals", "save_plan", "save_scene", "scene_from_dict", "scene_to_dict", "validate_goals",
+    "validate_plan",
 ]
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))

@@ -36,10 +36,6 @@ class ParseError(LgmctsError):
     """An instruction could not be turned into goals."""
 
 
-class InfeasibleGoalError(LgmctsError):
-    """The goals can be shown not to be achievable (before or during search)."""
-
-
 class LLMError(LgmctsError):
     """An LLM endpoint failed or kept answering with invalid goals."""
 
@@ -54,3 +50,15 @@ class BenchmarkError(LgmctsError):
 
 class MissingDependencyError(LgmctsError):
     """An optional dependency is not installed."""
+
+
+class ConfigError(LgmctsError, ValueError):
+    """A configuration value is out of range (also a ``ValueError``, for callers that catch those)."""
+
+
+class PlanValidationError(RuntimeError):
+    """The planner produced a plan that its own validator rejects: a bug in lgmcts.
+
+    Not an :class:`LgmctsError`: no input of the user's causes it, so the command line reports
+    it as a bug (exit 3) rather than as bad input.
+    """

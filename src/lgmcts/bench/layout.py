@@ -12,6 +12,7 @@ import math
 import numpy as np
 from shapely.geometry import Polygon
 
+from lgmcts.errors import BenchmarkError
 from lgmcts.scene.geometry import footprint_at, footprint_inside, overlaps
 from lgmcts.scene.model import Workspace
 from lgmcts.scene.pose import Pose2D
@@ -89,7 +90,8 @@ def pattern_offsets(pattern: str, radii: list[float], rng: np.random.Generator,
         return [(radius * math.cos(2 * math.pi * k / n), radius * math.sin(2 * math.pi * k / n),
                  2 * math.pi * k / n + math.pi / 2) for k in range(n)]
     if pattern != "rectangle":
-        raise ValueError(f"no layout for pattern {pattern!r}")
+        raise BenchmarkError(f"no ground-truth layout for pattern {pattern!r}.",
+                             remedy="Generators lay out only line, circle and rectangle goals; place others explicitly.")
     r = max(radii)
     short = 2 * r + float(rng.uniform(*gap_m))
     long_min = (4 * r + 2 * float(rng.uniform(*gap_m))) if n > 4 else short

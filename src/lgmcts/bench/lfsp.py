@@ -16,7 +16,7 @@ from __future__ import annotations
 import json
 import math
 
-from lgmcts.errors import LgmctsError
+from lgmcts.errors import LgmctsError, LLMError
 from lgmcts.goals import goals_to_dict
 from lgmcts.planner import Action, Plan
 from lgmcts.scene import Pose2D, Scene
@@ -80,23 +80,26 @@ def build_messages(task, examples, parsed: bool) -> list[dict]:
     return msgs
 
 
+_ANSWER_REMEDY = "The model must answer {\"actions\": [{\"object\": id, \"to\": [x, y, yaw], \"on\": id or null}, ...]}."
+
+
 def plan_from_answer(answer: dict, scene: Scene) -> Plan:
-    """Turn the model's JSON into a :class:`Plan`; raises ValueError naming what is malformed."""
+    """Turn the model's JSON into a :class:`Plan`; raises :class:`LLMError` naming what is malformed."""
     items = answer.get("actions")
     if not isinstance(items, list) or not items:
-        raise ValueError("the answer has no 'actions' list")
+        raise LLMError("the answer has no 'actions' list.", remedy=_ANSWER_REMEDY)
     actions = []
     for k, item in enumerate(items, start=1):
         if not isinstance(item, dict):
-            raise ValueError(f"action {k} is not an object")
+            raise LLMError(f"action {k} is not an object.", remedy=_ANSWER_REMEDY)
         obj, to, on = item.get("object"), item.get("to"), item.get("on")
         if not isinstance(obj, int) or not scene.has(obj):
-            raise ValueError(f"action {k} names object {obj!r}, which is not in the scene")
+            raise LLMError(f"action {k} names object {obj!r}, which is not in the scene.", remedy=_ANSWER_REMEDY)
         if on is not None and (not isinstance(on, int) or not scene.has(on)):
-            raise ValueError(f"action {k} puts object {obj} on {on!r}, which is not in the scene")
+            raise LLMError(f"action {k} puts object {obj} on {on!r}, which is not in the scene.", remedy=_ANSWER_REMEDY)
         if (not isinstance(to, list) or len(to) != 3
                 or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in to)):
-            raise ValueError(f"action {k} has a malformed pose {to!r}")
+            raise LLMError(f"action {k} has a malformed pose {to!r}.", remedy=_ANSWER_REMEDY)
         pose = Pose2D(float(to[0]), float(to[1]), float(to[2]))
         actions.append(Action(obj, scene.pose(obj), pose, on, "goal"))
         scene = scene.with_pose(obj, pose, on)
@@ -114,5 +117,5 @@ def lfsp_plan(task, examples, *, model: str, base_url: str | None, parsed: bool)
         return None, f"llm: {exc.message}"
     try:
         return plan_from_answer(answer, task.scene), None
-    except ValueError as exc:
-        return None, f"malformed answer: {exc}"
+    except LLMError as exc:
+        return None, f"malformed answer: {exc.message}"

@@ -31,6 +31,7 @@ from shapely.affinity import translate
 from shapely.geometry import Point, Polygon
 from shapely.geometry.polygon import orient
 
+from lgmcts.errors import BenchmarkError
 from lgmcts.scene.shapes import Box, Cylinder, Prism, Shape
 
 ELGR_ACROSS_M = (0.036, 0.058)  # footprint extent range (m)
@@ -108,7 +109,7 @@ def kitting_shape(name: str, across_m: float, height_m: float = ELGR_HEIGHT_M) -
     bounding-box side equals ``across_m``; prisms are counter-clockwise and simple.
     """
     if name not in _OUTLINES:
-        raise KeyError(f"unknown kitting shape {name!r}; known: {sorted(_OUTLINES)}")
+        raise BenchmarkError(f"unknown kitting shape {name!r}.", remedy=f"Use one of {sorted(_OUTLINES)}.")
     outline = _OUTLINES[name]
     if name in ("ring", "disc"):
         return Cylinder(across_m / 2.0, height_m)

@@ -63,6 +63,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lgmcts.errors import BenchmarkError
+
 TEMPLATES_VERSION = "elgr-v1"
 
 SHAPE_VERBS = ("put", "move", "arrange", "place", "set", "formulate")
@@ -130,7 +132,7 @@ class ObjectRef:
 
     def __post_init__(self) -> None:
         if self.kind not in REF_TEMPLATES:
-            raise ValueError(f"unknown reference kind {self.kind!r}; use one of {sorted(REF_TEMPLATES)}")
+            raise BenchmarkError(f"unknown reference kind {self.kind!r}.", remedy=f"Use one of {sorted(REF_TEMPLATES)}.")
 
 
 @dataclass(frozen=True)
@@ -171,13 +173,15 @@ def render_clause(clause: Clause, rng: np.random.Generator, *, gerund: bool = Fa
     """
     if clause.pattern == "spatial":
         if clause.anchor is None or clause.relation not in RELATION_PHRASES:
-            raise ValueError(f"spatial clause needs an anchor and one of the 12 relations, got {clause}")
+            raise BenchmarkError(f"a spatial clause needs an anchor and one of the 12 relations, got {clause}.",
+                             remedy="Give the clause an anchor reference and a relation such as ('left',).")
         verb = _pick(SPATIAL_VERBS, rng)
         verb = GERUNDS[verb] if gerund else verb
         return (f"{verb} {render_ref(clause.objects, rng)} {RELATION_PHRASES[clause.relation]} "
                 f"{render_ref(clause.anchor, rng)}")
     if clause.pattern not in PATTERN_WORDS:
-        raise ValueError(f"no templates for pattern {clause.pattern!r}; use line, circle, rectangle or spatial")
+        raise BenchmarkError(f"no templates for pattern {clause.pattern!r}.",
+                             remedy="Use line, circle, rectangle or spatial.")
     words = tuple(w for w in PATTERN_WORDS[clause.pattern] if w not in scene_names) or PATTERN_WORDS[clause.pattern][:1]
     verb = _pick(SHAPE_VERBS, rng)
     verb = GERUNDS[verb] if gerund else verb
@@ -205,7 +209,8 @@ def render_instruction(clauses: list[Clause] | tuple[Clause, ...], rng: np.rando
     True
     """
     if not 1 <= len(clauses) <= 2:
-        raise ValueError(f"render_instruction takes one or two clauses, got {len(clauses)}")
+        raise BenchmarkError(f"render_instruction takes one or two clauses, got {len(clauses)}.",
+                             remedy="Split longer instructions into separate tasks.")
     please = bool(rng.random() < PLEASE_RATE)
     first = render_clause(clauses[0], rng, scene_names=scene_names)
     if len(clauses) == 1:

@@ -23,6 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lgmcts.errors import SceneError
+
 # Points whose spread across their principal axis is below this fraction of the spread
 # along it count as collinear for circle fitting (no finite circle is meaningful).
 COLLINEAR_RATIO = 1e-6
@@ -63,7 +65,8 @@ class CircleFit:
 def _as_points(points) -> np.ndarray:
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     if not np.all(np.isfinite(pts)):
-        raise ValueError("points must be finite")
+        raise SceneError(f"cannot fit a line or circle to non-finite centres {pts.tolist()}.",
+                         remedy="Give every object a finite position (x, y in metres).")
     return pts
 
 

@@ -16,7 +16,7 @@ centre within ``RECT_TOL_M`` of its boundary and a centre within ``RECT_TOL_M`` 
 four corners. :func:`fit_rectangle` looks for the rectangle minimising the worst of those
 distances with a bounded, vectorised search (well under a millisecond): bounding boxes at
 candidate orientations (every pair of centres, the principal axis); unless that settles it
-(a clear pass or failure, or a centre too deep inside the hull for any rectangle), a scan of
+(a clear pass or failure, or a lower bound above the tolerance), a scan of
 orientations with per-side minimax offsets and a short evolution strategy in all five
 parameters. A pass is always witnessed by the rectangle returned.
 """
@@ -28,7 +28,6 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-import shapely
 
 from lgmcts.goals.model import Goal
 from lgmcts.patterns.base import CheckResult
@@ -41,14 +40,17 @@ RECT_ASPECT = 2.0 / 3.0  # prior: second side length as a fraction of |p1 - p0|
 RECT_PRIOR_SIDE_MARGIN_M = 0.01  # m: the prior's short side stays this far above RECT_MIN_SIDE_M
 RECT_SIDE_SPAN_M = 0.08  # m: width of the prior's band on |p1 - p0|
 _POLISH_FACTOR = 3.0  # fits worse than this many tolerances are not refined (clear failures)
-_SCAN_ANGLES = 90  # orientations of the coarse scan over [0, pi/2) (1 deg apart)
-_SCAN_FINE = 21  # orientations of the fine scan across one coarse step either side of a kept one
-_OFFSET_PASSES = 2  # member/side alternations of the per-side fit
+_BOUND_ANGLES = 360  # orientations of the lower bound over [0, pi/2)
+_SHORT_PENALTY = 100.0  # score per metre a side falls short of RECT_MIN_SIDE_M in the search
+_SCAN_ANGLES = 45  # orientations of the coarse scan over [0, pi/2) (2 deg apart)
+_SCAN_FINE = 11  # orientations of the fine scan across one coarse step either side of a kept one
+_OFFSET_PASSES = 1  # member/side alternations of the per-side fit
 _SCAN_KEEP = 4  # orientations of the coarse scan refined (each gives one start)
 _BOX_KEEP = 2  # best bounding boxes that also start the evolution strategy
 _ES_ITERATIONS = 25  # generations of the evolution strategy
-_ES_OFFSPRING = 40  # offspring per start and generation
+_ES_OFFSPRING = 24  # offspring per start and generation
 _ES_SIGMA0 = np.array([0.01, 0.003, 0.003, 0.003, 0.003])  # initial steps (rad, m, m, m, m)
+_ES_SIGMA_MIN_M = 2e-5  # m: the search has converged once every offset step is below this
 _ES_SEED = 20240611  # fixed: the fit is a deterministic function of the centres
 _CORNER_U = np.array([0, 1, 1, 0])  # side index (u0, u1) of each corner's u coordinate
 _CORNER_V = np.array([2, 2, 3, 3])  # side index (v0, v1) of each corner's v coordinate
@@ -182,7 +184,7 @@ def _scores(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
     """Scores of arbitrary rectangles ``x`` (K, 5) (centres may lie outside), shape (K,).
 
     The same quantity as :func:`_measure` (``max(boundary.max(), corner_gaps.max())``) plus
-    the short-side penalty of :func:`_objectives`.
+    ``_SHORT_PENALTY`` times the shortfall of the sides below ``RECT_MIN_SIDE_M``.
     """
     c, s = np.cos(x[:, :1]), np.sin(x[:, :1])
     pu = pts[None, :, 0] * c + pts[None, :, 1] * s
@@ -194,7 +196,7 @@ def _scores(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
     gap2 = np.stack([(lo_u * lo_u + lo_v * lo_v).min(axis=1), (hi_u * hi_u + lo_v * lo_v).min(axis=1),
                      (hi_u * hi_u + hi_v * hi_v).min(axis=1), (lo_u * lo_u + hi_v * hi_v).min(axis=1)], axis=1)
     short = np.maximum(0.0, RECT_MIN_SIDE_M - (x[:, 2] - x[:, 1])) + np.maximum(0.0, RECT_MIN_SIDE_M - (x[:, 4] - x[:, 3]))
-    return np.maximum(boundary.max(axis=1), np.sqrt(gap2.max(axis=1))) + 10.0 * short
+    return np.maximum(boundary.max(axis=1), np.sqrt(gap2.max(axis=1))) + _SHORT_PENALTY * short
 
 
 def _candidate_angles(pts: np.ndarray) -> np.ndarray:
@@ -212,19 +214,30 @@ def _candidate_angles(pts: np.ndarray) -> np.ndarray:
     return np.unique(np.round(np.concatenate(angles), 12))
 
 
-def _hull_depth(pts: np.ndarray) -> float:
-    """Largest distance (m) of a centre inside the convex hull of all centres from the hull's boundary.
+def _lower_bound(pts: np.ndarray) -> float:
+    """A lower bound (m) on the score of every rectangle with sides of any length.
 
-    A lower bound: any rectangle scoring ``t`` has ``hull(pts) within t of the rectangle``, so a
-    centre at depth ``D`` lies at least ``D - t`` inside it, and ``D - t <= t``: score >= D / 2.
+    At an orientation ``theta`` let ``[a_min, a_max] x [b_min, b_max]`` be the bounding box of
+    the centres. A rectangle scoring ``t`` has ``|u0 - a_min| <= t`` (every centre is within
+    ``t`` of it, and a centre within ``t`` of its corners), and likewise for the other sides; so
+    a centre deeper than ``2 t`` inside the box is farther than ``t`` from every side, and each
+    box corner needs a centre within ``2 t`` in both coordinates. That gives a bound at each of
+    ``_BOUND_ANGLES`` orientations; a rectangle at an orientation between two of them scores
+    at least the smaller bound minus how far a centre moves in half a step (``R h / 2``).
     """
-    hull = shapely.MultiPoint(pts).convex_hull
-    if hull.geom_type != "Polygon":
-        return 0.0
-    inner = shapely.contains_xy(hull, pts[:, 0], pts[:, 1])
-    if not inner.any():
-        return 0.0
-    return float(shapely.distance(hull.exterior, shapely.points(pts[inner])).max())
+    h = math.pi / 2.0 / _BOUND_ANGLES
+    thetas = np.arange(_BOUND_ANGLES) * h
+    centred = pts - pts.mean(axis=0)
+    c, s = np.cos(thetas)[:, None], np.sin(thetas)[:, None]
+    pu = centred[None, :, 0] * c + centred[None, :, 1] * s
+    pv = centred[None, :, 1] * c - centred[None, :, 0] * s
+    lo_u, hi_u = pu - pu.min(axis=1, keepdims=True), pu.max(axis=1, keepdims=True) - pu
+    lo_v, hi_v = pv - pv.min(axis=1, keepdims=True), pv.max(axis=1, keepdims=True) - pv
+    depth = np.minimum(np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)).max(axis=1)
+    corner = np.stack([np.maximum(lo_u, lo_v).min(axis=1), np.maximum(hi_u, lo_v).min(axis=1),
+                       np.maximum(hi_u, hi_v).min(axis=1), np.maximum(lo_u, hi_v).min(axis=1)]).max(axis=0)
+    radius = float(np.sqrt((centred * centred).sum(axis=1).max()))
+    return float(0.5 * np.maximum(depth, corner).min() - radius * h / 2.0)
 
 
 def _offsets_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
@@ -251,7 +264,8 @@ def _offsets_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
 def _evolve(starts: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
     """A (1 + lambda) evolution strategy from each start (S, 5), all starts in one batch:
     ``_ES_ITERATIONS`` generations of ``_ES_OFFSPRING`` Gaussian steps, step sizes x1.3 after
-    a success and x0.6 after a failure; stops once a score is within ``tol_m``. Deterministic
+    a success and x0.6 after a failure; stops once a score is within ``tol_m`` or every
+    offset step is below ``_ES_SIGMA_MIN_M``. Deterministic
     (a fixed seed): the same centres always give the same fit."""
     rng = np.random.default_rng(_ES_SEED)
     x = np.array(starts, dtype=float)
@@ -259,7 +273,7 @@ def _evolve(starts: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, n
     sigma = np.tile(_ES_SIGMA0, (len(x), 1))
     rows = np.arange(len(x))
     for _ in range(_ES_ITERATIONS):
-        if f.min() <= tol_m:
+        if f.min() <= tol_m or sigma[:, 1:].max() < _ES_SIGMA_MIN_M:  # a witness, or converged
             break
         cand = x[:, None, :] + sigma[:, None, :] * rng.standard_normal((len(x), _ES_OFFSPRING, 5))
         fc = _scores(cand.reshape(-1, 5), pts).reshape(len(x), _ES_OFFSPRING)
@@ -290,8 +304,8 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
 
     Bounded and deterministic: bounding boxes at the candidate orientations first; a best box
     within ``tol_m`` or worse than ``_POLISH_FACTOR * tol_m`` is the answer (a clear pass or a
-    clear failure); so is the box when a centre lies so deep inside the hull that no rectangle
-    can score within ``tol_m`` (:func:`_hull_depth`). Otherwise :func:`_refine` searches; its
+    clear failure); so is the box when :func:`_lower_bound` shows that no rectangle can score
+    within ``tol_m``. Otherwise :func:`_refine` searches; its
     result replaces the box if it scores lower. Every returned score is measured on the
     returned rectangle, so a passing fit is a witness.
 
@@ -304,7 +318,7 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     scores = _objectives(boxes, pts)
     order = np.argsort(scores, kind="stable")
     best_f, best = float(scores[order[0]]), boxes[order[0]]
-    if tol_m < best_f <= _POLISH_FACTOR * tol_m and _hull_depth(pts) <= 2.0 * tol_m:
+    if tol_m < best_f <= _POLISH_FACTOR * tol_m and _lower_bound(pts) <= tol_m:
         f, x = _refine(boxes, order, pts, tol_m)
         if f < best_f:
             best_f, best = f, x

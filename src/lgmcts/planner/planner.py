@@ -20,7 +20,7 @@ from typing import Callable, Mapping
 
 import numpy as np
 
-from lgmcts.errors import GoalError
+from lgmcts.errors import GoalError, PlanValidationError  # PlanValidationError re-exported from here
 from lgmcts.goals.model import GoalSet
 from lgmcts.planner.config import PlannerConfig, PlanResult
 from lgmcts.planner.domain import RearrangementProblem
@@ -34,10 +34,6 @@ from lgmcts.scene.pose import Pose2D
 from lgmcts.search import SearchResult, run_search
 
 ProgressFn = Callable[[int, int, float], None]  # (iteration, nodes, best reward in [0, 1])
-
-
-class PlanValidationError(RuntimeError):
-    """The planner produced a plan that its own validator rejects: a bug in lgmcts."""
 
 
 def plan(scene: Scene, goals: GoalSet, config: PlannerConfig | None = None, *, seed: int = 0,

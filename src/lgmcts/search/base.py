@@ -16,6 +16,8 @@ from typing import Any, Generic, Hashable, Literal, Protocol, TypeVar
 
 import numpy as np
 
+from lgmcts.errors import ConfigError
+
 S = TypeVar("S")  # state: immutable, shared between nodes
 A = TypeVar("A")  # action: immutable value describing one transition
 
@@ -108,11 +110,14 @@ class SearchConfig:
 
     def __post_init__(self) -> None:
         if self.max_iter < 0 or self.refine_iter < 0:
-            raise ValueError("max_iter and refine_iter must be >= 0")
+            raise ConfigError(f"max_iter and refine_iter must be >= 0, got {self.max_iter} and {self.refine_iter}.",
+                              remedy="Pass a non-negative iteration count (0 disables that phase).")
         if self.dead_after < 1:
-            raise ValueError("dead_after must be >= 1")
+            raise ConfigError(f"dead_after must be >= 1, got {self.dead_after}.",
+                              remedy="Pass the number of failed expansions after which a node is dead (default 8).")
         if self.pw_c <= 0 or not 0 <= self.pw_alpha <= 1:
-            raise ValueError("pw_c must be > 0 and pw_alpha in [0, 1]")
+            raise ConfigError(f"pw_c must be > 0 and pw_alpha in [0, 1], got pw_c={self.pw_c} and "
+                              f"pw_alpha={self.pw_alpha}.", remedy="Use the defaults pw_c=1.0, pw_alpha=0.5.")
 
 
 SearchStatus = Literal["solved", "exhausted", "budget"]
