@@ -8,16 +8,19 @@ The front door: the few names a user needs. Everything else is internal.
 >>> lgmcts.execute_plan(scene, result.plan, goals=result.goals, mode="fast").success  # doctest: +SKIP
 True
 
-``parse`` / ``ParseResult`` (language, loads Sentence-BERT on demand), ``execute_plan`` /
-``ExecutionConfig`` / ``ExecutionResult`` (MuJoCo) and the benchmark entry points
-``get_suite`` / ``run_suite`` / ``evaluate`` are imported lazily so that ``import lgmcts``
-stays light. Errors are typed (:mod:`lgmcts.errors`): each has a ``message`` and a ``remedy``;
-:class:`PlanValidationError` alone signals a bug in lgmcts rather than bad input.
+Every name but the errors is imported on first use, so that ``import lgmcts`` (and the
+command line's start-up) stays light: ``parse`` / ``ParseResult`` (language, loads
+Sentence-BERT on demand), ``execute_plan`` / ``ExecutionConfig`` / ``ExecutionResult``
+(MuJoCo), the benchmark entry points ``get_suite`` / ``run_suite`` / ``evaluate``, and the
+scene, goal, pattern and planner names. Errors are typed (:mod:`lgmcts.errors`): each has a
+``message`` and a ``remedy``; :class:`PlanValidationError` alone signals a bug in lgmcts
+rather than bad input.
 """
 
 from __future__ import annotations
 
 import importlib
+from typing import TYPE_CHECKING
 
 from lgmcts.errors import (
     BenchmarkError,
@@ -31,14 +34,19 @@ from lgmcts.errors import (
     PlanValidationError,
     SceneError,
 )
-from lgmcts.goals import Goal, GoalSet, goals_from_dict, goals_to_dict, load_goals, save_goals
-from lgmcts.patterns import PatternSpec, check_goals, register_pattern, validate_goals
-from lgmcts.planner import Action, Plan, PlannerConfig, PlanResult, load_plan, plan, plan_to_poses, save_plan, validate_plan
-from lgmcts.scene import Pose2D, Scene, SceneObject, Workspace, load_scene, save_scene, scene_from_dict, scene_to_dict
 
 __version__ = "0.1.0"
 
+# Every public name except the errors is imported on first use (PEP 562), so that
+# `import lgmcts.cli` and `lgmcts --help` do not pay for numpy, shapely and pydantic.
 _LAZY = {
+    **{name: ("lgmcts.goals", name) for name in ("Goal", "GoalSet", "goals_from_dict", "goals_to_dict", "load_goals",
+                                               "save_goals")},
+    **{name: ("lgmcts.patterns", name) for name in ("PatternSpec", "check_goals", "register_pattern", "validate_goals")},
+    **{name: ("lgmcts.planner", name) for name in ("Action", "Plan", "PlannerConfig", "PlanResult", "load_plan", "plan",
+                                                 "plan_to_poses", "save_plan", "validate_plan")},
+    **{name: ("lgmcts.scene", name) for name in ("Pose2D", "Scene", "SceneObject", "Workspace", "load_scene", "save_scene",
+                                               "scene_from_dict", "scene_to_dict")},
     "parse": ("lgmcts.language", "parse"),
     "ParseResult": ("lgmcts.language", "ParseResult"),
     "execute_plan": ("lgmcts.physics", "execute_plan"),
@@ -49,11 +57,24 @@ _LAZY = {
     "evaluate": ("lgmcts.bench", "evaluate"),
 }
 
+if TYPE_CHECKING:  # the lazy names, for type checkers and IDEs
+    from lgmcts.bench import evaluate, get_suite, run_suite
+    from lgmcts.goals import Goal, GoalSet, goals_from_dict, goals_to_dict, load_goals, save_goals
+    from lgmcts.language import ParseResult, parse
+    from lgmcts.patterns import PatternSpec, check_goals, register_pattern, validate_goals
+    from lgmcts.physics import ExecutionConfig, ExecutionResult, execute_plan
+    from lgmcts.planner import (Action, Plan, PlannerConfig, PlanResult, load_plan, plan, plan_to_poses, save_plan,
+                                validate_plan)
+    from lgmcts.scene import (Pose2D, Scene, SceneObject, Workspace, load_scene, save_scene, scene_from_dict,
+                              scene_to_dict)
+
 
 def __getattr__(name: str):
     if name in _LAZY:
         module, attr = _LAZY[name]
-        return getattr(importlib.import_module(module), attr)
+        value = getattr(importlib.import_module(module), attr)
+        globals()[name] = value  # later look-ups skip __getattr__
+        return value
     raise AttributeError(f"module 'lgmcts' has no attribute {name!r}")
 
 
