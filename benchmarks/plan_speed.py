@@ -9,7 +9,10 @@ suites, on the default 0.4 m x 0.8 m table; 5 mm grid; K = 5; 10,000 iterations)
   authors' code: median 0.26 s and about 480 iterations on a 40 x 80 grid, K = 5, with small
   overlaps in up to half of its plans);
 * ``n6``, ``n10``, ``n20``, ``n30``: that many objects and two patterns each, drawn from
-  line / circle / rectangle / tower / spatial pairs over disjoint objects.
+  line / circle / rectangle / tower / spatial pairs over disjoint objects;
+* ``n10s``: as ``n10``, with stacks in the start: two or three objects (goal members or not)
+  rest on others, so plans unstack and the start-scene checks see members sharing a centre
+  (target: no plan over 100 ms).
 
 Per setting it prints the share solved and, over solved plans, the plan time (ms) and
 iterations (median, p90, max), plan lengths, the number of plans with overlaps (the
@@ -32,7 +35,8 @@ import numpy as np
 
 from lgmcts.goals import Goal, GoalSet
 from lgmcts.planner import PlannerConfig, plan, validate_plan
-from lgmcts.scene import Box, Cylinder, Pose2D, Prism, Scene, SceneObject, Workspace, find_overlaps, footprint_inside
+from lgmcts.scene import (Box, Cylinder, Pose2D, Prism, Scene, SceneObject, Workspace, arrangement_problems,
+                          find_overlaps, footprint_inside)
 
 CATALOGUE = (  # (name, shape): a fixed object library, as benchmark suites use
     ("block", Box((0.045, 0.045, 0.045))),
@@ -74,6 +78,23 @@ def _goal(rng, pattern: str, pool: list[int], scene: Scene, reserve: int = 0) ->
     return Goal(pattern, tuple(int(i) for i in rng.choice(pool, k, replace=False)))
 
 
+def with_stacks(scene: Scene, rng: np.random.Generator, k: int) -> Scene:
+    """Put up to ``k`` objects on others (centred, random yaw); keeps only physically valid stacks."""
+    for _ in range(4 * k):
+        if k == 0:
+            break
+        top, base = (int(i) for i in rng.choice(scene.ids, 2, replace=False))
+        if scene.children(top) or scene.obj(base).on is not None or scene.children(base):
+            continue
+        if scene.obj(base).name in ("letter L", "bowl") or scene.obj(base).shape.height > 0.05:
+            continue
+        b = scene.pose(base)
+        trial = scene.with_pose(top, Pose2D(b.x, b.y, float(rng.uniform(-math.pi, math.pi))), base)
+        if not arrangement_problems(trial):
+            scene, k = trial, k - 1
+    return scene
+
+
 def case(setting: str, seed: int) -> tuple[Scene, GoalSet]:
     rng = np.random.default_rng([zlib.crc32(setting.encode()), seed])
     if setting == "reference":
@@ -86,8 +107,10 @@ def case(setting: str, seed: int) -> tuple[Scene, GoalSet]:
         anchor = int(rng.choice([i for i in ids if i != obj]))
         rel = (("left",), ("right",), ("front",), ("behind",))[int(rng.integers(4))]
         return scene, GoalSet((Goal("line", line), Goal("spatial", (obj,), rel, anchor)))
-    n = int(setting[1:])
+    n = int(setting[1:].rstrip("s"))
     scene = random_scene(rng, n)
+    if setting.endswith("s"):
+        scene = with_stacks(scene, rng, int(rng.integers(2, 4)))
     ids = list(scene.ids)
     while True:  # redraw pairs that do not fit the object count (e.g. rectangle + line among 6)
         a, b = PAIRS[int(rng.integers(len(PAIRS)))]
@@ -134,7 +157,7 @@ def run_setting(setting: str, seeds: int, config: PlannerConfig) -> dict:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seeds", type=int, default=50, help="scenes per setting (default 50)")
-    ap.add_argument("--settings", default="reference,n6,n10,n20,n30", help="comma-separated settings")
+    ap.add_argument("--settings", default="reference,n6,n10,n10s,n20,n30", help="comma-separated settings")
     ap.add_argument("--profile", metavar="SETTING", help="cProfile one setting and print the top functions")
     ap.add_argument("--json", metavar="FILE", help="also write one JSON line per setting here")
     ap.add_argument("--samples", type=int, default=5, help="K, samples per goal and node (default 5)")

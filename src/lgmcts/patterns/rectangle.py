@@ -51,6 +51,9 @@ _ES_ITERATIONS = 25  # generations of the evolution strategy
 _ES_OFFSPRING = 24  # offspring per start and generation
 _ES_SIGMA0 = np.array([0.01, 0.003, 0.003, 0.003, 0.003])  # initial steps (rad, m, m, m, m)
 _ES_SIGMA_MIN_M = 2e-5  # m: the search has converged once every offset step is below this
+_ES_STALL_GENERATIONS = 5  # stop when the best improved less than _ES_STALL_GAIN_M in this many
+_ES_STALL_GAIN_M = 2e-4  # m
+_ES_STALL_MARGIN_M = 1e-3  # m: ... and is still this far above the tolerance
 _ES_SEED = 20240611  # fixed: the fit is a deterministic function of the centres
 _CORNER_U = np.array([0, 1, 1, 0])  # side index (u0, u1) of each corner's u coordinate
 _CORNER_V = np.array([2, 2, 3, 3])  # side index (v0, v1) of each corner's v coordinate
@@ -264,17 +267,23 @@ def _offsets_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
 def _evolve(starts: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
     """A (1 + lambda) evolution strategy from each start (S, 5), all starts in one batch:
     ``_ES_ITERATIONS`` generations of ``_ES_OFFSPRING`` Gaussian steps, step sizes x1.3 after
-    a success and x0.6 after a failure; stops once a score is within ``tol_m`` or every
-    offset step is below ``_ES_SIGMA_MIN_M``. Deterministic
+    a success and x0.6 after a failure; stops once a score is within ``tol_m``, every
+    offset step is below ``_ES_SIGMA_MIN_M``, or the best score, still more than
+    ``_ES_STALL_MARGIN_M`` above ``tol_m``, gained less than ``_ES_STALL_GAIN_M`` in the last
+    ``_ES_STALL_GENERATIONS`` generations. Deterministic
     (a fixed seed): the same centres always give the same fit."""
     rng = np.random.default_rng(_ES_SEED)
     x = np.array(starts, dtype=float)
     f = _scores(x, pts)
     sigma = np.tile(_ES_SIGMA0, (len(x), 1))
     rows = np.arange(len(x))
-    for _ in range(_ES_ITERATIONS):
+    history = [float(f.min())]
+    for gen in range(_ES_ITERATIONS):
         if f.min() <= tol_m or sigma[:, 1:].max() < _ES_SIGMA_MIN_M:  # a witness, or converged
             break
+        if (gen >= _ES_STALL_GENERATIONS and history[-1] > tol_m + _ES_STALL_MARGIN_M
+                and history[-1 - _ES_STALL_GENERATIONS] - history[-1] < _ES_STALL_GAIN_M):
+            break  # stalled well above the tolerance: a failure
         cand = x[:, None, :] + sigma[:, None, :] * rng.standard_normal((len(x), _ES_OFFSPRING, 5))
         fc = _scores(cand.reshape(-1, 5), pts).reshape(len(x), _ES_OFFSPRING)
         k = fc.argmin(axis=1)
@@ -282,6 +291,7 @@ def _evolve(starts: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, n
         x = np.where(better[:, None], cand[rows, k], x)
         f = np.where(better, fc[rows, k], f)
         sigma *= np.where(better, 1.3, 0.6)[:, None]
+        history.append(float(f.min()))
     i = int(f.argmin())
     return float(f[i]), x[i]
 

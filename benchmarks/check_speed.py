@@ -1,0 +1,102 @@
+"""Success-check speed: every pattern's check on starts, targets and near misses of benchmark tasks.
+
+Run: ``.venv/bin/python benchmarks/check_speed.py [--tasks N] [--near K] [--json FILE]``.
+
+Scenes: for ``N`` tasks of each suite (elgr-v1 and structformer-v1, spread over the suite),
+the start, the ground-truth target and ``K`` near misses of the target (one member of one goal
+moved 1-4 cm in a random direction); plus ``N`` rectangle starts with two members stacked (one
+centre shared, as on a start with a stack), the case that used to take ~0.45 s. Each check is
+timed ``--repeat`` times and the fastest run kept (robust to other processes on a busy
+machine). Prints, per pattern, the number of checks, the median, p99 and max time (ms), the
+number over 1 ms, and the share that pass.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+
+import numpy as np
+
+from lgmcts.bench import get_suite
+from lgmcts.goals import Goal
+from lgmcts.patterns import get_pattern
+from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
+
+BLOCK = Box((0.04, 0.04, 0.04))
+
+
+def task_cases(n_tasks: int, n_near: int, seed: int = 0):
+    rng = np.random.default_rng(seed)
+    for suite_id in ("elgr-v1", "structformer-v1"):
+        suite = get_suite(suite_id)
+        for index in np.linspace(0, suite.size - 1, n_tasks).astype(int):
+            task = suite.generate(int(index))
+            for goal in task.goals.goals:
+                yield goal, task.scene, "start"
+                yield goal, task.target, "target"
+                for _ in range(n_near):
+                    oid = int(rng.choice(goal.objects))
+                    p, d, a = task.target.pose(oid), rng.uniform(0.01, 0.04), rng.uniform(-math.pi, math.pi)
+                    moved = Pose2D(p.x + d * math.cos(a), p.y + d * math.sin(a), p.yaw)
+                    yield goal, task.target.with_pose(oid, moved, task.target.obj(oid).on), "near"
+
+
+def stacked_rectangle_starts(n: int, seed: int = 1):
+    """Rectangle goals over 5-6 members whose start has two members sharing a centre."""
+    rng = np.random.default_rng(seed)
+    ws = Workspace()
+    for _ in range(n):
+        k = int(rng.integers(4, 6))
+        xy = np.c_[rng.uniform(ws.x[0] + 0.03, ws.x[1] - 0.03, k), rng.uniform(ws.y[0] + 0.03, ws.y[1] - 0.03, k)]
+        objs = [SceneObject(i, "block", "red", BLOCK, Pose2D(float(x), float(y))) for i, (x, y) in enumerate(xy)]
+        base = objs[int(rng.integers(k))]
+        objs.append(SceneObject(k, "block", "blue", BLOCK, base.pose, base.id))
+        yield Goal("rectangle", tuple(range(k + 1))), Scene(ws, tuple(objs)), "stacked start"
+
+
+def time_check(goal: Goal, scene: Scene, repeat: int) -> tuple[float, bool]:
+    spec = get_pattern(goal.pattern)
+    best, ok = math.inf, False
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        ok = spec.check(goal, scene).ok
+        best = min(best, time.perf_counter() - t0)
+    return best * 1e3, ok
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--tasks", type=int, default=60, help="tasks per suite (default 60)")
+    ap.add_argument("--near", type=int, default=4, help="near misses per goal (default 4)")
+    ap.add_argument("--repeat", type=int, default=3, help="timed runs per check; the fastest counts (default 3)")
+    ap.add_argument("--json", metavar="FILE", help="also write one JSON line per pattern here")
+    args = ap.parse_args()
+    rows: dict[str, list[tuple[float, bool, str]]] = {}
+    slowest: list[tuple[float, str, str]] = []
+    cases = list(task_cases(args.tasks, args.near)) + list(stacked_rectangle_starts(args.tasks))
+    for goal, scene, kind in cases:
+        ms, ok = time_check(goal, scene, args.repeat)
+        rows.setdefault(goal.pattern, []).append((ms, ok, kind))
+        slowest.append((ms, goal.pattern, kind))
+    out = []
+    print(f"{'pattern':10s} {'checks':>6s} {'med ms':>7s} {'p99 ms':>7s} {'max ms':>7s} {'>1 ms':>5s} {'pass':>5s}")
+    for pattern, vals in sorted(rows.items()):
+        t = np.array([v[0] for v in vals])
+        r = {"pattern": pattern, "checks": len(vals), "median_ms": float(np.median(t)),
+             "p99_ms": float(np.percentile(t, 99)), "max_ms": float(t.max()), "over_1ms": int((t > 1.0).sum()),
+             "pass_share": float(np.mean([v[1] for v in vals]))}
+        out.append(r)
+        print(f"{pattern:10s} {r['checks']:6d} {r['median_ms']:7.3f} {r['p99_ms']:7.3f} {r['max_ms']:7.3f} "
+              f"{r['over_1ms']:5d} {r['pass_share']:5.0%}")
+    print("slowest:", ", ".join(f"{p} {k} {ms:.2f} ms" for ms, p, k in sorted(slowest, reverse=True)[:5]))
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as fh:
+            for r in out:
+                fh.write(json.dumps(r) + "\n")
+
+
+if __name__ == "__main__":
+    main()
