@@ -16,8 +16,8 @@ suites, on the default 0.4 m x 0.8 m table; 5 mm grid; K = 5; 10,000 iterations)
 
 Per setting it prints the share solved and, over solved plans, the plan time (ms) and
 iterations (median, p90, max), plan lengths, the number of plans with overlaps (the
-planner validates its plans, so this must be 0), and the median CPU time (less sensitive
-than wall time to other processes on a busy machine). The first plan of the process (cold
+planner validates its plans, so this must be 0), and the median and largest CPU time (less
+sensitive than wall time to other processes on a busy machine). The first plan of the process (cold
 caches: imports, kernels, pattern priors) is timed separately.
 """
 
@@ -146,7 +146,7 @@ def run_setting(setting: str, seeds: int, config: PlannerConfig) -> dict:
         "setting": setting, "seeds": seeds, "statuses": statuses,
         "solved": statuses.get("solved", 0) / seeds,
         "time_ms": {"median": pct(times, 50), "p90": pct(times, 90), "max": max(times, default=float("nan"))},
-        "cpu_ms": {"median": pct(cpu, 50), "p90": pct(cpu, 90)},
+        "cpu_ms": {"median": pct(cpu, 50), "p90": pct(cpu, 90), "max": max(cpu, default=float("nan"))},
         "iterations": {"median": pct(iters, 50), "p90": pct(iters, 90), "max": max(iters, default=0)},
         "actions": {"median": pct(lengths, 50), "mean": float(np.mean(lengths)) if lengths else float("nan"),
                     "max": max(lengths, default=0)},
@@ -183,14 +183,14 @@ def main() -> None:
 
     rows = []
     print(f"{'setting':10s} {'solved':>7s} {'t med':>8s} {'t p90':>8s} {'t max':>9s} {'it med':>7s} {'it p90':>7s} "
-          f"{'it max':>7s} {'acts':>5s} {'overlaps':>8s} {'cpu med':>8s}")
+          f"{'it max':>7s} {'acts':>5s} {'overlaps':>8s} {'cpu med':>8s} {'cpu max':>8s}")
     for setting in args.settings.split(","):
         r = run_setting(setting, args.seeds, config)
         rows.append(r)
         t, it = r["time_ms"], r["iterations"]
         print(f"{setting:10s} {r['solved']:7.0%} {t['median']:7.1f}ms {t['p90']:7.1f}ms {t['max']:8.1f}ms "
               f"{it['median']:7.0f} {it['p90']:7.0f} {it['max']:7d} {r['actions']['median']:5.0f} "
-              f"{r['plans_with_overlaps']:8d} {r['cpu_ms']['median']:6.1f}ms   {r['statuses']}")
+              f"{r['plans_with_overlaps']:8d} {r['cpu_ms']['median']:6.1f}ms {r['cpu_ms']['max']:6.1f}ms   {r['statuses']}")
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:
             for r in rows:

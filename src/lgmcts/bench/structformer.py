@@ -26,6 +26,7 @@ from lgmcts.bench.layout import Layout, footprint_at, place_pattern
 from lgmcts.bench.objects import HOUSEHOLD, HOUSEHOLD_COLORS, UTENSILS, household_shape
 from lgmcts.bench.suite import SuiteSpec, Task, register_suite, task_rng
 from lgmcts.bench.verify import GenerationRetry, generate_with_retries, verify_task
+from lgmcts.errors import BenchmarkError
 from lgmcts.goals import Goal, GoalSet
 from lgmcts.scene import Pose2D, Scene, SceneObject, Workspace
 from lgmcts.scene.shapes import bounding_radius
@@ -44,7 +45,8 @@ LAYOUT_TRIES = 80
 
 def family_of(index: int) -> str:
     if not 0 <= index < DEFAULT_SIZE:
-        raise IndexError(f"structformer-v1 has tasks 0..{DEFAULT_SIZE - 1}, not {index}")
+        raise BenchmarkError(f"structformer-v1 has tasks 0..{DEFAULT_SIZE - 1}, not {index}.",
+                             remedy=f"Use an index from 0 to {DEFAULT_SIZE - 1}.")
     for name, n in FAMILY_SIZES:
         if index < n:
             return name
