@@ -108,7 +108,7 @@ def plan_from_answer(answer: dict, scene: Scene) -> Plan:
 
 def lfsp_plan(task, examples, *, model: str, base_url: str | None, parsed: bool) -> tuple[Plan | None, str | None]:
     """Ask the model; returns ``(plan, None)`` or ``(None, failure reason)``."""
-    from lgmcts.language.llm import LLMConfig, chat_json
+    from lgmcts.language.llm import LLMConfig, chat_json  # deferred: the openai client is slow to import
 
     config = LLMConfig.from_env(model=model, base_url=base_url)
     try:

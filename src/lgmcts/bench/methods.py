@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 from lgmcts.bench.results import goals_match, make_record, truth_holds
+from lgmcts.bench.suite import get_suite
 from lgmcts.errors import BenchmarkError, LgmctsError
 from lgmcts.goals import GoalSet
 
@@ -97,8 +98,6 @@ def get_method(name: str) -> MethodFn:
 
 
 def _parsed(task) -> bool:
-    from lgmcts.bench.suite import get_suite
-
     return get_suite(task.suite).parsed
 
 
@@ -113,13 +112,13 @@ def _planner_outcome(result, goals, t0, **kw) -> MethodOutcome:
 
 
 def run_lgmcts(task, config: RunConfig) -> MethodOutcome:
-    from lgmcts.planner import PlannerConfig, plan
+    from lgmcts.planner import PlannerConfig, plan  # deferred: report/generate commands need no planner
 
     t0 = time.perf_counter()
     parse_ok = goal_match = None
     goals = task.goals
     if _parsed(task):
-        from lgmcts.language import parse
+        from lgmcts.language import parse  # deferred: loads Sentence-BERT; only parsed suites use it
 
         try:
             goals = parse(task.instruction, task.scene, llm=config.llm, base_url=config.base_url).goals
@@ -137,7 +136,7 @@ def run_lgmcts(task, config: RunConfig) -> MethodOutcome:
 
 
 def run_pmcts(task, config: RunConfig) -> MethodOutcome:
-    from lgmcts.planner import PlannerConfig, plan_to_poses
+    from lgmcts.planner import PlannerConfig, plan_to_poses  # deferred: report/generate commands need no planner
 
     t0 = time.perf_counter()
     moved = task.goals.moved_objects
@@ -152,7 +151,7 @@ def run_pmcts(task, config: RunConfig) -> MethodOutcome:
 
 
 def run_sequential(task, config: RunConfig) -> MethodOutcome:
-    from lgmcts.bench.sequential import sequential_plan
+    from lgmcts.bench.sequential import sequential_plan  # deferred: pulls in the planner and free space
 
     res = sequential_plan(task.scene, task.goals, seed=config.seed)
     return MethodOutcome(task.goals, res.plan if res.ok else None, res.ok, plan_time_s=res.time_s,
@@ -160,8 +159,7 @@ def run_sequential(task, config: RunConfig) -> MethodOutcome:
 
 
 def run_lfsp(task, config: RunConfig) -> MethodOutcome:
-    from lgmcts.bench.lfsp import FEW_SHOT, lfsp_plan
-    from lgmcts.bench.suite import get_suite
+    from lgmcts.bench.lfsp import FEW_SHOT, lfsp_plan  # deferred: the LLM client is only needed with --llm
 
     base_url = config.base_url or os.environ.get("OPENAI_BASE_URL")
     if not config.llm or not base_url:
@@ -220,13 +218,13 @@ def evaluate(task, method: str, config: RunConfig) -> Evaluation:
 
 def _judge(task, plan, out: MethodOutcome, config: RunConfig, fields: dict):
     """Execute (or replay) the plan and check the ground truth. Returns (final scene, failure, exec_ok)."""
-    from lgmcts.planner import apply_plan
+    from lgmcts.planner import apply_plan  # deferred: report/generate commands need no planner
 
     if config.execute == "none":
         final = apply_plan(task.scene, plan)
         ok, problems = truth_holds(task, final)
         return final, None if ok else _wrong(out, problems), None
-    from lgmcts.physics import execute_plan
+    from lgmcts.physics import execute_plan  # deferred: MuJoCo is slow to import; only executed runs use it
 
     t0 = time.perf_counter()
     try:

@@ -17,6 +17,7 @@ from matplotlib.figure import Figure
 
 from lgmcts.bench.results import failure_class
 from lgmcts.bench.suite import get_suite, index_of_task
+from lgmcts.scene import Pose2D
 
 GALLERY_MAX_ROWS = 10
 GALLERY_SUCCESSES = 3
@@ -105,8 +106,6 @@ def _gallery_examples(records, run_dirs):
 def _lenient_final(start, path: Path):
     """The final scene of a failed run may be invalid (that is why it failed): apply its poses
     and supports to the start scene without validation, so it can still be drawn."""
-    from lgmcts.scene import Pose2D
-
     scene = start
     for o in json.loads(path.read_text()).get("objects", []):
         if scene.has(o["id"]):
@@ -119,7 +118,7 @@ def _wrap(text: str, width: int = 70) -> str:
 
 
 def _gallery(records, run_dirs, path: Path) -> bool:
-    from lgmcts.viz.scene_plot import draw_scene, new_figure
+    from lgmcts.viz.scene_plot import draw_scene, new_figure  # deferred: viz sits above bench in the layering
 
     examples = _gallery_examples(records, run_dirs)
     if not examples:

@@ -190,7 +190,7 @@ def write_report(run_dirs, *, out_dir=None, markdown_path=None, command: str | N
     _write_csv(out / "failures.csv", h, rows)
     parts += ["## Failure classes", "", _md_table(h, rows) if rows else "No failures.", ""]
     if plots and records:
-        from lgmcts.bench.plots import draw_plots
+        from lgmcts.bench.plots import draw_plots  # deferred: matplotlib is slow to import; only when plots are asked for
 
         names = draw_plots(records, tasks, runs, run_dirs, out)
         parts += ["## Plots", ""] + [f"![{n}]({{img}}{n})" for n in names] + [""]

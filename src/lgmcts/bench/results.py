@@ -28,6 +28,8 @@ from pathlib import Path
 
 from lgmcts.errors import BenchmarkError
 from lgmcts.goals import Goal, GoalSet
+from lgmcts.patterns import check_goal
+from lgmcts.scene import arrangement_problems
 
 RECORD_FIELDS = ("task", "suite", "method", "parse_ok", "goal_match", "plan_ok", "exec_ok", "n_actions",
                  "n_relocations", "n_unstack", "iterations", "plan_time_s", "exec_time_s", "failure")
@@ -95,9 +97,6 @@ def truth_holds(task, scene) -> tuple[bool, list[str]]:
     A "one X" anchor is satisfied by any of its ``anchor_choices``. Returns the verdict and
     the problems found.
     """
-    from lgmcts.patterns import check_goal
-    from lgmcts.scene import arrangement_problems
-
     problems = list(arrangement_problems(scene))
     choices = task.anchor_choices
     for k, g in enumerate(task.goals.goals):

@@ -25,9 +25,10 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from lgmcts.bench.methods import RunConfig, evaluate, get_method
-from lgmcts.bench.results import RESULTS_FILE, TASKS_FILE, append_record, read_jsonl
+from lgmcts.bench.methods import Evaluation, RunConfig, evaluate, get_method
+from lgmcts.bench.results import RESULTS_FILE, TASKS_FILE, append_record, make_record, read_jsonl
 from lgmcts.bench.suite import get_suite, task_id
+from lgmcts.errors import BenchmarkError
 
 GALLERY_EVERY = 250  # keep artifacts of every n-th task even when it succeeds
 CHUNK_PER_WORKER = 4  # tasks in flight per worker
@@ -47,8 +48,8 @@ class RunSummary:
 
 
 def _save_artifacts(out_dir: Path, method: str, index: int, evaluation, suite_id: str) -> None:
-    from lgmcts.planner import save_plan
-    from lgmcts.scene import save_scene
+    from lgmcts.planner import save_plan  # deferred: `lgmcts bench report` needs no planner
+    from lgmcts.scene import save_scene  # deferred with save_plan (only run directories that keep artifacts)
 
     d = out_dir / "artifacts" / method / task_id(suite_id, index)
     d.mkdir(parents=True, exist_ok=True)
@@ -64,9 +65,6 @@ def evaluate_index(suite_id: str, index: int, methods: tuple[str, ...], config: 
     Returns ``[(task_info, evaluation), ...]``; never raises (generation errors become
     crash records).
     """
-    from lgmcts.bench.methods import Evaluation
-    from lgmcts.bench.results import make_record
-
     suite = get_suite(suite_id)
     try:
         task = suite.generate(index)
@@ -83,7 +81,7 @@ def evaluate_index(suite_id: str, index: int, methods: tuple[str, ...], config: 
 def _executor(workers: int, dask: str | None):
     """(executor, closer) for the requested back end; None executor: run inline."""
     if dask:
-        from distributed import Client, LocalCluster
+        from distributed import Client, LocalCluster  # deferred: Dask is slow to import and only --dask uses it
 
         if dask == "local":
             cluster = LocalCluster(n_workers=max(1, workers), threads_per_worker=1, processes=True,
@@ -99,7 +97,7 @@ def _executor(workers: int, dask: str | None):
         return client.get_executor(pure=False), close
     if workers <= 1:
         return None, lambda: None
-    import multiprocessing as mp
+    import multiprocessing as mp  # deferred: only process-pool runs use it
 
     ex = cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"))
     return ex, lambda: ex.shutdown(wait=True, cancel_futures=True)
@@ -133,8 +131,6 @@ def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None 
     if resume:
         done_pairs = {(r.get("task"), r.get("method")) for r in read_jsonl(results_path)}
     elif results_path.exists() and results_path.stat().st_size > 0:
-        from lgmcts.errors import BenchmarkError
-
         raise BenchmarkError(f"{results_path} already has results.",
                              remedy="Pass --resume to continue that run, or choose a new --out directory.")
     known_tasks = {r.get("task") for r in read_jsonl(tasks_path)}
@@ -155,7 +151,7 @@ def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None 
     (out / "run.json").write_text(json.dumps(history, indent=1) + "\n")
     bar = None
     if progress:
-        from tqdm import tqdm
+        from tqdm import tqdm  # deferred: only when a progress bar is asked for
 
         bar = tqdm(total=len(todo), desc=f"{suite_id} {'+'.join(methods)}", unit="task", dynamic_ncols=True)
     t0 = time.perf_counter()
@@ -195,9 +191,6 @@ def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None 
                     try:
                         items = fut.result()
                     except Exception as exc:  # noqa: BLE001 - a dead worker: record, go on
-                        from lgmcts.bench.methods import Evaluation
-                        from lgmcts.bench.results import make_record
-
                         info = {"task": task_id(suite_id, i), "family": suite.family_of(i)}
                         items = [(info, Evaluation(make_record(task=info["task"], suite=suite_id, method=m,
                                                                plan_ok=False,

@@ -54,8 +54,8 @@ def _goal_order(goals: GoalSet) -> list[int]:
 
 def sequential_plan(scene: Scene, goals: GoalSet, *, seed: int = 0) -> SequentialResult:
     """Place every goal member once, greedily, from prior x f_free (see module docstring)."""
-    from lgmcts.freespace import sample_pose
-    from lgmcts.patterns import PriorContext, check_goals, get_pattern
+    from lgmcts.freespace import sample_pose  # deferred: free space builds FFT kernels; only this baseline uses it here
+    from lgmcts.patterns import PriorContext, check_goals, get_pattern  # deferred with sample_pose
 
     t0 = time.perf_counter()
     rng = np.random.default_rng(seed)

@@ -11,6 +11,7 @@ from __future__ import annotations
 from typing import Callable
 
 from lgmcts.errors import BenchmarkError, LgmctsError
+from lgmcts.patterns import check_goals, validate_goals
 from lgmcts.scene import arrangement_problems, scene_from_dict, scene_to_dict
 
 MAX_ATTEMPTS = 40  # sub-seeds tried per task before the generator reports a bug
@@ -22,8 +23,6 @@ class GenerationRetry(Exception):
 
 def task_problems(task) -> list[str]:
     """Reasons ``task`` is invalid (empty list: valid)."""
-    from lgmcts.patterns import check_goals, validate_goals
-
     problems: list[str] = []
     try:
         scene_from_dict(scene_to_dict(task.scene), source="start")

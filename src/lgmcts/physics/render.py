@@ -78,7 +78,7 @@ class Camera:
 
 def save_image(image: np.ndarray, path: str | Path) -> str:
     """Write an RGB image as PNG; returns the path written."""
-    import imageio.v3 as iio
+    import imageio.v3 as iio  # deferred: imageio only when a picture is written
 
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     iio.imwrite(str(path), image)
@@ -109,13 +109,13 @@ class VideoRecorder:
         self.camera.close()
         if not self.frames:
             return None
-        import imageio.v2 as imageio
+        import imageio.v2 as imageio  # deferred: imageio only when a video is written
 
         p = Path(path)
         p.parent.mkdir(parents=True, exist_ok=True)
         fps = VIDEO_FPS
         if p.suffix.lower() == ".gif":
-            import imageio.v3 as iio
+            import imageio.v3 as iio  # deferred: imageio only when a video is written
 
             iio.imwrite(str(p), np.stack(self.frames[::2]), duration=int(round(2000.0 / fps)), loop=0)  # ms
         else:

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from lgmcts.errors import ExecutionError, PlanFileError
+from lgmcts.patterns import check_goals
 from lgmcts.physics.base import MODES, MoveOutcome
 from lgmcts.physics.checks import check_action
 from lgmcts.physics.fast import FastExecutor
@@ -104,7 +105,7 @@ def execute_plan(scene: Scene, plan, *, goals=None, mode: str = "gripper", video
     sm = build_model(scene)
     recorder = None
     if video is not None:
-        from lgmcts.physics.render import VideoRecorder
+        from lgmcts.physics.render import VideoRecorder  # deferred: rendering and imageio only for --video
 
         sim = Simulation(sm)
         recorder = VideoRecorder(sim)
@@ -116,7 +117,7 @@ def execute_plan(scene: Scene, plan, *, goals=None, mode: str = "gripper", video
     notes: list[str] = []
     camera = None
     if images_dir is not None:
-        from lgmcts.physics.render import Camera, save_image
+        from lgmcts.physics.render import Camera, save_image  # deferred: rendering and imageio only for pictures
 
         camera = Camera(sim)
         img = camera.image(sim)
@@ -157,8 +158,6 @@ def execute_plan(scene: Scene, plan, *, goals=None, mode: str = "gripper", video
     goal_problems: tuple[str, ...] = ()
     goals_checked = False
     if goals is not None and failed_action is None:
-        from lgmcts.patterns import check_goals
-
         report = check_goals(goals, final_scene)
         goals_checked = True
         if not report.ok:

@@ -102,6 +102,6 @@ def is_valid_polygon(points) -> bool:
 def __getattr__(name: str):
     # footprint_at lives in lgmcts.scene.geometry (which imports this module); kept importable from here
     if name == "footprint_at":
-        from lgmcts.scene.geometry import footprint_at
+        from lgmcts.scene.geometry import footprint_at  # deferred: geometry imports this module
         return footprint_at
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

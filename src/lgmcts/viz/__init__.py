@@ -27,7 +27,7 @@ from lgmcts.viz.scene_plot import (
 def __getattr__(name):  # prior pictures need lgmcts.patterns; load them on first use
     if name in ("PriorPanels", "draw_density", "prior_panels", "sample_members", "save_prior_png",
                 "save_prior_sequence_png"):
-        from lgmcts.viz import prior_plot
+        from lgmcts.viz import prior_plot  # deferred: the prior plots pull in free space and the priors
 
         return getattr(prior_plot, name)
     raise AttributeError(f"module 'lgmcts.viz' has no attribute {name!r}")

@@ -25,6 +25,7 @@ from matplotlib.patches import Circle
 from lgmcts.freespace import exact_free, free_mask, sample_pose
 from lgmcts.goals.model import GoalSet
 from lgmcts.patterns.base import PatternSpec, PriorContext
+from lgmcts.patterns.registry import get_pattern
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
@@ -68,7 +69,6 @@ class PriorPanels:
 def _spec_for(goals: GoalSet, goal_index: int, spec: PatternSpec | None) -> PatternSpec:
     if spec is not None:
         return spec
-    from lgmcts.patterns import get_pattern
 
     return get_pattern(goals.goals[goal_index].pattern)
 

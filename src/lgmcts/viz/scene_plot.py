@@ -25,6 +25,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import FancyArrowPatch, Polygon as PolygonPatch, Wedge
+from shapely.geometry import MultiPoint
 
 from lgmcts.goals.model import GoalSet
 from lgmcts.scene.geometry import support_chain
@@ -204,8 +205,6 @@ def draw_goal(ax: Axes, scene: Scene, goal, *, color, label: str) -> None:
         ax.plot(c[1] + r * np.sin(t), c[0] + r * np.cos(t), linestyle=":", label=label, **kw)
         return
     if goal.pattern == "rectangle" and len(pts) >= 3:
-        from shapely.geometry import MultiPoint
-
         rect = MultiPoint([tuple(p) for p in pts]).minimum_rotated_rectangle
         if rect.geom_type == "Polygon":
             c = np.asarray(rect.exterior.coords)
