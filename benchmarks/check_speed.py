@@ -6,8 +6,8 @@ Scenes: for ``N`` tasks of each suite (elgr-v1 and structformer-v1, spread over 
 the start, the ground-truth target and ``K`` near misses of the target (one member of one goal
 moved 1-4 cm in a random direction); plus ``N`` rectangle starts with two members stacked (one
 centre shared, as on a start with a stack), the case that used to take ~0.45 s. Each check is
-timed ``--repeat`` times and the fastest run kept (robust to other processes on a busy
-machine). Prints, per pattern, the number of checks, the median, p99 and max time (ms), the
+timed ``--repeat`` times in CPU time (``time.process_time``) and the fastest run kept (wall
+time on a shared machine mostly measures the other processes). Prints, per pattern, the number of checks, the median, p99 and max time (ms), the
 number over 1 ms, and the share that pass.
 """
 
@@ -61,9 +61,9 @@ def time_check(goal: Goal, scene: Scene, repeat: int) -> tuple[float, bool]:
     spec = get_pattern(goal.pattern)
     best, ok = math.inf, False
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         ok = spec.check(goal, scene).ok
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, time.process_time() - t0)
     return best * 1e3, ok
 
 
