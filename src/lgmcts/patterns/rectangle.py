@@ -196,10 +196,11 @@ def _scores(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
     du, dv = np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)  # >= 0 inside the slab
     out_u, out_v = np.maximum(-du, 0.0), np.maximum(-dv, 0.0)
     boundary = np.where((du >= 0.0) & (dv >= 0.0), np.minimum(du, dv), np.sqrt(out_u * out_u + out_v * out_v))
-    gap2 = np.stack([(lo_u * lo_u + lo_v * lo_v).min(axis=1), (hi_u * hi_u + lo_v * lo_v).min(axis=1),
-                     (hi_u * hi_u + hi_v * hi_v).min(axis=1), (lo_u * lo_u + hi_v * hi_v).min(axis=1)], axis=1)
+    lo_u2, hi_u2, lo_v2, hi_v2 = lo_u * lo_u, hi_u * hi_u, lo_v * lo_v, hi_v * hi_v
+    gap2 = np.maximum(np.maximum((lo_u2 + lo_v2).min(axis=1), (hi_u2 + lo_v2).min(axis=1)),
+                      np.maximum((hi_u2 + hi_v2).min(axis=1), (lo_u2 + hi_v2).min(axis=1)))
     short = np.maximum(0.0, RECT_MIN_SIDE_M - (x[:, 2] - x[:, 1])) + np.maximum(0.0, RECT_MIN_SIDE_M - (x[:, 4] - x[:, 3]))
-    return np.maximum(boundary.max(axis=1), np.sqrt(gap2.max(axis=1))) + _SHORT_PENALTY * short
+    return np.maximum(boundary.max(axis=1), np.sqrt(gap2)) + _SHORT_PENALTY * short
 
 
 def _candidate_angles(pts: np.ndarray) -> np.ndarray:
