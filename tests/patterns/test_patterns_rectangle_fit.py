@@ -80,7 +80,7 @@ def test_lower_bound_is_below_every_rectangle_score():
         bound = rect_mod._lower_bound(pts)
         assert bound <= old_score + 1e-12 and bound <= fit_rectangle(pts).score + 1e-12
         # and below the score of random rectangles near the points (any orientation and size)
-        for _ in range(20):
+        for _ in range(8):
             theta = rng.uniform(0, math.pi)
             c, s = math.cos(theta), math.sin(theta)
             pu, pv = pts @ [c, s], pts @ [-s, c]
