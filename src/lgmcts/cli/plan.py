@@ -57,37 +57,42 @@ def register(sub) -> None:
 
 
 def _config(args):
+    return planner_config(max_iter=args.max_iter, samples=args.samples, time_limit=args.time_limit,
+                          refine=args.refine)
+
+
+def planner_config(*, max_iter=None, samples=None, time_limit=None, refine=False):
+    """The :class:`PlannerConfig` of the plan options (None: default); shared with ``lgmcts serve``.
+
+    Raises:
+        GoalError: an option out of range (the message names the flag).
+    """
     from lgmcts.errors import GoalError
     from lgmcts.planner import PlannerConfig
 
     kw = {}
-    for name, value in (("max_iter", args.max_iter), ("samples", args.samples)):
+    for name, value in (("max_iter", max_iter), ("samples", samples)):
         if value is not None:
             if value < 1:
                 raise GoalError(f"--{name.replace('_', '-')} must be a positive integer, got {value}.",
                                 remedy="Give a number of at least 1.")
             kw[name] = value
-    if args.time_limit is not None:
-        if not args.time_limit > 0:
-            raise GoalError(f"--time-limit must be positive, got {args.time_limit}.", remedy="Give seconds > 0.")
-        kw["time_budget_s"] = args.time_limit
-    return PlannerConfig(refine=args.refine, **kw)
+    if time_limit is not None:
+        if not time_limit > 0:
+            raise GoalError(f"--time-limit must be positive, got {time_limit}.", remedy="Give seconds > 0.")
+        kw["time_budget_s"] = time_limit
+    return PlannerConfig(refine=refine, **kw)
 
 
 def _goals(args, scene):
     """``(goals, parse_result_or_None)`` from --goal or the instruction."""
-    from lgmcts.errors import GoalError, MissingDependencyError
+    from lgmcts.errors import MissingDependencyError
 
-    if args.goal and args.instruction:
-        raise GoalError("give either --goal or an INSTRUCTION, not both.",
-                        remedy='Drop one: `lgmcts plan --scene S --goal G` or `lgmcts plan --scene S "..."`.')
+    check_goal_source(has_goal=bool(args.goal), instruction=args.instruction)
     if args.goal:
         from lgmcts.goals import load_goals
 
         return load_goals(args.goal), None
-    if not args.instruction or not args.instruction.strip():
-        raise GoalError("nothing to plan for: no --goal and no instruction.",
-                        remedy='Give --goal GOAL.json or an instruction in quotes, e.g. "put the blocks in a line".')
     try:
         from lgmcts.language import parse
     except ImportError as exc:
@@ -95,6 +100,22 @@ def _goals(args, scene):
                                      remedy="Reinstall lgmcts with its dependencies, or pass --goal GOAL.json.") from None
     result = parse(args.instruction, scene, llm=args.llm, base_url=args.base_url)
     return result.goals, result
+
+
+def check_goal_source(*, has_goal: bool, instruction: str | None) -> None:
+    """Goals come from a goal document or an instruction in words: exactly one (shared with ``lgmcts serve``).
+
+    Raises:
+        GoalError: both or neither given.
+    """
+    from lgmcts.errors import GoalError
+
+    if has_goal and instruction:
+        raise GoalError("give either --goal or an INSTRUCTION, not both.",
+                        remedy='Drop one: `lgmcts plan --scene S --goal G` or `lgmcts plan --scene S "..."`.')
+    if not has_goal and (not instruction or not instruction.strip()):
+        raise GoalError("nothing to plan for: no --goal and no instruction.",
+                        remedy='Give --goal GOAL.json or an instruction in quotes, e.g. "put the blocks in a line".')
 
 
 class _Progress:
