@@ -15,7 +15,7 @@ DEMO_SCENE := examples/scenes/demo-unstack-relocate.json
 DEMO_INSTRUCTION := put the red blocks in a line and put the green bowl to the left of the white plate
 DEMO_OUT := demo-out
 
-.PHONY: demo test install clean
+.PHONY: demo test install clean chromium
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV) || python3 -m venv $(VENV)
@@ -34,7 +34,12 @@ demo: $(STAMP)
 	$(BIN)/lgmcts show-prior $(DEMO_SCENE) --goal $(DEMO_OUT)/goal.json --index 0 --out $(DEMO_OUT)/prior.png
 	@echo "pictures and video in $(DEMO_OUT)/: start.png end.png storyboard.png prior.png sim/ execution.mp4"
 
-test: $(STAMP)
+# The viewer's browser test drives Debian's chromium; it skips (saying why) where none can be had.
+chromium:
+	@test -x /usr/bin/chromium || { test "$$(id -u)" = 0 && (apt-get update -qq && apt-get install -y -qq chromium) \
+	    >/dev/null 2>&1; } || echo "chromium not installed: the viewer's browser test will skip"
+
+test: $(STAMP) chromium
 	$(BIN)/python -m pytest
 
 clean:
