@@ -410,9 +410,13 @@ async function parseAndPlan(ev) {
   } catch (err) { sayError(err); }
 }
 
+let loadSeq = 0;  // only the latest scene choice is shown, whatever order the answers come in
+
 async function loadExample(name) {
+  const seq = ++loadSeq;
   try {
     const { data } = await api("GET", "/v1/examples/" + encodeURIComponent(name));
+    if (seq !== loadSeq) return;
     showScene(data.scene, name);
     if (data.instruction) $("instruction").value = data.instruction;
     say("scene loaded; edit the instruction and press Enter");
@@ -424,6 +428,7 @@ function uploadScene(file) {
   reader.onload = () => {
     try {
       const doc = JSON.parse(reader.result);
+      loadSeq++;
       showScene(doc.scene && doc.scene.objects ? doc.scene : doc, file.name);
       say("scene loaded from file (the service checks it when you plan)");
     } catch (e) { say(`error: ${file.name} is not valid JSON (${e.message})\n  fix: upload a lgmcts.scene/1 file`, true); }
@@ -440,11 +445,8 @@ async function pollHealth() {
   } catch (err) { $("health").textContent = `service: ${err.message}`; return null; }
 }
 
-async function init() {
-  $("token").value = sessionStorage.getItem("lgmcts-token") || "";
-  $("token").addEventListener("change", () => { sessionStorage.setItem("lgmcts-token", $("token").value); init(); });
-  await pollHealth();
-  setInterval(pollHealth, 5000);
+async function loadExamples() {
+  if ($("example").options.length) return;  // listed once; a new token only retries a failed listing
   try {
     const { data } = await api("GET", "/v1/examples");
     const sel = $("example");
@@ -454,7 +456,7 @@ async function init() {
       opt.value = ex.name; opt.textContent = `${ex.name} (${ex.objects} objects)`;
       sel.append(opt);
     }
-    if (data.length) await loadExample(data[0].name);
+    if (data.length && !state.scene) await loadExample(sel.value);
   } catch (err) { sayError(err); }
 }
 
@@ -477,5 +479,13 @@ document.addEventListener("keydown", (e) => {
   if (keys[e.key] && !(t instanceof HTMLButtonElement && e.key === " ")) { e.preventDefault(); keys[e.key](); }
 });
 
+$("token").value = sessionStorage.getItem("lgmcts-token") || "";
+$("token").addEventListener("change", () => {
+  sessionStorage.setItem("lgmcts-token", $("token").value);
+  pollHealth(); loadExamples();
+});
+
 window.lgmctsViewer = { state, setStep, view: () => view($("table"), state.scene.workspace) };
-init();
+pollHealth();
+setInterval(pollHealth, 5000);
+loadExamples();
