@@ -76,14 +76,20 @@ def parser_for(llm: str | None, offline):
     return LLMParser(LLMConfig.from_env(model=llm))
 
 
-def warm_parser():
-    """An offline parser with Sentence-BERT loaded (a phrase that is no exact key forces the load)."""
-    from lgmcts.language.offline import OfflineParser
-    from lgmcts.language.priors_db import default_embedder
+WARM_PHRASE = "in a horizontal row formation"  # no exact key: matching it loads Sentence-BERT and embeds every key
 
-    parser = OfflineParser()
-    default_embedder().encode(("arrange in a horizontal row formation",))
-    return parser
+
+def warm_parser():
+    """An offline parser whose first request is as fast as the rest: the model loaded, the keys embedded."""
+    from lgmcts.errors import LgmctsError
+    from lgmcts.language.offline import OfflineParser
+    from lgmcts.language.priors_db import prior_database
+
+    try:
+        prior_database().match(WARM_PHRASE)
+    except LgmctsError:
+        pass  # no match is fine: the embeddings are made either way
+    return OfflineParser()
 
 
 # -- planning, validation, execution, priors (worker processes) --------------------------------
