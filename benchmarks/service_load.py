@@ -130,10 +130,10 @@ def main() -> int:
     out = {"requests": args.requests, "clients": args.clients, "workers": args.workers, "ready_s": round(ready_s, 1),
            "plan_p50_ms": round(statistics.median(ms), 1) if ms else None,
            "plan_p95_ms": round(pct(ms, 0.95), 1) if ms else None, "plan_max_ms": round(max(ms), 1) if ms else None,
-           "plan_rps": round(len(ms) / wall, 2), "plan_errors": len(errors), "plan_statuses": dict(statuses),
+           "plan_rps": round(len(lat) / wall, 2), "plan_errors": len(errors), "plan_statuses": dict(statuses),
            "parse_p50_ms": round(statistics.median(pms), 2), "parse_p95_ms": round(pct(pms, 0.95), 2),
            "parse_errors": parse_errors}
-    print(f"plan: {len(ms)} ok, {len(errors)} errors in {wall:.1f} s ({out['plan_rps']} req/s); latency p50 "
+    print(f"plan: {len(lat)} ok, {len(errors)} errors in {wall:.1f} s ({out['plan_rps']} req/s); latency p50 "
           f"{out['plan_p50_ms']} ms, p95 {out['plan_p95_ms']} ms, max {out['plan_max_ms']} ms; statuses {dict(statuses)}")
     print(f"parse (warm): p50 {out['parse_p50_ms']} ms, p95 {out['parse_p95_ms']} ms, {parse_errors} errors")
     for e in errors[:5]:

@@ -259,7 +259,7 @@ def create_app(config: ServiceConfig | None = None) -> FastAPI:
     async def parse(req: ParseRequest):
         """Instruction to goals: ``{"goals": lgmcts.goal/1, "evidence": [...], "backend", "notes",
         "explanation"}``; or a 422 ParseError naming the words it could not place."""
-        return await parse_goals(req.scene, req.instruction, req.llm)
+        return JSONResponse(await parse_goals(req.scene, req.instruction, req.llm))
 
     @app.post("/v1/plan", tags=["planning"])
     async def plan(req: PlanRequest):
@@ -283,9 +283,9 @@ def create_app(config: ServiceConfig | None = None) -> FastAPI:
     @app.post("/v1/validate", tags=["planning"])
     async def validate(req: ValidateRequest):
         """``{"ok", "action", "message"}`` as ``lgmcts validate --json`` prints it."""
-        return await svc.planning.run(jobs.validate_job, req.scene, req.goal, req.plan,
-                                      max_objects=config.max_objects, max_actions=config.max_plan_actions,
-                                      timeout_s=svc.hard_s)
+        return JSONResponse(await svc.planning.run(jobs.validate_job, req.scene, req.goal, req.plan,
+                                                   max_objects=config.max_objects,
+                                                   max_actions=config.max_plan_actions, timeout_s=svc.hard_s))
 
     @app.post("/v1/execute", tags=["physics"])
     async def execute(req: ExecuteRequest):
@@ -302,7 +302,7 @@ def create_app(config: ServiceConfig | None = None) -> FastAPI:
                                      timeout_s=svc.hard_s)
         doc["pictures"] = [f"/v1/files/{run_id}/{Path(p).name}" for p in doc["pictures"]]
         doc["video"] = f"/v1/files/{run_id}/{Path(doc['video']).name}" if doc.get("video") else None
-        return doc
+        return JSONResponse(doc)
 
     @app.post("/v1/prior", tags=["planning"])
     async def prior(req: PriorRequest):
@@ -317,7 +317,7 @@ def create_app(config: ServiceConfig | None = None) -> FastAPI:
         if req.format == "png":
             return Response(await svc.planning.run(jobs.prior_png_job, req.scene, req.goal, **kw),
                             media_type="image/png")
-        return await svc.planning.run(jobs.prior_job, req.scene, req.goal, **kw)
+        return JSONResponse(await svc.planning.run(jobs.prior_job, req.scene, req.goal, **kw))
 
     @app.get("/v1/files/{run_id}/{name}", tags=["physics"])
     async def files(run_id: str, name: str):
