@@ -94,3 +94,29 @@ def test_job_past_its_hard_deadline_is_504(small):
     assert r.status_code == 504, r.text[:300]
     assert r.json()["error"] == "ServiceTimeout" and r.json()["remedy"]
     assert httpx.get(small.url + "/v1/health", timeout=1).status_code == 200
+
+
+def test_llm_parse_uses_the_servers_endpoint_and_its_failures_are_502(monkeypatch):
+    import sys
+
+    sys.path.insert(0, str(__import__("servicekit").ROOT / "tests" / "language"))
+    from language_testkit import ScriptedChatServer
+
+    chat = ScriptedChatServer()
+    monkeypatch.setenv("OPENAI_BASE_URL", chat.base_url)  # the server's environment, never the request's
+    monkeypatch.setenv("OPENAI_API_KEY", "sk-test-service")
+    srv = ThreadServer(create_app(ServiceConfig(workers=1, warm=False)))
+    try:
+        chat.script({"content": json.dumps(LINE)})
+        r = httpx.post(srv.url + "/v1/parse", timeout=60,
+                       json={"scene": DEMO["scene"], "instruction": "line up the red blocks", "llm": "test-model"})
+        assert r.status_code == 200, r.text
+        assert r.json()["goals"] == LINE and r.json()["backend"].startswith("llm")
+        assert chat.requests[0]["headers"]["authorization"] == "Bearer sk-test-service"
+        chat.script({"status": 401, "error": "invalid api key"})  # not retried: answered at once
+        r = httpx.post(srv.url + "/v1/parse", timeout=120,
+                       json={"scene": DEMO["scene"], "instruction": "line up the red blocks", "llm": "test-model"})
+        assert r.status_code == 502 and r.json()["error"] == "LLMError" and r.json()["remedy"]
+    finally:
+        srv.close()
+        chat.close()

@@ -143,6 +143,9 @@ def test_viewer_shows_prior_maps_and_the_execution(page, tmp_path):
     assert page.get_attribute("#exec-status", "data-success") == "true"
     page.wait_for_function("document.querySelectorAll('#exec-media img, #exec-media video').length >= 3",
                            timeout=30_000)
+    page.wait_for_function("""() => { const v = document.querySelector('#exec-media video');
+        return v ? v.readyState >= 2 && v.duration > 0 : document.querySelector('#exec-media img').naturalWidth > 0; }""",
+                           timeout=30_000)  # the browser decodes the execution video
     _shot(page, tmp_path, "executed")
 
 
