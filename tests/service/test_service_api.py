@@ -291,3 +291,17 @@ def test_examples_are_listed_and_served_by_name_only(http):
     assert http.get("/v1/examples/demo-unstack-relocate").json()["scene"] == DEMO["scene"]
     for bad in ("nope", "..%2Fapp.py", "../static/index.html"):
         assert http.get(f"/v1/examples/{bad}").status_code == 404
+
+
+@pytest.mark.parametrize("flags, text", [(["--workers", "0"], "workers must be >= 1"),
+                                         (["--time-limit", "-1"], "time_limit_s must be > 0"),
+                                         (["--token-file", "short"], "at least 16 are needed"),
+                                         (["--token-file", "missing"], "cannot read token file")])
+def test_serve_bad_flags_exit_2_before_serving(flags, text, tmp_path, capsys, monkeypatch):
+    from lgmcts.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "short").write_text("abc\n")
+    assert main(["serve", *flags]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and text in err and "\n  fix: " in err
