@@ -170,12 +170,16 @@ class Client:
 def _error_of(resp) -> LgmctsError:
     try:
         body = resp.json()
-        kind, message, remedy = body["error"], body["message"], body.get("remedy", "")
+        kind, message, remedy, detail = body["error"], body["message"], body.get("remedy", ""), body.get("detail", {})
     except (ValueError, KeyError, TypeError):
-        kind, message, remedy = "", f"HTTP {resp.status_code}: {resp.text[:200]}", ""
+        kind, message, remedy, detail = "", f"HTTP {resp.status_code}: {resp.text[:200]}", "", {}
     cls = _SERVICE_ERRORS.get(kind) or getattr(_errors, kind, None)
     if not (isinstance(cls, type) and issubclass(cls, LgmctsError)):
         cls = ServiceError
     exc = cls(message, remedy=remedy)
     exc.status = resp.status_code
+    exc.detail = detail if isinstance(detail, dict) else {}
+    for key, value in exc.detail.items():  # e.g. a ParseError's readings, as the library's error has them
+        if not hasattr(exc, key):
+            setattr(exc, key, value)
     return exc

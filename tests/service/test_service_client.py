@@ -54,3 +54,23 @@ def test_client_service_errors(server):
         nobody.health()
     assert "lgmcts serve" in exc.value.remedy
     assert issubclass(AuthError, lgmcts.LgmctsError)
+
+
+def test_extra_fields_of_an_error_travel_as_detail():
+    import httpx
+
+    from lgmcts.client import _error_of
+    from lgmcts.service.pool import _call
+
+    def ambiguous():
+        exc = lgmcts.ParseError("'the block' could mean two objects.", remedy="Say which.")
+        exc.readings = [{"objects": [0]}, {"objects": [3]}]
+        exc.scene_obj = object()  # not JSON: left out
+        raise exc
+
+    outcome = _call(ambiguous, ())
+    assert outcome == ("error", "ParseError", "'the block' could mean two objects.", "Say which.",
+                       {"readings": [{"objects": [0]}, {"objects": [3]}]})
+    body = {"error": "ParseError", "message": outcome[2], "remedy": outcome[3], "detail": outcome[4]}
+    exc = _error_of(httpx.Response(422, json=body))
+    assert isinstance(exc, lgmcts.ParseError) and exc.readings == [{"objects": [0]}, {"objects": [3]}]

@@ -3,7 +3,8 @@
 Every route translates HTTP to one job of :mod:`lgmcts.service.jobs` and back, and adds
 nothing else: the documents in and out are the project's formats; typed errors become
 HTTP 422 with the command line's message and remedy (``{"error": "SceneError", "message":
-..., "remedy": ...}``); an unsolved plan is an answer (200), not an error.
+..., "remedy": ...}``, plus ``"detail"`` with the error's other fields when it has any); an
+unsolved plan is an answer (200), not an error.
 
 Adding an endpoint is a request model in :mod:`~lgmcts.service.models`, a job in
 :mod:`~lgmcts.service.jobs`, and a route here of a few lines, e.g.::
@@ -42,7 +43,7 @@ from lgmcts.errors import LgmctsError
 from lgmcts.service import jobs
 from lgmcts.service.config import ServiceConfig
 from lgmcts.service.models import ExecuteRequest, ParseRequest, PlanRequest, PriorRequest, ValidateRequest
-from lgmcts.service.pool import JobFailed, ServiceBusy, ServiceTimeout, process_lane, thread_lane
+from lgmcts.service.pool import JobFailed, ServiceBusy, ServiceTimeout, error_detail, process_lane, thread_lane
 
 STATIC = resources.files("lgmcts.service") / "static"
 RUN_ID = re.compile(r"^[0-9a-f]{16}$")
@@ -200,7 +201,13 @@ def create_app(config: ServiceConfig | None = None) -> FastAPI:
     @app.exception_handler(LgmctsError)
     async def _typed(_req, exc: LgmctsError):
         kind = getattr(exc, "type_name", type(exc).__name__)
-        return _json_error(_STATUS.get(kind, 422), kind, exc.message, exc.remedy)
+        body = error_body(kind, exc.message, exc.remedy)
+        detail = getattr(exc, "detail", None)
+        if detail is None:
+            detail = error_detail(exc)
+        if detail:
+            body["detail"] = detail  # extra fields of the error, e.g. the readings of an ambiguous instruction
+        return JSONResponse(body, status_code=_STATUS.get(kind, 422))
 
     @app.exception_handler(RequestValidationError)
     async def _malformed(_req, exc: RequestValidationError):

@@ -44,12 +44,28 @@ def _call(fn, args, kwargs=None):
     try:
         return "ok", fn(*args, **(kwargs or {}))
     except LgmctsError as exc:
-        return "error", type(exc).__name__, exc.message, exc.remedy
+        return "error", type(exc).__name__, exc.message, exc.remedy, error_detail(exc)
     except Exception as exc:  # noqa: BLE001 - reported to the client as an internal error
         return "bug", f"{type(exc).__name__}: {exc}", traceback.format_exc()
 
 
-def _rebuild(name: str, message: str, remedy: str) -> LgmctsError:
+def error_detail(exc: LgmctsError) -> dict:
+    """Extra JSON-ready attributes of a typed error (e.g. a ParseError's readings), for the answer's ``detail``."""
+    import json
+
+    out = {}
+    for key, value in vars(exc).items():
+        if key in ("message", "remedy", "type_name") or key.startswith("_"):
+            continue
+        try:
+            json.dumps(value)
+        except (TypeError, ValueError):
+            continue
+        out[key] = value
+    return out
+
+
+def _rebuild(name: str, message: str, remedy: str, detail: dict) -> LgmctsError:
     import lgmcts.errors as errors_module
 
     cls = getattr(errors_module, name, None)
@@ -57,6 +73,7 @@ def _rebuild(name: str, message: str, remedy: str) -> LgmctsError:
         cls = LgmctsError
     exc = cls(message, remedy=remedy)
     exc.type_name = name  # the original class name, also for classes this process does not know
+    exc.detail = detail
     return exc
 
 
