@@ -105,7 +105,7 @@ def test_llm_parse_uses_the_servers_endpoint_and_its_failures_are_502(monkeypatc
     chat = ScriptedChatServer()
     monkeypatch.setenv("OPENAI_BASE_URL", chat.base_url)  # the server's environment, never the request's
     monkeypatch.setenv("OPENAI_API_KEY", "sk-test-service")
-    srv = ThreadServer(create_app(ServiceConfig(workers=1, warm=False)))
+    srv = ThreadServer(create_app(ServiceConfig(workers=1, warm=False)))  # default limits: an LLM call takes time
     try:
         chat.script({"content": json.dumps(LINE)})
         r = httpx.post(srv.url + "/v1/parse", timeout=60,

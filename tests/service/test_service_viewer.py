@@ -155,3 +155,15 @@ def test_viewer_shows_errors_with_their_remedy(page):
     page.wait_for_function("document.querySelector('#status').classList.contains('error')", timeout=30_000)
     text = page.text_content("#status")
     assert text.startswith("error: could not place the words") and "\n  fix: " in text
+
+
+def test_viewer_takes_an_uploaded_scene(page):
+    from servicekit import ROOT
+
+    page.set_input_files("#upload", str(ROOT / "examples" / "scenes" / "format-example.json"))
+    page.wait_for_function("document.querySelector('#scene-info').textContent.startsWith('format-example.json')")
+    assert page.text_content("#scene-info") == "format-example.json: 3 objects"
+    page.fill("#instruction", "put the bowl to the left of the letter L")
+    page.press("#instruction", "Enter")
+    page.wait_for_selector("#actions tbody tr", timeout=60_000)
+    assert page.eval_on_selector_all("#goals li", "els => els.map(e => e.dataset.pattern)") == ["spatial"]
