@@ -6,6 +6,7 @@ Answers are compared with what the library and the command line say for the same
 from __future__ import annotations
 
 import json
+import socket
 import subprocess
 import sys
 import threading
@@ -296,12 +297,17 @@ def test_examples_are_listed_and_served_by_name_only(http):
 @pytest.mark.parametrize("flags, text", [(["--workers", "0"], "workers must be >= 1"),
                                          (["--time-limit", "-1"], "time_limit_s must be > 0"),
                                          (["--token-file", "short"], "at least 16 are needed"),
-                                         (["--token-file", "missing"], "cannot read token file")])
+                                         (["--token-file", "missing"], "cannot read token file"),
+                                         (["--port", "TAKEN"], "cannot listen on 127.0.0.1:")])
 def test_serve_bad_flags_exit_2_before_serving(flags, text, tmp_path, capsys, monkeypatch):
     from lgmcts.cli import main
 
     monkeypatch.chdir(tmp_path)
     (tmp_path / "short").write_text("abc\n")
-    assert main(["serve", *flags]) == 2
+    with socket.socket() as busy:  # the port is taken: also an error before serving
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        flags = [a.replace("TAKEN", str(busy.getsockname()[1])) for a in flags]
+        assert main(["serve", *flags]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: ") and text in err and "\n  fix: " in err

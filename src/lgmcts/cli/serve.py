@@ -50,6 +50,21 @@ def _token(path: str) -> str:
     return token
 
 
+def _check_bind(host: str, port: int) -> None:
+    """Fail with a clear message, before loading anything, when the address cannot be listened on."""
+    import socket
+
+    from lgmcts.errors import LgmctsError
+
+    try:
+        with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as s:
+            s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            s.bind((host, port))
+    except (OSError, OverflowError) as exc:
+        raise LgmctsError(f"cannot listen on {host}:{port}: {getattr(exc, 'strerror', None) or exc}.",
+                          remedy="Stop the server already on that port, or give another --port / --host.") from None
+
+
 def run(args) -> int:
     from lgmcts.errors import LgmctsError
     from lgmcts.service import ServiceConfig, serve
@@ -63,6 +78,7 @@ def run(args) -> int:
                                max_body_bytes=int(args.max_body_mb * 2**20))
     except ValueError as exc:
         raise LgmctsError(f"bad option: {exc}.", remedy="See `lgmcts serve --help`.") from None
+    _check_bind(config.host, config.port)
     where = f"http://{config.host}:{config.port}"
     print(f"lgmcts serve: viewer {where}/ , API documentation {where}/docs "
           f"({config.workers} planning worker(s){', token required' if config.token else ''})", flush=True)
