@@ -21,6 +21,7 @@ too large; 422 bad input; 500 a bug; 502 the LLM endpoint failed; 503 busy (retr
 from __future__ import annotations
 
 import asyncio
+import atexit
 import dataclasses
 import hmac
 import json
@@ -68,6 +69,9 @@ class _State:
         self.hard_s = config.time_limit_s + config.hard_grace_s
         self.started = time.time()
         self.runs_root = Path(tempfile.mkdtemp(prefix="lgmcts-serve-"))
+        # removed at close, and again at exit: a job cut at its hard deadline may still write there until
+        # its worker finishes (the executor's workers are joined before atexit handlers run)
+        atexit.register(shutil.rmtree, self.runs_root, ignore_errors=True)
         self.planning = process_lane(workers=config.workers, max_queued=config.max_queued,
                                      initializer=jobs.warm_worker if config.warm else None)
         self.language = thread_lane(threads=2, max_queued=config.max_queued)
