@@ -1,9 +1,6 @@
 """The evaluator end to end: records, resume, crashes, process pool, Dask, LFSP, report."""
 
 import json
-import threading
-from http.server import BaseHTTPRequestHandler, HTTPServer
-
 import pytest
 
 from lgmcts.bench import get_suite
@@ -87,36 +84,6 @@ def test_process_pool_and_dask_give_the_same_records(tmp_path):
     assert key(tmp_path / "a") == key(tmp_path / "b") == key(tmp_path / "c")
 
 
-class _ChatHandler(BaseHTTPRequestHandler):
-    answer = "{}"
-
-    def do_POST(self):  # noqa: N802 - http.server API
-        length = int(self.headers.get("Content-Length", 0))
-        self.rfile.read(length)
-        body = json.dumps({"id": "x", "object": "chat.completion", "created": 0, "model": "m",
-                           "choices": [{"index": 0, "finish_reason": "stop",
-                                        "message": {"role": "assistant", "content": type(self).answer}}],
-                           "usage": {"prompt_tokens": 1, "completion_tokens": 1, "total_tokens": 2}}).encode()
-        self.send_response(200)
-        self.send_header("Content-Type", "application/json")
-        self.send_header("Content-Length", str(len(body)))
-        self.end_headers()
-        self.wfile.write(body)
-
-    def log_message(self, *args):
-        pass
-
-
-@pytest.fixture
-def chat_server():
-    server = HTTPServer(("127.0.0.1", 0), _ChatHandler)
-    thread = threading.Thread(target=server.serve_forever, daemon=True)
-    thread.start()
-    yield server
-    server.shutdown()
-    server.server_close()
-
-
 def test_lfsp_against_a_loopback_endpoint(chat_server, monkeypatch):
     from lgmcts.bench.lfsp import reference_answer
 
@@ -124,15 +91,15 @@ def test_lfsp_against_a_loopback_endpoint(chat_server, monkeypatch):
     url = f"http://127.0.0.1:{chat_server.server_address[1]}/v1"
     task = get_suite("elgr-v1").generate(19)
     config = RunConfig(execute="fast", llm="test-model", base_url=url)
-    _ChatHandler.answer = json.dumps(reference_answer(task))
+    chat_server.answer = json.dumps(reference_answer(task))
     good = evaluate(task, "lfsp", config).record
     _check_record(good)
     assert good["plan_ok"] is True and good["n_actions"] == len(reference_answer(task)["actions"])
     assert good["exec_ok"] is True and good["failure"] is None
-    _ChatHandler.answer = json.dumps({"actions": [{"object": 99, "to": [0.5, 0.0, 0.0]}]})
+    chat_server.answer = json.dumps({"actions": [{"object": 99, "to": [0.5, 0.0, 0.0]}]})
     bad = evaluate(task, "lfsp", config).record
     assert bad["plan_ok"] is False and "not in the scene" in bad["failure"]
-    _ChatHandler.answer = "this is not json"
+    chat_server.answer = "this is not json"
     worse = evaluate(task, "lfsp", config).record
     assert worse["plan_ok"] is False and worse["failure"].startswith("llm:")
 

@@ -197,6 +197,10 @@ def evaluate(task, method: str, config: RunConfig) -> Evaluation:
         return Evaluation(make_record(**base, plan_ok=False, exec_ok=False if config.execute != "none" else None,
                                       failure=f"crash: {type(exc).__name__}: {exc}"))
     plan = out.plan
+    no_exec = False if config.execute != "none" else None
+    if plan is not None and not isinstance(getattr(plan, "actions", None), tuple):
+        return Evaluation(make_record(**base, plan_ok=False, exec_ok=no_exec,
+                                      failure=f"crash: method {method!r} returned a {type(plan).__name__}, not a Plan"))
     acts = plan.actions if plan is not None else ()
     fields = dict(base, parse_ok=out.parse_ok, goal_match=out.goal_match, plan_ok=out.plan_ok,
                   n_actions=len(acts) if plan is not None else None,
@@ -206,12 +210,12 @@ def evaluate(task, method: str, config: RunConfig) -> Evaluation:
     if out.plan_ok is None:  # not run
         return Evaluation(make_record(**fields))
     if not out.plan_ok:
-        fields["exec_ok"] = False if config.execute != "none" else None
+        fields["exec_ok"] = no_exec
         return Evaluation(make_record(**fields))
     try:
         final, failure, exec_ok = _judge(task, plan, out, config, fields)
     except Exception as exc:  # noqa: BLE001
-        fields.update(exec_ok=False if config.execute != "none" else None,
+        fields.update(exec_ok=no_exec,
                       failure=f"crash: {type(exc).__name__}: {exc}")
         return Evaluation(make_record(**fields), plan)
     fields.update(exec_ok=exec_ok, failure=failure)
@@ -220,9 +224,12 @@ def evaluate(task, method: str, config: RunConfig) -> Evaluation:
 
 def _judge(task, plan, out: MethodOutcome, config: RunConfig, fields: dict):
     """Execute (or replay) the plan and check the ground truth. Returns (final scene, failure, exec_ok)."""
-    from lgmcts.planner import apply_plan
+    from lgmcts.planner import apply_plan, validate_plan
 
-    if config.execute == "none":
+    if config.execute == "none":  # judged geometrically: every action must be valid, then the truth
+        report = validate_plan(task.scene, None, plan)
+        if not report.ok:
+            return None, f"invalid plan: {report.describe()}", None
         final = apply_plan(task.scene, plan)
         ok, problems = truth_holds(task, final)
         return final, None if ok else _wrong(out, problems), None
