@@ -38,6 +38,7 @@ MUTANTS = [
     ("wrong-label-always-semantic", "bench/methods.py", "_wrong", "return 'semantic: mutant'"),
     ("sequential-always-fails", "bench/methods.py", "run_sequential",
      "return MethodOutcome(task.goals, None, False, failure='unsolved: mutant')"),
+    ("sequential-no-restarts", "bench/sequential.py", "sequential_plan", "budget_draws = 1"),
     ("pmcts-always-fails", "bench/methods.py", "run_pmcts",
      "return MethodOutcome(task.goals, None, False, failure='unsolved: mutant')"),
     ("failure_table-empty", "bench/report.py", "failure_table",

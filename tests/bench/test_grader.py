@@ -253,3 +253,21 @@ def test_failure_table_counts_each_class():
     header, rows = failure_table(records)
     counts = {row[header.index("class")]: row[header.index("count")] for row in rows}
     assert counts == {"semantic": 1, "exec collision": 2, "wrong goal": 1, "crash": 1}
+
+
+def test_sequential_restarts_within_the_search_budget():
+    from lgmcts.bench.sequential import sequential_plan
+
+    task = _task(805)  # the first attempt finds no free pose for a member; later attempts do
+    once = sequential_plan(task.scene, task.goals, seed=0)
+    assert not once.ok and once.attempts == 1 and once.failure.startswith("no pose")
+    again = sequential_plan(task.scene, task.goals, seed=0, budget_draws=10_000)
+    assert again.ok and again.attempts > 1 and again.draws <= 10_000
+    assert truth_holds(task, again.final_scene)[0]
+    small = sequential_plan(task.scene, task.goals, seed=0, budget_draws=once.draws + 1)
+    assert small.draws <= once.draws + 1 + len(task.goals.moved_objects)
+    covered = _task(802)  # a goal member under another object: no attempt can change that
+    res = sequential_plan(covered.scene, covered.goals, seed=0, budget_draws=10_000)
+    assert not res.ok and res.attempts == 1 and res.failure.startswith("covered")
+    rec = evaluate(task, "sequential", FAST).record
+    assert rec["plan_ok"] is True and rec["iterations"] == again.draws

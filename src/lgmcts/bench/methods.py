@@ -6,8 +6,10 @@ A method is a function ``method(task, config) -> MethodOutcome`` registered unde
   MCTS (:func:`lgmcts.planner.plan`). Suites with given goals skip the parser.
 * ``pmcts``: the ground-truth goal poses of ``target.scene.json`` are given; MCTS only orders
   the moves and clears the way (:func:`lgmcts.planner.plan_to_poses`).
-* ``sequential``: the ground-truth goal through the same priors, sampled greedily with no
-  tree, no relocation and no unstacking (:mod:`lgmcts.bench.sequential`).
+* ``sequential`` (an ablation, not a baseline of the paper): the ground-truth goal through the
+  same priors, sampled greedily with no tree, no relocation and no unstacking, restarted
+  until it has drawn as many poses as the search's iteration budget
+  (:mod:`lgmcts.bench.sequential`).
 * ``lfsp``: an LLM gives object ids and goal poses directly (:mod:`lgmcts.bench.lfsp`);
   not run without an endpoint.
 
@@ -154,9 +156,9 @@ def run_pmcts(task, config: RunConfig) -> MethodOutcome:
 def run_sequential(task, config: RunConfig) -> MethodOutcome:
     from lgmcts.bench.sequential import sequential_plan
 
-    res = sequential_plan(task.scene, task.goals, seed=config.seed)
-    return MethodOutcome(task.goals, res.plan if res.ok else None, res.ok, plan_time_s=res.time_s,
-                         failure=None if res.ok else res.failure)
+    res = sequential_plan(task.scene, task.goals, seed=config.seed, budget_draws=config.max_iter)
+    return MethodOutcome(task.goals, res.plan if res.ok else None, res.ok, iterations=res.draws,
+                         plan_time_s=res.time_s, failure=None if res.ok else res.failure)
 
 
 def run_lfsp(task, config: RunConfig) -> MethodOutcome:

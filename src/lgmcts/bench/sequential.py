@@ -7,6 +7,12 @@ is drawn from the product of the priors of every goal containing it times f_free
 obstacles and no unstacking: a covered member (something rests on it) or a member with no
 free pose ends the attempt. This is what the paper's search adds over plain sequential
 sampling (IV-B).
+
+Restarts: for a fair contrast with the tree search (the value of the tree, not of retrying),
+:func:`sequential_plan` starts over from the original scene after a failed attempt until it
+has drawn as many poses as the search's iteration budget (``budget_draws``, one draw per
+placed member; the search samples about one pose per iteration). A start that no attempt can
+change (a covered goal member: there is no unstacking) ends at the first attempt.
 """
 
 from __future__ import annotations
@@ -26,13 +32,18 @@ SEQUENTIAL_CLEARANCE_M = 0.003  # m: the planner's placement clearance, for a fa
 
 @dataclass(frozen=True)
 class SequentialResult:
-    """Outcome of :func:`sequential_plan`: ``ok`` when every member was placed and the goals hold."""
+    """Outcome of :func:`sequential_plan`: ``ok`` when every member was placed and the goals hold.
+
+    ``attempts`` counts the attempts made and ``draws`` the poses drawn over all of them.
+    """
 
     ok: bool
     plan: Plan
     final_scene: Scene
     failure: str | None
     time_s: float
+    attempts: int = 1
+    draws: int = 0
 
 
 def _goal_order(goals: GoalSet) -> list[int]:
@@ -52,21 +63,47 @@ def _goal_order(goals: GoalSet) -> list[int]:
     return order
 
 
-def sequential_plan(scene: Scene, goals: GoalSet, *, seed: int = 0) -> SequentialResult:
-    """Place every goal member once, greedily, from prior x f_free (see module docstring)."""
+def sequential_plan(scene: Scene, goals: GoalSet, *, seed: int = 0, budget_draws: int = 1) -> SequentialResult:
+    """Place every goal member once, greedily, from prior x f_free, restarting after a failure.
+
+    Args:
+        scene, goals: the start and the goal.
+        seed: seed of the one random stream shared by all attempts.
+        budget_draws: restart until this many poses have been drawn over all attempts (give
+            the tree search's ``max_iter``); 1 makes a single attempt.
+
+    Returns the first successful attempt, else the last failed one (see module docstring).
+    """
+    t0 = time.perf_counter()
+    rng = np.random.default_rng(seed)
+    grid = Grid(scene.workspace)
+    attempts = draws = 0
+    while True:
+        attempts += 1
+        res, used, structural = _attempt(scene, goals, rng, grid)
+        draws += used
+        if res.ok or structural or draws >= budget_draws or used == 0:
+            failure = res.failure if res.ok or attempts == 1 else f"{res.failure} (after {attempts} attempts)"
+            return SequentialResult(res.ok, res.plan, res.final_scene, failure, time.perf_counter() - t0,
+                                    attempts, draws)
+
+
+def _attempt(scene: Scene, goals: GoalSet, rng: np.random.Generator, grid: Grid):
+    """One greedy pass. Returns (result, poses drawn, whether the failure is structural)."""
     from lgmcts.freespace import sample_pose
     from lgmcts.patterns import PriorContext, check_goals, get_pattern
 
     t0 = time.perf_counter()
-    rng = np.random.default_rng(seed)
-    grid = Grid(scene.workspace)
+    start = scene
     placed: dict[int, list] = {k: [] for k in range(len(goals))}
     done: set[int] = set()
     actions: list[Action] = []
 
-    def stop(failure: str | None) -> SequentialResult:
+    drawn = 0
+
+    def stop(failure: str | None, structural: bool = False):
         plan = Plan("solved" if failure is None else "unsolved", tuple(actions), {"time_s": time.perf_counter() - t0})
-        return SequentialResult(failure is None, plan, scene, failure, time.perf_counter() - t0)
+        return SequentialResult(failure is None, plan, scene, failure, time.perf_counter() - t0), drawn, structural
 
     for k in _goal_order(goals):
         for obj in goals.goals[k].objects:
@@ -74,7 +111,7 @@ def sequential_plan(scene: Scene, goals: GoalSet, *, seed: int = 0) -> Sequentia
                 continue
             if not scene.is_clear(obj):
                 return stop(f"covered: object {obj} has object(s) {list(scene.children(obj))} on it "
-                            f"(no unstacking)")
+                            f"(no unstacking)", structural=start.children(obj) == scene.children(obj))
             member_of = [j for j in range(len(goals)) if obj in goals.goals[j].objects]
             contexts = [(get_pattern(goals.goals[j].pattern),
                          PriorContext(goals.goals[j], obj, tuple(placed[j]), scene)) for j in member_of]
@@ -82,7 +119,8 @@ def sequential_plan(scene: Scene, goals: GoalSet, *, seed: int = 0) -> Sequentia
             if support is not None:
                 base = scene.pose(support)
                 if not scene.is_clear(support):
-                    return stop(f"covered: support {support} of object {obj} is not clear")
+                    return stop(f"covered: support {support} of object {obj} is not clear",
+                                structural=start.children(support) == scene.children(support))
                 pose = base.with_xy(base.x, base.y)
             else:
                 density = np.ones(grid.shape)
@@ -90,6 +128,7 @@ def sequential_plan(scene: Scene, goals: GoalSet, *, seed: int = 0) -> Sequentia
                     density = density * spec.density(ctx, grid)
                 if not density.any():
                     return stop(f"no pose: the priors of object {obj} do not overlap")
+                drawn += 1
                 first = contexts[0]
                 guess = first[0].sample(first[1], rng)
                 yaw = first[0].yaw(first[1], guess.x, guess.y, rng)
