@@ -271,3 +271,20 @@ def test_sequential_restarts_within_the_search_budget():
     assert not res.ok and res.attempts == 1 and res.failure.startswith("covered")
     rec = evaluate(task, "sequential", FAST).record
     assert rec["plan_ok"] is True and rec["iterations"] == again.draws
+
+
+def test_tables_separate_our_rows_given_poses_ablation_and_quoted_rows():
+    from lgmcts.bench.report import GIVEN_POSES, QUOTED, TABLE2_NOTE, table1, table2
+
+    recs = [{"task": f"elgr-v1-{k:06d}", "suite": "elgr-v1", "method": m, "plan_ok": True, "exec_ok": True,
+             "failure": None, "goal_match": None, "n_actions": 3, "n_relocations": 0, "n_unstack": 0,
+             "plan_time_s": 0.01, "exec_time_s": 0.1} for k in range(2) for m in ("sequential", "pmcts", "lgmcts")]
+    header, rows = table2(recs)
+    kinds = [(row[0], row[1]) for row in rows]
+    assert kinds[:3] == [("ours", "lgmcts"), (GIVEN_POSES, "pmcts"), ("ablation", "sequential")]
+    assert all(kind == QUOTED and "(paper)" in name for kind, name in kinds[3:]) and len(kinds) == 6
+    assert "ablation" in TABLE2_NOTE and "quoted from the paper" in TABLE2_NOTE
+    sf = [dict(r, suite="structformer-v1", task=f"structformer-v1-{k:06d}") for k, r in enumerate(recs)]
+    tasks = {r["task"]: {"family": "line"} for r in sf}
+    header, rows = table1(sf, tasks)
+    assert [row[0] for row in rows] == ["ours", GIVEN_POSES, "ablation", QUOTED, QUOTED]

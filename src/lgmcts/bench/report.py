@@ -29,6 +29,32 @@ GALLERY_SUCCESSES = 3  # successful examples in the gallery (per run)
 PAPER_TABLE1 = {"StructDiffusion (paper)": {"line": 61.49, "circle": 81.41, "tower": 98.95, "dinner": 69.38},
                 "LGMCTS (paper)": {"line": 95.99, "circle": 95.25, "tower": 100.0, "dinner": 100.0}}
 PAPER_TABLE2 = {"LFSP (paper)": (100.0, 45.2), "PMCTS (paper)": (82.9, 74.1), "LGMCTS (paper)": (90.9, 79.2)}
+# Row groups of Tables I and II, in this order: what each method is given and whose run it is.
+OURS, GIVEN_POSES, ABLATION, QUOTED = "ours", "given ground-truth poses", "ablation", "quoted from the paper"
+METHOD_KIND = {"lgmcts": OURS, "lfsp": OURS, "pmcts": GIVEN_POSES, "sequential": ABLATION}
+KIND_ORDER = (OURS, GIVEN_POSES, ABLATION, QUOTED)
+TABLE1_NOTE = (
+    "Rows marked *ours*, *given ground-truth poses* and *ablation* are our runs on `structformer-v1`, our "
+    "regeneration of the StructFormer families from seeds (not the StructFormer data set), graded by our own "
+    "success checks. Rows *quoted from the paper* are copied from its Table I (the StructFormer test set, the "
+    "authors' grading): they are context, not a like-for-like comparison. PMCTS is given the ground-truth "
+    "poses, which is why the paper leaves it out of this table.")
+TABLE2_NOTE = (
+    "Rows marked *ours*, *given ground-truth poses* and *ablation* are our runs on `elgr-v1`, our regeneration "
+    "of ELGR-style tasks from seeds, executed in our MuJoCo model and graded by our own checks. Rows *quoted "
+    "from the paper* are copied from its Table II (its ELGR-Bench on VIMA): context, not a like-for-like "
+    "comparison. PMCTS is given the ground-truth goal poses. `sequential` is our ablation, not a baseline of "
+    "the paper: the same priors with no tree, no relocation and no unstacking, restarted until it has drawn "
+    "as many poses as the search's iteration budget (the value of the tree, not of retrying).")
+
+
+def method_kind(method: str) -> str:
+    """The row group of a method: ours, given ground-truth poses, ablation (unknown methods: ours)."""
+    return METHOD_KIND.get(method, OURS)
+
+
+def _by_kind(methods) -> list[str]:
+    return sorted(methods, key=lambda m: (KIND_ORDER.index(method_kind(m)), m))
 
 
 def _pct(values) -> str:
@@ -81,22 +107,22 @@ def table1(records, tasks) -> tuple[list[str], list[list]]:
         by[(r["method"], f)].append(r["failure"] is None)
     for t in {r["task"]: _family(r, tasks) for r in recs}.values():
         counts[t] += 1
-    header = ["method"] + [f"{f} ({counts[f]})" for f in families]
-    rows = [[m] + [_pct(by[(m, f)]) for f in families] for m in sorted({r["method"] for r in recs})]
-    rows += [[name] + [f"{vals[f]:.2f}%" for f in families] for name, vals in PAPER_TABLE1.items()]
+    header = ["rows", "method"] + [f"{f} ({counts[f]})" for f in families]
+    rows = [[method_kind(m), m] + [_pct(by[(m, f)]) for f in families] for m in _by_kind({r["method"] for r in recs})]
+    rows += [[QUOTED, name] + [f"{vals[f]:.2f}%" for f in families] for name, vals in PAPER_TABLE1.items()]
     return header, rows
 
 
 def table2(records, suite_prefix: str = "elgr") -> tuple[list[str], list[list]]:
     """SR_p and SR_ep per method (paper Table II) with parse and plan statistics."""
     recs = [r for r in records if r["suite"].startswith(suite_prefix)]
-    header = ["method", "tasks", "SR_p", "SR_ep", "success", "goal match", "mean actions", "mean relocations",
-              "mean unstack", "median plan s", "p90 plan s", "median exec s"]
+    header = ["rows", "method", "tasks", "SR_p", "SR_ep", "success", "goal match", "mean actions",
+              "mean relocations", "mean unstack", "median plan s", "p90 plan s", "median exec s"]
     rows = []
-    for m in sorted({r["method"] for r in recs}):
+    for m in _by_kind({r["method"] for r in recs}):
         rs = [r for r in recs if r["method"] == m]
         if all(r["plan_ok"] is None for r in rs):
-            rows.append([m, len(rs), "not run", "not run", "not run"] + ["-"] * 7)
+            rows.append([method_kind(m), m, len(rs), "not run", "not run", "not run"] + ["-"] * 7)
             continue
         ok = [r for r in rs if r["plan_ok"]]
         pt = [r["plan_time_s"] for r in rs if r["plan_time_s"] is not None]
@@ -106,13 +132,13 @@ def table2(records, suite_prefix: str = "elgr") -> tuple[list[str], list[list]]:
             vals = [r[key] for r in ok if r[key] is not None]
             return f"{np.mean(vals):.2f}" if vals else "-"
 
-        rows.append([m, len(rs), _pct([r["plan_ok"] for r in rs]), _pct([r["exec_ok"] for r in rs]),
+        rows.append([method_kind(m), m, len(rs), _pct([r["plan_ok"] for r in rs]), _pct([r["exec_ok"] for r in rs]),
                      _pct([r["failure"] is None for r in rs]), _pct([r["goal_match"] for r in rs]),
                      mean("n_actions"), mean("n_relocations"), mean("n_unstack"),
                      f"{np.median(pt):.3f}" if pt else "-", f"{np.percentile(pt, 90):.3f}" if pt else "-",
                      f"{np.median(et):.3f}" if et else "-"])
     if suite_prefix == "elgr":
-        rows += [[name, "-", f"{p:.1f}%", f"{e:.1f}%"] + ["-"] * 8 for name, (p, e) in PAPER_TABLE2.items()]
+        rows += [[QUOTED, name, "-", f"{p:.1f}%", f"{e:.1f}%"] + ["-"] * 8 for name, (p, e) in PAPER_TABLE2.items()]
     return header, rows
 
 
@@ -174,11 +200,13 @@ def write_report(run_dirs, *, out_dir=None, markdown_path=None, command: str | N
     if any(r["suite"].startswith("structformer") for r in records):
         h, rows = table1(records, tasks)
         _write_csv(out / "table1.csv", h, rows)
-        parts += ["## Table I: StructFormer-style families (structformer-v1)", "", _md_table(h, rows), ""]
+        parts += ["## Table I: StructFormer-style families (structformer-v1)", "", _md_table(h, rows), "",
+                  TABLE1_NOTE, ""]
     if any(r["suite"].startswith("elgr") for r in records):
         h, rows = table2(records)
         _write_csv(out / "table2.csv", h, rows)
-        parts += ["## Table II: ELGR-style multi-pattern tasks (elgr-v1)", "", _md_table(h, rows), ""]
+        parts += ["## Table II: ELGR-style multi-pattern tasks (elgr-v1)", "", _md_table(h, rows), "",
+                  TABLE2_NOTE, ""]
         for key in ("start", "family"):
             h, rows = breakdown(records, tasks, key)
             if rows:
