@@ -161,6 +161,16 @@ def test_a_plan_for_a_misread_instruction_is_a_wrong_goal():
     assert failure_class(rec["failure"]) == "wrong goal"
     right = evaluate(task, "lgmcts", FAST).record
     assert right["goal_match"] is True and right["exec_ok"] is True and right["failure"] is None
+    assert right["embedding_goals"] == 0  # elgr-v1's words are exact keys
+
+
+def test_the_record_counts_goals_decided_by_sentence_bert():
+    task = _task(SPATIAL_TASK)
+    assert "into a circle" in task.instruction
+    reworded = dataclasses.replace(task, instruction=task.instruction.replace("into a circle",
+                                                                              "into an evenly spaced circle"))
+    rec = evaluate(reworded, "lgmcts", FAST).record
+    assert rec["goal_match"] is True and rec["embedding_goals"] == 1 and rec["failure"] is None
 
 
 def test_a_method_that_crashes_and_a_plan_that_crashes_the_judge_are_crashes():

@@ -391,8 +391,47 @@ def _ref(g: _GoalDraft) -> T.ObjectRef:
     raise ValueError(g.kind)
 
 
+@dataclass(frozen=True)
+class TaskDraft:
+    """A generated task before its instruction is worded (shared by elgr-v1 and elgr-v2).
+
+    ``rng`` is the task's random stream, positioned where the wording starts; ``clauses`` say
+    in structure what ``goals`` say in ids (same order).
+    """
+
+    suite: str
+    index: int
+    start: Scene
+    target: Scene
+    goals: GoalSet
+    clauses: tuple
+    meta: dict
+    rng: np.random.Generator
+
+    @property
+    def scene_names(self) -> frozenset[str]:
+        return frozenset(o.name for o in self.start.objects)
+
+    def task(self, instruction: str, *, goals: GoalSet | None = None, meta: dict | None = None) -> Task:
+        """The verified task with ``instruction`` (and, for elgr-v2, extra goals and meta)."""
+        task = Task(self.suite, self.index, family_of(self.index), self.start, goals or self.goals, self.target,
+                    instruction, {**self.meta, **(meta or {})})
+        verify_task(task)
+        return task
+
+
 def _build(index: int, attempt: int) -> Task:
-    rng = task_rng(SUITE_ID, index, attempt)
+    draft = draft_task(SUITE_ID, index, attempt)
+    instruction = T.render_instruction(list(draft.clauses), draft.rng, scene_names=draft.scene_names)
+    return draft.task(instruction)
+
+
+def draft_task(suite_id: str, index: int, attempt: int) -> TaskDraft:
+    """Scene, goals and clauses of task ``index`` drawn from the stream of ``suite_id``.
+
+    Raises :class:`GenerationRetry` when this attempt's draw cannot make a valid task.
+    """
+    rng = task_rng(suite_id, index, attempt)
     pair = PAIRS[index % len(PAIRS)]
     crowded, stacked = bool(rng.random() < CROWDED_RATE), bool(rng.random() < STACKED_RATE)
     objs, goals = _plan_objects(pair, rng, stacked, crowded)
@@ -440,12 +479,9 @@ def _build(index: int, attempt: int) -> Task:
                 raise GenerationRetry(f"reference {ref} does not denote exactly the group")
             goal_values.append(Goal(g.pattern, tuple(sorted(ids))))
             clauses.append(T.Clause(g.pattern, ref))
-    instruction = T.render_instruction(clauses, rng, scene_names=frozenset(o.name for o in ordered))
     meta = {"attempt": attempt, "crowded": real_crowded, "stacked": real_stacked, "n_objects": len(objs),
             "anchor_choices": anchor_choices, "references": [c.objects.kind for c in clauses]}
-    task = Task(SUITE_ID, index, family_of(index), start, GoalSet(tuple(goal_values)), target, instruction, meta)
-    verify_task(task)
-    return task
+    return TaskDraft(suite_id, index, start, target, GoalSet(tuple(goal_values)), tuple(clauses), meta, rng)
 
 
 def generate(index: int) -> Task:

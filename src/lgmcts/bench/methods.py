@@ -63,7 +63,8 @@ class MethodOutcome:
         goals: the goals the plan pursues (for the executor's own check); may be empty.
         plan: the plan (None: no plan).
         plan_ok: a complete plan within budget (SR_p); None: the method did not run.
-        parse_ok, goal_match: see :data:`lgmcts.bench.results.RECORD_FIELDS` (None: no parsing).
+        parse_ok, goal_match, embedding_goals: see :data:`lgmcts.bench.results.RECORD_FIELDS`
+            (None: no parsing).
         iterations: search iterations, or None.
         plan_time_s: wall time (s) of parsing and planning.
         failure: short reason when plan_ok is not True.
@@ -74,6 +75,7 @@ class MethodOutcome:
     plan_ok: bool | None = False
     parse_ok: bool | None = None
     goal_match: bool | None = None
+    embedding_goals: int | None = None
     iterations: int | None = None
     plan_time_s: float | None = None
     failure: str | None = None
@@ -118,24 +120,25 @@ def run_lgmcts(task, config: RunConfig) -> MethodOutcome:
     from lgmcts.planner import PlannerConfig, plan
 
     t0 = time.perf_counter()
-    parse_ok = goal_match = None
+    parsed = {}
     goals = task.goals
     if _parsed(task):
         from lgmcts.language import parse
 
         try:
-            goals = parse(task.instruction, task.scene, llm=config.llm, base_url=config.base_url).goals
+            result = parse(task.instruction, task.scene, llm=config.llm, base_url=config.base_url)
         except LgmctsError as exc:
             return MethodOutcome(plan_ok=False, parse_ok=False, plan_time_s=time.perf_counter() - t0,
                                  failure=f"parse: {exc.message}")
-        parse_ok = True
-        goal_match = goals_match(goals, task.goals, task.anchor_choices)
+        goals = result.goals
+        parsed = dict(parse_ok=True, goal_match=goals_match(goals, task.goals, task.anchor_choices),
+                      embedding_goals=sum("Sentence-BERT" in e.match for e in result.evidence))
     try:
         result = plan(task.scene, goals, PlannerConfig(max_iter=config.max_iter), seed=config.seed)
     except LgmctsError as exc:
-        return MethodOutcome(goals, None, False, parse_ok, goal_match, plan_time_s=time.perf_counter() - t0,
-                             failure=f"goal: {exc.message}")
-    return _planner_outcome(result, goals, t0, parse_ok=parse_ok, goal_match=goal_match)
+        return MethodOutcome(goals, None, False, plan_time_s=time.perf_counter() - t0,
+                             failure=f"goal: {exc.message}", **parsed)
+    return _planner_outcome(result, goals, t0, **parsed)
 
 
 def run_pmcts(task, config: RunConfig) -> MethodOutcome:
@@ -204,7 +207,8 @@ def evaluate(task, method: str, config: RunConfig) -> Evaluation:
         return Evaluation(make_record(**base, plan_ok=False, exec_ok=no_exec,
                                       failure=f"crash: method {method!r} returned a {type(plan).__name__}, not a Plan"))
     acts = plan.actions if plan is not None else ()
-    fields = dict(base, parse_ok=out.parse_ok, goal_match=out.goal_match, plan_ok=out.plan_ok,
+    fields = dict(base, parse_ok=out.parse_ok, goal_match=out.goal_match, embedding_goals=out.embedding_goals,
+                  plan_ok=out.plan_ok,
                   n_actions=len(acts) if plan is not None else None,
                   n_relocations=sum(a.purpose == "relocate" for a in acts) if plan is not None else None,
                   n_unstack=sum(a.purpose == "unstack" for a in acts) if plan is not None else None,

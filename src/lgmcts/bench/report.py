@@ -5,7 +5,8 @@ Definitions (every rate is over all recorded tasks of the suite and method):
 * success: the record's ``failure`` is null (parsed, planned, executed or, with execution
   off, geometrically replayed, and the ground-truth goal holds). Table I uses it.
 * SR_p: ``plan_ok`` true. SR_ep: ``exec_ok`` true ("n/a" when execution was off).
-* goal match: ``goal_match`` true among parsed tasks.
+* goal match: ``goal_match`` true among parsed tasks. Sentence-BERT: share of parsed tasks in
+  which the Sentence-BERT match (not an exact key) decided at least one goal's pattern.
 
 Files written to ``OUT`` (default ``<first run dir>/report``): ``report.md``,
 ``table1.csv``, ``table2.csv``, ``failures.csv``, and with plots ``success_vs_budget.png``,
@@ -116,13 +117,13 @@ def table1(records, tasks) -> tuple[list[str], list[list]]:
 def table2(records, suite_prefix: str = "elgr") -> tuple[list[str], list[list]]:
     """SR_p and SR_ep per method (paper Table II) with parse and plan statistics."""
     recs = [r for r in records if r["suite"].startswith(suite_prefix)]
-    header = ["rows", "method", "tasks", "SR_p", "SR_ep", "success", "goal match", "mean actions",
+    header = ["rows", "method", "tasks", "SR_p", "SR_ep", "success", "goal match", "Sentence-BERT", "mean actions",
               "mean relocations", "mean unstack", "median plan s", "p90 plan s", "median exec s"]
     rows = []
     for m in _by_kind({r["method"] for r in recs}):
         rs = [r for r in recs if r["method"] == m]
         if all(r["plan_ok"] is None for r in rs):
-            rows.append([method_kind(m), m, len(rs), "not run", "not run", "not run"] + ["-"] * 7)
+            rows.append([method_kind(m), m, len(rs), "not run", "not run", "not run"] + ["-"] * 8)
             continue
         ok = [r for r in rs if r["plan_ok"]]
         pt = [r["plan_time_s"] for r in rs if r["plan_time_s"] is not None]
@@ -134,11 +135,12 @@ def table2(records, suite_prefix: str = "elgr") -> tuple[list[str], list[list]]:
 
         rows.append([method_kind(m), m, len(rs), _pct([r["plan_ok"] for r in rs]), _pct([r["exec_ok"] for r in rs]),
                      _pct([r["failure"] is None for r in rs]), _pct([r["goal_match"] for r in rs]),
+                     _pct([r["embedding_goals"] > 0 if r.get("embedding_goals") is not None else None for r in rs]),
                      mean("n_actions"), mean("n_relocations"), mean("n_unstack"),
                      f"{np.median(pt):.3f}" if pt else "-", f"{np.percentile(pt, 90):.3f}" if pt else "-",
                      f"{np.median(et):.3f}" if et else "-"])
     if suite_prefix == "elgr":
-        rows += [[QUOTED, name, "-", f"{p:.1f}%", f"{e:.1f}%"] + ["-"] * 8 for name, (p, e) in PAPER_TABLE2.items()]
+        rows += [[QUOTED, name, "-", f"{p:.1f}%", f"{e:.1f}%"] + ["-"] * 9 for name, (p, e) in PAPER_TABLE2.items()]
     return header, rows
 
 

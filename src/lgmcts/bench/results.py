@@ -8,6 +8,8 @@ parse_ok              the instruction was parsed into a valid goal; null when th
                       given the goal (PMCTS, sequential, StructFormer suites, LFSP)
 goal_match            the parsed goal equals the ground truth (see :func:`goals_match`); null
                       when nothing was parsed
+embedding_goals       how many parsed goals had their pattern decided by the Sentence-BERT
+                      match rather than an exact key; null when nothing was parsed
 plan_ok               SR_p: the method produced a complete plan within its budget (planners:
                       a solved, validated search; LFSP: a well-formed answer)
 exec_ok               SR_ep: the plan was executed and the final scene passes every
@@ -29,7 +31,7 @@ from pathlib import Path
 from lgmcts.errors import BenchmarkError
 from lgmcts.goals import Goal, GoalSet
 
-RECORD_FIELDS = ("task", "suite", "method", "parse_ok", "goal_match", "plan_ok", "exec_ok", "n_actions",
+RECORD_FIELDS = ("task", "suite", "method", "parse_ok", "goal_match", "embedding_goals", "plan_ok", "exec_ok", "n_actions",
                  "n_relocations", "n_unstack", "iterations", "plan_time_s", "exec_time_s", "failure")
 RESULTS_FILE = "results.jsonl"
 TASKS_FILE = "tasks.jsonl"  # sidecar: family, n_objects, crowded, stacked per task

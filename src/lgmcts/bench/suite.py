@@ -114,7 +114,7 @@ def get_suite(suite_id: str) -> SuiteSpec:
 
 def _load_builtin() -> None:
     if "elgr-v1" not in _SUITES:
-        from lgmcts.bench import elgr, structformer  # noqa: F401  (register on import)
+        from lgmcts.bench import elgr, elgr_v2, structformer  # noqa: F401  (register on import)
 
 
 def task_id(suite_id: str, index: int) -> str:
