@@ -6,8 +6,10 @@ A method is a function ``method(task, config) -> MethodOutcome`` registered unde
   MCTS (:func:`lgmcts.planner.plan`). Suites with given goals skip the parser.
 * ``pmcts``: the ground-truth goal poses of ``target.scene.json`` are given; MCTS only orders
   the moves and clears the way (:func:`lgmcts.planner.plan_to_poses`).
-* ``sequential``: the ground-truth goal through the same priors, sampled greedily with no
-  tree, no relocation and no unstacking (:mod:`lgmcts.bench.sequential`).
+* ``sequential`` (an ablation, not a baseline of the paper): the ground-truth goal through the
+  same priors, sampled greedily with no tree, no relocation and no unstacking, restarted
+  until it has drawn as many poses as the search's iteration budget
+  (:mod:`lgmcts.bench.sequential`).
 * ``lfsp``: an LLM gives object ids and goal poses directly (:mod:`lgmcts.bench.lfsp`);
   not run without an endpoint.
 
@@ -62,7 +64,8 @@ class MethodOutcome:
         goals: the goals the plan pursues (for the executor's own check); may be empty.
         plan: the plan (None: no plan).
         plan_ok: a complete plan within budget (SR_p); None: the method did not run.
-        parse_ok, goal_match: see :data:`lgmcts.bench.results.RECORD_FIELDS` (None: no parsing).
+        parse_ok, goal_match, embedding_goals: see :data:`lgmcts.bench.results.RECORD_FIELDS`
+            (None: no parsing).
         iterations: search iterations, or None.
         plan_time_s: wall time (s) of parsing and planning.
         failure: short reason when plan_ok is not True.
@@ -73,6 +76,7 @@ class MethodOutcome:
     plan_ok: bool | None = False
     parse_ok: bool | None = None
     goal_match: bool | None = None
+    embedding_goals: int | None = None
     iterations: int | None = None
     plan_time_s: float | None = None
     failure: str | None = None
@@ -115,24 +119,25 @@ def run_lgmcts(task, config: RunConfig) -> MethodOutcome:
     from lgmcts.planner import PlannerConfig, plan  # deferred: report/generate commands need no planner
 
     t0 = time.perf_counter()
-    parse_ok = goal_match = None
+    parsed = {}
     goals = task.goals
     if _parsed(task):
         from lgmcts.language import parse  # deferred: loads Sentence-BERT; only parsed suites use it
 
         try:
-            goals = parse(task.instruction, task.scene, llm=config.llm, base_url=config.base_url).goals
+            result = parse(task.instruction, task.scene, llm=config.llm, base_url=config.base_url)
         except LgmctsError as exc:
             return MethodOutcome(plan_ok=False, parse_ok=False, plan_time_s=time.perf_counter() - t0,
                                  failure=f"parse: {exc.message}")
-        parse_ok = True
-        goal_match = goals_match(goals, task.goals, task.anchor_choices)
+        goals = result.goals
+        parsed = dict(parse_ok=True, goal_match=goals_match(goals, task.goals, task.anchor_choices),
+                      embedding_goals=sum("Sentence-BERT" in e.match for e in result.evidence))
     try:
         result = plan(task.scene, goals, PlannerConfig(max_iter=config.max_iter), seed=config.seed)
     except LgmctsError as exc:
-        return MethodOutcome(goals, None, False, parse_ok, goal_match, plan_time_s=time.perf_counter() - t0,
-                             failure=f"goal: {exc.message}")
-    return _planner_outcome(result, goals, t0, parse_ok=parse_ok, goal_match=goal_match)
+        return MethodOutcome(goals, None, False, plan_time_s=time.perf_counter() - t0,
+                             failure=f"goal: {exc.message}", **parsed)
+    return _planner_outcome(result, goals, t0, **parsed)
 
 
 def run_pmcts(task, config: RunConfig) -> MethodOutcome:
@@ -153,9 +158,9 @@ def run_pmcts(task, config: RunConfig) -> MethodOutcome:
 def run_sequential(task, config: RunConfig) -> MethodOutcome:
     from lgmcts.bench.sequential import sequential_plan  # deferred: pulls in the planner and free space
 
-    res = sequential_plan(task.scene, task.goals, seed=config.seed)
-    return MethodOutcome(task.goals, res.plan if res.ok else None, res.ok, plan_time_s=res.time_s,
-                         failure=None if res.ok else res.failure)
+    res = sequential_plan(task.scene, task.goals, seed=config.seed, budget_draws=config.max_iter)
+    return MethodOutcome(task.goals, res.plan if res.ok else None, res.ok, iterations=res.draws,
+                         plan_time_s=res.time_s, failure=None if res.ok else res.failure)
 
 
 def run_lfsp(task, config: RunConfig) -> MethodOutcome:
@@ -195,8 +200,13 @@ def evaluate(task, method: str, config: RunConfig) -> Evaluation:
         return Evaluation(make_record(**base, plan_ok=False, exec_ok=False if config.execute != "none" else None,
                                       failure=f"crash: {type(exc).__name__}: {exc}"))
     plan = out.plan
+    no_exec = False if config.execute != "none" else None
+    if plan is not None and not isinstance(getattr(plan, "actions", None), tuple):
+        return Evaluation(make_record(**base, plan_ok=False, exec_ok=no_exec,
+                                      failure=f"crash: method {method!r} returned a {type(plan).__name__}, not a Plan"))
     acts = plan.actions if plan is not None else ()
-    fields = dict(base, parse_ok=out.parse_ok, goal_match=out.goal_match, plan_ok=out.plan_ok,
+    fields = dict(base, parse_ok=out.parse_ok, goal_match=out.goal_match, embedding_goals=out.embedding_goals,
+                  plan_ok=out.plan_ok,
                   n_actions=len(acts) if plan is not None else None,
                   n_relocations=sum(a.purpose == "relocate" for a in acts) if plan is not None else None,
                   n_unstack=sum(a.purpose == "unstack" for a in acts) if plan is not None else None,
@@ -204,12 +214,12 @@ def evaluate(task, method: str, config: RunConfig) -> Evaluation:
     if out.plan_ok is None:  # not run
         return Evaluation(make_record(**fields))
     if not out.plan_ok:
-        fields["exec_ok"] = False if config.execute != "none" else None
+        fields["exec_ok"] = no_exec
         return Evaluation(make_record(**fields))
     try:
         final, failure, exec_ok = _judge(task, plan, out, config, fields)
     except Exception as exc:  # noqa: BLE001
-        fields.update(exec_ok=False if config.execute != "none" else None,
+        fields.update(exec_ok=no_exec,
                       failure=f"crash: {type(exc).__name__}: {exc}")
         return Evaluation(make_record(**fields), plan)
     fields.update(exec_ok=exec_ok, failure=failure)
@@ -218,9 +228,12 @@ def evaluate(task, method: str, config: RunConfig) -> Evaluation:
 
 def _judge(task, plan, out: MethodOutcome, config: RunConfig, fields: dict):
     """Execute (or replay) the plan and check the ground truth. Returns (final scene, failure, exec_ok)."""
-    from lgmcts.planner import apply_plan  # deferred: report/generate commands need no planner
+    from lgmcts.planner import apply_plan, validate_plan  # deferred: report/generate commands need no planner
 
-    if config.execute == "none":
+    if config.execute == "none":  # judged geometrically: every action must be valid, then the truth
+        report = validate_plan(task.scene, None, plan)
+        if not report.ok:
+            return None, f"invalid plan: {report.describe()}", None
         final = apply_plan(task.scene, plan)
         ok, problems = truth_holds(task, final)
         return final, None if ok else _wrong(out, problems), None
