@@ -52,5 +52,9 @@ class BenchmarkError(LgmctsError):
     """A benchmark suite, method or run directory is unknown or malformed."""
 
 
+class PerceptionError(LgmctsError):
+    """Camera files, images or depth maps are malformed, or the table / workspace is not in view."""
+
+
 class MissingDependencyError(LgmctsError):
     """An optional dependency is not installed."""

@@ -1,0 +1,99 @@
+"""Back-projection of a depth image and the robust fit of the table plane.
+
+The table plane is found with RANSAC over the back-projected points (plane hypotheses from
+three random points, scored by the count of inliers within ``PLANE_INLIER_M``), then refined
+by least squares on the inliers. Heights above the table are then measured along the fitted
+normal, so a slightly wrong camera height or tilt in the camera file does not bias the
+object heights. RANSAC is a dozen lines of vectorised numpy here; it does not warrant a
+point-cloud library (Open3D's wheel is several hundred MB).
+
+>>> import numpy as np
+>>> rng = np.random.default_rng(0)
+>>> pts = np.c_[rng.uniform(0, 1, (500, 2)), 0.002 * rng.standard_normal(500)]
+>>> plane = fit_table_plane(pts, rng=np.random.default_rng(1))
+>>> [round(abs(float(v)), 2) for v in plane.normal], plane.inlier_fraction > 0.9
+([0.0, 0.0, 1.0], True)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from lgmcts.errors import PerceptionError
+from lgmcts.perception.camera import CameraSpec
+
+PLANE_INLIER_M = 0.004  # a point within 4 mm of the plane is on the table
+RANSAC_ITERATIONS = 200
+RANSAC_SAMPLE = 20_000  # points scored per hypothesis
+MIN_TABLE_FRACTION = 0.15  # of the valid pixels
+MAX_TABLE_TILT_DEG = 25.0  # the fitted normal must be this close to the world's +z
+TABLE_SEARCH_M = 0.05  # the table top is searched within this of the world's z = 0
+
+
+@dataclass(frozen=True)
+class Plane:
+    """The plane ``normal . p + offset = 0`` (world frame, unit normal pointing up, m)."""
+
+    normal: np.ndarray
+    offset: float
+    inlier_fraction: float
+
+    def height(self, points: np.ndarray) -> np.ndarray:
+        """Signed height (m) of points ``(..., 3)`` above the plane."""
+        return points @ self.normal + self.offset
+
+
+def back_project(depth_m: np.ndarray, cam: CameraSpec) -> np.ndarray:
+    """World points ``(h, w, 3)`` of every pixel (NaN where depth is 0 or not finite)."""
+    d = depth_m.astype(np.float64)
+    ok = np.isfinite(d) & (d > 0)
+    pc = cam.rays_camera() * np.where(ok, d, np.nan)[..., None]
+    return pc @ cam.rotation.T + np.asarray(cam.position_m)
+
+
+def fit_table_plane(points: np.ndarray, *, rng: np.random.Generator) -> Plane:
+    """RANSAC plane of the dominant, roughly horizontal surface of ``points`` (N, 3).
+
+    Raises:
+        PerceptionError: fewer than ``MIN_TABLE_FRACTION`` of the points lie on any near-horizontal plane.
+    """
+    pts = points[np.all(np.isfinite(points), axis=1)]
+    n_valid = len(pts)
+    pts = pts[np.abs(pts[:, 2]) < TABLE_SEARCH_M]  # the world frame puts the table top at z = 0
+    if n_valid < 100:
+        raise PerceptionError(f"the depth image has only {n_valid} valid reading(s).",
+                              remedy="Check the depth file (metres, float32, 0 for no reading) and the camera file.")
+    if len(pts) < MIN_TABLE_FRACTION * n_valid:
+        raise PerceptionError(f"no table in view: only {len(pts)} of {n_valid} depth readings lie within "
+                              f"{TABLE_SEARCH_M * 100:.0f} cm of the table height (world z = 0).",
+                              remedy="Point the camera at the table, and check the camera pose in the camera file "
+                                     "(world frame, table top at z = 0) and the depth units (metres).")
+    sample = pts[rng.choice(len(pts), size=min(RANSAC_SAMPLE, len(pts)), replace=False)]
+    tri = sample[rng.integers(0, len(sample), size=(RANSAC_ITERATIONS, 3))]
+    n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    norm = np.linalg.norm(n, axis=1)
+    keep = norm > 1e-9
+    n = n[keep] / norm[keep, None]
+    n *= np.sign(n[:, 2:3] + 1e-12)
+    horizontal = n[:, 2] > np.cos(np.radians(MAX_TABLE_TILT_DEG))
+    n, p0 = n[horizontal], tri[keep][horizontal, 0]
+    if len(n) == 0:
+        raise PerceptionError("no horizontal plane (table) found in the depth image.",
+                              remedy="Point the camera at the table and check the camera pose in the camera file.")
+    d = -np.einsum("ij,ij->i", n, p0)
+    counts = (np.abs(sample @ n.T + d) < PLANE_INLIER_M).sum(axis=0)
+    best = int(np.argmax(counts))
+    inl = pts[np.abs(pts @ n[best] + d[best]) < PLANE_INLIER_M]
+    centre = inl.mean(axis=0)
+    _, _, vt = np.linalg.svd(inl - centre, full_matrices=False)
+    normal = vt[2] * np.sign(vt[2][2])
+    offset = -float(normal @ centre)
+    frac = float(np.sum(np.abs(pts @ normal + offset) < PLANE_INLIER_M)) / n_valid
+    if frac < MIN_TABLE_FRACTION or normal[2] < np.cos(np.radians(MAX_TABLE_TILT_DEG)):
+        raise PerceptionError(f"no table in view: the best horizontal plane holds {frac:.0%} of the depth "
+                              f"readings (at least {MIN_TABLE_FRACTION:.0%} needed).",
+                              remedy="Point the camera at the table, or check that the depth file matches the "
+                                     "camera file (units: metres).")
+    return Plane(normal=normal, offset=offset, inlier_fraction=frac)

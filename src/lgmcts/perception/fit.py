@@ -1,0 +1,264 @@
+"""Footprint fits: a box, a cylinder or a prism, with its pose, from an object's points.
+
+Each object's points are projected on the table (x, y in the world frame). Three models are
+fitted, and scored by intersection over union (IoU) with the observed region:
+
+* box: OpenCV's minimum-area rectangle of the points (``cv2.minAreaRect``);
+* cylinder: a least-squares circle through the points' convex hull;
+* prism: the outlines of the kitting catalogue (:mod:`lgmcts.bench.objects`), scaled to the
+  observed area, turned over their symmetry period (coarse then fine) and placed by centroid;
+  the best gives the name ("star") and the object frame of that shape. When no outline fits,
+  the observed outline itself, simplified (``cv2.approxPolyDP``), framed at its centroid.
+
+The simplest model within ``SIMPLER_MARGIN`` of the best IoU wins (box, then cylinder, then
+prism). The outer samples of a surface lie on average half a sample spacing inside its edge;
+``spacing_m`` (about depth / fx) corrects box and cylinder sizes for it.
+
+Where a higher object covers part of this one, the covered region is *unknown*, not empty:
+``covered`` is left out of the union, so a plate under a bowl is not fitted as a ring.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import cv2
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+
+from lgmcts.bench.objects import _OUTLINES, kitting_shape
+from lgmcts.physics.checks import yaw_period
+from lgmcts.scene.pose import Pose2D, wrap_angle
+from lgmcts.scene.shapes import Box, Cylinder, Prism, Shape
+
+RASTER_M = 0.001  # resolution of the observed region
+SIMPLER_MARGIN = 0.02  # IoU a simpler model may give up
+MIN_FIT_IOU = 0.6  # below: the object cannot be fitted (reported, left out)
+MIN_TEMPLATE_IOU = 0.75  # below: a generic polygon instead of a catalogue outline
+COARSE_STEP_DEG, FINE_STEP_DEG = 3.0, 0.5
+SCALES = (0.96, 0.98, 1.0, 1.02, 1.04)
+POLY_SIMPLIFY_M = 0.0015
+
+
+@dataclass(frozen=True)
+class FootprintFit:
+    """The fitted footprint.
+
+    Attributes:
+        shape: Box / Cylinder / Prism (height filled in by the caller).
+        pose: ``world_from_object``.
+        kind: "box", "cylinder", a catalogue outline name ("star"), or "polygon".
+        iou: IoU of the fitted footprint with the observed region (covered parts left out).
+        scores: IoU per model tried.
+    """
+
+    shape: Shape
+    pose: Pose2D
+    kind: str
+    iou: float
+    scores: dict
+
+
+@lru_cache(maxsize=1)
+def _templates() -> dict[str, tuple[Polygon, float, tuple[float, float]]]:
+    """Catalogue outlines at across = 1: (polygon in its object frame, symmetry period, centroid)."""
+    out = {}
+    for name, outline in _OUTLINES.items():
+        if outline is None:
+            continue
+        shape = kitting_shape(name, 1.0, 1.0)
+        poly = Polygon(shape.polygon)
+        c = poly.centroid
+        out[name] = (poly, yaw_period(shape) or 2 * math.pi, (c.x, c.y))
+    return out
+
+
+@dataclass(frozen=True)
+class Raster:
+    """A local 1 mm raster of an object: observed (uint8 0/1), unknown (hidden: 0/1), origin (m)."""
+
+    observed: np.ndarray
+    unknown: np.ndarray
+    origin: np.ndarray
+
+    def to_px(self, xy: np.ndarray) -> np.ndarray:
+        return (np.asarray(xy, dtype=np.float64) - self.origin) / RASTER_M - 0.5
+
+    def fill(self, polys_xy) -> list[np.ndarray]:
+        out = []
+        for xy in polys_xy:
+            img = np.zeros(self.observed.shape, np.uint8)
+            cv2.fillPoly(img, [np.round(self.to_px(xy) * 16).astype(np.int32)], 1, lineType=cv2.LINE_8, shift=4)
+            out.append(img)
+        return out
+
+    def rasterise(self, geom) -> np.ndarray:
+        """0/1 image of a shapely (multi)polygon's exteriors."""
+        img = np.zeros(self.observed.shape, np.uint8)
+        for g in getattr(geom, "geoms", [geom]):
+            if g.geom_type == "Polygon" and not g.is_empty:
+                cv2.fillPoly(img, [np.round(self.to_px(np.asarray(g.exterior.coords)) * 16).astype(np.int32)], 1,
+                             shift=4)
+        return img
+
+    def iou(self, model: np.ndarray) -> float:
+        inter = np.count_nonzero(model & self.observed)
+        union = np.count_nonzero(self.observed | (model & (1 - self.unknown)))
+        return inter / union if union else 0.0
+
+    def contour(self) -> np.ndarray | None:
+        contours, _ = cv2.findContours(self.observed, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+        return max(contours, key=cv2.contourArea) if contours else None
+
+
+def observed_raster(xy: np.ndarray, spacing_m: float, unknown=None) -> Raster | None:
+    """The region covered by the points (N, 2): a 1 mm raster closed over the sample spacing,
+    holes filled, grown by half a spacing; ``unknown`` (a shapely geometry) rasterised beside it."""
+    if len(xy) < 3:
+        return None
+    pad = 0.015
+    lo = xy.min(axis=0) - pad
+    ij = np.floor((xy - lo) / RASTER_M).astype(np.int64)
+    shape = ij.max(axis=0) + int(pad / RASTER_M) + 1
+    img = np.zeros((int(shape[1]), int(shape[0])), np.uint8)
+    img[ij[:, 1], ij[:, 0]] = 1
+    k = max(3, int(math.ceil(1.5 * spacing_m / RASTER_M)) | 1)
+    img = cv2.morphologyEx(img, cv2.MORPH_CLOSE, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)))
+    grow = int(round(0.5 * spacing_m / RASTER_M))
+    if grow > 0:
+        img = cv2.dilate(img, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * grow + 1, 2 * grow + 1)))
+    contours, _ = cv2.findContours(img, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    if not contours:
+        return None
+    filled = np.zeros_like(img)
+    cv2.drawContours(filled, contours, -1, 1, thickness=cv2.FILLED)
+    r = Raster(filled, np.zeros_like(img), lo)
+    if unknown is not None and not unknown.is_empty:
+        r.unknown[:] = r.rasterise(unknown) & (1 - filled)
+    return r
+
+
+def fit_box(xy: np.ndarray, spacing_m: float) -> tuple[Pose2D, float, float]:
+    """(pose, size_x, size_y) of the minimum-area rectangle, yaw in [-pi/2, pi/2)."""
+    (cx, cy), (w, h), ang = cv2.minAreaRect(xy.astype(np.float32))
+    yaw = math.radians(ang)
+    sx, sy = w, h  # side-wall points lie on the outline: no half-spacing correction
+    if sx < sy:  # the long side along the object's x axis
+        sx, sy, yaw = sy, sx, yaw + math.pi / 2
+    yaw = (yaw + math.pi / 2) % math.pi - math.pi / 2
+    return Pose2D(float(cx), float(cy), float(yaw)), float(sx), float(sy)
+
+
+def fit_circle(xy: np.ndarray, spacing_m: float) -> tuple[float, float, float]:
+    """(cx, cy, radius) of the least-squares circle through the convex hull of the points."""
+    hull = cv2.convexHull(xy.astype(np.float32))[:, 0, :].astype(np.float64)
+    if len(hull) < 3:
+        hull = xy
+    a = np.c_[2 * hull, np.ones(len(hull))]
+    b = (hull ** 2).sum(axis=1)
+    (cx, cy, c), *_ = np.linalg.lstsq(a, b, rcond=None)
+    r = math.sqrt(max(c + cx * cx + cy * cy, 1e-12))
+    return float(cx), float(cy), float(r)
+
+
+SHORTLIST = 4  # catalogue outlines tried in full (the nearest by Hu moments)
+
+
+@lru_cache(maxsize=1)
+def _template_contours() -> dict[str, np.ndarray]:
+    return {n: (np.asarray(p.exterior.coords) * 1000).astype(np.float32).reshape(-1, 1, 2)
+            for n, (p, _, _) in _templates().items()}
+
+
+def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray, partial: bool):
+    """Best catalogue outline: (iou, name, scale, pose)."""
+    names = list(_templates())
+    cont = r.contour()
+    if cont is not None and not partial:
+        d = {n: cv2.matchShapes(cont.astype(np.float32), c, cv2.CONTOURS_MATCH_I2, 0.0)
+             for n, c in _template_contours().items()}
+        names = sorted(d, key=d.get)[:SHORTLIST]
+    best = (0.0, None, 1.0, None)
+    for name in names:
+        poly, period, (tcx, tcy) = _templates()[name]
+        verts = np.asarray(poly.exterior.coords)[:-1]
+        s0 = math.sqrt(area_m2 / poly.area)
+
+        def placed(scale, yaw):
+            cs, sn = math.cos(yaw), math.sin(yaw)
+            rot = np.array([[cs, -sn], [sn, cs]])
+            origin = centroid - scale * rot @ np.array([tcx, tcy])
+            return scale * verts @ rot.T + origin, Pose2D(float(origin[0]), float(origin[1]), wrap_angle(yaw))
+
+        yaws = np.radians(np.arange(0.0, math.degrees(period), COARSE_STEP_DEG))
+        ious = [r.iou(m) for m in r.fill([placed(s0, y)[0] for y in yaws])]
+        k = int(np.argmax(ious))
+        if ious[k] < best[0] - 0.1:
+            continue
+        fine = yaws[k] + np.radians(np.arange(-COARSE_STEP_DEG, COARSE_STEP_DEG + 1e-9, FINE_STEP_DEG))
+        cand = [(s0 * f, y) for y in fine for f in SCALES]
+        geoms = [placed(sc, y) for sc, y in cand]
+        ious = [r.iou(m) for m in r.fill([g for g, _ in geoms])]
+        k = int(np.argmax(ious))
+        if ious[k] > best[0]:
+            best = (float(ious[k]), name, cand[k][0], geoms[k][1])
+    return best
+
+
+def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=None) -> FootprintFit | None:
+    """The best of box, cylinder and prism for the points ``xy`` (N, 2) (world, m); None when no
+    model reaches ``MIN_FIT_IOU`` (the caller reports it). ``unknown``: a shapely geometry of
+    what is hidden from the camera near the object (covered by objects on top, or unseen), where
+    a model is not penalised; ``covered``: the part of it under objects on top, which counts
+    towards the object's area and centroid.
+
+    Heights are not known here: shapes come with height 1 and the caller replaces it.
+    """
+    r = observed_raster(xy, spacing_m, unknown)
+    if r is None:
+        return None
+    n_obs = int(np.count_nonzero(r.observed))
+    n_unk = int(np.count_nonzero(r.unknown))
+    partial = n_unk > 0.05 * n_obs
+    scores = {}
+    pose_b, sx, sy = fit_box(xy, spacing_m)
+    c, s_ = math.cos(pose_b.yaw), math.sin(pose_b.yaw)
+    corners = np.array([(-sx / 2, -sy / 2), (sx / 2, -sy / 2), (sx / 2, sy / 2), (-sx / 2, sy / 2)])
+    box_xy = corners @ np.array([[c, -s_], [s_, c]]).T + pose_b.xy
+    cx, cy, rad = fit_circle(xy, spacing_m)
+    ang = np.linspace(0, 2 * math.pi, 72, endpoint=False)
+    circ_xy = np.c_[cx + rad * np.cos(ang), cy + rad * np.sin(ang)]
+    box_img, circ_img = r.fill([box_xy, circ_xy])
+    scores["box"] = r.iou(box_img)
+    scores["cylinder"] = r.iou(circ_img)
+    # the full area: the observed region plus the covered part of its hull
+    hull = np.zeros_like(r.observed)
+    cont = r.contour()
+    if cont is not None and covered is not None and not covered.is_empty:
+        cv2.fillConvexPoly(hull, cv2.convexHull(cont), 1)
+        hull &= r.rasterise(covered) & (1 - r.observed)
+    area_px = n_obs + np.count_nonzero(hull)
+    ys, xs = np.nonzero(r.observed | hull)
+    centroid = r.origin + (np.c_[xs, ys].mean(axis=0) + 0.5) * RASTER_M
+    t_iou, t_name, t_scale, t_pose = _template_fit(r, area_px * RASTER_M ** 2, centroid, partial)
+    scores["prism"] = t_iou
+    best = max(scores.values())
+    if best < MIN_FIT_IOU:
+        return None
+    if scores["box"] >= best - SIMPLER_MARGIN:
+        return FootprintFit(Box((sx, sy, 1.0)), pose_b, "box", scores["box"], scores)
+    if scores["cylinder"] >= best - SIMPLER_MARGIN:
+        return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", scores["cylinder"], scores)
+    if t_iou >= MIN_TEMPLATE_IOU:
+        return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores)
+    poly = cv2.approxPolyDP(cont, POLY_SIMPLIFY_M / RASTER_M, True)[:, 0, :].astype(np.float64)
+    pts = r.origin + (poly + 0.5) * RASTER_M
+    region = shapely.geometry.polygon.orient(shapely.make_valid(Polygon(pts)))
+    if region.geom_type != "Polygon" or region.area <= 0:
+        return None
+    cen = region.centroid
+    verts = [(round(x - cen.x, 6), round(y - cen.y, 6)) for x, y in region.exterior.coords[:-1]]
+    return FootprintFit(Prism(tuple(verts), 1.0), Pose2D(cen.x, cen.y, 0.0), "polygon", best, scores)

@@ -1,0 +1,96 @@
+"""Colour names from pixels, and object names from shape and size.
+
+Colour: the paper's real system names colours with an HSV detector; we match in CIELAB, a
+perceptual space where distances follow what people see, against ``PALETTE``: the object
+colours of our MuJoCo model (:data:`lgmcts.physics.model.COLOR_RGBA`, sRGB) brightened by
+``RENDER_GAIN`` (the measured brightness of a top face under the model's lights) and clipped,
+converted to CIELAB. Lightness counts half (``L_WEIGHT``): lighting changes it most. An
+object's colour is the median CIELAB of its top-face pixels.
+
+Names: a catalogue outline's name when the footprint matched one ("star"); otherwise from
+the shape and size, by the nearest category of :data:`lgmcts.bench.objects.HOUSEHOLD`
+(plate, bowl, cup, ..., fork, box) in log-size, or a kitting "disc" / "square" for flat
+18 mm parts. A ring and a disc look the same to a depth camera (our ring has no hole): both
+are named "disc". Names in a labels file override all this.
+
+>>> color_name(np.array([48.0, 65.0, 45.0]))
+'red'
+>>> shape_name(Cylinder(0.1, 0.018))
+'plate'
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import cv2
+import numpy as np
+
+from lgmcts.bench.objects import ELGR_HEIGHT_M, HOUSEHOLD
+from lgmcts.physics.model import COLOR_RGBA
+from lgmcts.scene.shapes import Box, Cylinder, Shape
+
+RENDER_GAIN = 1.12  # measured: rendered top faces are about 12 % brighter than their RGBA
+L_WEIGHT = 0.5
+KITTING_HEIGHT_TOL_M = 0.005  # flat parts: height within this of 18 mm
+KITTING_MAX_ACROSS_M = 0.065
+
+
+@lru_cache(maxsize=1)
+def palette() -> dict[str, np.ndarray]:
+    """Colour name -> CIELAB (L 0..100) of its rendered appearance (``grey`` is ``gray``)."""
+    names = [n for n in COLOR_RGBA if n != "grey"]
+    rgb = np.array([[np.clip(np.asarray(COLOR_RGBA[n][:3]) * RENDER_GAIN, 0.0, 1.0) for n in names]], np.float32)
+    lab = cv2.cvtColor(rgb, cv2.COLOR_RGB2Lab)[0]
+    return dict(zip(names, lab))
+
+
+def color_distances(lab: np.ndarray) -> dict[str, float]:
+    """Weighted CIELAB distance of ``lab`` (3,) to every palette colour."""
+    out = {}
+    for name, ref in palette().items():
+        d = np.asarray(lab, dtype=float) - ref
+        out[name] = float(math.sqrt((L_WEIGHT * d[0]) ** 2 + d[1] ** 2 + d[2] ** 2))
+    return out
+
+
+def color_name(lab: np.ndarray) -> str:
+    """The nearest palette colour of a CIELAB colour (3,)."""
+    d = color_distances(lab)
+    return min(d, key=d.get)
+
+
+def _log_distance(value: float, lo: float, hi: float) -> float:
+    """0 inside [lo, hi], else the log-ratio to the nearest end."""
+    if value < lo:
+        return math.log(lo / value)
+    if value > hi:
+        return math.log(value / hi)
+    return 0.0
+
+
+def shape_name(shape: Shape) -> str:
+    """A category name from the shape and size alone (see the module docstring)."""
+    h = shape.height
+    if isinstance(shape, Cylinder):
+        if abs(h - ELGR_HEIGHT_M) <= KITTING_HEIGHT_TOL_M and 2 * shape.radius <= KITTING_MAX_ACROSS_M:
+            return "disc"
+        dims = (shape.radius, h)
+        kinds = [k for k in HOUSEHOLD.values() if k.kind == "cylinder"]
+    elif isinstance(shape, Box):
+        sx, sy = sorted(shape.size[:2], reverse=True)
+        if (abs(h - ELGR_HEIGHT_M) <= KITTING_HEIGHT_TOL_M and sx <= KITTING_MAX_ACROSS_M
+                and sy >= 0.8 * sx):
+            return "square"
+        dims = (sx, sy, h)
+        kinds = [k for k in HOUSEHOLD.values() if k.kind == "box"]
+    else:
+        return "object"
+    best, best_d = "object", float("inf")
+    for k in kinds:
+        d = sum(_log_distance(v, lo, hi) ** 2 + 1e-3 * math.log(v / math.sqrt(lo * hi)) ** 2
+                for v, (lo, hi) in zip(dims, k.dims))  # overlapping ranges: the nearer centre
+        if d < best_d:
+            best, best_d = k.name, d
+    return best

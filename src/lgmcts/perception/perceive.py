@@ -1,0 +1,302 @@
+"""``perceive``: an RGB-D frame and its camera in, an ``lgmcts.scene/1`` scene out.
+
+Steps (each in its own module):
+
+1. :mod:`~lgmcts.perception.cloud`: back-project the depth image to world points; fit the
+   table plane (RANSAC); the workspace is the table top's extent (or the one given), and the
+   camera must see all of it.
+2. :mod:`~lgmcts.perception.segment`: object pixels (above the table, inside the workspace) in
+   a top-view height map; one segment per instance mask, or per height/colour plateau.
+3. Supports and heights: a segment whose centre lies over a lower segment's footprint rests on
+   it (``on``); its height is its top minus the support's top.
+4. :mod:`~lgmcts.perception.fit`: box / cylinder / prism footprint with yaw and size; parts
+   covered by objects on top count as unknown.
+5. :mod:`~lgmcts.perception.naming`: colour in CIELAB against the palette; a name from the
+   labels (``{"<mask id>": "bowl"}``) or from the shape and size.
+
+Objects are numbered 0, 1, ... in the order of their segments; with masks, mask id ``k`` becomes
+object id ``k - 1`` (our renders write object id + 1). A segment that no model fits is left
+out and named in ``warnings``: perception never invents an object.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+import shapely
+from shapely.geometry import Point, Polygon
+
+from lgmcts.errors import PerceptionError
+from lgmcts.perception.camera import CameraSpec
+from lgmcts.perception.cloud import PLANE_INLIER_M, Plane, back_project, fit_table_plane
+from lgmcts.perception.fit import FootprintFit, fit_footprint
+from lgmcts.perception.naming import color_name, shape_name
+from lgmcts.perception.segment import (CELL_M, HEIGHT_STEP_M, Segment, TopView, lab_image, merge_fragments,
+                                       object_pixels, plateaus, segments_from_masks, segments_from_plateaus,
+                                       top_view)
+from lgmcts.scene.model import Scene, SceneObject, Workspace
+from lgmcts.scene.shapes import Box, Cylinder, Prism
+
+WORKSPACE_ROUND_M = 0.005  # a detected table extent is rounded to this grid
+TOP_FACE_TOL_M = 0.004  # pixels this close to the top height are the top face (colour)
+SUPPORT_REACH_M = 0.003  # a stacked centre may lie this far outside its support's fitted footprint
+COVER_REACH_M = 0.006  # higher segments this close to a segment may hide part of it
+UNSEEN_REACH_M = 0.03  # cells with no reading this close to a segment may hide part of it
+
+
+@dataclass(frozen=True)
+class PerceivedObject:
+    """How one object was perceived.
+
+    Attributes:
+        object_id: id in the perceived scene.
+        segment_id: the mask id (masks given) or plateau number.
+        kind: the fitted model ("box", "cylinder", "star", "polygon", ...).
+        iou: fit quality (IoU with the observed region).
+        top_m: top height above the table (m).
+        n_pixels: image pixels of the object.
+    """
+
+    object_id: int
+    segment_id: int
+    kind: str
+    iou: float
+    top_m: float
+    n_pixels: int
+
+
+@dataclass(frozen=True)
+class PerceptionResult:
+    """The perceived scene and how it was obtained.
+
+    Attributes:
+        scene: the scene (workspace from the table or as given).
+        objects: one :class:`PerceivedObject` per scene object.
+        warnings: segments left out and why (by mask id / segment number).
+        plane: the fitted table plane.
+        time_s: wall time of :func:`perceive`.
+        debug: arrays for the debug pictures (top view, segment labels per pixel).
+    """
+
+    scene: Scene
+    objects: tuple[PerceivedObject, ...]
+    warnings: tuple[str, ...]
+    plane: Plane
+    time_s: float
+    debug: dict = field(default_factory=dict, repr=False, compare=False)
+
+
+def check_inputs(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, masks: np.ndarray | None = None) -> None:
+    """Raise :class:`PerceptionError` when the images do not match each other or the camera."""
+    want = (cam.height_px, cam.width_px)
+    if rgb.ndim != 3 or rgb.shape[2] != 3:
+        raise PerceptionError(f"the colour image has shape {rgb.shape}, expected (height, width, 3).",
+                              remedy="Give an RGB image (PNG or JPEG, 8 bits per channel).")
+    if rgb.shape[:2] != want:
+        raise PerceptionError(f"the colour image is {rgb.shape[1]}x{rgb.shape[0]} but the camera file says "
+                              f"{want[1]}x{want[0]}.", remedy="Use the camera file of the sensor and resolution "
+                                                              "that took the image.")
+    if depth_m.ndim != 2 or depth_m.shape != want:
+        raise PerceptionError(f"the depth image has shape {depth_m.shape}, expected {want} (height, width) as in "
+                              "the camera file.", remedy="Give the depth registered to the colour image, same size.")
+    if masks is not None and masks.shape != want:
+        raise PerceptionError(f"the mask image has shape {masks.shape}, expected {want}.",
+                              remedy="Give one instance-id image (0 = background) of the colour image's size.")
+    finite = depth_m[np.isfinite(depth_m) & (depth_m > 0)]
+    if finite.size and float(np.median(finite)) > 20.0:
+        raise PerceptionError(f"the depth readings have a median of {float(np.median(finite)):.0f}; depth must be "
+                              "in metres.", remedy="Convert the depth to metres (e.g. divide millimetres by 1000).")
+
+
+def table_workspace(points: np.ndarray, plane: Plane, cam: CameraSpec) -> Workspace:
+    """The table top's axis-aligned extent, from the plane's inlier pixels.
+
+    Raises:
+        PerceptionError: the table reaches the image border (its extent is not in view).
+    """
+    h = plane.height(points)
+    with np.errstate(invalid="ignore"):
+        on = np.abs(h) < PLANE_INLIER_M
+    on = cv2.morphologyEx(on.astype(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8)) > 0
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(on.astype(np.uint8), connectivity=8)
+    if n <= 1:
+        raise PerceptionError("no table in view.", remedy="Point the camera at the table.")
+    big = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+    table = labels == big
+    border = table[0, :].any() or table[-1, :].any() or table[:, 0].any() or table[:, -1].any()
+    if border:
+        raise PerceptionError("the table reaches the edge of the image, so its extent (the workspace) is not in view.",
+                              remedy="Give the workspace explicitly (--workspace X0 X1 Y0 Y1), or move the camera "
+                                     "back so that the whole table top is in view.")
+    xy = points[table][:, :2]
+    lo = np.percentile(xy, 0.05, axis=0)
+    hi = np.percentile(xy, 99.95, axis=0)
+    r = WORKSPACE_ROUND_M
+    return Workspace((round(lo[0] / r) * r, round(hi[0] / r) * r), (round(lo[1] / r) * r, round(hi[1] / r) * r))
+
+
+def _cells_polygon(cells: np.ndarray, tv: TopView) -> Polygon | None:
+    """The region of top-view cells as a polygon (world frame)."""
+    if len(cells) == 0:
+        return None
+    r0, c0 = cells.min(axis=0)
+    img = np.zeros((cells[:, 0].max() - r0 + 3, cells[:, 1].max() - c0 + 3), np.uint8)
+    img[cells[:, 0] - r0 + 1, cells[:, 1] - c0 + 1] = 255
+    contours, _ = cv2.findContours(img, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    polys = []
+    for c in contours:
+        pts = c[:, 0, :].astype(np.float64)
+        if len(pts) < 3:
+            continue
+        xy = np.c_[tv.x0 + (pts[:, 0] + c0 - 1 + 0.5) * CELL_M, tv.y0 + (pts[:, 1] + r0 - 1 + 0.5) * CELL_M]
+        p = shapely.make_valid(Polygon(xy).buffer(CELL_M / 2, join_style="mitre"))
+        if not p.is_empty:
+            polys.append(p)
+    return shapely.union_all(polys) if polys else None
+
+
+def _unseen_polygon(points: np.ndarray, valid: np.ndarray, tv: TopView) -> Polygon | None:
+    """Top-view cells without any reading (hidden behind taller objects, or dropped out)."""
+    ny, nx = tv.height.shape
+    xy = points[valid][:, :2]
+    row, col = tv.cell_of(xy)
+    ok = (row >= 0) & (row < ny) & (col >= 0) & (col < nx)
+    seen = np.zeros(ny * nx, bool)
+    seen[row[ok] * nx + col[ok]] = True
+    seen = cv2.morphologyEx(seen.reshape(ny, nx).astype(np.uint8), cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8))
+    cells = np.argwhere(seen == 0)
+    return _cells_polygon(cells, tv) if len(cells) else None
+
+
+def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np.ndarray | None = None,
+             labels: dict | None = None, workspace: Workspace | None = None, seed: int = 0) -> PerceptionResult:
+    """Perceive the scene in one registered RGB-D frame.
+
+    Args:
+        rgb: (h, w, 3) uint8 colour image.
+        depth_m: (h, w) depth in metres (camera-frame z), 0 or NaN where there is no reading.
+        cam: the camera (intrinsics and ``world_from_camera`` pose).
+        masks: optional (h, w) integer instance ids (0 = background) from a 2-D segmenter.
+        labels: optional ``{mask id (str or int): name}`` (e.g. from an open-vocabulary detector).
+        workspace: the workspace; None: the table top's extent.
+        seed: seed of the RANSAC plane fit.
+
+    Raises:
+        PerceptionError: mismatched images, no table in view, or a workspace the camera does not see.
+    """
+    t0 = time.perf_counter()
+    depth_m = np.asarray(depth_m, dtype=np.float32)
+    check_inputs(rgb, depth_m, cam, masks)
+    points = back_project(depth_m, cam)
+    valid = np.all(np.isfinite(points), axis=-1)
+    rng = np.random.default_rng(seed)
+    plane = fit_table_plane(points[valid], rng=rng)
+    if workspace is None:
+        workspace = table_workspace(points, plane, cam)
+    ok, why = cam.workspace_in_view(workspace)
+    if not ok:
+        raise PerceptionError(f"the camera does not see the whole workspace: {why}.",
+                              remedy="Move or turn the camera (or fix its pose in the camera file) so that the "
+                                     "workspace is in view, or give a smaller --workspace.")
+    heights = plane.height(points)
+    lab = lab_image(rgb)
+    obj_mask = object_pixels(points, heights, workspace)
+    tv = top_view(points, heights, lab, obj_mask, workspace)
+    warnings: list[str] = []
+    if masks is not None:
+        segs, empty = segments_from_masks(np.asarray(masks).astype(np.int64), tv, obj_mask)
+        warnings += [f"mask {m}: no depth readings above the table; left out" for m in empty]
+        cell_labels = np.zeros(tv.height.shape, np.int32)
+        for s in segs:
+            cell_labels[s.cells[:, 0], s.cells[:, 1]] = s.id
+    else:
+        cell_labels = merge_fragments(plateaus(tv), tv)
+        segs = segments_from_plateaus(cell_labels, tv, points, obj_mask)
+        cell_labels = np.zeros(tv.height.shape, np.int32)
+        for s in segs:
+            cell_labels[s.cells[:, 0], s.cells[:, 1]] = s.id
+    regions = {s.id: _cells_polygon(s.cells, tv) for s in segs}
+    unseen = _unseen_polygon(points, valid, tv)
+    flat_pts = points.reshape(-1, 3)
+    flat_h = heights.ravel()
+    flat_depth = depth_m.ravel()
+    fits: dict[int, FootprintFit] = {}
+    for s in segs:
+        covered = [regions[o.id] for o in segs if o.top_m > s.top_m + HEIGHT_STEP_M and regions[o.id] is not None
+                   and regions[s.id] is not None and regions[o.id].distance(regions[s.id]) < COVER_REACH_M]
+        px = s.pixels[flat_h[s.pixels] < s.top_m + 2 * HEIGHT_STEP_M]
+        spacing = float(np.median(flat_depth[px])) / cam.fx if len(px) else 0.002
+        covered = shapely.union_all(covered) if covered else None
+        unknown = covered
+        if unseen is not None and regions[s.id] is not None:
+            near = unseen.intersection(regions[s.id].buffer(UNSEEN_REACH_M))
+            unknown = near if covered is None else shapely.union(covered, near)
+        fit = fit_footprint(flat_pts[px, :2], spacing_m=spacing, unknown=unknown,
+                            covered=covered) if len(px) >= 10 else None
+        if fit is None:
+            warnings.append(f"{'mask' if masks is not None else 'segment'} {s.id}: no box, cylinder or prism fits "
+                            f"its {len(s.pixels)} pixel(s); left out")
+            continue
+        fits[s.id] = fit
+    # supports: the highest lower object whose footprint holds this one's centre
+    order = sorted(fits, key=lambda i: next(s.top_m for s in segs if s.id == i))
+    top = {s.id: s.top_m for s in segs}
+    support: dict[int, int | None] = {}
+    for i in order:
+        c = Point(fits[i].pose.x, fits[i].pose.y)
+        below = [j for j in order if top[j] < top[i] - HEIGHT_STEP_M
+                 and _footprint(fits[j]).buffer(SUPPORT_REACH_M).contains(c)]
+        support[i] = max(below, key=lambda j: top[j]) if below else None
+    id_of = {sid: (sid - 1 if masks is not None else k) for k, sid in enumerate(order)}
+    if masks is None:
+        id_of = {sid: k for k, sid in enumerate(sorted(fits))}
+    objects, infos = [], []
+    for sid in sorted(fits):
+        s = next(s for s in segs if s.id == sid)
+        f = fits[sid]
+        base = top[support[sid]] if support[sid] is not None else 0.0
+        height = max(top[sid] - base, 1e-3)
+        shape = _with_height(f.shape, height)
+        face = s.pixels[np.abs(flat_h[s.pixels] - s.top_m) < TOP_FACE_TOL_M]
+        colour = color_name(np.median(lab.reshape(-1, 3)[face if len(face) else s.pixels], axis=0))
+        label = None
+        if labels:
+            label = labels.get(str(sid), labels.get(sid))
+        name = str(label) if label else (f.kind if f.kind not in ("box", "cylinder", "polygon") else shape_name(shape))
+        on = id_of[support[sid]] if support[sid] is not None else None
+        objects.append(SceneObject(id_of[sid], name, colour, shape, f.pose, on))
+        infos.append(PerceivedObject(id_of[sid], sid, f.kind, round(f.iou, 4), round(top[sid], 4), len(s.pixels)))
+    scene = Scene(workspace, tuple(objects))
+    pixel_labels = np.zeros(depth_m.size, np.int32)
+    for s in segs:
+        if s.id in fits:
+            pixel_labels[s.pixels] = id_of[s.id] + 1
+    debug = {"top_view": tv, "pixel_labels": pixel_labels.reshape(depth_m.shape), "rgb": rgb}
+    return PerceptionResult(scene, tuple(infos), tuple(warnings), plane, time.perf_counter() - t0, debug)
+
+
+def _footprint(fit: FootprintFit) -> Polygon:
+    from lgmcts.scene.shapes import footprint_at
+
+    return footprint_at(fit.shape, fit.pose)
+
+
+def _with_height(shape, height_m: float):
+    h = round(float(height_m), 4)
+    if isinstance(shape, Box):
+        return Box((round(shape.size[0], 4), round(shape.size[1], 4), h))
+    if isinstance(shape, Cylinder):
+        return Cylinder(round(shape.radius, 4), h)
+    return Prism(shape.polygon, h)
+
+
+def perceive_frame(frame, **kw) -> PerceptionResult:
+    """:func:`perceive` on a :class:`lgmcts.perception.render.Frame`."""
+    return perceive(frame.rgb, frame.depth_m, frame.camera, **kw)
+
+
+__all__ = ["PerceivedObject", "PerceptionResult", "check_inputs", "perceive", "perceive_frame", "table_workspace"]

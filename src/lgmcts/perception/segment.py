@@ -1,0 +1,258 @@
+"""Object segmentation on a top view of the table: instance masks when given, else plateaus.
+
+Every pixel is back-projected and measured against the table plane. Pixels higher than
+``MIN_OBJECT_HEIGHT_M`` above the table, inside the workspace, are object pixels; they are
+splatted into a top-view grid of ``CELL_M`` cells over the workspace, keeping per cell the
+highest point (a z-buffer seen from above) and its colour in CIELAB.
+
+Without masks, objects are the *plateaus* of that height map: all our shapes are flat-topped
+extrusions, so an object seen from above is a region of constant height, and neighbouring
+objects (touching ones, or one stacked on another) differ in height (a step of more than
+``HEIGHT_STEP_M``) or in colour (a CIELAB distance over ``COLOR_EDGE_DE``). OpenCV labels the
+connected cells that have no such edge to a neighbour, and the cells along edges go to the
+neighbouring plateau of the closest height. Fragments of one partly covered object (the
+visible rim of a plate under a bowl cut in pieces) are merged when they share height and
+colour and touch the same higher plateau.
+
+With masks (an instance image from any 2-D detector or segmenter, 0 = background), the
+object pixels are grouped by mask id instead.
+
+A :class:`Segment` carries the image pixels of one object and its top height; fitting is in
+:mod:`lgmcts.perception.fit`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from lgmcts.scene.model import Workspace
+
+MIN_OBJECT_HEIGHT_M = 0.006  # lower readings belong to the table (noise is about 1.5 mm)
+CELL_M = 0.0025  # top-view grid cell
+HEIGHT_STEP_M = 0.006  # a larger step between neighbouring cells separates two objects
+COLOR_EDGE_DE = 14.0  # CIELAB distance (L weighted by 0.5) separating two objects' colours
+MIN_SEGMENT_CELLS = 24  # smaller plateaus are noise (1.5 cm^2)
+WORKSPACE_MARGIN_M = 0.01
+L_WEIGHT = 0.5  # shading changes lightness more than hue
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One object's evidence.
+
+    Attributes:
+        id: the mask id (given masks) or the plateau number (1, 2, ...).
+        pixels: (N,) flat indices into the image of the pixels that belong to the object.
+        cells: (M, 2) top-view cells (row, col) where this object is the highest surface.
+        top_m: height (m) of the object's top above the table (median of its top cells).
+    """
+
+    id: int
+    pixels: np.ndarray
+    cells: np.ndarray
+    top_m: float
+
+
+@dataclass(frozen=True)
+class TopView:
+    """The z-buffer of the object pixels seen from above.
+
+    Attributes:
+        height: (ny, nx) float32 m, 0 where there is no object reading.
+        lab: (ny, nx, 3) float32 CIELAB of the highest point of each cell.
+        pixel: (ny, nx) int64 flat image index of that point, -1 where empty.
+        x0, y0: world coordinates of the grid's corner (cell (0, 0) spans [x0, x0 + CELL_M)).
+    """
+
+    height: np.ndarray
+    lab: np.ndarray
+    pixel: np.ndarray
+    x0: float
+    y0: float
+
+    def cell_of(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(row, col) of world points (N, 2); may fall outside the grid."""
+        col = np.floor((xy[:, 0] - self.x0) / CELL_M).astype(np.int64)
+        row = np.floor((xy[:, 1] - self.y0) / CELL_M).astype(np.int64)
+        return row, col
+
+    def cell_centres(self, cells: np.ndarray) -> np.ndarray:
+        return np.c_[self.x0 + (cells[:, 1] + 0.5) * CELL_M, self.y0 + (cells[:, 0] + 0.5) * CELL_M]
+
+
+def lab_image(rgb: np.ndarray) -> np.ndarray:
+    """CIELAB (L 0..100) of an RGB uint8 image, float32."""
+    return cv2.cvtColor(rgb.astype(np.float32) / 255.0, cv2.COLOR_RGB2Lab)
+
+
+def object_pixels(points: np.ndarray, heights: np.ndarray, workspace: Workspace) -> np.ndarray:
+    """Boolean (h, w): pixels above the table inside the workspace (with a small margin)."""
+    m = WORKSPACE_MARGIN_M
+    x, y = points[..., 0], points[..., 1]
+    with np.errstate(invalid="ignore"):
+        return ((heights > MIN_OBJECT_HEIGHT_M) & (x >= workspace.x[0] - m) & (x <= workspace.x[1] + m)
+                & (y >= workspace.y[0] - m) & (y <= workspace.y[1] + m))
+
+
+def top_view(points: np.ndarray, heights: np.ndarray, lab: np.ndarray, mask: np.ndarray,
+             workspace: Workspace) -> TopView:
+    """Splat the masked pixels into the top-view grid, keeping the highest per cell."""
+    m = WORKSPACE_MARGIN_M
+    x0, y0 = workspace.x[0] - m, workspace.y[0] - m
+    nx = int(np.ceil((workspace.width_x + 2 * m) / CELL_M))
+    ny = int(np.ceil((workspace.width_y + 2 * m) / CELL_M))
+    idx = np.flatnonzero(mask.ravel())
+    pts = points.reshape(-1, 3)[idx]
+    h = heights.ravel()[idx]
+    col = np.clip(np.floor((pts[:, 0] - x0) / CELL_M).astype(np.int64), 0, nx - 1)
+    row = np.clip(np.floor((pts[:, 1] - y0) / CELL_M).astype(np.int64), 0, ny - 1)
+    order = np.argsort(-h, kind="stable")
+    flat = row[order] * nx + col[order]
+    uniq, first = np.unique(flat, return_index=True)  # first occurrence = highest point of the cell
+    height = np.zeros(ny * nx, np.float32)
+    pixel = np.full(ny * nx, -1, np.int64)
+    height[uniq] = h[order][first]
+    pixel[uniq] = idx[order][first]
+    labf = np.zeros((ny * nx, 3), np.float32)
+    labf[uniq] = lab.reshape(-1, 3)[pixel[uniq]]
+    return TopView(height.reshape(ny, nx), labf.reshape(ny, nx, 3), pixel.reshape(ny, nx), x0, y0)
+
+
+def _fill_holes(tv: TopView) -> tuple[np.ndarray, np.ndarray]:
+    """Height and Lab with single empty cells inside objects filled from their neighbours
+    (the grid is finer than the pixels far from the camera)."""
+    occ = (tv.height > 0).astype(np.uint8)
+    closed = cv2.morphologyEx(occ, cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8))
+    hole = (closed > 0) & (occ == 0)
+    height, lab = tv.height.copy(), tv.lab.copy()
+    if hole.any():
+        dil = cv2.dilate(tv.height, np.ones((3, 3), np.uint8))
+        height[hole] = dil[hole]
+        for c in range(3):  # colour of the nearest occupied neighbour (the highest one)
+            lab_c = np.where(occ > 0, tv.lab[..., c], -1e3).astype(np.float32)
+            lab[..., c][hole] = cv2.dilate(lab_c, np.ones((3, 3), np.uint8))[hole]
+    return height, lab
+
+
+def _colour_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    d = a - b
+    return np.sqrt((L_WEIGHT * d[..., 0]) ** 2 + d[..., 1] ** 2 + d[..., 2] ** 2)
+
+
+def plateaus(tv: TopView) -> np.ndarray:
+    """Label image (ny, nx) int32 of the plateaus (0: no object)."""
+    height, lab = _fill_holes(tv)
+    occ = height > 0
+    # one noisy cell does not make an edge; empty cells take a neighbour's height so that the
+    # median at an object's border does not sink towards the table
+    padded = np.where(occ, height, cv2.dilate(height, np.ones((3, 3), np.uint8))).astype(np.float32)
+    hs = np.where(occ, cv2.medianBlur(padded, 3), 0).astype(np.float32)
+    edge = np.zeros(occ.shape, bool)
+    for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        a = (slice(None, -dr or None) if dr else slice(None), slice(None, -dc) if dc > 0 else slice(-dc or None, None))
+        b = (slice(dr, None) if dr else slice(None), slice(dc, None) if dc > 0 else slice(None, dc or None))
+        both = occ[a] & occ[b]
+        cut = both & ((np.abs(hs[a] - hs[b]) > HEIGHT_STEP_M) | (_colour_distance(lab[a], lab[b]) > COLOR_EDGE_DE))
+        edge[a] |= cut
+        edge[b] |= cut
+    core = (occ & ~edge).astype(np.uint8)
+    n, labels = cv2.connectedComponents(core, connectivity=4)
+    labels = labels.astype(np.int32)
+    sizes = np.bincount(labels.ravel(), minlength=n)
+    labels[sizes[labels] < MIN_SEGMENT_CELLS] = 0  # slivers (a star's tip cut off by edge cells) rejoin below
+    # Cells on edges join the neighbouring plateau of the closest height (rounds of growth).
+    for _ in range(16):
+        todo = occ & (labels == 0)
+        if not todo.any():
+            break
+        best = np.full(occ.shape, np.inf, np.float32)
+        pick = np.zeros(occ.shape, np.int32)
+        for dr in (-1, 0, 1):
+            for dc in (-1, 0, 1):
+                if dr == 0 and dc == 0:
+                    continue
+                lab_n = np.roll(np.roll(labels, dr, 0), dc, 1)
+                h_n = np.roll(np.roll(hs, dr, 0), dc, 1)
+                d = np.where(lab_n > 0, np.abs(h_n - hs), np.inf)
+                d = np.where(d <= HEIGHT_STEP_M, d, np.inf)
+                better = todo & (d < best)
+                best[better] = d[better]
+                pick[better] = lab_n[better]
+        if not pick[todo].any():
+            break
+        labels[todo] = pick[todo]
+    return labels
+
+
+def merge_fragments(labels: np.ndarray, tv: TopView) -> np.ndarray:
+    """Merge plateaus of one partly covered object: same height and colour, both touching the
+    same higher plateau."""
+    ids = [i for i in np.unique(labels) if i > 0]
+    if len(ids) < 3:
+        return labels
+    top = {i: float(np.median(tv.height[labels == i])) for i in ids}
+    col = {}
+    for i in ids:
+        sel = (labels == i) & (tv.pixel >= 0)
+        col[i] = np.median(tv.lab[sel], axis=0) if sel.any() else np.zeros(3, np.float32)
+    kernel = np.ones((3, 3), np.uint8)
+    touches: dict[int, set] = {}
+    for i in ids:
+        ring = (cv2.dilate((labels == i).astype(np.uint8), kernel, iterations=2) > 0) & (labels != i) & (labels > 0)
+        touches[i] = {int(j) for j in np.unique(labels[ring]) if top[int(j)] > top[i] + HEIGHT_STEP_M}
+    parent = {i: i for i in ids}
+
+    def find(i):
+        while parent[i] != i:
+            i = parent[i]
+        return i
+
+    for a in ids:
+        for b in ids:
+            if a < b and touches[a] & touches[b] and abs(top[a] - top[b]) < HEIGHT_STEP_M \
+                    and _colour_distance(col[a], col[b]) < COLOR_EDGE_DE:
+                parent[find(b)] = find(a)
+    out = labels.copy()
+    for i in ids:
+        out[labels == i] = find(i)
+    return out
+
+
+def segments_from_plateaus(labels: np.ndarray, tv: TopView, points: np.ndarray, mask: np.ndarray) -> list[Segment]:
+    """One :class:`Segment` per plateau of at least ``MIN_SEGMENT_CELLS`` cells, numbered 1, 2, ...
+
+    An object pixel belongs to the plateau of its cell; side-wall pixels project onto their own
+    object's outline, so they go with it."""
+    ny, nx = labels.shape
+    idx = np.flatnonzero(mask.ravel())
+    pts = points.reshape(-1, 3)[idx]
+    row, col = tv.cell_of(pts[:, :2])
+    inside = (row >= 0) & (row < ny) & (col >= 0) & (col < nx)
+    lab_px = np.zeros(len(idx), np.int32)
+    lab_px[inside] = labels[row[inside], col[inside]]
+    out = []
+    for i in [i for i in np.unique(labels) if i > 0]:
+        cells = np.argwhere(labels == i)
+        if len(cells) < MIN_SEGMENT_CELLS:
+            continue
+        out.append(Segment(id=len(out) + 1, pixels=idx[lab_px == i], cells=cells,
+                           top_m=float(np.median(tv.height[labels == i]))))
+    return out
+
+
+def segments_from_masks(masks: np.ndarray, tv: TopView, mask: np.ndarray) -> tuple[list[Segment], list[int]]:
+    """Segments grouped by the given instance ids; also the ids with no object pixels."""
+    flat_masks = masks.ravel()
+    out, empty = [], []
+    top_owner = np.where(tv.pixel >= 0, flat_masks[np.maximum(tv.pixel, 0)], 0)
+    for mid in [int(i) for i in np.unique(flat_masks) if i > 0]:
+        px = np.flatnonzero((flat_masks == mid) & mask.ravel())
+        cells = np.argwhere(top_owner == mid)
+        if len(px) == 0 or len(cells) == 0:
+            empty.append(mid)
+            continue
+        out.append(Segment(id=mid, pixels=px, cells=cells, top_m=float(np.median(tv.height[top_owner == mid]))))
+    return out, empty
