@@ -25,8 +25,8 @@ from lgmcts.errors import PerceptionError
 from lgmcts.perception.camera import CameraSpec
 
 PLANE_INLIER_M = 0.004  # a point within 4 mm of the plane is on the table
-RANSAC_ITERATIONS = 200
-RANSAC_SAMPLE = 20_000  # points scored per hypothesis
+RANSAC_ITERATIONS = 100
+RANSAC_SAMPLE = 4_000  # points scored per hypothesis
 MIN_TABLE_FRACTION = 0.15  # of the valid pixels
 MAX_TABLE_TILT_DEG = 25.0  # the fitted normal must be this close to the world's +z
 TABLE_SEARCH_M = 0.05  # the table top is searched within this of the world's z = 0

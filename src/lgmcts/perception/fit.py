@@ -38,8 +38,8 @@ RASTER_M = 0.001  # resolution of the observed region
 SIMPLER_MARGIN = 0.02  # IoU a simpler model may give up
 MIN_FIT_IOU = 0.6  # below: the object cannot be fitted (reported, left out)
 MIN_TEMPLATE_IOU = 0.75  # below: a generic polygon instead of a catalogue outline
-COARSE_STEP_DEG, FINE_STEP_DEG = 3.0, 0.5
-SCALES = (0.96, 0.98, 1.0, 1.02, 1.04)
+COARSE_STEP_DEG, FINE_STEP_DEG = 5.0, 0.33
+SCALES = (0.97, 1.0, 1.03)
 POLY_SIMPLIFY_M = 0.0015
 
 
@@ -63,16 +63,18 @@ class FootprintFit:
 
 
 @lru_cache(maxsize=1)
-def _templates() -> dict[str, tuple[Polygon, float, tuple[float, float]]]:
-    """Catalogue outlines at across = 1: (polygon in its object frame, symmetry period, centroid)."""
+def _templates() -> dict[str, tuple[np.ndarray, float, float, np.ndarray]]:
+    """Catalogue outlines at across = 1: (vertices in the object frame, area, symmetry period
+    about the centroid (rad), centroid)."""
     out = {}
     for name, outline in _OUTLINES.items():
         if outline is None:
             continue
         shape = kitting_shape(name, 1.0, 1.0)
         poly = Polygon(shape.polygon)
-        c = poly.centroid
-        out[name] = (poly, yaw_period(shape) or 2 * math.pi, (c.x, c.y))
+        c = np.array([poly.centroid.x, poly.centroid.y])
+        centred = Prism(tuple(map(tuple, np.asarray(shape.polygon) - c)), 1.0)
+        out[name] = (np.asarray(shape.polygon, dtype=np.float64), poly.area, yaw_period(centred) or 2 * math.pi, c)
     return out
 
 
@@ -87,13 +89,18 @@ class Raster:
     def to_px(self, xy: np.ndarray) -> np.ndarray:
         return (np.asarray(xy, dtype=np.float64) - self.origin) / RASTER_M - 0.5
 
-    def fill(self, polys_xy) -> list[np.ndarray]:
-        out = []
-        for xy in polys_xy:
-            img = np.zeros(self.observed.shape, np.uint8)
+    def fill(self, polys_xy) -> np.ndarray:
+        """Stack (n, h, w) of 0/1 images of polygons given as world vertices (n, k, 2) or a list."""
+        out = np.zeros((len(polys_xy),) + self.observed.shape, np.uint8)
+        for img, xy in zip(out, polys_xy):
             cv2.fillPoly(img, [np.round(self.to_px(xy) * 16).astype(np.int32)], 1, lineType=cv2.LINE_8, shift=4)
-            out.append(img)
         return out
+
+    def ious(self, models: np.ndarray) -> np.ndarray:
+        """IoU of each model image (n, h, w) with the observed region, hidden parts not counted."""
+        inter = np.count_nonzero(models & self.observed, axis=(1, 2))
+        union = np.count_nonzero(self.observed | (models & (1 - self.unknown)), axis=(1, 2))
+        return np.where(union > 0, inter / np.maximum(union, 1), 0.0)
 
     def rasterise(self, geom) -> np.ndarray:
         """0/1 image of a shapely (multi)polygon's exteriors."""
@@ -103,11 +110,6 @@ class Raster:
                 cv2.fillPoly(img, [np.round(self.to_px(np.asarray(g.exterior.coords)) * 16).astype(np.int32)], 1,
                              shift=4)
         return img
-
-    def iou(self, model: np.ndarray) -> float:
-        inter = np.count_nonzero(model & self.observed)
-        union = np.count_nonzero(self.observed | (model & (1 - self.unknown)))
-        return inter / union if union else 0.0
 
     def contour(self) -> np.ndarray | None:
         contours, _ = cv2.findContours(self.observed, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
@@ -164,13 +166,21 @@ def fit_circle(xy: np.ndarray, spacing_m: float) -> tuple[float, float, float]:
     return float(cx), float(cy), float(r)
 
 
-SHORTLIST = 4  # catalogue outlines tried in full (the nearest by Hu moments)
+SHORTLIST = 4  # catalogue outlines tried in full (the nearest by Hu moments); all when partly hidden
 
 
 @lru_cache(maxsize=1)
 def _template_contours() -> dict[str, np.ndarray]:
-    return {n: (np.asarray(p.exterior.coords) * 1000).astype(np.float32).reshape(-1, 1, 2)
-            for n, (p, _, _) in _templates().items()}
+    return {n: (v * 1000).astype(np.float32).reshape(-1, 1, 2) for n, (v, _, _, _) in _templates().items()}
+
+
+def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.ndarray, yaws: np.ndarray):
+    """World vertices (n, k, 2) and origins (n, 2) of an outline at each (scale, yaw), centroid fixed."""
+    cs, sn = np.cos(yaws), np.sin(yaws)
+    rot = np.stack([np.stack([cs, -sn], -1), np.stack([sn, cs], -1)], -2)  # (n, 2, 2)
+    origin = centroid - scales[:, None] * np.einsum("nij,j->ni", rot, tc)
+    world = scales[:, None, None] * np.einsum("nij,kj->nki", rot, verts) + origin[:, None, :]
+    return world, origin
 
 
 def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray, partial: bool):
@@ -183,28 +193,24 @@ def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray, partial: bool
         names = sorted(d, key=d.get)[:SHORTLIST]
     best = (0.0, None, 1.0, None)
     for name in names:
-        poly, period, (tcx, tcy) = _templates()[name]
-        verts = np.asarray(poly.exterior.coords)[:-1]
-        s0 = math.sqrt(area_m2 / poly.area)
-
-        def placed(scale, yaw):
-            cs, sn = math.cos(yaw), math.sin(yaw)
-            rot = np.array([[cs, -sn], [sn, cs]])
-            origin = centroid - scale * rot @ np.array([tcx, tcy])
-            return scale * verts @ rot.T + origin, Pose2D(float(origin[0]), float(origin[1]), wrap_angle(yaw))
-
+        verts, area, period, tc = _templates()[name]
+        s0 = math.sqrt(area_m2 / area)
         yaws = np.radians(np.arange(0.0, math.degrees(period), COARSE_STEP_DEG))
-        ious = [r.iou(m) for m in r.fill([placed(s0, y)[0] for y in yaws])]
+        world, _ = _placed(verts, tc, centroid, np.full(len(yaws), s0), yaws)
+        ious = r.ious(r.fill(world))
         k = int(np.argmax(ious))
         if ious[k] < best[0] - 0.1:
             continue
-        fine = yaws[k] + np.radians(np.arange(-COARSE_STEP_DEG, COARSE_STEP_DEG + 1e-9, FINE_STEP_DEG))
-        cand = [(s0 * f, y) for y in fine for f in SCALES]
-        geoms = [placed(sc, y) for sc, y in cand]
-        ious = [r.iou(m) for m in r.fill([g for g, _ in geoms])]
-        k = int(np.argmax(ious))
+        y, sc = yaws[k], s0
+        for step_deg, scales in ((1.0, SCALES), (FINE_STEP_DEG, (1.0,))):
+            fy = y + np.radians(np.arange(-3, 4) * step_deg)
+            grid_y, grid_s = np.meshgrid(fy, sc * np.asarray(scales))
+            world, origin = _placed(verts, tc, centroid, grid_s.ravel(), grid_y.ravel())
+            ious = r.ious(r.fill(world))
+            k = int(np.argmax(ious))
+            y, sc = float(grid_y.ravel()[k]), float(grid_s.ravel()[k])
         if ious[k] > best[0]:
-            best = (float(ious[k]), name, cand[k][0], geoms[k][1])
+            best = (float(ious[k]), name, sc, Pose2D(float(origin[k, 0]), float(origin[k, 1]), wrap_angle(y)))
     return best
 
 
@@ -231,9 +237,7 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     cx, cy, rad = fit_circle(xy, spacing_m)
     ang = np.linspace(0, 2 * math.pi, 72, endpoint=False)
     circ_xy = np.c_[cx + rad * np.cos(ang), cy + rad * np.sin(ang)]
-    box_img, circ_img = r.fill([box_xy, circ_xy])
-    scores["box"] = r.iou(box_img)
-    scores["cylinder"] = r.iou(circ_img)
+    scores["box"], scores["cylinder"] = (float(v) for v in r.ious(r.fill([box_xy, circ_xy])))
     # the full area: the observed region plus the covered part of its hull
     hull = np.zeros_like(r.observed)
     cont = r.contour()

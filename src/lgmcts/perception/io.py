@@ -1,0 +1,182 @@
+"""Reading RGB-D inputs (colour PNG/JPEG, depth ``.npy``/16-bit PNG, masks, labels) with typed
+errors, atomic writes, and the debug pictures of ``lgmcts perceive --debug-dir``.
+
+Depth files: ``.npy`` holds metres (float); a 16-bit PNG holds multiples of the camera's
+``depth_unit_m`` (1 mm on a D455), as RealSense tools save it.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from lgmcts.errors import PerceptionError
+
+
+def _exists(path: str | Path, kind: str) -> Path:
+    p = Path(path)
+    if not p.is_file():
+        raise PerceptionError(f"{kind} file {str(p)!r} does not exist.", remedy="Check the path.")
+    return p
+
+
+def read_rgb(path: str | Path) -> np.ndarray:
+    """An RGB uint8 image (h, w, 3) from a PNG or JPEG file."""
+    p = _exists(path, "colour image")
+    img = cv2.imread(str(p), cv2.IMREAD_COLOR)
+    if img is None:
+        raise PerceptionError(f"cannot read colour image {str(p)!r} (not a PNG/JPEG image?).",
+                              remedy="Give an 8-bit RGB PNG or JPEG.")
+    return img[..., ::-1].copy()
+
+
+def read_depth(path: str | Path, depth_unit_m: float) -> np.ndarray:
+    """Depth in metres (h, w) float32 from ``.npy`` (metres) or a 16-bit PNG (sensor units)."""
+    p = _exists(path, "depth")
+    if p.suffix.lower() == ".npy":
+        try:
+            d = np.load(p, allow_pickle=False)
+        except (ValueError, OSError) as exc:
+            raise PerceptionError(f"cannot read depth file {str(p)!r}: {exc}.",
+                                  remedy="Give a .npy array of float depths in metres.") from None
+        if d.ndim != 2 or not np.issubdtype(d.dtype, np.number):
+            raise PerceptionError(f"depth file {str(p)!r} holds an array of shape {d.shape} and type {d.dtype}.",
+                                  remedy="Give a 2-D array (height, width) of depths in metres.")
+        return np.nan_to_num(d.astype(np.float32), nan=0.0, posinf=0.0, neginf=0.0)
+    img = cv2.imread(str(p), cv2.IMREAD_UNCHANGED)
+    if img is None or img.ndim != 2 or img.dtype != np.uint16:
+        raise PerceptionError(f"cannot read depth image {str(p)!r} as a 16-bit single-channel PNG.",
+                              remedy="Give depth.npy (metres) or a 16-bit PNG in the camera's depth units.")
+    return img.astype(np.float32) * float(depth_unit_m)
+
+
+def read_masks(path: str | Path) -> np.ndarray:
+    """Instance ids (h, w) int64 from a single-channel 8- or 16-bit PNG (0 = background)."""
+    p = _exists(path, "mask")
+    img = cv2.imread(str(p), cv2.IMREAD_UNCHANGED)
+    if img is None or img.ndim != 2:
+        raise PerceptionError(f"cannot read masks {str(p)!r} as a single-channel PNG of instance ids.",
+                              remedy="Give an 8- or 16-bit single-channel PNG, 0 for the background.")
+    return img.astype(np.int64)
+
+
+def read_labels(path: str | Path) -> dict[str, str]:
+    """``{"<mask id>": "name"}`` from a JSON file."""
+    from lgmcts.jsonfile import read_json_file
+
+    raw = read_json_file(path, PerceptionError, "labels")
+    if not isinstance(raw, dict) or not all(isinstance(v, str) for v in raw.values()):
+        raise PerceptionError(f"labels file {str(path)!r} must map mask ids to names, e.g. {{\"1\": \"bowl\"}}.",
+                              remedy="Write a JSON object with string keys (mask ids) and string values.")
+    return {str(k): v for k, v in raw.items()}
+
+
+def atomic_write_text(path: str | Path, text: str) -> str:
+    """Write ``text`` to ``path`` via a temporary file and a rename."""
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    tmp = p.with_name(f".{p.name}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, p)
+    return str(p)
+
+
+def atomic_write_png(path: str | Path, image_rgb: np.ndarray) -> str:
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    tmp = p.with_name(f".{p.name}.tmp.png")
+    img = image_rgb[..., ::-1] if image_rgb.ndim == 3 else image_rgb
+    if not cv2.imwrite(str(tmp), img):
+        raise PerceptionError(f"could not write {str(p)!r}.", remedy="Check that the directory is writable.")
+    os.replace(tmp, p)
+    return str(p)
+
+
+_PALETTE = np.array([(230, 25, 75), (60, 180, 75), (255, 225, 25), (0, 130, 200), (245, 130, 48), (145, 30, 180),
+                     (70, 240, 240), (240, 50, 230), (210, 245, 60), (250, 190, 212), (0, 128, 128),
+                     (220, 190, 255), (170, 110, 40), (128, 0, 0), (0, 0, 128), (128, 128, 0)], np.uint8)
+
+
+def overlay_png(result, path: str | Path) -> str:
+    """The colour image with each perceived object's pixels tinted and its id written on it."""
+    rgb = result.debug["rgb"].copy()
+    lab = result.debug["pixel_labels"]
+    out = rgb.astype(np.float32)
+    for o in result.scene.objects:
+        m = lab == o.id + 1
+        if not m.any():
+            continue
+        col = _PALETTE[o.id % len(_PALETTE)].astype(np.float32)
+        out[m] = 0.45 * out[m] + 0.55 * col
+        edge = cv2.morphologyEx(m.astype(np.uint8), cv2.MORPH_GRADIENT, np.ones((3, 3), np.uint8)) > 0
+        out[edge] = col
+    img = np.clip(out, 0, 255).astype(np.uint8)
+    for o in result.scene.objects:
+        ys, xs = np.nonzero(lab == o.id + 1)
+        if len(xs):
+            cv2.putText(img, str(o.id), (int(xs.mean()) - 6, int(ys.mean()) + 5), cv2.FONT_HERSHEY_SIMPLEX, 0.5,
+                        (255, 255, 255), 2, cv2.LINE_AA)
+            cv2.putText(img, str(o.id), (int(xs.mean()) - 6, int(ys.mean()) + 5), cv2.FONT_HERSHEY_SIMPLEX, 0.5,
+                        (0, 0, 0), 1, cv2.LINE_AA)
+    return atomic_write_png(path, img)
+
+
+def topview_png(result, path: str | Path, px_per_m: float = 1000.0) -> str:
+    """The top-view height map (grey: higher is brighter) with each fitted footprint outlined."""
+    tv = result.debug["top_view"]
+    ws = result.scene.workspace
+    h = tv.height
+    grey = np.clip(h / max(float(h.max()), 0.02) * 200 + 40 * (h > 0), 0, 255).astype(np.uint8)
+    # image rows = -y (left of the robot at the top), columns = x (away from the robot to the right)
+    scale = px_per_m * 0.0025  # cells are 2.5 mm
+    big = cv2.resize(grey, None, fx=scale, fy=scale, interpolation=cv2.INTER_NEAREST)
+    img = cv2.cvtColor(big[::-1].copy(), cv2.COLOR_GRAY2RGB)  # +y up: the robot's left at the top
+    rows = img.shape[0]
+
+    def to_px(xy):
+        return np.c_[(xy[:, 0] - tv.x0) * px_per_m, rows - (xy[:, 1] - tv.y0) * px_per_m]
+
+    wsr = np.array([[ws.x[0], ws.y[0]], [ws.x[1], ws.y[0]], [ws.x[1], ws.y[1]], [ws.x[0], ws.y[1]]])
+    cv2.polylines(img, [np.round(to_px(wsr)).astype(np.int32)], True, (120, 120, 255), 1)
+    for o in result.scene.objects:
+        col = tuple(int(c) for c in _PALETTE[o.id % len(_PALETTE)])
+        fp = np.asarray(o.footprint.exterior.coords)
+        cv2.polylines(img, [np.round(to_px(fp)).astype(np.int32)], True, col, 2, cv2.LINE_AA)
+        c = to_px(np.array([[o.pose.x, o.pose.y]]))[0]
+        axis = to_px(np.array([[o.pose.x + 0.015 * np.cos(o.pose.yaw), o.pose.y + 0.015 * np.sin(o.pose.yaw)]]))[0]
+        cv2.line(img, tuple(np.round(c).astype(int)), tuple(np.round(axis).astype(int)), col, 1, cv2.LINE_AA)
+        cv2.putText(img, f"{o.id} {o.name}", (int(c[0]) + 4, int(c[1]) - 4), cv2.FONT_HERSHEY_SIMPLEX, 0.4,
+                    (255, 255, 255), 1, cv2.LINE_AA)
+    cv2.putText(img, "top view (x ->, y ^), fitted footprints", (8, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5,
+                (255, 255, 255), 1, cv2.LINE_AA)
+    return atomic_write_png(path, img)
+
+
+def write_debug(result, out_dir: str | Path) -> list[str]:
+    """``overlay.png``, ``topview.png``, ``scene.png`` (as ``lgmcts show`` draws it) and
+    ``perception.json`` (per-object fit details and warnings) into ``out_dir``."""
+    from lgmcts.viz.scene_plot import save_scene_png
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    written = [overlay_png(result, out / "overlay.png"), topview_png(result, out / "topview.png")]
+    tmp = out / ".scene.tmp.png"
+    save_scene_png(result.scene, tmp, title=f"perceived: {len(result.scene.objects)} objects")
+    os.replace(tmp, out / "scene.png")
+    written.append(str(out / "scene.png"))
+    written.append(atomic_write_text(out / "perception.json", json.dumps(perception_report(result), indent=1) + "\n"))
+    return written
+
+
+def perception_report(result) -> dict:
+    """A JSON-able summary: per object the fit and top height, the plane, warnings, time."""
+    return {"objects": [{"id": i.object_id, "segment": i.segment_id, "kind": i.kind, "iou": i.iou, "top_m": i.top_m,
+                         "pixels": i.n_pixels} for i in result.objects],
+            "plane": {"normal": [round(float(v), 5) for v in result.plane.normal],
+                      "offset_m": round(result.plane.offset, 5),
+                      "inlier_fraction": round(result.plane.inlier_fraction, 3)},
+            "warnings": list(result.warnings), "time_s": round(result.time_s, 4)}
