@@ -35,7 +35,7 @@ from lgmcts.scene.pose import Pose2D, wrap_angle
 from lgmcts.scene.shapes import Box, Cylinder, Prism, Shape
 
 RASTER_M = 0.001  # resolution of the observed region
-SIMPLER_MARGIN = 0.02  # IoU a simpler model may give up
+SIMPLER_MARGIN = {"box": 0.01, "cylinder": 0.005}  # IoU a simpler model may give up
 MIN_FIT_IOU = 0.6  # below: the object cannot be fitted (reported, left out)
 MIN_TEMPLATE_IOU = 0.75  # below: a generic polygon instead of a catalogue outline
 COARSE_STEP_DEG, FINE_STEP_DEG = 5.0, 0.33
@@ -166,7 +166,7 @@ def fit_circle(xy: np.ndarray, spacing_m: float) -> tuple[float, float, float]:
     return float(cx), float(cy), float(r)
 
 
-SHORTLIST = 4  # catalogue outlines tried in full (the nearest by Hu moments); all when partly hidden
+SHORTLIST = 6  # catalogue outlines tried in full (the nearest by Hu moments); all when partly hidden
 
 
 @lru_cache(maxsize=1)
@@ -252,9 +252,9 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     best = max(scores.values())
     if best < MIN_FIT_IOU:
         return None
-    if scores["box"] >= best - SIMPLER_MARGIN:
+    if scores["box"] >= best - SIMPLER_MARGIN["box"]:
         return FootprintFit(Box((sx, sy, 1.0)), pose_b, "box", scores["box"], scores)
-    if scores["cylinder"] >= best - SIMPLER_MARGIN:
+    if scores["cylinder"] >= best - SIMPLER_MARGIN["cylinder"]:
         return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", scores["cylinder"], scores)
     if t_iou >= MIN_TEMPLATE_IOU:
         return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores)

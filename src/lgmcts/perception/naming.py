@@ -1,8 +1,10 @@
 """Colour names from pixels, and object names from shape and size.
 
 Colour: the paper's real system names colours with an HSV detector; we match in CIELAB, a
-perceptual space where distances follow what people see, against ``PALETTE``: the object
-colours of our MuJoCo model (:data:`lgmcts.physics.model.COLOR_RGBA`, sRGB) brightened by
+perceptual space where distances follow what people see, against the palette of the 14
+colours our object catalogues use (``PALETTE_NAMES``: red, green, blue, yellow, purple, orange,
+pink, cyan, brown, white, gray, olive, black, silver), each as the model renders it: its RGBA in
+:data:`lgmcts.physics.model.COLOR_RGBA` (sRGB) brightened by
 ``RENDER_GAIN`` (the measured brightness of a top face under the model's lights) and clipped,
 converted to CIELAB. Lightness counts half (``L_WEIGHT``): lighting changes it most. An
 object's colour is the median CIELAB of its top-face pixels.
@@ -27,10 +29,11 @@ from functools import lru_cache
 import cv2
 import numpy as np
 
-from lgmcts.bench.objects import ELGR_HEIGHT_M, HOUSEHOLD
+from lgmcts.bench.objects import ELGR_COLORS, ELGR_HEIGHT_M, HOUSEHOLD, HOUSEHOLD_COLORS
 from lgmcts.physics.model import COLOR_RGBA
 from lgmcts.scene.shapes import Box, Cylinder, Shape
 
+PALETTE_NAMES = tuple(dict.fromkeys(ELGR_COLORS + HOUSEHOLD_COLORS))  # 14 colours
 RENDER_GAIN = 1.12  # measured: rendered top faces are about 12 % brighter than their RGBA
 L_WEIGHT = 0.5
 KITTING_HEIGHT_TOL_M = 0.005  # flat parts: height within this of 18 mm
@@ -39,8 +42,9 @@ KITTING_MAX_ACROSS_M = 0.065
 
 @lru_cache(maxsize=1)
 def palette() -> dict[str, np.ndarray]:
-    """Colour name -> CIELAB (L 0..100) of its rendered appearance (``grey`` is ``gray``)."""
-    names = [n for n in COLOR_RGBA if n != "grey"]
+    """Colour name -> CIELAB (L 0..100) of its rendered appearance, for the colours of our
+    object catalogues (``PALETTE_NAMES``)."""
+    names = list(PALETTE_NAMES)
     rgb = np.array([[np.clip(np.asarray(COLOR_RGBA[n][:3]) * RENDER_GAIN, 0.0, 1.0) for n in names]], np.float32)
     lab = cv2.cvtColor(rgb, cv2.COLOR_RGB2Lab)[0]
     return dict(zip(names, lab))

@@ -12,7 +12,8 @@ objects (touching ones, or one stacked on another) differ in height (a step of m
 connected cells that have no such edge to a neighbour, and the cells along edges go to the
 neighbouring plateau of the closest height. Fragments of one partly covered object (the
 visible rim of a plate under a bowl cut in pieces) are merged when they share height and
-colour and touch the same higher plateau.
+colour and touch the same higher plateau; neighbouring pieces of nearly the same height and
+colour (one surface cut by noisy edge cells) are merged too.
 
 With masks (an instance image from any 2-D detector or segmenter, 0 = background), the
 object pixels are grouped by mask id instead.
@@ -184,14 +185,18 @@ def plateaus(tv: TopView) -> np.ndarray:
         if not pick[todo].any():
             break
         labels[todo] = pick[todo]
+    rest = (occ & (labels == 0)).astype(np.uint8)  # small pieces with no plateau of their height nearby
+    if rest.any():  # (a square's corners around the disc on top of it) stay, for merge_fragments
+        n_rest, extra = cv2.connectedComponents(rest, connectivity=8)
+        labels[extra > 0] = extra[extra > 0] + labels.max()
     return labels
 
 
 def merge_fragments(labels: np.ndarray, tv: TopView) -> np.ndarray:
     """Merge plateaus of one partly covered object: same height and colour, both touching the
     same higher plateau."""
-    ids = [i for i in np.unique(labels) if i > 0]
-    if len(ids) < 3:
+    ids = [int(i) for i in np.unique(labels) if i > 0]
+    if len(ids) < 2:
         return labels
     top = {i: float(np.median(tv.height[labels == i])) for i in ids}
     col = {}
@@ -200,9 +205,12 @@ def merge_fragments(labels: np.ndarray, tv: TopView) -> np.ndarray:
         col[i] = np.median(tv.lab[sel], axis=0) if sel.any() else np.zeros(3, np.float32)
     kernel = np.ones((3, 3), np.uint8)
     touches: dict[int, set] = {}
+    neighbours: dict[int, set] = {}
     for i in ids:
         ring = (cv2.dilate((labels == i).astype(np.uint8), kernel, iterations=2) > 0) & (labels != i) & (labels > 0)
-        touches[i] = {int(j) for j in np.unique(labels[ring]) if top[int(j)] > top[i] + HEIGHT_STEP_M}
+        near = {int(j) for j in np.unique(labels[ring])}
+        touches[i] = {j for j in near if top[j] > top[i] + HEIGHT_STEP_M}
+        neighbours[i] = near
     parent = {i: i for i in ids}
 
     def find(i):
@@ -212,8 +220,12 @@ def merge_fragments(labels: np.ndarray, tv: TopView) -> np.ndarray:
 
     for a in ids:
         for b in ids:
-            if a < b and touches[a] & touches[b] and abs(top[a] - top[b]) < HEIGHT_STEP_M \
-                    and _colour_distance(col[a], col[b]) < COLOR_EDGE_DE:
+            if a >= b:
+                continue
+            dh, de = abs(top[a] - top[b]), float(_colour_distance(col[a], col[b]))
+            # pieces of one surface cut apart by noisy edge cells, or around the same object on top
+            if (b in neighbours[a] and dh < HEIGHT_STEP_M / 2 and de < COLOR_EDGE_DE / 2) or \
+                    (touches[a] & touches[b] and dh < HEIGHT_STEP_M and de < COLOR_EDGE_DE):
                 parent[find(b)] = find(a)
     out = labels.copy()
     for i in ids:
