@@ -247,7 +247,7 @@ def camera_from_dict(raw, *, source: str | None = None) -> CameraSpec:
     i = spec.intrinsics
     return CameraSpec(width_px=spec.width, height_px=spec.height, fx=i.fx, fy=i.fy, cx=i.cx, cy=i.cy,
                       distortion=dist, position_m=tuple(float(v) for v in spec.pose.position),
-                      quaternion_wxyz=tuple(float(v) for v in q / norm), depth_unit_m=spec.depth_unit_m,
+                      quaternion_wxyz=tuple(float(v) for v in (q if abs(norm - 1.0) < 1e-9 else q / norm)), depth_unit_m=spec.depth_unit_m,
                       name=spec.name)
 
 

@@ -4,7 +4,7 @@ against the truth.
 :func:`catalogue_scene` draws scene ``index`` of one of four kinds, cycling: ``kitting``
 (the 16 kitting shapes of ``elgr-v1``, its colours), ``household`` (plates, bowls, cups, mugs,
 bottles, cans, utensils, boxes), ``crowded`` (12 to 16 mixed objects at 5 to 10 mm gaps),
-and ``stacks`` (towers 2 to 3 high of kitting parts, boxes, plates and bowls, each upper
+and ``stacks`` (towers 2 to 3 high, the first one 3 high, of kitting parts, boxes, plates and bowls, each upper
 object no wider than the one below, plus loose objects). Footprints on the table keep at
 least ``MIN_GAP_M`` apart.
 
@@ -84,11 +84,12 @@ def catalogue_scene(index: int, *, seed: int = 0) -> Scene:
             add(*(_kitting(rng) if rng.random() < 0.6 else _household(rng, ["cup", "can", "fork", "knife", "spoon",
                                                                                "box", "bowl"])), gap=(MIN_GAP_M, 0.01))
     else:
-        for _ in range(int(rng.integers(2, 4))):
+        for k in range(int(rng.integers(2, 4))):
+            height = 3 if k == 0 else int(rng.integers(2, 4))  # the first tower is 3 high
             if rng.random() < 0.5:
-                tower = [_kitting(rng) for _ in range(int(rng.integers(2, 4)))]
+                tower = [_kitting(rng) for _ in range(height)]
             else:
-                tower = [_household(rng, list(_STACKABLE)) for _ in range(int(rng.integers(2, 4)))]
+                tower = [_household(rng, list(_STACKABLE)) for _ in range(height)]
             tower = _narrowing(tower, rng)
             base = tower[0]
             pose = add(*base)

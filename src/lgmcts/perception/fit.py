@@ -6,7 +6,8 @@ fitted, and scored by intersection over union (IoU) with the observed region:
 * box: OpenCV's minimum-area rectangle of the points (``cv2.minAreaRect``);
 * cylinder: a least-squares circle through the points' convex hull;
 * prism: the outlines of the kitting catalogue (:mod:`lgmcts.bench.objects`), scaled to the
-  observed area, turned over their symmetry period (coarse then fine) and placed by centroid;
+  observed area, turned over their symmetry period (8 degree steps, then 1 and 1/3 degree
+  around the best, with three scales) and placed by centroid;
   the best gives the name ("star") and the object frame of that shape. When no outline fits,
   the observed outline itself, simplified (``cv2.approxPolyDP``), framed at its centroid.
 
@@ -38,7 +39,7 @@ RASTER_M = 0.001  # resolution of the observed region
 SIMPLER_MARGIN = {"box": 0.01, "cylinder": 0.005}  # IoU a simpler model may give up
 MIN_FIT_IOU = 0.6  # below: the object cannot be fitted (reported, left out)
 MIN_TEMPLATE_IOU = 0.75  # below: a generic polygon instead of a catalogue outline
-COARSE_STEP_DEG, FINE_STEP_DEG = 5.0, 0.33
+COARSE_STEP_DEG, FINE_STEP_DEG = 8.0, 0.33
 SCALES = (0.97, 1.0, 1.03)
 POLY_SIMPLIFY_M = 0.0015
 
@@ -166,14 +167,6 @@ def fit_circle(xy: np.ndarray, spacing_m: float) -> tuple[float, float, float]:
     return float(cx), float(cy), float(r)
 
 
-SHORTLIST = 6  # catalogue outlines tried in full (the nearest by Hu moments); all when partly hidden
-
-
-@lru_cache(maxsize=1)
-def _template_contours() -> dict[str, np.ndarray]:
-    return {n: (v * 1000).astype(np.float32).reshape(-1, 1, 2) for n, (v, _, _, _) in _templates().items()}
-
-
 def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.ndarray, yaws: np.ndarray):
     """World vertices (n, k, 2) and origins (n, 2) of an outline at each (scale, yaw), centroid fixed."""
     cs, sn = np.cos(yaws), np.sin(yaws)
@@ -183,14 +176,9 @@ def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.
     return world, origin
 
 
-def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray, partial: bool):
+def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray):
     """Best catalogue outline: (iou, name, scale, pose)."""
-    names = list(_templates())
-    cont = r.contour()
-    if cont is not None and not partial:
-        d = {n: cv2.matchShapes(cont.astype(np.float32), c, cv2.CONTOURS_MATCH_I2, 0.0)
-             for n, c in _template_contours().items()}
-        names = sorted(d, key=d.get)[:SHORTLIST]
+    names = list(_templates())  # all: Hu-moment shortlists (cv2.matchShapes) missed letters
     best = (0.0, None, 1.0, None)
     for name in names:
         verts, area, period, tc = _templates()[name]
@@ -202,8 +190,8 @@ def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray, partial: bool
         if ious[k] < best[0] - 0.1:
             continue
         y, sc = yaws[k], s0
-        for step_deg, scales in ((1.0, SCALES), (FINE_STEP_DEG, (1.0,))):
-            fy = y + np.radians(np.arange(-3, 4) * step_deg)
+        for step_deg, n_steps, scales in ((1.0, 4, SCALES), (FINE_STEP_DEG, 3, (1.0,))):
+            fy = y + np.radians(np.arange(-n_steps, n_steps + 1) * step_deg)
             grid_y, grid_s = np.meshgrid(fy, sc * np.asarray(scales))
             world, origin = _placed(verts, tc, centroid, grid_s.ravel(), grid_y.ravel())
             ious = r.ious(r.fill(world))
@@ -227,8 +215,6 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     if r is None:
         return None
     n_obs = int(np.count_nonzero(r.observed))
-    n_unk = int(np.count_nonzero(r.unknown))
-    partial = n_unk > 0.05 * n_obs
     scores = {}
     pose_b, sx, sy = fit_box(xy, spacing_m)
     c, s_ = math.cos(pose_b.yaw), math.sin(pose_b.yaw)
@@ -247,7 +233,7 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     area_px = n_obs + np.count_nonzero(hull)
     ys, xs = np.nonzero(r.observed | hull)
     centroid = r.origin + (np.c_[xs, ys].mean(axis=0) + 0.5) * RASTER_M
-    t_iou, t_name, t_scale, t_pose = _template_fit(r, area_px * RASTER_M ** 2, centroid, partial)
+    t_iou, t_name, t_scale, t_pose = _template_fit(r, area_px * RASTER_M ** 2, centroid)
     scores["prism"] = t_iou
     best = max(scores.values())
     if best < MIN_FIT_IOU:

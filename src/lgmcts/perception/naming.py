@@ -34,7 +34,7 @@ from lgmcts.physics.model import COLOR_RGBA
 from lgmcts.scene.shapes import Box, Cylinder, Shape
 
 PALETTE_NAMES = tuple(dict.fromkeys(ELGR_COLORS + HOUSEHOLD_COLORS))  # 14 colours
-RENDER_GAIN = 1.12  # measured: rendered top faces are about 12 % brighter than their RGBA
+RENDER_GAIN = 1.08  # measured: the rendered table top is 8 % brighter than its RGBA (226, 204, 166 vs 209, 189, 153)
 L_WEIGHT = 0.5
 KITTING_HEIGHT_TOL_M = 0.005  # flat parts: height within this of 18 mm
 KITTING_MAX_ACROSS_M = 0.065

@@ -44,6 +44,8 @@ from lgmcts.scene.shapes import Box, Cylinder, Prism
 WORKSPACE_ROUND_M = 0.005  # a detected table extent is rounded to this grid
 TOP_FACE_TOL_M = 0.004  # pixels this close to the top height are the top face (colour)
 SUPPORT_REACH_M = 0.003  # a stacked centre may lie this far outside its support's fitted footprint
+LOCAL_TABLE_PX = 25  # the table within this many pixels of an object sets its light
+TABLE_REFERENCE_RGB = (226.0, 204.0, 166.0)  # our table top under the model's lights (median of a clean render)
 COVER_REACH_M = 0.006  # higher segments this close to a segment may hide part of it
 UNSEEN_REACH_M = 0.03  # cells with no reading this close to a segment may hide part of it
 
@@ -203,6 +205,8 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
                               remedy="Move or turn the camera (or fix its pose in the camera file) so that the "
                                      "workspace is in view, or give a smaller --workspace.")
     heights = plane.height(points)
+    with np.errstate(invalid="ignore"):
+        table_px = valid & (np.abs(heights) < PLANE_INLIER_M)
     lab = lab_image(rgb)
     obj_mask = object_pixels(points, heights, workspace)
     tv = top_view(points, heights, lab, obj_mask, workspace)
@@ -262,7 +266,7 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         height = max(top[sid] - base, 1e-3)
         shape = _with_height(f.shape, height)
         face = s.pixels[np.abs(flat_h[s.pixels] - s.top_m) < TOP_FACE_TOL_M]
-        colour = color_name(np.median(lab.reshape(-1, 3)[face if len(face) else s.pixels], axis=0))
+        colour = color_name(_balanced_lab(rgb, face if len(face) else s.pixels, table_px))
         label = None
         if labels:
             label = labels.get(str(sid), labels.get(sid))
@@ -277,6 +281,22 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
             pixel_labels[s.pixels] = id_of[s.id] + 1
     debug = {"top_view": tv, "pixel_labels": pixel_labels.reshape(depth_m.shape), "rgb": rgb}
     return PerceptionResult(scene, tuple(infos), tuple(warnings), plane, time.perf_counter() - t0, debug)
+
+
+def _balanced_lab(rgb: np.ndarray, pixels: np.ndarray, table_px: np.ndarray) -> np.ndarray:
+    """Median CIELAB of ``pixels`` after dividing out the light: the table around the object,
+    against ``TABLE_REFERENCE_RGB``, gives a gain per channel (colour constancy from a reference
+    surface: brighter or warmer light, and the light's fall-off across the table, cancel)."""
+    h, w = table_px.shape
+    rows, cols = np.divmod(pixels, w)
+    r0, r1 = max(0, rows.min() - LOCAL_TABLE_PX), min(h, rows.max() + LOCAL_TABLE_PX + 1)
+    c0, c1 = max(0, cols.min() - LOCAL_TABLE_PX), min(w, cols.max() + LOCAL_TABLE_PX + 1)
+    local = table_px[r0:r1, c0:c1]
+    ref = rgb[r0:r1, c0:c1][local] if local.sum() >= 50 else rgb[table_px]
+    gain = np.ones(3) if len(ref) == 0 else np.median(ref, axis=0) / np.asarray(TABLE_REFERENCE_RGB)
+    px = rgb.reshape(-1, 3)[pixels].astype(np.float32)
+    balanced = np.clip(np.median(px, axis=0) / np.maximum(gain, 0.2), 0, 255)
+    return lab_image(balanced.reshape(1, 1, 3).astype(np.uint8))[0, 0]
 
 
 def _footprint(fit: FootprintFit) -> Polygon:

@@ -1,0 +1,70 @@
+"""Round trips: render seeded catalogue scenes, perceive them, compare with the truth.
+
+The targets of issue 14, on the test split (catalogue seed 0; thresholds were tuned on seed 1),
+with realistic sensor noise and without masks; then the same scenes with the true instance
+masks given must do at least as well. The larger measurement is benchmarks/perceive_accuracy.py.
+"""
+
+import numpy as np
+import pytest
+
+from lgmcts.perception.catalogue import KINDS, catalogue_scene, score_scene, summarise
+from lgmcts.perception.noise import add_realistic_noise
+from lgmcts.perception.perceive import perceive_frame
+from lgmcts.perception.render import render_frame
+
+N_SCENES = 8  # two of each kind: kitting, household, crowded, stacks (up to 3 high)
+
+
+@pytest.fixture(scope="module")
+def frames():
+    out = []
+    for i in range(N_SCENES):
+        scene = catalogue_scene(i, seed=0)
+        out.append((scene, add_realistic_noise(render_frame(scene), seed=i)))
+    return out
+
+
+@pytest.fixture(scope="module")
+def scored(frames):
+    return {masks: [score_scene(scene, perceive_frame(f, masks=f.segmentation if masks else None).scene)
+                    for scene, f in frames] for masks in (False, True)}
+
+
+def test_catalogue_covers_every_shape_crowds_and_three_high_stacks(frames):
+    scenes = [s for s, _ in frames]
+    types = {o.shape.type for s in scenes for o in s.objects}
+    assert types == {"box", "cylinder", "prism"}
+    assert max(len(s.objects) for s in scenes) >= 12
+    depth = max(len(s.above(o.id)) + 1 for s in scenes for o in s.objects if o.on is None)
+    assert depth == 3
+    assert {KINDS[i % 4] for i in range(N_SCENES)} == set(KINDS)
+
+
+@pytest.mark.parametrize("masks", [False, True], ids=["no-masks", "masks"])
+def test_every_object_found_none_invented(scored, masks):
+    scores = scored[masks]
+    assert [s.missed for s in scores] == [()] * N_SCENES
+    assert [s.invented for s in scores] == [()] * N_SCENES
+
+
+@pytest.mark.parametrize("masks", [False, True], ids=["no-masks", "masks"])
+def test_pose_size_shape_colour_and_support_targets(scored, masks):
+    m = summarise(scored[masks])
+    assert m["centre_median_mm"] <= 3.0 and m["centre_p95_mm"] <= 8.0, m
+    assert m["yaw_max_deg"] <= 5.0, m
+    assert m["size_max_mm"] <= 5.0, m
+    assert m["shape_ok"] >= 0.98 and m["color_ok"] >= 0.99 and m["support_ok"] == 1.0, m
+
+
+def test_masks_do_at_least_as_well(scored):
+    a, b = summarise(scored[False]), summarise(scored[True])
+    assert b["objects"] >= a["objects"]
+    assert b["centre_p95_mm"] <= a["centre_p95_mm"] + 0.5
+    assert b["shape_ok"] >= a["shape_ok"] and b["color_ok"] >= a["color_ok"]
+
+
+def test_perception_is_deterministic(frames):
+    scene, f = frames[0]
+    a, b = perceive_frame(f, seed=3).scene, perceive_frame(f, seed=3).scene
+    assert a == b
