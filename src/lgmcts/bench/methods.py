@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import os
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable
 
 from lgmcts.bench.results import goals_match, make_record, truth_holds
@@ -40,6 +40,9 @@ class RunConfig:
         seed: seed of every method's random generator.
         llm: model name for the LLM parser (lgmcts) and LFSP; None: offline / LFSP not run.
         base_url: OpenAI-compatible endpoint root; None: ``OPENAI_BASE_URL``.
+        perceive: "none" (methods see the true start scene), "clean" or "realistic": they see the
+            scene perceived from a render of it (:mod:`lgmcts.bench.perceived`); success is still
+            judged on the true simulated end.
     """
 
     execute: str = "fast"
@@ -47,10 +50,14 @@ class RunConfig:
     seed: int = 0
     llm: str | None = None
     base_url: str | None = None
+    perceive: str = "none"
 
     def __post_init__(self) -> None:
         if self.execute not in EXECUTE_MODES:
             raise BenchmarkError(f"unknown execution mode {self.execute!r}.", remedy=f"Use one of {list(EXECUTE_MODES)}.")
+        if self.perceive not in ("none", "clean", "realistic"):
+            raise BenchmarkError(f"unknown perception mode {self.perceive!r}.",
+                                 remedy="Use none, clean or realistic.")
 
 
 @dataclass(frozen=True)
@@ -192,7 +199,16 @@ def evaluate(task, method: str, config: RunConfig) -> Evaluation:
     """Run ``method`` on ``task``, execute, judge against the ground truth. Never raises."""
     base = {"task": task.id, "suite": task.suite, "method": method}
     try:
-        out = get_method(method)(task, config)
+        seen = task
+        if config.perceive != "none":  # the method sees only what the camera perceived of the start
+            from lgmcts.bench.perceived import perceive_task
+
+            seen = perceive_task(task, config.perceive, seed=config.seed * 100_003 + task.index)
+        out = get_method(method)(seen, config)
+        if seen is not task and out.plan is not None:
+            from lgmcts.bench.perceived import plan_in_true_frames
+
+            out = replace(out, plan=plan_in_true_frames(out.plan, seen.scene, task.scene))
     except Exception as exc:  # noqa: BLE001 - a crashed task is a failure record, never an aborted run
         return Evaluation(make_record(**base, plan_ok=False, exec_ok=False if config.execute != "none" else None,
                                       failure=f"crash: {type(exc).__name__}: {exc}"))

@@ -35,6 +35,9 @@ def register(subparsers) -> None:
     r.add_argument("--resume", action="store_true", help="skip tasks already in OUT/results.jsonl")
     r.add_argument("--dask", default=None, metavar="ADDRESS",
                    help="run on Dask: 'local' (a LocalCluster on 127.0.0.1) or tcp://HOST:PORT")
+    r.add_argument("--perceive", choices=("none", "clean", "realistic"), default="none",
+                   help="methods see the true start scene (none, default) or the scene perceived from a render "
+                        "of it, without (clean) or with (realistic) sensor noise; success is judged on the true end")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     r.set_defaults(func=_run)
 
@@ -66,7 +69,7 @@ def _run(args: argparse.Namespace) -> int:
 
     suite = get_suite(args.suite)
     config = RunConfig(execute=args.execute or suite.default_execute, max_iter=args.max_iter, seed=args.seed,
-                       llm=args.llm, base_url=args.base_url)
+                       llm=args.llm, base_url=args.base_url, perceive=args.perceive)
     n = min(args.limit, suite.size) if args.limit is not None else suite.size
     indices = range(0, n, max(1, args.every))
     methods = tuple(m.strip() for m in args.method.split(",") if m.strip())

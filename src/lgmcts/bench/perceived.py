@@ -1,0 +1,97 @@
+"""Benchmark tasks seen through the camera: ``lgmcts bench run --perceive clean|realistic``.
+
+:func:`perceive_task` renders the task's true start scene from the default D455-like camera
+(without noise for ``clean``, with seeded sensor noise for ``realistic``), perceives it with
+:func:`lgmcts.perception.perceive` (no masks, no labels: names and colours come from the
+images alone) and returns the task with that scene: the method parses and plans on what the
+camera saw. Perceived objects take the id of the true object whose footprint centre is
+nearest (within ``MATCH_RADIUS_M``; Hungarian matching), as a robot's object tracker would keep
+them, so that the true simulated end can be judged against the ground-truth goals; objects
+with no true counterpart get fresh ids, and true objects that were not perceived are absent
+from the planner's scene (but still in the simulation).
+
+The plan is made in the perceived object frames. :func:`plan_in_true_frames` turns it into
+the motion a robot would make: each object is moved by the rigid motion that takes its
+perceived pose to the planned pose, i.e. its true target is
+``to_pose * perceived_pose^-1 * true_pose``. Perception errors thus show up where they would
+on a robot: in the placement, and in the success judged on the true end state.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from lgmcts.scene.model import Scene
+from lgmcts.scene.pose import Pose2D, wrap_angle
+
+PERCEIVE_MODES = ("none", "clean", "realistic")
+MATCH_RADIUS_M = 0.03
+
+
+def _compose(a: Pose2D, b: Pose2D) -> Pose2D:
+    """``a * b`` (apply ``b``, then ``a``)."""
+    x, y = a.transform_points([[b.x, b.y]])[0]
+    return Pose2D(float(x), float(y), wrap_angle(a.yaw + b.yaw))
+
+
+def _inverse(a: Pose2D) -> Pose2D:
+    c, s = math.cos(a.yaw), math.sin(a.yaw)
+    return Pose2D(-(c * a.x + s * a.y), -(-s * a.x + c * a.y), wrap_angle(-a.yaw))
+
+
+def match_ids(perceived: Scene, truth: Scene) -> dict[int, int]:
+    """Perceived id -> true id, by footprint centres (Hungarian, within ``MATCH_RADIUS_M``)."""
+    p, t = perceived.objects, truth.objects
+    if not p or not t:
+        return {}
+    cp = [o.footprint.centroid for o in p]
+    ct = [o.footprint.centroid for o in t]
+    cost = np.array([[math.hypot(a.x - b.x, a.y - b.y) for b in ct] for a in cp])
+    rows, cols = linear_sum_assignment(cost)
+    return {p[r].id: t[c].id for r, c in zip(rows, cols) if cost[r, c] <= MATCH_RADIUS_M}
+
+
+def relabel(perceived: Scene, truth: Scene) -> Scene:
+    """The perceived scene with matched objects under their true ids (others get fresh ids)."""
+    ids = match_ids(perceived, truth)
+    fresh = max([o.id for o in truth.objects] + [-1]) + 1
+    for o in perceived.objects:
+        if o.id not in ids:
+            ids[o.id] = fresh
+            fresh += 1
+    objs = [replace(o, id=ids[o.id], on=ids[o.on] if o.on is not None else None) for o in perceived.objects]
+    return perceived.with_objects(objs)
+
+
+def perceive_scene(scene: Scene, mode: str, *, seed: int = 0) -> Scene:
+    """What the default camera perceives of ``scene`` (ids matched to the true ones)."""
+    from lgmcts.errors import BenchmarkError
+    from lgmcts.perception.noise import apply_noise
+    from lgmcts.perception.perceive import perceive_frame
+    from lgmcts.perception.render import render_frame
+
+    if mode not in PERCEIVE_MODES or mode == "none":
+        raise BenchmarkError(f"unknown perception mode {mode!r}.", remedy="Use clean or realistic.")
+    frame = apply_noise(render_frame(scene), "realistic" if mode == "realistic" else "none", seed=seed)
+    return relabel(perceive_frame(frame, workspace=scene.workspace).scene, scene)
+
+
+def perceive_task(task, mode: str, *, seed: int = 0):
+    """The task with its start scene replaced by the perceived one."""
+    return replace(task, scene=perceive_scene(task.scene, mode, seed=seed))
+
+
+def plan_in_true_frames(plan, perceived: Scene, truth: Scene):
+    """The plan with every action's poses moved from perceived to true object frames."""
+    actions = []
+    for a in plan.actions:
+        if not (perceived.has(a.object) and truth.has(a.object)):
+            actions.append(a)  # an object the camera invented: execution will refuse it
+            continue
+        offset = _compose(_inverse(perceived.pose(a.object)), truth.pose(a.object))
+        actions.append(replace(a, from_pose=_compose(a.from_pose, offset), to_pose=_compose(a.to_pose, offset)))
+    return replace(plan, actions=tuple(actions))
