@@ -130,3 +130,19 @@ def test_unfittable_segment_is_reported_and_left_out(rendered, tmp_path, capsys)
 def test_schema_camera(capsys):
     assert main(["schema", "camera"]) == 0
     assert json.loads(capsys.readouterr().out)["title"] == "lgmcts.camera/1"
+
+
+def test_run_closes_the_loop_on_the_perceived_end(tmp_path, capsys):
+    demo = "examples/scenes/demo-unstack-relocate.json"
+    assert main(["render", demo, "--noise", "realistic", "--seed", "1", "--out", str(tmp_path / "cam")]) == 0
+    cam = tmp_path / "cam"
+    rc = main(["run", "--rgb", str(cam / "rgb.png"), "--depth", str(cam / "depth.npy"), "--camera",
+               str(cam / "camera.json"), "put the red blocks in a line", "--execute", "--mode", "fast",
+               "--out", str(tmp_path / "loop"), "--json"])
+    report = json.loads(capsys.readouterr().out)
+    assert rc == 0, report
+    assert report["plan"] == "solved" and report["execution"]["success"]
+    assert report["perceived_end"] == {"ok": True, "failures": []}
+    end = load_scene(tmp_path / "loop" / "end.scene.json")
+    assert sum(o.color == "red" and o.name == "block" for o in end.objects) == 3
+    assert (tmp_path / "loop" / "end" / "rgb.png").exists()

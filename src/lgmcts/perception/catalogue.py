@@ -34,6 +34,7 @@ MATCH_RADIUS_M = 0.03  # a perceived object farther than this from every true on
 EDGE_MARGIN_M = 0.01
 SQUARE_TOL_M = 0.005  # a box this close to square is scored modulo 90 degrees (which side is "x" is moot)
 _STACKABLE = ("plate", "bowl", "box")
+TOWER_KITTING = ("square", "disc", "ring", "hexagon", "pentagon")  # flat-topped and roughly round: they stack
 
 
 def _place(rng, ws: Workspace, placed: list, shape, gap: tuple[float, float], tries: int = 300):
@@ -49,8 +50,8 @@ def _place(rng, ws: Workspace, placed: list, shape, gap: tuple[float, float], tr
     return None
 
 
-def _kitting(rng):
-    name = str(rng.choice(list(KITTING)))
+def _kitting(rng, names=None):
+    name = str(rng.choice(list(names or KITTING)))
     return name, kitting_shape(name, float(rng.uniform(*ELGR_ACROSS_M))), str(rng.choice(ELGR_COLORS))
 
 
@@ -87,7 +88,7 @@ def catalogue_scene(index: int, *, seed: int = 0) -> Scene:
         for k in range(int(rng.integers(2, 4))):
             height = 3 if k == 0 else int(rng.integers(2, 4))  # the first tower is 3 high
             if rng.random() < 0.5:
-                tower = [_kitting(rng) for _ in range(height)]
+                tower = [_kitting(rng, TOWER_KITTING) for _ in range(height)]
             else:
                 tower = [_household(rng, list(_STACKABLE)) for _ in range(height)]
             tower = _narrowing(tower, rng)
@@ -97,10 +98,14 @@ def catalogue_scene(index: int, *, seed: int = 0) -> Scene:
                 continue
             below = len(objs) - 1
             for name, shape, colour in tower[1:]:
-                off = rng.uniform(-0.003, 0.003, 2)
-                p = Pose2D(pose.x + float(off[0]), pose.y + float(off[1]), float(rng.uniform(-math.pi, math.pi)))
-                if not footprint_at(objs[below].shape, objs[below].pose).buffer(1e-4).contains(
-                        footprint_at(shape, p)):
+                support = footprint_at(objs[below].shape, objs[below].pose).buffer(1e-4)
+                for _ in range(40):  # a turn and a small offset that keep it within its support
+                    off = rng.uniform(-0.003, 0.003, 2)
+                    p = Pose2D(objs[below].pose.x + float(off[0]), objs[below].pose.y + float(off[1]),
+                               float(rng.uniform(-math.pi, math.pi)))
+                    if support.contains(footprint_at(shape, p)):
+                        break
+                else:
                     break
                 objs.append(SceneObject(len(objs), name, colour, shape, p, on=below))
                 below = len(objs) - 1
@@ -110,13 +115,18 @@ def catalogue_scene(index: int, *, seed: int = 0) -> Scene:
 
 
 def _narrowing(tower, rng):
-    """Scale each upper object of a tower so that it is at most 85 % of the one below across."""
+    """Scale each upper object of a tower so that, turned any way near its support's origin, it
+    stays within the support (its bounding radius at most the support's inscribed radius - 4 mm)."""
+    from shapely.geometry import Point
+
     out = [tower[0]]
     for name, shape, colour in tower[1:]:
         below = out[-1][1]
-        lim = 0.85 * _across(below)
-        if _across(shape) > lim:
-            shape = _scaled(shape, lim / _across(shape))
+        inscribed = below.footprint.exterior.distance(Point(0.0, 0.0))
+        lim = inscribed - 0.004
+        r = max(math.hypot(x, y) for x, y in shape.footprint.exterior.coords)
+        if r > lim:
+            shape = _scaled(shape, lim / r)
         out.append((name, shape, colour))
     return out
 

@@ -37,6 +37,8 @@ from lgmcts.scene.shapes import Box, Cylinder, Prism, Shape
 
 RASTER_M = 0.001  # resolution of the observed region
 SIMPLER_MARGIN = {"box": 0.01, "cylinder": 0.005}  # IoU a simpler model may give up
+HIDDEN_MARGIN = 0.06  # ... when objects on top hide over HIDDEN_FRACTION of it (outlines overfit partial views)
+HIDDEN_FRACTION = 0.1
 MIN_FIT_IOU = 0.6  # below: the object cannot be fitted (reported, left out)
 MIN_TEMPLATE_IOU = 0.75  # below: a generic polygon instead of a catalogue outline
 COARSE_STEP_DEG, FINE_STEP_DEG = 8.0, 0.33
@@ -238,9 +240,11 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     best = max(scores.values())
     if best < MIN_FIT_IOU:
         return None
-    if scores["box"] >= best - SIMPLER_MARGIN["box"]:
+    hidden = np.count_nonzero(hull) > HIDDEN_FRACTION * n_obs
+    margin = {k: (HIDDEN_MARGIN if hidden else v) for k, v in SIMPLER_MARGIN.items()}
+    if scores["box"] >= best - margin["box"]:
         return FootprintFit(Box((sx, sy, 1.0)), pose_b, "box", scores["box"], scores)
-    if scores["cylinder"] >= best - SIMPLER_MARGIN["cylinder"]:
+    if scores["cylinder"] >= best - margin["cylinder"]:
         return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", scores["cylinder"], scores)
     if t_iou >= MIN_TEMPLATE_IOU:
         return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores)

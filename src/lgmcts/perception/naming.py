@@ -12,7 +12,7 @@ object's colour is the median CIELAB of its top-face pixels.
 Names: a catalogue outline's name when the footprint matched one ("star"); otherwise from
 the shape and size, by the nearest category of :data:`lgmcts.bench.objects.HOUSEHOLD`
 (plate, bowl, cup, ..., fork, box) in log-size, or a kitting "disc" / "square" for flat
-18 mm parts. A ring and a disc look the same to a depth camera (our ring has no hole): both
+18 mm parts, or a "block" for a small box about as tall as it is wide. A ring and a disc look the same to a depth camera (our ring has no hole): both
 are named "disc". Names in a labels file override all this.
 
 >>> color_name(np.array([48.0, 65.0, 45.0]))
@@ -38,6 +38,8 @@ RENDER_GAIN = 1.08  # measured: the rendered table top is 8 % brighter than its 
 L_WEIGHT = 0.5
 KITTING_HEIGHT_TOL_M = 0.005  # flat parts: height within this of 18 mm
 KITTING_MAX_ACROSS_M = 0.065
+BLOCK_MAX_SIDE_M = 0.065  # a small box about as tall as wide is a "block" (a toy cube)
+BLOCK_MIN_RATIO = 0.6
 
 
 @lru_cache(maxsize=1)
@@ -87,6 +89,8 @@ def shape_name(shape: Shape) -> str:
         if (abs(h - ELGR_HEIGHT_M) <= KITTING_HEIGHT_TOL_M and sx <= KITTING_MAX_ACROSS_M
                 and sy >= 0.8 * sx):
             return "square"
+        if sx <= BLOCK_MAX_SIDE_M and min(sy, h) >= BLOCK_MIN_RATIO * max(sx, h):
+            return "block"
         dims = (sx, sy, h)
         kinds = [k for k in HOUSEHOLD.values() if k.kind == "box"]
     else:

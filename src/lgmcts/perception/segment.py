@@ -122,19 +122,30 @@ def top_view(points: np.ndarray, heights: np.ndarray, lab: np.ndarray, mask: np.
     return TopView(height.reshape(ny, nx), labf.reshape(ny, nx, 3), pixel.reshape(ny, nx), x0, y0)
 
 
+MAX_HOLE_CELLS = 6  # enclosed empty pieces up to this size are holes in a surface, not gaps
+
+
 def _fill_holes(tv: TopView) -> tuple[np.ndarray, np.ndarray]:
-    """Height and Lab with single empty cells inside objects filled from their neighbours
-    (the grid is finer than the pixels far from the camera)."""
+    """Height and Lab with small enclosed empty pieces inside objects filled from their
+    neighbours (far from the camera the grid is finer than the pixels). Gaps between two
+    objects reach the open table, so they stay empty, however narrow."""
     occ = (tv.height > 0).astype(np.uint8)
-    closed = cv2.morphologyEx(occ, cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8))
-    hole = (closed > 0) & (occ == 0)
+    n, lab_empty, stats, _ = cv2.connectedComponentsWithStats(1 - occ, connectivity=4)
+    small = np.zeros(n, bool)
+    small[1:] = stats[1:, cv2.CC_STAT_AREA] <= MAX_HOLE_CELLS
+    small[0] = False
+    hole = small[lab_empty] & (occ == 0)
     height, lab = tv.height.copy(), tv.lab.copy()
-    if hole.any():
-        dil = cv2.dilate(tv.height, np.ones((3, 3), np.uint8))
-        height[hole] = dil[hole]
-        for c in range(3):  # colour of the nearest occupied neighbour (the highest one)
-            lab_c = np.where(occ > 0, tv.lab[..., c], -1e3).astype(np.float32)
-            lab[..., c][hole] = cv2.dilate(lab_c, np.ones((3, 3), np.uint8))[hole]
+    for _ in range(3):  # a hole of up to 6 cells fills in a few rounds from its rim
+        if not hole.any():
+            break
+        dil = cv2.dilate(height, np.ones((3, 3), np.uint8))
+        fill = hole & (dil > 0)
+        height[fill] = dil[fill]
+        for c in range(3):  # colour of the highest occupied neighbour
+            lab_c = np.where(height > 0, lab[..., c], -1e3).astype(np.float32)
+            lab[..., c][fill] = cv2.dilate(lab_c, np.ones((3, 3), np.uint8))[fill]
+        hole &= ~fill
     return height, lab
 
 
