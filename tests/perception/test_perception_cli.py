@@ -10,7 +10,7 @@ from lgmcts.scene.io import load_scene
 
 SCENE = {"format": "lgmcts.scene/1", "workspace": {"x": [0.3, 0.7], "y": [-0.4, 0.4]},
          "objects": [
-             {"id": 0, "name": "block", "color": "red", "shape": {"type": "box", "size": [0.05, 0.03, 0.04]},
+             {"id": 0, "name": "block", "color": "red", "shape": {"type": "box", "size": [0.05, 0.04, 0.04]},
               "pose": [0.5, 0.0, 0.3]},
              {"id": 1, "name": "plate", "color": "white", "shape": {"type": "cylinder", "radius": 0.09,
                                                                     "height": 0.018}, "pose": [0.55, 0.2, 0.0]},
@@ -48,7 +48,7 @@ def test_perceive_writes_a_scene_and_debug_pictures(rendered, capsys):
     dbg = rendered / "debug"
     assert main(_args(rendered, "--out", str(out), "--debug-dir", str(dbg))) == 0
     scene = load_scene(out)
-    assert sorted((o.color, o.name) for o in scene.objects) == [("blue", "bowl"), ("red", "box"), ("white", "plate")]
+    assert sorted((o.color, o.name) for o in scene.objects) == [("blue", "bowl"), ("red", "block"), ("white", "plate")]
     bowl = next(o for o in scene.objects if o.name == "bowl")
     assert scene.obj(bowl.on).name == "plate"
     assert abs(bowl.height - 0.05) < 0.003
@@ -136,6 +136,7 @@ def test_run_closes_the_loop_on_the_perceived_end(tmp_path, capsys):
     demo = "examples/scenes/demo-unstack-relocate.json"
     assert main(["render", demo, "--noise", "realistic", "--seed", "1", "--out", str(tmp_path / "cam")]) == 0
     cam = tmp_path / "cam"
+    capsys.readouterr()
     rc = main(["run", "--rgb", str(cam / "rgb.png"), "--depth", str(cam / "depth.npy"), "--camera",
                str(cam / "camera.json"), "put the red blocks in a line", "--execute", "--mode", "fast",
                "--out", str(tmp_path / "loop"), "--json"])

@@ -242,7 +242,9 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         return None
     hidden = np.count_nonzero(hull) > HIDDEN_FRACTION * n_obs
     margin = {k: (HIDDEN_MARGIN if hidden else v) for k, v in SIMPLER_MARGIN.items()}
-    if scores["box"] >= best - margin["box"]:
+    if hidden and max(scores["box"], scores["cylinder"]) >= best - HIDDEN_MARGIN:
+        best = max(scores["box"], scores["cylinder"])  # the better simple model, not the first one
+    if scores["box"] >= best - margin["box"] and (not hidden or scores["box"] >= scores["cylinder"]):
         return FootprintFit(Box((sx, sy, 1.0)), pose_b, "box", scores["box"], scores)
     if scores["cylinder"] >= best - margin["cylinder"]:
         return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", scores["cylinder"], scores)
