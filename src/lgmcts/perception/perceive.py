@@ -7,6 +7,8 @@ Steps (each in its own module):
    camera must see all of it.
 2. :mod:`~lgmcts.perception.segment`: object pixels (above the table, inside the workspace) in
    a top-view height map; one segment per instance mask, or per height/colour plateau.
+   A plateau that no shape fits well and that falls apart where it is narrowest is split
+   (two touching objects of one colour and height) when every piece fits well.
 3. Supports and heights: a segment whose centre lies over a lower segment's footprint rests on
    it (``on``); its height is its top minus the support's top.
 4. :mod:`~lgmcts.perception.fit`: box / cylinder / prism footprint with yaw and size; parts
@@ -37,16 +39,19 @@ from lgmcts.perception.fit import FootprintFit, fit_footprint
 from lgmcts.perception.naming import color_name, shape_name
 from lgmcts.perception.segment import (CELL_M, HEIGHT_STEP_M, Segment, TopView, lab_image, merge_fragments,
                                        object_pixels, plateaus, segments_from_masks, segments_from_plateaus,
-                                       top_view)
+                                       split_segment, top_view)
 from lgmcts.scene.model import Scene, SceneObject, Workspace
 from lgmcts.scene.shapes import Box, Cylinder, Prism
 
 WORKSPACE_ROUND_M = 0.005  # a detected table extent is rounded to this grid
 TOP_FACE_TOL_M = 0.004  # pixels this close to the top height are the top face (colour)
 SUPPORT_REACH_M = 0.003  # a stacked centre may lie this far outside its support's fitted footprint
+SATURATED = 250.0  # of 255
 LOCAL_TABLE_PX = 25  # the table within this many pixels of an object sets its light
 TABLE_REFERENCE_RGB = (226.0, 204.0, 166.0)  # our table top under the model's lights (median of a clean render)
 COVER_REACH_M = 0.006  # higher segments this close to a segment may hide part of it
+SPLIT_BELOW_IOU = 0.8  # a worse fit may be two touching objects of one colour and height
+SPLIT_MIN_PART_IOU = 0.8
 UNSEEN_REACH_M = 0.03  # cells with no reading this close to a segment may hide part of it
 
 
@@ -229,7 +234,8 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
     flat_h = heights.ravel()
     flat_depth = depth_m.ravel()
     fits: dict[int, FootprintFit] = {}
-    for s in segs:
+
+    def fit_segment(s: Segment) -> FootprintFit | None:
         covered = [regions[o.id] for o in segs if o.top_m > s.top_m + HEIGHT_STEP_M and regions[o.id] is not None
                    and regions[s.id] is not None and regions[o.id].distance(regions[s.id]) < COVER_REACH_M]
         px = s.pixels[flat_h[s.pixels] < s.top_m + 2 * HEIGHT_STEP_M]
@@ -239,8 +245,22 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         if unseen is not None and regions[s.id] is not None:
             near = unseen.intersection(regions[s.id].buffer(UNSEEN_REACH_M))
             unknown = near if covered is None else shapely.union(covered, near)
-        fit = fit_footprint(flat_pts[px, :2], spacing_m=spacing, unknown=unknown,
-                            covered=covered) if len(px) >= 10 else None
+        return fit_footprint(flat_pts[px, :2], spacing_m=spacing, unknown=unknown,
+                             covered=covered) if len(px) >= 10 else None
+
+    for s in list(segs):
+        fit = fit_segment(s)
+        if masks is None and (fit is None or fit.iou < SPLIT_BELOW_IOU):
+            parts = split_segment(s, tv, flat_pts, first_id=max(x.id for x in segs) + 1)
+            if parts:
+                for p in parts:
+                    regions[p.id] = _cells_polygon(p.cells, tv)
+                part_fits = [fit_segment(p) for p in parts]
+                if all(f is not None and f.iou >= SPLIT_MIN_PART_IOU for f in part_fits) and \
+                        (fit is None or min(f.iou for f in part_fits) > fit.iou):
+                    segs = [x for x in segs if x.id != s.id] + parts
+                    fits.update({p.id: f for p, f in zip(parts, part_fits)})
+                    continue
         if fit is None:
             warnings.append(f"{'mask' if masks is not None else 'segment'} {s.id}: no box, cylinder or prism fits "
                             f"its {len(s.pixels)} pixel(s); left out")
@@ -295,7 +315,9 @@ def _balanced_lab(rgb: np.ndarray, pixels: np.ndarray, table_px: np.ndarray) -> 
     ref = rgb[r0:r1, c0:c1][local] if local.sum() >= 50 else rgb[table_px]
     gain = np.ones(3) if len(ref) == 0 else np.median(ref, axis=0) / np.asarray(TABLE_REFERENCE_RGB)
     px = rgb.reshape(-1, 3)[pixels].astype(np.float32)
-    balanced = np.clip(np.median(px, axis=0) / np.maximum(gain, 0.2), 0, 255)
+    raw = np.median(px, axis=0)
+    # a clipped channel was at least this bright under any light: it stays at full scale
+    balanced = np.where(raw >= SATURATED, 255.0, np.clip(raw / np.maximum(gain, 0.2), 0, 255))
     return lab_image(balanced.reshape(1, 1, 3).astype(np.uint8))[0, 0]
 
 

@@ -279,3 +279,44 @@ def segments_from_masks(masks: np.ndarray, tv: TopView, mask: np.ndarray) -> tup
             continue
         out.append(Segment(id=mid, pixels=px, cells=cells, top_m=float(np.median(tv.height[top_owner == mid]))))
     return out, empty
+
+
+MAX_SPLIT_EROSIONS = 3  # cells: two objects touching along up to ~15 mm come apart
+MIN_PART_CELLS = 12
+
+
+def split_segment(seg: Segment, tv: TopView, flat_points: np.ndarray, first_id: int) -> list[Segment] | None:
+    """Two or more objects of one height and colour that touch form one plateau: split it where
+    it is narrowest (erode until it falls apart, then grow the pieces back inside it). None when
+    it does not fall apart. The caller keeps the split only if every piece fits a shape well."""
+    r0, c0 = seg.cells.min(axis=0)
+    shape = seg.cells.max(axis=0) - (r0, c0) + 3
+    mask = np.zeros(tuple(shape), np.uint8)
+    mask[seg.cells[:, 0] - r0 + 1, seg.cells[:, 1] - c0 + 1] = 1
+    kernel = np.ones((3, 3), np.uint8)
+    for k in range(1, MAX_SPLIT_EROSIONS + 1):
+        n, lab = cv2.connectedComponents(cv2.erode(mask, kernel, iterations=k), connectivity=8)
+        sizes = np.bincount(lab.ravel(), minlength=n)
+        big = [i for i in range(1, n) if sizes[i] >= MIN_PART_CELLS]
+        if len(big) >= 2:
+            break
+    else:
+        return None
+    markers = np.where(np.isin(lab, big), lab, 0).astype(np.float32)
+    for _ in range(k + 2):  # grow back inside the plateau
+        grown = cv2.dilate(markers, kernel)
+        markers = np.where((markers == 0) & (mask > 0), grown, markers)
+    rows, cols = tv.cell_of(flat_points[seg.pixels, :2])
+    rr, cc = rows - r0 + 1, cols - c0 + 1
+    ok = (rr >= 0) & (rr < shape[0]) & (cc >= 0) & (cc < shape[1])
+    part_of_px = np.zeros(len(seg.pixels), np.int64)
+    part_of_px[ok] = markers[rr[ok], cc[ok]].astype(np.int64)
+    out = []
+    for n_part, i in enumerate(big):
+        cells = np.argwhere(markers == i) + (r0 - 1, c0 - 1)
+        px = seg.pixels[part_of_px == i]
+        if len(px) == 0:
+            return None
+        out.append(Segment(id=first_id + n_part, pixels=px, cells=cells,
+                           top_m=float(np.median(tv.height[cells[:, 0], cells[:, 1]]))))
+    return out
