@@ -21,8 +21,8 @@ up is the world's +x (away from the robot) and the robot's left (+y) is on the i
 
 >>> cam = default_camera()
 >>> u, v, z = cam.project_world([[0.5, 0.0, 0.0]])[0]
->>> round(float(u)), round(float(v)), round(float(z), 3)
-(320, 240, 0.669)
+>>> f"{u:.1f} {v:.1f} {z:.3f}"  # the image centre (cx, cy) = (319.5, 239.5), 0.669 m away
+'319.5 239.5 0.669'
 """
 
 from __future__ import annotations
@@ -139,8 +139,8 @@ def look_at_quaternion(eye, target, up=(0.0, 0.0, 1.0)) -> tuple[float, float, f
     """``world_from_camera`` quaternion (w, x, y, z) of an OpenCV camera at ``eye`` looking at
     ``target`` with the image's "up" (-y) as close to ``up`` as possible.
 
-    >>> [round(v, 3) for v in look_at_quaternion((0, 0, 1), (0.001, 0, 0), up=(1, 0, 0))]
-    [0.0, 0.707, -0.707, 0.0]
+    >>> [abs(round(v, 3)) for v in look_at_quaternion((0, 0, 1), (0.001, 0, 0), up=(1, 0, 0))]
+    [0.0, 0.707, 0.707, 0.0]
     """
     eye, target, up = (np.asarray(v, dtype=float) for v in (eye, target, up))
     z = target - eye

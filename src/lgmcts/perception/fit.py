@@ -37,7 +37,7 @@ from lgmcts.scene.shapes import Box, Cylinder, Prism, Shape
 
 RASTER_M = 0.001  # resolution of the observed region
 SIMPLER_MARGIN = {"box": 0.01, "cylinder": 0.005}  # IoU a simpler model may give up
-HIDDEN_MARGIN = 0.06  # ... when objects on top hide over HIDDEN_FRACTION of it (outlines overfit partial views)
+HIDDEN_MARGIN = 0.02  # ... when objects on top hide over HIDDEN_FRACTION of it (outlines overfit partial views)
 HIDDEN_FRACTION = 0.1
 MIN_FIT_IOU = 0.6  # below: the object cannot be fitted (reported, left out)
 MIN_TEMPLATE_IOU = 0.75  # below: a generic polygon instead of a catalogue outline
