@@ -5,7 +5,8 @@
 Scenes of N kitting and household objects (lgmcts.perception.catalogue's placement) are
 rendered once from the default D455-like camera with realistic noise; the time of
 lgmcts.perception.perceive (back-projection, plane, segmentation, fits, names) is measured,
-not the rendering. Aim: <= 200 ms per frame on the development machine.
+not the rendering: wall time and CPU time of the process (on a shared, loaded machine the CPU
+time is the fairer figure). Aim: <= 200 ms per frame on the development machine.
 """
 
 from __future__ import annotations
@@ -47,21 +48,25 @@ def main(argv=None) -> int:
     ap.add_argument("--repeats", type=int, default=3, help="timed runs per scene")
     ap.add_argument("--masks", action="store_true", help="give the true instance masks")
     args = ap.parse_args(argv)
-    all_times = []
+    all_times, all_cpu = [], []
     for n in args.counts:
-        times = []
+        times, cpu = [], []
         for s in range(args.scenes):
             frame = add_realistic_noise(render_frame(scene_with(n, s)), seed=s)
             masks = frame.segmentation if args.masks else None
             perceive_frame(frame, masks=masks)  # warm caches (templates, imports)
             for _ in range(args.repeats):
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 perceive_frame(frame, masks=masks)
                 times.append(time.perf_counter() - t0)
+                cpu.append(time.process_time() - c0)
         all_times += times
+        all_cpu += cpu
         print(json.dumps({"objects": n, "median_ms": round(1000 * statistics.median(times), 1),
+                          "median_cpu_ms": round(1000 * statistics.median(cpu), 1),
                           "min_ms": round(1000 * min(times), 1), "frames": len(times)}))
     print(json.dumps({"objects": "all", "median_ms": round(1000 * statistics.median(all_times), 1),
+                      "median_cpu_ms": round(1000 * statistics.median(all_cpu), 1), "load": os.getloadavg()[0],
                       "masks": args.masks, "frame": "640x480"}))
     return 0
 
