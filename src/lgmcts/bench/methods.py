@@ -40,9 +40,9 @@ class RunConfig:
         seed: seed of every method's random generator.
         llm: model name for the LLM parser (lgmcts) and LFSP; None: offline / LFSP not run.
         base_url: OpenAI-compatible endpoint root; None: ``OPENAI_BASE_URL``.
-        perceive: "none" (methods see the true start scene), "clean" or "realistic": they see the
-            scene perceived from a render of it (:mod:`lgmcts.bench.perceived`); success is still
-            judged on the true simulated end.
+        perceive: "none" (methods see the true start scene), "clean", "realistic" or "labelled"
+            (realistic, names from a simulated detector): they see the scene perceived from a render
+            of it (:mod:`lgmcts.bench.perceived`); success is still judged on the true simulated end.
     """
 
     execute: str = "fast"
@@ -55,9 +55,9 @@ class RunConfig:
     def __post_init__(self) -> None:
         if self.execute not in EXECUTE_MODES:
             raise BenchmarkError(f"unknown execution mode {self.execute!r}.", remedy=f"Use one of {list(EXECUTE_MODES)}.")
-        if self.perceive not in ("none", "clean", "realistic"):
+        if self.perceive not in ("none", "clean", "realistic", "labelled"):
             raise BenchmarkError(f"unknown perception mode {self.perceive!r}.",
-                                 remedy="Use none, clean or realistic.")
+                                 remedy="Use none, clean, realistic or labelled.")
 
 
 @dataclass(frozen=True)

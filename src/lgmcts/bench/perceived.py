@@ -15,6 +15,10 @@ the motion a robot would make: each object is moved by the rigid motion that tak
 perceived pose to the planned pose, i.e. its true target is
 ``to_pose * perceived_pose^-1 * true_pose``. Perception errors thus show up where they would
 on a robot: in the placement, and in the success judged on the true end state.
+
+``labelled`` is ``realistic`` with the names of a (simulated) object detector: each perceived
+object that matches a true one takes its true name, as a labels file would give it; geometry,
+colours and supports are still perceived. It separates the cost of naming from the rest.
 """
 
 from __future__ import annotations
@@ -28,7 +32,7 @@ from scipy.optimize import linear_sum_assignment
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D, wrap_angle
 
-PERCEIVE_MODES = ("none", "clean", "realistic")
+PERCEIVE_MODES = ("none", "clean", "realistic", "labelled")
 MATCH_RADIUS_M = 0.03
 
 
@@ -75,9 +79,13 @@ def perceive_scene(scene: Scene, mode: str, *, seed: int = 0) -> Scene:
     from lgmcts.perception.render import render_frame
 
     if mode not in PERCEIVE_MODES or mode == "none":
-        raise BenchmarkError(f"unknown perception mode {mode!r}.", remedy="Use clean or realistic.")
-    frame = apply_noise(render_frame(scene), "realistic" if mode == "realistic" else "none", seed=seed)
-    return relabel(perceive_frame(frame, workspace=scene.workspace).scene, scene)
+        raise BenchmarkError(f"unknown perception mode {mode!r}.", remedy="Use clean, realistic or labelled.")
+    frame = apply_noise(render_frame(scene), "none" if mode == "clean" else "realistic", seed=seed)
+    seen = relabel(perceive_frame(frame, workspace=scene.workspace).scene, scene)
+    if mode == "labelled":  # names from a (simulated) object detector: the true name of each found object
+        seen = seen.with_objects(replace(o, name=scene.obj(o.id).name) if scene.has(o.id) else o
+                                 for o in seen.objects)
+    return seen
 
 
 def perceive_task(task, mode: str, *, seed: int = 0):

@@ -35,9 +35,10 @@ def register(subparsers) -> None:
     r.add_argument("--resume", action="store_true", help="skip tasks already in OUT/results.jsonl")
     r.add_argument("--dask", default=None, metavar="ADDRESS",
                    help="run on Dask: 'local' (a LocalCluster on 127.0.0.1) or tcp://HOST:PORT")
-    r.add_argument("--perceive", choices=("none", "clean", "realistic"), default="none",
+    r.add_argument("--perceive", choices=("none", "clean", "realistic", "labelled"), default="none",
                    help="methods see the true start scene (none, default) or the scene perceived from a render "
-                        "of it, without (clean) or with (realistic) sensor noise; success is judged on the true end")
+                        "of it, without (clean) or with (realistic) sensor noise, or realistic with names from a "
+                        "simulated detector (labelled); success is judged on the true end")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     r.set_defaults(func=_run)
 
