@@ -30,7 +30,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from lgmcts.bench.objects import _OUTLINES, kitting_shape
+from lgmcts.bench.objects import KITTING, kitting_shape
 from lgmcts.physics.checks import yaw_period
 from lgmcts.scene.pose import Pose2D, wrap_angle
 from lgmcts.scene.shapes import Box, Cylinder, Prism, Shape
@@ -70,10 +70,10 @@ def _templates() -> dict[str, tuple[np.ndarray, float, float, np.ndarray]]:
     """Catalogue outlines at across = 1: (vertices in the object frame, area, symmetry period
     about the centroid (rad), centroid)."""
     out = {}
-    for name, outline in _OUTLINES.items():
-        if outline is None:
-            continue
+    for name in KITTING:
         shape = kitting_shape(name, 1.0, 1.0)
+        if not isinstance(shape, Prism):  # discs, rings and squares are cylinders and boxes
+            continue
         poly = Polygon(shape.polygon)
         c = np.array([poly.centroid.x, poly.centroid.y])
         centred = Prism(tuple(map(tuple, np.asarray(shape.polygon) - c)), 1.0)
