@@ -30,6 +30,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field, replace
+from functools import lru_cache
 from pathlib import Path
 from typing import Annotated, Literal
 
@@ -90,7 +91,11 @@ class CameraSpec:
         return any(abs(d) > 0.0 for d in self.distortion)
 
     def rays_camera(self) -> np.ndarray:
-        """Per-pixel ray directions (height, width, 3) in the camera frame with z = 1 (undistorted)."""
+        """Per-pixel ray directions (height, width, 3) in the camera frame with z = 1 (undistorted);
+        cached per camera, read-only."""
+        return _rays(self)
+
+    def _rays_uncached(self) -> np.ndarray:
         u, v = np.meshgrid(np.arange(self.width_px, dtype=np.float64), np.arange(self.height_px, dtype=np.float64))
         if self.has_distortion:
             import cv2
@@ -133,6 +138,13 @@ class CameraSpec:
         if bad:
             return False, "workspace corner(s) " + ", ".join(bad) + f" outside the {self.width_px}x{self.height_px} image"
         return True, ""
+
+
+@lru_cache(maxsize=8)
+def _rays(cam: CameraSpec) -> np.ndarray:
+    rays = cam._rays_uncached()
+    rays.setflags(write=False)
+    return rays
 
 
 def look_at_quaternion(eye, target, up=(0.0, 0.0, 1.0)) -> tuple[float, float, float, float]:
