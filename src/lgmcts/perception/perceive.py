@@ -295,6 +295,12 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         objects.append(SceneObject(id_of[sid], name, colour, shape, f.pose, on))
         infos.append(PerceivedObject(id_of[sid], sid, f.kind, round(f.iou, 4), round(top[sid], 4), len(s.pixels)))
     scene = Scene(workspace, tuple(objects))
+    from lgmcts.scene.geometry import find_overlaps
+
+    for a, b, area in find_overlaps(scene):
+        if scene.obj(a).on is None and scene.obj(b).on is None:  # load_scene would refuse the file
+            warnings.append(f"objects {a} and {b} overlap by {area * 1e6:.0f} mm^2 on the table (a stack seen as "
+                            "two loose objects?); the scene will not load until one is fixed")
     pixel_labels = np.zeros(depth_m.size, np.int32)
     for s in segs:
         if s.id in fits:
