@@ -54,3 +54,11 @@ class BenchmarkError(LgmctsError):
 
 class MissingDependencyError(LgmctsError):
     """An optional dependency is not installed."""
+
+
+class OutputError(LgmctsError):
+    """An output path cannot or must not be written (a directory, an input, an existing file)."""
+
+
+class UsageError(LgmctsError):
+    """A command-line flag has a value outside its documented range."""

@@ -15,6 +15,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+MAX_FILE_BYTES = 50_000_000  # scene, goal and plan files are kilobytes; refuse anything this large
+
 
 def read_json_file(path: str | Path, error: type[Exception], kind: str, *, schema_hint: str | None = None):
     """Decode the JSON document at ``path``.
@@ -30,6 +32,13 @@ def read_json_file(path: str | Path, error: type[Exception], kind: str, *, schem
     """
     p = Path(path)
     try:
+        size = p.stat().st_size if p.is_file() else 0
+    except OSError:
+        size = 0
+    if size > MAX_FILE_BYTES:
+        raise error(f"{kind} file {str(p)!r} is {size / 1e6:.0f} MB, more than the limit of {MAX_FILE_BYTES / 1e6:.0f} MB.",
+                    remedy=f"Check that this is a {kind} file; real ones are a few kilobytes.")
+    try:
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise error(f"{kind} file {str(p)!r} does not exist.", remedy="Check the path.") from None
@@ -37,6 +46,9 @@ def read_json_file(path: str | Path, error: type[Exception], kind: str, *, schem
         raise error(f"cannot read {kind} file {str(p)!r}: {exc}.", remedy="Check the path and permissions.") from None
     try:
         return json.loads(text)
+    except RecursionError:
+        raise error(f"{p}: the JSON is nested too deeply to read.",
+                    remedy=f"Check that this is a {kind} file; see the format for its structure.") from None
     except json.JSONDecodeError as exc:
         hint = f"; `{schema_hint}` shows the format" if schema_hint else ""
         raise error(f"{p}: not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg}).",

@@ -19,15 +19,22 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from lgmcts.jsonfile import read_json_file
 from lgmcts.errors import GoalError
 from lgmcts.goals.model import Goal, GoalSet
+from lgmcts.scene import limits
 
 GOAL_FORMAT = "lgmcts.goal/1"
 
 
-class GoalSpec(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+# strict: ids are JSON integers, never strings ("0") or booleans -- the rule of every lgmcts file
+_STRICT = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
 
-    pattern: Annotated[str, Field(min_length=1, description="pattern name: line, circle, rectangle, tower, spatial, ...")]
-    objects: Annotated[list[Annotated[int, Field(ge=0)]], Field(min_length=1, description="object ids; tower: bottom to top")]
+
+class GoalSpec(BaseModel):
+    model_config = _STRICT
+
+    pattern: Annotated[str, Field(min_length=1, max_length=limits.MAX_NAME_CHARS,
+                                  description="pattern name: line, circle, rectangle, tower, spatial, ...")]
+    objects: Annotated[list[Annotated[int, Field(ge=0)]], Field(min_length=1, max_length=limits.MAX_OBJECTS,
+                                                                description="object ids; tower: bottom to top")]
     relation: Annotated[
         list[Annotated[str, Field(pattern="^(left|right|front|behind)$")]] | None,
         Field(min_length=1, max_length=2, description="spatial only: one or two of left, right, front, behind"),
@@ -38,10 +45,10 @@ class GoalSpec(BaseModel):
 class GoalFileSpec(BaseModel):
     """JSON document of format ``lgmcts.goal/1``."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = _STRICT
 
     format: Annotated[str, Field(pattern="^lgmcts\\.goal/1$")] = GOAL_FORMAT
-    goals: Annotated[list[GoalSpec], Field(min_length=1)]
+    goals: Annotated[list[GoalSpec], Field(min_length=1, max_length=limits.MAX_GOALS)]
 
 
 def goal_json_schema(patterns: list[str] | None = None) -> dict:
@@ -74,8 +81,12 @@ def goals_from_dict(raw, *, source: str | None = None) -> GoalSet:
         where = f"field '{'.'.join(str(p) for p in loc)}'"
         if len(loc) >= 2 and loc[0] == "goals" and isinstance(loc[1], int):
             where = f"goal #{loc[1] + 1}, field '{'.'.join(str(p) for p in loc[2:]) or '(goal)'}'"
-        raise GoalError(f"{w}{where}: {err['msg']} (got {err.get('input')!r}).",
-                        remedy="See `lgmcts schema goal` for the expected fields.") from None
+        got = repr(err.get("input"))
+        got = got if len(got) <= 80 else got[:77] + "..."
+        remedy = "See `lgmcts schema goal` for the expected fields."
+        if err["type"] == "int_type":
+            remedy = "Write object ids as JSON integers (0, not \"0\")."
+        raise GoalError(f"{w}{where}: {err['msg']} (got {got}).", remedy=remedy) from None
     goals = tuple(
         Goal(g.pattern.strip().lower(), tuple(g.objects), tuple(g.relation or ()), g.anchor) for g in spec.goals
     )
@@ -94,4 +105,7 @@ def load_goals(path: str | Path) -> GoalSet:
 
 
 def save_goals(goals: GoalSet, path: str | Path) -> None:
-    Path(path).write_text(json.dumps(goals_to_dict(goals), indent=1) + "\n", encoding="utf-8")
+    """Write ``goals`` as a ``lgmcts.goal/1`` file, atomically (see :mod:`lgmcts.outputs`)."""
+    from lgmcts.outputs import write_atomic
+
+    write_atomic(path, json.dumps(goals_to_dict(goals), indent=1) + "\n")

@@ -23,6 +23,7 @@ from shapely.geometry import Point
 
 from lgmcts.jsonfile import read_json_file
 from lgmcts.errors import SceneError
+from lgmcts.scene import limits
 from lgmcts.scene.geometry import find_overlaps, footprint_inside
 from lgmcts.scene.model import Scene, SceneObject, Workspace
 from lgmcts.scene.pose import Pose2D
@@ -34,7 +35,8 @@ PositiveLength = Annotated[float, Field(gt=0, description="metres, > 0")]
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    # strict: ids and numbers are JSON numbers, never strings ("0") or booleans; no NaN or Infinity
+    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
 
 
 class BoxSpec(_Strict):
@@ -52,7 +54,8 @@ class PrismSpec(_Strict):
     type: Literal["prism"]
     polygon: Annotated[
         list[Annotated[list[float], Field(min_length=2, max_length=2)]],
-        Field(min_length=3, description="footprint in the object frame, counter-clockwise (m)"),
+        Field(min_length=3, description="footprint in the object frame (m), counter-clockwise or clockwise "
+                                        "(clockwise is reversed on load)"),
     ]
     height: PositiveLength
 
@@ -94,6 +97,76 @@ def _where(source: str | None) -> str:
     return f"{source}: " if source else ""
 
 
+def _short(text, limit: int = 40) -> str:
+    """``text`` (a string, or any value as its repr) cut to ``limit`` characters, for messages."""
+    s = text if isinstance(text, str) else repr(text)
+    return s if len(s) <= limit else s[: limit - 3] + "..."
+
+
+def _label(o) -> str:
+    return f"object {o.id} ({_short(o.name)})"
+
+
+def _check_limits(o, w: str) -> None:
+    """Sizes of object spec ``o`` inside :mod:`lgmcts.scene.limits`; raises SceneError."""
+    label = _label(o)
+    for field_name in ("name", "color"):
+        n = len(getattr(o, field_name))
+        if n > limits.MAX_NAME_CHARS:
+            raise SceneError(f"{w}{label}, field '{field_name}': {n} characters, more than the limit of "
+                             f"{limits.MAX_NAME_CHARS}.", remedy=f"Use a shorter {field_name}.")
+    x, y, yaw = o.pose
+    if max(abs(x), abs(y)) > limits.MAX_ABS_COORD_M or abs(yaw) > limits.MAX_ABS_YAW_RAD:
+        raise SceneError(f"{w}{label}, field 'pose': {o.pose} is out of range (|x|, |y| at most "
+                         f"{limits.MAX_ABS_COORD_M:g} m, |yaw| at most {limits.MAX_ABS_YAW_RAD:g} rad).",
+                         remedy="Give pose as [x, y, yaw] in metres and radians, inside the workspace.")
+    shape = o.shape
+    if isinstance(shape, PrismSpec):
+        if len(shape.polygon) > limits.MAX_POLYGON_VERTICES:
+            raise SceneError(f"{w}{label}, field 'shape.polygon': {len(shape.polygon)} vertices, more than the "
+                             f"limit of {limits.MAX_POLYGON_VERTICES}.",
+                             remedy=f"Simplify the footprint to at most {limits.MAX_POLYGON_VERTICES} vertices "
+                                    "(e.g. with shapely's simplify).")
+        xs, ys = [p[0] for p in shape.polygon], [p[1] for p in shape.polygon]
+        if max(map(abs, xs + ys)) > limits.MAX_WORKSPACE_SIDE_M:
+            raise SceneError(f"{w}{label}, field 'shape.polygon': a vertex lies more than "
+                             f"{limits.MAX_WORKSPACE_SIDE_M:g} m from the object's centre.",
+                             remedy="Give the footprint in the object frame, in metres.")
+        sizes = {"shape.polygon (extent along x)": max(xs) - min(xs),
+                 "shape.polygon (extent along y)": max(ys) - min(ys), "shape.height": shape.height}
+    elif isinstance(shape, BoxSpec):
+        sizes = {f"shape.size[{k}]": v for k, v in enumerate(shape.size)}
+    else:
+        sizes = {"shape.radius": shape.radius, "shape.height": shape.height}
+    for field_name, v in sizes.items():
+        if v < limits.MIN_SIZE_M:
+            raise SceneError(f"{w}{label}, field '{field_name}': {v:g} m is below the minimum size of "
+                             f"{limits.MIN_SIZE_M:g} m.",
+                             remedy=f"Give sizes in metres, at least {limits.MIN_SIZE_M:g} m (5 mm).")
+    height = shape.size[2] if isinstance(shape, BoxSpec) else shape.height
+    if height > limits.MAX_HEIGHT_M:
+        raise SceneError(f"{w}{label}, field 'shape': height {height:g} m is more than the limit of "
+                         f"{limits.MAX_HEIGHT_M:g} m.", remedy="Give sizes in metres.")
+
+
+def _check_workspace(spec: WorkspaceSpec, w: str) -> None:
+    for axis in ("x", "y"):
+        lo, hi = getattr(spec, axis)
+        if max(abs(lo), abs(hi)) > limits.MAX_ABS_COORD_M:
+            raise SceneError(f"{w}workspace {axis} bounds {[lo, hi]} are out of range (at most "
+                             f"{limits.MAX_ABS_COORD_M:g} m from the origin).", remedy="Give the bounds in metres.")
+        if hi - lo > limits.MAX_WORKSPACE_SIDE_M:
+            raise SceneError(f"{w}workspace {axis} bounds {[lo, hi]} span {hi - lo:g} m, more than the limit of "
+                             f"{limits.MAX_WORKSPACE_SIDE_M:g} m.", remedy="Give a table-sized workspace, in metres.")
+
+
+def _counter_clockwise(polygon) -> tuple[tuple[float, float], ...]:
+    """The polygon's vertices counter-clockwise (clockwise input is reversed)."""
+    pts = [(float(x), float(y)) for x, y in polygon]
+    area2 = sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1]))
+    return tuple(pts if area2 >= 0 else reversed(pts))
+
+
 def _describe_loc(raw: dict, loc: tuple) -> str:
     """Turn a pydantic error location into "object 2 (block), field shape.size"."""
     if len(loc) >= 2 and loc[0] == "objects" and isinstance(loc[1], int):
@@ -101,7 +174,7 @@ def _describe_loc(raw: dict, loc: tuple) -> str:
         label = f"object #{idx}"
         try:
             o = raw["objects"][idx]
-            label = f"object {o.get('id', '?')} ({o.get('name', '?')})"
+            label = f"object {_short(o.get('id', '?'))} ({_short(o.get('name', '?'))})"
         except (KeyError, IndexError, TypeError, AttributeError):
             pass
         rest = [str(p) for p in loc[2:] if p not in ("box", "cylinder", "prism")]
@@ -114,7 +187,7 @@ def _shape_from_spec(spec) -> Box | Cylinder | Prism:
         return Box(tuple(float(v) for v in spec.size))
     if isinstance(spec, CylinderSpec):
         return Cylinder(float(spec.radius), float(spec.height))
-    return Prism(tuple((float(x), float(y)) for x, y in spec.polygon), float(spec.height))
+    return Prism(_counter_clockwise(spec.polygon), float(spec.height))
 
 
 def scene_from_dict(raw, *, source: str | None = None, check_overlaps: bool = True) -> Scene:
@@ -135,6 +208,10 @@ def scene_from_dict(raw, *, source: str | None = None, check_overlaps: bool = Tr
     if raw.get("format") != SCENE_FORMAT:
         raise SceneError(f"{w}field 'format' is {raw.get('format')!r}, expected {SCENE_FORMAT!r}.",
                          remedy=f'Add "format": "{SCENE_FORMAT}" at the top level.')
+    n_objects = len(raw["objects"]) if isinstance(raw.get("objects"), list) else 0
+    if n_objects > limits.MAX_OBJECTS:
+        raise SceneError(f"{w}the scene has {n_objects} objects, more than the limit of {limits.MAX_OBJECTS}.",
+                         remedy=f"Split the scene; at most {limits.MAX_OBJECTS} objects per scene are supported.")
     try:
         spec = SceneSpec.model_validate(raw)
     except ValidationError as exc:
@@ -144,8 +221,11 @@ def scene_from_dict(raw, *, source: str | None = None, check_overlaps: bool = Tr
         remedy = "See `lgmcts schema scene` for the expected fields."
         if err["type"] == "union_tag_invalid" or "tag" in err["type"]:
             remedy = "Use a shape type of 'box', 'cylinder' or 'prism'."
-        raise SceneError(f"{w}{where}: {msg} (got {err.get('input')!r}).", remedy=remedy) from None
+        if err["type"] in ("int_type", "float_type", "list_type") and isinstance(err.get("input"), (str, bool)):
+            remedy = "Write ids and numbers as JSON numbers (0, not \"0\"; not true/false)."
+        raise SceneError(f"{w}{where}: {msg} (got {_short(repr(err.get('input')), 80)}).", remedy=remedy) from None
 
+    _check_workspace(spec.workspace, w)
     ws = Workspace(tuple(spec.workspace.x), tuple(spec.workspace.y))
     if not (ws.x[0] < ws.x[1] and ws.y[0] < ws.y[1]):
         raise SceneError(f"{w}workspace bounds {spec.workspace.x}, {spec.workspace.y} are empty.",
@@ -154,17 +234,18 @@ def scene_from_dict(raw, *, source: str | None = None, check_overlaps: bool = Tr
     objects: list[SceneObject] = []
     seen: dict[int, str] = {}
     for o in spec.objects:
-        label = f"object {o.id} ({o.name})"
+        label = _label(o)
         if o.id in seen:
             raise SceneError(f"{w}{label}: id {o.id} is already used by another object ({seen[o.id]}).",
                              remedy="Give every object a unique non-negative integer id.")
         seen[o.id] = o.name
+        _check_limits(o, w)
         if not all(math.isfinite(v) for v in o.pose):
             raise SceneError(f"{w}{label}, field 'pose': {o.pose} is not finite.",
                              remedy="Give pose as [x, y, yaw] in metres and radians.")
         if isinstance(o.shape, PrismSpec) and not is_valid_polygon(o.shape.polygon):
             raise SceneError(f"{w}{label}, field 'shape.polygon': the polygon is self-intersecting or has no area.",
-                             remedy="List the footprint corners once each, counter-clockwise, without crossings.")
+                             remedy="List the footprint corners once each, in order around it, without crossings.")
         objects.append(SceneObject(o.id, o.name, o.color, _shape_from_spec(o.shape), Pose2D.from_list(o.pose), o.on))
 
     by_id = {o.id: o for o in objects}
@@ -232,4 +313,6 @@ def load_scene(path: str | Path) -> Scene:
 
 def save_scene(scene: Scene, path: str | Path) -> None:
     """Write ``scene`` as a ``lgmcts.scene/1`` file (pretty-printed JSON)."""
-    Path(path).write_text(json.dumps(scene_to_dict(scene), indent=1) + "\n", encoding="utf-8")
+    from lgmcts.outputs import write_atomic
+
+    write_atomic(path, json.dumps(scene_to_dict(scene), indent=1, allow_nan=False) + "\n")
