@@ -29,10 +29,11 @@ install: $(STAMP)
 demo: $(STAMP)
 	@mkdir -p $(DEMO_OUT)
 	$(BIN)/lgmcts parse --scene $(DEMO_SCENE) "$(DEMO_INSTRUCTION)"
-	$(BIN)/lgmcts plan --scene $(DEMO_SCENE) "$(DEMO_INSTRUCTION)" --out $(DEMO_OUT) \
+	$(BIN)/lgmcts plan --scene $(DEMO_SCENE) "$(DEMO_INSTRUCTION)" --out $(DEMO_OUT) --force \
 	    --execute --mode gripper --video $(DEMO_OUT)/execution.mp4
-	$(BIN)/lgmcts show-prior $(DEMO_SCENE) --goal $(DEMO_OUT)/goal.json --index 0 --out $(DEMO_OUT)/prior.png
-	@echo "pictures and video in $(DEMO_OUT)/: start.png end.png storyboard.png prior.png sim/ execution.mp4"
+	$(BIN)/lgmcts show-prior $(DEMO_SCENE) --goal $(DEMO_OUT)/goal.json --index 0 --placed 1 --force \
+	    --out $(DEMO_OUT)/prior.png
+	@echo "pictures and video in $(DEMO_OUT)/: start.png end.png storyboard.png prior.png prior-sequence.png sim/ execution.mp4"
 
 test: $(STAMP)
 	$(BIN)/python -m pytest

@@ -10,6 +10,11 @@ import json
 import sys
 from pathlib import Path
 
+from lgmcts.cli import argtypes
+
+
+OUT_FILES = ("start.png", "end.png", "final_scene.json", "result.json")  # written into --out DIR
+
 
 def register(sub) -> None:
     p = sub.add_parser(
@@ -23,36 +28,47 @@ def register(sub) -> None:
                    help="gripper: physical suction pick and place (default); fast: kinematic placement")
     p.add_argument("--video", metavar="FILE", help="write a video of the execution (.mp4 or .gif)")
     p.add_argument("--out", metavar="DIR", help="write start.png, end.png, final_scene.json and result.json here")
-    p.add_argument("--place-noise", type=float, default=0.0, metavar="M",
-                   help="gripper mode: std. dev. (m) of Gaussian noise on target x, y (default 0: exact)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the placement noise (default 0)")
+    p.add_argument("--place-noise", type=argtypes.place_noise_m, default=0.0, metavar="M",
+                   help="gripper mode: std. dev. (m) of Gaussian noise on target x, y (default 0: exact; "
+                        f"at most {argtypes.MAX_PLACE_NOISE_M} m)")
+    p.add_argument("--seed", type=argtypes.seed, default=0, help="seed of the placement noise (default 0)")
     p.add_argument("--json", action="store_true", help="print the execution result as JSON")
+    p.add_argument("--force", action="store_true", help="replace existing output files (never an input)")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     from lgmcts.errors import ExecutionError
     from lgmcts.physics import ExecutionConfig, execute_plan
-    from lgmcts.planner.plan import load_plan
+    from lgmcts.outputs import check_dir_writable, check_writable, write_atomic
+    from lgmcts.planner.plan import check_plan_fits_scene, load_plan
     from lgmcts.scene import load_scene, save_scene
 
     if args.video and Path(args.video).suffix.lower() not in (".mp4", ".gif"):
         raise ExecutionError(f"cannot write a video to {args.video!r}: unknown file type.",
                              remedy="Name the video file with .mp4 or .gif.")
+    inputs = (args.scene, args.plan, args.goal)
+    out = check_dir_writable(args.out) if args.out else None
+    if out is not None:
+        for name in OUT_FILES:
+            check_writable(out / name, inputs=inputs, force=args.force)
+    if args.video:
+        check_writable(args.video, inputs=inputs, force=args.force)
     scene = load_scene(args.scene)
     plan = load_plan(args.plan, scene=scene)
+    check_plan_fits_scene(scene, plan, source=args.plan)
     goals = None
     if args.goal:
         from lgmcts.goals import load_goals
+        from lgmcts.patterns import validate_goals
 
         goals = load_goals(args.goal)
-    out = Path(args.out) if args.out else None
+        validate_goals(goals, scene)
     result = execute_plan(scene, plan, goals=goals, mode=args.mode, video=args.video,
                           images_dir=out, seed=args.seed, config=ExecutionConfig(place_noise_m=args.place_noise))
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
         save_scene(result.final_scene, out / "final_scene.json")
-        (out / "result.json").write_text(json.dumps(result.to_dict(), indent=1) + "\n", encoding="utf-8")
+        write_atomic(out / "result.json", json.dumps(result.to_dict(), indent=1) + "\n")
     if args.json:
         print(json.dumps(result.to_dict(), indent=1))
     else:

@@ -4,10 +4,13 @@
     lgmcts plan --scene S "put the red blocks in a line" [--llm MODEL --base-url URL] ...
     lgmcts plan --scene S --goal G --execute [--mode gripper|fast] [--video FILE] [--json]
 
-Files: the plan is always written, to ``--plan-file`` if given, else ``DIR/plan.json`` with
-``--out DIR``, else ``./plan.json``. With ``--out DIR`` the command also writes
-``start.png``, ``end.png`` and ``storyboard.png`` (one panel per action), and, for an
-instruction, the parsed ``goal.json``.
+Files are written only where asked: the plan to ``--plan-file``, else ``DIR/plan.json`` with
+``--out DIR``; without either, nothing is written. With ``--out DIR`` the command also writes
+``start.png``, ``end.png`` and ``storyboard.png`` (one panel per action), for an instruction
+the parsed ``goal.json``, and with ``--execute`` the MuJoCo renders ``sim/start.png`` and
+``sim/end.png``. Every output is checked before the search starts (lgmcts.outputs): an input
+of the command is never overwritten, an existing file only with ``--force``; each is written
+atomically and named on the ``wrote:`` line (on stderr with ``--json``).
 
 Output: a short human summary, or with ``--json`` the ``lgmcts.plan/1`` document (plus the
 execution result under ``"execution"`` with ``--execute``).
@@ -23,6 +26,8 @@ import sys
 import time
 from pathlib import Path
 
+from lgmcts.cli import argtypes
+
 PROGRESS_AFTER_S = 2.0  # s: show a progress bar on a terminal once a search runs this long
 
 
@@ -31,8 +36,8 @@ def register(sub) -> None:
         "plan", help="plan pick-and-place actions for goals or an instruction",
         description="Plan a rearrangement with Monte-Carlo tree search (LGMCTS): goal placements, "
                     "obstacle relocations and unstacking, validated before it is reported.",
-        epilog="The plan file goes to --plan-file, else DIR/plan.json with --out DIR, else ./plan.json. "
-               "Exit codes: 0 solved (and executed, with --execute), 1 unsolved/infeasible or execution "
+        epilog="The plan file goes to --plan-file, else DIR/plan.json with --out DIR; without either, "
+               "nothing is written. Existing files are replaced only with --force, inputs never. Exit codes: 0 solved (and executed, with --execute), 1 unsolved/infeasible or execution "
                "failed, 2 bad input.")
     p.add_argument("instruction", nargs="?", metavar="INSTRUCTION",
                    help='what to do, in words (instead of --goal), e.g. "put the red blocks in a line"')
@@ -40,14 +45,17 @@ def register(sub) -> None:
     p.add_argument("--goal", metavar="G", help="goals (lgmcts.goal/1 JSON); or give an INSTRUCTION")
     p.add_argument("--llm", metavar="MODEL", help="parse the instruction with this LLM (OpenAI-compatible API)")
     p.add_argument("--base-url", metavar="URL", help="LLM endpoint (default: $OPENAI_BASE_URL)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0); same seed, same plan")
-    p.add_argument("--max-iter", type=int, default=None, metavar="N", help="search iterations (default 10000)")
-    p.add_argument("--samples", type=int, default=None, metavar="K", help="samples per goal and node (default 5)")
-    p.add_argument("--time-limit", type=float, default=None, metavar="SEC",
+    p.add_argument("--seed", type=argtypes.seed, default=0, help="random seed (default 0); same seed, same plan")
+    p.add_argument("--max-iter", type=argtypes.iterations, default=None, metavar="N",
+                   help="search iterations (default 10000)")
+    p.add_argument("--samples", type=argtypes.samples, default=None, metavar="K",
+                   help="samples per goal and node (default 5)")
+    p.add_argument("--time-limit", type=argtypes.time_limit_s, default=None, metavar="SEC",
                    help="wall-clock cap on the search (s); makes results timing-dependent")
     p.add_argument("--refine", action="store_true", help="after the first solution, look for a shorter plan")
     p.add_argument("--out", metavar="DIR", help="write plan.json and pictures (start, end, storyboard) here")
     p.add_argument("--plan-file", metavar="FILE", help="where to write the plan (see below)")
+    p.add_argument("--force", action="store_true", help="replace existing output files (never an input)")
     p.add_argument("--json", action="store_true", help="print the plan as JSON instead of a summary")
     p.add_argument("--execute", action="store_true", help="execute the plan in MuJoCo and check the result")
     p.add_argument("--mode", choices=["gripper", "fast"], default="gripper",
@@ -57,21 +65,45 @@ def register(sub) -> None:
 
 
 def _config(args):
-    from lgmcts.errors import GoalError
     from lgmcts.planner import PlannerConfig
 
     kw = {}
-    for name, value in (("max_iter", args.max_iter), ("samples", args.samples)):
-        if value is not None:
-            if value < 1:
-                raise GoalError(f"--{name.replace('_', '-')} must be a positive integer, got {value}.",
-                                remedy="Give a number of at least 1.")
-            kw[name] = value
+    if args.max_iter is not None:
+        kw["max_iter"] = args.max_iter
+    if args.samples is not None:
+        kw["samples"] = args.samples
     if args.time_limit is not None:
-        if not args.time_limit > 0:
-            raise GoalError(f"--time-limit must be positive, got {args.time_limit}.", remedy="Give seconds > 0.")
         kw["time_budget_s"] = args.time_limit
     return PlannerConfig(refine=args.refine, **kw)
+
+
+def _output_paths(args) -> dict[str, Path]:
+    """Every file this invocation will write, checked before any work (name -> path)."""
+    from lgmcts.outputs import check_dir_writable, check_writable
+
+    inputs = (args.scene, args.goal)
+    paths: dict[str, Path] = {}
+
+    def add(name: str, path) -> None:
+        paths[name] = check_writable(path, inputs=inputs, force=args.force)
+
+    if args.plan_file:
+        add("plan", args.plan_file)
+    if args.out:
+        out = check_dir_writable(args.out)
+        if not args.plan_file:
+            add("plan", out / "plan.json")
+        if not args.goal:
+            add("goal", out / "goal.json")
+        for name in ("start", "end", "storyboard"):
+            add(name, out / f"{name}.png")
+        if args.execute:
+            check_dir_writable(out / "sim")
+            for name in ("start", "end"):
+                add(f"sim/{name}", out / "sim" / f"{name}.png")
+    if args.video:
+        add("video", args.video)
+    return paths
 
 
 def _goals(args, scene):
@@ -128,6 +160,7 @@ def _describe_action(scene, k, a) -> str:
 def run(args) -> int:
     from lgmcts.errors import ExecutionError
     from lgmcts.goals import save_goals
+    from lgmcts.outputs import save_atomic
     from lgmcts.planner import plan, save_plan
     from lgmcts.scene import load_scene
 
@@ -136,6 +169,7 @@ def run(args) -> int:
     if args.video and Path(args.video).suffix.lower() not in (".mp4", ".gif"):
         raise ExecutionError(f"cannot write a video to {args.video!r}: unknown file type.",
                              remedy="Name the video file with .mp4 or .gif.")
+    paths = _output_paths(args)
     scene = load_scene(args.scene)
     config = _config(args)
     goals, parsed = _goals(args, scene)
@@ -145,46 +179,48 @@ def run(args) -> int:
     finally:
         progress.close()
 
-    out = Path(args.out) if args.out else None
-    plan_path = Path(args.plan_file) if args.plan_file else (out / "plan.json" if out else Path("plan.json"))
-    plan_path.parent.mkdir(parents=True, exist_ok=True)
-    save_plan(result.plan, plan_path)
-    written = [str(plan_path)]
-    if out is not None:
+    written = []
+    if "plan" in paths:
+        save_plan(result.plan, paths["plan"])
+        written.append(str(paths["plan"]))
+    if args.out:
         from lgmcts.viz.scene_plot import save_scene_png
         from lgmcts.viz.storyboard import save_storyboard
 
-        out.mkdir(parents=True, exist_ok=True)
         if parsed is not None:
-            save_goals(goals, out / "goal.json")
-            written.append(str(out / "goal.json"))
-        written.append(str(save_scene_png(scene, out / "start.png", goals=goals, title="start")))
-        written.append(str(save_scene_png(result.final_scene, out / "end.png", goals=goals,
-                                          title=f"end ({result.status})")))
-        written.append(str(save_storyboard(scene, result.plan, out / "storyboard.png", goals=goals)))
+            save_goals(goals, paths["goal"])
+            written.append(str(paths["goal"]))
+        save_atomic(paths["start"], lambda p: save_scene_png(scene, p, goals=goals, title="start"))
+        save_atomic(paths["end"], lambda p: save_scene_png(result.final_scene, p, goals=goals,
+                                                           title=f"end ({result.status})"))
+        save_atomic(paths["storyboard"], lambda p: save_storyboard(scene, result.plan, p, goals=goals))
+        written += [str(paths[k]) for k in ("start", "end", "storyboard")]
 
     execution = None
     if args.execute and result.solved:
         from lgmcts.physics import execute_plan
 
-        sim_dir = out / "sim" if out is not None else None
+        sim_dir = Path(args.out) / "sim" if args.out else None
         execution = execute_plan(scene, result.plan, goals=goals, mode=args.mode, video=args.video,
                                  images_dir=sim_dir, seed=args.seed)
         written.extend(execution.pictures)
         if execution.video:
             written.append(str(execution.video))
+    wrote = "wrote: " + (", ".join(written) if written else "nothing (give --plan-file FILE or --out DIR to keep the plan)")
     if args.json:
         doc = result.to_plan_dict()
         if args.execute:
             doc["execution"] = execution.to_dict() if execution is not None else None
         print(json.dumps(doc, indent=1))
+        if written:
+            print(wrote, file=sys.stderr)
     else:
         if parsed is not None:
             print("goals: " + "; ".join(g.describe() for g in goals.goals))
         print(result.summary())
         for k, a in enumerate(result.plan.actions, start=1):
             print(_describe_action(scene, k, a))
-        print("wrote: " + ", ".join(written))
+        print(wrote)
         if args.execute:
             if execution is None:
                 print("execution: skipped (no complete plan to execute)")

@@ -21,16 +21,20 @@ def register(sub) -> None:
     p.add_argument("--goal", metavar="G", help="goal file (lgmcts.goal/1 JSON) to overlay")
     p.add_argument("--out", metavar="FILE", help="picture to write (.png, .svg, .pdf; default: <scene stem>.png)")
     p.add_argument("--title", help="title of the picture (default: the scene file name)")
+    p.add_argument("--force", action="store_true", help="replace an existing picture (never an input)")
     p.set_defaults(func=run)
 
 
-def output_path(out: str | None, source: str, default_suffix: str) -> Path:
-    """``out`` checked for a known image suffix, or ``<stem of source><default_suffix>`` in the cwd."""
-    from lgmcts.errors import LgmctsError
+def output_path(out: str | None, source: str, default_suffix: str, *, inputs=(), force: bool = False) -> Path:
+    """``out`` (or ``<stem of source><default_suffix>`` in the cwd) checked before any work:
+    a known image suffix, writable, not one of ``inputs``, not an existing file unless ``force``."""
+    from lgmcts.errors import OutputError
+    from lgmcts.outputs import check_writable
 
     path = Path(out) if out else Path(Path(source).stem + default_suffix)
+    check_writable(path, inputs=(source, *inputs), force=force)
     if path.suffix.lower() not in IMAGE_SUFFIXES:
-        raise LgmctsError(f"cannot write a picture to {str(path)!r}: unknown file type {path.suffix or '(none)'!r}.",
+        raise OutputError(f"cannot write a picture to {str(path)!r}: unknown file type {path.suffix or '(none)'!r}.",
                           remedy=f"Name the output with one of {', '.join(IMAGE_SUFFIXES)}.")
     return path
 
@@ -51,20 +55,16 @@ def load_scene_and_goals(scene_path: str, goal_path: str | None):
 
 
 def write_figure(save, path: Path) -> Path:
-    """Call ``save(path)``; turn file-system failures into a typed error."""
-    from lgmcts.errors import LgmctsError
+    """``save(tmp)`` then rename to ``path`` (atomic); file-system failures become OutputError."""
+    from lgmcts.outputs import save_atomic
 
-    try:
-        return save(path)
-    except OSError as exc:
-        raise LgmctsError(f"cannot write {str(path)!r}: {exc.strerror or exc}.",
-                          remedy="Choose a writable location with --out.") from None
+    return save_atomic(path, save)
 
 
 def run(args) -> int:
     from lgmcts.viz.scene_plot import save_scene_png
 
-    out = output_path(args.out, args.scene, ".png")
+    out = output_path(args.out, args.scene, ".png", inputs=(args.goal,), force=args.force)
     scene, goals = load_scene_and_goals(args.scene, args.goal)
     title = args.title or f"{Path(args.scene).name}: {len(scene.objects)} objects"
     written = write_figure(lambda p: save_scene_png(scene, p, goals=goals, title=title), out)

@@ -10,22 +10,30 @@ Exit codes: 0 written, 2 bad input.
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
+
+from lgmcts.cli import argtypes
 
 
 def register(sub) -> None:
-    p = sub.add_parser("show-prior", help="draw the prior, f_free and their product for a goal's next object",
+    p = sub.add_parser("show-prior", help="draw the prior, f_free and their product for a goal's next object "
+                                          "(and a -sequence picture of the prior as members are placed)",
                        description="Draw the pattern prior f_prior, the free space f_free and their product for "
                                    "the next object of a goal (like the paper's Fig. 4), and the prior as the "
                                    "goal's members are placed one by one (like Fig. 3).")
     p.add_argument("scene", metavar="SCENE", help="scene file (lgmcts.scene/1 JSON)")
     p.add_argument("--goal", required=True, metavar="G", help="goal file (lgmcts.goal/1 JSON)")
-    p.add_argument("--index", type=int, default=0, metavar="N",
+    p.add_argument("--index", type=argtypes.index, default=0, metavar="N",
                    help="which goal of the file, counting from 0 (default 0)")
-    p.add_argument("--placed", type=int, default=None, metavar="K",
+    p.add_argument("--placed", type=argtypes.index, default=None, metavar="K",
                    help="members placed before the pictured one (default: 2, at most n - 1)")
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="seed for placing the members (default 0)")
-    p.add_argument("--out", metavar="FILE", help="picture to write (default: <scene stem>-prior.png)")
+    p.add_argument("--seed", type=argtypes.seed, default=0, metavar="S",
+                   help="seed for placing the members (default 0)")
+    p.add_argument("--out", metavar="FILE",
+                   help="picture to write (default: <scene stem>-prior.png); the sequence picture goes next to it, "
+                        "named with -sequence added (FILE-sequence.png)")
+    p.add_argument("--force", action="store_true", help="replace existing pictures (never an input)")
     p.set_defaults(func=run)
 
 
@@ -34,10 +42,13 @@ def run(args) -> int:
 
     from lgmcts.cli.show import load_scene_and_goals, output_path, write_figure
     from lgmcts.errors import GoalError
-    from lgmcts.viz.prior_plot import sample_members, save_prior_png, save_prior_sequence_png
+    from lgmcts.viz.prior_plot import prior_panels, sample_members, save_prior_png, save_prior_sequence_png
 
-    out = output_path(args.out, args.scene, "-prior.png")
-    seq_out = out.with_name(f"{out.stem}-sequence{out.suffix}")
+    from lgmcts.outputs import check_writable
+
+    out = output_path(args.out, args.scene, "-prior.png", inputs=(args.goal,), force=args.force)
+    seq_out = check_writable(out.with_name(f"{out.stem}-sequence{out.suffix}"), inputs=(args.scene, args.goal),
+                             force=args.force)
     scene, goals = load_scene_and_goals(args.scene, args.goal)
     n_goals = len(goals.goals)
     if not 0 <= args.index < n_goals:
@@ -54,6 +65,9 @@ def run(args) -> int:
     next_id = goal.objects[k]
     written = write_figure(lambda p: save_prior_png(after, goals, args.index, next_id, p, placed=placed), out)
     print(f"wrote {written} (goal {args.index}: {goal.describe()}; object {next_id} after {k} placed)")
+    if not prior_panels(after, goals, args.index, next_id, placed=placed).product.any():
+        print(f"note: f_prior x f_free is empty for object {next_id} after these {k} placements (seed {args.seed}): "
+              "no free position; try another --seed or a smaller --placed", file=sys.stderr)
     seq_rng = np.random.default_rng(args.seed)
     written = write_figure(lambda p: save_prior_sequence_png(scene, goals, args.index, p, rng=seq_rng), seq_out)
     print(f"wrote {written} (prior for K = 0..{min(3, n - 1)} members placed)")

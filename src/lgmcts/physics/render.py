@@ -80,8 +80,9 @@ def save_image(image: np.ndarray, path: str | Path) -> str:
     """Write an RGB image as PNG; returns the path written."""
     import imageio.v3 as iio
 
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    iio.imwrite(str(path), image)
+    from lgmcts.outputs import save_atomic
+
+    save_atomic(path, lambda tmp: iio.imwrite(str(tmp), image))
     return str(path)
 
 
@@ -111,15 +112,20 @@ class VideoRecorder:
             return None
         import imageio.v2 as imageio
 
-        p = Path(path)
-        p.parent.mkdir(parents=True, exist_ok=True)
-        fps = VIDEO_FPS
-        if p.suffix.lower() == ".gif":
-            import imageio.v3 as iio
+        from lgmcts.outputs import save_atomic
 
-            iio.imwrite(str(p), np.stack(self.frames[::2]), duration=int(round(2000.0 / fps)), loop=0)  # ms
-        else:
-            with imageio.get_writer(str(p), fps=fps, codec="libx264", quality=6, macro_block_size=8) as w:
-                for f in self.frames:
-                    w.append_data(f)
+        p = Path(path)
+        fps = VIDEO_FPS
+
+        def save(tmp: Path) -> None:
+            if p.suffix.lower() == ".gif":
+                import imageio.v3 as iio
+
+                iio.imwrite(str(tmp), np.stack(self.frames[::2]), duration=int(round(2000.0 / fps)), loop=0)  # ms
+            else:
+                with imageio.get_writer(str(tmp), fps=fps, codec="libx264", quality=6, macro_block_size=8) as w:
+                    for f in self.frames:
+                        w.append_data(f)
+
+        save_atomic(p, save)
         return str(p)
