@@ -46,7 +46,10 @@ def _budget_plot(records, runs, path: Path) -> None:
     ax.set_ylabel("SR_p (%)")
     ax.set_title("planning success against iteration budget")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8)
+    else:  # only methods without a search (sequential, lfsp): nothing to plot against the budget
+        ax.text(0.5, 0.5, "no method with a search in these runs", ha="center", va="center", transform=ax.transAxes)
     fig.savefig(path, dpi=120, bbox_inches="tight")
 
 

@@ -120,6 +120,42 @@ def append_record(path: str | Path, record: dict) -> None:
         fh.flush()
 
 
+def repair_torn_tail(path: str | Path) -> str | None:
+    """Cut a torn last line (a crash or kill while it was written) off the JSON-lines file ``path``.
+
+    Records are appended whole and flushed, so only the last line can be torn: one without its
+    newline, or one that does not parse. Appending after it would glue the next record onto it.
+    Returns a note on what was removed, or None when the file was sound (or missing).
+    """
+    p = Path(path)
+    if not p.exists():
+        return None
+    data = p.read_bytes()
+    if not data:
+        return None
+    body, _, last = data.rstrip(b"\n").rpartition(b"\n")
+    keep = len(body) + 1 if body else 0
+    try:
+        json.loads(last.decode("utf-8"))
+        ok = data.endswith(b"\n")
+    except (UnicodeDecodeError, json.JSONDecodeError):
+        ok = False
+    if ok:
+        return None
+    if not data.endswith(b"\n"):
+        try:
+            json.loads(last.decode("utf-8"))  # whole record, only its newline missing: keep it
+            with open(p, "ab") as fh:
+                fh.write(b"\n")
+            return f"{p.name}: added the missing newline after the last record"
+        except (UnicodeDecodeError, json.JSONDecodeError):
+            pass
+    with open(p, "r+b") as fh:
+        fh.truncate(keep)
+    shown = last[:60].decode("utf-8", "replace")
+    return f"{p.name}: removed a torn last line ({len(data) - keep} bytes: {shown!r}...); that task runs again"
+
+
 def read_jsonl(path: str | Path) -> list[dict]:
     """Every well-formed JSON line of ``path`` (a torn last line from a crash is skipped)."""
     p = Path(path)

@@ -9,7 +9,11 @@ Output directory layout::
                            for every failed task and every ``GALLERY_EVERY``-th task (gallery)
 
 Records are appended as tasks finish, so an interrupted run keeps what it did;
-``resume=True`` skips (task, method) pairs already in ``results.jsonl``. A task that raises
+``resume=True`` skips (task, method) pairs already in ``results.jsonl``. The folder is locked
+for the run (``OUT/.lock``, :mod:`lgmcts.bench.lock`); a resume must use the settings of the
+run it continues (suite, execution mode, budget, seed, LLM: :func:`resume_mismatches`), and a
+torn last line left by a killed run is cut off before anything is appended. SIGTERM stops the
+workers at once and returns with the records so far (:class:`RunInterrupted`). A task that raises
 becomes a failure record. Locally, ``workers > 1`` uses a process pool over the cores;
 ``dask="local"`` starts a ``distributed.LocalCluster`` on 127.0.0.1 and ``dask="tcp://..."``
 connects to a scheduler; both go through the cluster's ``concurrent.futures`` executor and
@@ -21,16 +25,31 @@ from __future__ import annotations
 import concurrent.futures as cf
 import json
 import os
+import signal
+import sys
+import threading
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from lgmcts.bench.lock import RunLock
 from lgmcts.bench.methods import RunConfig, evaluate, get_method
-from lgmcts.bench.results import RESULTS_FILE, TASKS_FILE, append_record, read_jsonl
+from lgmcts.bench.results import RESULTS_FILE, TASKS_FILE, append_record, read_jsonl, repair_torn_tail
 from lgmcts.bench.suite import get_suite, task_id
+from lgmcts.errors import BenchmarkError
 
 GALLERY_EVERY = 250  # keep artifacts of every n-th task even when it succeeds
 CHUNK_PER_WORKER = 4  # tasks in flight per worker
+DASK_TIMEOUT_S = 10.0  # s: how long to try reaching a Dask scheduler
+RESUME_KEYS = ("execute", "max_iter", "seed", "llm", "base_url")  # RunConfig fields a resume must keep
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """A run stopped by SIGTERM (or SIGINT); the records written so far are intact."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
 
 
 @dataclass(frozen=True)
@@ -44,6 +63,7 @@ class RunSummary:
     successes: int
     wall_time_s: float
     out_dir: str
+    notes: tuple[str, ...] = ()
 
 
 def _save_artifacts(out_dir: Path, method: str, index: int, evaluation, suite_id: str) -> None:
@@ -80,10 +100,16 @@ def evaluate_index(suite_id: str, index: int, methods: tuple[str, ...], config: 
     return [(info, evaluate(task, m, config)) for m in methods]
 
 
-def _executor(workers: int, dask: str | None):
+def _executor(workers: int, dask: str | None, dask_timeout_s: float = DASK_TIMEOUT_S):
     """(executor, closer) for the requested back end; None executor: run inline."""
     if dask:
-        from distributed import Client, LocalCluster
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:
+            from lgmcts.errors import MissingDependencyError
+
+            raise MissingDependencyError("--dask needs the 'distributed' package.",
+                                         remedy="pip install distributed, or run without --dask.") from None
 
         if dask == "local":
             cluster = LocalCluster(n_workers=max(1, workers), threads_per_worker=1, processes=True,
@@ -94,7 +120,13 @@ def _executor(workers: int, dask: str | None):
                 client.close()
                 cluster.close()
         else:
-            client = Client(dask)
+            try:
+                client = Client(dask, timeout=dask_timeout_s)
+            except (OSError, TimeoutError, ValueError) as exc:
+                raise BenchmarkError(f"cannot reach the Dask scheduler at {dask!r} within {dask_timeout_s:g} s "
+                                     f"({type(exc).__name__}: {str(exc)[:200]}).",
+                                     remedy="Start the scheduler (`dask scheduler`), check the address, or give "
+                                            "more time with --dask-timeout-s.") from None
             close = client.close
         return client.get_executor(pure=False), close
     if workers <= 1:
@@ -102,12 +134,64 @@ def _executor(workers: int, dask: str | None):
     import multiprocessing as mp
 
     ex = cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"))
-    return ex, lambda: ex.shutdown(wait=True, cancel_futures=True)
+
+    def close(interrupted: bool = False) -> None:
+        if interrupted:  # stop the workers now: tasks in flight are lost, records written are kept
+            for proc in list((getattr(ex, "_processes", None) or {}).values()):
+                proc.terminate()
+        ex.shutdown(wait=not interrupted, cancel_futures=True)
+        if interrupted:
+            for proc in list((getattr(ex, "_processes", None) or {}).values()):
+                proc.join(timeout=5)
+
+    return ex, close
+
+
+def resume_mismatches(previous: dict, suite_id: str, config: RunConfig) -> list[str]:
+    """The settings in which a resume differs from the run it continues ("name: was X, now Y")."""
+    diffs = []
+    if previous.get("suite") != suite_id:
+        diffs.append(f"suite: was {previous.get('suite')}, now {suite_id}")
+    before, now = previous.get("config") or {}, asdict(config)
+    for key in RESUME_KEYS:
+        if key in before and before[key] != now[key]:
+            diffs.append(f"{key}: was {before[key]!r}, now {now[key]!r}")
+    return diffs
+
+
+def _read_history(out: Path) -> list[dict]:
+    p = out / "run.json"
+    if not p.exists():
+        return []
+    try:
+        prev = json.loads(p.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise BenchmarkError(f"{p} is not readable JSON ({exc}).",
+                             remedy="Restore it, or start a new run in another --out folder.") from None
+    history = prev if isinstance(prev, list) else [prev]
+    return [h for h in history if isinstance(h, dict)]
+
+
+class _SignalsToInterrupt:
+    """While active (main thread only), SIGTERM raises :class:`RunInterrupted` in the main thread."""
+
+    def __enter__(self):
+        self.previous = None
+        if threading.current_thread() is threading.main_thread():
+            def handler(signum, frame):
+                raise RunInterrupted(signum)
+
+            self.previous = signal.signal(signal.SIGTERM, handler)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.previous is not None:
+            signal.signal(signal.SIGTERM, self.previous)
 
 
 def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None = None, indices=None,
               workers: int = 1, config: RunConfig | None = None, resume: bool = False, dask: str | None = None,
-              progress: bool = True) -> RunSummary:
+              progress: bool = True, dask_timeout_s: float = DASK_TIMEOUT_S) -> RunSummary:
     """Evaluate ``methods`` on the first ``limit`` tasks of ``suite_id`` (or on ``indices``).
 
     Args:
@@ -116,45 +200,75 @@ def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None 
         config: execution mode, budget, seed, LLM; default: the suite's execution mode.
         resume: skip (task, method) pairs already recorded in ``out_dir``.
         dask: None, "local", or a scheduler address "tcp://HOST:PORT".
-        progress: draw a tqdm bar (tasks done, success so far, rate, ETA).
+        progress: draw a tqdm bar (tasks done, success so far, rate, ETA); only when stderr is a
+            terminal, so logs get no carriage returns.
+        dask_timeout_s: how long to try reaching a ``tcp://`` scheduler (s).
+
+    Raises:
+        BenchmarkError: unknown suite or method, a folder locked by another run, results
+            without ``resume``, or a resume whose settings differ from the run's.
+        RunInterrupted: on SIGTERM; the records written until then are complete lines.
     """
     suite = get_suite(suite_id)
     methods = tuple(methods)
     for m in methods:
         get_method(m)
     config = config or RunConfig(execute=suite.default_execute)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    results_path, tasks_path = out / RESULTS_FILE, out / TASKS_FILE
+    if workers < 1:
+        raise BenchmarkError(f"workers must be at least 1, got {workers}.", remedy="Give --workers 1 or more.")
     if indices is None:
         indices = range(min(limit, suite.size) if limit is not None else suite.size)
     indices = list(indices)
+    out = Path(out_dir)
+    from lgmcts.outputs import check_dir_writable, make_dirs
+
+    make_dirs(check_dir_writable(out))
+    with RunLock(out), _SignalsToInterrupt():
+        return _run_locked(suite, methods, out, indices, limit, workers, config, resume, dask, progress,
+                           dask_timeout_s)
+
+
+def _run_locked(suite, methods, out: Path, indices: list[int], limit, workers: int, config: RunConfig,
+                resume: bool, dask, progress: bool, dask_timeout_s: float) -> RunSummary:
+    suite_id = suite.id
+    results_path, tasks_path = out / RESULTS_FILE, out / TASKS_FILE
+    history = _read_history(out)
+    notes = []
     done_pairs = set()
     if resume:
-        done_pairs = {(r.get("task"), r.get("method")) for r in read_jsonl(results_path)}
+        if history:
+            diffs = resume_mismatches(history[-1], suite_id, config)
+            if diffs:
+                raise BenchmarkError(f"--resume with other settings than the run in {str(out)!r}: "
+                                     + "; ".join(diffs) + ".",
+                                     remedy="Resume with the run's settings, or start a new run in another --out "
+                                            "folder (mixing them would make the records incomparable).")
+        for path in (results_path, tasks_path):
+            note = repair_torn_tail(path)
+            if note:
+                notes.append(note)
+        previous = read_jsonl(results_path)
+        other = sorted({r.get("suite") for r in previous} - {suite_id}, key=str)
+        if other:
+            raise BenchmarkError(f"--resume of {suite_id} on {str(out)!r}, which holds records of {other}.",
+                                 remedy="Resume with the run's suite, or choose another --out folder.")
+        done_pairs = {(r.get("task"), r.get("method")) for r in previous}
     elif results_path.exists() and results_path.stat().st_size > 0:
-        from lgmcts.errors import BenchmarkError
-
         raise BenchmarkError(f"{results_path} already has results.",
                              remedy="Pass --resume to continue that run, or choose a new --out directory.")
     known_tasks = {r.get("task") for r in read_jsonl(tasks_path)}
     todo = [(i, tuple(m for m in methods if (task_id(suite_id, i), m) not in done_pairs)) for i in indices]
     todo = [(i, ms) for i, ms in todo if ms]
     skipped = len(indices) - len(todo)
-    history = []
-    if (out / "run.json").exists():
-        try:
-            prev = json.loads((out / "run.json").read_text())
-            history = prev if isinstance(prev, list) else [prev]
-        except json.JSONDecodeError:
-            history = []
     history.append({"suite": suite_id, "methods": list(methods), "config": asdict(config), "limit": limit,
                     "tasks": len(indices), "first": indices[0] if indices else None,
                     "step": (indices[1] - indices[0]) if len(indices) > 1 else 1, "resume": resume,
                     "workers": workers, "dask": dask})
-    (out / "run.json").write_text(json.dumps(history, indent=1) + "\n")
+    from lgmcts.outputs import write_atomic
+
+    write_atomic(out / "run.json", json.dumps(history, indent=1) + "\n")
     bar = None
-    if progress:
+    if progress and sys.stderr.isatty():
         from tqdm import tqdm
 
         bar = tqdm(total=len(todo), desc=f"{suite_id} {'+'.join(methods)}", unit="task", dynamic_ncols=True)
@@ -176,7 +290,8 @@ def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None 
             bar.update(1)
             bar.set_postfix(success=f"{stats['ok']}/{stats['n']} ({100.0 * stats['ok'] / max(1, stats['n']):.1f}%)")
 
-    executor, close = _executor(workers, dask)
+    executor, close = _executor(workers, dask, dask_timeout_s)
+    interrupted = False
     try:
         if executor is None:
             for i, ms in todo:
@@ -204,11 +319,18 @@ def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None 
                                                                failure=f"crash: worker: {type(exc).__name__}: {exc}")))
                                  for m in ms]
                     consume(i, items)
+    except KeyboardInterrupt:
+        interrupted = True
+        raise
     finally:
-        close()
+        if executor is not None and not dask:
+            close(interrupted)
+        else:
+            close()
         if bar is not None:
             bar.close()
-    return RunSummary(suite_id, methods, stats["n"], skipped, stats["ok"], time.perf_counter() - t0, str(out))
+    return RunSummary(suite_id, methods, stats["n"], skipped, stats["ok"], time.perf_counter() - t0, str(out),
+                      tuple(notes))
 
 
 def default_workers() -> int:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from lgmcts.cli import argtypes
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("bench", help="generate benchmark tasks, evaluate methods, write reports",
@@ -12,30 +14,36 @@ def register(subparsers) -> None:
 
     g = sub.add_parser("generate", help="write the tasks of a suite as files")
     g.add_argument("suite", help="suite id: elgr-v1 or structformer-v1")
-    g.add_argument("--limit", type=int, default=None, help="only the first N tasks")
+    g.add_argument("--limit", type=argtypes.count, default=None, help="only the first N tasks")
     g.add_argument("--out", required=True, help="directory; each task goes to OUT/<task id>/")
+    g.add_argument("--force", action="store_true", help="replace task folders that exist already")
     g.set_defaults(func=_generate)
 
     r = sub.add_parser("run", help="evaluate methods on a suite (results.jsonl)")
     r.add_argument("suite")
     r.add_argument("--method", default="lgmcts",
                    help="lgmcts, pmcts, sequential, lfsp, or a comma-separated list (default lgmcts)")
-    r.add_argument("--limit", type=int, default=None, help="only the first N tasks")
-    r.add_argument("--every", type=int, default=1,
+    r.add_argument("--limit", type=argtypes.count, default=None, help="only the first N tasks")
+    r.add_argument("--every", type=argtypes.count, default=1,
                    help="only every k-th task, a deterministic subset (elgr-v1 cycles its 10 pattern pairs by "
                         "index: use a k coprime with 10, e.g. 3 or 7, to keep every pair)")
-    r.add_argument("--workers", type=int, default=None, help="processes (default: the number of cores)")
+    r.add_argument("--workers", type=argtypes.workers, default=None, help="processes (default: the number of cores)")
     r.add_argument("--execute", choices=("gripper", "fast", "none"), default=None,
                    help="execution mode (default: the suite's, fast for elgr-v1, none for structformer-v1)")
-    r.add_argument("--max-iter", type=int, default=10_000, help="planner iteration budget (default 10000)")
-    r.add_argument("--seed", type=int, default=0)
+    r.add_argument("--max-iter", type=argtypes.iterations, default=10_000,
+                   help="planner iteration budget (default 10000)")
+    r.add_argument("--seed", type=argtypes.seed, default=0, help="base seed of the tasks' random streams (default 0)")
     r.add_argument("--llm", default=None, help="model for the LLM parser (lgmcts) and for lfsp")
     r.add_argument("--base-url", default=None, help="OpenAI-compatible endpoint (default OPENAI_BASE_URL)")
     r.add_argument("--out", required=True, help="run directory")
-    r.add_argument("--resume", action="store_true", help="skip tasks already in OUT/results.jsonl")
+    r.add_argument("--resume", action="store_true",
+                   help="skip tasks already in OUT/results.jsonl (same suite and settings only)")
     r.add_argument("--dask", default=None, metavar="ADDRESS",
                    help="run on Dask: 'local' (a LocalCluster on 127.0.0.1) or tcp://HOST:PORT")
-    r.add_argument("--no-progress", action="store_true", help="no progress bar")
+    r.add_argument("--dask-timeout-s", type=argtypes.timeout_s, default=None, metavar="S",
+                   help="how long to try reaching a tcp:// Dask scheduler (default 10 s)")
+    r.add_argument("--no-progress", action="store_true",
+                   help="no progress bar (there is none anyway when stderr is not a terminal)")
     r.set_defaults(func=_run)
 
     rep = sub.add_parser("report", help="tables, CSV, Markdown and plots of a run directory")
@@ -43,36 +51,61 @@ def register(subparsers) -> None:
     rep.add_argument("--out", default=None, help="where to write report files (default DIR/report)")
     rep.add_argument("--markdown", default=None, help="also write the Markdown report to this path")
     rep.add_argument("--command", default=None, help="command line to quote in the Markdown report")
-    rep.add_argument("--no-plots", action="store_true")
+    rep.add_argument("--no-plots", action="store_true", help="tables only, no pictures")
+    rep.add_argument("--force", action="store_true", help="replace report files that exist already")
     rep.set_defaults(func=_report)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
 
 def _generate(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
     from lgmcts.bench import get_suite, write_task
+    from lgmcts.errors import OutputError
+    from lgmcts.outputs import check_dir_writable
 
     suite = get_suite(args.suite)
+    out = check_dir_writable(args.out)
     n = min(args.limit, suite.size) if args.limit is not None else suite.size
+    from lgmcts.bench.suite import task_id
+
+    existing = [task_id(suite.id, i) for i in range(n) if (out / task_id(suite.id, i)).exists()]
+    if existing and not args.force:
+        raise OutputError(f"refusing to overwrite {len(existing)} task folder(s) in {str(out)!r} "
+                          f"(first: {existing[0]}).", remedy="Pass --force to regenerate them, or choose another --out.")
     for i in range(n):
-        write_task(suite.generate(i), args.out)
+        write_task(suite.generate(i), Path(args.out))
     print(f"wrote {n} task(s) of {suite.id} to {args.out}")
     return 0
 
 
 def _run(args: argparse.Namespace) -> int:
+    import sys
+
     from lgmcts.bench import get_suite
     from lgmcts.bench.methods import RunConfig
-    from lgmcts.bench.runner import default_workers, run_suite
+    from lgmcts.bench.runner import DASK_TIMEOUT_S, RunInterrupted, default_workers, run_suite
+    from lgmcts.errors import BenchmarkError
 
     suite = get_suite(args.suite)
+    if args.dask_timeout_s is not None and not args.dask:
+        raise BenchmarkError("--dask-timeout-s only applies with --dask.", remedy="Add --dask ADDRESS, or drop it.")
     config = RunConfig(execute=args.execute or suite.default_execute, max_iter=args.max_iter, seed=args.seed,
                        llm=args.llm, base_url=args.base_url)
     n = min(args.limit, suite.size) if args.limit is not None else suite.size
-    indices = range(0, n, max(1, args.every))
+    indices = range(0, n, args.every)
     methods = tuple(m.strip() for m in args.method.split(",") if m.strip())
-    summary = run_suite(suite.id, methods=methods, out_dir=args.out, indices=indices,
-                        workers=args.workers or default_workers(), config=config, resume=args.resume,
-                        dask=args.dask, progress=not args.no_progress)
+    try:
+        summary = run_suite(suite.id, methods=methods, out_dir=args.out, indices=indices, limit=args.limit,
+                            workers=args.workers or default_workers(), config=config, resume=args.resume,
+                            dask=args.dask, progress=not args.no_progress,
+                            dask_timeout_s=args.dask_timeout_s or DASK_TIMEOUT_S)
+    except RunInterrupted as exc:
+        print(f"stopped by {exc}: the records written so far are kept in {args.out}; continue with --resume",
+              file=sys.stderr)
+        return 128 + exc.signum
+    for note in summary.notes:
+        print(f"note: {note}", file=sys.stderr)
     rate = 100.0 * summary.successes / max(1, summary.done)
     print(f"{summary.done} record(s) written, {summary.skipped} task(s) skipped (already done); "
           f"success {summary.successes}/{summary.done} ({rate:.1f}%) in {summary.wall_time_s:.1f} s -> {args.out}")
@@ -83,6 +116,6 @@ def _report(args: argparse.Namespace) -> int:
     from lgmcts.bench.report import write_report
 
     text = write_report(args.run_dirs, out_dir=args.out, markdown_path=args.markdown, command=args.command,
-                        plots=not args.no_plots)
+                        plots=not args.no_plots, force=args.force)
     print(text)
     return 0
