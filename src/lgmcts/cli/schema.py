@@ -1,25 +1,25 @@
-"""``lgmcts schema scene|goal|plan``: print a JSON Schema."""
+"""``lgmcts schema KIND``: print the JSON Schema of a format lgmcts reads or writes.
+
+Kinds: scene, goal, plan, execution, record, task, run (see :mod:`lgmcts.cli.formats`).
+"""
 
 from __future__ import annotations
 
 import json
 
+from lgmcts.cli.formats import SCHEMAS
+
 
 def register(sub) -> None:
     p = sub.add_parser("schema", help="print the JSON Schema of a file format",
-                       description="Print the JSON Schema of lgmcts.scene/1 or lgmcts.goal/1.")
-    p.add_argument("kind", choices=["scene", "goal"], help="which format")
+                       description="Print the JSON Schema of a format: scene and goal (lgmcts.scene/1, "
+                                   "lgmcts.goal/1, read and written), plan (lgmcts.plan/1), execution "
+                                   "(result.json), and the bench files record (results.jsonl lines), task "
+                                   "(tasks.jsonl lines) and run (run.json).")
+    p.add_argument("kind", choices=list(SCHEMAS), help="which format")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    if args.kind == "scene":
-        from lgmcts.scene.io import scene_json_schema
-
-        schema = scene_json_schema()
-    else:
-        from lgmcts.goals.io import goal_json_schema
-
-        schema = goal_json_schema()
-    print(json.dumps(schema, indent=1))
+    print(json.dumps(SCHEMAS[args.kind](), indent=1))
     return 0

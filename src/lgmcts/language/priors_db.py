@@ -282,6 +282,8 @@ class SentenceEmbedder:
                        '"torch==2.13.0", or use an exact pattern word such as "line".') from None
         import logging
 
+        logging.getLogger("lgmcts.language").info(
+            "loading Sentence-BERT (all-MiniLM-L6-v2) to match a pattern phrase; this takes a few seconds once")
         for name in ("sentence_transformers", "transformers", "huggingface_hub"):
             logging.getLogger(name).setLevel(logging.ERROR)
         try:

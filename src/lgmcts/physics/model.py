@@ -31,8 +31,11 @@ import numpy as np
 
 from lgmcts.errors import ExecutionError
 from lgmcts.physics.convex import convex_pieces
+from lgmcts.physics.log import route_mujoco_messages
 from lgmcts.scene.model import Scene, SceneObject
 from lgmcts.scene.shapes import Box, Cylinder, Prism
+
+route_mujoco_messages()  # MuJoCo warnings to logging, never MUJOCO_LOG.TXT in the cwd
 
 TIMESTEP_S = 0.002  # 2 ms: stable for 1.8 cm tall prisms with the implicitfast integrator
 SOLVER_ITERATIONS = 30

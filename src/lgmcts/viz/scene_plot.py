@@ -219,12 +219,19 @@ def draw_goal(ax: Axes, scene: Scene, goal, *, color, label: str) -> None:
     ax.plot(pts[:, 1], pts[:, 0], linestyle=":", marker="o", markersize=3, label=label, **kw)
 
 
+GOAL_LEGEND_BELOW_PT = 30.0  # pt below the axes: room for the tick labels and the x-axis label
+
+
 def draw_goals(ax: Axes, scene: Scene, goals: GoalSet) -> None:
     """Overlay every goal in its own colour with a legend entry ``goal k: ...``."""
     for k, g in enumerate(goals.goals):
         draw_goal(ax, scene, g, color=GOAL_COLORS[k % len(GOAL_COLORS)], label=f"goal {k}: {g.describe()}")
-    if goals.goals:
-        ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.14), fontsize=8, frameon=False, ncol=2)
+    if goals.goals:  # below the tick labels and the x-axis label, never over them
+        from matplotlib.transforms import ScaledTranslation
+
+        below = ScaledTranslation(0.0, -GOAL_LEGEND_BELOW_PT / 72.0, ax.figure.dpi_scale_trans)
+        ax.legend(loc="upper left", bbox_to_anchor=(0.0, 0.0), bbox_transform=ax.transAxes + below, fontsize=8,
+                  frameon=False, ncol=2)
 
 
 def draw_scene(ax: Axes, scene: Scene, *, goals: GoalSet | None = None, highlight=(), title: str | None = None,
