@@ -431,6 +431,19 @@ def test_show_prior_names_both_pictures_and_the_demo_prior_is_not_empty(tmp_path
     assert str(out_png) in out and str(tmp_path / "prior-sequence.png") in out
     assert "empty" not in (out + err).lower()
     assert out_png.stat().st_size > 0 and (tmp_path / "prior-sequence.png").stat().st_size > 0
+    # the pictured f_prior x f_free itself, computed as show-prior does (seed 0)
+    import numpy as np
+
+    from lgmcts.goals import load_goals
+    from lgmcts.scene import load_scene
+    from lgmcts.viz.prior_plot import prior_panels, sample_members
+
+    scene, goals = load_scene(DEMO_SCENE), load_goals(DEMO_GOAL)
+    index = int(flags.get("--index", 0))
+    n = len(goals.goals[index].objects)
+    k = int(flags.get("--placed", min(2, n - 1)))
+    after, placed = sample_members(scene, goals, index, k, rng=np.random.default_rng(0))
+    assert prior_panels(after, goals, index, goals.goals[index].objects[k], placed=placed).product.any()
 
 
 def test_readme_documents_every_flag():

@@ -32,8 +32,9 @@ def test_parse_json_is_a_goal_document(capsys):
 
 def test_parse_error_exits_2_with_the_words(capsys):
     assert main(["parse", "--scene", SCENE, "put the cups in a line"]) == 2
-    err = capsys.readouterr().err
-    assert err.startswith("error: ") and "'cups'" in err and "  fix: " in err
+    err = capsys.readouterr().err  # after the note that Sentence-BERT loads, when it does
+    assert err.startswith(("error: ", "loading Sentence-BERT")) and "\nerror: " in "\n" + err
+    assert "'cups'" in err and "  fix: " in err
 
 
 def test_instruction_or_batch_is_required(capsys):

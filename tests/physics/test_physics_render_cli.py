@@ -79,7 +79,7 @@ def test_cli_bad_input_exits_2(tmp_path, capsys):
     assert ".mp4 or .gif" in capsys.readouterr().err
     assert main(["execute", "--scene", str(tmp_path / "scene.json"), "--plan", str(tmp_path / "plan.json"),
                  "--place-noise", "-0.1"]) == 2
-    assert "place_noise_m" in capsys.readouterr().err
+    assert "--place-noise" in capsys.readouterr().err
 
 
 def test_without_rendering_the_check_still_runs_and_says_so(tmp_path, monkeypatch):

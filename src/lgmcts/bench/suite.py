@@ -134,14 +134,15 @@ def task_rng(suite_id: str, index: int, attempt: int = 0) -> np.random.Generator
 
 def write_task(task: Task, out_dir: str | Path) -> Path:
     """Write ``task`` under ``out_dir/<task id>/``; returns that directory."""
+    from lgmcts.outputs import write_atomic
+
     d = Path(out_dir) / task.id
-    d.mkdir(parents=True, exist_ok=True)
-    (d / "scene.json").write_text(json.dumps(scene_to_dict(task.scene), indent=1) + "\n", encoding="utf-8")
-    (d / "goal.json").write_text(json.dumps(goals_to_dict(task.goals), indent=1) + "\n", encoding="utf-8")
-    (d / "target.scene.json").write_text(json.dumps(scene_to_dict(task.target), indent=1) + "\n", encoding="utf-8")
-    (d / "instruction.txt").write_text(task.instruction + "\n", encoding="utf-8")
+    write_atomic(d / "scene.json", json.dumps(scene_to_dict(task.scene), indent=1) + "\n")
+    write_atomic(d / "goal.json", json.dumps(goals_to_dict(task.goals), indent=1) + "\n")
+    write_atomic(d / "target.scene.json", json.dumps(scene_to_dict(task.target), indent=1) + "\n")
+    write_atomic(d / "instruction.txt", task.instruction + "\n")
     meta = {"suite": task.suite, "index": task.index, "family": task.family, **task.meta}
-    (d / "meta.json").write_text(json.dumps(meta, indent=1) + "\n", encoding="utf-8")
+    write_atomic(d / "meta.json", json.dumps(meta, indent=1) + "\n")
     return d
 
 

@@ -84,6 +84,8 @@ def run(args) -> int:
             print(f"  picture: {p}")
         if result.video:
             print(f"  video: {result.video}")
+        if out is not None:
+            print(f"  wrote: {out / 'final_scene.json'}, {out / 'result.json'}")
         if result.render_note:
             print(f"  note: {result.render_note}", file=sys.stderr)
     return 0 if result.success else 1

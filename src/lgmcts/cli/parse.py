@@ -14,6 +14,8 @@ from __future__ import annotations
 import json
 import sys
 
+from lgmcts.cli import argtypes
+
 
 def register(sub) -> None:
     p = sub.add_parser("parse", help="turn an instruction into goals (offline, or with an LLM)",
@@ -26,7 +28,8 @@ def register(sub) -> None:
     p.add_argument("--json", action="store_true", help="print the lgmcts.goal/1 JSON instead of an explanation")
     p.add_argument("--llm", metavar="MODEL", help="use this model on an OpenAI-compatible endpoint")
     p.add_argument("--base-url", metavar="URL", help="endpoint root, e.g. http://localhost:11434/v1")
-    p.add_argument("--timeout-s", type=float, default=None, help="LLM request timeout in seconds (default 60)")
+    p.add_argument("--timeout-s", type=argtypes.timeout_s, default=None,
+                   help="LLM request timeout in seconds (default 60)")
     p.set_defaults(func=run)
 
 
