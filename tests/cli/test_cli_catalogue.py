@@ -336,6 +336,14 @@ def test_plan_refuses_existing_outputs_without_force_and_says_what_it_wrote(tmp_
     assert str(pf) in err  # with --json, stdout is the JSON document only
 
 
+def test_two_outputs_of_one_command_never_share_a_path(tmp_path, capsys):
+    out = tmp_path / "out"
+    code, _, err = run(capsys, "plan", "--scene", DEMO_SCENE, "--goal", DEMO_GOAL, "--out", out,
+                       "--plan-file", out / "start.png")
+    assert_bad_input(code, err, "two outputs", "start.png")
+    assert not out.exists()
+
+
 def test_show_and_show_prior_refuse_to_overwrite_without_force(tmp_path, capsys):
     pic = write(tmp_path / "s.png", "old")
     code, _, err = run(capsys, "show", DEMO_SCENE, "--out", pic)

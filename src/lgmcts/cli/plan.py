@@ -22,6 +22,7 @@ infeasible within the budget, or execution failed; 2 bad input.
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -85,7 +86,14 @@ def _output_paths(args) -> dict[str, Path]:
     paths: dict[str, Path] = {}
 
     def add(name: str, path) -> None:
-        paths[name] = check_writable(path, inputs=inputs, force=args.force)
+        from lgmcts.errors import OutputError
+
+        path = check_writable(path, inputs=inputs, force=args.force)
+        for other, q in paths.items():
+            if os.path.realpath(q) == os.path.realpath(path):
+                raise OutputError(f"two outputs would go to {str(path)!r} (the {other} and the {name}).",
+                                  remedy="Give --plan-file, --video and --out paths that differ.")
+        paths[name] = path
 
     if args.plan_file:
         add("plan", args.plan_file)
