@@ -62,10 +62,9 @@ def write_figure(save, path: Path) -> Path:
 
 
 def run(args) -> int:
-    from lgmcts.viz.scene_plot import save_scene_png
-
     out = output_path(args.out, args.scene, ".png", inputs=(args.goal,), force=args.force)
     scene, goals = load_scene_and_goals(args.scene, args.goal)
+    from lgmcts.viz.scene_plot import save_scene_png  # matplotlib: only once the inputs are good
     title = args.title or f"{Path(args.scene).name}: {len(scene.objects)} objects"
     written = write_figure(lambda p: save_scene_png(scene, p, goals=goals, title=title), out)
     print(f"wrote {written}")

@@ -152,12 +152,12 @@ def _check_limits(o, w: str) -> None:
 def _check_workspace(spec: WorkspaceSpec, w: str) -> None:
     for axis in ("x", "y"):
         lo, hi = getattr(spec, axis)
-        if max(abs(lo), abs(hi)) > limits.MAX_ABS_COORD_M:
-            raise SceneError(f"{w}workspace {axis} bounds {[lo, hi]} are out of range (at most "
-                             f"{limits.MAX_ABS_COORD_M:g} m from the origin).", remedy="Give the bounds in metres.")
         if hi - lo > limits.MAX_WORKSPACE_SIDE_M:
             raise SceneError(f"{w}workspace {axis} bounds {[lo, hi]} span {hi - lo:g} m, more than the limit of "
                              f"{limits.MAX_WORKSPACE_SIDE_M:g} m.", remedy="Give a table-sized workspace, in metres.")
+        if max(abs(lo), abs(hi)) > limits.MAX_ABS_COORD_M:
+            raise SceneError(f"{w}workspace {axis} bounds {[lo, hi]} are out of range (at most "
+                             f"{limits.MAX_ABS_COORD_M:g} m from the origin).", remedy="Give the bounds in metres.")
 
 
 def _counter_clockwise(polygon) -> tuple[tuple[float, float], ...]:
