@@ -112,12 +112,12 @@ def test_run_json_records_the_limit_and_no_carriage_returns_off_a_terminal(tmp_p
 def test_a_second_run_on_the_same_folder_is_refused_naming_the_holder(tmp_path):
     out = tmp_path / "r"
     first = spawn("bench", "run", "elgr-v1", "--method", "lgmcts", "--workers", "1", "--no-progress",
-                  "--limit", "60", "--out", out)
+                  "--out", out)  # the whole suite: still running when the second starts; stopped below
     try:
         wait_for_records(out, 1, first)
         second = subprocess.run([sys.executable, "-m", "lgmcts.cli", "bench", "run", "elgr-v1", "--method",
-                                 "lgmcts", "--workers", "1", "--no-progress", "--limit", "60", "--out", str(out),
-                                 "--resume"], env=ENV, capture_output=True, text=True, timeout=60)
+                                 "lgmcts", "--workers", "1", "--no-progress", "--out", str(out), "--resume"],
+                                env=ENV, capture_output=True, text=True, timeout=60)
         assert second.returncode == 2, second.stderr
         assert str(first.pid) in second.stderr and "error:" in second.stderr and "fix:" in second.stderr
     finally:
@@ -195,7 +195,7 @@ def test_report_refuses_duplicate_task_records(tmp_path, capsys):
 def test_sigterm_stops_the_workers_promptly_and_keeps_the_records(tmp_path):
     out = tmp_path / "r"
     proc = spawn("bench", "run", "elgr-v1", "--method", "lgmcts", "--workers", "2", "--no-progress",
-                 "--limit", "80", "--out", out)
+                 "--limit", "400", "--out", out)
     try:
         wait_for_records(out, 2, proc)
         workers = children_of(proc.pid)
