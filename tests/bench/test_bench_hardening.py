@@ -231,3 +231,31 @@ def test_unreachable_dask_scheduler_is_exit_2_after_the_timeout(tmp_path, capsys
                        "--dask-timeout-s", "2")
     assert time.monotonic() - t0 < 20
     assert_bad_input(code, err, f"127.0.0.1:{port}")
+
+
+@pytest.mark.timeout(180)
+def test_sigterm_does_not_wait_for_long_tasks_in_flight(tmp_path):
+    """Gripper execution takes seconds per task: SIGTERM must stop the workers, not wait for them."""
+    out = tmp_path / "r"
+    proc = spawn("bench", "run", "elgr-v1", "--method", "pmcts", "--execute", "gripper", "--workers", "2",
+                 "--no-progress", "--limit", "40", "--out", out)
+    try:
+        t0 = time.monotonic()
+        while len(children_of(proc.pid)) < 2 and time.monotonic() - t0 < 60:
+            time.sleep(0.1)
+        workers = children_of(proc.pid)
+        time.sleep(4.0)  # the workers are inside their first tasks (MuJoCo gripper runs)
+        t1 = time.monotonic()
+        proc.send_signal(signal.SIGTERM)
+        proc.wait(timeout=60)
+        took = time.monotonic() - t1
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert took < 5.0, took
+    deadline = time.monotonic() + 5  # (the multiprocessing resource tracker leaves right after its parent)
+    while any(alive(w) for w in workers) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not [w for w in workers if alive(w)]
+    if (out / "results.jsonl").exists():
+        records(out)  # whatever was written parses
