@@ -14,10 +14,10 @@ from __future__ import annotations
 import argparse
 import importlib
 import importlib.util
-import logging
 import os
 import sys
 
+from lgmcts.cli.console import ErrorStyleParser, accept_debug_everywhere, log_to_stderr
 from lgmcts.errors import LgmctsError
 
 # Order shown in `lgmcts --help`. A module missing from the installation is skipped.
@@ -26,27 +26,8 @@ COMMAND_MODULES = ("parse", "plan", "validate", "execute", "show", "show_prior",
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
 
-class _Parser(argparse.ArgumentParser):
-    """argparse with the project's error style (``error:`` / ``  fix:``, exit 2)."""
-
-    def error(self, message: str):
-        self.print_usage(sys.stderr)
-        self.exit(EXIT_BAD_INPUT, f"error: {self.prog}: {message}\n"
-                                  f"  fix: see `{self.prog} --help` for the arguments and their ranges.\n")
-
-
-def _debug_everywhere(parser: argparse.ArgumentParser) -> None:
-    """Accept ``--debug`` after any (sub)command too, e.g. ``lgmcts plan ... --debug``."""
-    for action in parser._actions:
-        if isinstance(action, argparse._SubParsersAction):
-            for sub in action.choices.values():
-                sub.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
-                                 help="show full tracebacks on errors")
-                _debug_everywhere(sub)
-
-
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(
+    parser = ErrorStyleParser(
         prog="lgmcts",
         description="Rearrange tabletop objects as a natural-language instruction asks, with executable plans.",
     )
@@ -57,32 +38,8 @@ def build_parser() -> argparse.ArgumentParser:
         if importlib.util.find_spec(modname) is None:
             continue
         importlib.import_module(modname).register(sub)
-    _debug_everywhere(parser)
+    accept_debug_everywhere(parser)
     return parser
-
-
-class _StderrHandler(logging.StreamHandler):
-    """Log records of the ``lgmcts`` loggers to the current ``sys.stderr`` (looked up per record)."""
-
-    @property
-    def stream(self):
-        return sys.stderr
-
-    @stream.setter
-    def stream(self, value) -> None:
-        pass
-
-    def format(self, record: logging.LogRecord) -> str:
-        text = record.getMessage()
-        return f"{record.levelname.lower()}: {text}" if record.levelno >= logging.WARNING else text
-
-
-def _log_to_stderr() -> None:
-    """Progress notes (INFO) and warnings of lgmcts on stderr, once per process."""
-    logger = logging.getLogger("lgmcts")
-    if not any(isinstance(h, _StderrHandler) for h in logger.handlers):
-        logger.addHandler(_StderrHandler())
-        logger.setLevel(logging.INFO)
 
 
 def format_error(exc: LgmctsError) -> str:
@@ -96,7 +53,7 @@ def main(argv: list[str] | None = None) -> int:
     os.environ.setdefault("MUJOCO_GL", "egl")
     os.environ.setdefault("HF_HUB_OFFLINE", "1")
     os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
-    _log_to_stderr()
+    log_to_stderr()
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
