@@ -26,6 +26,7 @@ from pathlib import Path
 from lgmcts.errors import BenchmarkError
 
 LOCK_FILE = ".lock"
+UNREADABLE_LOCK_STALE_S = 10.0  # s: an empty or garbled lock this old is left over, not being written
 
 
 def _alive(pid: int) -> bool:
@@ -57,6 +58,12 @@ class RunLock:
         except (OSError, ValueError):
             return {}
 
+    def _age_s(self) -> float:
+        try:
+            return time.time() - self.path.stat().st_mtime
+        except OSError:
+            return 0.0
+
     def acquire(self) -> "RunLock":
         """Take the lock; raises BenchmarkError when another live process holds it."""
         me = {"pid": os.getpid(), "host": socket.gethostname(), "started": time.strftime("%Y-%m-%d %H:%M:%S")}
@@ -69,6 +76,8 @@ class RunLock:
                     continue  # released meanwhile: try again
                 pid, host = holder.get("pid"), holder.get("host")
                 stale = isinstance(pid, int) and host == me["host"] and not _alive(pid)
+                if not holder and self._age_s() > UNREADABLE_LOCK_STALE_S:
+                    stale = True  # empty or garbled, and not a holder still writing it
                 if not stale:
                     raise BenchmarkError(
                         f"the run folder {str(self.path.parent)!r} is in use by another `lgmcts bench run` "
@@ -77,8 +86,13 @@ class RunLock:
                                f"if no such run exists, delete {str(self.path)!r}.") from None
                 self.path.unlink(missing_ok=True)  # its holder is gone
                 continue
-            with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                json.dump(me, fh)
+            try:
+                with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                    json.dump(me, fh)
+            except OSError as exc:
+                self.path.unlink(missing_ok=True)
+                raise BenchmarkError(f"cannot write the lock {str(self.path)!r}: {exc.strerror or exc}.",
+                                     remedy="Free some space or choose a writable --out folder.") from None
             self.held = True
             return self
         raise BenchmarkError(f"could not take the lock {str(self.path)!r}.",

@@ -114,10 +114,21 @@ def truth_holds(task, scene) -> tuple[bool, list[str]]:
 
 
 def append_record(path: str | Path, record: dict) -> None:
-    """Append one record as a JSON line (flushed, so an interrupted run keeps it)."""
-    with open(path, "a", encoding="utf-8") as fh:
-        fh.write(json.dumps(record, sort_keys=False) + "\n")
-        fh.flush()
+    """Append one record as a JSON line (flushed, so an interrupted run keeps it).
+
+    Raises:
+        OutputError: the file cannot be written (disk full, permissions); a line torn by it is
+            cut off by :func:`repair_torn_tail` when the run is resumed.
+    """
+    from lgmcts.errors import OutputError
+
+    try:
+        with open(path, "a", encoding="utf-8") as fh:
+            fh.write(json.dumps(record, sort_keys=False) + "\n")
+            fh.flush()
+    except OSError as exc:
+        raise OutputError(f"cannot append to {str(path)!r}: {exc.strerror or exc}.",
+                          remedy="Free some space, then continue the run with --resume.") from None
 
 
 def repair_torn_tail(path: str | Path) -> str | None:
