@@ -140,6 +140,14 @@ def test_a_stale_lock_of_a_dead_process_is_taken_over(tmp_path, capsys):
     (out / ".lock").write_text(json.dumps({"pid": dead.pid, "host": socket.gethostname()}))
     code, _, err = run(capsys, *QUICK, "--limit", "1", "--out", out)
     assert code in (0, 1), err
+    assert not (out / ".lock").exists()
+    (out / ".lock").write_text("")  # left empty by a crash (e.g. a full disk) long ago
+    os.utime(out / ".lock", (time.time() - 60, time.time() - 60))
+    code, _, err = run(capsys, *QUICK, "--limit", "2", "--out", out, "--resume")
+    assert code in (0, 1), err
+    (out / ".lock").write_text("")  # ... but a fresh one may be a holder still writing it
+    code, _, err = run(capsys, *QUICK, "--limit", "3", "--out", out, "--resume")
+    assert_bad_input(code, err, "in use")
 
 
 # ---------------------------------------------------------------- resume
