@@ -66,3 +66,11 @@ class PlanValidationError(RuntimeError):
     Not an :class:`LgmctsError`: no input of the user's causes it, so the command line reports
     it as a bug (exit 3) rather than as bad input.
     """
+
+
+class OutputError(LgmctsError):
+    """An output path cannot or must not be written (a directory, an input, an existing file)."""
+
+
+class UsageError(LgmctsError):
+    """A command-line flag has a value outside its documented range."""

@@ -115,10 +115,57 @@ def truth_holds(task, scene) -> tuple[bool, list[str]]:
 
 
 def append_record(path: str | Path, record: dict) -> None:
-    """Append one record as a JSON line (flushed, so an interrupted run keeps it)."""
-    with open(path, "a", encoding="utf-8") as fh:
-        fh.write(json.dumps(record, sort_keys=False) + "\n")
-        fh.flush()
+    """Append one record as a JSON line (flushed, so an interrupted run keeps it).
+
+    Raises:
+        OutputError: the file cannot be written (disk full, permissions); a line torn by it is
+            cut off by :func:`repair_torn_tail` when the run is resumed.
+    """
+    from lgmcts.errors import OutputError
+
+    try:
+        with open(path, "a", encoding="utf-8") as fh:
+            fh.write(json.dumps(record, sort_keys=False) + "\n")
+            fh.flush()
+    except OSError as exc:
+        raise OutputError(f"cannot append to {str(path)!r}: {exc.strerror or exc}.",
+                          remedy="Free some space, then continue the run with --resume.") from None
+
+
+def repair_torn_tail(path: str | Path) -> str | None:
+    """Cut a torn last line (a crash or kill while it was written) off the JSON-lines file ``path``.
+
+    Records are appended whole and flushed, so only the last line can be torn: one without its
+    newline, or one that does not parse. Appending after it would glue the next record onto it.
+    Returns a note on what was removed, or None when the file was sound (or missing).
+    """
+    p = Path(path)
+    if not p.exists():
+        return None
+    data = p.read_bytes()
+    if not data:
+        return None
+    body, _, last = data.rstrip(b"\n").rpartition(b"\n")
+    keep = len(body) + 1 if body else 0
+    try:
+        json.loads(last.decode("utf-8"))
+        ok = data.endswith(b"\n")
+    except (UnicodeDecodeError, json.JSONDecodeError):
+        ok = False
+    if ok:
+        return None
+    if not data.endswith(b"\n"):
+        try:
+            json.loads(last.decode("utf-8"))  # whole record, only its newline missing: keep it
+            with open(p, "ab") as fh:
+                fh.write(b"\n")
+            return f"{p.name}: added the missing newline after the last record"
+        except (UnicodeDecodeError, json.JSONDecodeError):
+            pass
+    with open(p, "r+b") as fh:
+        fh.truncate(keep)
+    shown = last[:60].decode("utf-8", "replace")
+    return f"{p.name}: removed a torn last line ({len(data) - keep} bytes: {shown!r}...); that task runs again"
 
 
 def read_jsonl(path: str | Path) -> list[dict]:

@@ -17,6 +17,7 @@ import importlib.util
 import os
 import sys
 
+from lgmcts.cli.console import ErrorStyleParser, accept_debug_everywhere, log_to_stderr
 from lgmcts.errors import LgmctsError
 
 # Order shown in `lgmcts --help`. A module missing from the installation is skipped.
@@ -27,7 +28,7 @@ EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = ErrorStyleParser(
         prog="lgmcts",
         description="Rearrange tabletop objects as a natural-language instruction asks, with executable plans.",
     )
@@ -38,6 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
         if importlib.util.find_spec(modname) is None:
             continue
         importlib.import_module(modname).register(sub)
+    accept_debug_everywhere(parser)
     return parser
 
 
@@ -52,8 +54,12 @@ def main(argv: list[str] | None = None) -> int:
     os.environ.setdefault("MUJOCO_GL", "egl")
     os.environ.setdefault("HF_HUB_OFFLINE", "1")
     os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
+    log_to_stderr()
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, or a usage error already printed
+        return exc.code if isinstance(exc.code, int) else EXIT_BAD_INPUT
     if not getattr(args, "func", None):
         parser.print_help()
         return EXIT_BAD_INPUT if args.command is None and argv else EXIT_OK
