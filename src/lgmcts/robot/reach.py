@@ -1,0 +1,317 @@
+"""Reachability of top-down suction picks and places, as a grid mask and as an exact check.
+
+A pick or place of an object at ``(x, y, yaw)`` is *reachable* by an arm at a base pose when
+
+1. the tcp pose pointing straight down at the object's top face (world z = the bottom of the
+   object + its height), with the tool turned to the object's yaw, and every tcp pose on the
+   vertical above it up to ``approach_m`` higher, have an IK solution within the joint limits
+   on the arm's working branch (the shoulder / elbow / wrist branch of its home
+   configuration, so the arm never flips branch between waypoints), with joint steps of at
+   most ``MAX_JOINT_STEP_RAD`` between successive heights; and
+2. at each of those heights no arm capsule or tool geom touches the table or any object
+   other than the one being moved (MuJoCo's collision test on the capsule model of
+   :mod:`lgmcts.robot.model`, objects at their poses in the planning state).
+
+:meth:`ArmReach.mask` is the planner's f_reach: condition 1 and "no link below the table top"
+for every grid cell, precomputed once per tcp height. For the UR family with a round suction
+tool it does not depend on the yaw (the yaw only turns wrist 3, whose +-360 deg range always
+fits) nor on the direction from the base, so it is a radial table (``RADIAL_STEP_M``) looked
+up per cell; a cell counts as reachable only when every point of it is. Objects are the
+exact check's business (:meth:`ArmReach.check`), because they move during planning.
+
+>>> from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
+>>> from lgmcts.robot.ur5e import UR5E
+>>> s = Scene(Workspace(), (SceneObject(0, "block", "red", Box((0.04, 0.04, 0.04)), Pose2D(0.5, 0.0)),))
+>>> reach = ArmReach(UR5E)
+>>> reach.check(s, 0, Pose2D(0.5, 0.1, 0.3), None) is None
+True
+>>> "out of reach" in reach.check(s, 0, Pose2D(1.2, 0.0, 0.0), None)
+True
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import mujoco
+import numpy as np
+import shapely
+
+from lgmcts.robot.base import DEFAULT_BASE, BasePose, Robot
+from lgmcts.robot.kinematics import fk_frames, nearest_within_limits, top_down_tcp, tool_transform
+from lgmcts.robot.model import add_robot, ArmIndex
+from lgmcts.scene.model import Scene
+from lgmcts.scene.pose import Pose2D
+from lgmcts.scene.shapes import Box, Cylinder, Prism
+
+APPROACH_M = 0.10  # the vertical way in and out above a pick or place (m)
+VERTICAL_SAMPLES = 6  # tcp heights checked from the grasp up to the approach height
+MAX_JOINT_STEP_RAD = 0.5  # larger joint steps between neighbouring heights mean a branch flip
+TABLE_CLEARANCE_M = 0.005  # arm capsules stay this far above the table top (m)
+RADIAL_STEP_M = 0.001  # resolution of the radial reach table (m)
+RADIAL_MAX_M = 1.2  # radial tables cover 0..this from the base axis (m)
+CONTACT_TOL_M = 1e-4  # arm-object contacts deeper than this count as collisions (m)
+TABLE_OWNER = -1
+
+
+def branch_of(robot: Robot, q: np.ndarray) -> int:
+    """Index (0..7) of the IK branch of configuration ``q`` (see :func:`lgmcts.robot.kinematics.ur_ik`)."""
+    from lgmcts.robot.kinematics import fk
+
+    sols = robot.ik(robot, fk(robot, np.asarray(q, dtype=float))[None])[0]
+    diff = np.abs(((sols - np.asarray(q)) + math.pi) % (2 * math.pi) - math.pi).max(axis=1)
+    return int(np.nanargmin(diff))
+
+
+class ArmReach:
+    """Reachability of an arm at a base pose (the planner's ``reach`` hook).
+
+    Args:
+        robot: the arm.
+        base: its base pose in the world frame.
+        approach_m: length of the vertical approach and retreat checked above each pose (m).
+    """
+
+    def __init__(self, robot: Robot, base: BasePose = DEFAULT_BASE, *, approach_m: float = APPROACH_M):
+        self.robot, self.base, self.approach_m = robot, base, approach_m
+        self.branch = branch_of(robot, np.asarray(robot.home_rad))
+        self._base_from_world = base.base_from_world()
+        self._flange_from_tcp = np.linalg.inv(tool_transform(robot))
+        self._radial: dict = {}
+        self._collider = None
+
+    # -- kinematics on the working branch -------------------------------------------------
+
+    def tcp_in_base(self, x: float, y: float, z: float, yaw_rad: float) -> np.ndarray:
+        """Top-down tcp pose (4, 4) in the base frame for a world point and world yaw."""
+        return self._base_from_world @ top_down_tcp(x, y, z, yaw_rad)
+
+    def joints(self, tcp_base: np.ndarray, near: np.ndarray | None = None) -> np.ndarray:
+        """Working-branch IK for tcp poses ``(N, 4, 4)`` (base frame): ``(N, 6)``, NaN rows where
+        unreachable; each angle shifted by 2 pi multiples nearest to ``near`` within the limits."""
+        near = np.asarray(self.robot.home_rad if near is None else near, dtype=float)
+        flange = np.asarray(tcp_base, dtype=float).reshape(-1, 4, 4) @ self._flange_from_tcp
+        q = self.robot.ik(self.robot, flange, self.branch)[:, self.branch]
+        return nearest_within_limits(self.robot, q, near)
+
+    def vertical(self, x: float, y: float, z: float, yaw_rad: float, near=None) -> tuple[np.ndarray | None, str]:
+        """Joint configurations ``(VERTICAL_SAMPLES, 6)`` from the tcp at world height ``z`` up to
+        ``z + approach_m``; ``(None, reason)`` when some height is out of reach or the branch flips."""
+        zs = np.linspace(z, z + self.approach_m, VERTICAL_SAMPLES)
+        tcps = np.repeat(self.tcp_in_base(x, y, z, yaw_rad)[None], len(zs), axis=0)
+        tcps[:, 2, 3] += zs - z  # the base frame's z is the world's (base yaw turns about z)
+        qs = self.joints(tcps, near)
+        if np.isnan(qs).any():
+            r = math.hypot(*(self._base_from_world @ [x, y, z, 1.0])[:2])
+            return None, (f"out of reach ({r:.3f} m from the base axis, tcp {z:.3f} m high; the {self.robot.name} "
+                          f"reaches {self.reach_at(z):.3f} m at this height)")
+        if np.abs(np.diff(qs, axis=0)).max() > MAX_JOINT_STEP_RAD:
+            return None, "the arm would have to change its joint branch on the vertical approach (a singularity)"
+        return qs, ""
+
+    # -- the radial table: f_reach -----------------------------------------------------------
+
+    def _radial_ok(self, z_world: float) -> np.ndarray:
+        """Bool (n,) over radii ``k * RADIAL_STEP_M``: the vertical from ``z_world`` is reachable
+        on the working branch with every link capsule above the table top."""
+        key = round(float(z_world), 4)
+        hit = self._radial.get(key)
+        if hit is not None:
+            return hit
+        rs = np.arange(0.0, RADIAL_MAX_M + RADIAL_STEP_M / 2, RADIAL_STEP_M)
+        ok = np.ones(len(rs), dtype=bool)
+        prev = None
+        radii = np.asarray(self.robot.link_radius_m)
+        for zz in np.linspace(z_world, z_world + self.approach_m, VERTICAL_SAMPLES):
+            t = np.repeat(top_down_tcp(0.0, 0.0, zz - self.base.z, 0.0)[None], len(rs), axis=0)
+            t[:, 0, 3] = rs
+            q = self.joints(t)
+            good = ~np.isnan(q).any(axis=1)
+            frames = fk_frames(self.robot, np.nan_to_num(q))[:, :, 2, 3] + self.base.z  # (n, 7) joint-origin heights
+            # segment i (link i+1) runs from frame i to frame i+1; link 1 is the fixed base column
+            low = np.minimum(frames[:, 1:-1], frames[:, 2:]) - radii[None, 1:]
+            good &= (low >= TABLE_CLEARANCE_M).all(axis=1)
+            if prev is not None:
+                good &= np.abs(np.nan_to_num(q) - prev).max(axis=1) <= MAX_JOINT_STEP_RAD
+            prev = np.nan_to_num(q)
+            ok &= good
+        ok.setflags(write=False)
+        self._radial[key] = ok
+        return ok
+
+    def reach_at(self, z_world: float) -> float:
+        """Largest radius (m) from the base axis reachable at tcp height ``z_world`` (0 if none)."""
+        ok = self._radial_ok(z_world)
+        idx = np.flatnonzero(ok)
+        return float(idx[-1] * RADIAL_STEP_M) if len(idx) else 0.0
+
+    def mask(self, scene: Scene, grid, obj_id: int, yaw_rad: float, on: int | None) -> np.ndarray:
+        """f_reach: bool ``grid.shape`` mask of cells where ``obj_id`` placed on ``on`` (None: the
+        table) at ``yaw_rad`` is reachable (condition 1 of the module docstring, every point of
+        the cell). Independent of ``yaw_rad`` for this tool (see the module docstring)."""
+        z = top_height(scene, obj_id, on)
+        return _cell_mask(self._radial_ok(z), grid_key(grid), self.base.x, self.base.y)
+
+    # -- the exact check -------------------------------------------------------------------
+
+    def check(self, scene: Scene, obj_id: int, pose: Pose2D, on: int | None) -> str | None:
+        """None when ``obj_id`` can be picked / placed at ``pose`` on ``on`` (None: the table) in
+        ``scene`` (objects other than ``obj_id`` and those on it at their poses); else why not."""
+        obj = scene.obj(obj_id)
+        z = top_height(scene, obj_id, on)
+        qs, why = self.vertical(pose.x, pose.y, z, pose.yaw)
+        where = f"at x {pose.x:.3f} m, y {pose.y:.3f} m"
+        if qs is None:
+            return f"the {self.robot.name} cannot reach {obj.describe()} {where}: {why}"
+        skip = (obj_id, *scene.above(obj_id))
+        low = self._lowest_link_z(qs)
+        if low < TABLE_CLEARANCE_M:
+            return f"the {self.robot.name} would touch the table reaching {obj.describe()} {where}"
+        if not self._may_hit(scene, pose, z, low, skip):
+            return None
+        hit = self.collider(scene).first_hit(scene, qs, skip=skip)
+        if hit is not None:
+            return f"the {self.robot.name}'s {hit[0]} would hit {hit[1]} on the way down to {obj.describe()} {where}"
+        return None
+
+    def _lowest_link_z(self, qs: np.ndarray) -> float:
+        """Lowest world z (m) of the link capsules 2..6 (not the tool, not the fixed base column)."""
+        z = fk_frames(self.robot, qs)[:, :, 2, 3] + self.base.z
+        low = np.minimum(z[:, 1:-1], z[:, 2:]) - np.asarray(self.robot.link_radius_m)[None, 1:]
+        return float(low.min())
+
+    def _may_hit(self, scene: Scene, pose: Pose2D, z: float, low: float, skip) -> bool:
+        """Conservative prefilter: could any object outside ``skip`` touch the arm? Only objects
+        reaching above the lowest link, or above the tcp within the tool's radius, can."""
+        r_tool = self.robot.tool_radius_m
+        for o in scene.objects:
+            if o.id in skip:
+                continue
+            top = scene.base_z(o.id) + o.height
+            if top >= low:
+                return True
+            if top > z and math.hypot(o.pose.x - pose.x, o.pose.y - pose.y) < o.radius + r_tool:
+                return True
+        return False
+
+    def collider(self, scene: Scene) -> "ArmCollider":
+        shapes = tuple((o.id, o.shape) for o in scene.objects)
+        if self._collider is None or self._collider.shapes != shapes:
+            self._collider = ArmCollider(self.robot, self.base, scene)
+        return self._collider
+
+
+def top_height(scene: Scene, obj_id: int, on: int | None) -> float:
+    """World z (m) of ``obj_id``'s top face when it rests on ``on`` (None: the table) in ``scene``."""
+    base = 0.0 if on is None else scene.base_z(on) + scene.obj(on).height
+    return base + scene.obj(obj_id).height
+
+
+def grid_key(grid) -> tuple:
+    ws = grid.workspace
+    return (float(ws.x[0]), float(ws.y[0]), float(grid.dx), float(grid.dy), int(grid.nx), int(grid.ny))
+
+
+def _cell_mask(radial_ok: np.ndarray, gkey: tuple, bx: float, by: float) -> np.ndarray:
+    return _cell_mask_cached(radial_ok.tobytes(), gkey, bx, by)
+
+
+@lru_cache(maxsize=256)
+def _cell_mask_cached(radial_bytes: bytes, gkey: tuple, bx: float, by: float) -> np.ndarray:
+    ok = np.frombuffer(radial_bytes, dtype=bool)
+    x0, y0, dx, dy, nx, ny = gkey
+    xl = x0 + np.arange(nx) * dx - bx  # cell x-extent relative to the base axis
+    yl = y0 + np.arange(ny) * dy - by
+    near_x = np.where((xl <= 0) & (xl + dx >= 0), 0.0, np.minimum(np.abs(xl), np.abs(xl + dx)))
+    near_y = np.where((yl <= 0) & (yl + dy >= 0), 0.0, np.minimum(np.abs(yl), np.abs(yl + dy)))
+    far_x, far_y = np.maximum(np.abs(xl), np.abs(xl + dx)), np.maximum(np.abs(yl), np.abs(yl + dy))
+    r_lo = np.hypot(near_y[:, None], near_x[None, :])
+    r_hi = np.hypot(far_y[:, None], far_x[None, :])
+    lo = np.floor(r_lo / RADIAL_STEP_M).astype(int)
+    hi = np.minimum(np.ceil(r_hi / RADIAL_STEP_M).astype(int), len(ok) - 1)
+    bad = np.concatenate([[0], np.cumsum(~ok)])
+    mask = (bad[hi + 1] - bad[lo] == 0) & (r_hi <= (len(ok) - 1) * RADIAL_STEP_M)
+    mask.setflags(write=False)
+    return mask
+
+
+class ArmCollider:
+    """The arm's capsules and the scene's objects (as static bodies) in one MuJoCo model,
+    for collision queries at given joint configurations."""
+
+    def __init__(self, robot: Robot, base: BasePose, scene: Scene):
+        self.shapes = tuple((o.id, o.shape) for o in scene.objects)
+        spec = mujoco.MjSpec()
+        ws = scene.workspace
+        spec.worldbody.add_geom(name="table", type=mujoco.mjtGeom.mjGEOM_BOX,
+                                pos=[(ws.x[0] + ws.x[1]) / 2, (ws.y[0] + ws.y[1]) / 2, -0.02],
+                                size=[ws.width_x / 2, ws.width_y / 2, 0.02], contype=1, conaffinity=1)
+        for o in scene.objects:
+            body = spec.worldbody.add_body(name=f"obj{o.id}", mocap=True)
+            _add_shape(spec, body, o)
+        names = add_robot(spec, robot, base)
+        self.model = spec.compile()
+        self.data = mujoco.MjData(self.model)
+        self.arm = ArmIndex.of(self.model, names)
+        self.mocap = {o.id: int(self.model.body_mocapid[self.model.body(f"obj{o.id}").id]) for o in scene.objects}
+        owner = np.full(self.model.ngeom, -99, dtype=np.int64)
+        owner[self.model.geom("table").id] = TABLE_OWNER
+        for o in scene.objects:
+            b = self.model.body(f"obj{o.id}").id
+            owner[self.model.geom_bodyid == b] = o.id
+        self.owner = owner
+        self.geom_label = {g: _link_label(self.model.geom(g).name) for g in self.arm.geoms}
+
+    def set_scene(self, scene: Scene) -> None:
+        for o in scene.objects:
+            k = self.mocap[o.id]
+            self.data.mocap_pos[k] = (o.pose.x, o.pose.y, scene.base_z(o.id) + o.height / 2)
+            self.data.mocap_quat[k] = (math.cos(o.pose.yaw / 2), 0.0, 0.0, math.sin(o.pose.yaw / 2))
+
+    def first_hit(self, scene: Scene, qs: np.ndarray, skip=()) -> tuple[str, str] | None:
+        """``(arm part, what it hits)`` for the first configuration of ``qs`` (N, 6) where an arm
+        geom touches the table or an object not in ``skip``; None when all are clear."""
+        self.set_scene(scene)
+        m, d = self.model, self.data
+        skip = set(skip)
+        for q in np.atleast_2d(qs):
+            d.qpos[self.arm.qpos_adr] = q
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_collision(m, d)
+            for c in d.contact[:d.ncon]:
+                g1, g2 = int(c.geom1), int(c.geom2)
+                if g1 not in self.arm.geoms:
+                    g1, g2 = g2, g1
+                if g1 not in self.arm.geoms or g2 in self.arm.geoms or c.dist > -CONTACT_TOL_M:
+                    continue
+                who = int(self.owner[g2])
+                if who in skip:
+                    continue
+                what = "the table" if who == TABLE_OWNER else scene.obj(who).describe()
+                return self.geom_label[g1], what
+        return None
+
+
+def _link_label(geom_name: str) -> str:
+    labels = {"link1": "base", "link2": "upper arm", "link3": "forearm", "link4": "wrist 1", "link5": "wrist 2",
+              "link6": "wrist 3", "tool_rod": "suction tool", "cup": "suction cup"}
+    for k, v in labels.items():
+        if k in geom_name:
+            return v
+    return geom_name
+
+
+def _add_shape(spec: mujoco.MjSpec, body, obj) -> None:
+    """The object's collision shape in ``body`` (frame at mid-height); prisms by their convex hull."""
+    shape, common = obj.shape, dict(contype=1, conaffinity=1)
+    if isinstance(shape, Box):
+        body.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[s / 2 for s in shape.size], **common)
+    elif isinstance(shape, Cylinder):
+        body.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[shape.radius, shape.height / 2, 0.0], **common)
+    elif isinstance(shape, Prism):
+        hull = shapely.Polygon(shape.polygon).convex_hull
+        hz = shape.height / 2
+        verts = [[x, y, z] for z in (-hz, hz) for x, y in list(hull.exterior.coords)[:-1]]
+        spec.add_mesh(name=f"reach_obj{obj.id}", uservert=np.asarray(verts).ravel().tolist())
+        body.add_geom(type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"reach_obj{obj.id}", **common)
