@@ -14,7 +14,7 @@ from typing import Protocol
 from lgmcts.physics.sim import Simulation
 from lgmcts.physics.state import ObjectState
 
-MODES = ("gripper", "fast")
+MODES = ("gripper", "fast", "arm")
 
 
 @dataclass(frozen=True)

@@ -24,7 +24,9 @@ above) and ``collision`` (the object met another object before reaching its supp
 its bottom was more than ``LAND_Z_TOL_M`` above the support's top at the first touch that
 is not a graze shallower than ``PLACE_OVERLAP_TOL_M``; fast mode checks the same
 kinematically). After the last action, ``goals_not_met`` means the settled end fails
-:func:`lgmcts.patterns.check_goals`.
+:func:`lgmcts.patterns.check_goals`. Arm mode adds ``arm_collision`` (an arm link or the tool
+rod touched an object or the table) and ``unreachable`` (no IK solution on the way), see
+:mod:`lgmcts.physics.arm`.
 """
 
 from __future__ import annotations
@@ -54,7 +56,8 @@ FELL_BELOW_M = -0.01  # an object whose bottom is below this height (m) fell off
 SYMMETRY_AREA_RTOL = 1e-3  # a rotation is a symmetry when it moves < this share of the area
 
 FAILURE_CODES = ("covered_pick", "collision", "grasp_failed", "outside_table", "toppled", "wrong_support",
-                 "off_target", "disturbed", "penetration", "unsettled", "goals_not_met")
+                 "off_target", "disturbed", "penetration", "unsettled", "goals_not_met", "arm_collision",
+                 "unreachable")
 
 
 @lru_cache(maxsize=256)

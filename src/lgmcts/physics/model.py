@@ -50,8 +50,9 @@ WELD_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
 OBJECT_GEOM_GROUP, GRIPPER_GEOM_GROUP = 1, 2  # geom groups (rays look at objects only)
 CUP_CONTYPE, CUP_CONAFFINITY = 2, 1  # the cup touches objects and the table, not itself
 
-# geom_owner codes for geoms that are not objects
-TABLE, FLOOR, GRIPPER = -1, -2, -3
+# geom_owner codes for geoms that are not objects (ARM: the links of an arm, arm mode only;
+# in arm mode the arm's suction cup is the GRIPPER)
+TABLE, FLOOR, GRIPPER, ARM = -1, -2, -3, -4
 
 COLOR_RGBA = {
     "red": (0.85, 0.15, 0.15, 1.0), "green": (0.2, 0.65, 0.25, 1.0), "blue": (0.15, 0.35, 0.85, 1.0),
@@ -192,13 +193,30 @@ def build_spec(scene: Scene) -> mujoco.MjSpec:
     return spec
 
 
-def build_model(scene: Scene) -> SimModel:
+def build_model(scene: Scene, *, robot=None, base=None) -> SimModel:
     """Compile ``scene`` into a :class:`SimModel`.
+
+    With ``robot`` (a :class:`lgmcts.robot.Robot`, at ``base``, a
+    :class:`lgmcts.robot.BasePose`; arm mode) the arm is added by
+    :func:`lgmcts.robot.model.add_robot`, the welds attach objects to its tool, its suction
+    cup is the model's ``cup_geom`` and its tool body the ``gripper_body``; the floating cup
+    stays parked without collisions.
 
     Raises:
         ExecutionError: when MuJoCo rejects the model (e.g. a degenerate prism).
     """
     spec = build_spec(scene)
+    arm = None
+    if robot is not None:
+        from lgmcts.robot.base import DEFAULT_BASE
+        from lgmcts.robot.model import add_robot
+
+        arm = add_robot(spec, robot, base or DEFAULT_BASE)
+        for g in spec.geoms:
+            if g.name.startswith("gripper_"):
+                g.contype, g.conaffinity, g.rgba = 0, 0, [0.0, 0.0, 0.0, 0.0]
+        for eq in spec.equalities:
+            eq.name1 = arm.tool
     try:
         model = spec.compile()
     except ValueError as exc:
@@ -211,16 +229,21 @@ def build_model(scene: Scene) -> SimModel:
     weld = {i: model.equality(f"weld{i}").id for i in ids}
     owner_of_body = {b: i for i, b in body.items()}
     grip_body = model.body("gripper").id
+    mocap = int(model.body_mocapid[grip_body])
+    cup = model.geom("gripper_cup").id
+    if arm is not None:
+        grip_body, cup = model.body(arm.tool).id, model.geom(arm.cup).id
     owner = np.empty(model.ngeom, dtype=np.int64)
     for g in range(model.ngeom):
         b = int(model.geom_bodyid[g])
         if b in owner_of_body:
             owner[g] = owner_of_body[b]
-        elif b == grip_body:
+        elif g == cup or (arm is None and b == grip_body):
             owner[g] = GRIPPER
+        elif model.body(b).name.startswith(("arm_", "gripper")):
+            owner[g] = ARM if arm is not None and model.body(b).name.startswith("arm_") else GRIPPER
         else:
             owner[g] = FLOOR if model.geom(g).name == "floor" else TABLE
     return SimModel(model=model, scene=scene, ids=ids, body=body, qpos_adr=qpos_adr, qvel_adr=qvel_adr,
-                    weld=weld, geom_owner=owner, gripper_body=grip_body,
-                    gripper_mocap=int(model.body_mocapid[grip_body]), table_geom=model.geom("table").id,
-                    cup_geom=model.geom("gripper_cup").id)
+                    weld=weld, geom_owner=owner, gripper_body=grip_body, gripper_mocap=mocap,
+                    table_geom=model.geom("table").id, cup_geom=cup)

@@ -49,6 +49,9 @@ class Camera:
         cam.distance = CAMERA_DISTANCE_M * max(1.0, max(ws.width_x, ws.width_y) / 0.8)
         cam.azimuth = CAMERA_AZIMUTH_DEG
         cam.elevation = CAMERA_ELEVATION_DEG
+        view = getattr(sim, "camera_view", None)  # a simulation may ask for its own view (arm mode)
+        if view is not None:
+            cam.lookat[:], cam.azimuth, cam.elevation, cam.distance = view
         self._cam = cam
 
     @property

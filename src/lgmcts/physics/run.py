@@ -36,9 +36,14 @@ class ExecutionConfig:
     Attributes:
         place_noise_m: standard deviation (m) of Gaussian noise on the gripper's target x and y
             (0: exact placement). Drawn from ``numpy.random.default_rng(seed)``.
+        robot: arm mode: name of the arm (:func:`lgmcts.robot.get_robot`).
+        robot_base: arm mode: its base pose in the world frame (None: the default,
+            :data:`lgmcts.robot.DEFAULT_BASE`).
     """
 
     place_noise_m: float = 0.0
+    robot: str = "ur5e"
+    robot_base: object | None = None
 
     def __post_init__(self) -> None:
         if not (self.place_noise_m >= 0.0):
@@ -70,6 +75,12 @@ def _check_inputs(scene: Scene, plan, mode: str):
 def _executor(mode: str, seed: int, config: ExecutionConfig):
     if mode == "fast":
         return FastExecutor()
+    if mode == "arm":
+        from lgmcts.physics.arm import ArmExecutor
+        from lgmcts.robot import DEFAULT_BASE, get_robot
+
+        return ArmExecutor(np.random.default_rng(seed), get_robot(config.robot), config.robot_base or DEFAULT_BASE,
+                           place_noise_m=config.place_noise_m)
     return GripperExecutor(np.random.default_rng(seed), place_noise_m=config.place_noise_m)
 
 
@@ -84,8 +95,10 @@ def execute_plan(scene: Scene, plan, *, goals=None, mode: str = "gripper", video
             simulation; the actions' ``from_pose`` is not used.
         goals: optional :class:`lgmcts.goals.GoalSet`; the settled end goes through
             :func:`lgmcts.patterns.check_goals`.
-        mode: ``"gripper"`` (suction gripper, physical pick and place) or ``"fast"``
-            (kinematic placement and settling, for large benchmark runs).
+        mode: ``"gripper"`` (suction gripper, physical pick and place), ``"fast"``
+            (kinematic placement and settling, for large benchmark runs) or ``"arm"`` (the
+            arm of ``config.robot`` at ``config.robot_base`` with its suction tool, see
+            :mod:`lgmcts.physics.arm`).
         video: path of an ``.mp4`` or ``.gif`` to write (None: no video).
         images_dir: directory for ``start.png`` and ``end.png`` (None: no pictures).
         seed: seeds the optional placement noise; execution is otherwise deterministic.
@@ -101,16 +114,22 @@ def execute_plan(scene: Scene, plan, *, goals=None, mode: str = "gripper", video
     config = config or ExecutionConfig()
     plan = _check_inputs(scene, plan, mode)
     wall0 = time.perf_counter()
-    sm = build_model(scene)
+    if mode == "arm":
+        from lgmcts.physics.arm import ArmSimulation
+        from lgmcts.robot import DEFAULT_BASE, get_robot
+
+        robot, base = get_robot(config.robot), config.robot_base or DEFAULT_BASE
+        sm = build_model(scene, robot=robot, base=base)
+        sim = ArmSimulation(sm, robot, base)
+    else:
+        sm = build_model(scene)
+        sim = Simulation(sm)
     recorder = None
     if video is not None:
         from lgmcts.physics.render import VideoRecorder
 
-        sim = Simulation(sm)
         recorder = VideoRecorder(sim)
         sim.recorder = recorder
-    else:
-        sim = Simulation(sm)
     start = settle_start(sim, scene)
     pictures: list[str] = []
     notes: list[str] = []

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from shapely.geometry import Point
 
-from lgmcts.physics.model import FLOOR, GRIPPER, TABLE
+from lgmcts.physics.model import ARM, FLOOR, GRIPPER, TABLE
 from lgmcts.physics.sim import Simulation
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D, wrap_angle
@@ -94,7 +94,7 @@ def contacts(sim: Simulation) -> list[Contact]:
 
 
 def deepest_penetration(sim: Simulation, *, among=None) -> tuple[float, int, int]:
-    """``(depth_m, a, b)`` of the deepest overlap between two owners (gripper excluded).
+    """``(depth_m, a, b)`` of the deepest overlap between two owners (gripper and arm excluded).
 
     Args:
         among: if given, only contacts involving one of these object ids count.
@@ -103,7 +103,7 @@ def deepest_penetration(sim: Simulation, *, among=None) -> tuple[float, int, int
     """
     best = (0.0, -1, -1)
     for c in contacts(sim):
-        if GRIPPER in (c.a, c.b):
+        if GRIPPER in (c.a, c.b) or ARM in (c.a, c.b):
             continue
         if among is not None and c.a not in among and c.b not in among:
             continue
@@ -135,7 +135,7 @@ def infer_supports(sim: Simulation, states: dict[int, ObjectState] | None = None
     touching: dict[int, dict[int, int]] = {i: {} for i in sim.sm.ids}
     for c in contacts(sim):
         for top, below in ((c.a, c.b), (c.b, c.a)):
-            if top < 0 or below in (GRIPPER, FLOOR):
+            if top < 0 or below in (GRIPPER, FLOOR, ARM):
                 continue
             if abs(c.z - states[top].bottom_z) <= SUPPORT_Z_TOL_M:
                 touching[top][below] = touching[top].get(below, 0) + 1
@@ -180,4 +180,4 @@ def owner_name(scene: Scene, owner: int) -> str:
     """Human label of a contact owner: an object's description, "the table", "the floor", ..."""
     if owner >= 0 and scene.has(owner):
         return scene.obj(owner).describe()
-    return {TABLE: "the table", FLOOR: "the floor", GRIPPER: "the gripper"}.get(owner, f"object {owner}")
+    return {TABLE: "the table", FLOOR: "the floor", GRIPPER: "the gripper", ARM: "the arm"}.get(owner, f"object {owner}")

@@ -44,6 +44,11 @@ class PlannerConfig:
         refine: after the first solution, keep searching for a shorter plan.
         refine_iter: extra iterations for refining.
         refine_time_s: extra wall-clock (s) for refining, or None.
+        reach: optional arm reachability (None: any pose can be reached, as before), an object
+            with ``mask(scene, grid, obj, yaw, on) -> bool (ny, nx)`` (f_reach, multiplied into
+            prior x f_free) and ``check(scene, obj, pose, on) -> str | None`` (exact check of
+            each chosen pick and place: None when reachable, else why not), e.g.
+            :class:`lgmcts.robot.reach.ArmReach`.
     """
 
     max_iter: int = DEFAULT_MAX_ITER
@@ -61,6 +66,7 @@ class PlannerConfig:
     refine: bool = False
     refine_iter: int = 2_000
     refine_time_s: float | None = None
+    reach: object | None = None
 
     def __post_init__(self) -> None:
         if self.samples < 1:

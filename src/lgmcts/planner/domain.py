@@ -58,6 +58,8 @@ class RearrangementProblem:
         self.config = config
         self.clearance = config.clearance_m
         self.dead_ends: Counter = Counter()  # (reason, object id) -> count, for reports
+        self.reach = config.reach  # optional arm reachability (see PlannerConfig.reach)
+        self.reach_notes: dict[int, str] = {}  # object id -> why the arm cannot reach it (last seen)
 
     # -- the SearchProblem protocol -----------------------------------------------------
 
@@ -96,6 +98,9 @@ class RearrangementProblem:
         if target is None:
             self.dead_ends["no-target", obj] += 1
             return EXHAUSTED
+        if not self._can_pick(state, obj):
+            self.dead_ends["unreachable", obj] += 1
+            return EXHAUSTED
         chain: tuple[int, ...] = ()
         if target.support is not None:
             s = target.support
@@ -112,23 +117,65 @@ class RearrangementProblem:
             if blk is None:
                 continue
             if not blk:
-                return self._goal_move(state, obj, pose, target.support)
+                if self._can_place(state, obj, pose, target.support):
+                    return self._goal_move(state, obj, pose, target.support)
+                if target.fixed is not None:
+                    self.dead_ends["unreachable", obj] += 1
+                    return EXHAUSTED  # the only pose there is cannot be reached by the arm
+                continue
             if first_blocked is None:
                 first_blocked = (pose, blk)
         if target.has_prior:
             if not target.total > 0:
                 self.dead_ends["empty-prior", obj] += 1
                 return EXHAUSTED  # the prior is empty: this goal cannot be completed from here
+            if self.reach is not None and not (target.density * self._reach_mask(state, obj, None)).any():
+                self._note_region(obj, target.density)
+                self.dead_ends["unreachable", obj] += 1
+                return EXHAUSTED  # the prior lies wholly outside the arm's reach
         if target.has_prior and (first_blocked is None or rng.random() >= self.config.relocate_prob):
             yaw = target.yaw_hint if target.yaw_hint is not None else (
                 first_blocked[0].yaw if first_blocked is not None else target.yaw_at(*scene.pose(obj).xy, rng))
-            pose = sample_pose(scene, obj, self.grid, rng, yaw=yaw, density=target.density,
+            density = target.density if self.reach is None else target.density * self._reach_mask(state, obj, None)
+            pose = sample_pose(scene, obj, self.grid, rng, yaw=yaw, density=density,
                                clearance_m=self.clearance)
-            if pose is not None:
+            if pose is not None and self._can_place(state, obj, pose, None):
                 return self._goal_move(state, obj, pose, None)
         if first_blocked is not None:
             return self._relocate(state, obj, target, *first_blocked, rng)
         return None
+
+    # -- arm reachability (PlannerConfig.reach) ------------------------------------------
+
+    def _reach_mask(self, state: PlanState, obj: int, on: int | None) -> np.ndarray:
+        """f_reach of ``obj`` on ``on`` (all ones without an arm)."""
+        return self.reach.mask(state.scene, self.grid, obj, 0.0, on)
+
+    def _can_pick(self, state: PlanState, obj: int) -> bool:
+        if self.reach is None:
+            return True
+        key = ("reach-pick", obj)
+        if key not in state.memo:
+            why = self.reach.check(state.scene, obj, state.scene.pose(obj), state.scene.obj(obj).on)
+            if why is not None:
+                self.reach_notes[obj] = f"it cannot be picked: {why}"
+            state.memo[key] = why is None
+        return state.memo[key]
+
+    def _can_place(self, state: PlanState, obj: int, pose: Pose2D, on: int | None) -> bool:
+        if self.reach is None:
+            return True
+        why = self.reach.check(state.scene.with_pose(obj, pose, on), obj, pose, on)
+        if why is not None:
+            self.reach_notes[obj] = f"it cannot be placed: {why}"
+        return why is None
+
+    def _note_region(self, obj: int, density: np.ndarray) -> None:
+        ii, jj = np.nonzero(density > 0)
+        xs, ys = self.grid.xs[jj], self.grid.ys[ii]
+        self.reach_notes[obj] = (f"its goal region (x {xs.min() - self.grid.dx / 2:.3f} to "
+                                 f"{xs.max() + self.grid.dx / 2:.3f} m, y {ys.min() - self.grid.dy / 2:.3f} to "
+                                 f"{ys.max() + self.grid.dy / 2:.3f} m) lies outside the arm's reach")
 
     def _goal_move(self, state: PlanState, obj: int, pose: Pose2D, on: int | None):
         new = self.model.apply(state, obj, pose, on, "goal")
@@ -155,6 +202,8 @@ class RearrangementProblem:
 
     def _move_away(self, state: PlanState, mover: int, purpose: str, ghosts: tuple[Polygon, ...],
                    avoid: np.ndarray | None, rng: np.random.Generator):
+        if not self._can_pick(state, mover):
+            return None
         ghosts = ghosts + tuple(self.model.keep_out(state, mover))
         dest = self.free_table_pose(state, mover, rng, ghosts=ghosts, avoid=avoid)
         if dest is None and (ghosts or avoid is not None):
@@ -182,15 +231,19 @@ class RearrangementProblem:
             if avoid is not None and avoid[self.grid.index_of(x, y)]:
                 continue
             pose = Pose2D(x, y, yaw)
-            if blockers(state, obj, pose, clearance_m=self.clearance, ghosts=ghosts) == ():
+            if blockers(state, obj, pose, clearance_m=self.clearance, ghosts=ghosts) == () and \
+                    self._can_place(state, obj, pose, None):
                 return pose
         ghost_scene = _with_ghosts(scene, o, ghosts)
         density = None if avoid is None else (~avoid).astype(float)
+        if self.reach is not None:
+            density = self._reach_mask(state, obj, None) * (1.0 if density is None else density)
         pose = sample_pose(ghost_scene, obj, self.grid, rng, yaw=yaw, density=density, clearance_m=self.clearance)
         if pose is None:
             return None
         # sample_pose checked the ghost scene exactly; confirm on the real one for the record
-        return pose if blockers(state, obj, pose, clearance_m=self.clearance, ghosts=ghosts) == () else None
+        ok = blockers(state, obj, pose, clearance_m=self.clearance, ghosts=ghosts) == ()
+        return pose if ok and self._can_place(state, obj, pose, None) else None
 
 
 def _with_ghosts(scene: Scene, like: SceneObject, ghosts: tuple[Polygon, ...]) -> Scene:

@@ -141,7 +141,8 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
         (why, obj), n = problem.dead_ends.most_common(1)[0]
         what = {"empty-prior": "its goals' prior is empty there (no position satisfies them)",
                 "no-target": "it cannot be stacked as asked (conflicting supports, or the support's "
-                             "centre is not on its footprint)"}[why]
+                             "centre is not on its footprint)",
+                "unreachable": problem.reach_notes.get(obj, "the arm cannot reach it")}[why]
         message += f" Most frequent dead end ({n} time(s)): object {obj} has nowhere to go: {what}."
     time_s = time.perf_counter() - t0
     stats["time_s"] = round(time_s, 6)

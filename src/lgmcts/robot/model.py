@@ -28,11 +28,12 @@ from lgmcts.robot.base import DEFAULT_BASE, BasePose, Robot
 
 ARM_PREFIX = "arm_"
 ARM_CONTYPE, ARM_CONAFFINITY = 2, 1  # touches objects (contype 1) and the table, not itself
-ARM_GEOM_GROUP = 3
+ARM_GEOM_GROUP = 2  # drawn by default (MuJoCo shows groups 0-2), like the floating cup
 CUP_RADIUS_M = 0.01  # suction cup at the tool tip
 CUP_HEIGHT_M = 0.01
 ARM_RGBA = (0.62, 0.66, 0.72, 1.0)
 TOOL_RGBA = (0.2, 0.2, 0.22, 1.0)
+PEDESTAL_M = 0.3  # a drawn (non-colliding) stand under the base, down to the floor
 LINK_DENSITY_KG_M3 = 1500.0  # only matters for the contact forces the (kinematically driven) arm exerts
 
 
@@ -58,16 +59,18 @@ def add_robot(spec: mujoco.MjSpec, robot: Robot, base: BasePose = DEFAULT_BASE, 
     p = ARM_PREFIX
     root = spec.worldbody.add_body(name=f"{p}base", pos=[base.x, base.y, base.z],
                                    quat=[math.cos(base.yaw_rad / 2), 0.0, 0.0, math.sin(base.yaw_rad / 2)])
-    root.add_geom(name=f"{p}pedestal", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.075, 0.02, 0.0],
-                  pos=[0.0, 0.0, -0.02], rgba=list(ARM_RGBA), contype=0, conaffinity=0, group=ARM_GEOM_GROUP)
+    root.add_geom(name=f"{p}pedestal", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.08, PEDESTAL_M / 2, 0.0],
+                  pos=[0.0, 0.0, -PEDESTAL_M / 2], rgba=list(ARM_RGBA), contype=0, conaffinity=0, group=ARM_GEOM_GROUP)
     parent, pos, quat = root, [0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]
     joints, links = [], []
     dh = robot.dh
     common = dict(contype=contype, conaffinity=conaffinity, group=ARM_GEOM_GROUP, density=LINK_DENSITY_KG_M3)
+    unit = 180.0 / math.pi if spec.compiler.degree else 1.0  # MjSpec angles are in degrees by default
     for i in range(robot.n_joints):
         body = parent.add_body(name=f"{p}link{i + 1}", pos=pos, quat=quat, gravcomp=1.0)
         body.add_joint(name=f"{p}j{i + 1}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0.0, 0.0, 1.0],
-                       range=[robot.joint_min_rad[i], robot.joint_max_rad[i]], limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+                       range=[robot.joint_min_rad[i] * unit, robot.joint_max_rad[i] * unit],
+                       limited=mujoco.mjtLimited.mjLIMITED_TRUE,
                        armature=0.1, damping=1.0)
         end = np.array([dh.a_m[i], 0.0, dh.d_m[i]])
         length = float(np.linalg.norm(end))
