@@ -20,7 +20,7 @@ import sys
 from lgmcts.errors import LgmctsError
 
 # Order shown in `lgmcts --help`. A module missing from the installation is skipped.
-COMMAND_MODULES = ("parse", "plan", "validate", "execute", "show", "show_prior", "schema", "bench")
+COMMAND_MODULES = ("parse", "plan", "validate", "execute", "export", "show", "show_prior", "schema", "bench")
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 

@@ -10,6 +10,8 @@ import json
 import sys
 from pathlib import Path
 
+from lgmcts.cli.robot_args import add_robot_args, robot_and_base
+
 
 def register(sub) -> None:
     p = sub.add_parser(
@@ -19,8 +21,10 @@ def register(sub) -> None:
     p.add_argument("--scene", required=True, metavar="S", help="start scene (lgmcts.scene/1 JSON)")
     p.add_argument("--plan", required=True, metavar="P", help="plan to execute (lgmcts.plan/1 JSON)")
     p.add_argument("--goal", metavar="G", help="goals the end must satisfy (lgmcts.goal/1 JSON)")
-    p.add_argument("--mode", choices=["gripper", "fast"], default="gripper",
-                   help="gripper: physical suction pick and place (default); fast: kinematic placement")
+    p.add_argument("--mode", choices=["gripper", "fast", "arm"], default="gripper",
+                   help="gripper: physical suction pick and place (default); fast: kinematic placement; "
+                        "arm: the --robot arm (default ur5e) with its suction tool")
+    add_robot_args(p, robot_help="arm mode: the arm (default ur5e)")
     p.add_argument("--video", metavar="FILE", help="write a video of the execution (.mp4 or .gif)")
     p.add_argument("--out", metavar="DIR", help="write start.png, end.png, final_scene.json and result.json here")
     p.add_argument("--place-noise", type=float, default=0.0, metavar="M",
@@ -47,8 +51,10 @@ def run(args) -> int:
 
         goals = load_goals(args.goal)
     out = Path(args.out) if args.out else None
+    robot, base = robot_and_base(args, default_robot="ur5e" if args.mode == "arm" else None)
+    arm = dict(robot=robot.name, robot_base=base) if args.mode == "arm" else {}
     result = execute_plan(scene, plan, goals=goals, mode=args.mode, video=args.video,
-                          images_dir=out, seed=args.seed, config=ExecutionConfig(place_noise_m=args.place_noise))
+                          images_dir=out, seed=args.seed, config=ExecutionConfig(place_noise_m=args.place_noise, **arm))
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         save_scene(result.final_scene, out / "final_scene.json")

@@ -2,7 +2,8 @@
 
     lgmcts plan --scene S --goal G [--seed N] [--max-iter N] [--samples K] [--refine] [--out DIR] [--json]
     lgmcts plan --scene S "put the red blocks in a line" [--llm MODEL --base-url URL] ...
-    lgmcts plan --scene S --goal G --execute [--mode gripper|fast] [--video FILE] [--json]
+    lgmcts plan --scene S --goal G --execute [--mode gripper|fast|arm] [--video FILE] [--json]
+    lgmcts plan --scene S --goal G --robot ur5e [--robot-base X,Y,Z,YAW]   # only poses the arm reaches
 
 Files: the plan is always written, to ``--plan-file`` if given, else ``DIR/plan.json`` with
 ``--out DIR``, else ``./plan.json``. With ``--out DIR`` the command also writes
@@ -22,6 +23,8 @@ import json
 import sys
 import time
 from pathlib import Path
+
+from lgmcts.cli.robot_args import add_robot_args, robot_and_base
 
 PROGRESS_AFTER_S = 2.0  # s: show a progress bar on a terminal once a search runs this long
 
@@ -50,8 +53,11 @@ def register(sub) -> None:
     p.add_argument("--plan-file", metavar="FILE", help="where to write the plan (see below)")
     p.add_argument("--json", action="store_true", help="print the plan as JSON instead of a summary")
     p.add_argument("--execute", action="store_true", help="execute the plan in MuJoCo and check the result")
-    p.add_argument("--mode", choices=["gripper", "fast"], default="gripper",
-                   help="with --execute: gripper (suction pick and place, default) or fast (kinematic)")
+    p.add_argument("--mode", choices=["gripper", "fast", "arm"], default="gripper",
+                   help="with --execute: gripper (suction pick and place, default), fast (kinematic) or arm "
+                        "(the --robot arm, default ur5e)")
+    add_robot_args(p, robot_help="plan for this arm (ur5e): only poses it can pick and place from above "
+                                 "(default: no arm, any pose)")
     p.add_argument("--video", metavar="FILE", help="with --execute: write a video (.mp4 or .gif)")
     p.set_defaults(func=run)
 
@@ -71,6 +77,11 @@ def _config(args):
         if not args.time_limit > 0:
             raise GoalError(f"--time-limit must be positive, got {args.time_limit}.", remedy="Give seconds > 0.")
         kw["time_budget_s"] = args.time_limit
+    robot, base = robot_and_base(args)
+    if robot is not None:
+        from lgmcts.robot.reach import ArmReach
+
+        kw["reach"] = ArmReach(robot, base)
     return PlannerConfig(refine=args.refine, **kw)
 
 
@@ -168,8 +179,12 @@ def run(args) -> int:
         from lgmcts.physics import execute_plan
 
         sim_dir = out / "sim" if out is not None else None
+        from lgmcts.physics import ExecutionConfig
+
+        robot, base = robot_and_base(args, default_robot="ur5e" if args.mode == "arm" else None)
+        arm = dict(robot=robot.name, robot_base=base) if args.mode == "arm" else {}
         execution = execute_plan(scene, result.plan, goals=goals, mode=args.mode, video=args.video,
-                                 images_dir=sim_dir, seed=args.seed)
+                                 images_dir=sim_dir, seed=args.seed, config=ExecutionConfig(**arm))
         written.extend(execution.pictures)
         if execution.video:
             written.append(str(execution.video))
