@@ -1,0 +1,69 @@
+"""Arm mode: the UR5e executes planner plans; arm collisions and unreachable poses have their own codes."""
+
+import json
+
+import numpy as np
+import pytest
+
+from conftest import random_scene
+from lgmcts.goals import Goal, GoalSet
+from lgmcts.physics import ExecutionConfig, execute_plan
+from lgmcts.planner import PlannerConfig, plan, save_plan
+from lgmcts.planner.plan import Action, Plan
+from lgmcts.robot import UR5E, BasePose
+from lgmcts.robot.reach import ArmReach
+from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace, save_scene
+
+BLOCK = Box((0.04, 0.04, 0.04))
+
+
+@pytest.mark.parametrize("seed,kind", [(1, "line"), (3, "tower")])
+def test_planned_plans_execute_with_the_arm(seed, kind):
+    scene = random_scene(100 + seed, n=5, n_stacked=1 if kind == "tower" else 0)
+    rng = np.random.default_rng(seed)
+    ids = [o.id for o in scene.objects]
+    if kind == "tower":
+        bases = [o.id for o in scene.objects if o.name in ("square", "round", "hexagon", "block")]
+        members = tuple(int(i) for i in rng.choice(bases, 2, replace=False))
+    else:
+        members = tuple(int(i) for i in rng.choice(ids, 3, replace=False))
+    goals = GoalSet((Goal(kind, members),))
+    result = plan(scene, goals, PlannerConfig(reach=ArmReach(UR5E)), seed=seed)
+    assert result.solved and result.plan.actions
+    r = execute_plan(scene, result.plan, goals=goals, mode="arm")
+    assert r.success, r.summary()
+    assert r.mode == "arm" and len(r.actions) == len(result.plan.actions)
+    assert all(a.position_error_m < 0.005 for a in r.actions)
+
+
+def test_the_arm_hitting_a_tall_neighbour_is_an_arm_collision():
+    tower = Box((0.04, 0.04, 0.3))
+    s = Scene(Workspace(), (SceneObject(0, "block", "red", BLOCK, Pose2D(0.5, 0.0)),
+                            SceneObject(1, "block", "blue", tower, Pose2D(0.5, 0.05))))
+    p = Plan("solved", (Action(0, Pose2D(0.5, 0.0), Pose2D(0.5, -0.2), None, "goal"),))
+    assert execute_plan(s, p, mode="gripper").success  # the floating cup has no arm to hit with
+    r = execute_plan(s, p, mode="arm")
+    assert not r.success and r.code == "arm_collision" and r.failed_action == 1
+    assert "blue block" in r.reason
+
+
+def test_a_place_out_of_reach_is_unreachable():
+    s = Scene(Workspace(), (SceneObject(0, "block", "red", BLOCK, Pose2D(0.4, 0.0)),))
+    p = Plan("solved", (Action(0, Pose2D(0.4, 0.0), Pose2D(0.68, 0.38), None, "goal"),))
+    far = ExecutionConfig(robot_base=BasePose(-0.3, 0.0, 0.0, 0.0))
+    r = execute_plan(s, p, mode="arm", config=far)
+    assert not r.success and r.code == "unreachable"
+    assert execute_plan(s, p, mode="arm").success  # from the default base it is within reach
+
+
+def test_cli_execute_in_arm_mode(tmp_path, capsys):
+    from lgmcts.cli import main
+
+    s = Scene(Workspace(), (SceneObject(0, "block", "red", BLOCK, Pose2D(0.4, 0.0)),))
+    p = Plan("solved", (Action(0, Pose2D(0.4, 0.0), Pose2D(0.55, 0.2, 0.4), None, "goal"),))
+    save_scene(s, tmp_path / "s.json")
+    save_plan(p, tmp_path / "p.json")
+    rc = main(["execute", "--scene", str(tmp_path / "s.json"), "--plan", str(tmp_path / "p.json"), "--mode", "arm",
+               "--robot-base=0.02,0,0,5", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0 and out["success"] and out["mode"] == "arm"
