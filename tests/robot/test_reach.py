@@ -119,3 +119,28 @@ def test_reach_mask_keeps_a_line_goal_inside_the_reachable_region(far_y):
     assert r.solved
     for a in r.plan.actions:
         assert math.hypot(a.to_pose.x - base.x, a.to_pose.y - base.y) <= reach.reach_at(0.04) + 1e-9
+
+
+def test_a_goal_region_wholly_out_of_reach_is_infeasible_with_the_region():
+    # "behind" a block near the far edge: the whole region lies beyond the arm's reach
+    reach = ArmReach(UR5E, BasePose(-0.3, 0.0, 0.0, 0.0))
+    s = _scene(_block(0, 0.4, 0.0), _block(1, 0.6, 0.0, "blue"))
+    goals = GoalSet((Goal("spatial", (0,), ("behind",), 1),))
+    r = plan(s, goals, PlannerConfig(reach=reach, max_iter=200), seed=0)
+    assert r.status == "infeasible"
+    assert "object 0" in r.message and "goal region (x" in r.message and "outside the arm's reach" in r.message
+    assert plan(s, goals, PlannerConfig(max_iter=200), seed=0).solved
+
+
+def test_links_over_the_table_must_stay_above_its_top():
+    # a base mounted 0.2 m below the table top: its shoulder is below the top, which is fine
+    # when the table starts 0.3 m away, and a collision when the table reaches the base
+    reach = ArmReach(UR5E, BasePose(0.0, 0.0, -0.2, 0.0))
+    blk = _block(0, 0.45, 0.0)
+    far_table = Scene(Workspace((0.3, 0.7), (-0.4, 0.4)), (blk,))
+    near_table = Scene(Workspace((0.05, 0.7), (-0.4, 0.4)), (blk,))
+    assert reach.check(far_table, 0, Pose2D(0.45, 0.1), None) is None
+    why = reach.check(near_table, 0, Pose2D(0.45, 0.1), None)
+    assert why is not None and "touch the table" in why
+    assert not reach.mask(near_table, Grid(near_table.workspace, 0.01), 0, 0.0, None).any()
+    assert reach.mask(far_table, Grid(far_table.workspace, 0.01), 0, 0.0, None).mean() > 0.5

@@ -12,8 +12,8 @@ A pick or place of an object at ``(x, y, yaw)`` is *reachable* by an arm at a ba
    other than the one being moved (MuJoCo's collision test on the capsule model of
    :mod:`lgmcts.robot.model`, objects at their poses in the planning state).
 
-:meth:`ArmReach.mask` is the planner's f_reach: condition 1 and "no link below the table top"
-for every grid cell, precomputed once per tcp height. For the UR family with a round suction
+:meth:`ArmReach.mask` is the planner's f_reach: condition 1 and "no link capsule that may be
+over the table comes below its top" (:meth:`ArmReach.table_clear`) for every grid cell, precomputed once per tcp height. For the UR family with a round suction
 tool it does not depend on the yaw (the yaw only turns wrist 3, whose +-360 deg range always
 fits) nor on the direction from the base, so it is a radial table (``RADIAL_STEP_M``) looked
 up per cell; a cell counts as reachable only when every point of it is. Objects are the
@@ -49,6 +49,7 @@ APPROACH_M = 0.10  # the vertical way in and out above a pick or place (m)
 VERTICAL_SAMPLES = 6  # tcp heights checked from the grasp up to the approach height
 MAX_JOINT_STEP_RAD = 0.5  # larger joint steps between neighbouring heights mean a branch flip
 TABLE_CLEARANCE_M = 0.005  # arm capsules stay this far above the table top (m)
+SEGMENT_SAMPLES = 5  # points per link capsule checked against the table
 RADIAL_STEP_M = 0.001  # resolution of the radial reach table (m)
 RADIAL_MAX_M = 1.2  # radial tables cover 0..this from the base axis (m)
 CONTACT_TOL_M = 1e-4  # arm-object contacts deeper than this count as collisions (m)
@@ -95,7 +96,8 @@ class ArmReach:
         q = self.robot.ik(self.robot, flange, self.branch)[:, self.branch]
         return nearest_within_limits(self.robot, q, near)
 
-    def vertical(self, x: float, y: float, z: float, yaw_rad: float, near=None) -> tuple[np.ndarray | None, str]:
+    def vertical(self, x: float, y: float, z: float, yaw_rad: float, near=None, *,
+                 table_dist_m: float = 0.0) -> tuple[np.ndarray | None, str]:
         """Joint configurations ``(VERTICAL_SAMPLES, 6)`` from the tcp at world height ``z`` up to
         ``z + approach_m``; ``(None, reason)`` when some height is out of reach or the branch flips."""
         zs = np.linspace(z, z + self.approach_m, VERTICAL_SAMPLES)
@@ -105,33 +107,51 @@ class ArmReach:
         if np.isnan(qs).any():
             r = math.hypot(*(self._base_from_world @ [x, y, z, 1.0])[:2])
             return None, (f"out of reach ({r:.3f} m from the base axis, tcp {z:.3f} m high; the {self.robot.name} "
-                          f"reaches {self.reach_at(z):.3f} m at this height)")
+                          f"reaches {self.reach_at(z, table_dist_m):.3f} m at this height)")
         if np.abs(np.diff(qs, axis=0)).max() > MAX_JOINT_STEP_RAD:
             return None, "the arm would have to change its joint branch on the vertical approach (a singularity)"
         return qs, ""
 
     # -- the radial table: f_reach -----------------------------------------------------------
 
-    def _radial_ok(self, z_world: float) -> np.ndarray:
+    def table_distance(self, scene: Scene) -> float:
+        """Horizontal distance (m) from the base axis to the nearest point of the table."""
+        ws = scene.workspace
+        dx = max(ws.x[0] - self.base.x, 0.0, self.base.x - ws.x[1])
+        dy = max(ws.y[0] - self.base.y, 0.0, self.base.y - ws.y[1])
+        return math.hypot(dx, dy)
+
+    def table_clear(self, qs: np.ndarray, table_dist_m: float) -> np.ndarray:
+        """Bool (N,): every moving link capsule of configurations ``qs`` (N, 6) keeps
+        ``TABLE_CLEARANCE_M`` above the table top wherever it may be over the table, i.e.
+        farther from the base axis than ``table_dist_m`` minus its radius (rotation-invariant,
+        conservative; the fixed base column is not checked)."""
+        frames = fk_frames(self.robot, qs)[..., :3, 3]  # (N, 7, 3) joint origins, base frame
+        radii = np.asarray(self.robot.link_radius_m)[1:]
+        t = np.linspace(0.0, 1.0, SEGMENT_SAMPLES)[None, None, :, None]
+        pts = frames[:, 1:-1, None, :] + t * (frames[:, 2:, None, :] - frames[:, 1:-1, None, :])  # (N, 5, S, 3)
+        radial = np.hypot(pts[..., 0], pts[..., 1])
+        over = radial >= table_dist_m - radii[None, :, None]
+        low = pts[..., 2] + self.base.z - radii[None, :, None] < TABLE_CLEARANCE_M
+        return ~(over & low).any(axis=(1, 2))
+
+    def _radial_ok(self, z_world: float, table_dist_m: float) -> np.ndarray:
         """Bool (n,) over radii ``k * RADIAL_STEP_M``: the vertical from ``z_world`` is reachable
-        on the working branch with every link capsule above the table top."""
-        key = round(float(z_world), 4)
+        on the working branch with every link capsule clear of the table top
+        (:meth:`table_clear`)."""
+        key = (round(float(z_world), 4), round(float(table_dist_m), 4))
         hit = self._radial.get(key)
         if hit is not None:
             return hit
         rs = np.arange(0.0, RADIAL_MAX_M + RADIAL_STEP_M / 2, RADIAL_STEP_M)
         ok = np.ones(len(rs), dtype=bool)
         prev = None
-        radii = np.asarray(self.robot.link_radius_m)
         for zz in np.linspace(z_world, z_world + self.approach_m, VERTICAL_SAMPLES):
             t = np.repeat(top_down_tcp(0.0, 0.0, zz - self.base.z, 0.0)[None], len(rs), axis=0)
             t[:, 0, 3] = rs
             q = self.joints(t)
             good = ~np.isnan(q).any(axis=1)
-            frames = fk_frames(self.robot, np.nan_to_num(q))[:, :, 2, 3] + self.base.z  # (n, 7) joint-origin heights
-            # segment i (link i+1) runs from frame i to frame i+1; link 1 is the fixed base column
-            low = np.minimum(frames[:, 1:-1], frames[:, 2:]) - radii[None, 1:]
-            good &= (low >= TABLE_CLEARANCE_M).all(axis=1)
+            good &= self.table_clear(np.nan_to_num(q), table_dist_m)
             if prev is not None:
                 good &= np.abs(np.nan_to_num(q) - prev).max(axis=1) <= MAX_JOINT_STEP_RAD
             prev = np.nan_to_num(q)
@@ -140,9 +160,10 @@ class ArmReach:
         self._radial[key] = ok
         return ok
 
-    def reach_at(self, z_world: float) -> float:
-        """Largest radius (m) from the base axis reachable at tcp height ``z_world`` (0 if none)."""
-        ok = self._radial_ok(z_world)
+    def reach_at(self, z_world: float, table_dist_m: float = 0.0) -> float:
+        """Largest radius (m) from the base axis reachable at tcp height ``z_world`` (0 if none),
+        for a table ``table_dist_m`` from the base axis."""
+        ok = self._radial_ok(z_world, table_dist_m)
         idx = np.flatnonzero(ok)
         return float(idx[-1] * RADIAL_STEP_M) if len(idx) else 0.0
 
@@ -151,7 +172,7 @@ class ArmReach:
         table) at ``yaw_rad`` is reachable (condition 1 of the module docstring, every point of
         the cell). Independent of ``yaw_rad`` for this tool (see the module docstring)."""
         z = top_height(scene, obj_id, on)
-        return _cell_mask(self._radial_ok(z), grid_key(grid), self.base.x, self.base.y)
+        return _cell_mask(self._radial_ok(z, self.table_distance(scene)), grid_key(grid), self.base.x, self.base.y)
 
     # -- the exact check -------------------------------------------------------------------
 
@@ -160,14 +181,14 @@ class ArmReach:
         ``scene`` (objects other than ``obj_id`` and those on it at their poses); else why not."""
         obj = scene.obj(obj_id)
         z = top_height(scene, obj_id, on)
-        qs, why = self.vertical(pose.x, pose.y, z, pose.yaw)
+        qs, why = self.vertical(pose.x, pose.y, z, pose.yaw, table_dist_m=self.table_distance(scene))
         where = f"at x {pose.x:.3f} m, y {pose.y:.3f} m"
         if qs is None:
             return f"the {self.robot.name} cannot reach {obj.describe()} {where}: {why}"
         skip = (obj_id, *scene.above(obj_id))
-        low = self._lowest_link_z(qs)
-        if low < TABLE_CLEARANCE_M:
+        if not self.table_clear(qs, self.table_distance(scene)).all():
             return f"the {self.robot.name} would touch the table reaching {obj.describe()} {where}"
+        low = self._lowest_link_z(qs)
         if not self._may_hit(scene, pose, z, low, skip):
             return None
         hit = self.collider(scene).first_hit(scene, qs, skip=skip)
