@@ -67,3 +67,20 @@ def test_cli_execute_in_arm_mode(tmp_path, capsys):
                "--robot-base=0.02,0,0,5", "--json"])
     out = json.loads(capsys.readouterr().out)
     assert rc == 0 and out["success"] and out["mode"] == "arm"
+
+
+def test_turning_the_same_way_again_and_again_keeps_wrist_3_within_its_limits():
+    # an L-shaped part (no symmetry) turned by +2.4 rad five times: 12 rad in total, more than
+    # wrist 3's +-360 deg; the arm must turn the long way round when the short way runs out
+    from lgmcts.scene import Prism
+
+    ell = Prism(((-0.02, -0.02), (0.02, -0.02), (0.02, -0.008), (-0.008, -0.008), (-0.008, 0.02), (-0.02, 0.02)), 0.02)
+    s = Scene(Workspace(), (SceneObject(0, "letter L", "red", ell, Pose2D(0.45, 0.0, 0.0)),))
+    acts, pose = [], Pose2D(0.45, 0.0, 0.0)
+    for k in range(5):
+        nxt = Pose2D(0.45 + 0.05 * ((k + 1) % 2), 0.1 * (k + 1) - 0.25, pose.yaw + 2.4)
+        acts.append(Action(0, pose, nxt, None, "goal"))
+        pose = nxt
+    r = execute_plan(s, Plan("solved", tuple(acts)), mode="arm")
+    assert r.success, r.summary()
+    assert max(a.yaw_error_rad for a in r.actions) < 0.05

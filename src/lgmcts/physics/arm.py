@@ -161,10 +161,17 @@ class ArmExecutor(GripperExecutor):
         """Move the tool tip in a straight line to ``goal`` (3,) turning to ``yaw``; True if ``stop()`` fired."""
         start = sim.gripper_pos
         goal = np.asarray(goal, dtype=float)
-        dyaw = wrap_angle(yaw - self._yaw)
-        duration = max(float(np.linalg.norm(goal - start)) / speed, abs(dyaw) / YAW_SPEED_RAD_S)
-        n = max(1, int(math.ceil(duration / sim.dt)))
-        qs = self._path(sim, start, goal, self._yaw, dyaw, n)
+        short = wrap_angle(yaw - self._yaw)
+        # turn the short way round unless that would take wrist 3 past its limit; then the long way
+        for dyaw in (short, short - math.copysign(2 * math.pi, short)):
+            duration = max(float(np.linalg.norm(goal - start)) / speed, abs(dyaw) / YAW_SPEED_RAD_S)
+            n = max(1, int(math.ceil(duration / sim.dt)))
+            qs = self._path(sim, start, goal, self._yaw, dyaw, n)
+            if self._within_limits(qs):
+                break
+        else:
+            raise ArmFailure("unreachable", f"the {self.robot.name} cannot turn its tool to {math.degrees(yaw):.0f} deg "
+                                            f"at x {goal[0]:.3f} m, y {goal[1]:.3f} m within its joint limits.")
         steps = np.abs(np.diff(np.vstack([sim.q, qs]), axis=0))
         slow = float(np.max(steps.max(axis=0) / (self._speed * sim.dt)))  # > 1: a joint would be too fast
         if slow > 1.0:
@@ -187,6 +194,10 @@ class ArmExecutor(GripperExecutor):
                 return True
         sim.command(sim.q, np.zeros_like(sim.q))
         return False
+
+    def _within_limits(self, qs: np.ndarray) -> bool:
+        lo, hi = np.asarray(self.robot.joint_min_rad), np.asarray(self.robot.joint_max_rad)
+        return bool(((qs >= lo - 1e-9) & (qs <= hi + 1e-9)).all())
 
     def _check_arm(self, sim: ArmSimulation) -> None:
         d = sim.data

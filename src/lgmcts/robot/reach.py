@@ -52,6 +52,8 @@ TABLE_CLEARANCE_M = 0.005  # arm capsules stay this far above the table top (m)
 SEGMENT_SAMPLES = 5  # points per link capsule checked against the table
 RADIAL_STEP_M = 0.001  # resolution of the radial reach table (m)
 RADIAL_MAX_M = 1.2  # radial tables cover 0..this from the base axis (m)
+EXACT_BAND_M = 0.003  # poses this close to a change of the radial table's verdict are solved by IK (m)
+LOW_MARGIN_M = 0.002  # slack on the tabulated lowest link height between samples (m)
 CONTACT_TOL_M = 1e-4  # arm-object contacts deeper than this count as collisions (m)
 TABLE_OWNER = -1
 
@@ -79,7 +81,6 @@ class ArmReach:
         self.branch = branch_of(robot, np.asarray(robot.home_rad))
         self._base_from_world = base.base_from_world()
         self._flange_from_tcp = np.linalg.inv(tool_transform(robot))
-        self._radial: dict = {}
         self._collider = None
 
     # -- kinematics on the working branch -------------------------------------------------
@@ -135,30 +136,16 @@ class ArmReach:
         low = pts[..., 2] + self.base.z - radii[None, :, None] < TABLE_CLEARANCE_M
         return ~(over & low).any(axis=(1, 2))
 
+    def _radial(self, z_world: float, table_dist_m: float) -> tuple[np.ndarray, np.ndarray]:
+        """``(ok, low)`` over radii ``k * RADIAL_STEP_M``: ``ok`` (bool) the vertical from
+        ``z_world`` is reachable on the working branch with every link capsule clear of the table
+        top (:meth:`table_clear`) and no branch flip; ``low`` the lowest world z (m) of the moving
+        link capsules on that vertical. Cached per process (robot, base, height, table distance)."""
+        return _radial_table(self.robot, self.base, self.approach_m, self.branch,
+                             round(float(z_world), 4), round(float(table_dist_m), 4))
+
     def _radial_ok(self, z_world: float, table_dist_m: float) -> np.ndarray:
-        """Bool (n,) over radii ``k * RADIAL_STEP_M``: the vertical from ``z_world`` is reachable
-        on the working branch with every link capsule clear of the table top
-        (:meth:`table_clear`)."""
-        key = (round(float(z_world), 4), round(float(table_dist_m), 4))
-        hit = self._radial.get(key)
-        if hit is not None:
-            return hit
-        rs = np.arange(0.0, RADIAL_MAX_M + RADIAL_STEP_M / 2, RADIAL_STEP_M)
-        ok = np.ones(len(rs), dtype=bool)
-        prev = None
-        for zz in np.linspace(z_world, z_world + self.approach_m, VERTICAL_SAMPLES):
-            t = np.repeat(top_down_tcp(0.0, 0.0, zz - self.base.z, 0.0)[None], len(rs), axis=0)
-            t[:, 0, 3] = rs
-            q = self.joints(t)
-            good = ~np.isnan(q).any(axis=1)
-            good &= self.table_clear(np.nan_to_num(q), table_dist_m)
-            if prev is not None:
-                good &= np.abs(np.nan_to_num(q) - prev).max(axis=1) <= MAX_JOINT_STEP_RAD
-            prev = np.nan_to_num(q)
-            ok &= good
-        ok.setflags(write=False)
-        self._radial[key] = ok
-        return ok
+        return self._radial(z_world, table_dist_m)[0]
 
     def reach_at(self, z_world: float, table_dist_m: float = 0.0) -> float:
         """Largest radius (m) from the base axis reachable at tcp height ``z_world`` (0 if none),
@@ -178,19 +165,39 @@ class ArmReach:
 
     def check(self, scene: Scene, obj_id: int, pose: Pose2D, on: int | None) -> str | None:
         """None when ``obj_id`` can be picked / placed at ``pose`` on ``on`` (None: the table) in
-        ``scene`` (objects other than ``obj_id`` and those on it at their poses); else why not."""
+        ``scene`` (objects other than ``obj_id`` and those on it at their poses); else why not.
+
+        The kinematic part (condition 1) is the radial table's verdict when every sample within
+        ``EXACT_BAND_M`` of the pose's radius agrees (the table is exact at its samples: a
+        top-down pose's reachability depends only on its radius and height, by the symmetry of
+        joint 1); near a change of verdict the vertical is solved by IK. Objects are checked with
+        MuJoCo when the prefilter finds one that could touch the arm.
+        """
         obj = scene.obj(obj_id)
         z = top_height(scene, obj_id, on)
-        qs, why = self.vertical(pose.x, pose.y, z, pose.yaw, table_dist_m=self.table_distance(scene))
+        dist = self.table_distance(scene)
         where = f"at x {pose.x:.3f} m, y {pose.y:.3f} m"
-        if qs is None:
-            return f"the {self.robot.name} cannot reach {obj.describe()} {where}: {why}"
+        ok, low = self._radial(z, dist)
+        r = math.hypot(*(self._base_from_world @ [pose.x, pose.y, z, 1.0])[:2])
+        band = int(math.ceil(EXACT_BAND_M / RADIAL_STEP_M))
+        i_lo, i_hi = max(0, int(math.floor(r / RADIAL_STEP_M)) - band), int(math.ceil(r / RADIAL_STEP_M)) + band
+        qs = None
+        if i_hi < len(ok) and ok[i_lo:i_hi + 1].all():
+            low_z = float(low[i_lo:i_hi + 1].min())
+        else:
+            qs, why = self.vertical(pose.x, pose.y, z, pose.yaw, table_dist_m=dist)
+            if qs is None:
+                return f"the {self.robot.name} cannot reach {obj.describe()} {where}: {why}"
+            if not self.table_clear(qs, dist).all():
+                return f"the {self.robot.name} would touch the table reaching {obj.describe()} {where}"
+            low_z = self._lowest_link_z(qs)
         skip = (obj_id, *scene.above(obj_id))
-        if not self.table_clear(qs, self.table_distance(scene)).all():
-            return f"the {self.robot.name} would touch the table reaching {obj.describe()} {where}"
-        low = self._lowest_link_z(qs)
-        if not self._may_hit(scene, pose, z, low, skip):
+        if not self._may_hit(scene, pose, z, low_z - LOW_MARGIN_M, skip):
             return None
+        if qs is None:
+            qs, why = self.vertical(pose.x, pose.y, z, pose.yaw, table_dist_m=dist)
+            if qs is None:  # pragma: no cover - the table said reachable
+                return f"the {self.robot.name} cannot reach {obj.describe()} {where}: {why}"
         hit = self.collider(scene).first_hit(scene, qs, skip=skip)
         if hit is not None:
             return f"the {self.robot.name}'s {hit[0]} would hit {hit[1]} on the way down to {obj.describe()} {where}"
@@ -221,6 +228,33 @@ class ArmReach:
         if self._collider is None or self._collider.shapes != shapes:
             self._collider = ArmCollider(self.robot, self.base, scene)
         return self._collider
+
+
+@lru_cache(maxsize=256)
+def _radial_table(robot: Robot, base: BasePose, approach_m: float, branch: int, z_world: float,
+                  table_dist_m: float) -> tuple[np.ndarray, np.ndarray]:
+    reach = ArmReach(robot, base, approach_m=approach_m)
+    rs = np.arange(0.0, RADIAL_MAX_M + RADIAL_STEP_M / 2, RADIAL_STEP_M)
+    ok = np.ones(len(rs), dtype=bool)
+    low = np.full(len(rs), np.inf)
+    prev = None
+    radii = np.asarray(robot.link_radius_m)[1:]
+    for zz in np.linspace(z_world, z_world + approach_m, VERTICAL_SAMPLES):
+        t = np.repeat(top_down_tcp(0.0, 0.0, zz - base.z, 0.0)[None], len(rs), axis=0)
+        t[:, 0, 3] = rs
+        q = reach.joints(t)
+        good = ~np.isnan(q).any(axis=1)
+        q = np.nan_to_num(q)
+        good &= reach.table_clear(q, table_dist_m)
+        if prev is not None:
+            good &= np.abs(q - prev).max(axis=1) <= MAX_JOINT_STEP_RAD
+        fz = fk_frames(robot, q)[:, :, 2, 3] + base.z
+        low = np.minimum(low, (np.minimum(fz[:, 1:-1], fz[:, 2:]) - radii[None, :]).min(axis=1))
+        prev = q
+        ok &= good
+    ok.setflags(write=False)
+    low.setflags(write=False)
+    return ok, low
 
 
 def top_height(scene: Scene, obj_id: int, on: int | None) -> float:
