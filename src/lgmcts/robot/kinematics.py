@@ -15,7 +15,7 @@ in the *base* frame (see :mod:`lgmcts.robot.base`).
 >>> from lgmcts.robot.ur5e import UR5E
 >>> import numpy as np
 >>> q = np.array([0.3, -1.2, 1.4, -1.8, -1.57, 0.4])
->>> sols = solve_ik(UR5E, fk_tcp(UR5E, q))
+>>> sols = solve_ik(UR5E, fk_tcp(UR5E, q), near=q)
 >>> bool(np.min(np.abs(sols - q).max(axis=1)) < 1e-9)
 True
 """
