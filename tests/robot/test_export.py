@@ -123,3 +123,23 @@ def test_cli_export_and_schema(tmp_path, planned, capsys):
     rc = main(["export", "--scene", str(tmp_path / "s.json"), "--plan", str(tmp_path / "p.json"), "--robot", "ur5e",
                "--out", str(tmp_path / "p.json")])
     assert rc == 2 and json.loads((tmp_path / "p.json").read_text())["format"] == "lgmcts.plan/1"
+
+
+def test_repeated_turns_stay_within_the_joint_limits():
+    from lgmcts.scene import Prism
+
+    ell = Prism(((-0.02, -0.02), (0.02, -0.02), (0.02, -0.008), (-0.008, -0.008), (-0.008, 0.02), (-0.02, 0.02)), 0.02)
+    s = Scene(Workspace(), (SceneObject(0, "letter L", "red", ell, Pose2D(0.45, 0.0, 0.0)),))
+    acts, pose = [], Pose2D(0.45, 0.0, 0.0)
+    for k in range(6):
+        nxt = Pose2D(0.45 + 0.05 * ((k + 1) % 2), 0.1 * (k + 1) - 0.3, pose.yaw + 2.4)
+        acts.append(Action(0, pose, nxt, None, "goal"))
+        pose = nxt
+    doc = robot_plan(s, Plan("solved", tuple(acts)), UR5E)
+    qs = np.array([w["joints"] for a in doc["actions"] for w in a["waypoints"]])
+    assert (np.abs(qs) <= 2 * np.pi + 1e-9).all()
+    for act, a in zip(doc["actions"], acts):
+        place = next(w for w in act["waypoints"] if w["name"] == "place")
+        t = fk_tcp(UR5E, np.array(place["joints"]))
+        assert np.arctan2(np.sin(np.arctan2(t[1, 0], t[0, 0]) - a.to_pose.yaw),
+                          np.cos(np.arctan2(t[1, 0], t[0, 0]) - a.to_pose.yaw)) == pytest.approx(0.0, abs=1e-6)

@@ -124,20 +124,27 @@ def plan_motions(scene: Scene, plan, reach: ArmReach) -> tuple[ActionMotion, ...
 
 def _line(reach: ArmReach, a, b, q0: np.ndarray, what: str) -> np.ndarray:
     """Joints at the end of the straight tool line from pose ``a`` to ``b`` ((x, y, z, yaw)),
-    following the working branch from ``q0``."""
-    dyaw = (b[3] - a[3] + math.pi) % (2 * math.pi) - math.pi
-    q = q0
-    for f in np.linspace(0.0, 1.0, LINE_SAMPLES + 1)[1:]:
-        x, y, z = (a[i] + f * (b[i] - a[i]) for i in range(3))
-        sol = reach.joints(reach.tcp_in_base(x, y, z, a[3] + f * dyaw)[None], q)[0]
-        if np.isnan(sol).any():
-            raise _unreachable(reach, what)
-        if np.abs(sol - q).max() > MAX_JOINT_STEP_RAD:
-            raise ExecutionError(f"the {reach.robot.name} would flip its joint branch on the straight line to {what}.",
-                                 remedy="Move the robot base (--robot-base) or re-plan with --robot so that "
-                                        "poses near singularities are avoided.")
-        q = sol
-    return q
+    following the working branch from ``q0``. The tool turns the short way round unless that
+    would take wrist 3 past its limit (then the long way)."""
+    short = (b[3] - a[3] + math.pi) % (2 * math.pi) - math.pi
+    flipped = False
+    for dyaw in (short, short - math.copysign(2 * math.pi, short)):
+        q = q0
+        for f in np.linspace(0.0, 1.0, LINE_SAMPLES + 1)[1:]:
+            x, y, z = (a[i] + f * (b[i] - a[i]) for i in range(3))
+            sol = reach.joints(reach.tcp_in_base(x, y, z, a[3] + f * dyaw)[None], q)[0]
+            if np.isnan(sol).any():
+                raise _unreachable(reach, what)
+            if np.abs(sol - q).max() > MAX_JOINT_STEP_RAD:
+                flipped = True
+                break
+            q = sol
+        else:
+            return q
+    assert flipped
+    raise ExecutionError(f"the {reach.robot.name} would flip its joint branch on the straight line to {what}.",
+                         remedy="Move the robot base (--robot-base) or re-plan with --robot so that "
+                                "poses near singularities are avoided.")
 
 
 def _unreachable(reach: ArmReach, what: str) -> ExecutionError:
