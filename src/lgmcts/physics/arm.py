@@ -71,6 +71,10 @@ class ArmSimulation(Simulation):
                          cup="arm_cup", tcp_site="arm_tcp", base="arm_base")
         self.robot, self.base = robot, base
         self.arm = ArmIndex.of(sm.model, names)
+        a, v = self.arm.qpos_adr, self.arm.qvel_adr  # hinge joints of one chain: contiguous addresses
+        contiguous = bool((np.diff(a) == 1).all() and (np.diff(v) == 1).all())
+        self._qpos = slice(int(a[0]), int(a[-1]) + 1) if contiguous else a
+        self._qvel = slice(int(v[0]), int(v[-1]) + 1) if contiguous else v
         self.q = np.asarray(robot.home_rad, dtype=float).copy()
         self.qd = np.zeros(robot.n_joints)
         super().__init__(sm, recorder)
@@ -90,8 +94,8 @@ class ArmSimulation(Simulation):
         self.q, self.qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
 
     def _impose(self) -> None:
-        self.data.qpos[self.arm.qpos_adr] = self.q
-        self.data.qvel[self.arm.qvel_adr] = self.qd
+        self.data.qpos[self._qpos] = self.q
+        self.data.qvel[self._qvel] = self.qd
 
     def step(self, n: int = 1) -> None:
         for _ in range(n):
@@ -136,6 +140,7 @@ class ArmExecutor(GripperExecutor):
         super().__init__(rng, place_noise_m=place_noise_m)
         self.robot, self.base = robot, base
         self.reach = ArmReach(robot, base)
+        self._base_from_world = base.base_from_world()
         self._speed = np.asarray(robot.joint_speed_rad_s) * JOINT_SPEED_FRACTION
         self._yaw = None
         self._held: int | None = None
@@ -145,7 +150,13 @@ class ArmExecutor(GripperExecutor):
         """Joint configurations ``(n, 6)`` along the straight tool line, branch-continuous from ``sim.q``."""
         f = np.arange(1, n + 1) / n
         pts = start[None, :] + f[:, None] * (goal - start)[None, :]
-        tcps = np.stack([self.reach.tcp_in_base(*p, yaw0 + k * dyaw) for p, k in zip(pts, f)])
+        yaw = yaw0 + f * dyaw
+        c, sn = np.cos(yaw), np.sin(yaw)
+        world = np.zeros((n, 4, 4))  # top-down tool poses, as lgmcts.robot.kinematics.top_down_tcp
+        world[:, 0, 0], world[:, 0, 1], world[:, 1, 0], world[:, 1, 1] = c, sn, sn, -c
+        world[:, 2, 2], world[:, 3, 3] = -1.0, 1.0
+        world[:, :3, 3] = pts
+        tcps = self._base_from_world @ world
         qs = self.reach.joints(tcps, sim.q)
         if np.isnan(qs).any():
             bad = pts[int(np.flatnonzero(np.isnan(qs).any(axis=1))[0])]
