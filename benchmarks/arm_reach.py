@@ -5,8 +5,10 @@ Run: ``nice -n 10 .venv/bin/python benchmarks/arm_reach.py [--suite elgr-v1] [--
 
 Tasks are evenly spaced tasks of the suite (``--offset`` shifts the spacing, so disjoint
 subsets can be drawn). For each task the planner (the task's ground-truth goals, K = 5,
-10,000 iterations, seed 0) plans twice: without reachability and with ``--robot ur5e``
-reachability (``PlannerConfig(reach=ArmReach(UR5E, base))``). The reach plan is executed in
+10,000 iterations, seed 0) plans once untimed (to warm the scene's free-space caches), then
+timed without reachability and with ``--robot ur5e`` reachability
+(``PlannerConfig(reach=ArmReach(UR5E, base))``; its radial tables are computed once per
+process and height, so the first task pays for them). The reach plan is executed in
 fast mode and in arm mode (``--no-arm``: fast only); a task succeeds (SR_ep) when the plan
 was found, executed without failure and the settled end meets the ground truth
 (:func:`lgmcts.bench.results.truth_holds`).
@@ -53,13 +55,15 @@ def main() -> None:
     t_start = time.perf_counter()
     for k in range(args.tasks):
         task = suite.generate((k * stride + args.offset) % suite.size)
+        plan(task.scene, task.goals, PlannerConfig(), seed=0)  # warm the scene's caches for both timings
         t0 = time.perf_counter()
         free = plan(task.scene, task.goals, PlannerConfig(), seed=0)
         t_free = time.perf_counter() - t0
         t0 = time.perf_counter()
         reach = plan(task.scene, task.goals, PlannerConfig(reach=ArmReach(UR5E, base)), seed=0)
         t_reach = time.perf_counter() - t0
-        row = {"task": task.index, "solved": free.solved, "solved_reach": reach.solved,
+        same = [(a.object, a.to_pose) for a in free.plan.actions] == [(a.object, a.to_pose) for a in reach.plan.actions]
+        row = {"task": task.index, "solved": free.solved, "solved_reach": reach.solved, "same_plan": same,
                "plan_ms": round(t_free * 1e3, 2), "plan_reach_ms": round(t_reach * 1e3, 2),
                "reach_message": "" if reach.solved else reach.message[-200:]}
         if reach.solved and reach.plan.actions:
@@ -84,6 +88,7 @@ def main() -> None:
         "plan_time_ratio_median": round(statistics.median(ratios), 3) if ratios else None,
         "plan_time_ratio_of_sums": round(sum(r["plan_reach_ms"] for r in both) / sum(r["plan_ms"] for r in both), 3)
         if both else None,
+        "same_plan": sum(r["same_plan"] for r in rows) / n,
         "SR_ep_fast": sum(bool(r.get("fast_ok")) for r in rows) / n,
         "SR_ep_arm": None if args.no_arm else sum(bool(r.get("arm_ok")) for r in rows) / n,
         "fast_s_per_action_median": statistics.median(per_action("fast_s_per_action") or [float("nan")]),

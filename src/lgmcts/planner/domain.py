@@ -165,7 +165,7 @@ class RearrangementProblem:
     def _can_place(self, state: PlanState, obj: int, pose: Pose2D, on: int | None) -> bool:
         if self.reach is None:
             return True
-        why = self.reach.check(state.scene.with_pose(obj, pose, on), obj, pose, on)
+        why = self.reach.check(state.scene, obj, pose, on)  # the moved object (and its load) is ignored
         if why is not None:
             self.reach_notes[obj] = f"it cannot be placed: {why}"
         return why is None

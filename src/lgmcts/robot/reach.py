@@ -58,8 +58,13 @@ CONTACT_TOL_M = 1e-4  # arm-object contacts deeper than this count as collisions
 TABLE_OWNER = -1
 
 
-def branch_of(robot: Robot, q: np.ndarray) -> int:
+def branch_of(robot: Robot, q) -> int:
     """Index (0..7) of the IK branch of configuration ``q`` (see :func:`lgmcts.robot.kinematics.ur_ik`)."""
+    return _branch_of(robot, tuple(float(v) for v in q))
+
+
+@lru_cache(maxsize=64)
+def _branch_of(robot: Robot, q: tuple) -> int:
     from lgmcts.robot.kinematics import fk
 
     sols = robot.ik(robot, fk(robot, np.asarray(q, dtype=float))[None])[0]
@@ -82,6 +87,7 @@ class ArmReach:
         self._base_from_world = base.base_from_world()
         self._flange_from_tcp = np.linalg.inv(tool_transform(robot))
         self._collider = None
+        self._tables: dict = {}  # (z, table distance) -> radial table, in front of the process cache
 
     # -- kinematics on the working branch -------------------------------------------------
 
@@ -141,8 +147,11 @@ class ArmReach:
         ``z_world`` is reachable on the working branch with every link capsule clear of the table
         top (:meth:`table_clear`) and no branch flip; ``low`` the lowest world z (m) of the moving
         link capsules on that vertical. Cached per process (robot, base, height, table distance)."""
-        return _radial_table(self.robot, self.base, self.approach_m, self.branch,
-                             round(float(z_world), 4), round(float(table_dist_m), 4))
+        key = (round(float(z_world), 4), round(float(table_dist_m), 4))
+        hit = self._tables.get(key)
+        if hit is None:
+            hit = self._tables[key] = _radial_table(self.robot, self.base, self.approach_m, self.branch, *key)
+        return hit
 
     def _radial_ok(self, z_world: float, table_dist_m: float) -> np.ndarray:
         return self._radial(z_world, table_dist_m)[0]
@@ -165,7 +174,8 @@ class ArmReach:
 
     def check(self, scene: Scene, obj_id: int, pose: Pose2D, on: int | None) -> str | None:
         """None when ``obj_id`` can be picked / placed at ``pose`` on ``on`` (None: the table) in
-        ``scene`` (objects other than ``obj_id`` and those on it at their poses); else why not.
+        ``scene`` (objects other than ``obj_id`` and those on it at their poses; where ``obj_id``
+        itself stands in ``scene`` does not matter); else why not.
 
         The kinematic part (condition 1) is the radial table's verdict when every sample within
         ``EXACT_BAND_M`` of the pose's radius agrees (the table is exact at its samples: a
@@ -178,7 +188,7 @@ class ArmReach:
         dist = self.table_distance(scene)
         where = f"at x {pose.x:.3f} m, y {pose.y:.3f} m"
         ok, low = self._radial(z, dist)
-        r = math.hypot(*(self._base_from_world @ [pose.x, pose.y, z, 1.0])[:2])
+        r = math.hypot(pose.x - self.base.x, pose.y - self.base.y)  # the base yaw turns about its own axis
         band = int(math.ceil(EXACT_BAND_M / RADIAL_STEP_M))
         i_lo, i_hi = max(0, int(math.floor(r / RADIAL_STEP_M)) - band), int(math.ceil(r / RADIAL_STEP_M)) + band
         qs = None
@@ -214,12 +224,10 @@ class ArmReach:
         reaching above the lowest link, or above the tcp within the tool's radius, can."""
         r_tool = self.robot.tool_radius_m
         for o in scene.objects:
-            if o.id in skip:
+            top = o.height if o.on is None else scene.base_z(o.id) + o.height
+            if top <= z or o.id in skip:
                 continue
-            top = scene.base_z(o.id) + o.height
-            if top >= low:
-                return True
-            if top > z and math.hypot(o.pose.x - pose.x, o.pose.y - pose.y) < o.radius + r_tool:
+            if top >= low or math.hypot(o.pose.x - pose.x, o.pose.y - pose.y) < o.radius + r_tool:
                 return True
         return False
 
