@@ -6,15 +6,16 @@ Run: ``nice -n 10 .venv/bin/python benchmarks/arm_reach.py [--suite elgr-v1] [--
 Tasks are evenly spaced tasks of the suite (``--offset`` shifts the spacing, so disjoint
 subsets can be drawn). For each task the planner (the task's ground-truth goals, K = 5,
 10,000 iterations, seed 0) plans once untimed (to warm the scene's free-space caches), then
-timed without reachability and with ``--robot ur5e`` reachability
+``--reps`` times each, interleaved, keeping the least CPU time: without reachability and with
+``--robot ur5e`` reachability
 (``PlannerConfig(reach=ArmReach(UR5E, base))``; its radial tables are computed once per
 process and height, so the first task pays for them). The reach plan is executed in
 fast mode and in arm mode (``--no-arm``: fast only); a task succeeds (SR_ep) when the plan
 was found, executed without failure and the settled end meets the ground truth
 (:func:`lgmcts.bench.results.truth_holds`).
 
-Prints one JSON line per task and a summary line: solved shares, plan time medians (ms) with
-and without reach and the median per-task ratio, SR_ep in fast and arm mode, arm and fast
+Prints one JSON line per task and a summary line: solved shares, plan CPU time medians (ms)
+with and without reach, the median per-task ratio and the ratio of the sums, SR_ep in fast and arm mode, arm and fast
 wall time per action (s), arm failure codes.
 """
 
@@ -46,6 +47,7 @@ def main() -> None:
     ap.add_argument("--tasks", type=int, default=20)
     ap.add_argument("--offset", type=int, default=0, help="index offset of the evenly spaced subset")
     ap.add_argument("--base", default="0,0,0,0", help="robot base x,y,z (m), yaw (deg); default 0,0,0,0")
+    ap.add_argument("--reps", type=int, default=3, help="timed repetitions of each plan (least CPU time kept)")
     ap.add_argument("--no-arm", action="store_true", help="skip arm-mode execution (plan times and fast mode only)")
     args = ap.parse_args()
     base = BasePose.parse(args.base)
@@ -56,12 +58,14 @@ def main() -> None:
     for k in range(args.tasks):
         task = suite.generate((k * stride + args.offset) % suite.size)
         plan(task.scene, task.goals, PlannerConfig(), seed=0)  # warm the scene's caches for both timings
-        t0 = time.perf_counter()
-        free = plan(task.scene, task.goals, PlannerConfig(), seed=0)
-        t_free = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        reach = plan(task.scene, task.goals, PlannerConfig(reach=ArmReach(UR5E, base)), seed=0)
-        t_reach = time.perf_counter() - t0
+        t_free = t_reach = float("inf")
+        for _ in range(args.reps):  # interleaved; the least CPU time of each (robust to other load)
+            t0 = time.process_time()
+            free = plan(task.scene, task.goals, PlannerConfig(), seed=0)
+            t_free = min(t_free, time.process_time() - t0)
+            t0 = time.process_time()
+            reach = plan(task.scene, task.goals, PlannerConfig(reach=ArmReach(UR5E, base)), seed=0)
+            t_reach = min(t_reach, time.process_time() - t0)
         same = [(a.object, a.to_pose) for a in free.plan.actions] == [(a.object, a.to_pose) for a in reach.plan.actions]
         row = {"task": task.index, "solved": free.solved, "solved_reach": reach.solved, "same_plan": same,
                "plan_ms": round(t_free * 1e3, 2), "plan_reach_ms": round(t_reach * 1e3, 2),
