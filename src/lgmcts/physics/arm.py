@@ -35,7 +35,8 @@ import mujoco
 import numpy as np
 
 from lgmcts.physics.base import MoveOutcome
-from lgmcts.physics.gripper import YAW_SPEED_RAD_S, GripperExecutor
+from lgmcts.physics.gripper import (CARRY_CLEARANCE_M, HOVER_M, TRAVEL_SPEED_M_S, YAW_SPEED_RAD_S,
+                                    GripperExecutor)
 from lgmcts.physics.model import ARM, SimModel
 from lgmcts.physics.sim import Simulation
 from lgmcts.physics.state import ObjectState, owner_name
@@ -45,6 +46,7 @@ from lgmcts.scene.pose import wrap_angle
 
 JOINT_SPEED_FRACTION = 0.5  # of the data-sheet joint speed limits
 ARM_CONTACT_TOL_M = 5e-4  # arm-object / arm-table overlap deeper than this is a collision (m)
+WORK_Z_TOL_M = 1e-4  # the tool is at the working height within this (m)
 MAX_STEP_RAD = 0.05  # largest joint change in one control step (a larger one is a branch flip)
 CAMERA_AZIMUTH_DEG, CAMERA_ELEVATION_DEG, CAMERA_DISTANCE_M = 60.0, -35.0, 1.6  # pictures from the robot's right
 
@@ -242,6 +244,12 @@ class ArmExecutor(GripperExecutor):
         if self._yaw is None:
             self._yaw = sim.tcp_yaw
         try:
+            # The gripper travels no lower than it already is; the arm first comes down from its
+            # home height to the working height (far poses are out of reach at the home height).
+            work_z = max((s.top_z for s in states.values()), default=0.0) + HOVER_M + CARRY_CLEARANCE_M
+            here = sim.gripper_pos
+            if here[2] > work_z + WORK_Z_TOL_M:
+                self._go(sim, [here[0], here[1], work_z], self._yaw, TRAVEL_SPEED_M_S)
             return super().move(sim, action, states)
         except ArmFailure as failure:
             for oid in sim.sm.ids:
