@@ -90,8 +90,8 @@ def test_far_picks_and_places_work_from_a_base_further_back():
     # from 0.15 m further back the far corner is near the edge of reach at table height but out
     # of reach at the home height: the arm must come down before it travels there
     base = BasePose(-0.15, 0.0, 0.0, 0.0)
-    s = Scene(Workspace(), (SceneObject(0, "block", "red", BLOCK, Pose2D(0.64, 0.3)),))
-    p = Plan("solved", (Action(0, Pose2D(0.64, 0.3), Pose2D(0.66, -0.28, 0.3), None, "goal"),))
+    s = Scene(Workspace(), (SceneObject(0, "block", "red", BLOCK, Pose2D(0.66, 0.33)),))
+    p = Plan("solved", (Action(0, Pose2D(0.66, 0.33), Pose2D(0.66, -0.3, 0.3), None, "goal"),))
     reach = ArmReach(UR5E, base)
     assert reach.check(s, 0, s.pose(0), None) is None and reach.check(s, 0, p.actions[0].to_pose, None) is None
     r = execute_plan(s, p, mode="arm", config=ExecutionConfig(robot_base=base))
