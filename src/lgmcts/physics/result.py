@@ -85,7 +85,7 @@ class ExecutionResult:
         goals_checked: whether the final goal check ran.
         sim_time_s: simulated time including the initial settle (s).
         wall_time_s: wall-clock time of the whole execution (s).
-        mode: "gripper" or "fast".
+        mode: "gripper", "fast" or "arm".
         seed: the seed given (drives the optional placement noise only).
         pictures: paths of pictures written (start, end).
         video: path of the video written, or None.
