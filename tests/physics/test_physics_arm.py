@@ -96,3 +96,23 @@ def test_far_picks_and_places_work_from_a_base_further_back():
     assert reach.check(s, 0, s.pose(0), None) is None and reach.check(s, 0, p.actions[0].to_pose, None) is None
     r = execute_plan(s, p, mode="arm", config=ExecutionConfig(robot_base=base))
     assert r.success, r.summary()
+
+
+def test_joint_speeds_stay_within_the_limits(monkeypatch):
+    from lgmcts.physics import arm
+
+    seen = []
+    original = arm.ArmSimulation.command
+
+    def spy(self, q, qd):
+        seen.append(np.abs(np.asarray(qd)))
+        original(self, q, qd)
+
+    monkeypatch.setattr(arm.ArmSimulation, "command", spy)
+    s = Scene(Workspace(), (SceneObject(0, "block", "red", BLOCK, Pose2D(0.35, -0.35)),))
+    p = Plan("solved", (Action(0, Pose2D(0.35, -0.35), Pose2D(0.65, 0.35, 3.0), None, "goal"),))
+    assert execute_plan(s, p, mode="arm").success
+    top = np.max(seen, axis=0)
+    limit = np.asarray(UR5E.joint_speed_rad_s) * arm.JOINT_SPEED_FRACTION
+    assert (top <= limit * (1 + 1e-9)).all()
+    assert (top > 0.5 * limit).any()  # the long carry does use the speed it is allowed
