@@ -144,3 +144,17 @@ def test_links_over_the_table_must_stay_above_its_top():
     assert why is not None and "touch the table" in why
     assert not reach.mask(near_table, Grid(near_table.workspace, 0.01), 0, 0.0, None).any()
     assert reach.mask(far_table, Grid(far_table.workspace, 0.01), 0, 0.0, None).mean() > 0.5
+
+
+def test_a_pick_blocked_by_a_neighbour_waits_for_the_neighbour_to_move():
+    # the tall box next to the block is in the way of the wrist; both must move, so the plan
+    # has to move the tall box first (picking the block first is not a dead end of the search)
+    tower = Box((0.04, 0.04, 0.3))
+    s = _scene(_block(0, 0.5, 0.0), _block(1, 0.5, 0.05, "blue", tower))
+    reach = ArmReach(UR5E)
+    assert reach.check(s, 0, s.pose(0), None) is not None
+    targets = {0: Pose2D(0.4, -0.3, 0.0), 1: Pose2D(0.6, 0.3, 0.0)}
+    for seed in range(4):
+        r = plan_to_poses(s, targets, PlannerConfig(reach=reach, max_iter=300), seed=seed)
+        assert r.solved, r.message
+        assert [a.object for a in r.plan.actions][0] == 1

@@ -99,8 +99,10 @@ class RearrangementProblem:
             self.dead_ends["no-target", obj] += 1
             return EXHAUSTED
         if not self._can_pick(state, obj):
-            self.dead_ends["unreachable", obj] += 1
-            return EXHAUSTED
+            if self._out_of_reach(state, obj):
+                self.dead_ends["unreachable", obj] += 1
+                return EXHAUSTED
+            return None  # in reach, but the arm would hit a neighbour now: that may change
         chain: tuple[int, ...] = ()
         if target.support is not None:
             s = target.support
@@ -161,6 +163,11 @@ class RearrangementProblem:
                 self.reach_notes[obj] = f"it cannot be picked: {why}"
             state.memo[key] = why is None
         return state.memo[key]
+
+    def _out_of_reach(self, state: PlanState, obj: int) -> bool:
+        """``obj`` stands outside f_reach (kinematically out of reach wherever its neighbours are)."""
+        o = state.scene.obj(obj)
+        return not self.reach.mask(state.scene, self.grid, obj, o.pose.yaw, o.on)[self.grid.index_of(*o.pose.xy)]
 
     def _can_place(self, state: PlanState, obj: int, pose: Pose2D, on: int | None) -> bool:
         if self.reach is None:
