@@ -14,9 +14,10 @@ release     ``RELEASE_M`` above the place pose (the cup lets go)         off    
 retreat     back up to the travel height                                 off       movel
 ==========  ===========================================================  ========  ======
 
-The travel height is ``approach_m`` above the higher of the pick and place top faces, and at
-least ``CARRY_CLEARANCE_M`` plus the object's height above every other object's top (the
-carried object clears everything). The tool's yaw is the object's yaw at the pick and the
+The travel height is ``approach_m`` above the lower of the pick and place top faces, and at
+least :func:`~lgmcts.robot.reach.travel_clearance_height` (the carried object clears every
+other object by ``TRAVEL_CLEARANCE_M``): within the verticals that
+:meth:`~lgmcts.robot.reach.ArmReach.check` verified at both ends. The tool's yaw is the object's yaw at the pick and the
 planned yaw at the place (the cup holds the object at a relative yaw of 0). Joint angles are
 the closed-form IK solution on the arm's working branch (:class:`~lgmcts.robot.reach.ArmReach`)
 nearest the previous waypoint; every movel is checked at ``LINE_SAMPLES`` points for a
@@ -32,11 +33,10 @@ import numpy as np
 
 from lgmcts.errors import ExecutionError
 from lgmcts.robot.kinematics import quat_wxyz
-from lgmcts.robot.reach import MAX_JOINT_STEP_RAD, ArmReach, top_height
+from lgmcts.robot.reach import MAX_JOINT_STEP_RAD, ArmReach, top_height, travel_clearance_height
 from lgmcts.scene.model import Scene
 
 WAYPOINT_NAMES = ("approach", "grasp", "lift", "carry", "place", "release", "retreat")
-CARRY_CLEARANCE_M = 0.03  # carried object's bottom stays this far above every other top (m)
 RELEASE_M = 0.01  # rise after switching the suction off (m)
 LINE_SAMPLES = 20  # points checked along each straight tool line
 
@@ -92,10 +92,8 @@ def plan_motions(scene: Scene, plan, reach: ArmReach) -> tuple[ActionMotion, ...
         tx, ty = (float(v) for v in a.to_pose.transform_points([grasp_local])[0])
         z_pick = state.base_z(a.object) + obj.height
         z_place = top_height(state, a.object, a.on)
-        others = [state.base_z(o.id) + o.height for o in state.objects
-                  if o.id != a.object and o.id not in state.above(a.object)]
-        travel = max(max(z_pick, z_place) + reach.approach_m,
-                     max(others, default=0.0) + CARRY_CLEARANCE_M + obj.height)
+        # no higher than the verticals ArmReach.check verified at both ends
+        travel = max(travel_clearance_height(state, a.object), min(z_pick, z_place) + reach.approach_m)
         y0, y1 = frm.yaw, a.to_pose.yaw
         spec = (("approach", gx, gy, travel, y0, False, "movej"), ("grasp", gx, gy, z_pick, y0, True, "movel"),
                 ("lift", gx, gy, travel, y0, True, "movel"), ("carry", tx, ty, travel, y1, True, "movel"),

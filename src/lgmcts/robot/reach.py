@@ -4,7 +4,9 @@ A pick or place of an object at ``(x, y, yaw)`` is *reachable* by an arm at a ba
 
 1. the tcp pose pointing straight down at the object's top face (world z = the bottom of the
    object + its height), with the tool turned to the object's yaw, and every tcp pose on the
-   vertical above it up to ``approach_m`` higher, have an IK solution within the joint limits
+   vertical above it up to the travel height (``approach_m`` higher, or higher still where
+   the held object must clear a taller object: :func:`travel_clearance_height`), have an IK
+   solution within the joint limits
    on the arm's working branch (the shoulder / elbow / wrist branch of its home
    configuration, so the arm never flips branch between waypoints), with joint steps of at
    most ``MAX_JOINT_STEP_RAD`` between successive heights; and
@@ -51,7 +53,12 @@ MAX_JOINT_STEP_RAD = 0.5  # larger joint steps between neighbouring heights mean
 TABLE_CLEARANCE_M = 0.005  # arm capsules stay this far above the table top (m)
 SEGMENT_SAMPLES = 5  # points per link capsule checked against the table
 RADIAL_STEP_M = 0.001  # resolution of the radial reach table (m)
-RADIAL_MAX_M = 1.2  # radial tables cover 0..this from the base axis (m)
+RADIAL_MAX_M = 1.2  # radial tables cover 0..this from the base axis (m) unless the table ends nearer
+RADIAL_PAD_M = 0.02  # tables for a scene reach this far beyond its farthest table corner (m)
+VERTICAL_STEP_M = 0.02  # tcp heights checked on a vertical are at most this far apart (m)
+RISE_STEP_M = 0.01  # verticals are checked up to a multiple of this above the tcp (m)
+TRAVEL_CLEARANCE_M = 0.05  # a held object clears every other object by this when carried (m);
+# >= the gripper's HOVER_M + CARRY_CLEARANCE_M (physics.gripper), so the executors travel within it
 EXACT_BAND_M = 0.003  # poses this close to a change of the radial table's verdict are solved by IK (m)
 LOW_MARGIN_M = 0.002  # slack on the tabulated lowest link height between samples (m)
 CONTACT_TOL_M = 1e-4  # arm-object contacts deeper than this count as collisions (m)
@@ -104,17 +111,20 @@ class ArmReach:
         return nearest_within_limits(self.robot, q, near)
 
     def vertical(self, x: float, y: float, z: float, yaw_rad: float, near=None, *,
-                 table_dist_m: float = 0.0) -> tuple[np.ndarray | None, str]:
-        """Joint configurations ``(VERTICAL_SAMPLES, 6)`` from the tcp at world height ``z`` up to
-        ``z + approach_m``; ``(None, reason)`` when some height is out of reach or the branch flips."""
-        zs = np.linspace(z, z + self.approach_m, VERTICAL_SAMPLES)
+                 table_dist_m: float = 0.0, rise_m: float | None = None) -> tuple[np.ndarray | None, str]:
+        """Joint configurations ``(n, 6)`` from the tcp at world height ``z`` up to ``z + rise_m``
+        (default ``approach_m``); ``(None, reason)`` when some height is out of reach or the
+        branch flips."""
+        rise = self.approach_m if rise_m is None else rise_m
+        zs = np.linspace(z, z + rise, _n_heights(rise))
         tcps = np.repeat(self.tcp_in_base(x, y, z, yaw_rad)[None], len(zs), axis=0)
         tcps[:, 2, 3] += zs - z  # the base frame's z is the world's (base yaw turns about z)
         qs = self.joints(tcps, near)
         if np.isnan(qs).any():
             r = math.hypot(*(self._base_from_world @ [x, y, z, 1.0])[:2])
             return None, (f"out of reach ({r:.3f} m from the base axis, tcp {z:.3f} m high; the {self.robot.name} "
-                          f"reaches {self.reach_at(z, table_dist_m):.3f} m at this height)")
+                          f"reaches {self.reach_at(z, table_dist_m, rise):.3f} m from this height up to "
+                          f"{z + rise:.3f} m)")
         if np.abs(np.diff(qs, axis=0)).max() > MAX_JOINT_STEP_RAD:
             return None, "the arm would have to change its joint branch on the vertical approach (a singularity)"
         return qs, ""
@@ -142,24 +152,42 @@ class ArmReach:
         low = pts[..., 2] + self.base.z - radii[None, :, None] < TABLE_CLEARANCE_M
         return ~(over & low).any(axis=(1, 2))
 
-    def _radial(self, z_world: float, table_dist_m: float) -> tuple[np.ndarray, np.ndarray]:
-        """``(ok, low)`` over radii ``k * RADIAL_STEP_M``: ``ok`` (bool) the vertical from
-        ``z_world`` is reachable on the working branch with every link capsule clear of the table
-        top (:meth:`table_clear`) and no branch flip; ``low`` the lowest world z (m) of the moving
-        link capsules on that vertical. Cached per process (robot, base, height, table distance)."""
-        key = (round(float(z_world), 4), round(float(table_dist_m), 4))
+    def _radial(self, z_world: float, table_dist_m: float, rise_m: float | None = None,
+                r_max_m: float = RADIAL_MAX_M) -> tuple[np.ndarray, np.ndarray]:
+        """``(ok, low)`` over radii ``k * RADIAL_STEP_M`` up to ``r_max_m`` (beyond: not
+        tabulated): ``ok`` (bool) the vertical from ``z_world`` up ``rise_m`` (default
+        ``approach_m``) is reachable on the working branch with every link capsule clear of the
+        table top (:meth:`table_clear`) and no branch flip; ``low`` the lowest world z (m) of the
+        moving link capsules on that vertical. Cached per process (robot, base, heights, table)."""
+        rise = self.approach_m if rise_m is None else rise_m
+        key = (round(float(z_world), 4), round(float(table_dist_m), 4), round(float(rise), 4),
+               round(float(r_max_m), 2))
         hit = self._tables.get(key)
         if hit is None:
-            hit = self._tables[key] = _radial_table(self.robot, self.base, self.approach_m, self.branch, *key)
+            hit = self._tables[key] = _radial_table(self.robot, self.base, self.branch, *key)
         return hit
 
     def _radial_ok(self, z_world: float, table_dist_m: float) -> np.ndarray:
         return self._radial(z_world, table_dist_m)[0]
 
-    def reach_at(self, z_world: float, table_dist_m: float = 0.0) -> float:
+    def rise(self, scene: Scene, obj_id: int, z: float) -> float:
+        """How far above the tcp height ``z`` the vertical is checked: ``approach_m``, or up to the
+        travel height over every other object (:func:`travel_clearance_height`), rounded up to
+        ``RISE_STEP_M`` (fewer distinct tables)."""
+        top = max(z + self.approach_m, travel_clearance_height(scene, obj_id))
+        return math.ceil((top - z) / RISE_STEP_M - 1e-9) * RISE_STEP_M
+
+    def table_reach_m(self, scene: Scene) -> float:
+        """Farthest point of the table from the base axis (m): the radial tables stop there."""
+        ws = scene.workspace
+        return math.hypot(max(abs(ws.x[0] - self.base.x), abs(ws.x[1] - self.base.x)),
+                          max(abs(ws.y[0] - self.base.y), abs(ws.y[1] - self.base.y))) + RADIAL_PAD_M
+
+    def reach_at(self, z_world: float, table_dist_m: float = 0.0, rise_m: float | None = None) -> float:
         """Largest radius (m) from the base axis reachable at tcp height ``z_world`` (0 if none),
-        for a table ``table_dist_m`` from the base axis."""
-        ok = self._radial_ok(z_world, table_dist_m)
+        for a table ``table_dist_m`` from the base axis, with the vertical up ``rise_m`` (default
+        ``approach_m``)."""
+        ok = self._radial(z_world, table_dist_m, rise_m)[0]
         idx = np.flatnonzero(ok)
         return float(idx[-1] * RADIAL_STEP_M) if len(idx) else 0.0
 
@@ -168,7 +196,8 @@ class ArmReach:
         table) at ``yaw_rad`` is reachable (condition 1 of the module docstring, every point of
         the cell). Independent of ``yaw_rad`` for this tool (see the module docstring)."""
         z = top_height(scene, obj_id, on)
-        return _cell_mask(self._radial_ok(z, self.table_distance(scene)), grid_key(grid), self.base.x, self.base.y)
+        ok = self._radial(z, self.table_distance(scene), self.rise(scene, obj_id, z), self.table_reach_m(scene))[0]
+        return _cell_mask(ok, grid_key(grid), self.base.x, self.base.y)
 
     # -- the exact check -------------------------------------------------------------------
 
@@ -187,7 +216,8 @@ class ArmReach:
         z = top_height(scene, obj_id, on)
         dist = self.table_distance(scene)
         where = f"at x {pose.x:.3f} m, y {pose.y:.3f} m"
-        ok, low = self._radial(z, dist)
+        rise = self.rise(scene, obj_id, z)
+        ok, low = self._radial(z, dist, rise, self.table_reach_m(scene))
         r = math.hypot(pose.x - self.base.x, pose.y - self.base.y)  # the base yaw turns about its own axis
         band = int(math.ceil(EXACT_BAND_M / RADIAL_STEP_M))
         i_lo, i_hi = max(0, int(math.floor(r / RADIAL_STEP_M)) - band), int(math.ceil(r / RADIAL_STEP_M)) + band
@@ -195,7 +225,7 @@ class ArmReach:
         if i_hi < len(ok) and ok[i_lo:i_hi + 1].all():
             low_z = float(low[i_lo:i_hi + 1].min())
         else:
-            qs, why = self.vertical(pose.x, pose.y, z, pose.yaw, table_dist_m=dist)
+            qs, why = self.vertical(pose.x, pose.y, z, pose.yaw, table_dist_m=dist, rise_m=rise)
             if qs is None:
                 return f"the {self.robot.name} cannot reach {obj.describe()} {where}: {why}"
             if not self.table_clear(qs, dist).all():
@@ -205,7 +235,7 @@ class ArmReach:
         if not self._may_hit(scene, pose, z, low_z - LOW_MARGIN_M, skip):
             return None
         if qs is None:
-            qs, why = self.vertical(pose.x, pose.y, z, pose.yaw, table_dist_m=dist)
+            qs, why = self.vertical(pose.x, pose.y, z, pose.yaw, table_dist_m=dist, rise_m=rise)
             if qs is None:  # pragma: no cover - the table said reachable
                 return f"the {self.robot.name} cannot reach {obj.describe()} {where}: {why}"
         hit = self.collider(scene).first_hit(scene, qs, skip=skip)
@@ -238,16 +268,31 @@ class ArmReach:
         return self._collider
 
 
-@lru_cache(maxsize=256)
-def _radial_table(robot: Robot, base: BasePose, approach_m: float, branch: int, z_world: float,
-                  table_dist_m: float) -> tuple[np.ndarray, np.ndarray]:
-    reach = ArmReach(robot, base, approach_m=approach_m)
-    rs = np.arange(0.0, RADIAL_MAX_M + RADIAL_STEP_M / 2, RADIAL_STEP_M)
+def _n_heights(rise_m: float) -> int:
+    """Tcp heights checked on a vertical of ``rise_m``: at least ``VERTICAL_SAMPLES``, at most
+    ``VERTICAL_STEP_M`` apart."""
+    return max(VERTICAL_SAMPLES, int(math.ceil(rise_m / VERTICAL_STEP_M - 1e-9)) + 1)
+
+
+def travel_clearance_height(scene: Scene, obj_id: int) -> float:
+    """Tcp height (m) at which ``obj_id``, held by its top face, clears every other object by
+    ``TRAVEL_CLEARANCE_M`` (the executors travel and carry no higher than this, or than
+    ``approach_m`` above the pick and place)."""
+    skip = {obj_id, *scene.above(obj_id)}
+    tops = [scene.base_z(o.id) + o.height for o in scene.objects if o.id not in skip]
+    return max(tops, default=0.0) + TRAVEL_CLEARANCE_M + scene.obj(obj_id).height
+
+
+@lru_cache(maxsize=1024)
+def _radial_table(robot: Robot, base: BasePose, branch: int, z_world: float, table_dist_m: float,
+                  rise_m: float, r_max_m: float) -> tuple[np.ndarray, np.ndarray]:
+    reach = ArmReach(robot, base)
+    rs = np.arange(0.0, r_max_m + RADIAL_STEP_M / 2, RADIAL_STEP_M)
     ok = np.ones(len(rs), dtype=bool)
     low = np.full(len(rs), np.inf)
     prev = None
     radii = np.asarray(robot.link_radius_m)[1:]
-    for zz in np.linspace(z_world, z_world + approach_m, VERTICAL_SAMPLES):
+    for zz in np.linspace(z_world, z_world + rise_m, _n_heights(rise_m)):
         t = np.repeat(top_down_tcp(0.0, 0.0, zz - base.z, 0.0)[None], len(rs), axis=0)
         t[:, 0, 3] = rs
         q = reach.joints(t)
