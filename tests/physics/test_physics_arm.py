@@ -116,3 +116,20 @@ def test_joint_speeds_stay_within_the_limits(monkeypatch):
     limit = np.asarray(UR5E.joint_speed_rad_s) * arm.JOINT_SPEED_FRACTION
     assert (top <= limit * (1 + 1e-9)).all()
     assert (top > 0.5 * limit).any()  # the long carry does use the speed it is allowed
+
+
+def test_a_tall_object_elsewhere_raises_the_travel_height_the_planner_checks():
+    # a 0.4 m box far from the block: the arm carries above it, and at that height the far
+    # corner is out of reach; the reach check says so, and the arm indeed cannot get there
+    tall = Box((0.06, 0.06, 0.4))
+    s = Scene(Workspace(), (SceneObject(0, "block", "red", BLOCK, Pose2D(0.4, 0.0)),
+                            SceneObject(1, "box", "blue", tall, Pose2D(0.35, -0.3))))
+    far = Pose2D(0.68, 0.38, 0.0)
+    reach = ArmReach(UR5E)
+    why = reach.check(s, 0, far, None)
+    assert why is not None and "out of reach" in why
+    flat = Scene(Workspace(), (s.obj(0), SceneObject(1, "box", "blue", BLOCK, Pose2D(0.35, -0.3))))
+    assert reach.check(flat, 0, far, None) is None
+    p = Plan("solved", (Action(0, Pose2D(0.4, 0.0), far, None, "goal"),))
+    assert execute_plan(s, p, mode="arm").code == "unreachable"
+    assert execute_plan(flat, p, mode="arm").success
