@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 from lgmcts.cli import argtypes
+from lgmcts.cli.robot_args import add_robot_args, robot_and_base
 
 
 OUT_FILES = ("start.png", "end.png", "final_scene.json", "result.json")  # written into --out DIR
@@ -24,8 +25,10 @@ def register(sub) -> None:
     p.add_argument("--scene", required=True, metavar="S", help="start scene (lgmcts.scene/1 JSON)")
     p.add_argument("--plan", required=True, metavar="P", help="plan to execute (lgmcts.plan/1 JSON)")
     p.add_argument("--goal", metavar="G", help="goals the end must satisfy (lgmcts.goal/1 JSON)")
-    p.add_argument("--mode", choices=["gripper", "fast"], default="gripper",
-                   help="gripper: physical suction pick and place (default); fast: kinematic placement")
+    p.add_argument("--mode", choices=["gripper", "fast", "arm"], default="gripper",
+                   help="gripper: physical suction pick and place (default); fast: kinematic placement; "
+                        "arm: the --robot arm (default ur5e) with its suction tool")
+    add_robot_args(p, robot_help="arm mode: the arm (default ur5e)")
     p.add_argument("--video", metavar="FILE", help="write a video of the execution (.mp4 or .gif)")
     p.add_argument("--out", metavar="DIR", help="write start.png, end.png, final_scene.json and result.json here")
     p.add_argument("--place-noise", type=argtypes.place_noise_m, default=0.0, metavar="M",
@@ -64,8 +67,10 @@ def run(args) -> int:
 
         goals = load_goals(args.goal)
         validate_goals(goals, scene)
+    robot, base = robot_and_base(args, default_robot="ur5e" if args.mode == "arm" else None)
+    arm = dict(robot=robot.name, robot_base=base) if args.mode == "arm" else {}
     result = execute_plan(scene, plan, goals=goals, mode=args.mode, video=args.video,
-                          images_dir=out, seed=args.seed, config=ExecutionConfig(place_noise_m=args.place_noise))
+                          images_dir=out, seed=args.seed, config=ExecutionConfig(place_noise_m=args.place_noise, **arm))
     if out is not None:
         save_scene(result.final_scene, out / "final_scene.json")
         write_atomic(out / "result.json", json.dumps(result.to_dict(), indent=1) + "\n")

@@ -13,7 +13,7 @@ run        a bench run's ``run.json``: one entry per invocation (settings, task 
 =========  ================================================================================
 
 >>> sorted(SCHEMAS)
-['camera', 'execution', 'goal', 'plan', 'record', 'run', 'scene', 'task']
+['camera', 'execution', 'goal', 'plan', 'record', 'robot-plan', 'run', 'scene', 'task']
 """
 
 from __future__ import annotations
@@ -62,7 +62,7 @@ def execution_schema() -> dict:
         "wall_time_s": _NUM_OR_NULL}}
     return _object(RESULT_FORMAT, {
         "format": {"const": RESULT_FORMAT}, "success": {"type": "boolean"}, "failed_action": _INT_OR_NULL,
-        "code": _STR_OR_NULL, "reason": {"type": "string"}, "mode": {"enum": ["gripper", "fast"]},
+        "code": _STR_OR_NULL, "reason": {"type": "string"}, "mode": {"enum": ["gripper", "fast", "arm"]},
         "seed": {"type": "integer"}, "actions": {"type": "array", "items": action},
         "goals_checked": {"type": "boolean"}, "goal_problems": {"type": "array", "items": {"type": "string"}},
         "sim_time_s": _NUM, "wall_time_s": _NUM, "pictures": {"type": "array", "items": {"type": "string"}},
@@ -118,6 +118,12 @@ def goal_schema() -> dict:
     return goal_json_schema()
 
 
+def robot_plan_schema() -> dict:
+    from lgmcts.robot.export import robot_plan_json_schema
+
+    return robot_plan_json_schema()
+
+
 def camera_schema() -> dict:
     from lgmcts.perception.camera import camera_json_schema
 
@@ -125,4 +131,5 @@ def camera_schema() -> dict:
 
 
 SCHEMAS = {"scene": scene_schema, "goal": goal_schema, "plan": plan_schema, "execution": execution_schema,
-           "record": record_schema, "task": task_schema, "run": run_schema, "camera": camera_schema}
+           "record": record_schema, "task": task_schema, "run": run_schema, "camera": camera_schema,
+           "robot-plan": robot_plan_schema}

@@ -1,6 +1,6 @@
 """``lgmcts schema KIND``: print the JSON Schema of a format lgmcts reads or writes.
 
-Kinds: scene, goal, plan, execution, record, task, run, camera (see :mod:`lgmcts.cli.formats`).
+Kinds: scene, goal, plan, execution, record, task, run, camera, robot-plan (see :mod:`lgmcts.cli.formats`).
 """
 
 from __future__ import annotations
@@ -15,7 +15,8 @@ def register(sub) -> None:
                        description="Print the JSON Schema of a format: scene and goal (lgmcts.scene/1, "
                                    "lgmcts.goal/1, read and written), plan (lgmcts.plan/1), execution "
                                    "(result.json), and the bench files record (results.jsonl lines), task "
-                                   "(tasks.jsonl lines), run (run.json) and camera (lgmcts.camera/1).")
+                                   "(tasks.jsonl lines), run (run.json), camera (lgmcts.camera/1) and robot-plan "
+                                   "(lgmcts.robot-plan/1).")
     p.add_argument("kind", choices=list(SCHEMAS), help="which format")
     p.set_defaults(func=run)
 
