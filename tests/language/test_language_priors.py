@@ -40,11 +40,13 @@ def zigzag():
 
 
 def test_database_keys_come_from_the_registry():
-    db = prior_database()
-    assert set(db.patterns) == set(pattern_names())
     from lgmcts.patterns import RELATION_PHRASES, get_pattern
 
-    for name in pattern_names():
+    db = prior_database()
+    # keep goals come from negations read by rules ("do not move X"), never from the embedding match
+    movable = [n for n in pattern_names() if not get_pattern(n).immovable]
+    assert set(db.patterns) == set(movable) and "keep" not in db.patterns
+    for name in movable:
         if name != "spatial":
             for p in get_pattern(name).key_phrases:
                 assert db.lookup_exact(p).pattern == name

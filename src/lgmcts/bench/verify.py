@@ -36,7 +36,7 @@ def task_problems(task) -> list[str]:
         problems.append(f"goal does not fit the start: {exc.message}")
         return problems
     problems += [f"target: {p}" for p in arrangement_problems(task.target)]
-    report = check_goals(task.goals, task.target)
+    report = check_goals(task.goals, task.target, start=task.scene)
     if not report.ok:
         problems += [f"target fails: {line}" for line in report.failure_lines(task.goals)]
     if check_goals(task.goals, task.scene).ok:

@@ -10,6 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 RELATIONS = ("left", "right", "front", "behind")
+# Built-in patterns whose goals hold objects in place instead of moving them.
+IMMOVABLE_PATTERNS = frozenset(("keep",))
 CONTRADICTORY = {frozenset({"left", "right"}), frozenset({"front", "behind"})}
 
 # Unit direction of each relation in the world frame (front = towards the robot = -x).
@@ -59,10 +61,17 @@ class GoalSet:
         return len(self.goals)
 
     @property
+    def kept_objects(self) -> tuple[int, ...]:
+        """Ids that ``keep`` goals hold in place, ascending."""
+        return tuple(sorted({o for g in self.goals if g.pattern in IMMOVABLE_PATTERNS for o in g.objects}))
+
+    @property
     def moved_objects(self) -> tuple[int, ...]:
-        """Ids that some goal places, in first-mention order (anchors excluded)."""
+        """Ids that some goal places, in first-mention order (anchors and kept objects excluded)."""
         seen: dict[int, None] = {}
         for g in self.goals:
+            if g.pattern in IMMOVABLE_PATTERNS:
+                continue
             for o in g.objects:
                 seen.setdefault(o, None)
         return tuple(seen)

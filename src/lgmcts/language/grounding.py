@@ -47,7 +47,7 @@ _SAME_COLOR_RE = re.compile(
     r"|(?:that |which )?(?:are |is )?(?:colou?red )?like)(?= )"
 )
 _EXCEPT_RE = re.compile(r"^(?:except for|except|but not|but|other than|apart from|excluding|besides|save for)(?= )")
-_THAT_ARE_RE = re.compile(r"^(?:that|which|who) (?:are|is)(?: colou?red| in| of colou?r)?(?= )")
+_THAT_ARE_RE = re.compile(r"^(?:that|which|who) (?:are|is)(?P<neg> not)?(?: colou?red| in| of colou?r)?(?= )")
 _ID_WORDS = ("object", "objects", "obj", "id", "ids", "item", "items", "number")
 _CONJ = (",", "and", "or")
 # Names of a multi-word object that may stand for it alone must be at least this long.
@@ -107,6 +107,7 @@ class SceneVocabulary:
                     add(loose, form[:-1] + (lx.plural(form[-1]),), "pl", o.id)
         self._exact = {k: {n: frozenset(v) for n, v in d.items()} for k, d in exact.items()}
         self._loose = {k: {n: frozenset(v) for n, v in d.items()} for k, d in loose.items()}
+        self._category = _category_table(scene)
         colors: dict[tuple[str, ...], set[int]] = {}
         for o in scene.objects:
             ct = lx.name_tokens(o.color)
@@ -118,7 +119,7 @@ class SceneVocabulary:
             both = colors[("gray",)] | colors[("grey",)]
             colors[("gray",)], colors[("grey",)] = set(both), set(both)
         self._colors = {k: frozenset(v) for k, v in colors.items()}
-        self._max_noun = max((len(k) for k in [*self._exact, *self._loose]), default=1)
+        self._max_noun = max((len(k) for k in [*self._exact, *self._loose, *self._category]), default=1)
         self._max_color = max(len(k) for k in self._colors)
 
     def is_noun_word(self, token: str) -> bool:
@@ -129,16 +130,25 @@ class SceneVocabulary:
 
         An object's own name wins over synonyms and head words of the same length: "cups"
         means the cups only when the scene has cups, and the mugs when it has only mugs.
+        Category words ("utensils", "the fruit") come last (:mod:`lgmcts.language.taxonomy`).
         """
         for n in range(min(self._max_noun, len(tokens) - i), 0, -1):
             form = tuple(tokens[i:i + n])
-            for table in (self._exact, self._loose):
+            for table in (self._exact, self._loose, self._category):
                 hit = table.get(form)
                 if hit:
                     ids = frozenset().union(*hit.values())
                     number = "both" if len(hit) > 1 else next(iter(hit))
                     return i + n, ids, number
         return None
+
+    def content_words(self) -> frozenset[str]:
+        """Every word of a noun or colour the vocabulary knows (for typo correction)."""
+        out: set[str] = set()
+        for table in (self._exact, self._loose, self._category, self._colors):
+            for form in table:
+                out.update(form)
+        return frozenset(out)
 
     def match_color(self, tokens: list[str], i: int) -> tuple[int, str, frozenset[int]] | None:
         """Longest colour at ``i``: ``(end, colour, ids of objects with it)`` (ids may be empty)."""
@@ -147,6 +157,37 @@ class SceneVocabulary:
             if form in self._colors:
                 return i + n, " ".join(form), self._colors[form]
         return None
+
+
+def _object_kinds(name: str) -> set[str]:
+    toks = lx.name_tokens(name)
+    kinds = {" ".join(toks)}
+    if len(toks) > 1:
+        kinds |= {toks[0], toks[-1]}
+    out: set[str] = set()
+    for k in kinds:
+        out |= set(lx.synonyms(k))
+    return out
+
+
+def _category_table(scene: Scene) -> dict[tuple[str, ...], dict[str, frozenset[int]]]:
+    """Category words -> {"sg"/"pl": ids of the scene's objects in that category} (ids may be empty)."""
+    from lgmcts.language import taxonomy
+
+    kinds = {o.id: _object_kinds(o.name) for o in scene.objects}
+    table: dict[tuple[str, ...], dict[str, frozenset[int]]] = {}
+    for word in taxonomy.category_words():
+        cat = taxonomy.category_for_word(word)
+        members = taxonomy.members_named(cat)
+        ids = frozenset(i for i, ks in kinds.items() if ks & members)
+        form = tuple(word.split())
+        if taxonomy.is_mass_word(word):
+            table.setdefault(form, {})["pl"] = ids
+            table.setdefault(form[:-1] + (lx.plural(form[-1]),), {})["pl"] = ids  # "fruits"
+            continue
+        table.setdefault(form, {})["sg"] = ids
+        table.setdefault(form[:-1] + (lx.plural(form[-1]),), {})["pl"] = ids
+    return table
 
 
 def _id_list(tokens: list[str], i: int) -> tuple[int, list[int]]:
@@ -209,6 +250,11 @@ def _determiner(tokens: list[str], i: int) -> tuple[int, str | None, int | None]
         elif j < len(tokens) and tokens[j] == "the":
             j += 1
         return j, "the", 2
+    if t == "either":
+        j = i + 1
+        if tokens[j:j + 2] == ["of", "the"]:
+            j += 2
+        return j, "choose", 1
     if t == "any":
         j = i + 1
         n = lx.parse_number(tokens[j]) if j < len(tokens) else None
@@ -235,6 +281,33 @@ def _determiner(tokens: list[str], i: int) -> tuple[int, str | None, int | None]
     return i, None, None
 
 
+def _name_list(tokens: list[str], end: int, v: SceneVocabulary, cands: frozenset[int],
+               notes: list[str]) -> tuple[int, frozenset[int]]:
+    """"the letters a, b and c": a plural head followed by the words that complete its members' names."""
+    head = lx.singular(tokens[end - 1])
+    ids: set[int] = set()
+    j = end
+    while j < len(tokens):
+        m = v.match_noun([head, tokens[j]], 0)
+        if m is None or m[0] != 2 or not (m[1] & cands):
+            break
+        ids |= set(m[1] & cands)
+        k = j + 1
+        while k < len(tokens) and tokens[k] in _CONJ:
+            k += 1
+        if k > j + 1 and k < len(tokens):
+            nxt = v.match_noun([head, tokens[k]], 0)
+            if nxt is not None and nxt[0] == 2:
+                j = k
+                continue
+        j += 1
+        break
+    if not ids:
+        return end, cands
+    notes.append(f"'{' '.join(tokens[end - 1:j])}' names {sorted(ids)}")
+    return j, frozenset(ids)
+
+
 def _color_list(tokens: list[str], i: int, v: SceneVocabulary) -> tuple[int, list[tuple[str, frozenset[int]]]]:
     out: list[tuple[str, frozenset[int]]] = []
     j = i
@@ -247,6 +320,8 @@ def _color_list(tokens: list[str], i: int, v: SceneVocabulary) -> tuple[int, lis
         k = j
         while k < len(tokens) and tokens[k] in _CONJ:
             k += 1
+        if k > j and k < len(tokens) and tokens[k] == "the" and v.match_color(tokens, k + 1) is not None:
+            k += 1  # "the red and the blue blocks"
         if k > j and v.match_color(tokens, k) is not None:
             j = k
             continue
@@ -338,15 +413,21 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
                              f"{'in the scene' if not v.scene.has(oid) else 'one of ' + str(sorted(cands))}.",
                              remedy=f"Use an id of such an object: {sorted(cands)}.")
         cands, mode, count, end = frozenset({oid}), "the", 1, end + 1
+    if number == "pl" and not generic:
+        end, cands = _name_list(tokens, end, v, cands, notes)
     m = _THAT_ARE_RE.match(" ".join(tokens[end:]) + " ")
-    if m:  # "the cups that are white"
+    if m:  # "the cups that are white", "the blocks that are not red"
         k = end + len(m.group(0).split())
         col = _color_list(tokens, k, v)
-        if col[1]:
-            cands = cands & frozenset().union(*(ids for _, ids in col[1]))
-            end = col[0]
+        noun = _head(tokens, k, v) if not col[1] else None
+        if col[1] or (noun is not None and not noun[3]):
+            ids = frozenset().union(*(ids for _, ids in col[1])) if col[1] else noun[1]
+            cands = cands - ids if m.group("neg") else cands & ids
+            end = col[0] if col[1] else noun[0]
             if end < len(tokens) and tokens[end] in ("ones", "one", "colored", "coloured"):
                 end += 1
+            if m.group("neg"):
+                notes.append(f"'{' '.join(tokens[i:end])}': the negation removed {sorted(ids)}")
     if allow_postmodifiers:
         while True:
             sc = _same_color(tokens, end, v, cands)

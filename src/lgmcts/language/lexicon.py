@@ -26,7 +26,7 @@ SYNONYM_GROUPS: tuple[frozenset[str], ...] = tuple(frozenset(g) for g in (
     {"block", "cube", "brick"},
     {"cup", "mug"},
     {"phone", "cellphone", "cell phone", "mobile phone", "smartphone", "mobile"},
-    {"bowl", "dish"},
+    {"bowl"},
     {"bottle", "flask"},
     {"box", "carton"},
     {"can", "tin"},
@@ -59,8 +59,42 @@ VERBS = frozenset((
     "putting", "moving", "placing", "arranging", "setting", "formulating", "organizing", "organising",
     "positioning", "rearranging", "laying", "getting", "bringing", "gathering", "relocating", "shifting",
     "sorting", "pushing", "sliding", "taking", "transferring", "keeping", "leaving", "dropping",
-    "formulate", "align", "aligning",
+    "formulate", "align", "aligning", "goes", "go", "sit", "sits", "stand", "stands", "belong", "belongs",
+    "end", "ends",
 ))
+
+# Verbs that only bring an object into the conversation ("pick up the cup and put it ..."):
+# a clause made of one of them and object references sets up a pronoun and asks for nothing.
+MENTION_VERBS = frozenset(("pick", "take", "grab", "find", "look", "locate", "see", "get", "hold", "select",
+                           "lift", "picking", "taking", "grabbing", "finding", "consider", "use", "using"))
+
+# Negation: words that turn a clause around. A negated clause is read only as a keep goal
+# ("do not move X"); any other negated clause is refused, never read without the "not".
+NEGATION_WORDS = frozenset(("not", "never", "dont", "without", "no"))
+# Verbs of a keep goal after a negation: "do not move X", "without touching X".
+KEEP_NEGATED_VERBS = frozenset(("move", "moving", "touch", "touching", "disturb", "disturbing", "displace",
+                                "displacing", "shift", "shifting", "bump", "bumping", "knock", "knocking",
+                                "relocate", "relocating", "pick", "picking", "lift", "lifting", "rearrange",
+                                "rearranging", "budge", "moved", "touched", "disturbed"))
+# Phrases after "leave/keep X": "leave the cup where it is", "keep the bowls in place".
+KEEP_TAILS = (("where", "it", "is"), ("where", "they", "are"), ("where", "it", "stands"), ("where", "they", "stand"),
+              ("in", "place"), ("in", "its", "place"), ("in", "their", "place"), ("in", "their", "places"),
+              ("alone",), ("untouched",), ("unmoved",), ("as", "it", "is"), ("as", "they", "are"), ("still",),
+              ("put",), ("in", "position"), ("where", "it", "was"), ("where", "they", "were"), ("be",),
+              ("in", "its", "spot"), ("in", "their", "spot"), ("in", "their", "spots"), ("as", "is"))
+# "X stays (where it is)", "X must remain in place".
+KEEP_STAY_VERBS = frozenset(("stay", "stays", "remain", "remains", "staying", "remaining"))
+KEEP_LEAD_VERBS = frozenset(("leave", "keep", "leaving", "keeping"))
+# "don't move anything else", "leave everything else where it is": every object no other goal names.
+ELSE_PHRASES = (("anything", "else"), ("everything", "else"), ("the", "rest"), ("all", "the", "rest"),
+                ("the", "other", "objects"), ("all", "other", "objects"), ("other", "objects"), ("the", "others"),
+                ("nothing", "else"))
+PRONOUNS_SG = frozenset(("it", "its"))
+PRONOUNS_PL = frozenset(("them", "their"))
+# Tower order words: "A at the bottom, then B, C on top", "B in the middle".
+TOWER_BOTTOM_WORDS = frozenset(("bottom", "base", "lowest"))
+TOWER_TOP_WORDS = frozenset(("top", "highest", "uppermost", "topmost"))
+TOWER_MIDDLE_WORDS = frozenset(("middle", "center", "centre"))
 
 # Words that carry no meaning for the goal. Dropping them never changes which objects move.
 FILLERS = frozenset((
@@ -71,6 +105,8 @@ FILLERS = frozenset((
     "thank", "up", "down", "all", "of", "there", "here", "table", "on", "in", "into", "at", "a", "an", "some",
     "make", "sure", "finally", "first", "next", "afterwards", "after", "way", "while", "tabletop",
     "workspace", "area", "their", "positions", "position", "located", "placed", "put", "moved", "am", "have",
+    "mind", "lets", "get", "end", "up", "should", "form", "arranged", "for", "ready", "quickly", "gently",
+    "exactly", "really", "possible", "if", "could", "would", "might", "may", "shall", "everyone", "dear",
 ))
 
 # Spatial direction words and the relation they name (front = towards the robot).

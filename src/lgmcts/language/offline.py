@@ -35,7 +35,10 @@ from dataclasses import replace
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
 from lgmcts.language.base import ParseResult
-from lgmcts.language.grounding import SceneVocabulary
+from lgmcts.language.discourse import rewrite
+from lgmcts.language.grounding import ObjectRef, SceneVocabulary
+from lgmcts.language.negation import negation_words, read_keep
+from lgmcts.language.towers import split_ordered_towers
 from lgmcts.language.priors_db import PriorDatabase, PriorMatch, SentenceEmbedder, prior_database
 from lgmcts.language.resolve import Draft, resolve
 from lgmcts.language.spans import (
@@ -84,13 +87,20 @@ class OfflineParser:
             raise ParseError("the instruction is empty.",
                              remedy="Say what to do, e.g. 'put all blocks in a line'.")
         vocab = SceneVocabulary(scene)
+        tokens, notes = _prepare(tokens, vocab, db)
+        tokens, towers = split_ordered_towers(tokens, vocab, db)
         drafts: list[Draft] = []
         for piece in _split_hard(tokens):
             drafts.extend(self._parse_piece(piece, vocab, db))
+        for t in towers:
+            refs = tuple(ObjectRef(0, 0, t.words, (i,), "the", 1, t.notes if k == 0 else ())
+                         for k, i in enumerate(t.ids))
+            drafts.append(Draft(t.words, "tower", (), t.words, "tower order words", "", refs, ordered=True))
         if not drafts:
             raise ParseError(f"no goal found in '{instruction.strip()}'.",
                              remedy="Say what to do, e.g. 'put all blocks in a line'.")
-        return resolve(drafts, scene)
+        result = resolve(drafts, scene)
+        return replace(result, notes=tuple(notes) + result.notes) if notes else result
 
     # -- splitting -----------------------------------------------------------------------
     def _parse_piece(self, tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase) -> list[Draft]:
@@ -132,6 +142,14 @@ class OfflineParser:
     # -- one clause ----------------------------------------------------------------------
     def _parse_clause(self, tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase) -> list[Draft]:
         clause = words_of(tokens)
+        kept = read_keep(tokens, vocab)
+        if kept is not None:
+            return [Draft(clause, "keep", (), kept.words, f"negation '{kept.words}'", "", kept.refs, rest=kept.rest)]
+        tail = _keep_tail(tokens)
+        if tail:  # a keep phrase inside a longer clause: only a split can read it
+            raise ParseError(f"'{clause}': '{tail}' says to leave objects in place, but the clause is no keep "
+                             f"goal the parser can read.", remedy="Say it in a clause of its own: 'leave the cup "
+                                                                  "where it is' or 'do not move the cup'.")
         reserved = [False] * len(tokens)
         pattern_spans = find_pattern_keys(tokens, vocab, db, reserved)
         relation_spans = find_relations(tokens, reserved, db)
@@ -143,7 +161,17 @@ class OfflineParser:
             for k in range(r.start, r.end):
                 covered[k] = True
         left_over = [(k, t) for k, t in enumerate(tokens) if not covered[k]]
+        negated = negation_words(tokens, covered)
+        if negated:
+            raise ParseError(f"'{clause}' is negated ('{negated[0]}'), and the parser reads a negation only as "
+                             f"'do not move X' (a keep goal); it will not act on this clause without its "
+                             f"'{negated[0]}'.", remedy="Say what to do instead, or 'do not move X' / 'leave X "
+                                                        "where it is' for objects that must stay.")
         unplaced = [(k, t) for k, t in left_over if not lx.is_filler(t) and t not in lx.VERBS]
+        if refs and not pattern_spans and not relation_spans and pair is None and unplaced and all(
+                t in lx.MENTION_VERBS or t in ("up", "at", "of", "hold") for _, t in unplaced) and any(
+                t in lx.MENTION_VERBS for _, t in unplaced):
+            return []  # "pick up the cup (and put it ...)": the objects come up again through a pronoun
 
         matched: list[tuple[int, int, PriorMatch, str]] = []  # (start, end, match, words), in order
         for s, e, m in pattern_spans:
@@ -172,7 +200,8 @@ class OfflineParser:
             raise ParseError(f"'{clause}' names objects but no pattern for them.", remedy=db.remedy())
         distinct = {(m.pattern, m.relation) for _, _, m, _ in matched}
         separated = any(a[1] <= r.start and r.end <= b[0] for a, b in zip(matched, matched[1:]) for r in refs)
-        if len(distinct) > 1 or separated:
+        one_goal = len(distinct) == 1 and any(w in ("one", "single") for *_, words in matched for w in words.split())
+        if len(distinct) > 1 or (separated and not one_goal):  # "stack A and B into one tower": one goal
             raise ParseError(f"'{clause}' names several patterns ({', '.join(w for *_, w in matched)}) "
                              f"for the same objects.",
                              remedy="Give each pattern its own objects, e.g. 'put the bowls in a line, "
@@ -186,7 +215,7 @@ class OfflineParser:
             if relation_spans:
                 s, e, rel, m = relation_spans[0]
             else:
-                s, e = pair
+                s, e, under = pair
                 rel, m = (), None
             before = tuple(r for r in refs if r.end <= s)
             after = tuple(r for r in refs if r.start >= e)
@@ -209,8 +238,9 @@ class OfflineParser:
             for _, _, pm, words in matched:
                 drafts.append(Draft(clause, pm.pattern, (), words, pm.describe(), "", before))
             if pair is not None:
-                drafts.append(Draft(clause, "tower", (), rel_words, "object on object", "", before,
-                                     after[0], pair_tower=True))
+                drafts.append(Draft(clause, "tower", (), rel_words,
+                                    "object under object" if under else "object on object", "", before,
+                                    after[0], pair_tower=True, pair_under=under))
             else:
                 how = m.describe() if m is not None else "direction words"
                 drafts.append(Draft(clause, "spatial", rel, rel_words, how, rel_words, before, after[0]))
@@ -219,10 +249,67 @@ class OfflineParser:
         return [Draft(clause, pm.pattern, (), words, pm.describe(), "", tuple(refs))]
 
 
+def _keep_tail(tokens: list[str]) -> str:
+    for k in range(len(tokens)):
+        for tail in lx.KEEP_TAILS:
+            if (len(tail) >= 2 or tail[0] in ("alone", "untouched", "unmoved")) and tuple(tokens[k:k + len(tail)]) == tail:
+                return " ".join(tail)
+    return ""
+
+
+def _prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase) -> tuple[list[str], list[str]]:
+    """Typo correction (:mod:`lgmcts.language.typos`), then the rewrites that need the whole
+    instruction (:mod:`lgmcts.language.discourse`); returns tokens and notes."""
+    from lgmcts.language.typos import correct_tokens
+
+    targets, known = _typo_words(vocab, db)
+    tokens, notes = correct_tokens(tokens, targets, known)
+    tokens, more = rewrite(tokens, vocab)
+    return tokens, notes + more
+
+
+def _typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozenset[str], frozenset[str]]:
+    from lgmcts.language import taxonomy
+
+    known = set(lx.FILLERS) | set(lx.VERBS) | set(lx.MENTION_VERBS) | set(lx.NUMBER_WORDS) | set(lx.NEGATION_WORDS)
+    known |= set(lx.KEEP_NEGATED_VERBS) | set(lx.KEEP_STAY_VERBS) | set(lx.KEEP_LEAD_VERBS) | set(lx.RELATION_GLUE)
+    known |= {w for tail in lx.KEEP_TAILS for w in tail} | {w for p in lx.ELSE_PHRASES for w in p}
+    known |= set(lx.GENERIC_NOUNS_SG) | set(lx.GENERIC_NOUNS_PL) | set(lx.EVERYTHING_WORDS) | set(_EXTRA_KNOWN)
+    content = set(vocab.content_words()) | set(lx.DIRECTION_WORDS) | set(lx.KNOWN_COLORS)
+    content |= set(lx.TOWER_BOTTOM_WORDS) | set(lx.TOWER_TOP_WORDS) | set(lx.TOWER_MIDDLE_WORDS)
+    content |= {w for k in db.keys for w in k.phrase.split()}
+    for w in taxonomy.category_words():
+        content.update(w.split())
+        content.add(lx.plural(w.split()[-1]))
+    content = {w for w in content if len(w) >= 3}
+    return frozenset(content | {w for w in known if len(w) >= 4}), frozenset(known)
+
+
+_EXTRA_KNOWN = ("except", "but", "other", "than", "apart", "excluding", "besides", "save", "whose", "same",
+                "color", "colour", "colors", "colours", "colored", "coloured", "like", "identical", "equal", "match",
+                "matches", "matching", "share", "shares", "sharing", "which", "who", "has", "having", "with",
+                "every", "each", "both", "any", "either", "these", "those", "this", "or", "id", "ids", "obj",
+                "number", "numbers", "from", "through", "between", "next", "near", "beside", "besides", "around",
+                "top", "bottom", "middle", "then", "under", "below", "above", "over", "onto", "atop", "upon",
+                "tower", "stack", "row", "line", "ring", "circle", "pile", "square", "one", "another", "one",
+                "first", "last", "second", "third", "fourth", "order", "any", "where", "is", "are", "was", "were")
+
+
 def _split_hard(tokens: list[str]) -> list[list[str]]:
-    """Split at punctuation and separator words, dropping ``and``/``,`` next to a split."""
+    """Split at punctuation and separator words, dropping ``and``/``,`` next to a split.
+
+    "but" splits before a verb or a negation ("line up the blocks but don't move the cup");
+    "without" splits before a verb of a keep goal ("stack them without touching the cup").
+    """
     pieces: list[list[str]] = [[]]
-    for t in tokens:
+    for k, t in enumerate(tokens):
+        nxt = tokens[k + 1] if k + 1 < len(tokens) else ""
+        if (t == "but" and (nxt in lx.VERBS or nxt in lx.NEGATION_WORDS or nxt in ("do", "please", "leave", "keep"))) \
+                or (t == "without" and nxt in lx.KEEP_NEGATED_VERBS and pieces[-1]):
+            while pieces[-1] and pieces[-1][-1] in (",", "and"):
+                pieces[-1].pop()
+            pieces.append([] if t == "but" else [t])
+            continue
         if t in _HARD_PUNCT or t in _SPLIT_WORDS:
             while pieces[-1] and pieces[-1][-1] in (",", "and"):
                 pieces[-1].pop()

@@ -238,8 +238,8 @@ def _build_database(names, get_pattern, embedder) -> PriorDatabase:
             keys.append(PriorKey(norm, pattern, relation))
 
     for name in names:
-        if name == "spatial":
-            continue
+        if name == "spatial" or getattr(get_pattern(name), "immovable", False):
+            continue  # keep goals come from negation, read by the parser's own rules
         for p in (*get_pattern(name).key_phrases, *PATTERN_PARAPHRASES.get(name, ())):
             add(p, name)
     if "spatial" in names:

@@ -20,7 +20,7 @@ The goals are checked with :func:`lgmcts.patterns.validate_goals`; a failure bec
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from lgmcts.errors import GoalError, ParseError
 from lgmcts.goals import Goal, GoalSet
@@ -47,18 +47,29 @@ class Draft:
     anchor: ObjectRef | None = None
     pair_tower: bool = False  # "A on top of B": tower (B, A...)
     inherited: bool = False  # the moved objects come from the previous clause
+    rest: bool = False  # keep goal of "anything else": every object no other goal names
+    ordered: bool = False  # tower whose references are listed bottom to top (keep their order)
+    pair_under: bool = False  # "A under B": tower (A, B)
 
 
 def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
     notes: list[list[str]] = [[] for _ in drafts]
     fixed: set[int] = set()  # ids named definitely by some moved reference
     for d in drafts:
+        if d.pattern == "keep":
+            for r in d.moved:
+                if r.mode == "choose":
+                    raise ParseError(f"'{r.words}' does not say which object to keep in place.",
+                                     remedy="Name the object to leave alone by colour or id, or say 'all ...'.")
         for r in d.moved:
             if r.mode != "choose":
                 fixed |= set(_definite_ids(r, scene))
     moved_ids: list[tuple[int, ...]] = []
     used = set(fixed)
     for k, d in enumerate(drafts):
+        if d.rest:
+            moved_ids.append(())
+            continue
         if not d.moved:
             raise ParseError(f"'{d.clause}' does not say which objects to move.",
                              remedy="Name the objects, e.g. 'put the red block left of the bowl'.")
@@ -75,7 +86,15 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
             notes[k].extend(r.notes)
             ids.extend(i for i in pick if i not in ids)
         moved_ids.append(tuple(ids))
-    all_moved = {i for ids in moved_ids for i in ids}
+    all_moved = {i for k, ids in enumerate(moved_ids) if drafts[k].pattern != "keep" for i in ids}
+    named = {i for ids in moved_ids for i in ids}  # moved or kept by another goal (anchors stay: kept)
+    for k, d in enumerate(drafts):
+        if d.rest:
+            moved_ids[k] = tuple(i for i in scene.ids if i not in named)
+            notes[k].append(f"'anything else': every object no other goal moves or keeps: {list(moved_ids[k])}")
+            if not moved_ids[k]:
+                raise ParseError(f"'{d.clause}': every object is already named by another goal, so nothing "
+                                 "else is left to keep in place.", remedy="Drop 'anything else'.")
     goals: list[Goal] = []
     evidence: list[GoalEvidence] = []
     for k, d in enumerate(drafts):
@@ -91,9 +110,15 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
                                  f"is taken out.", remedy="Name other objects to move than the reference.")
         if d.inherited:
             notes[k].append(f"'{d.clause}' names no objects to move: it moves those of the clause before")
-        if d.pair_tower:
+        if d.pair_tower and d.pair_under:
+            goal = Goal("tower", (*ids, anchor))
+            notes[k].append(f"tower bottom to top: {list(ids)} (under), then {anchor}")
+        elif d.pair_tower:
             goal = Goal("tower", (anchor, *ids))
             notes[k].append(f"tower bottom to top: {anchor} (the object below), then {list(ids)}")
+        elif d.pattern == "tower" and d.ordered:
+            goal = Goal("tower", tuple(ids))
+            notes[k].append(f"tower bottom to top as the order words say: {list(ids)}")
         elif d.pattern == "spatial":
             goal = Goal("spatial", tuple(sorted(ids)), d.relation, anchor)
         else:
@@ -101,13 +126,14 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
             if d.pattern == "tower" and len(ids) > 1:
                 notes[k].append("tower bottom to top in id order (the instruction gives no order)")
         goals.append(goal)
-        object_words = " + ".join(r.words for r in d.moved)
+        object_words = " + ".join(r.words for r in d.moved) or ("anything else" if d.rest else "")
         if d.pair_tower:
             object_words = f"{object_words} on {d.anchor.words}"
         evidence.append(GoalEvidence(k, d.clause, goal.pattern, d.pattern_words, d.match, object_words,
                                      goal.objects, goal.relation, d.relation_words, goal.anchor,
                                      d.anchor.words if d.anchor is not None and not d.pair_tower else "",
                                      tuple(dict.fromkeys(notes[k]))))
+    goals, evidence = _merge_chained_towers(goals, evidence)
     gs = GoalSet(tuple(goals))
     try:
         validate_goals(gs, scene)
@@ -115,6 +141,30 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
         raise ParseError(f"the instruction gives goals that do not fit the scene: {exc.message}",
                          remedy=exc.remedy or "Name more objects or another pattern.") from None
     return ParseResult(gs, tuple(evidence), "offline")
+
+
+def _merge_chained_towers(goals: list[Goal], evidence: list[GoalEvidence]):
+    """Towers that chain ("B on A, and C on B": the top of one is the bottom of the next) are one tower."""
+    merged = True
+    while merged:
+        merged = False
+        for i, a in enumerate(goals):
+            for j, b in enumerate(goals):
+                if i == j or a.pattern != "tower" or b.pattern != "tower" or a.objects[-1] != b.objects[0] \
+                        or set(a.objects) & set(b.objects[1:]):
+                    continue
+                goals[i] = Goal("tower", a.objects + b.objects[1:])
+                ea, eb = evidence[i], evidence[j]
+                evidence[i] = replace(ea, objects=goals[i].objects, object_words=f"{ea.object_words} + {eb.object_words}",
+                                      notes=ea.notes + eb.notes + (f"towers {list(a.objects)} and {list(b.objects)} "
+                                                                   f"chain: one tower {list(goals[i].objects)}",))
+                del goals[j], evidence[j]
+                merged = True
+                break
+            if merged:
+                break
+    evidence = [replace(e, goal_index=k) for k, e in enumerate(evidence)]
+    return goals, evidence
 
 
 def _labels(scene: Scene, ids) -> str:

@@ -36,7 +36,8 @@ _RELATION_START = frozenset(("to", "on", "at", "in", "directly", "just", "slight
 _RELATION_END = frozenset(("of", "side"))
 _RELATION_ADVERBS = frozenset(("directly", "just", "slightly", "immediately", "exactly", "somewhere"))
 _ON_PHRASES = (("on", "top", "of"), ("on", "to"), ("onto",), ("atop",), ("upon",), ("on",), ("over",))
-_ON_PHRASES = (("on", "top", "of"), ("on", "to"), ("onto",), ("atop",), ("upon",), ("on",), ("over",))
+_UNDER_PHRASES = (("under",), ("underneath",), ("beneath",), ("below",), ("directly", "under"),
+                  ("directly", "beneath"), ("right", "under"), ("just", "under"))
 _ORDER = ("left", "right", "front", "behind")
 
 
@@ -164,16 +165,17 @@ def find_refs(tokens, vocab: SceneVocabulary, reserved: list[bool]) -> list[Obje
     return refs
 
 
-def find_on_pair(tokens, refs: list[ObjectRef], reserved: list[bool]) -> tuple[int, int] | None:
-    """"A on (top of) B" between two references: the span of the "on" words, or None."""
+def find_on_pair(tokens, refs: list[ObjectRef], reserved: list[bool]) -> tuple[int, int, bool] | None:
+    """"A on (top of) B" or "A under B" between two references: ``(start, end, under)`` of the
+    words between them, or None. ``under``: A goes below B ("put the red block under the blue one")."""
     for a, b in zip(refs, refs[1:]):
         gap = tuple(tokens[a.end:b.start])
         if any(reserved[a.end:b.start]):
             continue
-        if gap in _ON_PHRASES:
+        if gap in _ON_PHRASES or gap in _UNDER_PHRASES:
             for k in range(a.end, b.start):
                 reserved[k] = True
-            return a.end, b.start
+            return a.end, b.start, gap in _UNDER_PHRASES
     return None
 
 

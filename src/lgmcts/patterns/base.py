@@ -83,6 +83,8 @@ class PatternSpec:
             other patterns must not give them.
         stacks: members above the first rest on another member (towers); :meth:`support`
             names it. Used by goal validation to find contradictions between goals.
+        immovable: the goal's objects must not move at all (``keep``); they are no
+            requirements of the planner, which never picks them up, and no other goal may move them.
     """
 
     name: str = ""
@@ -91,6 +93,7 @@ class PatternSpec:
     ordered: bool = False
     anchored: bool = False
     stacks: bool = False
+    immovable: bool = False
 
     def check(self, goal: Goal, scene: Scene) -> CheckResult:
         """Judge the finished arrangement of ``goal`` in ``scene``."""

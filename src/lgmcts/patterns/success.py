@@ -55,9 +55,19 @@ def check_goal(goal: Goal, scene: Scene, registry: PatternRegistry | None = None
     return resolve_registry(registry).get(goal.pattern).check(goal, scene)
 
 
-def check_goals(goals: GoalSet, scene: Scene, registry: PatternRegistry | None = None) -> SuccessReport:
-    """Judge a finished arrangement: every goal's check and :func:`arrangement_problems`."""
+def check_goals(goals: GoalSet, scene: Scene, registry: PatternRegistry | None = None, *,
+                start: Scene | None = None) -> SuccessReport:
+    """Judge a finished arrangement: every goal's check and :func:`arrangement_problems`.
+
+    Args:
+        start: the scene before the plan; with it, goals of immovable patterns (``keep``)
+            are checked against it (:func:`~lgmcts.patterns.keep.check_keep`), without it
+            they cannot see motion and pass.
+    """
+    from lgmcts.patterns.keep import check_keep
+
     reg = resolve_registry(registry)
-    results = tuple(reg.get(g.pattern).check(g, scene) for g in goals.goals)
+    results = tuple(check_keep(g, start, scene) if start is not None and reg.get(g.pattern).immovable
+                    else reg.get(g.pattern).check(g, scene) for g in goals.goals)
     problems = tuple(arrangement_problems(scene))
     return SuccessReport(all(r.ok for r in results) and not problems, results, problems)

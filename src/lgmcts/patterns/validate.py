@@ -7,7 +7,7 @@ proven statically:
 * per goal: unknown pattern, unknown object or anchor ids, too few objects, duplicates,
   a missing or malformed relation/anchor (spatial) or one given to a pattern without
   anchors, a contradictory relation pair, an anchor the same goal also moves;
-* across goals: an object given two different supports by stacking goals (towers), two
+* across goals: an object that a keep goal holds in place and another goal moves, an object given two different supports by stacking goals (towers), two
   objects stacked directly on the same object, a stacked object that another goal places
   on the table (planar patterns), and spatial relations that no positions satisfy.
 
@@ -119,6 +119,19 @@ def _check_supports(goals: GoalSet, scene: Scene, reg: PatternRegistry) -> None:
                                 remedy=f"Apply the {g.pattern} to the bottom of the tower instead, or drop one goal.")
 
 
+def _check_kept(goals: GoalSet, reg: PatternRegistry) -> None:
+    """An object an immovable goal (keep) holds in place may be an anchor or a support, never moved."""
+    kept = {o: k for k, g in enumerate(goals.goals) if reg.get(g.pattern).immovable for o in g.objects}
+    for k, g in enumerate(goals.goals):
+        if reg.get(g.pattern).immovable:
+            continue
+        for o in g.objects:  # a tower's bottom is moved too: the planner places it
+            if o in kept:
+                j = kept[o]
+                raise GoalError(f"{_where(j, goals.goals[j])} keeps object {o} in place but {_where(k, g)} moves it.",
+                                remedy=f"Drop object {o} from one of the two goals.")
+
+
 def _cone_rows(d: np.ndarray):
     """Rows ``(a, b)`` with ``a . v <= b`` for v within 45 deg of ``d`` and ``d . v >= 1``."""
     c, s = math.cos(math.pi / 4), math.sin(math.pi / 4)
@@ -181,4 +194,5 @@ def validate_goals(goals: GoalSet, scene: Scene, registry: PatternRegistry | Non
     for k, g in enumerate(goals.goals):
         _check_one(k, g, scene, reg)
     _check_supports(goals, scene, reg)
+    _check_kept(goals, reg)
     _check_spatial(goals, reg)

@@ -159,7 +159,7 @@ def execute_plan(scene: Scene, plan, *, goals=None, mode: str = "gripper", video
     if goals is not None and failed_action is None:
         from lgmcts.patterns import check_goals
 
-        report = check_goals(goals, final_scene)
+        report = check_goals(goals, final_scene, start=scene)  # keep goals: kept objects did not move
         goals_checked = True
         if not report.ok:
             goal_problems = tuple(report.failure_lines(goals))

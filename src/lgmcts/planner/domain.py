@@ -23,6 +23,9 @@
      colliding goal pose where possible (purpose ``relocate``); if it had reached its goal,
      its requirement returns to the list (see :mod:`lgmcts.planner.targets`).
 
+Objects of ``keep`` goals (``model.immovable``) are never picked up: they are no
+requirement, and neither relocation nor unstacking chooses them.
+
 A chosen member with no possible target (its prior is empty from this state) makes the
 node a dead end (:data:`~lgmcts.search.EXHAUSTED`): no later move of another goal can
 revive it except by disturbing placed members, which the planner never needs to do.
@@ -138,7 +141,8 @@ class RearrangementProblem:
 
     def _clear_pile(self, state: PlanState, obj: int, rng: np.random.Generator, exclude: int | None = None):
         """Unstack one reachable object of the pile on ``obj`` (``exclude``: leave that one)."""
-        tops = top_of_pile(state.scene, obj, exclude)
+        immovable = getattr(self.model, "immovable", frozenset())
+        tops = tuple(t for t in top_of_pile(state.scene, obj, exclude) if t not in immovable)
         if not tops:
             return None
         mover = tops[int(rng.integers(len(tops)))]
@@ -147,6 +151,10 @@ class RearrangementProblem:
     def _relocate(self, state: PlanState, obj: int, target: Target, pose: Pose2D, blk: tuple[int, ...],
                   rng: np.random.Generator):
         """Move one of ``blk`` (objects in the way of ``obj`` at ``pose``) somewhere free."""
+        immovable = getattr(self.model, "immovable", frozenset())
+        blk = tuple(b for b in blk if b not in immovable)  # kept objects are never picked up
+        if not blk:
+            return None
         mover = blk[int(rng.integers(len(blk)))] if len(blk) > 1 else blk[0]
         if not state.scene.is_clear(mover):
             return self._clear_pile(state, mover, rng)

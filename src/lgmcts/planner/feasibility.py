@@ -67,6 +67,8 @@ def infeasibility(scene: Scene, goals: GoalSet, grid: Grid) -> str | None:
                 f"workspace's {scene.workspace.area:.3f} m^2.")
     for k, g in enumerate(goals.goals, start=1):
         spec = get_pattern(g.pattern)
+        if spec.immovable:
+            continue  # keep goals place nothing
         if g.anchor is not None:
             if g.anchor in moved:
                 continue  # the region depends on where another goal puts the anchor

@@ -115,7 +115,7 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
 
         # the best partial plan may already meet every goal (an object that was never moved
         # happens to stand where its goals want it): that is a solution, validated like any other
-        if check_goals(goals, res.best_states[-1].scene).ok:
+        if check_goals(goals, res.best_states[-1].scene, start=scene).ok:
             solved, actions = True, res.best_actions
     if solved:
         plan_ = Plan("solved", tuple(actions), stats)

@@ -15,7 +15,8 @@ A *target model* tells the rearrangement domain, for a state,
   it, whose prior was conditioned on it); a moved anchor resets the goals anchored on it;
   a goal move then appends the object to each of its groups;
 * ``accepts(old, new)``: the success checks of the goals the move completed;
-* ``keep_out(state, moving)``: footprints a relocated object must stay clear of.
+* ``keep_out(state, moving)``: footprints a relocated object must stay clear of;
+* ``immovable``: ids the domain must never pick up (objects of ``keep`` goals).
 """
 
 from __future__ import annotations
@@ -135,20 +136,25 @@ class PatternTargets:
     """Targets from pattern goals: one requirement group per goal, priors from the registry."""
 
     def __init__(self, goals: GoalSet, grid: Grid):
-        from lgmcts.patterns import get_pattern
+        from lgmcts.patterns import get_pattern, immovable_ids
 
         self.goalset = goals
         self.goals = tuple(goals.goals)
         self.specs = tuple(get_pattern(g.pattern) for g in self.goals)
         self.grid = grid
-        self.n_requirements = sum(len(g.objects) for g in self.goals)
+        self.immovable = immovable_ids(goals)  # keep goals: never picked up, no requirements
+        self._start: Scene | None = None
+        self.n_requirements = sum(len(g.objects) for g, s in zip(self.goals, self.specs) if not s.immovable)
         self.goals_of: dict[int, tuple[int, ...]] = {}
         for k, g in enumerate(self.goals):
+            if self.specs[k].immovable:
+                continue
             for o in g.objects:
                 self.goals_of[o] = self.goals_of.get(o, ()) + (k,)
         self._density_cache: dict = {}
 
     def root(self, scene: Scene) -> PlanState:
+        self._start = scene
         return PlanState(scene, tuple(() for _ in self.goals))
 
     # -- which members can be placed now ------------------------------------------------
@@ -172,6 +178,8 @@ class PatternTargets:
             return cached
         out = []
         for k, g in enumerate(self.goals):
+            if self.specs[k].immovable:
+                continue
             members = tuple(o for o in g.objects if o not in state.placed_ids[k] and self.workable(state, o))
             if members:
                 out.append(members)
@@ -185,6 +193,8 @@ class PatternTargets:
             return cached
         n = 0
         for k, g in enumerate(self.goals):
+            if self.specs[k].immovable:
+                continue
             todo = [o for o in g.objects if o not in state.placed_ids[k]]
             if todo and not any(self.workable(state, o) for o in todo):
                 n += 1
@@ -274,7 +284,7 @@ class PatternTargets:
         if new.n_placed == self.n_requirements:
             from lgmcts.patterns import check_goals
 
-            return bool(check_goals(self.goalset, new.scene).ok)
+            return bool(check_goals(self.goalset, new.scene, start=self._start).ok)
         for k, g in enumerate(self.goals):
             if len(new.placed[k]) == len(g.objects) and new.placed[k] != old.placed[k]:
                 if not self.specs[k].check(g, new.scene).ok:

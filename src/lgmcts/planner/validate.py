@@ -10,7 +10,8 @@ For each action in order (numbered from 1), :func:`validate_plan` checks that
 * the placed footprint lies inside the workspace and overlaps no footprint except those of
   its support chain (touching is allowed: overlap areas up to ``OVERLAP_AREA_TOL``);
 
-and finally that the arrangement passes every success check of the goals. The first
+and finally that the arrangement passes every success check of the goals. No action may
+pick up an object that a ``keep`` goal holds in place. The first
 violation is reported with its action number.
 
 >>> from lgmcts.planner.plan import Plan
@@ -84,7 +85,11 @@ def validate_plan(scene: Scene, goals: GoalSet | None, plan: Plan) -> Validation
         A :class:`ValidationReport`.
     """
     ws = scene.workspace
+    start = scene
+    kept = set(goals.kept_objects) if goals is not None else set()
     for k, a in enumerate(plan.actions, start=1):
+        if a.object in kept:
+            return _fail(k, f"object {a.object} is picked up although a keep goal holds it in place")
         if not scene.has(a.object):
             return _fail(k, f"object {a.object} is not in the scene")
         obj = scene.obj(a.object)
@@ -131,7 +136,7 @@ def validate_plan(scene: Scene, goals: GoalSet | None, plan: Plan) -> Validation
     if goals is not None and len(goals):
         from lgmcts.patterns import check_goals
 
-        report = check_goals(goals, scene)  # the goals' checks and the arrangement's physical validity
+        report = check_goals(goals, scene, start=start)  # the goals' checks (keep: against the start) and the arrangement's physical validity
         if not report.ok:
             return _fail(None, _first_problem(goals, report))
         return ValidationReport(True)

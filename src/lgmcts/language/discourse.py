@@ -1,0 +1,277 @@
+"""Reading an instruction as a whole before its clauses: rewrites that need the context.
+
+:func:`rewrite` takes the tokens of the whole instruction and returns new tokens and one note
+per rewrite, for the evidence. In order:
+
+1. **Fixed paraphrases** of relations that the embedding model confuses with their
+   opposites: "farther from the robot than" -> "behind", "closer to the robot than" ->
+   "in front of" (with "me", "you", "the camera", "away").
+2. **"one" standing for a noun** after a colour or "other": "the white one" -> "the white
+   cup" with the most recent noun of the instruction ("put the cups in a circle, but leave
+   the white one where it is").
+3. **"the other X"**: X minus the objects named before it; exactly one must remain
+   ("put the black phone left of the other phone" -> "object 11"); else a
+   :class:`ParseError` naming the candidates.
+4. **Pronouns** ("it", "them", "its", "their") where an object belongs (after a verb or a
+   relation, "to its left"): the most recent noun phrase before the pronoun's clause with
+   the same number (several phrases joined by "and" are plural). No such phrase, or a
+   closer one of the other number, is a ParseError listing what was considered; a pronoun
+   pointing at a phrase that only says "a/one/any X" is refused too (no object is chosen yet).
+5. **Possessive directions**: "to the bowl's left" -> "to the left of the bowl".
+6. **Colour comparisons with the object in front**: "that share the green cup's colour"
+   -> "with the same colour as the green cup".
+
+>>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
+>>> objs = tuple(SceneObject(i, n, c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
+...              for i, (n, c) in enumerate([("heart", "red"), ("bowl", "blue")]))
+>>> from lgmcts.language.grounding import SceneVocabulary
+>>> toks, notes = rewrite("pick up the red heart and put it behind the bowl".split(), SceneVocabulary(Scene(Workspace(), objs)))
+>>> " ".join(toks)
+'pick up the red heart and put the red heart behind the bowl'
+>>> notes
+["'it' -> 'the red heart'"]
+"""
+
+from __future__ import annotations
+
+import re
+
+from lgmcts.errors import ParseError
+from lgmcts.language import lexicon as lx
+from lgmcts.language.grounding import ObjectRef, SceneVocabulary, match_reference
+
+_PARAPHRASES = (
+    (r"\b(?:farther|further)(?: away)? from (?:the robot|me|you|us|the camera|the viewer)(?: than)?\b", "behind"),
+    (r"\b(?:farther|further)(?: away)?(?: back)? than\b", "behind"),
+    (r"\b(?:closer|nearer) to (?:the robot|me|you|us|the camera|the viewer)(?: than)?\b", "in front of"),
+    (r"\b(?:closer|nearer) than\b", "in front of"),
+)
+_BOUNDARY = frozenset((",", ";", ".", ":", "!", "?", "and", "then", "but", "while", "also"))
+_OBJECT_AFTER = frozenset(("of", "behind", "before", "beyond", "under", "beneath", "underneath", "below", "on",
+                           "onto", "atop", "upon", "over", "than", "from", "to", "with"))
+_VERBISH = lx.VERBS | lx.MENTION_VERBS | frozenset(("stack", "pile", "line", "arrange", "leave", "keep", "touch",
+                                                   "move", "up", "disturb", "circle", "group"))
+_DIRECTIONS = {"left": "left", "right": "right", "front": "front", "back": "behind", "rear": "behind"}
+_COLOR_VERB = frozenset(("share", "shares", "sharing", "match", "matches", "matching", "has", "have", "having",
+                         "with", "in", "of"))
+
+
+def rewrite(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[str]]:
+    """Rewritten tokens and notes (see the module docstring)."""
+    notes: list[str] = []
+    tokens = _paraphrases(tokens, notes)
+    tokens = _one_anaphora(tokens, vocab, notes)
+    tokens = _the_other(tokens, vocab, notes)
+    tokens = _pronouns(tokens, vocab, notes)
+    tokens = _possessive_directions(tokens, vocab, notes)
+    tokens = _colour_of(tokens, vocab, notes)
+    return tokens, notes
+
+
+def _paraphrases(tokens: list[str], notes: list[str]) -> list[str]:
+    text = " ".join(tokens)
+    for pattern, repl in _PARAPHRASES:
+        m = re.search(pattern, text)
+        while m:
+            notes.append(f"'{m.group(0)}' read as '{repl}'")
+            text = text[:m.start()] + repl + text[m.end():]
+            m = re.search(pattern, text)
+    return text.split()
+
+
+def _refs(tokens: list[str], vocab: SceneVocabulary) -> list[ObjectRef]:
+    """Object references left to right (pattern words are not references)."""
+    from lgmcts.language.priors_db import prior_database
+    from lgmcts.language.spans import find_pattern_keys, find_refs
+
+    reserved = [False] * len(tokens)
+    try:
+        find_pattern_keys(tokens, vocab, prior_database(), reserved)
+        for k, t in enumerate(tokens):
+            if t in lx.DIRECTION_WORDS:
+                reserved[k] = True
+        return find_refs(tokens, vocab, reserved)
+    except ParseError:
+        return []
+
+
+def _last_noun(tokens: list[str], end: int, vocab: SceneVocabulary) -> str | None:
+    last = None
+    k = 0
+    while k < end:
+        m = vocab.match_noun(tokens, k)
+        if m is not None and m[0] <= end:
+            last = tokens[m[0] - 1]
+            k = m[0]
+            continue
+        k += 1
+    return last
+
+
+def _one_anaphora(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    out = list(tokens)
+    for k, t in enumerate(tokens):
+        if t not in ("one", "ones") or k == 0:
+            continue
+        prev = tokens[k - 1]
+        if not (vocab.match_color([prev], 0) is not None or prev == "other"):
+            continue
+        nxt = tokens[k + 1] if k + 1 < len(tokens) else ""
+        if vocab.match_noun(tokens, k + 1) is not None or nxt in ("of", "than"):
+            continue
+        noun = _last_noun(tokens, k - 1, vocab)
+        if noun is None:
+            continue
+        form = lx.plural(lx.singular(noun)) if t == "ones" else lx.singular(noun)
+        if vocab.match_noun([form], 0) is None:
+            form = noun
+        out[k] = form
+        notes.append(f"'{prev} {t}' read as '{prev} {form}'")
+    return out
+
+
+def _the_other(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    k = 0
+    while k < len(tokens) - 1:
+        if tokens[k] != "other" or (k > 0 and tokens[k - 1] not in ("the", "that")) or tokens[k + 1] == "than":
+            k += 1
+            continue
+        ref = match_reference(tokens, k + 1, vocab, allow_postmodifiers=False) if _safe(tokens, k + 1, vocab) else None
+        if ref is None:
+            k += 1
+            continue
+        named = set()
+        for r in _refs(tokens[:k - 1], vocab):
+            if r.mode != "choose":
+                named |= set(r.candidates)
+        left = [i for i in ref.candidates if i not in named]
+        words = " ".join(tokens[k - 1:ref.end])
+        if len(left) != 1:
+            raise ParseError(f"'{words}' could be any of {left or list(ref.candidates)} (objects named before: "
+                             f"{sorted(named)}).", remedy="Name the object by colour or id instead of 'the other'.")
+        notes.append(f"'{words}' -> object {left[0]} ({vocab.scene.obj(left[0]).describe()}; the one not named before)")
+        tokens = tokens[:k - 1] + ["object", str(left[0])] + tokens[ref.end:]
+        k += 1
+    return tokens
+
+
+def _safe(tokens, i, vocab) -> bool:
+    try:
+        return match_reference(tokens, i, vocab, allow_postmodifiers=False) is not None
+    except ParseError:
+        return False
+
+
+def _units(tokens: list[str], refs: list[ObjectRef]) -> list[tuple[int, int, bool, ObjectRef | None]]:
+    """Noun phrases joined by "and"/"," are one plural unit: ``(start, end, plural, ref or None)``."""
+    units: list[list[ObjectRef]] = []
+    for r in refs:
+        gap = tokens[units[-1][-1].end:r.start] if units else []
+        if gap and set(gap) <= {"and", ","} and len(gap) <= 2:
+            units[-1].append(r)
+        else:
+            units.append([r])
+    out = []
+    for u in units:
+        if len(u) > 1:
+            out.append((u[0].start, u[-1].end, True, None))
+        else:
+            r = u[0]
+            plural = r.mode == "all" or (r.count or 1) > 1 or (r.mode == "choose" and (r.count or 1) > 1)
+            out.append((r.start, r.end, plural, r))
+    return out
+
+
+def _clause_start(tokens: list[str], p: int) -> int:
+    k = p - 1
+    while k >= 0 and tokens[k] not in _BOUNDARY:
+        k -= 1
+    return k + 1
+
+
+def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    p = 0
+    while p < len(tokens):
+        t = tokens[p]
+        if t not in lx.PRONOUNS_SG and t not in lx.PRONOUNS_PL:
+            p += 1
+            continue
+        possessive = t in ("its", "their")
+        prev = tokens[p - 1] if p > 0 else ""
+        nxt = tokens[p + 1] if p + 1 < len(tokens) else ""
+        if possessive:
+            if nxt not in _DIRECTIONS:
+                p += 1
+                continue
+        elif not (prev in _OBJECT_AFTER or prev in _VERBISH):
+            p += 1
+            continue
+        plural = t in lx.PRONOUNS_PL
+        start = _clause_start(tokens, p)
+        units = _units(tokens, _refs(tokens[:start], vocab))
+        if not units:
+            raise ParseError(f"'{t}' in '{' '.join(tokens[start:p + 2])}' has nothing to refer to: no object is "
+                             "named before it.", remedy=f"Name the object instead of '{t}'.")
+        closest = units[-1]
+        if closest[2] != plural:
+            said = " ".join(tokens[closest[0]:closest[1]])
+            raise ParseError(f"'{t}' cannot refer to '{said}' ({'several objects' if closest[2] else 'one object'}), "
+                             f"the closest phrase before it; the readings considered: "
+                             f"{[' '.join(tokens[u[0]:u[1]]) for u in units]}.",
+                             remedy=f"Name the object instead of '{t}'.")
+        if closest[3] is not None and closest[3].mode == "choose":
+            raise ParseError(f"'{t}' refers to '{closest[3].words}', which does not name one definite object.",
+                             remedy="Name the object by colour or id, e.g. 'the red cup'.")
+        ante = tokens[closest[0]:closest[1]]
+        if possessive:  # "to its left" -> "to the left of ANTE"
+            d = nxt
+            s = p
+            if s > 0 and tokens[s - 1] in ("to", "on", "at", "in"):
+                s -= 1
+            e = p + 2
+            while e < len(tokens) and tokens[e] in ("hand", "side"):
+                e += 1
+            new = ["to", "the", d, "of", *ante] if d != "front" else ["in", "front", "of", *ante]
+            tokens = tokens[:s] + new + tokens[e:]
+            notes.append(f"'{t} {d}' -> '{' '.join(new)}'")
+            p = s + len(new)
+            continue
+        tokens = tokens[:p] + ante + tokens[p + 1:]
+        notes.append(f"'{t}' -> '{' '.join(ante)}'")
+        p += len(ante)
+    return tokens
+
+
+def _possessive_directions(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"to the bowl's left" (tokenised "to the bowl left") -> "to the left of the bowl"."""
+    for r in _refs(tokens, vocab):
+        if r.start == 0 or tokens[r.start - 1] not in ("to", "on", "at") or r.end >= len(tokens):
+            continue
+        d = tokens[r.end]
+        if d not in ("left", "right"):
+            continue
+        e = r.end + 1
+        while e < len(tokens) and tokens[e] in ("hand", "side"):
+            e += 1
+        new = ["to", "the", d, "of", *tokens[r.start:r.end]]
+        notes.append(f"'{' '.join(tokens[r.start - 1:e])}' read as '{' '.join(new)}'")
+        return _possessive_directions(tokens[:r.start - 1] + new + tokens[e:], vocab, notes)
+    return tokens
+
+
+def _colour_of(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"that share the green cup's colour" -> "with the same colour as the green cup"."""
+    for r in _refs(tokens, vocab):
+        e = r.end
+        if e >= len(tokens) or tokens[e] not in ("colour", "color", "colours", "colors"):
+            continue
+        s = r.start
+        if s == 0 or tokens[s - 1] not in _COLOR_VERB:
+            continue
+        s -= 1
+        if s > 0 and tokens[s - 1] in ("that", "which", "whose"):
+            s -= 1
+        new = ["with", "the", "same", "colour", "as", *tokens[r.start:r.end]]
+        notes.append(f"'{' '.join(tokens[s:e + 1])}' read as '{' '.join(new)}'")
+        return _colour_of(tokens[:s] + new + tokens[e + 1:], vocab, notes)
+    return tokens

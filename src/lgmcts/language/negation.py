@@ -1,0 +1,137 @@
+"""Negated clauses: "do not move X" and its paraphrases become ``keep`` goals; others are refused.
+
+:func:`read_keep` reads one clause as a keep goal when it has one of these forms (``REFS``:
+object references joined by "and"/","; ``TAIL``: "where it is", "in place", "alone", ...
+from :data:`lgmcts.language.lexicon.KEEP_TAILS`):
+
+* ``do not | don't | never  VERB  REFS``  with VERB one of move, touch, disturb, shift, ...;
+* ``without  VERB-ing  REFS``  ("stack the blocks without touching the phone");
+* ``leave | keep  REFS  TAIL``  ("leave the bowl where it is", "keep the bottle in place");
+* ``REFS  (must | should)? stay | remain  TAIL?``  ("the red bowl stays where it is");
+
+and "anything else" / "everything else" / "the rest" in place of REFS: every object that no
+other goal of the instruction names. :func:`negation_words` finds negation words a clause
+still has once its references are read ("the blocks that are not red" is a reference, not
+a negation); the parser refuses such a clause rather than reading it without its "not".
+
+>>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
+>>> from lgmcts.language.grounding import SceneVocabulary
+>>> objs = (SceneObject(0, "cup", "red", Box((0.04, 0.04, 0.04)), Pose2D(0.4, 0.0, 0.0)),)
+>>> k = read_keep("do not move the cup".split(), SceneVocabulary(Scene(Workspace(), objs)))
+>>> [r.candidates for r in k.refs], k.rest
+([(0,)], False)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from lgmcts.language import lexicon as lx
+from lgmcts.language.grounding import ObjectRef, SceneVocabulary
+from lgmcts.language.spans import find_refs
+
+_LEAD_FILLERS = frozenset(("and", "but", ",", "please", "also", "just", "however", "so", "kindly", "then", "while"))
+_TRAIL_FILLERS = frozenset(("please", "at", "all", "though", "either", ",", "!", ".", "anyway", "either"))
+_NEGATORS = (("do", "not"), ("dont",), ("never",), ("please", "do", "not"), ("do", "never"), ("you", "must", "not"),
+             ("must", "not"), ("should", "not"), ("try", "not", "to"), ("make", "sure", "not", "to"),
+             ("be", "careful", "not", "to"), ("careful", "not", "to"), ("not",))
+_MODALS = frozenset(("must", "should", "will", "has", "have", "to", "needs", "need", "can", "shall"))
+
+
+@dataclass(frozen=True)
+class KeepClause:
+    """A clause read as a keep goal.
+
+    Attributes:
+        refs: the kept objects' references (empty when ``rest``).
+        rest: "anything else": every object the instruction's other goals do not name.
+        words: the words that made it a keep goal ("do not move").
+    """
+
+    refs: tuple[ObjectRef, ...]
+    rest: bool
+    words: str
+
+
+def _strip(tokens: list[str]) -> list[str]:
+    toks = list(tokens)
+    while toks and toks[0] in _LEAD_FILLERS:
+        toks = toks[1:]
+    while toks and toks[-1] in _TRAIL_FILLERS:
+        toks = toks[:-1]
+    return toks
+
+
+def _objects(toks: list[str], vocab: SceneVocabulary) -> tuple[tuple[ObjectRef, ...], bool] | None:
+    """The kept objects of ``toks``: every token must belong to a reference or join two."""
+    if tuple(toks) in lx.ELSE_PHRASES:
+        return (), True
+    if not toks:
+        return None
+    refs = find_refs(toks, vocab, [False] * len(toks))
+    if not refs:
+        return None
+    covered = [False] * len(toks)
+    for r in refs:
+        for k in range(r.start, r.end):
+            covered[k] = True
+    if any(not c and t not in ("and", ",", "or") for t, c in zip(toks, covered)):
+        return None
+    return tuple(refs), False
+
+
+def _tail_at(toks: list[str], k: int) -> int | None:
+    for tail in sorted(lx.KEEP_TAILS, key=len, reverse=True):
+        if tuple(toks[k:k + len(tail)]) == tail:
+            return k + len(tail)
+    return None
+
+
+def read_keep(tokens: list[str], vocab: SceneVocabulary) -> KeepClause | None:
+    """The clause as a keep goal, or None when it is not one (see the module docstring)."""
+    toks = _strip(tokens)
+    if not toks:
+        return None
+    for neg in sorted(_NEGATORS, key=len, reverse=True):
+        n = len(neg)
+        if tuple(toks[:n]) == neg and n < len(toks) and toks[n] in lx.KEEP_NEGATED_VERBS:
+            j = n + 1
+            while j < len(toks) and toks[j] in ("up", "around", "over", "away", "at", "with"):
+                j += 1
+            end = len(toks)
+            for k in range(j, len(toks)):
+                e = _tail_at(toks, k)
+                if e == len(toks):
+                    end = k
+                    break
+            got = _objects(toks[j:end], vocab)
+            if got is not None:
+                return KeepClause(got[0], got[1], " ".join(toks[:n + 1]))
+    if toks[0] == "without" and len(toks) > 2 and toks[1] in lx.KEEP_NEGATED_VERBS:
+        got = _objects(toks[2:], vocab)
+        if got is not None:
+            return KeepClause(got[0], got[1], " ".join(toks[:2]))
+    if toks[0] in lx.KEEP_LEAD_VERBS:
+        for k in range(len(toks) - 1, 1, -1):
+            if _tail_at(toks, k) == len(toks):
+                got = _objects(toks[1:k], vocab)
+                if got is not None:
+                    return KeepClause(got[0], got[1], f"{toks[0]} ... {' '.join(toks[k:])}")
+    for k, t in enumerate(toks):
+        if t in lx.KEEP_STAY_VERBS and k > 0:
+            s = k
+            while s > 0 and toks[s - 1] in _MODALS:
+                s -= 1
+            rest = toks[k + 1:]
+            if rest and rest != ["put"] and _tail_at(toks, k + 1) != len(toks):
+                return None
+            got = _objects(toks[:s], vocab)
+            if got is not None:
+                return KeepClause(got[0], got[1], " ".join(toks[s:]))
+            return None
+    return None
+
+
+def negation_words(tokens: list[str], covered: list[bool]) -> list[str]:
+    """Negation words of a clause outside its object references."""
+    return [t for t, c in zip(tokens, covered) if not c and t in lx.NEGATION_WORDS]

@@ -1,0 +1,170 @@
+"""Categories of objects as data: "the utensils", "the fruit", "the containers", ...
+
+A :class:`Category` names a group of object kinds (``members``, matched against an object's
+name, its head words and their synonyms) and the words that refer to the group
+(``words``; plural forms are derived, ``mass`` words such as "cutlery" or "fruit" are
+plural in meaning although singular in form). The built-in taxonomy is
+:data:`BUILTIN_CATEGORIES`; users add their own with :func:`register_category` or from a
+JSON file with :func:`load_categories`::
+
+    [{"name": "tool", "words": ["tool", "tools"], "mass": [], "members": ["hammer", "wrench"]}]
+
+An object's own name always wins over a category word (a scene with an object called
+"fruit" means that object by "the fruit").
+
+>>> [c.name for c in categories_of("fork")]
+['utensil']
+>>> category_for_word("cutlery").name, is_mass_word("cutlery")
+('utensil', True)
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from lgmcts.errors import ParseError
+
+
+@dataclass(frozen=True)
+class Category:
+    """One category.
+
+    Attributes:
+        name: identifier (lower case).
+        words: singular nouns naming the category ("utensil", "kitchen utensil"); plurals derived.
+        mass: words naming the whole group in the singular ("cutlery", "fruit").
+        members: object kinds in the category ("fork", "spoon"); an object belongs when its
+            name, the first or last word of its name, or a synonym of these is a member.
+    """
+
+    name: str
+    words: tuple[str, ...]
+    members: tuple[str, ...]
+    mass: tuple[str, ...] = ()
+
+
+BUILTIN_CATEGORIES: tuple[Category, ...] = (
+    Category("utensil", ("utensil", "kitchen utensil", "eating utensil", "piece of cutlery"),
+             ("fork", "spoon", "knife", "teaspoon", "tablespoon", "spatula", "ladle", "whisk", "chopstick",
+              "chopsticks", "tongs"),
+             ("cutlery", "silverware", "flatware")),
+    Category("dish", ("dish", "plate or bowl"), ("plate", "bowl", "saucer", "platter", "dish"),
+             ("dishware", "crockery", "tableware")),
+    Category("drinkware", ("drinking vessel", "drink container"), ("cup", "mug", "glass", "tumbler", "goblet"),
+             ("drinkware", "glassware")),
+    Category("container", ("container", "receptacle", "holder"),
+             ("box", "basket", "bin", "crate", "jar", "can", "tin", "carton", "bucket", "tray", "pot")),
+    Category("fruit", ("fruit", "piece of fruit"),
+             ("apple", "banana", "lemon", "pear", "peach", "strawberry", "grape", "plum", "lime", "mango",
+              "kiwi", "cherry", "pineapple", "melon", "watermelon"),
+             ("fruit",)),
+    Category("vegetable", ("vegetable", "veggie", "veg"),
+             ("carrot", "tomato", "potato", "onion", "pepper", "cucumber", "broccoli", "corn", "eggplant"), ()),
+    Category("tool", ("tool",), ("hammer", "screwdriver", "wrench", "pliers", "scissors", "saw", "drill"), ()),
+    Category("kitting piece", ("shape", "kitting piece", "kitting object", "kit piece", "puzzle piece"),
+             ("heart", "star", "triangle", "hexagon", "pentagon", "cross", "diamond", "ring", "square", "disc",
+              "disk", "flower", "circle", "l block", "letter", "block", "moon", "oval"), ()),
+    Category("electronic", ("device", "gadget", "electronic"), ("phone", "cellphone", "laptop", "tablet",
+                                                                "remote", "camera"), ("electronics",)),
+)
+
+_USER: list[Category] = []
+
+
+def register_category(category: Category) -> None:
+    """Add a category (or extend one: members and words of the same ``name`` are merged).
+
+    Raises:
+        ParseError: the category has no name, no words or no members.
+    """
+    if not isinstance(category, Category) or not category.name or not (category.words or category.mass) \
+            or not category.members:
+        raise ParseError(f"cannot register category {category!r}: it needs a name, words and members.",
+                         remedy='Use Category("tool", ("tool",), ("hammer", "wrench")).')
+    norm = Category(category.name.strip().lower(), tuple(w.strip().lower() for w in category.words),
+                    tuple(m.strip().lower() for m in category.members),
+                    tuple(w.strip().lower() for w in category.mass))
+    _USER.append(norm)
+    _cache.clear()
+
+
+def unregister_user_categories() -> None:
+    """Forget every category added with :func:`register_category` (for tests)."""
+    _USER.clear()
+    _cache.clear()
+
+
+def load_categories(path: str | Path) -> int:
+    """Register the categories of a JSON file (a list of objects with name, words, members, mass).
+
+    Returns the number registered. Raises ParseError naming the file on malformed input.
+    """
+    p = Path(path)
+    try:
+        raw = json.loads(p.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ParseError(f"cannot read category file {str(p)!r}: {exc}.",
+                         remedy="Give a JSON list such as [{\"name\": \"tool\", \"words\": [\"tool\"], "
+                                "\"members\": [\"hammer\"]}].") from None
+    if not isinstance(raw, list):
+        raise ParseError(f"category file {str(p)!r} must hold a JSON list.", remedy="Wrap the objects in [...].")
+    for item in raw:
+        if not isinstance(item, dict):
+            raise ParseError(f"category file {str(p)!r}: {item!r} is not an object.",
+                             remedy="Each entry needs name, words and members.")
+        register_category(Category(str(item.get("name", "")), tuple(item.get("words", ())),
+                                   tuple(item.get("members", ())), tuple(item.get("mass", ()))))
+    return len(raw)
+
+
+_cache: dict[str, object] = {}
+
+
+def all_categories() -> tuple[Category, ...]:
+    """Built-in and user categories, user ones last (they extend built-ins of the same name)."""
+    return BUILTIN_CATEGORIES + tuple(_USER)
+
+
+def _index() -> tuple[dict[str, Category], set[str], dict[str, list[Category]]]:
+    hit = _cache.get("index")
+    if hit is None:
+        words: dict[str, Category] = {}
+        mass: set[str] = set()
+        members: dict[str, list[Category]] = {}
+        for c in all_categories():
+            for w in (*c.words, *c.mass):
+                words.setdefault(w, c)
+            mass.update(c.mass)
+            for m in c.members:
+                members.setdefault(m, [])
+                if all(x.name != c.name for x in members[m]):
+                    members[m].append(c)
+        hit = (words, mass, members)
+        _cache["index"] = hit
+    return hit  # type: ignore[return-value]
+
+
+def category_for_word(word: str) -> Category | None:
+    """The category a (singular or mass) word names, or None."""
+    return _index()[0].get(word)
+
+
+def category_words() -> tuple[str, ...]:
+    """Every singular and mass word of every category."""
+    return tuple(_index()[0])
+
+
+def is_mass_word(word: str) -> bool:
+    return word in _index()[1]
+
+
+def categories_of(kind: str) -> tuple[Category, ...]:
+    """Categories that list ``kind`` (an object name or head word) as a member."""
+    return tuple(_index()[2].get(kind, ()))
+
+
+def members_named(category: Category) -> frozenset[str]:
+    """Every member kind of every registered category called ``category.name``."""
+    return frozenset(m for c in all_categories() if c.name == category.name for m in c.members)

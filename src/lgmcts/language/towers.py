@@ -1,0 +1,258 @@
+"""Towers with an order: "A at the bottom, then B, C on top", "B in the middle", "from top to bottom".
+
+:func:`split_ordered_towers` looks at each sentence (up to ``.``, ``;``, ``!``, ``?``) for
+tower order words: a bottom or middle word, "on top"/"at the top" not followed by "of", or
+"from bottom to top" / "from top to bottom". Such a sentence, from the clause of its tower
+word ("stack", "tower", ... a tower key of the prior database) to its end, is one tower;
+without a tower word, the whole sentence is. Everything before that clause is returned for
+the ordinary clause parser.
+
+Inside the tower part, the items are the pieces between ",", ":", "then", "and", "next",
+"with", ... . Each item is an object reference, a bare colour or the end of a name ("A" for
+"letter A") of the group the tower word names ("stack the blocks with red at the bottom"),
+with an optional position: bottom, middle (towers of odd height), top. Positioned items
+take their slots; the others fill the remaining slots bottom to top in the order written
+(reversed by "from top to bottom"); members of the group the words do not place come last,
+in id order (recorded). An item that is not exactly one object, two items for one slot, or
+words left over are a :class:`ParseError`, never a guess.
+
+>>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
+>>> from lgmcts.language.grounding import SceneVocabulary
+>>> from lgmcts.language.priors_db import prior_database
+>>> objs = tuple(SceneObject(i, "block", c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
+...              for i, c in enumerate(["red", "blue", "green"]))
+>>> v = SceneVocabulary(Scene(Workspace(), objs))
+>>> rest, towers = split_ordered_towers("stack the blocks with green at the bottom and red on top".split(), v, prior_database())
+>>> rest, [t.ids for t in towers]
+([], [(2, 1, 0)])
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from lgmcts.errors import ParseError
+from lgmcts.language import lexicon as lx
+from lgmcts.language.grounding import ObjectRef, SceneVocabulary, match_reference
+
+_SENTENCE_END = (".", ";", "!", "?")
+_DELIMS = frozenset((",", ":", "then", "and", "next", "finally", "with", "followed", "by", "after", "that", "last",
+                     "lastly", "first", "firstly", "second", "third", "fourth", "afterwards"))
+_LABEL_GLUE = frozenset(("at", "on", "in", "the", "as", "of", "to", "goes", "go", "is", "be", "sits", "very",
+                         "position", "level", "layer", "its", "place", "put", "placed"))
+_DIRECTION_PHRASES = {("from", "bottom", "to", "top"): "up", ("bottom", "to", "top"): "up",
+                      ("from", "top", "to", "bottom"): "down", ("top", "to", "bottom"): "down",
+                      ("from", "the", "bottom", "up"): "up", ("from", "the", "top", "down"): "down",
+                      ("bottom", "up"): "up", ("top", "down"): "down"}
+
+
+@dataclass(frozen=True)
+class OrderedTower:
+    """One tower read from order words: ids bottom to top, the words and notes."""
+
+    ids: tuple[int, ...]
+    words: str
+    notes: tuple[str, ...]
+
+
+def _is_order_sentence(toks: list[str]) -> bool:
+    for k, t in enumerate(toks):
+        if t in lx.TOWER_BOTTOM_WORDS or t in lx.TOWER_MIDDLE_WORDS:
+            return True
+        if t in lx.TOWER_TOP_WORDS and (k + 1 >= len(toks) or toks[k + 1] != "of"):
+            if k > 0 and toks[k - 1] in ("on", "at", "the"):
+                return True
+    return False
+
+
+_EACH_OTHER = (("one", "on", "top", "of", "the", "other"), ("one", "on", "top", "of", "another"),
+               ("on", "top", "of", "each", "other"), ("on", "top", "of", "one", "another"))
+
+
+def _tower_spans(toks: list[str], vocab: SceneVocabulary, db, reserved: list[bool]) -> list[tuple[int, int]]:
+    """Spans of tower words: tower keys of the prior database and "on top of each other"; marks them reserved."""
+    from lgmcts.language.spans import find_pattern_keys
+
+    out = []
+    for k in range(len(toks)):
+        for phrase in _EACH_OTHER:
+            if tuple(toks[k:k + len(phrase)]) == phrase and not any(reserved[k:k + len(phrase)]):
+                out.append((k, k + len(phrase)))
+                for j in range(k, k + len(phrase)):
+                    reserved[j] = True
+    spans = find_pattern_keys(toks, vocab, db, reserved)
+    out += [(s, e) for s, e, m in spans if m.pattern == "tower"]
+    return sorted(out)
+
+
+def _tower_key_start(toks: list[str], vocab: SceneVocabulary, db) -> int | None:
+    spans = _tower_spans(toks, vocab, db, [False] * len(toks))
+    return spans[0][0] if spans else None
+
+
+def split_ordered_towers(tokens: list[str], vocab: SceneVocabulary, db) -> tuple[list[str], list[OrderedTower]]:
+    """``(tokens left for the clause parser, ordered towers)`` (see the module docstring)."""
+    rest: list[str] = []
+    towers: list[OrderedTower] = []
+    sentence: list[str] = []
+    for t in [*tokens, "."]:
+        if t not in _SENTENCE_END:
+            sentence.append(t)
+            continue
+        if sentence and _is_order_sentence(sentence):
+            key = _tower_key_start(sentence, vocab, db)
+            start = 0
+            if key is not None:
+                start = key
+                while start > 0 and sentence[start - 1] not in (",", "and", "then", ":", "while", "also"):
+                    start -= 1
+            towers.append(_read_tower(sentence[start:], key - start if key is not None else None, vocab, db))
+            rest.extend(sentence[:start])
+        else:
+            rest.extend(sentence)
+        rest.append(t)
+        sentence = []
+    while rest and rest[-1] in _SENTENCE_END:
+        rest.pop()
+    if rest and not any(t not in lx.PUNCT_TOKENS and not lx.is_filler(t) for t in rest):
+        rest = []
+    return rest, towers
+
+
+def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) -> OrderedTower:
+    words = " ".join(t for t in toks if t not in lx.PUNCT_TOKENS)
+    reserved = [False] * len(toks)
+    _tower_spans(toks, vocab, db, reserved)
+    direction = "up"
+    k = 0
+    while k < len(toks):
+        for phrase, d in _DIRECTION_PHRASES.items():
+            if tuple(toks[k:k + len(phrase)]) == phrase:
+                direction = d
+                for j in range(k, k + len(phrase)):
+                    reserved[j] = True
+                break
+        k += 1
+    group: ObjectRef | None = None
+    items: list[tuple[ObjectRef, str | None]] = []
+    notes: list[str] = []
+    segment: list[int] = []
+
+    def flush() -> None:
+        nonlocal group
+        if not segment:
+            return
+        seg = [toks[i] for i in segment]
+        label, seg = _label(seg)
+        head = lx.singular(group.words.split()[-1]) if group is not None else ""
+        seg = [t for t in seg if not (lx.is_filler(t) or t in lx.VERBS) or t in ("one",)
+               or (head and (vocab.match_noun([head, t], 0) or (0,))[0] == 2)]
+        seg = [t for t in seg if t not in ("one", "ones")] if seg and seg[-1] in ("one", "ones") and len(seg) > 1 else seg
+        if not seg:
+            if label is not None:
+                raise ParseError(f"'{words}': the position '{label}' names no object.",
+                                 remedy="Say which object goes there, e.g. 'the red block at the bottom'.")
+            return
+        ref = _item(seg, vocab, group)
+        if ref is None:
+            raise ParseError(f"'{words}': could not read '{' '.join(seg)}' as one object of the tower.",
+                             remedy="Name each object of the tower, e.g. 'red block at the bottom, then the "
+                                    "blue block, then the green block on top'.")
+        if group is None and label is None and ref.mode == "all" and not items:
+            group = ref
+            return
+        items.append((ref, label))
+
+    for i, t in enumerate(toks):
+        if reserved[i] or t in _DELIMS:
+            flush()
+            segment = []
+            continue
+        segment.append(i)
+    flush()
+    if not items:
+        raise ParseError(f"'{words}' gives tower positions but names no objects for them.",
+                         remedy="Say e.g. 'stack the blocks: red at the bottom, then blue, then green'.")
+    ids: list[tuple[int, str | None]] = []
+    for ref, label in items:
+        cands = ref.candidates
+        if group is not None:
+            cands = tuple(c for c in cands if c in group.candidates) or cands
+        if len(cands) != 1:
+            raise ParseError(f"'{ref.words}' in '{words}' is not one object: it matches {list(cands)}.",
+                             remedy="Add a colour or use an id, e.g. 'object 3'.")
+        ids.append((cands[0], label))
+    members = list(group.candidates) if group is not None else []
+    n = max(len(members), len({i for i, _ in ids}))
+    if len({i for i, _ in ids}) != len(ids):
+        raise ParseError(f"'{words}' names an object twice in the tower.", remedy="Name each object once.")
+    if group is not None and any(i not in members for i, _ in ids):
+        extra = [i for i, _ in ids if i not in members]
+        members = members + extra
+        n = len(members)
+    slots: list[int | None] = [None] * n
+    for i, label in ids:
+        if label is None:
+            continue
+        at = {"bottom": 0, "top": n - 1, "middle": n // 2}[label]
+        if label == "middle" and n % 2 == 0:
+            raise ParseError(f"'{words}': a tower of {n} has no single middle.", remedy="Say which level instead.")
+        if slots[at] is not None:
+            raise ParseError(f"'{words}' puts two objects at the {label}.", remedy="Give each position one object.")
+        slots[at] = i
+    free = [i for i, label in ids if label is None]
+    if direction == "down":
+        free.reverse()
+    unplaced = [m for m in sorted(members) if m not in {i for i, _ in ids}]
+    if unplaced:
+        notes.append(f"the order words do not place {unplaced}: they go on the free levels in id order")
+    for i in free + unplaced:
+        slots[slots.index(None)] = i
+    if direction == "down" and not any(label for _, label in ids):
+        notes.append("listed from top to bottom")
+    if len(slots) < 2:
+        raise ParseError(f"'{words}' makes a tower of one object.", remedy="Name at least two objects to stack.")
+    notes.append(f"tower bottom to top as the order words say: {slots}")
+    return OrderedTower(tuple(int(s) for s in slots), words, tuple(notes))
+
+
+def _label(seg: list[str]) -> tuple[str | None, list[str]]:
+    """The position named in an item (bottom/middle/top) and the item without its position words."""
+    label = None
+    out: list[str] = []
+    k = 0
+    while k < len(seg):
+        t = seg[k]
+        if t in lx.TOWER_BOTTOM_WORDS or t in lx.TOWER_MIDDLE_WORDS or t in lx.TOWER_TOP_WORDS:
+            label = "bottom" if t in lx.TOWER_BOTTOM_WORDS else "middle" if t in lx.TOWER_MIDDLE_WORDS else "top"
+            while out and out[-1] in _LABEL_GLUE:
+                out.pop()
+            k += 1
+            if label == "top" and k < len(seg) and seg[k] == "of":
+                k = len(seg)  # "on top of it / of the blue block": what it rests on is the item below
+            continue
+        out.append(t)
+        k += 1
+    return label, out
+
+
+def _item(seg: list[str], vocab: SceneVocabulary, group: ObjectRef | None) -> ObjectRef | None:
+    try:
+        ref = match_reference(seg, 0, vocab)
+    except ParseError:
+        ref = None
+    if ref is not None and ref.end == len(seg):
+        return ref
+    if group is not None:
+        head = group.words.split()[-1]
+        for form in ([lx.singular(head), *seg], [*seg, lx.singular(head)]):
+            try:
+                ref = match_reference(form, 0, vocab)
+            except ParseError:
+                ref = None
+            if ref is not None and ref.end == len(form):
+                return ref
+    m = vocab.match_color(seg, 0)
+    if m is not None and m[0] == len(seg):
+        return ObjectRef(0, len(seg), " ".join(seg), tuple(sorted(m[2])), "the", 1)
+    return None

@@ -1,0 +1,97 @@
+"""Typo tolerance: unknown words corrected to a scene name, colour or lexicon word, or left alone.
+
+:func:`correct_tokens` looks at every token that is no word the parser knows and compares it
+with the *target words* (the scene's names and colours, direction, pattern and order words)
+by optimal-string-alignment distance (rapidfuzz: one edit per insertion, deletion,
+substitution or swap of neighbours). A token is corrected only when
+
+* it has at least ``MIN_TYPO_LEN`` letters and is no number;
+* the best target is within ``max_edits(len)`` edits (1 up to 5 letters, 2 from 6);
+* no rival (another word, not merely another form of the same word) comes close: a rival
+  at the same distance whose similarity (rapidfuzz ``fuzz.ratio``) is within
+  ``RIVAL_MARGIN`` of the best one, or a rival one edit further that is *more* similar
+  ("botl": "bowl" by one edit, "bottle" by two but closer in letters), makes the token
+  ambiguous; it is left alone (the parser then refuses it, naming the word) and the
+  candidates are recorded.
+
+Every correction is recorded ("'blokcs' read as 'blocks' (1 edit)") for the evidence.
+
+>>> correct_tokens(["put", "the", "blokcs", "in", "a", "row"], frozenset({"blocks", "block", "row"}))[0]
+['put', 'the', 'blocks', 'in', 'a', 'row']
+>>> correct_tokens(["botl"], frozenset({"bowl", "bottle"}))[1]
+["'botl' could be 'bottle' or 'bowl': not corrected"]
+"""
+
+from __future__ import annotations
+
+from rapidfuzz import fuzz
+from rapidfuzz.distance import OSA
+
+from lgmcts.language import lexicon as lx
+
+MIN_TYPO_LEN = 3  # letters: shorter tokens (articles, letter names) are never corrected
+RIVAL_MARGIN = 5.0  # fuzz.ratio points: a rival this close to the best candidate makes a tie
+
+
+def max_edits(length: int) -> int:
+    """Edits allowed for a token of ``length`` letters."""
+    return 1 if length <= 5 else 2
+
+
+def _lemma(word: str) -> str:
+    return lx.singular(word)
+
+
+def correct_word(token: str, targets: frozenset[str]) -> tuple[str | None, str]:
+    """``(correction or None, note)`` for one unknown token (see module docstring)."""
+    if len(token) < MIN_TYPO_LEN or not token.isalpha():
+        return None, ""
+    limit = max_edits(len(token))
+    scored = []
+    for w in targets:
+        if abs(len(w) - len(token)) > limit + 1:
+            continue
+        d = OSA.distance(token, w, score_cutoff=limit + 1)
+        if d <= limit + 1:
+            scored.append((d, -fuzz.ratio(token, w), w))
+    if not scored:
+        return None, ""
+    scored.sort()
+    best_d, best_neg_ratio, best = scored[0]
+    if best_d > limit or (len(token) == MIN_TYPO_LEN and best_d > 0 and sorted(token) != sorted(best)):
+        return None, ""  # 3-letter tokens: only swapped letters ("teh")
+    best_ratio = -best_neg_ratio
+    rivals = [w for d, neg, w in scored[1:] if _lemma(w) != _lemma(best) and (
+        (d == best_d and -neg >= best_ratio - RIVAL_MARGIN) or (d == best_d + 1 and -neg > best_ratio))]
+    if rivals:
+        options = sorted({best, *rivals})
+        return None, f"'{token}' could be {' or '.join(repr(o) for o in options)}: not corrected"
+    same = [w for d, neg, w in scored if d == best_d and _lemma(w) == _lemma(best)]
+    if len(same) > 1:  # "boxs": box or boxes; keep the plural when the token ends in s
+        plural = [w for w in same if w != _lemma(w)]
+        best = plural[0] if token.endswith("s") and plural else _lemma(best)
+    return best, f"'{token}' read as '{best}' ({best_d} edit{'s' if best_d != 1 else ''})"
+
+
+def correct_tokens(tokens: list[str], targets: frozenset[str],
+                   known: frozenset[str] = frozenset()) -> tuple[list[str], list[str]]:
+    """Tokens with typos corrected, and one note per correction or refused correction.
+
+    Args:
+        tokens: normalised tokens (:func:`lgmcts.language.lexicon.tokenize`).
+        targets: words a typo may be corrected to.
+        known: further words that are never corrected (fillers, verbs, ...).
+    """
+    out, notes = [], []
+    cache: dict[str, tuple[str | None, str]] = {}
+    for t in tokens:
+        if t in targets or t in known or t in lx.PUNCT_TOKENS or not t.isalpha():
+            out.append(t)
+            continue
+        if t not in cache:
+            cache[t] = correct_word(t, targets)
+        fix, note = cache[t]
+        if note and note not in notes:
+            notes.append(note)
+        out.append(fix if fix is not None else t)
+    return out, notes
