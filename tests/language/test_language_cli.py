@@ -69,7 +69,7 @@ def test_batch_against_the_loopback_llm(chat_server, tmp_path, capsys):
     good = json.dumps({"format": "lgmcts.goal/1", "goals": [{"pattern": "line", "objects": [0, 2]}]})
     chat_server.script({"content": good}, {"content": "not json"}, {"content": "nope"}, {"content": "still no"})
     f = tmp_path / "two.txt"
-    f.write_text("line them up\nsomething odd\n")
+    f.write_text("line up the red block and the letter L\nsomething odd\n")
     os.environ["OPENAI_API_KEY"] = "sk-cli-test-key-000000"
     try:
         rc = main(["parse", "--scene", SCENE, "--batch", str(f), "--llm", "m", "--base-url", chat_server.base_url])

@@ -91,7 +91,8 @@ def test_invented_pattern_names_go_through_the_prior_database(chat_server, case_
     doc = {"goals": [{"pattern": "row", "objects": [4, 5]}, {"pattern": "queue", "objects": [6, 7, 8]},
                      {"pattern": "Stack", "objects": [0, 1]}]}
     chat_server.script({"content": json.dumps(doc)})
-    r = _parser(chat_server).parse("whatever", case_scenes["mixed"])
+    r = _parser(chat_server).parse("bowls in a row, cups in a queue, stack the red and blue blocks",
+                                   case_scenes["mixed"])
     assert [g.pattern for g in r.goals] == ["line", "line", "tower"]
     assert "the model said pattern 'row' -> 'line' (exact key 'row')" in r.evidence[0].notes
     assert r.evidence[0].pattern_words == "row"
@@ -100,7 +101,7 @@ def test_invented_pattern_names_go_through_the_prior_database(chat_server, case_
 def test_invented_relation_pattern_name_becomes_spatial(chat_server, case_scenes):
     doc = {"goals": [{"pattern": "left of", "objects": [9], "anchor": 6}]}
     chat_server.script({"content": json.dumps(doc)})
-    r = _parser(chat_server).parse("whatever", case_scenes["mixed"])
+    r = _parser(chat_server).parse("the bottle left of the yellow cup", case_scenes["mixed"])
     assert r.goals.goals == (Goal("spatial", (9,), ("left",), 6),)
 
 
@@ -108,7 +109,8 @@ def test_paper_style_spatial_names_are_understood(chat_server, case_scenes):
     doc = {"goals": [{"pattern": "spatial:left", "objects": [9], "anchor": 6},
                      {"pattern": "spatial_front_right", "objects": [12], "anchor": 4}]}
     chat_server.script({"content": json.dumps(doc)})
-    r = _parser(chat_server).parse("whatever", case_scenes["mixed"])
+    r = _parser(chat_server).parse("bottle left of the yellow cup, heart front right of the red bowl",
+                                   case_scenes["mixed"])
     assert r.goals.goals == (Goal("spatial", (9,), ("left",), 6), Goal("spatial", (12,), ("right", "front"), 4))
 
 

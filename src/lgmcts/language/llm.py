@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 
 from lgmcts.errors import GoalError, LLMError, MissingDependencyError, ParseError
 from lgmcts.goals import GoalSet, goal_json_schema, goals_from_dict
+from lgmcts.language.crosscheck import crosscheck
 from lgmcts.language import lexicon as lx
 from lgmcts.language.base import GoalEvidence, ParseResult
 from lgmcts.language.priors_db import PriorDatabase, prior_database
@@ -227,6 +228,7 @@ class LLMParser:
             said = chat_text(self.config, messages, schema)
             try:
                 goals, notes, renamed = _check_answer(said, scene, db, names)
+                crosscheck(instruction, goals, scene)  # the same guard as the offline parser's: no opposite, no stray ids
             except (ValueError, GoalError, ParseError) as exc:
                 problem = exc.message if isinstance(exc, (GoalError, ParseError)) else str(exc)
                 messages = [*messages, {"role": "assistant", "content": said[:4000]}, repair_message(problem)]

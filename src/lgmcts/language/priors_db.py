@@ -193,6 +193,7 @@ class PriorDatabase:
             other = next(keys[int(j)] for j in order[1:] if keys[int(j)].prior != best.prior)
             raise ParseError(f"the words '{phrase.strip()}' could mean '{best.phrase}' or '{other.phrase}' "
                              f"(cos {best_score:.2f} vs {runner:.2f}).", remedy=self.remedy())
+        _guard_opposites(phrase, best, best_score, self)
         return PriorMatch(best.pattern, best.relation, best.phrase, best_score, False)
 
     def remedy(self) -> str:
@@ -201,6 +202,38 @@ class PriorDatabase:
         extra = [p for p in self.patterns if p not in ("line", "circle", "rectangle", "tower", "spatial")]
         more = f"; registered patterns also include {extra}" if extra else ""
         return f"Use a pattern phrase such as {shown}{more}."
+
+
+# Words that name a direction, with antonyms the embedding model tends to confuse.
+DIRECTION_CUES: dict[str, str] = {**lx.DIRECTION_WORDS, "farther": "behind", "further": "behind", "away": "behind",
+                                  "far": "behind", "closer": "front", "nearer": "front", "toward": "front",
+                                  "towards": "front", "ahead": "front", "leftward": "left", "rightward": "right"}
+OPPOSITE = {"left": "right", "right": "left", "front": "behind", "behind": "front"}
+
+
+def _guard_opposites(phrase: str, best: PriorKey, score: float, db: PriorDatabase) -> None:
+    """Refuse an embedding match that would flip a direction or ignore a negation.
+
+    A phrase with a direction cue ("farther", "left") may only match a spatial key whose
+    relation includes that direction and none of the opposite ones; a phrase with a cue may
+    not match a non-spatial pattern; a negated phrase matches nothing.
+    """
+    toks = [t for t in lx.tokenize(phrase) if t not in lx.PUNCT_TOKENS]
+    negation = [t for t in toks if t in lx.NEGATION_WORDS]
+    if negation:
+        raise ParseError(f"the words '{phrase.strip()}' are negated ('{negation[0]}'); the closest key '{best.phrase}' "
+                         f"(cos {score:.2f}) would drop the negation.", remedy=db.remedy())
+    cues = {DIRECTION_CUES[t] for t in toks if t in DIRECTION_CUES}
+    if not cues:
+        return
+    rel = set(best.relation)
+    flipped = {c for c in cues if OPPOSITE[c] in rel}
+    if best.pattern != "spatial" or flipped or not cues <= rel:
+        said = ", ".join(sorted(cues))
+        reading = f"{best.pattern} {'+'.join(best.relation)}".strip()
+        raise ParseError(f"the words '{phrase.strip()}' point {said}, but the closest key '{best.phrase}' "
+                         f"(cos {score:.2f}) means {reading}: the readings disagree, so the parser will not guess.",
+                         remedy="Say left of, right of, in front of or behind.")
 
 
 _DB_CACHE: dict[tuple, PriorDatabase] = {}
