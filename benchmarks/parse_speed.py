@@ -10,6 +10,8 @@ Measures, and prints as text and one JSON line (fixed metric names, times in ms)
   phrase embedding is cached after its first use);
 * ``new_phrase_ms``: instructions whose phrase was never embedded before (one model call
   each), median and max over ten;
+* ``warm_cases_ms``: every shipped parse case (``tests/data/parse_cases*.jsonl``, refusals
+  included), median and p95, the model loaded;
 * ``model_load_ms``: loading all-MiniLM-L6-v2 in this process (imports included);
 * ``cold_exact_ms`` / ``cold_embedding_ms``: wall time of a fresh ``lgmcts parse`` process
   that does not / does need the embedding model (median of ``--cold`` runs).
@@ -30,7 +32,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENE_FILE = ROOT / "examples" / "scenes" / "format-example.json"
-CASE_SCENES = ROOT / "tests" / "data" / "parse_cases_scenes.json"
+CASE_SCENES = ROOT / "tests" / "data" / "parse_scenes" / "mixed.json"
 
 EXACT = [
     "Move all blocks into a circle; while put the white bottle behind one block;",
@@ -54,6 +56,28 @@ NEW_PHRASES = [
     "Put the blocks in a neat rectangle frame.", "Put the cups in an even row.",
     "Put the cups in an orderly row.", "Put the cups in a single straight file.",
 ]
+
+
+def _time_cases(parser) -> list[float]:
+    """ms per parse of every shipped case, after one warm-up pass (refusals timed too)."""
+    from lgmcts.errors import ParseError
+    from lgmcts.scene import load_scene
+
+    data = ROOT / "tests" / "data"
+    scenes = {p.stem: load_scene(p) for p in (data / "parse_scenes").glob("*.json")}
+    cases = [json.loads(line) for f in sorted(data.glob("parse_cases*.jsonl")) for line in f.read_text().splitlines()
+             if line.strip()]
+    out: list[float] = []
+    for rep in range(2):
+        for c in cases:
+            t0 = time.perf_counter()
+            try:
+                parser.parse(c["text"], scenes[c["scene"]])
+            except ParseError:
+                pass
+            if rep:
+                out.append((time.perf_counter() - t0) * 1e3)
+    return out
 
 
 def _percentile(xs, q):
@@ -97,7 +121,7 @@ def main() -> None:
     from lgmcts.language.priors_db import default_embedder, prior_database
     from lgmcts.scene import scene_from_dict
 
-    scene = scene_from_dict(json.loads(CASE_SCENES.read_text())["mixed"])
+    scene = scene_from_dict(json.loads(CASE_SCENES.read_text()))
     parser = OfflineParser()
     t0 = time.perf_counter()
     default_embedder().encode(tuple(k.phrase for k in prior_database().keys))
@@ -110,6 +134,7 @@ def main() -> None:
         except ParseError:  # a refused match costs the same model call
             pass
         new.append((time.perf_counter() - t0) * 1e3)
+    cases = _time_cases(parser)
     exact = _time_parses(parser, scene, EXACT, args.repeats)
     emb = _time_parses(parser, scene, EMBEDDING, args.repeats)
     cold_exact = _cold(["put the block to the left of the bowl"], args.cold)
@@ -119,6 +144,8 @@ def main() -> None:
         "warm_exact_ms": {"median": round(statistics.median(exact), 2), "p95": round(_percentile(exact, 0.95), 2)},
         "warm_embedding_ms": {"median": round(statistics.median(emb), 2), "p95": round(_percentile(emb, 0.95), 2)},
         "new_phrase_ms": {"median": round(statistics.median(new), 1), "max": round(max(new), 1)},
+        "warm_cases_ms": {"median": round(statistics.median(cases), 2), "p95": round(_percentile(cases, 0.95), 2),
+                          "n": len(cases)},
         "model_load_ms": round(model_load_ms, 0),
         "cold_exact_ms": round(cold_exact, 0),
         "cold_embedding_ms": round(cold_emb, 0),
@@ -127,6 +154,8 @@ def main() -> None:
           f"(p95 {result['warm_exact_ms']['p95']}), Sentence-BERT phrases median "
           f"{result['warm_embedding_ms']['median']} ms (p95 {result['warm_embedding_ms']['p95']}), "
           f"never-seen phrase median {result['new_phrase_ms']['median']} ms (max {result['new_phrase_ms']['max']})")
+    print(f"shipped parse cases ({len(cases)}): median {result['warm_cases_ms']['median']} ms "
+          f"(p95 {result['warm_cases_ms']['p95']})")
     print(f"model load in process: {result['model_load_ms']:.0f} ms")
     print(f"cold `lgmcts parse`: without embedding {result['cold_exact_ms']:.0f} ms, "
           f"with embedding {result['cold_embedding_ms']:.0f} ms")

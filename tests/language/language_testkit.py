@@ -27,13 +27,16 @@ from lgmcts.scene import scene_from_dict
 DATA = Path(__file__).resolve().parents[1] / "data"
 
 
+SCENES_DIR = DATA / "parse_scenes"  # one lgmcts.scene/1 file per scene name (also `lgmcts bench parse --scenes`)
+CASE_FILES = ("parse_cases.jsonl", "parse_cases_heldback.jsonl", "parse_cases_fresh.jsonl")
+
+
 def load_case_scenes() -> dict:
-    raw = json.loads((DATA / "parse_cases_scenes.json").read_text())
-    return {k: scene_from_dict(v) for k, v in raw.items()}
+    return {p.stem: scene_from_dict(json.loads(p.read_text())) for p in sorted(SCENES_DIR.glob("*.json"))}
 
 
-def load_cases() -> list[dict]:
-    return [json.loads(line) for line in (DATA / "parse_cases.jsonl").read_text().splitlines() if line.strip()]
+def load_cases(name: str = "parse_cases.jsonl") -> list[dict]:
+    return [json.loads(line) for line in (DATA / name).read_text().splitlines() if line.strip()]
 
 
 def goal_from_compact(c):

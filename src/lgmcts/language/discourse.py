@@ -59,12 +59,19 @@ _COLOR_VERB = frozenset(("share", "shares", "sharing", "match", "matches", "matc
 def rewrite(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[str]]:
     """Rewritten tokens and notes (see the module docstring)."""
     notes: list[str] = []
-    tokens = _paraphrases(tokens, notes)
-    tokens = _one_anaphora(tokens, vocab, notes)
-    tokens = _the_other(tokens, vocab, notes)
-    tokens = _pronouns(tokens, vocab, notes)
-    tokens = _possessive_directions(tokens, vocab, notes)
-    tokens = _colour_of(tokens, vocab, notes)
+    present = set(tokens)
+    if present & {"farther", "further", "closer", "nearer"}:
+        tokens = _paraphrases(tokens, notes)
+    if present & {"one", "ones"}:
+        tokens = _one_anaphora(tokens, vocab, notes)
+    if "other" in present:
+        tokens = _the_other(tokens, vocab, notes)
+    if present & (lx.PRONOUNS_SG | lx.PRONOUNS_PL):
+        tokens = _pronouns(tokens, vocab, notes)
+    if present & {"left", "right"}:
+        tokens = _possessive_directions(tokens, vocab, notes)
+    if present & {"colour", "color", "colours", "colors"}:
+        tokens = _colour_of(tokens, vocab, notes)
     return tokens, notes
 
 

@@ -77,50 +77,74 @@ class ObjectRef:
     notes: tuple[str, ...] = ()
 
 
+_TABLES: dict[tuple, tuple] = {}
+_TABLES_MAX = 64  # scenes (by names and colours) whose tables are kept
+
+
+def _taxonomy_version() -> int:
+    from lgmcts.language import taxonomy
+
+    return taxonomy.version()
+
+
+def _build_tables(scene: Scene) -> tuple:
+    """The lookup tables of a scene's names, synonyms, categories and colours (cached by names)."""
+    exact: dict[tuple[str, ...], dict[str, set[int]]] = {}
+    loose: dict[tuple[str, ...], dict[str, set[int]]] = {}
+
+    def add(table, form: tuple[str, ...], number: str, oid: int) -> None:
+        if form:
+            table.setdefault(form, {}).setdefault(number, set()).add(oid)
+
+    for o in scene.objects:
+        toks = lx.name_tokens(o.name)
+        if not toks:
+            continue
+        add(exact, toks, "sg", o.id)
+        add(exact, toks[:-1] + (lx.plural(toks[-1]),), "pl", o.id)
+        heads = {" ".join(toks)}
+        if len(toks) > 1:
+            heads |= {t for t in (toks[0], toks[-1]) if len(t) >= _MIN_HEAD_WORD_LEN}
+        for h in heads:
+            for syn in lx.synonyms(h):
+                form = tuple(syn.split())
+                if form == toks:
+                    continue
+                add(loose, form, "sg", o.id)
+                add(loose, form[:-1] + (lx.plural(form[-1]),), "pl", o.id)
+    exact_t = {k: {n: frozenset(v) for n, v in d.items()} for k, d in exact.items()}
+    loose_t = {k: {n: frozenset(v) for n, v in d.items()} for k, d in loose.items()}
+    category_t = _category_table(scene)
+    colors: dict[tuple[str, ...], set[int]] = {}
+    for o in scene.objects:
+        ct = lx.name_tokens(o.color)
+        if ct:
+            colors.setdefault(ct, set()).add(o.id)
+    for c in lx.KNOWN_COLORS:
+        colors.setdefault((c,), set())
+    if ("gray",) in colors and ("grey",) in colors:  # one colour, two spellings
+        both = colors[("gray",)] | colors[("grey",)]
+        colors[("gray",)], colors[("grey",)] = set(both), set(both)
+    colors_t = {k: frozenset(v) for k, v in colors.items()}
+    max_noun = max((len(k) for k in [*exact_t, *loose_t, *category_t]), default=1)
+    max_color = max(len(k) for k in colors_t)
+    return exact_t, loose_t, category_t, colors_t, max_noun, max_color
+
+
 class SceneVocabulary:
     """The nouns and colours of one scene, for longest-match lookup over tokens."""
 
     def __init__(self, scene: Scene) -> None:
         self.scene = scene
-        exact: dict[tuple[str, ...], dict[str, set[int]]] = {}
-        loose: dict[tuple[str, ...], dict[str, set[int]]] = {}
-
-        def add(table, form: tuple[str, ...], number: str, oid: int) -> None:
-            if form:
-                table.setdefault(form, {}).setdefault(number, set()).add(oid)
-
-        for o in scene.objects:
-            toks = lx.name_tokens(o.name)
-            if not toks:
-                continue
-            add(exact, toks, "sg", o.id)
-            add(exact, toks[:-1] + (lx.plural(toks[-1]),), "pl", o.id)
-            heads = {" ".join(toks)}
-            if len(toks) > 1:
-                heads |= {t for t in (toks[0], toks[-1]) if len(t) >= _MIN_HEAD_WORD_LEN}
-            for h in heads:
-                for syn in lx.synonyms(h):
-                    form = tuple(syn.split())
-                    if form == toks:
-                        continue
-                    add(loose, form, "sg", o.id)
-                    add(loose, form[:-1] + (lx.plural(form[-1]),), "pl", o.id)
-        self._exact = {k: {n: frozenset(v) for n, v in d.items()} for k, d in exact.items()}
-        self._loose = {k: {n: frozenset(v) for n, v in d.items()} for k, d in loose.items()}
-        self._category = _category_table(scene)
-        colors: dict[tuple[str, ...], set[int]] = {}
-        for o in scene.objects:
-            ct = lx.name_tokens(o.color)
-            if ct:
-                colors.setdefault(ct, set()).add(o.id)
-        for c in lx.KNOWN_COLORS:
-            colors.setdefault((c,), set())
-        if ("gray",) in colors and ("grey",) in colors:  # one colour, two spellings
-            both = colors[("gray",)] | colors[("grey",)]
-            colors[("gray",)], colors[("grey",)] = set(both), set(both)
-        self._colors = {k: frozenset(v) for k, v in colors.items()}
-        self._max_noun = max((len(k) for k in [*self._exact, *self._loose, *self._category]), default=1)
-        self._max_color = max(len(k) for k in self._colors)
+        key = (tuple((o.id, o.name, o.color) for o in scene.objects), _taxonomy_version())
+        tables = _TABLES.get(key)
+        if tables is None:
+            tables = _build_tables(scene)
+            if len(_TABLES) >= _TABLES_MAX:
+                _TABLES.pop(next(iter(_TABLES)))
+            _TABLES[key] = tables
+        self._exact, self._loose, self._category, self._colors, self._max_noun, self._max_color = tables
+        self.key = key
 
     def is_noun_word(self, token: str) -> bool:
         return any(token in k for k in self._exact) or any(token in k for k in self._loose)

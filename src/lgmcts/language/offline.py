@@ -268,7 +268,23 @@ def _prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase) -> tu
     return tokens, notes + more
 
 
+_TYPO_CACHE: dict[tuple, tuple] = {}
+
+
 def _typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozenset[str], frozenset[str]]:
+    """``(words a typo may be corrected to, words never corrected)`` for this scene and database."""
+    ck = (vocab.key, id(db))
+    hit = _TYPO_CACHE.get(ck)
+    if hit is not None and hit[0] is db:
+        return hit[1]
+    out = _build_typo_words(vocab, db)
+    if len(_TYPO_CACHE) > 64:
+        _TYPO_CACHE.clear()
+    _TYPO_CACHE[ck] = (db, out)
+    return out
+
+
+def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozenset[str], frozenset[str]]:
     from lgmcts.language import taxonomy
 
     known = set(lx.FILLERS) | set(lx.VERBS) | set(lx.MENTION_VERBS) | set(lx.NUMBER_WORDS) | set(lx.NEGATION_WORDS)

@@ -45,14 +45,37 @@ def words_of(tokens) -> str:
     return " ".join(t for t in tokens if t not in lx.PUNCT_TOKENS)
 
 
+_KEY_CACHE: dict[tuple[int, bool], tuple] = {}
+
+
+def _sorted_keys(db: PriorDatabase, *, spatial: bool) -> tuple:
+    """Keys of ``db`` as token tuples, longest first (non-spatial keys naming objects left out)."""
+    ck = (id(db), spatial)
+    hit = _KEY_CACHE.get(ck)
+    if hit is not None and hit[0] is db:
+        return hit[1]
+    if spatial:
+        keys = sorted(((tuple(k.phrase.split()), k) for k in db.keys if k.pattern == "spatial" and k.relation),
+                      key=lambda kv: -len(kv[0]))
+    else:
+        keys = sorted(((tuple(k.phrase.split()), k) for k in db.keys
+                       if k.pattern != "spatial" and not _KEY_OBJECT_WORDS & set(k.phrase.split())),
+                      key=lambda kv: -len(kv[0]))
+    if len(_KEY_CACHE) > 16:
+        _KEY_CACHE.clear()
+    _KEY_CACHE[ck] = (db, tuple(keys))
+    return tuple(keys)
+
+
 def find_pattern_keys(tokens, vocab: SceneVocabulary, db: PriorDatabase, reserved: list[bool]):
     """Exact non-spatial keys of ``db`` in ``tokens``, longest first; marks them reserved."""
-    keys = sorted(((tuple(k.phrase.split()), k) for k in db.keys
-                   if k.pattern != "spatial" and not _KEY_OBJECT_WORDS & set(k.phrase.split())),
-                  key=lambda kv: -len(kv[0]))
+    keys = _sorted_keys(db, spatial=False)
     spans: list[tuple[int, int, PriorMatch]] = []
     n = len(tokens)
+    present = set(tokens)
     for ktoks, key in keys:
+        if not present.issuperset(ktoks):
+            continue
         L = len(ktoks)
         for i in range(0, n - L + 1):
             if tuple(tokens[i:i + L]) != ktoks or any(reserved[i:i + L]):
@@ -81,9 +104,11 @@ def find_relations(tokens, reserved: list[bool], db: PriorDatabase):
     direction words ("behind and to the right of"). Returns (start, end, relation, match)."""
     out = []
     n = len(tokens)
-    keys = sorted(((tuple(k.phrase.split()), k) for k in db.keys if k.pattern == "spatial" and k.relation),
-                  key=lambda kv: -len(kv[0]))
+    keys = _sorted_keys(db, spatial=True)
+    present = set(tokens)
     for ktoks, key in keys:
+        if not present.issuperset(ktoks):
+            continue
         L = len(ktoks)
         for i in range(0, n - L + 1):
             if tuple(tokens[i:i + L]) == ktoks and not any(reserved[i:i + L]):

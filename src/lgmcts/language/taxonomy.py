@@ -71,6 +71,12 @@ BUILTIN_CATEGORIES: tuple[Category, ...] = (
 )
 
 _USER: list[Category] = []
+_VERSION = [0]
+
+
+def version() -> int:
+    """Changes whenever a category is registered or forgotten (caches key on it)."""
+    return _VERSION[0]
 
 
 def register_category(category: Category) -> None:
@@ -88,12 +94,14 @@ def register_category(category: Category) -> None:
                     tuple(w.strip().lower() for w in category.mass))
     _USER.append(norm)
     _cache.clear()
+    _VERSION[0] += 1
 
 
 def unregister_user_categories() -> None:
     """Forget every category added with :func:`register_category` (for tests)."""
     _USER.clear()
     _cache.clear()
+    _VERSION[0] += 1
 
 
 def load_categories(path: str | Path) -> int:

@@ -119,7 +119,7 @@ def _check_supports(goals: GoalSet, scene: Scene, reg: PatternRegistry) -> None:
                                 remedy=f"Apply the {g.pattern} to the bottom of the tower instead, or drop one goal.")
 
 
-def _check_kept(goals: GoalSet, reg: PatternRegistry) -> None:
+def _check_kept(goals: GoalSet, scene: Scene, reg: PatternRegistry) -> None:
     """An object an immovable goal (keep) holds in place may be an anchor or a support, never moved."""
     kept = {o: k for k, g in enumerate(goals.goals) if reg.get(g.pattern).immovable for o in g.objects}
     for k, g in enumerate(goals.goals):
@@ -128,7 +128,8 @@ def _check_kept(goals: GoalSet, reg: PatternRegistry) -> None:
         for o in g.objects:  # a tower's bottom is moved too: the planner places it
             if o in kept:
                 j = kept[o]
-                raise GoalError(f"{_where(j, goals.goals[j])} keeps object {o} in place but {_where(k, g)} moves it.",
+                raise GoalError(f"{_where(j, goals.goals[j])} keeps {scene.obj(o).describe()} in place but "
+                                f"{_where(k, g)} moves it.",
                                 remedy=f"Drop object {o} from one of the two goals.")
 
 
@@ -194,5 +195,5 @@ def validate_goals(goals: GoalSet, scene: Scene, registry: PatternRegistry | Non
     for k, g in enumerate(goals.goals):
         _check_one(k, g, scene, reg)
     _check_supports(goals, scene, reg)
-    _check_kept(goals, reg)
+    _check_kept(goals, scene, reg)
     _check_spatial(goals, reg)

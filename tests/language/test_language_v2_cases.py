@@ -1,0 +1,42 @@
+"""The offline parser against the cases written as people type (held back, then scored).
+
+``parse_cases_heldback.jsonl`` was written before the parser was read or changed (its first
+score is in the commit history and the README); goals are compared by meaning
+(:func:`lgmcts.bench.parse_eval.goals_agree`), refusals by a key word of the message.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from language_testkit import load_case_scenes, load_cases
+
+from lgmcts.bench.parse_eval import goals_agree
+from lgmcts.errors import ParseError
+from lgmcts.language import parse
+
+SCENES = load_case_scenes()
+CASES = load_cases("parse_cases_heldback.jsonl")
+
+
+def test_the_held_back_set_is_large_and_varied():
+    assert len(CASES) >= 150
+    patterns = {g[0] for c in CASES if "goals" in c for g in c["goals"]}
+    assert {"line", "circle", "rectangle", "tower", "spatial", "keep"} <= patterns
+    assert sum("error" in c for c in CASES) >= 25
+    assert {c["scene"] for c in CASES} <= set(SCENES)
+
+
+@pytest.mark.parametrize("case", CASES, ids=[f"{k}:{c['text'][:40]}" for k, c in enumerate(CASES)])
+def test_held_back_case(case):
+    scene = SCENES[case["scene"]]
+    if "error" in case:
+        with pytest.raises(ParseError) as info:
+            parse(case["text"], scene)
+        assert case["error"].lower() in str(info.value).lower()
+        assert info.value.remedy
+        return
+    result = parse(case["text"], scene)
+    assert goals_agree(result.goals, case["goals"], any_order=bool(case.get("any_order"))), \
+        [g.to_dict() for g in result.goals]
+    assert len(result.evidence) == len(result.goals)
