@@ -1,4 +1,4 @@
-"""``lgmcts bench generate|run|report``: benchmark suites, evaluation and reports."""
+"""``lgmcts bench generate|run|report|parse``: benchmark suites, evaluation and reports."""
 
 from __future__ import annotations
 
@@ -45,6 +45,8 @@ def register(subparsers) -> None:
     rep.add_argument("--command", default=None, help="command line to quote in the Markdown report")
     rep.add_argument("--no-plots", action="store_true")
     rep.set_defaults(func=_report)
+    from lgmcts.cli import bench_parse  # `lgmcts bench parse` (its own module)
+    bench_parse.register(sub)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
 
