@@ -43,6 +43,8 @@ def goal_from_compact(c):
     from lgmcts.goals import Goal
 
     if c[0] == "spatial":
+        if isinstance(c[3], list):  # any one of these anchors
+            return Goal("spatial", tuple(c[1]), tuple(c[2]), None, tuple(c[3]))
         return Goal("spatial", tuple(c[1]), tuple(c[2]), c[3])
     return Goal(c[0], tuple(c[1]))
 

@@ -51,16 +51,15 @@ def test_offline_parser_is_deterministic():
             assert a == b
 
 
-def test_one_x_anchor_choice_is_recorded_and_prefers_unmoved_objects():
+def test_one_x_anchor_gives_the_planner_every_candidate():
     scene = SCENES["mixed"]
     r = parse("Put the white bottle behind one cup.", scene)
-    assert r.goals.goals[0].anchor == 6
-    note = " ".join(r.evidence[0].notes)
-    assert "'one cup' -> chose yellow cup (id 6)" in note and "[6, 7, 8]" in note
-    # the lowest cup is moved by the other goal: the anchor becomes a cup no goal moves
+    g = r.goals.goals[0]
+    assert g.anchor is None and g.anchors == (6, 7, 8)
+    assert "the planner chooses" in " ".join(r.evidence[0].notes)
+    # a cup that another goal moves is still a candidate: the planner places it first
     r = parse("Put objects 6 and 12 in a line; and put the bottle behind one cup.", scene)
-    assert r.goals.goals[1].anchor == 7
-    assert "not moved by any goal" in " ".join(r.evidence[1].notes)
+    assert r.goals.goals[1].anchors == (6, 7, 8)
 
 
 def test_anchor_among_the_moved_objects_is_taken_out_of_them():
@@ -87,7 +86,10 @@ def test_benchmark_generator_phrasings_parse_to_the_generated_goals():
         ok = len(got) == len(exp)
         for k, (g, e) in enumerate(zip(got, exp)):
             ok &= (g.pattern, sorted(g.objects), set(g.relation)) == (e.pattern, sorted(e.objects), set(e.relation))
-            ok &= g.anchor in choices[k] if k in choices else g.anchor == e.anchor
+            if k in choices:  # "one X": the parser lists the acceptable anchors, the planner picks
+                ok &= bool(g.anchor_choices) and set(g.anchor_choices) <= set(choices[k])
+            else:
+                ok &= g.anchor == e.anchor
         if not ok:
             bad.append((i, task.instruction, [x.to_dict() for x in got], [x.to_dict() for x in exp]))
     assert not bad, bad[:3]

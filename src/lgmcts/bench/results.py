@@ -67,7 +67,10 @@ def _same_goal(parsed: Goal, truth: Goal, anchors: tuple[int, ...]) -> bool:
         return False
     if set(parsed.relation) != set(truth.relation):
         return False
-    return parsed.anchor in anchors if truth.anchor is not None else parsed.anchor is None
+    if truth.anchor is None:
+        return not parsed.anchor_choices
+    chosen = parsed.anchor_choices  # one anchor, or a parsed list of which any will do
+    return bool(chosen) and set(chosen) <= set(anchors)
 
 
 def goals_match(parsed: GoalSet, truth: GoalSet, anchor_choices: dict[int, tuple[int, ...]] | None = None) -> bool:
@@ -76,7 +79,8 @@ def goals_match(parsed: GoalSet, truth: GoalSet, anchor_choices: dict[int, tuple
     Equal means a one-to-one pairing of goals (their order is irrelevant) with the same
     pattern, the same object set (towers: the same bottom-to-top order), the same set of
     relation labels and the same anchor; for a "one X" anchor, ``anchor_choices[k]`` lists
-    every id the k-th ground-truth goal accepts (any X).
+    every id the k-th ground-truth goal accepts (any X), and a parsed goal may give one of
+    them or a list (``anchors``) of them.
     """
     choices = anchor_choices or {}
     if len(parsed) != len(truth):

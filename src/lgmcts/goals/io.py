@@ -33,6 +33,11 @@ class GoalSpec(BaseModel):
         Field(min_length=1, max_length=2, description="spatial only: one or two of left, right, front, behind"),
     ] = None
     anchor: Annotated[int | None, Field(ge=0, description="spatial only: id of the reference object")] = None
+    anchors: Annotated[
+        list[Annotated[int, Field(ge=0)]] | None,
+        Field(min_length=1, description="spatial only, instead of 'anchor': ids of which any one will do as the "
+                                        "reference object (the planner chooses)"),
+    ] = None
 
 
 class GoalFileSpec(BaseModel):
@@ -76,8 +81,14 @@ def goals_from_dict(raw, *, source: str | None = None) -> GoalSet:
             where = f"goal #{loc[1] + 1}, field '{'.'.join(str(p) for p in loc[2:]) or '(goal)'}'"
         raise GoalError(f"{w}{where}: {err['msg']} (got {err.get('input')!r}).",
                         remedy="See `lgmcts schema goal` for the expected fields.") from None
+    for k, g in enumerate(spec.goals):
+        if g.anchor is not None and g.anchors:
+            raise GoalError(f"{w}goal #{k + 1} gives both 'anchor' and 'anchors'.",
+                            remedy="Give 'anchor' for one reference object, or 'anchors' for a choice among several.")
     goals = tuple(
-        Goal(g.pattern.strip().lower(), tuple(g.objects), tuple(g.relation or ()), g.anchor) for g in spec.goals
+        Goal(g.pattern.strip().lower(), tuple(g.objects), tuple(g.relation or ()), g.anchor,
+             tuple(dict.fromkeys(g.anchors or ())))
+        for g in spec.goals
     )
     return GoalSet(goals)
 

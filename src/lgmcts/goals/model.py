@@ -27,12 +27,15 @@ class Goal:
         objects: ids of the objects that form the pattern (``tower``: bottom to top).
         relation: for ``spatial``, one or two of left, right, front, behind.
         anchor: for ``spatial``, the id of the reference object (not moved by this goal).
+        anchors: for ``spatial``, instead of ``anchor``: ids of which any one will do as the
+            reference ("behind one block"); the planner chooses the one that lets it finish.
     """
 
     pattern: str
     objects: tuple[int, ...]
     relation: tuple[str, ...] = ()
     anchor: int | None = None
+    anchors: tuple[int, ...] = ()
 
     def to_dict(self) -> dict:
         d: dict = {"pattern": self.pattern, "objects": list(self.objects)}
@@ -40,11 +43,23 @@ class Goal:
             d["relation"] = list(self.relation)
         if self.anchor is not None:
             d["anchor"] = self.anchor
+        if self.anchors:
+            d["anchors"] = list(self.anchors)
         return d
+
+    @property
+    def anchor_choices(self) -> tuple[int, ...]:
+        """The acceptable anchors: ``(anchor,)``, the ``anchors``, or () for goals without one."""
+        return (self.anchor,) if self.anchor is not None else tuple(self.anchors)
+
+    def with_anchor(self, anchor: int) -> "Goal":
+        """The same goal with one chosen anchor (``anchors`` dropped)."""
+        return Goal(self.pattern, self.objects, self.relation, anchor)
 
     def describe(self) -> str:
         if self.pattern == "spatial":
-            return f"objects {list(self.objects)} {' and '.join(self.relation)} of object {self.anchor}"
+            ref = f"object {self.anchor}" if self.anchor is not None else f"any of objects {list(self.anchors)}"
+            return f"objects {list(self.objects)} {' and '.join(self.relation)} of {ref}"
         return f"{self.pattern} of objects {list(self.objects)}"
 
 

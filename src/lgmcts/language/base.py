@@ -113,9 +113,10 @@ class ParseResult:
         lines: list[str] = []
         for k, g in enumerate(self.goals.goals):
             head = f"goal {k + 1}: "
-            if g.relation and g.anchor is not None:
+            if g.relation and g.anchor_choices:
                 rel = " and ".join(_RELATION_WORDS.get(r, r) for r in g.relation)
-                head += f"{label(g.objects)} {rel} {label([g.anchor])}"
+                ref = label([g.anchor]) if g.anchor is not None else f"any one of {label(g.anchors)}"
+                head += f"{label(g.objects)} {rel} {ref}"
             else:
                 head += f"{g.pattern} of {'objects ' if scene is None else ''}{label(g.objects)}"
             lines.append(head)

@@ -15,17 +15,16 @@ How an instruction becomes goals:
    error naming them; without one they are the pattern phrase and go to the prior database's
    Sentence-BERT matching (:meth:`PriorDatabase.match`).
 5. **Resolve** quantifiers deterministically and record every choice in the evidence:
-   ``one X`` as an anchor takes the lowest id among the candidates that this goal does not
-   move, preferring objects no goal moves (a static anchor); ``two of the X`` moved takes the
-   lowest ids not used elsewhere. An anchor that is also among the moved objects of its goal
-   is removed from that goal's objects.
+   ``one X`` as an anchor lists every candidate this goal does not move (``anchors``: the
+   planner chooses); ``two of the X`` moved takes the lowest ids not used elsewhere. An
+   anchor that is also among the moved objects of its goal is removed from them.
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> objs = tuple(SceneObject(i, n, c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
 ...              for i, (n, c) in enumerate([("block", "red"), ("block", "blue"), ("bowl", "red")]))
 >>> r = OfflineParser().parse("put the blocks in a row, then the bowl behind one block", Scene(Workspace(), objs))
 >>> [g.to_dict() for g in r.goals]
-[{'pattern': 'line', 'objects': [0, 1]}, {'pattern': 'spatial', 'objects': [2], 'relation': ['behind'], 'anchor': 0}]
+[{'pattern': 'line', 'objects': [0, 1]}, {'pattern': 'spatial', 'objects': [2], 'relation': ['behind'], 'anchors': [0, 1]}]
 """
 
 from __future__ import annotations

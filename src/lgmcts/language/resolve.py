@@ -6,12 +6,13 @@ instruction into goals at once, because choices depend on the whole instruction:
 
 * ``two of the X`` (moved objects): the lowest ids among the candidates not named by
   another reference of the instruction;
-* ``one X`` as an anchor: the lowest id among the candidates this goal does not move,
-  preferring objects that no goal moves (an anchor that stays put is easiest to plan
-  around) and, among those, objects with room beyond them in the relation's direction for
-  the moved objects (their largest diameter plus ``ANCHOR_ROOM_MARGIN_M``: an anchor at the
-  table edge leaves no room for "left of");
-  the choice and the alternatives are recorded in the evidence;
+* ``one X`` as an anchor: every candidate this goal does not move goes into the goal's
+  ``anchors`` (any one will do; the planner chooses, :mod:`lgmcts.planner.anchors`). Only
+  when at most one candidate is left (this goal moves the others: "put all cups left of one
+  cup") does the parser pick: the lowest id among the candidates this goal does not move,
+  preferring objects that no goal moves and, among those, objects with room beyond them in
+  the relation's direction for the moved objects (their largest diameter plus
+  ``ANCHOR_ROOM_MARGIN_M``); the choice and the alternatives are recorded in the evidence;
 * an anchor that is among its goal's moved objects is removed from them.
 
 The goals are checked with :func:`lgmcts.patterns.validate_goals`; a failure becomes a
@@ -100,7 +101,14 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
     for k, d in enumerate(drafts):
         ids = moved_ids[k]
         anchor = None
-        if d.anchor is not None:
+        anchors: tuple[int, ...] = ()
+        pool = tuple(i for i in d.anchor.candidates if i not in ids) if d.anchor is not None else ()
+        if d.anchor is not None and d.anchor.mode == "choose" and (d.anchor.count or 1) == 1 \
+                and not d.pair_tower and len(pool) > 1:
+            anchors = pool  # "behind one block": any of them; the planner chooses (lgmcts.planner.anchors)
+            notes[k].append(f"'{d.anchor.words}' -> any of {_labels(scene, pool)} (the planner chooses the anchor "
+                            f"that lets it finish)")
+        elif d.anchor is not None:
             anchor = _anchor(d.anchor, ids, all_moved, scene, notes[k], d.relation)
             if anchor in ids:
                 ids = tuple(i for i in ids if i != anchor)
@@ -120,7 +128,7 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
             goal = Goal("tower", tuple(ids))
             notes[k].append(f"tower bottom to top as the order words say: {list(ids)}")
         elif d.pattern == "spatial":
-            goal = Goal("spatial", tuple(sorted(ids)), d.relation, anchor)
+            goal = Goal("spatial", tuple(sorted(ids)), d.relation, anchor, anchors)
         else:
             goal = Goal(d.pattern, tuple(sorted(ids)))
             if d.pattern == "tower" and len(ids) > 1:

@@ -183,7 +183,17 @@ def _sector_density(anchor_pose, anchor_shape, obj_shape, obj_yaw, relation, gri
 
 
 def check_spatial(goal: Goal, scene: Scene) -> CheckResult:
-    """Every moved object within 45 deg of the direction from the anchor and at most 0.15 m from it."""
+    """Every moved object within 45 deg of the direction from the anchor and at most 0.15 m from it.
+
+    A goal with ``anchors`` holds when it holds for any one of them.
+    """
+    if goal.anchor is None and goal.anchors and goal.relation:
+        results = [check_spatial(goal.with_anchor(a), scene) for a in goal.anchors]
+        for a, r in zip(goal.anchors, results):
+            if r.ok:
+                return CheckResult(True, "", {**r.metrics, "anchor": a})
+        return CheckResult(False, f"no anchor of {list(goal.anchors)} works: " + "; ".join(
+            f"{a}: {r.reason}" for a, r in zip(goal.anchors, results)), results[0].metrics)
     if goal.anchor is None or not goal.relation:
         return CheckResult(False, "a spatial goal needs a relation and an anchor", {})
     for i in (*goal.objects, goal.anchor):

@@ -55,7 +55,7 @@ def _check_one(k: int, goal: Goal, scene: Scene, reg: PatternRegistry) -> None:
         raise GoalError(f"{w}: a {goal.pattern} needs at least {spec.min_objects} objects, got {len(goal.objects)}.",
                         remedy="Add objects to the goal or choose another pattern.")
     if not spec.anchored:
-        if goal.relation or goal.anchor is not None:
+        if goal.relation or goal.anchor is not None or goal.anchors:
             raise GoalError(f"{w}: 'relation' and 'anchor' only apply to spatial goals "
                             f"(got relation={list(goal.relation)}, anchor={goal.anchor}).",
                             remedy="Remove them, or use pattern 'spatial'.")
@@ -63,9 +63,11 @@ def _check_one(k: int, goal: Goal, scene: Scene, reg: PatternRegistry) -> None:
     if not goal.relation:
         raise GoalError(f"{w}: a {goal.pattern} goal needs a 'relation'.",
                         remedy=f"Give one or two of {list(RELATIONS)}, e.g. \"relation\": [\"left\"].")
-    if goal.anchor is None:
+    if goal.anchor is None and not goal.anchors:
         raise GoalError(f"{w}: a {goal.pattern} goal needs an 'anchor' (the reference object).",
                         remedy="Add \"anchor\": <id of the object the others are placed next to>.")
+    if goal.anchor is not None and goal.anchors:
+        raise GoalError(f"{w}: give 'anchor' or 'anchors', not both.", remedy="Drop one of them.")
     bad = [r for r in goal.relation if r not in RELATIONS]
     if bad:
         raise GoalError(f"{w}: unknown relation {bad[0]!r}.", remedy=f"Use one or two of {list(RELATIONS)}.")
@@ -76,12 +78,15 @@ def _check_one(k: int, goal: Goal, scene: Scene, reg: PatternRegistry) -> None:
         raise GoalError(f"{w}: relation {list(goal.relation)} is contradictory.",
                         remedy="Combine left or right with front or behind, never left with right "
                                "or front with behind.")
-    if not scene.has(goal.anchor):
-        raise GoalError(f"{w}: unknown anchor id {goal.anchor}; the scene has ids {list(scene.ids)}.",
-                        remedy="Use the id of an object in the scene as the anchor.")
-    if goal.anchor in goal.objects:
-        raise GoalError(f"{w}: object {goal.anchor} is both the anchor and a moved object.",
-                        remedy="Remove the anchor from 'objects'; it stays where it is for this goal.")
+    for a in goal.anchor_choices:
+        if not scene.has(a):
+            raise GoalError(f"{w}: unknown anchor id {a}; the scene has ids {list(scene.ids)}.",
+                            remedy="Use the id of an object in the scene as the anchor.")
+        if a in goal.objects:
+            raise GoalError(f"{w}: object {a} is both the anchor and a moved object.",
+                            remedy="Remove the anchor from 'objects'; it stays where it is for this goal.")
+    if len(set(goal.anchors)) != len(goal.anchors):
+        raise GoalError(f"{w}: 'anchors' lists an object twice.", remedy="List each candidate anchor once.")
 
 
 def _check_supports(goals: GoalSet, scene: Scene, reg: PatternRegistry) -> None:
@@ -145,7 +150,7 @@ def _cone_rows(d: np.ndarray):
 def _spatial_constraints(goals: GoalSet, reg: PatternRegistry):
     out = []  # (goal index, object, anchor, relation)
     for k, g in enumerate(goals.goals):
-        if reg.get(g.pattern).anchored:
+        if reg.get(g.pattern).anchored and g.anchor is not None:  # a choice of anchors proves nothing
             out.extend((k, o, g.anchor, g.relation) for o in g.objects)
     return out
 

@@ -55,10 +55,37 @@ def plan(scene: Scene, goals: GoalSet, config: PlannerConfig | None = None, *, s
         A :class:`PlanResult`: ``solved`` with a validated plan, ``unsolved`` with the best
         partial plan, or ``infeasible`` with the reason in ``message``.
 
+    A spatial goal with ``anchors`` (any one of them) is planned with each choice in turn,
+    most promising first (:mod:`lgmcts.planner.anchors`), until one is solved; the result's
+    ``goals`` then name the chosen anchor.
+
     Raises:
         GoalError: the goals do not fit the scene.
         PlanValidationError: a found plan failed validation (a bug).
     """
+    from dataclasses import replace
+
+    from lgmcts.patterns import validate_goals
+    from lgmcts.planner.anchors import anchor_resolutions, has_anchor_choices
+
+    if not has_anchor_choices(goals):
+        return _plan_goals(scene, goals, config, seed=seed, progress=progress)
+    validate_goals(goals, scene)
+    tried: list[str] = []
+    result = None
+    for resolved in anchor_resolutions(goals, scene):
+        result = _plan_goals(scene, resolved, config, seed=seed, progress=progress)
+        chosen = [g.anchor for g, o in zip(resolved.goals, goals.goals) if o.anchors]
+        if result.status == "solved":
+            note = f" (anchors chosen: {chosen}; tried before: {tried})" if tried else f" (anchors chosen: {chosen})"
+            return replace(result, message=(result.message + note).strip())
+        tried.append(f"{chosen}: {result.status}")
+    return replace(result, message=f"{result.message} No choice of anchors worked; tried {tried}.")
+
+
+def _plan_goals(scene: Scene, goals: GoalSet, config: PlannerConfig | None, *, seed: int,
+                progress: ProgressFn | None) -> PlanResult:
+    """:func:`plan` for goals whose anchors are chosen."""
     from lgmcts.patterns import check_goals, validate_goals
 
     config = config or PlannerConfig()
