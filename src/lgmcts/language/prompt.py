@@ -35,6 +35,8 @@ Rules:
 6. When the instruction says "one X" or "any X", pick one object of that kind yourself.
 7. "objects whose color is the same as the X" means the other objects of X's colour, not X itself.
 8. Minimum objects per goal: {minimums}.
+9. "keep" (when it is listed): objects the instruction says must not move ("do not move X", "leave X
+   where it is"); use it for nothing else. An instruction may give only keep goals.
 
 Patterns and example phrases:
 {pattern_lines}"""
