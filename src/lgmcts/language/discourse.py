@@ -56,9 +56,14 @@ _COLOR_VERB = frozenset(("share", "shares", "sharing", "match", "matches", "matc
                          "with", "in", "of"))
 
 
-def rewrite(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[str]]:
-    """Rewritten tokens and notes (see the module docstring)."""
+def rewrite(tokens: list[str], vocab: SceneVocabulary,
+            antecedents: list[str] | None = None) -> tuple[list[str], list[str]]:
+    """Rewritten tokens and notes (see the module docstring).
+
+    ``antecedents``, when given, receives the words of every phrase a pronoun was resolved to.
+    """
     notes: list[str] = []
+    used = antecedents if antecedents is not None else []
     present = set(tokens)
     if present & {"farther", "further", "closer", "nearer"}:
         tokens = _paraphrases(tokens, notes)
@@ -67,7 +72,7 @@ def rewrite(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[
     if "other" in present:
         tokens = _the_other(tokens, vocab, notes)
     if present & (lx.PRONOUNS_SG | lx.PRONOUNS_PL):
-        tokens = _pronouns(tokens, vocab, notes)
+        tokens = _pronouns(tokens, vocab, notes, used)
     if present & {"left", "right"}:
         tokens = _possessive_directions(tokens, vocab, notes)
     if present & {"colour", "color", "colours", "colors"}:
@@ -153,6 +158,12 @@ def _the_other(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> l
                 named |= set(r.candidates)
         left = [i for i in ref.candidates if i not in named]
         words = " ".join(tokens[k - 1:ref.end])
+        if ref.mode == "all" and left:  # "the other blocks": every one not named before
+            notes.append(f"'{words}' -> objects {left} (those not named before)")
+            new = ["objects", *" , ".join(str(i) for i in left).split()]
+            tokens = tokens[:k - 1] + new + tokens[ref.end:]
+            k += 1
+            continue
         if len(left) != 1:
             raise ParseError(f"'{words}' could be any of {left or list(ref.candidates)} (objects named before: "
                              f"{sorted(named)}).", remedy="Name the object by colour or id instead of 'the other'.")
@@ -196,7 +207,7 @@ def _clause_start(tokens: list[str], p: int) -> int:
     return k + 1
 
 
-def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str], used: list[str]) -> list[str]:
     p = 0
     while p < len(tokens):
         t = tokens[p]
@@ -230,6 +241,7 @@ def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> li
             raise ParseError(f"'{t}' refers to '{closest[3].words}', which does not name one definite object.",
                              remedy="Name the object by colour or id, e.g. 'the red cup'.")
         ante = tokens[closest[0]:closest[1]]
+        used.append(" ".join(ante))
         if possessive:  # "to its left" -> "to the left of ANTE"
             d = nxt
             s = p

@@ -66,7 +66,8 @@ VERBS = frozenset((
 # Verbs that only bring an object into the conversation ("pick up the cup and put it ..."):
 # a clause made of one of them and object references sets up a pronoun and asks for nothing.
 MENTION_VERBS = frozenset(("pick", "take", "grab", "find", "look", "locate", "see", "get", "hold", "select",
-                           "lift", "picking", "taking", "grabbing", "finding", "consider", "use", "using"))
+                           "lift", "picking", "taking", "grabbing", "finding", "consider", "use", "using", "move",
+                           "bring"))
 
 # Negation: words that turn a clause around. A negated clause is read only as a keep goal
 # ("do not move X"); any other negated clause is refused, never read without the "not".
@@ -107,6 +108,7 @@ FILLERS = frozenset((
     "workspace", "area", "their", "positions", "position", "located", "placed", "put", "moved", "am", "have",
     "mind", "lets", "get", "end", "up", "should", "form", "arranged", "for", "ready", "quickly", "gently",
     "exactly", "really", "possible", "if", "could", "would", "might", "may", "shall", "everyone", "dear",
+    "u", "pls", "plz", "pleez", "thx", "ty", "ya", "yo", "asap",
 ))
 
 # Spatial direction words and the relation they name (front = towards the robot).

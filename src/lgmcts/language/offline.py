@@ -86,11 +86,12 @@ class OfflineParser:
             raise ParseError("the instruction is empty.",
                              remedy="Say what to do, e.g. 'put all blocks in a line'.")
         vocab = SceneVocabulary(scene)
-        tokens, notes = _prepare(tokens, vocab, db)
+        antecedents: list[str] = []
+        tokens, notes = _prepare(tokens, vocab, db, antecedents)
         tokens, towers = split_ordered_towers(tokens, vocab, db)
         drafts: list[Draft] = []
         for piece in _split_hard(tokens):
-            drafts.extend(self._parse_piece(piece, vocab, db))
+            drafts.extend(self._parse_piece(piece, vocab, db, frozenset(antecedents)))
         for t in towers:
             refs = tuple(ObjectRef(0, 0, t.words, (i,), "the", 1, t.notes if k == 0 else ())
                          for k, i in enumerate(t.ids))
@@ -102,7 +103,8 @@ class OfflineParser:
         return replace(result, notes=tuple(notes) + result.notes) if notes else result
 
     # -- splitting -----------------------------------------------------------------------
-    def _parse_piece(self, tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase) -> list[Draft]:
+    def _parse_piece(self, tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
+                     antecedents: frozenset[str] = frozenset()) -> list[Draft]:
         memo: dict[tuple[int, int], list[Draft] | ParseError] = {}
         splits = [k for k, t in enumerate(tokens) if t in (",", "and")]
         if len(splits) > MAX_SPLIT_POINTS:
@@ -114,7 +116,7 @@ class OfflineParser:
             if (a, b) in memo:
                 return memo[(a, b)]
             try:
-                out: list[Draft] | ParseError = self._parse_clause(tokens[a:b], vocab, db)
+                out: list[Draft] | ParseError = self._parse_clause(tokens[a:b], vocab, db, antecedents)
             except ParseError as direct:
                 out = direct
                 for k in splits:
@@ -139,7 +141,8 @@ class OfflineParser:
         return got
 
     # -- one clause ----------------------------------------------------------------------
-    def _parse_clause(self, tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase) -> list[Draft]:
+    def _parse_clause(self, tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
+                      antecedents: frozenset[str] = frozenset()) -> list[Draft]:
         clause = words_of(tokens)
         kept = read_keep(tokens, vocab)
         if kept is not None:
@@ -167,9 +170,10 @@ class OfflineParser:
                              f"'{negated[0]}'.", remedy="Say what to do instead, or 'do not move X' / 'leave X "
                                                         "where it is' for objects that must stay.")
         unplaced = [(k, t) for k, t in left_over if not lx.is_filler(t) and t not in lx.VERBS]
-        if refs and not pattern_spans and not relation_spans and pair is None and unplaced and all(
-                t in lx.MENTION_VERBS or t in ("up", "at", "of", "hold") for _, t in unplaced) and any(
-                t in lx.MENTION_VERBS for _, t in unplaced):
+        rest = [t for _, t in left_over if not lx.is_filler(t)]
+        if refs and not pattern_spans and not relation_spans and pair is None and rest and all(
+                t in lx.MENTION_VERBS or t in lx.VERBS or t in ("up", "at", "of", "hold") for t in rest) and any(
+                t in lx.MENTION_VERBS for t in rest) and words_of(tokens[refs[0].start:refs[-1].end]) in antecedents:
             return []  # "pick up the cup (and put it ...)": the objects come up again through a pronoun
 
         matched: list[tuple[int, int, PriorMatch, str]] = []  # (start, end, match, words), in order
@@ -256,14 +260,15 @@ def _keep_tail(tokens: list[str]) -> str:
     return ""
 
 
-def _prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase) -> tuple[list[str], list[str]]:
+def _prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
+             antecedents: list[str] | None = None) -> tuple[list[str], list[str]]:
     """Typo correction (:mod:`lgmcts.language.typos`), then the rewrites that need the whole
     instruction (:mod:`lgmcts.language.discourse`); returns tokens and notes."""
     from lgmcts.language.typos import correct_tokens
 
     targets, known = _typo_words(vocab, db)
     tokens, notes = correct_tokens(tokens, targets, known)
-    tokens, more = rewrite(tokens, vocab)
+    tokens, more = rewrite(tokens, vocab, antecedents)
     return tokens, notes + more
 
 
@@ -292,12 +297,17 @@ def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozen
     known |= set(lx.GENERIC_NOUNS_SG) | set(lx.GENERIC_NOUNS_PL) | set(lx.EVERYTHING_WORDS) | set(_EXTRA_KNOWN)
     content = set(vocab.content_words()) | set(lx.DIRECTION_WORDS) | set(lx.KNOWN_COLORS)
     content |= set(lx.TOWER_BOTTOM_WORDS) | set(lx.TOWER_TOP_WORDS) | set(lx.TOWER_MIDDLE_WORDS)
-    content |= {w for k in db.keys for w in k.phrase.split()}
+    glue = (set(lx.FILLERS) | set(lx.RELATION_GLUE)) - set(lx.DIRECTION_WORDS)
+    content |= {w for k in db.keys for w in k.phrase.split() if w not in glue}  # not "side", "of"
     for w in taxonomy.category_words():
         content.update(w.split())
         content.add(lx.plural(w.split()[-1]))
     content = {w for w in content if len(w) >= 3}
-    return frozenset(content | {w for w in known if len(w) >= 4}), frozenset(known)
+    # typos are corrected to content words and verbs only: a real word the parser does not know
+    # ("hide") must stay unknown rather than become a filler or glue word ("side")
+    verbs = {w for w in (*lx.VERBS, *lx.MENTION_VERBS, *lx.KEEP_NEGATED_VERBS, *lx.KEEP_LEAD_VERBS, "please")
+             if len(w) >= 4} | {"the", "and"}  # "teh", "adn": swapped letters only (3-letter rule)
+    return frozenset(content | verbs), frozenset(known)
 
 
 _EXTRA_KNOWN = ("except", "but", "other", "than", "apart", "excluding", "besides", "save", "whose", "same",

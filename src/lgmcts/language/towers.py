@@ -55,7 +55,9 @@ class OrderedTower:
     notes: tuple[str, ...]
 
 
-def _is_order_sentence(toks: list[str]) -> bool:
+def _is_order_sentence(toks: list[str], has_tower_word: bool = False) -> bool:
+    if has_tower_word and ("first" in toks or "last" in toks or "lastly" in toks):
+        return True  # "make a stack: blue block first, then ..."
     for k, t in enumerate(toks):
         if t in lx.TOWER_BOTTOM_WORDS or t in lx.TOWER_MIDDLE_WORDS:
             return True
@@ -99,8 +101,8 @@ def split_ordered_towers(tokens: list[str], vocab: SceneVocabulary, db) -> tuple
         if t not in _SENTENCE_END:
             sentence.append(t)
             continue
-        if sentence and _is_order_sentence(sentence):
-            key = _tower_key_start(sentence, vocab, db)
+        key = _tower_key_start(sentence, vocab, db) if sentence else None
+        if sentence and _is_order_sentence(sentence, key is not None):
             start = 0
             if key is not None:
                 start = key
@@ -145,8 +147,14 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
         seg = [toks[i] for i in segment]
         label, seg = _label(seg)
         head = lx.singular(group.words.split()[-1]) if group is not None else ""
-        seg = [t for t in seg if not (lx.is_filler(t) or t in lx.VERBS) or t in ("one",)
-               or (head and (vocab.match_noun([head, t], 0) or (0,))[0] == 2)]
+        def droppable(t: str) -> bool:
+            return (lx.is_filler(t) or t in lx.VERBS) and t != "one" and not (
+                head and (vocab.match_noun([head, t], 0) or (0,))[0] == 2)
+
+        while seg and droppable(seg[0]):  # fillers and verbs around the item, not inside it
+            seg = seg[1:]
+        while seg and droppable(seg[-1]):
+            seg = seg[:-1]
         seg = [t for t in seg if t not in ("one", "ones")] if seg and seg[-1] in ("one", "ones") and len(seg) > 1 else seg
         if not seg:
             if label is not None:
@@ -163,8 +171,18 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
             return
         items.append((ref, label))
 
+    from lgmcts.language.spans import find_refs
+
+    inside = [False] * len(toks)  # "the red and green blocks" is one phrase: its "and" splits nothing
+    try:
+        for r in find_refs(toks, vocab, list(reserved)):
+            if any(toks[k] in _DELIMS for k in range(r.start, r.end)):
+                for k in range(r.start, r.end):
+                    inside[k] = True
+    except ParseError:
+        pass
     for i, t in enumerate(toks):
-        if reserved[i] or t in _DELIMS:
+        if reserved[i] or (t in _DELIMS and not inside[i]):
             flush()
             segment = []
             continue

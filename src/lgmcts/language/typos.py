@@ -5,7 +5,8 @@ with the *target words* (the scene's names and colours, direction, pattern and o
 by optimal-string-alignment distance (rapidfuzz: one edit per insertion, deletion,
 substitution or swap of neighbours). A token is corrected only when
 
-* it has at least ``MIN_TYPO_LEN`` letters and is no number;
+* it has at least ``MIN_TYPO_LEN`` letters and is no number (a 3-letter token only when
+  two letters are swapped or one is left out: "teh", "pnk", never "cap" for "cup");
 * the best target is within ``max_edits(len)`` edits (1 up to 5 letters, 2 from 6);
 * no rival (another word, not merely another form of the same word) comes close: a rival
   at the same distance whose similarity (rapidfuzz ``fuzz.ratio``) is within
@@ -58,8 +59,9 @@ def correct_word(token: str, targets: frozenset[str]) -> tuple[str | None, str]:
         return None, ""
     scored.sort()
     best_d, best_neg_ratio, best = scored[0]
-    if best_d > limit or (len(token) == MIN_TYPO_LEN and best_d > 0 and sorted(token) != sorted(best)):
-        return None, ""  # 3-letter tokens: only swapped letters ("teh")
+    if best_d > limit or (len(token) == MIN_TYPO_LEN and best_d > 0 and sorted(token) != sorted(best)
+                          and not _dropped_letter(token, best)):
+        return None, ""  # 3-letter tokens: only swapped letters ("teh") or one dropped letter ("pnk")
     best_ratio = -best_neg_ratio
     rivals = [w for d, neg, w in scored[1:] if _lemma(w) != _lemma(best) and (
         (d == best_d and -neg >= best_ratio - RIVAL_MARGIN) or (d == best_d + 1 and -neg > best_ratio))]
@@ -71,6 +73,11 @@ def correct_word(token: str, targets: frozenset[str]) -> tuple[str | None, str]:
         plural = [w for w in same if w != _lemma(w)]
         best = plural[0] if token.endswith("s") and plural else _lemma(best)
     return best, f"'{token}' read as '{best}' ({best_d} edit{'s' if best_d != 1 else ''})"
+
+
+def _dropped_letter(token: str, word: str) -> bool:
+    """``token`` is ``word`` with one letter left out."""
+    return len(word) == len(token) + 1 and any(word[:k] + word[k + 1:] == token for k in range(len(word)))
 
 
 def correct_tokens(tokens: list[str], targets: frozenset[str],
