@@ -114,7 +114,9 @@ def _build_tables(scene: Scene) -> tuple:
                 add(loose, form[:-1] + (lx.plural(form[-1]),), "pl", o.id)
     exact_t = {k: {n: frozenset(v) for n, v in d.items()} for k, d in exact.items()}
     loose_t = {k: {n: frozenset(v) for n, v in d.items()} for k, d in loose.items()}
-    category_t = _category_table(scene)
+    from lgmcts.language.taxonomy import category_table
+
+    category_t = category_table(scene)
     colors: dict[tuple[str, ...], set[int]] = {}
     for o in scene.objects:
         ct = lx.name_tokens(o.color)
@@ -181,37 +183,6 @@ class SceneVocabulary:
             if form in self._colors:
                 return i + n, " ".join(form), self._colors[form]
         return None
-
-
-def _object_kinds(name: str) -> set[str]:
-    toks = lx.name_tokens(name)
-    kinds = {" ".join(toks)}
-    if len(toks) > 1:
-        kinds |= {toks[0], toks[-1]}
-    out: set[str] = set()
-    for k in kinds:
-        out |= set(lx.synonyms(k))
-    return out
-
-
-def _category_table(scene: Scene) -> dict[tuple[str, ...], dict[str, frozenset[int]]]:
-    """Category words -> {"sg"/"pl": ids of the scene's objects in that category} (ids may be empty)."""
-    from lgmcts.language import taxonomy
-
-    kinds = {o.id: _object_kinds(o.name) for o in scene.objects}
-    table: dict[tuple[str, ...], dict[str, frozenset[int]]] = {}
-    for word in taxonomy.category_words():
-        cat = taxonomy.category_for_word(word)
-        members = taxonomy.members_named(cat)
-        ids = frozenset(i for i, ks in kinds.items() if ks & members)
-        form = tuple(word.split())
-        if taxonomy.is_mass_word(word):
-            table.setdefault(form, {})["pl"] = ids
-            table.setdefault(form[:-1] + (lx.plural(form[-1]),), {})["pl"] = ids  # "fruits"
-            continue
-        table.setdefault(form, {})["sg"] = ids
-        table.setdefault(form[:-1] + (lx.plural(form[-1]),), {})["pl"] = ids
-    return table
 
 
 def _id_list(tokens: list[str], i: int) -> tuple[int, list[int]]:

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from lgmcts.errors import ParseError
+from lgmcts.language import lexicon as lx
 
 
 @dataclass(frozen=True)
@@ -176,3 +177,32 @@ def categories_of(kind: str) -> tuple[Category, ...]:
 def members_named(category: Category) -> frozenset[str]:
     """Every member kind of every registered category called ``category.name``."""
     return frozenset(m for c in all_categories() if c.name == category.name for m in c.members)
+
+
+def object_kinds(name: str) -> set[str]:
+    toks = lx.name_tokens(name)
+    kinds = {" ".join(toks)}
+    if len(toks) > 1:
+        kinds |= {toks[0], toks[-1]}
+    out: set[str] = set()
+    for k in kinds:
+        out |= set(lx.synonyms(k))
+    return out
+
+
+def category_table(scene) -> dict[tuple[str, ...], dict[str, frozenset[int]]]:
+    """Category words (token tuples) -> {"sg"/"pl": ids of ``scene``'s objects in that category}; ids may be empty."""
+    kinds = {o.id: object_kinds(o.name) for o in scene.objects}
+    table: dict[tuple[str, ...], dict[str, frozenset[int]]] = {}
+    for word in category_words():
+        cat = category_for_word(word)
+        members = members_named(cat)
+        ids = frozenset(i for i, ks in kinds.items() if ks & members)
+        form = tuple(word.split())
+        if is_mass_word(word):
+            table.setdefault(form, {})["pl"] = ids
+            table.setdefault(form[:-1] + (lx.plural(form[-1]),), {})["pl"] = ids  # "fruits"
+            continue
+        table.setdefault(form, {})["sg"] = ids
+        table.setdefault(form[:-1] + (lx.plural(form[-1]),), {})["pl"] = ids
+    return table
