@@ -43,6 +43,12 @@ def run(args) -> int:
     if not 0 <= args.index < n_goals:
         raise GoalError(f"{args.goal}: --index {args.index} is out of range; the file has {n_goals} goal(s).",
                         remedy=f"Give --index between 0 and {n_goals - 1}.")
+    if goals.goals[args.index].anchors:  # a choice of anchors: draw the one the planner tries first
+        from lgmcts.planner.anchors import anchor_resolutions
+
+        goals = next(anchor_resolutions(goals, scene))
+        print(f"note: goal {args.index} lists anchors; drawn with anchor {goals.goals[args.index].anchor}, "
+              "the planner's first choice")
     goal = goals.goals[args.index]
     n = len(goal.objects)
     k = min(2, n - 1) if args.placed is None else args.placed
