@@ -1,4 +1,4 @@
-"""``lgmcts bench generate|run|report``: benchmark suites, evaluation and reports."""
+"""``lgmcts bench generate|run|report|parse``: benchmark suites, evaluation and reports."""
 
 from __future__ import annotations
 
@@ -58,6 +58,8 @@ def register(subparsers) -> None:
     rep.add_argument("--no-plots", action="store_true", help="tables only, no pictures")
     rep.add_argument("--force", action="store_true", help="replace report files that exist already")
     rep.set_defaults(func=_report)
+    from lgmcts.cli import bench_parse  # `lgmcts bench parse` (its own module)
+    bench_parse.register(sub)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
 

@@ -10,6 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 RELATIONS = ("left", "right", "front", "behind")
+# Built-in patterns whose goals hold objects in place instead of moving them.
+IMMOVABLE_PATTERNS = frozenset(("keep",))
 CONTRADICTORY = {frozenset({"left", "right"}), frozenset({"front", "behind"})}
 
 # Unit direction of each relation in the world frame (front = towards the robot = -x).
@@ -25,12 +27,15 @@ class Goal:
         objects: ids of the objects that form the pattern (``tower``: bottom to top).
         relation: for ``spatial``, one or two of left, right, front, behind.
         anchor: for ``spatial``, the id of the reference object (not moved by this goal).
+        anchors: for ``spatial``, instead of ``anchor``: ids of which any one will do as the
+            reference ("behind one block"); the planner chooses the one that lets it finish.
     """
 
     pattern: str
     objects: tuple[int, ...]
     relation: tuple[str, ...] = ()
     anchor: int | None = None
+    anchors: tuple[int, ...] = ()
 
     def to_dict(self) -> dict:
         d: dict = {"pattern": self.pattern, "objects": list(self.objects)}
@@ -38,11 +43,23 @@ class Goal:
             d["relation"] = list(self.relation)
         if self.anchor is not None:
             d["anchor"] = self.anchor
+        if self.anchors:
+            d["anchors"] = list(self.anchors)
         return d
+
+    @property
+    def anchor_choices(self) -> tuple[int, ...]:
+        """The acceptable anchors: ``(anchor,)``, the ``anchors``, or () for goals without one."""
+        return (self.anchor,) if self.anchor is not None else tuple(self.anchors)
+
+    def with_anchor(self, anchor: int) -> "Goal":
+        """The same goal with one chosen anchor (``anchors`` dropped)."""
+        return Goal(self.pattern, self.objects, self.relation, anchor)
 
     def describe(self) -> str:
         if self.pattern == "spatial":
-            return f"objects {list(self.objects)} {' and '.join(self.relation)} of object {self.anchor}"
+            ref = f"object {self.anchor}" if self.anchor is not None else f"any of objects {list(self.anchors)}"
+            return f"objects {list(self.objects)} {' and '.join(self.relation)} of {ref}"
         return f"{self.pattern} of objects {list(self.objects)}"
 
 
@@ -59,10 +76,17 @@ class GoalSet:
         return len(self.goals)
 
     @property
+    def kept_objects(self) -> tuple[int, ...]:
+        """Ids that ``keep`` goals hold in place, ascending."""
+        return tuple(sorted({o for g in self.goals if g.pattern in IMMOVABLE_PATTERNS for o in g.objects}))
+
+    @property
     def moved_objects(self) -> tuple[int, ...]:
-        """Ids that some goal places, in first-mention order (anchors excluded)."""
+        """Ids that some goal places, in first-mention order (anchors and kept objects excluded)."""
         seen: dict[int, None] = {}
         for g in self.goals:
+            if g.pattern in IMMOVABLE_PATTERNS:
+                continue
             for o in g.objects:
                 seen.setdefault(o, None)
         return tuple(seen)
