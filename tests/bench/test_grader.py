@@ -168,7 +168,7 @@ def test_the_record_counts_goals_decided_by_sentence_bert():
     task = _task(SPATIAL_TASK)
     assert "into a circle" in task.instruction
     reworded = dataclasses.replace(task, instruction=task.instruction.replace("into a circle",
-                                                                              "into an evenly spaced circle"))
+                                                                              "into a circular loop"))
     rec = evaluate(reworded, "lgmcts", FAST).record
     assert rec["goal_match"] is True and rec["embedding_goals"] == 1 and rec["failure"] is None
 

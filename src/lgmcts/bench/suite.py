@@ -113,8 +113,8 @@ def get_suite(suite_id: str) -> SuiteSpec:
 
 
 def _load_builtin() -> None:
-    if "elgr-v1" not in _SUITES:
-        from lgmcts.bench import elgr, elgr_v2, structformer  # noqa: F401  (register on import)
+    # Every built-in suite module, whichever of them was imported first (imports are cached).
+    from lgmcts.bench import elgr, elgr_v2, structformer  # noqa: F401  (register on import)
 
 
 def task_id(suite_id: str, index: int) -> str:
