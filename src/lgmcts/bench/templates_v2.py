@@ -154,7 +154,9 @@ def _shape_clause(clause: Clause, rng, scene, *, another: bool, scene_names) -> 
     form = _pick(forms, rng)
     verb = _pick(SHAPE_VERBS, rng)
     objs = render_ref_v2(clause.objects, rng, scene)
-    fields = dict(objs=objs, prep=_pick(PREPOSITIONS, rng), a="another" if another else "a", word=_pick(words, rng))
+    word = _pick(words, rng)
+    article = "another" if another else ("an" if word[0] in "aeiou" else "a")
+    fields = dict(objs=objs, prep=_pick(PREPOSITIONS, rng), a=article, word=word)
     text = form.format(verb=verb, **fields)
     if form.startswith("{verb}"):
         return text, form.format(verb=GERUNDS[verb], **fields)
