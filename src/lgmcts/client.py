@@ -137,6 +137,31 @@ class Client:
         return self._post("/v1/prior", {"scene": _doc(scene, "scene"), "goal": _doc(goals, "goal"), "index": index,
                                         "placed": placed, "seed": seed})
 
+    def export(self, scene, plan, *, robot: str = "ur5e", robot_base: str | None = None,
+               format: str = "json") -> dict:  # noqa: A002 - the CLI's flag name
+        """The arm's waypoints (``lgmcts.robot-plan/1``), or ``{"format": "urscript", "program": ...}``."""
+        return self._post("/v1/export", {"scene": _doc(scene, "scene"), "plan": _doc(plan, "plan"), "robot": robot,
+                                         "robot_base": robot_base, "format": format})
+
+    def perceive(self, rgb: bytes, depth: bytes, *, depth_format: str = "npy", camera=None, masks: bytes | None = None,
+                 labels: dict | None = None, workspace=None, seed: int = 0) -> dict:
+        """An RGB-D frame to a scene: ``rgb``/``depth``/``masks`` are the bytes of the image files (PNG or
+        JPEG; .npy metres or 16-bit PNG; PNG); ``camera`` a ``lgmcts.camera/1`` document or a CameraSpec."""
+        import base64
+
+        if camera is not None and not isinstance(camera, dict):
+            from lgmcts.perception.camera import camera_to_dict
+
+            camera = camera_to_dict(camera)
+
+        def b64(data):
+            return base64.b64encode(data).decode("ascii") if data is not None else None
+
+        return self._post("/v1/perceive", {"rgb": b64(rgb), "depth": b64(depth), "depth_format": depth_format,
+                                           "camera": camera, "masks": b64(masks), "labels": labels,
+                                           "workspace": list(workspace) if workspace is not None else None,
+                                           "seed": seed})
+
     validate_plan = validate  # the library's names of the same calls
     execute_plan = execute
 

@@ -7,6 +7,7 @@ Depth files: ``.npy`` holds metres (float); a 16-bit PNG holds multiples of the 
 
 from __future__ import annotations
 
+import io
 import json
 import os
 from pathlib import Path
@@ -24,44 +25,59 @@ def _exists(path: str | Path, kind: str) -> Path:
     return p
 
 
-def read_rgb(path: str | Path) -> np.ndarray:
-    """An RGB uint8 image (h, w, 3) from a PNG or JPEG file."""
-    p = _exists(path, "colour image")
-    img = cv2.imread(str(p), cv2.IMREAD_COLOR)
+def decode_rgb(data: bytes, source: str) -> np.ndarray:
+    """An RGB uint8 image (h, w, 3) from the bytes of a PNG or JPEG file; ``source`` names it in errors."""
+    img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR) if data else None
     if img is None:
-        raise PerceptionError(f"cannot read colour image {str(p)!r} (not a PNG/JPEG image?).",
+        raise PerceptionError(f"cannot read colour image {source} (not a PNG/JPEG image?).",
                               remedy="Give an 8-bit RGB PNG or JPEG.")
     return img[..., ::-1].copy()
+
+
+def decode_depth(data: bytes, depth_unit_m: float, source: str, *, npy: bool) -> np.ndarray:
+    """Depth in metres (h, w) float32 from the bytes of a ``.npy`` file (metres, ``npy=True``) or
+    of a 16-bit PNG (sensor units of ``depth_unit_m``)."""
+    if npy:
+        try:
+            d = np.load(io.BytesIO(data), allow_pickle=False)
+        except (ValueError, OSError, EOFError) as exc:
+            raise PerceptionError(f"cannot read depth file {source}: {exc}.",
+                                  remedy="Give a .npy array of float depths in metres.") from None
+        if not isinstance(d, np.ndarray) or d.ndim != 2 or not np.issubdtype(d.dtype, np.number):
+            shape, dtype = getattr(d, "shape", None), getattr(d, "dtype", type(d).__name__)
+            raise PerceptionError(f"depth file {source} holds an array of shape {shape} and type {dtype}.",
+                                  remedy="Give a 2-D array (height, width) of depths in metres.")
+        return np.nan_to_num(d.astype(np.float32), nan=0.0, posinf=0.0, neginf=0.0)
+    img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_UNCHANGED) if data else None
+    if img is None or img.ndim != 2 or img.dtype != np.uint16:
+        raise PerceptionError(f"cannot read depth image {source} as a 16-bit single-channel PNG.",
+                              remedy="Give depth.npy (metres) or a 16-bit PNG in the camera's depth units.")
+    return img.astype(np.float32) * float(depth_unit_m)
+
+
+def decode_masks(data: bytes, source: str) -> np.ndarray:
+    """Instance ids (h, w) int64 from the bytes of a single-channel 8- or 16-bit PNG (0 = background)."""
+    img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_UNCHANGED) if data else None
+    if img is None or img.ndim != 2:
+        raise PerceptionError(f"cannot read masks {source} as a single-channel PNG of instance ids.",
+                              remedy="Give an 8- or 16-bit single-channel PNG, 0 for the background.")
+    return img.astype(np.int64)
+
+
+def read_rgb(path: str | Path) -> np.ndarray:
+    """An RGB uint8 image (h, w, 3) from a PNG or JPEG file."""
+    return decode_rgb(_exists(path, "colour image").read_bytes(), repr(str(path)))
 
 
 def read_depth(path: str | Path, depth_unit_m: float) -> np.ndarray:
     """Depth in metres (h, w) float32 from ``.npy`` (metres) or a 16-bit PNG (sensor units)."""
     p = _exists(path, "depth")
-    if p.suffix.lower() == ".npy":
-        try:
-            d = np.load(p, allow_pickle=False)
-        except (ValueError, OSError) as exc:
-            raise PerceptionError(f"cannot read depth file {str(p)!r}: {exc}.",
-                                  remedy="Give a .npy array of float depths in metres.") from None
-        if d.ndim != 2 or not np.issubdtype(d.dtype, np.number):
-            raise PerceptionError(f"depth file {str(p)!r} holds an array of shape {d.shape} and type {d.dtype}.",
-                                  remedy="Give a 2-D array (height, width) of depths in metres.")
-        return np.nan_to_num(d.astype(np.float32), nan=0.0, posinf=0.0, neginf=0.0)
-    img = cv2.imread(str(p), cv2.IMREAD_UNCHANGED)
-    if img is None or img.ndim != 2 or img.dtype != np.uint16:
-        raise PerceptionError(f"cannot read depth image {str(p)!r} as a 16-bit single-channel PNG.",
-                              remedy="Give depth.npy (metres) or a 16-bit PNG in the camera's depth units.")
-    return img.astype(np.float32) * float(depth_unit_m)
+    return decode_depth(p.read_bytes(), depth_unit_m, repr(str(p)), npy=p.suffix.lower() == ".npy")
 
 
 def read_masks(path: str | Path) -> np.ndarray:
     """Instance ids (h, w) int64 from a single-channel 8- or 16-bit PNG (0 = background)."""
-    p = _exists(path, "mask")
-    img = cv2.imread(str(p), cv2.IMREAD_UNCHANGED)
-    if img is None or img.ndim != 2:
-        raise PerceptionError(f"cannot read masks {str(p)!r} as a single-channel PNG of instance ids.",
-                              remedy="Give an 8- or 16-bit single-channel PNG, 0 for the background.")
-    return img.astype(np.int64)
+    return decode_masks(_exists(path, "mask").read_bytes(), repr(str(path)))
 
 
 def read_labels(path: str | Path) -> dict[str, str]:
@@ -76,24 +92,23 @@ def read_labels(path: str | Path) -> dict[str, str]:
 
 
 def atomic_write_text(path: str | Path, text: str) -> str:
-    """Write ``text`` to ``path`` via a temporary file and a rename."""
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    tmp = p.with_name(f".{p.name}.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, p)
-    return str(p)
+    """Write ``text`` to ``path`` atomically (:func:`lgmcts.outputs.write_atomic`); returns the path."""
+    from lgmcts.outputs import write_atomic
+
+    return str(write_atomic(path, text))
 
 
 def atomic_write_png(path: str | Path, image_rgb: np.ndarray) -> str:
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    tmp = p.with_name(f".{p.name}.tmp.png")
+    """Write an RGB (or single-channel) image as PNG atomically (:func:`lgmcts.outputs.save_atomic`)."""
+    from lgmcts.outputs import save_atomic
+
     img = image_rgb[..., ::-1] if image_rgb.ndim == 3 else image_rgb
-    if not cv2.imwrite(str(tmp), img):
-        raise PerceptionError(f"could not write {str(p)!r}.", remedy="Check that the directory is writable.")
-    os.replace(tmp, p)
-    return str(p)
+
+    def save(tmp: Path) -> None:
+        if not cv2.imwrite(str(tmp), img):
+            raise PerceptionError(f"could not write {str(path)!r}.", remedy="Check that the directory is writable.")
+
+    return str(save_atomic(path, save))
 
 
 _PALETTE = np.array([(230, 25, 75), (60, 180, 75), (255, 225, 25), (0, 130, 200), (245, 130, 48), (145, 30, 180),

@@ -32,8 +32,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 from typing import Literal
 
@@ -148,22 +146,9 @@ def urscript(doc: dict) -> str:
     return "\n".join(lines)
 
 
-def write_text_atomic(text: str, path: str | Path) -> str:
-    """Write ``text`` to ``path`` through a temporary file in the same directory and a rename."""
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", dir=str(p.parent))
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, p)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return str(p)
-
-
 def save_robot_plan(doc: dict, path: str | Path, fmt: str = "json") -> str:
     """Write ``doc`` as JSON (``fmt="json"``) or URScript (``"urscript"``) to ``path``, atomically."""
+    from lgmcts.outputs import write_atomic
+
     text = json.dumps(doc, indent=1) + "\n" if fmt == "json" else urscript(doc)
-    return write_text_atomic(text, path)
+    return str(write_atomic(path, text))

@@ -43,7 +43,15 @@ from fastapi.staticfiles import StaticFiles
 from lgmcts.errors import LgmctsError
 from lgmcts.service import jobs
 from lgmcts.service.config import ServiceConfig
-from lgmcts.service.models import ExecuteRequest, ParseRequest, PlanRequest, PriorRequest, ValidateRequest
+from lgmcts.service.models import (
+    ExecuteRequest,
+    ExportRequest,
+    ParseRequest,
+    PerceiveRequest,
+    PlanRequest,
+    PriorRequest,
+    ValidateRequest,
+)
 from lgmcts.service.pool import JobFailed, ServiceBusy, ServiceTimeout, error_detail, process_lane, thread_lane
 
 STATIC = resources.files("lgmcts.service") / "static"
@@ -314,6 +322,24 @@ def create_app(config: ServiceConfig | None = None) -> FastAPI:
         doc["pictures"] = [f"/v1/files/{run_id}/{Path(p).name}" for p in doc["pictures"]]
         doc["video"] = f"/v1/files/{run_id}/{Path(doc['video']).name}" if doc.get("video") else None
         return JSONResponse(doc)
+
+    @app.post("/v1/export", tags=["robot"])
+    async def export(req: ExportRequest):
+        """The arm's waypoints of every action, as ``lgmcts export`` writes them: the
+        ``lgmcts.robot-plan/1`` document, or ``{"format": "urscript", "program": ...}``."""
+        return JSONResponse(await svc.planning.run(jobs.export_job, req.scene, req.plan, robot=req.robot,
+                                                   robot_base=req.robot_base, fmt=req.format,
+                                                   max_objects=config.max_objects,
+                                                   max_actions=config.max_plan_actions, timeout_s=svc.hard_s))
+
+    @app.post("/v1/perceive", tags=["perception"])
+    async def perceive(req: PerceiveRequest):
+        """An RGB-D frame to a scene, as ``lgmcts perceive --json``: ``{"scene": lgmcts.scene/1,
+        "objects", "plane", "warnings", "time_s"}``; images travel base64-encoded."""
+        return JSONResponse(await svc.planning.run(jobs.perceive_job, req.rgb, req.depth, req.camera,
+                                                   depth_format=req.depth_format, masks_b64=req.masks,
+                                                   labels=req.labels, workspace=req.workspace, seed=req.seed,
+                                                   timeout_s=svc.hard_s))
 
     @app.post("/v1/prior", tags=["planning"])
     async def prior(req: PriorRequest):

@@ -207,3 +207,71 @@ def warm_worker() -> None:
     scene = Scene(Workspace(), tuple(SceneObject(i, "block", "red", blk, Pose2D(0.4 + 0.1 * i, 0.2 * i))
                                      for i in range(3)))
     plan(scene, GoalSet((Goal("line", (0, 1, 2)),)), seed=0)
+
+
+# -- robot export and perception (worker processes) --------------------------------------------
+EXPORT_FORMATS = ("json", "urscript")
+
+
+def export_job(scene_doc, plan_doc, *, robot: str, robot_base: str | None, fmt: str, max_objects: int,
+               max_actions: int) -> dict:
+    """``lgmcts export`` as a document: the ``lgmcts.robot-plan/1`` JSON, or ``{"format":
+    "urscript", "program": text}``; the arm's waypoints of every action of the plan."""
+    from lgmcts.errors import ExecutionError
+    from lgmcts.robot import BasePose, get_robot
+    from lgmcts.robot.export import robot_plan, urscript
+
+    if fmt not in EXPORT_FORMATS:
+        raise ExecutionError(f"export format {fmt!r} is unknown.", remedy='Give "format": "json" or "urscript".')
+    scene = scene_of(scene_doc, max_objects=max_objects)
+    plan = plan_of(plan_doc, scene, max_actions=max_actions)
+    base = BasePose.parse(robot_base) if robot_base is not None else BasePose()
+    doc = robot_plan(scene, plan, get_robot(robot), base)
+    return doc if fmt == "json" else {"format": "urscript", "program": urscript(doc)}
+
+
+def _b64(data: str | None, field: str) -> bytes | None:
+    import base64
+    import binascii
+
+    from lgmcts.errors import PerceptionError
+
+    if data is None:
+        return None
+    try:
+        return base64.b64decode(data, validate=True)
+    except (binascii.Error, ValueError):
+        raise PerceptionError(f"{field}: not valid base64.",
+                              remedy=f"Send the bytes of the file base64-encoded in '{field}'.") from None
+
+
+def perceive_job(rgb_b64: str, depth_b64: str, camera_doc, *, depth_format: str, masks_b64: str | None,
+                 labels, workspace, seed: int) -> dict:
+    """``lgmcts perceive`` as a document: ``{"scene": lgmcts.scene/1, "warnings": [...], "objects":
+    [...], "time_s"}`` from the bytes of the colour image, the depth file and optional masks."""
+    from lgmcts.errors import PerceptionError
+    from lgmcts.perception import default_camera
+    from lgmcts.perception.camera import camera_from_dict
+    from lgmcts.perception.io import decode_depth, decode_masks, decode_rgb, perception_report
+    from lgmcts.perception.perceive import perceive
+    from lgmcts.scene import Workspace
+    from lgmcts.scene.io import scene_to_dict
+
+    if depth_format not in ("npy", "png"):
+        raise PerceptionError(f"depth_format {depth_format!r} is unknown.",
+                              remedy='Give "depth_format": "npy" (metres) or "png" (16-bit, camera units).')
+    cam = camera_from_dict(camera_doc, source="camera") if camera_doc is not None else default_camera()
+    rgb = decode_rgb(_b64(rgb_b64, "rgb"), "'rgb'")
+    depth = decode_depth(_b64(depth_b64, "depth"), cam.depth_unit_m, "'depth'", npy=depth_format == "npy")
+    masks = decode_masks(_b64(masks_b64, "masks"), "'masks'") if masks_b64 is not None else None
+    if labels is not None and not (isinstance(labels, dict) and all(isinstance(v, str) for v in labels.values())):
+        raise PerceptionError("labels must map mask ids to names, e.g. {\"1\": \"bowl\"}.",
+                              remedy="Send a JSON object with string keys (mask ids) and string values.")
+    ws = None
+    if workspace is not None:
+        if len(workspace) != 4:
+            raise PerceptionError(f"workspace must be [x0, x1, y0, y1], got {workspace!r}.",
+                                  remedy="Give four numbers in metres, or leave it out (the table top's extent).")
+        ws = Workspace((float(workspace[0]), float(workspace[1])), (float(workspace[2]), float(workspace[3])))
+    result = perceive(rgb, depth, cam, masks=masks, labels=labels, workspace=ws, seed=seed)
+    return {"scene": scene_to_dict(result.scene), **perception_report(result)}

@@ -66,3 +66,26 @@ class PriorRequest(_Body):
                                                  "the pictured one; default min(2, n - 1)")
     seed: int = Field(0, description="seed for placing the members")
     format: str = Field("data", description="data (JSON arrays) or png (the picture of lgmcts show-prior)")
+
+
+class ExportRequest(_Body):
+    scene: Document = Field(description="the start scene, a lgmcts.scene/1 document")
+    plan: Document = Field(description="the plan, a lgmcts.plan/1 document")
+    robot: str = Field("ur5e", description="the arm (ur5e)")
+    robot_base: str | None = Field(None, description='base pose "x,y,z,yaw" (m, degrees) in the world frame, as '
+                                                     "--robot-base; default 0,0,0,0")
+    format: str = Field("json", description="json (lgmcts.robot-plan/1) or urscript (a program for the UR "
+                                            'controller, returned as {"format": "urscript", "program": ...})')
+
+
+class PerceiveRequest(_Body):
+    rgb: str = Field(description="the colour image: the bytes of a PNG or JPEG file, base64-encoded")
+    depth: str = Field(description="the depth: the bytes of a .npy file (float metres) or of a 16-bit PNG "
+                                   "(camera depth units), base64-encoded")
+    depth_format: str = Field("npy", description="npy or png")
+    camera: Document | None = Field(None, description="the camera, a lgmcts.camera/1 document (default: the "
+                                                      "documented D455-like camera)")
+    masks: str | None = Field(None, description="instance masks: a single-channel PNG, base64-encoded (0 = none)")
+    labels: dict[str, str] | None = Field(None, description='names per mask id, e.g. {"1": "bowl"}')
+    workspace: list[float] | None = Field(None, description="[x0, x1, y0, y1] (m); default the table top's extent")
+    seed: int = Field(0, description="seed of the plane fit")
