@@ -31,6 +31,7 @@ from lgmcts.bench.suite import get_suite, task_id
 
 GALLERY_EVERY = 250  # keep artifacts of every n-th task even when it succeeds
 CHUNK_PER_WORKER = 4  # tasks in flight per worker
+TASK_EXTRAS = ("kind", "witness_length", "lower_bound", "free_fraction")  # meta copied to tasks.jsonl when present
 
 
 @dataclass(frozen=True)
@@ -77,6 +78,7 @@ def evaluate_index(suite_id: str, index: int, methods: tuple[str, ...], config: 
                 for m in methods]
     info = {"task": task.id, "family": task.family, "n_objects": len(task.scene.objects),
             "crowded": task.meta.get("crowded"), "stacked": task.meta.get("stacked")}
+    info.update({k: task.meta[k] for k in TASK_EXTRAS if k in task.meta})
     return [(info, evaluate(task, m, config)) for m in methods]
 
 
@@ -107,7 +109,7 @@ def _executor(workers: int, dask: str | None):
 
 def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None = None, indices=None,
               workers: int = 1, config: RunConfig | None = None, resume: bool = False, dask: str | None = None,
-              progress: bool = True) -> RunSummary:
+              progress: bool = True, split: str | None = None) -> RunSummary:
     """Evaluate ``methods`` on the first ``limit`` tasks of ``suite_id`` (or on ``indices``).
 
     Args:
@@ -117,6 +119,8 @@ def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None 
         resume: skip (task, method) pairs already recorded in ``out_dir``.
         dask: None, "local", or a scheduler address "tcp://HOST:PORT".
         progress: draw a tqdm bar (tasks done, success so far, rate, ETA).
+        split: ``dev`` or ``test``: with ``indices`` None, the split's first ``limit`` tasks;
+            recorded in ``run.json`` either way.
     """
     suite = get_suite(suite_id)
     methods = tuple(methods)
@@ -126,6 +130,8 @@ def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     results_path, tasks_path = out / RESULTS_FILE, out / TASKS_FILE
+    if indices is None and split is not None:
+        indices = suite.split(split)[:limit]
     if indices is None:
         indices = range(min(limit, suite.size) if limit is not None else suite.size)
     indices = list(indices)
@@ -151,7 +157,7 @@ def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None 
     history.append({"suite": suite_id, "methods": list(methods), "config": asdict(config), "limit": limit,
                     "tasks": len(indices), "first": indices[0] if indices else None,
                     "step": (indices[1] - indices[0]) if len(indices) > 1 else 1, "resume": resume,
-                    "workers": workers, "dask": dask})
+                    "split": split, "workers": workers, "dask": dask})
     (out / "run.json").write_text(json.dumps(history, indent=1) + "\n")
     bar = None
     if progress:

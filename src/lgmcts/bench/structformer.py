@@ -211,9 +211,20 @@ def generate(index: int) -> Task:
     return generate_with_retries(SUITE_ID, index, _build)
 
 
+def split_of(name: str) -> list[int]:
+    """``dev``: the first half of each family's indices; ``test``: the second half (the
+    families are in index order, so plain halves would put no tower or dinner task in ``dev``)."""
+    out, first = [], 0
+    for _, n in FAMILY_SIZES:
+        half = first + n // 2
+        out += range(first, half) if name == "dev" else range(half, first + n)
+        first += n
+    return out
+
+
 def _spec() -> SuiteSpec:
     return SuiteSpec(SUITE_ID, DEFAULT_SIZE, generate, family_of, tuple(n for n, _ in FAMILY_SIZES),
-                     default_execute="none", parsed=False,
+                     default_execute="none", parsed=False, split_of=split_of,
                      description=("StructFormer-style single-structure goal generation: line (4,295), circle "
                                   "(3,416), tower (1,335) and dinner (2,440) over household objects with real "
                                   "sizes on a 0.8 x 1.0 m table; the goal is given."))

@@ -78,6 +78,9 @@ class SuiteSpec:
         default_execute: execution mode the evaluator uses unless told otherwise.
         parsed: whether methods get the instruction (True) or the goal (False, StructFormer).
         description: one paragraph for reports.
+        split_of: ``split_of(name) -> indices`` of the ``dev`` and ``test`` splits, or None for
+            the default: ``dev`` is the first half of the indices, ``test`` the second half.
+            Tune on ``dev`` only; report ``test``.
     """
 
     id: str
@@ -88,8 +91,23 @@ class SuiteSpec:
     default_execute: str
     parsed: bool
     description: str
+    split_of: Callable[[str], range | tuple[int, ...]] | None = None
+
+    def split(self, name: str) -> list[int]:
+        """The task indices of split ``name`` (``dev`` or ``test``), in increasing order.
+
+        >>> get_suite("elgr-v1").split("test")[:2]
+        [800, 801]
+        """
+        if name not in SPLITS:
+            raise BenchmarkError(f"unknown split {name!r}.", remedy=f"Use one of {list(SPLITS)}.")
+        if self.split_of is not None:
+            return sorted(self.split_of(name))
+        half = self.size // 2
+        return list(range(0, half) if name == "dev" else range(half, self.size))
 
 
+SPLITS = ("dev", "test")
 _SUITES: dict[str, Callable[[], SuiteSpec]] = {}
 
 
@@ -114,7 +132,7 @@ def get_suite(suite_id: str) -> SuiteSpec:
 
 def _load_builtin() -> None:
     if "elgr-v1" not in _SUITES:
-        from lgmcts.bench import elgr, structformer  # noqa: F401  (register on import)
+        from lgmcts.bench import clutter, elgr, structformer  # noqa: F401  (register on import)
 
 
 def task_id(suite_id: str, index: int) -> str:

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import argparse
 
+SPLIT_HELP = ("only the development (dev) or the test split of the suite: dev = the first half of the indices, "
+              "test = the second half (structformer-v1: the halves of each family); tune on dev, report test")
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("bench", help="generate benchmark tasks, evaluate methods, write reports",
@@ -11,8 +14,9 @@ def register(subparsers) -> None:
     sub = p.add_subparsers(dest="bench_command", metavar="SUBCOMMAND")
 
     g = sub.add_parser("generate", help="write the tasks of a suite as files")
-    g.add_argument("suite", help="suite id: elgr-v1 or structformer-v1")
-    g.add_argument("--limit", type=int, default=None, help="only the first N tasks")
+    g.add_argument("suite", help="suite id: elgr-v1, structformer-v1 or clutter-v1")
+    g.add_argument("--split", choices=("dev", "test"), default=None, help=SPLIT_HELP)
+    g.add_argument("--limit", type=int, default=None, help="only the first N tasks (of the split, with --split)")
     g.add_argument("--out", required=True, help="directory; each task goes to OUT/<task id>/")
     g.set_defaults(func=_generate)
 
@@ -20,7 +24,8 @@ def register(subparsers) -> None:
     r.add_argument("suite")
     r.add_argument("--method", default="lgmcts",
                    help="lgmcts, pmcts, sequential, lfsp, or a comma-separated list (default lgmcts)")
-    r.add_argument("--limit", type=int, default=None, help="only the first N tasks")
+    r.add_argument("--split", choices=("dev", "test"), default=None, help=SPLIT_HELP)
+    r.add_argument("--limit", type=int, default=None, help="only the first N tasks (of the split, with --split)")
     r.add_argument("--every", type=int, default=1,
                    help="only every k-th task, a deterministic subset (elgr-v1 cycles its 10 pattern pairs by "
                         "index: use a k coprime with 10, e.g. 3 or 7, to keep every pair)")
@@ -52,11 +57,20 @@ def _generate(args: argparse.Namespace) -> int:
     from lgmcts.bench import get_suite, write_task
 
     suite = get_suite(args.suite)
-    n = min(args.limit, suite.size) if args.limit is not None else suite.size
-    for i in range(n):
+    indices = _indices(suite, args.split, args.limit)
+    for i in indices:
         write_task(suite.generate(i), args.out)
-    print(f"wrote {n} task(s) of {suite.id} to {args.out}")
+    what = f" ({args.split} split)" if args.split else ""
+    print(f"wrote {len(indices)} task(s) of {suite.id}{what} to {args.out}")
     return 0
+
+
+def _indices(suite, split: str | None, limit: int | None, every: int = 1) -> list[int]:
+    """The task indices: the split (or the whole suite), its first ``limit``, every ``every``-th."""
+    pool = suite.split(split) if split else list(range(suite.size))
+    if limit is not None:
+        pool = pool[:max(0, limit)]
+    return pool[::max(1, every)]
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -67,12 +81,11 @@ def _run(args: argparse.Namespace) -> int:
     suite = get_suite(args.suite)
     config = RunConfig(execute=args.execute or suite.default_execute, max_iter=args.max_iter, seed=args.seed,
                        llm=args.llm, base_url=args.base_url)
-    n = min(args.limit, suite.size) if args.limit is not None else suite.size
-    indices = range(0, n, max(1, args.every))
+    indices = _indices(suite, args.split, args.limit, args.every)
     methods = tuple(m.strip() for m in args.method.split(",") if m.strip())
     summary = run_suite(suite.id, methods=methods, out_dir=args.out, indices=indices,
                         workers=args.workers or default_workers(), config=config, resume=args.resume,
-                        dask=args.dask, progress=not args.no_progress)
+                        dask=args.dask, progress=not args.no_progress, split=args.split)
     rate = 100.0 * summary.successes / max(1, summary.done)
     print(f"{summary.done} record(s) written, {summary.skipped} task(s) skipped (already done); "
           f"success {summary.successes}/{summary.done} ({rate:.1f}%) in {summary.wall_time_s:.1f} s -> {args.out}")
