@@ -3,9 +3,10 @@
 Task ``i`` has kind ``KINDS[i % 3]`` (the three kinds in equal parts, 200 each in the default
 600; the development split is the first half of the indices, the test split the second):
 
-* ``dense``: 15 to 25 flat kitting objects on a 0.32 x 0.6 m table, two goals from line,
-  circle, rectangle and spatial; the start puts clutter onto the slots the goal objects
-  left and leaves under ``DENSE_FREE_MAX`` of the table free for a typical goal object.
+* ``dense``: 15 to 25 flat kitting objects on a 0.3 x 0.5 m table, two goals from line,
+  circle, rectangle (4 to 6 members) and spatial; the start puts clutter onto every slot
+  the goal objects left that it can, buries up to two goal objects, and leaves under
+  ``DENSE_FREE_MAX`` of the table free for a typical goal object.
 * ``compound``: 10 to 14 kitting objects, three goals (two planar patterns and a tower, or
   a planar pattern, a tower and a spatial goal, or two planar patterns and a spatial goal);
   goal objects buried under one or two others, towers up to three high, spatial anchors
@@ -44,14 +45,15 @@ from lgmcts.scene.shapes import Box, Cylinder, bounding_radius
 SUITE_ID = "clutter-v1"
 DEFAULT_SIZE = 600
 KINDS = ("dense", "compound", "household")
-DENSE_WORKSPACE = Workspace((0.3, 0.62), (-0.3, 0.3))
+DENSE_WORKSPACE = Workspace((0.3, 0.6), (-0.25, 0.25))
 COMPOUND_WORKSPACE = Workspace((0.3, 0.7), (-0.4, 0.4))
 HOUSEHOLD_WORKSPACE = Workspace((0.2, 1.0), (-0.5, 0.5))
 DENSE_OBJECTS = (15, 25)  # inclusive
 COMPOUND_OBJECTS = (10, 14)
 HOUSEHOLD_CLUTTER = (5, 9)
-DENSE_FREE_MAX = 0.4  # dense starts leave less than this share of the table free for a goal object
+DENSE_FREE_MAX = 0.3  # dense starts leave less than this share of the table free for a goal object
 GROUP_SIZES = {"line": (3, 5), "circle": (3, 5), "rectangle": (4, 5)}
+DENSE_GROUP_SIZES = {"line": (4, 6), "circle": (4, 6), "rectangle": (4, 6)}
 PLANAR = ("line", "circle", "rectangle")
 SPACING_GAP_M = (0.006, 0.03)  # gap between bounding circles of pattern neighbours (m)
 SPATIAL_GAP_M = (0.01, 0.035)  # gap between bounding circles of object and anchor (m)
@@ -141,8 +143,8 @@ def _relation(rng) -> tuple[str, ...]:
     return (str(rng.choice(["left", "right", "front", "behind"])),)
 
 
-def _size(pattern: str, rng) -> int:
-    lo, hi = GROUP_SIZES[pattern]
+def _size(pattern: str, rng, sizes=GROUP_SIZES) -> int:
+    lo, hi = sizes[pattern]
     return int(rng.integers(lo, hi + 1))
 
 
@@ -168,14 +170,14 @@ def _dense(rng) -> tuple[_Draft, dict]:
             d.spatial(k, _relation(rng), anchor, rng)
             members_all.append(k)
         else:
-            m = [free.pop() for _ in range(_size(p, rng))]
+            m = [free.pop() for _ in range(_size(p, rng, DENSE_GROUP_SIZES))]
             d.pattern(p, m, rng)
             members_all += m
     placed_clutter = [k for k in free if d.clutter(k, rng)]
     _drop_unplaced(d)
     if len(d.objs) < DENSE_OBJECTS[0]:
         raise GenerationRetry("too few objects fit")
-    return d, {"displace": 1.0, "squat": (2, 5), "bury": (0, 1), "clutter_pool": len(placed_clutter)}
+    return d, {"displace": 1.0, "squat": (6, 12), "bury": (0, 2), "clutter_pool": len(placed_clutter)}
 
 
 def _drop_unplaced(d: _Draft) -> None:

@@ -17,6 +17,7 @@ from lgmcts.search.base import SearchConfig
 PLACEMENT_CLEARANCE_M = 0.003  # m: gap kept between a placed footprint and every other one (physics margin)
 DEFAULT_SAMPLES = 5  # K: children sampled per goal that can be worked on (paper: K = 5)
 DEFAULT_MAX_ITER = 10_000  # the paper's budget
+DEFAULT_TIME_BUDGET_S = 8.0  # s: wall-clock cap of one search, so that no plan call takes more than ~10 s
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -40,7 +41,9 @@ class PlannerConfig:
             ``tests/planner``: every sibling of a node has the same reward (the fraction of
             requirements met), so a wide, exploratory tree only delays the first solution.
         max_actions: longest plan considered (None: ``2 * (requirements + objects) + 4``).
-        time_budget_s: wall-clock cap (s) on the search, or None (reproducible).
+        time_budget_s: wall-clock cap (s) on the search (default ``DEFAULT_TIME_BUDGET_S``), or
+            None. A search stopped by it returns its best partial plan with the reason; results
+            are reproducible (same seed, same plan) whenever the cap is not reached.
         refine: after the first solution, keep searching for a shorter plan.
         refine_iter: extra iterations for refining.
         refine_time_s: extra wall-clock (s) for refining, or None.
@@ -57,7 +60,7 @@ class PlannerConfig:
     pw_alpha: float = 0.3
     dead_after: int = 8
     max_actions: int | None = None
-    time_budget_s: float | None = None
+    time_budget_s: float | None = DEFAULT_TIME_BUDGET_S
     refine: bool = False
     refine_iter: int = 2_000
     refine_time_s: float | None = None

@@ -47,6 +47,8 @@ from lgmcts.scene.pose import Pose2D
 from lgmcts.search.base import EXHAUSTED, Transition
 
 FREE_POSE_TRIES = 12  # uniform table draws checked exactly before f_free is computed for a relocation
+ANCHOR_TRIES = 4  # new poses tried for an anchor that has no room around it
+BUFFER_AVOID_MAX_FRACTION = 0.6  # a union of prior regions larger than this share of the table is not avoided
 
 
 class RearrangementProblem:
@@ -106,57 +108,158 @@ class RearrangementProblem:
             candidates = [target.fixed]
         else:
             candidates = target.draw(self.grid, rng, self.config.rejection_tries)
-        first_blocked = None
+        best_blocked, best_cost = None, None
         for pose in candidates:
             blk = blockers(state, obj, pose, ignore=chain, clearance_m=self.clearance)
             if blk is None:
                 continue
             if not blk:
                 return self._goal_move(state, obj, pose, target.support)
-            if first_blocked is None:
-                first_blocked = (pose, blk)
+            cost = self._clearing_cost(state, blk)
+            if cost is not None and (best_cost is None or cost < best_cost):
+                best_blocked, best_cost = (pose, blk), cost
         if target.has_prior:
             if not target.total > 0:
+                if self._movable_anchors(state, obj):
+                    return self._move_anchor(state, obj, rng)
                 self.dead_ends["empty-prior", obj] += 1
-                return EXHAUSTED  # the prior is empty: this goal cannot be completed from here
-        if target.has_prior and (first_blocked is None or rng.random() >= self.config.relocate_prob):
+                return EXHAUSTED  # the prior is empty and no anchor can be moved to make room
+        if target.has_prior and (best_blocked is None or rng.random() >= self.config.relocate_prob):
             yaw = target.yaw_hint if target.yaw_hint is not None else (
-                first_blocked[0].yaw if first_blocked is not None else target.yaw_at(*scene.pose(obj).xy, rng))
-            pose = sample_pose(scene, obj, self.grid, rng, yaw=yaw, density=target.density,
+                best_blocked[0].yaw if best_blocked is not None else target.yaw_at(*scene.pose(obj).xy, rng))
+            pose = sample_pose(scene, obj, self.grid, rng, yaw=yaw, density=self.placement_density(state, obj, target),
                                clearance_m=self.clearance)
             if pose is not None:
                 return self._goal_move(state, obj, pose, None)
-        if first_blocked is not None:
-            return self._relocate(state, obj, target, *first_blocked, rng)
+        if best_blocked is not None:
+            return self._relocate(state, obj, target, *best_blocked, rng)
         return None
 
+    def placement_density(self, state: PlanState, obj: int, target: Target) -> np.ndarray | None:
+        """The density that f_free multiplies when ``obj`` is placed by sampling (prior x f_free).
+
+        The one place where the goal prior is formed for sampling; further masks (e.g. what the
+        arm can reach) multiply in here.
+        """
+        return target.density
+
+    def movable(self, state: PlanState, obj: int) -> bool:
+        """Whether the planner may pick ``obj`` (``model.fixed_ids``: objects that must stay put)."""
+        return obj not in self.model.fixed_ids
+
+    def _clearing_cost(self, state: PlanState, blk: tuple[int, ...]) -> int | None:
+        """How costly clearing ``blk`` is: each blocker counts 1, plus 1 per object on it, plus 2
+        when it is a goal member already placed (moving it undoes progress); None when a
+        blocker may not be moved."""
+        cost = 0
+        scene = state.scene
+        placed = set().union(*state.placed_ids) if state.placed_ids else set()
+        for b in blk:
+            if not self.movable(state, b):
+                return None
+            cost += 1 + len(scene.above(b)) + (2 if b in placed else 0)
+        return cost
     def _goal_move(self, state: PlanState, obj: int, pose: Pose2D, on: int | None):
         new = self.model.apply(state, obj, pose, on, "goal")
         if not self.model.accepts(state, new):
             return None
+        dependents = getattr(self.model, "dependents", None)
+        for member in (dependents(new, obj) if dependents is not None else ()):
+            t = self.model.target(new, member)  # an anchor must leave room for the goals that depend on it
+            if t is not None and t.has_prior and not t.total > 0:
+                return None
         return Transition(Action(obj, state.scene.pose(obj), pose, on, "goal"), new)
 
     def _clear_pile(self, state: PlanState, obj: int, rng: np.random.Generator, exclude: int | None = None):
         """Unstack one reachable object of the pile on ``obj`` (``exclude``: leave that one)."""
-        tops = top_of_pile(state.scene, obj, exclude)
+        tops = [t for t in top_of_pile(state.scene, obj, exclude) if self.movable(state, t)]
         if not tops:
             return None
         mover = tops[int(rng.integers(len(tops)))]
-        return self._move_away(state, mover, "unstack", (), None, rng)
+        return self._move_away(state, mover, "unstack", (), self.buffer_avoid(state), rng)
 
     def _relocate(self, state: PlanState, obj: int, target: Target, pose: Pose2D, blk: tuple[int, ...],
                   rng: np.random.Generator):
-        """Move one of ``blk`` (objects in the way of ``obj`` at ``pose``) somewhere free."""
+        """Move one of ``blk`` (objects in the way of ``obj`` at ``pose``) somewhere free,
+        outside every remaining goal's prior region where possible."""
         mover = blk[int(rng.integers(len(blk)))] if len(blk) > 1 else blk[0]
         if not state.scene.is_clear(mover):
             return self._clear_pile(state, mover, rng)
         ghost = footprint_at(state.scene.obj(obj).shape, pose)
-        return self._move_away(state, mover, "relocate", (ghost,), target.region(), rng)
+        avoid = self.buffer_avoid(state)
+        region = target.region()
+        if region is not None:
+            avoid = region if avoid is None else (avoid | region)
+        return self._move_away(state, mover, "relocate", (ghost,), avoid, rng, fallback=region)
+
+    def buffer_avoid(self, state: PlanState) -> np.ndarray | None:
+        """Bool grid mask ``(ny, nx)``: the union of the prior regions of every goal member still to
+        place whose prior is narrow (see :meth:`Target.region`), where parked objects would be in
+        the way later; None when there is none. Cached per state."""
+        memo = state.memo
+        if "avoid" in memo:
+            return memo["avoid"]
+        out = None
+        todo = getattr(self.model, "todo", None)
+        for o in (todo(state) if todo is not None else ()):
+            if not state.scene.is_clear(o):
+                continue
+            t = self.model.target(state, o)
+            if t is None or not t.has_prior:
+                continue
+            r = t.region()
+            if r is not None:
+                out = r.copy() if out is None else (out | r)
+        if out is not None and out.mean() > BUFFER_AVOID_MAX_FRACTION:
+            out = None  # most of the table: keeping out of it would leave nowhere to park
+        memo["avoid"] = out
+        return out
+
+    def _move_anchor(self, state: PlanState, obj: int, rng: np.random.Generator):
+        """Make room for ``obj`` by moving the anchor of one of its spatial goals (the anchor has no
+        room around it where it stands). The anchor keeps its role: the goals anchored on it
+        start again from its new pose (see ``model.apply``), and it only goes where the prior of
+        ``obj`` by that goal is not empty. A goal member anchor is placed by its own goals' priors (a goal
+        move); any other anchor is relocated. None when no anchor can be moved."""
+        options = self._movable_anchors(state, obj)
+        if not options:
+            return None
+        a = options[int(rng.integers(len(options)))] if len(options) > 1 else options[0]
+        scene = state.scene
+        if not scene.is_clear(a):
+            return self._clear_pile(state, a, rng)
+        own = self.model.target(state, a) if a in getattr(self.model, "goals_of", {}) else None
+        own_ok = own is not None and own.support is None and own.fixed is None and own.has_prior
+        avoid = self.buffer_avoid(state)
+        for _ in range(ANCHOR_TRIES):
+            if own_ok:
+                yaw = own.yaw_hint if own.yaw_hint is not None else scene.pose(a).yaw
+                dest = sample_pose(scene, a, self.grid, rng, yaw=yaw, density=self.placement_density(state, a, own),
+                                   clearance_m=self.clearance)
+                purpose = "goal"
+            else:
+                dest = self.free_table_pose(state, a, rng, avoid=avoid)
+                purpose = "relocate"
+            if dest is None:
+                continue
+            new = self.model.apply(state, a, dest, None, purpose)
+            if a not in self.model.roomless_anchors(new, obj):
+                if purpose == "goal" and not self.model.accepts(state, new):
+                    continue
+                return Transition(Action(a, scene.pose(a), dest, None, purpose), new)
+        return None
+
+    def _movable_anchors(self, state: PlanState, obj: int) -> list[int]:
+        """Anchors of ``obj``'s spatial goals with no room for it where they stand, that may move."""
+        roomless = getattr(self.model, "roomless_anchors", None)
+        return [a for a in (roomless(state, obj) if roomless is not None else ()) if self.movable(state, a)]
 
     def _move_away(self, state: PlanState, mover: int, purpose: str, ghosts: tuple[Polygon, ...],
-                   avoid: np.ndarray | None, rng: np.random.Generator):
+                   avoid: np.ndarray | None, rng: np.random.Generator, fallback: np.ndarray | None = None):
         ghosts = ghosts + tuple(self.model.keep_out(state, mover))
         dest = self.free_table_pose(state, mover, rng, ghosts=ghosts, avoid=avoid)
+        if dest is None and fallback is not None and fallback is not avoid:
+            dest = self.free_table_pose(state, mover, rng, ghosts=ghosts, avoid=fallback)
         if dest is None and (ghosts or avoid is not None):
             dest = self.free_table_pose(state, mover, rng)
         if dest is None:

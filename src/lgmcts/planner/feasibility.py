@@ -1,32 +1,111 @@
-"""Cheap necessary conditions checked before searching: a goal set that fails one is infeasible.
+"""Cheap answers before searching: contradictions between goals, and necessary conditions.
 
-These say "impossible" only when it is, with one documented exception: a spatial goal whose
-anchor no goal moves and whose region is empty where the anchor stands is reported
-infeasible, although moving the anchor first would make room (the planner never moves an
-anchor to make room; it moves obstacles only to clear collisions, as Algorithm 1 does).
-Everything subtler is left to the search's dead-end detection.
+Everything here is sound: a goal set is called contradictory or infeasible only when no
+arrangement can meet it (the one argued rather than proven case is marked below). Everything
+subtler is left to the search's dead-end detection. :func:`plan` first returns a zero-action
+solution when the scene already meets the goals, so nothing here ever rejects such a scene.
+
+Contradictions (:func:`contradiction`, raised as :class:`ContradictoryGoalsError`, a ``GoalError``
+naming both goals; the CLI exits 2):
+
+* an object that two towers put on different objects, or towers whose supports form a cycle;
+* two spatial goals on the same object and anchor whose directions are more than 90 deg
+  apart (each allows at most ``SPATIAL_MAX_ANGLE_RAD`` = 45 deg), or "a is left of b" and
+  "b is left of a" (the same argument with one direction reversed);
+* a circle whose members are all members of a line, with 4 or more members: the circle check
+  wants them spread around the circle (largest angular gap 1.5 x 2 pi / n, at most 135 deg)
+  at a radius of at least 4 cm, the line check wants every centre within 2 cm of one line.
+  (Argued, and checked by a random search over 40,000 arrangements; not proven.)
+
+Necessary conditions (:func:`infeasibility`, status ``infeasible``):
 
 * start: an overlap or an object outside the workspace that no goal moves stays forever;
 * area: the footprints that must stand on the table at the end (everything except tower
   members above the base and objects already stacked that no goal moves) cannot cover
   more than the workspace;
-* fit: a goal whose first member has an all-zero prior cannot fit in the workspace at all
-  (the curve priors put zero mass on first positions from which the pattern cannot fit);
-  a spatial goal whose anchor no goal moves has no room when its region is empty;
-* stacking: an object cannot rest on two different objects, nor on a shape whose centre
-  (where the tower prior puts the next member) is off its own footprint (an L, say).
+* no test of the priors: they are stricter than the success checks (an empty prior from
+  the start proves nothing: a line of seven 8.5 cm boxes may already stand across the table,
+  and an anchor with no room around it may be moved);
+* stacking: a shape whose centre is off its own footprint (an L, say) cannot carry a tower
+  member (the tower prior puts it on that centre).
 """
 
 from __future__ import annotations
 
+import numpy as np
 from shapely.geometry import Point
 
+from lgmcts.errors import GoalError
 from lgmcts.goals.model import GoalSet
-from lgmcts.patterns.base import PriorContext
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.geometry import find_overlaps, objects_outside
 from lgmcts.scene.model import Scene
 from lgmcts.planner.targets import SUPPORT_TOL_M
+
+ANGLE_EPS = 1e-9  # cosine below -this counts as more than 90 deg apart
+
+
+class ContradictoryGoalsError(GoalError):
+    """Two goals cannot hold together (they share objects in incompatible ways); names both."""
+
+
+def contradiction(goals: GoalSet) -> tuple[int, int, str] | None:
+    """``(k1, k2, reason)`` for the first pair of goals (0-based) that cannot hold together, or None."""
+    from lgmcts.patterns.spatial import relation_direction
+
+    wants_on: dict[int, tuple[int, int]] = {}  # object -> (support, goal index)
+    for k, g in enumerate(goals.goals):
+        if g.pattern != "tower":
+            continue
+        for below, above in zip(g.objects, g.objects[1:]):
+            prev = wants_on.setdefault(above, (below, k))
+            if prev[0] != below:
+                return prev[1], k, (f"object {above} would have to rest on object {prev[0]} for one and on "
+                                    f"object {below} for the other")
+    for start, (support, k) in wants_on.items():  # cycles of the "rests on" relation
+        seen, o = {start}, support
+        while o in wants_on:
+            nxt, k2 = wants_on[o]
+            if nxt in seen:
+                return k, k2, f"the towers stack objects in a cycle (object {o} would rest on itself)"
+            seen.add(nxt)
+            o = nxt
+    spatial = [(k, g) for k, g in enumerate(goals.goals) if g.pattern == "spatial" and g.anchor is not None]
+    for i, (k1, g1) in enumerate(spatial):
+        d1 = relation_direction(g1.relation)
+        for k2, g2 in spatial[i + 1:]:
+            d2 = relation_direction(g2.relation)
+            for o in g1.objects:
+                if o in g2.objects and g1.anchor == g2.anchor:
+                    sign = 1.0
+                elif o == g2.anchor and g1.anchor in g2.objects:
+                    sign = -1.0
+                else:
+                    continue
+                if float(np.dot(d1, sign * d2)) < -ANGLE_EPS:
+                    return k1, k2, (f"object {o} cannot be {' and '.join(g1.relation)} of object {g1.anchor} and "
+                                    f"{'object ' + str(g2.objects[0]) if sign < 0 else 'also'} "
+                                    f"{' and '.join(g2.relation)} of object {g2.anchor}: the directions are more "
+                                    "than 90 deg apart and each allows 45 deg at most")
+    for k1, g1 in enumerate(goals.goals):
+        for k2, g2 in enumerate(goals.goals):
+            if g1.pattern == "circle" and g2.pattern == "line" and len(g1.objects) >= 4 and set(
+                    g1.objects) <= set(g2.objects):
+                return min(k1, k2), max(k1, k2), (f"objects {sorted(g1.objects)} cannot stand both in a line and "
+                                                  "spread around a circle")
+    return None
+
+
+def check_contradictions(goals: GoalSet) -> None:
+    """Raise :class:`ContradictoryGoalsError` naming both goals when two goals contradict each other."""
+    found = contradiction(goals)
+    if found is None:
+        return
+    k1, k2, why = found
+    g1, g2 = goals.goals[k1], goals.goals[k2]
+    raise ContradictoryGoalsError(
+        f"goals #{k1 + 1} ({g1.describe()}) and #{k2 + 1} ({g2.describe()}) contradict each other: {why}.",
+        remedy="Drop or change one of the two goals (or give them different objects).")
 
 
 def infeasibility(scene: Scene, goals: GoalSet, grid: Grid) -> str | None:
@@ -34,14 +113,10 @@ def infeasibility(scene: Scene, goals: GoalSet, grid: Grid) -> str | None:
     from lgmcts.patterns import get_pattern
 
     stacked: set[int] = set()
-    wants_on: dict[int, int] = {}
     for g in goals.goals:
         spec = get_pattern(g.pattern)
         if getattr(spec, "stacks", False):
             for below, above in zip(g.objects, g.objects[1:]):
-                if wants_on.setdefault(above, below) != below:
-                    return (f"object {above} would have to rest on both object {wants_on[above]} and "
-                            f"object {below}.")
                 stacked.add(above)
                 if not scene.obj(below).shape.footprint.buffer(SUPPORT_TOL_M).contains(Point(0.0, 0.0)):
                     return (f"{scene.obj(below).describe()} cannot carry {scene.obj(above).describe()}: "
@@ -65,23 +140,39 @@ def infeasibility(scene: Scene, goals: GoalSet, grid: Grid) -> str | None:
     if table_area > scene.workspace.area:
         return (f"the objects that must stand on the table cover {table_area:.3f} m^2, more than the "
                 f"workspace's {scene.workspace.area:.3f} m^2.")
+    return None
+
+
+
+def prior_has_no_room(scene: Scene, goals: GoalSet, grid: Grid, fixed_ids: frozenset[int] = frozenset()) -> str | None:
+    """Why the planner cannot even start a goal from ``scene``, or None.
+
+    Not an infeasibility proof: the priors are stricter than the success checks (spacing rules,
+    sectors), so a goal with an empty prior may still be achievable by other means; the planner
+    just cannot build it. Checked: the first member of each unanchored planar goal has an
+    all-zero prior; a spatial goal whose anchor may not be moved (``fixed_ids``) and that no
+    goal moves has an empty region where the anchor stands.
+    """
+    from lgmcts.patterns import get_pattern
+    from lgmcts.patterns.base import PriorContext
+
+    moved = set(goals.moved_objects)
     for k, g in enumerate(goals.goals, start=1):
         spec = get_pattern(g.pattern)
         if g.anchor is not None:
-            if g.anchor in moved:
-                continue  # the region depends on where another goal puts the anchor
+            if g.anchor in moved or g.anchor not in fixed_ids:
+                continue  # the planner may move the anchor to make room
             for o in g.objects:
                 if not float(spec.density(PriorContext(g, o, (), scene), grid).sum()) > 0.0:
-                    return (f"goal #{k} ({g.describe()}) has no room: no position for "
-                            f"{scene.obj(o).describe()} {' and '.join(g.relation)} of "
-                            f"{scene.obj(g.anchor).describe()} lies inside the workspace while the anchor "
-                            "stands where it is (no goal moves it, and the planner moves anchors only to "
-                            "clear collisions, never to make room).")
+                    return (f"goal #{k} ({g.describe()}) has no room: no position for {scene.obj(o).describe()} "
+                            f"{' and '.join(g.relation)} of {scene.obj(g.anchor).describe()} lies inside the "
+                            "workspace, and the anchor must stay where it is.")
             continue
         ctx = PriorContext(g, g.objects[0], (), scene)
         if spec.support(ctx) is not None:
             continue
         if not float(spec.density(ctx, grid).sum()) > 0.0:
-            return (f"goal #{k} ({g.describe()}) cannot fit in the workspace x {list(scene.workspace.x)}, "
-                    f"y {list(scene.workspace.y)} with objects of these sizes.")
+            return (f"goal #{k} ({g.describe()}) does not fit the planner's prior in the workspace x "
+                    f"{list(scene.workspace.x)}, y {list(scene.workspace.y)} with objects of these sizes (its "
+                    "spacing rule needs more room than the table has; the goal is not shown impossible).")
     return None

@@ -24,7 +24,7 @@ from lgmcts.errors import GoalError
 from lgmcts.goals.model import GoalSet
 from lgmcts.planner.config import PlannerConfig, PlanResult
 from lgmcts.planner.domain import RearrangementProblem
-from lgmcts.planner.feasibility import infeasibility
+from lgmcts.planner.feasibility import check_contradictions, infeasibility, prior_has_no_room
 from lgmcts.planner.plan import Plan, apply_plan
 from lgmcts.planner.targets import PatternTargets, PoseTargets
 from lgmcts.planner.validate import validate_plan
@@ -57,6 +57,7 @@ def plan(scene: Scene, goals: GoalSet, config: PlannerConfig | None = None, *, s
 
     Raises:
         GoalError: the goals do not fit the scene.
+        ContradictoryGoalsError: two goals contradict each other (a ``GoalError`` naming both).
         PlanValidationError: a found plan failed validation (a bug).
     """
     from lgmcts.patterns import check_goals, validate_goals
@@ -64,14 +65,18 @@ def plan(scene: Scene, goals: GoalSet, config: PlannerConfig | None = None, *, s
     config = config or PlannerConfig()
     t0 = time.perf_counter()
     validate_goals(goals, scene)
+    check_contradictions(goals)
+    if check_goals(goals, scene).ok:  # before anything that could call a satisfied scene infeasible
+        return _stopped(scene, goals, "solved", "the scene already meets every goal; nothing to move.", t0,
+                        config, seed)
     grid = Grid(scene.workspace, config.cell_m)
     reason = infeasibility(scene, goals, grid)
     if reason is not None:
         return _stopped(scene, goals, "infeasible", f"infeasible: {reason}", t0, config, seed)
-    if check_goals(goals, scene).ok:
-        return _stopped(scene, goals, "solved", "the scene already meets every goal; nothing to move.", t0,
-                        config, seed)
     model = PatternTargets(goals, grid)
+    reason = prior_has_no_room(scene, goals, grid, model.fixed_ids)
+    if reason is not None:
+        return _stopped(scene, goals, "unsolved", f"unsolved: {reason}", t0, config, seed)
     return _search(scene, goals, model, grid, config, seed, progress, t0)
 
 
@@ -133,6 +138,9 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
         message = ("infeasible: every branch of the search ended in a dead end (given the goals' priors, no "
                    "collision-free way to continue); check that the goals fit the table and agree with "
                    "each other." if status == "infeasible" else
+                   f"unsolved: the time limit of {config.time_budget_s:g} s ran out after {res.iterations} "
+                   f"iterations; the best partial plan meets {res.best_reward:.0%} of the requirements. Try "
+                   "--time-limit, or another --seed." if res.iterations < config.max_iter else
                    f"unsolved: the budget of {config.max_iter} iterations ran out; the best partial plan "
                    f"meets {res.best_reward:.0%} of the requirements. Try --max-iter or another --seed.")
     if isinstance(model, PoseTargets) and not solved:

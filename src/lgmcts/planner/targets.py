@@ -134,9 +134,10 @@ def _truncate(placed, obj: int):
 class PatternTargets:
     """Targets from pattern goals: one requirement group per goal, priors from the registry."""
 
-    def __init__(self, goals: GoalSet, grid: Grid):
+    def __init__(self, goals: GoalSet, grid: Grid, *, fixed_ids: frozenset[int] = frozenset()):
         from lgmcts.patterns import get_pattern
 
+        self.fixed_ids = frozenset(fixed_ids)  # objects the planner must never pick up
         self.goalset = goals
         self.goals = tuple(goals.goals)
         self.specs = tuple(get_pattern(g.pattern) for g in self.goals)
@@ -150,6 +151,29 @@ class PatternTargets:
 
     def root(self, scene: Scene) -> PlanState:
         return PlanState(scene, tuple(() for _ in self.goals))
+
+    def todo(self, state: PlanState) -> tuple[int, ...]:
+        """Goal members not yet placed in some goal of theirs, in goal order."""
+        out: dict[int, None] = {}
+        for k, g in enumerate(self.goals):
+            for o in g.objects:
+                if o not in state.placed_ids[k]:
+                    out.setdefault(o, None)
+        return tuple(out)
+
+    def roomless_anchors(self, state: PlanState, obj: int) -> tuple[int, ...]:
+        """Anchors of ``obj``'s spatial goals whose own prior for ``obj`` is empty where the anchor stands."""
+        out: dict[int, None] = {}
+        for k, ctx in self._contexts(state, obj):
+            a = self.goals[k].anchor
+            if a is not None and a not in out and not float(self.specs[k].density(ctx, self.grid).sum()) > 0.0:
+                out[a] = None
+        return tuple(out)
+
+    def dependents(self, state: PlanState, anchor: int) -> tuple[int, ...]:
+        """Members still to place of the goals anchored on ``anchor``."""
+        return tuple(o for k, g in enumerate(self.goals) if g.anchor == anchor
+                     for o in g.objects if o not in state.placed_ids[k])
 
     # -- which members can be placed now ------------------------------------------------
 
@@ -293,6 +317,7 @@ class PoseTargets:
     """
 
     def __init__(self, scene: Scene, targets: Mapping[int, Pose2D], on: Mapping[int, int] | None, grid: Grid):
+        self.fixed_ids: frozenset[int] = frozenset()  # objects the planner must never pick up
         self.order = tuple(o for o in scene.ids if o in targets)
         self.targets = {o: targets[o] for o in self.order}
         self.on = dict(on or {})
