@@ -8,7 +8,7 @@ Definitions (every rate is over all recorded tasks of the suite and method):
 * goal match: ``goal_match`` true among parsed tasks.
 
 Files written to ``OUT`` (default ``<first run dir>/report``): ``report.md``,
-``table1.csv``, ``table2.csv``, ``failures.csv``, and with plots ``success_vs_budget.png``,
+``table1.csv``, ``table2.csv``, ``witness.csv`` (clutter-v1), ``failures.csv``, and with plots ``success_vs_budget.png``,
 ``plan_time.png``, ``time_vs_objects.png``, ``gallery.png``.
 """
 
@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from lgmcts.bench.breakdowns import has_witness, witness_table
 from lgmcts.bench.results import TASKS_FILE, failure_class, read_jsonl, read_results
 from lgmcts.bench.suite import get_suite, index_of_task
 
@@ -186,6 +187,13 @@ def write_report(run_dirs, *, out_dir=None, markdown_path=None, command: str | N
     if any(r["suite"].startswith("structformer") for r in records):
         h, rows = table2(records, "structformer")
         parts += ["### structformer-v1 plan statistics", "", _md_table(h, rows), ""]
+    if has_witness(records, tasks):
+        h, rows = witness_table(records, tasks)
+        _write_csv(out / "witness.csv", h, rows)
+        parts += ["## Suites with witness plans (clutter-v1): by split, kind and object count", "",
+                  "Plan length over solved tasks against the witness plan (the scrambling moves reversed, an upper "
+                  "bound on the shortest plan) and a lower bound (objects that must move); dev is the tuning split, "
+                  "test the reported one.", "", _md_table(h, rows), ""]
     h, rows = failure_table(records)
     _write_csv(out / "failures.csv", h, rows)
     parts += ["## Failure classes", "", _md_table(h, rows) if rows else "No failures.", ""]

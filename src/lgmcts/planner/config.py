@@ -35,6 +35,9 @@ class PlannerConfig:
         relocate_prob: when every prior draw collides, probability of relocating one of the
             colliding objects at once (Algorithm 1) rather than first looking for a free
             spot in prior x f_free.
+        keep_prob: probability that a sample first tries to count the chosen member as placed
+            where it already stands (no action), when that pose is one its goals' prior allows
+            and it is clear; 0 disables it (every member is then picked and placed).
         pw_c, pw_alpha, dead_after: progressive widening and dead-end detection, see
             :class:`lgmcts.search.SearchConfig`. The defaults (C = 0.3, alpha = 0.3: the k-th
             child of a node after about k^3.3 visits) were tuned on the seeded catalogue of
@@ -56,6 +59,7 @@ class PlannerConfig:
     clearance_m: float = PLACEMENT_CLEARANCE_M
     rejection_tries: int = 8
     relocate_prob: float = 0.5
+    keep_prob: float = 0.5
     pw_c: float = 1.0
     pw_alpha: float = 0.3
     dead_after: int = 8
@@ -74,6 +78,8 @@ class PlannerConfig:
             raise ValueError("clearance_m must be >= 0 (m)")
         if not 0.0 <= self.relocate_prob <= 1.0:
             raise ValueError("relocate_prob must be in [0, 1]")
+        if not 0.0 <= self.keep_prob <= 1.0:
+            raise ValueError("keep_prob must be in [0, 1]")
         if self.rejection_tries < 0:
             raise ValueError("rejection_tries must be >= 0")
 

@@ -30,6 +30,7 @@ revive it except by disturbing placed members, which the planner never needs to 
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 
 import numpy as np
@@ -43,10 +44,12 @@ from lgmcts.planner.targets import Target
 from lgmcts.scene.geometry import support_chain
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene, SceneObject
-from lgmcts.scene.pose import Pose2D
+from lgmcts.scene.pose import Pose2D, wrap_angle
 from lgmcts.search.base import EXHAUSTED, Transition
 
 FREE_POSE_TRIES = 12  # uniform table draws checked exactly before f_free is computed for a relocation
+KEEP_TOL_M = 1e-3  # m: a stacked object this close to its support's centre counts as placed where it is
+KEEP_YAW_TOL_RAD = 0.05  # rad: ... and a table object this close to the prior's yaw
 ANCHOR_TRIES = 4  # new poses tried for an anchor that has no room around it
 BUFFER_AVOID_MAX_FRACTION = 0.6  # a union of prior regions larger than this share of the table is not avoided
 
@@ -92,12 +95,16 @@ class RearrangementProblem:
     def simulate(self, state: PlanState, obj: int, rng: np.random.Generator):
         """One rearrangement action towards placing ``obj`` (Algorithm 1), or None / EXHAUSTED."""
         scene = state.scene
-        if not scene.is_clear(obj):
-            return self._clear_pile(state, obj, rng)
         target = self.model.target(state, obj)
         if target is None:
             self.dead_ends["no-target", obj] += 1
             return EXHAUSTED
+        if self.config.keep_prob > 0.0 and rng.random() < self.config.keep_prob:
+            kept = self._keep(state, obj, target)
+            if kept is not None:
+                return kept
+        if not scene.is_clear(obj):
+            return self._clear_pile(state, obj, rng)
         chain: tuple[int, ...] = ()
         if target.support is not None:
             s = target.support
@@ -135,6 +142,40 @@ class RearrangementProblem:
             return self._relocate(state, obj, target, *best_blocked, rng)
         return None
 
+    def _keep(self, state: PlanState, obj: int, target: Target):
+        """``obj`` counted as placed where it stands, without moving it (a transition whose action
+        is None; the planner drops it from the plan), when that pose is one its goals could have
+        drawn: on the right support at its centre, or on the table inside the prior (and at the
+        prior's yaw), clear of every footprint by the placement clearance. None otherwise."""
+        o = state.scene.obj(obj)
+        if target.support is not None or target.fixed is not None:
+            want = target.fixed
+            if o.on != target.support or math.hypot(o.pose.x - want.x, o.pose.y - want.y) > KEEP_TOL_M:
+                return None
+        else:
+            if o.on is not None or not target.has_prior:
+                return None
+            d = target.density
+            if d is None or not d[self.grid.index_of(o.pose.x, o.pose.y)] > 0:
+                return None
+            if target.yaw_hint is not None and abs(wrap_angle(o.pose.yaw - target.yaw_hint)) > KEEP_YAW_TOL_RAD:
+                return None
+            if blockers(state, obj, o.pose, clearance_m=self.clearance) != ():
+                return None
+        new = self.model.apply(state, obj, o.pose, o.on, "goal")
+        if not self.model.accepts(state, new) or not self._leaves_room(new, obj):
+            return None
+        return Transition(None, new)
+
+    def _leaves_room(self, new: PlanState, obj: int) -> bool:
+        """An anchor must leave room for the goals that depend on it (their priors not empty)."""
+        dependents = getattr(self.model, "dependents", None)
+        for member in (dependents(new, obj) if dependents is not None else ()):
+            t = self.model.target(new, member)
+            if t is not None and t.has_prior and not t.total > 0:
+                return False
+        return True
+
     def placement_density(self, state: PlanState, obj: int, target: Target) -> np.ndarray | None:
         """The density that f_free multiplies when ``obj`` is placed by sampling (prior x f_free).
 
@@ -161,13 +202,8 @@ class RearrangementProblem:
         return cost
     def _goal_move(self, state: PlanState, obj: int, pose: Pose2D, on: int | None):
         new = self.model.apply(state, obj, pose, on, "goal")
-        if not self.model.accepts(state, new):
+        if not self.model.accepts(state, new) or not self._leaves_room(new, obj):
             return None
-        dependents = getattr(self.model, "dependents", None)
-        for member in (dependents(new, obj) if dependents is not None else ()):
-            t = self.model.target(new, member)  # an anchor must leave room for the goals that depend on it
-            if t is not None and t.has_prior and not t.total > 0:
-                return None
         return Transition(Action(obj, state.scene.pose(obj), pose, on, "goal"), new)
 
     def _clear_pile(self, state: PlanState, obj: int, rng: np.random.Generator, exclude: int | None = None):

@@ -8,10 +8,8 @@ solution when the scene already meets the goals, so nothing here ever rejects su
 Contradictions (:func:`contradiction`, raised as :class:`ContradictoryGoalsError`, a ``GoalError``
 naming both goals; the CLI exits 2):
 
-* an object that two towers put on different objects, or towers whose supports form a cycle;
-* two spatial goals on the same object and anchor whose directions are more than 90 deg
-  apart (each allows at most ``SPATIAL_MAX_ANGLE_RAD`` = 45 deg), or "a is left of b" and
-  "b is left of a" (the same argument with one direction reversed);
+* (towers that put an object on two supports and spatial goals that contradict each other
+  are already a ``GoalError`` of :func:`lgmcts.patterns.validate_goals`, which runs first);
 * a circle whose members are all members of a line, with 4 or more members: the circle check
   wants them spread around the circle (largest angular gap 1.5 x 2 pi / n, at most 135 deg)
   at a radius of at least 4 cm, the line check wants every centre within 2 cm of one line.
@@ -32,7 +30,6 @@ Necessary conditions (:func:`infeasibility`, status ``infeasible``):
 
 from __future__ import annotations
 
-import numpy as np
 from shapely.geometry import Point
 
 from lgmcts.errors import GoalError
@@ -42,8 +39,6 @@ from lgmcts.scene.geometry import find_overlaps, objects_outside
 from lgmcts.scene.model import Scene
 from lgmcts.planner.targets import SUPPORT_TOL_M
 
-ANGLE_EPS = 1e-9  # cosine below -this counts as more than 90 deg apart
-
 
 class ContradictoryGoalsError(GoalError):
     """Two goals cannot hold together (they share objects in incompatible ways); names both."""
@@ -51,42 +46,6 @@ class ContradictoryGoalsError(GoalError):
 
 def contradiction(goals: GoalSet) -> tuple[int, int, str] | None:
     """``(k1, k2, reason)`` for the first pair of goals (0-based) that cannot hold together, or None."""
-    from lgmcts.patterns.spatial import relation_direction
-
-    wants_on: dict[int, tuple[int, int]] = {}  # object -> (support, goal index)
-    for k, g in enumerate(goals.goals):
-        if g.pattern != "tower":
-            continue
-        for below, above in zip(g.objects, g.objects[1:]):
-            prev = wants_on.setdefault(above, (below, k))
-            if prev[0] != below:
-                return prev[1], k, (f"object {above} would have to rest on object {prev[0]} for one and on "
-                                    f"object {below} for the other")
-    for start, (support, k) in wants_on.items():  # cycles of the "rests on" relation
-        seen, o = {start}, support
-        while o in wants_on:
-            nxt, k2 = wants_on[o]
-            if nxt in seen:
-                return k, k2, f"the towers stack objects in a cycle (object {o} would rest on itself)"
-            seen.add(nxt)
-            o = nxt
-    spatial = [(k, g) for k, g in enumerate(goals.goals) if g.pattern == "spatial" and g.anchor is not None]
-    for i, (k1, g1) in enumerate(spatial):
-        d1 = relation_direction(g1.relation)
-        for k2, g2 in spatial[i + 1:]:
-            d2 = relation_direction(g2.relation)
-            for o in g1.objects:
-                if o in g2.objects and g1.anchor == g2.anchor:
-                    sign = 1.0
-                elif o == g2.anchor and g1.anchor in g2.objects:
-                    sign = -1.0
-                else:
-                    continue
-                if float(np.dot(d1, sign * d2)) < -ANGLE_EPS:
-                    return k1, k2, (f"object {o} cannot be {' and '.join(g1.relation)} of object {g1.anchor} and "
-                                    f"{'object ' + str(g2.objects[0]) if sign < 0 else 'also'} "
-                                    f"{' and '.join(g2.relation)} of object {g2.anchor}: the directions are more "
-                                    "than 90 deg apart and each allows 45 deg at most")
     for k1, g1 in enumerate(goals.goals):
         for k2, g2 in enumerate(goals.goals):
             if g1.pattern == "circle" and g2.pattern == "line" and len(g1.objects) >= 4 and set(

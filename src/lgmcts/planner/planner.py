@@ -114,14 +114,15 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
                                    np.random.default_rng(seed), progress=progress)
     stats = {"iterations": res.iterations, "nodes": res.nodes, "time_s": 0.0, "seed": seed,
              "samples": config.samples, "max_iter": config.max_iter}
-    solved, actions = res.solved, res.actions
+    solved, actions = res.solved, _moves(res.actions)
+    best_actions = _moves(res.best_actions)
     if not solved and len(goals) and res.best_actions:
         from lgmcts.patterns import check_goals
 
         # the best partial plan may already meet every goal (an object that was never moved
         # happens to stand where its goals want it): that is a solution, validated like any other
         if check_goals(goals, res.best_states[-1].scene).ok:
-            solved, actions = True, res.best_actions
+            solved, actions = True, best_actions
     if solved:
         plan_ = Plan("solved", tuple(actions), stats)
         report = validate_plan(scene, goals if len(goals) else None, plan_)
@@ -133,7 +134,7 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
         status, message = "solved", ""
     else:
         status = "infeasible" if res.status == "exhausted" else "unsolved"
-        plan_ = Plan(status, tuple(res.best_actions), stats)
+        plan_ = Plan(status, best_actions, stats)
         final = res.best_states[-1].scene
         message = ("infeasible: every branch of the search ended in a dead end (given the goals' priors, no "
                    "collision-free way to continue); check that the goals fit the table and agree with "
@@ -155,6 +156,11 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
     stats["time_s"] = round(time_s, 6)
     remaining = () if solved else _remaining(goals, final)
     return PlanResult(status, plan_, final, res.iterations, res.nodes, time_s, remaining, goals, message)
+
+
+def _moves(actions) -> tuple:
+    """The physical actions of a search path (members counted as placed where they stand have None)."""
+    return tuple(a for a in actions if a is not None)
 
 
 def _remaining(goals: GoalSet, scene: Scene) -> tuple[int, ...]:
