@@ -128,7 +128,7 @@ def test_budget_exhaustion_gives_unsolved_with_a_valid_partial_plan():
     # shared members make circle and rectangle hard to satisfy together
     scene = Scene(WS, tuple(obj(i, 0.35 + 0.08 * (i % 4), -0.3 + 0.15 * (i // 4) + 0.02 * i) for i in range(8)))
     goals = GoalSet((Goal("circle", (6, 5, 1, 0)), Goal("rectangle", (3, 1, 2, 5, 6))))
-    res = plan(scene, goals, PlannerConfig(max_iter=150), seed=1)
+    res = plan(scene, goals, PlannerConfig(max_iter=150, time_budget_s=None), seed=1)
     if res.status == "solved":
         pytest.skip("solved within the small budget; nothing to check here")
     assert res.status in ("unsolved", "infeasible")

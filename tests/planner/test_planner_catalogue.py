@@ -17,7 +17,7 @@ from lgmcts.planner import PlannerConfig, plan, validate_plan
 from planner_scenes import random_case
 
 SEEDS = range(200)
-CONFIG = PlannerConfig(max_iter=600)
+CONFIG = PlannerConfig(max_iter=600, time_budget_s=None)  # iteration-bound: reproducible under any load
 
 
 @pytest.fixture(scope="module")

@@ -43,6 +43,9 @@ class PlannerConfig:
             child of a node after about k^3.3 visits) were tuned on the seeded catalogue of
             ``tests/planner``: every sibling of a node has the same reward (the fraction of
             requirements met), so a wide, exploratory tree only delays the first solution.
+        restart_iter: iterations of the first search run; a run that finds no solution is
+            followed by a fresh one (new tree, next random stream) with twice the iterations,
+            within ``max_iter`` in all (None: one run of ``max_iter``).
         max_actions: longest plan considered (None: ``2 * (requirements + objects) + 4``).
         time_budget_s: wall-clock cap (s) on the search (default ``DEFAULT_TIME_BUDGET_S``), or
             None. A search stopped by it returns its best partial plan with the reason; results
@@ -63,6 +66,7 @@ class PlannerConfig:
     pw_c: float = 1.0
     pw_alpha: float = 0.3
     dead_after: int = 8
+    restart_iter: int | None = None
     max_actions: int | None = None
     time_budget_s: float | None = DEFAULT_TIME_BUDGET_S
     refine: bool = False
@@ -80,6 +84,8 @@ class PlannerConfig:
             raise ValueError("relocate_prob must be in [0, 1]")
         if not 0.0 <= self.keep_prob <= 1.0:
             raise ValueError("keep_prob must be in [0, 1]")
+        if self.restart_iter is not None and self.restart_iter < 1:
+            raise ValueError("restart_iter must be >= 1 or None")
         if self.rejection_tries < 0:
             raise ValueError("rejection_tries must be >= 0")
 

@@ -16,6 +16,7 @@ solution that fails validation is a bug and raises :class:`PlanValidationError`.
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from typing import Callable, Mapping
 
 import numpy as np
@@ -110,10 +111,9 @@ def plan_to_poses(scene: Scene, targets: Mapping[int, Pose2D], config: PlannerCo
 def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult:
     problem = RearrangementProblem(model, grid, config)
     max_depth = config.max_actions or 2 * (model.n_requirements + len(scene.objects)) + 4
-    res: SearchResult = run_search(problem, model.root(scene), config.search_config(max_depth=max_depth),
-                                   np.random.default_rng(seed), progress=progress)
-    stats = {"iterations": res.iterations, "nodes": res.nodes, "time_s": 0.0, "seed": seed,
-             "samples": config.samples, "max_iter": config.max_iter}
+    res, iterations, restarts = _run_with_restarts(problem, model.root(scene), config, max_depth, seed, progress, t0)
+    stats = {"iterations": iterations, "nodes": res.nodes, "time_s": 0.0, "seed": seed,
+             "samples": config.samples, "max_iter": config.max_iter, "restarts": restarts}
     solved, actions = res.solved, _moves(res.actions)
     best_actions = _moves(res.best_actions)
     if not solved and len(goals) and res.best_actions:
@@ -139,9 +139,9 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
         message = ("infeasible: every branch of the search ended in a dead end (given the goals' priors, no "
                    "collision-free way to continue); check that the goals fit the table and agree with "
                    "each other." if status == "infeasible" else
-                   f"unsolved: the time limit of {config.time_budget_s:g} s ran out after {res.iterations} "
+                   f"unsolved: the time limit of {config.time_budget_s:g} s ran out after {iterations} "
                    f"iterations; the best partial plan meets {res.best_reward:.0%} of the requirements. Try "
-                   "--time-limit, or another --seed." if res.iterations < config.max_iter else
+                   "--time-limit, or another --seed." if iterations < config.max_iter else
                    f"unsolved: the budget of {config.max_iter} iterations ran out; the best partial plan "
                    f"meets {res.best_reward:.0%} of the requirements. Try --max-iter or another --seed.")
     if isinstance(model, PoseTargets) and not solved:
@@ -155,7 +155,37 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
     time_s = time.perf_counter() - t0
     stats["time_s"] = round(time_s, 6)
     remaining = () if solved else _remaining(goals, final)
-    return PlanResult(status, plan_, final, res.iterations, res.nodes, time_s, remaining, goals, message)
+    return PlanResult(status, plan_, final, iterations, res.nodes, time_s, remaining, goals, message)
+
+
+def _run_with_restarts(problem, root, config: PlannerConfig, max_depth: int, seed: int, progress, t0: float):
+    """The search, restarted with a fresh tree and stream when a run of ``restart_iter`` iterations
+    (doubling each time) finds nothing, within ``max_iter`` iterations and ``time_budget_s`` in all.
+
+    Run ``k`` uses ``default_rng([seed, k])`` (run 0: ``default_rng(seed)``), so results stay
+    deterministic. A run that proves every branch a dead end ends the search. Returns
+    ``(result, total iterations, restarts)``; the result is the solved run or the run whose best
+    partial plan meets the most requirements.
+    """
+    base = config.search_config(max_depth=max_depth)
+    best, total, k = None, 0, 0
+    chunk = config.restart_iter or config.max_iter
+    while True:
+        left = config.max_iter - total
+        time_left = None if config.time_budget_s is None else config.time_budget_s - (time.perf_counter() - t0)
+        if (left <= 0 or (time_left is not None and time_left <= 0)) and best is not None:
+            break
+        sc = replace(base, max_iter=max(0, min(chunk, left)), time_budget_s=None if time_left is None else max(
+            time_left, 0.0))
+        res = run_search(problem, root, sc, np.random.default_rng(seed if k == 0 else [seed, k]), progress=progress)
+        total += res.iterations
+        if best is None or res.solved or res.best_reward > best.best_reward:
+            best = res
+        if res.solved or res.status == "exhausted" or res.iterations < sc.max_iter:
+            break  # solved, proven stuck, or out of time
+        k += 1
+        chunk *= 2
+    return best, total, k
 
 
 def _moves(actions) -> tuple:
