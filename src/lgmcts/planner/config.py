@@ -17,6 +17,7 @@ from lgmcts.search.base import SearchConfig
 PLACEMENT_CLEARANCE_M = 0.003  # m: gap kept between a placed footprint and every other one (physics margin)
 DEFAULT_SAMPLES = 5  # K: children sampled per goal that can be worked on (paper: K = 5)
 DEFAULT_MAX_ITER = 10_000  # the paper's budget
+DEFAULT_RESTART_ITER = 200  # iterations of the first run before a restart (dev split of clutter-v1: 57 -> 58 of 60)
 DEFAULT_TIME_BUDGET_S = 8.0  # s: wall-clock cap of one search, so that no plan call takes more than ~10 s
 
 
@@ -45,7 +46,8 @@ class PlannerConfig:
             requirements met), so a wide, exploratory tree only delays the first solution.
         restart_iter: iterations of the first search run; a run that finds no solution is
             followed by a fresh one (new tree, next random stream) with twice the iterations,
-            within ``max_iter`` in all (None: one run of ``max_iter``).
+            within ``max_iter`` in all (None: one run of ``max_iter``). Default
+            ``DEFAULT_RESTART_ITER``.
         max_actions: longest plan considered (None: ``2 * (requirements + objects) + 4``).
         time_budget_s: wall-clock cap (s) on the search (default ``DEFAULT_TIME_BUDGET_S``), or
             None. A search stopped by it returns its best partial plan with the reason; results
@@ -66,7 +68,7 @@ class PlannerConfig:
     pw_c: float = 1.0
     pw_alpha: float = 0.3
     dead_after: int = 8
-    restart_iter: int | None = None
+    restart_iter: int | None = DEFAULT_RESTART_ITER
     max_actions: int | None = None
     time_budget_s: float | None = DEFAULT_TIME_BUDGET_S
     refine: bool = False

@@ -145,9 +145,12 @@ class RearrangementProblem:
     def _keep(self, state: PlanState, obj: int, target: Target):
         """``obj`` counted as placed where it stands, without moving it (a transition whose action
         is None; the planner drops it from the plan), when that pose is one its goals could have
-        drawn: on the right support at its centre, or on the table inside the prior (and at the
-        prior's yaw), clear of every footprint by the placement clearance. None otherwise."""
+        drawn: with nothing on it, on the right support at its centre, or on the table inside the
+        prior (and at the prior's yaw), clear of every footprint by the placement clearance.
+        None otherwise."""
         o = state.scene.obj(obj)
+        if not state.scene.is_clear(obj):
+            return None  # a buried member is not arranged yet: what rests on it comes off first
         if target.support is not None or target.fixed is not None:
             want = target.fixed
             if o.on != target.support or math.hypot(o.pose.x - want.x, o.pose.y - want.y) > KEEP_TOL_M:
