@@ -17,6 +17,7 @@ from lgmcts.search.base import SearchConfig
 PLACEMENT_CLEARANCE_M = 0.003  # m: gap kept between a placed footprint and every other one (physics margin)
 DEFAULT_SAMPLES = 5  # K: children sampled per goal that can be worked on (paper: K = 5)
 DEFAULT_MAX_ITER = 10_000  # the paper's budget
+DEFAULT_KEEP_PROB = 0.25  # clutter-v1 dev (every 10th): 0 -> 29/30, length/witness 1.00; 0.25 -> 29/30, 0.97; 0.5 -> 28/30, 0.93
 DEFAULT_RESTART_ITER = 200  # iterations of the first run before a restart (dev split of clutter-v1: 57 -> 58 of 60)
 DEFAULT_TIME_BUDGET_S = 8.0  # s: wall-clock cap of one search, so that no plan call takes more than ~10 s
 
@@ -38,7 +39,8 @@ class PlannerConfig:
             spot in prior x f_free.
         keep_prob: probability that a sample first tries to count the chosen member as placed
             where it already stands (no action), when that pose is one its goals' prior allows
-            and it is clear; 0 disables it (every member is then picked and placed).
+            and it is clear; 0 disables it (every member is then picked and placed). Default
+            ``DEFAULT_KEEP_PROB``.
         pw_c, pw_alpha, dead_after: progressive widening and dead-end detection, see
             :class:`lgmcts.search.SearchConfig`. The defaults (C = 0.3, alpha = 0.3: the k-th
             child of a node after about k^3.3 visits) were tuned on the seeded catalogue of
@@ -64,7 +66,7 @@ class PlannerConfig:
     clearance_m: float = PLACEMENT_CLEARANCE_M
     rejection_tries: int = 8
     relocate_prob: float = 0.5
-    keep_prob: float = 0.5
+    keep_prob: float = DEFAULT_KEEP_PROB
     pw_c: float = 1.0
     pw_alpha: float = 0.3
     dead_after: int = 8
