@@ -63,6 +63,7 @@ class RearrangementProblem:
         self.config = config
         self.clearance = config.clearance_m
         self.dead_ends: Counter = Counter()  # (reason, object id) -> count, for reports
+        self.stuck: Counter = Counter()  # object id -> dead ends it ran into (guides member selection)
 
     # -- the SearchProblem protocol -----------------------------------------------------
 
@@ -86,9 +87,27 @@ class RearrangementProblem:
         groups = self.model.groups(state)
         if not groups:
             return EXHAUSTED
-        members = groups[int(rng.integers(len(groups)))]
-        obj = members[int(rng.integers(len(members)))] if len(members) > 1 else members[0]
+        if not self.stuck:
+            members = groups[int(rng.integers(len(groups)))]
+            obj = members[int(rng.integers(len(members)))] if len(members) > 1 else members[0]
+            return self.simulate(state, obj, rng)
+        # most constrained first: members that often had nowhere to go are drawn earlier
+        gw = np.array([max(self._urgency(o) for o in g) for g in groups])
+        members = groups[int(rng.choice(len(groups), p=gw / gw.sum()))] if len(groups) > 1 else groups[0]
+        if len(members) > 1:
+            mw = np.array([self._urgency(o) for o in members])
+            obj = members[int(rng.choice(len(members), p=mw / mw.sum()))]
+        else:
+            obj = members[0]
         return self.simulate(state, obj, rng)
+
+    def _urgency(self, obj: int) -> float:
+        """Selection weight of a member: 1, plus log(1 + dead ends it ran into so far)."""
+        return 1.0 + math.log1p(self.stuck.get(obj, 0))
+
+    def _dead_end(self, why: str, obj: int) -> None:
+        self.dead_ends[why, obj] += 1
+        self.stuck[obj] += 1
 
     # -- Algorithm 1 --------------------------------------------------------------------
 
@@ -97,7 +116,7 @@ class RearrangementProblem:
         scene = state.scene
         target = self.model.target(state, obj)
         if target is None:
-            self.dead_ends["no-target", obj] += 1
+            self._dead_end("no-target", obj)
             return EXHAUSTED
         if self.config.keep_prob > 0.0 and rng.random() < self.config.keep_prob:
             kept = self._keep(state, obj, target)
@@ -116,7 +135,10 @@ class RearrangementProblem:
         else:
             candidates = target.draw(self.grid, rng, self.config.rejection_tries)
         best_blocked, best_cost = None, None
+        room = self._room(state, obj)
         for pose in candidates:
+            if room is not None and not room[self.grid.index_of(pose.x, pose.y)]:
+                continue  # an anchor here would leave its dependents no room
             blk = blockers(state, obj, pose, ignore=chain, clearance_m=self.clearance)
             if blk is None:
                 continue
@@ -129,7 +151,7 @@ class RearrangementProblem:
             if not target.total > 0:
                 if self._movable_anchors(state, obj):
                     return self._move_anchor(state, obj, rng)
-                self.dead_ends["empty-prior", obj] += 1
+                self._dead_end("empty-prior", obj)
                 return EXHAUSTED  # the prior is empty and no anchor can be moved to make room
         if target.has_prior and (best_blocked is None or rng.random() >= self.config.relocate_prob):
             yaw = target.yaw_hint if target.yaw_hint is not None else (
@@ -183,9 +205,18 @@ class RearrangementProblem:
         """The density that f_free multiplies when ``obj`` is placed by sampling (prior x f_free).
 
         The one place where the goal prior is formed for sampling; further masks (e.g. what the
-        arm can reach) multiply in here.
+        arm can reach) multiply in here. An anchor of spatial goals keeps to the cells that leave
+        its dependents room (``model.room_mask``).
         """
-        return target.density
+        room = self._room(state, obj)
+        if room is None or target.density is None:
+            return target.density
+        d = target.density * room
+        return d if d.any() else target.density
+
+    def _room(self, state: PlanState, obj: int) -> np.ndarray | None:
+        room_mask = getattr(self.model, "room_mask", None)
+        return room_mask(state.scene, obj) if room_mask is not None else None
 
     def movable(self, state: PlanState, obj: int) -> bool:
         """Whether the planner may pick ``obj`` (``model.fixed_ids``: objects that must stay put)."""
@@ -277,7 +308,11 @@ class RearrangementProblem:
                                    clearance_m=self.clearance)
                 purpose = "goal"
             else:
-                dest = self.free_table_pose(state, a, rng, avoid=avoid)
+                room = self._room(state, a)
+                keep_off = None if room is None else ~room
+                if keep_off is not None and avoid is not None:
+                    keep_off = keep_off | avoid
+                dest = self.free_table_pose(state, a, rng, avoid=keep_off if keep_off is not None else avoid)
                 purpose = "relocate"
             if dest is None:
                 continue

@@ -111,7 +111,8 @@ def plan_to_poses(scene: Scene, targets: Mapping[int, Pose2D], config: PlannerCo
 def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult:
     problem = RearrangementProblem(model, grid, config)
     max_depth = config.max_actions or 2 * (model.n_requirements + len(scene.objects)) + 4
-    res, iterations, restarts = _run_with_restarts(problem, model.root(scene), config, max_depth, seed, progress, t0)
+    res, iterations, restarts, stop = _run_with_restarts(problem, model.root(scene), config, max_depth, seed,
+                                                         progress, t0)
     stats = {"iterations": iterations, "nodes": res.nodes, "time_s": 0.0, "seed": seed,
              "samples": config.samples, "max_iter": config.max_iter, "restarts": restarts}
     solved, actions = res.solved, _moves(res.actions)
@@ -133,7 +134,7 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
         final = res.states[-1].scene if res.solved else res.best_states[-1].scene
         status, message = "solved", ""
     else:
-        status = "infeasible" if res.status == "exhausted" else "unsolved"
+        status = "infeasible" if stop == "exhausted" else "unsolved"
         plan_ = Plan(status, best_actions, stats)
         final = res.best_states[-1].scene
         message = ("infeasible: every branch of the search ended in a dead end (given the goals' priors, no "
@@ -141,7 +142,7 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
                    "each other." if status == "infeasible" else
                    f"unsolved: the time limit of {config.time_budget_s:g} s ran out after {iterations} "
                    f"iterations; the best partial plan meets {res.best_reward:.0%} of the requirements. Try "
-                   "--time-limit, or another --seed." if iterations < config.max_iter else
+                   "--time-limit, or another --seed." if stop == "time" else
                    f"unsolved: the budget of {config.max_iter} iterations ran out; the best partial plan "
                    f"meets {res.best_reward:.0%} of the requirements. Try --max-iter or another --seed.")
     if isinstance(model, PoseTargets) and not solved:
@@ -164,16 +165,18 @@ def _run_with_restarts(problem, root, config: PlannerConfig, max_depth: int, see
 
     Run ``k`` uses ``default_rng([seed, k])`` (run 0: ``default_rng(seed)``), so results stay
     deterministic. A run that proves every branch a dead end ends the search. Returns
-    ``(result, total iterations, restarts)``; the result is the solved run or the run whose best
-    partial plan meets the most requirements.
+    ``(result, total iterations, restarts, stop)``; the result is the solved run or the run whose
+    best partial plan meets the most requirements; ``stop`` is ``solved``, ``exhausted`` (every
+    branch of the last run was a dead end), ``time`` or ``iterations``.
     """
     base = config.search_config(max_depth=max_depth)
-    best, total, k = None, 0, 0
+    best, total, k, stop = None, 0, 0, "iterations"
     chunk = config.restart_iter or config.max_iter
     while True:
         left = config.max_iter - total
         time_left = None if config.time_budget_s is None else config.time_budget_s - (time.perf_counter() - t0)
-        if (left <= 0 or (time_left is not None and time_left <= 0)) and best is not None:
+        if best is not None and (left <= 0 or (time_left is not None and time_left <= 0)):
+            stop = "iterations" if left <= 0 else "time"
             break
         sc = replace(base, max_iter=max(0, min(chunk, left)), time_budget_s=None if time_left is None else max(
             time_left, 0.0))
@@ -182,10 +185,13 @@ def _run_with_restarts(problem, root, config: PlannerConfig, max_depth: int, see
         if best is None or res.solved or res.best_reward > best.best_reward:
             best = res
         if res.solved or res.status == "exhausted" or res.iterations < sc.max_iter:
-            break  # solved, proven stuck, or out of time
+            stop = "solved" if res.solved else ("exhausted" if res.status == "exhausted" else "time")
+            if stop == "exhausted" and not best.solved:
+                best = res
+            break
         k += 1
         chunk *= 2
-    return best, total, k
+    return best, total, k, stop
 
 
 def _moves(actions) -> tuple:

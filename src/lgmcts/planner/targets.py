@@ -37,6 +37,7 @@ from lgmcts.planner.state import PlanState
 DENSITY_CACHE_MAX = 8192  # product densities kept per planner run
 DENSITY_FLOOR = 1e-12  # product density values below this count as zero
 SUPPORT_TOL_M = 1e-6  # m: a stacked centre may be this far outside its support's footprint
+ROOM_GAP_M = 0.01  # m: smallest gap between an anchor and a member its spatial goals put next to it
 KEEP_OUT_MAX_FRACTION = 0.5  # a prior region larger than this share of the table is not kept free
 
 
@@ -148,6 +149,7 @@ class PatternTargets:
             for o in g.objects:
                 self.goals_of[o] = self.goals_of.get(o, ()) + (k,)
         self._density_cache: dict = {}
+        self._room_cache: dict = {}
 
     def root(self, scene: Scene) -> PlanState:
         return PlanState(scene, tuple(() for _ in self.goals))
@@ -169,6 +171,37 @@ class PatternTargets:
             if a is not None and a not in out and not float(self.specs[k].density(ctx, self.grid).sum()) > 0.0:
                 out[a] = None
         return tuple(out)
+
+    def room_mask(self, scene: Scene, anchor: int) -> np.ndarray | None:
+        """Bool grid ``(ny, nx)``: cells where ``anchor``'s centre leaves room, in every direction its
+        spatial goals name, for their members between it and the table edge (bounding radii, a
+        ``ROOM_GAP_M`` gap); None when no goal is anchored on it or no cell qualifies. Static, cached."""
+        if anchor in self._room_cache:
+            return self._room_cache[anchor]
+        from lgmcts.patterns.spatial import relation_direction
+
+        ws, (gx, gy) = self.grid.workspace, self.grid.mesh
+        mask = None
+        r_a = scene.obj(anchor).radius
+        for g in self.goals:
+            if g.anchor != anchor:
+                continue
+            d = relation_direction(g.relation)
+            need = r_a + ROOM_GAP_M + 2.0 * max(scene.obj(o).radius for o in g.objects)
+            ok = np.ones(gx.shape, dtype=bool)
+            if d[0] > 0.3:
+                ok &= ws.x[1] - gx >= need * d[0]
+            elif d[0] < -0.3:
+                ok &= gx - ws.x[0] >= -need * d[0]
+            if d[1] > 0.3:
+                ok &= ws.y[1] - gy >= need * d[1]
+            elif d[1] < -0.3:
+                ok &= gy - ws.y[0] >= -need * d[1]
+            mask = ok if mask is None else (mask & ok)
+        if mask is not None and not mask.any():
+            mask = None
+        self._room_cache[anchor] = mask
+        return mask
 
     def dependents(self, state: PlanState, anchor: int) -> tuple[int, ...]:
         """Members still to place of the goals anchored on ``anchor``."""
