@@ -151,3 +151,17 @@ def test_clutter_plans_are_deterministic():
     a, b = plan(t.scene, t.goals, seed=3), plan(t.scene, t.goals, seed=3)
     assert a.solved and [x.to_dict() for x in a.plan.actions] == [x.to_dict() for x in b.plan.actions]
     assert validate_plan(t.scene, t.goals, a.plan).ok
+
+
+def test_room_mask_keeps_an_anchor_off_the_edge_its_relation_points_to():
+    from lgmcts.planner.targets import PatternTargets
+
+    scene = Scene(WS, (block(0, 0.5, 0.0), block(1, 0.4, -0.2)))
+    grid = Grid(WS)
+    model = PatternTargets(GoalSet((Goal("spatial", (1,), ("left",), 0),)), grid)
+    mask = model.room_mask(scene, 0)
+    xs, ys = grid.mesh
+    need = scene.obj(0).radius + 2 * scene.obj(1).radius
+    assert not mask[ys > WS.y[1] - need + 0.002].any()  # nothing to its left: no room
+    assert mask[(ys < 0.0)].all()  # far from the left edge: room everywhere
+    assert model.room_mask(scene, 1) is None  # nothing is anchored on object 1

@@ -44,7 +44,7 @@ def register(sub) -> None:
     p.add_argument("--max-iter", type=int, default=None, metavar="N", help="search iterations (default 10000)")
     p.add_argument("--samples", type=int, default=None, metavar="K", help="samples per goal and node (default 5)")
     p.add_argument("--time-limit", type=float, default=None, metavar="SEC",
-                   help="wall-clock cap on the search (s); makes results timing-dependent")
+                   help="wall-clock cap on the search (s, default 8); results depend on timing only when it is reached")
     p.add_argument("--refine", action="store_true", help="after the first solution, look for a shorter plan")
     p.add_argument("--out", metavar="DIR", help="write plan.json and pictures (start, end, storyboard) here")
     p.add_argument("--plan-file", metavar="FILE", help="where to write the plan (see below)")
