@@ -10,7 +10,7 @@ SPLIT_HELP = ("only the development (dev) or the test split of the suite: dev = 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("bench", help="generate benchmark tasks, evaluate methods, write reports",
-                              description="Benchmarks of paper V: elgr-v1 and structformer-v1.")
+                              description="Benchmarks of paper V (elgr-v1, structformer-v1) and clutter-v1 (issue 11).")
     sub = p.add_subparsers(dest="bench_command", metavar="SUBCOMMAND")
 
     g = sub.add_parser("generate", help="write the tasks of a suite as files")
