@@ -40,6 +40,7 @@ from lgmcts.errors import BenchmarkError
 
 GALLERY_EVERY = 250  # keep artifacts of every n-th task even when it succeeds
 CHUNK_PER_WORKER = 4  # tasks in flight per worker
+TASK_EXTRAS = ("kind", "witness_length", "lower_bound", "free_fraction")  # meta copied to tasks.jsonl when present
 DASK_TIMEOUT_S = 10.0  # s: how long to try reaching a Dask scheduler
 RESUME_KEYS = ("execute", "max_iter", "seed", "llm", "base_url", "perceive")  # RunConfig fields a resume must keep
 
@@ -94,6 +95,7 @@ def evaluate_index(suite_id: str, index: int, methods: tuple[str, ...], config: 
                 for m in methods]
     info = {"task": task.id, "family": task.family, "n_objects": len(task.scene.objects),
             "crowded": task.meta.get("crowded"), "stacked": task.meta.get("stacked")}
+    info.update({k: task.meta[k] for k in TASK_EXTRAS if k in task.meta})
     return [(info, evaluate(task, m, config)) for m in methods]
 
 
@@ -188,7 +190,8 @@ class _SignalsToInterrupt:
 
 def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None = None, indices=None,
               workers: int = 1, config: RunConfig | None = None, resume: bool = False, dask: str | None = None,
-              progress: bool = True, dask_timeout_s: float = DASK_TIMEOUT_S) -> RunSummary:
+              progress: bool = True, dask_timeout_s: float = DASK_TIMEOUT_S,
+              split: str | None = None) -> RunSummary:
     """Evaluate ``methods`` on the first ``limit`` tasks of ``suite_id`` (or on ``indices``).
 
     Args:
@@ -200,6 +203,8 @@ def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None 
         progress: draw a tqdm bar (tasks done, success so far, rate, ETA); only when stderr is a
             terminal, so logs get no carriage returns.
         dask_timeout_s: how long to try reaching a ``tcp://`` scheduler (s).
+        split: ``dev`` or ``test``: with ``indices`` None, the split's first ``limit`` tasks;
+            recorded in ``run.json`` either way (a resume must keep it).
 
     Raises:
         BenchmarkError: unknown suite or method, a folder locked by another run, results
@@ -213,6 +218,8 @@ def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None 
     config = config or RunConfig(execute=suite.default_execute)
     if workers < 1:
         raise BenchmarkError(f"workers must be at least 1, got {workers}.", remedy="Give --workers 1 or more.")
+    if indices is None and split is not None:
+        indices = suite.split(split)[:limit]
     if indices is None:
         indices = range(min(limit, suite.size) if limit is not None else suite.size)
     indices = list(indices)
@@ -222,11 +229,11 @@ def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None 
     make_dirs(check_dir_writable(out))
     with RunLock(out), _SignalsToInterrupt():
         return _run_locked(suite, methods, out, indices, limit, workers, config, resume, dask, progress,
-                           dask_timeout_s)
+                           dask_timeout_s, split)
 
 
 def _run_locked(suite, methods, out: Path, indices: list[int], limit, workers: int, config: RunConfig,
-                resume: bool, dask, progress: bool, dask_timeout_s: float) -> RunSummary:
+                resume: bool, dask, progress: bool, dask_timeout_s: float, split: str | None) -> RunSummary:
     suite_id = suite.id
     results_path, tasks_path = out / RESULTS_FILE, out / TASKS_FILE
     history = _read_history(out)
@@ -235,6 +242,8 @@ def _run_locked(suite, methods, out: Path, indices: list[int], limit, workers: i
     if resume:
         if history:
             diffs = resume_mismatches(history[-1], suite_id, config)
+            if history[-1].get("split") != split:
+                diffs.append(f"split: was {history[-1].get('split')}, now {split}")
             if diffs:
                 raise BenchmarkError(f"--resume with other settings than the run in {str(out)!r}: "
                                      + "; ".join(diffs) + ".",
@@ -260,7 +269,7 @@ def _run_locked(suite, methods, out: Path, indices: list[int], limit, workers: i
     history.append({"suite": suite_id, "methods": list(methods), "config": asdict(config), "limit": limit,
                     "tasks": len(indices), "first": indices[0] if indices else None,
                     "step": (indices[1] - indices[0]) if len(indices) > 1 else 1, "resume": resume,
-                    "workers": workers, "dask": dask})
+                    "split": split, "workers": workers, "dask": dask})
     from lgmcts.outputs import write_atomic
 
     write_atomic(out / "run.json", json.dumps(history, indent=1) + "\n")

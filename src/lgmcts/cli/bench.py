@@ -6,15 +6,19 @@ import argparse
 
 from lgmcts.cli import argtypes
 
+SPLIT_HELP = ("only the development (dev) or the test split of the suite: dev = the first half of the indices, "
+              "test = the second half (structformer-v1: the halves of each family); tune on dev, report test")
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("bench", help="generate benchmark tasks, evaluate methods, write reports",
-                              description="Benchmarks of paper V: elgr-v1 and structformer-v1.")
+                              description="Benchmarks of paper V (elgr-v1, structformer-v1) and clutter-v1 (issue 11).")
     sub = p.add_subparsers(dest="bench_command", metavar="SUBCOMMAND")
 
     g = sub.add_parser("generate", help="write the tasks of a suite as files")
-    g.add_argument("suite", help="suite id: elgr-v1 or structformer-v1")
-    g.add_argument("--limit", type=argtypes.count, default=None, help="only the first N tasks")
+    g.add_argument("suite", help="suite id: elgr-v1, elgr-v2, structformer-v1 or clutter-v1")
+    g.add_argument("--split", choices=("dev", "test"), default=None, help=SPLIT_HELP)
+    g.add_argument("--limit", type=argtypes.count, default=None, help="only the first N tasks (of the split, with --split)")
     g.add_argument("--out", required=True, help="directory; each task goes to OUT/<task id>/")
     g.add_argument("--force", action="store_true", help="replace task folders that exist already")
     g.set_defaults(func=_generate)
@@ -23,7 +27,8 @@ def register(subparsers) -> None:
     r.add_argument("suite")
     r.add_argument("--method", default="lgmcts",
                    help="lgmcts, pmcts, sequential, lfsp, or a comma-separated list (default lgmcts)")
-    r.add_argument("--limit", type=argtypes.count, default=None, help="only the first N tasks")
+    r.add_argument("--split", choices=("dev", "test"), default=None, help=SPLIT_HELP)
+    r.add_argument("--limit", type=argtypes.count, default=None, help="only the first N tasks (of the split, with --split)")
     r.add_argument("--every", type=argtypes.count, default=1,
                    help="only every k-th task, a deterministic subset (elgr-v1 cycles its 10 pattern pairs by "
                         "index: use a k coprime with 10, e.g. 3 or 7, to keep every pair)")
@@ -72,17 +77,26 @@ def _generate(args: argparse.Namespace) -> int:
 
     suite = get_suite(args.suite)
     out = check_dir_writable(args.out)
-    n = min(args.limit, suite.size) if args.limit is not None else suite.size
+    indices = _indices(suite, args.split, args.limit)
     from lgmcts.bench.suite import task_id
 
-    existing = [task_id(suite.id, i) for i in range(n) if (out / task_id(suite.id, i)).exists()]
+    existing = [task_id(suite.id, i) for i in indices if (out / task_id(suite.id, i)).exists()]
     if existing and not args.force:
         raise OutputError(f"refusing to overwrite {len(existing)} task folder(s) in {str(out)!r} "
                           f"(first: {existing[0]}).", remedy="Pass --force to regenerate them, or choose another --out.")
-    for i in range(n):
+    for i in indices:
         write_task(suite.generate(i), Path(args.out))
-    print(f"wrote {n} task(s) of {suite.id} to {args.out}")
+    what = f" ({args.split} split)" if args.split else ""
+    print(f"wrote {len(indices)} task(s) of {suite.id}{what} to {args.out}")
     return 0
+
+
+def _indices(suite, split: str | None, limit: int | None, every: int = 1) -> list[int]:
+    """The task indices: the split (or the whole suite), its first ``limit``, every ``every``-th."""
+    pool = suite.split(split) if split else list(range(suite.size))
+    if limit is not None:
+        pool = pool[:max(0, limit)]
+    return pool[::max(1, every)]
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -98,14 +112,13 @@ def _run(args: argparse.Namespace) -> int:
         raise BenchmarkError("--dask-timeout-s only applies with --dask.", remedy="Add --dask ADDRESS, or drop it.")
     config = RunConfig(execute=args.execute or suite.default_execute, max_iter=args.max_iter, seed=args.seed,
                        llm=args.llm, base_url=args.base_url, perceive=args.perceive)
-    n = min(args.limit, suite.size) if args.limit is not None else suite.size
-    indices = range(0, n, args.every)
+    indices = _indices(suite, args.split, args.limit, args.every)
     methods = tuple(m.strip() for m in args.method.split(",") if m.strip())
     try:
         summary = run_suite(suite.id, methods=methods, out_dir=args.out, indices=indices, limit=args.limit,
                             workers=args.workers or default_workers(), config=config, resume=args.resume,
                             dask=args.dask, progress=not args.no_progress,
-                            dask_timeout_s=args.dask_timeout_s or DASK_TIMEOUT_S)
+                            dask_timeout_s=args.dask_timeout_s or DASK_TIMEOUT_S, split=args.split)
     except RunInterrupted as exc:
         print(f"stopped by {exc}: the records written so far are kept in {args.out}; continue with --resume",
               file=sys.stderr)

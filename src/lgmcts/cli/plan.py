@@ -54,7 +54,7 @@ def register(sub) -> None:
     p.add_argument("--samples", type=argtypes.samples, default=None, metavar="K",
                    help="samples per goal and node (default 5)")
     p.add_argument("--time-limit", type=argtypes.time_limit_s, default=None, metavar="SEC",
-                   help="wall-clock cap on the search (s); makes results timing-dependent")
+                   help="wall-clock cap on the search (s, default 8); results depend on timing only when it is reached")
     p.add_argument("--refine", action="store_true", help="after the first solution, look for a shorter plan")
     p.add_argument("--out", metavar="DIR", help="write plan.json and pictures (start, end, storyboard) here")
     p.add_argument("--plan-file", metavar="FILE", help="where to write the plan (see below)")

@@ -17,6 +17,9 @@ from lgmcts.search.base import SearchConfig
 PLACEMENT_CLEARANCE_M = 0.003  # m: gap kept between a placed footprint and every other one (physics margin)
 DEFAULT_SAMPLES = 5  # K: children sampled per goal that can be worked on (paper: K = 5)
 DEFAULT_MAX_ITER = 10_000  # the paper's budget
+DEFAULT_KEEP_PROB = 0.25  # clutter-v1 dev (every 10th): 0 -> 29/30, length/witness 1.00; 0.25 -> 29/30, 0.97; 0.5 -> 28/30, 0.93
+DEFAULT_RESTART_ITER = 200  # iterations of the first run before a restart (dev split of clutter-v1: 57 -> 58 of 60)
+DEFAULT_TIME_BUDGET_S = 8.0  # s: wall-clock cap of one search, so that no plan call takes more than ~10 s
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -34,13 +37,23 @@ class PlannerConfig:
         relocate_prob: when every prior draw collides, probability of relocating one of the
             colliding objects at once (Algorithm 1) rather than first looking for a free
             spot in prior x f_free.
+        keep_prob: probability that a sample first tries to count the chosen member as placed
+            where it already stands (no action), when that pose is one its goals' prior allows
+            and it is clear; 0 disables it (every member is then picked and placed). Default
+            ``DEFAULT_KEEP_PROB``.
         pw_c, pw_alpha, dead_after: progressive widening and dead-end detection, see
             :class:`lgmcts.search.SearchConfig`. The defaults (C = 0.3, alpha = 0.3: the k-th
             child of a node after about k^3.3 visits) were tuned on the seeded catalogue of
             ``tests/planner``: every sibling of a node has the same reward (the fraction of
             requirements met), so a wide, exploratory tree only delays the first solution.
+        restart_iter: iterations of the first search run; a run that finds no solution is
+            followed by a fresh one (new tree, next random stream) with twice the iterations,
+            within ``max_iter`` in all (None: one run of ``max_iter``). Default
+            ``DEFAULT_RESTART_ITER``.
         max_actions: longest plan considered (None: ``2 * (requirements + objects) + 4``).
-        time_budget_s: wall-clock cap (s) on the search, or None (reproducible).
+        time_budget_s: wall-clock cap (s) on the search (default ``DEFAULT_TIME_BUDGET_S``), or
+            None. A search stopped by it returns its best partial plan with the reason; results
+            are reproducible (same seed, same plan) whenever the cap is not reached.
         refine: after the first solution, keep searching for a shorter plan.
         refine_iter: extra iterations for refining.
         refine_time_s: extra wall-clock (s) for refining, or None.
@@ -58,11 +71,13 @@ class PlannerConfig:
     clearance_m: float = PLACEMENT_CLEARANCE_M
     rejection_tries: int = 8
     relocate_prob: float = 0.5
+    keep_prob: float = DEFAULT_KEEP_PROB
     pw_c: float = 1.0
     pw_alpha: float = 0.3
     dead_after: int = 8
+    restart_iter: int | None = DEFAULT_RESTART_ITER
     max_actions: int | None = None
-    time_budget_s: float | None = None
+    time_budget_s: float | None = DEFAULT_TIME_BUDGET_S
     refine: bool = False
     refine_iter: int = 2_000
     refine_time_s: float | None = None
@@ -77,6 +92,10 @@ class PlannerConfig:
             raise ValueError("clearance_m must be >= 0 (m)")
         if not 0.0 <= self.relocate_prob <= 1.0:
             raise ValueError("relocate_prob must be in [0, 1]")
+        if not 0.0 <= self.keep_prob <= 1.0:
+            raise ValueError("keep_prob must be in [0, 1]")
+        if self.restart_iter is not None and self.restart_iter < 1:
+            raise ValueError("restart_iter must be >= 1 or None")
         if self.rejection_tries < 0:
             raise ValueError("rejection_tries must be >= 0")
 

@@ -33,6 +33,7 @@ revive it except by disturbing placed members, which the planner never needs to 
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 
 import numpy as np
@@ -46,10 +47,14 @@ from lgmcts.planner.targets import Target
 from lgmcts.scene.geometry import support_chain
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene, SceneObject
-from lgmcts.scene.pose import Pose2D
+from lgmcts.scene.pose import Pose2D, wrap_angle
 from lgmcts.search.base import EXHAUSTED, Transition
 
 FREE_POSE_TRIES = 12  # uniform table draws checked exactly before f_free is computed for a relocation
+KEEP_TOL_M = 1e-3  # m: a stacked object this close to its support's centre counts as placed where it is
+KEEP_YAW_TOL_RAD = 0.05  # rad: ... and a table object this close to the prior's yaw
+ANCHOR_TRIES = 4  # new poses tried for an anchor that has no room around it
+BUFFER_AVOID_MAX_FRACTION = 0.6  # a union of prior regions larger than this share of the table is not avoided
 
 
 class RearrangementProblem:
@@ -63,6 +68,7 @@ class RearrangementProblem:
         self.dead_ends: Counter = Counter()  # (reason, object id) -> count, for reports
         self.reach = config.reach  # optional arm reachability (see PlannerConfig.reach)
         self.reach_notes: dict[int, str] = {}  # object id -> why the arm cannot reach it (last seen)
+        self.stuck: Counter = Counter()  # object id -> dead ends it ran into (guides member selection)
 
     # -- the SearchProblem protocol -----------------------------------------------------
 
@@ -86,24 +92,46 @@ class RearrangementProblem:
         groups = self.model.groups(state)
         if not groups:
             return EXHAUSTED
-        members = groups[int(rng.integers(len(groups)))]
-        obj = members[int(rng.integers(len(members)))] if len(members) > 1 else members[0]
+        if not self.stuck:
+            members = groups[int(rng.integers(len(groups)))]
+            obj = members[int(rng.integers(len(members)))] if len(members) > 1 else members[0]
+            return self.simulate(state, obj, rng)
+        # most constrained first: members that often had nowhere to go are drawn earlier
+        gw = np.array([max(self._urgency(o) for o in g) for g in groups])
+        members = groups[int(rng.choice(len(groups), p=gw / gw.sum()))] if len(groups) > 1 else groups[0]
+        if len(members) > 1:
+            mw = np.array([self._urgency(o) for o in members])
+            obj = members[int(rng.choice(len(members), p=mw / mw.sum()))]
+        else:
+            obj = members[0]
         return self.simulate(state, obj, rng)
+
+    def _urgency(self, obj: int) -> float:
+        """Selection weight of a member: 1, plus log(1 + dead ends it ran into so far)."""
+        return 1.0 + math.log1p(self.stuck.get(obj, 0))
+
+    def _dead_end(self, why: str, obj: int) -> None:
+        self.dead_ends[why, obj] += 1
+        self.stuck[obj] += 1
 
     # -- Algorithm 1 --------------------------------------------------------------------
 
     def simulate(self, state: PlanState, obj: int, rng: np.random.Generator):
         """One rearrangement action towards placing ``obj`` (Algorithm 1), or None / EXHAUSTED."""
         scene = state.scene
-        if not scene.is_clear(obj):
-            return self._clear_pile(state, obj, rng)
         target = self.model.target(state, obj)
         if target is None:
-            self.dead_ends["no-target", obj] += 1
+            self._dead_end("no-target", obj)
             return EXHAUSTED
+        if self.config.keep_prob > 0.0 and rng.random() < self.config.keep_prob:
+            kept = self._keep(state, obj, target)
+            if kept is not None:
+                return kept
+        if not scene.is_clear(obj):
+            return self._clear_pile(state, obj, rng)
         if not self._can_pick(state, obj):
             if self._out_of_reach(state, obj):
-                self.dead_ends["unreachable", obj] += 1
+                self._dead_end("unreachable", obj)
                 return EXHAUSTED
             return None  # in reach, but the arm would hit a neighbour now: that may change
         chain: tuple[int, ...] = ()
@@ -116,8 +144,11 @@ class RearrangementProblem:
             candidates = [target.fixed]
         else:
             candidates = target.draw(self.grid, rng, self.config.rejection_tries)
-        first_blocked = None
+        best_blocked, best_cost = None, None
+        room = self._room(state, obj)
         for pose in candidates:
+            if room is not None and not room[self.grid.index_of(pose.x, pose.y)]:
+                continue  # an anchor here would leave its dependents no room
             blk = blockers(state, obj, pose, ignore=chain, clearance_m=self.clearance)
             if blk is None:
                 continue
@@ -125,29 +156,31 @@ class RearrangementProblem:
                 if self._can_place(state, obj, pose, target.support):
                     return self._goal_move(state, obj, pose, target.support)
                 if target.fixed is not None:
-                    self.dead_ends["unreachable", obj] += 1
+                    self._dead_end("unreachable", obj)
                     return EXHAUSTED  # the only pose there is cannot be reached by the arm
                 continue
-            if first_blocked is None:
-                first_blocked = (pose, blk)
+            cost = self._clearing_cost(state, blk)
+            if cost is not None and (best_cost is None or cost < best_cost):
+                best_blocked, best_cost = (pose, blk), cost
         if target.has_prior:
             if not target.total > 0:
-                self.dead_ends["empty-prior", obj] += 1
-                return EXHAUSTED  # the prior is empty: this goal cannot be completed from here
+                if self._movable_anchors(state, obj):
+                    return self._move_anchor(state, obj, rng)
+                self._dead_end("empty-prior", obj)
+                return EXHAUSTED  # the prior is empty and no anchor can be moved to make room
             if self.reach is not None and not (target.density * self._reach_mask(state, obj, None)).any():
                 self._note_region(obj, target.density)
-                self.dead_ends["unreachable", obj] += 1
+                self._dead_end("unreachable", obj)
                 return EXHAUSTED  # the prior lies wholly outside the arm's reach
-        if target.has_prior and (first_blocked is None or rng.random() >= self.config.relocate_prob):
+        if target.has_prior and (best_blocked is None or rng.random() >= self.config.relocate_prob):
             yaw = target.yaw_hint if target.yaw_hint is not None else (
-                first_blocked[0].yaw if first_blocked is not None else target.yaw_at(*scene.pose(obj).xy, rng))
-            density = target.density if self.reach is None else target.density * self._reach_mask(state, obj, None)
-            pose = sample_pose(scene, obj, self.grid, rng, yaw=yaw, density=density,
+                best_blocked[0].yaw if best_blocked is not None else target.yaw_at(*scene.pose(obj).xy, rng))
+            pose = sample_pose(scene, obj, self.grid, rng, yaw=yaw, density=self.placement_density(state, obj, target),
                                clearance_m=self.clearance)
             if pose is not None and self._can_place(state, obj, pose, None):
                 return self._goal_move(state, obj, pose, None)
-        if first_blocked is not None:
-            return self._relocate(state, obj, target, *first_blocked, rng)
+        if best_blocked is not None:
+            return self._relocate(state, obj, target, *best_blocked, rng)
         return None
 
     # -- arm reachability (PlannerConfig.reach) ------------------------------------------
@@ -187,40 +220,181 @@ class RearrangementProblem:
                                  f"{xs.max() + self.grid.dx / 2:.3f} m, y {ys.min() - self.grid.dy / 2:.3f} to "
                                  f"{ys.max() + self.grid.dy / 2:.3f} m) lies outside the arm's reach")
 
+    def _keep(self, state: PlanState, obj: int, target: Target):
+        """``obj`` counted as placed where it stands, without moving it (a transition whose action
+        is None; the planner drops it from the plan), when that pose is one its goals could have
+        drawn: with nothing on it, on the right support at its centre, or on the table inside the
+        prior (and at the prior's yaw), clear of every footprint by the placement clearance.
+        None otherwise."""
+        o = state.scene.obj(obj)
+        if not state.scene.is_clear(obj):
+            return None  # a buried member is not arranged yet: what rests on it comes off first
+        if target.support is not None or target.fixed is not None:
+            want = target.fixed
+            if o.on != target.support or math.hypot(o.pose.x - want.x, o.pose.y - want.y) > KEEP_TOL_M:
+                return None
+        else:
+            if o.on is not None or not target.has_prior:
+                return None
+            d = target.density
+            if d is None or not d[self.grid.index_of(o.pose.x, o.pose.y)] > 0:
+                return None
+            if target.yaw_hint is not None and abs(wrap_angle(o.pose.yaw - target.yaw_hint)) > KEEP_YAW_TOL_RAD:
+                return None
+            if blockers(state, obj, o.pose, clearance_m=self.clearance) != ():
+                return None
+        new = self.model.apply(state, obj, o.pose, o.on, "goal")
+        if not self.model.accepts(state, new) or not self._leaves_room(new, obj):
+            return None
+        return Transition(None, new)
+
+    def _leaves_room(self, new: PlanState, obj: int) -> bool:
+        """An anchor must leave room for the goals that depend on it (their priors not empty)."""
+        dependents = getattr(self.model, "dependents", None)
+        for member in (dependents(new, obj) if dependents is not None else ()):
+            t = self.model.target(new, member)
+            if t is not None and t.has_prior and not t.total > 0:
+                return False
+        return True
+
+    def placement_density(self, state: PlanState, obj: int, target: Target) -> np.ndarray | None:
+        """The density that f_free multiplies when ``obj`` is placed by sampling (prior x f_free).
+
+        The one place where the goal prior is formed for sampling; further masks (e.g. what the
+        arm can reach) multiply in here. An anchor of spatial goals keeps to the cells that leave
+        its dependents room (``model.room_mask``).
+        """
+        density = target.density
+        room = self._room(state, obj)
+        if room is not None and density is not None:
+            d = density * room
+            density = d if d.any() else density
+        if self.reach is not None and density is not None:
+            density = density * self._reach_mask(state, obj, None)
+        return density
+
+    def _room(self, state: PlanState, obj: int) -> np.ndarray | None:
+        room_mask = getattr(self.model, "room_mask", None)
+        return room_mask(state.scene, obj) if room_mask is not None else None
+
+    def movable(self, state: PlanState, obj: int) -> bool:
+        """Whether the planner may pick ``obj`` (``model.fixed_ids``: objects that must stay put)."""
+        return obj not in self.model.fixed_ids
+
+    def _clearing_cost(self, state: PlanState, blk: tuple[int, ...]) -> int | None:
+        """How costly clearing ``blk`` is: each blocker counts 1, plus 1 per object on it, plus 2
+        when it is a goal member already placed (moving it undoes progress); None when a
+        blocker may not be moved."""
+        cost = 0
+        scene = state.scene
+        placed = set().union(*state.placed_ids) if state.placed_ids else set()
+        for b in blk:
+            if not self.movable(state, b):
+                return None
+            cost += 1 + len(scene.above(b)) + (2 if b in placed else 0)
+        return cost
     def _goal_move(self, state: PlanState, obj: int, pose: Pose2D, on: int | None):
         new = self.model.apply(state, obj, pose, on, "goal")
-        if not self.model.accepts(state, new):
+        if not self.model.accepts(state, new) or not self._leaves_room(new, obj):
             return None
         return Transition(Action(obj, state.scene.pose(obj), pose, on, "goal"), new)
 
     def _clear_pile(self, state: PlanState, obj: int, rng: np.random.Generator, exclude: int | None = None):
         """Unstack one reachable object of the pile on ``obj`` (``exclude``: leave that one)."""
-        immovable = getattr(self.model, "immovable", frozenset())
-        tops = tuple(t for t in top_of_pile(state.scene, obj, exclude) if t not in immovable)
+        tops = [t for t in top_of_pile(state.scene, obj, exclude) if self.movable(state, t)]
         if not tops:
             return None
         mover = tops[int(rng.integers(len(tops)))]
-        return self._move_away(state, mover, "unstack", (), None, rng)
+        return self._move_away(state, mover, "unstack", (), self.buffer_avoid(state), rng)
 
     def _relocate(self, state: PlanState, obj: int, target: Target, pose: Pose2D, blk: tuple[int, ...],
                   rng: np.random.Generator):
-        """Move one of ``blk`` (objects in the way of ``obj`` at ``pose``) somewhere free."""
-        immovable = getattr(self.model, "immovable", frozenset())
-        blk = tuple(b for b in blk if b not in immovable)  # kept objects are never picked up
-        if not blk:
-            return None
+        """Move one of ``blk`` (objects in the way of ``obj`` at ``pose``) somewhere free,
+        outside every remaining goal's prior region where possible."""
         mover = blk[int(rng.integers(len(blk)))] if len(blk) > 1 else blk[0]
         if not state.scene.is_clear(mover):
             return self._clear_pile(state, mover, rng)
         ghost = footprint_at(state.scene.obj(obj).shape, pose)
-        return self._move_away(state, mover, "relocate", (ghost,), target.region(), rng)
+        avoid = self.buffer_avoid(state)
+        region = target.region()
+        if region is not None:
+            avoid = region if avoid is None else (avoid | region)
+        return self._move_away(state, mover, "relocate", (ghost,), avoid, rng, fallback=region)
+
+    def buffer_avoid(self, state: PlanState) -> np.ndarray | None:
+        """Bool grid mask ``(ny, nx)``: the union of the prior regions of every goal member still to
+        place whose prior is narrow (see :meth:`Target.region`), where parked objects would be in
+        the way later; None when there is none. Cached per state."""
+        memo = state.memo
+        if "avoid" in memo:
+            return memo["avoid"]
+        out = None
+        todo = getattr(self.model, "todo", None)
+        for o in (todo(state) if todo is not None else ()):
+            if not state.scene.is_clear(o):
+                continue
+            t = self.model.target(state, o)
+            if t is None or not t.has_prior:
+                continue
+            r = t.region()
+            if r is not None:
+                out = r.copy() if out is None else (out | r)
+        if out is not None and out.mean() > BUFFER_AVOID_MAX_FRACTION:
+            out = None  # most of the table: keeping out of it would leave nowhere to park
+        memo["avoid"] = out
+        return out
+
+    def _move_anchor(self, state: PlanState, obj: int, rng: np.random.Generator):
+        """Make room for ``obj`` by moving the anchor of one of its spatial goals (the anchor has no
+        room around it where it stands). The anchor keeps its role: the goals anchored on it
+        start again from its new pose (see ``model.apply``), and it only goes where the prior of
+        ``obj`` by that goal is not empty. A goal member anchor is placed by its own goals' priors (a goal
+        move); any other anchor is relocated. None when no anchor can be moved."""
+        options = self._movable_anchors(state, obj)
+        if not options:
+            return None
+        a = options[int(rng.integers(len(options)))] if len(options) > 1 else options[0]
+        scene = state.scene
+        if not scene.is_clear(a):
+            return self._clear_pile(state, a, rng)
+        own = self.model.target(state, a) if a in getattr(self.model, "goals_of", {}) else None
+        own_ok = own is not None and own.support is None and own.fixed is None and own.has_prior
+        avoid = self.buffer_avoid(state)
+        for _ in range(ANCHOR_TRIES):
+            if own_ok:
+                yaw = own.yaw_hint if own.yaw_hint is not None else scene.pose(a).yaw
+                dest = sample_pose(scene, a, self.grid, rng, yaw=yaw, density=self.placement_density(state, a, own),
+                                   clearance_m=self.clearance)
+                purpose = "goal"
+            else:
+                room = self._room(state, a)
+                keep_off = None if room is None else ~room
+                if keep_off is not None and avoid is not None:
+                    keep_off = keep_off | avoid
+                dest = self.free_table_pose(state, a, rng, avoid=keep_off if keep_off is not None else avoid)
+                purpose = "relocate"
+            if dest is None:
+                continue
+            new = self.model.apply(state, a, dest, None, purpose)
+            if a not in self.model.roomless_anchors(new, obj):
+                if purpose == "goal" and not self.model.accepts(state, new):
+                    continue
+                return Transition(Action(a, scene.pose(a), dest, None, purpose), new)
+        return None
+
+    def _movable_anchors(self, state: PlanState, obj: int) -> list[int]:
+        """Anchors of ``obj``'s spatial goals with no room for it where they stand, that may move."""
+        roomless = getattr(self.model, "roomless_anchors", None)
+        return [a for a in (roomless(state, obj) if roomless is not None else ()) if self.movable(state, a)]
 
     def _move_away(self, state: PlanState, mover: int, purpose: str, ghosts: tuple[Polygon, ...],
-                   avoid: np.ndarray | None, rng: np.random.Generator):
+                   avoid: np.ndarray | None, rng: np.random.Generator, fallback: np.ndarray | None = None):
         if not self._can_pick(state, mover):
             return None
         ghosts = ghosts + tuple(self.model.keep_out(state, mover))
         dest = self.free_table_pose(state, mover, rng, ghosts=ghosts, avoid=avoid)
+        if dest is None and fallback is not None and fallback is not avoid:
+            dest = self.free_table_pose(state, mover, rng, ghosts=ghosts, avoid=fallback)
         if dest is None and (ghosts or avoid is not None):
             dest = self.free_table_pose(state, mover, rng)
         if dest is None:

@@ -16,6 +16,7 @@ solution that fails validation is a bug and raises :class:`PlanValidationError`.
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from typing import Callable, Mapping
 
 import numpy as np
@@ -24,7 +25,7 @@ from lgmcts.errors import GoalError, PlanValidationError  # PlanValidationError 
 from lgmcts.goals.model import GoalSet
 from lgmcts.planner.config import PlannerConfig, PlanResult
 from lgmcts.planner.domain import RearrangementProblem
-from lgmcts.planner.feasibility import infeasibility
+from lgmcts.planner.feasibility import check_contradictions, infeasibility, prior_has_no_room
 from lgmcts.planner.plan import Plan, apply_plan
 from lgmcts.planner.targets import PatternTargets, PoseTargets
 from lgmcts.planner.validate import validate_plan
@@ -57,6 +58,7 @@ def plan(scene: Scene, goals: GoalSet, config: PlannerConfig | None = None, *, s
 
     Raises:
         GoalError: the goals do not fit the scene.
+        ContradictoryGoalsError: two goals contradict each other (a ``GoalError`` naming both).
         PlanValidationError: a found plan failed validation (a bug).
     """
     from dataclasses import replace
@@ -87,14 +89,18 @@ def _plan_goals(scene: Scene, goals: GoalSet, config: PlannerConfig | None, *, s
     config = config or PlannerConfig()
     t0 = time.perf_counter()
     validate_goals(goals, scene)
+    check_contradictions(goals)
+    if check_goals(goals, scene).ok:  # before anything that could call a satisfied scene infeasible
+        return _stopped(scene, goals, "solved", "the scene already meets every goal; nothing to move.", t0,
+                        config, seed)
     grid = Grid(scene.workspace, config.cell_m)
     reason = infeasibility(scene, goals, grid)
     if reason is not None:
         return _stopped(scene, goals, "infeasible", f"infeasible: {reason}", t0, config, seed)
-    if check_goals(goals, scene).ok:
-        return _stopped(scene, goals, "solved", "the scene already meets every goal; nothing to move.", t0,
-                        config, seed)
     model = PatternTargets(goals, grid)
+    reason = prior_has_no_room(scene, goals, grid, model.fixed_ids)
+    if reason is not None:
+        return _stopped(scene, goals, "unsolved", f"unsolved: {reason}", t0, config, seed)
     return _search(scene, goals, model, grid, config, seed, progress, t0)
 
 
@@ -128,18 +134,19 @@ def plan_to_poses(scene: Scene, targets: Mapping[int, Pose2D], config: PlannerCo
 def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult:
     problem = RearrangementProblem(model, grid, config)
     max_depth = config.max_actions or 2 * (model.n_requirements + len(scene.objects)) + 4
-    res: SearchResult = run_search(problem, model.root(scene), config.search_config(max_depth=max_depth),
-                                   np.random.default_rng(seed), progress=progress)
-    stats = {"iterations": res.iterations, "nodes": res.nodes, "time_s": 0.0, "seed": seed,
-             "samples": config.samples, "max_iter": config.max_iter}
-    solved, actions = res.solved, res.actions
+    res, iterations, restarts, stop = _run_with_restarts(problem, model.root(scene), config, max_depth, seed,
+                                                         progress, t0)
+    stats = {"iterations": iterations, "nodes": res.nodes, "time_s": 0.0, "seed": seed,
+             "samples": config.samples, "max_iter": config.max_iter, "restarts": restarts}
+    solved, actions = res.solved, _moves(res.actions)
+    best_actions = _moves(res.best_actions)
     if not solved and len(goals) and res.best_actions:
         from lgmcts.patterns import check_goals
 
         # the best partial plan may already meet every goal (an object that was never moved
         # happens to stand where its goals want it): that is a solution, validated like any other
         if check_goals(goals, res.best_states[-1].scene, start=scene).ok:
-            solved, actions = True, res.best_actions
+            solved, actions = True, best_actions
     if solved:
         plan_ = Plan("solved", tuple(actions), stats)
         report = validate_plan(scene, goals if len(goals) else None, plan_)
@@ -150,12 +157,15 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
         final = res.states[-1].scene if res.solved else res.best_states[-1].scene
         status, message = "solved", ""
     else:
-        status = "infeasible" if res.status == "exhausted" else "unsolved"
-        plan_ = Plan(status, tuple(res.best_actions), stats)
+        status = "infeasible" if stop == "exhausted" else "unsolved"
+        plan_ = Plan(status, best_actions, stats)
         final = res.best_states[-1].scene
         message = ("infeasible: every branch of the search ended in a dead end (given the goals' priors, no "
                    "collision-free way to continue); check that the goals fit the table and agree with "
                    "each other." if status == "infeasible" else
+                   f"unsolved: the time limit of {config.time_budget_s:g} s ran out after {iterations} "
+                   f"iterations; the best partial plan meets {res.best_reward:.0%} of the requirements. Try "
+                   "--time-limit, or another --seed." if stop == "time" else
                    f"unsolved: the budget of {config.max_iter} iterations ran out; the best partial plan "
                    f"meets {res.best_reward:.0%} of the requirements. Try --max-iter or another --seed.")
     if isinstance(model, PoseTargets) and not solved:
@@ -170,7 +180,47 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
     time_s = time.perf_counter() - t0
     stats["time_s"] = round(time_s, 6)
     remaining = () if solved else _remaining(goals, final)
-    return PlanResult(status, plan_, final, res.iterations, res.nodes, time_s, remaining, goals, message)
+    return PlanResult(status, plan_, final, iterations, res.nodes, time_s, remaining, goals, message)
+
+
+def _run_with_restarts(problem, root, config: PlannerConfig, max_depth: int, seed: int, progress, t0: float):
+    """The search, restarted with a fresh tree and stream when a run of ``restart_iter`` iterations
+    (doubling each time) finds nothing, within ``max_iter`` iterations and ``time_budget_s`` in all.
+
+    Run ``k`` uses ``default_rng([seed, k])`` (run 0: ``default_rng(seed)``), so results stay
+    deterministic. A run that proves every branch a dead end ends the search. Returns
+    ``(result, total iterations, restarts, stop)``; the result is the solved run or the run whose
+    best partial plan meets the most requirements; ``stop`` is ``solved``, ``exhausted`` (every
+    branch of the last run was a dead end), ``time`` or ``iterations``.
+    """
+    base = config.search_config(max_depth=max_depth)
+    best, total, k, stop = None, 0, 0, "iterations"
+    chunk = config.restart_iter or config.max_iter
+    while True:
+        left = config.max_iter - total
+        time_left = None if config.time_budget_s is None else config.time_budget_s - (time.perf_counter() - t0)
+        if best is not None and (left <= 0 or (time_left is not None and time_left <= 0)):
+            stop = "iterations" if left <= 0 else "time"
+            break
+        sc = replace(base, max_iter=max(0, min(chunk, left)), time_budget_s=None if time_left is None else max(
+            time_left, 0.0))
+        res = run_search(problem, root, sc, np.random.default_rng(seed if k == 0 else [seed, k]), progress=progress)
+        total += res.iterations
+        if best is None or res.solved or res.best_reward > best.best_reward:
+            best = res
+        if res.solved or res.status == "exhausted" or res.iterations < sc.max_iter:
+            stop = "solved" if res.solved else ("exhausted" if res.status == "exhausted" else "time")
+            if stop == "exhausted" and not best.solved:
+                best = res
+            break
+        k += 1
+        chunk *= 2
+    return best, total, k, stop
+
+
+def _moves(actions) -> tuple:
+    """The physical actions of a search path (members counted as placed where they stand have None)."""
+    return tuple(a for a in actions if a is not None)
 
 
 def _remaining(goals: GoalSet, scene: Scene) -> tuple[int, ...]:

@@ -38,6 +38,7 @@ from lgmcts.planner.state import PlanState
 DENSITY_CACHE_MAX = 8192  # product densities kept per planner run
 DENSITY_FLOOR = 1e-12  # product density values below this count as zero
 SUPPORT_TOL_M = 1e-6  # m: a stacked centre may be this far outside its support's footprint
+ROOM_GAP_M = 0.01  # m: smallest gap between an anchor and a member its spatial goals put next to it
 KEEP_OUT_MAX_FRACTION = 0.5  # a prior region larger than this share of the table is not kept free
 
 
@@ -135,7 +136,7 @@ def _truncate(placed, obj: int):
 class PatternTargets:
     """Targets from pattern goals: one requirement group per goal, priors from the registry."""
 
-    def __init__(self, goals: GoalSet, grid: Grid):
+    def __init__(self, goals: GoalSet, grid: Grid, *, fixed_ids: frozenset[int] = frozenset()):
         from lgmcts.patterns import get_pattern, immovable_ids
 
         self.goalset = goals
@@ -143,6 +144,7 @@ class PatternTargets:
         self.specs = tuple(get_pattern(g.pattern) for g in self.goals)
         self.grid = grid
         self.immovable = immovable_ids(goals)  # keep goals: never picked up, no requirements
+        self.fixed_ids = frozenset(fixed_ids) | self.immovable  # objects the planner must never pick up
         self._start: Scene | None = None
         self.n_requirements = sum(len(g.objects) for g, s in zip(self.goals, self.specs) if not s.immovable)
         self.goals_of: dict[int, tuple[int, ...]] = {}
@@ -152,10 +154,67 @@ class PatternTargets:
             for o in g.objects:
                 self.goals_of[o] = self.goals_of.get(o, ()) + (k,)
         self._density_cache: dict = {}
+        self._room_cache: dict = {}
 
     def root(self, scene: Scene) -> PlanState:
         self._start = scene
         return PlanState(scene, tuple(() for _ in self.goals))
+
+    def todo(self, state: PlanState) -> tuple[int, ...]:
+        """Goal members not yet placed in some goal of theirs, in goal order."""
+        out: dict[int, None] = {}
+        for k, g in enumerate(self.goals):
+            if self.specs[k].immovable:  # keep goals place nothing
+                continue
+            for o in g.objects:
+                if o not in state.placed_ids[k]:
+                    out.setdefault(o, None)
+        return tuple(out)
+
+    def roomless_anchors(self, state: PlanState, obj: int) -> tuple[int, ...]:
+        """Anchors of ``obj``'s spatial goals whose own prior for ``obj`` is empty where the anchor stands."""
+        out: dict[int, None] = {}
+        for k, ctx in self._contexts(state, obj):
+            a = self.goals[k].anchor
+            if a is not None and a not in out and not float(self.specs[k].density(ctx, self.grid).sum()) > 0.0:
+                out[a] = None
+        return tuple(out)
+
+    def room_mask(self, scene: Scene, anchor: int) -> np.ndarray | None:
+        """Bool grid ``(ny, nx)``: cells where ``anchor``'s centre leaves room, in every direction its
+        spatial goals name, for their members between it and the table edge (bounding radii, a
+        ``ROOM_GAP_M`` gap); None when no goal is anchored on it or no cell qualifies. Static, cached."""
+        if anchor in self._room_cache:
+            return self._room_cache[anchor]
+        from lgmcts.patterns.spatial import relation_direction
+
+        ws, (gx, gy) = self.grid.workspace, self.grid.mesh
+        mask = None
+        r_a = scene.obj(anchor).radius
+        for g in self.goals:
+            if g.anchor != anchor:
+                continue
+            d = relation_direction(g.relation)
+            need = r_a + ROOM_GAP_M + 2.0 * max(scene.obj(o).radius for o in g.objects)
+            ok = np.ones(gx.shape, dtype=bool)
+            if d[0] > 0.3:
+                ok &= ws.x[1] - gx >= need * d[0]
+            elif d[0] < -0.3:
+                ok &= gx - ws.x[0] >= -need * d[0]
+            if d[1] > 0.3:
+                ok &= ws.y[1] - gy >= need * d[1]
+            elif d[1] < -0.3:
+                ok &= gy - ws.y[0] >= -need * d[1]
+            mask = ok if mask is None else (mask & ok)
+        if mask is not None and not mask.any():
+            mask = None
+        self._room_cache[anchor] = mask
+        return mask
+
+    def dependents(self, state: PlanState, anchor: int) -> tuple[int, ...]:
+        """Members still to place of the goals anchored on ``anchor``."""
+        return tuple(o for k, g in enumerate(self.goals) if g.anchor == anchor
+                     for o in g.objects if o not in state.placed_ids[k])
 
     # -- which members can be placed now ------------------------------------------------
 
@@ -303,6 +362,7 @@ class PoseTargets:
     """
 
     def __init__(self, scene: Scene, targets: Mapping[int, Pose2D], on: Mapping[int, int] | None, grid: Grid):
+        self.fixed_ids: frozenset[int] = frozenset()  # objects the planner must never pick up
         self.order = tuple(o for o in scene.ids if o in targets)
         self.targets = {o: targets[o] for o in self.order}
         self.on = dict(on or {})
