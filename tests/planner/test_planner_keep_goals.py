@@ -36,9 +36,13 @@ def test_a_kept_object_is_not_unstacked_even_when_that_is_the_only_way():
     s = _scene(on_top=True)  # the kept blue block rests on the red block, which the line must move
     free = plan(s, GoalSet((Goal("line", (0, 2, 3)),)), PlannerConfig(max_iter=2000), seed=0)
     assert free.status == "solved" and any(a.object == 1 for a in free.plan.actions)
-    kept = plan(s, GoalSet((Goal("line", (0, 2, 3)), Goal("keep", (1,)))), PlannerConfig(max_iter=300), seed=0)
-    assert kept.status != "solved"
+    goals = GoalSet((Goal("line", (0, 2, 3)), Goal("keep", (1,))))
+    kept = plan(s, goals, PlannerConfig(max_iter=300), seed=0)
     assert all(a.object != 1 for a in kept.plan.actions)
+    if kept.status == "solved":  # the line may be built through the red block where it stands, under the kept one
+        assert all(a.object != 0 for a in kept.plan.actions)
+        assert validate_plan(s, goals, kept.plan).ok
+        assert check_goals(goals, kept.final_scene, start=s).ok
 
 
 def test_only_keep_goals_need_no_action():

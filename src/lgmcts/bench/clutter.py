@@ -32,7 +32,7 @@ import math
 import numpy as np
 
 from lgmcts.bench.layout import Layout, footprint_at, place_pattern
-from lgmcts.bench.objects import ELGR_ACROSS_M, ELGR_COLORS, HOUSEHOLD, HOUSEHOLD_COLORS, household_shape, kitting_shape
+from lgmcts.bench.objects import ELGR_ACROSS_M, ELGR_COLORS, HOUSEHOLD_COLORS, household_shape, kitting_shape
 from lgmcts.bench.scramble import Scrambler, free_fraction, witness_plan
 from lgmcts.bench.structformer import describe_goals
 from lgmcts.bench.suite import SuiteSpec, Task, register_suite, task_rng

@@ -311,6 +311,9 @@ class RearrangementProblem:
                   rng: np.random.Generator):
         """Move one of ``blk`` (objects in the way of ``obj`` at ``pose``) somewhere free,
         outside every remaining goal's prior region where possible."""
+        blk = tuple(b for b in blk if self.movable(state, b))  # kept (fixed) objects are never picked up
+        if not blk:
+            return None
         mover = blk[int(rng.integers(len(blk)))] if len(blk) > 1 else blk[0]
         if not state.scene.is_clear(mover):
             return self._clear_pile(state, mover, rng)
