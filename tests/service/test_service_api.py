@@ -31,8 +31,9 @@ def _cli(*args, cwd):
 
 def _cli_error(stderr: str) -> tuple[str, str]:
     lines = stderr.strip().splitlines()
-    assert lines[0].startswith("error: ") and lines[1].startswith("  fix: "), stderr
-    return lines[0][len("error: "):], lines[1][len("  fix: "):]
+    at = next((k for k, line in enumerate(lines) if line.startswith("error: ")), None)  # after a usage block
+    assert at is not None and lines[at + 1].startswith("  fix: "), stderr
+    return lines[at][len("error: "):], lines[at + 1][len("  fix: "):]
 
 
 def _without_time(doc):

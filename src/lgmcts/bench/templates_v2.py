@@ -14,10 +14,10 @@ generator state give the same words.
 
 >>> import numpy as np
 >>> from lgmcts.bench.templates import Clause, ObjectRef
->>> from lgmcts.scene import Box, Pose2D, Scene, SceneObject
->>> s = Scene(objects=(SceneObject(0, "star", "red", Box((0.04, 0.04, 0.01)), Pose2D(0.4, 0.1)),
-...                    SceneObject(1, "star", "red", Box((0.04, 0.04, 0.01)), Pose2D(0.5, 0.1)),
-...                    SceneObject(2, "star", "red", Box((0.04, 0.04, 0.01)), Pose2D(0.6, 0.1))))
+>>> from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
+>>> s = Scene(Workspace(), (SceneObject(0, "star", "red", Box((0.04, 0.04, 0.01)), Pose2D(0.4, 0.1)),
+...                         SceneObject(1, "star", "red", Box((0.04, 0.04, 0.01)), Pose2D(0.5, 0.1)),
+...                         SceneObject(2, "star", "red", Box((0.04, 0.04, 0.01)), Pose2D(0.6, 0.1))))
 >>> words = render_instruction_v2([Clause("line", ObjectRef("all_name", name="star", plural="stars"))],
 ...                               np.random.default_rng(0), scene=s)
 >>> words.text[-1] in ".?"

@@ -89,20 +89,23 @@ def planner_config(*, max_iter=None, samples=None, time_limit=None, refine=False
     Raises:
         GoalError: an option out of range (the message names the flag).
     """
+    import argparse
+
     from lgmcts.errors import GoalError
     from lgmcts.planner import PlannerConfig
 
     kw = {}
-    for name, value in (("max_iter", max_iter), ("samples", samples)):
-        if value is not None:
-            if value < 1:
-                raise GoalError(f"--{name.replace('_', '-')} must be a positive integer, got {value}.",
-                                remedy="Give a number of at least 1.")
-            kw[name] = value
-    if time_limit is not None:
-        if not time_limit > 0:
-            raise GoalError(f"--time-limit must be positive, got {time_limit}.", remedy="Give seconds > 0.")
-        kw["time_budget_s"] = time_limit
+    checks = (("max_iter", "--max-iter", argtypes.iterations, max_iter),
+              ("samples", "--samples", argtypes.samples, samples),
+              ("time_budget_s", "--time-limit", argtypes.time_limit_s, time_limit))
+    for field, flag, check, value in checks:  # the flags' own range checks, with the CLI's words
+        if value is None:
+            continue
+        try:
+            kw[field] = check(str(value))
+        except argparse.ArgumentTypeError as exc:
+            raise GoalError(f"lgmcts plan: argument {flag}: {exc}",
+                            remedy="see `lgmcts plan --help` for the arguments and their ranges.") from None
     if reach is not None:
         kw["reach"] = reach
     return PlannerConfig(refine=refine, **kw)
