@@ -101,8 +101,9 @@ def planner_config(*, max_iter=None, samples=None, time_limit=None, refine=False
     for field, flag, check, value in checks:  # the flags' own range checks, with the CLI's words
         if value is None:
             continue
+        text = str(int(value)) if isinstance(value, float) and value.is_integer() else str(value)  # 0.0 -> '0'
         try:
-            kw[field] = check(str(value))
+            kw[field] = check(text)
         except argparse.ArgumentTypeError as exc:
             raise GoalError(f"lgmcts plan: argument {flag}: {exc}",
                             remedy="see `lgmcts plan --help` for the arguments and their ranges.") from None
