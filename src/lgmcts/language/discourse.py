@@ -3,6 +3,9 @@
 :func:`rewrite` takes the tokens of the whole instruction and returns new tokens and one note
 per rewrite, for the evidence. In order:
 
+0. **Pattern modifiers and phrasal verbs**: "an evenly spaced row" -> "an row", "another
+   orderly ring" -> "another ring" (:data:`~lgmcts.language.lexicon.PATTERN_MODIFIERS` right before
+   a pattern noun; the noun decides), "lay out the cups" -> "lay the cups".
 1. **Fixed paraphrases** of relations that the embedding model confuses with their
    opposites: "farther from the robot than" -> "behind", "closer to the robot than" ->
    "in front of" (with "me", "you", "the camera", "away").
@@ -65,19 +68,53 @@ def rewrite(tokens: list[str], vocab: SceneVocabulary,
     notes: list[str] = []
     used = antecedents if antecedents is not None else []
     present = set(tokens)
+    if present & (lx.PATTERN_MODIFIERS | {"out"}):
+        tokens = _modifiers(tokens, notes)
     if present & {"farther", "further", "closer", "nearer"}:
         tokens = _paraphrases(tokens, notes)
     if present & {"one", "ones"}:
         tokens = _one_anaphora(tokens, vocab, notes)
+    if present & {"colour", "color", "colours", "colors"}:
+        tokens = _colour_of(tokens, vocab, notes)
     if "other" in present:
         tokens = _the_other(tokens, vocab, notes)
     if present & (lx.PRONOUNS_SG | lx.PRONOUNS_PL):
         tokens = _pronouns(tokens, vocab, notes, used)
     if present & {"left", "right"}:
         tokens = _possessive_directions(tokens, vocab, notes)
-    if present & {"colour", "color", "colours", "colors"}:
-        tokens = _colour_of(tokens, vocab, notes)
     return tokens, notes
+
+
+_LAY_VERBS = frozenset(("lay", "lays", "laying", "set", "sets", "setting", "line", "lines", "lining", "spread",
+                        "spreads", "spreading", "space", "spacing", "put", "puts", "putting", "place", "placing"))
+
+
+def _modifiers(tokens: list[str], notes: list[str]) -> list[str]:
+    """Drop modifiers right before a pattern noun; "lay out X" -> "lay X"."""
+    out: list[str] = []
+    k = 0
+    while k < len(tokens):
+        t = tokens[k]
+        if t in lx.PATTERN_MODIFIERS:
+            e = k
+            while e < len(tokens) and tokens[e] in lx.PATTERN_MODIFIERS:
+                e += 1
+            if e < len(tokens) and tokens[e] in lx.PATTERN_NOUNS:
+                notes.append(f"'{' '.join(tokens[k:e + 1])}' read as '{tokens[e]}'")
+                k = e
+                continue
+        if t == "out" and k + 1 < len(tokens) and tokens[k + 1] == "of" and out and out[-1] in lx.PATTERN_NOUNS:
+            notes.append(f"'{out[-1]} out of' read as '{out[-1]} with'")  # "make a ring out of the cups"
+            out.append("with")
+            k += 2
+            continue
+        if t == "out" and out and out[-1] in _LAY_VERBS and (k + 1 >= len(tokens) or tokens[k + 1] != "of"):
+            notes.append(f"'{out[-1]} out' read as '{out[-1]}'")
+            k += 1
+            continue
+        out.append(t)
+        k += 1
+    return out
 
 
 def _paraphrases(tokens: list[str], notes: list[str]) -> list[str]:
@@ -291,6 +328,11 @@ def _colour_of(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> l
         if s > 0 and tokens[s - 1] in ("that", "which", "whose"):
             s -= 1
         new = ["with", "the", "same", "colour", "as", *tokens[r.start:r.end]]
+        if s >= 2 and tokens[s - 2] == "other" and tokens[s - 1] in lx.GENERIC_NOUNS_PL:
+            # "the other objects of the cup's colour": the objects of that colour but the cup itself,
+            # which is what "with the same colour as the cup" reads (never the objects named before)
+            s -= 2
+            new = [tokens[s + 1], *new]
         notes.append(f"'{' '.join(tokens[s:e + 1])}' read as '{' '.join(new)}'")
         return _colour_of(tokens[:s] + new + tokens[e + 1:], vocab, notes)
     return tokens

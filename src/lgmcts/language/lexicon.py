@@ -111,6 +111,38 @@ FILLERS = frozenset((
     "u", "pls", "plz", "pleez", "thx", "ty", "ya", "yo", "asap",
 ))
 
+# Ordinary English words that the typo corrector never changes: each is a real word, so it is no
+# misspelling of a lexicon word ("spaced" is not "stacked", "orderly" is not "order"). The parser
+# still has to read them (as a modifier, a filler) or refuse them, naming the word.
+COMMON_WORDS = frozenset((
+    "spaced", "spacing", "space", "evenly", "even", "equally", "orderly", "ordered", "neat", "tidy", "regular",
+    "regularly", "uniform", "uniformly", "nice", "perfect", "proper", "properly", "straight", "loop", "out",
+    "another", "outline", "border", "lined", "lining", "laid", "lays", "made", "makes", "making", "forms",
+    "formed", "forming", "share", "shared", "stacks", "stocked", "stuck", "stick", "sticks", "black", "block",
+    "locks", "lock", "stake", "steak", "snack", "slack", "track", "tracks", "rock", "rocks", "sock", "socks",
+    "bell", "bill", "pill", "fill", "full", "hall",
+    "wall", "wool", "tall", "tell", "till", "toll", "role", "roll", "pole", "hole", "whole", "sole", "rule",
+    "arrow", "narrow", "crow", "grow", "brow", "throw", "through", "thorough", "thought", "though", "tough",
+    "alone", "along", "among", "long", "line", "lone", "lane", "lime", "mine", "nine", "pine", "fine",
+    "wine", "vine", "ride", "hide", "side", "wide", "tide", "bride", "pride", "guide", "aside", "inside",
+    "outside", "beside", "flower", "flour", "floor", "door", "poor", "four", "hour", "pour", "sour", "your",
+    "during", "ring", "rang", "rung", "king", "wing", "sing", "sting", "thing", "bring", "spring", "string",
+    "circle", "cycle", "uncle", "single", "simple", "sample", "example", "shape", "shaped", "shapes", "round",
+    "around", "ground", "sound", "found", "bound", "mound", "pound", "wound", "group", "grouped", "groups",
+    "pattern", "patterns", "arrangement", "formation", "layout", "design", "figure", "way", "manner",
+))
+
+# Adjectives and adverbs before a pattern noun that say how well, not which pattern: "an evenly
+# spaced row", "an orderly ring", "another neat circle". The pattern noun decides.
+PATTERN_MODIFIERS = frozenset(("evenly", "spaced", "equally", "orderly", "neat", "tidy", "regular", "regularly",
+                               "uniform", "uniformly", "nice", "perfect", "proper", "even", "well", "nicely",
+                               "neatly", "tidily", "properly", "precise", "clean"))
+# Nouns (and shape adjectives) that a pattern phrase ends in or starts with.
+PATTERN_NOUNS = frozenset(("row", "rows", "line", "lines", "circle", "circles", "ring", "rings", "rectangle",
+                           "rectangles", "square", "border", "outline", "loop", "arrangement", "column",
+                           "stack", "tower", "pile", "circular", "rectangular", "straight", "round",
+                           "formation", "shape", "queue", "frame"))
+
 # Spatial direction words and the relation they name (front = towards the robot).
 DIRECTION_WORDS = {"left": "left", "right": "right", "front": "front", "before": "front",
                    "behind": "behind", "back": "behind", "rear": "behind", "beyond": "behind"}

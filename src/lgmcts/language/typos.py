@@ -5,6 +5,8 @@ with the *target words* (the scene's names and colours, direction, pattern and o
 by optimal-string-alignment distance (rapidfuzz: one edit per insertion, deletion,
 substitution or swap of neighbours). A token is corrected only when
 
+* it is no ordinary English word (:data:`lgmcts.language.lexicon.COMMON_WORDS`: "spaced" is never
+  "stacked", "orderly" never "order");
 * it has at least ``MIN_TYPO_LEN`` letters and is no number (a 3-letter token only when
   two letters are swapped or one is left out: "teh", "pnk", never "cap" for "cup");
 * the best target is within ``max_edits(len)`` edits (1 up to 5 letters, 2 from 6);
@@ -92,7 +94,7 @@ def correct_tokens(tokens: list[str], targets: frozenset[str],
     out, notes = [], []
     cache: dict[str, tuple[str | None, str]] = {}
     for t in tokens:
-        if t in targets or t in known or t in lx.PUNCT_TOKENS or not t.isalpha():
+        if t in targets or t in known or t in lx.COMMON_WORDS or t in lx.PUNCT_TOKENS or not t.isalpha():
             out.append(t)
             continue
         if t not in cache:
