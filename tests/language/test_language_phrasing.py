@@ -106,3 +106,11 @@ def test_closer_to_the_robot_is_in_front_and_farther_is_behind():
 ])
 def test_a_keep_clause_after_a_pattern_clause(text):
     assert goals(text) == [Goal("keep", (8,)), Goal("line", (0, 1, 2, 3))]
+
+
+@pytest.mark.parametrize("text", ["make another circular loop out of the cups",
+                                  "form another circular loop with the cups"])
+def test_a_widened_shape_phrase_is_matched_without_its_verb_and_glue(text):
+    r = parse(text, MIXED)
+    assert list(r.goals.goals) == [Goal("circle", (6, 7, 8))]
+    assert r.evidence[0].match.startswith("Sentence-BERT")  # no exact key: the embedding decided

@@ -26,6 +26,7 @@ _PATTERN_PREFIX = frozenset(("in", "into", "as", "to", "form", "forming", "make"
                              "build", "building", "a", "an", "another", "single", "neat", "nice", "big", "small",
                              "perfect", "tidy", "straight", "long", "horizontal", "vertical", "tall", "large",
                              "little", "compact", "regular", "proper", "new", "second"))
+_MAKE_VERBS = frozenset(("make", "making", "form", "forming", "create", "creating", "build", "building"))
 # Keys with these words also name objects ("arrange the objects in a line"): embedding only.
 _KEY_OBJECT_WORDS = frozenset(("them", "objects", "object", "the", "it", "they", "things", "each", "previous"))
 _PATTERN_SUFFIX = frozenset(("shape", "pattern", "formation", "arrangement", "configuration", "form", "layout",
@@ -217,8 +218,13 @@ def widen_pattern(span, unplaced, tokens, covered, db: PriorDatabase):
     if any(covered[k] and not (s <= k < e) for k in range(lo, hi) if k not in {i for i, _ in unplaced}):
         return [span], unplaced  # an object reference sits between the words and the pattern
     phrase = words_of(tokens[lo:hi])
+    core = [t for t in tokens[lo:hi] if t not in lx.PUNCT_TOKENS]
+    while len(core) > 1 and core[-1] in ("with", "of", "from", "using", "out"):
+        core.pop()  # "another circular loop with (the cups)": the glue before the objects is no shape word
+    while len(core) > 1 and core[0] in _MAKE_VERBS:
+        core.pop(0)  # "make another circular loop": the verb is no shape word either
     try:
-        wide = db.match(phrase)
+        wide = db.match(" ".join(core))
     except ParseError:
         return [span], unplaced
     if (wide.pattern, wide.relation) != (m.pattern, m.relation):
