@@ -114,3 +114,12 @@ def test_a_widened_shape_phrase_is_matched_without_its_verb_and_glue(text):
     r = parse(text, MIXED)
     assert list(r.goals.goals) == [Goal("circle", (6, 7, 8))]
     assert r.evidence[0].match.startswith("Sentence-BERT")  # no exact key: the embedding decided
+
+
+@pytest.mark.parametrize("text", [
+    "the blocks should form a row, and form a row with the cups",
+    "put the blocks into a circle and make another neat ring with the cups",
+])
+def test_one_pattern_named_twice_with_objects_on_both_sides_is_two_goals(text):
+    got = goals(text)  # never one goal of blocks and cups together
+    assert len(got) == 2 and {g.objects for g in got} == {(0, 1, 2, 3), (6, 7, 8)}

@@ -203,6 +203,10 @@ class OfflineParser:
             raise ParseError(f"'{clause}' names objects but no pattern for them.", remedy=db.remedy())
         distinct = {(m.pattern, m.relation) for _, _, m, _ in matched}
         separated = any(a[1] <= r.start and r.end <= b[0] for a, b in zip(matched, matched[1:]) for r in refs)
+        # "X should form a rectangle, and form a rectangle with Y": objects before the first and after
+        # the last of two pattern phrases are two goals, never one goal of X and Y
+        separated = separated or (len(matched) > 1 and any(r.end <= matched[0][0] for r in refs)
+                                  and any(r.start >= matched[-1][1] for r in refs))
         one_goal = len(distinct) == 1 and any(w in ("one", "single") for *_, words in matched for w in words.split())
         if len(distinct) > 1 or (separated and not one_goal):  # "stack A and B into one tower": one goal
             raise ParseError(f"'{clause}' names several patterns ({', '.join(w for *_, w in matched)}) "
