@@ -62,6 +62,7 @@ def test_a_modifier_that_qualifies_no_pattern_noun_is_not_dropped():
 @pytest.mark.parametrize("text,want", [
     ("lay out the bowls in a row", Goal("line", (4, 5))),
     ("Lay out all the cups into a circle.", Goal("circle", (6, 7, 8))),
+    ("set out the cups in an evenly spaced row", Goal("line", (6, 7, 8))),
     ("make a ring out of the cups", Goal("circle", (6, 7, 8))),
     ("make a neat row out of the blocks", Goal("line", (0, 1, 2, 3))),
     ("form a circle with the blocks", Goal("circle", (0, 1, 2, 3))),
@@ -84,6 +85,7 @@ def test_forming_after_while_is_a_second_goal():
     "put the other objects of the red block's colour in a row",
     "put the objects that match the red block's color in a row",
     "put the pieces that share the red block's colour in a row",
+    "put everything coloured like the red block in a row",
 ])
 def test_colour_comparisons_name_the_other_objects_of_that_colour(text):
     assert goals(text) == [Goal("line", (4, 12))]  # red bowl, red heart; never the red block itself
