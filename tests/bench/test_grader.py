@@ -289,12 +289,18 @@ def test_tables_separate_our_rows_given_poses_ablation_and_quoted_rows():
     recs = [{"task": f"elgr-v1-{k:06d}", "suite": "elgr-v1", "method": m, "plan_ok": True, "exec_ok": True,
              "failure": None, "goal_match": None, "n_actions": 3, "n_relocations": 0, "n_unstack": 0,
              "plan_time_s": 0.01, "exec_time_s": 0.1} for k in range(2) for m in ("sequential", "pmcts", "lgmcts")]
+    recs += [dict(r, task="elgr-v1-001500", exec_ok=False, failure="semantic: x") for r in recs[:3]]  # test split
     header, rows = table2(recs)
-    kinds = [(row[0], row[1]) for row in rows]
-    assert kinds[:3] == [("ours", "lgmcts"), (GIVEN_POSES, "pmcts"), ("ablation", "sequential")]
-    assert all(kind == QUOTED and "(paper)" in name for kind, name in kinds[3:]) and len(kinds) == 6
+    kinds = [(row[0], row[2], row[3]) for row in rows]
+    assert kinds[:6] == [("ours", "lgmcts", "test"), ("ours", "lgmcts", "dev"), (GIVEN_POSES, "pmcts", "test"),
+                         (GIVEN_POSES, "pmcts", "dev"), ("ablation", "sequential", "test"),
+                         ("ablation", "sequential", "dev")]
+    sr_ep = {(row[2], row[3]): row[header.index("SR_ep")] for row in rows[:6]}
+    assert sr_ep[("lgmcts", "dev")] == "100.00%" and sr_ep[("lgmcts", "test")] == "0.00%"
+    assert all(kind == QUOTED and "(paper)" in name for kind, name, _ in kinds[6:]) and len(kinds) == 9
     assert "ablation" in TABLE2_NOTE and "quoted from the paper" in TABLE2_NOTE
     sf = [dict(r, suite="structformer-v1", task=f"structformer-v1-{k:06d}") for k, r in enumerate(recs)]
     tasks = {r["task"]: {"family": "line"} for r in sf}
     header, rows = table1(sf, tasks)
     assert [row[0] for row in rows] == ["ours", GIVEN_POSES, "ablation", QUOTED, QUOTED]
+    assert [row[2] for row in rows] == ["dev", "dev", "dev", "-", "-"]

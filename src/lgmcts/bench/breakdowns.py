@@ -27,7 +27,8 @@ def has_witness(records, tasks) -> bool:
     return any("witness_length" in tasks.get(r["task"], {}) for r in records)
 
 
-def _split_of(suite_id: str, index: int, cache: dict) -> str:
+def split_of(suite_id: str, index: int, cache: dict) -> str:
+    """``"dev"`` or ``"test"``: the split of task ``index`` of ``suite_id`` (``cache``: a dict to reuse)."""
     if suite_id not in cache:
         cache[suite_id] = set(get_suite(suite_id).split("dev"))
     return "dev" if index in cache[suite_id] else "test"
@@ -50,7 +51,7 @@ def witness_table(records, tasks) -> tuple[list[str], list[list]]:
         info = tasks.get(r["task"], {})
         if "witness_length" not in info or r["plan_ok"] is None:
             continue
-        split = _split_of(r["suite"], index_of_task(r["task"]), cache)
+        split = split_of(r["suite"], index_of_task(r["task"]), cache)
         kind = info.get("kind") or info.get("family") or "?"
         for group in ("all", f"kind {kind}", _bin(info.get("n_objects"))):
             by[(split, group, r["method"])].append((r, info))

@@ -126,33 +126,50 @@ def _family(rec: dict, tasks: dict) -> str:
     return get_suite(rec["suite"]).family_of(index_of_task(rec["task"]))
 
 
+SPLIT_ORDER = ("test", "dev")  # the test split is the headline; the development split stands beside it
+
+
+def _splits(records) -> dict[int, str]:
+    """``id(record) -> "dev" | "test"`` from each suite's own split."""
+    from lgmcts.bench.breakdowns import split_of
+
+    cache: dict = {}
+    return {id(r): split_of(r["suite"], index_of_task(r["task"]), cache) for r in records}
+
+
 def table1(records, tasks) -> tuple[list[str], list[list]]:
-    """Success per StructFormer family and method (paper Table I), with the paper's rows."""
+    """Success per StructFormer family, method and split (paper Table I), with the paper's rows."""
     recs = [r for r in records if r["suite"].startswith("structformer")]
+    split = _splits(recs)
     families = ["line", "circle", "tower", "dinner"]
     by = defaultdict(list)
     counts = Counter()
     for r in recs:
-        f = _family(r, tasks)
-        by[(r["method"], f)].append(r["failure"] is None)
+        by[(r["method"], split[id(r)], _family(r, tasks))].append(r["failure"] is None)
     for t in {r["task"]: _family(r, tasks) for r in recs}.values():
         counts[t] += 1
-    header = ["rows", "method"] + [f"{f} ({counts[f]})" for f in families]
-    rows = [[method_kind(m), m] + [_pct(by[(m, f)]) for f in families] for m in _by_kind({r["method"] for r in recs})]
-    rows += [[QUOTED, name] + [f"{vals[f]:.2f}%" for f in families] for name, vals in PAPER_TABLE1.items()]
+    header = ["rows", "method", "split"] + [f"{f} ({counts[f]})" for f in families]
+    present = {(r["method"], split[id(r)]) for r in recs}
+    rows = [[method_kind(m), m, sp] + [_pct(by[(m, sp, f)]) for f in families]
+            for m in _by_kind({m for m, _ in present}) for sp in SPLIT_ORDER if (m, sp) in present]
+    rows += [[QUOTED, name, "-"] + [f"{vals[f]:.2f}%" for f in families] for name, vals in PAPER_TABLE1.items()]
     return header, rows
 
 
 def table2(records, suite_prefix: str = "elgr") -> tuple[list[str], list[list]]:
-    """SR_p and SR_ep per method (paper Table II) with parse and plan statistics."""
+    """SR_p and SR_ep per suite, method and split (paper Table II) with parse and plan statistics."""
     recs = [r for r in records if r["suite"].startswith(suite_prefix)]
-    header = ["rows", "method", "tasks", "SR_p", "SR_ep", "success", "goal match", "Sentence-BERT", "mean actions",
-              "mean relocations", "mean unstack", "median plan s", "p90 plan s", "median exec s"]
+    split = _splits(recs)
+    header = ["rows", "suite", "method", "split", "tasks", "SR_p", "SR_ep", "success", "goal match", "Sentence-BERT",
+              "mean actions", "mean relocations", "mean unstack", "median plan s", "p90 plan s", "median exec s"]
     rows = []
-    for m in _by_kind({r["method"] for r in recs}):
-        rs = [r for r in recs if r["method"] == m]
+    present = {(r["suite"], r["method"], split[id(r)]) for r in recs}
+    order = sorted(present, key=lambda k: (k[0], KIND_ORDER.index(method_kind(k[1])), k[1], SPLIT_ORDER.index(k[2])))
+    for suite, m, sp in order:
+        rs = [r for r in recs if r["suite"] == suite and r["method"] == m and split[id(r)] == sp]
+        head = [method_kind(m), suite, m, sp, len(rs)]
         if all(r["plan_ok"] is None for r in rs):
-            rows.append([method_kind(m), m, len(rs), "not run", "not run", "not run"] + ["-"] * 8)
+            rows.append(head + ["not run", "not run", "not run"] + ["-"] * 8)
             continue
         ok = [r for r in rs if r["plan_ok"]]
         pt = [r["plan_time_s"] for r in rs if r["plan_time_s"] is not None]
@@ -162,14 +179,16 @@ def table2(records, suite_prefix: str = "elgr") -> tuple[list[str], list[list]]:
             vals = [r[key] for r in ok if r[key] is not None]
             return f"{np.mean(vals):.2f}" if vals else "-"
 
-        rows.append([method_kind(m), m, len(rs), _pct([r["plan_ok"] for r in rs]), _pct([r["exec_ok"] for r in rs]),
-                     _pct([r["failure"] is None for r in rs]), _pct([r["goal_match"] for r in rs]),
-                     _pct([r["embedding_goals"] > 0 if r.get("embedding_goals") is not None else None for r in rs]),
-                     mean("n_actions"), mean("n_relocations"), mean("n_unstack"),
-                     f"{np.median(pt):.3f}" if pt else "-", f"{np.percentile(pt, 90):.3f}" if pt else "-",
-                     f"{np.median(et):.3f}" if et else "-"])
+        rows.append(head + [_pct([r["plan_ok"] for r in rs]), _pct([r["exec_ok"] for r in rs]),
+                            _pct([r["failure"] is None for r in rs]), _pct([r["goal_match"] for r in rs]),
+                            _pct([r["embedding_goals"] > 0 if r.get("embedding_goals") is not None else None
+                                  for r in rs]),
+                            mean("n_actions"), mean("n_relocations"), mean("n_unstack"),
+                            f"{np.median(pt):.3f}" if pt else "-", f"{np.percentile(pt, 90):.3f}" if pt else "-",
+                            f"{np.median(et):.3f}" if et else "-"])
     if suite_prefix == "elgr":
-        rows += [[QUOTED, name, "-", f"{p:.1f}%", f"{e:.1f}%"] + ["-"] * 9 for name, (p, e) in PAPER_TABLE2.items()]
+        rows += [[QUOTED, "paper", name, "-", "-", f"{p:.1f}%", f"{e:.1f}%"] + ["-"] * 9
+                 for name, (p, e) in PAPER_TABLE2.items()]
     return header, rows
 
 
