@@ -304,3 +304,20 @@ def test_tables_separate_our_rows_given_poses_ablation_and_quoted_rows():
     header, rows = table1(sf, tasks)
     assert [row[0] for row in rows] == ["ours", GIVEN_POSES, "ablation", QUOTED, QUOTED]
     assert [row[2] for row in rows] == ["dev", "dev", "dev", "-", "-"]
+
+
+def test_table2_gives_plan_length_against_the_lower_bound_and_runs_record_it(tmp_path):
+    from lgmcts.bench.report import table2
+    from lgmcts.bench.results import read_jsonl
+    from lgmcts.bench.runner import run_suite
+    from lgmcts.planner.bounds import plan_lower_bound
+
+    run_suite("elgr-v1", methods=("pmcts",), out_dir=tmp_path, indices=[SIMPLE_TASK], config=FAST, progress=False)
+    (info,) = read_jsonl(tmp_path / "tasks.jsonl")
+    task = _task(SIMPLE_TASK)
+    assert info["lower_bound"] == plan_lower_bound(task.scene, task.goals) > 0
+    rec = {"task": task.id, "suite": "elgr-v1", "method": "m", "plan_ok": True, "exec_ok": True, "failure": None,
+           "goal_match": None, "n_actions": 3 * info["lower_bound"], "n_relocations": 0, "n_unstack": 0,
+           "plan_time_s": 0.01, "exec_time_s": 0.1}
+    header, rows = table2([rec], tasks={task.id: info})
+    assert rows[0][header.index("actions / lower bound")] == "3.00"

@@ -51,6 +51,13 @@ TABLE2_NOTE = (
     "as many poses as the search's iteration budget (the value of the tree, not of retrying).")
 
 
+SPLITS_NOTE = (
+    "Every suite has a development split (the first half of its indices; structformer-v1: of each family) and a "
+    "test split (the second half); rows give the test split first. elgr-v1 and structformer-v1 were tuned on in "
+    "the first wave, all of their tasks, so neither of their splits is held out; elgr-v2 and clutter-v1 were "
+    "tuned on their development split only.")
+
+
 def method_kind(method: str) -> str:
     """The row group of a method: ours, given ground-truth poses, ablation (unknown methods: ours)."""
     return METHOD_KIND.get(method, OURS)
@@ -156,12 +163,19 @@ def table1(records, tasks) -> tuple[list[str], list[list]]:
     return header, rows
 
 
-def table2(records, suite_prefix: str = "elgr") -> tuple[list[str], list[list]]:
-    """SR_p and SR_ep per suite, method and split (paper Table II) with parse and plan statistics."""
+def table2(records, suite_prefix: str = "elgr", tasks: dict | None = None) -> tuple[list[str], list[list]]:
+    """SR_p and SR_ep per suite, method and split (paper Table II) with parse and plan statistics.
+
+    "actions / lower bound" is the mean over planned tasks of the plan length divided by the
+    task's lower bound (``tasks.jsonl``: :func:`lgmcts.planner.bounds.plan_lower_bound`; tasks
+    with a bound of 0, already satisfied, are left out).
+    """
+    tasks = tasks or {}
     recs = [r for r in records if r["suite"].startswith(suite_prefix)]
     split = _splits(recs)
     header = ["rows", "suite", "method", "split", "tasks", "SR_p", "SR_ep", "success", "goal match", "Sentence-BERT",
-              "mean actions", "mean relocations", "mean unstack", "median plan s", "p90 plan s", "median exec s"]
+              "mean actions", "actions / lower bound", "mean relocations", "mean unstack", "median plan s",
+              "p90 plan s", "median exec s"]
     rows = []
     present = {(r["suite"], r["method"], split[id(r)]) for r in recs}
     order = sorted(present, key=lambda k: (k[0], KIND_ORDER.index(method_kind(k[1])), k[1], SPLIT_ORDER.index(k[2])))
@@ -169,7 +183,7 @@ def table2(records, suite_prefix: str = "elgr") -> tuple[list[str], list[list]]:
         rs = [r for r in recs if r["suite"] == suite and r["method"] == m and split[id(r)] == sp]
         head = [method_kind(m), suite, m, sp, len(rs)]
         if all(r["plan_ok"] is None for r in rs):
-            rows.append(head + ["not run", "not run", "not run"] + ["-"] * 8)
+            rows.append(head + ["not run", "not run", "not run"] + ["-"] * 9)
             continue
         ok = [r for r in rs if r["plan_ok"]]
         pt = [r["plan_time_s"] for r in rs if r["plan_time_s"] is not None]
@@ -179,15 +193,18 @@ def table2(records, suite_prefix: str = "elgr") -> tuple[list[str], list[list]]:
             vals = [r[key] for r in ok if r[key] is not None]
             return f"{np.mean(vals):.2f}" if vals else "-"
 
+        ratios = [r["n_actions"] / tasks[r["task"]]["lower_bound"] for r in ok
+                  if r["n_actions"] is not None and (tasks.get(r["task"]) or {}).get("lower_bound")]
         rows.append(head + [_pct([r["plan_ok"] for r in rs]), _pct([r["exec_ok"] for r in rs]),
                             _pct([r["failure"] is None for r in rs]), _pct([r["goal_match"] for r in rs]),
                             _pct([r["embedding_goals"] > 0 if r.get("embedding_goals") is not None else None
                                   for r in rs]),
-                            mean("n_actions"), mean("n_relocations"), mean("n_unstack"),
+                            mean("n_actions"), f"{np.mean(ratios):.2f}" if ratios else "-",
+                            mean("n_relocations"), mean("n_unstack"),
                             f"{np.median(pt):.3f}" if pt else "-", f"{np.percentile(pt, 90):.3f}" if pt else "-",
                             f"{np.median(et):.3f}" if et else "-"])
     if suite_prefix == "elgr":
-        rows += [[QUOTED, "paper", name, "-", "-", f"{p:.1f}%", f"{e:.1f}%"] + ["-"] * 9
+        rows += [[QUOTED, "paper", name, "-", "-", f"{p:.1f}%", f"{e:.1f}%"] + ["-"] * 10
                  for name, (p, e) in PAPER_TABLE2.items()]
     return header, rows
 
@@ -260,6 +277,7 @@ def write_report(run_dirs, *, out_dir=None, markdown_path=None, command: str | N
                          f"{' (resumed)' if run.get('resume') else ''}, settings `{json.dumps(run.get('config'))}`, "
                          f"workers {run.get('workers')}")
     parts.append("")
+    parts += [SPLITS_NOTE, ""]
     parts += ["Success = the record has no failure (ground-truth goal holds after execution, or after geometric "
               "replay when execution is off). SR_p = a complete plan within the budget; SR_ep = executed in "
               "MuJoCo and the settled scene passes every ground-truth goal check.", ""]
@@ -269,16 +287,17 @@ def write_report(run_dirs, *, out_dir=None, markdown_path=None, command: str | N
         parts += ["## Table I: StructFormer-style families (structformer-v1)", "", _md_table(h, rows), "",
                   TABLE1_NOTE, ""]
     if any(r["suite"].startswith("elgr") for r in records):
-        h, rows = table2(records)
+        h, rows = table2(records, tasks=tasks)
         _write_csv(out / "table2.csv", h, rows)
-        parts += ["## Table II: ELGR-style multi-pattern tasks (elgr-v1)", "", _md_table(h, rows), "",
+        parts += ["## Table II: ELGR-style multi-pattern tasks (elgr-v1, elgr-v2)", "", _md_table(h, rows), "",
                   TABLE2_NOTE, ""]
-        for key in ("start", "family"):
-            h, rows = breakdown(records, tasks, key)
-            if rows:
-                parts += [f"### elgr-v1 success by {key}", "", _md_table(h, rows), ""]
+        for suite_id in sorted({r["suite"] for r in records if r["suite"].startswith("elgr")}):
+            for key in ("start", "family"):
+                h, rows = breakdown([r for r in records if r["suite"] == suite_id], tasks, key)
+                if rows:
+                    parts += [f"### {suite_id} success by {key}", "", _md_table(h, rows), ""]
     if any(r["suite"].startswith("structformer") for r in records):
-        h, rows = table2(records, "structformer")
+        h, rows = table2(records, "structformer", tasks=tasks)
         parts += ["### structformer-v1 plan statistics", "", _md_table(h, rows), ""]
     if has_witness(records, tasks):
         h, rows = witness_table(records, tasks)

@@ -36,7 +36,7 @@ from lgmcts.bench.lock import RunLock
 from lgmcts.bench.methods import Evaluation, RunConfig, evaluate, get_method
 from lgmcts.bench.results import RESULTS_FILE, TASKS_FILE, append_record, make_record, read_jsonl, repair_torn_tail
 from lgmcts.bench.suite import get_suite, task_id
-from lgmcts.errors import BenchmarkError
+from lgmcts.errors import BenchmarkError, LgmctsError
 
 GALLERY_EVERY = 250  # keep artifacts of every n-th task even when it succeeds
 CHUNK_PER_WORKER = 4  # tasks in flight per worker
@@ -96,6 +96,13 @@ def evaluate_index(suite_id: str, index: int, methods: tuple[str, ...], config: 
     info = {"task": task.id, "family": task.family, "n_objects": len(task.scene.objects),
             "crowded": task.meta.get("crowded"), "stacked": task.meta.get("stacked")}
     info.update({k: task.meta[k] for k in TASK_EXTRAS if k in task.meta})
+    if "lower_bound" not in info:  # every suite: the report compares plan lengths with it
+        from lgmcts.planner.bounds import plan_lower_bound  # deferred: the planner only for runs
+
+        try:
+            info["lower_bound"] = plan_lower_bound(task.scene, task.goals)
+        except LgmctsError:
+            pass  # a goal the bound cannot read: the record is still made, without a bound
     return [(info, evaluate(task, m, config)) for m in methods]
 
 
