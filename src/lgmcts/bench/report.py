@@ -43,8 +43,9 @@ TABLE1_NOTE = (
     "authors' grading): they are context, not a like-for-like comparison. PMCTS is given the ground-truth "
     "poses, which is why the paper leaves it out of this table.")
 TABLE2_NOTE = (
-    "Rows marked *ours*, *given ground-truth poses* and *ablation* are our runs on `elgr-v1`, our regeneration "
-    "of ELGR-style tasks from seeds, executed in our MuJoCo model and graded by our own checks. Rows *quoted "
+    "Rows marked *ours*, *given ground-truth poses* and *ablation* are our runs on `elgr-v1` and `elgr-v2`, our "
+    "regenerations of ELGR-style tasks from seeds (elgr-v2: the same distribution, instructions worded as people "
+    "type them), executed in our MuJoCo model and graded by our own checks. Rows *quoted "
     "from the paper* are copied from its Table II (its ELGR-Bench on VIMA): context, not a like-for-like "
     "comparison. PMCTS is given the ground-truth goal poses. `sequential` is our ablation, not a baseline of "
     "the paper: the same priors with no tree, no relocation and no unstacking, restarted until it has drawn "
