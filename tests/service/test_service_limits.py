@@ -86,14 +86,28 @@ def test_search_is_cut_at_the_server_limit_and_a_full_queue_answers_503(small):
     assert busy.status_code == 503 and busy.json()["error"] == "ServiceBusy" and busy.headers["retry-after"] == "2"
 
 
-def test_job_past_its_hard_deadline_is_504(small):
-    plan = httpx.post(small.url + "/v1/plan", json={"scene": DEMO["scene"], "goal": LINE}).json()
-    plan["actions"] = plan["actions"][:3]  # within the action limit; a gripper run with video takes longer than 2 s
-    r = httpx.post(small.url + "/v1/execute", timeout=60,
-                   json={"scene": DEMO["scene"], "plan": plan, "mode": "gripper", "video": "mp4"})
-    assert r.status_code == 504, r.text[:300]
-    assert r.json()["error"] == "ServiceTimeout" and r.json()["remedy"]
-    assert httpx.get(small.url + "/v1/health", timeout=1).status_code == 200
+TOGGLES = 40  # extra gripper actions: seconds of simulation on any machine, far past a 1 s hard deadline
+
+
+def test_job_past_its_hard_deadline_is_504():
+    srv = ThreadServer(create_app(ServiceConfig(workers=1, max_plan_actions=200, time_limit_s=0.5, hard_grace_s=0.5,
+                                                warm=False)))
+    try:
+        plan = httpx.post(srv.url + "/v1/plan", json={"scene": DEMO["scene"], "goal": LINE}, timeout=60).json()
+        last = plan["actions"][-1]  # move its object back and forth: every action stays valid, the run long
+        assert last["on"] is None and all(o.get("on") is None for o in DEMO["scene"]["objects"]
+                                          if o["id"] == last["object"])  # table to table, both ways
+        back = dict(last, **{"from": last["to"], "to": last["from"], "purpose": "relocate"})
+        plan["actions"] += [back if k % 2 == 0 else last for k in range(TOGGLES)]
+        t0 = time.monotonic()
+        r = httpx.post(srv.url + "/v1/execute", timeout=60,
+                       json={"scene": DEMO["scene"], "plan": plan, "mode": "gripper", "video": "mp4"})
+        assert r.status_code == 504, r.text[:300]
+        assert r.json()["error"] == "ServiceTimeout" and r.json()["remedy"]
+        assert time.monotonic() - t0 < 10  # answered at the deadline, not when the job ends
+        assert httpx.get(srv.url + "/v1/health", timeout=1).status_code == 200
+    finally:
+        srv.close()
 
 
 def test_llm_parse_uses_the_servers_endpoint_and_its_failures_are_502(monkeypatch):
