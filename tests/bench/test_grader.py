@@ -321,3 +321,16 @@ def test_table2_gives_plan_length_against_the_lower_bound_and_runs_record_it(tmp
            "plan_time_s": 0.01, "exec_time_s": 0.1}
     header, rows = table2([rec], tasks={task.id: info})
     assert rows[0][header.index("actions / lower bound")] == "3.00"
+
+
+def test_a_damaged_results_file_is_refused_and_a_torn_tail_is_not(tmp_path):
+    from lgmcts.bench.results import read_jsonl
+    from lgmcts.errors import BenchmarkError
+
+    good = '{"task": "a"}\n{"task": "b"}\n'
+    (tmp_path / "torn.jsonl").write_text(good + '{"task": "c", "fail')
+    assert [r["task"] for r in read_jsonl(tmp_path / "torn.jsonl")] == ["a", "b"]
+    (tmp_path / "damaged.jsonl").write_text('{"task": "a"}\nnot json\n{"task": "b"}\n')
+    with pytest.raises(BenchmarkError) as exc:
+        read_jsonl(tmp_path / "damaged.jsonl")
+    assert "line 2" in exc.value.message and exc.value.remedy

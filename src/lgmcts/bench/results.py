@@ -173,19 +173,29 @@ def repair_torn_tail(path: str | Path) -> str | None:
 
 
 def read_jsonl(path: str | Path) -> list[dict]:
-    """Every well-formed JSON line of ``path`` (a torn last line from a crash is skipped)."""
+    """Every record of ``path``; a torn last line (a crash while writing it) is skipped.
+
+    Raises:
+        BenchmarkError: a line before the last is not a JSON object (the file was damaged; a
+            report or resume built on it would silently drop records).
+    """
     p = Path(path)
     if not p.exists():
         return []
+    lines = [(k, line.strip()) for k, line in enumerate(p.read_text(encoding="utf-8").splitlines(), start=1)]
+    lines = [(k, line) for k, line in lines if line]
     out = []
-    for line in p.read_text(encoding="utf-8").splitlines():
-        line = line.strip()
-        if not line:
-            continue
+    for n, (k, line) in enumerate(lines):
         try:
-            out.append(json.loads(line))
+            rec = json.loads(line)
         except json.JSONDecodeError:
-            continue
+            rec = None
+        if isinstance(rec, dict):
+            out.append(rec)
+        elif n < len(lines) - 1:
+            raise BenchmarkError(f"{str(p)!r} line {k} is not a JSON record: {line[:80]!r}.",
+                                 remedy="Restore the file from a copy, or delete that line by hand and run "
+                                        "again with --resume to redo its task.")
     return out
 
 
