@@ -13,7 +13,7 @@ import numpy as np
 
 from lgmcts.goals import Goal, GoalSet
 from lgmcts.scene import Box, Cylinder, Pose2D, Prism, Scene, SceneObject, Workspace
-from lgmcts.scene.geometry import footprint_inside, object_footprint_at
+from lgmcts.scene.geometry import footprint_inside
 
 COLORS = ("red", "green", "blue", "yellow", "purple", "orange")
 WIDE = Workspace((0.3, 0.7), (-0.4, 0.4))

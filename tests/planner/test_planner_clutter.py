@@ -1,8 +1,6 @@
 """Planning in clutter (issue 11): sound early answers, contradictions, anchors and tower bases
 that are moved to make room, members kept where they stand, determinism."""
 
-import math
-
 import pytest
 
 from lgmcts.bench import get_suite

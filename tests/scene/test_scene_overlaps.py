@@ -144,3 +144,11 @@ def test_find_overlaps_and_collides_with_use_the_same_test():
     for o in objs:
         assert collides_with(scene, o.footprint, ignore=(o.id,)) == sorted(
             b for a, b in itertools.chain(pairs, ((b, a) for a, b in pairs)) if a == o.id)
+
+
+@pytest.mark.parametrize("clearance_m", (0.0, 0.003))
+def test_given_bounds_give_the_same_answer(clearance_m):
+    polys = np.array([FIXTURES[n] for n in NAMES], dtype=object)
+    for name in NAMES:
+        assert overlaps(FIXTURES[name], polys, clearance_m=clearance_m, bounds=shapely.bounds(polys)).tolist() == \
+            overlaps(FIXTURES[name], polys, clearance_m=clearance_m).tolist()

@@ -19,11 +19,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import shapely
 from shapely.geometry import Point
 
 from lgmcts.planner.plan import Action, Plan
-from lgmcts.scene.geometry import OVERLAP_AREA_TOL, footprint_inside, object_footprint_at, support_chain
+from lgmcts.scene.geometry import footprint_inside, object_footprint_at, overlaps, support_chain
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
 
@@ -67,11 +66,7 @@ class Scrambler:
         others = [o for o in scene.objects if o.id != oid and o.id not in chain and o.id not in scene.above(oid)]
         if not others:
             return True
-        polys = np.array([o.footprint for o in others], dtype=object)
-        if margin_m > 0:
-            return bool((shapely.distance(poly, polys) >= margin_m).all())
-        hit = shapely.intersects(poly, polys)
-        return not bool((shapely.area(shapely.intersection(poly, polys[hit])) > OVERLAP_AREA_TOL).any())
+        return not bool(overlaps(poly, [o.footprint for o in others], clearance_m=margin_m).any())
 
     def move(self, oid: int, pose: Pose2D, on: int | None = None) -> bool:
         """Make the move if it is legal (``oid`` clear, ``fits``); returns whether it was made."""

@@ -39,12 +39,12 @@ from collections import Counter
 import numpy as np
 from shapely.geometry import Polygon
 
-from lgmcts.freespace import footprint_at, sample_pose
+from lgmcts.freespace import sample_pose
 from lgmcts.planner.config import PlannerConfig
 from lgmcts.planner.plan import Action
 from lgmcts.planner.state import PlanState, blockers, top_of_pile
 from lgmcts.planner.targets import Target
-from lgmcts.scene.geometry import support_chain
+from lgmcts.scene.geometry import footprint_at, support_chain
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene, SceneObject
 from lgmcts.scene.pose import Pose2D, wrap_angle

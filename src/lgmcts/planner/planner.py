@@ -26,13 +26,14 @@ from lgmcts.goals.model import GoalSet
 from lgmcts.planner.config import PlannerConfig, PlanResult
 from lgmcts.planner.domain import RearrangementProblem
 from lgmcts.planner.feasibility import check_contradictions, infeasibility, prior_has_no_room
-from lgmcts.planner.plan import Plan, apply_plan
+from lgmcts.planner.plan import Plan
 from lgmcts.planner.targets import PatternTargets, PoseTargets
 from lgmcts.planner.validate import validate_plan
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
-from lgmcts.search import SearchResult, run_search
+from lgmcts.scene.geometry import footprint_inside, object_footprint_at, overlaps
+from lgmcts.search import run_search
 
 ProgressFn = Callable[[int, int, float], None]  # (iteration, nodes, best reward in [0, 1])
 
@@ -61,8 +62,6 @@ def plan(scene: Scene, goals: GoalSet, config: PlannerConfig | None = None, *, s
         ContradictoryGoalsError: two goals contradict each other (a ``GoalError`` naming both).
         PlanValidationError: a found plan failed validation (a bug).
     """
-    from dataclasses import replace
-
     from lgmcts.patterns import validate_goals
     from lgmcts.planner.anchors import anchor_resolutions, has_anchor_choices
 
@@ -241,8 +240,6 @@ def _stopped(scene, goals, status, message, t0, config, seed) -> PlanResult:
 
 
 def _check_targets(scene: Scene, targets: Mapping[int, Pose2D], on: Mapping[int, int]) -> None:
-    from lgmcts.scene.geometry import footprint_inside, object_footprint_at, overlap_area, OVERLAP_AREA_TOL
-
     polys = {}
     for oid, pose in targets.items():
         if not scene.has(oid):
@@ -260,10 +257,9 @@ def _check_targets(scene: Scene, targets: Mapping[int, Pose2D], on: Mapping[int,
     below = {oid: _support_chain(oid, on) for oid in polys}
     ids = sorted(polys)
     for i, a in enumerate(ids):
-        for b in ids[i + 1:]:
-            if b in below[a] or a in below[b]:
-                continue  # one rests (directly or through others) on the other: a stack
-            if polys[a].intersects(polys[b]) and overlap_area(polys[a], polys[b]) > OVERLAP_AREA_TOL:
+        later = [b for b in ids[i + 1:] if b not in below[a] and a not in below[b]]  # not a stack
+        for b, hit in zip(later, overlaps(polys[a], [polys[b] for b in later])):
+            if hit:
                 raise GoalError(f"the target poses of objects {a} and {b} overlap.",
                                 remedy="Give non-overlapping targets, or 'on' for a stacked pair.")
 

@@ -17,11 +17,9 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from lgmcts.scene.geometry import CONTAINMENT_TOL, OVERLAP_AREA_TOL
+from lgmcts.scene.geometry import CLEARANCE_TOL_M, CONTAINMENT_TOL, overlaps
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
-
-CLEARANCE_TOL_M = 1e-9  # m: distances this much below the clearance still count as clear
 
 Placed = tuple[tuple[tuple[int, Pose2D], ...], ...]  # per group: ((id, goal pose), ...) in placement order
 
@@ -80,30 +78,6 @@ def _vertices(shape) -> np.ndarray:
     return v
 
 
-def close_to(poly: Polygon, polys: np.ndarray, bounds: np.ndarray, clearance_m: float) -> np.ndarray:
-    """Bool per polygon of ``polys``: overlaps ``poly`` or is closer than ``clearance_m`` (m).
-
-    With ``clearance_m == 0`` touching is allowed (overlap area up to ``OVERLAP_AREA_TOL``).
-    """
-    out = np.zeros(len(polys), dtype=bool)
-    if len(polys) == 0:
-        return out
-    minx, miny, maxx, maxy = poly.bounds
-    c = max(clearance_m, 0.0)
-    near = (bounds[:, 0] <= maxx + c) & (bounds[:, 2] >= minx - c) & (bounds[:, 1] <= maxy + c) & (
-        bounds[:, 3] >= miny - c)
-    idx = np.flatnonzero(near)
-    if len(idx) == 0:
-        return out
-    if c > 0.0:
-        out[idx] = shapely.distance(poly, polys[idx]) < c - CLEARANCE_TOL_M
-    else:
-        sub = idx[shapely.intersects(poly, polys[idx])]
-        if len(sub):
-            out[sub] = shapely.area(shapely.intersection(poly, polys[sub])) > OVERLAP_AREA_TOL
-    return out
-
-
 def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearance_m: float,
              ghosts: tuple[Polygon, ...] = ()) -> tuple[int, ...] | None:
     """Objects in the way of placing ``obj_id`` at ``pose``.
@@ -135,8 +109,7 @@ def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearanc
     poly = None
     if ghosts:
         poly = shapely.polygons(world)
-        gp = np.array(ghosts, dtype=object)
-        if close_to(poly, gp, shapely.bounds(gp), clearance_m).any():
+        if overlaps(poly, ghosts, clearance_m=clearance_m).any():
             return None
     # bounding discs first: most candidates are nowhere near most objects
     centres, radii = state.discs
@@ -152,7 +125,7 @@ def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearanc
     ids, polys, bounds = state.obstacle_table
     if poly is None:
         poly = shapely.polygons(world)
-    hits = close_to(poly, polys[near], bounds[near], clearance_m)
+    hits = overlaps(poly, polys[near], clearance_m=clearance_m, bounds=bounds[near])
     return tuple(int(i) for i in ids[near][hits])
 
 

@@ -29,7 +29,7 @@ from shapely.geometry import Point, Polygon
 
 from lgmcts.goals.model import GoalSet
 from lgmcts.patterns.base import PriorContext
-from lgmcts.freespace import footprint_at
+from lgmcts.scene.geometry import footprint_at
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D

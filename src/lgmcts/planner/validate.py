@@ -8,7 +8,7 @@ For each action in order (numbered from 1), :func:`validate_plan` checks that
 * an ``on`` target exists, is not the object itself, has nothing else on it, and the placed
   centre lies over the target's footprint;
 * the placed footprint lies inside the workspace and overlaps no footprint except those of
-  its support chain (touching is allowed: overlap areas up to ``OVERLAP_AREA_TOL``);
+  its support chain (:func:`lgmcts.scene.geometry.overlaps`: touching is allowed);
 
 and finally that the arrangement passes every success check of the goals. No action may
 pick up an object that a ``keep`` goal holds in place. The first
@@ -27,16 +27,16 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import shapely
 from shapely.geometry import Point
 
 from lgmcts.goals.model import GoalSet
 from lgmcts.planner.plan import Plan
 from lgmcts.scene.geometry import (
-    OVERLAP_AREA_TOL,
     arrangement_problems,
     footprint_inside,
     object_footprint_at,
+    overlap_area,
+    overlaps,
     support_chain,
 )
 from lgmcts.scene.model import Scene
@@ -123,15 +123,11 @@ def validate_plan(scene: Scene, goals: GoalSet | None, plan: Plan) -> Validation
             return _fail(k, f"{label} placed at {_fmt(a.to_pose.as_list())} leaves the workspace "
                             f"x {list(ws.x)}, y {list(ws.y)}")
         others = [o for o in scene.objects if o.id != a.object and o.id not in chain]
-        if others:
-            polys = np.array([o.footprint for o in others], dtype=object)
-            touching = np.flatnonzero(shapely.intersects(footprint, polys))
-            if len(touching):
-                areas = shapely.area(shapely.intersection(footprint, polys[touching]))
-                for idx, area in zip(touching, areas):
-                    if area > OVERLAP_AREA_TOL:
-                        return _fail(k, f"{label} placed at {_fmt(a.to_pose.as_list())} overlaps "
-                                        f"{others[idx].describe()} by {area * 1e6:.1f} mm^2")
+        hits = np.flatnonzero(overlaps(footprint, [o.footprint for o in others]))
+        if len(hits):
+            hit = others[int(hits[0])]
+            return _fail(k, f"{label} placed at {_fmt(a.to_pose.as_list())} overlaps "
+                            f"{hit.describe()} by {overlap_area(footprint, hit.footprint) * 1e6:.1f} mm^2")
         scene = scene.with_pose(a.object, a.to_pose, a.on)
     if goals is not None and len(goals):
         from lgmcts.patterns import check_goals

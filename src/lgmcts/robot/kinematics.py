@@ -94,7 +94,7 @@ def ur_ik(robot: Robot, flange: np.ndarray, branch: int | None = None) -> np.nda
     T = np.asarray(flange, dtype=float).reshape(-1, 4, 4)
     n = len(T)
     a, d = robot.dh.a_m, robot.dh.d_m
-    d1, a2, a3, d4, d5, d6 = d[0], a[1], a[2], d[3], d[4], d[5]
+    a2, a3, d4, d6 = a[1], a[2], d[3], d[5]
     p, R = T[:, :3, 3], T[:, :3, :3]
     p05 = p - d6 * R[:, :, 2]
     r = np.hypot(p05[:, 0], p05[:, 1])

@@ -59,7 +59,8 @@ def overlapping(a, b, *, clearance_m: float = 0.0) -> np.ndarray:
     return np.asarray(shapely.area(shapely.intersection(a, b)) > OVERLAP_AREA_TOL, dtype=bool)
 
 
-def overlaps(poly: Polygon, polys: Sequence[Polygon] | np.ndarray, *, clearance_m: float = 0.0) -> np.ndarray:
+def overlaps(poly: Polygon, polys: Sequence[Polygon] | np.ndarray, *, clearance_m: float = 0.0,
+             bounds: np.ndarray | None = None) -> np.ndarray:
     """Which of ``polys`` collide with ``poly``: a bool array of shape ``(len(polys),)``.
 
     Without a clearance (``clearance_m == 0``) a polygon collides when its intersection with
@@ -67,7 +68,8 @@ def overlaps(poly: Polygon, polys: Sequence[Polygon] | np.ndarray, *, clearance_
     ``clearance_m > 0`` (m) it also collides when it comes closer than ``clearance_m``
     (distances up to ``CLEARANCE_TOL_M`` below the clearance still count as clear). A larger
     clearance never frees a polygon. Polygons whose bounding boxes are farther apart than the
-    clearance are skipped without exact geometry.
+    clearance are skipped without exact geometry; ``bounds`` (``(len(polys), 4)``, as
+    ``shapely.bounds(polys)``) may be passed when the caller already has them.
 
     >>> from shapely.geometry import box
     >>> unit = box(0, 0, 1, 1)
@@ -82,8 +84,10 @@ def overlaps(poly: Polygon, polys: Sequence[Polygon] | np.ndarray, *, clearance_
         return out
     c = max(float(clearance_m), 0.0)
     minx, miny, maxx, maxy = poly.bounds
-    b = shapely.bounds(polys)
+    b = shapely.bounds(polys) if bounds is None else bounds
     near = np.flatnonzero((b[:, 0] <= maxx + c) & (b[:, 2] >= minx - c) & (b[:, 1] <= maxy + c) & (b[:, 3] >= miny - c))
+    if len(near) and not c > CLEARANCE_TOL_M:  # the area test only where the footprints meet at all
+        near = near[shapely.intersects(poly, polys[near])]
     if len(near):
         out[near] = overlapping(poly, polys[near], clearance_m=c)
     return out

@@ -1,0 +1,80 @@
+"""The planner's placement checks (blockers, validate_plan, plan_to_poses' target check) use the one
+overlap test of lgmcts.scene.geometry: they agree with it, pair by pair, on a catalogue of poses."""
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from lgmcts.errors import GoalError
+from lgmcts.planner import Action, Plan, plan_to_poses, validate_plan
+from lgmcts.planner.state import PlanState, blockers
+from lgmcts.scene import Box, Cylinder, Pose2D, Prism, Scene, SceneObject, Workspace
+from lgmcts.scene.geometry import CLEARANCE_TOL_M, OVERLAP_AREA_TOL, footprint_at
+
+L_SHAPE = ((-0.02, -0.02), (0.02, -0.02), (0.02, -0.01), (-0.01, -0.01), (-0.01, 0.02), (-0.02, 0.02))
+SHAPES = (Box((0.04, 0.04, 0.04)), Box((0.06, 0.02, 0.03)), Cylinder(0.025, 0.05), Prism(L_SHAPE, 0.02))
+
+
+def _definition(a, b, clearance_m):
+    """The overlap test, written out with shapely's scalar methods."""
+    if clearance_m > CLEARANCE_TOL_M:
+        return a.distance(b) < clearance_m - CLEARANCE_TOL_M
+    return a.intersection(b).area > OVERLAP_AREA_TOL
+
+
+def _scene(seed=5, n=12):
+    rng = np.random.default_rng(seed)
+    objs = []
+    while len(objs) < n:
+        o = SceneObject(len(objs), "thing", "red", SHAPES[len(objs) % len(SHAPES)],
+                        Pose2D(float(rng.uniform(0.36, 0.64)), float(rng.uniform(-0.2, 0.2)), float(rng.uniform(-3, 3))))
+        if all(not _definition(o.footprint, q.footprint, 0.0) for q in objs):
+            objs.append(o)
+    return Scene(Workspace(), tuple(objs))
+
+
+@pytest.mark.parametrize("clearance_m", (0.0, 0.003, 0.02))
+def test_blockers_are_exactly_the_objects_the_overlap_test_names(clearance_m):
+    scene = _scene()
+    state = PlanState(scene, ())
+    rng = np.random.default_rng(1)
+    seen = 0
+    for _ in range(150):
+        obj = scene.obj(int(rng.integers(len(scene.objects))))
+        pose = Pose2D(float(rng.uniform(0.36, 0.64)), float(rng.uniform(-0.2, 0.2)), float(rng.uniform(-3, 3)))
+        fp = footprint_at(obj.shape, pose)
+        got = blockers(state, obj.id, pose, clearance_m=clearance_m)
+        want = tuple(o.id for o in scene.objects if o.id != obj.id and _definition(fp, o.footprint, clearance_m))
+        assert got == want
+        seen += bool(want)
+    assert seen > 20  # the catalogue exercises collisions, not only free poses
+
+
+def test_validate_plan_rejects_exactly_the_overlapping_placements():
+    scene = _scene()
+    rng = np.random.default_rng(2)
+    verdicts = set()
+    for _ in range(80):
+        obj = scene.obj(int(rng.integers(len(scene.objects))))
+        pose = Pose2D(float(rng.uniform(0.36, 0.64)), float(rng.uniform(-0.2, 0.2)), float(rng.uniform(-3, 3)))
+        fp = footprint_at(obj.shape, pose)
+        hit = any(_definition(fp, o.footprint, 0.0) for o in scene.objects if o.id != obj.id)
+        report = validate_plan(scene, None, Plan("solved", (Action(obj.id, obj.pose, pose, None, "goal"),)))
+        assert report.ok == (not hit), report.describe()
+        if hit:
+            assert report.action_index == 1 and "overlaps" in report.message
+        verdicts.add(report.ok)
+    assert verdicts == {True, False}
+
+
+def test_plan_to_poses_refuses_overlapping_targets_and_accepts_touching_ones():
+    blk = Box((0.04, 0.04, 0.04))
+    scene = Scene(Workspace(), tuple(SceneObject(i, "block", "red", blk, Pose2D(0.35 + 0.1 * i, -0.3)) for i in range(2)))
+    with pytest.raises(GoalError, match="overlap"):
+        plan_to_poses(scene, {0: Pose2D(0.5, 0.0), 1: Pose2D(0.53, 0.0)})
+    res = plan_to_poses(scene, {0: Pose2D(0.5, 0.0), 1: Pose2D(0.54, 0.0, 2 * math.pi)}, seed=0)  # touching
+    assert res.status in ("solved", "unsolved")
+    for a, b in itertools.combinations(res.final_scene.objects, 2):
+        assert not _definition(a.footprint, b.footprint, 0.0)
