@@ -18,7 +18,8 @@ from lgmcts.planner.plan import (
     plan_to_dict,
     save_plan,
 )
-from lgmcts.planner.planner import PlanValidationError, plan, plan_to_poses
+from lgmcts.planner.planner import PlanValidationError, plan
+from lgmcts.planner.pmcts import plan_to_poses
 from lgmcts.planner.validate import ValidationReport, validate_plan
 
 __all__ = [

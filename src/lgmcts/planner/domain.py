@@ -21,7 +21,7 @@
      pose confirmed exactly) and fall back to relocation when that is empty. A relocated
      object goes to a free table pose outside the target's prior region and clear of the
      colliding goal pose where possible (purpose ``relocate``); if it had reached its goal,
-     its requirement returns to the list (see :mod:`lgmcts.planner.targets`).
+     its requirement returns to the list (see :mod:`lgmcts.planner.target_model`).
 
 Objects of ``keep`` goals (``model.immovable``) are never picked up: they are no
 requirement, and neither relocation nor unstacking chooses them.
@@ -43,7 +43,7 @@ from lgmcts.freespace import sample_pose
 from lgmcts.planner.config import PlannerConfig
 from lgmcts.planner.plan import Action
 from lgmcts.planner.state import PlanState, blockers, top_of_pile
-from lgmcts.planner.targets import Target
+from lgmcts.planner.target_model import Target, TargetModel
 from lgmcts.scene.geometry import footprint_at, support_chain
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene, SceneObject
@@ -60,7 +60,7 @@ BUFFER_AVOID_MAX_FRACTION = 0.6  # a union of prior regions larger than this sha
 class RearrangementProblem:
     """Search problem over :class:`PlanState` for a target model (see module docstring)."""
 
-    def __init__(self, model, grid: Grid, config: PlannerConfig):
+    def __init__(self, model: TargetModel, grid: Grid, config: PlannerConfig):
         self.model = model
         self.grid = grid
         self.config = config

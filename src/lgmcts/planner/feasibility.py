@@ -37,7 +37,7 @@ from lgmcts.goals.model import GoalSet
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.geometry import find_overlaps, objects_outside
 from lgmcts.scene.model import Scene
-from lgmcts.planner.targets import SUPPORT_TOL_M
+from lgmcts.planner.target_model import SUPPORT_TOL_M
 
 
 class ContradictoryGoalsError(GoalError):

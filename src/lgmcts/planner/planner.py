@@ -1,8 +1,12 @@
-"""Entry points: :func:`plan` (LGMCTS, pattern goals) and :func:`plan_to_poses` (PMCTS baseline).
+"""Entry point :func:`plan` (LGMCTS, pattern goals) and :func:`run_model`, the search for any target model.
 
-Both validate their input, run the search core on the rearrangement domain, and replay a
-solution with :func:`~lgmcts.planner.validate.validate_plan` before reporting it solved: a
-solution that fails validation is a bug and raises :class:`PlanValidationError`.
+:func:`plan` validates its input, answers what it can before searching (already met,
+infeasible, no room), then runs the search core on the rearrangement domain with the
+:class:`~lgmcts.planner.targets.PatternTargets` model. :func:`run_model` takes any
+:class:`~lgmcts.planner.target_model.TargetModel` (the PMCTS baseline,
+:func:`lgmcts.planner.pmcts.plan_to_poses`, plugs in there) and replays a solution with
+:func:`~lgmcts.planner.validate.validate_plan` before reporting it solved: a solution that
+fails validation is a bug and raises :class:`PlanValidationError`.
 
 >>> from lgmcts.goals import Goal, GoalSet
 >>> from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
@@ -17,22 +21,21 @@ from __future__ import annotations
 
 import time
 from dataclasses import replace
-from typing import Callable, Mapping
+from typing import Callable
 
 import numpy as np
 
-from lgmcts.errors import GoalError, PlanValidationError  # PlanValidationError re-exported from here
+from lgmcts.errors import PlanValidationError  # re-exported from here
 from lgmcts.goals.model import GoalSet
 from lgmcts.planner.config import PlannerConfig, PlanResult
 from lgmcts.planner.domain import RearrangementProblem
 from lgmcts.planner.feasibility import check_contradictions, infeasibility, prior_has_no_room
 from lgmcts.planner.plan import Plan
-from lgmcts.planner.targets import PatternTargets, PoseTargets
+from lgmcts.planner.target_model import TargetModel
+from lgmcts.planner.targets import PatternTargets
 from lgmcts.planner.validate import validate_plan
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
-from lgmcts.scene.pose import Pose2D
-from lgmcts.scene.geometry import footprint_inside, object_footprint_at, overlaps
 from lgmcts.search import run_search
 
 ProgressFn = Callable[[int, int, float], None]  # (iteration, nodes, best reward in [0, 1])
@@ -100,37 +103,26 @@ def _plan_goals(scene: Scene, goals: GoalSet, config: PlannerConfig | None, *, s
     reason = prior_has_no_room(scene, goals, grid, model.fixed_ids)
     if reason is not None:
         return _stopped(scene, goals, "unsolved", f"unsolved: {reason}", t0, config, seed)
-    return _search(scene, goals, model, grid, config, seed, progress, t0)
+    return run_model(scene, goals, model, grid, config, seed, progress, t0)
 
 
-def plan_to_poses(scene: Scene, targets: Mapping[int, Pose2D], config: PlannerConfig | None = None, *,
-                  seed: int = 0, on: Mapping[int, int] | None = None,
-                  progress: ProgressFn | None = None) -> PlanResult:
-    """PMCTS baseline: goal poses are given; MCTS orders the moves and clears the way.
+def run_model(scene: Scene, goals: GoalSet, model: TargetModel, grid: Grid, config: PlannerConfig, seed: int,
+              progress: ProgressFn | None, t0: float) -> PlanResult:
+    """Search for a plan that meets every requirement of ``model`` (the plug-in point of target models).
 
     Args:
-        scene: the start scene.
-        targets: goal pose (world frame) of each object to move.
-        on: for stacked targets, the object each one must rest on.
-        config, seed, progress: as for :func:`plan`.
+        scene: the start scene; goals: the goals that the final scene is checked against (an
+            empty set for models without pattern goals, e.g. :func:`lgmcts.planner.pmcts.plan_to_poses`).
+        model: the :class:`~lgmcts.planner.target_model.TargetModel`; grid: the prior and f_free grid.
+        config, seed, progress: as for :func:`plan`; t0: ``time.perf_counter()`` at the call's start
+            (the time budget and the reported time count from it).
 
     Returns:
-        A :class:`PlanResult` (its ``goals`` is empty; success means every object reached its
-        target pose and support, and the plan passed geometric validation).
+        A :class:`PlanResult`; a solution is replayed with :func:`validate_plan` first.
 
     Raises:
-        GoalError: a target names an unknown object, leaves the workspace, or two targets overlap.
+        PlanValidationError: a found plan failed validation (a bug).
     """
-    config = config or PlannerConfig()
-    t0 = time.perf_counter()
-    on = dict(on or {})
-    _check_targets(scene, targets, on)
-    grid = Grid(scene.workspace, config.cell_m)
-    model = PoseTargets(scene, targets, on, grid)
-    return _search(scene, GoalSet(), model, grid, config, seed, progress, t0)
-
-
-def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult:
     problem = RearrangementProblem(model, grid, config)
     max_depth = config.max_actions or 2 * (model.n_requirements + len(scene.objects)) + 4
     res, iterations, restarts, stop = _run_with_restarts(problem, model.root(scene), config, max_depth, seed,
@@ -167,8 +159,6 @@ def _search(scene, goals, model, grid, config, seed, progress, t0) -> PlanResult
                    "--time-limit, or another --seed." if stop == "time" else
                    f"unsolved: the budget of {config.max_iter} iterations ran out; the best partial plan "
                    f"meets {res.best_reward:.0%} of the requirements. Try --max-iter or another --seed.")
-    if isinstance(model, PoseTargets) and not solved:
-        message = message.replace("the goal fits", "the target poses fit")
     if not solved and problem.dead_ends:
         (why, obj), n = problem.dead_ends.most_common(1)[0]
         what = {"empty-prior": "its goals' prior is empty there (no position satisfies them)",
@@ -239,37 +229,9 @@ def _stopped(scene, goals, status, message, t0, config, seed) -> PlanResult:
     return PlanResult(status, Plan(status, (), stats), scene, 0, 0, time_s, remaining, goals, message)
 
 
-def _check_targets(scene: Scene, targets: Mapping[int, Pose2D], on: Mapping[int, int]) -> None:
-    polys = {}
-    for oid, pose in targets.items():
-        if not scene.has(oid):
-            raise GoalError(f"target for object {oid}, which is not in the scene.",
-                            remedy=f"Use ids from the scene: {list(scene.ids)}.")
-        poly = object_footprint_at(scene.obj(oid), pose)
-        if not footprint_inside(scene.workspace, poly):
-            raise GoalError(f"the target pose {pose.as_list()} of object {oid} leaves the workspace.",
-                            remedy="Give target poses whose footprint lies on the table.")
-        polys[oid] = poly
-    for oid, s in on.items():
-        if oid not in targets or not scene.has(s) or s == oid:
-            raise GoalError(f"'on' for object {oid} names {s}, but needs a target and another scene object.",
-                            remedy="Give 'on' only for objects with a target, naming the object below.")
-    below = {oid: _support_chain(oid, on) for oid in polys}
-    ids = sorted(polys)
-    for i, a in enumerate(ids):
-        later = [b for b in ids[i + 1:] if b not in below[a] and a not in below[b]]  # not a stack
-        for b, hit in zip(later, overlaps(polys[a], [polys[b] for b in later])):
-            if hit:
-                raise GoalError(f"the target poses of objects {a} and {b} overlap.",
-                                remedy="Give non-overlapping targets, or 'on' for a stacked pair.")
+def __getattr__(name: str):
+    if name == "plan_to_poses":  # moved to lgmcts.planner.pmcts (imported lazily: pmcts imports this module)
+        from lgmcts.planner.pmcts import plan_to_poses
 
-
-def _support_chain(oid: int, on: Mapping[int, int]) -> set[int]:
-    """Every object below ``oid`` in the target ``on`` relation (its support, the support's
-    support, ...); a cycle stops the walk."""
-    out: set[int] = set()
-    s = on.get(oid)
-    while s is not None and s not in out and s != oid:
-        out.add(s)
-        s = on.get(s)
-    return out
+        return plan_to_poses
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

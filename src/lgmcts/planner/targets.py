@@ -1,128 +1,42 @@
-"""Where objects must go: pattern goals (LGMCTS) and given goal poses (the PMCTS baseline).
+"""Pattern goals as a target model (LGMCTS): one requirement group per goal, priors from the registry.
 
-A *target model* tells the rearrangement domain, for a state,
+:class:`PatternTargets` answers the :class:`~lgmcts.planner.target_model.TargetModel`
+contract for a :class:`~lgmcts.goals.GoalSet`:
 
-* ``groups(state)``: the requirement groups that can be worked on now, each with the
-  members that may be placed next (respecting ``ready``, towers bottom-up, and spatial goals
-  waiting for an anchor that other goals still have to move);
-* ``n_waiting(state)`` (optional; pattern goals): goals that cannot be worked on until an
-  anchor is placed, which widen the node (the anchor's placement decides their room);
-* ``target(state, obj)``: a :class:`Target` for one member: a support to stack on, a grid
-  density to sample from (the product of the priors of every goal the object belongs to),
-  or a fixed pose; None when the object has nowhere to go from this state;
-* ``apply(state, obj, pose, on, purpose)``: the next state, with requirement bookkeeping: a
-  moved object leaves every group it was placed in (and so does every member placed after
-  it, whose prior was conditioned on it); a moved anchor resets the goals anchored on it;
-  a goal move then appends the object to each of its groups;
+* ``groups(state)``: the goals that can be worked on now, each with the members that may be
+  placed next (respecting ``ready``, towers bottom-up, and spatial goals waiting for an
+  anchor that other goals still have to move);
+* ``n_waiting(state)``: goals that cannot be worked on until an anchor is placed, which
+  widen the node (the anchor's placement decides their room);
+* ``target(state, obj)``: a support to stack on, or a grid density to sample from (the
+  product of the priors of every goal the object belongs to); None when the object has
+  nowhere to go from this state;
+* ``apply(state, obj, pose, on, purpose)``: a moved object leaves every group it was placed
+  in (and so does every member placed after it); a moved anchor resets the goals anchored
+  on it; a goal move then appends the object to each of its groups;
 * ``accepts(old, new)``: the success checks of the goals the move completed;
-* ``keep_out(state, moving)``: footprints a relocated object must stay clear of;
 * ``immovable``: ids the domain must never pick up (objects of ``keep`` goals).
+
+The given-poses model of the PMCTS baseline is :class:`lgmcts.planner.pmcts.PoseTargets`.
 """
 
 from __future__ import annotations
 
-from functools import cached_property
-from typing import Callable, Iterator, Mapping
-
 import numpy as np
-from shapely.geometry import Point, Polygon
+from shapely.geometry import Polygon
 
 from lgmcts.goals.model import GoalSet
 from lgmcts.patterns.base import PriorContext
-from lgmcts.scene.geometry import footprint_at
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
 from lgmcts.planner.state import PlanState
+from lgmcts.planner.target_model import DENSITY_FLOOR, SUPPORT_TOL_M, Target, over_support
 
 DENSITY_CACHE_MAX = 8192  # product densities kept per planner run
-DENSITY_FLOOR = 1e-12  # product density values below this count as zero
-SUPPORT_TOL_M = 1e-6  # m: a stacked centre may be this far outside its support's footprint
 ROOM_GAP_M = 0.01  # m: smallest gap between an anchor and a member its spatial goals put next to it
-KEEP_OUT_MAX_FRACTION = 0.5  # a prior region larger than this share of the table is not kept free
 
-
-class Target:
-    """Where one object may go next.
-
-    Exactly one of ``support`` (stack on that object, at ``fixed``), ``fixed`` (this pose) or
-    a prior (sample a table position) decides the position. The prior's grid density is
-    computed only when asked for (f_free sampling, relocation regions, emptiness tests):
-    an object in a single goal draws candidates from the pattern's own sampler instead.
-
-    Attributes:
-        obj: the object.
-        support: id to rest on, or None for the table.
-        fixed: the pose, when given.
-        yaw_hint: yaw (rad) known before the position, or None.
-    """
-
-    def __init__(self, obj: int, *, support: int | None = None, fixed: Pose2D | None = None,
-                 sampler: Callable[[np.random.Generator], Pose2D] | None = None,
-                 density_fn: Callable[[], tuple] | None = None, yaw_hint: float | None = None,
-                 yaw_ctx: tuple | None = None):
-        self.obj, self.support, self.fixed = obj, support, fixed
-        self.sampler, self._density_fn = sampler, density_fn
-        self.yaw_hint, self.yaw_ctx = yaw_hint, yaw_ctx
-
-    @property
-    def has_prior(self) -> bool:
-        return self._density_fn is not None
-
-    @cached_property
-    def _grid_prior(self) -> tuple:
-        return self._density_fn() if self._density_fn is not None else (None, None, 0.0)
-
-    @property
-    def density(self) -> np.ndarray | None:
-        """Unnormalised product density ``(ny, nx)`` of the goals' priors (None: no prior)."""
-        return self._grid_prior[0]
-
-    @property
-    def total(self) -> float:
-        """Sum of the density (0: the prior is empty, the object has nowhere to go)."""
-        return self._grid_prior[2]
-
-    def draw(self, grid: Grid, rng: np.random.Generator, n: int) -> Iterator[Pose2D]:
-        """Up to ``n`` candidate goal poses from the prior (ignoring collisions), lazily: a
-        caller that stops at the first free one draws no more (fixed order of ``rng`` use)."""
-        if self.sampler is not None:
-            for _ in range(n):
-                yield self.sampler(rng)
-            return
-        d, cdf, total = self._grid_prior
-        if cdf is None or not total > 0:
-            return
-        cells = np.searchsorted(cdf, rng.random(n) * total, side="right")
-        jitter = rng.random((n, 2))
-        x0, y0 = grid.workspace.x[0], grid.workspace.y[0]
-        for flat, (u, v) in zip(np.minimum(cells, len(cdf) - 1), jitter):
-            i, j = divmod(int(flat), grid.nx)
-            x, y = float(x0 + (j + u) * grid.dx), float(y0 + (i + v) * grid.dy)
-            yield Pose2D(x, y, self.yaw_at(x, y, rng))
-
-    def yaw_at(self, x: float, y: float, rng: np.random.Generator) -> float:
-        if self.yaw_hint is not None:
-            return self.yaw_hint
-        if self.yaw_ctx is not None:
-            spec, ctx = self.yaw_ctx
-            return float(spec.yaw(ctx, x, y, rng))
-        return float(rng.uniform(-np.pi, np.pi))
-
-    def region(self) -> np.ndarray | None:
-        """Bool mask ``(ny, nx)`` of cells where the density is positive, the region a
-        relocated obstacle should stay out of. None when there is no prior or it covers more
-        than ``KEEP_OUT_MAX_FRACTION`` of the table (a uniform prior: nothing to keep out of)."""
-        d = self.density
-        if d is None:
-            return None
-        mask = d > DENSITY_FLOOR
-        return mask if mask.mean() <= KEEP_OUT_MAX_FRACTION else None
-
-
-def over_support(scene: Scene, support: int, x: float, y: float) -> bool:
-    """True when the point ``(x, y)`` (m) lies over ``support``'s footprint (within 1 um)."""
-    return bool(scene.obj(support).footprint.buffer(SUPPORT_TOL_M).contains(Point(x, y)))
+__all__ = ["PatternTargets", "SUPPORT_TOL_M", "Target", "over_support"]  # the last three re-exported from target_model
 
 
 def _truncate(placed, obj: int):
@@ -354,66 +268,9 @@ class PatternTargets:
         return ()
 
 
-class PoseTargets:
-    """Targets given as poses (the PMCTS baseline): MCTS only orders moves and clears the way.
+def __getattr__(name: str):
+    if name == "PoseTargets":  # moved to lgmcts.planner.pmcts (imported lazily: pmcts imports this module)
+        from lgmcts.planner.pmcts import PoseTargets
 
-    One requirement group per object; an object to be stacked (``on``) waits for its
-    support when the support has a target of its own.
-    """
-
-    def __init__(self, scene: Scene, targets: Mapping[int, Pose2D], on: Mapping[int, int] | None, grid: Grid):
-        self.fixed_ids: frozenset[int] = frozenset()  # objects the planner must never pick up
-        self.order = tuple(o for o in scene.ids if o in targets)
-        self.targets = {o: targets[o] for o in self.order}
-        self.on = dict(on or {})
-        self.index = {o: k for k, o in enumerate(self.order)}
-        self.grid = grid
-        self.n_requirements = len(self.order)
-
-    def root(self, scene: Scene) -> PlanState:
-        """The start state; objects already exactly at their target (and support) count as placed."""
-        placed = []
-        for o in self.order:
-            obj = scene.obj(o)
-            done = obj.pose == self.targets[o] and obj.on == self.on.get(o)
-            placed.append(((o, obj.pose),) if done else ())
-        return PlanState(scene, tuple(placed))
-
-    def groups(self, state: PlanState) -> list[tuple[int, ...]]:
-        cached = state.memo.get("groups")
-        if cached is not None:
-            return cached
-        out = []
-        for k, o in enumerate(self.order):
-            if state.placed[k]:
-                continue
-            s = self.on.get(o)
-            if s is not None and s in self.index and not state.placed[self.index[s]]:
-                continue
-            out.append((o,))
-        state.memo["groups"] = out
-        return out
-
-    def target(self, state: PlanState, obj: int) -> Target | None:
-        support, pose = self.on.get(obj), self.targets[obj]
-        if support is not None and not over_support(state.scene, support, pose.x, pose.y):
-            return None
-        return Target(obj, support=support, fixed=pose)
-
-    def apply(self, state: PlanState, obj: int, pose: Pose2D, on: int | None, purpose: str) -> PlanState:
-        placed = list(state.placed)
-        k = self.index.get(obj)
-        if k is not None:
-            placed[k] = ((obj, pose),) if purpose == "goal" else ()
-        return PlanState(state.scene.with_pose(obj, pose, on), tuple(placed))
-
-    def accepts(self, old: PlanState, new: PlanState) -> bool:
-        return True
-
-    def keep_out(self, state: PlanState, moving: int) -> tuple[Polygon, ...]:
-        """Footprints of every target not yet reached (except the moving object's own)."""
-        out = []
-        for k, o in enumerate(self.order):
-            if o != moving and not state.placed[k]:
-                out.append(footprint_at(state.scene.obj(o).shape, self.targets[o]))
-        return tuple(out)
+        return PoseTargets
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
