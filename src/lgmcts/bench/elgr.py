@@ -38,6 +38,7 @@ from lgmcts.bench.layout import Layout, footprint_at, place_pattern
 from lgmcts.bench.objects import ELGR_ACROSS_M, ELGR_COLORS, KITTING, kitting_shape
 from lgmcts.bench.suite import SuiteSpec, Task, register_suite, task_rng
 from lgmcts.bench.verify import GenerationRetry, generate_with_retries, verify_task
+from lgmcts.errors import BenchmarkError
 from lgmcts.goals import Goal, GoalSet
 from lgmcts.goals.model import RELATION_DIRECTIONS
 from lgmcts.scene import Pose2D, Scene, SceneObject, Workspace
@@ -388,7 +389,8 @@ def _ref(g: _GoalDraft) -> T.ObjectRef:
         return T.ObjectRef("same_color", name=g.ref_name)
     if g.kind == "all_name":
         return T.ObjectRef("all_name", name=g.ref_name, plural=KITTING[g.ref_name])
-    raise ValueError(g.kind)
+    raise BenchmarkError(f"unknown kind of elgr object reference {g.kind!r}.",
+                         remedy="Use 'color_all', 'same_color' or 'all_name' (a bug in the elgr generator).")
 
 
 @dataclass(frozen=True)

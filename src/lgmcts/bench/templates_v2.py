@@ -32,6 +32,7 @@ import numpy as np
 
 from lgmcts.bench.objects import KITTING
 from lgmcts.bench.templates import Clause, ObjectRef, denotation
+from lgmcts.errors import BenchmarkError
 
 TEMPLATES_VERSION = "elgr-v2"
 
@@ -186,7 +187,8 @@ def render_clause_v2(clause: Clause, rng: np.random.Generator, scene, *, another
     if clause.pattern == "spatial":
         return _spatial_clause(clause, rng, scene)
     if clause.pattern not in PATTERN_WORDS:
-        raise ValueError(f"no elgr-v2 wording for pattern {clause.pattern!r}")
+        raise BenchmarkError(f"no elgr-v2 wording for pattern {clause.pattern!r}.",
+                             remedy=f"Use one of {sorted(PATTERN_WORDS)} or 'spatial', or add its words to PATTERN_WORDS.")
     return _shape_clause(clause, rng, scene, another=another, scene_names=scene_names)
 
 
@@ -212,7 +214,8 @@ def render_instruction_v2(clauses, rng: np.random.Generator, *, scene, keep: Obj
                           scene_names: frozenset[str] | None = None) -> Wording:
     """One instruction from one or two pattern clauses and an optional keep reference."""
     if not 1 <= len(clauses) <= 2:
-        raise ValueError(f"render_instruction_v2 takes one or two clauses, got {len(clauses)}")
+        raise BenchmarkError(f"render_instruction_v2 takes one or two clauses, got {len(clauses)}.",
+                             remedy="Pass the clauses of one elgr-v2 task (one or two pattern goals).")
     names = scene_names if scene_names is not None else frozenset(o.name for o in scene.objects)
     first, first_gerund = render_clause_v2(clauses[0], rng, scene, scene_names=names)
     imperative = first_gerund is not None  # descriptions ("X should form a line") take no "please"

@@ -6,8 +6,9 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
+from lgmcts.errors import ConfigError
 from lgmcts.goals.model import GoalSet
 from lgmcts.planner.plan import Plan, plan_to_dict
 from lgmcts.scene.grid import DEFAULT_CELL_M
@@ -22,14 +23,38 @@ DEFAULT_RESTART_ITER = 200  # iterations of the first run before a restart (dev 
 DEFAULT_TIME_BUDGET_S = 8.0  # s: wall-clock cap of one search, so that no plan call takes more than ~10 s
 
 
-@dataclass(frozen=True, kw_only=True)
+SEARCH_DEFAULTS = SearchConfig(  # the planner's search knobs (the core's own defaults differ)
+    max_iter=DEFAULT_MAX_ITER, time_budget_s=DEFAULT_TIME_BUDGET_S, ucb_c=0.3, pw_c=1.0, pw_alpha=0.3, dead_after=8,
+    refine=False, refine_iter=2_000, refine_time_s=None,
+)
+SEARCH_KNOBS = ("max_iter", "time_budget_s", "ucb_c", "pw_c", "pw_alpha", "dead_after", "refine", "refine_iter",
+                "refine_time_s")  # SearchConfig fields that PlannerConfig(...) also takes as keywords
+
+
+@dataclass(frozen=True, init=False)
 class PlannerConfig:
     """Knobs of :func:`lgmcts.planner.plan`; keyword-only, immutable.
 
+    The search knobs live in one embedded :class:`lgmcts.search.SearchConfig` (``search``,
+    default ``SEARCH_DEFAULTS``); each of them (``SEARCH_KNOBS``) is also a constructor keyword
+    and a read-only attribute, so ``PlannerConfig(max_iter=500).max_iter`` and
+    ``dataclasses.replace(config, max_iter=500)`` work. A keyword given next to ``search``
+    overrides that field of it. ``max_depth`` is set per problem (:meth:`search_config`).
+
     Attributes:
-        max_iter: search iterations before giving up (paper: 10,000).
+        search: the search core's knobs: ``max_iter`` (iterations before giving up; paper
+            10,000), ``time_budget_s`` (wall-clock cap (s) on the search, default
+            ``DEFAULT_TIME_BUDGET_S``, or None; a search stopped by it returns its best partial
+            plan with the reason; results are reproducible whenever the cap is not reached),
+            ``ucb_c`` (UCB exploration constant, rewards in [0, 1], natural log; 0.3),
+            ``pw_c``, ``pw_alpha``, ``dead_after`` (progressive widening and dead-end detection;
+            the defaults C = 1.0, alpha = 0.3: the k-th child of a node after about k^3.3
+            visits, were tuned on the seeded catalogue of ``tests/planner``: every sibling of a
+            node has the same reward, the fraction of requirements met, so a wide, exploratory
+            tree only delays the first solution), ``refine`` (after the first solution keep
+            searching for a shorter plan), ``refine_iter`` and ``refine_time_s`` (extra
+            iterations and wall-clock (s, or None) for refining).
         samples: K, children sampled per goal that can be worked on now.
-        ucb_c: UCB exploration constant (rewards in [0, 1], natural log).
         cell_m: grid cell (m) of the priors and f_free.
         clearance_m: gap (m) kept between a newly placed footprint and every other one.
         rejection_tries: goal poses drawn from the prior and checked exactly before the
@@ -41,71 +66,87 @@ class PlannerConfig:
             where it already stands (no action), when that pose is one its goals' prior allows
             and it is clear; 0 disables it (every member is then picked and placed). Default
             ``DEFAULT_KEEP_PROB``.
-        pw_c, pw_alpha, dead_after: progressive widening and dead-end detection, see
-            :class:`lgmcts.search.SearchConfig`. The defaults (C = 0.3, alpha = 0.3: the k-th
-            child of a node after about k^3.3 visits) were tuned on the seeded catalogue of
-            ``tests/planner``: every sibling of a node has the same reward (the fraction of
-            requirements met), so a wide, exploratory tree only delays the first solution.
         restart_iter: iterations of the first search run; a run that finds no solution is
             followed by a fresh one (new tree, next random stream) with twice the iterations,
             within ``max_iter`` in all (None: one run of ``max_iter``). Default
             ``DEFAULT_RESTART_ITER``.
         max_actions: longest plan considered (None: ``2 * (requirements + objects) + 4``).
-        time_budget_s: wall-clock cap (s) on the search (default ``DEFAULT_TIME_BUDGET_S``), or
-            None. A search stopped by it returns its best partial plan with the reason; results
-            are reproducible (same seed, same plan) whenever the cap is not reached.
-        refine: after the first solution, keep searching for a shorter plan.
-        refine_iter: extra iterations for refining.
-        refine_time_s: extra wall-clock (s) for refining, or None.
         reach: optional arm reachability (None: any pose can be reached, as before), an object
             with ``mask(scene, grid, obj, yaw, on) -> bool (ny, nx)`` (f_reach, multiplied into
             prior x f_free) and ``check(scene, obj, pose, on) -> str | None`` (exact check of
             each chosen pick and place: None when reachable, else why not), e.g.
             :class:`lgmcts.robot.reach.ArmReach`.
+
+    Raises:
+        ConfigError: a knob is out of range (the message names it and its range).
+
+    >>> c = PlannerConfig(max_iter=500, samples=3)
+    >>> c.max_iter, c.search.max_iter, c.ucb_c, c.samples
+    (500, 500, 0.3, 3)
     """
 
-    max_iter: int = DEFAULT_MAX_ITER
+    search: SearchConfig = SEARCH_DEFAULTS
     samples: int = DEFAULT_SAMPLES
-    ucb_c: float = 0.3
     cell_m: float = DEFAULT_CELL_M
     clearance_m: float = PLACEMENT_CLEARANCE_M
     rejection_tries: int = 8
     relocate_prob: float = 0.5
     keep_prob: float = DEFAULT_KEEP_PROB
-    pw_c: float = 1.0
-    pw_alpha: float = 0.3
-    dead_after: int = 8
     restart_iter: int | None = DEFAULT_RESTART_ITER
     max_actions: int | None = None
-    time_budget_s: float | None = DEFAULT_TIME_BUDGET_S
-    refine: bool = False
-    refine_iter: int = 2_000
-    refine_time_s: float | None = None
     reach: object | None = None
 
-    def __post_init__(self) -> None:
+    def __init__(self, *, search: SearchConfig | None = None, samples: int = DEFAULT_SAMPLES,
+                 cell_m: float = DEFAULT_CELL_M, clearance_m: float = PLACEMENT_CLEARANCE_M,
+                 rejection_tries: int = 8, relocate_prob: float = 0.5, keep_prob: float = DEFAULT_KEEP_PROB,
+                 restart_iter: int | None = DEFAULT_RESTART_ITER, max_actions: int | None = None,
+                 reach: object | None = None, **search_knobs) -> None:
+        unknown = sorted(set(search_knobs) - set(SEARCH_KNOBS))
+        if unknown:
+            raise TypeError(f"PlannerConfig() got unexpected keyword argument(s) {unknown}; "
+                            f"search knobs are {list(SEARCH_KNOBS)}")
+        base = SEARCH_DEFAULTS if search is None else search
+        sc = replace(base, **search_knobs) if search_knobs else base
+        for name, value in (("search", sc), ("samples", samples), ("cell_m", cell_m), ("clearance_m", clearance_m),
+                            ("rejection_tries", rejection_tries), ("relocate_prob", relocate_prob),
+                            ("keep_prob", keep_prob), ("restart_iter", restart_iter), ("max_actions", max_actions),
+                            ("reach", reach)):
+            object.__setattr__(self, name, value)
+        self._check()
+
+    def _check(self) -> None:
+        def bad(what: str, got, remedy: str):
+            raise ConfigError(f"{what}, got {got!r}.", remedy=remedy)
+
         if self.samples < 1:
-            raise ValueError("samples (K) must be >= 1")
+            bad("samples (K) must be >= 1", self.samples, "Pass samples=5 (the paper's K) or another positive count.")
         if not self.cell_m > 0:
-            raise ValueError("cell_m must be > 0 (m)")
+            bad("cell_m must be > 0 (m)", self.cell_m, "Pass a grid cell in metres, e.g. cell_m=0.005.")
         if self.clearance_m < 0:
-            raise ValueError("clearance_m must be >= 0 (m)")
+            bad("clearance_m must be >= 0 (m)", self.clearance_m, "Pass a gap in metres, e.g. clearance_m=0.003.")
         if not 0.0 <= self.relocate_prob <= 1.0:
-            raise ValueError("relocate_prob must be in [0, 1]")
+            bad("relocate_prob must be in [0, 1]", self.relocate_prob, "Pass a probability, e.g. relocate_prob=0.5.")
         if not 0.0 <= self.keep_prob <= 1.0:
-            raise ValueError("keep_prob must be in [0, 1]")
+            bad("keep_prob must be in [0, 1]", self.keep_prob, "Pass a probability, e.g. keep_prob=0.25 (0 disables it).")
         if self.restart_iter is not None and self.restart_iter < 1:
-            raise ValueError("restart_iter must be >= 1 or None")
+            bad("restart_iter must be >= 1 or None", self.restart_iter,
+                "Pass the iterations of the first run (default 200), or None for one run of max_iter.")
         if self.rejection_tries < 0:
-            raise ValueError("rejection_tries must be >= 0")
+            bad("rejection_tries must be >= 0", self.rejection_tries, "Pass a count of prior draws, e.g. 8.")
+
+    max_iter = property(lambda self: self.search.max_iter, doc="Search iterations (``search.max_iter``).")
+    time_budget_s = property(lambda self: self.search.time_budget_s, doc="Wall-clock cap (s) (``search.time_budget_s``).")
+    ucb_c = property(lambda self: self.search.ucb_c, doc="UCB constant (``search.ucb_c``).")
+    pw_c = property(lambda self: self.search.pw_c, doc="Progressive widening C (``search.pw_c``).")
+    pw_alpha = property(lambda self: self.search.pw_alpha, doc="Progressive widening alpha (``search.pw_alpha``).")
+    dead_after = property(lambda self: self.search.dead_after, doc="Failed samples before a node is dead.")
+    refine = property(lambda self: self.search.refine, doc="Refine for shorter plans (``search.refine``).")
+    refine_iter = property(lambda self: self.search.refine_iter, doc="Extra iterations when refining.")
+    refine_time_s = property(lambda self: self.search.refine_time_s, doc="Extra wall-clock (s) when refining.")
 
     def search_config(self, *, max_depth: int | None) -> SearchConfig:
         """The :class:`SearchConfig` of the core for a problem whose plans have ``max_depth`` actions at most."""
-        return SearchConfig(
-            max_iter=self.max_iter, time_budget_s=self.time_budget_s, ucb_c=self.ucb_c, pw_c=self.pw_c,
-            pw_alpha=self.pw_alpha, dead_after=self.dead_after, max_depth=max_depth, refine=self.refine,
-            refine_iter=self.refine_iter, refine_time_s=self.refine_time_s,
-        )
+        return replace(self.search, max_depth=max_depth)
 
 
 @dataclass(frozen=True)
