@@ -24,7 +24,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from plan_speed import case  # noqa: E402
 
-from lgmcts.bench.suite import get_suite, write_task  # noqa: E402
+from lgmcts.bench.registry import get_suite  # noqa: E402
+from lgmcts.bench.suite import write_task  # noqa: E402
 from lgmcts.patterns import check_goals  # noqa: E402
 from lgmcts.planner import PlannerConfig, plan, plan_to_dict, plan_to_poses  # noqa: E402
 

@@ -35,7 +35,7 @@ from servicekit import free_port, wait_ready  # noqa: E402
 
 
 def tasks(n_objects: int = 10, count: int = 20):
-    from lgmcts.bench.suite import get_suite
+    from lgmcts.bench.registry import get_suite
     from lgmcts.goals import goals_to_dict
     from lgmcts.scene import scene_to_dict
 

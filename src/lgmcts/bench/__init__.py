@@ -11,7 +11,8 @@ from lgmcts.bench.methods import RunConfig, evaluate, method_names, register_met
 from lgmcts.bench.report import write_report
 from lgmcts.bench.results import RECORD_FIELDS, goals_match
 from lgmcts.bench.runner import RunSummary, run_suite
-from lgmcts.bench.suite import SuiteSpec, Task, get_suite, read_task, register_suite, suite_ids, task_id, write_task
+from lgmcts.bench.registry import get_suite, register_suite, suite_ids
+from lgmcts.bench.suite import SuiteSpec, Task, read_task, task_id, write_task
 
 __all__ = ["RECORD_FIELDS", "RunConfig", "RunSummary", "SuiteSpec", "Task", "evaluate", "get_suite", "goals_match",
            "method_names", "read_task", "register_method", "register_suite", "run_suite", "suite_ids", "task_id",

@@ -14,7 +14,8 @@ from collections import defaultdict
 
 import numpy as np
 
-from lgmcts.bench.suite import get_suite, index_of_task
+from lgmcts.bench.registry import get_suite
+from lgmcts.bench.suite import index_of_task
 
 SLOW_TASK_S = 10.0  # s: the cap on one task's plan time
 OBJECT_BINS = ((0, 12), (13, 16), (17, 20), (21, 25))  # inclusive object-count bins

@@ -35,7 +35,7 @@ from lgmcts.bench.layout import Layout, footprint_at, place_pattern
 from lgmcts.bench.objects import ELGR_ACROSS_M, ELGR_COLORS, HOUSEHOLD_COLORS, household_shape, kitting_shape
 from lgmcts.bench.scramble import Scrambler, free_fraction, witness_plan
 from lgmcts.bench.structformer import describe_goals
-from lgmcts.bench.suite import SuiteSpec, Task, register_suite, task_rng
+from lgmcts.bench.suite import SuiteSpec, Task, task_rng
 from lgmcts.bench.verify import GenerationRetry, generate_with_retries, verify_task
 from lgmcts.goals import Goal, GoalSet
 from lgmcts.goals.model import RELATION_DIRECTIONS
@@ -395,13 +395,10 @@ def generate(index: int) -> Task:
     return generate_with_retries(SUITE_ID, index, _build)
 
 
-def _spec() -> SuiteSpec:
+def suite_spec() -> SuiteSpec:
     return SuiteSpec(SUITE_ID, DEFAULT_SIZE, generate, family_of, KINDS, default_execute="none", parsed=False,
                      description=("Planning in clutter (issue 11): dense tables (15-25 objects, two patterns, "
                                   "clutter on the target slots), three-pattern compounds (buried goal objects, "
                                   "towers, stacked or edge anchors) and household-scale dinner settings with "
                                   "clutter, 200 each; feasible by construction with a validated witness plan; "
                                   "the goal is given."))
-
-
-register_suite(SUITE_ID, _spec)

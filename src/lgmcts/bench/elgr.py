@@ -36,7 +36,7 @@ from shapely.geometry import Point
 from lgmcts.bench import templates as T
 from lgmcts.bench.layout import Layout, footprint_at, place_pattern
 from lgmcts.bench.objects import ELGR_ACROSS_M, ELGR_COLORS, KITTING, kitting_shape
-from lgmcts.bench.suite import SuiteSpec, Task, register_suite, task_rng
+from lgmcts.bench.suite import SuiteSpec, Task, task_rng
 from lgmcts.bench.verify import GenerationRetry, generate_with_retries, verify_task
 from lgmcts.errors import BenchmarkError
 from lgmcts.goals import Goal, GoalSet
@@ -491,13 +491,10 @@ def generate(index: int) -> Task:
     return generate_with_retries(SUITE_ID, index, _build)
 
 
-def _spec() -> SuiteSpec:
+def suite_spec() -> SuiteSpec:
     return SuiteSpec(SUITE_ID, DEFAULT_SIZE, generate, family_of, tuple("+".join(p) for p in PAIRS),
                      default_execute="fast", parsed=True,
                      description=("ELGR-style multi-pattern tasks: two goals from line, circle, rectangle and "
                                   "spatial (12 relations), up to 10 flat kitting objects on a 0.4 x 0.8 m table, "
                                   f"crowded starts at a nominal {CROWDED_RATE:.0%} and stacked starts at "
                                   f"{STACKED_RATE:.0%}, instructions from templates."))
-
-
-register_suite(SUITE_ID, _spec)

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from lgmcts.bench import elgr
 from lgmcts.bench import templates_v2 as W
-from lgmcts.bench.suite import SuiteSpec, Task, register_suite
+from lgmcts.bench.suite import SuiteSpec, Task
 from lgmcts.bench.templates import ObjectRef, denotation
 from lgmcts.bench.verify import generate_with_retries
 from lgmcts.goals import Goal, GoalSet
@@ -65,13 +65,10 @@ def generate(index: int) -> Task:
     return generate_with_retries(SUITE_ID, index, _build)
 
 
-def _spec() -> SuiteSpec:
+def suite_spec() -> SuiteSpec:
     return SuiteSpec(SUITE_ID, DEFAULT_SIZE, generate, elgr.family_of, tuple("+".join(p) for p in elgr.PAIRS),
                      default_execute="fast", parsed=True,
                      description=("elgr-v1's task distribution with instructions worded as people type them: "
                                   "many sentence forms, pattern and relation phrasings outside the exact keys "
                                   "(decided by Sentence-BERT), every kind of referring expression, typos, and "
                                   f"a third 'keep' goal in {KEEP_RATE:.0%} of the tasks."))
-
-
-register_suite(SUITE_ID, _spec)

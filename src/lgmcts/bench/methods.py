@@ -26,7 +26,7 @@ from dataclasses import dataclass, field, replace
 from typing import Callable
 
 from lgmcts.bench.results import goals_match, make_record, truth_holds
-from lgmcts.bench.suite import get_suite
+from lgmcts.bench.registry import get_suite
 from lgmcts.errors import BenchmarkError, LgmctsError
 from lgmcts.goals import GoalSet
 

@@ -16,7 +16,8 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from lgmcts.bench.results import failure_class
-from lgmcts.bench.suite import get_suite, index_of_task
+from lgmcts.bench.registry import get_suite
+from lgmcts.bench.suite import index_of_task
 from lgmcts.scene import Pose2D
 
 GALLERY_MAX_ROWS = 10

@@ -25,7 +25,8 @@ import numpy as np
 
 from lgmcts.bench.breakdowns import has_witness, witness_table
 from lgmcts.bench.results import TASKS_FILE, failure_class, read_jsonl, read_results
-from lgmcts.bench.suite import get_suite, index_of_task
+from lgmcts.bench.registry import get_suite
+from lgmcts.bench.suite import index_of_task
 from lgmcts.errors import BenchmarkError
 
 GALLERY_SUCCESSES = 3  # successful examples in the gallery (per run)

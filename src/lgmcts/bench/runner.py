@@ -35,7 +35,8 @@ from pathlib import Path
 from lgmcts.bench.lock import RunLock
 from lgmcts.bench.methods import Evaluation, RunConfig, evaluate, get_method
 from lgmcts.bench.results import RESULTS_FILE, TASKS_FILE, append_record, make_record, read_jsonl, repair_torn_tail
-from lgmcts.bench.suite import get_suite, task_id
+from lgmcts.bench.registry import get_suite
+from lgmcts.bench.suite import task_id
 from lgmcts.errors import BenchmarkError, LgmctsError
 
 GALLERY_EVERY = 250  # keep artifacts of every n-th task even when it succeeds

@@ -24,7 +24,7 @@ import numpy as np
 
 from lgmcts.bench.layout import Layout, footprint_at, place_pattern
 from lgmcts.bench.objects import HOUSEHOLD, HOUSEHOLD_COLORS, UTENSILS, household_shape
-from lgmcts.bench.suite import SuiteSpec, Task, register_suite, task_rng
+from lgmcts.bench.suite import SuiteSpec, Task, task_rng
 from lgmcts.bench.verify import GenerationRetry, generate_with_retries, verify_task
 from lgmcts.errors import BenchmarkError
 from lgmcts.goals import Goal, GoalSet
@@ -224,12 +224,9 @@ def split_of(name: str) -> list[int]:
     return out
 
 
-def _spec() -> SuiteSpec:
+def suite_spec() -> SuiteSpec:
     return SuiteSpec(SUITE_ID, DEFAULT_SIZE, generate, family_of, tuple(n for n, _ in FAMILY_SIZES),
                      default_execute="none", parsed=False, split_of=split_of,
                      description=("StructFormer-style single-structure goal generation: line (4,295), circle "
                                   "(3,416), tower (1,335) and dinner (2,440) over household objects with real "
                                   "sizes on a 0.8 x 1.0 m table; the goal is given."))
-
-
-register_suite(SUITE_ID, _spec)

@@ -1,4 +1,4 @@
-"""Versioned benchmark suites: the task value, the suite spec, the registry, task files.
+"""Versioned benchmark suites: the task value, the suite spec, task streams, task files (registry: lgmcts.bench.registry).
 
 A suite is a :class:`SuiteSpec` with an id such as ``elgr-v1``; any change to how its tasks
 are generated bumps the version. Task ``i`` is a pure function of ``(suite id, i)``: its
@@ -96,6 +96,7 @@ class SuiteSpec:
     def split(self, name: str) -> list[int]:
         """The task indices of split ``name`` (``dev`` or ``test``), in increasing order.
 
+        >>> from lgmcts.bench.registry import get_suite
         >>> get_suite("elgr-v1").split("test")[:2]
         [800, 801]
         """
@@ -108,33 +109,6 @@ class SuiteSpec:
 
 
 SPLITS = ("dev", "test")
-_SUITES: dict[str, Callable[[], SuiteSpec]] = {}
-
-
-def register_suite(suite_id: str, factory: Callable[[], SuiteSpec]) -> None:
-    """Register a suite under ``suite_id`` (the factory is called lazily)."""
-    _SUITES[suite_id] = factory
-
-
-def suite_ids() -> list[str]:
-    _load_builtin()
-    return sorted(_SUITES)
-
-
-def get_suite(suite_id: str) -> SuiteSpec:
-    """The suite with id ``suite_id``; raises :class:`BenchmarkError` if unknown."""
-    _load_builtin()
-    if suite_id not in _SUITES:
-        raise BenchmarkError(f"unknown benchmark suite {suite_id!r}.",
-                             remedy=f"Use one of {sorted(_SUITES)}.")
-    return _SUITES[suite_id]()
-
-
-def _load_builtin() -> None:
-    # Every built-in suite module, whichever of them was imported first (imports are cached).
-    from lgmcts.bench import clutter, elgr, elgr_v2, structformer  # noqa: F401  (register on import)
-
-
 def task_id(suite_id: str, index: int) -> str:
     return f"{suite_id}-{index:06d}"
 

@@ -30,7 +30,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from lgmcts.bench.objects import KITTING, kitting_shape
+from lgmcts.scene.catalogue import KITTING, kitting_shape
 from lgmcts.physics.checks import yaw_period
 from lgmcts.scene.pose import Pose2D, wrap_angle
 from lgmcts.scene.shapes import Box, Cylinder, Prism, Shape

@@ -17,9 +17,11 @@ from typing import Literal
 from lgmcts.jsonfile import read_json_file
 from lgmcts.errors import PlanFileError
 from lgmcts.scene.model import Scene
-from lgmcts.scene.pose import Pose2D
+from lgmcts.scene.pose import Pose2D, wrap_angle
 
 PLAN_FORMAT = "lgmcts.plan/1"
+FROM_POSE_TOL_M = 1e-3  # m: an action's "from" may differ this much from the object's position (plan checks, validate_plan)
+FROM_YAW_TOL_RAD = 1e-2  # rad: ... and this much from its yaw
 PURPOSES = ("goal", "relocate", "unstack")
 STATUSES = ("solved", "unsolved", "infeasible")
 
@@ -148,9 +150,6 @@ def check_plan_fits_scene(scene: Scene, plan: Plan, *, source: str | None = None
     Raises:
         PlanFileError: at the first mismatch, with the action number and both poses.
     """
-    from lgmcts.planner.validate import FROM_POSE_TOL_M, FROM_YAW_TOL_RAD
-    from lgmcts.scene.pose import wrap_angle
-
     w = f"{source}: " if source else ""
     for k, a in enumerate(plan.actions, start=1):
         if not scene.has(a.object):

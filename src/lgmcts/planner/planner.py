@@ -227,11 +227,3 @@ def _stopped(scene, goals, status, message, t0, config, seed) -> PlanResult:
              "max_iter": config.max_iter}
     remaining = () if status == "solved" else tuple(range(len(goals)))
     return PlanResult(status, Plan(status, (), stats), scene, 0, 0, time_s, remaining, goals, message)
-
-
-def __getattr__(name: str):
-    if name == "plan_to_poses":  # moved to lgmcts.planner.pmcts (imported lazily: pmcts imports this module)
-        from lgmcts.planner.pmcts import plan_to_poses
-
-        return plan_to_poses
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -266,11 +266,3 @@ class PatternTargets:
 
     def keep_out(self, state: PlanState, moving: int) -> tuple[Polygon, ...]:
         return ()
-
-
-def __getattr__(name: str):
-    if name == "PoseTargets":  # moved to lgmcts.planner.pmcts (imported lazily: pmcts imports this module)
-        from lgmcts.planner.pmcts import PoseTargets
-
-        return PoseTargets
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -14,7 +14,7 @@ and finally that the arrangement passes every success check of the goals. No act
 pick up an object that a ``keep`` goal holds in place. The first
 violation is reported with its action number.
 
->>> from lgmcts.planner.plan import Plan
+>>> from lgmcts.planner.plan import FROM_POSE_TOL_M, FROM_YAW_TOL_RAD, Plan  # the tolerances: also importable from here
 >>> from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
 >>> s = Scene(Workspace(), (SceneObject(0, "block", "red", Box((0.05, 0.05, 0.05)), Pose2D(0.4, 0.0)),))
 >>> validate_plan(s, None, Plan("solved", ())).ok
@@ -30,7 +30,7 @@ import numpy as np
 from shapely.geometry import Point
 
 from lgmcts.goals.model import GoalSet
-from lgmcts.planner.plan import Plan
+from lgmcts.planner.plan import FROM_POSE_TOL_M, FROM_YAW_TOL_RAD, Plan  # the tolerances: also importable from here
 from lgmcts.scene.geometry import (
     arrangement_problems,
     footprint_inside,
@@ -42,8 +42,6 @@ from lgmcts.scene.geometry import (
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import wrap_angle
 
-FROM_POSE_TOL_M = 1e-3  # m: an action's "from" may differ this much from the object's position
-FROM_YAW_TOL_RAD = 1e-2  # rad: ... and this much from its yaw
 SUPPORT_CONTAIN_TOL_M = 1e-6  # m: a stacked centre may lie this far outside the support's footprint
 
 
