@@ -12,7 +12,7 @@ subsets can be drawn). For each task the planner (the task's ground-truth goals,
 process and height, so the first task pays for them). The reach plan is executed in
 fast mode and in arm mode (``--no-arm``: fast only); a task succeeds (SR_ep) when the plan
 was found, executed without failure and the settled end meets the ground truth
-(:func:`lgmcts.bench.results.truth_holds`).
+(:func:`lgmcts.bench.judge.truth_holds`).
 
 Prints one JSON line per task and a summary line: solved shares, plan CPU time medians (ms)
 with and without reach, the median per-task ratio and the ratio of the sums, SR_ep in fast and arm mode, arm and fast
@@ -28,7 +28,7 @@ import statistics
 import time
 
 from lgmcts.bench import get_suite
-from lgmcts.bench.results import truth_holds
+from lgmcts.bench.judge import truth_holds
 from lgmcts.physics import ExecutionConfig, execute_plan
 from lgmcts.planner import PlannerConfig, plan
 from lgmcts.robot import UR5E, BasePose

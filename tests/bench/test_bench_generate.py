@@ -6,7 +6,7 @@ import pytest
 
 from lgmcts.bench import get_suite, read_task, suite_ids, write_task
 from lgmcts.bench.objects import ELGR_ACROSS_M, KITTING, kitting_shape
-from lgmcts.bench.results import goals_match
+from lgmcts.bench.judge import goals_match
 from lgmcts.bench.templates import RELATIONS_12, denotation
 from lgmcts.bench.verify import task_problems
 from lgmcts.goals import goals_to_dict

@@ -5,7 +5,8 @@ import pytest
 
 from lgmcts.bench import get_suite
 from lgmcts.bench.methods import RunConfig, evaluate, register_method
-from lgmcts.bench.results import RECORD_FIELDS, goals_match, read_results
+from lgmcts.bench.judge import goals_match
+from lgmcts.bench.results import RECORD_FIELDS, read_results
 from lgmcts.bench.runner import run_suite
 from lgmcts.errors import BenchmarkError
 from lgmcts.goals import Goal, GoalSet

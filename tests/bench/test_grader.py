@@ -1,6 +1,6 @@
 """The grader graded: plans whose verdict we know, end to end through ``evaluate``.
 
-Every SR_ep and failure class in the reports comes from ``evaluate`` -> ``_judge`` ->
+Every SR_ep and failure class in the reports comes from ``evaluate`` -> ``judge`` ->
 ``truth_holds`` (and ``goals_match`` for parsed suites). These tests hand the evaluator plans
 that are right, plans that parse wrong, plans that fail execution, plans that leave one goal
 unmet, crashing methods and well-formed but wrong LFSP answers, and check that each is graded
@@ -19,7 +19,8 @@ from lgmcts.bench import get_suite
 from lgmcts.bench.lfsp import plan_from_answer, reference_answer
 from lgmcts.bench.methods import MethodOutcome, RunConfig, evaluate, register_method
 from lgmcts.bench.report import failure_table
-from lgmcts.bench.results import failure_class, truth_holds
+from lgmcts.bench.judge import truth_holds
+from lgmcts.bench.results import failure_class
 from lgmcts.goals import GoalSet
 from lgmcts.planner import Plan
 from lgmcts.scene import Pose2D

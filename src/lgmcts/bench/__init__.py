@@ -7,9 +7,10 @@
 'dinner'
 """
 
+from lgmcts.bench.judge import goals_match
 from lgmcts.bench.methods import RunConfig, evaluate, method_names, register_method
 from lgmcts.bench.report import write_report
-from lgmcts.bench.results import RECORD_FIELDS, goals_match
+from lgmcts.bench.results import RECORD_FIELDS
 from lgmcts.bench.runner import RunSummary, run_suite
 from lgmcts.bench.registry import get_suite, register_suite, suite_ids
 from lgmcts.bench.suite import SuiteSpec, Task, read_task, task_id, write_task

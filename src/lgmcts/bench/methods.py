@@ -14,7 +14,7 @@ A method is a function ``method(task, config) -> MethodOutcome`` registered unde
   not run without an endpoint.
 
 :func:`evaluate` runs a method on a task, executes its plan (``config.execute``), judges the
-final scene against the ground truth and returns the fixed record of
+final scene against the ground truth (:func:`lgmcts.bench.judge.judge`) and returns the fixed record of
 :mod:`lgmcts.bench.results`. It never raises: a crash becomes a failure record.
 """
 
@@ -25,8 +25,9 @@ import time
 from dataclasses import dataclass, field, replace
 from typing import Callable
 
-from lgmcts.bench.results import goals_match, make_record, truth_holds
+from lgmcts.bench.judge import goals_match, judge
 from lgmcts.bench.registry import get_suite
+from lgmcts.bench.results import make_record
 from lgmcts.errors import BenchmarkError, LgmctsError
 from lgmcts.goals import GoalSet
 
@@ -233,43 +234,10 @@ def evaluate(task, method: str, config: RunConfig) -> Evaluation:
         fields["exec_ok"] = no_exec
         return Evaluation(make_record(**fields))
     try:
-        final, failure, exec_ok = _judge(task, plan, out, config, fields)
+        final, failure, exec_ok = judge(task, plan, out, config, fields)
     except Exception as exc:  # noqa: BLE001
         fields.update(exec_ok=no_exec,
                       failure=f"crash: {type(exc).__name__}: {exc}")
         return Evaluation(make_record(**fields), plan)
     fields.update(exec_ok=exec_ok, failure=failure)
     return Evaluation(make_record(**fields), plan, final)
-
-
-def _judge(task, plan, out: MethodOutcome, config: RunConfig, fields: dict):
-    """Execute (or replay) the plan and check the ground truth. Returns (final scene, failure, exec_ok)."""
-    from lgmcts.planner import apply_plan, validate_plan  # deferred: report/generate commands need no planner
-
-    if config.execute == "none":  # judged geometrically: every action must be valid, then the truth
-        report = validate_plan(task.scene, None, plan)
-        if not report.ok:
-            return None, f"invalid plan: {report.describe()}", None
-        final = apply_plan(task.scene, plan)
-        ok, problems = truth_holds(task, final)
-        return final, None if ok else _wrong(out, problems), None
-    from lgmcts.physics import execute_plan  # deferred: MuJoCo is slow to import; only executed runs use it
-
-    t0 = time.perf_counter()
-    try:
-        res = execute_plan(task.scene, plan, goals=out.goals if len(out.goals) else None, mode=config.execute,
-                           seed=config.seed)
-    except LgmctsError as exc:
-        fields["exec_time_s"] = time.perf_counter() - t0
-        return None, f"exec error: {exc.message}", False
-    fields["exec_time_s"] = res.wall_time_s
-    if not res.success:
-        where = f"action {res.failed_action} " if res.failed_action else ""
-        return res.final_scene, f"exec {res.code or 'failed'}: {where}{res.reason}", False
-    ok, problems = truth_holds(task, res.final_scene)
-    return res.final_scene, None if ok else _wrong(out, problems), ok
-
-
-def _wrong(out: MethodOutcome, problems: list[str]) -> str:
-    label = "wrong goal" if out.goal_match is False else "semantic"
-    return f"{label}: {'; '.join(problems)}"

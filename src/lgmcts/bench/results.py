@@ -1,4 +1,4 @@
-"""The fixed per-task result record, goal equality, and the ``results.jsonl`` file.
+"""The fixed per-task result record and the ``results.jsonl`` file (the grader: :mod:`lgmcts.bench.judge`).
 
 One JSON line per (task, method) with exactly the fields of ``RECORD_FIELDS``:
 
@@ -6,14 +6,14 @@ One JSON line per (task, method) with exactly the fields of ``RECORD_FIELDS``:
 task, suite, method   identifiers (``elgr-v1-000123``, ``elgr-v1``, ``lgmcts``)
 parse_ok              the instruction was parsed into a valid goal; null when the method is
                       given the goal (PMCTS, sequential, StructFormer suites, LFSP)
-goal_match            the parsed goal equals the ground truth (see :func:`goals_match`); null
+goal_match            the parsed goal equals the ground truth (see :func:`~lgmcts.bench.judge.goals_match`); null
                       when nothing was parsed
 embedding_goals       how many parsed goals had their pattern decided by the Sentence-BERT
                       match rather than an exact key; null when nothing was parsed
 plan_ok               SR_p: the method produced a complete plan within its budget (planners:
                       a solved, validated search; LFSP: a well-formed answer)
 exec_ok               SR_ep: the plan was executed and the final scene passes every
-                      ground-truth goal check (:func:`truth_holds`); false when execution was
+                      ground-truth goal check (:func:`~lgmcts.bench.judge.truth_holds`); false when execution was
                       requested but there was no plan; null when execution is off
 n_actions, n_relocations, n_unstack   plan length and its relocate / unstack actions
 iterations            search iterations (null for methods without a search)
@@ -24,14 +24,11 @@ failure               null on full success, else a short reason "<class>: <detai
 
 from __future__ import annotations
 
-import itertools
 import json
 from pathlib import Path
 
+from lgmcts.bench.judge import goals_match, truth_holds  # noqa: F401  (the grader; also importable from here)
 from lgmcts.errors import BenchmarkError
-from lgmcts.goals import Goal, GoalSet
-from lgmcts.patterns import check_goal
-from lgmcts.scene import arrangement_problems
 
 RECORD_FIELDS = ("task", "suite", "method", "parse_ok", "goal_match", "embedding_goals", "plan_ok", "exec_ok", "n_actions",
                  "n_relocations", "n_unstack", "iterations", "plan_time_s", "exec_time_s", "failure")
@@ -59,63 +56,6 @@ def failure_class(failure: str | None) -> str:
     if not failure:
         return "ok"
     return failure.split(":", 1)[0].strip() or "other"
-
-
-def _same_goal(parsed: Goal, truth: Goal, anchors: tuple[int, ...]) -> bool:
-    if parsed.pattern != truth.pattern:
-        return False
-    if truth.pattern == "tower":
-        if tuple(parsed.objects) != tuple(truth.objects):
-            return False
-    elif set(parsed.objects) != set(truth.objects):
-        return False
-    if set(parsed.relation) != set(truth.relation):
-        return False
-    if truth.anchor is None:
-        return not parsed.anchor_choices
-    chosen = parsed.anchor_choices  # one anchor, or a parsed list of which any will do
-    return bool(chosen) and set(chosen) <= set(anchors)
-
-
-def goals_match(parsed: GoalSet, truth: GoalSet, anchor_choices: dict[int, tuple[int, ...]] | None = None) -> bool:
-    """Whether a parsed goal equals the ground truth.
-
-    Equal means a one-to-one pairing of goals (their order is irrelevant) with the same
-    pattern, the same object set (towers: the same bottom-to-top order), the same set of
-    relation labels and the same anchor; for a "one X" anchor, ``anchor_choices[k]`` lists
-    every id the k-th ground-truth goal accepts (any X), and a parsed goal may give one of
-    them or a list (``anchors``) of them.
-    """
-    choices = anchor_choices or {}
-    if len(parsed) != len(truth):
-        return False
-    t = truth.goals
-    anchors = [tuple(choices.get(k, (g.anchor,))) for k, g in enumerate(t)]
-    for perm in itertools.permutations(range(len(t))):
-        if all(_same_goal(parsed.goals[i], t[j], anchors[j]) for i, j in enumerate(perm)):
-            return True
-    return False
-
-
-def truth_holds(task, scene) -> tuple[bool, list[str]]:
-    """Whether ``scene`` satisfies the task's ground-truth goal and is physically valid.
-
-    A "one X" anchor is satisfied by any of its ``anchor_choices``. Returns the verdict and
-    the problems found.
-    """
-    problems = list(arrangement_problems(scene))
-    choices = task.anchor_choices
-    for k, g in enumerate(task.goals.goals):
-        options = choices.get(k, (g.anchor,)) if g.anchor is not None else (None,)
-        reasons = []
-        for a in options:
-            res = check_goal(Goal(g.pattern, g.objects, g.relation, a), scene)
-            if res.ok:
-                break
-            reasons.append(res.reason)
-        else:
-            problems.append(f"goal {k + 1} ({g.describe()}): {reasons[0]}")
-    return not problems, problems
 
 
 def append_record(path: str | Path, record: dict) -> None:
