@@ -1,4 +1,4 @@
-"""Exact placement bookkeeping for the generators: footprints at poses, free-pose sampling.
+"""Exact placement bookkeeping for the generators: footprints at poses, free-pose sampling, stacks that stand.
 
 A :class:`Layout` is the set of footprints already placed on one table (a start or a
 target arrangement); generators ask it whether a footprint fits and for random free poses.
@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from shapely.geometry import Polygon
+from shapely.geometry import Point, Polygon
 
 from lgmcts.errors import BenchmarkError
 from lgmcts.scene.geometry import footprint_at, footprint_inside, overlaps
@@ -130,3 +130,54 @@ def place_pattern(pattern: str, shapes: list[Shape], keys: list[int], layout: La
 
 def _mutual_overlap(polys: list[Polygon]) -> bool:
     return any(overlaps(polys[a], polys[a + 1:]).any() for a in range(len(polys) - 1))
+
+
+# ---- stacks that stand ------------------------------------------------------------------------
+
+def centred_on(shape: Shape, base_poly: Polygon, rng: np.random.Generator, *, offset_m: float) -> Pose2D:
+    """A random-yaw pose of ``shape`` whose footprint centroid (a prism's centre of mass) sits over
+    the centroid of ``base_poly``, within ``offset_m`` (m) in x and y. Draws the yaw, then the offsets.
+
+    >>> from shapely.geometry import box
+    >>> from lgmcts.scene.shapes import Box
+    >>> p = centred_on(Box((0.02, 0.02, 0.02)), box(0.4, 0.0, 0.44, 0.04), np.random.default_rng(0), offset_m=0.0)
+    >>> round(p.x, 6), round(p.y, 6)
+    (0.42, 0.02)
+    """
+    yaw = float(rng.uniform(-math.pi, math.pi))
+    c_local = shape.footprint.centroid
+    c, s = math.cos(yaw), math.sin(yaw)
+    gx = base_poly.centroid.x + float(rng.uniform(-offset_m, offset_m))
+    gy = base_poly.centroid.y + float(rng.uniform(-offset_m, offset_m))
+    return Pose2D(gx - (c * c_local.x - s * c_local.y), gy - (s * c_local.x + c * c_local.y), yaw)
+
+
+def supported(top_poly: Polygon, base_poly: Polygon, com: Point, *, margin_m: float) -> bool:
+    """The centre of mass ``com`` lies inside the convex hull of the contact region of ``top_poly``
+    on ``base_poly``, at least ``margin_m`` (m) inside it."""
+    contact = top_poly.intersection(base_poly).convex_hull.buffer(-margin_m)
+    return contact.contains(com)
+
+
+def stack_stands(polys: list[Polygon], *, margin_m: float) -> bool:
+    """Whether a stack of equal-height, equal-density footprints stands: ``polys`` bottom first;
+    at every contact the centre of mass of everything above it (area-weighted centroids) is
+    :func:`supported` by the footprint below, checked from the top down.
+
+    >>> from shapely.geometry import box
+    >>> base = box(0.0, 0.0, 0.04, 0.04)
+    >>> stack_stands([base, box(0.005, 0.005, 0.035, 0.035)], margin_m=0.004)
+    True
+    >>> stack_stands([base, box(0.03, 0.0, 0.07, 0.04)], margin_m=0.004)  # its centre is off the base
+    False
+    """
+    for i in range(len(polys) - 1, 0, -1):
+        upper = polys[i:]
+        if len(upper) == 1:
+            com = upper[0].centroid
+        else:
+            area = sum(p.area for p in upper)
+            com = Point(sum(p.centroid.x * p.area for p in upper) / area, sum(p.centroid.y * p.area for p in upper) / area)
+        if not supported(polys[i], polys[i - 1], com, margin_m=margin_m):
+            return False
+    return True
