@@ -17,6 +17,7 @@ message and remedy; the service's own conditions raise a :class:`ServiceError` s
 
 from __future__ import annotations
 
+import base64
 from typing import Any
 
 import lgmcts.errors as _errors
@@ -69,14 +70,14 @@ def _doc(value, kind: str):
     if value is None or isinstance(value, dict):
         return value
     if kind == "scene":
-        from lgmcts.scene import scene_to_dict
+        from lgmcts.scene import scene_to_dict  # deferred: the client imports only the converters a call needs
 
         return scene_to_dict(value)
     if kind == "goal":
-        from lgmcts.goals import goals_to_dict
+        from lgmcts.goals import goals_to_dict  # deferred: as above
 
         return goals_to_dict(value.goals if hasattr(value, "evidence") else value)  # a ParseResult, or a GoalSet
-    from lgmcts.planner import plan_to_dict
+    from lgmcts.planner import plan_to_dict  # deferred: as above
 
     return plan_to_dict(getattr(value, "plan", value))
 
@@ -91,7 +92,7 @@ class Client:
     """
 
     def __init__(self, url: str, token: str | None = None, *, timeout_s: float = DEFAULT_TIMEOUT_S) -> None:
-        import httpx
+        import httpx  # deferred: importing lgmcts.client needs no HTTP stack
 
         headers = {"Authorization": f"Bearer {token}"} if token else {}
         self.url = url.rstrip("/")
@@ -147,10 +148,8 @@ class Client:
                  labels: dict | None = None, workspace=None, seed: int = 0) -> dict:
         """An RGB-D frame to a scene: ``rgb``/``depth``/``masks`` are the bytes of the image files (PNG or
         JPEG; .npy metres or 16-bit PNG; PNG); ``camera`` a ``lgmcts.camera/1`` document or a CameraSpec."""
-        import base64
-
         if camera is not None and not isinstance(camera, dict):
-            from lgmcts.perception.camera import camera_to_dict
+            from lgmcts.perception.camera import camera_to_dict  # deferred: lgmcts.perception imports MuJoCo
 
             camera = camera_to_dict(camera)
 
@@ -177,7 +176,7 @@ class Client:
         return self._request("POST", path, json=body).json()
 
     def _request(self, method: str, path: str, **kw):
-        import httpx
+        import httpx  # deferred: importing lgmcts.client needs no HTTP stack
 
         try:
             resp = self._http.request(method, path, **kw)

@@ -32,13 +32,15 @@ import math
 import numpy as np
 
 from lgmcts.bench.layout import Layout, footprint_at, place_pattern
-from lgmcts.bench.objects import ELGR_ACROSS_M, ELGR_COLORS, HOUSEHOLD_COLORS, household_shape, kitting_shape
+from lgmcts.bench.objects import ELGR_ACROSS_M, ELGR_COLORS, HOUSEHOLD_COLORS, KITTING, household_shape, kitting_shape
 from lgmcts.bench.scramble import Scrambler, free_fraction, witness_plan
 from lgmcts.bench.structformer import describe_goals
 from lgmcts.bench.suite import SuiteSpec, Task, task_rng
 from lgmcts.bench.verify import GenerationRetry, generate_with_retries, verify_task
 from lgmcts.goals import Goal, GoalSet
 from lgmcts.goals.model import RELATION_DIRECTIONS
+from lgmcts.planner import plan_to_dict, validate_plan
+from lgmcts.planner.bounds import plan_lower_bound
 from lgmcts.scene import Pose2D, Scene, SceneObject, Workspace
 from lgmcts.scene.shapes import Box, Cylinder, bounding_radius
 
@@ -128,8 +130,6 @@ class _Draft:
 
 
 def _kitting(d: _Draft, rng, n: int) -> list[int]:
-    from lgmcts.bench.objects import KITTING
-
     names = list(KITTING)
     out = []
     for _ in range(n):
@@ -311,8 +311,6 @@ def _build(index: int, attempt: int) -> Task:
     start, moves = _scramble(target, goals, how, rng)
     goal_ids = frozenset(goals.moved_objects)
     witness = witness_plan(start, moves, goal_ids)
-    from lgmcts.planner import plan_to_dict, validate_plan
-    from lgmcts.planner.bounds import plan_lower_bound
 
     report = validate_plan(start, goals, witness)
     if not report.ok:

@@ -205,12 +205,13 @@ def evaluate(task, method: str, config: RunConfig) -> Evaluation:
     try:
         seen = task
         if config.perceive != "none":  # the method sees only what the camera perceived of the start
+            # deferred: perception renders with MuJoCo; only --perceive runs
             from lgmcts.bench.perceived import perceive_task
 
             seen = perceive_task(task, config.perceive, seed=config.seed * 100_003 + task.index)
         out = get_method(method)(seen, config)
         if seen is not task and out.plan is not None:
-            from lgmcts.bench.perceived import plan_in_true_frames
+            from lgmcts.bench.perceived import plan_in_true_frames  # deferred: as above
 
             out = replace(out, plan=plan_in_true_frames(out.plan, seen.scene, task.scene))
     except Exception as exc:  # noqa: BLE001 - a crashed task is a failure record, never an aborted run

@@ -29,6 +29,7 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from lgmcts.errors import BenchmarkError
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D, wrap_angle
 
@@ -73,7 +74,7 @@ def relabel(perceived: Scene, truth: Scene) -> Scene:
 
 def perceive_scene(scene: Scene, mode: str, *, seed: int = 0) -> Scene:
     """What the default camera perceives of ``scene`` (ids matched to the true ones)."""
-    from lgmcts.errors import BenchmarkError
+    # deferred: perception renders with MuJoCo (~0.8 s to import); only --perceive runs need it
     from lgmcts.perception.noise import apply_noise
     from lgmcts.perception.perceive import perceive_frame
     from lgmcts.perception.render import render_frame

@@ -16,6 +16,7 @@ Files written to ``OUT`` (default ``<first run dir>/report``): ``report.md``,
 from __future__ import annotations
 
 import csv
+import io
 import json
 import os
 from collections import Counter, defaultdict
@@ -23,11 +24,12 @@ from pathlib import Path
 
 import numpy as np
 
-from lgmcts.bench.breakdowns import has_witness, witness_table
+from lgmcts.bench.breakdowns import has_witness, split_of, witness_table
 from lgmcts.bench.results import TASKS_FILE, failure_class, read_jsonl, read_results
 from lgmcts.bench.registry import get_suite
 from lgmcts.bench.suite import index_of_task
 from lgmcts.errors import BenchmarkError
+from lgmcts.outputs import check_dir_writable, check_writable, make_dirs, write_atomic
 
 GALLERY_SUCCESSES = 3  # successful examples in the gallery (per run)
 PAPER_TABLE1 = {"StructDiffusion (paper)": {"line": 61.49, "circle": 81.41, "tower": 98.95, "dinner": 69.38},
@@ -117,10 +119,6 @@ def _md_table(header: list[str], rows: list[list]) -> str:
 
 
 def _write_csv(path: Path, header: list[str], rows: list[list]) -> None:
-    import io
-
-    from lgmcts.outputs import write_atomic
-
     buf = io.StringIO(newline="")
     w = csv.writer(buf)
     w.writerow(header)
@@ -140,8 +138,6 @@ SPLIT_ORDER = ("test", "dev")  # the test split is the headline; the development
 
 def _splits(records) -> dict[int, str]:
     """``id(record) -> "dev" | "test"`` from each suite's own split."""
-    from lgmcts.bench.breakdowns import split_of
-
     cache: dict = {}
     return {id(r): split_of(r["suite"], index_of_task(r["task"]), cache) for r in records}
 
@@ -256,8 +252,6 @@ def write_report(run_dirs, *, out_dir=None, markdown_path=None, command: str | N
         BenchmarkError: a missing or malformed run folder, duplicate task records.
         OutputError: an output that cannot or must not be written.
     """
-    from lgmcts.outputs import check_dir_writable, check_writable, make_dirs
-
     run_dirs = [Path(d) for d in run_dirs]
     records, tasks, runs = _load(run_dirs)
     out = Path(out_dir) if out_dir else run_dirs[0] / "report"
@@ -317,7 +311,6 @@ def write_report(run_dirs, *, out_dir=None, markdown_path=None, command: str | N
         names = draw_plots(records, tasks, runs, run_dirs, out)
         parts += ["## Plots", ""] + [f"![{n}]({{img}}{n})" for n in names] + [""]
     text = "\n".join(parts)
-    from lgmcts.outputs import write_atomic
 
     write_atomic(out / "report.md", text.replace("{img}", ""))
     if markdown_path:

@@ -28,7 +28,7 @@ import json
 from pathlib import Path
 
 from lgmcts.bench.judge import goals_match, truth_holds  # noqa: F401  (the grader; also importable from here)
-from lgmcts.errors import BenchmarkError
+from lgmcts.errors import BenchmarkError, OutputError
 
 RECORD_FIELDS = ("task", "suite", "method", "parse_ok", "goal_match", "embedding_goals", "plan_ok", "exec_ok", "n_actions",
                  "n_relocations", "n_unstack", "iterations", "plan_time_s", "exec_time_s", "failure")
@@ -65,8 +65,6 @@ def append_record(path: str | Path, record: dict) -> None:
         OutputError: the file cannot be written (disk full, permissions); a line torn by it is
             cut off by :func:`repair_torn_tail` when the run is resumed.
     """
-    from lgmcts.errors import OutputError
-
     try:
         with open(path, "a", encoding="utf-8") as fh:
             fh.write(json.dumps(record, sort_keys=False) + "\n")

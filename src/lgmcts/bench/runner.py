@@ -37,7 +37,8 @@ from lgmcts.bench.methods import Evaluation, RunConfig, evaluate, get_method
 from lgmcts.bench.results import RESULTS_FILE, TASKS_FILE, append_record, make_record, read_jsonl, repair_torn_tail
 from lgmcts.bench.registry import get_suite
 from lgmcts.bench.suite import task_id
-from lgmcts.errors import BenchmarkError, LgmctsError
+from lgmcts.errors import BenchmarkError, LgmctsError, MissingDependencyError
+from lgmcts.outputs import check_dir_writable, make_dirs, write_atomic
 
 GALLERY_EVERY = 250  # keep artifacts of every n-th task even when it succeeds
 CHUNK_PER_WORKER = 4  # tasks in flight per worker
@@ -113,8 +114,6 @@ def _executor(workers: int, dask: str | None, dask_timeout_s: float = DASK_TIMEO
         try:
             from distributed import Client, LocalCluster  # deferred: Dask is slow to import and only --dask uses it
         except ImportError:
-            from lgmcts.errors import MissingDependencyError
-
             raise MissingDependencyError("--dask needs the 'distributed' package.",
                                          remedy="pip install distributed, or run without --dask.") from None
 
@@ -232,7 +231,6 @@ def run_suite(suite_id: str, *, methods=("lgmcts",), out_dir, limit: int | None 
         indices = range(min(limit, suite.size) if limit is not None else suite.size)
     indices = list(indices)
     out = Path(out_dir)
-    from lgmcts.outputs import check_dir_writable, make_dirs
 
     make_dirs(check_dir_writable(out))
     with RunLock(out), _SignalsToInterrupt():
@@ -278,7 +276,6 @@ def _run_locked(suite, methods, out: Path, indices: list[int], limit, workers: i
                     "tasks": len(indices), "first": indices[0] if indices else None,
                     "step": (indices[1] - indices[0]) if len(indices) > 1 else 1, "resume": resume,
                     "split": split, "workers": workers, "dask": dask})
-    from lgmcts.outputs import write_atomic
 
     write_atomic(out / "run.json", json.dumps(history, indent=1) + "\n")
     bar = None

@@ -21,8 +21,10 @@ import math
 import numpy as np
 from shapely.geometry import Point
 
+from lgmcts.freespace import free_mask
 from lgmcts.planner.plan import Action, Plan
 from lgmcts.scene.geometry import footprint_inside, object_footprint_at, overlaps, support_chain
+from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
 
@@ -153,8 +155,5 @@ def witness_plan(start: Scene, moves: list[tuple[Action, int | None]], goal_ids:
 
 def free_fraction(scene: Scene, obj_id: int, cell_m: float = 0.01) -> float:
     """Share of the table where ``obj_id`` (at its yaw) could be put down now, in [0, 1]."""
-    from lgmcts.freespace import free_mask
-    from lgmcts.scene.grid import Grid
-
     grid = Grid(scene.workspace, cell_m)
     return float(free_mask(scene, obj_id, scene.pose(obj_id).yaw, grid).mean())

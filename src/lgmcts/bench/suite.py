@@ -27,6 +27,7 @@ import numpy as np
 
 from lgmcts.errors import BenchmarkError
 from lgmcts.goals import GoalSet, goals_from_dict, goals_to_dict
+from lgmcts.outputs import write_atomic
 from lgmcts.scene import Scene, scene_from_dict, scene_to_dict
 
 
@@ -126,8 +127,6 @@ def task_rng(suite_id: str, index: int, attempt: int = 0) -> np.random.Generator
 
 def write_task(task: Task, out_dir: str | Path) -> Path:
     """Write ``task`` under ``out_dir/<task id>/``; returns that directory."""
-    from lgmcts.outputs import write_atomic
-
     d = Path(out_dir) / task.id
     write_atomic(d / "scene.json", json.dumps(scene_to_dict(task.scene), indent=1) + "\n")
     write_atomic(d / "goal.json", json.dumps(goals_to_dict(task.goals), indent=1) + "\n")

@@ -19,6 +19,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from lgmcts.jsonfile import read_json_file
 from lgmcts.errors import GoalError
 from lgmcts.goals.model import Goal, GoalSet
+from lgmcts.outputs import write_atomic
 from lgmcts.scene import limits
 
 GOAL_FORMAT = "lgmcts.goal/1"
@@ -117,6 +118,4 @@ def load_goals(path: str | Path) -> GoalSet:
 
 def save_goals(goals: GoalSet, path: str | Path) -> None:
     """Write ``goals`` as a ``lgmcts.goal/1`` file, atomically (see :mod:`lgmcts.outputs`)."""
-    from lgmcts.outputs import write_atomic
-
     write_atomic(path, json.dumps(goals_to_dict(goals), indent=1) + "\n")

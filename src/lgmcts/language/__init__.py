@@ -26,10 +26,11 @@ def get_parser(*, llm: str | None = None, base_url: str | None = None, api_key: 
     ``base_url``/``api_key`` default to ``OPENAI_BASE_URL``/``OPENAI_API_KEY``.
     """
     if llm:
+        # deferred: start-up; the LLM backend is imported only when asked for
         from lgmcts.language.llm import LLMConfig, LLMParser
 
         return LLMParser(LLMConfig.from_env(model=llm, base_url=base_url, api_key=api_key))
-    from lgmcts.language.offline import OfflineParser
+    from lgmcts.language.offline import OfflineParser  # deferred: start-up; `import lgmcts.language` loads no parser
 
     return OfflineParser()
 

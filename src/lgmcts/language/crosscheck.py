@@ -29,17 +29,16 @@ from __future__ import annotations
 from lgmcts.errors import ParseError
 from lgmcts.goals import GoalSet
 from lgmcts.language import lexicon as lx
+from lgmcts.language.discourse import _paraphrases, _refs
 from lgmcts.language.grounding import SceneVocabulary
+from lgmcts.language.offline import _typo_words
+from lgmcts.language.priors_db import DIRECTION_CUES, OPPOSITE, prior_database
+from lgmcts.language.typos import correct_tokens
 from lgmcts.scene.model import Scene
 
 
 def mentioned_objects(instruction: str, scene: Scene) -> tuple[frozenset[int], list[str], bool]:
     """``(ids the words can refer to, tokens as read, whether "anything else" is said)``."""
-    from lgmcts.language.discourse import _paraphrases, _refs
-    from lgmcts.language.offline import _typo_words
-    from lgmcts.language.priors_db import prior_database
-    from lgmcts.language.typos import correct_tokens
-
     vocab = SceneVocabulary(scene)
     tokens = lx.tokenize(instruction)
     targets, known = _typo_words(vocab, prior_database())
@@ -57,8 +56,6 @@ def mentioned_objects(instruction: str, scene: Scene) -> tuple[frozenset[int], l
 
 def crosscheck(instruction: str, goals: GoalSet, scene: Scene) -> None:
     """Raise ParseError when ``goals`` disagree with the instruction's words (see the module docstring)."""
-    from lgmcts.language.priors_db import DIRECTION_CUES, OPPOSITE
-
     ids, tokens, rest = mentioned_objects(instruction, scene)
     negated = any(t in lx.NEGATION_WORDS and any(u in lx.KEEP_NEGATED_VERBS for u in tokens[k + 1:k + 3])
                   for k, t in enumerate(tokens)) or any(t in lx.KEEP_STAY_VERBS for t in tokens) or any(

@@ -42,6 +42,8 @@ import re
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
 from lgmcts.language.grounding import ObjectRef, SceneVocabulary, match_reference
+from lgmcts.language.priors_db import prior_database
+from lgmcts.language.spans import find_pattern_keys, find_refs
 
 _PARAPHRASES = (
     (r"\b(?:farther|further)(?: away)? from (?:the robot|me|you|us|the camera|the viewer)(?: than)?\b", "behind"),
@@ -130,9 +132,6 @@ def _paraphrases(tokens: list[str], notes: list[str]) -> list[str]:
 
 def _refs(tokens: list[str], vocab: SceneVocabulary) -> list[ObjectRef]:
     """Object references left to right (pattern words are not references)."""
-    from lgmcts.language.priors_db import prior_database
-    from lgmcts.language.spans import find_pattern_keys, find_refs
-
     reserved = [False] * len(tokens)
     try:
         find_pattern_keys(tokens, vocab, prior_database(), reserved)

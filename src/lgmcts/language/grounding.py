@@ -34,7 +34,8 @@ import re
 from dataclasses import dataclass
 
 from lgmcts.errors import ParseError
-from lgmcts.language import lexicon as lx
+from lgmcts.language import lexicon as lx, taxonomy
+from lgmcts.language.taxonomy import category_table
 from lgmcts.scene.model import Scene
 
 # "whose colour is the same as", "that has the same color as", "of the same colour as", ...
@@ -82,8 +83,6 @@ _TABLES_MAX = 64  # scenes (by names and colours) whose tables are kept
 
 
 def _taxonomy_version() -> int:
-    from lgmcts.language import taxonomy
-
     return taxonomy.version()
 
 
@@ -114,7 +113,6 @@ def _build_tables(scene: Scene) -> tuple:
                 add(loose, form[:-1] + (lx.plural(form[-1]),), "pl", o.id)
     exact_t = {k: {n: frozenset(v) for n, v in d.items()} for k, d in exact.items()}
     loose_t = {k: {n: frozenset(v) for n, v in d.items()} for k, d in loose.items()}
-    from lgmcts.language.taxonomy import category_table
 
     category_t = category_table(scene)
     colors: dict[tuple[str, ...], set[int]] = {}

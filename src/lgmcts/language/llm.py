@@ -24,7 +24,7 @@ import json
 import os
 import re
 import threading
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from lgmcts.errors import GoalError, LLMError, MissingDependencyError, ParseError
 from lgmcts.goals import GoalSet, goal_json_schema, goals_from_dict
@@ -33,6 +33,7 @@ from lgmcts.language import lexicon as lx
 from lgmcts.language.base import GoalEvidence, ParseResult
 from lgmcts.language.priors_db import PriorDatabase, prior_database
 from lgmcts.language.prompt import build_messages, repair_message
+from lgmcts.patterns import get_pattern, pattern_names, validate_goals
 from lgmcts.scene.model import Scene
 
 DEFAULT_TIMEOUT_S = 60.0
@@ -82,7 +83,7 @@ def _scrub(text: str, config: LLMConfig) -> str:
 
 def _client(config: LLMConfig):
     try:
-        import openai
+        import openai  # deferred: openai takes ~0.5 s to import; only LLM calls need it
     except ImportError:
         raise MissingDependencyError("the LLM backend needs the openai package, which is not installed.",
                                      remedy='pip install "openai>=1.40,<4", or use the offline parser.') from None
@@ -111,7 +112,7 @@ def chat_text(config: LLMConfig, messages: list[dict], schema: dict | None = Non
         LLMError: transport failure after retries, HTTP errors, or an empty answer.
     """
     client = _client(config)
-    import openai
+    import openai  # deferred: openai takes ~0.5 s to import; only LLM calls need it
 
     where = config.base_url or "the OpenAI API"
     modes = list(_RESPONSE_FORMATS if schema is not None else ("json_object", "none"))
@@ -212,8 +213,6 @@ class LLMParser:
         self._database = database
 
     def parse(self, instruction: str, scene: Scene) -> ParseResult:
-        from lgmcts.patterns import get_pattern, pattern_names
-
         if not isinstance(instruction, str) or not instruction.strip():
             raise ParseError("the instruction is empty.", remedy="Say what to do, e.g. 'put all blocks in a line'.")
         db = self._database or prior_database()
@@ -253,8 +252,6 @@ def _check_answer(text: str, scene: Scene, db: PriorDatabase, names: tuple[str, 
     Raises ValueError (not JSON / wrong shape), GoalError (schema, ids, registry) or
     ParseError (an invented pattern name no prior matches); the message is sent back to the model.
     """
-    from lgmcts.patterns import validate_goals
-
     raw = extract_json(text)
     if isinstance(raw, list):
         raw = {"goals": raw}
@@ -291,8 +288,6 @@ def _check_answer(text: str, scene: Scene, db: PriorDatabase, names: tuple[str, 
 
 
 def _canonical(goal):
-    from dataclasses import replace
-
     if goal.relation:
         order = ("left", "right", "front", "behind")
         return replace(goal, relation=tuple(sorted(set(goal.relation), key=lambda r: order.index(r)

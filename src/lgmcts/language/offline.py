@@ -32,7 +32,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from lgmcts.errors import ParseError
-from lgmcts.language import lexicon as lx
+from lgmcts.language import lexicon as lx, taxonomy
 from lgmcts.language.base import ParseResult
 from lgmcts.language.discourse import rewrite
 from lgmcts.language.grounding import ObjectRef, SceneVocabulary
@@ -49,6 +49,7 @@ from lgmcts.language.spans import (
     widen_pattern,
     words_of,
 )
+from lgmcts.language.typos import correct_tokens
 from lgmcts.scene.model import Scene
 
 MAX_INSTRUCTION_CHARS = 4000  # longer instructions are refused, not truncated
@@ -268,8 +269,6 @@ def _prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
              antecedents: list[str] | None = None) -> tuple[list[str], list[str]]:
     """Typo correction (:mod:`lgmcts.language.typos`), then the rewrites that need the whole
     instruction (:mod:`lgmcts.language.discourse`); returns tokens and notes."""
-    from lgmcts.language.typos import correct_tokens
-
     targets, known = _typo_words(vocab, db)
     tokens, notes = correct_tokens(tokens, targets, known)
     tokens, more = rewrite(tokens, vocab, antecedents)
@@ -293,8 +292,6 @@ def _typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozenset[st
 
 
 def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozenset[str], frozenset[str]]:
-    from lgmcts.language import taxonomy
-
     known = set(lx.FILLERS) | set(lx.VERBS) | set(lx.MENTION_VERBS) | set(lx.NUMBER_WORDS) | set(lx.NEGATION_WORDS)
     known |= set(lx.KEEP_NEGATED_VERBS) | set(lx.KEEP_STAY_VERBS) | set(lx.KEEP_LEAD_VERBS) | set(lx.RELATION_GLUE)
     known |= {w for tail in lx.KEEP_TAILS for w in tail} | {w for p in lx.ELSE_PHRASES for w in p}

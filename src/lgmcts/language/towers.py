@@ -34,6 +34,7 @@ from dataclasses import dataclass
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
 from lgmcts.language.grounding import ObjectRef, SceneVocabulary, match_reference
+from lgmcts.language.spans import find_pattern_keys, find_refs
 
 _SENTENCE_END = (".", ";", "!", "?")
 _DELIMS = frozenset((",", ":", "then", "and", "next", "finally", "with", "followed", "by", "after", "that", "last",
@@ -73,8 +74,6 @@ _EACH_OTHER = (("one", "on", "top", "of", "the", "other"), ("one", "on", "top", 
 
 def _tower_spans(toks: list[str], vocab: SceneVocabulary, db, reserved: list[bool]) -> list[tuple[int, int]]:
     """Spans of tower words: tower keys of the prior database and "on top of each other"; marks them reserved."""
-    from lgmcts.language.spans import find_pattern_keys
-
     out = []
     for k in range(len(toks)):
         for phrase in _EACH_OTHER:
@@ -170,8 +169,6 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
             group = ref
             return
         items.append((ref, label))
-
-    from lgmcts.language.spans import find_refs
 
     inside = [False] * len(toks)  # "the red and green blocks" is one phrase: its "and" splits nothing
     try:

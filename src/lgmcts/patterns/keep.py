@@ -26,6 +26,7 @@ import numpy as np
 
 from lgmcts.goals.model import Goal
 from lgmcts.patterns.base import CheckResult, PatternSpec, PriorContext
+from lgmcts.patterns.registry import resolve_registry
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import wrap_angle
@@ -77,8 +78,6 @@ def check_keep(goal: Goal, start: Scene, scene: Scene, *, tol_m: float = KEEP_TO
 
 def immovable_ids(goals, registry=None) -> frozenset[int]:
     """Ids that goals of immovable patterns (``keep``) forbid the planner to pick up."""
-    from lgmcts.patterns.registry import resolve_registry
-
     reg = resolve_registry(registry)
     return frozenset(o for g in goals.goals if g.pattern in reg and getattr(reg.get(g.pattern), "immovable", False)
                      for o in g.objects)

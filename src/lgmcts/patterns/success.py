@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 from lgmcts.goals.model import Goal, GoalSet
 from lgmcts.patterns.base import CheckResult
+from lgmcts.patterns.keep import check_keep
 from lgmcts.patterns.registry import PatternRegistry, resolve_registry
 from lgmcts.scene.geometry import arrangement_problems
 from lgmcts.scene.model import Scene
@@ -64,8 +65,6 @@ def check_goals(goals: GoalSet, scene: Scene, registry: PatternRegistry | None =
             are checked against it (:func:`~lgmcts.patterns.keep.check_keep`), without it
             they cannot see motion and pass.
     """
-    from lgmcts.patterns.keep import check_keep
-
     reg = resolve_registry(registry)
     results = tuple(check_keep(g, start, scene) if start is not None and reg.get(g.pattern).immovable
                     else reg.get(g.pattern).check(g, scene) for g in goals.goals)

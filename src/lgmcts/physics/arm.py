@@ -66,6 +66,7 @@ class ArmSimulation(Simulation):
     """
 
     def __init__(self, sm: SimModel, robot: Robot, base: BasePose, recorder=None) -> None:
+        # deferred: robot.motion imports physics (cycle); only arm mode needs it
         from lgmcts.robot.model import ArmIndex, ArmNames
 
         names = ArmNames(joints=tuple(f"arm_j{i + 1}" for i in range(robot.n_joints)),

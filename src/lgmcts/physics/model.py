@@ -211,6 +211,7 @@ def build_model(scene: Scene, *, robot=None, base=None) -> SimModel:
     spec = build_spec(scene)
     arm = None
     if robot is not None:
+        # deferred: robot.motion imports physics (cycle); only models with an arm need it
         from lgmcts.robot.base import DEFAULT_BASE
         from lgmcts.robot.model import add_robot
 

@@ -17,6 +17,7 @@ from pathlib import Path  # noqa: E402
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
+from lgmcts.outputs import save_atomic
 from lgmcts.physics.sim import Simulation  # noqa: E402
 
 IMAGE_WIDTH_PX, IMAGE_HEIGHT_PX = 640, 480
@@ -83,8 +84,6 @@ def save_image(image: np.ndarray, path: str | Path) -> str:
     """Write an RGB image as PNG; returns the path written."""
     import imageio.v3 as iio  # deferred: imageio only when a picture is written
 
-    from lgmcts.outputs import save_atomic
-
     save_atomic(path, lambda tmp: iio.imwrite(str(tmp), image))
     return str(path)
 
@@ -115,14 +114,12 @@ class VideoRecorder:
             return None
         import imageio.v2 as imageio  # deferred: imageio only when a video is written
 
-        from lgmcts.outputs import save_atomic
-
         p = Path(path)
         fps = VIDEO_FPS
 
         def save(tmp: Path) -> None:
             if p.suffix.lower() == ".gif":
-                import imageio.v3 as iio
+                import imageio.v3 as iio  # deferred: imageio only when a video is written
 
                 iio.imwrite(str(tmp), np.stack(self.frames[::2]), duration=int(round(2000.0 / fps)), loop=0)  # ms
             else:

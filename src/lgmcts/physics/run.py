@@ -77,6 +77,7 @@ def _executor(mode: str, seed: int, config: ExecutionConfig):
     if mode == "fast":
         return FastExecutor()
     if mode == "arm":
+        # deferred: arm mode only (the arm executor imports the robot package)
         from lgmcts.physics.arm import ArmExecutor
         from lgmcts.robot import DEFAULT_BASE, get_robot
 
@@ -116,6 +117,7 @@ def execute_plan(scene: Scene, plan, *, goals=None, mode: str = "gripper", video
     plan = _check_inputs(scene, plan, mode)
     wall0 = time.perf_counter()
     if mode == "arm":
+        # deferred: arm mode only (the arm executor imports the robot package)
         from lgmcts.physics.arm import ArmSimulation
         from lgmcts.robot import DEFAULT_BASE, get_robot
 

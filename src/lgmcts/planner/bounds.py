@@ -22,13 +22,12 @@ Each counted action moves a different object, so no valid plan is shorter.
 from __future__ import annotations
 
 from lgmcts.goals.model import GoalSet
+from lgmcts.patterns import check_goals, get_pattern
 from lgmcts.scene.model import Scene
 
 
 def must_move(scene: Scene, goals: GoalSet) -> set[int]:
     """Objects every valid plan moves at least once (see module docstring)."""
-    from lgmcts.patterns import get_pattern
-
     out: set[int] = set()
     for g in goals.goals:
         if not getattr(get_pattern(g.pattern), "stacks", False):
@@ -45,8 +44,6 @@ def must_move(scene: Scene, goals: GoalSet) -> set[int]:
 
 def plan_lower_bound(scene: Scene, goals: GoalSet) -> int:
     """Fewest actions any valid plan from ``scene`` meeting ``goals`` can have (a lower bound)."""
-    from lgmcts.patterns import check_goals
-
     forced = must_move(scene, goals)
     report = check_goals(goals, scene)
     used = set(forced)

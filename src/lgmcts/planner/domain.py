@@ -48,6 +48,7 @@ from lgmcts.scene.geometry import footprint_at, support_chain
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene, SceneObject
 from lgmcts.scene.pose import Pose2D, wrap_angle
+from lgmcts.scene.shapes import Prism
 from lgmcts.search.base import EXHAUSTED, Transition
 
 FREE_POSE_TRIES = 12  # uniform table draws checked exactly before f_free is computed for a relocation
@@ -442,7 +443,6 @@ def _with_ghosts(scene: Scene, like: SceneObject, ghosts: tuple[Polygon, ...]) -
     """``scene`` plus one zero-height prism per ghost footprint (obstacles for f_free)."""
     if not ghosts:
         return scene
-    from lgmcts.scene.shapes import Prism
 
     next_id = max(scene.ids) + 1
     extra = []

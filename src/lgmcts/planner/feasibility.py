@@ -34,6 +34,8 @@ from shapely.geometry import Point
 
 from lgmcts.errors import GoalError
 from lgmcts.goals.model import GoalSet
+from lgmcts.patterns import get_pattern
+from lgmcts.patterns.base import PriorContext
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.geometry import find_overlaps, objects_outside
 from lgmcts.scene.model import Scene
@@ -69,8 +71,6 @@ def check_contradictions(goals: GoalSet) -> None:
 
 def infeasibility(scene: Scene, goals: GoalSet, grid: Grid) -> str | None:
     """A sentence explaining why ``goals`` cannot be met in ``scene``, or None if no reason was found."""
-    from lgmcts.patterns import get_pattern
-
     stacked: set[int] = set()
     for g in goals.goals:
         spec = get_pattern(g.pattern)
@@ -112,9 +112,6 @@ def prior_has_no_room(scene: Scene, goals: GoalSet, grid: Grid, fixed_ids: froze
     all-zero prior; a spatial goal whose anchor may not be moved (``fixed_ids``) and that no
     goal moves has an empty region where the anchor stands.
     """
-    from lgmcts.patterns import get_pattern
-    from lgmcts.patterns.base import PriorContext
-
     moved = set(goals.moved_objects)
     for k, g in enumerate(goals.goals, start=1):
         spec = get_pattern(g.pattern)

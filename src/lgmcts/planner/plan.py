@@ -16,6 +16,9 @@ from typing import Literal
 
 from lgmcts.jsonfile import read_json_file
 from lgmcts.errors import PlanFileError
+from lgmcts.outputs import write_atomic
+from lgmcts.scene import limits
+from lgmcts.scene.limits import MAX_PLAN_ACTIONS
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D, wrap_angle
 
@@ -79,8 +82,6 @@ def _shown(value, limit: int = 80) -> str:
 
 def _pose(value, where: str) -> Pose2D:
     """``[x, y, yaw]`` of JSON numbers, finite and within :mod:`lgmcts.scene.limits`."""
-    from lgmcts.scene import limits
-
     ok = (isinstance(value, list) and len(value) == 3
           and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value))
     if not ok:
@@ -107,7 +108,6 @@ def plan_from_dict(raw, *, source: str | None = None, scene: Scene | None = None
     items = raw.get("actions")
     if not isinstance(items, list):
         raise PlanFileError(f"{w}field 'actions' must be a list.", remedy="List the actions in execution order.")
-    from lgmcts.scene.limits import MAX_PLAN_ACTIONS
 
     if len(items) > MAX_PLAN_ACTIONS:
         raise PlanFileError(f"{w}the plan has {len(items)} actions, more than the limit of {MAX_PLAN_ACTIONS}.",
@@ -179,6 +179,4 @@ def load_plan(path: str | Path, scene: Scene | None = None) -> Plan:
 
 def save_plan(plan: Plan, path: str | Path) -> None:
     """Write ``plan`` as a ``lgmcts.plan/1`` file, atomically (see :mod:`lgmcts.outputs`)."""
-    from lgmcts.outputs import write_atomic
-
     write_atomic(path, json.dumps(plan_to_dict(plan), indent=1, allow_nan=False) + "\n")

@@ -27,6 +27,8 @@ import numpy as np
 
 from lgmcts.errors import PlanValidationError  # re-exported from here
 from lgmcts.goals.model import GoalSet
+from lgmcts.patterns import check_goals, validate_goals
+from lgmcts.planner.anchors import anchor_resolutions, has_anchor_choices
 from lgmcts.planner.config import PlannerConfig, PlanResult
 from lgmcts.planner.domain import RearrangementProblem
 from lgmcts.planner.feasibility import check_contradictions, infeasibility, prior_has_no_room
@@ -65,9 +67,6 @@ def plan(scene: Scene, goals: GoalSet, config: PlannerConfig | None = None, *, s
         ContradictoryGoalsError: two goals contradict each other (a ``GoalError`` naming both).
         PlanValidationError: a found plan failed validation (a bug).
     """
-    from lgmcts.patterns import validate_goals
-    from lgmcts.planner.anchors import anchor_resolutions, has_anchor_choices
-
     if not has_anchor_choices(goals):
         return _plan_goals(scene, goals, config, seed=seed, progress=progress)
     validate_goals(goals, scene)
@@ -86,8 +85,6 @@ def plan(scene: Scene, goals: GoalSet, config: PlannerConfig | None = None, *, s
 def _plan_goals(scene: Scene, goals: GoalSet, config: PlannerConfig | None, *, seed: int,
                 progress: ProgressFn | None) -> PlanResult:
     """:func:`plan` for goals whose anchors are chosen."""
-    from lgmcts.patterns import check_goals, validate_goals
-
     config = config or PlannerConfig()
     t0 = time.perf_counter()
     validate_goals(goals, scene)
@@ -132,8 +129,6 @@ def run_model(scene: Scene, goals: GoalSet, model: TargetModel, grid: Grid, conf
     solved, actions = res.solved, _moves(res.actions)
     best_actions = _moves(res.best_actions)
     if not solved and len(goals) and res.best_actions:
-        from lgmcts.patterns import check_goals
-
         # the best partial plan may already meet every goal (an object that was never moved
         # happens to stand where its goals want it): that is a solution, validated like any other
         if check_goals(goals, res.best_states[-1].scene, start=scene).ok:
@@ -215,7 +210,6 @@ def _moves(actions) -> tuple:
 def _remaining(goals: GoalSet, scene: Scene) -> tuple[int, ...]:
     if not len(goals):
         return ()
-    from lgmcts.patterns import check_goals
 
     report = check_goals(goals, scene)
     return tuple(k for k, r in enumerate(report.results) if not r.ok)

@@ -26,7 +26,9 @@ import numpy as np
 from shapely.geometry import Polygon
 
 from lgmcts.goals.model import GoalSet
+from lgmcts.patterns import check_goals, get_pattern, immovable_ids
 from lgmcts.patterns.base import PriorContext
+from lgmcts.patterns.spatial import relation_direction
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
@@ -51,8 +53,6 @@ class PatternTargets:
     """Targets from pattern goals: one requirement group per goal, priors from the registry."""
 
     def __init__(self, goals: GoalSet, grid: Grid, *, fixed_ids: frozenset[int] = frozenset()):
-        from lgmcts.patterns import get_pattern, immovable_ids
-
         self.goalset = goals
         self.goals = tuple(goals.goals)
         self.specs = tuple(get_pattern(g.pattern) for g in self.goals)
@@ -100,7 +100,6 @@ class PatternTargets:
         ``ROOM_GAP_M`` gap); None when no goal is anchored on it or no cell qualifies. Static, cached."""
         if anchor in self._room_cache:
             return self._room_cache[anchor]
-        from lgmcts.patterns.spatial import relation_direction
 
         ws, (gx, gy) = self.grid.workspace, self.grid.mesh
         mask = None
@@ -255,8 +254,6 @@ class PatternTargets:
     def accepts(self, old: PlanState, new: PlanState) -> bool:
         """Success checks of every goal completed by the move; the full check when all are met."""
         if new.n_placed == self.n_requirements:
-            from lgmcts.patterns import check_goals
-
             return bool(check_goals(self.goalset, new.scene, start=self._start).ok)
         for k, g in enumerate(self.goals):
             if len(new.placed[k]) == len(g.objects) and new.placed[k] != old.placed[k]:

@@ -30,6 +30,7 @@ import numpy as np
 from shapely.geometry import Point
 
 from lgmcts.goals.model import GoalSet
+from lgmcts.patterns import check_goals
 from lgmcts.planner.plan import FROM_POSE_TOL_M, FROM_YAW_TOL_RAD, Plan  # the tolerances: also importable from here
 from lgmcts.scene.geometry import (
     arrangement_problems,
@@ -128,8 +129,6 @@ def validate_plan(scene: Scene, goals: GoalSet | None, plan: Plan) -> Validation
                             f"{hit.describe()} by {overlap_area(footprint, hit.footprint) * 1e6:.1f} mm^2")
         scene = scene.with_pose(a.object, a.to_pose, a.on)
     if goals is not None and len(goals):
-        from lgmcts.patterns import check_goals
-
         report = check_goals(goals, scene, start=start)  # the goals' checks (keep: against the start) and the arrangement's physical validity
         if not report.ok:
             return _fail(None, _first_problem(goals, report))

@@ -37,6 +37,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from lgmcts.outputs import write_atomic
 from lgmcts.robot.base import DEFAULT_BASE, BasePose, Robot
 from lgmcts.robot.motion import WAYPOINT_NAMES, plan_motions
 from lgmcts.robot.reach import ArmReach
@@ -148,7 +149,5 @@ def urscript(doc: dict) -> str:
 
 def save_robot_plan(doc: dict, path: str | Path, fmt: str = "json") -> str:
     """Write ``doc`` as JSON (``fmt="json"``) or URScript (``"urscript"``) to ``path``, atomically."""
-    from lgmcts.outputs import write_atomic
-
     text = json.dumps(doc, indent=1) + "\n" if fmt == "json" else urscript(doc)
     return str(write_atomic(path, text))

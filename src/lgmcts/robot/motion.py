@@ -78,6 +78,7 @@ def plan_motions(scene: Scene, plan, reach: ArmReach) -> tuple[ActionMotion, ...
         ExecutionError: a waypoint or a straight line between two is out of the arm's reach
             (the message names the action, object and waypoint).
     """
+    # deferred: physics imports the robot package (cycle) and MuJoCo
     from lgmcts.physics.grasp import suction_point
     from lgmcts.planner.plan import apply_action
 

@@ -41,7 +41,7 @@ import numpy as np
 import shapely
 
 from lgmcts.robot.base import DEFAULT_BASE, BasePose, Robot
-from lgmcts.robot.kinematics import fk_frames, nearest_within_limits, top_down_tcp, tool_transform
+from lgmcts.robot.kinematics import fk, fk_frames, nearest_within_limits, tool_transform, top_down_tcp
 from lgmcts.robot.model import add_robot, ArmIndex
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
@@ -72,8 +72,6 @@ def branch_of(robot: Robot, q) -> int:
 
 @lru_cache(maxsize=64)
 def _branch_of(robot: Robot, q: tuple) -> int:
-    from lgmcts.robot.kinematics import fk
-
     sols = robot.ik(robot, fk(robot, np.asarray(q, dtype=float))[None])[0]
     diff = np.abs(((sols - np.asarray(q)) + math.pi) % (2 * math.pi) - math.pi).max(axis=1)
     return int(np.nanargmin(diff))

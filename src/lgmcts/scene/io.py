@@ -23,6 +23,7 @@ from shapely.geometry import Point
 
 from lgmcts.jsonfile import read_json_file
 from lgmcts.errors import SceneError
+from lgmcts.outputs import write_atomic
 from lgmcts.scene import limits
 from lgmcts.scene.geometry import find_overlaps, footprint_inside
 from lgmcts.scene.model import Scene, SceneObject, Workspace
@@ -313,6 +314,4 @@ def load_scene(path: str | Path) -> Scene:
 
 def save_scene(scene: Scene, path: str | Path) -> None:
     """Write ``scene`` as a ``lgmcts.scene/1`` file (pretty-printed JSON)."""
-    from lgmcts.outputs import write_atomic
-
     write_atomic(path, json.dumps(scene_to_dict(scene), indent=1, allow_nan=False) + "\n")

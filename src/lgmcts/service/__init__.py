@@ -22,6 +22,7 @@ __all__ = ["ServiceConfig", "create_app", "serve"]
 
 def create_app(config: ServiceConfig | None = None):
     """The FastAPI application (see :func:`lgmcts.service.app.create_app`)."""
+    # deferred: \`import lgmcts.service\` loads no FastAPI app
     from lgmcts.service.app import create_app as _create
 
     return _create(config)
@@ -29,6 +30,7 @@ def create_app(config: ServiceConfig | None = None):
 
 def serve(config: ServiceConfig | None = None, *, log_level: str = "info") -> None:
     """Run the service with uvicorn until interrupted (blocks)."""
+    # deferred: only serve() needs uvicorn
     import uvicorn
 
     config = config or ServiceConfig()

@@ -40,7 +40,8 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 
-from lgmcts.errors import LgmctsError
+from lgmcts import __version__
+from lgmcts.errors import ExecutionError, GoalError, LgmctsError
 from lgmcts.service import jobs
 from lgmcts.service.config import ServiceConfig
 from lgmcts.service.models import (
@@ -90,6 +91,7 @@ class _State:
 
     def warm(self) -> None:
         """Load the language model in this process (the offline parser answers exact keys meanwhile)."""
+        # deferred: loaded in the thread that warms the language model
         from lgmcts.language.offline import OfflineParser
 
         self.parser = OfflineParser()
@@ -200,8 +202,6 @@ def create_app(config: ServiceConfig | None = None) -> FastAPI:
             ready_task.cancel()
             svc.close()
 
-    from lgmcts import __version__
-
     app = FastAPI(title="lgmcts", version=__version__, lifespan=lifespan,
                   description="Language-guided rearrangement planning: parse, plan, validate, execute. "
                               "Documents are the lgmcts JSON formats (lgmcts.scene/1, lgmcts.goal/1, "
@@ -284,6 +284,7 @@ def create_app(config: ServiceConfig | None = None) -> FastAPI:
     async def plan(req: PlanRequest):
         """The ``lgmcts.plan/1`` document exactly as ``lgmcts plan --json`` prints it (status solved,
         unsolved with the best partial plan, or infeasible). Header ``X-Lgmcts-Message``: why."""
+        # deferred: keeps the planner out of the server process until a plan request
         from lgmcts.cli.plan import check_goal_source, planner_config
 
         o = req.options
@@ -310,8 +311,6 @@ def create_app(config: ServiceConfig | None = None) -> FastAPI:
     async def execute(req: ExecuteRequest):
         """The ``lgmcts.execution/1`` document; ``pictures`` and ``video`` are URLs on this service."""
         if req.video is not None and req.video not in jobs.VIDEO_KINDS:
-            from lgmcts.errors import ExecutionError
-
             raise ExecutionError(f"cannot make a video of kind {req.video!r}: unknown file type.",
                                  remedy='Give "video": "mp4" or "gif" (or null for none).')
         run_id, run_dir = svc.new_run_dir()
@@ -346,8 +345,6 @@ def create_app(config: ServiceConfig | None = None) -> FastAPI:
         """The prior, f_free and their product for a goal's next member: JSON arrays (``format``
         ``data``) or the PNG of ``lgmcts show-prior`` (``png``)."""
         if req.format not in ("data", "png"):
-            from lgmcts.errors import GoalError
-
             raise GoalError(f"format {req.format!r} is unknown.", remedy='Give "format": "data" or "png".')
         kw = dict(index=req.index, placed=req.placed, seed=req.seed, max_objects=config.max_objects,
                   timeout_s=svc.hard_s)

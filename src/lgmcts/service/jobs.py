@@ -14,11 +14,19 @@ directory the service itself chose.
 
 from __future__ import annotations
 
+import base64
+import binascii
 import os
 import tempfile
 from pathlib import Path
 
-from lgmcts.errors import GoalError, PlanFileError, SceneError
+import numpy as np
+
+from lgmcts.errors import ExecutionError, GoalError, LgmctsError, PerceptionError, PlanFileError, SceneError
+from lgmcts.goals import Goal, GoalSet, goals_from_dict, goals_to_dict
+from lgmcts.patterns import validate_goals
+from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace, scene_from_dict, scene_to_dict
+from lgmcts.scene.grid import Grid
 
 VIDEO_KINDS = ("mp4", "gif")
 
@@ -26,8 +34,6 @@ VIDEO_KINDS = ("mp4", "gif")
 # -- documents ---------------------------------------------------------------------------------
 def scene_of(doc, *, max_objects: int):
     """The validated scene of a ``lgmcts.scene/1`` document, refusing scenes above ``max_objects``."""
-    from lgmcts.scene import scene_from_dict
-
     objects = doc.get("objects") if isinstance(doc, dict) else None
     if isinstance(objects, list) and len(objects) > max_objects:
         raise SceneError(f"scene: {len(objects)} objects; this service accepts at most {max_objects}.",
@@ -37,9 +43,6 @@ def scene_of(doc, *, max_objects: int):
 
 def goals_of(doc, scene):
     """The goal set of a ``lgmcts.goal/1`` document, checked against ``scene``."""
-    from lgmcts.goals import goals_from_dict
-    from lgmcts.patterns import validate_goals
-
     goals = goals_from_dict(doc, source="goal")
     validate_goals(goals, scene)
     return goals
@@ -47,6 +50,7 @@ def goals_of(doc, scene):
 
 def plan_of(doc, scene, *, max_actions: int):
     """The plan of a ``lgmcts.plan/1`` document with ids checked against ``scene``."""
+    # deferred: imported in the worker that runs the job (the server process stays light)
     from lgmcts.planner import plan_from_dict
 
     plan = plan_from_dict(doc, source="plan", scene=scene)
@@ -59,7 +63,7 @@ def plan_of(doc, scene, *, max_actions: int):
 # -- language (main process: the warm model lives there) ---------------------------------------
 def parse_job(parser, scene_doc, instruction: str, *, max_objects: int) -> dict:
     """``{"goals": lgmcts.goal/1, "backend", "notes", "evidence"}`` for ``instruction``."""
-    from lgmcts.goals import goals_to_dict
+    # deferred: imported in the worker that runs the job (the server process stays light)
     from lgmcts.language import parse
 
     scene = scene_of(scene_doc, max_objects=max_objects)
@@ -71,6 +75,7 @@ def parser_for(llm: str | None, offline):
     """The warm offline parser, or an LLM backend configured from the server's environment."""
     if not llm:
         return offline
+    # deferred: imported in the worker that runs the job (the server process stays light)
     from lgmcts.language.llm import LLMConfig, LLMParser
 
     return LLMParser(LLMConfig.from_env(model=llm))
@@ -81,7 +86,7 @@ WARM_PHRASE = "in a horizontal row formation"  # no exact key: matching it loads
 
 def warm_parser():
     """An offline parser whose first request is as fast as the rest: the model loaded, the keys embedded."""
-    from lgmcts.errors import LgmctsError
+    # deferred: imported in the worker that runs the job (the server process stays light)
     from lgmcts.language.offline import OfflineParser
     from lgmcts.language.priors_db import prior_database
 
@@ -95,6 +100,7 @@ def warm_parser():
 # -- planning, validation, execution, priors (worker processes) --------------------------------
 def plan_job(scene_doc, goal_doc, config, seed: int, *, max_objects: int) -> tuple[dict, str]:
     """``(the lgmcts.plan/1 document as `lgmcts plan --json` prints it, the result's message)``."""
+    # deferred: imported in the worker that runs the job (the server process stays light)
     from lgmcts.planner import plan
 
     scene = scene_of(scene_doc, max_objects=max_objects)
@@ -105,6 +111,7 @@ def plan_job(scene_doc, goal_doc, config, seed: int, *, max_objects: int) -> tup
 
 def validate_job(scene_doc, goal_doc, plan_doc, *, max_objects: int, max_actions: int) -> dict:
     """``{"ok", "action", "message"}`` as ``lgmcts validate --json`` prints it."""
+    # deferred: imported in the worker that runs the job (the server process stays light)
     from lgmcts.planner import validate_plan
 
     scene = scene_of(scene_doc, max_objects=max_objects)
@@ -116,6 +123,7 @@ def validate_job(scene_doc, goal_doc, plan_doc, *, max_objects: int, max_actions
 def execute_job(scene_doc, plan_doc, goal_doc, *, mode: str, seed: int, place_noise_m: float,
                 video: str | None, run_dir: str, max_objects: int, max_actions: int) -> dict:
     """The ``lgmcts.execution/1`` document; pictures and video are written into ``run_dir`` only."""
+    # deferred: imported in the worker that runs the job (the server process stays light)
     from lgmcts.physics import ExecutionConfig, execute_plan
 
     scene = scene_of(scene_doc, max_objects=max_objects)
@@ -130,8 +138,7 @@ def execute_job(scene_doc, plan_doc, goal_doc, *, mode: str, seed: int, place_no
 
 
 def _prior_inputs(scene_doc, goal_doc, index: int, placed: int | None, seed: int, max_objects: int):
-    import numpy as np
-
+    # deferred: imported in the worker that runs the job (the server process stays light)
     from lgmcts.viz.prior_plot import sample_members
 
     scene = scene_of(scene_doc, max_objects=max_objects)
@@ -158,10 +165,7 @@ def prior_job(scene_doc, goal_doc, *, index: int, placed: int | None, seed: int,
     rows of cells (ny rows of nx values in [0, 1], each panel divided by its maximum), "yaw",
     "support"}``. Cell ``(i, j)`` is centred at ``(x0 + j * cell_m, y0 + i * cell_m)``.
     """
-    import numpy as np
-
-    from lgmcts.scene import scene_to_dict
-    from lgmcts.scene.grid import Grid
+    # deferred: imported in the worker that runs the job (the server process stays light)
     from lgmcts.viz.prior_plot import prior_panels
 
     after, goals, _goal, members, next_id, k = _prior_inputs(scene_doc, goal_doc, index, placed, seed, max_objects)
@@ -183,6 +187,7 @@ def prior_job(scene_doc, goal_doc, *, index: int, placed: int | None, seed: int,
 
 def prior_png_job(scene_doc, goal_doc, *, index: int, placed: int | None, seed: int, max_objects: int) -> bytes:
     """The same panels as the picture of ``lgmcts show-prior`` (PNG bytes)."""
+    # deferred: imported in the worker that runs the job (the server process stays light)
     from lgmcts.viz.prior_plot import save_prior_png
 
     after, goals, _goal, members, next_id, _k = _prior_inputs(scene_doc, goal_doc, index, placed, seed, max_objects)
@@ -199,9 +204,8 @@ def warm_worker() -> None:
     """Import and exercise the planner once so that a worker's first request is as fast as the rest."""
     os.environ.setdefault("MPLBACKEND", "Agg")
     os.environ.setdefault("MUJOCO_GL", "egl")
-    from lgmcts.goals import Goal, GoalSet
+    # deferred: imported in the worker that runs the job (the server process stays light)
     from lgmcts.planner import plan
-    from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
 
     blk = Box((0.04, 0.04, 0.04))
     scene = Scene(Workspace(), tuple(SceneObject(i, "block", "red", blk, Pose2D(0.4 + 0.1 * i, 0.2 * i))
@@ -217,7 +221,7 @@ def export_job(scene_doc, plan_doc, *, robot: str, robot_base: str | None, fmt: 
                max_actions: int) -> dict:
     """``lgmcts export`` as a document: the ``lgmcts.robot-plan/1`` JSON, or ``{"format":
     "urscript", "program": text}``; the arm's waypoints of every action of the plan."""
-    from lgmcts.errors import ExecutionError
+    # deferred: imported in the worker that runs the job (the server process stays light)
     from lgmcts.robot import BasePose, get_robot
     from lgmcts.robot.export import robot_plan, urscript
 
@@ -231,11 +235,6 @@ def export_job(scene_doc, plan_doc, *, robot: str, robot_base: str | None, fmt: 
 
 
 def _b64(data: str | None, field: str) -> bytes | None:
-    import base64
-    import binascii
-
-    from lgmcts.errors import PerceptionError
-
     if data is None:
         return None
     try:
@@ -249,13 +248,11 @@ def perceive_job(rgb_b64: str, depth_b64: str, camera_doc, *, depth_format: str,
                  labels, workspace, seed: int) -> dict:
     """``lgmcts perceive`` as a document: ``{"scene": lgmcts.scene/1, "warnings": [...], "objects":
     [...], "time_s"}`` from the bytes of the colour image, the depth file and optional masks."""
-    from lgmcts.errors import PerceptionError
+    # deferred: imported in the worker that runs the job (the server process stays light)
     from lgmcts.perception import default_camera
     from lgmcts.perception.camera import camera_from_dict
     from lgmcts.perception.io import decode_depth, decode_masks, decode_rgb, perception_report
     from lgmcts.perception.perceive import perceive
-    from lgmcts.scene import Workspace
-    from lgmcts.scene.io import scene_to_dict
 
     if depth_format not in ("npy", "png"):
         raise PerceptionError(f"depth_format {depth_format!r} is unknown.",

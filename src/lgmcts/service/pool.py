@@ -18,12 +18,14 @@ rebuilt with their message and remedy); anything else is reported as a bug.
 from __future__ import annotations
 
 import asyncio
+import json
 import multiprocessing
 import threading
 import traceback
 from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 
+import lgmcts.errors as errors_module
 from lgmcts.errors import LgmctsError
 
 
@@ -51,8 +53,6 @@ def _call(fn, args, kwargs=None):
 
 def error_detail(exc: LgmctsError) -> dict:
     """Extra JSON-ready attributes of a typed error (e.g. a ParseError's readings), for the answer's ``detail``."""
-    import json
-
     out = {}
     for key, value in vars(exc).items():
         if key in ("message", "remedy", "type_name") or key.startswith("_"):
@@ -66,8 +66,6 @@ def error_detail(exc: LgmctsError) -> dict:
 
 
 def _rebuild(name: str, message: str, remedy: str, detail: dict) -> LgmctsError:
-    import lgmcts.errors as errors_module
-
     cls = getattr(errors_module, name, None)
     if not (isinstance(cls, type) and issubclass(cls, LgmctsError)):
         cls = LgmctsError

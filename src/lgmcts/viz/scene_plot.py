@@ -25,6 +25,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import FancyArrowPatch, Polygon as PolygonPatch, Wedge
+from matplotlib.transforms import ScaledTranslation
 from shapely.geometry import MultiPoint
 
 from lgmcts.goals.model import GoalSet
@@ -226,7 +227,6 @@ def draw_goals(ax: Axes, scene: Scene, goals: GoalSet) -> None:
     for k, g in enumerate(goals.goals):
         draw_goal(ax, scene, g, color=GOAL_COLORS[k % len(GOAL_COLORS)], label=f"goal {k}: {g.describe()}")
     if goals.goals:  # below the tick labels and the x-axis label, never over them
-        from matplotlib.transforms import ScaledTranslation
 
         below = ScaledTranslation(0.0, -GOAL_LEGEND_BELOW_PT / 72.0, ax.figure.dpi_scale_trans)
         ax.legend(loc="upper left", bbox_to_anchor=(0.0, 0.0), bbox_transform=ax.transAxes + below, fontsize=8,
