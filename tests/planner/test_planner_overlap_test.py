@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from lgmcts.errors import GoalError
-from lgmcts.planner import Action, Plan, plan_to_poses, validate_plan
+from lgmcts.planner import Action, Plan, PlannerConfig, plan_to_poses, validate_plan
 from lgmcts.planner.state import PlanState, blockers
 from lgmcts.scene import Box, Cylinder, Pose2D, Prism, Scene, SceneObject, Workspace
 from lgmcts.scene.geometry import CLEARANCE_TOL_M, OVERLAP_AREA_TOL, footprint_at
@@ -74,7 +74,9 @@ def test_plan_to_poses_refuses_overlapping_targets_and_accepts_touching_ones():
     scene = Scene(Workspace(), tuple(SceneObject(i, "block", "red", blk, Pose2D(0.35 + 0.1 * i, -0.3)) for i in range(2)))
     with pytest.raises(GoalError, match="overlap"):
         plan_to_poses(scene, {0: Pose2D(0.5, 0.0), 1: Pose2D(0.53, 0.0)})
-    res = plan_to_poses(scene, {0: Pose2D(0.5, 0.0), 1: Pose2D(0.54, 0.0, 2 * math.pi)}, seed=0)  # touching
+    # touching targets pass the target check (the search itself keeps a clearance, so it may not reach them)
+    res = plan_to_poses(scene, {0: Pose2D(0.5, 0.0), 1: Pose2D(0.54, 0.0, 2 * math.pi)}, PlannerConfig(max_iter=50),
+                        seed=0)
     assert res.status in ("solved", "unsolved")
     for a, b in itertools.combinations(res.final_scene.objects, 2):
         assert not _definition(a.footprint, b.footprint, 0.0)
