@@ -101,14 +101,35 @@ def gaussian_density(grid: Grid, centre_xy: tuple[float, float], sigma: float, t
     return out
 
 
-def sample_from_density(density: np.ndarray, grid: Grid, rng: np.random.Generator) -> tuple[float, float] | None:
-    """A continuous point drawn from a grid density: a cell by weight, then uniform inside it."""
+_CDF_CACHE: dict[int, tuple] = {}  # id(read-only density) -> (density, total, cumulative sums)
+
+
+def _cumulative(density: np.ndarray) -> tuple[float, np.ndarray | None]:
+    """``(sum, cumulative sums of the flattened density)`` (None when the sum is not positive).
+
+    Cached by identity for the read-only densities the pattern caches hand out (they never
+    change); an entry keeps its density alive, so an id is never reused while cached.
+    """
+    hit = _CDF_CACHE.get(id(density))
+    if hit is not None and hit[0] is density:
+        return hit[1], hit[2]
     flat = density.ravel()
     total = float(flat.sum())
-    if not total > 0.0:
+    cdf = np.cumsum(flat) if total > 0.0 else None
+    if not density.flags.writeable and density.base is None:
+        if len(_CDF_CACHE) >= DENSITY_CACHE_SIZE:
+            _CDF_CACHE.clear()
+        _CDF_CACHE[id(density)] = (density, total, cdf)
+    return total, cdf
+
+
+def sample_from_density(density: np.ndarray, grid: Grid, rng: np.random.Generator) -> tuple[float, float] | None:
+    """A continuous point drawn from a grid density: a cell by weight, then uniform inside it."""
+    total, cdf = _cumulative(density)
+    if cdf is None:
         return None
-    idx = int(np.searchsorted(np.cumsum(flat), rng.random() * total, side="right"))
-    idx = min(idx, flat.size - 1)
+    idx = int(np.searchsorted(cdf, rng.random() * total, side="right"))
+    idx = min(idx, density.size - 1)
     i, j = divmod(idx, grid.nx)
     return grid.sample_in_cell(i, j, rng)
 
@@ -264,7 +285,7 @@ def _first_density(pattern: CurvePattern, n: int, r: float, grid: Grid) -> np.nd
         hi = np.array([ws.x[1], ws.y[1]]) - margin - offs.max(axis=1)
         ok_x = (grid.xs[None, :] >= lo[:, :1]) & (grid.xs[None, :] <= hi[:, :1])  # (F, nx)
         ok_y = (grid.ys[None, :] >= lo[:, 1:]) & (grid.ys[None, :] <= hi[:, 1:])  # (F, ny)
-        ok = np.einsum("fi,fj->ij", ok_y.astype(float), ok_x.astype(float)) > 0.0
+        ok = (ok_y.T.astype(float) @ ok_x.astype(float)) > 0.0  # counts of 0/1 products: exact
         return frozen(ok.astype(float))
     X, Y = grid.mesh
     p0 = np.stack([X, Y], axis=-1)

@@ -244,7 +244,7 @@ def _first_density(key: tuple, grid: Grid) -> np.ndarray:
     hi_y = (ws.y[1] - ms[None, :] - oy).min(axis=1)
     ok_x = (grid.xs[None, :] >= lo_x[:, None]) & (grid.xs[None, :] <= hi_x[:, None])  # (F, nx)
     ok_y = (grid.ys[None, :] >= lo_y[:, None]) & (grid.ys[None, :] <= hi_y[:, None])  # (F, ny)
-    fits = np.einsum("fi,fj->ij", ok_y.astype(float), ok_x.astype(float)) > 0.0
+    fits = (ok_y.T.astype(float) @ ok_x.astype(float)) > 0.0  # counts of 0/1 products: exact
     return frozen(fits.astype(float))
 
 
@@ -258,6 +258,14 @@ def _second_density(key: tuple, grid: Grid) -> np.ndarray:
     out = np.zeros(grid.shape)
     i0, j0 = grid.index_of(x0 - reach, y0 - reach)
     i1, j1 = grid.index_of(x0 + reach, y0 + reach)
+    # the second member's own workspace test is a box: crop the window to the columns and rows passing it
+    m1 = r1 + FIT_MARGIN_M + half
+    wx, wy = x0 + (grid.xs[j0:j1 + 1] - x0), y0 + (grid.ys[i0:i1 + 1] - y0)  # as the test below rounds them
+    cols = np.flatnonzero((wx >= ws.x[0] + m1) & (wx <= ws.x[1] - m1))
+    rows = np.flatnonzero((wy >= ws.y[0] + m1) & (wy <= ws.y[1] - m1))
+    if len(cols) == 0 or len(rows) == 0:
+        return frozen(out)
+    i0, i1, j0, j1 = i0 + rows[0], i0 + rows[-1], j0 + cols[0], j0 + cols[-1]
     ux = grid.xs[j0:j1 + 1][None, :] - x0
     uy = grid.ys[i0:i1 + 1][:, None] - y0
     ux, uy = np.broadcast_arrays(ux, uy)
@@ -270,15 +278,20 @@ def _second_density(key: tuple, grid: Grid) -> np.ndarray:
     slack = half * (1.0 + r0 / safe) + 0.5 * step * r0  # the gap's change over the cell (position and direction)
     gap = dist - e0 - e1
     ok = (gap - slack >= SPACING_CLEARANCE_M) & (gap + slack <= LINE_MAX_GAP_M)
-    ok &= _inside(x0 + ux, y0 + uy, ws, r1 + FIT_MARGIN_M + half)
-    if n_rest:
-        rep = repeat_gap(gap)
-        full = dist + e1 + n_rest * rep + 2.0 * sum_e
-        c, s = np.cos(ang), np.sin(ang)
+    ok &= _inside(x0 + ux, y0 + uy, ws, m1)
+    if n_rest:  # the row tests, only at the cells still in (elementwise, so the same values)
+        cells = np.flatnonzero(ok)
+        dist_c, gap_c, safe_c, slack_c = dist.ravel()[cells], gap.ravel()[cells], safe.ravel()[cells], slack.ravel()[cells]
+        ang_c = ang.ravel()[cells]
+        rep = repeat_gap(gap_c)
+        full = dist_c + e1 + n_rest * rep + 2.0 * sum_e
+        c, s = np.cos(ang_c), np.sin(ang_c)
+        fits = np.ones(len(cells), dtype=bool)
         for e, r in pairs:  # member j's centre: right after member 1 up to last
-            lo, hi = dist + e1 + rep + e, full - e
-            m = r + FIT_MARGIN_M + half * (1.0 + hi / safe) + slack
-            ok &= _inside(x0 + lo * c, y0 + lo * s, ws, m) & _inside(x0 + hi * c, y0 + hi * s, ws, m)
+            lo, hi = dist_c + e1 + rep + e, full - e
+            m = r + FIT_MARGIN_M + half * (1.0 + hi / safe_c) + slack_c
+            fits &= _inside(x0 + lo * c, y0 + lo * s, ws, m) & _inside(x0 + hi * c, y0 + hi * s, ws, m)
+        np.put(ok, cells[~fits], False)
     weight = np.where(gap <= LINE_REPEAT_GAP_MAX_M, 1.0, LINE_TAIL_WEIGHT)
     out[i0:i1 + 1, j0:j1 + 1] = np.where(ok, weight, 0.0)
     return frozen(out)

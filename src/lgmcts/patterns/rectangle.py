@@ -215,7 +215,8 @@ def _candidate_angles(pts: np.ndarray) -> np.ndarray:
         _, _, vt = np.linalg.svd(centred, full_matrices=False)
         angles.append(np.array([math.atan2(vt[0, 1], vt[0, 0]) % (math.pi / 2.0)]))
     angles.append(np.zeros(1))
-    return np.unique(np.round(np.concatenate(angles), 12))
+    a = np.sort(np.round(np.concatenate(angles), 12))
+    return a[np.r_[True, a[1:] != a[:-1]]]  # np.unique without its first-call import of numpy.ma (~10 ms)
 
 
 def _lower_bound(pts: np.ndarray) -> float:

@@ -49,6 +49,7 @@ SPATIAL_MAX_GAP_M = 0.15  # m: largest distance between the two footprints
 SPATIAL_PRIOR_HALF_ANGLE_RAD = math.radians(42.0)  # rad: half-angle of the prior's sector (whole cells inside)
 SPATIAL_CLEARANCE_M = 0.01  # m: smallest footprint gap the prior allows
 SPATIAL_PRIOR_MAX_GAP_M = 0.13  # m: largest footprint gap the prior allows (below SPATIAL_MAX_GAP_M)
+_BOUND_TOL_M = 1e-9  # m: rounding slack of the distance bounds that skip exact distances
 
 RELATION_PHRASES: dict[tuple[str, ...], tuple[str, ...]] = {
     ("left",): ("left of", "to the left of", "on the left of", "on the left side of", "at the left of",
@@ -158,11 +159,19 @@ def _sector_density(anchor_pose, anchor_shape, obj_shape, obj_yaw, relation, gri
     spread = np.arcsin(np.minimum(1.0, half / np.maximum(rho, 1e-12)))
     ok = np.arccos(np.clip(cos_ang, -1.0, 1.0)) + spread <= SPATIAL_PRIOR_HALF_ANGLE_RAD
     ok &= rho > 0.0
+    # The gap to the anchor's footprint lies in [rho - r_a, rho + c_a] (c_a: from the anchor's
+    # origin to its footprint); the exact distance is computed only where the bounds leave the
+    # two gap tests below undecided (the same tests on the same values, fewer points).
+    c_a = float(anchor_shape.footprint.distance(Point(0.0, 0.0)))
+    lo_b, hi_b = rho - r_a - _BOUND_TOL_M, rho + c_a + _BOUND_TOL_M
+    ok &= lo_b + own + half <= SPATIAL_PRIOR_MAX_GAP_M  # else surely too far
+    sure = (hi_b + own + half <= SPATIAL_PRIOR_MAX_GAP_M) & (lo_b - r_o - half >= SPATIAL_CLEARANCE_M)
+    exact = ok & ~sure
     to_fp = np.zeros(xs.shape)
-    if ok.any():
-        to_fp[ok] = shapely.distance(anchor_fp, shapely.points(xs[ok], ys[ok]))
-    ok &= to_fp + own + half <= SPATIAL_PRIOR_MAX_GAP_M
-    lower = to_fp - r_o
+    if exact.any():
+        to_fp[exact] = shapely.distance(anchor_fp, shapely.points(xs[exact], ys[exact]))
+    ok &= sure | (to_fp + own + half <= SPATIAL_PRIOR_MAX_GAP_M)
+    lower = np.where(sure, np.inf, to_fp - r_o)  # sure cells pass the clearance test whatever their box gap
     ws = grid.workspace
     if obj_yaw is None:
         mx = my = r_o
