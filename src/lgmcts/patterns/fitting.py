@@ -19,6 +19,7 @@ True
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -73,8 +74,10 @@ def _as_points(points) -> np.ndarray:
 def fit_line(points) -> LineFit:
     """Total-least-squares line through ``points`` of shape (n, 2), n >= 1.
 
-    The direction is the principal right-singular vector of the centred points; for a single
-    point or coincident points it is +x and every residual is zero.
+    The direction is the principal axis of the centred points, in closed form: the angle
+    ``theta = atan2(2 s_xy, s_xx - s_yy) / 2`` of the 2 x 2 scatter matrix's larger eigenvector
+    (in ``(-pi/2, pi/2]``); for a single point or coincident points it is +x and every residual
+    is zero.
     """
     pts = _as_points(points)
     centroid = pts.mean(axis=0)
@@ -82,8 +85,9 @@ def fit_line(points) -> LineFit:
     if len(pts) < 2 or not np.any(centred):
         direction = np.array([1.0, 0.0])
     else:
-        _, _, vt = np.linalg.svd(centred, full_matrices=False)
-        direction = vt[0] / np.linalg.norm(vt[0])
+        x, y = centred[:, 0], centred[:, 1]
+        theta = 0.5 * math.atan2(2.0 * float(x @ y), float(x @ x) - float(y @ y))
+        direction = np.array([math.cos(theta), math.sin(theta)])
     normal = np.array([-direction[1], direction[0]])
     residuals = np.abs(centred @ normal)
     return LineFit(centroid, direction, residuals)
