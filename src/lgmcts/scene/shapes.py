@@ -87,8 +87,9 @@ def footprint_vertices(shape: Shape) -> np.ndarray:
     return v
 
 
+@lru_cache(maxsize=4096)
 def bounding_radius(shape: Shape) -> float:
-    """Radius (m) of the smallest origin-centred circle containing the footprint."""
+    """Radius (m) of the smallest origin-centred circle containing the footprint (cached per shape)."""
     coords = np.asarray(shape.footprint.exterior.coords)
     return float(np.max(np.hypot(coords[:, 0], coords[:, 1])))
 
