@@ -71,7 +71,7 @@ def register(sub) -> None:
 
 
 def _config(args):
-    robot, base = robot_and_base(args)
+    robot, base = robot_and_base(args) if args.robot or args.robot_base else (None, None)  # no arm: skip its import
     reach = None
     if robot is not None:
         from lgmcts.robot.reach import ArmReach  # deferred: only --robot plans load the arm model
