@@ -165,7 +165,7 @@ def _boxes_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
     c, s = np.cos(thetas)[:, None], np.sin(thetas)[:, None]
     pu = pts[None, :, 0] * c + pts[None, :, 1] * s
     pv = -pts[None, :, 0] * s + pts[None, :, 1] * c
-    return np.c_[thetas, pu.min(axis=1), pu.max(axis=1), pv.min(axis=1), pv.max(axis=1)]
+    return np.column_stack([thetas, pu.min(axis=1), pu.max(axis=1), pv.min(axis=1), pv.max(axis=1)])
 
 
 def _objectives(boxes: np.ndarray, pts: np.ndarray) -> np.ndarray:
@@ -203,10 +203,19 @@ def _scores(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
     return np.maximum(boundary.max(axis=1), np.sqrt(gap2)) + _SHORT_PENALTY * short
 
 
+@lru_cache(maxsize=64)
+def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``numpy.triu_indices(n, k=1)``, cached (it costs more than the rest of a small fit's set-up)."""
+    i, j = np.triu_indices(n, k=1)
+    i.setflags(write=False)
+    j.setflags(write=False)
+    return i, j
+
+
 def _candidate_angles(pts: np.ndarray) -> np.ndarray:
     """Orientations (rad, in [0, pi/2)) worth a bounding box: every pair of distinct centres,
     the principal axis, and 0; sorted, duplicates (to 1e-12) removed."""
-    i, j = np.triu_indices(len(pts), k=1)
+    i, j = _pairs(len(pts))
     d = pts[j] - pts[i]
     d = d[(d * d).sum(axis=1) > 1e-12]
     angles = [np.arctan2(d[:, 1], d[:, 0]) % (math.pi / 2.0)]
@@ -216,7 +225,7 @@ def _candidate_angles(pts: np.ndarray) -> np.ndarray:
         angles.append(np.array([math.atan2(vt[0, 1], vt[0, 0]) % (math.pi / 2.0)]))
     angles.append(np.zeros(1))
     a = np.sort(np.round(np.concatenate(angles), 12))
-    return a[np.r_[True, a[1:] != a[:-1]]]  # np.unique without its first-call import of numpy.ma (~10 ms)
+    return a[np.concatenate(([True], a[1:] != a[:-1]))]  # np.unique without its first-call import of numpy.ma
 
 
 def _lower_bound(pts: np.ndarray) -> float:
@@ -263,7 +272,7 @@ def _offsets_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
         member[rows, _CORNER_U[None, :], near] = True
         member[rows, _CORNER_V[None, :], near] = True
         off = 0.5 * (np.where(member, vals, -np.inf).max(axis=2) + np.where(member, vals, np.inf).min(axis=2))
-    return np.c_[thetas, off]
+    return np.column_stack([thetas, off])
 
 
 def _evolve(starts: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
@@ -337,7 +346,7 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     boundary, gaps, nearest, cu, cv = _measure(best, pts)
     theta = float(best[0])
     c, s = math.cos(theta), math.sin(theta)
-    corners = np.c_[cu * c - cv * s, cu * s + cv * c]
+    corners = np.column_stack([cu * c - cv * s, cu * s + cv * c])
     return RectangleFit(corners, theta, (float(best[2] - best[1]), float(best[4] - best[3])), boundary, gaps,
                         nearest, float(max(boundary.max(), gaps.max())))
 
