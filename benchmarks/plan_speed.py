@@ -5,14 +5,23 @@ Run: ``.venv/bin/python benchmarks/plan_speed.py [--seeds N] [--profile SETTING]
 Settings (objects drawn from a fixed catalogue of six object types, as in the benchmark
 suites, on the default 0.4 m x 0.8 m table; 5 mm grid; K = 5; 10,000 iterations):
 
-* ``reference``: a line over 4 objects plus one spatial relation, among 6 to 10 objects (the
-  authors' code: median 0.26 s and about 480 iterations on a 40 x 80 grid, K = 5, with small
-  overlaps in up to half of its plans);
+* ``reference``: a line over 4 objects plus one spatial relation, among 6 to 10 objects;
 * ``n6``, ``n10``, ``n20``, ``n30``: that many objects and two patterns each, drawn from
   line / circle / rectangle / tower / spatial pairs over disjoint objects;
 * ``n10s``: as ``n10``, with stacks in the start: two or three objects (goal members or not)
   rest on others, so plans unstack and the start-scene checks see members sharing a centre
   (target: no plan over 100 ms).
+
+What the reference setting matches in the authors' planner (github changhaonan/LGMCTS-D, read
+for its settings only; it is not installable here and none of its code is used):
+``SamplingPlanner(n_samples=5)`` with ``MCTS.search(max_iter=10000)`` and ``UCB_scalar=1.0``
+(``lgmcts/algorithm/planner.py``, ``mcts.py``; ``scripts/eval/eval_lgmcts.py`` sets
+``n_samples = 5``), one sampler per goal object, and a region grid of ``resolution = 0.01`` m
+over a 0.4 m x 0.8 m table (40 x 80 cells), with one cell of padding as clearance in the
+LGMCTS region sampler. Ours: K = 5 and 10,000 iterations as theirs; our grid is 5 mm by
+default (``--cell 0.01`` gives their 40 x 80 grid); our clearance is ``PlannerConfig.clearance_m``
+(3 mm) with exact footprints. Their timing on such tasks is quoted (issue 9: a median of about
+0.3-0.5 s on this machine), not measured here: a side-by-side run is not possible offline.
 
 Per setting it prints the share solved and, over solved plans, the plan time (ms) and
 iterations (median, p90, max), plan lengths, the number of plans with overlaps (the
