@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from lgmcts.freespace.masks import _exact_mask, exact_free, free_mask, obstacle_ids
-from lgmcts.scene.grid import Grid
+from lgmcts.scene.grid import Grid, cell_cdf, draw_cells
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
 
@@ -66,19 +66,20 @@ def sample_pose(
                                where=None if d is None else d > 0.0)
         else:
             mask = free_mask(scene, obj_id, yaw, grid, ignore=ignore, clearance_m=clearance_m)
-        weights = mask.astype(np.float64) if d is None else mask * d
-        cdf = np.cumsum(weights.ravel())
-        if cdf[-1] > 0.0:
-            return _draw(scene, obj_id, grid, rng, yaw, cdf, ignore, clearance_m, max_tries)
+        cells, cdf = cell_cdf(mask if d is None else mask * d)
+        if len(cdf) and cdf[-1] > 0.0:
+            return _draw(scene, obj_id, grid, rng, yaw, (cells, cdf), ignore, clearance_m, max_tries)
     return None
 
 
-def _draw(scene, obj_id, grid, rng, yaw, cdf, ignore, clearance_m, max_tries) -> Pose2D | None:
-    """Up to ``max_tries`` cells from the cumulative weights ``cdf``; the first exactly free pose."""
-    cells = np.searchsorted(cdf, rng.random(max_tries) * cdf[-1], side="right")
+def _draw(scene, obj_id, grid, rng, yaw, weights, ignore, clearance_m, max_tries) -> Pose2D | None:
+    """Up to ``max_tries`` cells from the sparse cumulative weights ``(cells, cdf)``
+    (:func:`~lgmcts.scene.grid.cell_cdf`); the first exactly free pose."""
+    cells, cdf = weights
+    drawn = draw_cells(cells, cdf, rng.random(max_tries) * cdf[-1], grid.nx * grid.ny)
     jitter = rng.random((max_tries, 2))
     x0, y0 = grid.workspace.x[0], grid.workspace.y[0]
-    for flat, (u, v) in zip(np.minimum(cells, len(cdf) - 1), jitter):
+    for flat, (u, v) in zip(drawn, jitter):
         i, j = divmod(int(flat), grid.nx)
         for fx, fy in ((u, v), (0.5, 0.5)):
             pose = Pose2D(float(x0 + (j + fx) * grid.dx), float(y0 + (i + fy) * grid.dy), float(yaw))

@@ -34,7 +34,7 @@ import numpy as np
 
 from lgmcts.errors import GoalError
 from lgmcts.patterns.base import PatternSpec, PriorContext
-from lgmcts.scene.grid import Grid
+from lgmcts.scene.grid import Grid, cell_cdf, draw_cells
 from lgmcts.scene.model import Workspace
 from lgmcts.scene.pose import Pose2D, wrap_angle
 
@@ -104,8 +104,9 @@ def gaussian_density(grid: Grid, centre_xy: tuple[float, float], sigma: float, t
 _CDF_CACHE: dict[int, tuple] = {}  # id(read-only density) -> (density, total, cumulative sums)
 
 
-def _cumulative(density: np.ndarray) -> tuple[float, np.ndarray | None]:
-    """``(sum, cumulative sums of the flattened density)`` (None when the sum is not positive).
+def _cumulative(density: np.ndarray) -> tuple[float, tuple | None]:
+    """``(sum, (cells, cdf))``: the sum and the sparse cumulative sums (:func:`~lgmcts.scene.grid.cell_cdf`)
+    of the flattened density (None when the sum is not positive).
 
     Cached by identity for the read-only densities the pattern caches hand out (they never
     change); an entry keeps its density alive, so an id is never reused while cached.
@@ -115,7 +116,7 @@ def _cumulative(density: np.ndarray) -> tuple[float, np.ndarray | None]:
         return hit[1], hit[2]
     flat = density.ravel()
     total = float(flat.sum())
-    cdf = np.cumsum(flat) if total > 0.0 else None
+    cdf = cell_cdf(flat) if total > 0.0 else None
     if not density.flags.writeable and density.base is None:
         if len(_CDF_CACHE) >= DENSITY_CACHE_SIZE:
             _CDF_CACHE.clear()
@@ -128,8 +129,7 @@ def sample_from_density(density: np.ndarray, grid: Grid, rng: np.random.Generato
     total, cdf = _cumulative(density)
     if cdf is None:
         return None
-    idx = int(np.searchsorted(cdf, rng.random() * total, side="right"))
-    idx = min(idx, density.size - 1)
+    idx = int(draw_cells(*cdf, rng.random() * total, density.size))
     i, j = divmod(idx, grid.nx)
     return grid.sample_in_cell(i, j, rng)
 

@@ -75,3 +75,32 @@ class Grid:
         x = self.workspace.x[0] + (j + rng.random()) * self.dx
         y = self.workspace.y[0] + (i + rng.random()) * self.dy
         return float(x), float(y)
+
+
+def cell_cdf(weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Sparse cumulative weights of a grid array: ``(cells, cdf)``.
+
+    ``cells`` are the flat indices of the non-zero entries of ``weights`` (any shape, values
+    >= 0) and ``cdf[k] == numpy.cumsum(weights.ravel())[cells[k]]`` bit for bit (adding the
+    zeros in between changes no partial sum), so drawing from a concentrated prior costs its
+    support, not the grid. Use with :func:`draw_cells`.
+
+    >>> cells, cdf = cell_cdf(np.array([[0.0, 2.0], [0.0, 1.0]]))
+    >>> cells.tolist(), cdf.tolist()
+    ([1, 3], [2.0, 3.0])
+    """
+    flat = np.asarray(weights, dtype=np.float64).ravel()
+    cells = np.flatnonzero(flat)
+    return cells, np.cumsum(flat[cells])
+
+
+def draw_cells(cells: np.ndarray, cdf: np.ndarray, values, size: int) -> np.ndarray:
+    """Flat cell indices for ``values`` in ``[0, cdf[-1])``: what
+    ``min(numpy.searchsorted(numpy.cumsum(w.ravel()), values, side="right"), size - 1)`` gives for the
+    weights ``w`` (of ``size`` cells) that :func:`cell_cdf` summarised.
+
+    >>> draw_cells(np.array([1, 3]), np.array([2.0, 3.0]), [0.0, 1.99, 2.0, 2.5], 4).tolist()
+    [1, 1, 3, 3]
+    """
+    k = np.searchsorted(cdf, values, side="right")
+    return np.where(k < len(cells), cells[np.minimum(k, len(cells) - 1)], size - 1)
