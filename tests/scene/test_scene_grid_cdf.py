@@ -22,7 +22,9 @@ def test_sparse_draws_equal_dense_draws(density):
         if not w.any():
             continue
         cells, cdf = cell_cdf(w)
-        assert np.array_equal(cdf, np.cumsum(w.ravel())[cells])
+        dense = np.cumsum(w.ravel())
+        assert np.array_equal(cdf, dense if cells is None else dense[cells])
+        assert (cells is None) == (np.count_nonzero(w) > 0.25 * w.size)
         total = np.cumsum(w.ravel())[-1]
         values = np.r_[rng.random(200) * total, 0.0, np.nextafter(total, 0.0), total, cdf]
         assert np.array_equal(draw_cells(cells, cdf, values, w.size), _dense(w, values))

@@ -77,24 +77,32 @@ class Grid:
         return float(x), float(y)
 
 
-def cell_cdf(weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Sparse cumulative weights of a grid array: ``(cells, cdf)``.
+SPARSE_CDF_MAX_FRACTION = 0.25  # weights with more non-zero cells than this share keep a dense cdf
+
+
+def cell_cdf(weights: np.ndarray) -> tuple[np.ndarray | None, np.ndarray]:
+    """Cumulative weights of a grid array, sparse when few cells carry weight: ``(cells, cdf)``.
 
     ``cells`` are the flat indices of the non-zero entries of ``weights`` (any shape, values
     >= 0) and ``cdf[k] == numpy.cumsum(weights.ravel())[cells[k]]`` bit for bit (adding the
     zeros in between changes no partial sum), so drawing from a concentrated prior costs its
-    support, not the grid. Use with :func:`draw_cells`.
+    support, not the grid. When more than ``SPARSE_CDF_MAX_FRACTION`` of the cells are
+    non-zero, ``cells`` is None and ``cdf`` the dense ``numpy.cumsum``. Use with :func:`draw_cells`.
 
-    >>> cells, cdf = cell_cdf(np.array([[0.0, 2.0], [0.0, 1.0]]))
+    >>> cells, cdf = cell_cdf(np.array([[0.0, 0.0, 2.0, 0.0], [0.0, 0.0, 1.0, 0.0]]))
     >>> cells.tolist(), cdf.tolist()
-    ([1, 3], [2.0, 3.0])
+    ([2, 6], [2.0, 3.0])
+    >>> cell_cdf(np.array([1.0, 0.0, 1.0]))[1].tolist()
+    [1.0, 1.0, 2.0]
     """
     flat = np.asarray(weights, dtype=np.float64).ravel()
+    if np.count_nonzero(flat) > SPARSE_CDF_MAX_FRACTION * flat.size:
+        return None, np.cumsum(flat)
     cells = np.flatnonzero(flat)
     return cells, np.cumsum(flat[cells])
 
 
-def draw_cells(cells: np.ndarray, cdf: np.ndarray, values, size: int) -> np.ndarray:
+def draw_cells(cells: np.ndarray | None, cdf: np.ndarray, values, size: int) -> np.ndarray:
     """Flat cell indices for ``values`` in ``[0, cdf[-1])``: what
     ``min(numpy.searchsorted(numpy.cumsum(w.ravel()), values, side="right"), size - 1)`` gives for the
     weights ``w`` (of ``size`` cells) that :func:`cell_cdf` summarised.
@@ -103,4 +111,6 @@ def draw_cells(cells: np.ndarray, cdf: np.ndarray, values, size: int) -> np.ndar
     [1, 1, 3, 3]
     """
     k = np.searchsorted(cdf, values, side="right")
+    if cells is None:
+        return np.minimum(k, size - 1)
     return np.where(k < len(cells), cells[np.minimum(k, len(cells) - 1)], size - 1)
