@@ -84,13 +84,18 @@ def canonical_relation(relation) -> tuple[str, ...]:
 
 
 def relation_direction(relation) -> np.ndarray:
-    """Unit direction (world frame, shape (2,)) of one label or the diagonal of two."""
+    """Unit direction (world frame, shape (2,), read-only) of one label or the diagonal of two."""
+    return _relation_direction(tuple(relation))
+
+
+@lru_cache(maxsize=64)
+def _relation_direction(relation: tuple) -> np.ndarray:
     v = np.sum([RELATION_DIRECTIONS[r] for r in canonical_relation(relation)], axis=0)
     norm = float(np.hypot(*v))
     if norm == 0.0:
         raise GoalError(f"spatial relation {list(relation)} is contradictory.",
                         remedy="Do not combine left with right or front with behind.")
-    return v / norm
+    return frozen(v / norm)
 
 
 class SpatialPattern(PatternSpec):
