@@ -141,6 +141,12 @@ class SpatialPattern(PatternSpec):
         return check_spatial(goal, scene)
 
 
+@lru_cache(maxsize=1024)
+def _origin_gap(shape) -> float:
+    """Distance (m) from the object's origin to its footprint (0 when the origin is on it)."""
+    return float(shape.footprint.distance(Point(0.0, 0.0)))
+
+
 @lru_cache(maxsize=DENSITY_CACHE_SIZE)
 def _sector_density(anchor_pose, anchor_shape, obj_shape, obj_yaw, relation, grid: Grid) -> np.ndarray:
     """1 on cells inside the sector whose footprint gap bounds (module docstring) hold for the
@@ -149,7 +155,7 @@ def _sector_density(anchor_pose, anchor_shape, obj_shape, obj_yaw, relation, gri
     ax, ay, ayaw = anchor_pose
     anchor_fp = footprint_at(anchor_shape, Pose2D(ax, ay, ayaw))
     r_a, r_o = bounding_radius(anchor_shape), bounding_radius(obj_shape)
-    own = float(obj_shape.footprint.distance(Point(0.0, 0.0)))  # 0 when the origin is on the footprint
+    own = _origin_gap(obj_shape)  # 0 when the origin is on the footprint
     half = 0.5 * math.hypot(grid.dx, grid.dy)
     reach = r_a + SPATIAL_PRIOR_MAX_GAP_M + half
     out = np.zeros(grid.shape)
@@ -167,7 +173,7 @@ def _sector_density(anchor_pose, anchor_shape, obj_shape, obj_yaw, relation, gri
     # The gap to the anchor's footprint lies in [rho - r_a, rho + c_a] (c_a: from the anchor's
     # origin to its footprint); the exact distance is computed only where the bounds leave the
     # two gap tests below undecided (the same tests on the same values, fewer points).
-    c_a = float(anchor_shape.footprint.distance(Point(0.0, 0.0)))
+    c_a = _origin_gap(anchor_shape)
     lo_b, hi_b = rho - r_a - _BOUND_TOL_M, rho + c_a + _BOUND_TOL_M
     ok &= lo_b + own + half <= SPATIAL_PRIOR_MAX_GAP_M  # else surely too far
     sure = (hi_b + own + half <= SPATIAL_PRIOR_MAX_GAP_M) & (lo_b - r_o - half >= SPATIAL_CLEARANCE_M)
