@@ -60,6 +60,28 @@ def member_radius(ctx: PriorContext) -> float:
     return math.ceil(r * 1e4) / 1e4
 
 
+def box_union(lo_x, hi_x, lo_y, hi_y, grid: Grid) -> np.ndarray:
+    """Bool ``grid.shape``: cells whose centre lies in some box ``[lo_x[f], hi_x[f]] x [lo_y[f], hi_y[f]]``
+    (closed; m), i.e. ``any_f (xs >= lo_x[f]) & (xs <= hi_x[f]) & (ys >= lo_y[f]) & (ys <= hi_y[f])``.
+
+    The centres are sorted, so each box is one block of cells (found by ``searchsorted``).
+
+    >>> from lgmcts.scene import Workspace
+    >>> g = Grid(Workspace((0.0, 0.04), (0.0, 0.02)), 0.01)  # centres 0.005 ... 0.035 by 0.005 ... 0.015
+    >>> box_union([0.0, 0.03], [0.01, 0.04], [0.0, 0.01], [0.01, 0.02], g).astype(int).tolist()
+    [[1, 0, 0, 0], [0, 0, 0, 1]]
+    """
+    j0 = np.searchsorted(grid.xs, lo_x, side="left")
+    j1 = np.searchsorted(grid.xs, hi_x, side="right")
+    i0 = np.searchsorted(grid.ys, lo_y, side="left")
+    i1 = np.searchsorted(grid.ys, hi_y, side="right")
+    out = np.zeros(grid.shape, dtype=bool)
+    for a, b, c, d in zip(i0.tolist(), i1.tolist(), j0.tolist(), j1.tolist()):
+        if a < b and c < d:
+            out[a:b, c:d] = True
+    return out
+
+
 def frozen(a: np.ndarray) -> np.ndarray:
     a.setflags(write=False)
     return a
@@ -283,10 +305,7 @@ def _first_density(pattern: CurvePattern, n: int, r: float, grid: Grid) -> np.nd
         offs = np.einsum("kij,fj->fki", mats, u)  # (F, n, 2)
         lo = np.array([ws.x[0], ws.y[0]]) + margin - offs.min(axis=1)  # (F, 2)
         hi = np.array([ws.x[1], ws.y[1]]) - margin - offs.max(axis=1)
-        ok_x = (grid.xs[None, :] >= lo[:, :1]) & (grid.xs[None, :] <= hi[:, :1])  # (F, nx)
-        ok_y = (grid.ys[None, :] >= lo[:, 1:]) & (grid.ys[None, :] <= hi[:, 1:])  # (F, ny)
-        ok = (ok_y.T.astype(float) @ ok_x.astype(float)) > 0.0  # counts of 0/1 products: exact
-        return frozen(ok.astype(float))
+        return frozen(box_union(lo[:, 0], hi[:, 0], lo[:, 1], hi[:, 1], grid).astype(float))
     X, Y = grid.mesh
     p0 = np.stack([X, Y], axis=-1)
     ok = np.zeros(grid.shape, dtype=bool)

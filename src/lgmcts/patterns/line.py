@@ -54,8 +54,9 @@ import numpy as np
 from lgmcts.goals.model import Goal
 from lgmcts.patterns.base import CheckResult, PriorContext
 from lgmcts.patterns.curve import (DENSITY_CACHE_SIZE, FIRST_FIT_DIRECTIONS, FIT_MARGIN_M, PRIOR_NOISE_SIGMA_M,
-                                   PRIOR_NOISE_TRUNC, SPACING_CLEARANCE_M, CurvePattern, frozen, gaussian_density,
-                                   member_centres, placed_without, sample_from_density, truncated_noise)
+                                   PRIOR_NOISE_TRUNC, SPACING_CLEARANCE_M, CurvePattern, box_union, frozen,
+                                   gaussian_density, member_centres, placed_without, sample_from_density,
+                                   truncated_noise)
 from lgmcts.patterns.extents import along_extent, half_extent, half_extents_at, side_by_side_offset
 from lgmcts.patterns.fitting import fit_line
 from lgmcts.scene.grid import Grid
@@ -242,10 +243,7 @@ def _first_density(key: tuple, grid: Grid) -> np.ndarray:
     hi_x = (ws.x[1] - ms[None, :] - ox).min(axis=1)
     lo_y = (ws.y[0] + ms[None, :] - oy).max(axis=1)
     hi_y = (ws.y[1] - ms[None, :] - oy).min(axis=1)
-    ok_x = (grid.xs[None, :] >= lo_x[:, None]) & (grid.xs[None, :] <= hi_x[:, None])  # (F, nx)
-    ok_y = (grid.ys[None, :] >= lo_y[:, None]) & (grid.ys[None, :] <= hi_y[:, None])  # (F, ny)
-    fits = (ok_y.T.astype(float) @ ok_x.astype(float)) > 0.0  # counts of 0/1 products: exact
-    return frozen(fits.astype(float))
+    return frozen(box_union(lo_x, hi_x, lo_y, hi_y, grid).astype(float))
 
 
 @lru_cache(maxsize=DENSITY_CACHE_SIZE)
