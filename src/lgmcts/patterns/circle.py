@@ -18,6 +18,7 @@ Success: an algebraic circle fit with every centre within ``CIRCLE_TOL_M``, radi
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -41,10 +42,14 @@ CIRCLE_PHRASES = (
 )
 
 
+@lru_cache(maxsize=64)
 def _rotations(n: int) -> np.ndarray:
+    """Rotations by ``2 pi k / n``, shape (n, 2, 2), read-only (cached)."""
     ang = 2.0 * math.pi * np.arange(n) / n
     c, s = np.cos(ang), np.sin(ang)
-    return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)  # (n, 2, 2)
+    rot = np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)  # (n, 2, 2)
+    rot.setflags(write=False)
+    return rot
 
 
 class CirclePattern(CurvePattern):
@@ -66,7 +71,8 @@ class CirclePattern(CurvePattern):
         p0 = np.asarray(p0, dtype=float)
         c = self.centre(p0, p1, n)
         rel0 = np.broadcast_to(p0 - c, c.shape)
-        return c[..., None, :] + np.einsum("kij,...j->...ki", _rotations(n), rel0)
+        rot, r = _rotations(n), rel0[..., None, None, :]  # (n, 2, 2) and (..., 1, 1, 2)
+        return c[..., None, :] + (rot[..., 0] * r[..., 0] + rot[..., 1] * r[..., 1])  # (..., n, 2)
 
     def tangents(self, p0, p1, n):
         u = np.asarray(p1, dtype=float) - np.asarray(p0, dtype=float)
