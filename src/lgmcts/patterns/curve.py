@@ -60,6 +60,13 @@ def member_radius(ctx: PriorContext) -> float:
     return math.ceil(r * 1e4) / 1e4
 
 
+@lru_cache(maxsize=64)
+def sampling_grid(workspace) -> Grid:
+    """The default :class:`Grid` of ``workspace`` the pattern samplers draw from: one shared
+    instance per workspace, so its cell centres are computed once."""
+    return Grid(workspace)
+
+
 def box_union(lo_x, hi_x, lo_y, hi_y, grid: Grid) -> np.ndarray:
     """Bool ``grid.shape``: cells whose centre lies in some box ``[lo_x[f], hi_x[f]] x [lo_y[f], hi_y[f]]``
     (closed; m), i.e. ``any_f (xs >= lo_x[f]) & (xs <= hi_x[f]) & (ys >= lo_y[f]) & (ys <= hi_y[f])``.
@@ -222,7 +229,7 @@ class CurvePattern(PatternSpec):
         placed = placed_without(ctx)
         k = len(placed)
         n, r = ctx.n_total, member_radius(ctx)
-        grid = Grid(ctx.scene.workspace)
+        grid = sampling_grid(ctx.scene.workspace)
         if k == 0:
             xy = sample_from_density(self.density(ctx, grid), grid, rng)
             if xy is None:  # the pattern cannot fit anywhere: any position is as bad
@@ -243,7 +250,7 @@ class CurvePattern(PatternSpec):
         if ok.any():
             pick = int(np.argmax(ok))
             return float(cand[pick, 0]), float(cand[pick, 1])
-        grid = Grid(ws)  # a small feasible region: the grid finds it
+        grid = sampling_grid(ws)  # a small feasible region: the grid finds it
         xy = sample_from_density(_second_density(self, n, r, (float(p0[0]), float(p0[1])), grid), grid, rng)
         return xy if xy is not None else (float(cand[0, 0]), float(cand[0, 1]))  # no fit: the band alone
 

@@ -56,7 +56,7 @@ from lgmcts.patterns.base import CheckResult, PriorContext
 from lgmcts.patterns.curve import (DENSITY_CACHE_SIZE, FIRST_FIT_DIRECTIONS, FIT_MARGIN_M, PRIOR_NOISE_SIGMA_M,
                                    PRIOR_NOISE_TRUNC, SPACING_CLEARANCE_M, CurvePattern, box_union, frozen,
                                    gaussian_density, member_centres, placed_without, sample_from_density,
-                                   truncated_noise)
+                                   sampling_grid, truncated_noise)
 from lgmcts.patterns.extents import along_extent, half_extent, half_extents_at, side_by_side_offset
 from lgmcts.patterns.fitting import fit_line
 from lgmcts.scene.grid import Grid
@@ -191,7 +191,7 @@ class LinePattern(CurvePattern):
         if k >= 2 and k < ctx.n_total:
             xy = tuple(self.nominal(ctx) + truncated_noise(rng, PRIOR_NOISE_SIGMA_M, PRIOR_NOISE_TRUNC))
         else:
-            grid = Grid(ws)
+            grid = sampling_grid(ws)
             xy = sample_from_density(self.density(ctx, grid), grid, rng) if k < 2 else None
             if xy is None:  # the row cannot fit: any position is as bad
                 r = ctx.scene.obj(ctx.obj_id).radius

@@ -37,7 +37,7 @@ from shapely.geometry import Point
 from lgmcts.errors import GoalError
 from lgmcts.goals.model import RELATION_DIRECTIONS, RELATIONS, Goal
 from lgmcts.patterns.base import CheckResult, PatternSpec, PriorContext
-from lgmcts.patterns.curve import DENSITY_CACHE_SIZE, frozen, sample_from_density
+from lgmcts.patterns.curve import DENSITY_CACHE_SIZE, frozen, sample_from_density, sampling_grid
 from lgmcts.patterns.extents import half_extent, is_elongated, side_by_side_offset
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
@@ -128,7 +128,7 @@ class SpatialPattern(PatternSpec):
         return _sector_density(*self._geometry(ctx), canonical_relation(ctx.goal.relation), grid)
 
     def sample(self, ctx: PriorContext, rng: np.random.Generator) -> Pose2D:
-        grid = Grid(ctx.scene.workspace)
+        grid = sampling_grid(ctx.scene.workspace)
         xy = sample_from_density(self.density(ctx, grid), grid, rng)
         if xy is None:  # no room inside the workspace: the direction alone, just clear of the anchor
             a = ctx.scene.pose(ctx.goal.anchor)
