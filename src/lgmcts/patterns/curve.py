@@ -34,7 +34,7 @@ import numpy as np
 
 from lgmcts.errors import GoalError
 from lgmcts.patterns.base import PatternSpec, PriorContext
-from lgmcts.scene.grid import Grid
+from lgmcts.scene.grid import Grid, cell_cdf, draw_cells
 from lgmcts.scene.model import Workspace
 from lgmcts.scene.pose import Pose2D, wrap_angle
 
@@ -58,6 +58,35 @@ def member_radius(ctx: PriorContext) -> float:
     """Largest bounding radius (m) among the goal's members, rounded to 0.1 mm for caching."""
     r = max(ctx.scene.obj(i).radius for i in ctx.goal.objects)
     return math.ceil(r * 1e4) / 1e4
+
+
+@lru_cache(maxsize=64)
+def sampling_grid(workspace) -> Grid:
+    """The default :class:`Grid` of ``workspace`` the pattern samplers draw from: one shared
+    instance per workspace, so its cell centres are computed once."""
+    return Grid(workspace)
+
+
+def box_union(lo_x, hi_x, lo_y, hi_y, grid: Grid) -> np.ndarray:
+    """Bool ``grid.shape``: cells whose centre lies in some box ``[lo_x[f], hi_x[f]] x [lo_y[f], hi_y[f]]``
+    (closed; m), i.e. ``any_f (xs >= lo_x[f]) & (xs <= hi_x[f]) & (ys >= lo_y[f]) & (ys <= hi_y[f])``.
+
+    The centres are sorted, so each box is one block of cells (found by ``searchsorted``).
+
+    >>> from lgmcts.scene import Workspace
+    >>> g = Grid(Workspace((0.0, 0.04), (0.0, 0.02)), 0.01)  # centres 0.005 ... 0.035 by 0.005 ... 0.015
+    >>> box_union([0.0, 0.03], [0.01, 0.04], [0.0, 0.01], [0.01, 0.02], g).astype(int).tolist()
+    [[1, 0, 0, 0], [0, 0, 0, 1]]
+    """
+    j0 = np.searchsorted(grid.xs, lo_x, side="left")
+    j1 = np.searchsorted(grid.xs, hi_x, side="right")
+    i0 = np.searchsorted(grid.ys, lo_y, side="left")
+    i1 = np.searchsorted(grid.ys, hi_y, side="right")
+    out = np.zeros(grid.shape, dtype=bool)
+    for a, b, c, d in zip(i0.tolist(), i1.tolist(), j0.tolist(), j1.tolist()):
+        if a < b and c < d:
+            out[a:b, c:d] = True
+    return out
 
 
 def frozen(a: np.ndarray) -> np.ndarray:
@@ -101,14 +130,35 @@ def gaussian_density(grid: Grid, centre_xy: tuple[float, float], sigma: float, t
     return out
 
 
-def sample_from_density(density: np.ndarray, grid: Grid, rng: np.random.Generator) -> tuple[float, float] | None:
-    """A continuous point drawn from a grid density: a cell by weight, then uniform inside it."""
+_CDF_CACHE: dict[int, tuple] = {}  # id(read-only density) -> (density, total, cumulative sums)
+
+
+def _cumulative(density: np.ndarray) -> tuple[float, tuple | None]:
+    """``(sum, (cells, cdf))``: the sum and the sparse cumulative sums (:func:`~lgmcts.scene.grid.cell_cdf`)
+    of the flattened density (None when the sum is not positive).
+
+    Cached by identity for the read-only densities the pattern caches hand out (they never
+    change); an entry keeps its density alive, so an id is never reused while cached.
+    """
+    hit = _CDF_CACHE.get(id(density))
+    if hit is not None and hit[0] is density:
+        return hit[1], hit[2]
     flat = density.ravel()
     total = float(flat.sum())
-    if not total > 0.0:
+    cdf = cell_cdf(flat) if total > 0.0 else None
+    if not density.flags.writeable and density.base is None:
+        if len(_CDF_CACHE) >= DENSITY_CACHE_SIZE:
+            _CDF_CACHE.clear()
+        _CDF_CACHE[id(density)] = (density, total, cdf)
+    return total, cdf
+
+
+def sample_from_density(density: np.ndarray, grid: Grid, rng: np.random.Generator) -> tuple[float, float] | None:
+    """A continuous point drawn from a grid density: a cell by weight, then uniform inside it."""
+    total, cdf = _cumulative(density)
+    if cdf is None:
         return None
-    idx = int(np.searchsorted(np.cumsum(flat), rng.random() * total, side="right"))
-    idx = min(idx, flat.size - 1)
+    idx = int(draw_cells(*cdf, rng.random() * total, density.size))
     i, j = divmod(idx, grid.nx)
     return grid.sample_in_cell(i, j, rng)
 
@@ -179,7 +229,7 @@ class CurvePattern(PatternSpec):
         placed = placed_without(ctx)
         k = len(placed)
         n, r = ctx.n_total, member_radius(ctx)
-        grid = Grid(ctx.scene.workspace)
+        grid = sampling_grid(ctx.scene.workspace)
         if k == 0:
             xy = sample_from_density(self.density(ctx, grid), grid, rng)
             if xy is None:  # the pattern cannot fit anywhere: any position is as bad
@@ -200,7 +250,7 @@ class CurvePattern(PatternSpec):
         if ok.any():
             pick = int(np.argmax(ok))
             return float(cand[pick, 0]), float(cand[pick, 1])
-        grid = Grid(ws)  # a small feasible region: the grid finds it
+        grid = sampling_grid(ws)  # a small feasible region: the grid finds it
         xy = sample_from_density(_second_density(self, n, r, (float(p0[0]), float(p0[1])), grid), grid, rng)
         return xy if xy is not None else (float(cand[0, 0]), float(cand[0, 1]))  # no fit: the band alone
 
@@ -262,10 +312,7 @@ def _first_density(pattern: CurvePattern, n: int, r: float, grid: Grid) -> np.nd
         offs = np.einsum("kij,fj->fki", mats, u)  # (F, n, 2)
         lo = np.array([ws.x[0], ws.y[0]]) + margin - offs.min(axis=1)  # (F, 2)
         hi = np.array([ws.x[1], ws.y[1]]) - margin - offs.max(axis=1)
-        ok_x = (grid.xs[None, :] >= lo[:, :1]) & (grid.xs[None, :] <= hi[:, :1])  # (F, nx)
-        ok_y = (grid.ys[None, :] >= lo[:, 1:]) & (grid.ys[None, :] <= hi[:, 1:])  # (F, ny)
-        ok = np.einsum("fi,fj->ij", ok_y.astype(float), ok_x.astype(float)) > 0.0
-        return frozen(ok.astype(float))
+        return frozen(box_union(lo[:, 0], hi[:, 0], lo[:, 1], hi[:, 1], grid).astype(float))
     X, Y = grid.mesh
     p0 = np.stack([X, Y], axis=-1)
     ok = np.zeros(grid.shape, dtype=bool)

@@ -37,7 +37,7 @@ from shapely.geometry import Point
 from lgmcts.errors import GoalError
 from lgmcts.goals.model import RELATION_DIRECTIONS, RELATIONS, Goal
 from lgmcts.patterns.base import CheckResult, PatternSpec, PriorContext
-from lgmcts.patterns.curve import DENSITY_CACHE_SIZE, frozen, sample_from_density
+from lgmcts.patterns.curve import DENSITY_CACHE_SIZE, frozen, sample_from_density, sampling_grid
 from lgmcts.patterns.extents import half_extent, is_elongated, side_by_side_offset
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
@@ -49,6 +49,7 @@ SPATIAL_MAX_GAP_M = 0.15  # m: largest distance between the two footprints
 SPATIAL_PRIOR_HALF_ANGLE_RAD = math.radians(42.0)  # rad: half-angle of the prior's sector (whole cells inside)
 SPATIAL_CLEARANCE_M = 0.01  # m: smallest footprint gap the prior allows
 SPATIAL_PRIOR_MAX_GAP_M = 0.13  # m: largest footprint gap the prior allows (below SPATIAL_MAX_GAP_M)
+_BOUND_TOL_M = 1e-9  # m: rounding slack of the distance bounds that skip exact distances
 
 RELATION_PHRASES: dict[tuple[str, ...], tuple[str, ...]] = {
     ("left",): ("left of", "to the left of", "on the left of", "on the left side of", "at the left of",
@@ -83,13 +84,18 @@ def canonical_relation(relation) -> tuple[str, ...]:
 
 
 def relation_direction(relation) -> np.ndarray:
-    """Unit direction (world frame, shape (2,)) of one label or the diagonal of two."""
+    """Unit direction (world frame, shape (2,), read-only) of one label or the diagonal of two."""
+    return _relation_direction(tuple(relation))
+
+
+@lru_cache(maxsize=64)
+def _relation_direction(relation: tuple) -> np.ndarray:
     v = np.sum([RELATION_DIRECTIONS[r] for r in canonical_relation(relation)], axis=0)
     norm = float(np.hypot(*v))
     if norm == 0.0:
         raise GoalError(f"spatial relation {list(relation)} is contradictory.",
                         remedy="Do not combine left with right or front with behind.")
-    return v / norm
+    return frozen(v / norm)
 
 
 class SpatialPattern(PatternSpec):
@@ -122,7 +128,7 @@ class SpatialPattern(PatternSpec):
         return _sector_density(*self._geometry(ctx), canonical_relation(ctx.goal.relation), grid)
 
     def sample(self, ctx: PriorContext, rng: np.random.Generator) -> Pose2D:
-        grid = Grid(ctx.scene.workspace)
+        grid = sampling_grid(ctx.scene.workspace)
         xy = sample_from_density(self.density(ctx, grid), grid, rng)
         if xy is None:  # no room inside the workspace: the direction alone, just clear of the anchor
             a = ctx.scene.pose(ctx.goal.anchor)
@@ -135,6 +141,12 @@ class SpatialPattern(PatternSpec):
         return check_spatial(goal, scene)
 
 
+@lru_cache(maxsize=1024)
+def _origin_gap(shape) -> float:
+    """Distance (m) from the object's origin to its footprint (0 when the origin is on it)."""
+    return float(shape.footprint.distance(Point(0.0, 0.0)))
+
+
 @lru_cache(maxsize=DENSITY_CACHE_SIZE)
 def _sector_density(anchor_pose, anchor_shape, obj_shape, obj_yaw, relation, grid: Grid) -> np.ndarray:
     """1 on cells inside the sector whose footprint gap bounds (module docstring) hold for the
@@ -143,7 +155,7 @@ def _sector_density(anchor_pose, anchor_shape, obj_shape, obj_yaw, relation, gri
     ax, ay, ayaw = anchor_pose
     anchor_fp = footprint_at(anchor_shape, Pose2D(ax, ay, ayaw))
     r_a, r_o = bounding_radius(anchor_shape), bounding_radius(obj_shape)
-    own = float(obj_shape.footprint.distance(Point(0.0, 0.0)))  # 0 when the origin is on the footprint
+    own = _origin_gap(obj_shape)  # 0 when the origin is on the footprint
     half = 0.5 * math.hypot(grid.dx, grid.dy)
     reach = r_a + SPATIAL_PRIOR_MAX_GAP_M + half
     out = np.zeros(grid.shape)
@@ -158,11 +170,19 @@ def _sector_density(anchor_pose, anchor_shape, obj_shape, obj_yaw, relation, gri
     spread = np.arcsin(np.minimum(1.0, half / np.maximum(rho, 1e-12)))
     ok = np.arccos(np.clip(cos_ang, -1.0, 1.0)) + spread <= SPATIAL_PRIOR_HALF_ANGLE_RAD
     ok &= rho > 0.0
+    # The gap to the anchor's footprint lies in [rho - r_a, rho + c_a] (c_a: from the anchor's
+    # origin to its footprint); the exact distance is computed only where the bounds leave the
+    # two gap tests below undecided (the same tests on the same values, fewer points).
+    c_a = _origin_gap(anchor_shape)
+    lo_b, hi_b = rho - r_a - _BOUND_TOL_M, rho + c_a + _BOUND_TOL_M
+    ok &= lo_b + own + half <= SPATIAL_PRIOR_MAX_GAP_M  # else surely too far
+    sure = (hi_b + own + half <= SPATIAL_PRIOR_MAX_GAP_M) & (lo_b - r_o - half >= SPATIAL_CLEARANCE_M)
+    exact = ok & ~sure
     to_fp = np.zeros(xs.shape)
-    if ok.any():
-        to_fp[ok] = shapely.distance(anchor_fp, shapely.points(xs[ok], ys[ok]))
-    ok &= to_fp + own + half <= SPATIAL_PRIOR_MAX_GAP_M
-    lower = to_fp - r_o
+    if exact.any():
+        to_fp[exact] = shapely.distance(anchor_fp, shapely.points(xs[exact], ys[exact]))
+    ok &= sure | (to_fp + own + half <= SPATIAL_PRIOR_MAX_GAP_M)
+    lower = np.where(sure, np.inf, to_fp - r_o)  # sure cells pass the clearance test whatever their box gap
     ws = grid.workspace
     if obj_yaw is None:
         mx = my = r_o
