@@ -2,6 +2,8 @@
 
 import math
 
+import numpy as np
+
 import pytest
 import shapely
 from shapely.geometry import Polygon
@@ -116,3 +118,33 @@ def test_bad_plan_inputs_are_typed_errors():
         execute_plan(s, Plan("solved", (Action(0, Pose2D(0.5, 0), Pose2D(0.4, 0), 0, "goal"),)), mode="fast")
     with pytest.raises(ExecutionError, match="unknown execution mode"):
         execute_plan(s, Plan("solved", ()), mode="teleport")
+
+
+def test_a_ring_is_drawn_with_a_hole_and_collides_as_its_full_cylinder():
+    from lgmcts.physics.grasp import object_above
+    from lgmcts.physics.model import RING_HOLE_RADIUS_M, SOLID_GEOM_GROUP
+
+    ring, disc = Cylinder(0.02, KIT_H), Cylinder(0.02, KIT_H)
+    s = Scene(Workspace(), (make_obj(0, "ring", ring, 0.4, 0.0), make_obj(1, "disc", disc, 0.55, 0.0),
+                            make_obj(2, "square", Box((0.03, 0.03, KIT_H)), 0.4, 0.0, on=0),
+                            make_obj(3, "ring", ring, 0.55, 0.0, on=1)))
+    sm = build_model(s)
+    m = sm.model
+    drawn = [g for g in range(m.ngeom) if sm.geom_owner[g] == 0 and m.geom_group[g] != SOLID_GEOM_GROUP]
+    solid = [g for g in range(m.ngeom) if sm.geom_owner[g] == 0 and m.geom_group[g] == SOLID_GEOM_GROUP]
+    assert len(solid) == 1 and m.geom_contype[solid[0]] == 1  # the full cylinder collides
+    assert len(drawn) > 8 and all(m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0 for g in drawn)
+    # drawn sectors leave the middle free: no vertex of theirs lies inside the hole
+    for g in drawn:
+        mesh = m.geom_dataid[g]
+        v = m.mesh_vert[m.mesh_vertadr[mesh]:m.mesh_vertadr[mesh] + m.mesh_vertnum[mesh]]
+        assert (np.hypot(v[:, 0], v[:, 1]) >= RING_HOLE_RADIUS_M - 1e-6).all()
+    assert m.body_mass[sm.body[0]] == pytest.approx(m.body_mass[sm.body[1]])  # the drawn parts weigh nothing
+    sim = Simulation(sm)
+    result = settle_start(sim, s)
+    assert result.converged
+    states = all_states(sim)
+    assert infer_supports(sim, states).on == {0: None, 1: None, 2: 0, 3: 1}
+    assert states[3].pose.distance_to(s.obj(3).pose) < 1e-3
+    # a ray up through the disc's middle meets the ring on top, hole or not (the way in from above)
+    assert object_above(sim, 1, 0.55, 0.0, KIT_H / 2) == 3

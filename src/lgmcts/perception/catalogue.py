@@ -214,7 +214,7 @@ def score_scene(truth: Scene, perceived: Scene) -> SceneScore:
         size_err = max(abs(x - y) for x, y in zip(da, db)) if len(da) == len(db) else float("inf")
         support_ok = (to_true.get(b.on) if b.on is not None else None) == a.on
         kind = "prism" if isinstance(a.shape, Prism) else a.shape.type
-        name_ok = a.name == b.name or (a.name == "ring" and b.name == "disc")
+        name_ok = a.name == b.name
         scores.append(ObjectScore(a.id, b.id, kind, cost[r, c], yaw, size_err, same_type,
                                   _colour(a.color) == _colour(b.color), support_ok, name_ok))
     matched_t = {t[r].id for r, _ in pairs}

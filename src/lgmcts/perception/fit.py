@@ -12,7 +12,11 @@ fitted, and scored by intersection over union (IoU) with the observed region:
   the observed outline itself, simplified (``cv2.approxPolyDP``), framed at its centroid.
 
 The simplest model within ``SIMPLER_MARGIN`` of the best IoU wins (box, then cylinder, then
-prism). The outer samples of a surface lie on average half a sample spacing inside its edge;
+prism). A cylinder and a regular outline (hexagon, pentagon, ...) of ``n``-fold symmetry overlap
+too well for IoU to tell them apart under a millimetre of edge noise; when their IoUs are within
+``ROUND_GAP_IOU``, the outline's corners decide: the ``n``-th harmonic of the boundary's radius
+about the centre (a least-squares fit) is that of the outline (at least ``CORNER_FRACTION`` of
+it) or that of a circle (noise only). The outer samples of a surface lie on average half a sample spacing inside its edge;
 ``spacing_m`` (about depth / fx) corrects box and cylinder sizes for it.
 
 Where a higher object covers part of this one, the covered region is *unknown*, not empty:
@@ -44,6 +48,9 @@ MIN_TEMPLATE_IOU = 0.75  # below: a generic polygon instead of a catalogue outli
 COARSE_STEP_DEG, FINE_STEP_DEG = 8.0, 0.33
 SCALES = (0.97, 1.0, 1.03)
 POLY_SIMPLIFY_M = 0.0015
+ROUND_GAP_IOU = 0.04  # a cylinder and a regular outline this close in IoU: the corners decide
+CORNER_FRACTION = 0.5  # of the outline's n-th harmonic amplitude
+MIN_BOUNDARY_SEEN = 0.7  # of the boundary not next to hidden parts, to judge corners
 
 
 @dataclass(frozen=True)
@@ -169,6 +176,52 @@ def fit_circle(xy: np.ndarray, spacing_m: float) -> tuple[float, float, float]:
     return float(cx), float(cy), float(r)
 
 
+def harmonic(xy: np.ndarray, centre: np.ndarray, n: int) -> np.ndarray:
+    """Coefficients (a, b) (m) of ``a cos(n t) + b sin(n t)`` in the radius of boundary points
+    ``xy`` (N, 2) about ``centre`` at angle ``t``, fitted by least squares with the mean radius
+    and the first harmonic (which absorbs a small error of the centre)."""
+    d = np.asarray(xy, dtype=np.float64) - centre
+    th, rad = np.arctan2(d[:, 1], d[:, 0]), np.hypot(d[:, 0], d[:, 1])
+    a = np.c_[np.ones_like(th), np.cos(th), np.sin(th), np.cos(n * th), np.sin(n * th)]
+    coef, *_ = np.linalg.lstsq(a, rad, rcond=None)
+    return coef[3:5]
+
+
+@lru_cache(maxsize=64)
+def _outline_harmonic(name: str) -> tuple[int, float, float]:
+    """(n, a, b) of a catalogue outline of n-fold symmetry at scale 1, yaw 0 (n = 0: none)."""
+    verts, _, period, tc = _templates()[name]
+    n = int(round(2 * math.pi / period))
+    if n < 3:
+        return 0, 0.0, 0.0
+    ring = Polygon(verts).exterior
+    pts = np.array([ring.interpolate(t, normalized=True).coords[0] for t in np.linspace(0, 1, 720, endpoint=False)])
+    a, b = harmonic(pts, tc, n)
+    return n, float(a), float(b)
+
+
+def _corners_seen(r: "Raster", covered_px: np.ndarray, name: str, scale: float, yaw: float) -> bool | None:
+    """Does the observed boundary have the corners of outline ``name`` at ``scale`` and ``yaw``:
+    the boundary's n-th harmonic, projected on the outline's, is at least ``CORNER_FRACTION`` of
+    it? None: the outline has no n-fold symmetry, or too much of the boundary is next to parts
+    covered by objects on top (``covered_px``, raster 0/1)."""
+    n, a0, b0 = _outline_harmonic(name)
+    cont = r.contour()
+    if n == 0 or cont is None or len(cont) < 4 * n:
+        return None
+    px = cont[:, 0, :]
+    near = cv2.dilate(covered_px, np.ones((5, 5), np.uint8))[px[:, 1], px[:, 0]] > 0
+    if np.mean(~near) < MIN_BOUNDARY_SEEN:
+        return None
+    xy = r.origin + (px[~near] + 0.5) * RASTER_M
+    ys, xs = np.nonzero(r.observed)
+    centre = r.origin + (np.c_[xs, ys].mean(axis=0) + 0.5) * RASTER_M
+    c, s = math.cos(n * yaw), math.sin(n * yaw)
+    ref = np.array([a0 * c - b0 * s, a0 * s + b0 * c])
+    amp = float(np.hypot(*ref))
+    return float(harmonic(xy, centre, n) @ ref) / amp >= CORNER_FRACTION * amp * scale
+
+
 def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.ndarray, yaws: np.ndarray):
     """World vertices (n, k, 2) and origins (n, 2) of an outline at each (scale, yaw), centroid fixed."""
     cs, sn = np.cos(yaws), np.sin(yaws)
@@ -246,7 +299,12 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         best = max(scores["box"], scores["cylinder"])  # the better simple model, not the first one
     if scores["box"] >= best - margin["box"] and (not hidden or scores["box"] >= scores["cylinder"]):
         return FootprintFit(Box((sx, sy, 1.0)), pose_b, "box", scores["box"], scores)
-    if scores["cylinder"] >= best - margin["cylinder"]:
+    corners = None
+    if t_name is not None and abs(scores["cylinder"] - t_iou) <= ROUND_GAP_IOU:
+        covered_px = r.rasterise(covered) if covered is not None and not covered.is_empty else \
+            np.zeros_like(r.observed)
+        corners = _corners_seen(r, covered_px, t_name, t_scale, t_pose.yaw)
+    if corners is False or (corners is None and scores["cylinder"] >= best - margin["cylinder"]):
         return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", scores["cylinder"], scores)
     if t_iou >= MIN_TEMPLATE_IOU:
         return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores)

@@ -12,13 +12,18 @@ object's colour is the median CIELAB of its top-face pixels.
 Names: a catalogue outline's name when the footprint matched one ("star"); otherwise from
 the shape and size, by the nearest category of :data:`lgmcts.bench.objects.HOUSEHOLD`
 (plate, bowl, cup, ..., fork, box) in log-size, or a kitting "disc" / "square" for flat
-18 mm parts, or a "block" for a small box about as tall as it is wide. A ring and a disc look the same to a depth camera (our ring has no hole): both
-are named "disc". Names in a labels file override all this.
+18 mm parts, or a "block" for a small box about as tall as it is wide. A flat kitting
+cylinder with a hole through its middle (seen in the height map:
+:func:`lgmcts.perception.segment.centre_hole`) is a "ring", without one a "disc"; when the
+centre is covered by an object on top, the hole cannot be seen and the name is "disc" (the
+perception result warns). Names in a labels file override all this.
 
 >>> color_name(np.array([48.0, 65.0, 45.0]))
 'red'
 >>> shape_name(Cylinder(0.1, 0.018))
 'plate'
+>>> shape_name(Cylinder(0.02, 0.018)), shape_name(Cylinder(0.02, 0.018), hole=True)
+('disc', 'ring')
 """
 
 from __future__ import annotations
@@ -76,12 +81,13 @@ def _log_distance(value: float, lo: float, hi: float) -> float:
     return 0.0
 
 
-def shape_name(shape: Shape) -> str:
-    """A category name from the shape and size alone (see the module docstring)."""
+def shape_name(shape: Shape, *, hole: bool = False) -> str:
+    """A category name from the shape and size alone (see the module docstring); ``hole``: a
+    hole was seen through the middle of a cylinder."""
     h = shape.height
     if isinstance(shape, Cylinder):
         if abs(h - ELGR_HEIGHT_M) <= KITTING_HEIGHT_TOL_M and 2 * shape.radius <= KITTING_MAX_ACROSS_M:
-            return "disc"
+            return "ring" if hole else "disc"
         dims = (shape.radius, h)
         kinds = [k for k in HOUSEHOLD.values() if k.kind == "cylinder"]
     elif isinstance(shape, Box):

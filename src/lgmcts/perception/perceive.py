@@ -37,7 +37,7 @@ from lgmcts.perception.camera import CameraSpec
 from lgmcts.perception.cloud import PLANE_INLIER_M, Plane, back_project, fit_table_plane
 from lgmcts.perception.fit import FootprintFit, fit_footprint
 from lgmcts.perception.naming import color_name, shape_name
-from lgmcts.perception.segment import (CELL_M, HEIGHT_STEP_M, Segment, TopView, lab_image, merge_fragments,
+from lgmcts.perception.segment import (CELL_M, HEIGHT_STEP_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
                                        object_pixels, plateaus, segments_from_masks, segments_from_plateaus,
                                        split_segment, top_view)
 from lgmcts.scene.model import Scene, SceneObject, Workspace
@@ -290,7 +290,12 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         label = None
         if labels:
             label = labels.get(str(sid), labels.get(sid))
-        name = str(label) if label else (f.kind if f.kind not in ("box", "cylinder", "polygon") else shape_name(shape))
+        hole = centre_hole(tv, f.pose.x, f.pose.y, top[sid]) if f.kind == "cylinder" else False
+        if hole is None:
+            warnings.append(f"object {id_of[sid]}: its centre is covered, so whether it has a hole (ring or disc) "
+                            "cannot be seen")
+        name = str(label) if label else (f.kind if f.kind not in ("box", "cylinder", "polygon")
+                                         else shape_name(shape, hole=bool(hole)))
         on = id_of[support[sid]] if support[sid] is not None else None
         objects.append(SceneObject(id_of[sid], name, colour, shape, f.pose, on))
         infos.append(PerceivedObject(id_of[sid], sid, f.kind, round(f.iou, 4), round(top[sid], 4), len(s.pixels)))

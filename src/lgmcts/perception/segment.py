@@ -281,6 +281,36 @@ def segments_from_masks(masks: np.ndarray, tv: TopView, mask: np.ndarray) -> tup
     return out, empty
 
 
+HOLE_PROBE_M = 0.004  # a ring's hole (6 mm radius) is probed this far around the fitted centre
+HOLE_MIN_EMPTY = 0.6  # of the probed cells the camera can see: lower than the top or without reading
+HOLE_MIN_SEEN = 0.5  # of the probed cells: fewer are not covered by a higher object -> cannot tell
+
+
+def centre_hole(tv: TopView, x_m: float, y_m: float, top_m: float) -> bool | None:
+    """Does a flat top at height ``top_m`` have a hole around ``(x_m, y_m)`` (world, m)?
+
+    The probed cells (within ``HOLE_PROBE_M``) that hold a higher object cannot be seen; of
+    the others, a hole shows as cells lower than the top by more than ``HEIGHT_STEP_M`` or with
+    no reading (the table at the bottom of the hole is hidden by its wall from an oblique view).
+    Single cells without reading far from the camera (the grid is finer than the pixels there)
+    are too few to make a hole. None when too little of the centre is visible to tell."""
+    ny, nx = tv.height.shape
+    r = int(np.ceil(HOLE_PROBE_M / CELL_M))
+    row0, col0 = int(np.floor((y_m - tv.y0) / CELL_M)), int(np.floor((x_m - tv.x0) / CELL_M))
+    rows, cols = np.mgrid[row0 - r:row0 + r + 1, col0 - r:col0 + r + 1]
+    centres = np.c_[tv.x0 + (cols.ravel() + 0.5) * CELL_M, tv.y0 + (rows.ravel() + 0.5) * CELL_M]
+    near = np.hypot(centres[:, 0] - x_m, centres[:, 1] - y_m) <= HOLE_PROBE_M
+    rows, cols = rows.ravel()[near], cols.ravel()[near]
+    inside = (rows >= 0) & (rows < ny) & (cols >= 0) & (cols < nx)
+    if not inside.all():
+        return None
+    h = tv.height[rows, cols]
+    seen = h <= top_m + HEIGHT_STEP_M
+    if seen.sum() < HOLE_MIN_SEEN * len(h):
+        return None
+    return bool(np.mean(h[seen] < top_m - HEIGHT_STEP_M) >= HOLE_MIN_EMPTY)
+
+
 MAX_SPLIT_EROSIONS = 3  # cells: two objects touching along up to ~15 mm come apart
 MIN_PART_CELLS = 12
 

@@ -14,12 +14,12 @@ import numpy as np
 import shapely
 import shapely.ops
 
-from lgmcts.physics.model import OBJECT_GEOM_GROUP
+from lgmcts.physics.model import OBJECT_GEOM_GROUP, SOLID_GEOM_GROUP
 from lgmcts.physics.sim import Simulation
 from lgmcts.scene.shapes import Shape
 
 GRASP_MARGIN_M = 0.008  # the object origin is the grasp point when it is this far inside the outline
-_OBJECTS_ONLY = np.array([1 if g == OBJECT_GEOM_GROUP else 0 for g in range(6)], dtype=np.uint8)
+_OBJECTS_ONLY = np.array([1 if g in (OBJECT_GEOM_GROUP, SOLID_GEOM_GROUP) else 0 for g in range(6)], dtype=np.uint8)
 
 
 @lru_cache(maxsize=256)

@@ -5,6 +5,13 @@ body's frame is the object frame of the scene (its ``Pose2D``) lifted to mid-hei
 ``body z = base_z + height / 2`` when the object stands upright. Boxes and cylinders are
 MuJoCo primitives; prisms are extruded convex mesh pieces (see :mod:`lgmcts.physics.convex`).
 
+A *ring* (a cylinder named "ring", as the kitting catalogue makes it) has a hole of
+``RING_HOLE_RADIUS_M`` through its middle, so that a camera can tell it from a disc: what is
+drawn is ``RING_SECTORS`` convex mesh sectors of the annulus (visual only, no mass, no
+contacts), while what collides is the full cylinder in ``SOLID_GEOM_GROUP`` (hidden from
+renders, seen by rays). The hole is narrower than the suction cup (16 mm across), which seals
+on its rim, so contacts and grasps are those of the solid cylinder the planner uses.
+
 The table is a box whose top is exactly the workspace rectangle: an object placed outside
 the workspace has nothing under it and falls to the floor at ``FLOOR_Z_M``.
 
@@ -51,6 +58,9 @@ WELD_SOLREF = (0.006, 1.0)  # suction: stiff (6 ms time constant, >= 2 timesteps
 WELD_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
 
 OBJECT_GEOM_GROUP, GRIPPER_GEOM_GROUP = 1, 2  # geom groups (rays look at objects only)
+SOLID_GEOM_GROUP = 3  # collision-only object geoms (a ring's full cylinder): hidden from renders, seen by rays
+RING_HOLE_RADIUS_M = 0.006  # the suction cup (radius GRIPPER_CUP_RADIUS_M) covers it
+RING_SECTORS, RING_ARC_POINTS = 12, 4  # drawn annulus: 12 convex sectors, each with 4 points on the outer arc
 CUP_CONTYPE, CUP_CONAFFINITY = 2, 1  # the cup touches objects and the table, not itself
 
 # geom_owner codes for geoms that are not objects (ARM: the links of an arm, arm mode only;
@@ -128,6 +138,27 @@ def prism_pieces(polygon: tuple[tuple[float, float], ...]) -> tuple[tuple[tuple[
     return tuple(tuple(p) for p in convex_pieces(polygon))
 
 
+def is_ring(obj: SceneObject) -> bool:
+    """True for an object drawn with a hole: a cylinder named "ring" wider than the hole."""
+    return (isinstance(obj.shape, Cylinder) and obj.name == "ring"
+            and obj.shape.radius > RING_HOLE_RADIUS_M + 0.004)
+
+
+@lru_cache(maxsize=256)
+def ring_sectors(radius_m: float) -> tuple[tuple[tuple[float, float], ...], ...]:
+    """Convex footprint pieces (object frame, m) of an annulus from ``RING_HOLE_RADIUS_M`` to
+    ``radius_m``: ``RING_SECTORS`` sectors, each its outer arc (``RING_ARC_POINTS`` points) and
+    the two inner corners."""
+    out = []
+    step = 2 * math.pi / RING_SECTORS
+    for k in range(RING_SECTORS):
+        a0, a1 = k * step, (k + 1) * step
+        arc = [(radius_m * math.cos(a), radius_m * math.sin(a)) for a in np.linspace(a0, a1, RING_ARC_POINTS)]
+        inner = [(RING_HOLE_RADIUS_M * math.cos(a), RING_HOLE_RADIUS_M * math.sin(a)) for a in (a1, a0)]
+        out.append(tuple(arc + inner))
+    return tuple(out)
+
+
 def _add_object(spec: mujoco.MjSpec, obj: SceneObject, z_center: float) -> None:
     body = spec.worldbody.add_body(name=f"obj{obj.id}", pos=[obj.pose.x, obj.pose.y, z_center],
                                    quat=yaw_quat(obj.pose.yaw).tolist())
@@ -139,6 +170,14 @@ def _add_object(spec: mujoco.MjSpec, obj: SceneObject, z_center: float) -> None:
     if isinstance(shape, Box):
         body.add_geom(name=f"obj{obj.id}_g0", type=mujoco.mjtGeom.mjGEOM_BOX,
                       size=[shape.size[0] / 2, shape.size[1] / 2, shape.size[2] / 2], **common)
+    elif isinstance(shape, Cylinder) and is_ring(obj):
+        body.add_geom(name=f"obj{obj.id}_g0", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                      size=[shape.radius, shape.height / 2, 0.0], **{**common, "group": SOLID_GEOM_GROUP})
+        for k, piece in enumerate(ring_sectors(shape.radius)):
+            verts = [[x, y, z] for z in (-shape.height / 2, shape.height / 2) for x, y in piece]
+            spec.add_mesh(name=f"obj{obj.id}_ring{k}", uservert=np.asarray(verts).ravel().tolist())
+            body.add_geom(name=f"obj{obj.id}_v{k}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"obj{obj.id}_ring{k}",
+                          rgba=rgba, density=0.0, contype=0, conaffinity=0, group=OBJECT_GEOM_GROUP)
     elif isinstance(shape, Cylinder):
         body.add_geom(name=f"obj{obj.id}_g0", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
                       size=[shape.radius, shape.height / 2, 0.0], **common)
