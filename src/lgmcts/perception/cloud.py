@@ -27,6 +27,7 @@ from lgmcts.perception.camera import CameraSpec
 PLANE_INLIER_M = 0.004  # a point within 4 mm of the plane is on the table
 RANSAC_ITERATIONS = 100
 RANSAC_SAMPLE = 4_000  # points scored per hypothesis
+REFINE_POINTS = 50_000  # the least-squares refinement uses about this many points (evenly strided)
 MIN_TABLE_FRACTION = 0.15  # of the valid pixels
 MAX_TABLE_TILT_DEG = 25.0  # the fitted normal must be this close to the world's +z
 TABLE_SEARCH_M = 0.05  # the table top is searched within this of the world's z = 0
@@ -70,7 +71,7 @@ def fit_table_plane(points: np.ndarray, *, rng: np.random.Generator) -> Plane:
                               f"{TABLE_SEARCH_M * 100:.0f} cm of the table height (world z = 0).",
                               remedy="Point the camera at the table, and check the camera pose in the camera file "
                                      "(world frame, table top at z = 0) and the depth units (metres).")
-    sample = pts[rng.choice(len(pts), size=min(RANSAC_SAMPLE, len(pts)), replace=False)]
+    sample = pts[rng.integers(0, len(pts), size=RANSAC_SAMPLE)]  # with replacement: no permutation of all points
     tri = sample[rng.integers(0, len(sample), size=(RANSAC_ITERATIONS, 3))]
     n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     norm = np.linalg.norm(n, axis=1)
@@ -85,10 +86,12 @@ def fit_table_plane(points: np.ndarray, *, rng: np.random.Generator) -> Plane:
     d = -np.einsum("ij,ij->i", n, p0)
     counts = (np.abs(sample @ n.T + d) < PLANE_INLIER_M).sum(axis=0)
     best = int(np.argmax(counts))
-    inl = pts[np.abs(pts @ n[best] + d[best]) < PLANE_INLIER_M]
+    sub = pts[::max(1, len(pts) // REFINE_POINTS)]
+    inl = sub[np.abs(sub @ n[best] + d[best]) < PLANE_INLIER_M]
     centre = inl.mean(axis=0)
-    _, _, vt = np.linalg.svd(inl - centre, full_matrices=False)
-    normal = vt[2] * np.sign(vt[2][2])
+    q = inl - centre
+    _, vecs = np.linalg.eigh(q.T @ q)  # the normal: the direction of least spread (smallest eigenvalue)
+    normal = vecs[:, 0] * np.sign(vecs[2, 0])
     offset = -float(normal @ centre)
     frac = float(np.sum(np.abs(pts @ normal + offset) < PLANE_INLIER_M)) / n_valid
     if frac < MIN_TABLE_FRACTION or normal[2] < np.cos(np.radians(MAX_TABLE_TILT_DEG)):

@@ -6,8 +6,9 @@ fitted, and scored by intersection over union (IoU) with the observed region:
 * box: OpenCV's minimum-area rectangle of the points (``cv2.minAreaRect``);
 * cylinder: a least-squares circle through the points' convex hull;
 * prism: the outlines of the kitting catalogue (:mod:`lgmcts.bench.objects`), scaled to the
-  observed area, turned over their symmetry period (8 degree steps, then 1 and 1/3 degree
-  around the best, with three scales) and placed by centroid;
+  observed area, turned over their symmetry period (8 degree steps on a 2 mm raster; the
+  outlines within ``SHORTLIST_IOU`` of the best are refined on the 1 mm raster at 2 degree
+  steps with three scales, then 1/2 and 1/6 degree) and placed by centroid;
   the best gives the name ("star") and the object frame of that shape. When no outline fits,
   the observed outline itself, simplified (``cv2.approxPolyDP``), framed at its centroid.
 
@@ -45,8 +46,10 @@ HIDDEN_MARGIN = 0.02  # ... when objects on top hide over HIDDEN_FRACTION of it 
 HIDDEN_FRACTION = 0.1
 MIN_FIT_IOU = 0.6  # below: the object cannot be fitted (reported, left out)
 MIN_TEMPLATE_IOU = 0.75  # below: a generic polygon instead of a catalogue outline
-COARSE_STEP_DEG, FINE_STEP_DEG = 8.0, 0.33
+COARSE_STEP_DEG, FINE_STEP_DEG = 8.0, 0.5
 SCALES = (0.97, 1.0, 1.03)
+COARSE_FACTOR = 2  # the coarse yaw search runs on 2 mm cells
+SHORTLIST_IOU = 0.1  # outlines this far below the best at coarse yaw steps are not refined
 POLY_SIMPLIFY_M = 0.0015
 ROUND_GAP_IOU = 0.04  # a cylinder and a regular outline this close in IoU: the corners decide
 CORNER_FRACTION = 0.5  # of the outline's n-th harmonic amplitude
@@ -88,28 +91,51 @@ def _templates() -> dict[str, tuple[np.ndarray, float, float, np.ndarray]]:
     return out
 
 
-@dataclass(frozen=True)
 class Raster:
-    """A local 1 mm raster of an object: observed (uint8 0/1), unknown (hidden: 0/1), origin (m)."""
+    """A local raster of an object (working state of one fit, not a contract): ``observed`` and
+    ``unknown`` (hidden) as uint8 0/1 images, pixel (row i, col j) centred at
+    ``origin + (j + 0.5, i + 0.5) * cell_m`` (world, m)."""
 
-    observed: np.ndarray
-    unknown: np.ndarray
-    origin: np.ndarray
+    def __init__(self, observed: np.ndarray, unknown: np.ndarray, origin: np.ndarray, cell_m: float = RASTER_M):
+        self.observed, self.unknown, self.origin, self.cell_m = observed, unknown, origin, cell_m
+        self._weights = None
 
     def to_px(self, xy: np.ndarray) -> np.ndarray:
-        return (np.asarray(xy, dtype=np.float64) - self.origin) / RASTER_M - 0.5
+        return (np.asarray(xy, dtype=np.float64) - self.origin) / self.cell_m - 0.5
+
+    def coarse(self, factor: int = 2) -> "Raster":
+        """The raster at ``factor`` times the cell size (a cell is observed / unknown when most
+        of its pixels are)."""
+        h, w = (np.asarray(self.observed.shape) // factor) * factor
+
+        def down(img):
+            return (img[:h, :w].reshape(h // factor, factor, w // factor, factor).mean(axis=(1, 3)) >= 0.5
+                    ).astype(np.uint8)
+
+        return Raster(down(self.observed), down(self.unknown), self.origin, self.cell_m * factor)
 
     def fill(self, polys_xy) -> np.ndarray:
         """Stack (n, h, w) of 0/1 images of polygons given as world vertices (n, k, 2) or a list."""
         out = np.zeros((len(polys_xy),) + self.observed.shape, np.uint8)
-        for img, xy in zip(out, polys_xy):
-            cv2.fillPoly(img, [np.round(self.to_px(xy) * 16).astype(np.int32)], 1, lineType=cv2.LINE_8, shift=4)
+        if isinstance(polys_xy, np.ndarray):  # one conversion for the whole stack (1/16 px fixed point)
+            fixed = np.round(self.to_px(polys_xy) * 16).astype(np.int32)
+        else:
+            fixed = [np.round(self.to_px(xy) * 16).astype(np.int32) for xy in polys_xy]
+        for img, pts in zip(out, fixed):
+            cv2.fillPoly(img, [pts], 1, lineType=cv2.LINE_8, shift=4)
         return out
 
     def ious(self, models: np.ndarray) -> np.ndarray:
-        """IoU of each model image (n, h, w) with the observed region, hidden parts not counted."""
-        inter = np.count_nonzero(models & self.observed, axis=(1, 2))
-        union = np.count_nonzero(self.observed | (models & (1 - self.unknown)), axis=(1, 2))
+        """IoU of each model image (n, h, w) with the observed region, hidden parts not counted.
+
+        The observed and the unknown regions are disjoint, so the union is
+        ``|observed| + |model - unknown| - |model & observed|``: one matrix product."""
+        n = len(models)
+        if self._weights is None:
+            self._weights = np.stack([self.observed.ravel(), (1 - self.unknown).ravel()], axis=1).astype(np.float32)
+        counts = models.reshape(n, -1).astype(np.float32) @ self._weights
+        inter, known = counts[:, 0], counts[:, 1]
+        union = float(np.count_nonzero(self.observed)) + known - inter
         return np.where(union > 0, inter / np.maximum(union, 1), 0.0)
 
     def rasterise(self, geom) -> np.ndarray:
@@ -232,20 +258,25 @@ def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.
 
 
 def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray):
-    """Best catalogue outline: (iou, name, scale, pose)."""
-    names = list(_templates())  # all: Hu-moment shortlists (cv2.matchShapes) missed letters
-    best = (0.0, None, 1.0, None)
-    for name in names:
+    """Best catalogue outline: (iou, name, scale, pose). Every outline is tried at coarse yaw
+    steps on a ``COARSE_FACTOR`` times coarser raster; those within ``SHORTLIST_IOU`` of the
+    best coarse IoU are refined on the full raster."""
+    coarse, rc = {}, r.coarse(COARSE_FACTOR)
+    for name in _templates():  # all: Hu-moment shortlists (cv2.matchShapes) missed letters
         verts, area, period, tc = _templates()[name]
         s0 = math.sqrt(area_m2 / area)
         yaws = np.radians(np.arange(0.0, math.degrees(period), COARSE_STEP_DEG))
         world, _ = _placed(verts, tc, centroid, np.full(len(yaws), s0), yaws)
-        ious = r.ious(r.fill(world))
+        ious = rc.ious(rc.fill(world))
         k = int(np.argmax(ious))
-        if ious[k] < best[0] - 0.1:
+        coarse[name] = (float(ious[k]), float(yaws[k]), s0)
+    top = max(v[0] for v in coarse.values())
+    best = (0.0, None, 1.0, None)
+    for name, (c_iou, y, sc) in coarse.items():
+        if c_iou < top - SHORTLIST_IOU:
             continue
-        y, sc = yaws[k], s0
-        for step_deg, n_steps, scales in ((1.0, 4, SCALES), (FINE_STEP_DEG, 3, (1.0,))):
+        verts, _, _, tc = _templates()[name]
+        for step_deg, n_steps, scales in ((2.0, 5, SCALES), (FINE_STEP_DEG, 2, (1.0,)), (FINE_STEP_DEG / 3, 1, (1.0,))):
             fy = y + np.radians(np.arange(-n_steps, n_steps + 1) * step_deg)
             grid_y, grid_s = np.meshgrid(fy, sc * np.asarray(scales))
             world, origin = _placed(verts, tc, centroid, grid_s.ravel(), grid_y.ravel())
