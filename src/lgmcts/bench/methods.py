@@ -206,12 +206,14 @@ def evaluate(task, method: str, config: RunConfig) -> Evaluation:
         if config.perceive != "none":  # the method sees only what the camera perceived of the start
             from lgmcts.bench.perceived import perceive_task
 
-            seen = perceive_task(task, config.perceive, seed=config.seed * 100_003 + task.index)
+            look = perceive_task(task, config.perceive, seed=config.seed * 100_003 + task.index)
+            seen = look.task
         out = get_method(method)(seen, config)
-        if seen is not task and out.plan is not None:
+        if seen is not task and out.plan is not None:  # (after the moves made to look under objects)
             from lgmcts.bench.perceived import plan_in_true_frames
 
-            out = replace(out, plan=plan_in_true_frames(out.plan, seen.scene, task.scene))
+            moved = plan_in_true_frames(out.plan, seen.scene, look.truth)
+            out = replace(out, plan=replace(moved, actions=look.prelude + moved.actions))
     except Exception as exc:  # noqa: BLE001 - a crashed task is a failure record, never an aborted run
         return Evaluation(make_record(**base, plan_ok=False, exec_ok=False if config.execute != "none" else None,
                                       failure=f"crash: {type(exc).__name__}: {exc}"))

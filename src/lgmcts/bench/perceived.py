@@ -24,7 +24,7 @@ colours and supports are still perceived. It separates the cost of naming from t
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -34,6 +34,8 @@ from lgmcts.scene.pose import Pose2D, wrap_angle
 
 PERCEIVE_MODES = ("none", "clean", "realistic", "labelled")
 MATCH_RADIUS_M = 0.03
+MAX_LOOKS = 2  # times the table is seen again after moving objects aside to look under them
+ASIDE_MARGIN_M = 0.02  # an object moved aside keeps this clear of every perceived object
 
 
 def _compose(a: Pose2D, b: Pose2D) -> Pose2D:
@@ -71,8 +73,8 @@ def relabel(perceived: Scene, truth: Scene) -> Scene:
     return perceived.with_objects(objs)
 
 
-def perceive_scene(scene: Scene, mode: str, *, seed: int = 0) -> Scene:
-    """What the default camera perceives of ``scene`` (ids matched to the true ones)."""
+def _perceive(scene: Scene, mode: str, *, seed: int):
+    """(perceived scene with true ids, perceived ids of objects with something hidden under them)."""
     from lgmcts.errors import BenchmarkError
     from lgmcts.perception.noise import apply_noise
     from lgmcts.perception.perceive import perceive_frame
@@ -81,16 +83,73 @@ def perceive_scene(scene: Scene, mode: str, *, seed: int = 0) -> Scene:
     if mode not in PERCEIVE_MODES or mode == "none":
         raise BenchmarkError(f"unknown perception mode {mode!r}.", remedy="Use clean, realistic or labelled.")
     frame = apply_noise(render_frame(scene), "none" if mode == "clean" else "realistic", seed=seed)
-    seen = relabel(perceive_frame(frame, workspace=scene.workspace).scene, scene)
+    res = perceive_frame(frame, workspace=scene.workspace)
+    ids = match_ids(res.scene, scene)
+    seen = relabel(res.scene, scene)
     if mode == "labelled":  # names from a (simulated) object detector: the true name of each found object
         seen = seen.with_objects(replace(o, name=scene.obj(o.id).name) if scene.has(o.id) else o
                                  for o in seen.objects)
-    return seen
+    return seen, tuple(ids[i] for i in res.hidden_under if i in ids)
 
 
-def perceive_task(task, mode: str, *, seed: int = 0):
-    """The task with its start scene replaced by the perceived one."""
-    return replace(task, scene=perceive_scene(task.scene, mode, seed=seed))
+def perceive_scene(scene: Scene, mode: str, *, seed: int = 0) -> Scene:
+    """What the default camera perceives of ``scene`` (ids matched to the true ones)."""
+    return _perceive(scene, mode, seed=seed)[0]
+
+
+@dataclass(frozen=True)
+class Look:
+    """What the robot saw before planning.
+
+    Attributes:
+        task: the task with the perceived start scene (the one after ``prelude``).
+        truth: the true scene that was perceived (the task's start with ``prelude`` applied).
+        prelude: moves made to look under objects (true frames), to run before the plan.
+    """
+
+    task: object
+    truth: Scene
+    prelude: tuple = ()
+
+
+def _aside(seen: Scene, obj_id: int, rng: np.random.Generator) -> Pose2D | None:
+    """A free pose on the table for ``obj_id``, ``ASIDE_MARGIN_M`` clear of every perceived object."""
+    from lgmcts.bench.layout import Layout
+    from lgmcts.scene.geometry import footprint_at
+
+    lay = Layout(seen.workspace)
+    for o in seen.objects:
+        if o.id != obj_id:
+            lay.add(o.id, footprint_at(o.shape, o.pose))
+    return lay.random_free_pose(seen.obj(obj_id).shape, rng, margin_m=ASIDE_MARGIN_M)
+
+
+def perceive_task(task, mode: str, *, seed: int = 0) -> Look:
+    """The task as the camera sees its start, after looking under objects that rest on
+    something hidden: each such object is moved aside (to a free spot of the perceived table,
+    an ``unstack`` move, in its true frame) and the table is seen again, at most
+    ``MAX_LOOKS`` times. The moves are the plan's prelude."""
+    from lgmcts.planner import apply_plan
+    from lgmcts.planner.plan import Action, Plan
+
+    truth, prelude = task.scene, []
+    rng = np.random.default_rng(seed)
+    for look in range(MAX_LOOKS + 1):
+        seen, hidden = _perceive(truth, mode, seed=seed + look)
+        if not hidden or look == MAX_LOOKS:
+            break
+        moves, placed = [], seen
+        for i in hidden:
+            to = _aside(placed, i, rng) if seen.obj(i).on is None and not seen.above(i) else None
+            if to is not None:
+                moves.append(Action(i, seen.pose(i), to, None, "unstack"))
+                placed = placed.with_pose(i, to)
+        if not moves:
+            break
+        moved = plan_in_true_frames(Plan("solved", tuple(moves)), seen, truth)
+        prelude += list(moved.actions)
+        truth = apply_plan(truth, moved)
+    return Look(replace(task, scene=seen), truth, tuple(prelude))
 
 
 def plan_in_true_frames(plan, perceived: Scene, truth: Scene):

@@ -9,8 +9,13 @@ Steps (each in its own module):
    a top-view height map; one segment per instance mask, or per height/colour plateau.
    A plateau that no shape fits well and that falls apart where it is narrowest is split
    (two touching objects of one colour and height) when every piece fits well.
-3. Supports and heights: a segment whose centre lies over a lower segment's footprint rests on
-   it (``on``); its height is its top minus the support's top.
+3. Supports and heights: a segment whose centre lies over a lower segment's footprint (or,
+   failing that, whose footprint overlaps a lower one's by ``SUPPORT_MIN_SHARE`` of its area)
+   rests on it (``on``); its height is its top minus the support's top.
+   An object whose side walls end well above what it rests on (the table or its support)
+   stands on something the camera cannot see, fully hidden under it: no camera sees it from
+   there, so it is not in the scene; ``hidden_under`` and a warning name the object on top
+   (move it aside and look again: :mod:`lgmcts.bench.perceived` does).
 4. :mod:`~lgmcts.perception.fit`: box / cylinder / prism footprint with yaw and size; parts
    covered by objects on top count as unknown.
 5. :mod:`~lgmcts.perception.naming`: colour in CIELAB against the palette; a name from the
@@ -37,7 +42,7 @@ from lgmcts.perception.camera import CameraSpec
 from lgmcts.perception.cloud import PLANE_INLIER_M, Plane, back_project, fit_table_plane
 from lgmcts.perception.fit import FootprintFit, fit_footprint
 from lgmcts.perception.naming import color_name, shape_name
-from lgmcts.perception.segment import (CELL_M, HEIGHT_STEP_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
+from lgmcts.perception.segment import (CELL_M, HEIGHT_STEP_M, MIN_OBJECT_HEIGHT_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
                                        object_pixels, plateaus, segments_from_masks, segments_from_plateaus,
                                        split_segment, top_view)
 from lgmcts.scene.model import Scene, SceneObject, Workspace
@@ -46,12 +51,17 @@ from lgmcts.scene.shapes import Box, Cylinder, Prism
 WORKSPACE_ROUND_M = 0.005  # a detected table extent is rounded to this grid
 TOP_FACE_TOL_M = 0.004  # pixels this close to the top height are the top face (colour)
 SUPPORT_REACH_M = 0.003  # a stacked centre may lie this far outside its support's fitted footprint
+SUPPORT_MIN_SHARE = 0.3  # ... or the object's footprint overlaps its support's by this share of its area
 SATURATED = 250.0  # of 255
 LOCAL_TABLE_PX = 25  # the table within this many pixels of an object sets its light
 TABLE_REFERENCE_RGB = (226.0, 204.0, 166.0)  # our table top under the model's lights (median of a clean render)
 COVER_REACH_M = 0.006  # higher segments this close to a segment may hide part of it
 SPLIT_BELOW_IOU = 0.8  # a worse fit may be two touching objects of one colour and height
 SPLIT_MIN_PART_IOU = 0.8
+WALL_BAND_M = 0.0025  # readings this close to an object's outline are its side walls
+WALL_BASE_PERCENTILE = 10
+MIN_WALL_PIXELS = 15
+HIDDEN_GAP_M = 0.004  # walls ending this far above what an object rests on: something hidden under it
 UNSEEN_REACH_M = 0.03  # cells with no reading this close to a segment may hide part of it
 
 
@@ -87,6 +97,9 @@ class PerceptionResult:
         plane: the fitted table plane.
         time_s: wall time of :func:`perceive`.
         debug: arrays for the debug pictures (top view, segment labels per pixel).
+        hidden_under: ids of objects resting on something the camera cannot see (their side walls
+            end well above the table or their support: see :func:`wall_base_m`); the scene
+            lacks what is under them, and ``warnings`` says so.
     """
 
     scene: Scene
@@ -95,6 +108,7 @@ class PerceptionResult:
     plane: Plane
     time_s: float
     debug: dict = field(default_factory=dict, repr=False, compare=False)
+    hidden_under: tuple[int, ...] = ()
 
 
 def check_inputs(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, masks: np.ndarray | None = None) -> None:
@@ -274,7 +288,19 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         c = Point(fits[i].pose.x, fits[i].pose.y)
         below = [j for j in order if top[j] < top[i] - HEIGHT_STEP_M
                  and _footprint(fits[j]).buffer(SUPPORT_REACH_M).contains(c)]
+        if not below:  # a centre just off a poorly fitted support: the lower object it overlaps most
+            fp = _footprint(fits[i])
+            share = {j: fp.intersection(_footprint(fits[j])).area / max(fp.area, 1e-12) for j in order
+                     if top[j] < top[i] - HEIGHT_STEP_M}
+            below = [j for j in share if share[j] >= SUPPORT_MIN_SHARE]
         support[i] = max(below, key=lambda j: top[j]) if below else None
+    # an object whose walls end well above what it was seen to rest on: something hidden under it
+    hidden_under = []
+    for i in order:
+        walls = wall_base_m(next(x for x in segs if x.id == i), fits[i], flat_pts, flat_h)
+        rests_m = top[support[i]] if support[i] is not None else MIN_OBJECT_HEIGHT_M
+        if walls is not None and walls > rests_m + HIDDEN_GAP_M:
+            hidden_under.append((i, walls))
     id_of = {sid: (sid - 1 if masks is not None else k) for k, sid in enumerate(order)}
     if masks is None:
         id_of = {sid: k for k, sid in enumerate(sorted(fits))}
@@ -300,6 +326,10 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         objects.append(SceneObject(id_of[sid], name, colour, shape, f.pose, on))
         infos.append(PerceivedObject(id_of[sid], sid, f.kind, round(f.iou, 4), round(top[sid], 4), len(s.pixels)))
     scene = Scene(workspace, tuple(objects))
+    for i, walls in hidden_under:
+        warnings.append(f"object {id_of[i]} ({scene.obj(id_of[i]).describe()}): its walls end {walls * 1000:.0f} mm "
+                        "above the table, so it rests on something the camera cannot see (an object hidden under "
+                        "it); the scene lacks that object - move this one aside and look again")
     from lgmcts.scene.geometry import find_overlaps
 
     for a, b, area in find_overlaps(scene):
@@ -311,7 +341,8 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         if s.id in fits:
             pixel_labels[s.pixels] = id_of[s.id] + 1
     debug = {"top_view": tv, "pixel_labels": pixel_labels.reshape(depth_m.shape), "rgb": rgb}
-    return PerceptionResult(scene, tuple(infos), tuple(warnings), plane, time.perf_counter() - t0, debug)
+    return PerceptionResult(scene, tuple(infos), tuple(warnings), plane, time.perf_counter() - t0, debug,
+                            hidden_under=tuple(sorted(id_of[i] for i, _ in hidden_under)))
 
 
 def _balanced_lab(rgb: np.ndarray, pixels: np.ndarray, table_px: np.ndarray) -> np.ndarray:
@@ -330,6 +361,23 @@ def _balanced_lab(rgb: np.ndarray, pixels: np.ndarray, table_px: np.ndarray) -> 
     # a clipped channel was at least this bright under any light: it stays at full scale
     balanced = np.where(raw >= SATURATED, 255.0, np.clip(raw / np.maximum(gain, 0.2), 0, 255))
     return lab_image(balanced.reshape(1, 1, 3).astype(np.uint8))[0, 0]
+
+
+def wall_base_m(seg: Segment, fit: FootprintFit, flat_pts: np.ndarray, flat_h: np.ndarray) -> float | None:
+    """How low the object's own side walls reach (m above the table): the ``WALL_BASE_PERCENTILE``
+    of the heights of its readings within ``WALL_BAND_M`` of its outline and below its top.
+    An object standing on the table shows walls down to the lowest object readings
+    (``MIN_OBJECT_HEIGHT_M``); one resting on a narrower support hidden under it shows walls only
+    down to the support's top (below, the camera sees through the gap under it). None: too few
+    wall readings to tell (the walls face away from the camera)."""
+    px = seg.pixels
+    h = flat_h[px]
+    px, h = px[h < seg.top_m - HEIGHT_STEP_M], h[h < seg.top_m - HEIGHT_STEP_M]
+    if len(px) < MIN_WALL_PIXELS:
+        return None
+    d = shapely.distance(_footprint(fit).boundary, shapely.points(flat_pts[px, :2]))
+    near = h[d < WALL_BAND_M]
+    return float(np.percentile(near, WALL_BASE_PERCENTILE)) if len(near) >= MIN_WALL_PIXELS else None
 
 
 def _footprint(fit: FootprintFit) -> Polygon:
