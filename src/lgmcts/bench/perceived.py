@@ -4,8 +4,8 @@
 (without noise for ``clean``, with seeded sensor noise for ``realistic``), perceives it with
 :func:`lgmcts.perception.perceive` (no masks, no labels: names and colours come from the
 images alone) and returns the task with that scene: the method parses and plans on what the
-camera saw. Perceived objects take the id of the true object whose footprint centre is
-nearest (within ``MATCH_RADIUS_M``; Hungarian matching), as a robot's object tracker would keep
+camera saw. Perceived objects take the id of the true object whose footprint centre and top
+are nearest (within ``MATCH_RADIUS_M``; Hungarian matching), as a robot's object tracker would keep
 them, so that the true simulated end can be judged against the ground-truth goals; objects
 with no true counterpart get fresh ids, and true objects that were not perceived are absent
 from the planner's scene (but still in the simulation).
@@ -50,13 +50,15 @@ def _inverse(a: Pose2D) -> Pose2D:
 
 
 def match_ids(perceived: Scene, truth: Scene) -> dict[int, int]:
-    """Perceived id -> true id, by footprint centres (Hungarian, within ``MATCH_RADIUS_M``)."""
+    """Perceived id -> true id, by footprint centres and top heights (Hungarian on the centre
+    distance plus the difference of the tops, within ``MATCH_RADIUS_M``): the objects of a
+    stack share a centre, and the one seen on top is the true one on top."""
     p, t = perceived.objects, truth.objects
     if not p or not t:
         return {}
-    cp = [o.footprint.centroid for o in p]
-    ct = [o.footprint.centroid for o in t]
-    cost = np.array([[math.hypot(a.x - b.x, a.y - b.y) for b in ct] for a in cp])
+    cp = [(o.footprint.centroid, perceived.base_z(o.id) + o.height) for o in p]
+    ct = [(o.footprint.centroid, truth.base_z(o.id) + o.height) for o in t]
+    cost = np.array([[math.hypot(a.x - b.x, a.y - b.y) + abs(za - zb) for b, zb in ct] for a, za in cp])
     rows, cols = linear_sum_assignment(cost)
     return {p[r].id: t[c].id for r, c in zip(rows, cols) if cost[r, c] <= MATCH_RADIUS_M}
 

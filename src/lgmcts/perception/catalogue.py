@@ -8,7 +8,9 @@ and ``stacks`` (towers 2 to 3 high, the first one 3 high, of kitting parts, boxe
 object no wider than the one below, plus loose objects). Footprints on the table keep at
 least ``MIN_GAP_M`` apart.
 
-:func:`score_scene` matches perceived objects to true ones (Hungarian on centre distance) and
+:func:`score_scene` matches perceived objects to true ones (Hungarian on the centre distance
+plus the difference of the tops: the objects of a stack share a centre, and the one seen on
+top must be the true one on top) and
 measures centre (of the footprint: a prism's object frame may sit anywhere inside it), yaw
 (modulo the footprint's symmetry about that centre), size, shape type, colour and support.
 """
@@ -193,9 +195,10 @@ def score_scene(truth: Scene, perceived: Scene) -> SceneScore:
     t, p = truth.objects, perceived.objects
     if not t or not p:
         return SceneScore((), tuple(o.id for o in t), tuple(o.id for o in p))
-    ct = [o.footprint.centroid for o in t]
-    cp = [o.footprint.centroid for o in p]
-    cost = np.array([[math.hypot(a.x - b.x, a.y - b.y) for b in cp] for a in ct])
+    ct = [(o.footprint.centroid, truth.base_z(o.id) + o.height) for o in t]
+    cp = [(o.footprint.centroid, perceived.base_z(o.id) + o.height) for o in p]
+    centre = np.array([[math.hypot(a.x - b.x, a.y - b.y) for b, _ in cp] for a, _ in ct])
+    cost = centre + np.array([[abs(za - zb) for _, zb in cp] for _, za in ct])
     rows, cols = linear_sum_assignment(cost)
     pairs = [(int(r), int(c)) for r, c in zip(rows, cols) if cost[r, c] <= MATCH_RADIUS_M]
     to_true = {p[c].id: t[r].id for r, c in pairs}
@@ -215,7 +218,7 @@ def score_scene(truth: Scene, perceived: Scene) -> SceneScore:
         support_ok = (to_true.get(b.on) if b.on is not None else None) == a.on
         kind = "prism" if isinstance(a.shape, Prism) else a.shape.type
         name_ok = a.name == b.name
-        scores.append(ObjectScore(a.id, b.id, kind, cost[r, c], yaw, size_err, same_type,
+        scores.append(ObjectScore(a.id, b.id, kind, centre[r, c], yaw, size_err, same_type,
                                   _colour(a.color) == _colour(b.color), support_ok, name_ok))
     matched_t = {t[r].id for r, _ in pairs}
     matched_p = {p[c].id for _, c in pairs}

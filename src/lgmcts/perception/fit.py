@@ -52,7 +52,8 @@ COARSE_FACTOR = 2  # the coarse yaw search runs on 2 mm cells
 SHORTLIST_IOU = 0.1  # outlines this far below the best at coarse yaw steps are not refined
 POLY_SIMPLIFY_M = 0.0015
 ROUND_GAP_IOU = 0.04  # a cylinder and a regular outline this close in IoU: the corners decide
-CORNER_FRACTION = 0.5  # of the outline's n-th harmonic amplitude
+ROUND_MIN_SYMMETRY = 5  # outlines of 5-fold or higher symmetry are round enough to be taken for a circle
+CORNER_FRACTION = 0.52  # of the outline's n-th harmonic (tuned on elgr-v1 dev tasks 0-59: discs <= 0.49, hexagons >= 0.56)
 MIN_BOUNDARY_SEEN = 0.7  # of the boundary not next to hidden parts, to judge corners
 
 
@@ -226,11 +227,11 @@ def _outline_harmonic(name: str) -> tuple[int, float, float]:
     return n, float(a), float(b)
 
 
-def _corners_seen(r: "Raster", covered_px: np.ndarray, name: str, scale: float, yaw: float) -> bool | None:
-    """Does the observed boundary have the corners of outline ``name`` at ``scale`` and ``yaw``:
-    the boundary's n-th harmonic, projected on the outline's, is at least ``CORNER_FRACTION`` of
-    it? None: the outline has no n-fold symmetry, or too much of the boundary is next to parts
-    covered by objects on top (``covered_px``, raster 0/1)."""
+def corner_ratio(r: "Raster", covered_px: np.ndarray, name: str, scale: float, yaw: float) -> float | None:
+    """How much of the corners of outline ``name`` at ``scale`` and ``yaw`` the observed
+    boundary has: its n-th harmonic projected on the outline's, over the outline's (1 for the
+    outline itself, about 0 for a circle). None: the outline has no n-fold symmetry, or too much
+    of the boundary is next to parts covered by objects on top (``covered_px``, raster 0/1)."""
     n, a0, b0 = _outline_harmonic(name)
     cont = r.contour()
     if n == 0 or cont is None or len(cont) < 4 * n:
@@ -245,7 +246,7 @@ def _corners_seen(r: "Raster", covered_px: np.ndarray, name: str, scale: float, 
     c, s = math.cos(n * yaw), math.sin(n * yaw)
     ref = np.array([a0 * c - b0 * s, a0 * s + b0 * c])
     amp = float(np.hypot(*ref))
-    return float(harmonic(xy, centre, n) @ ref) / amp >= CORNER_FRACTION * amp * scale
+    return float(harmonic(xy, centre, n) @ ref) / (amp * amp * scale)
 
 
 def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.ndarray, yaws: np.ndarray):
@@ -258,7 +259,8 @@ def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.
 
 
 def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray):
-    """Best catalogue outline: (iou, name, scale, pose). Every outline is tried at coarse yaw
+    """Best catalogue outline: (iou, name, scale, pose), and {name: (iou, scale, pose)} of
+    every refined outline. Every outline is tried at coarse yaw
     steps on a ``COARSE_FACTOR`` times coarser raster; those within ``SHORTLIST_IOU`` of the
     best coarse IoU are refined on the full raster."""
     coarse, rc = {}, r.coarse(COARSE_FACTOR)
@@ -271,7 +273,7 @@ def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray):
         k = int(np.argmax(ious))
         coarse[name] = (float(ious[k]), float(yaws[k]), s0)
     top = max(v[0] for v in coarse.values())
-    best = (0.0, None, 1.0, None)
+    best, refined = (0.0, None, 1.0, None), {}
     for name, (c_iou, y, sc) in coarse.items():
         if c_iou < top - SHORTLIST_IOU:
             continue
@@ -283,9 +285,10 @@ def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray):
             ious = r.ious(r.fill(world))
             k = int(np.argmax(ious))
             y, sc = float(grid_y.ravel()[k]), float(grid_s.ravel()[k])
+        refined[name] = (float(ious[k]), sc, Pose2D(float(origin[k, 0]), float(origin[k, 1]), wrap_angle(y)))
         if ious[k] > best[0]:
-            best = (float(ious[k]), name, sc, Pose2D(float(origin[k, 0]), float(origin[k, 1]), wrap_angle(y)))
-    return best
+            best = (float(ious[k]), name, *refined[name][1:])
+    return best, refined
 
 
 def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=None) -> FootprintFit | None:
@@ -319,7 +322,7 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     area_px = n_obs + np.count_nonzero(hull)
     ys, xs = np.nonzero(r.observed | hull)
     centroid = r.origin + (np.c_[xs, ys].mean(axis=0) + 0.5) * RASTER_M
-    t_iou, t_name, t_scale, t_pose = _template_fit(r, area_px * RASTER_M ** 2, centroid)
+    (t_iou, t_name, t_scale, t_pose), refined = _template_fit(r, area_px * RASTER_M ** 2, centroid)
     scores["prism"] = t_iou
     best = max(scores.values())
     if best < MIN_FIT_IOU:
@@ -330,12 +333,22 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         best = max(scores["box"], scores["cylinder"])  # the better simple model, not the first one
     if scores["box"] >= best - margin["box"] and (not hidden or scores["box"] >= scores["cylinder"]):
         return FootprintFit(Box((sx, sy, 1.0)), pose_b, "box", scores["box"], scores)
+    # round outlines (hexagon, pentagon, ...) as close to the circle as the best outline: the corners decide
+    round_fits = {k: v for k, v in refined.items() if _outline_harmonic(k)[0] >= ROUND_MIN_SYMMETRY
+                  and v[0] >= max(scores["cylinder"], t_iou) - ROUND_GAP_IOU}
     corners = None
-    if t_name is not None and abs(scores["cylinder"] - t_iou) <= ROUND_GAP_IOU:
+    if round_fits and scores["cylinder"] >= t_iou - ROUND_GAP_IOU:
         covered_px = r.rasterise(covered) if covered is not None and not covered.is_empty else \
             np.zeros_like(r.observed)
-        corners = _corners_seen(r, covered_px, t_name, t_scale, t_pose.yaw)
-    if corners is False or (corners is None and scores["cylinder"] >= best - margin["cylinder"]):
+        ratios = {k: corner_ratio(r, covered_px, k, v[1], v[2].yaw) for k, v in round_fits.items()}
+        ratios = {k: v for k, v in ratios.items() if v is not None}
+        if ratios:
+            name = max(ratios, key=ratios.get)
+            corners = name if ratios[name] >= CORNER_FRACTION else False
+    if corners:
+        t_iou, t_scale, t_pose = refined[corners]
+        return FootprintFit(kitting_shape(corners, t_scale, 1.0), t_pose, corners, t_iou, scores)
+    if corners is False or scores["cylinder"] >= best - margin["cylinder"]:
         return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", scores["cylinder"], scores)
     if t_iou >= MIN_TEMPLATE_IOU:
         return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores)
