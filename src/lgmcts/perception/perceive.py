@@ -46,6 +46,7 @@ from lgmcts.perception.segment import (CELL_M, HEIGHT_STEP_M, MIN_OBJECT_HEIGHT_
                                        object_pixels, plateaus, segments_from_masks, segments_from_plateaus,
                                        split_segment, top_view)
 from lgmcts.scene.model import Scene, SceneObject, Workspace
+from lgmcts.scene.pose import Pose2D
 from lgmcts.scene.shapes import Box, Cylinder, Prism
 
 WORKSPACE_ROUND_M = 0.005  # a detected table extent is rounded to this grid
@@ -58,6 +59,8 @@ TABLE_REFERENCE_RGB = (226.0, 204.0, 166.0)  # our table top under the model's l
 COVER_REACH_M = 0.006  # higher segments this close to a segment may hide part of it
 SPLIT_BELOW_IOU = 0.8  # a worse fit may be two touching objects of one colour and height
 SPLIT_MIN_PART_IOU = 0.8
+SEPARATE_MAX_M2 = 60e-6  # smaller overlaps of fitted footprints are fit errors, pushed apart
+SEPARATE_STEPS_M = (0.0005, 0.001, 0.0015, 0.002, 0.003)
 WALL_BAND_M = 0.0025  # readings this close to an object's outline are its side walls
 WALL_BASE_PERCENTILE = 10
 MIN_WALL_PIXELS = 15
@@ -332,6 +335,7 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
                         "it); the scene lacks that object - move this one aside and look again")
     from lgmcts.scene.geometry import find_overlaps
 
+    scene = _separate(scene, warnings)
     for a, b, area in find_overlaps(scene):
         if scene.obj(a).on is None and scene.obj(b).on is None:  # load_scene would refuse the file
             warnings.append(f"objects {a} and {b} overlap by {area * 1e6:.0f} mm^2 on the table (a stack seen as "
@@ -378,6 +382,37 @@ def wall_base_m(seg: Segment, fit: FootprintFit, flat_pts: np.ndarray, flat_h: n
     d = shapely.distance(_footprint(fit).boundary, shapely.points(flat_pts[px, :2]))
     near = h[d < WALL_BAND_M]
     return float(np.percentile(near, WALL_BASE_PERCENTILE)) if len(near) >= MIN_WALL_PIXELS else None
+
+
+def _separate(scene: Scene, warnings: list[str]) -> Scene:
+    """Push apart objects whose fitted footprints overlap slightly (up to ``SEPARATE_MAX_M2``):
+    solid objects do not interpenetrate, so such an overlap is a fit error of a millimetre or
+    two. Each pair moves apart along the line between their centres, by the smallest of
+    ``SEPARATE_STEPS_M`` that clears it (objects with something on them stay); each push is
+    reported in ``warnings``."""
+    from lgmcts.scene.geometry import find_overlaps
+
+    for a, b, area in find_overlaps(scene):
+        if area > SEPARATE_MAX_M2:
+            continue
+        movable = [i for i in (a, b) if not scene.above(i)]
+        if not movable:
+            continue
+        pa, pb = scene.pose(a), scene.pose(b)
+        d = np.array([pb.x - pa.x, pb.y - pa.y])
+        d = d / np.linalg.norm(d) if np.linalg.norm(d) > 1e-9 else np.array([1.0, 0.0])
+        for step in SEPARATE_STEPS_M:
+            trial = scene
+            for i, sign in ((a, -1.0), (b, 1.0)):
+                if i in movable:
+                    p, shift = scene.pose(i), sign * d * step / len(movable)
+                    trial = trial.with_pose(i, Pose2D(p.x + shift[0], p.y + shift[1], p.yaw), on=scene.obj(i).on)
+            if not any({x, y} == {a, b} for x, y, _ in find_overlaps(trial)):
+                warnings.append(f"objects {a} and {b} overlapped by {area * 1e6:.1f} mm^2 as fitted; pushed "
+                                f"{step * 1000:.1f} mm apart")
+                scene = trial
+                break
+    return scene
 
 
 def _footprint(fit: FootprintFit) -> Polygon:
