@@ -42,7 +42,7 @@ def test_tall_objects_and_visible_stacks_are_not_flagged(result):
     assert {_at(result, i).id for i in (2, 3, 4, 5, 6)}.isdisjoint(result.hidden_under)
 
 
-def test_the_benchmark_robot_moves_the_top_aside_and_sees_what_was_under_it():
+def test_the_benchmark_robot_moves_the_tops_aside_and_sees_what_was_under_them():
     from dataclasses import dataclass
 
     from lgmcts.bench.perceived import perceive_task
@@ -52,8 +52,8 @@ def test_the_benchmark_robot_moves_the_top_aside_and_sees_what_was_under_it():
         scene: Scene
 
     look = perceive_task(_Task(SCENE), "realistic", seed=5)
-    # the red square first; the pentagon too when the heart's visible lobes were not fitted as its support
-    assert look.prelude[0].object == 1 and {a.object for a in look.prelude} <= {1, 6}
+    # every object on top of a stack, seen or hidden, is moved aside before planning
+    assert [a.object for a in look.prelude] == [1, 4, 6]
     assert all(a.purpose == "unstack" and a.on is None for a in look.prelude)
     assert look.prelude[0].from_pose.distance_to(SCENE.pose(1)) < 1e-9
     assert look.truth.pose(1) == look.prelude[0].to_pose and look.truth.obj(1).on is None
@@ -61,3 +61,4 @@ def test_the_benchmark_robot_moves_the_top_aside_and_sees_what_was_under_it():
     assert seen.has(0) and seen.obj(0).color == "yellow" and seen.obj(0).name == "disc"
     assert seen.obj(0).pose.distance_to(SCENE.pose(0)) < 0.005
     assert sorted(seen.ids) == sorted(SCENE.ids)
+    assert seen.obj(5).name == "heart" and all(o.on is None for o in seen.objects)

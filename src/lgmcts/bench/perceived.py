@@ -127,10 +127,11 @@ def _aside(seen: Scene, obj_id: int, rng: np.random.Generator) -> Pose2D | None:
 
 
 def perceive_task(task, mode: str, *, seed: int = 0) -> Look:
-    """The task as the camera sees its start, after looking under objects that rest on
-    something hidden: each such object is moved aside (to a free spot of the perceived table,
-    an ``unstack`` move, in its true frame) and the table is seen again, at most
-    ``MAX_LOOKS`` times. The moves are the plan's prelude."""
+    """The task as the camera sees its start, after looking under every stack: each object
+    seen on top of another, or resting on something hidden (``hidden_under``), is moved aside
+    (to a free spot of the perceived table, an ``unstack`` move, in its true frame) and the
+    table is seen again, at most ``MAX_LOOKS`` times; a lower object, mostly covered, is then
+    seen whole. The moves are the plan's prelude."""
     from lgmcts.planner import apply_plan
     from lgmcts.planner.plan import Action, Plan
 
@@ -138,11 +139,12 @@ def perceive_task(task, mode: str, *, seed: int = 0) -> Look:
     rng = np.random.default_rng(seed)
     for look in range(MAX_LOOKS + 1):
         seen, hidden = _perceive(truth, mode, seed=seed + look)
-        if not hidden or look == MAX_LOOKS:
+        tops = sorted(set(hidden) | {o.id for o in seen.objects if o.on is not None})
+        if not tops or look == MAX_LOOKS:
             break
         moves, placed = [], seen
-        for i in hidden:
-            to = _aside(placed, i, rng) if seen.obj(i).on is None and not seen.above(i) else None
+        for i in tops:
+            to = _aside(placed, i, rng) if not seen.above(i) else None
             if to is not None:
                 moves.append(Action(i, seen.pose(i), to, None, "unstack"))
                 placed = placed.with_pose(i, to)
