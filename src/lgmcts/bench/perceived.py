@@ -114,6 +114,17 @@ class Look:
     prelude: tuple = ()
 
 
+def _top_m(scene: Scene, obj_id: int) -> float:
+    return scene.base_z(obj_id) + scene.obj(obj_id).height
+
+
+def _under_something(seen: Scene, obj_id: int) -> bool:
+    """Something seen higher overlaps the object's footprint (it may rest on it)."""
+    fp, top = seen.obj(obj_id).footprint, _top_m(seen, obj_id)
+    return bool(seen.above(obj_id)) or any(o.id != obj_id and _top_m(seen, o.id) > top and
+                                          o.footprint.intersects(fp) for o in seen.objects)
+
+
 def _aside(seen: Scene, obj_id: int, rng: np.random.Generator) -> Pose2D | None:
     """A free pose on the table for ``obj_id``, ``ASIDE_MARGIN_M`` clear of every perceived object."""
     from lgmcts.bench.layout import Layout
@@ -143,8 +154,8 @@ def perceive_task(task, mode: str, *, seed: int = 0) -> Look:
         if not tops or look == MAX_LOOKS:
             break
         moves, placed = [], seen
-        for i in tops:
-            to = _aside(placed, i, rng) if not seen.above(i) else None
+        for i in sorted(tops, key=lambda k: -_top_m(seen, k)):  # the highest first
+            to = _aside(placed, i, rng) if not _under_something(seen, i) else None
             if to is not None:
                 moves.append(Action(i, seen.pose(i), to, None, "unstack"))
                 placed = placed.with_pose(i, to)
