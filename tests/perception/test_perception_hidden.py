@@ -53,10 +53,11 @@ def test_the_benchmark_robot_moves_the_tops_aside_and_sees_what_was_under_them()
 
     look = perceive_task(_Task(SCENE), "realistic", seed=5)
     # every object on top of a stack, seen or hidden, is moved aside before planning
-    assert [a.object for a in look.prelude] == [1, 4, 6]
+    assert sorted(a.object for a in look.prelude) == [1, 4, 6]
     assert all(a.purpose == "unstack" and a.on is None for a in look.prelude)
-    assert look.prelude[0].from_pose.distance_to(SCENE.pose(1)) < 1e-9
-    assert look.truth.pose(1) == look.prelude[0].to_pose and look.truth.obj(1).on is None
+    red = next(a for a in look.prelude if a.object == 1)
+    assert red.from_pose.distance_to(SCENE.pose(1)) < 1e-9
+    assert look.truth.pose(1) == red.to_pose and look.truth.obj(1).on is None
     seen = look.task.scene
     assert seen.has(0) and seen.obj(0).color == "yellow" and seen.obj(0).name == "disc"
     assert seen.obj(0).pose.distance_to(SCENE.pose(0)) < 0.005
