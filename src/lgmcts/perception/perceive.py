@@ -62,8 +62,9 @@ SPLIT_MIN_PART_IOU = 0.8
 SEPARATE_MAX_M2 = 60e-6  # smaller overlaps of fitted footprints are fit errors, pushed apart
 SEPARATE_STEPS_M = (0.0005, 0.001, 0.0015, 0.002, 0.003)
 WALL_BAND_M = 0.0025  # readings this close to an object's outline are its side walls
-WALL_BASE_PERCENTILE = 10
+WALL_BASE_PERCENTILE = 5
 MIN_WALL_PIXELS = 15
+HIDDEN_MAX_TOP_M = 0.06  # objects whose top is higher are not checked
 HIDDEN_GAP_M = 0.004  # walls ending this far above what an object rests on: something hidden under it
 UNSEEN_REACH_M = 0.03  # cells with no reading this close to a segment may hide part of it
 
@@ -299,8 +300,11 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         support[i] = max(below, key=lambda j: top[j]) if below else None
     # an object whose walls end well above what it was seen to rest on: something hidden under it
     hidden_under = []
+    obj_px = np.flatnonzero(obj_mask.ravel())
     for i in order:
-        walls = wall_base_m(next(x for x in segs if x.id == i), fits[i], flat_pts, flat_h)
+        if top[i] > HIDDEN_MAX_TOP_M:  # tall walls are seen too sparsely near the table to tell
+            continue
+        walls = wall_base_m(next(x for x in segs if x.id == i), fits[i], obj_px, flat_pts, flat_h)
         rests_m = top[support[i]] if support[i] is not None else MIN_OBJECT_HEIGHT_M
         if walls is not None and walls > rests_m + HIDDEN_GAP_M:
             hidden_under.append((i, walls))
@@ -367,20 +371,27 @@ def _balanced_lab(rgb: np.ndarray, pixels: np.ndarray, table_px: np.ndarray) -> 
     return lab_image(balanced.reshape(1, 1, 3).astype(np.uint8))[0, 0]
 
 
-def wall_base_m(seg: Segment, fit: FootprintFit, flat_pts: np.ndarray, flat_h: np.ndarray) -> float | None:
-    """How low the object's own side walls reach (m above the table): the ``WALL_BASE_PERCENTILE``
-    of the heights of its readings within ``WALL_BAND_M`` of its outline and below its top.
-    An object standing on the table shows walls down to the lowest object readings
+def wall_base_m(seg: Segment, fit: FootprintFit, obj_px: np.ndarray, flat_pts: np.ndarray,
+                flat_h: np.ndarray) -> float | None:
+    """How low the object's side walls reach (m above the table): the ``WALL_BASE_PERCENTILE``
+    of the heights of the object readings (``obj_px``: flat indices of every pixel above the
+    table, whatever segment it went to) within ``WALL_BAND_M`` of the object's outline and below
+    its top. An object standing on the table shows walls down to the lowest object readings
     (``MIN_OBJECT_HEIGHT_M``); one resting on a narrower support hidden under it shows walls only
     down to the support's top (below, the camera sees through the gap under it). None: too few
     wall readings to tell (the walls face away from the camera)."""
-    px = seg.pixels
+    fp = _footprint(fit)
+    x0, y0, x1, y1 = fp.bounds
+    xy = flat_pts[obj_px, :2]
+    box = ((xy[:, 0] > x0 - WALL_BAND_M) & (xy[:, 0] < x1 + WALL_BAND_M) & (xy[:, 1] > y0 - WALL_BAND_M)
+           & (xy[:, 1] < y1 + WALL_BAND_M))
+    px = obj_px[box]
     h = flat_h[px]
-    px, h = px[h < seg.top_m - HEIGHT_STEP_M], h[h < seg.top_m - HEIGHT_STEP_M]
+    low = h < seg.top_m - HEIGHT_STEP_M
+    px, h = px[low], h[low]
     if len(px) < MIN_WALL_PIXELS:
         return None
-    d = shapely.distance(_footprint(fit).boundary, shapely.points(flat_pts[px, :2]))
-    near = h[d < WALL_BAND_M]
+    near = h[shapely.distance(fp.boundary, shapely.points(flat_pts[px, :2])) < WALL_BAND_M]
     return float(np.percentile(near, WALL_BASE_PERCENTILE)) if len(near) >= MIN_WALL_PIXELS else None
 
 
