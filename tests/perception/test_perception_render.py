@@ -68,3 +68,24 @@ def test_realistic_noise_is_seeded_and_sized_like_a_d455(frame):
     edge &= ~(cv2.erode(obj.astype(np.uint8), np.ones((5, 5), np.uint8)) > 0)
     assert dropped[edge].mean() > 10 * dropped[~edge].mean()
     assert 1.0 < float(np.abs(a.rgb.astype(int) - frame.rgb.astype(int)).mean()) < 30.0
+
+
+def test_a_distorted_lens_is_rendered_and_perception_undistorts_it():
+    from lgmcts.perception.perceive import perceive_frame
+
+    lens = replace(default_camera(), distortion=(-0.12, 0.05, 0.0, 0.0, 0.0))  # barrel, as wide lenses are
+    f = render_frame(SCENE, lens)
+    pinhole = render_frame(SCENE, default_camera())
+    assert (f.segmentation == 1).sum() > 100 and not np.array_equal(f.segmentation, pinhole.segmentation)
+    # the box's top face, back-projected through the lens, lies where the box is
+    pts = back_project(f.depth_m, lens)
+    top = (f.segmentation == 1) & (pts[..., 2] > 0.035)
+    from shapely import points as shp_points
+
+    assert SCENE.obj(0).footprint.buffer(0.002).contains(shp_points(pts[top][:, :2])).all()
+    seen = perceive_frame(f, workspace=SCENE.workspace).scene
+    assert sorted(o.pose.distance_to(SCENE.pose(i)) < 0.003 for o, i in zip(
+        sorted(seen.objects, key=lambda o: o.pose.x), (4, 0))) == [True, True]
+    # the same images read as if through a pinhole put the objects elsewhere
+    wrong = perceive_frame(replace(f, camera=default_camera()), workspace=SCENE.workspace).scene
+    assert max(min(o.pose.distance_to(SCENE.pose(i)) for o in wrong.objects) for i in (0, 4)) > 0.005

@@ -4,7 +4,9 @@ The scene is built with :func:`lgmcts.physics.model.build_spec` (the same model 
 executors simulate) plus one fixed camera with the intrinsics of the :class:`CameraSpec`
 (MuJoCo's sensor-size camera model, so ``fx != fy`` and an off-centre principal point work).
 Shadows and reflections are off, as in :mod:`lgmcts.physics.render`; the gripper's geoms are
-hidden. Lens distortion is not rendered (a distorted camera file is rejected here).
+hidden. A camera with lens distortion is rendered as its pinhole twin, then distorted with
+OpenCV's model (:func:`_distorted`); perception undistorts through
+:meth:`CameraSpec.rays_camera`.
 
 A :class:`Frame` holds ``rgb`` (h, w, 3) uint8, ``depth_m`` (h, w) float32 (camera-frame z, 0 = no
 reading) and ``segmentation`` (h, w) uint16 (scene object id + 1; 0 for the table and the
@@ -23,7 +25,7 @@ import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-from dataclasses import dataclass  # noqa: E402
+from dataclasses import dataclass, replace  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import mujoco  # noqa: E402
@@ -74,9 +76,6 @@ def _add_camera(spec: mujoco.MjSpec, cam: CameraSpec) -> None:
 
 def build_render_model(scene: Scene, cam: CameraSpec) -> tuple[mujoco.MjModel, np.ndarray]:
     """The compiled model of ``scene`` with the camera, and the geom -> instance id map (ngeom,)."""
-    if cam.has_distortion:
-        raise PerceptionError(f"camera {cam.name!r} has lens distortion {list(cam.distortion)}; renders are "
-                              "undistorted.", remedy="Render with a camera whose distortion is all zeros.")
     spec = build_spec(scene)
     _add_camera(spec, cam)
     model = spec.compile()
@@ -92,9 +91,11 @@ def render_frame(scene: Scene, cam: CameraSpec | None = None) -> Frame:
     stacked on their supports; no settling).
 
     Raises:
-        PerceptionError: no OpenGL context (set ``MUJOCO_GL=egl``), or a distorted camera.
+        PerceptionError: no OpenGL context (set ``MUJOCO_GL=egl``).
     """
     cam = cam or default_camera(scene.workspace)
+    if cam.has_distortion:
+        return _distorted(render_frame(scene, replace(cam, distortion=(0.0,) * 5)), cam)
     model, inst = build_render_model(scene, cam)
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
@@ -124,6 +125,27 @@ def render_frame(scene: Scene, cam: CameraSpec | None = None) -> Frame:
     is_geom = seg[..., 1] == int(mujoco.mjtObj.mjOBJ_GEOM)
     geom = np.where(is_geom & (geom >= 0), geom, -1)
     return Frame(rgb=rgb, depth_m=depth, camera=cam, segmentation=inst[geom])
+
+
+def _distorted(frame: Frame, cam: CameraSpec) -> Frame:
+    """The pinhole ``frame`` as seen through the lens of ``cam``: each pixel of the distorted
+    image samples the pinhole image where its ray meets it (``cv2.undistortPoints``, then
+    ``cv2.remap``; colour bilinear, depth and ids nearest, 0 where the ray leaves the render).
+    Depth (camera-frame z of the surface point) is the same through any lens."""
+    import cv2
+
+    u, v = np.meshgrid(np.arange(cam.width_px, dtype=np.float64), np.arange(cam.height_px, dtype=np.float64))
+    pts = np.stack([u.ravel(), v.ravel()], axis=1).reshape(-1, 1, 2)
+    und = cv2.undistortPoints(pts, cam.K, np.asarray(cam.distortion, dtype=np.float64), P=cam.K)
+    maps = und.reshape(cam.height_px, cam.width_px, 2).astype(np.float32)
+    mx, my = maps[..., 0], maps[..., 1]
+
+    def remap(img, interp):
+        return cv2.remap(img, mx, my, interp, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+
+    seg = None if frame.segmentation is None else remap(frame.segmentation, cv2.INTER_NEAREST)
+    return Frame(rgb=remap(frame.rgb, cv2.INTER_LINEAR), depth_m=remap(frame.depth_m, cv2.INTER_NEAREST),
+                 camera=cam, segmentation=seg)
 
 
 def write_frame(frame: Frame, out_dir: str | Path) -> dict[str, str]:
