@@ -12,8 +12,9 @@ Steps (each in its own module):
 3. Supports and heights: a segment whose centre lies over a lower segment's footprint (or,
    failing that, whose footprint overlaps a lower one's by ``SUPPORT_MIN_SHARE`` of its area)
    rests on it (``on``); its height is its top minus the support's top.
-   An object whose side walls end well above what it rests on (the table or its support)
-   stands on something the camera cannot see, fully hidden under it: no camera sees it from
+   An object whose side walls end well above what it rests on (the table or its support: the
+   ``WALL_BASE_PERCENTILE`` of its wall readings lies more than ``HIDDEN_GAP_M`` above that
+   percentile of walls reaching down to it) stands on something the camera cannot see, fully hidden under it: no camera sees it from
    there, so it is not in the scene; ``hidden_under`` and a warning name the object on top
    (move it aside and look again: :mod:`lgmcts.bench.perceived` does).
 4. :mod:`~lgmcts.perception.fit`: box / cylinder / prism footprint with yaw and size; parts
@@ -62,10 +63,10 @@ SPLIT_MIN_PART_IOU = 0.8
 SEPARATE_MAX_M2 = 60e-6  # smaller overlaps of fitted footprints are fit errors, pushed apart
 SEPARATE_STEPS_M = (0.0005, 0.001, 0.0015, 0.002, 0.003)
 WALL_BAND_M = 0.0025  # readings this close to an object's outline are its side walls
-WALL_BASE_PERCENTILE = 5
+WALL_BASE_PERCENTILE = 10
 MIN_WALL_PIXELS = 15
 HIDDEN_MAX_TOP_M = 0.06  # objects whose top is higher are not checked
-HIDDEN_GAP_M = 0.004  # walls ending this far above what an object rests on: something hidden under it
+HIDDEN_GAP_M = 0.002  # walls ending this far above what an object rests on: something hidden under it
 UNSEEN_REACH_M = 0.03  # cells with no reading this close to a segment may hide part of it
 
 
@@ -301,12 +302,19 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
     # an object whose walls end well above what it was seen to rest on: something hidden under it
     hidden_under = []
     obj_px = np.flatnonzero(obj_mask.ravel())
+    in_segment = np.zeros(obj_mask.size, bool)
+    for x in segs:
+        in_segment[x.pixels] = True
+    loose_px = obj_px[~in_segment[obj_px]]  # e.g. the lowest wall readings of a tall object, cut off its plateau
     for i in order:
         if top[i] > HIDDEN_MAX_TOP_M:  # tall walls are seen too sparsely near the table to tell
             continue
-        walls = wall_base_m(next(x for x in segs if x.id == i), fits[i], obj_px, flat_pts, flat_h)
+        seg_i = next(x for x in segs if x.id == i)
+        walls = wall_base_m(seg_i, fits[i], np.concatenate([seg_i.pixels, loose_px]), flat_pts, flat_h)
         rests_m = top[support[i]] if support[i] is not None else MIN_OBJECT_HEIGHT_M
-        if walls is not None and walls > rests_m + HIDDEN_GAP_M:
+        # walls seen from rests_m up to the top put their percentile this far up the span
+        expected_m = rests_m + WALL_BASE_PERCENTILE / 100 * (top[i] - rests_m)
+        if walls is not None and walls > expected_m + HIDDEN_GAP_M:
             hidden_under.append((i, walls))
     id_of = {sid: (sid - 1 if masks is not None else k) for k, sid in enumerate(order)}
     if masks is None:
@@ -374,9 +382,8 @@ def _balanced_lab(rgb: np.ndarray, pixels: np.ndarray, table_px: np.ndarray) -> 
 def wall_base_m(seg: Segment, fit: FootprintFit, obj_px: np.ndarray, flat_pts: np.ndarray,
                 flat_h: np.ndarray) -> float | None:
     """How low the object's side walls reach (m above the table): the ``WALL_BASE_PERCENTILE``
-    of the heights of the object readings (``obj_px``: flat indices of every pixel above the
-    table, whatever segment it went to) within ``WALL_BAND_M`` of the object's outline and below
-    its top. An object standing on the table shows walls down to the lowest object readings
+    of the heights of the readings ``obj_px`` (flat indices: the segment's pixels and the object
+    pixels of no segment) within ``WALL_BAND_M`` of the object's outline and below its top. An object standing on the table shows walls down to the lowest object readings
     (``MIN_OBJECT_HEIGHT_M``); one resting on a narrower support hidden under it shows walls only
     down to the support's top (below, the camera sees through the gap under it). None: too few
     wall readings to tell (the walls face away from the camera)."""
