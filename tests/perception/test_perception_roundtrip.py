@@ -44,8 +44,10 @@ def test_catalogue_covers_every_shape_crowds_and_three_high_stacks(frames):
 # Measured on the test split, without masks (issue 14 targets not yet met; strict: the marks must go
 # when they are): scene 3 holds a 3-high tower of an orange bowl, a gray box and a blue plate whose
 # lower members are mostly hidden; the bowl is fitted as a heart, the box as an L-block, and one
-# plate of another stack (a blue plate on a black plate on a green bowl) is not found.
-TOWER_MISS = "no masks: a 3-high bowl-box-plate tower of scene 3 is misfitted and one stacked plate missed"
+# plate of another stack (a blue plate on a black plate on a green bowl) is not found; in scene 7 a
+# hexagon far from the camera is read as a disc (its corners blur). Shape 96.3 %, support 97.6 %.
+TOWER_MISS = ("no masks: a 3-high bowl-box-plate tower of scene 3 is misfitted and one stacked plate missed; "
+              "a far hexagon of scene 7 is read as a disc")
 NO_MASKS, MASKS = (pytest.param(False, id="no-masks", marks=pytest.mark.xfail(strict=True, reason=TOWER_MISS)),
                    pytest.param(True, id="masks"))
 BOTH = [pytest.param(False, id="no-masks"), pytest.param(True, id="masks")]

@@ -130,14 +130,17 @@ class Raster:
         """IoU of each model image (n, h, w) with the observed region, hidden parts not counted.
 
         The observed and the unknown regions are disjoint, so the union is
-        ``|observed| + |model - unknown| - |model & observed|``: one matrix product."""
-        n = len(models)
+        ``|observed| + |model - unknown| - |model & observed|`` (OpenCV counts, one thread)."""
         if self._weights is None:
-            self._weights = np.stack([self.observed.ravel(), (1 - self.unknown).ravel()], axis=1).astype(np.float32)
-        counts = models.reshape(n, -1).astype(np.float32) @ self._weights
-        inter, known = counts[:, 0], counts[:, 1]
-        union = float(np.count_nonzero(self.observed)) + known - inter
-        return np.where(union > 0, inter / np.maximum(union, 1), 0.0)
+            self._weights = (np.count_nonzero(self.observed), 1 - self.unknown, bool(self.unknown.any()))
+        n_obs, known, any_unknown = self._weights
+        out = np.zeros(len(models))
+        for k, m in enumerate(models):
+            inter = cv2.countNonZero(cv2.bitwise_and(m, self.observed))
+            kept = cv2.countNonZero(cv2.bitwise_and(m, known)) if any_unknown else cv2.countNonZero(m)
+            union = n_obs + kept - inter
+            out[k] = inter / union if union > 0 else 0.0
+        return out
 
     def rasterise(self, geom) -> np.ndarray:
         """0/1 image of a shapely (multi)polygon's exteriors."""

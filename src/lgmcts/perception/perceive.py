@@ -13,8 +13,9 @@ Steps (each in its own module):
    failing that, whose footprint overlaps a lower one's by ``SUPPORT_MIN_SHARE`` of its area)
    rests on it (``on``); its height is its top minus the support's top.
    An object whose side walls end well above what it rests on (the table or its support: the
-   ``WALL_BASE_PERCENTILE`` of its wall readings lies more than ``HIDDEN_GAP_M`` above that
-   percentile of walls reaching down to it) stands on something the camera cannot see, fully hidden under it: no camera sees it from
+   ``WALL_BASE_PERCENTILE`` of its wall readings lies more than ``SHORT_GAP_M`` above it for
+   objects up to ``SHORT_TOP_M`` tall, else more than ``HIDDEN_GAP_M`` above that percentile
+   of walls reaching down to it) stands on something the camera cannot see, fully hidden under it: no camera sees it from
    there, so it is not in the scene; ``hidden_under`` and a warning name the object on top
    (move it aside and look again: :mod:`lgmcts.bench.perceived` does).
 4. :mod:`~lgmcts.perception.fit`: box / cylinder / prism footprint with yaw and size; parts
@@ -66,7 +67,8 @@ WALL_BAND_M = 0.0025  # readings this close to an object's outline are its side 
 WALL_BASE_PERCENTILE = 10
 MIN_WALL_PIXELS = 15
 HIDDEN_MAX_TOP_M = 0.06  # objects whose top is higher are not checked
-HIDDEN_GAP_M = 0.002  # walls ending this far above what an object rests on: something hidden under it
+SHORT_TOP_M, SHORT_GAP_M = 0.04, 0.004  # objects up to 40 mm tall: walls ending 4 mm above their rest
+HIDDEN_GAP_M = 0.002  # taller objects: walls ending this far above the percentile of walls reaching their rest
 UNSEEN_REACH_M = 0.03  # cells with no reading this close to a segment may hide part of it
 
 
@@ -312,9 +314,12 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         seg_i = next(x for x in segs if x.id == i)
         walls = wall_base_m(seg_i, fits[i], np.concatenate([seg_i.pixels, loose_px]), flat_pts, flat_h)
         rests_m = top[support[i]] if support[i] is not None else MIN_OBJECT_HEIGHT_M
-        # walls seen from rests_m up to the top put their percentile this far up the span
-        expected_m = rests_m + WALL_BASE_PERCENTILE / 100 * (top[i] - rests_m)
-        if walls is not None and walls > expected_m + HIDDEN_GAP_M:
+        # low objects: walls reach rests_m; taller ones: their percentile lies that far up the span
+        if top[i] <= SHORT_TOP_M:
+            limit_m = rests_m + SHORT_GAP_M
+        else:
+            limit_m = rests_m + WALL_BASE_PERCENTILE / 100 * (top[i] - rests_m) + HIDDEN_GAP_M
+        if walls is not None and walls > limit_m:
             hidden_under.append((i, walls))
     id_of = {sid: (sid - 1 if masks is not None else k) for k, sid in enumerate(order)}
     if masks is None:
