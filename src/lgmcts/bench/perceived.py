@@ -16,6 +16,11 @@ perceived pose to the planned pose, i.e. its true target is
 ``to_pose * perceived_pose^-1 * true_pose``. Perception errors thus show up where they would
 on a robot: in the placement, and in the success judged on the true end state.
 
+Before the method plans, the robot looks under every stack (:func:`perceive_task`): objects
+seen on top of another, or resting on something hidden (``PerceptionResult.hidden_under``), are
+moved aside and the table is seen again; those moves (true frames) run before the plan and
+count in its actions.
+
 ``labelled`` is ``realistic`` with the names of a (simulated) object detector: each perceived
 object that matches a true one takes its true name, as a labels file would give it; geometry,
 colours and supports are still perceived. It separates the cost of naming from the rest.
