@@ -93,7 +93,8 @@ def fit_table_plane(points: np.ndarray, *, rng: np.random.Generator) -> Plane:
     _, vecs = np.linalg.eigh(q.T @ q)  # the normal: the direction of least spread (smallest eigenvalue)
     normal = vecs[:, 0] * np.sign(vecs[2, 0])
     offset = -float(normal @ centre)
-    frac = float(np.sum(np.abs(pts @ normal + offset) < PLANE_INLIER_M)) / n_valid
+    step = max(1, len(pts) // REFINE_POINTS)  # the share of inliers, estimated on the strided points
+    frac = float(np.mean(np.abs(pts[::step] @ normal + offset) < PLANE_INLIER_M)) * len(pts) / n_valid
     if frac < MIN_TABLE_FRACTION or normal[2] < np.cos(np.radians(MAX_TABLE_TILT_DEG)):
         raise PerceptionError(f"no table in view: the best horizontal plane holds {frac:.0%} of the depth "
                               f"readings (at least {MIN_TABLE_FRACTION:.0%} needed).",

@@ -134,7 +134,8 @@ def check_inputs(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, masks: n
     if masks is not None and masks.shape != want:
         raise PerceptionError(f"the mask image has shape {masks.shape}, expected {want}.",
                               remedy="Give one instance-id image (0 = background) of the colour image's size.")
-    finite = depth_m[np.isfinite(depth_m) & (depth_m > 0)]
+    sub = depth_m[::4, ::4]  # the units check needs no more
+    finite = sub[np.isfinite(sub) & (sub > 0)]
     if finite.size and float(np.median(finite)) > 20.0:
         raise PerceptionError(f"the depth readings have a median of {float(np.median(finite)):.0f}; depth must be "
                               "in metres.", remedy="Convert the depth to metres (e.g. divide millimetres by 1000).")
@@ -161,6 +162,7 @@ def table_workspace(points: np.ndarray, plane: Plane, cam: CameraSpec) -> Worksp
                               remedy="Give the workspace explicitly (--workspace X0 X1 Y0 Y1), or move the camera "
                                      "back so that the whole table top is in view.")
     xy = points[table][:, :2]
+    xy = xy[::4] if len(xy) > 40_000 else xy  # strided: the extent is rounded to WORKSPACE_ROUND_M anyway
     lo = np.percentile(xy, 0.05, axis=0)
     hi = np.percentile(xy, 99.95, axis=0)
     r = WORKSPACE_ROUND_M
