@@ -21,8 +21,6 @@ def _module(path: pathlib.Path) -> str:
 
 MODULES = {_module(p): p for p in ROOT.rglob("*.py")}
 KNOWN_UPWARD = {  # (module, imported): why it is still there; remove an entry when it is fixed
-    ("lgmcts.perception.catalogue", "lgmcts.bench.objects"): "percep branch: import from lgmcts.scene.catalogue",
-    ("lgmcts.perception.naming", "lgmcts.bench.objects"): "percep branch: import from lgmcts.scene.catalogue",
     ("lgmcts.perception.io", "lgmcts.viz.scene_plot"): "a debug overlay picture, imported when one is asked for",
 }
 

@@ -4,8 +4,8 @@
 (without noise for ``clean``, with seeded sensor noise for ``realistic``), perceives it with
 :func:`lgmcts.perception.perceive` (no masks, no labels: names and colours come from the
 images alone) and returns the task with that scene: the method parses and plans on what the
-camera saw. Perceived objects take the id of the true object whose footprint centre is
-nearest (within ``MATCH_RADIUS_M``; Hungarian matching), as a robot's object tracker would keep
+camera saw. Perceived objects take the id of the true object whose footprint centre and top
+are nearest (within ``MATCH_RADIUS_M``; Hungarian matching), as a robot's object tracker would keep
 them, so that the true simulated end can be judged against the ground-truth goals; objects
 with no true counterpart get fresh ids, and true objects that were not perceived are absent
 from the planner's scene (but still in the simulation).
@@ -16,6 +16,11 @@ perceived pose to the planned pose, i.e. its true target is
 ``to_pose * perceived_pose^-1 * true_pose``. Perception errors thus show up where they would
 on a robot: in the placement, and in the success judged on the true end state.
 
+Before the method plans, the robot looks under every stack (:func:`perceive_task`): objects
+seen on top of another, or resting on something hidden (``PerceptionResult.hidden_under``), are
+moved aside and the table is seen again; those moves (true frames) run before the plan and
+count in its actions.
+
 ``labelled`` is ``realistic`` with the names of a (simulated) object detector: each perceived
 object that matches a true one takes its true name, as a labels file would give it; geometry,
 colours and supports are still perceived. It separates the cost of naming from the rest.
@@ -24,7 +29,7 @@ colours and supports are still perceived. It separates the cost of naming from t
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -35,6 +40,8 @@ from lgmcts.scene.pose import Pose2D, wrap_angle
 
 PERCEIVE_MODES = ("none", "clean", "realistic", "labelled")
 MATCH_RADIUS_M = 0.03
+MAX_LOOKS = 2  # times the table is seen again after moving objects aside to look under them
+ASIDE_MARGIN_M = 0.02  # an object moved aside keeps this clear of every perceived object
 
 
 def _compose(a: Pose2D, b: Pose2D) -> Pose2D:
@@ -49,13 +56,15 @@ def _inverse(a: Pose2D) -> Pose2D:
 
 
 def match_ids(perceived: Scene, truth: Scene) -> dict[int, int]:
-    """Perceived id -> true id, by footprint centres (Hungarian, within ``MATCH_RADIUS_M``)."""
+    """Perceived id -> true id, by footprint centres and top heights (Hungarian on the centre
+    distance plus the difference of the tops, within ``MATCH_RADIUS_M``): the objects of a
+    stack share a centre, and the one seen on top is the true one on top."""
     p, t = perceived.objects, truth.objects
     if not p or not t:
         return {}
-    cp = [o.footprint.centroid for o in p]
-    ct = [o.footprint.centroid for o in t]
-    cost = np.array([[math.hypot(a.x - b.x, a.y - b.y) for b in ct] for a in cp])
+    cp = [(o.footprint.centroid, perceived.base_z(o.id) + o.height) for o in p]
+    ct = [(o.footprint.centroid, truth.base_z(o.id) + o.height) for o in t]
+    cost = np.array([[math.hypot(a.x - b.x, a.y - b.y) + abs(za - zb) for b, zb in ct] for a, za in cp])
     rows, cols = linear_sum_assignment(cost)
     return {p[r].id: t[c].id for r, c in zip(rows, cols) if cost[r, c] <= MATCH_RADIUS_M}
 
@@ -72,8 +81,8 @@ def relabel(perceived: Scene, truth: Scene) -> Scene:
     return perceived.with_objects(objs)
 
 
-def perceive_scene(scene: Scene, mode: str, *, seed: int = 0) -> Scene:
-    """What the default camera perceives of ``scene`` (ids matched to the true ones)."""
+def _perceive(scene: Scene, mode: str, *, seed: int):
+    """(perceived scene with true ids, perceived ids of objects with something hidden under them)."""
     # deferred: perception renders with MuJoCo (~0.8 s to import); only --perceive runs need it
     from lgmcts.perception.noise import apply_noise
     from lgmcts.perception.perceive import perceive_frame
@@ -82,16 +91,86 @@ def perceive_scene(scene: Scene, mode: str, *, seed: int = 0) -> Scene:
     if mode not in PERCEIVE_MODES or mode == "none":
         raise BenchmarkError(f"unknown perception mode {mode!r}.", remedy="Use clean, realistic or labelled.")
     frame = apply_noise(render_frame(scene), "none" if mode == "clean" else "realistic", seed=seed)
-    seen = relabel(perceive_frame(frame, workspace=scene.workspace).scene, scene)
+    res = perceive_frame(frame, workspace=scene.workspace)
+    ids = match_ids(res.scene, scene)
+    seen = relabel(res.scene, scene)
     if mode == "labelled":  # names from a (simulated) object detector: the true name of each found object
         seen = seen.with_objects(replace(o, name=scene.obj(o.id).name) if scene.has(o.id) else o
                                  for o in seen.objects)
-    return seen
+    return seen, tuple(ids[i] for i in res.hidden_under if i in ids)
 
 
-def perceive_task(task, mode: str, *, seed: int = 0):
-    """The task with its start scene replaced by the perceived one."""
-    return replace(task, scene=perceive_scene(task.scene, mode, seed=seed))
+def perceive_scene(scene: Scene, mode: str, *, seed: int = 0) -> Scene:
+    """What the default camera perceives of ``scene`` (ids matched to the true ones)."""
+    return _perceive(scene, mode, seed=seed)[0]
+
+
+@dataclass(frozen=True)
+class Look:
+    """What the robot saw before planning.
+
+    Attributes:
+        task: the task with the perceived start scene (the one after ``prelude``).
+        truth: the true scene that was perceived (the task's start with ``prelude`` applied).
+        prelude: moves made to look under objects (true frames), to run before the plan.
+    """
+
+    task: object
+    truth: Scene
+    prelude: tuple = ()
+
+
+def _top_m(scene: Scene, obj_id: int) -> float:
+    return scene.base_z(obj_id) + scene.obj(obj_id).height
+
+
+def _under_something(seen: Scene, obj_id: int) -> bool:
+    """Something seen higher overlaps the object's footprint (it may rest on it)."""
+    fp, top = seen.obj(obj_id).footprint, _top_m(seen, obj_id)
+    return bool(seen.above(obj_id)) or any(o.id != obj_id and _top_m(seen, o.id) > top and
+                                          o.footprint.intersects(fp) for o in seen.objects)
+
+
+def _aside(seen: Scene, obj_id: int, rng: np.random.Generator) -> Pose2D | None:
+    """A free pose on the table for ``obj_id``, ``ASIDE_MARGIN_M`` clear of every perceived object."""
+    from lgmcts.bench.layout import Layout
+    from lgmcts.scene.geometry import footprint_at
+
+    lay = Layout(seen.workspace)
+    for o in seen.objects:
+        if o.id != obj_id:
+            lay.add(o.id, footprint_at(o.shape, o.pose))
+    return lay.random_free_pose(seen.obj(obj_id).shape, rng, margin_m=ASIDE_MARGIN_M)
+
+
+def perceive_task(task, mode: str, *, seed: int = 0) -> Look:
+    """The task as the camera sees its start, after looking under every stack: each object
+    seen on top of another, or resting on something hidden (``hidden_under``), is moved aside
+    (to a free spot of the perceived table, an ``unstack`` move, in its true frame) and the
+    table is seen again, at most ``MAX_LOOKS`` times; a lower object, mostly covered, is then
+    seen whole. The moves are the plan's prelude."""
+    from lgmcts.planner import apply_plan
+    from lgmcts.planner.plan import Action, Plan
+
+    truth, prelude = task.scene, []
+    rng = np.random.default_rng(seed)
+    for look in range(MAX_LOOKS + 1):
+        seen, hidden = _perceive(truth, mode, seed=seed + look)
+        tops = sorted(set(hidden) | {o.id for o in seen.objects if o.on is not None})
+        if not tops or look == MAX_LOOKS:
+            break
+        moves, placed = [], seen
+        for i in sorted(tops, key=lambda k: -_top_m(seen, k)):  # the highest first
+            to = _aside(placed, i, rng) if not _under_something(seen, i) else None
+            if to is not None:
+                moves.append(Action(i, seen.pose(i), to, None, "unstack"))
+                placed = placed.with_pose(i, to)
+        if not moves:
+            break
+        moved = plan_in_true_frames(Plan("solved", tuple(moves)), seen, truth)
+        prelude += list(moved.actions)
+        truth = apply_plan(truth, moved)
+    return Look(replace(task, scene=seen), truth, tuple(prelude))
 
 
 def plan_in_true_frames(plan, perceived: Scene, truth: Scene):

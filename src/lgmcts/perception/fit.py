@@ -5,14 +5,19 @@ fitted, and scored by intersection over union (IoU) with the observed region:
 
 * box: OpenCV's minimum-area rectangle of the points (``cv2.minAreaRect``);
 * cylinder: a least-squares circle through the points' convex hull;
-* prism: the outlines of the kitting catalogue (:mod:`lgmcts.bench.objects`), scaled to the
-  observed area, turned over their symmetry period (8 degree steps, then 1 and 1/3 degree
-  around the best, with three scales) and placed by centroid;
+* prism: the outlines of the kitting catalogue (:mod:`lgmcts.scene.catalogue`), scaled to the
+  observed area, turned over their symmetry period (8 degree steps on a 2 mm raster; the
+  outlines within ``SHORTLIST_IOU`` of the best are refined on the 1 mm raster at 2 degree
+  steps with three scales, then 1/2 and 1/6 degree) and placed by centroid;
   the best gives the name ("star") and the object frame of that shape. When no outline fits,
   the observed outline itself, simplified (``cv2.approxPolyDP``), framed at its centroid.
 
 The simplest model within ``SIMPLER_MARGIN`` of the best IoU wins (box, then cylinder, then
-prism). The outer samples of a surface lie on average half a sample spacing inside its edge;
+prism). A cylinder and a regular outline (hexagon, pentagon, ...) of ``n``-fold symmetry overlap
+too well for IoU to tell them apart under a millimetre of edge noise; when their IoUs are within
+``ROUND_GAP_IOU``, the outline's corners decide: the ``n``-th harmonic of the boundary's radius
+about the centre (a least-squares fit) is that of the outline (at least ``CORNER_FRACTION`` of
+it) or that of a circle (noise only). The outer samples of a surface lie on average half a sample spacing inside its edge;
 ``spacing_m`` (about depth / fx) corrects box and cylinder sizes for it.
 
 Where a higher object covers part of this one, the covered region is *unknown*, not empty:
@@ -41,9 +46,15 @@ HIDDEN_MARGIN = 0.02  # ... when objects on top hide over HIDDEN_FRACTION of it 
 HIDDEN_FRACTION = 0.1
 MIN_FIT_IOU = 0.6  # below: the object cannot be fitted (reported, left out)
 MIN_TEMPLATE_IOU = 0.75  # below: a generic polygon instead of a catalogue outline
-COARSE_STEP_DEG, FINE_STEP_DEG = 8.0, 0.33
+COARSE_STEP_DEG, FINE_STEP_DEG = 8.0, 0.5
 SCALES = (0.97, 1.0, 1.03)
+COARSE_FACTOR = 2  # the coarse yaw search runs on 2 mm cells
+SHORTLIST_IOU = 0.1  # outlines this far below the best at coarse yaw steps are not refined
 POLY_SIMPLIFY_M = 0.0015
+ROUND_GAP_IOU = 0.04  # a cylinder and a regular outline this close in IoU: the corners decide
+ROUND_MIN_SYMMETRY = 5  # outlines of 5-fold or higher symmetry are round enough to be taken for a circle
+CORNER_FRACTION = 0.52  # of the outline's n-th harmonic (tuned on elgr-v1 dev tasks 0-59: discs <= 0.49, hexagons >= 0.56)
+MIN_BOUNDARY_SEEN = 0.7  # of the boundary not next to hidden parts, to judge corners
 
 
 @dataclass(frozen=True)
@@ -81,29 +92,55 @@ def _templates() -> dict[str, tuple[np.ndarray, float, float, np.ndarray]]:
     return out
 
 
-@dataclass(frozen=True)
 class Raster:
-    """A local 1 mm raster of an object: observed (uint8 0/1), unknown (hidden: 0/1), origin (m)."""
+    """A local raster of an object (working state of one fit, not a contract): ``observed`` and
+    ``unknown`` (hidden) as uint8 0/1 images, pixel (row i, col j) centred at
+    ``origin + (j + 0.5, i + 0.5) * cell_m`` (world, m)."""
 
-    observed: np.ndarray
-    unknown: np.ndarray
-    origin: np.ndarray
+    def __init__(self, observed: np.ndarray, unknown: np.ndarray, origin: np.ndarray, cell_m: float = RASTER_M):
+        self.observed, self.unknown, self.origin, self.cell_m = observed, unknown, origin, cell_m
+        self._weights = None
 
     def to_px(self, xy: np.ndarray) -> np.ndarray:
-        return (np.asarray(xy, dtype=np.float64) - self.origin) / RASTER_M - 0.5
+        return (np.asarray(xy, dtype=np.float64) - self.origin) / self.cell_m - 0.5
+
+    def coarse(self, factor: int = 2) -> "Raster":
+        """The raster at ``factor`` times the cell size (a cell is observed / unknown when most
+        of its pixels are)."""
+        h, w = (np.asarray(self.observed.shape) // factor) * factor
+
+        def down(img):
+            return (img[:h, :w].reshape(h // factor, factor, w // factor, factor).mean(axis=(1, 3)) >= 0.5
+                    ).astype(np.uint8)
+
+        return Raster(down(self.observed), down(self.unknown), self.origin, self.cell_m * factor)
 
     def fill(self, polys_xy) -> np.ndarray:
         """Stack (n, h, w) of 0/1 images of polygons given as world vertices (n, k, 2) or a list."""
         out = np.zeros((len(polys_xy),) + self.observed.shape, np.uint8)
-        for img, xy in zip(out, polys_xy):
-            cv2.fillPoly(img, [np.round(self.to_px(xy) * 16).astype(np.int32)], 1, lineType=cv2.LINE_8, shift=4)
+        if isinstance(polys_xy, np.ndarray):  # one conversion for the whole stack (1/16 px fixed point)
+            fixed = np.round(self.to_px(polys_xy) * 16).astype(np.int32)
+        else:
+            fixed = [np.round(self.to_px(xy) * 16).astype(np.int32) for xy in polys_xy]
+        for img, pts in zip(out, fixed):
+            cv2.fillPoly(img, [pts], 1, lineType=cv2.LINE_8, shift=4)
         return out
 
     def ious(self, models: np.ndarray) -> np.ndarray:
-        """IoU of each model image (n, h, w) with the observed region, hidden parts not counted."""
-        inter = np.count_nonzero(models & self.observed, axis=(1, 2))
-        union = np.count_nonzero(self.observed | (models & (1 - self.unknown)), axis=(1, 2))
-        return np.where(union > 0, inter / np.maximum(union, 1), 0.0)
+        """IoU of each model image (n, h, w) with the observed region, hidden parts not counted.
+
+        The observed and the unknown regions are disjoint, so the union is
+        ``|observed| + |model - unknown| - |model & observed|`` (OpenCV counts, one thread)."""
+        if self._weights is None:
+            self._weights = (np.count_nonzero(self.observed), 1 - self.unknown, bool(self.unknown.any()))
+        n_obs, known, any_unknown = self._weights
+        out = np.zeros(len(models))
+        for k, m in enumerate(models):
+            inter = cv2.countNonZero(cv2.bitwise_and(m, self.observed))
+            kept = cv2.countNonZero(cv2.bitwise_and(m, known)) if any_unknown else cv2.countNonZero(m)
+            union = n_obs + kept - inter
+            out[k] = inter / union if union > 0 else 0.0
+        return out
 
     def rasterise(self, geom) -> np.ndarray:
         """0/1 image of a shapely (multi)polygon's exteriors."""
@@ -169,6 +206,52 @@ def fit_circle(xy: np.ndarray, spacing_m: float) -> tuple[float, float, float]:
     return float(cx), float(cy), float(r)
 
 
+def harmonic(xy: np.ndarray, centre: np.ndarray, n: int) -> np.ndarray:
+    """Coefficients (a, b) (m) of ``a cos(n t) + b sin(n t)`` in the radius of boundary points
+    ``xy`` (N, 2) about ``centre`` at angle ``t``, fitted by least squares with the mean radius
+    and the first harmonic (which absorbs a small error of the centre)."""
+    d = np.asarray(xy, dtype=np.float64) - centre
+    th, rad = np.arctan2(d[:, 1], d[:, 0]), np.hypot(d[:, 0], d[:, 1])
+    a = np.c_[np.ones_like(th), np.cos(th), np.sin(th), np.cos(n * th), np.sin(n * th)]
+    coef, *_ = np.linalg.lstsq(a, rad, rcond=None)
+    return coef[3:5]
+
+
+@lru_cache(maxsize=64)
+def _outline_harmonic(name: str) -> tuple[int, float, float]:
+    """(n, a, b) of a catalogue outline of n-fold symmetry at scale 1, yaw 0 (n = 0: none)."""
+    verts, _, period, tc = _templates()[name]
+    n = int(round(2 * math.pi / period))
+    if n < 3:
+        return 0, 0.0, 0.0
+    ring = Polygon(verts).exterior
+    pts = np.array([ring.interpolate(t, normalized=True).coords[0] for t in np.linspace(0, 1, 720, endpoint=False)])
+    a, b = harmonic(pts, tc, n)
+    return n, float(a), float(b)
+
+
+def corner_ratio(r: "Raster", covered_px: np.ndarray, name: str, scale: float, yaw: float) -> float | None:
+    """How much of the corners of outline ``name`` at ``scale`` and ``yaw`` the observed
+    boundary has: its n-th harmonic projected on the outline's, over the outline's (1 for the
+    outline itself, about 0 for a circle). None: the outline has no n-fold symmetry, or too much
+    of the boundary is next to parts covered by objects on top (``covered_px``, raster 0/1)."""
+    n, a0, b0 = _outline_harmonic(name)
+    cont = r.contour()
+    if n == 0 or cont is None or len(cont) < 4 * n:
+        return None
+    px = cont[:, 0, :]
+    near = cv2.dilate(covered_px, np.ones((5, 5), np.uint8))[px[:, 1], px[:, 0]] > 0
+    if np.mean(~near) < MIN_BOUNDARY_SEEN:
+        return None
+    xy = r.origin + (px[~near] + 0.5) * RASTER_M
+    ys, xs = np.nonzero(r.observed)
+    centre = r.origin + (np.c_[xs, ys].mean(axis=0) + 0.5) * RASTER_M
+    c, s = math.cos(n * yaw), math.sin(n * yaw)
+    ref = np.array([a0 * c - b0 * s, a0 * s + b0 * c])
+    amp = float(np.hypot(*ref))
+    return float(harmonic(xy, centre, n) @ ref) / (amp * amp * scale)
+
+
 def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.ndarray, yaws: np.ndarray):
     """World vertices (n, k, 2) and origins (n, 2) of an outline at each (scale, yaw), centroid fixed."""
     cs, sn = np.cos(yaws), np.sin(yaws)
@@ -179,29 +262,36 @@ def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.
 
 
 def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray):
-    """Best catalogue outline: (iou, name, scale, pose)."""
-    names = list(_templates())  # all: Hu-moment shortlists (cv2.matchShapes) missed letters
-    best = (0.0, None, 1.0, None)
-    for name in names:
+    """Best catalogue outline: (iou, name, scale, pose), and {name: (iou, scale, pose)} of
+    every refined outline. Every outline is tried at coarse yaw
+    steps on a ``COARSE_FACTOR`` times coarser raster; those within ``SHORTLIST_IOU`` of the
+    best coarse IoU are refined on the full raster."""
+    coarse, rc = {}, r.coarse(COARSE_FACTOR)
+    for name in _templates():  # all: Hu-moment shortlists (cv2.matchShapes) missed letters
         verts, area, period, tc = _templates()[name]
         s0 = math.sqrt(area_m2 / area)
         yaws = np.radians(np.arange(0.0, math.degrees(period), COARSE_STEP_DEG))
         world, _ = _placed(verts, tc, centroid, np.full(len(yaws), s0), yaws)
-        ious = r.ious(r.fill(world))
+        ious = rc.ious(rc.fill(world))
         k = int(np.argmax(ious))
-        if ious[k] < best[0] - 0.1:
+        coarse[name] = (float(ious[k]), float(yaws[k]), s0)
+    top = max(v[0] for v in coarse.values())
+    best, refined = (0.0, None, 1.0, None), {}
+    for name, (c_iou, y, sc) in coarse.items():
+        if c_iou < top - SHORTLIST_IOU:
             continue
-        y, sc = yaws[k], s0
-        for step_deg, n_steps, scales in ((1.0, 4, SCALES), (FINE_STEP_DEG, 3, (1.0,))):
+        verts, _, _, tc = _templates()[name]
+        for step_deg, n_steps, scales in ((2.0, 5, SCALES), (FINE_STEP_DEG, 2, (1.0,)), (FINE_STEP_DEG / 3, 1, (1.0,))):
             fy = y + np.radians(np.arange(-n_steps, n_steps + 1) * step_deg)
             grid_y, grid_s = np.meshgrid(fy, sc * np.asarray(scales))
             world, origin = _placed(verts, tc, centroid, grid_s.ravel(), grid_y.ravel())
             ious = r.ious(r.fill(world))
             k = int(np.argmax(ious))
             y, sc = float(grid_y.ravel()[k]), float(grid_s.ravel()[k])
+        refined[name] = (float(ious[k]), sc, Pose2D(float(origin[k, 0]), float(origin[k, 1]), wrap_angle(y)))
         if ious[k] > best[0]:
-            best = (float(ious[k]), name, sc, Pose2D(float(origin[k, 0]), float(origin[k, 1]), wrap_angle(y)))
-    return best
+            best = (float(ious[k]), name, *refined[name][1:])
+    return best, refined
 
 
 def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=None) -> FootprintFit | None:
@@ -235,7 +325,7 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     area_px = n_obs + np.count_nonzero(hull)
     ys, xs = np.nonzero(r.observed | hull)
     centroid = r.origin + (np.c_[xs, ys].mean(axis=0) + 0.5) * RASTER_M
-    t_iou, t_name, t_scale, t_pose = _template_fit(r, area_px * RASTER_M ** 2, centroid)
+    (t_iou, t_name, t_scale, t_pose), refined = _template_fit(r, area_px * RASTER_M ** 2, centroid)
     scores["prism"] = t_iou
     best = max(scores.values())
     if best < MIN_FIT_IOU:
@@ -246,7 +336,22 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         best = max(scores["box"], scores["cylinder"])  # the better simple model, not the first one
     if scores["box"] >= best - margin["box"] and (not hidden or scores["box"] >= scores["cylinder"]):
         return FootprintFit(Box((sx, sy, 1.0)), pose_b, "box", scores["box"], scores)
-    if scores["cylinder"] >= best - margin["cylinder"]:
+    # round outlines (hexagon, pentagon, ...) as close to the circle as the best outline: the corners decide
+    round_fits = {k: v for k, v in refined.items() if _outline_harmonic(k)[0] >= ROUND_MIN_SYMMETRY
+                  and v[0] >= max(scores["cylinder"], t_iou) - ROUND_GAP_IOU}
+    corners = None
+    if round_fits and scores["cylinder"] >= t_iou - ROUND_GAP_IOU:
+        covered_px = r.rasterise(covered) if covered is not None and not covered.is_empty else \
+            np.zeros_like(r.observed)
+        ratios = {k: corner_ratio(r, covered_px, k, v[1], v[2].yaw) for k, v in round_fits.items()}
+        ratios = {k: v for k, v in ratios.items() if v is not None}
+        if ratios:
+            name = max(ratios, key=ratios.get)
+            corners = name if ratios[name] >= CORNER_FRACTION else False
+    if corners:
+        t_iou, t_scale, t_pose = refined[corners]
+        return FootprintFit(kitting_shape(corners, t_scale, 1.0), t_pose, corners, t_iou, scores)
+    if corners is False or scores["cylinder"] >= best - margin["cylinder"]:
         return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", scores["cylinder"], scores)
     if t_iou >= MIN_TEMPLATE_IOU:
         return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores)

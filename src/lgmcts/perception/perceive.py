@@ -9,8 +9,15 @@ Steps (each in its own module):
    a top-view height map; one segment per instance mask, or per height/colour plateau.
    A plateau that no shape fits well and that falls apart where it is narrowest is split
    (two touching objects of one colour and height) when every piece fits well.
-3. Supports and heights: a segment whose centre lies over a lower segment's footprint rests on
-   it (``on``); its height is its top minus the support's top.
+3. Supports and heights: a segment whose centre lies over a lower segment's footprint (or,
+   failing that, whose footprint overlaps a lower one's by ``SUPPORT_MIN_SHARE`` of its area)
+   rests on it (``on``); its height is its top minus the support's top.
+   An object whose side walls end well above what it rests on (the table or its support: the
+   ``WALL_BASE_PERCENTILE`` of its wall readings lies more than ``SHORT_GAP_M`` above it for
+   objects up to ``SHORT_TOP_M`` tall, else more than ``HIDDEN_GAP_M`` above that percentile
+   of walls reaching down to it) stands on something the camera cannot see, fully hidden under it: no camera sees it from
+   there, so it is not in the scene; ``hidden_under`` and a warning name the object on top
+   (move it aside and look again: :mod:`lgmcts.bench.perceived` does).
 4. :mod:`~lgmcts.perception.fit`: box / cylinder / prism footprint with yaw and size; parts
    covered by objects on top count as unknown.
 5. :mod:`~lgmcts.perception.naming`: colour in CIELAB against the palette; a name from the
@@ -37,21 +44,31 @@ from lgmcts.perception.camera import CameraSpec
 from lgmcts.perception.cloud import PLANE_INLIER_M, Plane, back_project, fit_table_plane
 from lgmcts.perception.fit import FootprintFit, fit_footprint
 from lgmcts.perception.naming import color_name, shape_name
-from lgmcts.perception.segment import (CELL_M, HEIGHT_STEP_M, Segment, TopView, lab_image, merge_fragments,
+from lgmcts.perception.segment import (CELL_M, HEIGHT_STEP_M, MIN_OBJECT_HEIGHT_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
                                        object_pixels, plateaus, segments_from_masks, segments_from_plateaus,
                                        split_segment, top_view)
 from lgmcts.scene.model import Scene, SceneObject, Workspace
+from lgmcts.scene.pose import Pose2D
 from lgmcts.scene.shapes import Box, Cylinder, Prism
 
 WORKSPACE_ROUND_M = 0.005  # a detected table extent is rounded to this grid
 TOP_FACE_TOL_M = 0.004  # pixels this close to the top height are the top face (colour)
 SUPPORT_REACH_M = 0.003  # a stacked centre may lie this far outside its support's fitted footprint
+SUPPORT_MIN_SHARE = 0.3  # ... or the object's footprint overlaps its support's by this share of its area
 SATURATED = 250.0  # of 255
 LOCAL_TABLE_PX = 25  # the table within this many pixels of an object sets its light
 TABLE_REFERENCE_RGB = (226.0, 204.0, 166.0)  # our table top under the model's lights (median of a clean render)
 COVER_REACH_M = 0.006  # higher segments this close to a segment may hide part of it
 SPLIT_BELOW_IOU = 0.8  # a worse fit may be two touching objects of one colour and height
 SPLIT_MIN_PART_IOU = 0.8
+SEPARATE_MAX_M2 = 60e-6  # smaller overlaps of fitted footprints are fit errors, pushed apart
+SEPARATE_STEPS_M = (0.0005, 0.001, 0.0015, 0.002, 0.003)
+WALL_BAND_M = 0.0025  # readings this close to an object's outline are its side walls
+WALL_BASE_PERCENTILE = 10
+MIN_WALL_PIXELS = 15
+HIDDEN_MAX_TOP_M = 0.06  # objects whose top is higher are not checked
+SHORT_TOP_M, SHORT_GAP_M = 0.04, 0.004  # objects up to 40 mm tall: walls ending 4 mm above their rest
+HIDDEN_GAP_M = 0.002  # taller objects: walls ending this far above the percentile of walls reaching their rest
 UNSEEN_REACH_M = 0.03  # cells with no reading this close to a segment may hide part of it
 
 
@@ -87,6 +104,9 @@ class PerceptionResult:
         plane: the fitted table plane.
         time_s: wall time of :func:`perceive`.
         debug: arrays for the debug pictures (top view, segment labels per pixel).
+        hidden_under: ids of objects resting on something the camera cannot see (their side walls
+            end well above the table or their support: see :func:`wall_base_m`); the scene
+            lacks what is under them, and ``warnings`` says so.
     """
 
     scene: Scene
@@ -95,6 +115,7 @@ class PerceptionResult:
     plane: Plane
     time_s: float
     debug: dict = field(default_factory=dict, repr=False, compare=False)
+    hidden_under: tuple[int, ...] = ()
 
 
 def check_inputs(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, masks: np.ndarray | None = None) -> None:
@@ -113,7 +134,8 @@ def check_inputs(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, masks: n
     if masks is not None and masks.shape != want:
         raise PerceptionError(f"the mask image has shape {masks.shape}, expected {want}.",
                               remedy="Give one instance-id image (0 = background) of the colour image's size.")
-    finite = depth_m[np.isfinite(depth_m) & (depth_m > 0)]
+    sub = depth_m[::4, ::4]  # the units check needs no more
+    finite = sub[np.isfinite(sub) & (sub > 0)]
     if finite.size and float(np.median(finite)) > 20.0:
         raise PerceptionError(f"the depth readings have a median of {float(np.median(finite)):.0f}; depth must be "
                               "in metres.", remedy="Convert the depth to metres (e.g. divide millimetres by 1000).")
@@ -140,6 +162,7 @@ def table_workspace(points: np.ndarray, plane: Plane, cam: CameraSpec) -> Worksp
                               remedy="Give the workspace explicitly (--workspace X0 X1 Y0 Y1), or move the camera "
                                      "back so that the whole table top is in view.")
     xy = points[table][:, :2]
+    xy = xy[::4] if len(xy) > 40_000 else xy  # strided: the extent is rounded to WORKSPACE_ROUND_M anyway
     lo = np.percentile(xy, 0.05, axis=0)
     hi = np.percentile(xy, 99.95, axis=0)
     r = WORKSPACE_ROUND_M
@@ -274,7 +297,32 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         c = Point(fits[i].pose.x, fits[i].pose.y)
         below = [j for j in order if top[j] < top[i] - HEIGHT_STEP_M
                  and _footprint(fits[j]).buffer(SUPPORT_REACH_M).contains(c)]
+        if not below:  # a centre just off a poorly fitted support: the lower object it overlaps most
+            fp = _footprint(fits[i])
+            share = {j: fp.intersection(_footprint(fits[j])).area / max(fp.area, 1e-12) for j in order
+                     if top[j] < top[i] - HEIGHT_STEP_M}
+            below = [j for j in share if share[j] >= SUPPORT_MIN_SHARE]
         support[i] = max(below, key=lambda j: top[j]) if below else None
+    # an object whose walls end well above what it was seen to rest on: something hidden under it
+    hidden_under = []
+    obj_px = np.flatnonzero(obj_mask.ravel())
+    in_segment = np.zeros(obj_mask.size, bool)
+    for x in segs:
+        in_segment[x.pixels] = True
+    loose_px = obj_px[~in_segment[obj_px]]  # e.g. the lowest wall readings of a tall object, cut off its plateau
+    for i in order:
+        if top[i] > HIDDEN_MAX_TOP_M:  # tall walls are seen too sparsely near the table to tell
+            continue
+        seg_i = next(x for x in segs if x.id == i)
+        walls = wall_base_m(seg_i, fits[i], np.concatenate([seg_i.pixels, loose_px]), flat_pts, flat_h)
+        rests_m = top[support[i]] if support[i] is not None else MIN_OBJECT_HEIGHT_M
+        # low objects: walls reach rests_m; taller ones: their percentile lies that far up the span
+        if top[i] <= SHORT_TOP_M:
+            limit_m = rests_m + SHORT_GAP_M
+        else:
+            limit_m = rests_m + WALL_BASE_PERCENTILE / 100 * (top[i] - rests_m) + HIDDEN_GAP_M
+        if walls is not None and walls > limit_m:
+            hidden_under.append((i, walls))
     id_of = {sid: (sid - 1 if masks is not None else k) for k, sid in enumerate(order)}
     if masks is None:
         id_of = {sid: k for k, sid in enumerate(sorted(fits))}
@@ -290,13 +338,23 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         label = None
         if labels:
             label = labels.get(str(sid), labels.get(sid))
-        name = str(label) if label else (f.kind if f.kind not in ("box", "cylinder", "polygon") else shape_name(shape))
+        hole = centre_hole(tv, f.pose.x, f.pose.y, top[sid]) if f.kind == "cylinder" else False
+        if hole is None:
+            warnings.append(f"object {id_of[sid]}: its centre is covered, so whether it has a hole (ring or disc) "
+                            "cannot be seen")
+        name = str(label) if label else (f.kind if f.kind not in ("box", "cylinder", "polygon")
+                                         else shape_name(shape, hole=bool(hole)))
         on = id_of[support[sid]] if support[sid] is not None else None
         objects.append(SceneObject(id_of[sid], name, colour, shape, f.pose, on))
         infos.append(PerceivedObject(id_of[sid], sid, f.kind, round(f.iou, 4), round(top[sid], 4), len(s.pixels)))
     scene = Scene(workspace, tuple(objects))
+    for i, walls in hidden_under:
+        warnings.append(f"object {id_of[i]} ({scene.obj(id_of[i]).describe()}): its walls end {walls * 1000:.0f} mm "
+                        "above the table, so it rests on something the camera cannot see (an object hidden under "
+                        "it); the scene lacks that object - move this one aside and look again")
     from lgmcts.scene.geometry import find_overlaps
 
+    scene = _separate(scene, warnings)
     for a, b, area in find_overlaps(scene):
         if scene.obj(a).on is None and scene.obj(b).on is None:  # load_scene would refuse the file
             warnings.append(f"objects {a} and {b} overlap by {area * 1e6:.0f} mm^2 on the table (a stack seen as "
@@ -306,7 +364,8 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         if s.id in fits:
             pixel_labels[s.pixels] = id_of[s.id] + 1
     debug = {"top_view": tv, "pixel_labels": pixel_labels.reshape(depth_m.shape), "rgb": rgb}
-    return PerceptionResult(scene, tuple(infos), tuple(warnings), plane, time.perf_counter() - t0, debug)
+    return PerceptionResult(scene, tuple(infos), tuple(warnings), plane, time.perf_counter() - t0, debug,
+                            hidden_under=tuple(sorted(id_of[i] for i, _ in hidden_under)))
 
 
 def _balanced_lab(rgb: np.ndarray, pixels: np.ndarray, table_px: np.ndarray) -> np.ndarray:
@@ -325,6 +384,60 @@ def _balanced_lab(rgb: np.ndarray, pixels: np.ndarray, table_px: np.ndarray) -> 
     # a clipped channel was at least this bright under any light: it stays at full scale
     balanced = np.where(raw >= SATURATED, 255.0, np.clip(raw / np.maximum(gain, 0.2), 0, 255))
     return lab_image(balanced.reshape(1, 1, 3).astype(np.uint8))[0, 0]
+
+
+def wall_base_m(seg: Segment, fit: FootprintFit, obj_px: np.ndarray, flat_pts: np.ndarray,
+                flat_h: np.ndarray) -> float | None:
+    """How low the object's side walls reach (m above the table): the ``WALL_BASE_PERCENTILE``
+    of the heights of the readings ``obj_px`` (flat indices: the segment's pixels and the object
+    pixels of no segment) within ``WALL_BAND_M`` of the object's outline and below its top. An object standing on the table shows walls down to the lowest object readings
+    (``MIN_OBJECT_HEIGHT_M``); one resting on a narrower support hidden under it shows walls only
+    down to the support's top (below, the camera sees through the gap under it). None: too few
+    wall readings to tell (the walls face away from the camera)."""
+    fp = _footprint(fit)
+    x0, y0, x1, y1 = fp.bounds
+    xy = flat_pts[obj_px, :2]
+    box = ((xy[:, 0] > x0 - WALL_BAND_M) & (xy[:, 0] < x1 + WALL_BAND_M) & (xy[:, 1] > y0 - WALL_BAND_M)
+           & (xy[:, 1] < y1 + WALL_BAND_M))
+    px = obj_px[box]
+    h = flat_h[px]
+    low = h < seg.top_m - HEIGHT_STEP_M
+    px, h = px[low], h[low]
+    if len(px) < MIN_WALL_PIXELS:
+        return None
+    near = h[shapely.distance(fp.boundary, shapely.points(flat_pts[px, :2])) < WALL_BAND_M]
+    return float(np.percentile(near, WALL_BASE_PERCENTILE)) if len(near) >= MIN_WALL_PIXELS else None
+
+
+def _separate(scene: Scene, warnings: list[str]) -> Scene:
+    """Push apart objects whose fitted footprints overlap slightly (up to ``SEPARATE_MAX_M2``):
+    solid objects do not interpenetrate, so such an overlap is a fit error of a millimetre or
+    two. Each pair moves apart along the line between their centres, by the smallest of
+    ``SEPARATE_STEPS_M`` that clears it (objects with something on them stay); each push is
+    reported in ``warnings``."""
+    from lgmcts.scene.geometry import find_overlaps
+
+    for a, b, area in find_overlaps(scene):
+        if area > SEPARATE_MAX_M2:
+            continue
+        movable = [i for i in (a, b) if not scene.above(i)]
+        if not movable:
+            continue
+        pa, pb = scene.pose(a), scene.pose(b)
+        d = np.array([pb.x - pa.x, pb.y - pa.y])
+        d = d / np.linalg.norm(d) if np.linalg.norm(d) > 1e-9 else np.array([1.0, 0.0])
+        for step in SEPARATE_STEPS_M:
+            trial = scene
+            for i, sign in ((a, -1.0), (b, 1.0)):
+                if i in movable:
+                    p, shift = scene.pose(i), sign * d * step / len(movable)
+                    trial = trial.with_pose(i, Pose2D(p.x + shift[0], p.y + shift[1], p.yaw), on=scene.obj(i).on)
+            if not any({x, y} == {a, b} for x, y, _ in find_overlaps(trial)):
+                warnings.append(f"objects {a} and {b} overlapped by {area * 1e6:.1f} mm^2 as fitted; pushed "
+                                f"{step * 1000:.1f} mm apart")
+                scene = trial
+                break
+    return scene
 
 
 def _footprint(fit: FootprintFit) -> Polygon:
