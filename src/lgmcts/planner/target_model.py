@@ -29,13 +29,42 @@ import numpy as np
 from shapely.geometry import Point, Polygon
 
 from lgmcts.planner.state import PlanState
-from lgmcts.scene.grid import Grid
+from lgmcts.scene.grid import Grid, cell_cdf, draw_cells
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
 
 DENSITY_FLOOR = 1e-12  # product density values below this count as zero
 SUPPORT_TOL_M = 1e-6  # m: a stacked centre may be this far outside its support's footprint
 KEEP_OUT_MAX_FRACTION = 0.5  # a prior region larger than this share of the table is not kept free
+
+
+class GridPrior:
+    """A product density on the grid, summarised once for drawing and keep-out regions.
+
+    Attributes:
+        density: ``(ny, nx)`` non-negative weights, values at or below ``DENSITY_FLOOR`` set to 0
+            (read-only; shared by every target that asks for the same product).
+        cells, cdf: the :func:`lgmcts.scene.grid.cell_cdf` summary (sparse for a narrow prior).
+        total: the sum of ``density`` (``cdf[-1]``, bit for bit a dense cumsum's last entry).
+    """
+
+    __slots__ = ("density", "cells", "cdf", "total", "__dict__")
+
+    def __init__(self, density: np.ndarray):
+        density = np.where(density > DENSITY_FLOOR, density, 0.0)
+        density.setflags(write=False)
+        self.density = density
+        self.cells, self.cdf = cell_cdf(density)
+        self.total = float(self.cdf[-1]) if len(self.cdf) else 0.0
+
+    @cached_property
+    def region(self) -> np.ndarray | None:
+        """See :meth:`Target.region` (computed once per product, read-only)."""
+        mask = self.density > DENSITY_FLOOR
+        if not mask.mean() <= KEEP_OUT_MAX_FRACTION:
+            return None
+        mask.setflags(write=False)
+        return mask
 
 
 @runtime_checkable
@@ -99,6 +128,8 @@ class Target:
     a prior (sample a table position) decides the position. The prior's grid density is
     computed only when asked for (f_free sampling, relocation regions, emptiness tests):
     an object in a single goal draws candidates from the pattern's own sampler instead.
+    ``density_fn()`` returns a :class:`GridPrior` (shared between targets of the same product,
+    so its cdf and region are computed once) or a plain ``(ny, nx)`` density array.
 
     Attributes:
         obj: the object.
@@ -109,7 +140,7 @@ class Target:
 
     def __init__(self, obj: int, *, support: int | None = None, fixed: Pose2D | None = None,
                  sampler: Callable[[np.random.Generator], Pose2D] | None = None,
-                 density_fn: Callable[[], tuple] | None = None, yaw_hint: float | None = None,
+                 density_fn: Callable[[], GridPrior | np.ndarray] | None = None, yaw_hint: float | None = None,
                  yaw_ctx: tuple | None = None):
         self.obj, self.support, self.fixed = obj, support, fixed
         self.sampler, self._density_fn = sampler, density_fn
@@ -120,18 +151,26 @@ class Target:
         return self._density_fn is not None
 
     @cached_property
-    def _grid_prior(self) -> tuple:
-        return self._density_fn() if self._density_fn is not None else (None, None, 0.0)
+    def _grid_prior(self) -> GridPrior | None:
+        if self._density_fn is None:
+            return None
+        prior = self._density_fn()
+        if isinstance(prior, GridPrior):
+            return prior
+        # a plain density array, or a (density, cdf, total) tuple as before GridPrior
+        return GridPrior(np.asarray(prior[0] if isinstance(prior, tuple) else prior, dtype=float))
 
     @property
     def density(self) -> np.ndarray | None:
-        """Unnormalised product density ``(ny, nx)`` of the goals' priors (None: no prior)."""
-        return self._grid_prior[0]
+        """Unnormalised product density ``(ny, nx)`` of the goals' priors (None: no prior; read-only)."""
+        prior = self._grid_prior
+        return None if prior is None else prior.density
 
     @property
     def total(self) -> float:
         """Sum of the density (0: the prior is empty, the object has nowhere to go)."""
-        return self._grid_prior[2]
+        prior = self._grid_prior
+        return 0.0 if prior is None else prior.total
 
     def draw(self, grid: Grid, rng: np.random.Generator, n: int) -> Iterator[Pose2D]:
         """Up to ``n`` candidate goal poses from the prior (ignoring collisions), lazily: a
@@ -140,13 +179,13 @@ class Target:
             for _ in range(n):
                 yield self.sampler(rng)
             return
-        d, cdf, total = self._grid_prior
-        if cdf is None or not total > 0:
+        prior = self._grid_prior
+        if prior is None or not prior.total > 0:
             return
-        cells = np.searchsorted(cdf, rng.random(n) * total, side="right")
+        flats = draw_cells(prior.cells, prior.cdf, rng.random(n) * prior.total, prior.density.size)
         jitter = rng.random((n, 2))
         x0, y0 = grid.workspace.x[0], grid.workspace.y[0]
-        for flat, (u, v) in zip(np.minimum(cells, len(cdf) - 1), jitter):
+        for flat, (u, v) in zip(flats, jitter):
             i, j = divmod(int(flat), grid.nx)
             x, y = float(x0 + (j + u) * grid.dx), float(y0 + (i + v) * grid.dy)
             yield Pose2D(x, y, self.yaw_at(x, y, rng))
@@ -163,11 +202,8 @@ class Target:
         """Bool mask ``(ny, nx)`` of cells where the density is positive, the region a
         relocated obstacle should stay out of. None when there is no prior or it covers more
         than ``KEEP_OUT_MAX_FRACTION`` of the table (a uniform prior: nothing to keep out of)."""
-        d = self.density
-        if d is None:
-            return None
-        mask = d > DENSITY_FLOOR
-        return mask if mask.mean() <= KEEP_OUT_MAX_FRACTION else None
+        prior = self._grid_prior
+        return None if prior is None else prior.region
 
 
 def over_support(scene: Scene, support: int, x: float, y: float) -> bool:

@@ -33,7 +33,7 @@ from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
 from lgmcts.planner.state import PlanState
-from lgmcts.planner.target_model import DENSITY_FLOOR, SUPPORT_TOL_M, Target, over_support
+from lgmcts.planner.target_model import SUPPORT_TOL_M, GridPrior, Target, over_support
 
 DENSITY_CACHE_MAX = 8192  # product densities kept per planner run
 ROOM_GAP_M = 0.01  # m: smallest gap between an anchor and a member its spatial goals put next to it
@@ -207,7 +207,7 @@ class PatternTargets:
             support = next(iter(supports))
             sp = state.scene.pose(support)
             if density_fn is not None:
-                d = density_fn()[0]
+                d = density_fn().density
                 if not d[self.grid.index_of(sp.x, sp.y)] > 0:
                     return None  # the other goals forbid the top of the support
             if not over_support(state.scene, support, sp.x, sp.y):
@@ -220,17 +220,15 @@ class PatternTargets:
             sampler = lambda rng: spec.sample(ctx, rng)  # noqa: E731 - the pattern's own prior sampler
         return Target(obj, sampler=sampler, density_fn=density_fn, yaw_hint=yaw_hint, yaw_ctx=yaw_ctx)
 
-    def _product_density(self, key: tuple, planar) -> tuple:
-        """``(density, cdf, total)`` of the product of the planar goals' priors (cached)."""
+    def _product_density(self, key: tuple, planar) -> GridPrior:
+        """The product of the planar goals' priors as a :class:`GridPrior` (cached by ``key``)."""
         hit = self._density_cache.get(key)
         if hit is None:
             d = None
             for k, ctx in planar:
                 dk = np.asarray(self.specs[k].density(ctx, self.grid), dtype=float)
-                d = dk.copy() if d is None else d * dk
-            d[~(d > DENSITY_FLOOR)] = 0.0
-            c = np.cumsum(d.ravel())
-            hit = (d, c, float(c[-1]) if len(c) else 0.0)
+                d = dk if d is None else d * dk
+            hit = GridPrior(d)
             if len(self._density_cache) >= DENSITY_CACHE_MAX:
                 self._density_cache.clear()
             self._density_cache[key] = hit
