@@ -275,8 +275,9 @@ def _second_density(key: tuple, grid: Grid) -> np.ndarray:
     safe = np.maximum(dist, 1e-9)
     slack = half * (1.0 + r0 / safe) + 0.5 * step * r0  # the gap's change over the cell (position and direction)
     gap = dist - e0 - e1
+    # (the member's own workspace test, _inside(x0 + ux, y0 + uy, ws, m1), holds on the whole
+    # cropped window: x0 + (xs - x0) is monotone in the column, so the passing columns are contiguous)
     ok = (gap - slack >= SPACING_CLEARANCE_M) & (gap + slack <= LINE_MAX_GAP_M)
-    ok &= _inside(x0 + ux, y0 + uy, ws, m1)
     if n_rest:  # the row tests, only at the cells still in (elementwise, so the same values)
         cells = np.flatnonzero(ok)
         dist_c, gap_c, safe_c, slack_c = dist.ravel()[cells], gap.ravel()[cells], safe.ravel()[cells], slack.ravel()[cells]
