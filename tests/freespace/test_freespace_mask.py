@@ -249,3 +249,23 @@ def test_exact_mask_on_a_few_cells_matches_the_full_grid(name):
         where[i:i + 12, j:j + 12] = True
         part = _exact_mask(scene, oid, obstacles, yaw, GRID, 0.0, where=where)
         np.testing.assert_array_equal(part, full & where)
+
+
+@pytest.mark.parametrize("name", ["crowded", "stacked", "concave", "nearly_full"])
+@pytest.mark.parametrize("clearance", [0.0, 0.003])
+def test_fast_mask_on_a_few_cells_matches_the_full_grid(name, clearance):
+    """sample_pose's conservative mask on a density's support (direct gather for few cells, FFT
+    for many) is free_mask restricted to that support, cell for cell."""
+    from lgmcts.freespace.masks import _fast_mask
+
+    scene = CATALOGUE[name]()
+    rng = np.random.default_rng(3)
+    for oid in scene.ids[:3]:
+        yaw = float(rng.uniform(-math.pi, math.pi))
+        full = free_mask(scene, oid, yaw, GRID, clearance_m=clearance)
+        occ = occupancy(scene, obstacle_ids(scene, oid), GRID, clearance_m=clearance)
+        for side in (6, 20, 40):  # 36 and 400 cells gather, 1,600 use the FFT
+            where = np.zeros(GRID.shape, bool)
+            i, j = rng.integers(0, GRID.ny - side), rng.integers(0, GRID.nx - side)
+            where[i:i + side, j:j + side] = True
+            np.testing.assert_array_equal(_fast_mask(scene, oid, yaw, GRID, occ, where=where), full & where)

@@ -88,21 +88,39 @@ def free_mask(scene: Scene, obj_id: int, yaw: float, grid: Grid, *, ignore=(), c
         for every cell; cells between the outer and an inner (surely colliding) raster are
         checked with shapely, vectorised.
     """
-    obj = scene.obj(obj_id)
     obstacles = obstacle_ids(scene, obj_id, ignore)
     if exact:
         return _exact_mask(scene, obj_id, obstacles, yaw, grid, clearance_m)
-    mask = _workspace_erosion(obj.shape, yaw, grid)
-    occ = occupancy(scene, obstacles, grid, clearance_m=clearance_m)
+    return _fast_mask(scene, obj_id, yaw, grid, occupancy(scene, obstacles, grid, clearance_m=clearance_m))
+
+
+def _fast_mask(scene: Scene, obj_id: int, yaw: float, grid: Grid, occ: np.ndarray,
+               where: np.ndarray | None = None) -> np.ndarray:
+    """The conservative :func:`free_mask` for the obstacle occupancy ``occ``, only where ``where``
+    is True (if given; False elsewhere). Few cells are tested directly instead of by a full-grid FFT
+    (the same values: the FFT's correlation is thresholded at 0.5 of whole counts)."""
+    shape = scene.obj(obj_id).shape
+    mask = _workspace_erosion(shape, yaw, grid)
+    if where is not None:
+        mask &= where
     if not occ.any():
         return mask
-    return mask & ~_correlate(occ, footprint_kernel(obj.shape, yaw_bin(yaw), grid.dx, grid.dy))
+    kernel = footprint_kernel(shape, yaw_bin(yaw), grid.dx, grid.dy)
+    if where is not None:
+        ii, jj = np.nonzero(mask)
+        if len(ii) <= _GATHER_MAX_CELLS:
+            hit = _correlate_at(occ, kernel, ii, jj)
+            out = np.zeros(grid.shape, dtype=bool)
+            out[ii[~hit], jj[~hit]] = True
+            return out
+    return mask & ~_correlate(occ, kernel)
 
 
 def _exact_mask(scene: Scene, obj_id: int, obstacles, yaw: float, grid: Grid, clearance_m: float,
-                where: np.ndarray | None = None) -> np.ndarray:
+                where: np.ndarray | None = None, occ: np.ndarray | None = None) -> np.ndarray:
     """``exact_free`` at every cell centre (only where ``where`` is True, if given; False
-    elsewhere): sure cells from the rasters, the undecided band from shapely."""
+    elsewhere): sure cells from the rasters, the undecided band from shapely. ``occ``: the
+    obstacles' :func:`occupancy` at ``clearance_m``, when the caller has it already."""
     shape = scene.obj(obj_id).shape
     pts = Pose2D(0.0, 0.0, yaw).transform_points(footprint_vertices(shape))
     ws, t = grid.workspace, CONTAINMENT_TOL
@@ -111,7 +129,8 @@ def _exact_mask(scene: Scene, obj_id: int, obstacles, yaw: float, grid: Grid, cl
     inside = ok_y[:, None] & ok_x[None, :]
     if where is not None:
         inside &= where
-    occ = occupancy(scene, obstacles, grid, clearance_m=clearance_m)
+    if occ is None:
+        occ = occupancy(scene, obstacles, grid, clearance_m=clearance_m)
     if not occ.any() or not inside.any():
         return inside
     bin_index = yaw_bin(yaw)

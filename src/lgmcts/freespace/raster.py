@@ -167,9 +167,18 @@ def _correlate(occ: np.ndarray, kernel: np.ndarray) -> np.ndarray:
     # Full linear convolution with the flipped kernel, by real FFTs of a common padded size.
     # (numpy.fft rather than scipy.signal: the latter costs 0.4-1.3 s to import.)
     shape = (occ.shape[0] + kernel.shape[0] - 1, occ.shape[1] + kernel.shape[1] - 1)
-    spec = np.fft.rfft2(occ.astype(np.float64), shape) * np.fft.rfft2(kernel[::-1, ::-1].astype(np.float64), shape)
+    spec = np.fft.rfft2(occ.astype(np.float64), shape) * _kernel_spectrum(kernel.shape, kernel.tobytes(), shape)
     corr = np.fft.irfft2(spec, shape)
     return corr[a:a + occ.shape[0], b:b + occ.shape[1]] > 0.5
+
+
+@lru_cache(maxsize=1024)
+def _kernel_spectrum(kshape: tuple[int, int], kbytes: bytes, shape: tuple[int, int]) -> np.ndarray:
+    """``rfft2`` of the flipped bool kernel (given by its shape and bytes) padded to ``shape``; cached."""
+    kernel = np.frombuffer(kbytes, dtype=bool).reshape(kshape)
+    spec = np.fft.rfft2(kernel[::-1, ::-1].astype(np.float64), shape)
+    spec.setflags(write=False)
+    return spec
 
 
 @lru_cache(maxsize=16384)

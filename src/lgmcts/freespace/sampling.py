@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from lgmcts.freespace.masks import _exact_mask, exact_free, free_mask, obstacle_ids
+from lgmcts.freespace.masks import _exact_mask, _fast_mask, exact_free, obstacle_ids, occupancy
 from lgmcts.scene.grid import Grid, cell_cdf, draw_cells
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
@@ -60,12 +60,14 @@ def sample_pose(
         d = np.where(np.isfinite(d) & (d > 0.0), d, 0.0)
         if not d.any():
             return None
+    obstacles = obstacle_ids(scene, obj_id, ignore)
+    occ = occupancy(scene, obstacles, grid, clearance_m=clearance_m)  # shared by both passes
+    support = None if d is None else d > 0.0  # the product is 0 elsewhere: masks computed only here
     for exact in (False, True) if exact_fallback else (False,):
         if exact:  # only where the density lives: cheap for the concentrated priors of k >= 2
-            mask = _exact_mask(scene, obj_id, obstacle_ids(scene, obj_id, ignore), yaw, grid, clearance_m,
-                               where=None if d is None else d > 0.0)
-        else:
-            mask = free_mask(scene, obj_id, yaw, grid, ignore=ignore, clearance_m=clearance_m)
+            mask = _exact_mask(scene, obj_id, obstacles, yaw, grid, clearance_m, where=support, occ=occ)
+        else:  # free_mask's conservative mask, restricted to the support
+            mask = _fast_mask(scene, obj_id, yaw, grid, occ, where=support)
         cells, cdf = cell_cdf(mask if d is None else mask * d)
         if len(cdf) and cdf[-1] > 0.0:
             return _draw(scene, obj_id, grid, rng, yaw, (cells, cdf), ignore, clearance_m, max_tries)
