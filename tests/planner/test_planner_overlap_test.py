@@ -80,3 +80,27 @@ def test_plan_to_poses_refuses_overlapping_targets_and_accepts_touching_ones():
     assert res.status in ("solved", "unsolved")
     for a, b in itertools.combinations(res.final_scene.objects, 2):
         assert not _definition(a.footprint, b.footprint, 0.0)
+
+
+def test_a_moved_state_reuses_its_parents_tables_with_the_moved_row_replaced():
+    """PlanState.moved patches the parent's obstacle table and discs; they equal a fresh state's,
+    and blockers on a chain of moves name the same objects as on freshly built states."""
+    rng = np.random.default_rng(11)
+    state = PlanState(_scene(seed=7), ((),))
+    for _ in range(15):
+        state.obstacle_table, state.discs  # computed by the parent, so the child patches them
+        oid = int(rng.integers(len(state.scene.objects)))
+        pose = Pose2D(float(rng.uniform(0.32, 0.68)), float(rng.uniform(-0.35, 0.35)), float(rng.uniform(-3, 3)))
+        child = state.moved(oid, pose, None, ((),))
+        fresh = PlanState(state.scene.with_pose(oid, pose, None), ((),))
+        assert "obstacle_table" in child.__dict__ and child.scene.pose(oid) == pose
+        for got, want in zip(child.obstacle_table, fresh.obstacle_table):
+            assert got.shape == want.shape
+            assert all(a.equals(b) for a, b in zip(got.ravel(), want.ravel())) if got.dtype == object else \
+                np.array_equal(got, want)
+        for got, want in zip(child.discs, fresh.discs):
+            np.testing.assert_array_equal(got, want)
+        probe = Pose2D(float(rng.uniform(0.36, 0.64)), float(rng.uniform(-0.2, 0.2)), 0.3)
+        other = (oid + 1) % len(state.scene.objects)
+        assert blockers(child, other, probe, clearance_m=0.003) == blockers(fresh, other, probe, clearance_m=0.003)
+        state = child

@@ -83,7 +83,7 @@ class PoseTargets:
         k = self.index.get(obj)
         if k is not None:
             placed[k] = ((obj, pose),) if purpose == "goal" else ()
-        return PlanState(state.scene.with_pose(obj, pose, on), tuple(placed))
+        return state.moved(obj, pose, on, tuple(placed))
 
     def accepts(self, old: PlanState, new: PlanState) -> bool:
         return True

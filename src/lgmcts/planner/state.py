@@ -39,6 +39,30 @@ class PlanState:
     placed: Placed
     memo: dict = field(default_factory=dict, repr=False)
 
+    def moved(self, obj_id: int, pose: Pose2D, on: int | None, placed: Placed) -> "PlanState":
+        """The child state with ``obj_id`` at ``pose`` on ``on`` and ``placed`` as its placed members.
+
+        The obstacle table and discs the parent has computed are reused with the moved object's
+        row replaced (the other objects did not move), instead of being rebuilt from every object.
+        """
+        scene = self.scene.with_pose(obj_id, pose, on)
+        child = PlanState(scene, placed)
+        k = scene._index[obj_id]
+        o = scene.objects[k]
+        parent = self.__dict__
+        if "obstacle_table" in parent:
+            ids, polys, bounds = parent["obstacle_table"]
+            polys, bounds = polys.copy(), bounds.copy()
+            polys[k] = o.footprint
+            bounds[k] = shapely.bounds(o.footprint)
+            child.__dict__["obstacle_table"] = (ids, polys, bounds)
+        if "discs" in parent:
+            centres, radii = parent["discs"]
+            centres = centres.copy()
+            centres[k] = (o.pose.x, o.pose.y)
+            child.__dict__["discs"] = (centres, radii)
+        return child
+
     @cached_property
     def n_placed(self) -> int:
         return sum(len(p) for p in self.placed)

@@ -247,7 +247,7 @@ class PatternTargets:
             if purpose == "goal" and k in self.goals_of.get(obj, ()):
                 p = p + ((obj, pose),)
             placed[k] = p
-        return PlanState(state.scene.with_pose(obj, pose, on), tuple(placed))
+        return state.moved(obj, pose, on, tuple(placed))
 
     def accepts(self, old: PlanState, new: PlanState) -> bool:
         """Success checks of every goal completed by the move; the full check when all are met."""

@@ -138,7 +138,9 @@ class Scene:
         k = self._index[obj_id]
         objs = list(self.objects)
         objs[k] = objs[k].moved(pose, on)
-        return replace(self, objects=tuple(objs))
+        out = replace(self, objects=tuple(objs))
+        out.__dict__["_index"] = self._index  # same ids in the same order (the dict is never mutated)
+        return out
 
     def with_objects(self, objects: Iterable[SceneObject]) -> "Scene":
         return replace(self, objects=tuple(objects))
