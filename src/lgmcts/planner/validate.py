@@ -128,6 +128,9 @@ def validate_plan(scene: Scene, goals: GoalSet | None, plan: Plan) -> Validation
             return _fail(k, f"{label} placed at {_fmt(a.to_pose.as_list())} overlaps "
                             f"{hit.describe()} by {overlap_area(footprint, hit.footprint) * 1e6:.1f} mm^2")
         scene = scene.with_pose(a.object, a.to_pose, a.on)
+        # the moved object's footprint is the one just checked (footprint_at of its shape at its
+        # pose, as SceneObject.footprint computes it): later actions and the final check reuse it
+        scene.obj(a.object).__dict__["footprint"] = footprint
     if goals is not None and len(goals):
         report = check_goals(goals, scene, start=start)  # the goals' checks (keep: against the start) and the arrangement's physical validity
         if not report.ok:

@@ -85,7 +85,10 @@ class SceneObject:
         return bounding_radius(self.shape)
 
     def moved(self, pose: Pose2D, on: int | None = None) -> "SceneObject":
-        return replace(self, pose=pose, on=on)
+        out = SceneObject(self.id, self.name, self.color, self.shape, pose, on)  # replace(), without its field scan
+        if "radius" in self.__dict__:
+            out.__dict__["radius"] = self.__dict__["radius"]  # the shape did not change
+        return out
 
     def describe(self) -> str:
         """Short human label: ``"red block (id 0)"``."""
@@ -138,7 +141,7 @@ class Scene:
         k = self._index[obj_id]
         objs = list(self.objects)
         objs[k] = objs[k].moved(pose, on)
-        out = replace(self, objects=tuple(objs))
+        out = Scene(self.workspace, tuple(objs))
         out.__dict__["_index"] = self._index  # same ids in the same order (the dict is never mutated)
         return out
 
