@@ -78,3 +78,37 @@ def test_a_new_target_model_plugs_into_the_same_search():
     assert validate_plan(scene, None, res.plan).ok
     again = run_model(scene, GoalSet(), RightHalf((1, 2), grid), grid, config, 3, None, time.perf_counter())
     assert again.plan.actions == res.plan.actions  # same seed, same plan
+
+
+def test_a_grid_prior_draws_the_cells_of_a_dense_cumsum_and_knows_when_it_is_empty():
+    """GridPrior (the product density of a target): values at the floor are zeroed, draws pick the
+    cells a dense cumsum + searchsorted picks, ``empty`` is ``not total > 0``, and the region is
+    the support when it is narrow."""
+    from lgmcts.planner.target_model import DENSITY_FLOOR, KEEP_OUT_MAX_FRACTION, GridPrior
+
+    grid = Grid(WS)
+    rng = np.random.default_rng(4)
+    for k in range(30):
+        d = rng.random(grid.shape) * (rng.random(grid.shape) < (0.02, 0.3, 0.9)[k % 3])
+        d[rng.random(grid.shape) < 0.01] = DENSITY_FLOOR / 2  # below the floor: zero
+        if k % 10 == 9:
+            d[:] = DENSITY_FLOOR / 2
+        if k % 10 == 8:  # one faint cell: not empty
+            d[:] = 0.0
+            d[5, 7] = 1e-9
+        prior = GridPrior(d)
+        want = np.where(d > DENSITY_FLOOR, d, 0.0)
+        np.testing.assert_array_equal(prior.density, want)
+        c = np.cumsum(want.ravel())
+        assert prior.total == c[-1] and prior.empty == (not prior.total > 0)
+        assert Target(0, density_fn=lambda: prior).empty == prior.empty
+        if not prior.empty:
+            u = rng.random(200) * prior.total
+            cells = np.minimum(np.searchsorted(c, u, side="right"), want.size - 1)
+            from lgmcts.scene.grid import draw_cells
+            np.testing.assert_array_equal(draw_cells(prior.cells, prior.cdf, u, want.size), cells)
+        support = want > 0
+        if support.mean() <= KEEP_OUT_MAX_FRACTION:
+            np.testing.assert_array_equal(prior.region, support)
+        else:
+            assert prior.region is None

@@ -164,7 +164,7 @@ class RearrangementProblem:
             if cost is not None and (best_cost is None or cost < best_cost):
                 best_blocked, best_cost = (pose, blk), cost
         if target.has_prior:
-            if not target.total > 0:
+            if target.empty:
                 if self._movable_anchors(state, obj):
                     return self._move_anchor(state, obj, rng)
                 self._dead_end("empty-prior", obj)
@@ -254,7 +254,7 @@ class RearrangementProblem:
         dependents = getattr(self.model, "dependents", None)
         for member in (dependents(new, obj) if dependents is not None else ()):
             t = self.model.target(new, member)
-            if t is not None and t.has_prior and not t.total > 0:
+            if t is not None and t.has_prior and t.empty:
                 return False
         return True
 

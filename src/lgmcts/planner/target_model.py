@@ -39,23 +39,42 @@ KEEP_OUT_MAX_FRACTION = 0.5  # a prior region larger than this share of the tabl
 
 
 class GridPrior:
-    """A product density on the grid, summarised once for drawing and keep-out regions.
+    """A product density on the grid, summarised lazily for drawing, emptiness and keep-out regions.
 
     Attributes:
         density: ``(ny, nx)`` non-negative weights, values at or below ``DENSITY_FLOOR`` set to 0
             (read-only; shared by every target that asks for the same product).
-        cells, cdf: the :func:`lgmcts.scene.grid.cell_cdf` summary (sparse for a narrow prior).
+        cells, cdf: the :func:`lgmcts.scene.grid.cell_cdf` summary (sparse for a narrow prior),
+            computed when first drawn from.
         total: the sum of ``density`` (``cdf[-1]``, bit for bit a dense cumsum's last entry).
+        empty: no cell carries weight (``total > 0`` is its negation, without the cumsum).
     """
-
-    __slots__ = ("density", "cells", "cdf", "total", "__dict__")
 
     def __init__(self, density: np.ndarray):
         density = np.where(density > DENSITY_FLOOR, density, 0.0)
         density.setflags(write=False)
         self.density = density
-        self.cells, self.cdf = cell_cdf(density)
-        self.total = float(self.cdf[-1]) if len(self.cdf) else 0.0
+
+    @cached_property
+    def _summary(self) -> tuple[np.ndarray | None, np.ndarray, float]:
+        cells, cdf = cell_cdf(self.density)
+        return cells, cdf, float(cdf[-1]) if len(cdf) else 0.0
+
+    @property
+    def cells(self) -> np.ndarray | None:
+        return self._summary[0]
+
+    @property
+    def cdf(self) -> np.ndarray:
+        return self._summary[1]
+
+    @property
+    def total(self) -> float:
+        return self._summary[2]
+
+    @cached_property
+    def empty(self) -> bool:
+        return not self.density.any()  # weights are 0 or above DENSITY_FLOOR: their sum is 0 only if all are 0
 
     @cached_property
     def region(self) -> np.ndarray | None:
@@ -172,6 +191,12 @@ class Target:
         prior = self._grid_prior
         return 0.0 if prior is None else prior.total
 
+    @property
+    def empty(self) -> bool:
+        """No prior, or one that is zero everywhere (``not total > 0``, without the cumulative sum)."""
+        prior = self._grid_prior
+        return prior is None or prior.empty
+
     def draw(self, grid: Grid, rng: np.random.Generator, n: int) -> Iterator[Pose2D]:
         """Up to ``n`` candidate goal poses from the prior (ignoring collisions), lazily: a
         caller that stops at the first free one draws no more (fixed order of ``rng`` use)."""
@@ -180,7 +205,7 @@ class Target:
                 yield self.sampler(rng)
             return
         prior = self._grid_prior
-        if prior is None or not prior.total > 0:
+        if prior is None or prior.empty:
             return
         flats = draw_cells(prior.cells, prior.cdf, rng.random(n) * prior.total, prior.density.size)
         jitter = rng.random((n, 2))
