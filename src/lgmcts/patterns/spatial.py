@@ -176,14 +176,10 @@ def _sector_density(anchor_pose, anchor_shape, obj_shape, obj_yaw, relation, gri
     c_a = _origin_gap(anchor_shape)
     lo_b, hi_b = rho - r_a - _BOUND_TOL_M, rho + c_a + _BOUND_TOL_M
     ok &= lo_b + own + half <= SPATIAL_PRIOR_MAX_GAP_M  # else surely too far
-    sure = (hi_b + own + half <= SPATIAL_PRIOR_MAX_GAP_M) & (lo_b - r_o - half >= SPATIAL_CLEARANCE_M)
-    exact = ok & ~sure
-    to_fp = np.zeros(xs.shape)
-    if exact.any():
-        to_fp[exact] = shapely.distance(anchor_fp, shapely.points(xs[exact], ys[exact]))
-    ok &= sure | (to_fp + own + half <= SPATIAL_PRIOR_MAX_GAP_M)
-    lower = np.where(sure, np.inf, to_fp - r_o)  # sure cells pass the clearance test whatever their box gap
+    sure_far = hi_b + own + half <= SPATIAL_PRIOR_MAX_GAP_M  # the gap test passes whatever the exact distance
+    sure = sure_far & (lo_b - r_o - half >= SPATIAL_CLEARANCE_M)  # ... and so does the clearance test
     ws = grid.workspace
+    box_gap = None
     if obj_yaw is None:
         mx = my = r_o
     else:  # the footprint's box at its yaw: half-extents along and across the direction
@@ -192,12 +188,23 @@ def _sector_density(anchor_pose, anchor_shape, obj_shape, obj_yaw, relation, gri
         qd = np.abs(-vx * d[0] - vy * d[1]) - a_ext
         qp = np.abs(vx * d[1] - vy * d[0]) - b_ext
         box_gap = np.hypot(np.maximum(qd, 0.0), np.maximum(qp, 0.0)) - r_a
-        lower = np.maximum(lower, box_gap)
         mx = min(r_o, half_extent(obj_shape, obj_yaw, 0.0))
         my = min(r_o, half_extent(obj_shape, obj_yaw, math.pi / 2.0))
-    ok &= lower - half >= SPATIAL_CLEARANCE_M
+    # the workspace test needs no distance: cells failing it are dropped before the exact distances
     ok &= ((xs >= ws.x[0] + mx + half) & (xs <= ws.x[1] - mx - half)
            & (ys >= ws.y[0] + my + half) & (ys <= ws.y[1] - my - half))
+    # exact distances where the bounds leave a test undecided: the gap test unless sure_far, the
+    # clearance test unless sure or the box gap alone passes it (lower >= box_gap below)
+    decided = sure if box_gap is None else sure | (sure_far & (box_gap - half >= SPATIAL_CLEARANCE_M))
+    exact = ok & ~decided
+    to_fp = np.zeros(xs.shape)
+    if exact.any():
+        to_fp[exact] = shapely.distance(anchor_fp, shapely.points(xs[exact], ys[exact]))
+    ok &= sure_far | (to_fp + own + half <= SPATIAL_PRIOR_MAX_GAP_M)
+    lower = np.where(sure, np.inf, to_fp - r_o)  # sure cells pass the clearance test whatever their box gap
+    if box_gap is not None:
+        lower = np.maximum(lower, box_gap)
+    ok &= lower - half >= SPATIAL_CLEARANCE_M
     out[i0:i1 + 1, j0:j1 + 1] = ok
     return frozen(out)
 
