@@ -269,3 +269,34 @@ def test_fast_mask_on_a_few_cells_matches_the_full_grid(name, clearance):
             i, j = rng.integers(0, GRID.ny - side), rng.integers(0, GRID.nx - side)
             where[i:i + side, j:j + side] = True
             np.testing.assert_array_equal(_fast_mask(scene, oid, yaw, GRID, occ, where=where), full & where)
+
+
+@pytest.mark.parametrize("name", ["crowded", "stacked", "concave", "nearly_full"])
+@pytest.mark.parametrize("clearance", [0.0, 0.003])
+def test_obstacles_far_from_a_support_decide_none_of_its_cells(name, clearance):
+    """sample_pose rasterises only obstacles_near the density's support: the fast and the exact
+    masks on the support are the same as with every obstacle."""
+    from lgmcts.freespace import _exact_mask
+    from lgmcts.freespace.masks import _fast_mask, obstacles_near
+
+    scene = CATALOGUE[name]()
+    rng = np.random.default_rng(5)
+    dropped = 0
+    for oid in scene.ids[:3]:
+        yaw = float(rng.uniform(-math.pi, math.pi))
+        every = obstacle_ids(scene, oid)
+        for side in (3, 8, 30):
+            where = np.zeros(GRID.shape, bool)
+            i, j = rng.integers(0, GRID.ny - side), rng.integers(0, GRID.nx - side)
+            where[i:i + side, j:j + side] = True
+            near = obstacles_near(scene, oid, every, yaw, GRID, clearance, where)
+            dropped += len(every) - len(near)
+            for obs in (every, near):
+                occ = occupancy(scene, obs, GRID, clearance_m=clearance)
+                fast = _fast_mask(scene, oid, yaw, GRID, occ, where=where)
+                exact = _exact_mask(scene, oid, obs, yaw, GRID, clearance, where=where, occ=occ)
+                if obs is every:
+                    want_fast, want_exact = fast, exact
+            np.testing.assert_array_equal(fast, want_fast)
+            np.testing.assert_array_equal(exact, want_exact)
+    assert dropped > 0

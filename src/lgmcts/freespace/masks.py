@@ -116,6 +116,33 @@ def _fast_mask(scene: Scene, obj_id: int, yaw: float, grid: Grid, occ: np.ndarra
     return mask & ~_correlate(occ, kernel)
 
 
+def obstacles_near(scene: Scene, obj_id: int, obstacles, yaw: float, grid: Grid, clearance_m: float,
+                   where: np.ndarray) -> tuple[int, ...]:
+    """The ``obstacles`` that can decide a mask cell of ``obj_id`` at ``yaw`` inside ``where``.
+
+    A mask cell reads the occupancy only at offsets of the footprint kernel, so an obstacle
+    whose clearance-grown bounds (plus one cell of rounding) stay outside the bounding box of
+    ``where`` dilated by the kernel's half-size never changes a cell there: the fast and exact
+    masks restricted to ``where`` are the same without it (and so is the exact check, since
+    anything within the clearance of the footprint meets the kernel).
+    """
+    rows, cols = np.nonzero(where)
+    if len(rows) == 0:
+        return ()
+    k = footprint_kernel(scene.obj(obj_id).shape, yaw_bin(yaw), grid.dx, grid.dy)
+    a, b = k.shape[0] // 2, k.shape[1] // 2
+    x0, y0 = grid.workspace.x[0], grid.workspace.y[0]
+    lo_x, hi_x = x0 + (cols.min() - b - 1) * grid.dx, x0 + (cols.max() + b + 2) * grid.dx
+    lo_y, hi_y = y0 + (rows.min() - a - 1) * grid.dy, y0 + (rows.max() + a + 2) * grid.dy
+    grow = 2.0 * max(float(clearance_m), 0.0) + grid.dx + grid.dy  # > clearance x _BUFFER_INFLATE, + a cell
+    out = []
+    for oid in obstacles:
+        minx, miny, maxx, maxy = scene.obj(oid).footprint.bounds
+        if minx - grow <= hi_x and maxx + grow >= lo_x and miny - grow <= hi_y and maxy + grow >= lo_y:
+            out.append(oid)
+    return tuple(out)
+
+
 def _exact_mask(scene: Scene, obj_id: int, obstacles, yaw: float, grid: Grid, clearance_m: float,
                 where: np.ndarray | None = None, occ: np.ndarray | None = None) -> np.ndarray:
     """``exact_free`` at every cell centre (only where ``where`` is True, if given; False

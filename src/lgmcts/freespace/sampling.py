@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from lgmcts.freespace.masks import _exact_mask, _fast_mask, exact_free, obstacle_ids, occupancy
+from lgmcts.freespace.masks import _exact_mask, _fast_mask, exact_free, obstacle_ids, obstacles_near, occupancy
 from lgmcts.scene.grid import Grid, cell_cdf, draw_cells
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
@@ -61,8 +61,10 @@ def sample_pose(
         if not d.any():
             return None
     obstacles = obstacle_ids(scene, obj_id, ignore)
-    occ = occupancy(scene, obstacles, grid, clearance_m=clearance_m)  # shared by both passes
     support = None if d is None else d > 0.0  # the product is 0 elsewhere: masks computed only here
+    if support is not None:  # obstacles far from the support decide no cell of it
+        obstacles = obstacles_near(scene, obj_id, obstacles, yaw, grid, clearance_m, support)
+    occ = occupancy(scene, obstacles, grid, clearance_m=clearance_m)  # shared by both passes
     for exact in (False, True) if exact_fallback else (False,):
         if exact:  # only where the density lives: cheap for the concentrated priors of k >= 2
             mask = _exact_mask(scene, obj_id, obstacles, yaw, grid, clearance_m, where=support, occ=occ)
