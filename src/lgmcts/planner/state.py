@@ -142,10 +142,11 @@ def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearanc
     if len(near):
         skip = {obj_id, *ignore}
         skip.update(scene.above(obj_id))
-        ids = state.obstacle_table[0]
-        near = np.array([k for k in near if int(ids[k]) not in skip], dtype=int)
+        objs = scene.objects
+        near = [k for k in near.tolist() if objs[k].id not in skip]
     if len(near) == 0:
         return ()
+    near = np.array(near, dtype=int)
     ids, polys, bounds = state.obstacle_table
     if poly is None:
         poly = shapely.polygons(world)
