@@ -2,7 +2,7 @@
 
 ``parse_cases_heldback.jsonl`` was written before the parser was read or changed (its first
 score is in the commit history), ``parse_cases_fresh.jsonl`` after the changes and run once
-before it was looked at; goals are compared by meaning
+before it was looked at, ``parse_cases_v3.jsonl`` the same way before the third round; goals are compared by meaning
 (:func:`lgmcts.bench.parse_eval.goals_agree`), refusals by a key word of the message.
 """
 
@@ -18,9 +18,10 @@ from lgmcts.language import parse
 
 SCENES = load_case_scenes()
 CASES = load_cases("parse_cases_heldback.jsonl")
-# written after the parser changes and scored once before any fix (118/125, 0 silently wrong);
-# its last case that still fails is left out here and reported by `lgmcts bench parse`
-FRESH = [c for c in load_cases("parse_cases_fresh.jsonl") if c["text"] != "Stack B on A and C on B."]
+# written after the parser changes and scored once before any fix (118/125, 0 silently wrong)
+FRESH = load_cases("parse_cases_fresh.jsonl")
+# written before the third round of changes was read (first run 114/128, 0 silently wrong)
+V3 = load_cases("parse_cases_v3.jsonl")
 
 
 def test_the_held_back_set_is_large_and_varied():
@@ -31,7 +32,8 @@ def test_the_held_back_set_is_large_and_varied():
     assert {c["scene"] for c in CASES} <= set(SCENES)
 
 
-@pytest.mark.parametrize("case", CASES + FRESH, ids=[f"{k}:{c['text'][:40]}" for k, c in enumerate(CASES + FRESH)])
+@pytest.mark.parametrize("case", CASES + FRESH + V3,
+                         ids=[f"{k}:{c['text'][:40]}" for k, c in enumerate(CASES + FRESH + V3)])
 def test_held_back_case(case):
     scene = SCENES[case["scene"]]
     if "error" in case:

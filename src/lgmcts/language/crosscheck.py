@@ -29,7 +29,7 @@ from __future__ import annotations
 from lgmcts.errors import ParseError
 from lgmcts.goals import GoalSet
 from lgmcts.language import lexicon as lx
-from lgmcts.language.grounding import SceneVocabulary
+from lgmcts.language.vocabulary import SceneVocabulary
 from lgmcts.scene.model import Scene
 
 

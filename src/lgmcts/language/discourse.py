@@ -1,7 +1,8 @@
 """Reading an instruction as a whole before its clauses: rewrites that need the context.
 
 :func:`rewrite` takes the tokens of the whole instruction and returns new tokens and one note
-per rewrite, for the evidence. In order:
+per rewrite, for the evidence. It first applies :func:`lgmcts.language.rephrase.rephrase`
+(chatter, kind words, "on each other", "A on B on C"), then, in order:
 
 0. **Pattern modifiers and phrasal verbs**: "an evenly spaced row" -> "an row", "another
    orderly ring" -> "another ring" (:data:`~lgmcts.language.lexicon.PATTERN_MODIFIERS` right before
@@ -27,7 +28,7 @@ per rewrite, for the evidence. In order:
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> objs = tuple(SceneObject(i, n, c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
 ...              for i, (n, c) in enumerate([("heart", "red"), ("bowl", "blue")]))
->>> from lgmcts.language.grounding import SceneVocabulary
+>>> from lgmcts.language.vocabulary import SceneVocabulary
 >>> toks, notes = rewrite("pick up the red heart and put it behind the bowl".split(), SceneVocabulary(Scene(Workspace(), objs)))
 >>> " ".join(toks)
 'pick up the red heart and put the red heart behind the bowl'
@@ -41,7 +42,9 @@ import re
 
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
-from lgmcts.language.grounding import ObjectRef, SceneVocabulary, match_reference
+from lgmcts.language.grounding import ObjectRef, match_reference
+from lgmcts.language.rephrase import rephrase
+from lgmcts.language.vocabulary import SceneVocabulary
 
 _PARAPHRASES = (
     (r"\b(?:farther|further)(?: away)? from (?:the robot|me|you|us|the camera|the viewer)(?: than)?\b", "behind"),
@@ -65,7 +68,7 @@ def rewrite(tokens: list[str], vocab: SceneVocabulary,
 
     ``antecedents``, when given, receives the words of every phrase a pronoun was resolved to.
     """
-    notes: list[str] = []
+    tokens, notes = rephrase(tokens, vocab)
     used = antecedents if antecedents is not None else []
     present = set(tokens)
     if present & (lx.PATTERN_MODIFIERS | {"out"}):

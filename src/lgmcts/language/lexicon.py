@@ -35,9 +35,16 @@ SYNONYM_GROUPS: tuple[frozenset[str], ...] = tuple(frozenset(g) for g in (
     {"spoon", "teaspoon"},
 ))
 
+# Words that say what kind of a thing an object is, never which one ("the soda can", "the coffee
+# mug"): dropped right before a scene noun. Sizes and materials are not here: "the small cup" may
+# single one out, and the scene does not know, so such a word is refused rather than dropped.
+KIND_MODIFIERS = frozenset(("soda", "coke", "drink", "drinks", "drinking", "water", "coffee", "tea", "juice",
+                            "milk", "beer", "wine", "soup", "cereal", "dinner", "dessert", "salad", "serving",
+                            "mixing", "toy", "building", "cooking"))
+
 # Words that refer to objects of any kind ("all red objects", "the yellow things").
 GENERIC_NOUNS_SG = ("object", "thing", "item", "one", "piece", "toy")
-GENERIC_NOUNS_PL = ("objects", "things", "items", "ones", "pieces", "toys")
+GENERIC_NOUNS_PL = ("objects", "things", "items", "ones", "pieces", "toys", "stuff")
 EVERYTHING_WORDS = ("everything", "anything")
 
 # Colours the parser knows even when the scene has none of them, so it can say
@@ -130,6 +137,9 @@ COMMON_WORDS = frozenset((
     "circle", "cycle", "uncle", "single", "simple", "sample", "example", "shape", "shaped", "shapes", "round",
     "around", "ground", "sound", "found", "bound", "mound", "pound", "wound", "group", "grouped", "groups",
     "pattern", "patterns", "arrangement", "formation", "layout", "design", "figure", "way", "manner",
+    "done", "gone", "bone", "none", "once", "when", "finished", "ready", "cluster", "clustered", "diagonal",
+    "diagonally", "lift", "left", "loft", "soft", "sort", "sorted", "tower", "power", "lower", "slower",
+    "spread", "scatter", "scattered", "apart", "together", "close", "closely", "cross", "across",
 ))
 
 # Adjectives and adverbs before a pattern noun that say how well, not which pattern: "an evenly
@@ -161,6 +171,13 @@ _CONTRACTIONS = ((r"n't\b", " not"), (r"'d\b", " would"), (r"'ll\b", " will"), (
                  (r"'re\b", " are"), (r"'ve\b", " have"), (r"'s\b", ""))
 
 
+# Words typed without their spaces: "infront of", "ontop of", "nextto".
+_FUSED = ((r"\binfrontof\b", "in front of"), (r"\binfront\b", "in front"), (r"\bontopof\b", "on top of"),
+          (r"\bontop\b", "on top"), (r"\bnextto\b", "next to"), (r"\bleftof\b", "left of"),
+          (r"\brightof\b", "right of"), (r"\blineup\b", "line up"),
+          (r"\bstackup\b", "stack up"), (r"\bpileup\b", "pile up"))
+
+
 def normalize(text: str) -> str:
     """Lower-case, strip accents, expand contractions ("I'd" -> "i would", "don't" -> "do not"),
     turn hyphens/underscores/slashes into spaces."""
@@ -169,7 +186,10 @@ def normalize(text: str) -> str:
     text = text.lower().replace("\u2019", "'")
     for pattern, repl in _CONTRACTIONS:
         text = re.sub(pattern, repl, text)
-    return re.sub(r"[-_/]+", " ", text)
+    text = re.sub(r"[-_/]+", " ", text)
+    for pattern, repl in _FUSED:
+        text = re.sub(pattern, repl, text)
+    return text
 
 
 def tokenize(text: str) -> list[str]:

@@ -15,7 +15,7 @@ still has once its references are read ("the blocks that are not red" is a refer
 a negation); the parser refuses such a clause rather than reading it without its "not".
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
->>> from lgmcts.language.grounding import SceneVocabulary
+>>> from lgmcts.language.vocabulary import SceneVocabulary
 >>> objs = (SceneObject(0, "cup", "red", Box((0.04, 0.04, 0.04)), Pose2D(0.4, 0.0, 0.0)),)
 >>> k = read_keep("do not move the cup".split(), SceneVocabulary(Scene(Workspace(), objs)))
 >>> [r.candidates for r in k.refs], k.rest
@@ -27,7 +27,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from lgmcts.language import lexicon as lx
-from lgmcts.language.grounding import ObjectRef, SceneVocabulary
+from lgmcts.language.grounding import ObjectRef
+from lgmcts.language.vocabulary import SceneVocabulary
 from lgmcts.language.spans import find_refs
 
 _LEAD_FILLERS = frozenset(("and", "but", ",", "please", "also", "just", "however", "so", "kindly", "then", "while"))

@@ -35,7 +35,8 @@ from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
 from lgmcts.language.base import ParseResult
 from lgmcts.language.discourse import rewrite
-from lgmcts.language.grounding import ObjectRef, SceneVocabulary
+from lgmcts.language.grounding import ObjectRef
+from lgmcts.language.vocabulary import SceneVocabulary
 from lgmcts.language.negation import negation_words, read_keep
 from lgmcts.language.towers import split_ordered_towers
 from lgmcts.language.priors_db import PriorDatabase, PriorMatch, SentenceEmbedder, prior_database
@@ -55,6 +56,7 @@ MAX_INSTRUCTION_CHARS = 4000  # longer instructions are refused, not truncated
 MAX_SPLIT_POINTS = 24  # commas/"and" per sentence; the clause search is quadratic in them
 _SPLIT_WORDS = ("then", "while", "also", "meanwhile", "additionally", "afterwards", "simultaneously")
 _HARD_PUNCT = (";", ".", "!", "?", ":")
+_COMPLEMENT_STARTS = frozenset(("in", "into", "as", "to", "onto"))
 
 
 class OfflineParser:
@@ -208,6 +210,11 @@ class OfflineParser:
         separated = separated or (len(matched) > 1 and any(r.end <= matched[0][0] for r in refs)
                                   and any(r.start >= matched[-1][1] for r in refs))
         one_goal = len(distinct) == 1 and any(w in ("one", "single") for *_, words in matched for w in words.split())
+        # "stack the boxes into a tower", "line the cups up in a row": a pattern verb before the objects and
+        # the same pattern as a complement after them is one goal (a second verb, "and stack ...", is not)
+        one_goal = one_goal or (len(distinct) == 1 and len(matched) == 2 and bool(refs)
+                                and matched[0][0] <= refs[0].start and refs[-1].end <= matched[1][0]
+                                and tokens[matched[1][0]] in _COMPLEMENT_STARTS)
         if len(distinct) > 1 or (separated and not one_goal):  # "stack A and B into one tower": one goal
             raise ParseError(f"'{clause}' names several patterns ({', '.join(w for *_, w in matched)}) "
                              f"for the same objects.",
@@ -299,6 +306,7 @@ def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozen
     known |= set(lx.KEEP_NEGATED_VERBS) | set(lx.KEEP_STAY_VERBS) | set(lx.KEEP_LEAD_VERBS) | set(lx.RELATION_GLUE)
     known |= {w for tail in lx.KEEP_TAILS for w in tail} | {w for p in lx.ELSE_PHRASES for w in p}
     known |= set(lx.GENERIC_NOUNS_SG) | set(lx.GENERIC_NOUNS_PL) | set(lx.EVERYTHING_WORDS) | set(_EXTRA_KNOWN)
+    known |= set(lx.KIND_MODIFIERS)
     content = set(vocab.content_words()) | set(lx.DIRECTION_WORDS) | set(lx.KNOWN_COLORS)
     content |= set(lx.TOWER_BOTTOM_WORDS) | set(lx.TOWER_TOP_WORDS) | set(lx.TOWER_MIDDLE_WORDS)
     glue = (set(lx.FILLERS) | set(lx.RELATION_GLUE)) - set(lx.DIRECTION_WORDS)

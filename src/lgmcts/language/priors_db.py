@@ -209,6 +209,12 @@ class PriorDatabase:
 DIRECTION_CUES: dict[str, str] = {**lx.DIRECTION_WORDS, "farther": "behind", "further": "behind", "away": "behind",
                                   "far": "behind", "closer": "front", "nearer": "front", "toward": "front",
                                   "towards": "front", "ahead": "front", "leftward": "left", "rightward": "right"}
+# Words of a relation no pattern has ("next to", "near", "between"): an embedding match may not drop them.
+PROXIMITY_CUES = frozenset(("next", "near", "nearby", "beside", "besides", "close", "around", "between",
+                            "middle", "centre", "center", "apart", "together", "adjacent", "alongside", "inside",
+                            "within", "outside", "against", "touching", "along", "across", "diagonal",
+                            "diagonally", "opposite", "facing", "under", "below", "beneath", "underneath", "above",
+                            "over", "inside", "scattered", "spread"))
 OPPOSITE = {"left": "right", "right": "left", "front": "behind", "behind": "front"}
 
 
@@ -217,13 +223,23 @@ def _guard_opposites(phrase: str, best: PriorKey, score: float, db: PriorDatabas
 
     A phrase with a direction cue ("farther", "left") may only match a spatial key whose
     relation includes that direction and none of the opposite ones; a phrase with a cue may
-    not match a non-spatial pattern; a negated phrase matches nothing.
+    not match a non-spatial pattern; a negated phrase matches nothing; a phrase with a word of
+    a relation no pattern has (:data:`PROXIMITY_CUES`: "next", "near", "between") matches only a
+    key with that word ("put the cups next to each other" is never "on top of each other").
     """
     toks = [t for t in lx.tokenize(phrase) if t not in lx.PUNCT_TOKENS]
     negation = [t for t in toks if t in lx.NEGATION_WORDS]
     if negation:
         raise ParseError(f"the words '{phrase.strip()}' are negated ('{negation[0]}'); the closest key '{best.phrase}' "
                          f"(cos {score:.2f}) would drop the negation.", remedy=db.remedy())
+    key_words = set(best.phrase.split())
+    other = [t for t in toks if t in PROXIMITY_CUES and t not in key_words]
+    if other:
+        raise ParseError(f"the words '{phrase.strip()}' say '{other[0]}', which no pattern the parser knows means; "
+                         f"the closest key '{best.phrase}' (cos {score:.2f}) means {best.pattern} "
+                         f"{'+'.join(best.relation)}".rstrip() + ": the parser will not guess.",
+                         remedy="Use a pattern phrase such as 'in a line' or a side: left of, right of, in front of, "
+                                "behind.")
     cues = {DIRECTION_CUES[t] for t in toks if t in DIRECTION_CUES}
     if not cues:
         return

@@ -19,7 +19,8 @@ from dataclasses import replace
 
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
-from lgmcts.language.grounding import ObjectRef, SceneVocabulary, match_reference
+from lgmcts.language.grounding import ObjectRef, match_reference
+from lgmcts.language.vocabulary import SceneVocabulary
 from lgmcts.language.priors_db import PriorDatabase, PriorMatch
 
 _PATTERN_PREFIX = frozenset(("in", "into", "as", "to", "form", "forming", "make", "making", "create", "creating",

@@ -17,7 +17,7 @@ in id order (recorded). An item that is not exactly one object, two items for on
 words left over are a :class:`ParseError`, never a guess.
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
->>> from lgmcts.language.grounding import SceneVocabulary
+>>> from lgmcts.language.vocabulary import SceneVocabulary
 >>> from lgmcts.language.priors_db import prior_database
 >>> objs = tuple(SceneObject(i, "block", c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
 ...              for i, c in enumerate(["red", "blue", "green"]))
@@ -33,7 +33,8 @@ from dataclasses import dataclass
 
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
-from lgmcts.language.grounding import ObjectRef, SceneVocabulary, match_reference
+from lgmcts.language.grounding import ObjectRef, match_reference
+from lgmcts.language.vocabulary import SceneVocabulary
 
 _SENTENCE_END = (".", ";", "!", "?")
 _DELIMS = frozenset((",", ":", "then", "and", "next", "finally", "with", "followed", "by", "after", "that", "last",

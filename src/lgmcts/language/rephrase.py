@@ -1,0 +1,88 @@
+"""Rephrasing before the clauses are read: chatter, kind words, "on each other", "A on B on C".
+
+:func:`rephrase` runs on the whole instruction's tokens, after typo correction and before the
+rewrites of :mod:`lgmcts.language.discourse`; it returns new tokens and one note per change
+(for the evidence). Each rule is a change of wording that keeps the meaning:
+
+1. **Chatter about timing**: "when you are done", "once you have finished" are dropped
+   (they ask for nothing; "when the cup is ..." is a condition and stays, to be refused).
+2. **Kind words before a scene noun**: "the soda can" -> "the can", "the coffee mug" -> "the
+   mug" (:data:`~lgmcts.language.lexicon.KIND_MODIFIERS`; never a size or a material, which
+   could single one object out).
+3. **"on top of each other"** and its variants become "into a stack", so that "stack the boxes
+   on top of each other" is one tower, read like "stack the boxes into a stack".
+4. **Chains of "on"**: "C on B on A" -> "C on B and B on A" (one tower A, B, C: towers that
+   chain are one tower).
+
+>>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
+>>> from lgmcts.language.vocabulary import SceneVocabulary
+>>> objs = tuple(SceneObject(i, n, c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
+...              for i, (n, c) in enumerate([("letter A", "red"), ("letter B", "blue"), ("can", "red")]))
+>>> v = SceneVocabulary(Scene(Workspace(), objs))
+>>> " ".join(rephrase("when you are done put the soda can on b on a".split(), v)[0])
+'put the can on b and b on a'
+"""
+
+from __future__ import annotations
+
+import re
+
+from lgmcts.errors import ParseError
+from lgmcts.language import lexicon as lx
+from lgmcts.language.vocabulary import SceneVocabulary
+
+_CHATTER = re.compile(r"\b(?:when|once|after|as soon as) (?:you are |you have |you re |youre |you |it is |that is )?"
+                      r"(?:done|finished|through|ready)\b(?: (?:with (?:that|this|it)))?")
+_EACH_OTHER = re.compile(r"\b(?:one )?(?:on top of|on|onto|upon|atop) (?:each other|one another)\b"
+                         r"|\bone (?:on top of|on|onto|upon|atop) (?:the other|another)\b(?! \w+ (?:on|onto|to|in)\b)")
+_ON = ("on", "onto", "upon", "atop")
+
+
+def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[str]]:
+    """``(tokens, notes)`` with the rephrasings of the module docstring applied."""
+    notes: list[str] = []
+    present = set(tokens)
+    if present & {"done", "finished", "through", "ready"}:
+        tokens = _regex(tokens, _CHATTER, "", notes)
+    if present & lx.KIND_MODIFIERS:
+        tokens = _kind_words(tokens, vocab, notes)
+    if "other" in present or "another" in present:
+        tokens = _regex(tokens, _EACH_OTHER, "into a stack", notes)
+    if present & set(_ON):
+        tokens = _on_chains(tokens, vocab, notes)
+    return tokens, notes
+
+
+def _regex(tokens: list[str], pattern: re.Pattern, repl: str, notes: list[str]) -> list[str]:
+    text = " ".join(tokens)
+    for m in pattern.finditer(text):
+        notes.append(f"'{m.group(0)}' read as '{repl}'" if repl else f"'{m.group(0)}' dropped (it asks for nothing)")
+    return pattern.sub(repl, text).split()
+
+
+def _kind_words(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    out: list[str] = []
+    for k, t in enumerate(tokens):
+        if t in lx.KIND_MODIFIERS and vocab.match_noun(tokens, k) is None and vocab.match_noun(tokens, k + 1) is not None \
+                and vocab.match_color([t], 0) is None:
+            notes.append(f"'{t} {tokens[k + 1]}' read as '{tokens[k + 1]}'")
+            continue
+        out.append(t)
+    return out
+
+
+def _on_chains(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"C on B on A" -> "C on B and B on A"; each link is a reference, "on", a reference."""
+    from lgmcts.language.spans import find_refs
+
+    try:
+        refs = find_refs(tokens, vocab, [False] * len(tokens))
+    except ParseError:  # a reference the clause parser will refuse, with its own message
+        return tokens
+    for a, b, c in zip(refs, refs[1:], refs[2:]):
+        if tuple(tokens[a.end:b.start]) in ((w,) for w in _ON) and tuple(tokens[b.end:c.start]) in ((w,) for w in _ON):
+            middle = tokens[b.start:b.end]
+            new = tokens[:b.end] + ["and", *middle] + tokens[b.end:]
+            notes.append(f"'{' '.join(tokens[a.start:c.end])}' read as '{' '.join(new[a.start:c.end + len(middle) + 1])}'")
+            return _on_chains(new, vocab, notes)
+    return tokens
