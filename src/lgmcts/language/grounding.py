@@ -204,7 +204,10 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
     j, mode, count = _determiner(tokens, i)
     notes: list[str] = []
     if j < len(tokens) and tokens[j] in lx.EVERYTHING_WORDS:
-        end, cands, number, generic, colors = j + 1, all_ids, "pl", True, []
+        end, colors = read_colors(tokens, j + 1, v)  # "everything red": every red object
+        cands, number, generic = all_ids, "pl", True
+        if colors:
+            cands = cands & frozenset().union(*(ids for _, ids in colors))
         mode = mode or "all"
     else:
         j2, colors = read_colors(tokens, j, v)

@@ -104,6 +104,14 @@ TOWER_BOTTOM_WORDS = frozenset(("bottom", "base", "lowest"))
 TOWER_TOP_WORDS = frozenset(("top", "highest", "uppermost", "topmost"))
 TOWER_MIDDLE_WORDS = frozenset(("middle", "center", "centre"))
 
+# Words that change which objects are meant or whether the clause holds ("except", "only", "or",
+# "if"): a clause may not leave one of them unread, so they never go to embedding matching and are
+# never swallowed into a pattern phrase; unread, they make the clause a refusal.
+STRUCTURAL_WORDS = frozenset(("except", "excluding", "besides", "apart", "other", "than", "but", "only", "without",
+                              "same", "each", "every", "both", "either", "neither", "nor", "or", "instead", "unless",
+                              "if", "when", "until", "save", "not", "never", "no", "none", "twice", "again", "more",
+                              "less", "fewer", "most", "least", "half", "whose", "which", "that", "except"))
+
 # Words that carry no meaning for the goal. Dropping them never changes which objects move.
 FILLERS = frozenset((
     "please", "kindly", "can", "could", "would", "will", "you", "i", "we", "want", "like", "need", "wish",
@@ -115,7 +123,7 @@ FILLERS = frozenset((
     "workspace", "area", "their", "positions", "position", "located", "placed", "put", "moved", "am", "have",
     "mind", "lets", "get", "end", "up", "should", "form", "arranged", "for", "ready", "quickly", "gently",
     "exactly", "really", "possible", "if", "could", "would", "might", "may", "shall", "everyone", "dear",
-    "u", "pls", "plz", "pleez", "thx", "ty", "ya", "yo", "asap",
+    "u", "pls", "plz", "pleez", "thx", "ty", "ya", "yo", "asap", "does", "did", "this", "following",
 ))
 
 # Ordinary English words that the typo corrector never changes: each is a real word, so it is no
@@ -167,7 +175,8 @@ _IRREGULAR_PLURALS = {"knife": "knives", "leaf": "leaves", "mouse": "mice", "per
 _IRREGULAR_SINGULARS = {v: k for k, v in _IRREGULAR_PLURALS.items()}
 
 
-_CONTRACTIONS = ((r"n't\b", " not"), (r"'d\b", " would"), (r"'ll\b", " will"), (r"'m\b", " am"),
+_CONTRACTIONS = ((r"\bcan't\b", "can not"), (r"\bwon't\b", "will not"), (r"n't\b", " not"),
+                 (r"\b(that|it|what|there|here|which|who)'s\b", r"\1 is"), (r"'d\b", " would"), (r"'ll\b", " will"), (r"'m\b", " am"),
                  (r"'re\b", " are"), (r"'ve\b", " have"), (r"'s\b", ""))
 
 

@@ -8,6 +8,8 @@ from :data:`lgmcts.language.lexicon.KEEP_TAILS`):
 * ``without  VERB-ing  REFS``  ("stack the blocks without touching the phone");
 * ``leave | keep  REFS  TAIL``  ("leave the bowl where it is", "keep the bottle in place");
 * ``REFS  (must | should)? stay | remain  TAIL?``  ("the red bowl stays where it is");
+* ``(make sure)? REFS  (must | should | does)? not | never  (be)? VERB  TAIL?``  ("the phones must not
+  move", "make sure the heart does not move", "the cups should not be touched");
 
 and "anything else" / "everything else" / "the rest" in place of REFS: every object that no
 other goal of the instruction names. :func:`negation_words` finds negation words a clause
@@ -118,6 +120,9 @@ def read_keep(tokens: list[str], vocab: SceneVocabulary) -> KeepClause | None:
                 got = _objects(toks[1:k], vocab)
                 if got is not None:
                     return KeepClause(got[0], got[1], f"{toks[0]} ... {' '.join(toks[k:])}")
+    subject = _subject_negated(toks, vocab)
+    if subject is not None:
+        return subject
     for k, t in enumerate(toks):
         if t in lx.KEEP_STAY_VERBS and k > 0:
             s = k
@@ -131,6 +136,40 @@ def read_keep(tokens: list[str], vocab: SceneVocabulary) -> KeepClause | None:
                 return KeepClause(got[0], got[1], " ".join(toks[s:]))
             return None
     return None
+
+
+def _subject_negated(toks: list[str], vocab: SceneVocabulary) -> KeepClause | None:
+    """``(make sure)? REFS (must|should|does|...)? not (be)? VERB TAIL?``: "the phones must not move",
+    "make sure the heart does not move", "the cups should not be touched"."""
+    if toks[:2] in (["make", "sure"], ["be", "sure"]) or toks[:1] == ["ensure"]:
+        toks = toks[2:] if toks[0] != "ensure" else toks[1:]
+        if toks[:1] == ["that"]:
+            toks = toks[1:]
+    for k, t in enumerate(toks):
+        if t not in ("not", "never") or k == 0:
+            continue
+        s = k
+        while s > 0 and toks[s - 1] in _MODALS | _AUX:
+            s -= 1
+        j = k + 1
+        while j < len(toks) and toks[j] in ("be", "get", "been"):
+            j += 1
+        if j >= len(toks) or toks[j] not in lx.KEEP_NEGATED_VERBS | _MOVE_FORMS:
+            return None
+        e = j + 1
+        while e < len(toks) and toks[e] in ("at", "all", "around", "an", "inch", "ever"):
+            e += 1
+        if e < len(toks) and _tail_at(toks, e) != len(toks):
+            return None
+        got = _objects(toks[:s], vocab)
+        if got is None:
+            return None
+        return KeepClause(got[0], got[1], " ".join(toks[s:j + 1]))
+    return None
+
+
+_AUX = frozenset(("does", "do", "did", "may", "could", "would", "is", "are"))
+_MOVE_FORMS = frozenset(("moves", "touches", "shifts", "budges", "budged", "shifted", "relocated", "displaced"))
 
 
 def negation_words(tokens: list[str], covered: list[bool]) -> list[str]:

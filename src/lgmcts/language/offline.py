@@ -43,6 +43,7 @@ from lgmcts.language.priors_db import PriorDatabase, PriorMatch, SentenceEmbedde
 from lgmcts.language.resolve import Draft, resolve
 from lgmcts.language.spans import (
     find_on_pair,
+    late_exclusion,
     find_pattern_keys,
     find_refs,
     find_relations,
@@ -159,6 +160,8 @@ class OfflineParser:
         relation_spans = find_relations(tokens, reserved, db)
         refs = find_refs(tokens, vocab, reserved)
         pair = find_on_pair(tokens, refs, reserved) if not relation_spans else None
+        if not relation_spans and pair is None:
+            refs = late_exclusion(tokens, refs, reserved, vocab)
 
         covered = list(reserved)
         for r in refs:
@@ -178,6 +181,12 @@ class OfflineParser:
                 t in lx.MENTION_VERBS for t in rest) and words_of(tokens[refs[0].start:refs[-1].end]) in antecedents:
             return []  # "pick up the cup (and put it ...)": the objects come up again through a pronoun
 
+        structural = [t for _, t in unplaced if t in lx.STRUCTURAL_WORDS]
+        if structural:  # never matched by embedding, never swallowed into a pattern phrase
+            raise ParseError(f"'{clause}': the parser cannot tell what '{structural[0]}' applies to here, and it "
+                             f"changes which objects are meant.",
+                             remedy="Put it right after the objects, e.g. 'all cups except the white one', or name "
+                                    "the objects one by one.")
         matched: list[tuple[int, int, PriorMatch, str]] = []  # (start, end, match, words), in order
         for s, e, m in pattern_spans:
             matched.append((s, e, m, words_of(tokens[s:e])))

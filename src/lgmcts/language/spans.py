@@ -41,6 +41,8 @@ _ON_PHRASES = (("on", "top", "of"), ("on", "to"), ("onto",), ("atop",), ("upon",
 _UNDER_PHRASES = (("under",), ("underneath",), ("beneath",), ("below",), ("directly", "under"),
                   ("directly", "beneath"), ("right", "under"), ("just", "under"))
 _ORDER = ("left", "right", "front", "behind")
+_INTENSIFIED = frozenset(("behind", "in", "before", "beyond"))  # "right behind", "right in front of"
+_SIDE_BEFORE = frozenset(("the", "to", "on", "at", "and", ",", "front", "back", "rear"))  # "to the right", "back right"
 
 
 def words_of(tokens) -> str:
@@ -106,6 +108,12 @@ def find_relations(tokens, reserved: list[bool], db: PriorDatabase):
     direction words ("behind and to the right of"). Returns (start, end, relation, match)."""
     out = []
     n = len(tokens)
+    for k in range(n - 1):  # "right behind": directly behind, or behind and to the right?
+        if tokens[k] == "right" and tokens[k + 1] in _INTENSIFIED and (k == 0 or tokens[k - 1] not in _SIDE_BEFORE):
+            side = "in front of" if tokens[k + 1] == "in" else tokens[k + 1]
+            raise ParseError(f"'right {side}' could mean directly {side} or {side} and to the right; the parser "
+                             f"will not pick one of the readings.",
+                             remedy=f"Say '{side}' alone, or '{side} and to the right of'.")
     keys = _sorted_keys(db, spatial=True)
     present = set(tokens)
     for ktoks, key in keys:
@@ -192,18 +200,73 @@ def find_refs(tokens, vocab: SceneVocabulary, reserved: list[bool]) -> list[Obje
     return refs
 
 
+_LATE_EXCEPT = (("except", "for"), ("apart", "from"), ("other", "than"), ("save", "for"), ("except",),
+                ("excluding",), ("besides",), ("but", "not"))
+
+
+def late_exclusion(tokens, refs: list[ObjectRef], reserved: list[bool], vocab: SceneVocabulary) -> list[ObjectRef]:
+    """"put all the cups in a line except the white one": an exclusion after the pattern phrase
+    removes its objects from the one reference before it; the exclusion words are marked reserved.
+
+    Only in a clause with one reference before the exclusion, whose candidates include all the
+    excluded ones; anything else is left alone (and refused later, naming the words).
+    """
+    for k in range(len(tokens)):
+        for words in _LATE_EXCEPT:
+            n = len(words)
+            if tuple(tokens[k:k + n]) != words or any(reserved[k:k + n]):
+                continue
+            before = [r for r in refs if r.end <= k]
+            after = [r for r in refs if r.start >= k + n]
+            if len(before) != 1 or not after or after[0].start != k + n or before[0].mode != "all":
+                return refs
+            head, ex = before[0], [after[0]]
+            j = ex[-1].end
+            for r in after[1:]:  # "except the red one and the blue one"
+                if all(t in (",", "and") for t in tokens[j:r.start]) and r.start > j:
+                    ex.append(r)
+                    j = r.end
+                else:
+                    break
+            removed = set().union(*(r.candidates for r in ex))
+            if not removed or not removed <= set(head.candidates) or not set(head.candidates) - removed:
+                return refs
+            for i in range(k, k + n):
+                reserved[i] = True
+            for i in range(k + n, j):  # the excluded references are read: their words are taken
+                reserved[i] = True
+            if k > 0 and tokens[k - 1] == ",":
+                reserved[k - 1] = True
+            left = tuple(c for c in head.candidates if c not in removed)
+            note = f"'{' '.join(tokens[k:j])}' removed {sorted(removed)} from '{head.words}'"
+            new_head = replace(head, candidates=left, notes=head.notes + (note,))
+            return [new_head if r is head else r for r in refs if r not in ex]
+    return refs
+
+
 def find_on_pair(tokens, refs: list[ObjectRef], reserved: list[bool]) -> tuple[int, int, bool] | None:
     """"A on (top of) B" or "A under B" between two references: ``(start, end, under)`` of the
     words between them, or None. ``under``: A goes below B ("put the red block under the blue one")."""
     for a, b in zip(refs, refs[1:]):
         gap = tuple(tokens[a.end:b.start])
-        if any(reserved[a.end:b.start]):
-            continue
-        if gap in _ON_PHRASES or gap in _UNDER_PHRASES:
+        if any(reserved[k] and tokens[k] not in _ON_LEAD_WORDS for k in range(a.end, b.start)):
+            continue  # "A stacked on B": the tower word may sit in the gap (the pair is the tower)
+        lead = 0  # "the red block goes on top of the blue block", "A should be stacked on B"
+        while lead < len(gap) - 1 and gap[lead] in _ON_LEAD_WORDS:
+            lead += 1
+        core = gap[lead:]
+        if core in _ON_PHRASES or core in _UNDER_PHRASES:
             for k in range(a.end, b.start):
                 reserved[k] = True
-            return a.end, b.start, gap in _UNDER_PHRASES
+            return a.end, b.start, core in _UNDER_PHRASES
     return None
+
+
+# Words of a description before "on (top of)" / "under": they say the same as "put".
+_ON_LEAD_WORDS = frozenset(("goes", "go", "is", "be", "should", "must", "needs", "need", "to", "has", "have",
+                            "stacked", "stack", "stacking", "pile", "piled", "placed", "put", "set", "sitting", "sits", "sit", "resting", "rests", "rest",
+                            "stands", "standing", "piled", "lying", "lies", "ends", "end", "up", "gets", "get",
+                            "will", "would", "can", "could"))
 
 
 def widen_pattern(span, unplaced, tokens, covered, db: PriorDatabase):
