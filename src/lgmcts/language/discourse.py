@@ -160,6 +160,31 @@ def _last_noun(tokens: list[str], end: int, vocab: SceneVocabulary) -> str | Non
     return last
 
 
+def _nouns_with_color(tokens: list[str], start: int, end: int, color: str, vocab: SceneVocabulary) -> list[str]:
+    """Nouns named in ``tokens[start:end]`` (singular, in order of last mention) of which the scene
+    has a ``color`` one."""
+    found: list[str] = []
+    k = start
+    while k < end:
+        m = vocab.match_noun(tokens, k)
+        if m is not None and m[0] <= end:
+            word = lx.singular(tokens[m[0] - 1])
+            colored = vocab.match_color([color], 0)
+            if colored is not None and m[1] & colored[2]:
+                if word in found:
+                    found.remove(word)
+                found.append(word)
+            k = m[0]
+            continue
+        k += 1
+    kinds: dict[frozenset, str] = {}  # "cup" and "cups" (or "mug" for cups) are one noun
+    for w in found:
+        ids = (vocab.match_noun([w], 0) or (0, frozenset(), ""))[1]
+        kinds.pop(ids, None)
+        kinds[ids] = w
+    return list(kinds.values())
+
+
 def _one_anaphora(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
     out = list(tokens)
     for k, t in enumerate(tokens):
@@ -174,6 +199,16 @@ def _one_anaphora(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -
         noun = _last_noun(tokens, k - 1, vocab)
         if noun is None:
             continue
+        if prev != "other":  # "the red block left of the red bowl, and the blue one": block or bowl?
+            fits = _nouns_with_color(tokens, 0, k - 1, prev, vocab)
+            near = _nouns_with_color(tokens, _clause_start(tokens, k), k - 1, prev, vocab)
+            if near:  # "all stars except the brown one": a noun of its own clause comes first
+                fits = near[-1:]
+            if len(fits) > 1:
+                raise ParseError(f"'{prev} {t}' could be {' or '.join(f'the {prev} {w}' for w in fits)}; the parser "
+                                 f"will not pick one of the readings.", remedy=f"Say the noun: 'the {prev} {fits[-1]}'.")
+            if fits:
+                noun = fits[0]
         form = lx.plural(lx.singular(noun)) if t == "ones" else lx.singular(noun)
         if vocab.match_noun([form], 0) is None:
             form = noun
@@ -271,6 +306,19 @@ def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str], used:
             raise ParseError(f"'{t}' in '{' '.join(tokens[start:p + 2])}' has nothing to refer to: no object is "
                              "named before it.", remedy=f"Name the object instead of '{t}'.")
         closest = units[-1]
+        if not possessive and prev not in _OBJECT_AFTER:
+            # "put the heart behind the star, then move it left of the phone": the object moved (the heart)
+            # or the last one named (the star)? The object of a verb is refused when the clause before
+            # names two phrases of its number.
+            q = start
+            while q > 0 and tokens[q - 1] in _BOUNDARY:
+                q -= 1
+            prev_start = _clause_start(tokens, q)
+            rivals = [u for u in units if u[0] >= prev_start and u[2] == plural]
+            if len(rivals) > 1:
+                raise ParseError(f"'{t}' in '{' '.join(tokens[start:p + 2])}' could refer to any of "
+                                 f"{[' '.join(tokens[u[0]:u[1]]) for u in rivals]}; the parser will not pick one.",
+                                 remedy=f"Name the object instead of '{t}'.")
         if closest[2] != plural:
             said = " ".join(tokens[closest[0]:closest[1]])
             raise ParseError(f"'{t}' cannot refer to '{said}' ({'several objects' if closest[2] else 'one object'}), "

@@ -212,8 +212,16 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
     else:
         j2, colors = read_colors(tokens, j, v)
         head = read_head(tokens, j2, v)
-        if head is None and j == j2 and j < len(tokens) and tokens[i] == "the" and v.word_letter(tokens[j]):
-            head = (j + 1, v.word_letter(tokens[j]), "sg", False)  # "the a": the letter A
+        if head is None and j2 < len(tokens) and v.word_letter(tokens[j2]) and (colors or tokens[i] == "the"):
+            head = (j2 + 1, v.word_letter(tokens[j2]), "sg", False)  # "the a", "the red a": the letter A
+        if head is not None and j > i and tokens[i] == "a" and v.word_letter("a") and not colors \
+                and head[0] == j + 1 and len(tokens[j]) == 1:
+            listed = (j + 1 < len(tokens) and tokens[j + 1] in _CONJ) or (i > 0 and tokens[i - 1] in _CONJ)
+            if not listed:
+                raise ParseError(f"'a {tokens[j]}' could be the letters A and {tokens[j].upper()}, or one letter "
+                                 f"{tokens[j].upper()}; the parser will not pick one of the readings.",
+                                 remedy=f"Say 'A and {tokens[j].upper()}' or 'the letter {tokens[j].upper()}'.")
+            head = None  # "put a b and c in a line": the letters A, B and C, not "a (letter) B"
         if head is None and j > i and tokens[i] == "a" and v.word_letter("a"):
             # "put A left of C": no noun phrase follows "a", so it is no article but the letter A
             j, mode, count, colors = i, "the", None, []

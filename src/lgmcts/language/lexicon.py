@@ -33,6 +33,7 @@ SYNONYM_GROUPS: tuple[frozenset[str], ...] = tuple(frozenset(g) for g in (
     {"letter", "character"},
     {"pan", "frying pan", "skillet"},
     {"spoon", "teaspoon"},
+    {"disc", "disk"},
 ))
 
 # Words that say what kind of a thing an object is, never which one ("the soda can", "the coffee
@@ -89,7 +90,14 @@ KEEP_TAILS = (("where", "it", "is"), ("where", "they", "are"), ("where", "it", "
               ("in", "place"), ("in", "its", "place"), ("in", "their", "place"), ("in", "their", "places"),
               ("alone",), ("untouched",), ("unmoved",), ("as", "it", "is"), ("as", "they", "are"), ("still",),
               ("put",), ("in", "position"), ("where", "it", "was"), ("where", "they", "were"), ("be",),
-              ("in", "its", "spot"), ("in", "their", "spot"), ("in", "their", "spots"), ("as", "is"))
+              ("in", "its", "spot"), ("in", "their", "spot"), ("in", "their", "spots"), ("as", "is"),
+              ("were", "they", "are"), ("were", "it", "is"), ("in", "its", "current", "place"),
+              ("in", "their", "current", "places"), ("where", "it", "currently", "is"),
+              ("where", "they", "currently", "are"), ("in", "the", "same", "place"), ("in", "the", "same", "spot"),
+              ("right", "where", "it", "is"), ("right", "where", "they", "are"), ("exactly", "where", "it", "is"),
+              ("exactly", "where", "they", "are"), ("put", "where", "it", "is"), ("as", "it", "was"),
+              ("as", "they", "were"), ("where", "it", "sits"), ("where", "they", "sit"), ("in", "its", "position"),
+              ("in", "their", "positions"))
 # "X stays (where it is)", "X must remain in place".
 KEEP_STAY_VERBS = frozenset(("stay", "stays", "remain", "remains", "staying", "remaining"))
 KEEP_LEAD_VERBS = frozenset(("leave", "keep", "leaving", "keeping"))
@@ -147,7 +155,7 @@ COMMON_WORDS = frozenset((
     "pattern", "patterns", "arrangement", "formation", "layout", "design", "figure", "way", "manner",
     "done", "gone", "bone", "none", "once", "when", "finished", "ready", "cluster", "clustered", "diagonal",
     "diagonally", "lift", "left", "loft", "soft", "sort", "sorted", "tower", "power", "lower", "slower",
-    "spread", "scatter", "scattered", "apart", "together", "close", "closely", "cross", "across",
+    "spread", "scatter", "scattered", "apart", "nest", "nested", "nesting", "together", "close", "closely", "cross", "across",
 ))
 
 # Adjectives and adverbs before a pattern noun that say how well, not which pattern: "an evenly
@@ -175,7 +183,8 @@ _IRREGULAR_PLURALS = {"knife": "knives", "leaf": "leaves", "mouse": "mice", "per
 _IRREGULAR_SINGULARS = {v: k for k, v in _IRREGULAR_PLURALS.items()}
 
 
-_CONTRACTIONS = ((r"\bcan't\b", "can not"), (r"\bwon't\b", "will not"), (r"n't\b", " not"),
+_CONTRACTIONS = ((r"'nt\b", "n't"), (r"\b(do|does|did|is|are|was|were|should|must|could|would|has|have)nt\b", r"\1n't"),
+                 (r"\bcant\b", "can't"), (r"\bcan't\b", "can not"), (r"\bwon't\b", "will not"), (r"n't\b", " not"),
                  (r"\b(that|it|what|there|here|which|who)'s\b", r"\1 is"), (r"'d\b", " would"), (r"'ll\b", " will"), (r"'m\b", " am"),
                  (r"'re\b", " are"), (r"'ve\b", " have"), (r"'s\b", ""))
 
@@ -184,7 +193,8 @@ _CONTRACTIONS = ((r"\bcan't\b", "can not"), (r"\bwon't\b", "will not"), (r"n't\b
 _FUSED = ((r"\binfrontof\b", "in front of"), (r"\binfront\b", "in front"), (r"\bontopof\b", "on top of"),
           (r"\bontop\b", "on top"), (r"\bnextto\b", "next to"), (r"\bleftof\b", "left of"),
           (r"\brightof\b", "right of"), (r"\blineup\b", "line up"),
-          (r"\bstackup\b", "stack up"), (r"\bpileup\b", "pile up"))
+          (r"\bstackup\b", "stack up"), (r"\bpileup\b", "pile up"),
+          (r"\beachother\b", "each other"), (r"\boneanother\b", "one another"))
 
 
 def normalize(text: str) -> str:

@@ -168,6 +168,10 @@ class OfflineParser:
             for k in range(r.start, r.end):
                 covered[k] = True
         left_over = [(k, t) for k, t in enumerate(tokens) if not covered[k]]
+        near = [k for k in range(len(tokens) - 1) if tokens[k] == "next" and tokens[k + 1] == "to" and not covered[k]]
+        if near:  # both words are fillers elsewhere ("next, stack the cups"): never silently dropped here
+            raise ParseError(f"'{clause}': 'next to' names no side, and the parser knows no pattern for it.",
+                             remedy="Say which side: left of, right of, in front of or behind.")
         negated = negation_words(tokens, covered)
         if negated:
             raise ParseError(f"'{clause}' is negated ('{negated[0]}'), and the parser reads a negation only as "
@@ -183,8 +187,8 @@ class OfflineParser:
 
         structural = [t for _, t in unplaced if t in lx.STRUCTURAL_WORDS]
         if structural:  # never matched by embedding, never swallowed into a pattern phrase
-            raise ParseError(f"'{clause}': the parser cannot tell what '{structural[0]}' applies to here, and it "
-                             f"changes which objects are meant.",
+            raise ParseError(f"could not place the words {structural} in '{clause}': '{structural[0]}' changes which "
+                             f"objects are meant, and the parser cannot tell what it applies to here.",
                              remedy="Put it right after the objects, e.g. 'all cups except the white one', or name "
                                     "the objects one by one.")
         matched: list[tuple[int, int, PriorMatch, str]] = []  # (start, end, match, words), in order

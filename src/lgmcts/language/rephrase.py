@@ -11,7 +11,8 @@ rewrites of :mod:`lgmcts.language.discourse`; it returns new tokens and one note
    could single one object out).
 3. **"on top of each other"** and its variants become "into a stack", so that "stack the boxes
    on top of each other" is one tower, read like "stack the boxes into a stack".
-4. **Chains of "on"**: "C on B on A" -> "C on B and B on A" (one tower A, B, C: towers that
+4. **A letter's shape**: "the L-shaped blocks" -> "the l blocks" (an object named "L-block").
+5. **Chains of "on"**: "C on B on A" -> "C on B and B on A" (one tower A, B, C: towers that
    chain are one tower).
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
@@ -48,6 +49,8 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
         tokens = _kind_words(tokens, vocab, notes)
     if "other" in present or "another" in present:
         tokens = _regex(tokens, _EACH_OTHER, "into a stack", notes)
+    if "shaped" in present:  # "the L-shaped blocks" -> "the l blocks" (the name "L-block")
+        tokens = _regex(tokens, re.compile(r"\b([a-z]) shaped (?=\w)"), r"\1 ", notes)
     if present & set(_ON):
         tokens = _on_chains(tokens, vocab, notes)
     return tokens, notes

@@ -129,6 +129,10 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
             notes[k].append(f"tower bottom to top as the order words say: {list(ids)}")
         elif d.pattern == "spatial":
             goal = Goal("spatial", tuple(sorted(ids)), d.relation, anchor, anchors)
+        elif d.pattern == "tower" and len(d.moved) > 1 and all(len(_definite_ids(r, scene)) == 1 for r in d.moved
+                                                               if r.mode != "choose"):
+            goal = Goal("tower", tuple(ids))  # "stack C, B and A": one by one, the first named at the bottom
+            notes[k].append(f"tower bottom to top in the order the objects are named: {list(ids)}")
         else:
             goal = Goal(d.pattern, tuple(sorted(ids)))
             if d.pattern == "tower" and len(ids) > 1:

@@ -12,7 +12,8 @@ substitution or swap of neighbours). A token is corrected only when
 * the best target is within ``max_edits(len)`` edits (1 up to 5 letters, 2 from 6);
 * no rival (another word, not merely another form of the same word) comes close: a rival
   at the same distance whose similarity (rapidfuzz ``fuzz.ratio``) is within
-  ``RIVAL_MARGIN`` of the best one, or a rival one edit further that is *more* similar
+  ``RIVAL_MARGIN`` of the best one (any rival at the same distance when one of the two is a
+  direction word and the other is not: "balck" is "back" or "black"), or a rival one edit further that is *more* similar
   ("botl": "bowl" by one edit, "bottle" by two but closer in letters), makes the token
   ambiguous; it is left alone (the parser then refuses it, naming the word) and the
   candidates are recorded.
@@ -66,7 +67,8 @@ def correct_word(token: str, targets: frozenset[str]) -> tuple[str | None, str]:
         return None, ""  # 3-letter tokens: only swapped letters ("teh") or one dropped letter ("pnk")
     best_ratio = -best_neg_ratio
     rivals = [w for d, neg, w in scored[1:] if _lemma(w) != _lemma(best) and (
-        (d == best_d and -neg >= best_ratio - RIVAL_MARGIN) or (d == best_d + 1 and -neg > best_ratio))]
+        (d == best_d and (-neg >= best_ratio - RIVAL_MARGIN or _stakes(best, w)))
+        or (d == best_d + 1 and -neg > best_ratio))]
     if rivals:
         options = sorted({best, *rivals})
         return None, f"'{token}' could be {' or '.join(repr(o) for o in options)}: not corrected"
@@ -75,6 +77,12 @@ def correct_word(token: str, targets: frozenset[str]) -> tuple[str | None, str]:
         plural = [w for w in same if w != _lemma(w)]
         best = plural[0] if token.endswith("s") and plural else _lemma(best)
     return best, f"'{token}' read as '{best}' ({best_d} edit{'s' if best_d != 1 else ''})"
+
+
+def _stakes(best: str, rival: str) -> bool:
+    """A direction word against a word of another kind ("balck": "back" or "black"): a tie at the
+    same distance whatever the letters say, since reading the wrong one moves objects elsewhere."""
+    return (best in lx.DIRECTION_WORDS) != (rival in lx.DIRECTION_WORDS)
 
 
 def _dropped_letter(token: str, word: str) -> bool:

@@ -70,9 +70,11 @@ def _build_tables(scene: Scene) -> tuple:
     letters: dict[tuple[str, ...], dict[str, set[int]]] = {}
     for o in scene.objects:  # "letter A" (or an object named "A"): "A" alone names it
         toks = lx.name_tokens(o.name)
-        letter = toks[-1] if toks and len(toks[-1]) == 1 and toks[-1].isalpha() else None
-        if letter and (len(toks) == 1 or any(toks[0] in lx.synonyms(w) for w in ("letter",))) \
-                and letter not in _NEVER_BARE:
+        # "letter T" and "L-block" (a letter and a noun): the letter alone names the object too
+        single = [t for t in (toks[-1:] if toks[:1] and toks[0] in lx.synonyms("letter") else toks[:1])
+                  if len(t) == 1 and t.isalpha()] if len(toks) <= 2 else []
+        letter = single[0] if single else None
+        if letter and letter not in _NEVER_BARE:
             add(letters, (letter,), "sg", o.id)
     exact_t = {k: {n: frozenset(v) for n, v in d.items()} for k, d in exact.items()}
     loose_t = {k: {n: frozenset(v) for n, v in d.items()} for k, d in loose.items()}

@@ -1,0 +1,192 @@
+"""Unit tests of the third round of parser rules: letters, rephrasings, exclusions after the
+pattern, structural words, subject negation, towers named one by one, pronoun and "one" ambiguity,
+typo stakes and the embedding guard for relations no pattern has."""
+
+from __future__ import annotations
+
+import pytest
+
+from language_testkit import load_case_scenes
+
+from lgmcts.errors import ParseError
+from lgmcts.goals import Goal
+from lgmcts.language import parse
+from lgmcts.language.priors_db import prior_database
+from lgmcts.language.typos import correct_word
+from lgmcts.language.vocabulary import SceneVocabulary
+
+SCENES = load_case_scenes()
+MIXED, KITCHEN, LETTERS, KITTING = SCENES["mixed"], SCENES["kitchen"], SCENES["letters"], SCENES["kitting"]
+
+
+def goals(text, scene=MIXED):
+    return list(parse(text, scene).goals.goals)
+
+
+def refused(text, scene=MIXED) -> str:
+    with pytest.raises(ParseError) as info:
+        parse(text, scene)
+    assert info.value.remedy
+    return str(info.value)
+
+
+# -- letters -------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("text, want", [
+    ("B on A", [Goal("tower", (0, 1))]),
+    ("put A left of C", [Goal("spatial", (0,), ("left",), 2)]),
+    ("line up A, B and C", [Goal("line", (0, 1, 2))]),
+    ("put A B and C in a line", [Goal("line", (0, 1, 2))]),
+    ("put a heart to the left of A", [Goal("spatial", (3,), ("left",), 0)]),
+    ("put the red A behind the ring", [Goal("spatial", (0,), ("behind",), 7)]),
+    ("put A left of a block", [Goal("spatial", (0,), ("left",), 9)]),
+])
+def test_bare_letters_name_the_letters(text, want):
+    assert goals(text, LETTERS) == want
+
+
+def test_an_article_before_a_letter_is_refused_when_it_could_be_the_letter_a():
+    assert "letters A and B" in refused("put a B behind the ring", LETTERS)
+
+
+def test_a_letter_with_a_noun_names_its_object_alone():
+    assert goals("put the blue L behind the flower", KITTING) == [Goal("spatial", (2,), ("behind",), 14)]
+    assert goals("put the L-shaped blocks in a line", KITTING) == [Goal("line", (2, 3))]
+    assert "ambiguous" in refused("put L left of T", KITTING)  # two L-blocks
+
+
+def test_bare_letters_only_in_scenes_with_letters():
+    v = SceneVocabulary(MIXED)
+    assert v.match_noun(["b"], 0) is None and not v.word_letter("a")
+    assert SceneVocabulary(LETTERS).word_letter("a") == frozenset({0})
+
+
+# -- rephrasings ---------------------------------------------------------------------------
+
+def test_timing_chatter_and_kind_words_are_dropped():
+    assert goals("When you're done the cups should be in a ring. Thanks!") == [Goal("circle", (6, 7, 8))]
+    assert goals("put the soda can behind the green bottle", SCENES["synonyms"]) == \
+        [Goal("spatial", (10,), ("behind",), 9)]
+
+
+def test_a_condition_is_not_chatter():
+    refused("when the cup is behind the bowl, stack the blocks")
+
+
+def test_a_pattern_verb_with_the_same_pattern_as_complement_is_one_goal():
+    assert goals("stack the blocks into a tower") == [Goal("tower", (0, 1, 2, 3))]
+    assert goals("line the cups up in a straight row") == [Goal("line", (6, 7, 8))]
+    assert goals("Stack all the blocks on top of each other.") == [Goal("tower", (0, 1, 2, 3))]
+    # a second verb is a second goal
+    assert goals("stack the cups and stack the blocks") == [Goal("tower", (6, 7, 8)), Goal("tower", (0, 1, 2, 3))]
+
+
+def test_a_chain_of_on_is_one_tower():
+    assert goals("stack C on B on A", LETTERS) == [Goal("tower", (0, 1, 2))]
+
+
+def test_descriptions_of_a_stack_read_top_object_first():
+    for text in ("the red block goes on top of the blue block", "the red block should be stacked on the blue block",
+                 "i want the red block stacked on the blue block"):
+        assert goals(text) == [Goal("tower", (1, 0))], text
+
+
+def test_a_tower_named_one_by_one_is_in_the_order_written():
+    assert goals("stack C, B and A", LETTERS) == [Goal("tower", (2, 1, 0))]
+    assert goals("stack the blocks") == [Goal("tower", (0, 1, 2, 3))]  # no order given: id order
+
+
+# -- exclusions and structural words ---------------------------------------------------------
+
+def test_an_exclusion_after_the_pattern_removes_from_the_objects_before_it():
+    assert goals("put all the cups in a line except the white one") == [Goal("line", (6, 7))]
+    assert goals("stack the blocks, except for the red one") == [Goal("tower", (1, 2, 3))]
+    assert goals("put everything in a line except the phones") == \
+        [Goal("line", tuple(i for i in range(14) if i not in (10, 11)))]
+
+
+@pytest.mark.parametrize("text, word", [("put the cups in a line only", "only"),
+                                        ("put the cups in a rwo except the bowl", "except"),
+                                        ("put the phones on either side of the banana", "either")])
+def test_structural_words_left_unread_are_refused(text, word):
+    scene = SCENES["fig5"] if "banana" in text else MIXED
+    assert f"'{word}'" in refused(text, scene)
+
+
+def test_everything_with_a_colour():
+    assert goals("put everything red in a row") == [Goal("line", (0, 4, 12))]
+    assert goals("stack everything that's blue") == [Goal("tower", (1, 5))]
+
+
+# -- negation ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("text", ["the phones must not move", "make sure the phones don't move",
+                                  "the phones shouldn't be touched", "the phones can't move"])
+def test_a_negated_subject_with_a_move_verb_is_a_keep_goal(text):
+    assert goals(text) == [Goal("keep", (10, 11))]
+
+
+@pytest.mark.parametrize("text", ["the heart must not be behind the star", "the heart does not go behind the star"])
+def test_a_negated_subject_with_another_verb_is_refused(text):
+    assert "negated" in refused(text)
+
+
+# -- pronouns and "one" --------------------------------------------------------------------
+
+def test_a_pronoun_object_is_refused_when_the_clause_before_names_two_candidates():
+    msg = refused("put the white cup on the red bowl and then put it left of the star")
+    assert "the white cup" in msg and "the red bowl" in msg
+    assert goals("take the red heart and place it to the left of the star") == [Goal("spatial", (12,), ("left",), 13)]
+    assert goals("put the heart behind the star and then put the bottle behind it") == \
+        [Goal("spatial", (12,), ("behind",), 13), Goal("spatial", (9,), ("behind",), 13)]
+
+
+def test_the_colour_one_is_refused_when_two_earlier_nouns_have_that_colour():
+    assert "the blue block or the blue bowl" in refused(
+        "put the red block left of the red bowl and the blue one behind the star")
+    assert goals("line up the phones and then put the star in front of the black one") == \
+        [Goal("line", (10, 11)), Goal("spatial", (13,), ("front",), 10)]
+    assert goals("put all cups except the white one in a line") == [Goal("line", (6, 7))]
+
+
+# -- relations -----------------------------------------------------------------------------
+
+@pytest.mark.parametrize("text", ["put the blocks next to each other", "put the cups near each other"])
+def test_next_to_each_other_is_no_tower(text):
+    refused(text)  # the embedding's nearest key is "on top of each other"
+
+
+def test_next_to_is_never_dropped_as_filler():
+    assert "next to" in refused("put the cutlery in a row next to the basket", KITCHEN)
+
+
+def test_right_before_a_direction_is_refused_with_both_readings():
+    msg = refused("put the heart right behind the star")
+    assert "directly behind" in msg and "to the right" in msg
+    assert goals("put the heart back right of the star") == [Goal("spatial", (12,), ("right", "behind"), 13)]
+
+
+@pytest.mark.parametrize("phrase, word", [("next to each other", "next"), ("near each other", "near"),
+                                          ("beside one another", "beside")])
+def test_embedding_matches_may_not_drop_proximity_words(phrase, word):
+    with pytest.raises(ParseError, match=f"say '{word}'"):
+        prior_database().match(phrase)
+
+
+# -- typos ---------------------------------------------------------------------------------
+
+def test_a_typo_between_a_direction_and_another_word_is_not_corrected():
+    fix, note = correct_word("balck", frozenset({"back", "black", "block"}))
+    assert fix is None and "'back'" in note and "'black'" in note
+    assert correct_word("behnd", frozenset({"behind", "blend"}))[0] == "behind"
+
+
+def test_done_is_no_typo_of_one():
+    assert correct_word("done", frozenset({"one", "done"}))[0] in (None, "done")
+    assert goals("once you are done, stack the bowls") == [Goal("tower", (4, 5))]
+
+
+@pytest.mark.parametrize("text", ["put the red block infrontof the blue bowl", "stack the bowls on top of eachother",
+                                  "do'nt move the cups"])
+def test_words_typed_without_their_spaces(text):
+    assert goals(text)
