@@ -190,3 +190,9 @@ def test_done_is_no_typo_of_one():
                                   "do'nt move the cups"])
 def test_words_typed_without_their_spaces(text):
     assert goals(text)
+
+
+@pytest.mark.parametrize("text", ["put the cups in two rows", "stack the blocks in 2 towers",
+                                  "put the blocks in a circle around the star", "put the light green cup in a line"])
+def test_numbers_relations_and_adjectives_next_to_a_pattern_are_never_swallowed(text):
+    refused(text)  # each was read as one line / one circle (of the blocks and the star) / a "right" relation

@@ -112,6 +112,15 @@ TOWER_BOTTOM_WORDS = frozenset(("bottom", "base", "lowest"))
 TOWER_TOP_WORDS = frozenset(("top", "highest", "uppermost", "topmost"))
 TOWER_MIDDLE_WORDS = frozenset(("middle", "center", "centre"))
 
+# Words of a relation no pattern has ("next to", "near", "between", "around"): never matched by
+# embedding to a key without them, never dropped; unread, they make the clause a refusal.
+PROXIMITY_CUES = frozenset(("next", "near", "nearby", "beside", "besides", "close", "around", "between",
+                            "middle", "centre", "center", "apart", "together", "adjacent", "alongside", "inside",
+                            "within", "outside", "against", "touching", "along", "across", "diagonal",
+                            "diagonally", "opposite", "facing", "under", "below", "beneath", "underneath", "above",
+                            "over", "scattered", "spread", "surrounding", "surround", "encircling", "circling",
+                            "among", "amid", "by"))
+
 # Words that change which objects are meant or whether the clause holds ("except", "only", "or",
 # "if"): a clause may not leave one of them unread, so they never go to embedding matching and are
 # never swallowed into a pattern phrase; unread, they make the clause a refusal.
@@ -154,7 +163,10 @@ COMMON_WORDS = frozenset((
     "around", "ground", "sound", "found", "bound", "mound", "pound", "wound", "group", "grouped", "groups",
     "pattern", "patterns", "arrangement", "formation", "layout", "design", "figure", "way", "manner",
     "done", "gone", "bone", "none", "once", "when", "finished", "ready", "cluster", "clustered", "diagonal",
-    "diagonally", "lift", "left", "loft", "soft", "sort", "sorted", "tower", "power", "lower", "slower",
+    "diagonally", "lift", "loft", "soft", "sort", "sorted", "light", "lighter", "dark", "darker", "bright",
+    "pale", "tiny", "huge", "large", "larger", "small", "smaller", "big", "bigger", "little", "short", "shorter",
+    "tall", "taller", "wide", "narrow", "flat", "empty", "full", "clean", "dirty", "new", "old", "heavy", "night",
+    "fight", "sight", "tight", "eight", "height", "weight", "bend", "blend", "font", "frost", "tower", "power", "lower", "slower",
     "spread", "scatter", "scattered", "apart", "nest", "nested", "nesting", "together", "close", "closely", "cross", "across",
 ))
 

@@ -185,10 +185,12 @@ class OfflineParser:
                 t in lx.MENTION_VERBS for t in rest) and words_of(tokens[refs[0].start:refs[-1].end]) in antecedents:
             return []  # "pick up the cup (and put it ...)": the objects come up again through a pronoun
 
-        structural = [t for _, t in unplaced if t in lx.STRUCTURAL_WORDS]
+        structural = [t for _, t in unplaced if t in lx.STRUCTURAL_WORDS or t in lx.PROXIMITY_CUES
+                      or (lx.parse_number(t) or 0) >= 2]  # "in two rows", "in a circle around the star"
         if structural:  # never matched by embedding, never swallowed into a pattern phrase
-            raise ParseError(f"could not place the words {structural} in '{clause}': '{structural[0]}' changes which "
-                             f"objects are meant, and the parser cannot tell what it applies to here.",
+            what = ("names a relation no pattern of the parser has" if structural[0] in lx.PROXIMITY_CUES
+                    else "changes which objects are meant, and the parser cannot tell what it applies to here")
+            raise ParseError(f"could not place the words {structural} in '{clause}': '{structural[0]}' {what}.",
                              remedy="Put it right after the objects, e.g. 'all cups except the white one', or name "
                                     "the objects one by one.")
         matched: list[tuple[int, int, PriorMatch, str]] = []  # (start, end, match, words), in order

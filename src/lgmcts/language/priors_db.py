@@ -209,12 +209,7 @@ class PriorDatabase:
 DIRECTION_CUES: dict[str, str] = {**lx.DIRECTION_WORDS, "farther": "behind", "further": "behind", "away": "behind",
                                   "far": "behind", "closer": "front", "nearer": "front", "toward": "front",
                                   "towards": "front", "ahead": "front", "leftward": "left", "rightward": "right"}
-# Words of a relation no pattern has ("next to", "near", "between"): an embedding match may not drop them.
-PROXIMITY_CUES = frozenset(("next", "near", "nearby", "beside", "besides", "close", "around", "between",
-                            "middle", "centre", "center", "apart", "together", "adjacent", "alongside", "inside",
-                            "within", "outside", "against", "touching", "along", "across", "diagonal",
-                            "diagonally", "opposite", "facing", "under", "below", "beneath", "underneath", "above",
-                            "over", "inside", "scattered", "spread"))
+PROXIMITY_CUES = lx.PROXIMITY_CUES
 OPPOSITE = {"left": "right", "right": "left", "front": "behind", "behind": "front"}
 
 
