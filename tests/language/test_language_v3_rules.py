@@ -196,3 +196,25 @@ def test_words_typed_without_their_spaces(text):
                                   "put the blocks in a circle around the star", "put the light green cup in a line"])
 def test_numbers_relations_and_adjectives_next_to_a_pattern_are_never_swallowed(text):
     refused(text)  # each was read as one line / one circle (of the blocks and the star) / a "right" relation
+
+
+def test_another_pattern_phrase_is_a_second_goal():
+    got = goals("Form a circle with the cups, and I'd like the blocks arranged in another circle.")
+    assert got == [Goal("circle", (6, 7, 8)), Goal("circle", (0, 1, 2, 3))]
+
+
+@pytest.mark.parametrize("index", [240, 434, 464, *range(1, 120, 3)])
+def test_elgr_v2_phrasings_parse_to_their_goals(index):
+    """elgr-v2's templates ("... in another evenly spaced circle", "all squares but the red one"),
+    which the rules of this round must not break (three indices did break while they were written)."""
+    from lgmcts.bench import get_suite
+
+    task = get_suite("elgr-v2").generate(index)
+    got, exp = parse(task.instruction, task.scene).goals.goals, task.goals.goals
+    assert len(got) == len(exp)
+    for k, (g, e) in enumerate(zip(got, exp)):
+        assert (g.pattern, set(g.objects), set(g.relation)) == (e.pattern, set(e.objects), set(e.relation))
+        if str(k) in task.anchor_choices or k in task.anchor_choices:
+            assert set(g.anchor_choices) <= set(task.anchor_choices.get(k, task.anchor_choices.get(str(k))))
+        else:
+            assert g.anchor == e.anchor

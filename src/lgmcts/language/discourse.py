@@ -201,7 +201,7 @@ def _one_anaphora(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -
             continue
         if prev != "other":  # "the red block left of the red bowl, and the blue one": block or bowl?
             fits = _nouns_with_color(tokens, 0, k - 1, prev, vocab)
-            near = _nouns_with_color(tokens, _clause_start(tokens, k), k - 1, prev, vocab)
+            near = _nouns_with_color(tokens, _clause_start(tokens, k, _BOUNDARY - {"but"}), k - 1, prev, vocab)
             if near:  # "all stars except the brown one": a noun of its own clause comes first
                 fits = near[-1:]
             if len(fits) > 1:
@@ -275,9 +275,9 @@ def _units(tokens: list[str], refs: list[ObjectRef]) -> list[tuple[int, int, boo
     return out
 
 
-def _clause_start(tokens: list[str], p: int) -> int:
+def _clause_start(tokens: list[str], p: int, boundary: frozenset[str] = _BOUNDARY) -> int:
     k = p - 1
-    while k >= 0 and tokens[k] not in _BOUNDARY:
+    while k >= 0 and tokens[k] not in boundary:
         k -= 1
     return k + 1
 

@@ -229,7 +229,8 @@ class OfflineParser:
         # the same pattern as a complement after them is one goal (a second verb, "and stack ...", is not)
         one_goal = one_goal or (len(distinct) == 1 and len(matched) == 2 and bool(refs)
                                 and matched[0][0] <= refs[0].start and refs[-1].end <= matched[1][0]
-                                and tokens[matched[1][0]] in _COMPLEMENT_STARTS)
+                                and tokens[matched[1][0]] in _COMPLEMENT_STARTS
+                                and not {",", "and", "another"} & set(tokens[matched[0][1]:matched[1][1]]))
         if len(distinct) > 1 or (separated and not one_goal):  # "stack A and B into one tower": one goal
             raise ParseError(f"'{clause}' names several patterns ({', '.join(w for *_, w in matched)}) "
                              f"for the same objects.",
