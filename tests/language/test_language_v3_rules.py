@@ -218,3 +218,13 @@ def test_elgr_v2_phrasings_parse_to_their_goals(index):
             assert set(g.anchor_choices) <= set(task.anchor_choices.get(k, task.anchor_choices.get(str(k))))
         else:
             assert g.anchor == e.anchor
+
+
+def test_a_compound_of_a_pattern_noun_is_not_that_pattern():
+    assert "semicircle" in refused("put the cups in a semicircle")  # its nearest key is "circle" (cos 0.71)
+
+
+@pytest.mark.parametrize("text", ["Task: stack the bowls", "The goal is to stack the bowls.",
+                                  "end state: the bowls stacked", "assemble the bowls into a tower"])
+def test_labels_and_more_verbs(text):
+    assert goals(text) == [Goal("tower", (4, 5))]

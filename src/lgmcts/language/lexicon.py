@@ -68,7 +68,8 @@ VERBS = frozenset((
     "positioning", "rearranging", "laying", "getting", "bringing", "gathering", "relocating", "shifting",
     "sorting", "pushing", "sliding", "taking", "transferring", "keeping", "leaving", "dropping",
     "formulate", "align", "aligning", "goes", "go", "sit", "sits", "stand", "stands", "belong", "belongs",
-    "end", "ends",
+    "end", "ends", "collect", "collecting", "assemble", "assembling", "construct", "constructing", "try",
+    "trying", "attempt",
 ))
 
 # Verbs that only bring an object into the conversation ("pick up the cup and put it ..."):

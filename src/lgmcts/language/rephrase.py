@@ -4,8 +4,9 @@
 rewrites of :mod:`lgmcts.language.discourse`; it returns new tokens and one note per change
 (for the evidence). Each rule is a change of wording that keeps the meaning:
 
-1. **Chatter about timing**: "when you are done", "once you have finished" are dropped
-   (they ask for nothing; "when the cup is ..." is a condition and stays, to be refused).
+1. **Chatter**: "when you are done", "once you have finished" are dropped (they ask for
+   nothing; "when the cup is ..." is a condition and stays, to be refused), and so is a label
+   before the request ("Task: ...", "the goal is to ...", "end state: ...").
 2. **Kind words before a scene noun**: "the soda can" -> "the can", "the coffee mug" -> "the
    mug" (:data:`~lgmcts.language.lexicon.KIND_MODIFIERS`; never a size or a material, which
    could single one object out).
@@ -34,6 +35,9 @@ from lgmcts.language.vocabulary import SceneVocabulary
 
 _CHATTER = re.compile(r"\b(?:when|once|after|as soon as) (?:you are |you have |you re |youre |you |it is |that is )?"
                       r"(?:done|finished|through|ready)\b(?: (?:with (?:that|this|it)))?")
+_LABEL = re.compile(r"(?:^|(?<=[.;!?] ))(?:the |your |my )?(?:goal|task|instruction|instructions|job|command|request|"
+                    r"objective|aim|end state|final state|target state|target|result|desired result|plan)"
+                    r"(?: (?:here |now )?is(?: to)?| :)(?= )")
 _EACH_OTHER = re.compile(r"\b(?:one )?(?:on top of|on|onto|upon|atop) (?:each other|one another)\b"
                          r"|\bone (?:on top of|on|onto|upon|atop) (?:the other|another)\b(?! \w+ (?:on|onto|to|in)\b)")
 _ON = ("on", "onto", "upon", "atop")
@@ -45,6 +49,9 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
     present = set(tokens)
     if present & {"done", "finished", "through", "ready"}:
         tokens = _regex(tokens, _CHATTER, "", notes)
+    if present & {"goal", "task", "instruction", "instructions", "job", "command", "request", "objective", "aim",
+                  "state", "target", "result", "plan"}:
+        tokens = _regex(tokens, _LABEL, "", notes)  # "Task: stack the bowls", "the goal is to ..."
     if present & lx.KIND_MODIFIERS:
         tokens = _kind_words(tokens, vocab, notes)
     if "other" in present or "another" in present:
