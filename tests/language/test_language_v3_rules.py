@@ -228,3 +228,15 @@ def test_a_compound_of_a_pattern_noun_is_not_that_pattern():
                                   "end state: the bowls stacked", "assemble the bowls into a tower"])
 def test_labels_and_more_verbs(text):
     assert goals(text) == [Goal("tower", (4, 5))]
+
+
+def test_the_rest_of_the_x_is_the_x_not_named_before():
+    assert goals("put the red block behind the star and the rest of the blocks in a row") == \
+        [Goal("spatial", (0,), ("behind",), 13), Goal("line", (1, 2, 3))]
+    assert goals("stack the red and blue blocks, and put the remaining blocks in a line") == \
+        [Goal("tower", (0, 1)), Goal("line", (2, 3))]
+
+
+def test_vague_quantities_and_shared_arrangements_are_refused():
+    assert "'some'" in refused("put some cups in a line")  # "some" was a filler: every cup
+    assert "both in a line" in refused("put the cups in a line and the cups in a circle")

@@ -128,7 +128,8 @@ PROXIMITY_CUES = frozenset(("next", "near", "nearby", "beside", "besides", "clos
 STRUCTURAL_WORDS = frozenset(("except", "excluding", "besides", "apart", "other", "than", "but", "only", "without",
                               "same", "each", "every", "both", "either", "neither", "nor", "or", "instead", "unless",
                               "if", "when", "until", "save", "not", "never", "no", "none", "twice", "again", "more",
-                              "less", "fewer", "most", "least", "half", "whose", "which", "that", "except"))
+                              "less", "fewer", "most", "least", "half", "whose", "which", "that", "some", "several",
+                              "many", "few", "remaining", "rest"))
 
 # Words that carry no meaning for the goal. Dropping them never changes which objects move.
 FILLERS = frozenset((
@@ -136,7 +137,7 @@ FILLERS = frozenset((
     "to", "the", "now", "so", "that", "they", "them", "it", "its", "neatly", "nicely", "carefully",
     "together", "tidily", "just", "be", "are", "is", "should", "must", "let", "us", "lets", "me", "for", "do",
     "go", "ahead", "and", "also", "too", "as", "well", "then", "okay", "ok", "hey", "robot", "thanks",
-    "thank", "up", "down", "all", "of", "there", "here", "table", "on", "in", "into", "at", "a", "an", "some",
+    "thank", "up", "down", "all", "of", "there", "here", "table", "on", "in", "into", "at", "a", "an",
     "make", "sure", "finally", "first", "next", "afterwards", "after", "way", "while", "tabletop",
     "workspace", "area", "their", "positions", "position", "located", "placed", "put", "moved", "am", "have",
     "mind", "lets", "get", "end", "up", "should", "form", "arranged", "for", "ready", "quickly", "gently",
@@ -167,7 +168,7 @@ COMMON_WORDS = frozenset((
     "diagonally", "lift", "loft", "soft", "sort", "sorted", "light", "lighter", "dark", "darker", "bright",
     "pale", "tiny", "huge", "large", "larger", "small", "smaller", "big", "bigger", "little", "short", "shorter",
     "tall", "taller", "wide", "narrow", "flat", "empty", "full", "clean", "dirty", "new", "old", "heavy", "night",
-    "fight", "sight", "tight", "eight", "height", "weight", "bend", "blend", "font", "frost", "tower", "power", "lower", "slower",
+    "fight", "sight", "tight", "eight", "facing", "faces", "face", "height", "weight", "bend", "blend", "font", "frost", "tower", "power", "lower", "slower",
     "spread", "scatter", "scattered", "apart", "nest", "nested", "nesting", "together", "close", "closely", "cross", "across",
 ))
 

@@ -235,8 +235,8 @@ def _guard_opposites(phrase: str, best: PriorKey, score: float, db: PriorDatabas
                          f"{'+'.join(best.relation)}".rstrip() + ": the parser will not guess.",
                          remedy="Use a pattern phrase such as 'in a line' or a side: left of, right of, in front of, "
                                 "behind.")
-    compound = [(t, w) for t in toks for w in key_words if len(w) >= 4 and w in t and t != w
-                and lx.singular(t) != w and t not in key_words]
+    compound = [(t, w) for t in toks for w in key_words if len(w) >= 4 and len(t) >= len(w) + 2
+                and lx.singular(t).endswith(w) and t not in key_words]  # a prefix on the key's noun
     if compound:  # "semicircle" is no "circle", "halfcircle" no "circle"
         t, w = compound[0]
         raise ParseError(f"the words '{phrase.strip()}' say '{t}', which is not '{w}' (the closest key '{best.phrase}', "

@@ -12,8 +12,10 @@ rewrites of :mod:`lgmcts.language.discourse`; it returns new tokens and one note
    could single one object out).
 3. **"on top of each other"** and its variants become "into a stack", so that "stack the boxes
    on top of each other" is one tower, read like "stack the boxes into a stack".
-4. **A letter's shape**: "the L-shaped blocks" -> "the l blocks" (an object named "L-block").
-5. **Chains of "on"**: "C on B on A" -> "C on B and B on A" (one tower A, B, C: towers that
+4. **"the rest of the X"**, **"the remaining X"** -> "the other X" (read by discourse: the X not
+   named before).
+5. **A letter's shape**: "the L-shaped blocks" -> "the l blocks" (an object named "L-block").
+6. **Chains of "on"**: "C on B on A" -> "C on B and B on A" (one tower A, B, C: towers that
    chain are one tower).
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
@@ -41,6 +43,7 @@ _LABEL = re.compile(r"(?:^|(?<=[.;!?] ))(?:the |your |my )?(?:goal|task|instruct
 _EACH_OTHER = re.compile(r"\b(?:one )?(?:on top of|on|onto|upon|atop) (?:each other|one another)\b"
                          r"|\bone (?:on top of|on|onto|upon|atop) (?:the other|another)\b(?! \w+ (?:on|onto|to|in)\b)")
 _ON = ("on", "onto", "upon", "atop")
+_REST = re.compile(r"\b(?:all )?the (?:rest of the|remaining)(?= \w)")
 
 
 def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[str]]:
@@ -56,6 +59,8 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
         tokens = _kind_words(tokens, vocab, notes)
     if "other" in present or "another" in present:
         tokens = _regex(tokens, _EACH_OTHER, "into a stack", notes)
+    if "rest" in present or "remaining" in present:  # "the rest of the blocks": those not named before
+        tokens = _regex(tokens, _REST, "the other", notes)
     if "shaped" in present:  # "the L-shaped blocks" -> "the l blocks" (the name "L-block")
         tokens = _regex(tokens, re.compile(r"\b([a-z]) shaped (?=\w)"), r"\1 ", notes)
     if present & set(_ON):

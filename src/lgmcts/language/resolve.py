@@ -146,6 +146,7 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
                                      d.anchor.words if d.anchor is not None and not d.pair_tower else "",
                                      tuple(dict.fromkeys(notes[k]))))
     goals, evidence = _merge_chained_towers(goals, evidence)
+    _refuse_shared_arrangements(goals, scene)
     gs = GoalSet(tuple(goals))
     try:
         validate_goals(gs, scene)
@@ -153,6 +154,22 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
         raise ParseError(f"the instruction gives goals that do not fit the scene: {exc.message}",
                          remedy=exc.remedy or "Name more objects or another pattern.") from None
     return ParseResult(gs, tuple(evidence), "offline")
+
+
+_ARRANGEMENTS = ("line", "circle", "rectangle")
+
+
+def _refuse_shared_arrangements(goals: list[Goal], scene: Scene) -> None:
+    """An object in two arrangements ("the cups in a line and the cups in a circle") cannot be in both."""
+    for a in range(len(goals)):
+        for b in range(a + 1, len(goals)):
+            ga, gb = goals[a], goals[b]
+            if ga.pattern in _ARRANGEMENTS and gb.pattern in _ARRANGEMENTS and ga != gb:  # a repeat is harmless
+                shared = sorted(set(ga.objects) & set(gb.objects))
+                if shared:
+                    raise ParseError(f"the instruction puts {_labels(scene, shared)} both in a {ga.pattern} (goal #{a + 1}) "
+                                     f"and in a {gb.pattern} (goal #{b + 1}); an object can be in one arrangement.",
+                                     remedy="Give each arrangement its own objects.")
 
 
 def _merge_chained_towers(goals: list[Goal], evidence: list[GoalEvidence]):
