@@ -240,3 +240,15 @@ def test_the_rest_of_the_x_is_the_x_not_named_before():
 def test_vague_quantities_and_shared_arrangements_are_refused():
     assert "'some'" in refused("put some cups in a line")  # "some" was a filler: every cup
     assert "both in a line" in refused("put the cups in a line and the cups in a circle")
+
+
+@pytest.mark.parametrize("text", ["put the things that are the colour of the heart in a line",
+                                  "put the objects in the colour of the heart in a row",
+                                  "put the objects that are coloured the same as the heart in a line"])
+def test_more_of_the_same_colour_family(text):
+    assert goals(text) == [Goal("line", (0, 4))]
+
+
+def test_each_of_and_every_single():
+    assert goals("put each of the cups behind the red bowl") == [Goal("spatial", (6, 7, 8), ("behind",), 4)]
+    assert goals("put every single block in a row") == [Goal("line", (0, 1, 2, 3))]

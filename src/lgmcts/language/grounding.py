@@ -120,8 +120,13 @@ def _determiner(tokens: list[str], i: int) -> tuple[int, str | None, int | None]
         if j < len(tokens) and tokens[j] in ("the", "these", "those"):
             j += 1
         return j, "all", None
-    if t in ("every", "each"):
-        return i + 1, "all", None
+    if t in ("every", "each"):  # "each of the cups", "every single block", "every one of the cups"
+        j = i + 1
+        for lead in (["single"], ["one", "of", "the"], ["of", "the"], ["of", "these"], ["of", "those"]):
+            if tokens[j:j + len(lead)] == lead:
+                j += len(lead)
+                break
+        return j, "all", None
     if t == "both":
         j = i + 1
         if tokens[j:j + 2] == ["of", "the"]:

@@ -36,7 +36,9 @@ _SAME_COLOR_RE = re.compile(
     r"|(?:(?:that|which) )?(?:has |have |is |are |with |having |of |in |share |shares |sharing )?"
     r"(?:the )?same colou?r (?:as|like)(?: that of)?"
     r"|(?:that |which )?(?:share|shares|sharing|match|matches|matching) (?:the |a )?colou?r (?:of|with)"
-    r"|(?:that |which )?(?:are |is )?(?:colou?red )?like)(?= )"
+    r"|(?:that |which )?(?:are |is )?(?:colou?red )?like"
+    r"|(?:that |which )?(?:are |is )?colou?red (?:the )?same(?: colou?r)? as"
+    r"|(?:that |which )?(?:are |is )?(?:of |in )?the (?:same )?colou?r of)(?= )"
 )
 _EXCEPT_RE = re.compile(r"^(?:except for|except|but not|but|other than|apart from|excluding|besides|save for)(?= )")
 _THAT_ARE_RE = re.compile(r"^(?:that|which|who) (?:are|is)(?P<neg> not)?(?: colou?red| in| of colou?r)?(?= )")
