@@ -252,3 +252,10 @@ def test_more_of_the_same_colour_family(text):
 def test_each_of_and_every_single():
     assert goals("put each of the cups behind the red bowl") == [Goal("spatial", (6, 7, 8), ("behind",), 4)]
     assert goals("put every single block in a row") == [Goal("line", (0, 1, 2, 3))]
+
+
+@pytest.mark.parametrize("text", ["stack the bowls and leave the cups", "stack the bowls, leaving the cups",
+                                  "stack the bowls and keep the cups", "leave the cups in a row"])
+def test_leave_and_keep_are_no_rearranging_verbs(text):
+    assert "'lea" in refused(text) or "'kee" in refused(text)  # the cups were stacked with the bowls
+    assert goals("stack the bowls, leaving the cups where they are") == [Goal("tower", (4, 5)), Goal("keep", (6, 7, 8))]

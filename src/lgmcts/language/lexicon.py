@@ -59,14 +59,15 @@ NUMBER_WORDS = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, 
                 "eight": 8, "nine": 9, "ten": 10, "eleven": 11, "twelve": 12, "single": 1,
                 "a": 1, "an": 1}
 
-# Verbs that only say "rearrange"; the pattern comes from other words.
+# Verbs that only say "rearrange"; the pattern comes from other words. Never "leave" or "keep": they
+# say the opposite (keep goals, lgmcts.language.negation), and unread they make a clause a refusal.
 VERBS = frozenset((
     "put", "move", "place", "arrange", "set", "formulate", "organize", "organise", "position",
     "rearrange", "lay", "get", "bring", "gather", "relocate", "shift", "reposition", "drop",
-    "leave", "keep", "sort", "order", "push", "slide", "carry", "take", "transfer", "rest",
+    "sort", "order", "push", "slide", "carry", "take", "transfer", "rest",
     "putting", "moving", "placing", "arranging", "setting", "formulating", "organizing", "organising",
     "positioning", "rearranging", "laying", "getting", "bringing", "gathering", "relocating", "shifting",
-    "sorting", "pushing", "sliding", "taking", "transferring", "keeping", "leaving", "dropping",
+    "sorting", "pushing", "sliding", "taking", "transferring", "dropping",
     "formulate", "align", "aligning", "goes", "go", "sit", "sits", "stand", "stands", "belong", "belongs",
     "end", "ends", "collect", "collecting", "assemble", "assembling", "construct", "constructing", "try",
     "trying", "attempt",

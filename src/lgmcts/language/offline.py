@@ -186,9 +186,12 @@ class OfflineParser:
             return []  # "pick up the cup (and put it ...)": the objects come up again through a pronoun
 
         structural = [t for _, t in unplaced if t in lx.STRUCTURAL_WORDS or t in lx.PROXIMITY_CUES
+                      or t in lx.KEEP_LEAD_VERBS  # "stack the bowls and leave the cups": never stacked
                       or (lx.parse_number(t) or 0) >= 2]  # "in two rows", "in a circle around the star"
         if structural:  # never matched by embedding, never swallowed into a pattern phrase
             what = ("names a relation no pattern of the parser has" if structural[0] in lx.PROXIMITY_CUES
+                    else "without 'where it is', 'alone' or 'in place' could mean to move them or to keep them"
+                    if structural[0] in lx.KEEP_LEAD_VERBS
                     else "changes which objects are meant, and the parser cannot tell what it applies to here")
             raise ParseError(f"could not place the words {structural} in '{clause}': '{structural[0]}' {what}.",
                              remedy="Put it right after the objects, e.g. 'all cups except the white one', or name "
