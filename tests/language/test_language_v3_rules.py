@@ -259,3 +259,9 @@ def test_each_of_and_every_single():
 def test_leave_and_keep_are_no_rearranging_verbs(text):
     assert "'lea" in refused(text) or "'kee" in refused(text)  # the cups were stacked with the bowls
     assert goals("stack the bowls, leaving the cups where they are") == [Goal("tower", (4, 5)), Goal("keep", (6, 7, 8))]
+
+
+@pytest.mark.parametrize("text", ["put the cups in a line on the red bowl", "put the cups in a circle with the heart",
+                                  "put the cups in a line from the heart to the star", "put the heart in a circle of cups"])
+def test_objects_on_both_sides_of_a_pattern_phrase_are_refused(text):
+    assert "before and after" in refused(text)  # each joined the later objects to the arrangement

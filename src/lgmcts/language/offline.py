@@ -279,6 +279,14 @@ class OfflineParser:
                 drafts.append(Draft(clause, "spatial", rel, rel_words, how, rel_words, before, after[0]))
             return drafts
         s, e, pm, words = matched[0]
+        before = [r.words for r in refs if r.end <= matched[0][0]]
+        after = [r.words for r in refs if r.start >= matched[-1][1]]
+        if before and after:  # "put the cups in a line on the red bowl": is the bowl in the line?
+            raise ParseError(f"'{clause}' names objects before and after '{words}' ({', '.join(before)}; "
+                             f"{', '.join(after)}); the parser cannot tell whether the later ones join the "
+                             f"{pm.pattern} or say where it goes.",
+                             remedy=f"Name all objects of the {pm.pattern} together, e.g. 'put the cups and the bowl "
+                                    f"in a line', and say where with left of / behind / ... in a clause of its own.")
         return [Draft(clause, pm.pattern, (), words, pm.describe(), "", tuple(refs))]
 
 
