@@ -265,3 +265,14 @@ def test_leave_and_keep_are_no_rearranging_verbs(text):
                                   "put the cups in a line from the heart to the star", "put the heart in a circle of cups"])
 def test_objects_on_both_sides_of_a_pattern_phrase_are_refused(text):
     assert "before and after" in refused(text)  # each joined the later objects to the arrangement
+
+
+@pytest.mark.parametrize("text", ["First, stack the cups. Then, line up the bowls.", "1. stack the cups\n2. line up the bowls",
+                                  "- stack the cups\n- line up the bowls", "To start, stack the cups; then line up the bowls",
+                                  "hi robot! stack the cups, then line up the bowls, thank you very much"])
+def test_openers_lists_and_thanks(text):
+    assert goals(text) == [Goal("tower", (6, 7, 8)), Goal("line", (4, 5))]  # "first" was a tower order word
+
+
+def test_first_is_still_a_tower_order_word_inside_a_tower():
+    assert goals("make a tower: first the green block, then the red block") == [Goal("tower", (2, 0))]

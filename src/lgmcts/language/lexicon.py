@@ -143,7 +143,7 @@ FILLERS = frozenset((
     "workspace", "area", "their", "positions", "position", "located", "placed", "put", "moved", "am", "have",
     "mind", "lets", "get", "end", "up", "should", "form", "arranged", "for", "ready", "quickly", "gently",
     "exactly", "really", "possible", "if", "could", "would", "might", "may", "shall", "everyone", "dear",
-    "u", "pls", "plz", "pleez", "thx", "ty", "ya", "yo", "asap", "does", "did", "this", "following",
+    "u", "pls", "plz", "pleez", "thx", "ty", "ya", "yo", "asap", "does", "did", "this", "following", "hi", "hello", "alright", "allright", "very", "much",
 ))
 
 # Ordinary English words that the typo corrector never changes: each is a real word, so it is no
@@ -169,7 +169,8 @@ COMMON_WORDS = frozenset((
     "diagonally", "lift", "loft", "soft", "sort", "sorted", "light", "lighter", "dark", "darker", "bright",
     "pale", "tiny", "huge", "large", "larger", "small", "smaller", "big", "bigger", "little", "short", "shorter",
     "tall", "taller", "wide", "narrow", "flat", "empty", "full", "clean", "dirty", "new", "old", "heavy", "night",
-    "fight", "sight", "tight", "eight", "facing", "faces", "face", "height", "weight", "bend", "blend", "font", "frost", "tower", "power", "lower", "slower",
+    "fight", "sight", "tight", "eight", "facing", "faces", "face", "start", "started", "starting", "begin",
+    "stare", "stir", "scar", "car", "bowling", "blocking", "height", "weight", "bend", "blend", "font", "frost", "tower", "power", "lower", "slower",
     "spread", "scatter", "scattered", "apart", "nest", "nested", "nesting", "together", "close", "closely", "cross", "across",
 ))
 
@@ -220,6 +221,8 @@ def normalize(text: str) -> str:
     text = text.lower().replace("\u2019", "'")
     for pattern, repl in _CONTRACTIONS:
         text = re.sub(pattern, repl, text)
+    text = re.sub(r"[ \t]*[\r\n]+[ \t]*(?:[-*\u2022]|\d+[.)])?", " ; ", text.strip())  # one item a line: a clause
+    text = re.sub(r"^(?:[-*\u2022]|\d+[.)])\s+", "", text)  # "1. stack the cups", "- stack the cups"
     text = re.sub(r"[-_/]+", " ", text)
     for pattern, repl in _FUSED:
         text = re.sub(pattern, repl, text)

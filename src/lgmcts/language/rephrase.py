@@ -36,7 +36,8 @@ from lgmcts.language import lexicon as lx
 from lgmcts.language.vocabulary import SceneVocabulary
 
 _CHATTER = re.compile(r"\b(?:when|once|after|as soon as) (?:you are |you have |you re |youre |you |it is |that is )?"
-                      r"(?:done|finished|through|ready)\b(?: (?:with (?:that|this|it)))?")
+                      r"(?:done|finished|through|ready)\b(?: (?:with (?:that|this|it)))?"
+                      r"|\bthank you(?: (?:very|so) much)?\b|\bthanks (?:a lot|so much)\b")
 _LABEL = re.compile(r"(?:^|(?<=[.;!?] ))(?:the |your |my )?(?:goal|task|instruction|instructions|job|command|request|"
                     r"objective|aim|end state|final state|target state|target|result|desired result|plan)"
                     r"(?: (?:here |now )?is(?: to)?| :)(?= )")
@@ -50,7 +51,9 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
     """``(tokens, notes)`` with the rephrasings of the module docstring applied."""
     notes: list[str] = []
     present = set(tokens)
-    if present & {"done", "finished", "through", "ready"}:
+    if present & {"first", "firstly", "start", "begin"}:  # "First, stack the cups. Then ..." is no tower order
+        tokens = _sentence_openers(tokens, notes)
+    if present & {"done", "finished", "through", "ready", "thank", "thanks"}:
         tokens = _regex(tokens, _CHATTER, "", notes)
     if present & {"goal", "task", "instruction", "instructions", "job", "command", "request", "objective", "aim",
                   "state", "target", "result", "plan"}:
@@ -66,6 +69,33 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
     if present & set(_ON):
         tokens = _on_chains(tokens, vocab, notes)
     return tokens, notes
+
+
+_OPENERS = (("first", "of", "all"), ("to", "begin", "with"), ("to", "start", "with"), ("to", "start"), ("to", "begin"),
+            ("firstly",), ("first",))
+
+
+def _sentence_openers(tokens: list[str], notes: list[str]) -> list[str]:
+    """Drop "first" / "first of all" / "to start" opening a sentence before a comma or a verb."""
+    out: list[str] = []
+    k = 0
+    while k < len(tokens):
+        if not out or out[-1] in (".", ";", "!", "?", ":"):
+            for op in _OPENERS:
+                n = len(op)
+                nxt = tokens[k + n] if k + n < len(tokens) else ""
+                if tuple(tokens[k:k + n]) == op and (nxt == "," or nxt in lx.VERBS or nxt in lx.MENTION_VERBS
+                                                     or nxt in _PATTERN_VERBS):
+                    notes.append(f"'{' '.join(op)}' opening a sentence dropped")
+                    k += n + (nxt == ",")
+                    break
+        if k < len(tokens):
+            out.append(tokens[k])
+        k += 1
+    return out
+
+
+_PATTERN_VERBS = frozenset(("stack", "line", "pile", "make", "build", "form", "create", "arrange", "heap", "lay"))
 
 
 def _regex(tokens: list[str], pattern: re.Pattern, repl: str, notes: list[str]) -> list[str]:
