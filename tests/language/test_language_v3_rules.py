@@ -276,3 +276,13 @@ def test_openers_lists_and_thanks(text):
 
 def test_first_is_still_a_tower_order_word_inside_a_tower():
     assert goals("make a tower: first the green block, then the red block") == [Goal("tower", (2, 0))]
+
+
+def test_the_shapes_are_not_the_letters():
+    assert goals("put the letters in a line and the shapes in a circle", LETTERS) == \
+        [Goal("line", (0, 1, 2)), Goal("circle", (3, 4, 5, 6, 7, 8))]
+
+
+def test_ordered_towers_of_bare_letters():
+    assert goals("put B at the bottom, A in the middle and C on top", LETTERS) == [Goal("tower", (1, 0, 2))]
+    assert goals("make a tower with B at the bottom and A on top", LETTERS) == [Goal("tower", (1, 0))]

@@ -64,9 +64,13 @@ BUILTIN_CATEGORIES: tuple[Category, ...] = (
     Category("vegetable", ("vegetable", "veggie", "veg"),
              ("carrot", "tomato", "potato", "onion", "pepper", "cucumber", "broccoli", "corn", "eggplant"), ()),
     Category("tool", ("tool",), ("hammer", "screwdriver", "wrench", "pliers", "scissors", "saw", "drill"), ()),
-    Category("kitting piece", ("shape", "kitting piece", "kitting object", "kit piece", "puzzle piece"),
+    Category("kitting piece", ("kitting piece", "kitting object", "kit piece", "puzzle piece"),
              ("heart", "star", "triangle", "hexagon", "pentagon", "cross", "diamond", "ring", "square", "disc",
               "disk", "flower", "circle", "l block", "letter", "block", "moon", "oval"), ()),
+    # "the shapes" are the shaped pieces, not the letters and not a plain block (a letter is "a letter")
+    Category("shape", ("shape", "geometric shape"),
+             ("heart", "star", "triangle", "hexagon", "pentagon", "cross", "diamond", "ring", "square", "disc",
+              "disk", "flower", "circle", "l block", "moon", "oval"), ()),
     Category("electronic", ("device", "gadget", "electronic"), ("phone", "cellphone", "laptop", "tablet",
                                                                 "remote", "camera"), ("electronics",)),
 )

@@ -148,7 +148,9 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
         seg = [toks[i] for i in segment]
         label, seg = _label(seg)
         head = lx.singular(group.words.split()[-1]) if group is not None else ""
-        def droppable(t: str) -> bool:
+        def droppable(t: str) -> bool:  # "a" alone may be the letter A ("B at the bottom, A on top")
+            if t == "a" and vocab.word_letter("a") and len(seg) == 1:
+                return False
             return (lx.is_filler(t) or t in lx.VERBS) and t != "one" and not (
                 head and (vocab.match_noun([head, t], 0) or (0,))[0] == 2)
 
