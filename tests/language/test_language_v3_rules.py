@@ -286,3 +286,12 @@ def test_the_shapes_are_not_the_letters():
 def test_ordered_towers_of_bare_letters():
     assert goals("put B at the bottom, A in the middle and C on top", LETTERS) == [Goal("tower", (1, 0, 2))]
     assert goals("make a tower with B at the bottom and A on top", LETTERS) == [Goal("tower", (1, 0))]
+
+
+@pytest.mark.parametrize("text, want", [
+    ("put the heart in fromt of the star", [Goal("spatial", (12,), ("front",), 13)]),  # tied with "from"
+    ("put the cups in a circlr", [Goal("circle", (6, 7, 8))]),  # tied with "circular", the same pattern
+    ("put the heart on the rightside of the star", [Goal("spatial", (12,), ("right",), 13)]),
+])
+def test_typos_against_function_words_and_forms_of_one_pattern_word(text, want):
+    assert goals(text) == want

@@ -185,6 +185,15 @@ PATTERN_NOUNS = frozenset(("row", "rows", "line", "lines", "circle", "circles", 
                            "stack", "tower", "pile", "circular", "rectangular", "straight", "round",
                            "formation", "shape", "queue", "frame"))
 
+# Forms of one pattern word: a typo between two of them is no tie ("circlr": circle or circular).
+PATTERN_WORD_FAMILIES = {w: fam for fam, words in (
+    ("circle", ("circle", "circles", "circular", "circled")),
+    ("rectangle", ("rectangle", "rectangles", "rectangular")),
+    ("line", ("line", "lines", "lined", "linear")),
+    ("tower", ("tower", "towers", "stack", "stacks", "stacked", "stacking")),
+    ("pile", ("pile", "piles", "piled", "piling")),
+) for w in words}
+
 # Spatial direction words and the relation they name (front = towards the robot).
 DIRECTION_WORDS = {"left": "left", "right": "right", "front": "front", "before": "front",
                    "behind": "behind", "back": "behind", "rear": "behind", "beyond": "behind"}
@@ -210,7 +219,8 @@ _FUSED = ((r"\binfrontof\b", "in front of"), (r"\binfront\b", "in front"), (r"\b
           (r"\bontop\b", "on top"), (r"\bnextto\b", "next to"), (r"\bleftof\b", "left of"),
           (r"\brightof\b", "right of"), (r"\blineup\b", "line up"),
           (r"\bstackup\b", "stack up"), (r"\bpileup\b", "pile up"),
-          (r"\beachother\b", "each other"), (r"\boneanother\b", "one another"))
+          (r"\beachother\b", "each other"), (r"\boneanother\b", "one another"),
+          (r"\b(left|right|back|front)side\b", r"\1 side"), (r"\b(left|right)hand\b", r"\1 hand"))
 
 
 def normalize(text: str) -> str:

@@ -344,6 +344,10 @@ def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozen
     content = {w for w in content if len(w) >= 3}
     # typos are corrected to content words and verbs only: a real word the parser does not know
     # ("hide") must stay unknown rather than become a filler or glue word ("side")
+    # function words ("from", "with") are no target: a typo is never read as one, since they carry no goal
+    content -= (set(_EXTRA_KNOWN) | set(lx.FILLERS)) - set(vocab.content_words()) - set(lx.DIRECTION_WORDS) \
+        - set(lx.PATTERN_NOUNS) - set(lx.PATTERN_WORD_FAMILIES) - set(lx.TOWER_TOP_WORDS) - set(lx.TOWER_BOTTOM_WORDS) \
+        - set(lx.TOWER_MIDDLE_WORDS) - {w for k in db.keys for w in k.phrase.split() if len(k.phrase.split()) == 1}
     verbs = {w for w in (*lx.VERBS, *lx.MENTION_VERBS, *lx.KEEP_NEGATED_VERBS, *lx.KEEP_LEAD_VERBS, "please")
              if len(w) >= 4} | {"the", "and"}  # "teh", "adn": swapped letters only (3-letter rule)
     return frozenset(content | verbs), frozenset(known)

@@ -43,7 +43,7 @@ def max_edits(length: int) -> int:
 
 
 def _lemma(word: str) -> str:
-    return lx.singular(word)
+    return lx.PATTERN_WORD_FAMILIES.get(word) or lx.singular(word)
 
 
 def correct_word(token: str, targets: frozenset[str]) -> tuple[str | None, str]:
