@@ -295,3 +295,8 @@ def test_ordered_towers_of_bare_letters():
 ])
 def test_typos_against_function_words_and_forms_of_one_pattern_word(text, want):
     assert goals(text) == want
+
+
+@pytest.mark.parametrize("text", ["stack the bowls as well as line up the cups", "stack the bowls, after which line up the cups"])
+def test_joiners_between_clauses(text):
+    assert goals(text) == [Goal("tower", (4, 5)), Goal("line", (6, 7, 8))]

@@ -4,6 +4,7 @@
 rewrites of :mod:`lgmcts.language.discourse`; it returns new tokens and one note per change
 (for the evidence). Each rule is a change of wording that keeps the meaning:
 
+0. **Joiners**: "as well as" before a verb is "and", "after which" is "then".
 1. **Chatter**: "when you are done", "once you have finished" are dropped (they ask for
    nothing; "when the cup is ..." is a condition and stays, to be refused), and so is a label
    before the request ("Task: ...", "the goal is to ...", "end state: ...").
@@ -44,6 +45,8 @@ _LABEL = re.compile(r"(?:^|(?<=[.;!?] ))(?:the |your |my )?(?:goal|task|instruct
 _EACH_OTHER = re.compile(r"\b(?:one )?(?:on top of|on|onto|upon|atop) (?:each other|one another)\b"
                          r"|\bone (?:on top of|on|onto|upon|atop) (?:the other|another)\b(?! \w+ (?:on|onto|to|in)\b)")
 _ON = ("on", "onto", "upon", "atop")
+_JOINERS = re.compile(r"\bas well as(?= (?:put|place|move|stack|line|arrange|make|form|set|pile|build)\b)")
+_AFTER_WHICH = re.compile(r"\b(?:after which|and after which|after this|after that)\b")
 _REST = re.compile(r"\b(?:all )?the (?:rest of the|remaining)(?= \w)")
 
 
@@ -51,6 +54,9 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
     """``(tokens, notes)`` with the rephrasings of the module docstring applied."""
     notes: list[str] = []
     present = set(tokens)
+    if "as" in present or "which" in present:  # "stack the bowls as well as line up the cups"
+        tokens = _regex(tokens, _JOINERS, "and", notes)
+        tokens = [("then" if t == "__then__" else t) for t in _regex(tokens, _AFTER_WHICH, "__then__", notes)]
     if present & {"first", "firstly", "start", "begin"}:  # "First, stack the cups. Then ..." is no tower order
         tokens = _sentence_openers(tokens, notes)
     if present & {"done", "finished", "through", "ready", "thank", "thanks"}:
