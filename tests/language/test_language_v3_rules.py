@@ -300,3 +300,9 @@ def test_typos_against_function_words_and_forms_of_one_pattern_word(text, want):
 @pytest.mark.parametrize("text", ["stack the bowls as well as line up the cups", "stack the bowls, after which line up the cups"])
 def test_joiners_between_clauses(text):
     assert goals(text) == [Goal("tower", (4, 5)), Goal("line", (6, 7, 8))]
+
+
+def test_the_other_x_needs_an_x_named_before():
+    assert "no block is named before" in refused("put the heart behind the star and the other blocks in a line")
+    assert goals("put the red block behind the star and all other blocks in a line") == \
+        [Goal("spatial", (0,), ("behind",), 13), Goal("line", (1, 2, 3))]

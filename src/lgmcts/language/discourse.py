@@ -220,7 +220,7 @@ def _one_anaphora(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -
 def _the_other(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
     k = 0
     while k < len(tokens) - 1:
-        if tokens[k] != "other" or (k > 0 and tokens[k - 1] not in ("the", "that")) or tokens[k + 1] == "than":
+        if tokens[k] != "other" or (k > 0 and tokens[k - 1] not in ("the", "that", "all")) or tokens[k + 1] == "than":
             k += 1
             continue
         ref = match_reference(tokens, k + 1, vocab, allow_postmodifiers=False) if _safe(tokens, k + 1, vocab) else None
@@ -233,6 +233,10 @@ def _the_other(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> l
                 named |= set(r.candidates)
         left = [i for i in ref.candidates if i not in named]
         words = " ".join(tokens[k - 1:ref.end])
+        if ref.mode == "all" and left and not set(ref.candidates) & named:
+            noun = ref.words.split()[-1]
+            raise ParseError(f"'{words}': no {lx.singular(noun)} is named before it, so the parser cannot tell "
+                             f"which are the other ones.", remedy=f"Say 'all {noun}' or name them.")
         if ref.mode == "all" and left:  # "the other blocks": every one not named before
             notes.append(f"'{words}' -> objects {left} (those not named before)")
             new = ["objects", *" , ".join(str(i) for i in left).split()]
