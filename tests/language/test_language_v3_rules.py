@@ -306,3 +306,8 @@ def test_the_other_x_needs_an_x_named_before():
     assert "no block is named before" in refused("put the heart behind the star and the other blocks in a line")
     assert goals("put the red block behind the star and all other blocks in a line") == \
         [Goal("spatial", (0,), ("behind",), 13), Goal("line", (1, 2, 3))]
+
+
+def test_a_colour_alone_names_the_one_object_of_that_colour():
+    assert goals("put the black behind the star") == [Goal("spatial", (10,), ("behind",), 13)]
+    assert "ambiguous" in refused("put the blue behind the star")  # a blue block and a blue bowl
