@@ -310,4 +310,6 @@ def test_the_other_x_needs_an_x_named_before():
 
 def test_a_colour_alone_names_the_one_object_of_that_colour():
     assert goals("put the black behind the star") == [Goal("spatial", (10,), ("behind",), 13)]
-    assert "ambiguous" in refused("put the blue behind the star")  # a blue block and a blue bowl
+    assert "'blue'" in refused("put the blue behind the star")  # a blue block and a blue bowl
+    assert goals("stack the red and blue blocks, and put the remaining blocks in a line") == \
+        [Goal("tower", (0, 1)), Goal("line", (2, 3))]  # "stack the red" is no clause of its own

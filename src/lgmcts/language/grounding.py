@@ -227,8 +227,9 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
                                  f"{tokens[j].upper()}; the parser will not pick one of the readings.",
                                  remedy=f"Say 'A and {tokens[j].upper()}' or 'the letter {tokens[j].upper()}'.")
             head = None  # "put a b and c in a line": the letters A, B and C, not "a (letter) B"
-        if head is None and colors and tokens[i] == "the" and j == i + 1 and len(colors) == 1:
-            head = (j2, frozenset(v.scene.ids), "sg", True)  # "put the black behind the star": the black one
+        if head is None and colors and tokens[i] == "the" and j == i + 1 and len(colors) == 1 \
+                and len(colors[0][1]) == 1:  # "put the black behind the star": the one black object
+            head = (j2, frozenset(v.scene.ids), "sg", True)  # (several: no reference, the colour is refused)
         if head is None and j > i and tokens[i] == "a" and v.word_letter("a"):
             # "put A left of C": no noun phrase follows "a", so it is no article but the letter A
             j, mode, count, colors = i, "the", None, []
