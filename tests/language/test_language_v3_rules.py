@@ -313,3 +313,10 @@ def test_a_colour_alone_names_the_one_object_of_that_colour():
     assert "'blue'" in refused("put the blue behind the star")  # a blue block and a blue bowl
     assert goals("stack the red and blue blocks, and put the remaining blocks in a line") == \
         [Goal("tower", (0, 1)), Goal("line", (2, 3))]  # "stack the red" is no clause of its own
+
+
+def test_a_relation_without_its_object_reuses_the_anchor_before():
+    assert goals("put the fork on the left of the blue plate and the knife on the right", KITCHEN) == \
+        [Goal("spatial", (4,), ("left",), 1), Goal("spatial", (6,), ("right",), 1)]
+    refused("put the heart behind one block and the bottle in front")  # the same block? not chosen yet
+    refused("put the cups in a line and the heart to the left")

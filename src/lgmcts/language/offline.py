@@ -129,6 +129,15 @@ class OfflineParser:
                     if isinstance(left, ParseError):
                         continue
                     right = span(k + 1, b)
+                    if isinstance(right, ParseError) and "needs an object after it" in right.message \
+                            and left[-1].pattern == "spatial" and left[-1].anchor is not None \
+                            and left[-1].anchor.mode != "choose":  # "one block ... and B in front": the same block?
+                        # "the fork left of the plate and the knife on the right": right of the plate too
+                        try:
+                            right = self._parse_clause(tokens[k + 1:b] + left[-1].anchor.words.split(), vocab, db,
+                                                       antecedents)
+                        except ParseError as again:
+                            right = again
                     if isinstance(right, ParseError):
                         if not _is_missing_pattern(right):
                             out = right
