@@ -320,3 +320,7 @@ def test_a_relation_without_its_object_reuses_the_anchor_before():
         [Goal("spatial", (4,), ("left",), 1), Goal("spatial", (6,), ("right",), 1)]
     refused("put the heart behind one block and the bottle in front")  # the same block? not chosen yet
     refused("put the cups in a line and the heart to the left")
+
+
+def test_a_colour_before_an_unknown_noun_is_not_the_object_of_that_colour():
+    assert "['purple', 'elephants']" in refused("put the purple elephants in a line", KITTING)

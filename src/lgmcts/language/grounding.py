@@ -42,6 +42,7 @@ from lgmcts.language.vocabulary import SceneVocabulary, read_colors, read_head
 
 __all__ = ["ObjectRef", "SceneVocabulary", "definite_ids", "match_reference"]
 
+_AFTER_COLOUR = frozenset(("under", "beneath", "below", "underneath", "over", "onto", "atop", "upon"))
 _ID_WORDS = ("object", "objects", "obj", "id", "ids", "item", "items", "number")
 _CONJ = (",", "and", "or")
 
@@ -228,7 +229,9 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
                                  remedy=f"Say 'A and {tokens[j].upper()}' or 'the letter {tokens[j].upper()}'.")
             head = None  # "put a b and c in a line": the letters A, B and C, not "a (letter) B"
         if head is None and colors and tokens[i] == "the" and j == i + 1 and len(colors) == 1 \
-                and len(colors[0][1]) == 1:  # "put the black behind the star": the one black object
+                and len(colors[0][1]) == 1 and (j2 == len(tokens) or lx.is_filler(tokens[j2])
+                                                or tokens[j2] in lx.DIRECTION_WORDS or tokens[j2] in _AFTER_COLOUR):
+            # "put the black behind the star": the one black object; never "the purple elephants"
             head = (j2, frozenset(v.scene.ids), "sg", True)  # (several: no reference, the colour is refused)
         if head is None and j > i and tokens[i] == "a" and v.word_letter("a"):
             # "put A left of C": no noun phrase follows "a", so it is no article but the letter A
