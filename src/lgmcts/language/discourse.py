@@ -1,7 +1,8 @@
 """Reading an instruction as a whole before its clauses: rewrites that need the context.
 
 :func:`rewrite` takes the tokens of the whole instruction and returns new tokens and one note
-per rewrite, for the evidence. In order:
+per rewrite, for the evidence. It first applies :func:`lgmcts.language.rephrase.rephrase`
+(chatter, kind words, "on each other", "A on B on C"), then, in order:
 
 0. **Pattern modifiers and phrasal verbs**: "an evenly spaced row" -> "an row", "another
    orderly ring" -> "another ring" (:data:`~lgmcts.language.lexicon.PATTERN_MODIFIERS` right before
@@ -27,7 +28,7 @@ per rewrite, for the evidence. In order:
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> objs = tuple(SceneObject(i, n, c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
 ...              for i, (n, c) in enumerate([("heart", "red"), ("bowl", "blue")]))
->>> from lgmcts.language.grounding import SceneVocabulary
+>>> from lgmcts.language.vocabulary import SceneVocabulary
 >>> toks, notes = rewrite("pick up the red heart and put it behind the bowl".split(), SceneVocabulary(Scene(Workspace(), objs)))
 >>> " ".join(toks)
 'pick up the red heart and put the red heart behind the bowl'
@@ -41,9 +42,11 @@ import re
 
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
-from lgmcts.language.grounding import ObjectRef, SceneVocabulary, match_reference
+from lgmcts.language.grounding import ObjectRef, match_reference
 from lgmcts.language.priors_db import prior_database
+from lgmcts.language.rephrase import rephrase
 from lgmcts.language.spans import find_pattern_keys, find_refs
+from lgmcts.language.vocabulary import SceneVocabulary
 
 _PARAPHRASES = (
     (r"\b(?:farther|further)(?: away)? from (?:the robot|me|you|us|the camera|the viewer)(?: than)?\b", "behind"),
@@ -67,7 +70,7 @@ def rewrite(tokens: list[str], vocab: SceneVocabulary,
 
     ``antecedents``, when given, receives the words of every phrase a pronoun was resolved to.
     """
-    notes: list[str] = []
+    tokens, notes = rephrase(tokens, vocab)
     used = antecedents if antecedents is not None else []
     present = set(tokens)
     if present & (lx.PATTERN_MODIFIERS | {"out"}):
@@ -156,6 +159,31 @@ def _last_noun(tokens: list[str], end: int, vocab: SceneVocabulary) -> str | Non
     return last
 
 
+def _nouns_with_color(tokens: list[str], start: int, end: int, color: str, vocab: SceneVocabulary) -> list[str]:
+    """Nouns named in ``tokens[start:end]`` (singular, in order of last mention) of which the scene
+    has a ``color`` one."""
+    found: list[str] = []
+    k = start
+    while k < end:
+        m = vocab.match_noun(tokens, k)
+        if m is not None and m[0] <= end:
+            word = lx.singular(tokens[m[0] - 1])
+            colored = vocab.match_color([color], 0)
+            if colored is not None and m[1] & colored[2]:
+                if word in found:
+                    found.remove(word)
+                found.append(word)
+            k = m[0]
+            continue
+        k += 1
+    kinds: dict[frozenset, str] = {}  # "cup" and "cups" (or "mug" for cups) are one noun
+    for w in found:
+        ids = (vocab.match_noun([w], 0) or (0, frozenset(), ""))[1]
+        kinds.pop(ids, None)
+        kinds[ids] = w
+    return list(kinds.values())
+
+
 def _one_anaphora(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
     out = list(tokens)
     for k, t in enumerate(tokens):
@@ -170,6 +198,16 @@ def _one_anaphora(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -
         noun = _last_noun(tokens, k - 1, vocab)
         if noun is None:
             continue
+        if prev != "other":  # "the red block left of the red bowl, and the blue one": block or bowl?
+            fits = _nouns_with_color(tokens, 0, k - 1, prev, vocab)
+            near = _nouns_with_color(tokens, _clause_start(tokens, k, _BOUNDARY - {"but"}), k - 1, prev, vocab)
+            if near:  # "all stars except the brown one": a noun of its own clause comes first
+                fits = near[-1:]
+            if len(fits) > 1:
+                raise ParseError(f"'{prev} {t}' could be {' or '.join(f'the {prev} {w}' for w in fits)}; the parser "
+                                 f"will not pick one of the readings.", remedy=f"Say the noun: 'the {prev} {fits[-1]}'.")
+            if fits:
+                noun = fits[0]
         form = lx.plural(lx.singular(noun)) if t == "ones" else lx.singular(noun)
         if vocab.match_noun([form], 0) is None:
             form = noun
@@ -181,7 +219,7 @@ def _one_anaphora(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -
 def _the_other(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
     k = 0
     while k < len(tokens) - 1:
-        if tokens[k] != "other" or (k > 0 and tokens[k - 1] not in ("the", "that")) or tokens[k + 1] == "than":
+        if tokens[k] != "other" or (k > 0 and tokens[k - 1] not in ("the", "that", "all")) or tokens[k + 1] == "than":
             k += 1
             continue
         ref = match_reference(tokens, k + 1, vocab, allow_postmodifiers=False) if _safe(tokens, k + 1, vocab) else None
@@ -194,6 +232,10 @@ def _the_other(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> l
                 named |= set(r.candidates)
         left = [i for i in ref.candidates if i not in named]
         words = " ".join(tokens[k - 1:ref.end])
+        if ref.mode == "all" and left and not set(ref.candidates) & named:
+            noun = ref.words.split()[-1]
+            raise ParseError(f"'{words}': no {lx.singular(noun)} is named before it, so the parser cannot tell "
+                             f"which are the other ones.", remedy=f"Say 'all {noun}' or name them.")
         if ref.mode == "all" and left:  # "the other blocks": every one not named before
             notes.append(f"'{words}' -> objects {left} (those not named before)")
             new = ["objects", *" , ".join(str(i) for i in left).split()]
@@ -236,9 +278,9 @@ def _units(tokens: list[str], refs: list[ObjectRef]) -> list[tuple[int, int, boo
     return out
 
 
-def _clause_start(tokens: list[str], p: int) -> int:
+def _clause_start(tokens: list[str], p: int, boundary: frozenset[str] = _BOUNDARY) -> int:
     k = p - 1
-    while k >= 0 and tokens[k] not in _BOUNDARY:
+    while k >= 0 and tokens[k] not in boundary:
         k -= 1
     return k + 1
 
@@ -267,6 +309,19 @@ def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str], used:
             raise ParseError(f"'{t}' in '{' '.join(tokens[start:p + 2])}' has nothing to refer to: no object is "
                              "named before it.", remedy=f"Name the object instead of '{t}'.")
         closest = units[-1]
+        if not possessive and prev not in _OBJECT_AFTER:
+            # "put the heart behind the star, then move it left of the phone": the object moved (the heart)
+            # or the last one named (the star)? The object of a verb is refused when the clause before
+            # names two phrases of its number.
+            q = start
+            while q > 0 and tokens[q - 1] in _BOUNDARY:
+                q -= 1
+            prev_start = _clause_start(tokens, q)
+            rivals = [u for u in units if u[0] >= prev_start and u[2] == plural]
+            if len(rivals) > 1:
+                raise ParseError(f"'{t}' in '{' '.join(tokens[start:p + 2])}' could refer to any of "
+                                 f"{[' '.join(tokens[u[0]:u[1]]) for u in rivals]}; the parser will not pick one.",
+                                 remedy=f"Name the object instead of '{t}'.")
         if closest[2] != plural:
             said = " ".join(tokens[closest[0]:closest[1]])
             raise ParseError(f"'{t}' cannot refer to '{said}' ({'several objects' if closest[2] else 'one object'}), "

@@ -33,11 +33,19 @@ SYNONYM_GROUPS: tuple[frozenset[str], ...] = tuple(frozenset(g) for g in (
     {"letter", "character"},
     {"pan", "frying pan", "skillet"},
     {"spoon", "teaspoon"},
+    {"disc", "disk"},
 ))
+
+# Words that say what kind of a thing an object is, never which one ("the soda can", "the coffee
+# mug"): dropped right before a scene noun. Sizes and materials are not here: "the small cup" may
+# single one out, and the scene does not know, so such a word is refused rather than dropped.
+KIND_MODIFIERS = frozenset(("soda", "coke", "drink", "drinks", "drinking", "water", "coffee", "tea", "juice",
+                            "milk", "beer", "wine", "soup", "cereal", "dinner", "dessert", "salad", "serving",
+                            "mixing", "toy", "building", "cooking"))
 
 # Words that refer to objects of any kind ("all red objects", "the yellow things").
 GENERIC_NOUNS_SG = ("object", "thing", "item", "one", "piece", "toy")
-GENERIC_NOUNS_PL = ("objects", "things", "items", "ones", "pieces", "toys")
+GENERIC_NOUNS_PL = ("objects", "things", "items", "ones", "pieces", "toys", "stuff")
 EVERYTHING_WORDS = ("everything", "anything")
 
 # Colours the parser knows even when the scene has none of them, so it can say
@@ -51,16 +59,18 @@ NUMBER_WORDS = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, 
                 "eight": 8, "nine": 9, "ten": 10, "eleven": 11, "twelve": 12, "single": 1,
                 "a": 1, "an": 1}
 
-# Verbs that only say "rearrange"; the pattern comes from other words.
+# Verbs that only say "rearrange"; the pattern comes from other words. Never "leave" or "keep": they
+# say the opposite (keep goals, lgmcts.language.negation), and unread they make a clause a refusal.
 VERBS = frozenset((
     "put", "move", "place", "arrange", "set", "formulate", "organize", "organise", "position",
     "rearrange", "lay", "get", "bring", "gather", "relocate", "shift", "reposition", "drop",
-    "leave", "keep", "sort", "order", "push", "slide", "carry", "take", "transfer", "rest",
+    "sort", "order", "push", "slide", "carry", "take", "transfer", "rest",
     "putting", "moving", "placing", "arranging", "setting", "formulating", "organizing", "organising",
     "positioning", "rearranging", "laying", "getting", "bringing", "gathering", "relocating", "shifting",
-    "sorting", "pushing", "sliding", "taking", "transferring", "keeping", "leaving", "dropping",
+    "sorting", "pushing", "sliding", "taking", "transferring", "dropping",
     "formulate", "align", "aligning", "goes", "go", "sit", "sits", "stand", "stands", "belong", "belongs",
-    "end", "ends",
+    "end", "ends", "collect", "collecting", "assemble", "assembling", "construct", "constructing", "try",
+    "trying", "attempt",
 ))
 
 # Verbs that only bring an object into the conversation ("pick up the cup and put it ..."):
@@ -82,7 +92,14 @@ KEEP_TAILS = (("where", "it", "is"), ("where", "they", "are"), ("where", "it", "
               ("in", "place"), ("in", "its", "place"), ("in", "their", "place"), ("in", "their", "places"),
               ("alone",), ("untouched",), ("unmoved",), ("as", "it", "is"), ("as", "they", "are"), ("still",),
               ("put",), ("in", "position"), ("where", "it", "was"), ("where", "they", "were"), ("be",),
-              ("in", "its", "spot"), ("in", "their", "spot"), ("in", "their", "spots"), ("as", "is"))
+              ("in", "its", "spot"), ("in", "their", "spot"), ("in", "their", "spots"), ("as", "is"),
+              ("were", "they", "are"), ("were", "it", "is"), ("in", "its", "current", "place"),
+              ("in", "their", "current", "places"), ("where", "it", "currently", "is"),
+              ("where", "they", "currently", "are"), ("in", "the", "same", "place"), ("in", "the", "same", "spot"),
+              ("right", "where", "it", "is"), ("right", "where", "they", "are"), ("exactly", "where", "it", "is"),
+              ("exactly", "where", "they", "are"), ("put", "where", "it", "is"), ("as", "it", "was"),
+              ("as", "they", "were"), ("where", "it", "sits"), ("where", "they", "sit"), ("in", "its", "position"),
+              ("in", "their", "positions"))
 # "X stays (where it is)", "X must remain in place".
 KEEP_STAY_VERBS = frozenset(("stay", "stays", "remain", "remains", "staying", "remaining"))
 KEEP_LEAD_VERBS = frozenset(("leave", "keep", "leaving", "keeping"))
@@ -97,18 +114,36 @@ TOWER_BOTTOM_WORDS = frozenset(("bottom", "base", "lowest"))
 TOWER_TOP_WORDS = frozenset(("top", "highest", "uppermost", "topmost"))
 TOWER_MIDDLE_WORDS = frozenset(("middle", "center", "centre"))
 
+# Words of a relation no pattern has ("next to", "near", "between", "around"): never matched by
+# embedding to a key without them, never dropped; unread, they make the clause a refusal.
+PROXIMITY_CUES = frozenset(("next", "near", "nearby", "beside", "besides", "close", "around", "between",
+                            "middle", "centre", "center", "apart", "together", "adjacent", "alongside", "inside",
+                            "within", "outside", "against", "touching", "along", "across", "diagonal",
+                            "diagonally", "opposite", "facing", "under", "below", "beneath", "underneath", "above",
+                            "over", "scattered", "spread", "surrounding", "surround", "encircling", "circling",
+                            "among", "amid", "by"))
+
+# Words that change which objects are meant or whether the clause holds ("except", "only", "or",
+# "if"): a clause may not leave one of them unread, so they never go to embedding matching and are
+# never swallowed into a pattern phrase; unread, they make the clause a refusal.
+STRUCTURAL_WORDS = frozenset(("except", "excluding", "besides", "apart", "other", "than", "but", "only", "without",
+                              "same", "each", "every", "both", "either", "neither", "nor", "or", "instead", "unless",
+                              "if", "when", "until", "save", "not", "never", "no", "none", "twice", "again", "more",
+                              "less", "fewer", "most", "least", "half", "whose", "which", "that", "some", "several",
+                              "many", "few", "remaining", "rest"))
+
 # Words that carry no meaning for the goal. Dropping them never changes which objects move.
 FILLERS = frozenset((
     "please", "kindly", "can", "could", "would", "will", "you", "i", "we", "want", "like", "need", "wish",
     "to", "the", "now", "so", "that", "they", "them", "it", "its", "neatly", "nicely", "carefully",
     "together", "tidily", "just", "be", "are", "is", "should", "must", "let", "us", "lets", "me", "for", "do",
     "go", "ahead", "and", "also", "too", "as", "well", "then", "okay", "ok", "hey", "robot", "thanks",
-    "thank", "up", "down", "all", "of", "there", "here", "table", "on", "in", "into", "at", "a", "an", "some",
+    "thank", "up", "down", "all", "of", "there", "here", "table", "on", "in", "into", "at", "a", "an",
     "make", "sure", "finally", "first", "next", "afterwards", "after", "way", "while", "tabletop",
     "workspace", "area", "their", "positions", "position", "located", "placed", "put", "moved", "am", "have",
     "mind", "lets", "get", "end", "up", "should", "form", "arranged", "for", "ready", "quickly", "gently",
     "exactly", "really", "possible", "if", "could", "would", "might", "may", "shall", "everyone", "dear",
-    "u", "pls", "plz", "pleez", "thx", "ty", "ya", "yo", "asap",
+    "u", "pls", "plz", "pleez", "thx", "ty", "ya", "yo", "asap", "does", "did", "this", "following", "hi", "hello", "alright", "allright", "very", "much",
 ))
 
 # Ordinary English words that the typo corrector never changes: each is a real word, so it is no
@@ -130,6 +165,13 @@ COMMON_WORDS = frozenset((
     "circle", "cycle", "uncle", "single", "simple", "sample", "example", "shape", "shaped", "shapes", "round",
     "around", "ground", "sound", "found", "bound", "mound", "pound", "wound", "group", "grouped", "groups",
     "pattern", "patterns", "arrangement", "formation", "layout", "design", "figure", "way", "manner",
+    "done", "gone", "bone", "none", "once", "when", "finished", "ready", "cluster", "clustered", "diagonal",
+    "diagonally", "lift", "loft", "soft", "sort", "sorted", "light", "lighter", "dark", "darker", "bright",
+    "pale", "tiny", "huge", "large", "larger", "small", "smaller", "big", "bigger", "little", "short", "shorter",
+    "tall", "taller", "wide", "narrow", "flat", "empty", "full", "clean", "dirty", "new", "old", "heavy", "night",
+    "fight", "sight", "tight", "eight", "facing", "faces", "face", "start", "started", "starting", "begin",
+    "stare", "stir", "scar", "car", "bowling", "blocking", "height", "weight", "bend", "blend", "font", "frost", "tower", "power", "lower", "slower",
+    "spread", "scatter", "scattered", "apart", "nest", "nested", "nesting", "together", "close", "closely", "cross", "across",
 ))
 
 # Adjectives and adverbs before a pattern noun that say how well, not which pattern: "an evenly
@@ -142,6 +184,15 @@ PATTERN_NOUNS = frozenset(("row", "rows", "line", "lines", "circle", "circles", 
                            "rectangles", "square", "border", "outline", "loop", "arrangement", "column",
                            "stack", "tower", "pile", "circular", "rectangular", "straight", "round",
                            "formation", "shape", "queue", "frame"))
+
+# Forms of one pattern word: a typo between two of them is no tie ("circlr": circle or circular).
+PATTERN_WORD_FAMILIES = {w: fam for fam, words in (
+    ("circle", ("circle", "circles", "circular", "circled")),
+    ("rectangle", ("rectangle", "rectangles", "rectangular")),
+    ("line", ("line", "lines", "lined", "linear")),
+    ("tower", ("tower", "towers", "stack", "stacks", "stacked", "stacking")),
+    ("pile", ("pile", "piles", "piled", "piling")),
+) for w in words}
 
 # Spatial direction words and the relation they name (front = towards the robot).
 DIRECTION_WORDS = {"left": "left", "right": "right", "front": "front", "before": "front",
@@ -157,8 +208,19 @@ _IRREGULAR_PLURALS = {"knife": "knives", "leaf": "leaves", "mouse": "mice", "per
 _IRREGULAR_SINGULARS = {v: k for k, v in _IRREGULAR_PLURALS.items()}
 
 
-_CONTRACTIONS = ((r"n't\b", " not"), (r"'d\b", " would"), (r"'ll\b", " will"), (r"'m\b", " am"),
+_CONTRACTIONS = ((r"'nt\b", "n't"), (r"\b(do|does|did|is|are|was|were|should|must|could|would|has|have)nt\b", r"\1n't"),
+                 (r"\bcant\b", "can't"), (r"\bcan't\b", "can not"), (r"\bwon't\b", "will not"), (r"n't\b", " not"),
+                 (r"\b(that|it|what|there|here|which|who)'s\b", r"\1 is"), (r"'d\b", " would"), (r"'ll\b", " will"), (r"'m\b", " am"),
                  (r"'re\b", " are"), (r"'ve\b", " have"), (r"'s\b", ""))
+
+
+# Words typed without their spaces: "infront of", "ontop of", "nextto".
+_FUSED = ((r"\binfrontof\b", "in front of"), (r"\binfront\b", "in front"), (r"\bontopof\b", "on top of"),
+          (r"\bontop\b", "on top"), (r"\bnextto\b", "next to"), (r"\bleftof\b", "left of"),
+          (r"\brightof\b", "right of"), (r"\blineup\b", "line up"),
+          (r"\bstackup\b", "stack up"), (r"\bpileup\b", "pile up"),
+          (r"\beachother\b", "each other"), (r"\boneanother\b", "one another"),
+          (r"\b(left|right|back|front)side\b", r"\1 side"), (r"\b(left|right)hand\b", r"\1 hand"))
 
 
 def normalize(text: str) -> str:
@@ -169,7 +231,12 @@ def normalize(text: str) -> str:
     text = text.lower().replace("\u2019", "'")
     for pattern, repl in _CONTRACTIONS:
         text = re.sub(pattern, repl, text)
-    return re.sub(r"[-_/]+", " ", text)
+    text = re.sub(r"[ \t]*[\r\n]+[ \t]*(?:[-*\u2022]|\d+[.)])?", " ; ", text.strip())  # one item a line: a clause
+    text = re.sub(r"^(?:[-*\u2022]|\d+[.)])\s+", "", text)  # "1. stack the cups", "- stack the cups"
+    text = re.sub(r"[-_/]+", " ", text)
+    for pattern, repl in _FUSED:
+        text = re.sub(pattern, repl, text)
+    return text
 
 
 def tokenize(text: str) -> list[str]:

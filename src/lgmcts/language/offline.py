@@ -35,13 +35,15 @@ from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx, taxonomy
 from lgmcts.language.base import ParseResult
 from lgmcts.language.discourse import rewrite
-from lgmcts.language.grounding import ObjectRef, SceneVocabulary
+from lgmcts.language.grounding import ObjectRef
+from lgmcts.language.vocabulary import SceneVocabulary
 from lgmcts.language.negation import negation_words, read_keep
 from lgmcts.language.towers import split_ordered_towers
 from lgmcts.language.priors_db import PriorDatabase, PriorMatch, SentenceEmbedder, prior_database
 from lgmcts.language.resolve import Draft, resolve
 from lgmcts.language.spans import (
     find_on_pair,
+    late_exclusion,
     find_pattern_keys,
     find_refs,
     find_relations,
@@ -56,6 +58,7 @@ MAX_INSTRUCTION_CHARS = 4000  # longer instructions are refused, not truncated
 MAX_SPLIT_POINTS = 24  # commas/"and" per sentence; the clause search is quadratic in them
 _SPLIT_WORDS = ("then", "while", "also", "meanwhile", "additionally", "afterwards", "simultaneously")
 _HARD_PUNCT = (";", ".", "!", "?", ":")
+_COMPLEMENT_STARTS = frozenset(("in", "into", "as", "to", "onto"))
 
 
 class OfflineParser:
@@ -127,6 +130,15 @@ class OfflineParser:
                     if isinstance(left, ParseError):
                         continue
                     right = span(k + 1, b)
+                    if isinstance(right, ParseError) and "needs an object after it" in right.message \
+                            and left[-1].pattern == "spatial" and left[-1].anchor is not None \
+                            and left[-1].anchor.mode != "choose":  # "one block ... and B in front": the same block?
+                        # "the fork left of the plate and the knife on the right": right of the plate too
+                        try:
+                            right = self._parse_clause(tokens[k + 1:b] + left[-1].anchor.words.split(), vocab, db,
+                                                       antecedents)
+                        except ParseError as again:
+                            right = again
                     if isinstance(right, ParseError):
                         if not _is_missing_pattern(right):
                             out = right
@@ -158,12 +170,18 @@ class OfflineParser:
         relation_spans = find_relations(tokens, reserved, db)
         refs = find_refs(tokens, vocab, reserved)
         pair = find_on_pair(tokens, refs, reserved) if not relation_spans else None
+        if not relation_spans and pair is None:
+            refs = late_exclusion(tokens, refs, reserved, vocab)
 
         covered = list(reserved)
         for r in refs:
             for k in range(r.start, r.end):
                 covered[k] = True
         left_over = [(k, t) for k, t in enumerate(tokens) if not covered[k]]
+        near = [k for k in range(len(tokens) - 1) if tokens[k] == "next" and tokens[k + 1] == "to" and not covered[k]]
+        if near:  # both words are fillers elsewhere ("next, stack the cups"): never silently dropped here
+            raise ParseError(f"'{clause}': 'next to' names no side, and the parser knows no pattern for it.",
+                             remedy="Say which side: left of, right of, in front of or behind.")
         negated = negation_words(tokens, covered)
         if negated:
             raise ParseError(f"'{clause}' is negated ('{negated[0]}'), and the parser reads a negation only as "
@@ -177,6 +195,17 @@ class OfflineParser:
                 t in lx.MENTION_VERBS for t in rest) and words_of(tokens[refs[0].start:refs[-1].end]) in antecedents:
             return []  # "pick up the cup (and put it ...)": the objects come up again through a pronoun
 
+        structural = [t for _, t in unplaced if t in lx.STRUCTURAL_WORDS or t in lx.PROXIMITY_CUES
+                      or t in lx.KEEP_LEAD_VERBS  # "stack the bowls and leave the cups": never stacked
+                      or (lx.parse_number(t) or 0) >= 2]  # "in two rows", "in a circle around the star"
+        if structural:  # never matched by embedding, never swallowed into a pattern phrase
+            what = ("names a relation no pattern of the parser has" if structural[0] in lx.PROXIMITY_CUES
+                    else "without 'where it is', 'alone' or 'in place' could mean to move them or to keep them"
+                    if structural[0] in lx.KEEP_LEAD_VERBS
+                    else "changes which objects are meant, and the parser cannot tell what it applies to here")
+            raise ParseError(f"could not place the words {structural} in '{clause}': '{structural[0]}' {what}.",
+                             remedy="Put it right after the objects, e.g. 'all cups except the white one', or name "
+                                    "the objects one by one.")
         matched: list[tuple[int, int, PriorMatch, str]] = []  # (start, end, match, words), in order
         for s, e, m in pattern_spans:
             matched.append((s, e, m, words_of(tokens[s:e])))
@@ -209,6 +238,12 @@ class OfflineParser:
         separated = separated or (len(matched) > 1 and any(r.end <= matched[0][0] for r in refs)
                                   and any(r.start >= matched[-1][1] for r in refs))
         one_goal = len(distinct) == 1 and any(w in ("one", "single") for *_, words in matched for w in words.split())
+        # "stack the boxes into a tower", "line the cups up in a row": a pattern verb before the objects and
+        # the same pattern as a complement after them is one goal (a second verb, "and stack ...", is not)
+        one_goal = one_goal or (len(distinct) == 1 and len(matched) == 2 and bool(refs)
+                                and matched[0][0] <= refs[0].start and refs[-1].end <= matched[1][0]
+                                and tokens[matched[1][0]] in _COMPLEMENT_STARTS
+                                and not {",", "and", "another"} & set(tokens[matched[0][1]:matched[1][1]]))
         if len(distinct) > 1 or (separated and not one_goal):  # "stack A and B into one tower": one goal
             raise ParseError(f"'{clause}' names several patterns ({', '.join(w for *_, w in matched)}) "
                              f"for the same objects.",
@@ -254,6 +289,14 @@ class OfflineParser:
                 drafts.append(Draft(clause, "spatial", rel, rel_words, how, rel_words, before, after[0]))
             return drafts
         s, e, pm, words = matched[0]
+        before = [r.words for r in refs if r.end <= matched[0][0]]
+        after = [r.words for r in refs if r.start >= matched[-1][1]]
+        if before and after:  # "put the cups in a line on the red bowl": is the bowl in the line?
+            raise ParseError(f"'{clause}' names objects before and after '{words}' ({', '.join(before)}; "
+                             f"{', '.join(after)}); the parser cannot tell whether the later ones join the "
+                             f"{pm.pattern} or say where it goes.",
+                             remedy=f"Name all objects of the {pm.pattern} together, e.g. 'put the cups and the bowl "
+                                    f"in a line', and say where with left of / behind / ... in a clause of its own.")
         return [Draft(clause, pm.pattern, (), words, pm.describe(), "", tuple(refs))]
 
 
@@ -296,6 +339,7 @@ def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozen
     known |= set(lx.KEEP_NEGATED_VERBS) | set(lx.KEEP_STAY_VERBS) | set(lx.KEEP_LEAD_VERBS) | set(lx.RELATION_GLUE)
     known |= {w for tail in lx.KEEP_TAILS for w in tail} | {w for p in lx.ELSE_PHRASES for w in p}
     known |= set(lx.GENERIC_NOUNS_SG) | set(lx.GENERIC_NOUNS_PL) | set(lx.EVERYTHING_WORDS) | set(_EXTRA_KNOWN)
+    known |= set(lx.KIND_MODIFIERS)
     content = set(vocab.content_words()) | set(lx.DIRECTION_WORDS) | set(lx.KNOWN_COLORS)
     content |= set(lx.TOWER_BOTTOM_WORDS) | set(lx.TOWER_TOP_WORDS) | set(lx.TOWER_MIDDLE_WORDS)
     glue = (set(lx.FILLERS) | set(lx.RELATION_GLUE)) - set(lx.DIRECTION_WORDS)
@@ -306,6 +350,10 @@ def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozen
     content = {w for w in content if len(w) >= 3}
     # typos are corrected to content words and verbs only: a real word the parser does not know
     # ("hide") must stay unknown rather than become a filler or glue word ("side")
+    # function words ("from", "with") are no target: a typo is never read as one, since they carry no goal
+    content -= (set(_EXTRA_KNOWN) | set(lx.FILLERS)) - set(vocab.content_words()) - set(lx.DIRECTION_WORDS) \
+        - set(lx.PATTERN_NOUNS) - set(lx.PATTERN_WORD_FAMILIES) - set(lx.TOWER_TOP_WORDS) - set(lx.TOWER_BOTTOM_WORDS) \
+        - set(lx.TOWER_MIDDLE_WORDS) - {w for k in db.keys for w in k.phrase.split() if len(k.phrase.split()) == 1}
     verbs = {w for w in (*lx.VERBS, *lx.MENTION_VERBS, *lx.KEEP_NEGATED_VERBS, *lx.KEEP_LEAD_VERBS, "please")
              if len(w) >= 4} | {"the", "and"}  # "teh", "adn": swapped letters only (3-letter rule)
     return frozenset(content | verbs), frozenset(known)

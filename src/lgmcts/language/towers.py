@@ -17,7 +17,7 @@ in id order (recorded). An item that is not exactly one object, two items for on
 words left over are a :class:`ParseError`, never a guess.
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
->>> from lgmcts.language.grounding import SceneVocabulary
+>>> from lgmcts.language.vocabulary import SceneVocabulary
 >>> from lgmcts.language.priors_db import prior_database
 >>> objs = tuple(SceneObject(i, "block", c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
 ...              for i, c in enumerate(["red", "blue", "green"]))
@@ -33,8 +33,9 @@ from dataclasses import dataclass
 
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
-from lgmcts.language.grounding import ObjectRef, SceneVocabulary, match_reference
+from lgmcts.language.grounding import ObjectRef, match_reference
 from lgmcts.language.spans import find_pattern_keys, find_refs
+from lgmcts.language.vocabulary import SceneVocabulary
 
 _SENTENCE_END = (".", ";", "!", "?")
 _DELIMS = frozenset((",", ":", "then", "and", "next", "finally", "with", "followed", "by", "after", "that", "last",
@@ -146,7 +147,9 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
         seg = [toks[i] for i in segment]
         label, seg = _label(seg)
         head = lx.singular(group.words.split()[-1]) if group is not None else ""
-        def droppable(t: str) -> bool:
+        def droppable(t: str) -> bool:  # "a" alone may be the letter A ("B at the bottom, A on top")
+            if t == "a" and vocab.word_letter("a") and len(seg) == 1:
+                return False
             return (lx.is_filler(t) or t in lx.VERBS) and t != "one" and not (
                 head and (vocab.match_noun([head, t], 0) or (0,))[0] == 2)
 

@@ -1,0 +1,138 @@
+"""Rephrasing before the clauses are read: chatter, kind words, "on each other", "A on B on C".
+
+:func:`rephrase` runs on the whole instruction's tokens, after typo correction and before the
+rewrites of :mod:`lgmcts.language.discourse`; it returns new tokens and one note per change
+(for the evidence). Each rule is a change of wording that keeps the meaning:
+
+0. **Joiners**: "as well as" before a verb is "and", "after which" is "then".
+1. **Chatter**: "when you are done", "once you have finished" are dropped (they ask for
+   nothing; "when the cup is ..." is a condition and stays, to be refused), and so is a label
+   before the request ("Task: ...", "the goal is to ...", "end state: ...").
+2. **Kind words before a scene noun**: "the soda can" -> "the can", "the coffee mug" -> "the
+   mug" (:data:`~lgmcts.language.lexicon.KIND_MODIFIERS`; never a size or a material, which
+   could single one object out).
+3. **"on top of each other"** and its variants become "into a stack", so that "stack the boxes
+   on top of each other" is one tower, read like "stack the boxes into a stack".
+4. **"the rest of the X"**, **"the remaining X"** -> "the other X" (read by discourse: the X not
+   named before).
+5. **A letter's shape**: "the L-shaped blocks" -> "the l blocks" (an object named "L-block").
+6. **Chains of "on"**: "C on B on A" -> "C on B and B on A" (one tower A, B, C: towers that
+   chain are one tower).
+
+>>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
+>>> from lgmcts.language.spans import find_refs
+from lgmcts.language.vocabulary import SceneVocabulary
+>>> objs = tuple(SceneObject(i, n, c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
+...              for i, (n, c) in enumerate([("letter A", "red"), ("letter B", "blue"), ("can", "red")]))
+>>> v = SceneVocabulary(Scene(Workspace(), objs))
+>>> " ".join(rephrase("when you are done put the soda can on b on a".split(), v)[0])
+'put the can on b and b on a'
+"""
+
+from __future__ import annotations
+
+import re
+
+from lgmcts.errors import ParseError
+from lgmcts.language import lexicon as lx
+from lgmcts.language.vocabulary import SceneVocabulary
+
+_CHATTER = re.compile(r"\b(?:when|once|after|as soon as) (?:you are |you have |you re |youre |you |it is |that is )?"
+                      r"(?:done|finished|through|ready)\b(?: (?:with (?:that|this|it)))?"
+                      r"|\bthank you(?: (?:very|so) much)?\b|\bthanks (?:a lot|so much)\b")
+_LABEL = re.compile(r"(?:^|(?<=[.;!?] ))(?:the |your |my )?(?:goal|task|instruction|instructions|job|command|request|"
+                    r"objective|aim|end state|final state|target state|target|result|desired result|plan)"
+                    r"(?: (?:here |now )?is(?: to)?| :)(?= )")
+_EACH_OTHER = re.compile(r"\b(?:one )?(?:on top of|on|onto|upon|atop) (?:each other|one another)\b"
+                         r"|\bone (?:on top of|on|onto|upon|atop) (?:the other|another)\b(?! \w+ (?:on|onto|to|in)\b)")
+_ON = ("on", "onto", "upon", "atop")
+_JOINERS = re.compile(r"\bas well as(?= (?:put|place|move|stack|line|arrange|make|form|set|pile|build)\b)")
+_AFTER_WHICH = re.compile(r"\b(?:after which|and after which|after this|after that)\b")
+_REST = re.compile(r"\b(?:all )?the (?:rest of the|remaining)(?= \w)")
+
+
+def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[str]]:
+    """``(tokens, notes)`` with the rephrasings of the module docstring applied."""
+    notes: list[str] = []
+    present = set(tokens)
+    if "as" in present or "which" in present:  # "stack the bowls as well as line up the cups"
+        tokens = _regex(tokens, _JOINERS, "and", notes)
+        tokens = [("then" if t == "__then__" else t) for t in _regex(tokens, _AFTER_WHICH, "__then__", notes)]
+    if present & {"first", "firstly", "start", "begin"}:  # "First, stack the cups. Then ..." is no tower order
+        tokens = _sentence_openers(tokens, notes)
+    if present & {"done", "finished", "through", "ready", "thank", "thanks"}:
+        tokens = _regex(tokens, _CHATTER, "", notes)
+    if present & {"goal", "task", "instruction", "instructions", "job", "command", "request", "objective", "aim",
+                  "state", "target", "result", "plan"}:
+        tokens = _regex(tokens, _LABEL, "", notes)  # "Task: stack the bowls", "the goal is to ..."
+    if present & lx.KIND_MODIFIERS:
+        tokens = _kind_words(tokens, vocab, notes)
+    if "other" in present or "another" in present:
+        tokens = _regex(tokens, _EACH_OTHER, "into a stack", notes)
+    if "rest" in present or "remaining" in present:  # "the rest of the blocks": those not named before
+        tokens = _regex(tokens, _REST, "the other", notes)
+    if "shaped" in present:  # "the L-shaped blocks" -> "the l blocks" (the name "L-block")
+        tokens = _regex(tokens, re.compile(r"\b([a-z]) shaped (?=\w)"), r"\1 ", notes)
+    if present & set(_ON):
+        tokens = _on_chains(tokens, vocab, notes)
+    return tokens, notes
+
+
+_OPENERS = (("first", "of", "all"), ("to", "begin", "with"), ("to", "start", "with"), ("to", "start"), ("to", "begin"),
+            ("firstly",), ("first",))
+
+
+def _sentence_openers(tokens: list[str], notes: list[str]) -> list[str]:
+    """Drop "first" / "first of all" / "to start" opening a sentence before a comma or a verb."""
+    out: list[str] = []
+    k = 0
+    while k < len(tokens):
+        if not out or out[-1] in (".", ";", "!", "?", ":"):
+            for op in _OPENERS:
+                n = len(op)
+                nxt = tokens[k + n] if k + n < len(tokens) else ""
+                if tuple(tokens[k:k + n]) == op and (nxt == "," or nxt in lx.VERBS or nxt in lx.MENTION_VERBS
+                                                     or nxt in _PATTERN_VERBS):
+                    notes.append(f"'{' '.join(op)}' opening a sentence dropped")
+                    k += n + (nxt == ",")
+                    break
+        if k < len(tokens):
+            out.append(tokens[k])
+        k += 1
+    return out
+
+
+_PATTERN_VERBS = frozenset(("stack", "line", "pile", "make", "build", "form", "create", "arrange", "heap", "lay"))
+
+
+def _regex(tokens: list[str], pattern: re.Pattern, repl: str, notes: list[str]) -> list[str]:
+    text = " ".join(tokens)
+    for m in pattern.finditer(text):
+        notes.append(f"'{m.group(0)}' read as '{repl}'" if repl else f"'{m.group(0)}' dropped (it asks for nothing)")
+    return pattern.sub(repl, text).split()
+
+
+def _kind_words(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    out: list[str] = []
+    for k, t in enumerate(tokens):
+        if t in lx.KIND_MODIFIERS and vocab.match_noun(tokens, k) is None and vocab.match_noun(tokens, k + 1) is not None \
+                and vocab.match_color([t], 0) is None:
+            notes.append(f"'{t} {tokens[k + 1]}' read as '{tokens[k + 1]}'")
+            continue
+        out.append(t)
+    return out
+
+
+def _on_chains(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"C on B on A" -> "C on B and B on A"; each link is a reference, "on", a reference."""
+    try:
+        refs = find_refs(tokens, vocab, [False] * len(tokens))
+    except ParseError:  # a reference the clause parser will refuse, with its own message
+        return tokens
+    for a, b, c in zip(refs, refs[1:], refs[2:]):
+        if tuple(tokens[a.end:b.start]) in ((w,) for w in _ON) and tuple(tokens[b.end:c.start]) in ((w,) for w in _ON):
+            middle = tokens[b.start:b.end]
+            new = tokens[:b.end] + ["and", *middle] + tokens[b.end:]
+            notes.append(f"'{' '.join(tokens[a.start:c.end])}' read as '{' '.join(new[a.start:c.end + len(middle) + 1])}'")
+            return _on_chains(new, vocab, notes)
+    return tokens
