@@ -20,8 +20,7 @@ rewrites of :mod:`lgmcts.language.discourse`; it returns new tokens and one note
    chain are one tower).
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
->>> from lgmcts.language.spans import find_refs
-from lgmcts.language.vocabulary import SceneVocabulary
+>>> from lgmcts.language.vocabulary import SceneVocabulary
 >>> objs = tuple(SceneObject(i, n, c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
 ...              for i, (n, c) in enumerate([("letter A", "red"), ("letter B", "blue"), ("can", "red")]))
 >>> v = SceneVocabulary(Scene(Workspace(), objs))
@@ -35,6 +34,7 @@ import re
 
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
+from lgmcts.language.spans import find_refs
 from lgmcts.language.vocabulary import SceneVocabulary
 
 _CHATTER = re.compile(r"\b(?:when|once|after|as soon as) (?:you are |you have |you re |youre |you |it is |that is )?"
