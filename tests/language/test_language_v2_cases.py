@@ -2,7 +2,8 @@
 
 ``parse_cases_heldback.jsonl`` was written before the parser was read or changed (its first
 score is in the commit history), ``parse_cases_fresh.jsonl`` after the changes and run once
-before it was looked at, ``parse_cases_v3.jsonl`` the same way before the third round; goals are compared by meaning
+before it was looked at, ``parse_cases_v3.jsonl`` the same way before the third round,
+``parse_cases_outsider.jsonl`` by a tester who never saw the parser; goals are compared by meaning
 (:func:`lgmcts.bench.parse_eval.goals_agree`), refusals by a key word of the message.
 """
 
@@ -22,6 +23,9 @@ CASES = load_cases("parse_cases_heldback.jsonl")
 FRESH = load_cases("parse_cases_fresh.jsonl")
 # written before the third round of changes was read (first run 114/128, 0 silently wrong)
 V3 = load_cases("parse_cases_v3.jsonl")
+# written by an outsider who never saw the parser; first run 244/252 (96.8%), 0 silently wrong,
+# 8 refused where goals were expected (the fourth round of rules, issue 12, came from those 8)
+OUTSIDER = load_cases("parse_cases_outsider.jsonl")
 
 
 def test_the_held_back_set_is_large_and_varied():
@@ -40,6 +44,23 @@ def test_held_back_case(case):
         with pytest.raises(ParseError) as info:
             parse(case["text"], scene)
         assert case["error"].lower() in str(info.value).lower()
+        assert info.value.remedy
+        return
+    result = parse(case["text"], scene)
+    assert goals_agree(result.goals, case["goals"], any_order=bool(case.get("any_order"))), \
+        [g.to_dict() for g in result.goals]
+    assert len(result.evidence) == len(result.goals)
+
+
+@pytest.mark.parametrize("case", OUTSIDER, ids=[f"{k}:{c['text'][:40]}" for k, c in enumerate(OUTSIDER)])
+def test_outsider_case(case):
+    """The outsider's ``error`` fields are the tester's own labels ("not found", "unsupported"), written
+    without seeing the parser's messages, so a refusal case is scored as ``lgmcts bench parse`` scores
+    it (any ParseError with a remedy); goals by meaning, as for the other files."""
+    scene = SCENES[case["scene"]]
+    if "error" in case:
+        with pytest.raises(ParseError) as info:
+            parse(case["text"], scene)
         assert info.value.remedy
         return
     result = parse(case["text"], scene)

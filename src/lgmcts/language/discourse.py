@@ -24,6 +24,11 @@ per rewrite, for the evidence. It first applies :func:`lgmcts.language.rephrase.
 5. **Possessive directions**: "to the bowl's left" -> "to the left of the bowl".
 6. **Colour comparisons with the object in front**: "that share the green cup's colour"
    -> "with the same colour as the green cup".
+7. **Elliptical colour comparisons**: "put the star behind the block with (of, in, that has)
+   the same colour" and "behind the matching block" compare with the other object of the
+   clause: "the block with the same colour as the star". Exactly one other noun phrase in the
+   clause (up to ``,``/``;``/"then"/...; "and" does not end it) must be there; two or more is a
+   ParseError naming them, none leaves the phrase to be refused as before.
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> objs = tuple(SceneObject(i, n, c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
@@ -54,6 +59,7 @@ _PARAPHRASES = (
     (r"\b(?:closer|nearer) to (?:the robot|me|you|us|the camera|the viewer)(?: than)?\b", "in front of"),
     (r"\b(?:closer|nearer) than\b", "in front of"),
 )
+_PARTITIVES = frozenset(("one", "any", "either", "some", "each", "two", "three"))
 _BOUNDARY = frozenset((",", ";", ".", ":", "!", "?", "and", "then", "but", "while", "also"))
 _OBJECT_AFTER = frozenset(("of", "behind", "before", "beyond", "under", "beneath", "underneath", "below", "on",
                            "onto", "atop", "upon", "over", "than", "from", "to", "with"))
@@ -87,6 +93,8 @@ def rewrite(tokens: list[str], vocab: SceneVocabulary,
         tokens = _pronouns(tokens, vocab, notes, used)
     if present & {"left", "right"}:
         tokens = _possessive_directions(tokens, vocab, notes)
+    if "same" in present or "matching" in present:
+        tokens = _elliptic_same_colour(tokens, vocab, notes)
     return tokens, notes
 
 
@@ -333,6 +341,13 @@ def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str], used:
                              remedy="Name the object by colour or id, e.g. 'the red cup'.")
         ante = tokens[closest[0]:closest[1]]
         used.append(" ".join(ante))
+        if plural and p >= 2 and tokens[p - 1] == "of" and tokens[p - 2] in _PARTITIVES:
+            # "behind one of them" with them = "all the blocks": "one of the blocks" (a partitive
+            # takes the members; "one of all the blocks" is no phrase)
+            if len(ante) > 1 and ante[0] in ("all", "every", "each", "both"):
+                ante = ante[2:] if ante[1] == "of" and len(ante) > 2 else ante[1:]
+                if ante[0] not in ("the", "these", "those"):
+                    ante = ["the", *ante]
         if possessive:  # "to its left" -> "to the left of ANTE"
             d = nxt
             s = p
@@ -389,4 +404,48 @@ def _colour_of(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> l
             new = [tokens[s + 1], *new]
         notes.append(f"'{' '.join(tokens[s:e + 1])}' read as '{' '.join(new)}'")
         return _colour_of(tokens[:s] + new + tokens[e + 1:], vocab, notes)
+    return tokens
+
+
+_ELLIPTIC_RE = re.compile(r"^(?:(?:that|which) (?:has|have|is|are|shares?) |with |of |in |having |sharing )?"
+                          r"(?:the )?(?:same|matching) (?:colou?r|shade|hue)(?! (?:as|like|of|with)\b)")
+_DETERMINERS = frozenset(("the", "a", "an", "one", "any"))
+
+
+def _elliptic_same_colour(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"the block with the same colour" -> "the block with the same colour as X", X the other
+    noun phrase of the clause; "the matching block" is "the block with the same colour"."""
+    for k in range(1, len(tokens) - 1):  # "the matching block" -> "the block with the same colour"
+        if tokens[k] == "matching" and tokens[k - 1] in _DETERMINERS:
+            m = vocab.match_noun(tokens, k + 1)
+            if m is None and vocab.match_color(tokens, k + 1) is not None:
+                m = vocab.match_noun(tokens, vocab.match_color(tokens, k + 1)[0])
+            if m is not None:
+                new = [*tokens[k + 1:m[0]], "with", "the", "same", "colour"]
+                notes.append(f"'{' '.join(tokens[k:m[0]])}' read as '{' '.join(new)}'")
+                tokens = tokens[:k] + new + tokens[m[0]:]
+    clause_end = frozenset(_BOUNDARY - {"and"})
+    for r in _refs(tokens, vocab):
+        m = _ELLIPTIC_RE.match(" ".join(tokens[r.end:]))
+        if not m:
+            continue
+        e = r.end + len(m.group(0).split())
+        s = _clause_start(tokens, r.start, clause_end)
+        stop = e
+        while stop < len(tokens) and tokens[stop] not in clause_end:
+            stop += 1
+        others = [o for o in _refs(tokens, vocab) if s <= o.start and o.end <= stop and o.start != r.start
+                  and not (r.end <= o.start < e)]
+        said = " ".join(tokens[r.start:e])
+        if len(others) > 1:
+            raise ParseError(f"'{said}' does not say the same colour as what: it could be "
+                             f"{' or '.join(repr(o.words) for o in others)}.",
+                             remedy=f"Say e.g. '{' '.join(tokens[r.start:r.end])} with the same colour as "
+                                    f"{others[0].words}'.")
+        if not others:
+            continue
+        new = ["with", "the", "same", "colour", "as", *tokens[others[0].start:others[0].end]]
+        notes.append(f"'{said}' compared with '{others[0].words}': read as "
+                     f"'{' '.join([*tokens[r.start:r.end], *new])}'")
+        return _elliptic_same_colour(tokens[:r.end] + new + tokens[e:], vocab, notes)
     return tokens

@@ -313,12 +313,26 @@ def _prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
     """Typo correction (:mod:`lgmcts.language.typos`), then the rewrites that need the whole
     instruction (:mod:`lgmcts.language.discourse`); returns tokens and notes."""
     targets, known = _typo_words(vocab, db)
-    tokens, notes = correct_tokens(tokens, targets, known)
+    colors, nouns = _typo_context(vocab, targets)
+    tokens, notes = correct_tokens(tokens, targets, known, colors=colors, nouns=nouns)
     tokens, more = rewrite(tokens, vocab, antecedents)
     return tokens, notes + more
 
 
 _TYPO_CACHE: dict[tuple, tuple] = {}
+_CONTEXT_CACHE: dict[tuple, tuple[frozenset[str], frozenset[str]]] = {}
+
+
+def _typo_context(vocab: SceneVocabulary, targets: frozenset[str]) -> tuple[frozenset[str], frozenset[str]]:
+    """``(colour words, noun words)`` among the typo targets: what may resolve a tie by grammar."""
+    hit = _CONTEXT_CACHE.get(vocab.key)
+    if hit is None:
+        hit = (frozenset(w for w in targets if vocab.match_color([w], 0) is not None),
+               frozenset(w for w in targets if vocab.match_noun([w], 0) is not None))
+        if len(_CONTEXT_CACHE) > 64:
+            _CONTEXT_CACHE.clear()
+        _CONTEXT_CACHE[vocab.key] = hit
+    return hit
 
 
 def _typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozenset[str], frozenset[str]]:
@@ -366,7 +380,8 @@ _EXTRA_KNOWN = ("except", "but", "other", "than", "apart", "excluding", "besides
                 "number", "numbers", "from", "through", "between", "next", "near", "beside", "besides", "around",
                 "top", "bottom", "middle", "then", "under", "below", "above", "over", "onto", "atop", "upon",
                 "tower", "stack", "row", "line", "ring", "circle", "pile", "square", "one", "another", "one",
-                "first", "last", "second", "third", "fourth", "order", "any", "where", "is", "are", "was", "were")
+                "first", "last", "second", "third", "fourth", "order", "any", "where", "is", "are", "was", "were",
+                "matter", "matters", "regardless", "whatever", "whichever", "shade", "hue")
 
 
 def _split_hard(tokens: list[str]) -> list[list[str]]:

@@ -3,8 +3,10 @@
 :func:`read_postmodifiers` continues a noun phrase whose candidates are known ("the blocks")
 and narrows them: ``that are white`` keeps the white ones, ``that are not red`` removes the
 red ones, ``whose colour is the same as the heart`` (and the family of such comparisons:
-"coloured like", "matching the colour of", "that share the colour of") keeps those of the
-compared object's colour but the object itself, ``except the red one`` / ``other than`` /
+"coloured like", "matching the colour of", "that share the colour of", "that has the colour of",
+"that matches the heart (in colour)", "matching the heart", "which goes with the heart": in a
+scene of names and colours a match is one of colour) keeps those of the compared object's
+colour but the object itself, ``except the red one`` / ``other than`` /
 ``apart from`` / ``but`` removes members. The phrase after a comparison or an exclusion is
 read by the ``match`` callable the caller passes in (the reference reader itself, without
 post-modifiers), so this module needs nothing above the vocabulary.
@@ -34,12 +36,18 @@ _SAME_COLOR_RE = re.compile(
     r"^(?:(?:whose|with|having|with a) colou?rs? (?:is |are )?(?:the same as|same as|identical to|equal to|"
     r"matches|match|matching|like)(?: that of| the colou?r of| the one of)?"
     r"|(?:(?:that|which) )?(?:has |have |is |are |with |having |of |in |share |shares |sharing )?"
-    r"(?:the )?same colou?r (?:as|like)(?: that of)?"
+    r"(?:the )?same (?:colou?r|shade|hue) (?:as|like)(?: that of)?"
     r"|(?:that |which )?(?:share|shares|sharing|match|matches|matching) (?:the |a )?colou?r (?:of|with)"
     r"|(?:that |which )?(?:are |is )?(?:colou?red )?like"
     r"|(?:that |which )?(?:are |is )?colou?red (?:the )?same(?: colou?r)? as"
-    r"|(?:that |which )?(?:are |is )?(?:of |in )?the (?:same )?colou?r of)(?= )"
+    r"|(?:that |which )?(?:are |is |has |have |with |having |share |shares |sharing )?(?:of |in )?the (?:same )?"
+    r"colou?r of"
+    # "that matches the heart", "matching the cup": in a scene of names and colours a match is one of colour
+    r"|(?:that |which )?(?:matches|match|matching)|(?:that|which) (?:goes|go) with)(?= )"
 )
+_BARE_MATCH = frozenset(("matches", "match", "matching", "with"))  # last word of a bare match
+_IN_COLOUR = (("in", "colour"), ("in", "color"), ("by", "colour"), ("by", "color"), ("colour", "wise"),
+              ("color", "wise"), ("in", "colours"), ("in", "colors"))
 _EXCEPT_RE = re.compile(r"^(?:except for|except|but not|but|other than|apart from|excluding|besides|save for)(?= )")
 _THAT_ARE_RE = re.compile(r"^(?:that|which|who) (?:are|is)(?P<neg> not)?(?: colou?red| in| of colou?r)?(?= )")
 
@@ -120,7 +128,12 @@ def _same_color(tokens: list[str], i: int, v: SceneVocabulary, candidates: froze
     same = frozenset(o.id for o in v.scene.objects if o.color.strip().lower() in colors) - frozenset(ref_ids)
     note = (f"'{ref.words}' is {', '.join(v.scene.obj(k).describe() for k in ref_ids)}; same colour "
             f"({', '.join(sorted(colors))}) excluding it: {sorted(candidates & same)}")
-    return ref.end, candidates & same, note
+    end = ref.end
+    if tuple(tokens[end:end + 2]) in _IN_COLOUR:  # "that matches the heart in colour"
+        end += 2
+    elif end < len(tokens) and tokens[end] in ("colour", "color") and m.group(0).split()[-1] in _BARE_MATCH:
+        end += 1  # "which matches the heart's colour" (tokenised "the heart colour")
+    return end, candidates & same, note
 
 
 def definite_ids(ref, scene: Scene) -> tuple[int, ...]:

@@ -16,7 +16,10 @@ rewrites of :mod:`lgmcts.language.discourse`; it returns new tokens and one note
 4. **"the rest of the X"**, **"the remaining X"** -> "the other X" (read by discourse: the X not
    named before).
 5. **A letter's shape**: "the L-shaped blocks" -> "the l blocks" (an object named "L-block").
-6. **Chains of "on"**: "C on B on A" -> "C on B and B on A" (one tower A, B, C: towers that
+6. **A free order**: "it doesn't matter which goes on top", "the order does not matter", "no
+   matter which order", "in any/whatever order" are dropped up to the clause's end (they ask
+   for nothing, and their "on top" is no tower order).
+7. **Chains of "on"**: "C on B on A" -> "C on B and B on A" (one tower A, B, C: towers that
    chain are one tower).
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
@@ -48,6 +51,15 @@ _EACH_OTHER = re.compile(r"\b(?:one )?(?:on top of|on|onto|upon|atop) (?:each ot
 _ON = ("on", "onto", "upon", "atop")
 _JOINERS = re.compile(r"\bas well as(?= (?:put|place|move|stack|line|arrange|make|form|set|pile|build)\b)")
 _AFTER_WHICH = re.compile(r"\b(?:after which|and after which|after this|after that)\b")
+# "it doesn't matter which goes on top", "the order does not matter", "no matter which order", "in
+# whatever order", "in any order": a tail saying the order is free asks for nothing (a tower's order
+# is only fixed by order words); it is dropped up to the clause's end, with its "on top"
+_ANY_ORDER = re.compile(
+    r"(?:(?:,|and|but|;) )*(?:(?:it|the order|order|which one|which) )?(?:does not|do not|did not|need not|will not|"
+    r"would not|should not) matter(?: (?:which|what|who|how|in which|in what)\b(?: (?!(?:and|then|but|also)\b)[a-z0-9]+)*)?"
+    r"|(?:(?:,|and|but|;) )*no matter (?:which|what|the) ?(?:order|one|way)?(?: (?!(?:and|then|but|also)\b)[a-z0-9]+)*"
+    r"|(?:(?:,|and|but|;) )*regardless of (?:the )?order\b"
+    r"|\bin (?:whatever|whichever|either|any) order\b")
 _REST = re.compile(r"\b(?:all )?the (?:rest of the|remaining)(?= \w)")
 
 
@@ -69,6 +81,8 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
         tokens = _kind_words(tokens, vocab, notes)
     if "other" in present or "another" in present:
         tokens = _regex(tokens, _EACH_OTHER, "into a stack", notes)
+    if "matter" in present or "regardless" in present or "order" in present:
+        tokens = _regex(tokens, _ANY_ORDER, "", notes)
     if "rest" in present or "remaining" in present:  # "the rest of the blocks": those not named before
         tokens = _regex(tokens, _REST, "the other", notes)
     if "shaped" in present:  # "the L-shaped blocks" -> "the l blocks" (the name "L-block")

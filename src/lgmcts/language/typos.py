@@ -18,6 +18,12 @@ substitution or swap of neighbours). A token is corrected only when
   ambiguous; it is left alone (the parser then refuses it, naming the word) and the
   candidates are recorded.
 
+A tie is resolved by the grammar only where one reading fits: between a determiner ("the",
+"a", ...) and a scene noun only a colour fits ("the balck star" is "the black star": "back"
+cannot stand there), so when exactly one candidate is a colour and the caller says which
+words are colours and nouns, that one is taken (recorded). Anywhere else ("move it balck",
+"to the balck of the cup") the tie stays refused.
+
 Every correction is recorded ("'blokcs' read as 'blocks' (1 edit)") for the evidence.
 
 >>> correct_tokens(["put", "the", "blokcs", "in", "a", "row"], frozenset({"blocks", "block", "row"}))[0]
@@ -46,10 +52,28 @@ def _lemma(word: str) -> str:
     return lx.PATTERN_WORD_FAMILIES.get(word) or lx.singular(word)
 
 
+def _tie_by_grammar(token: str, options: tuple[str, ...], prev: str, nxt: str, colors: frozenset[str],
+                    nouns: frozenset[str], note: str) -> tuple[str | None, str]:
+    """A tie between a determiner and a scene noun: the one colour among ``options``, if exactly one."""
+    if prev not in _DETERMINERS or nxt not in nouns:
+        return None, note
+    fits = [o for o in options if o in colors]
+    if len(fits) != 1:
+        return None, note
+    return fits[0], (f"'{token}' could be {' or '.join(repr(o) for o in options)}; between '{prev}' and the noun "
+                     f"'{nxt}' only the colour fits: read as '{fits[0]}'")
+
+
 def correct_word(token: str, targets: frozenset[str]) -> tuple[str | None, str]:
     """``(correction or None, note)`` for one unknown token (see module docstring)."""
+    fix, note, _ = _choose(token, targets)
+    return fix, note
+
+
+def _choose(token: str, targets: frozenset[str]) -> tuple[str | None, str, tuple[str, ...]]:
+    """``(correction or None, note, the tied candidates when it is a tie)``."""
     if len(token) < MIN_TYPO_LEN or not token.isalpha():
-        return None, ""
+        return None, "", ()
     limit = max_edits(len(token))
     scored = []
     for w in targets:
@@ -59,24 +83,24 @@ def correct_word(token: str, targets: frozenset[str]) -> tuple[str | None, str]:
         if d <= limit + 1:
             scored.append((d, -fuzz.ratio(token, w), w))
     if not scored:
-        return None, ""
+        return None, "", ()
     scored.sort()
     best_d, best_neg_ratio, best = scored[0]
     if best_d > limit or (len(token) == MIN_TYPO_LEN and best_d > 0 and sorted(token) != sorted(best)
                           and not _dropped_letter(token, best)):
-        return None, ""  # 3-letter tokens: only swapped letters ("teh") or one dropped letter ("pnk")
+        return None, "", ()  # 3-letter tokens: only swapped letters ("teh") or one dropped letter ("pnk")
     best_ratio = -best_neg_ratio
     rivals = [w for d, neg, w in scored[1:] if _lemma(w) != _lemma(best) and (
         (d == best_d and (-neg >= best_ratio - RIVAL_MARGIN or _stakes(best, w)))
         or (d == best_d + 1 and -neg > best_ratio))]
     if rivals:
         options = sorted({best, *rivals})
-        return None, f"'{token}' could be {' or '.join(repr(o) for o in options)}: not corrected"
+        return None, f"'{token}' could be {' or '.join(repr(o) for o in options)}: not corrected", tuple(options)
     same = [w for d, neg, w in scored if d == best_d and _lemma(w) == _lemma(best)]
     if len(same) > 1:  # "boxs": box or boxes; keep the plural when the token ends in s
         plural = [w for w in same if w != _lemma(w)]
         best = plural[0] if token.endswith("s") and plural else _lemma(best)
-    return best, f"'{token}' read as '{best}' ({best_d} edit{'s' if best_d != 1 else ''})"
+    return best, f"'{token}' read as '{best}' ({best_d} edit{'s' if best_d != 1 else ''})", ()
 
 
 def _stakes(best: str, rival: str) -> bool:
@@ -90,24 +114,34 @@ def _dropped_letter(token: str, word: str) -> bool:
     return len(word) == len(token) + 1 and any(word[:k] + word[k + 1:] == token for k in range(len(word)))
 
 
-def correct_tokens(tokens: list[str], targets: frozenset[str],
-                   known: frozenset[str] = frozenset()) -> tuple[list[str], list[str]]:
+_DETERMINERS = frozenset(("the", "a", "an", "this", "that", "these", "those", "each", "every", "one", "any",
+                          "both", "all", "two", "three", "four"))
+
+
+def correct_tokens(tokens: list[str], targets: frozenset[str], known: frozenset[str] = frozenset(), *,
+                   colors: frozenset[str] = frozenset(),
+                   nouns: frozenset[str] = frozenset()) -> tuple[list[str], list[str]]:
     """Tokens with typos corrected, and one note per correction or refused correction.
 
     Args:
         tokens: normalised tokens (:func:`lgmcts.language.lexicon.tokenize`).
         targets: words a typo may be corrected to.
         known: further words that are never corrected (fillers, verbs, ...).
+        colors, nouns: the scene's colour words and noun words (for a tie between a determiner
+            and a noun, see the module docstring); empty: no tie is resolved.
     """
     out, notes = [], []
-    cache: dict[str, tuple[str | None, str]] = {}
-    for t in tokens:
+    cache: dict[str, tuple[str | None, str, tuple[str, ...]]] = {}
+    for k, t in enumerate(tokens):
         if t in targets or t in known or t in lx.COMMON_WORDS or t in lx.PUNCT_TOKENS or not t.isalpha():
             out.append(t)
             continue
         if t not in cache:
-            cache[t] = correct_word(t, targets)
-        fix, note = cache[t]
+            cache[t] = _choose(t, targets)
+        fix, note, options = cache[t]
+        if fix is None and options:
+            fix, note = _tie_by_grammar(t, options, out[-1] if out else "",
+                                        tokens[k + 1] if k + 1 < len(tokens) else "", colors, nouns, note)
         if note and note not in notes:
             notes.append(note)
         out.append(fix if fix is not None else t)
