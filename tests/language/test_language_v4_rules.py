@@ -61,6 +61,11 @@ def test_a_match_with_an_ambiguous_or_colourless_comparand_is_refused():
     "set the heart in front of the bowl that has the same colour",
     "place the heart in front of the matching bowl",
     "the heart should sit in front of the bowl in the same shade",
+    "put the heart in front of the same-coloured bowl",
+    "put the heart in front of the bowl in a matching colour",
+    "put the heart in front of the bowl coloured the same",
+    "put the heart in front of the bowl that matches",
+    "put the heart in front of the bowl which is of the same colour",
 ])
 def test_an_elliptical_comparison_compares_with_the_other_object_of_the_clause(text):
     assert goals(text) == [Goal("spatial", (12,), ("front",), 4)]
@@ -80,6 +85,14 @@ def test_an_elliptical_comparison_with_two_possible_comparands_is_refused():
 
 def test_an_elliptical_comparison_with_no_comparand_is_still_refused():
     assert "same" in refused("put the blocks of the same colour in a row")
+
+
+@pytest.mark.parametrize("text", ["pick up the heart and put the bowl that matches it behind the bottle",
+                                  "put the heart behind the bowl sharing its colour",
+                                  "put the bowl that matches behind the heart"])
+def test_a_comparison_through_a_pronoun_or_without_its_object_is_refused(text):
+    # "it" may be the heart of the clause before, not the bottle of this one: never guessed
+    refused(text)
 
 
 # -- "one of them" --------------------------------------------------------------------------

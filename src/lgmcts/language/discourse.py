@@ -25,7 +25,8 @@ per rewrite, for the evidence. It first applies :func:`lgmcts.language.rephrase.
 6. **Colour comparisons with the object in front**: "that share the green cup's colour"
    -> "with the same colour as the green cup".
 7. **Elliptical colour comparisons**: "put the star behind the block with (of, in, that has)
-   the same colour" and "behind the matching block" compare with the other object of the
+   the same colour" ("in a matching colour", "coloured the same", "that matches" at the end of
+   its clause) and "behind the matching (same-coloured) block" compare with the other object of the
    clause: "the block with the same colour as the star". Exactly one other noun phrase in the
    clause (up to ``,``/``;``/"then"/...; "and" does not end it) must be there; two or more is a
    ParseError naming them, none leaves the phrase to be refused as before.
@@ -93,7 +94,7 @@ def rewrite(tokens: list[str], vocab: SceneVocabulary,
         tokens = _pronouns(tokens, vocab, notes, used)
     if present & {"left", "right"}:
         tokens = _possessive_directions(tokens, vocab, notes)
-    if "same" in present or "matching" in present:
+    if present & {"same", "matching", "match", "matches"}:
         tokens = _elliptic_same_colour(tokens, vocab, notes)
     return tokens, notes
 
@@ -407,23 +408,37 @@ def _colour_of(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> l
     return tokens
 
 
-_ELLIPTIC_RE = re.compile(r"^(?:(?:that|which) (?:has|have|is|are|shares?) |with |of |in |having |sharing )?"
-                          r"(?:the )?(?:same|matching) (?:colou?r|shade|hue)(?! (?:as|like|of|with)\b)")
+_ELLIPTIC_RE = re.compile(
+    r"^(?:(?:(?:that|which) (?:has|have|is|are|shares?) (?:of |in )?|with |of |in |having |sharing )?(?:the |a )?(?:same|matching) "
+    r"(?:colou?r|shade|hue)(?! (?:as|like|of|with)\b)"
+    r"|(?:(?:that|which) (?:is |are ))?colou?red the same(?! (?:as|like|colou?r)\b))")
+# "the bowl that matches" with nothing after it in its clause: "the bowl with the same colour"
+_MATCHES_AT_END = re.compile(r"\b(?:that|which) match(?:es)?(?= *$| [,;.!?]| (?:and|then|but)\b)")
 _DETERMINERS = frozenset(("the", "a", "an", "one", "any"))
+_COLOUR_WORDS = frozenset(("colour", "color", "coloured", "colored"))
 
 
 def _elliptic_same_colour(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
     """"the block with the same colour" -> "the block with the same colour as X", X the other
     noun phrase of the clause; "the matching block" is "the block with the same colour"."""
     for k in range(1, len(tokens) - 1):  # "the matching block" -> "the block with the same colour"
-        if tokens[k] == "matching" and tokens[k - 1] in _DETERMINERS:
-            m = vocab.match_noun(tokens, k + 1)
-            if m is None and vocab.match_color(tokens, k + 1) is not None:
-                m = vocab.match_noun(tokens, vocab.match_color(tokens, k + 1)[0])
+        if tokens[k - 1] not in _DETERMINERS:
+            continue
+        # "the matching bowl", "the same-coloured bowl", "the same colour bowl"
+        w = 1 if tokens[k] == "matching" else 2 if tokens[k] == "same" and tokens[k + 1] in _COLOUR_WORDS else 0
+        if w and k + w < len(tokens):
+            m = vocab.match_noun(tokens, k + w)
+            if m is None and vocab.match_color(tokens, k + w) is not None:
+                m = vocab.match_noun(tokens, vocab.match_color(tokens, k + w)[0])
             if m is not None:
-                new = [*tokens[k + 1:m[0]], "with", "the", "same", "colour"]
+                new = [*tokens[k + w:m[0]], "with", "the", "same", "colour"]
                 notes.append(f"'{' '.join(tokens[k:m[0]])}' read as '{' '.join(new)}'")
                 tokens = tokens[:k] + new + tokens[m[0]:]
+    if "match" in tokens or "matches" in tokens:
+        text = " ".join(tokens)
+        for m in _MATCHES_AT_END.finditer(text):
+            notes.append(f"'{m.group(0)}' at the end of its clause read as 'with the same colour'")
+        tokens = _MATCHES_AT_END.sub("with the same colour", text).split()
     clause_end = frozenset(_BOUNDARY - {"and"})
     for r in _refs(tokens, vocab):
         m = _ELLIPTIC_RE.match(" ".join(tokens[r.end:]))
