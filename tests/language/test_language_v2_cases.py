@@ -26,6 +26,13 @@ V3 = load_cases("parse_cases_v3.jsonl")
 # written by an outsider who never saw the parser; first run 244/252 (96.8%), 0 silently wrong,
 # 8 refused where goals were expected (the fourth round of rules, issue 12, came from those 8)
 OUTSIDER = load_cases("parse_cases_outsider.jsonl")
+# a second outsider set, written by another tester who saw neither the parser nor the other case
+# files, scored once on the parser that fixed the first set's misses: 180/193 (93.3%), 2 scored
+# silently wrong (a lateral and a depth relation to one anchor read as two goals, which no position
+# satisfies: now one diagonal goal) and 11 wrongly refused. The misses still refused are strict xfails:
+# fixing one turns its xfail into a failure, and it is then taken off this list.
+OUTSIDER2 = load_cases("parse_cases_outsider2.jsonl")
+OUTSIDER2_MISSES = {7, 12, 22, 25, 39, 80, 129, 130, 145, 151, 157}
 
 
 def test_the_held_back_set_is_large_and_varied():
@@ -52,7 +59,11 @@ def test_held_back_case(case):
     assert len(result.evidence) == len(result.goals)
 
 
-@pytest.mark.parametrize("case", OUTSIDER, ids=[f"{k}:{c['text'][:40]}" for k, c in enumerate(OUTSIDER)])
+@pytest.mark.parametrize("case", OUTSIDER + [
+    pytest.param(c, marks=pytest.mark.xfail(strict=True, reason="refused: a known miss of the second outsider set"))
+    if k in OUTSIDER2_MISSES else c for k, c in enumerate(OUTSIDER2)],
+    ids=[f"{k}:{c['text'][:40]}" for k, c in enumerate(OUTSIDER)] +
+        [f"o2-{k}:{c['text'][:40]}" for k, c in enumerate(OUTSIDER2)])
 def test_outsider_case(case):
     """The outsider's ``error`` fields are the tester's own labels ("not found", "unsupported"), written
     without seeing the parser's messages, so a refusal case is scored as ``lgmcts bench parse`` scores

@@ -142,3 +142,23 @@ def test_a_tail_saying_the_order_is_free_asks_for_nothing(tail):
 def test_a_free_order_tail_ends_at_its_clause():
     assert goals("stack the red and blue blocks, doesn't matter which is on top, and put the bottle behind the star") \
         == [Goal("tower", (0, 1)), Goal("spatial", (9,), ("behind",), 13)]
+
+
+# -- a lateral and a depth relation to one anchor are one diagonal goal ----------------------
+# (from the second outsider set's misses; new phrasings)
+
+
+@pytest.mark.parametrize("text, relation", [
+    ("move the red heart behind the blue bowl and to the right of it", ("right", "behind")),
+    ("the yellow star goes left of the red bowl and in front of the red bowl", ("left", "front")),
+])
+def test_a_lateral_and_a_depth_relation_to_one_anchor_are_one_goal(text, relation):
+    (g,) = goals(text)
+    assert g.pattern == "spatial" and set(g.relation) == set(relation) and g.relation[0] in ("left", "right")
+
+
+def test_relations_to_different_anchors_or_of_one_axis_stay_apart():
+    two = goals("put the red heart behind the blue bowl and to the right of the red bowl")
+    assert [(g.relation, g.anchor) for g in two] == [(("behind",), 5), (("right",), 4)]
+    other = goals("put the red heart behind the blue bowl and the yellow star to the left of it")
+    assert len(other) == 2

@@ -146,6 +146,7 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
                                      d.anchor.words if d.anchor is not None and not d.pair_tower else "",
                                      tuple(dict.fromkeys(notes[k]))))
     goals, evidence = _merge_chained_towers(goals, evidence)
+    goals, evidence = _merge_relation_pairs(goals, evidence)
     _refuse_shared_arrangements(goals, scene)
     gs = GoalSet(tuple(goals))
     try:
@@ -193,6 +194,40 @@ def _merge_chained_towers(goals: list[Goal], evidence: list[GoalEvidence]):
             if merged:
                 break
     evidence = [replace(e, goal_index=k) for k, e in enumerate(evidence)]
+    return goals, evidence
+
+
+_LATERAL, _DEPTH = ("left", "right"), ("front", "behind")
+
+
+def _merge_relation_pairs(goals: list[Goal], evidence: list[GoalEvidence]):
+    """Two relations of the same objects to the same anchor, one lateral and one in depth ("in front
+    of the heart and to the left of it"), are one diagonal goal: each alone asks for the sector straight
+    in front or straight to the left, which no position satisfies at once."""
+    k = 0
+    while k < len(goals):
+        a = goals[k]
+        for j in range(k + 1, len(goals)):
+            b = goals[j]
+            if a.pattern != "spatial" or b.pattern != "spatial" or set(a.objects) != set(b.objects) \
+                    or (a.anchor, a.anchors) != (b.anchor, b.anchors) or len(a.relation) + len(b.relation) != 2:
+                continue
+            both = set(a.relation) | set(b.relation)
+            lateral, depth = both & set(_LATERAL), both & set(_DEPTH)
+            if len(lateral) != 1 or len(depth) != 1:
+                continue
+            relation = (lateral.pop(), depth.pop())
+            goals[k] = Goal("spatial", a.objects, relation, a.anchor, a.anchors)
+            ea, eb = evidence[k], evidence[j]
+            evidence[k] = replace(ea, relation=relation, relation_words=f"{ea.relation_words} + {eb.relation_words}",
+                                  notes=ea.notes + eb.notes + (f"{a.relation[0]} and {b.relation[0]} of the same "
+                                                               f"anchor: one goal, {' and '.join(relation)}",))
+            del goals[j], evidence[j]
+            a = goals[k]
+            break
+        else:
+            k += 1
+    evidence = [replace(e, goal_index=i) for i, e in enumerate(evidence)]
     return goals, evidence
 
 
