@@ -46,17 +46,7 @@ def test_the_held_back_set_is_large_and_varied():
 @pytest.mark.parametrize("case", CASES + FRESH + V3,
                          ids=[f"{k}:{c['text'][:40]}" for k, c in enumerate(CASES + FRESH + V3)])
 def test_held_back_case(case):
-    scene = SCENES[case["scene"]]
-    if "error" in case:
-        with pytest.raises(ParseError) as info:
-            parse(case["text"], scene)
-        assert case["error"].lower() in str(info.value).lower()
-        assert info.value.remedy
-        return
-    result = parse(case["text"], scene)
-    assert goals_agree(result.goals, case["goals"], any_order=bool(case.get("any_order"))), \
-        [g.to_dict() for g in result.goals]
-    assert len(result.evidence) == len(result.goals)
+    check_case(case, keyword=True)
 
 
 @pytest.mark.parametrize("case", OUTSIDER + [
@@ -68,10 +58,16 @@ def test_outsider_case(case):
     """The outsider's ``error`` fields are the tester's own labels ("not found", "unsupported"), written
     without seeing the parser's messages, so a refusal case is scored as ``lgmcts bench parse`` scores
     it (any ParseError with a remedy); goals by meaning, as for the other files."""
+    check_case(case, keyword=False)
+
+
+def check_case(case, *, keyword: bool):
+    """Goals compared by meaning; a refusal must carry a remedy (and the case's key word, if asked)."""
     scene = SCENES[case["scene"]]
     if "error" in case:
         with pytest.raises(ParseError) as info:
             parse(case["text"], scene)
+        assert not keyword or case["error"].lower() in str(info.value).lower()
         assert info.value.remedy
         return
     result = parse(case["text"], scene)
