@@ -29,10 +29,11 @@ OUTSIDER = load_cases("parse_cases_outsider.jsonl")
 # a second outsider set, written by another tester who saw neither the parser nor the other case
 # files, scored once on the parser that fixed the first set's misses: 180/193 (93.3%), 2 scored
 # silently wrong (a lateral and a depth relation to one anchor read as two goals, which no position
-# satisfies: now one diagonal goal) and 11 wrongly refused. The misses still refused are strict xfails:
+# satisfies: now one diagonal goal) and 11 wrongly refused ("any order is fine" since fixed). The misses
+# still refused are strict xfails:
 # fixing one turns its xfail into a failure, and it is then taken off this list.
 OUTSIDER2 = load_cases("parse_cases_outsider2.jsonl")
-OUTSIDER2_MISSES = {7, 12, 22, 25, 39, 80, 129, 130, 145, 151, 157}
+OUTSIDER2_MISSES = {7, 12, 22, 25, 39, 80, 130, 145, 151, 157}
 
 
 def test_the_held_back_set_is_large_and_varied():

@@ -162,3 +162,14 @@ def test_relations_to_different_anchors_or_of_one_axis_stay_apart():
     assert [(g.relation, g.anchor) for g in two] == [(("behind",), 5), (("right",), 4)]
     other = goals("put the red heart behind the blue bowl and the yellow star to the left of it")
     assert len(other) == 2
+
+
+@pytest.mark.parametrize("text, ids", [
+    ("stack the three cups, any order is fine", (6, 7, 8)),
+    ("pile up the bowls in no particular order", (4, 5)),
+    ("stack the red and blue blocks; the order is up to you", (0, 1)),
+    ("build a tower from the cups, whichever order works", (6, 7, 8)),
+])
+def test_more_tails_saying_the_order_is_free_ask_for_nothing(text, ids):
+    (g,) = goals(text)
+    assert g.pattern == "tower" and set(g.objects) == set(ids)

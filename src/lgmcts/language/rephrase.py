@@ -52,14 +52,17 @@ _ON = ("on", "onto", "upon", "atop")
 _JOINERS = re.compile(r"\bas well as(?= (?:put|place|move|stack|line|arrange|make|form|set|pile|build)\b)")
 _AFTER_WHICH = re.compile(r"\b(?:after which|and after which|after this|after that)\b")
 # "it doesn't matter which goes on top", "the order does not matter", "no matter which order", "in
-# whatever order", "in any order": a tail saying the order is free asks for nothing (a tower's order
+# whatever order", "in any order", "any order is fine", "the order is up to you": a tail saying the order is free asks for nothing (a tower's order
 # is only fixed by order words); it is dropped up to the clause's end, with its "on top"
 _ANY_ORDER = re.compile(
     r"(?:(?:,|and|but|;) )*(?:(?:it|the order|order|which one|which) )?(?:does not|do not|did not|need not|will not|"
     r"would not|should not) matter(?: (?:which|what|who|how|in which|in what)\b(?: (?!(?:and|then|but|also)\b)[a-z0-9]+)*)?"
     r"|(?:(?:,|and|but|;) )*no matter (?:which|what|the) ?(?:order|one|way)?(?: (?!(?:and|then|but|also)\b)[a-z0-9]+)*"
     r"|(?:(?:,|and|but|;) )*regardless of (?:the )?order\b"
-    r"|\bin (?:whatever|whichever|either|any) order\b")
+    r"|\bin (?:whatever|whichever|either|any|no particular) order\b"
+    r"|(?:(?:,|and|but|;) )*(?:the )?(?:any|either|whatever|whichever) order (?:is|will be|would be|works)"
+    r"(?: (?:fine|ok|okay|good|alright|all right))?\b"
+    r"|(?:(?:,|and|but|;) )*the order is (?:not important|unimportant|up to you)\b")
 _REST = re.compile(r"\b(?:all )?the (?:rest of the|remaining)(?= \w)")
 
 
