@@ -22,6 +22,7 @@ import numpy as np
 
 from lgmcts.bench import get_suite
 from lgmcts.goals import Goal
+from lgmcts.outputs import write_atomic
 from lgmcts.patterns import get_pattern
 from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
 
@@ -93,9 +94,7 @@ def main() -> None:
               f"{r['over_1ms']:5d} {r['pass_share']:5.0%}")
     print("slowest:", ", ".join(f"{p} {k} {ms:.2f} ms" for ms, p, k in sorted(slowest, reverse=True)[:5]))
     if args.json:
-        with open(args.json, "w", encoding="utf-8") as fh:
-            for r in out:
-                fh.write(json.dumps(r) + "\n")
+        write_atomic(args.json, "".join(json.dumps(r) + "\n" for r in out))
 
 
 if __name__ == "__main__":

@@ -43,6 +43,7 @@ import zlib
 import numpy as np
 
 from lgmcts.goals import Goal, GoalSet
+from lgmcts.outputs import write_atomic
 from lgmcts.planner import PlannerConfig, plan, validate_plan
 from lgmcts.scene import (Box, Cylinder, Pose2D, Prism, Scene, SceneObject, Workspace, arrangement_problems,
                           find_overlaps, footprint_inside)
@@ -201,9 +202,7 @@ def main() -> None:
               f"{it['median']:7.0f} {it['p90']:7.0f} {it['max']:7d} {r['actions']['median']:5.0f} "
               f"{r['plans_with_overlaps']:8d} {r['cpu_ms']['median']:6.1f}ms {r['cpu_ms']['max']:6.1f}ms   {r['statuses']}")
     if args.json:
-        with open(args.json, "w", encoding="utf-8") as fh:
-            for r in rows:
-                fh.write(json.dumps(r) + "\n")
+        write_atomic(args.json, "".join(json.dumps(r) + "\n" for r in rows))
 
 
 if __name__ == "__main__":

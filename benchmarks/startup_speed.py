@@ -30,6 +30,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from lgmcts.outputs import write_atomic  # the measured commands run in fresh processes
+
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = ROOT / "examples" / "scenes" / "demo-unstack-relocate.json"
 GOAL = ROOT / "examples" / "goals" / "demo-unstack-relocate.json"
@@ -123,9 +125,7 @@ def main() -> None:
                 for ms, mod in top_imports(err, args.imports):
                     print(f"    {ms:7.1f} ms  {mod}")
     if args.json:
-        with open(args.json, "w", encoding="utf-8") as fh:
-            for r in rows:
-                fh.write(json.dumps(r) + "\n")
+        write_atomic(args.json, "".join(json.dumps(r) + "\n" for r in rows))
 
 
 if __name__ == "__main__":

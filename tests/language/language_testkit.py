@@ -22,6 +22,10 @@ import time
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
+import pytest
+
+from lgmcts.errors import ParseError
+from lgmcts.language import parse
 from lgmcts.scene import scene_from_dict
 
 DATA = Path(__file__).resolve().parents[1] / "data"
@@ -35,6 +39,19 @@ CASE_FILES = ("parse_cases.jsonl", "parse_cases_heldback.jsonl", "parse_cases_fr
 
 def load_case_scenes() -> dict:
     return {p.stem: scene_from_dict(json.loads(p.read_text())) for p in sorted(SCENES_DIR.glob("*.json"))}
+
+
+def goals_of(text: str, scene) -> list:
+    """The offline parser's goals for ``text`` in ``scene``, as a list."""
+    return list(parse(text, scene).goals.goals)
+
+
+def refusal_of(text: str, scene) -> str:
+    """The message of the ParseError ``text`` must raise in ``scene`` (it must carry a remedy)."""
+    with pytest.raises(ParseError) as info:
+        parse(text, scene)
+    assert info.value.remedy
+    return str(info.value)
 
 
 def load_cases(name: str = "parse_cases.jsonl") -> list[dict]:

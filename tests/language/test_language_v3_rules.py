@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from language_testkit import load_case_scenes
+from language_testkit import goals_of, load_case_scenes, refusal_of
 
 from lgmcts.errors import ParseError
 from lgmcts.goals import Goal
@@ -20,14 +20,11 @@ MIXED, KITCHEN, LETTERS, KITTING = SCENES["mixed"], SCENES["kitchen"], SCENES["l
 
 
 def goals(text, scene=MIXED):
-    return list(parse(text, scene).goals.goals)
+    return goals_of(text, scene)
 
 
 def refused(text, scene=MIXED) -> str:
-    with pytest.raises(ParseError) as info:
-        parse(text, scene)
-    assert info.value.remedy
-    return str(info.value)
+    return refusal_of(text, scene)
 
 
 # -- letters -------------------------------------------------------------------------------

@@ -10,11 +10,9 @@ from __future__ import annotations
 
 import pytest
 
-from language_testkit import load_case_scenes
+from language_testkit import goals_of, load_case_scenes, refusal_of
 
-from lgmcts.errors import ParseError
 from lgmcts.goals import Goal
-from lgmcts.language import parse
 from lgmcts.language.typos import correct_tokens
 
 SCENES = load_case_scenes()
@@ -26,14 +24,11 @@ MIXED, LETTERS, TOYS, KITCHEN = SCENES["mixed"], SCENES["letters"], SCENES["toys
 
 
 def goals(text, scene=MIXED):
-    return list(parse(text, scene).goals.goals)
+    return goals_of(text, scene)
 
 
 def refused(text, scene=MIXED) -> str:
-    with pytest.raises(ParseError) as info:
-        parse(text, scene)
-    assert info.value.remedy
-    return str(info.value)
+    return refusal_of(text, scene)
 
 
 # -- the family of "same colour as" ---------------------------------------------------------

@@ -223,8 +223,7 @@ def _merge_relation_pairs(goals: list[Goal], evidence: list[GoalEvidence]):
                                   notes=ea.notes + eb.notes + (f"{a.relation[0]} and {b.relation[0]} of the same "
                                                                f"anchor: one goal, {' and '.join(relation)}",))
             del goals[j], evidence[j]
-            a = goals[k]
-            break
+            break  # goal k changed: look at it again
         else:
             k += 1
     evidence = [replace(e, goal_index=i) for i, e in enumerate(evidence)]
