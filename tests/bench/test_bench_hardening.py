@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pytest
 
+from clikit import assert_bad_input, run
 from lgmcts.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -22,18 +23,6 @@ ENV = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
 QUICK = ["bench", "run", "structformer-v1", "--method", "sequential", "--workers", "1", "--no-progress"]
 
 
-def run(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    assert "Traceback" not in out + err
-    return code, out, err
-
-
-def assert_bad_input(code, err, *words):
-    assert code == 2, err
-    assert "error:" in err and "fix:" in err, err
-    for w in words:
-        assert w.lower() in err.lower(), (w, err)
 
 
 def records(run_dir: Path) -> list[dict]:

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pytest
 
+from clikit import assert_bad_input, run
 from lgmcts.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -26,19 +27,6 @@ SCENE = json.loads(DEMO_SCENE.read_text())
 GOAL = json.loads(DEMO_GOAL.read_text())
 
 
-def run(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    assert "Traceback" not in out + err
-    return code, out, err
-
-
-def assert_bad_input(code, err, *words):
-    assert code == 2, err
-    assert "error:" in err and "fix:" in err, err
-    low = err.lower()
-    for w in words:
-        assert w.lower() in low, (w, err)
 
 
 def write(path: Path, doc) -> Path:

@@ -7,19 +7,13 @@ from pathlib import Path
 
 import pytest
 
-from lgmcts.cli import main
+from clikit import run
 from lgmcts.goals import Goal, GoalSet, save_goals
 from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace, save_scene
 
 ROOT = Path(__file__).resolve().parents[2]
 DEMO_SCENE = str(ROOT / "examples/scenes/demo-unstack-relocate.json")
 DEMO_GOAL = str(ROOT / "examples/goals/demo-unstack-relocate.json")
-
-
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def test_plan_demo_writes_plan_and_pictures_and_validates(tmp_path, capsys):

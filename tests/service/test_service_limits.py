@@ -90,10 +90,14 @@ TOGGLES = 40  # extra gripper actions: seconds of simulation on any machine, far
 
 
 def test_job_past_its_hard_deadline_is_504():
+    roomy = ThreadServer(create_app(ServiceConfig(workers=1, warm=False)))  # the plan itself is not under test
+    try:
+        plan = httpx.post(roomy.url + "/v1/plan", json={"scene": DEMO["scene"], "goal": LINE}, timeout=60).json()
+    finally:
+        roomy.close()
     srv = ThreadServer(create_app(ServiceConfig(workers=1, max_plan_actions=200, time_limit_s=0.5, hard_grace_s=0.5,
                                                 warm=False)))
     try:
-        plan = httpx.post(srv.url + "/v1/plan", json={"scene": DEMO["scene"], "goal": LINE}, timeout=60).json()
         last = plan["actions"][-1]  # move its object back and forth: every action stays valid, the run long
         assert last["on"] is None and all(o.get("on") is None for o in DEMO["scene"]["objects"]
                                           if o["id"] == last["object"])  # table to table, both ways
