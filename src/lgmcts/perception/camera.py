@@ -95,6 +95,12 @@ class CameraSpec:
         cached per camera, read-only."""
         return _rays(self)
 
+    def rays_world(self) -> np.ndarray:
+        """The same rays (height, width, 3) turned into the world frame (``R @ ray``): the world
+        point of pixel ``(v, u)`` at depth ``d`` is ``d * rays_world()[v, u] + position_m``;
+        cached per camera, read-only."""
+        return _rays_world(self)
+
     def _rays_uncached(self) -> np.ndarray:
         u, v = np.meshgrid(np.arange(self.width_px, dtype=np.float64), np.arange(self.height_px, dtype=np.float64))
         if self.has_distortion:
@@ -143,6 +149,13 @@ class CameraSpec:
 @lru_cache(maxsize=8)
 def _rays(cam: CameraSpec) -> np.ndarray:
     rays = cam._rays_uncached()
+    rays.setflags(write=False)
+    return rays
+
+
+@lru_cache(maxsize=8)
+def _rays_world(cam: CameraSpec) -> np.ndarray:
+    rays = cam.rays_camera() @ cam.rotation.T
     rays.setflags(write=False)
     return rays
 

@@ -43,15 +43,35 @@ class Plane:
 
     def height(self, points: np.ndarray) -> np.ndarray:
         """Signed height (m) of points ``(..., 3)`` above the plane."""
-        return points @ self.normal + self.offset
+        return _dot3(points, self.normal) + self.offset
+
+
+def _dot3(points: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``points @ v`` for points ``(..., 3)`` as three multiply-adds. A matrix product would call
+    the BLAS, whose thread pool spins on every core for these thin products: on a shared
+    machine that costs several times the arithmetic."""
+    out = points[..., 0] * v[0]
+    out += points[..., 1] * v[1]
+    out += points[..., 2] * v[2]
+    return out
 
 
 def back_project(depth_m: np.ndarray, cam: CameraSpec) -> np.ndarray:
-    """World points ``(h, w, 3)`` of every pixel (NaN where depth is 0 or not finite)."""
-    d = depth_m.astype(np.float64)
-    ok = np.isfinite(d) & (d > 0)
-    pc = cam.rays_camera() * np.where(ok, d, np.nan)[..., None]
-    return pc @ cam.rotation.T + np.asarray(cam.position_m)
+    """World points ``(h, w, 3)`` of every pixel (NaN where depth is 0 or not finite).
+
+    One multiply-add per coordinate with the camera's cached world-frame rays
+    (:meth:`CameraSpec.rays_world`), in float64."""
+    d = depth_m.astype(np.float64)  # a copy: the input stays as it is
+    with np.errstate(invalid="ignore"):
+        d[~(np.isfinite(d) & (d > 0))] = np.nan
+    points = cam.rays_world() * d[..., None]
+    points += np.asarray(cam.position_m)
+    return points
+
+
+def finite_points(points: np.ndarray) -> np.ndarray:
+    """Boolean ``(h, w)``: pixels of a point image ``(h, w, 3)`` whose three coordinates are finite."""
+    return np.isfinite(points[..., 0]) & np.isfinite(points[..., 1]) & np.isfinite(points[..., 2])
 
 
 def fit_table_plane(points: np.ndarray, *, rng: np.random.Generator) -> Plane:
@@ -61,8 +81,20 @@ def fit_table_plane(points: np.ndarray, *, rng: np.random.Generator) -> Plane:
         PerceptionError: fewer than ``MIN_TABLE_FRACTION`` of the points lie on any near-horizontal plane.
     """
     pts = points[np.all(np.isfinite(points), axis=1)]
-    n_valid = len(pts)
-    pts = pts[np.abs(pts[:, 2]) < TABLE_SEARCH_M]  # the world frame puts the table top at z = 0
+    return _fit_near_table(pts[np.abs(pts[:, 2]) < TABLE_SEARCH_M], len(pts), rng)
+
+
+def fit_table_plane_image(points: np.ndarray, valid: np.ndarray, *, rng: np.random.Generator) -> Plane:
+    """:func:`fit_table_plane` of the ``valid`` pixels of a point image ``(h, w, 3)`` (the same
+    plane, without copying every valid point first)."""
+    with np.errstate(invalid="ignore"):
+        near = valid & (np.abs(points[..., 2]) < TABLE_SEARCH_M)  # the world frame puts the table top at z = 0
+    pts = np.take(points.reshape(-1, 3), np.flatnonzero(near), axis=0)  # = points[near], in a third of the time
+    return _fit_near_table(pts, int(np.count_nonzero(valid)), rng)
+
+
+def _fit_near_table(pts: np.ndarray, n_valid: int, rng: np.random.Generator) -> Plane:
+    """The RANSAC fit on the points ``pts`` (N, 3) near the table height, of ``n_valid`` finite ones."""
     if n_valid < 100:
         raise PerceptionError(f"the depth image has only {n_valid} valid reading(s).",
                               remedy="Check the depth file (metres, float32, 0 for no reading) and the camera file.")
@@ -84,17 +116,18 @@ def fit_table_plane(points: np.ndarray, *, rng: np.random.Generator) -> Plane:
         raise PerceptionError("no horizontal plane (table) found in the depth image.",
                               remedy="Point the camera at the table and check the camera pose in the camera file.")
     d = -np.einsum("ij,ij->i", n, p0)
-    counts = (np.abs(sample @ n.T + d) < PLANE_INLIER_M).sum(axis=0)
+    dist = _dot3(sample[:, None, :], n.T) + d  # (samples, hypotheses)
+    counts = np.count_nonzero(np.abs(dist, out=dist) < PLANE_INLIER_M, axis=0)
     best = int(np.argmax(counts))
-    sub = pts[::max(1, len(pts) // REFINE_POINTS)]
-    inl = sub[np.abs(sub @ n[best] + d[best]) < PLANE_INLIER_M]
+    step = max(1, len(pts) // REFINE_POINTS)  # the refinement and the share of inliers use strided points
+    sub = pts[::step]
+    inl = sub[np.abs(_dot3(sub, n[best]) + d[best]) < PLANE_INLIER_M]
     centre = inl.mean(axis=0)
     q = inl - centre
-    _, vecs = np.linalg.eigh(q.T @ q)  # the normal: the direction of least spread (smallest eigenvalue)
+    _, vecs = np.linalg.eigh(np.einsum("ij,ik->jk", q, q))  # the normal: the direction of least spread
     normal = vecs[:, 0] * np.sign(vecs[2, 0])
     offset = -float(normal @ centre)
-    step = max(1, len(pts) // REFINE_POINTS)  # the share of inliers, estimated on the strided points
-    frac = float(np.mean(np.abs(pts[::step] @ normal + offset) < PLANE_INLIER_M)) * len(pts) / n_valid
+    frac = float(np.mean(np.abs(_dot3(sub, normal) + offset) < PLANE_INLIER_M)) * len(pts) / n_valid
     if frac < MIN_TABLE_FRACTION or normal[2] < np.cos(np.radians(MAX_TABLE_TILT_DEG)):
         raise PerceptionError(f"no table in view: the best horizontal plane holds {frac:.0%} of the depth "
                               f"readings (at least {MIN_TABLE_FRACTION:.0%} needed).",

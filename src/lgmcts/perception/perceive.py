@@ -2,9 +2,9 @@
 
 Steps (each in its own module):
 
-1. :mod:`~lgmcts.perception.cloud`: back-project the depth image to world points; fit the
-   table plane (RANSAC); the workspace is the table top's extent (or the one given), and the
-   camera must see all of it.
+1. :mod:`~lgmcts.perception.tabletop` (with :mod:`~lgmcts.perception.cloud`): back-project
+   the depth image to world points; fit the table plane (RANSAC); the workspace is the table
+   top's extent (or the one given), and the camera must see all of it; heights above the table.
 2. :mod:`~lgmcts.perception.segment`: object pixels (above the table, inside the workspace) in
    a top-view height map; one segment per instance mask, or per height/colour plateau.
    A plateau that no shape fits well and that falls apart where it is narrowest is split
@@ -41,17 +41,17 @@ from shapely.geometry import Point, Polygon
 
 from lgmcts.errors import PerceptionError
 from lgmcts.perception.camera import CameraSpec
-from lgmcts.perception.cloud import PLANE_INLIER_M, Plane, back_project, fit_table_plane
+from lgmcts.perception.cloud import Plane
 from lgmcts.perception.fit import FootprintFit, fit_footprint
 from lgmcts.perception.naming import color_name, shape_name
 from lgmcts.perception.segment import (CELL_M, HEIGHT_STEP_M, MIN_OBJECT_HEIGHT_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
                                        object_pixels, plateaus, segments_from_masks, segments_from_plateaus,
                                        split_segment, top_view)
+from lgmcts.perception.tabletop import find_table_top, table_workspace, unseen_cells
 from lgmcts.scene.model import Scene, SceneObject, Workspace
 from lgmcts.scene.pose import Pose2D
 from lgmcts.scene.shapes import Box, Cylinder, Prism
 
-WORKSPACE_ROUND_M = 0.005  # a detected table extent is rounded to this grid
 TOP_FACE_TOL_M = 0.004  # pixels this close to the top height are the top face (colour)
 SUPPORT_REACH_M = 0.003  # a stacked centre may lie this far outside its support's fitted footprint
 SUPPORT_MIN_SHARE = 0.3  # ... or the object's footprint overlaps its support's by this share of its area
@@ -141,34 +141,6 @@ def check_inputs(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, masks: n
                               "in metres.", remedy="Convert the depth to metres (e.g. divide millimetres by 1000).")
 
 
-def table_workspace(points: np.ndarray, plane: Plane, cam: CameraSpec) -> Workspace:
-    """The table top's axis-aligned extent, from the plane's inlier pixels.
-
-    Raises:
-        PerceptionError: the table reaches the image border (its extent is not in view).
-    """
-    h = plane.height(points)
-    with np.errstate(invalid="ignore"):
-        on = np.abs(h) < PLANE_INLIER_M
-    on = cv2.morphologyEx(on.astype(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8)) > 0
-    n, labels, stats, _ = cv2.connectedComponentsWithStats(on.astype(np.uint8), connectivity=8)
-    if n <= 1:
-        raise PerceptionError("no table in view.", remedy="Point the camera at the table.")
-    big = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-    table = labels == big
-    border = table[0, :].any() or table[-1, :].any() or table[:, 0].any() or table[:, -1].any()
-    if border:
-        raise PerceptionError("the table reaches the edge of the image, so its extent (the workspace) is not in view.",
-                              remedy="Give the workspace explicitly (--workspace X0 X1 Y0 Y1), or move the camera "
-                                     "back so that the whole table top is in view.")
-    xy = points[table][:, :2]
-    xy = xy[::4] if len(xy) > 40_000 else xy  # strided: the extent is rounded to WORKSPACE_ROUND_M anyway
-    lo = np.percentile(xy, 0.05, axis=0)
-    hi = np.percentile(xy, 99.95, axis=0)
-    r = WORKSPACE_ROUND_M
-    return Workspace((round(lo[0] / r) * r, round(hi[0] / r) * r), (round(lo[1] / r) * r, round(hi[1] / r) * r))
-
-
 def _cells_polygon(cells: np.ndarray, tv: TopView) -> Polygon | None:
     """The region of top-view cells as a polygon (world frame)."""
     if len(cells) == 0:
@@ -187,19 +159,6 @@ def _cells_polygon(cells: np.ndarray, tv: TopView) -> Polygon | None:
         if not p.is_empty:
             polys.append(p)
     return shapely.union_all(polys) if polys else None
-
-
-def _unseen_polygon(points: np.ndarray, valid: np.ndarray, tv: TopView) -> Polygon | None:
-    """Top-view cells without any reading (hidden behind taller objects, or dropped out)."""
-    ny, nx = tv.height.shape
-    xy = points[valid][:, :2]
-    row, col = tv.cell_of(xy)
-    ok = (row >= 0) & (row < ny) & (col >= 0) & (col < nx)
-    seen = np.zeros(ny * nx, bool)
-    seen[row[ok] * nx + col[ok]] = True
-    seen = cv2.morphologyEx(seen.reshape(ny, nx).astype(np.uint8), cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8))
-    cells = np.argwhere(seen == 0)
-    return _cells_polygon(cells, tv) if len(cells) else None
 
 
 def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np.ndarray | None = None,
@@ -221,20 +180,9 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
     t0 = time.perf_counter()
     depth_m = np.asarray(depth_m, dtype=np.float32)
     check_inputs(rgb, depth_m, cam, masks)
-    points = back_project(depth_m, cam)
-    valid = np.all(np.isfinite(points), axis=-1)
-    rng = np.random.default_rng(seed)
-    plane = fit_table_plane(points[valid], rng=rng)
-    if workspace is None:
-        workspace = table_workspace(points, plane, cam)
-    ok, why = cam.workspace_in_view(workspace)
-    if not ok:
-        raise PerceptionError(f"the camera does not see the whole workspace: {why}.",
-                              remedy="Move or turn the camera (or fix its pose in the camera file) so that the "
-                                     "workspace is in view, or give a smaller --workspace.")
-    heights = plane.height(points)
-    with np.errstate(invalid="ignore"):
-        table_px = valid & (np.abs(heights) < PLANE_INLIER_M)
+    table = find_table_top(depth_m, cam, workspace=workspace, seed=seed)
+    points, valid, plane, heights, table_px = table.points, table.valid, table.plane, table.heights, table.table_px
+    workspace = table.workspace
     lab = lab_image(rgb)
     obj_mask = object_pixels(points, heights, workspace)
     tv = top_view(points, heights, lab, obj_mask, workspace)
@@ -252,7 +200,7 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         for s in segs:
             cell_labels[s.cells[:, 0], s.cells[:, 1]] = s.id
     regions = {s.id: _cells_polygon(s.cells, tv) for s in segs}
-    unseen = _unseen_polygon(points, valid, tv)
+    unseen = _cells_polygon(unseen_cells(points, valid, tv.height.shape, tv.x0, tv.y0, CELL_M), tv)
     flat_pts = points.reshape(-1, 3)
     flat_h = heights.ravel()
     flat_depth = depth_m.ravel()
