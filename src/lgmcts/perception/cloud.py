@@ -46,6 +46,16 @@ class Plane:
         return _dot3(points, self.normal) + self.offset
 
 
+def _plane_distance(xyz: np.ndarray, normal, offset) -> np.ndarray:
+    """Signed distances ``normal . p + offset`` of the points ``xyz`` (3, N) (broadcasting
+    ``normal[k]`` and ``offset`` against the rows), as multiply-adds (no BLAS: see :func:`_dot3`)."""
+    out = normal[0] * xyz[0]
+    out += normal[1] * xyz[1]
+    out += normal[2] * xyz[2]
+    out += offset
+    return out
+
+
 def _dot3(points: np.ndarray, v: np.ndarray) -> np.ndarray:
     """``points @ v`` for points ``(..., 3)`` as three multiply-adds. A matrix product would call
     the BLAS, whose thread pool spins on every core for these thin products: on a shared
@@ -81,30 +91,33 @@ def fit_table_plane(points: np.ndarray, *, rng: np.random.Generator) -> Plane:
         PerceptionError: fewer than ``MIN_TABLE_FRACTION`` of the points lie on any near-horizontal plane.
     """
     pts = points[np.all(np.isfinite(points), axis=1)]
-    return _fit_near_table(pts[np.abs(pts[:, 2]) < TABLE_SEARCH_M], len(pts), rng)
+    near = pts[np.abs(pts[:, 2]) < TABLE_SEARCH_M]  # the world frame puts the table top at z = 0
+    return _fit_near_table(np.ascontiguousarray(near.T), len(pts), rng)
 
 
 def fit_table_plane_image(points: np.ndarray, valid: np.ndarray, *, rng: np.random.Generator) -> Plane:
-    """:func:`fit_table_plane` of the ``valid`` pixels of a point image ``(h, w, 3)`` (the same
-    plane, without copying every valid point first)."""
+    """:func:`fit_table_plane` of the ``valid`` pixels of a point image ``(h, w, 3)``: the same
+    plane (to float rounding), without copying every valid point first."""
     with np.errstate(invalid="ignore"):
-        near = valid & (np.abs(points[..., 2]) < TABLE_SEARCH_M)  # the world frame puts the table top at z = 0
-    pts = np.take(points.reshape(-1, 3), np.flatnonzero(near), axis=0)  # = points[near], in a third of the time
-    return _fit_near_table(pts, int(np.count_nonzero(valid)), rng)
+        near = valid & (np.abs(points[..., 2]) < TABLE_SEARCH_M)
+    xyz = np.ascontiguousarray(np.take(points.reshape(-1, 3), np.flatnonzero(near), axis=0).T)  # (3, N)
+    return _fit_near_table(xyz, int(np.count_nonzero(valid)), rng)
 
 
-def _fit_near_table(pts: np.ndarray, n_valid: int, rng: np.random.Generator) -> Plane:
-    """The RANSAC fit on the points ``pts`` (N, 3) near the table height, of ``n_valid`` finite ones."""
+def _fit_near_table(xyz: np.ndarray, n_valid: int, rng: np.random.Generator) -> Plane:
+    """The RANSAC fit on the points near the table height, ``xyz`` (3, N) (one contiguous row per
+    coordinate: the scoring runs along rows), of ``n_valid`` finite ones."""
+    n_near = xyz.shape[1]
     if n_valid < 100:
         raise PerceptionError(f"the depth image has only {n_valid} valid reading(s).",
                               remedy="Check the depth file (metres, float32, 0 for no reading) and the camera file.")
-    if len(pts) < MIN_TABLE_FRACTION * n_valid:
-        raise PerceptionError(f"no table in view: only {len(pts)} of {n_valid} depth readings lie within "
+    if n_near < MIN_TABLE_FRACTION * n_valid:
+        raise PerceptionError(f"no table in view: only {n_near} of {n_valid} depth readings lie within "
                               f"{TABLE_SEARCH_M * 100:.0f} cm of the table height (world z = 0).",
                               remedy="Point the camera at the table, and check the camera pose in the camera file "
                                      "(world frame, table top at z = 0) and the depth units (metres).")
-    sample = pts[rng.integers(0, len(pts), size=RANSAC_SAMPLE)]  # with replacement: no permutation of all points
-    tri = sample[rng.integers(0, len(sample), size=(RANSAC_ITERATIONS, 3))]
+    sample = xyz[:, rng.integers(0, n_near, size=RANSAC_SAMPLE)]  # with replacement: no permutation of all points
+    tri = sample.T[rng.integers(0, RANSAC_SAMPLE, size=(RANSAC_ITERATIONS, 3))]  # (hypotheses, 3 points, xyz)
     n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     norm = np.linalg.norm(n, axis=1)
     keep = norm > 1e-9
@@ -116,18 +129,18 @@ def _fit_near_table(pts: np.ndarray, n_valid: int, rng: np.random.Generator) -> 
         raise PerceptionError("no horizontal plane (table) found in the depth image.",
                               remedy="Point the camera at the table and check the camera pose in the camera file.")
     d = -np.einsum("ij,ij->i", n, p0)
-    dist = _dot3(sample[:, None, :], n.T) + d  # (samples, hypotheses)
-    counts = np.count_nonzero(np.abs(dist, out=dist) < PLANE_INLIER_M, axis=0)
+    dist = _plane_distance(sample, n.T[:, :, None], d[:, None])  # (hypotheses, samples)
+    counts = np.count_nonzero(np.abs(dist, out=dist) < PLANE_INLIER_M, axis=1)
     best = int(np.argmax(counts))
-    step = max(1, len(pts) // REFINE_POINTS)  # the refinement and the share of inliers use strided points
-    sub = pts[::step]
-    inl = sub[np.abs(_dot3(sub, n[best]) + d[best]) < PLANE_INLIER_M]
-    centre = inl.mean(axis=0)
-    q = inl - centre
-    _, vecs = np.linalg.eigh(np.einsum("ij,ik->jk", q, q))  # the normal: the direction of least spread
+    step = max(1, n_near // REFINE_POINTS)  # the refinement and the share of inliers use strided points
+    sub = xyz[:, ::step]
+    inl = np.compress(np.abs(_plane_distance(sub, n[best], d[best])) < PLANE_INLIER_M, sub, axis=1)
+    centre = inl.mean(axis=1)
+    q = inl - centre[:, None]
+    _, vecs = np.linalg.eigh(np.einsum("ik,jk->ij", q, q))  # the normal: the direction of least spread
     normal = vecs[:, 0] * np.sign(vecs[2, 0])
     offset = -float(normal @ centre)
-    frac = float(np.mean(np.abs(_dot3(sub, normal) + offset) < PLANE_INLIER_M)) * len(pts) / n_valid
+    frac = float(np.mean(np.abs(_plane_distance(sub, normal, offset)) < PLANE_INLIER_M)) * n_near / n_valid
     if frac < MIN_TABLE_FRACTION or normal[2] < np.cos(np.radians(MAX_TABLE_TILT_DEG)):
         raise PerceptionError(f"no table in view: the best horizontal plane holds {frac:.0%} of the depth "
                               f"readings (at least {MIN_TABLE_FRACTION:.0%} needed).",

@@ -76,7 +76,7 @@ def find_table_top(depth_m: np.ndarray, cam: CameraSpec, *, workspace: Workspace
     with np.errstate(invalid="ignore"):
         table_px = valid & (np.abs(heights) < PLANE_INLIER_M)
     if workspace is None:
-        workspace = table_workspace(points, plane, cam, heights=heights)
+        workspace = table_workspace(points, plane, cam, table_px=table_px)
     ok, why = cam.workspace_in_view(workspace)
     if not ok:
         raise PerceptionError(f"the camera does not see the whole workspace: {why}.",
@@ -86,17 +86,17 @@ def find_table_top(depth_m: np.ndarray, cam: CameraSpec, *, workspace: Workspace
 
 
 def table_workspace(points: np.ndarray, plane: Plane, cam: CameraSpec, *,
-                    heights: np.ndarray | None = None) -> Workspace:
+                    table_px: np.ndarray | None = None) -> Workspace:
     """The table top's axis-aligned extent, from the plane's inlier pixels (the largest
-    connected piece of them); ``heights``: ``plane.height(points)`` when already known.
+    connected piece of them); ``table_px``: those pixels (h, w) bool when already known.
 
     Raises:
         PerceptionError: the table reaches the image border (its extent is not in view).
     """
-    h = plane.height(points) if heights is None else heights
-    with np.errstate(invalid="ignore"):
-        on = (np.abs(h) < PLANE_INLIER_M).astype(np.uint8)
-    on = cv2.morphologyEx(on, cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
+    if table_px is None:
+        with np.errstate(invalid="ignore"):
+            table_px = np.abs(plane.height(points)) < PLANE_INLIER_M
+    on = cv2.morphologyEx(table_px.view(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
     n, labels, stats, _ = cv2.connectedComponentsWithStats(on, connectivity=8)
     if n <= 1:
         raise PerceptionError("no table in view.", remedy="Point the camera at the table.")
@@ -109,8 +109,7 @@ def table_workspace(points: np.ndarray, plane: Plane, cam: CameraSpec, *,
     table = labels[r0:r0 + hgt, c0:c0 + w] == big
     xy = points[r0:r0 + hgt, c0:c0 + w, :2][table]
     xy = xy[::4] if len(xy) > WORKSPACE_EXTENT_POINTS else xy  # the extent is rounded to WORKSPACE_ROUND_M anyway
-    lo = np.percentile(xy, 0.05, axis=0)
-    hi = np.percentile(xy, 99.95, axis=0)
+    lo, hi = np.percentile(xy, [0.05, 99.95], axis=0)
     r = WORKSPACE_ROUND_M
     return Workspace((round(lo[0] / r) * r, round(hi[0] / r) * r), (round(lo[1] / r) * r, round(hi[1] / r) * r))
 
