@@ -120,3 +120,14 @@ def test_unseen_cells_are_the_cells_without_any_reading():
     want = np.argwhere(seen == 0)
     assert len(want) > 50  # the shadow, and the grid's far border beyond the table
     assert np.array_equal(got, want)
+
+
+def test_world_rays_are_the_turned_camera_rays_cached_per_camera():
+    cam = replace(default_camera(), distortion=(-0.05, 0.01, 0.001, -0.001, 0.0))
+    rays = cam.rays_world()
+    assert rays is cam.rays_world() and not rays.flags.writeable
+    assert np.abs(rays - cam.rays_camera() @ cam.rotation.T).max() < 1e-15
+    moved = replace(cam, position_m=(0.2, 0.1, 0.7))  # same orientation: the same rays, another camera
+    assert moved.rays_world() is not rays and np.array_equal(moved.rays_world(), rays)
+    turned = replace(cam, quaternion_wxyz=(1.0, 0.0, 0.0, 0.0))  # looking along world +z: rays are camera rays
+    assert np.array_equal(turned.rays_world(), cam.rays_camera())
