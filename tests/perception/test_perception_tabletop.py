@@ -131,3 +131,18 @@ def test_world_rays_are_the_turned_camera_rays_cached_per_camera():
     assert moved.rays_world() is not rays and np.array_equal(moved.rays_world(), rays)
     turned = replace(cam, quaternion_wxyz=(1.0, 0.0, 0.0, 0.0))  # looking along world +z: rays are camera rays
     assert np.array_equal(turned.rays_world(), cam.rays_camera())
+
+
+def test_lens_maps_are_cached_per_camera_and_read_only():
+    from lgmcts.perception.render import _lens_maps
+
+    cam = replace(default_camera(), distortion=(-0.05, 0.01, 0.001, -0.001, 0.0))
+    mx, my = _lens_maps(cam)
+    assert _lens_maps(cam)[0] is mx and not mx.flags.writeable and not my.flags.writeable
+    # the map takes each distorted pixel to where its ray meets the pinhole image: projecting
+    # that pinhole point through the lens lands back on the pixel
+    v, u = 100, 500
+    x = np.array([[(mx[v, u] - cam.cx) / cam.fx, (my[v, u] - cam.cy) / cam.fy, 1.0]])
+    uvz = cam.project_world(x @ cam.rotation.T + np.asarray(cam.position_m))
+    assert np.hypot(uvz[0, 0] - u, uvz[0, 1] - v) < 0.01
+    assert _lens_maps(replace(cam, distortion=(0.05, 0.0, 0.0, 0.0, 0.0)))[0][v, u] != mx[v, u]

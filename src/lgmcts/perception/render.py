@@ -26,6 +26,7 @@ import os
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 from dataclasses import dataclass, replace  # noqa: E402
+from functools import lru_cache  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import mujoco  # noqa: E402
@@ -134,11 +135,7 @@ def _distorted(frame: Frame, cam: CameraSpec) -> Frame:
     Depth (camera-frame z of the surface point) is the same through any lens."""
     import cv2
 
-    u, v = np.meshgrid(np.arange(cam.width_px, dtype=np.float64), np.arange(cam.height_px, dtype=np.float64))
-    pts = np.stack([u.ravel(), v.ravel()], axis=1).reshape(-1, 1, 2)
-    und = cv2.undistortPoints(pts, cam.K, np.asarray(cam.distortion, dtype=np.float64), P=cam.K)
-    maps = und.reshape(cam.height_px, cam.width_px, 2).astype(np.float32)
-    mx, my = maps[..., 0], maps[..., 1]
+    mx, my = _lens_maps(cam)
 
     def remap(img, interp):
         return cv2.remap(img, mx, my, interp, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
@@ -146,6 +143,22 @@ def _distorted(frame: Frame, cam: CameraSpec) -> Frame:
     seg = None if frame.segmentation is None else remap(frame.segmentation, cv2.INTER_NEAREST)
     return Frame(rgb=remap(frame.rgb, cv2.INTER_LINEAR), depth_m=remap(frame.depth_m, cv2.INTER_NEAREST),
                  camera=cam, segmentation=seg)
+
+
+@lru_cache(maxsize=8)
+def _lens_maps(cam: CameraSpec) -> tuple[np.ndarray, np.ndarray]:
+    """The ``cv2.remap`` maps (x, y) float32 (h, w) of :func:`_distorted`: for each pixel of the
+    distorted image, where its ray meets the pinhole image; cached per camera, read-only."""
+    import cv2
+
+    u, v = np.meshgrid(np.arange(cam.width_px, dtype=np.float64), np.arange(cam.height_px, dtype=np.float64))
+    pts = np.stack([u.ravel(), v.ravel()], axis=1).reshape(-1, 1, 2)
+    und = cv2.undistortPoints(pts, cam.K, np.asarray(cam.distortion, dtype=np.float64), P=cam.K)
+    maps = und.reshape(cam.height_px, cam.width_px, 2).astype(np.float32)
+    mx, my = np.ascontiguousarray(maps[..., 0]), np.ascontiguousarray(maps[..., 1])
+    mx.setflags(write=False)
+    my.setflags(write=False)
+    return mx, my
 
 
 def write_frame(frame: Frame, out_dir: str | Path) -> dict[str, str]:
