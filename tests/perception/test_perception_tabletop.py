@@ -107,18 +107,18 @@ def test_unseen_cells_are_the_cells_without_any_reading():
     pts = back_project(depth, cam)
     valid = finite_points(pts)
     valid[200:260, 300:340] = False  # a shadow
-    shape, x0, y0, cell = (150, 330), 0.27, -0.43, 0.0025
+    shape, x0, y0, cell = (100, 120), 0.4, -0.1, 0.0025  # a grid ending inside the table on every side
     got = unseen_cells(pts, valid, shape, x0, y0, cell)
     seen = np.zeros(shape, np.uint8)
-    for x, y in pts[valid][:, :2]:  # the definition, one reading at a time
-        r, c = int(np.floor((y - y0) / cell)), int(np.floor((x - x0) / cell))
-        if 0 <= r < shape[0] and 0 <= c < shape[1]:
-            seen[r, c] = 1
+    xy = pts[valid][:, :2]  # the definition: the cell of every reading, kept when inside the grid
+    r, c = np.floor((xy[:, 1] - y0) / cell).astype(int), np.floor((xy[:, 0] - x0) / cell).astype(int)
+    inside = (r >= 0) & (r < shape[0]) & (c >= 0) & (c < shape[1])
+    seen[r[inside], c[inside]] = 1
     import cv2
 
     seen = cv2.morphologyEx(seen, cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8))
     want = np.argwhere(seen == 0)
-    assert len(want) > 50  # the shadow, and the grid's far border beyond the table
+    assert len(want) > 50 and len(want) < 0.5 * shape[0] * shape[1]  # the shadow, and the box's
     assert np.array_equal(got, want)
 
 
