@@ -106,3 +106,52 @@ def test_nothing_low_imports_anything_high(module):
     higher = sorted(d for d in _imports(module) if ((_layer(d) is None and d != "lgmcts") or (_layer(d) or 0) > here)
                     and (module, d) not in KNOWN_UPWARD)
     assert higher == [], f"{module} (layer {here}) imports {higher}"
+
+
+# What the light commands must not load. Each child runs `lgmcts.cli.main` on the example files and prints
+# the heavy modules then in sys.modules (the embedding model, MuJoCo, the LLM client, pictures, scipy; and
+# pydantic, which the plain scene and goal readers keep out of start-up).
+HEAVY = ("torch", "sentence_transformers", "transformers", "mujoco", "cv2", "openai", "httpx", "matplotlib", "PIL",
+         "scipy", "pydantic", "pydantic_core", "imageio", "uvicorn", "fastapi", "dask")
+_CHILD = """
+import contextlib, io, sys
+from lgmcts.cli import main
+with contextlib.redirect_stdout(io.StringIO()):
+    code = main(sys.argv[1:])
+print(code, ' '.join(m for m in {heavy!r} + ("numpy", "lgmcts.planner") if m in sys.modules))
+"""
+
+
+def _light_command(argv: list[str], tmp_path) -> tuple[int, set[str]]:
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "PYTHONPATH": str(ROOT.parent) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    out = subprocess.run([sys.executable, "-c", _CHILD.format(heavy=HEAVY), *argv], cwd=tmp_path, env=env,
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    code, _, loaded = out.stdout.strip().splitlines()[-1].partition(" ")
+    return int(code), set(loaded.split())
+
+
+EXAMPLES = pathlib.Path(__file__).resolve().parents[1] / "examples"
+SCENE_FILE, GOAL_FILE = EXAMPLES / "scenes" / "demo-unstack-relocate.json", EXAMPLES / "goals" / "demo-unstack-relocate.json"
+
+
+@pytest.mark.skipif(not SCENE_FILE.is_file(), reason="needs the repository's example files")
+def test_plan_and_validate_with_a_goal_file_load_none_of_the_heavy_modules(tmp_path):
+    plan_file = tmp_path / "plan.json"
+    code, loaded = _light_command(["plan", "--scene", str(SCENE_FILE), "--goal", str(GOAL_FILE),
+                                   "--plan-file", str(plan_file)], tmp_path)
+    assert code == 0 and plan_file.is_file() and loaded == {"numpy", "lgmcts.planner"}
+    code, loaded = _light_command(["validate", str(SCENE_FILE), str(GOAL_FILE), str(plan_file)], tmp_path)
+    assert code == 0 and loaded == {"numpy", "lgmcts.planner"}
+
+
+@pytest.mark.skipif(not SCENE_FILE.is_file(), reason="needs the repository's example files")
+def test_help_and_schema_load_neither_the_planner_nor_the_heavy_modules(tmp_path):
+    code, loaded = _light_command(["--help"], tmp_path)
+    assert code == 0 and loaded == set()
+    code, loaded = _light_command(["schema", "scene"], tmp_path)
+    assert code == 0 and loaded - {"numpy"} <= {"pydantic", "pydantic_core"}  # the schema is the models' own

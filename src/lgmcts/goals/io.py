@@ -12,9 +12,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated
-
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from types import SimpleNamespace
 
 from lgmcts.jsonfile import read_json_file
 from lgmcts.errors import GoalError
@@ -23,38 +21,8 @@ from lgmcts.outputs import write_atomic
 from lgmcts.scene import limits
 
 GOAL_FORMAT = "lgmcts.goal/1"
-
-
-# strict: ids are JSON integers, never strings ("0") or booleans -- the rule of every lgmcts file
-_STRICT = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
-
-
-class GoalSpec(BaseModel):
-    model_config = _STRICT
-
-    pattern: Annotated[str, Field(min_length=1, max_length=limits.MAX_NAME_CHARS,
-                                  description="pattern name: line, circle, rectangle, tower, spatial, ...")]
-    objects: Annotated[list[Annotated[int, Field(ge=0)]], Field(min_length=1, max_length=limits.MAX_OBJECTS,
-                                                                description="object ids; tower: bottom to top")]
-    relation: Annotated[
-        list[Annotated[str, Field(pattern="^(left|right|front|behind)$")]] | None,
-        Field(min_length=1, max_length=2, description="spatial only: one or two of left, right, front, behind"),
-    ] = None
-    anchor: Annotated[int | None, Field(ge=0, description="spatial only: id of the reference object")] = None
-    anchors: Annotated[
-        list[Annotated[int, Field(ge=0)]] | None,
-        Field(min_length=1, description="spatial only, instead of 'anchor': ids of which any one will do as the "
-                                        "reference object (the planner chooses)"),
-    ] = None
-
-
-class GoalFileSpec(BaseModel):
-    """JSON document of format ``lgmcts.goal/1``."""
-
-    model_config = _STRICT
-
-    format: Annotated[str, Field(pattern="^lgmcts\\.goal/1$")] = GOAL_FORMAT
-    goals: Annotated[list[GoalSpec], Field(min_length=1, max_length=limits.MAX_GOALS)]
+_GOAL_FIELDS = {"pattern", "objects", "relation", "anchor", "anchors"}
+_RELATIONS = frozenset(("left", "right", "front", "behind"))
 
 
 def goal_json_schema(patterns: list[str] | None = None) -> dict:
@@ -63,6 +31,8 @@ def goal_json_schema(patterns: list[str] | None = None) -> dict:
     Args:
         patterns: if given, restrict ``pattern`` to these names (for LLM structured output).
     """
+    from lgmcts.goals.spec import GoalFileSpec  # deferred: pydantic (~0.1 s) only for schemas and bad files
+
     schema = GoalFileSpec.model_json_schema()
     schema["title"] = "lgmcts.goal/1"
     if patterns:
@@ -79,8 +49,57 @@ def goals_from_dict(raw, *, source: str | None = None) -> GoalSet:
     if raw.get("format", GOAL_FORMAT) != GOAL_FORMAT:
         raise GoalError(f"{w}field 'format' is {raw.get('format')!r}, expected {GOAL_FORMAT!r}.",
                         remedy=f'Set "format": "{GOAL_FORMAT}".')
+    spec = _plain_spec(raw) or _model_spec(raw, w)
+    for k, g in enumerate(spec.goals):
+        if g.anchor is not None and g.anchors:
+            raise GoalError(f"{w}goal #{k + 1} gives both 'anchor' and 'anchors'.",
+                            remedy="Give 'anchor' for one reference object, or 'anchors' for a choice among several.")
+    goals = tuple(
+        Goal(g.pattern.strip().lower(), tuple(g.objects), tuple(g.relation or ()), g.anchor,
+             tuple(dict.fromkeys(g.anchors or ())))
+        for g in spec.goals
+    )
+    return GoalSet(goals)
+
+
+def _ids(v, *, max_items: int | None = None) -> bool:
+    return (type(v) is list and 1 <= len(v) <= (max_items or len(v))
+            and all(type(i) is int and 0 <= i <= 2**53 for i in v))
+
+
+def _plain_spec(raw: dict):
+    """The document as :class:`~lgmcts.goals.spec.GoalFileSpec` would read it, for documents
+    that plainly satisfy it, else None. It may decline a valid document (the models then
+    decide) but never accepts one they reject (tests/goals/test_goals_plain_spec.py)."""
+    goals = raw.get("goals")
+    if (not set(raw) <= {"format", "goals"} or raw.get("format", GOAL_FORMAT) != GOAL_FORMAT or type(goals) is not list
+            or not 1 <= len(goals) <= limits.MAX_GOALS):
+        return None
+    out = []
+    for g in goals:
+        if type(g) is not dict or not {"pattern", "objects"} <= set(g) <= _GOAL_FIELDS:
+            return None
+        pattern, relation, anchor, anchors = g["pattern"], g.get("relation"), g.get("anchor"), g.get("anchors")
+        if (type(pattern) is not str or not 1 <= len(pattern) <= limits.MAX_NAME_CHARS
+                or not _ids(g["objects"], max_items=limits.MAX_OBJECTS)
+                or not (relation is None or (type(relation) is list and 1 <= len(relation) <= 2
+                                             and all(type(r) is str and r in _RELATIONS for r in relation)))
+                or not (anchor is None or (type(anchor) is int and 0 <= anchor <= 2**53))
+                or not (anchors is None or _ids(anchors))):
+            return None
+        out.append(SimpleNamespace(pattern=pattern, objects=list(g["objects"]), relation=relation, anchor=anchor,
+                                   anchors=anchors))
+    return SimpleNamespace(format=GOAL_FORMAT, goals=out)
+
+
+def _model_spec(raw: dict, w: str):
+    """The document validated by :class:`~lgmcts.goals.spec.GoalFileSpec`; raises GoalError naming the field."""
+    from pydantic import ValidationError  # deferred: pydantic (~0.1 s) only for documents _plain_spec declines
+
+    from lgmcts.goals.spec import GoalFileSpec
+
     try:
-        spec = GoalFileSpec.model_validate(raw)
+        return GoalFileSpec.model_validate(raw)
     except ValidationError as exc:
         err = exc.errors()[0]
         loc = list(err["loc"])
@@ -93,16 +112,6 @@ def goals_from_dict(raw, *, source: str | None = None) -> GoalSet:
         if err["type"] == "int_type":
             remedy = "Write object ids as JSON integers (0, not \"0\")."
         raise GoalError(f"{w}{where}: {err['msg']} (got {got}).", remedy=remedy) from None
-    for k, g in enumerate(spec.goals):
-        if g.anchor is not None and g.anchors:
-            raise GoalError(f"{w}goal #{k + 1} gives both 'anchor' and 'anchors'.",
-                            remedy="Give 'anchor' for one reference object, or 'anchors' for a choice among several.")
-    goals = tuple(
-        Goal(g.pattern.strip().lower(), tuple(g.objects), tuple(g.relation or ()), g.anchor,
-             tuple(dict.fromkeys(g.anchors or ())))
-        for g in spec.goals
-    )
-    return GoalSet(goals)
 
 
 def goals_to_dict(goals: GoalSet) -> dict:

@@ -16,9 +16,8 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import Annotated, Literal, Union
+from types import SimpleNamespace
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from shapely.geometry import Point
 
 from lgmcts.jsonfile import read_json_file
@@ -31,67 +30,95 @@ from lgmcts.scene.pose import Pose2D
 from lgmcts.scene.shapes import Box, Cylinder, Prism, is_valid_polygon
 
 SCENE_FORMAT = "lgmcts.scene/1"
-
-PositiveLength = Annotated[float, Field(gt=0, description="metres, > 0")]
-
-
-class _Strict(BaseModel):
-    # strict: ids and numbers are JSON numbers, never strings ("0") or booleans; no NaN or Infinity
-    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
-
-
-class BoxSpec(_Strict):
-    type: Literal["box"]
-    size: Annotated[list[PositiveLength], Field(min_length=3, max_length=3, description="full extents x, y, z (m)")]
-
-
-class CylinderSpec(_Strict):
-    type: Literal["cylinder"]
-    radius: PositiveLength
-    height: PositiveLength
-
-
-class PrismSpec(_Strict):
-    type: Literal["prism"]
-    polygon: Annotated[
-        list[Annotated[list[float], Field(min_length=2, max_length=2)]],
-        Field(min_length=3, description="footprint in the object frame (m), counter-clockwise or clockwise "
-                                        "(clockwise is reversed on load)"),
-    ]
-    height: PositiveLength
-
-
-ShapeSpec = Annotated[Union[BoxSpec, CylinderSpec, PrismSpec], Field(discriminator="type")]
-
-
-class ObjectSpec(_Strict):
-    id: Annotated[int, Field(ge=0)]
-    name: str
-    color: str = ""
-    shape: ShapeSpec
-    pose: Annotated[list[float], Field(min_length=3, max_length=3, description="[x (m), y (m), yaw (rad)]")]
-    on: Annotated[int, Field(ge=0)] | None = None
-
-
-class WorkspaceSpec(_Strict):
-    x: Annotated[list[float], Field(min_length=2, max_length=2)]
-    y: Annotated[list[float], Field(min_length=2, max_length=2)]
-
-
-class SceneSpec(_Strict):
-    """JSON document of format ``lgmcts.scene/1``."""
-
-    format: Literal["lgmcts.scene/1"]
-    workspace: WorkspaceSpec
-    objects: list[ObjectSpec]
-
+_SHAPE_FIELDS = {"box": ("size",), "cylinder": ("radius", "height"), "prism": ("polygon", "height")}
+_OBJECT_FIELDS = {"id", "name", "color", "shape", "pose", "on"}
 
 def scene_json_schema() -> dict:
     """The JSON Schema of ``lgmcts.scene/1`` (printed by ``lgmcts schema scene``)."""
+    from lgmcts.scene.spec import SceneSpec  # deferred: pydantic (~0.1 s) only for `lgmcts schema` and bad files
+
     schema = SceneSpec.model_json_schema()
     schema["$id"] = "https://lgmcts.dev/schema/scene-1.json"
     schema["title"] = "lgmcts.scene/1"
     return schema
+
+
+def _number(v) -> bool:
+    """A finite JSON number (not a boolean): what the strict models take for a float."""
+    return (type(v) is float and math.isfinite(v)) or (type(v) is int and abs(v) <= 2**53)
+
+
+def _numbers(v, n: int) -> bool:
+    return type(v) is list and len(v) == n and all(map(_number, v))
+
+
+def _id(v) -> bool:
+    return type(v) is int and 0 <= v <= 2**53
+
+
+def _plain_shape(d):
+    if (type(d) is not dict or type(d.get("type")) is not str or d["type"] not in _SHAPE_FIELDS
+            or set(d) != {"type", *_SHAPE_FIELDS[d["type"]]}):
+        return None
+    kind = d["type"]
+    if kind == "box":
+        ok = _numbers(d["size"], 3) and min(d["size"]) > 0
+        return SimpleNamespace(type=kind, size=[float(v) for v in d["size"]]) if ok else None
+    if not (_number(d["height"]) and d["height"] > 0):
+        return None
+    if kind == "cylinder":
+        ok = _number(d["radius"]) and d["radius"] > 0
+        return SimpleNamespace(type=kind, radius=float(d["radius"]), height=float(d["height"])) if ok else None
+    poly = d["polygon"]
+    if type(poly) is not list or len(poly) < 3 or not all(_numbers(p, 2) for p in poly):
+        return None
+    return SimpleNamespace(type=kind, polygon=[[float(x), float(y)] for x, y in poly], height=float(d["height"]))
+
+
+def _plain_spec(raw: dict):
+    """The document as :class:`~lgmcts.scene.spec.SceneSpec` would read it, for documents that
+    plainly satisfy it (every field present, of its type and range; nothing extra), else None.
+
+    It may decline a valid document (the models then decide) but never accepts one they
+    reject, nor reads a field differently (tests/scene/test_scene_plain_spec.py checks both).
+    """
+    ws, objs = raw.get("workspace"), raw.get("objects")
+    if (set(raw) != {"format", "workspace", "objects"} or raw["format"] != SCENE_FORMAT or type(ws) is not dict
+            or set(ws) != {"x", "y"} or not (_numbers(ws["x"], 2) and _numbers(ws["y"], 2))
+            or type(objs) is not list):
+        return None
+    objects = []
+    for o in objs:
+        if type(o) is not dict or not {"id", "name", "shape", "pose"} <= set(o) <= _OBJECT_FIELDS:
+            return None
+        shape, on, color = _plain_shape(o["shape"]), o.get("on"), o.get("color", "")
+        if (shape is None or not _id(o["id"]) or type(o["name"]) is not str or type(color) is not str
+                or not _numbers(o["pose"], 3) or not (on is None or _id(on))):
+            return None
+        objects.append(SimpleNamespace(id=o["id"], name=o["name"], color=color, shape=shape,
+                                       pose=[float(v) for v in o["pose"]], on=on))
+    workspace = SimpleNamespace(x=[float(v) for v in ws["x"]], y=[float(v) for v in ws["y"]])
+    return SimpleNamespace(format=SCENE_FORMAT, workspace=workspace, objects=objects)
+
+
+def _model_spec(raw: dict, w: str):
+    """The document validated by :class:`~lgmcts.scene.spec.SceneSpec`; raises SceneError naming the field."""
+    from pydantic import ValidationError  # deferred: pydantic (~0.1 s) only for documents _plain_spec declines
+
+    from lgmcts.scene.spec import SceneSpec
+
+    try:
+        return SceneSpec.model_validate(raw)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        where = _describe_loc(raw, tuple(err["loc"]))
+        msg = err["msg"]
+        remedy = "See `lgmcts schema scene` for the expected fields."
+        if err["type"] == "union_tag_invalid" or "tag" in err["type"]:
+            remedy = "Use a shape type of 'box', 'cylinder' or 'prism'."
+        if err["type"] in ("int_type", "float_type", "list_type") and isinstance(err.get("input"), (str, bool)):
+            remedy = "Write ids and numbers as JSON numbers (0, not \"0\"; not true/false)."
+        raise SceneError(f"{w}{where}: {msg} (got {_short(repr(err.get('input')), 80)}).", remedy=remedy) from None
 
 
 def _where(source: str | None) -> str:
@@ -122,7 +149,7 @@ def _check_limits(o, w: str) -> None:
                          f"{limits.MAX_ABS_COORD_M:g} m, |yaw| at most {limits.MAX_ABS_YAW_RAD:g} rad).",
                          remedy="Give pose as [x, y, yaw] in metres and radians, inside the workspace.")
     shape = o.shape
-    if isinstance(shape, PrismSpec):
+    if shape.type == "prism":
         if len(shape.polygon) > limits.MAX_POLYGON_VERTICES:
             raise SceneError(f"{w}{label}, field 'shape.polygon': {len(shape.polygon)} vertices, more than the "
                              f"limit of {limits.MAX_POLYGON_VERTICES}.",
@@ -135,7 +162,7 @@ def _check_limits(o, w: str) -> None:
                              remedy="Give the footprint in the object frame, in metres.")
         sizes = {"shape.polygon (extent along x)": max(xs) - min(xs),
                  "shape.polygon (extent along y)": max(ys) - min(ys), "shape.height": shape.height}
-    elif isinstance(shape, BoxSpec):
+    elif shape.type == "box":
         sizes = {f"shape.size[{k}]": v for k, v in enumerate(shape.size)}
     else:
         sizes = {"shape.radius": shape.radius, "shape.height": shape.height}
@@ -144,13 +171,13 @@ def _check_limits(o, w: str) -> None:
             raise SceneError(f"{w}{label}, field '{field_name}': {v:g} m is below the minimum size of "
                              f"{limits.MIN_SIZE_M:g} m.",
                              remedy=f"Give sizes in metres, at least {limits.MIN_SIZE_M:g} m (5 mm).")
-    height = shape.size[2] if isinstance(shape, BoxSpec) else shape.height
+    height = shape.size[2] if shape.type == "box" else shape.height
     if height > limits.MAX_HEIGHT_M:
         raise SceneError(f"{w}{label}, field 'shape': height {height:g} m is more than the limit of "
                          f"{limits.MAX_HEIGHT_M:g} m.", remedy="Give sizes in metres.")
 
 
-def _check_workspace(spec: WorkspaceSpec, w: str) -> None:
+def _check_workspace(spec, w: str) -> None:
     for axis in ("x", "y"):
         lo, hi = getattr(spec, axis)
         if hi - lo > limits.MAX_WORKSPACE_SIDE_M:
@@ -184,9 +211,9 @@ def _describe_loc(raw: dict, loc: tuple) -> str:
 
 
 def _shape_from_spec(spec) -> Box | Cylinder | Prism:
-    if isinstance(spec, BoxSpec):
+    if spec.type == "box":
         return Box(tuple(float(v) for v in spec.size))
-    if isinstance(spec, CylinderSpec):
+    if spec.type == "cylinder":
         return Cylinder(float(spec.radius), float(spec.height))
     return Prism(_counter_clockwise(spec.polygon), float(spec.height))
 
@@ -213,18 +240,7 @@ def scene_from_dict(raw, *, source: str | None = None, check_overlaps: bool = Tr
     if n_objects > limits.MAX_OBJECTS:
         raise SceneError(f"{w}the scene has {n_objects} objects, more than the limit of {limits.MAX_OBJECTS}.",
                          remedy=f"Split the scene; at most {limits.MAX_OBJECTS} objects per scene are supported.")
-    try:
-        spec = SceneSpec.model_validate(raw)
-    except ValidationError as exc:
-        err = exc.errors()[0]
-        where = _describe_loc(raw, tuple(err["loc"]))
-        msg = err["msg"]
-        remedy = "See `lgmcts schema scene` for the expected fields."
-        if err["type"] == "union_tag_invalid" or "tag" in err["type"]:
-            remedy = "Use a shape type of 'box', 'cylinder' or 'prism'."
-        if err["type"] in ("int_type", "float_type", "list_type") and isinstance(err.get("input"), (str, bool)):
-            remedy = "Write ids and numbers as JSON numbers (0, not \"0\"; not true/false)."
-        raise SceneError(f"{w}{where}: {msg} (got {_short(repr(err.get('input')), 80)}).", remedy=remedy) from None
+    spec = _plain_spec(raw) or _model_spec(raw, w)
 
     _check_workspace(spec.workspace, w)
     ws = Workspace(tuple(spec.workspace.x), tuple(spec.workspace.y))
@@ -244,7 +260,7 @@ def scene_from_dict(raw, *, source: str | None = None, check_overlaps: bool = Tr
         if not all(math.isfinite(v) for v in o.pose):
             raise SceneError(f"{w}{label}, field 'pose': {o.pose} is not finite.",
                              remedy="Give pose as [x, y, yaw] in metres and radians.")
-        if isinstance(o.shape, PrismSpec) and not is_valid_polygon(o.shape.polygon):
+        if o.shape.type == "prism" and not is_valid_polygon(o.shape.polygon):
             raise SceneError(f"{w}{label}, field 'shape.polygon': the polygon is self-intersecting or has no area.",
                              remedy="List the footprint corners once each, in order around it, without crossings.")
         objects.append(SceneObject(o.id, o.name, o.color, _shape_from_spec(o.shape), Pose2D.from_list(o.pose), o.on))
