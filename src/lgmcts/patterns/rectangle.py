@@ -55,6 +55,8 @@ _ES_STALL_GENERATIONS = 5  # stop when the best improved less than _ES_STALL_GAI
 _ES_STALL_GAIN_M = 2e-4  # m
 _ES_STALL_MARGIN_M = 1e-3  # m: ... and is still this far above the tolerance
 _ES_SEED = 20240611  # fixed: the fit is a deterministic function of the centres
+_BOUND_COS = np.cos(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))  # the lower bound's orientations
+_BOUND_SIN = np.sin(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))
 _CORNER_U = np.array([0, 1, 1, 0])  # side index (u0, u1) of each corner's u coordinate
 _CORNER_V = np.array([2, 2, 3, 3])  # side index (v0, v1) of each corner's v coordinate
 
@@ -162,25 +164,26 @@ def _measure(params: np.ndarray, pts: np.ndarray):
 
 def _boxes_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
     """Bounding boxes ``(theta, u0, u1, v0, v1)`` of ``pts`` in each frame, shape (A, 5)."""
-    c, s = np.cos(thetas)[:, None], np.sin(thetas)[:, None]
-    pu = pts[None, :, 0] * c + pts[None, :, 1] * s
-    pv = -pts[None, :, 0] * s + pts[None, :, 1] * c
-    return np.column_stack([thetas, pu.min(axis=1), pu.max(axis=1), pv.min(axis=1), pv.max(axis=1)])
+    c, s = np.cos(thetas), np.sin(thetas)
+    pu = pts[:, :1] * c + pts[:, 1:] * s  # (n, A): reductions over the leading axis are numpy's fastest
+    pv = pts[:, 1:] * c - pts[:, :1] * s
+    return np.column_stack([thetas, pu.min(axis=0), pu.max(axis=0), pv.min(axis=0), pv.max(axis=0)])
 
 
 def _objectives(boxes: np.ndarray, pts: np.ndarray) -> np.ndarray:
     """Scores of bounding boxes (every centre inside), vectorised, shape (A,); short sides
     are penalised by ``10 * (RECT_MIN_SIDE_M - side)``."""
-    theta, u0, u1, v0, v1 = (boxes[:, i:i + 1] for i in range(5))
+    theta, u0, u1, v0, v1 = boxes.T
     c, s = np.cos(theta), np.sin(theta)
-    pu = pts[None, :, 0] * c + pts[None, :, 1] * s
-    pv = -pts[None, :, 0] * s + pts[None, :, 1] * c
-    boundary = np.minimum(np.minimum(pu - u0, u1 - pu), np.minimum(pv - v0, v1 - pv)).max(axis=1)
-    cu = np.concatenate([u0, u1, u1, u0], axis=1)[:, :, None]  # (A, 4, 1)
-    cv = np.concatenate([v0, v0, v1, v1], axis=1)[:, :, None]
-    gaps = np.hypot(pu[:, None, :] - cu, pv[:, None, :] - cv).min(axis=2).max(axis=1)
-    short = (np.maximum(0.0, RECT_MIN_SIDE_M - (u1 - u0)) + np.maximum(0.0, RECT_MIN_SIDE_M - (v1 - v0)))[:, 0]
-    return np.maximum(boundary, gaps) + 10.0 * short
+    pu = pts[:, :1] * c + pts[:, 1:] * s  # (n, A)
+    pv = pts[:, 1:] * c - pts[:, :1] * s
+    lo_u, hi_u, lo_v, hi_v = pu - u0, u1 - pu, pv - v0, v1 - pv
+    boundary = np.minimum(np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)).max(axis=0)
+    lo_u2, hi_u2, lo_v2, hi_v2 = lo_u * lo_u, hi_u * hi_u, lo_v * lo_v, hi_v * hi_v
+    gap2 = np.maximum(np.maximum((lo_u2 + lo_v2).min(axis=0), (hi_u2 + lo_v2).min(axis=0)),
+                      np.maximum((hi_u2 + hi_v2).min(axis=0), (lo_u2 + hi_v2).min(axis=0)))
+    short = np.maximum(0.0, RECT_MIN_SIDE_M - (u1 - u0)) + np.maximum(0.0, RECT_MIN_SIDE_M - (v1 - v0))
+    return np.maximum(boundary, np.sqrt(gap2)) + 10.0 * short
 
 
 def _scores(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
@@ -189,18 +192,19 @@ def _scores(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
     The same quantity as :func:`_measure` (``max(boundary.max(), corner_gaps.max())``) plus
     ``_SHORT_PENALTY`` times the shortfall of the sides below ``RECT_MIN_SIDE_M``.
     """
-    c, s = np.cos(x[:, :1]), np.sin(x[:, :1])
-    pu = pts[None, :, 0] * c + pts[None, :, 1] * s
-    pv = pts[None, :, 1] * c - pts[None, :, 0] * s
-    lo_u, hi_u, lo_v, hi_v = pu - x[:, 1:2], x[:, 2:3] - pu, pv - x[:, 3:4], x[:, 4:5] - pv
+    theta, u0, u1, v0, v1 = x.T
+    c, s = np.cos(theta), np.sin(theta)
+    pu = pts[:, :1] * c + pts[:, 1:] * s  # (n, K): reductions over the leading axis are numpy's fastest
+    pv = pts[:, 1:] * c - pts[:, :1] * s
+    lo_u, hi_u, lo_v, hi_v = pu - u0, u1 - pu, pv - v0, v1 - pv
     du, dv = np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)  # >= 0 inside the slab
     out_u, out_v = np.maximum(-du, 0.0), np.maximum(-dv, 0.0)
     boundary = np.where((du >= 0.0) & (dv >= 0.0), np.minimum(du, dv), np.sqrt(out_u * out_u + out_v * out_v))
     lo_u2, hi_u2, lo_v2, hi_v2 = lo_u * lo_u, hi_u * hi_u, lo_v * lo_v, hi_v * hi_v
-    gap2 = np.maximum(np.maximum((lo_u2 + lo_v2).min(axis=1), (hi_u2 + lo_v2).min(axis=1)),
-                      np.maximum((hi_u2 + hi_v2).min(axis=1), (lo_u2 + hi_v2).min(axis=1)))
-    short = np.maximum(0.0, RECT_MIN_SIDE_M - (x[:, 2] - x[:, 1])) + np.maximum(0.0, RECT_MIN_SIDE_M - (x[:, 4] - x[:, 3]))
-    return np.maximum(boundary.max(axis=1), np.sqrt(gap2)) + _SHORT_PENALTY * short
+    gap2 = np.maximum(np.maximum((lo_u2 + lo_v2).min(axis=0), (hi_u2 + lo_v2).min(axis=0)),
+                      np.maximum((hi_u2 + hi_v2).min(axis=0), (lo_u2 + hi_v2).min(axis=0)))
+    short = np.maximum(0.0, RECT_MIN_SIDE_M - (u1 - u0)) + np.maximum(0.0, RECT_MIN_SIDE_M - (v1 - v0))
+    return np.maximum(boundary.max(axis=0), np.sqrt(gap2)) + _SHORT_PENALTY * short
 
 
 @lru_cache(maxsize=64)
@@ -220,9 +224,9 @@ def _candidate_angles(pts: np.ndarray) -> np.ndarray:
     d = d[(d * d).sum(axis=1) > 1e-12]
     angles = [np.arctan2(d[:, 1], d[:, 0]) % (math.pi / 2.0)]
     centred = pts - pts.mean(axis=0)
-    if np.any(centred):
-        _, _, vt = np.linalg.svd(centred, full_matrices=False)
-        angles.append(np.array([math.atan2(vt[0, 1], vt[0, 0]) % (math.pi / 2.0)]))
+    if np.any(centred):  # the principal axis, in closed form (as lgmcts.patterns.fitting.fit_line)
+        x, y = centred[:, 0], centred[:, 1]
+        angles.append(np.array([0.5 * math.atan2(2.0 * float(x @ y), float(x @ x) - float(y @ y)) % (math.pi / 2.0)]))
     angles.append(np.zeros(1))
     a = np.sort(np.round(np.concatenate(angles), 12))
     return a[np.concatenate(([True], a[1:] != a[:-1]))]  # np.unique without its first-call import of numpy.ma
@@ -240,16 +244,15 @@ def _lower_bound(pts: np.ndarray) -> float:
     at least the smaller bound minus how far a centre moves in half a step (``R h / 2``).
     """
     h = math.pi / 2.0 / _BOUND_ANGLES
-    thetas = np.arange(_BOUND_ANGLES) * h
     centred = pts - pts.mean(axis=0)
-    c, s = np.cos(thetas)[:, None], np.sin(thetas)[:, None]
-    pu = centred[None, :, 0] * c + centred[None, :, 1] * s
-    pv = centred[None, :, 1] * c - centred[None, :, 0] * s
-    lo_u, hi_u = pu - pu.min(axis=1, keepdims=True), pu.max(axis=1, keepdims=True) - pu
-    lo_v, hi_v = pv - pv.min(axis=1, keepdims=True), pv.max(axis=1, keepdims=True) - pv
-    depth = np.minimum(np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)).max(axis=1)
-    corner = np.stack([np.maximum(lo_u, lo_v).min(axis=1), np.maximum(hi_u, lo_v).min(axis=1),
-                       np.maximum(hi_u, hi_v).min(axis=1), np.maximum(lo_u, hi_v).min(axis=1)]).max(axis=0)
+    c, s = _BOUND_COS, _BOUND_SIN
+    pu = centred[:, :1] * c + centred[:, 1:] * s  # (n, A)
+    pv = centred[:, 1:] * c - centred[:, :1] * s
+    lo_u, hi_u = pu - pu.min(axis=0), pu.max(axis=0) - pu
+    lo_v, hi_v = pv - pv.min(axis=0), pv.max(axis=0) - pv
+    depth = np.minimum(np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)).max(axis=0)
+    corner = np.maximum(np.maximum(np.maximum(lo_u, lo_v).min(axis=0), np.maximum(hi_u, lo_v).min(axis=0)),
+                        np.maximum(np.maximum(hi_u, hi_v).min(axis=0), np.maximum(lo_u, hi_v).min(axis=0)))
     radius = float(np.sqrt((centred * centred).sum(axis=1).max()))
     return float(0.5 * np.maximum(depth, corner).min() - radius * h / 2.0)
 
@@ -258,21 +261,20 @@ def _offsets_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
     """Rectangles ``(theta, u0, u1, v0, v1)`` (A, 5) at fixed angles, each side put midway
     between the extreme coordinates of its members: the centres nearest to it (from the
     bounding box) and the centres nearest to its two corners (a minimax fit per side)."""
-    c, s = np.cos(thetas)[:, None], np.sin(thetas)[:, None]
-    pu = pts[None, :, 0] * c + pts[None, :, 1] * s
-    pv = pts[None, :, 1] * c - pts[None, :, 0] * s
-    vals = np.stack([pu, pu, pv, pv], axis=1)  # (A, side, n)
-    off = np.stack([pu.min(axis=1), pu.max(axis=1), pv.min(axis=1), pv.max(axis=1)], axis=1)
-    rows = np.arange(len(thetas))[:, None]
+    c, s = np.cos(thetas), np.sin(thetas)
+    pu = pts[:, :1] * c + pts[:, 1:] * s  # (n, A)
+    pv = pts[:, 1:] * c - pts[:, :1] * s
+    vals = np.stack([pu, pu, pv, pv], axis=1)  # (n, side, A)
+    off = np.stack([pu.min(axis=0), pu.max(axis=0), pv.min(axis=0), pv.max(axis=0)])  # (side, A)
+    cols = np.arange(len(thetas))
     for _ in range(_OFFSET_PASSES):  # members from the current sides, then the sides from the members
-        dist = np.abs(vals - off[:, :, None])
+        dist = np.abs(vals - off)
         member = dist == dist.min(axis=1, keepdims=True)
-        cu, cv = off[:, _CORNER_U][:, :, None], off[:, _CORNER_V][:, :, None]
-        near = ((pu[:, None, :] - cu) ** 2 + (pv[:, None, :] - cv) ** 2).argmin(axis=2)  # (A, 4)
-        member[rows, _CORNER_U[None, :], near] = True
-        member[rows, _CORNER_V[None, :], near] = True
-        off = 0.5 * (np.where(member, vals, -np.inf).max(axis=2) + np.where(member, vals, np.inf).min(axis=2))
-    return np.column_stack([thetas, off])
+        near = ((pu[:, None, :] - off[_CORNER_U]) ** 2 + (pv[:, None, :] - off[_CORNER_V]) ** 2).argmin(axis=0)  # (4, A)
+        member[near, _CORNER_U[:, None], cols] = True
+        member[near, _CORNER_V[:, None], cols] = True
+        off = 0.5 * (np.where(member, vals, -np.inf).max(axis=0) + np.where(member, vals, np.inf).min(axis=0))
+    return np.column_stack([thetas, off.T])
 
 
 def _evolve(starts: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
