@@ -54,6 +54,9 @@ _ES_SIGMA_MIN_M = 2e-5  # m: the search has converged once every offset step is 
 _ES_STALL_GENERATIONS = 5  # stop when the best improved less than _ES_STALL_GAIN_M in this many
 _ES_STALL_GAIN_M = 2e-4  # m
 _ES_STALL_MARGIN_M = 1e-3  # m: ... and is still this far above the tolerance
+# (from generation, m): give up once the best is still this far above the tolerance; twice the largest
+# excess at that generation of any stored case that went on to pass (tests/data/rectangle_fit_old_verdicts.json)
+_ES_GIVE_UP = ((2, 2e-3), (6, 1e-3), (10, 5e-4), (15, 2.5e-4))
 _ES_SEED = 20240611  # fixed: the fit is a deterministic function of the centres
 _BOUND_COS = np.cos(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))  # the lower bound's orientations
 _BOUND_SIN = np.sin(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))
@@ -283,7 +286,8 @@ def _evolve(starts: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, n
     a success and x0.6 after a failure; stops once a score is within ``tol_m``, every
     offset step is below ``_ES_SIGMA_MIN_M``, or the best score, still more than
     ``_ES_STALL_MARGIN_M`` above ``tol_m``, gained less than ``_ES_STALL_GAIN_M`` in the last
-    ``_ES_STALL_GENERATIONS`` generations. Deterministic
+    ``_ES_STALL_GENERATIONS`` generations, or it is further above ``tol_m`` than ``_ES_GIVE_UP``
+    allows at this generation. Deterministic
     (a fixed seed): the same centres always give the same fit."""
     rng = np.random.default_rng(_ES_SEED)
     x = np.array(starts, dtype=float)
@@ -297,6 +301,8 @@ def _evolve(starts: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, n
         if (gen >= _ES_STALL_GENERATIONS and history[-1] > tol_m + _ES_STALL_MARGIN_M
                 and history[-1 - _ES_STALL_GENERATIONS] - history[-1] < _ES_STALL_GAIN_M):
             break  # stalled well above the tolerance: a failure
+        if history[-1] > tol_m + min((m for g, m in _ES_GIVE_UP if gen >= g), default=math.inf):
+            break  # further above the tolerance than any search that went on to pass
         cand = x[:, None, :] + sigma[:, None, :] * rng.standard_normal((len(x), _ES_OFFSPRING, 5))
         fc = _scores(cand.reshape(-1, 5), pts).reshape(len(x), _ES_OFFSPRING)
         k = fc.argmin(axis=1)
