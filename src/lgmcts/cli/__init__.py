@@ -27,14 +27,20 @@ COMMAND_MODULES = ("parse", "plan", "validate", "execute", "export", "show", "sh
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    """The parser of every command; for an ``argv`` that names a command, of that command alone
+    (registering all of them costs start-up time; ``--help`` or an unknown command gets them all)."""
     parser = ErrorStyleParser(
         prog="lgmcts",
         description="Rearrange tabletop objects as a natural-language instruction asks, with executable plans.",
     )
     parser.add_argument("--debug", action="store_true", help="show full tracebacks on errors")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name in COMMAND_MODULES:
+    command = next((a for a in argv or () if not a.startswith("-")), "")
+    first = [m for m in COMMAND_MODULES if m == command.replace("-", "_")]
+    for name in first + [m for m in COMMAND_MODULES if m not in first]:
+        if first and command in sub.choices:
+            break
         modname = f"lgmcts.cli.{name}"
         if importlib.util.find_spec(modname) is None:
             continue
@@ -55,7 +61,7 @@ def main(argv: list[str] | None = None) -> int:
     os.environ.setdefault("HF_HUB_OFFLINE", "1")
     os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
     log_to_stderr()
-    parser = build_parser()
+    parser = build_parser(sys.argv[1:] if argv is None else argv)
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, or a usage error already printed
