@@ -14,11 +14,13 @@ neighbours is ``2 r + SPACING_CLEARANCE_M`` and the short side is at least
 Success: some rectangle (any orientation, both sides at least ``RECT_MIN_SIDE_M``) has every
 centre within ``RECT_TOL_M`` of its boundary and a centre within ``RECT_TOL_M`` of each of its
 four corners. :func:`fit_rectangle` looks for the rectangle minimising the worst of those
-distances with a bounded, vectorised search (well under a millisecond): bounding boxes at
-candidate orientations (every pair of centres, the principal axis); unless that settles it
-(a clear pass or failure, or a lower bound above the tolerance), a scan of
-orientations with per-side minimax offsets and a short evolution strategy in all five
-parameters. A pass is always witnessed by the rectangle returned.
+distances with a bounded, vectorised search: bounding boxes at candidate orientations (every
+pair of centres, the principal axis); unless that settles it (a clear pass or failure, or a
+lower bound above the tolerance), a scan of orientations with per-side minimax offsets and a
+short evolution strategy in all five parameters (at most ``_ES_ITERATIONS`` generations; it
+gives up early when far above the tolerance). A pass is always witnessed by the rectangle
+returned. Speed: ``benchmarks/check_speed.py`` (median ~0.15 ms; the longest searches, near
+misses within a fraction of a millimetre of the tolerance, take a few milliseconds).
 """
 
 from __future__ import annotations
@@ -273,7 +275,8 @@ def _offsets_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
     for _ in range(_OFFSET_PASSES):  # members from the current sides, then the sides from the members
         dist = np.abs(vals - off)
         member = dist == dist.min(axis=1, keepdims=True)
-        near = ((pu[:, None, :] - off[_CORNER_U]) ** 2 + (pv[:, None, :] - off[_CORNER_V]) ** 2).argmin(axis=0)  # (4, A)
+        # (corner, A): the centre nearest to each corner
+        near = ((pu[:, None, :] - off[_CORNER_U]) ** 2 + (pv[:, None, :] - off[_CORNER_V]) ** 2).argmin(axis=0)
         member[near, _CORNER_U[:, None], cols] = True
         member[near, _CORNER_V[:, None], cols] = True
         off = 0.5 * (np.where(member, vals, -np.inf).max(axis=0) + np.where(member, vals, np.inf).min(axis=0))
