@@ -8,7 +8,6 @@ The number of examples is kept small so that the suite adds well under 30 s.
 from __future__ import annotations
 
 import contextlib
-import copy
 import io
 import json
 import math
@@ -22,6 +21,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from lgmcts.cli import main
+
+from fuzzkit import mutated as fuzz_mutated
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENE = json.loads((ROOT / "examples/scenes/demo-unstack-relocate.json").read_text())
@@ -45,42 +46,11 @@ def _plan_doc() -> dict:
 PLAN = _plan_doc()
 
 
-def _paths(doc, prefix=()):
-    """Every path (tuple of keys and indices) into a JSON document."""
-    yield prefix
-    if isinstance(doc, dict):
-        for k, v in doc.items():
-            yield from _paths(v, prefix + (k,))
-    elif isinstance(doc, list):
-        for i, v in enumerate(doc):
-            yield from _paths(v, prefix + (i,))
-
-
-@st.composite
-def mutated(draw, base: dict):
+def mutated(base: dict):
     """``base`` with one to three mutations: a value replaced, a key deleted, or an extra key."""
-    doc = copy.deepcopy(base)
-    for _ in range(draw(st.integers(1, 3))):
-        paths = [p for p in _paths(doc) if p]
-        if not paths:
-            break
-        path = draw(st.sampled_from(paths))
-        parent = doc
-        for key in path[:-1]:
-            parent = parent[key]
-        kind = draw(st.sampled_from(["replace", "replace", "replace", "delete", "extra"]))
-        if kind == "replace":
-            parent[path[-1]] = draw(st.sampled_from(WEIRD) | st.floats() | st.integers() | st.text(max_size=20))
-        elif kind == "delete":
-            if isinstance(parent, dict):
-                del parent[path[-1]]
-            else:
-                parent.pop(path[-1])
-        elif isinstance(parent, dict):
-            parent[draw(st.sampled_from(["extra", "ID", "é"]))] = draw(st.sampled_from(WEIRD))
-        else:
-            parent.append(draw(st.sampled_from(WEIRD)))
-    return doc
+    return fuzz_mutated(base, weird=WEIRD, extra_keys=["extra", "ID", "é"],
+                        values=st.sampled_from(WEIRD) | st.floats() | st.integers() | st.text(max_size=20),
+                        max_mutations=3)
 
 
 def run_case(argv_for, files: dict[str, object], allowed: set[str]) -> tuple[int, str]:

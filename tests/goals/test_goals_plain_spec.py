@@ -7,7 +7,6 @@ differently, and it should accept every ordinary goal file.
 
 from __future__ import annotations
 
-import copy
 import json
 import math
 from pathlib import Path
@@ -21,6 +20,8 @@ from pydantic import ValidationError
 from lgmcts.goals import goals_from_dict
 from lgmcts.goals import io as goals_io
 from lgmcts.goals.spec import GoalFileSpec
+
+from fuzzkit import mutated as fuzz_mutated
 
 ROOT = Path(__file__).resolve().parents[2]
 FILES = sorted((ROOT / "examples" / "goals").glob("*.json"))
@@ -50,42 +51,10 @@ def assert_agrees(raw) -> bool:
     return True
 
 
-def _paths(doc, prefix=()):
-    yield prefix
-    if isinstance(doc, dict):
-        for k, v in doc.items():
-            yield from _paths(v, prefix + (k,))
-    elif isinstance(doc, list):
-        for i, v in enumerate(doc):
-            yield from _paths(v, prefix + (i,))
-
-
-@st.composite
-def mutated(draw, base: dict):
-    doc = copy.deepcopy(base)
-    for _ in range(draw(st.integers(1, 2))):
-        paths = [p for p in _paths(doc) if p]
-        if not paths:
-            break
-        path = draw(st.sampled_from(paths))
-        parent = doc
-        for key in path[:-1]:
-            parent = parent[key]
-        kind = draw(st.sampled_from(["replace", "replace", "replace", "delete", "extra"]))
-        if kind == "replace":
-            value = draw(st.sampled_from(WEIRD) | st.integers() | st.text(max_size=5))
-            parent[path[-1]] = copy.deepcopy(value)
-        elif kind == "delete":
-            if isinstance(parent, dict):
-                del parent[path[-1]]
-            else:
-                parent.pop(path[-1])
-        elif isinstance(parent, dict):
-            key = draw(st.sampled_from(["extra", "relation", "anchor", "anchors", "format"]))
-            parent[key] = copy.deepcopy(draw(st.sampled_from(WEIRD)))
-        else:
-            parent.append(copy.deepcopy(draw(st.sampled_from(WEIRD))))
-    return doc
+def mutated(base: dict):
+    """``base`` with one or two mutations."""
+    return fuzz_mutated(base, weird=WEIRD, extra_keys=["extra", "relation", "anchor", "anchors", "format"],
+                        values=st.sampled_from(WEIRD) | st.integers() | st.text(max_size=5), max_mutations=2)
 
 
 @pytest.mark.parametrize("k", range(len(BASES)))

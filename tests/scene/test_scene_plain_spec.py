@@ -22,6 +22,7 @@ from lgmcts.scene import scene_from_dict, scene_to_dict
 from lgmcts.scene import io as scene_io
 from lgmcts.scene.spec import SceneSpec
 
+from fuzzkit import mutated as fuzz_mutated
 from scene_catalogue import CATALOGUE
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -54,43 +55,11 @@ def assert_agrees(raw) -> bool:
     return True
 
 
-def _paths(doc, prefix=()):
-    yield prefix
-    if isinstance(doc, dict):
-        for k, v in doc.items():
-            yield from _paths(v, prefix + (k,))
-    elif isinstance(doc, list):
-        for i, v in enumerate(doc):
-            yield from _paths(v, prefix + (i,))
-
-
-@st.composite
-def mutated(draw, base: dict):
+def mutated(base: dict):
     """``base`` with one or two mutations: a value replaced, a key deleted, or an extra key or item."""
-    doc = copy.deepcopy(base)
-    for _ in range(draw(st.integers(1, 2))):
-        paths = [p for p in _paths(doc) if p]
-        if not paths:
-            break
-        path = draw(st.sampled_from(paths))
-        parent = doc
-        for key in path[:-1]:
-            parent = parent[key]
-        kind = draw(st.sampled_from(["replace", "replace", "replace", "delete", "extra"]))
-        if kind == "replace":
-            value = draw(st.sampled_from(WEIRD) | st.floats() | st.integers() | st.text(max_size=5))
-            parent[path[-1]] = copy.deepcopy(value)
-        elif kind == "delete":
-            if isinstance(parent, dict):
-                del parent[path[-1]]
-            else:
-                parent.pop(path[-1])
-        elif isinstance(parent, dict):
-            key = draw(st.sampled_from(["extra", "on", "color", "type", "radius"]))
-            parent[key] = copy.deepcopy(draw(st.sampled_from(WEIRD)))
-        else:
-            parent.append(copy.deepcopy(draw(st.sampled_from(WEIRD))))
-    return doc
+    return fuzz_mutated(base, weird=WEIRD, extra_keys=["extra", "on", "color", "type", "radius"],
+                        values=st.sampled_from(WEIRD) | st.floats() | st.integers() | st.text(max_size=5),
+                        max_mutations=2)
 
 
 BASES = [json.loads(p.read_text()) for p in FILES] + [scene_to_dict(make()) for make in CATALOGUE.values()]
