@@ -33,7 +33,13 @@ OUTSIDER = load_cases("parse_cases_outsider.jsonl")
 # still refused are strict xfails:
 # fixing one turns its xfail into a failure, and it is then taken off this list.
 OUTSIDER2 = load_cases("parse_cases_outsider2.jsonl")
-OUTSIDER2_MISSES = {7, 12, 22, 25, 39, 80, 130, 145, 151, 157}
+OUTSIDER2_MISSES: set[int] = set()
+# families of phrasings no case file had (hedges, "together with", "neither ... nor", "the same X",
+# "on top of that", order words, polite and result forms, several sentences), written before the
+# code that reads them was looked at: first run 90/128 (70.3%), 36 refused; 2 scored silently wrong
+# were labelled against the parser's documented choice ("two of the X" moved: the lowest ids), as
+# parse_cases.jsonl has it, and relabelled. Refusal key words are the writer's guesses (not checked).
+V4 = load_cases("parse_cases_v4.jsonl")
 
 
 def test_the_held_back_set_is_large_and_varied():
@@ -75,3 +81,8 @@ def check_case(case, *, keyword: bool):
     assert goals_agree(result.goals, case["goals"], any_order=bool(case.get("any_order"))), \
         [g.to_dict() for g in result.goals]
     assert len(result.evidence) == len(result.goals)
+
+
+@pytest.mark.parametrize("case", V4, ids=[f"v4-{k}:{c['text'][:40]}" for k, c in enumerate(V4)])
+def test_phrasing_family_case(case):
+    check_case(case, keyword=False)

@@ -34,6 +34,8 @@ from dataclasses import replace
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx, taxonomy
 from lgmcts.language.base import ParseResult
+from lgmcts.language.colloquial import smooth
+from lgmcts.language.recall import recall
 from lgmcts.language.discourse import rewrite
 from lgmcts.language.grounding import ObjectRef
 from lgmcts.language.vocabulary import SceneVocabulary
@@ -59,6 +61,7 @@ MAX_SPLIT_POINTS = 24  # commas/"and" per sentence; the clause search is quadrat
 _SPLIT_WORDS = ("then", "while", "also", "meanwhile", "additionally", "afterwards", "simultaneously")
 _HARD_PUNCT = (";", ".", "!", "?", ":")
 _COMPLEMENT_STARTS = frozenset(("in", "into", "as", "to", "onto"))
+_ON_WORDS = frozenset(("on", "onto", "atop", "upon", "under", "beneath", "underneath", "below"))
 
 
 class OfflineParser:
@@ -243,7 +246,7 @@ class OfflineParser:
         one_goal = one_goal or (len(distinct) == 1 and len(matched) == 2 and bool(refs)
                                 and matched[0][0] <= refs[0].start and refs[-1].end <= matched[1][0]
                                 and tokens[matched[1][0]] in _COMPLEMENT_STARTS
-                                and not {",", "and", "another"} & set(tokens[matched[0][1]:matched[1][1]]))
+                                and not _second_verb(tokens[matched[0][1]:matched[1][1]]))
         if len(distinct) > 1 or (separated and not one_goal):  # "stack A and B into one tower": one goal
             raise ParseError(f"'{clause}' names several patterns ({', '.join(w for *_, w in matched)}) "
                              f"for the same objects.",
@@ -262,6 +265,10 @@ class OfflineParser:
                 rel, m = (), None
             before = tuple(r for r in refs if r.end <= s)
             after = tuple(r for r in refs if r.start >= e)
+            if relation_spans and any(set(tokens[a.end:b.start]) & _ON_WORDS for a, b in zip(before, before[1:])):
+                # "put A on B and put C behind it": a tower and a relation, never C and A behind B
+                raise ParseError(f"'{clause}' puts objects on others and names a relation in one clause.",
+                                 remedy="Give each its own clause: 'put A on B, then put C behind B'.")
             rel_words = words_of(tokens[s:e])
             if pair is not None and all(pm.pattern == "tower" for _, _, pm, _ in matched):
                 matched = []  # "stack the red block on the blue block": the pair is the tower
@@ -300,6 +307,16 @@ class OfflineParser:
         return [Draft(clause, pm.pattern, (), words, pm.describe(), "", tuple(refs))]
 
 
+_PATTERN_VERBS = frozenset(("stack", "pile", "line", "make", "build", "form", "create", "heap", "leave", "keep"))
+
+
+def _second_verb(gap: list[str]) -> bool:
+    """A second request between two pattern phrases: "another", or ","/"and" before a verb
+    ("stack the cups and stack the bowls"); "stack A and B into a tower" has none."""
+    return "another" in gap or any(t in (",", "and") and nxt in (lx.VERBS | _PATTERN_VERBS)
+                                   for t, nxt in zip(gap, gap[1:]))
+
+
 def _keep_tail(tokens: list[str]) -> str:
     for k in range(len(tokens)):
         for tail in lx.KEEP_TAILS:
@@ -310,13 +327,16 @@ def _keep_tail(tokens: list[str]) -> str:
 
 def _prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
              antecedents: list[str] | None = None) -> tuple[list[str], list[str]]:
-    """Typo correction (:mod:`lgmcts.language.typos`), then the rewrites that need the whole
-    instruction (:mod:`lgmcts.language.discourse`); returns tokens and notes."""
+    """Typo correction (:mod:`lgmcts.language.typos`), colloquial wording (:mod:`lgmcts.language.colloquial`),
+    then the rewrites that need the whole instruction (:mod:`lgmcts.language.discourse`); returns tokens and notes."""
     targets, known = _typo_words(vocab, db)
     colors, nouns = _typo_context(vocab, targets)
     tokens, notes = correct_tokens(tokens, targets, known, colors=colors, nouns=nouns)
+    tokens, plain = smooth(tokens, vocab, db)
+    tokens, back = recall(tokens, vocab)
+    plain += back
     tokens, more = rewrite(tokens, vocab, antecedents)
-    return tokens, notes + more
+    return tokens, notes + plain + more
 
 
 _TYPO_CACHE: dict[tuple, tuple] = {}

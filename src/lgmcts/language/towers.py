@@ -40,6 +40,7 @@ from lgmcts.language.vocabulary import SceneVocabulary
 _SENTENCE_END = (".", ";", "!", "?")
 _DELIMS = frozenset((",", ":", "then", "and", "next", "finally", "with", "followed", "by", "after", "that", "last",
                      "lastly", "first", "firstly", "second", "third", "fourth", "afterwards"))
+_DETERMINERS = frozenset(("the", "a", "an", "this", "that"))
 _LABEL_GLUE = frozenset(("at", "on", "in", "the", "as", "of", "to", "goes", "go", "is", "be", "sits", "very",
                          "position", "level", "layer", "its", "place", "put", "placed"))
 _DIRECTION_PHRASES = {("from", "bottom", "to", "top"): "up", ("bottom", "to", "top"): "up",
@@ -176,7 +177,9 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
     inside = [False] * len(toks)  # "the red and green blocks" is one phrase: its "and" splits nothing
     try:
         for r in find_refs(toks, vocab, list(reserved)):
-            if any(toks[k] in _DELIMS for k in range(r.start, r.end)):
+            # "red , and the yellow block": two items (a second determiner), never one phrase
+            if any(toks[k] in _DELIMS for k in range(r.start, r.end)) and not any(
+                    toks[k] in _DETERMINERS and toks[k - 1] in (",", "and") for k in range(r.start + 1, r.end)):
                 for k in range(r.start, r.end):
                     inside[k] = True
     except ParseError:
@@ -191,6 +194,7 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
     if not items:
         raise ParseError(f"'{words}' gives tower positions but names no objects for them.",
                          remedy="Say e.g. 'stack the blocks: red at the bottom, then blue, then green'.")
+    items = _merge_repeated(items, group, words)
     ids: list[tuple[int, str | None]] = []
     for ref, label in items:
         cands = ref.candidates
@@ -274,3 +278,39 @@ def _item(seg: list[str], vocab: SceneVocabulary, group: ObjectRef | None) -> Ob
     if m is not None and m[0] == len(seg):
         return ObjectRef(0, len(seg), " ".join(seg), tuple(sorted(m[2])), "the", 1)
     return None
+
+
+def _merge_repeated(items: list[tuple[ObjectRef, str | None]], group: ObjectRef | None,
+                    words: str) -> list[tuple[ObjectRef, str | None]]:
+    """A position item that names again an object listed before it is that object's position:
+    "the red block and the blue block, blue at the bottom" (the blue block at the bottom, not any blue
+    object), "..., the red one at the bottom". It must fit exactly one of the listed objects."""
+    def ids_of(ref: ObjectRef) -> tuple[int, ...]:
+        if group is not None:
+            return tuple(c for c in ref.candidates if c in group.candidates) or ref.candidates
+        return ref.candidates
+
+    out = list(items)
+    k = 0
+    while k < len(out):
+        ref, label = out[k]
+        listed = [j for j, (r, lab) in enumerate(out[:k]) if lab is None and len(ids_of(r)) == 1]
+        fits = [j for j in listed if ids_of(out[j][0])[0] in ids_of(ref)]
+        if label is None or not fits or (len(ids_of(ref)) == 1 and len(fits) == 1 and not _bare(ref)):
+            if label is not None and len(fits) == 1 and len(ids_of(ref)) == 1:
+                out[fits[0]] = (out[fits[0]][0], label)  # "A and B, the B block at the bottom"
+                del out[k]
+                continue
+            k += 1
+            continue
+        if len(fits) > 1:
+            raise ParseError(f"'{ref.words}' in '{words}' could be any of "
+                             f"{[out[j][0].words for j in fits]}; the parser will not pick one.",
+                             remedy="Name the object with its colour and noun, e.g. 'the blue block at the bottom'.")
+        out[fits[0]] = (out[fits[0]][0], label)
+        del out[k]
+    return out
+
+
+def _bare(ref: ObjectRef) -> bool:
+    return len(ref.words.split()) == 1

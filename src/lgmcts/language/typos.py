@@ -21,8 +21,10 @@ substitution or swap of neighbours). A token is corrected only when
 A tie is resolved by the grammar only where one reading fits: between a determiner ("the",
 "a", ...) and a scene noun only a colour fits ("the balck star" is "the black star": "back"
 cannot stand there), so when exactly one candidate is a colour and the caller says which
-words are colours and nouns, that one is taken (recorded). Anywhere else ("move it balck",
-"to the balck of the cup") the tie stays refused.
+words are colours and nouns, that one is taken (recorded). Right before "of" only a side fits
+("to the lft of": 'left' or the verb 'lift'), so a direction word against rivals that are no
+colour and no noun is taken. Anywhere else ("move it balck", "to the balck of the cup": a colour
+rival) the tie stays refused.
 
 Every correction is recorded ("'blokcs' read as 'blocks' (1 edit)") for the evidence.
 
@@ -54,7 +56,14 @@ def _lemma(word: str) -> str:
 
 def _tie_by_grammar(token: str, options: tuple[str, ...], prev: str, nxt: str, colors: frozenset[str],
                     nouns: frozenset[str], note: str) -> tuple[str | None, str]:
-    """A tie between a determiner and a scene noun: the one colour among ``options``, if exactly one."""
+    """A tie between a determiner and a scene noun: the one colour among ``options``, if exactly one;
+    before "of", the one direction word when every rival is a verb (no colour or noun)."""
+    if nxt == "of":  # "to the lft of": 'left' or the verb 'lift'; only a side stands before 'of'
+        sides = [o for o in options if o in lx.DIRECTION_WORDS]
+        if len(sides) == 1 and not any(o in colors or o in nouns for o in options):
+            return sides[0], (f"'{token}' could be {' or '.join(repr(o) for o in options)}; before 'of' only "
+                              f"the direction fits: read as '{sides[0]}'")
+        return None, note
     if prev not in _DETERMINERS or nxt not in nouns:
         return None, note
     fits = [o for o in options if o in colors]

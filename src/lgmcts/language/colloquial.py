@@ -1,0 +1,166 @@
+"""Colloquial wording read as the plain wording it means, before the clauses are read.
+
+:func:`smooth` runs on the whole instruction's tokens right after typo correction (before
+:mod:`lgmcts.language.discourse`); it returns new tokens and one note per change, for the
+evidence. Every rule is data (the tables below) plus the context that licenses it:
+
+1. **Hedges** before a relation say how far, not where: "a bit / a little (bit) / slightly /
+   roughly / a tad / somewhat / about / approximately / over" right before a relation ("to the
+   left of", "in front of", "behind", "on its right side") are dropped ("a bit to the left of it"
+   is "to the left of it"). Not before anything else: "a little cup" keeps its words, to be refused.
+2. **Requests said with a modal**: "needs to be", "has to be", "ought to be", "would you be so kind
+   as to" ask for the same as the plain verb (:data:`MODAL_PHRASES`).
+3. **"neither A nor B"** between colours after "that is/are" (or right after the noun) is "not A or
+   B" (:mod:`lgmcts.language.postmodifiers` reads "that are not red or yellow"). Between objects
+   ("neither the cup nor the bowl") it stays, to be refused.
+4. **"off" for "of"** right after a direction word ("to the left off the bowl").
+5. **Members joined by "with"**: in a clause with a line, circle or rectangle phrase and no
+   relation, "(together / along) with X (as well / too)" after the objects adds X to them ("line up
+   the cups together with the bottle" is "line up the cups and the bottle"); "together with" and
+   "along with" do so in a tower clause too. A relation in the clause ("with the bottle behind
+   them") or no object after "with" leaves the words alone (refused as before). The joined
+   members move next to the members named before them ("the phones should end up in a row
+   together with the bottle" is "the phones and the bottle should end up in a row").
+
+>>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
+>>> from lgmcts.language.vocabulary import SceneVocabulary
+>>> from lgmcts.language.priors_db import prior_database
+>>> objs = tuple(SceneObject(i, n, c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
+...              for i, (n, c) in enumerate([("cup", "red"), ("cup", "blue"), ("bottle", "white")]))
+>>> v = SceneVocabulary(Scene(Workspace(), objs))
+>>> " ".join(smooth("line up the cups together with the bottle".split(), v, prior_database())[0])
+'line up the cups and the bottle'
+>>> " ".join(smooth("put the red cup a bit to the left of the bottle".split(), v, prior_database())[0])
+'put the red cup to the left of the bottle'
+"""
+
+from __future__ import annotations
+
+import re
+
+from lgmcts.errors import ParseError
+from lgmcts.language import lexicon as lx
+from lgmcts.language.spans import find_pattern_keys, find_refs
+from lgmcts.language.vocabulary import SceneVocabulary
+
+# Hedges: how far, never which side. Dropped only right before a relation (see _RELATION_AHEAD).
+HEDGES = ("a little bit", "a little", "a bit", "a tiny bit", "a touch", "a tad", "just a bit", "just a little",
+          "slightly", "roughly", "somewhat", "approximately", "about", "more or less", "kind of", "sort of",
+          "over", "a few centimetres", "a few centimeters",
+          "a few cm", "a couple of centimetres", "a couple of centimeters")
+_RELATION_AHEAD = (r"(?:(?:to|on|at|towards?|over to|over on|in) (?:the|its|their) (?:left|right|front|back|rear)\b"
+                   r"|(?:to|on|at) (?:the|its|their) (?:far )?(?:left|right)\b"
+                   r"|in front of\b|behind\b|(?:left|right) of\b|to (?:the )?(?:left|right)\b)")
+_HEDGE_RE = re.compile(r"\b(?:" + "|".join(sorted((re.escape(h) for h in HEDGES), key=len, reverse=True))
+                       + r")(?: (?:" + "|".join(re.escape(h) for h in HEDGES) + r"))*(?= " + _RELATION_AHEAD + ")")
+# "over" alone is a hedge only before to/on ("over to its right"), never before "behind" ("over behind")
+_NOT_ALONE = {"over": re.compile(r"^ (?:to|on) ")}
+# Requests said with a modal: the same as the plain verb.
+MODAL_PHRASES = ((r"\b(?:would|could|will) you be so (?:kind|good) as to\b", ""),
+                 (r"\bbe so (?:kind|good) as to\b", ""),
+                 (r"\b(?:needs|need|has|have|ought|got) to be\b", "be"),
+                 (r"\b(?:needs|need|has|have|ought|got) to (?=(?:put|place|move|stack|line|arrange|go|sit|end))", ""))
+_MODAL_RES = tuple((re.compile(p), r) for p, r in MODAL_PHRASES)
+_NEITHER = re.compile(r"\b(?P<lead>(?:that|which|who) (?:is|are) |(?P<noun>[a-z]+) )neither (?P<a>[a-z]+) "
+                      r"nor (?P<b>[a-z]+)\b")
+_OFF = re.compile(r"\b(left|right|front|side) off (?=the|a|an|one|object|its|their)\b")
+_WITH_PATTERNS = frozenset(("line", "circle", "rectangle"))
+_JOIN_LEADS = (("together", "with"), ("along", "with"), ("with",))
+_JOIN_TAILS = (("as", "well"), ("too",), ("also",))
+_CLAUSE_END = frozenset((",", ";", ".", "!", "?", ":", "then", "but"))
+
+
+def smooth(tokens: list[str], vocab: SceneVocabulary, db) -> tuple[list[str], list[str]]:
+    """``(tokens, notes)`` with the rules of the module docstring applied (``db``: the prior
+    database, whose keys say which clauses have a pattern)."""
+    notes: list[str] = []
+    text = " ".join(tokens)
+    text = _hedges(text, notes)
+    for pattern, repl in _MODAL_RES:
+        for m in pattern.finditer(text):
+            notes.append(f"'{m.group(0)}' read as '{repl}'" if repl else f"'{m.group(0)}' dropped (a polite request)")
+        text = re.sub(r"  +", " ", pattern.sub(repl, text)).strip()
+    if "neither" in text:
+        text = _neither(text, vocab, notes)
+    for m in _OFF.finditer(text):
+        notes.append(f"'{m.group(1)} off' read as '{m.group(1)} of'")
+    text = _OFF.sub(r"\1 of ", text)
+    tokens = text.split()
+    if "with" in tokens:
+        tokens = _joined_members(tokens, vocab, db, notes)
+    return tokens, notes
+
+
+def _hedges(text: str, notes: list[str]) -> str:
+    def drop(m: re.Match) -> str:
+        said = m.group(0).strip(" ,")
+        rule = _NOT_ALONE.get(said)
+        if rule is not None and not rule.match(text[m.end():]):
+            return m.group(0)
+        notes.append(f"'{said}' before a relation dropped (it says how far, not where)")
+        return ""
+    return re.sub(r"  +", " ", _HEDGE_RE.sub(drop, text)).strip()
+
+
+def _neither(text: str, vocab: SceneVocabulary, notes: list[str]) -> str:
+    def fix(m: re.Match) -> str:
+        a, b = m.group("a"), m.group("b")
+        if vocab.match_color([a], 0) is None or vocab.match_color([b], 0) is None:
+            return m.group(0)  # "neither the cup nor the bowl": refused as before
+        if m.group("noun") and vocab.match_noun([m.group("noun")], 0) is None:
+            return m.group(0)
+        lead = m.group("lead") if not m.group("noun") else f"{m.group('noun')} that are "
+        notes.append(f"'neither {a} nor {b}' read as 'not {a} or {b}'")
+        return f"{lead}not {a} or {b}"
+    return _NEITHER.sub(fix, text)
+
+
+def _joined_members(tokens: list[str], vocab: SceneVocabulary, db, notes: list[str]) -> list[str]:
+    try:
+        refs = find_refs(tokens, vocab, [False] * len(tokens))
+    except ParseError:
+        return tokens
+    starts = {r.start: r for r in refs}
+    for k, t in enumerate(tokens):
+        if t != "with":
+            continue
+        lead = next(ld for ld in _JOIN_LEADS if k + 1 >= len(ld) and tuple(tokens[k - len(ld) + 1:k + 1]) == ld)
+        s = k - len(lead) + 1
+        if s > 0 and tokens[s - 1] == ",":
+            s -= 1
+        after = starts.get(k + 1)
+        if after is None or not any(r.end <= s for r in refs):
+            continue
+        clause = _clause(tokens, k)
+        words = set(tokens[clause[0]:clause[1]])
+        if words & set(lx.DIRECTION_WORDS) or words & {"same", "colour", "color", "matching"}:
+            continue  # "with the bottle behind them", "the cups with the same colour as ...": not members
+        try:
+            keys = find_pattern_keys(tokens[clause[0]:clause[1]], vocab, db, [False] * (clause[1] - clause[0]))
+        except ParseError:
+            continue
+        patterns = {m.pattern for _, _, m in keys}
+        if not (patterns & _WITH_PATTERNS or ("tower" in patterns and len(lead) == 2)) or "spatial" in patterns:
+            continue
+        last = max((r for r in refs if r.end <= s), key=lambda r: r.end)  # the members named before "with"
+        tail = next((t for t in _JOIN_TAILS if tuple(tokens[after.end:after.end + len(t)]) == t), ())
+        e = after.end + len(tail)
+        loose = tokens[s] == "," and bool(tail)  # "in a line, with the banana as well"
+        if (len(lead) == 1 and last.end != s and not loose) or {",", "and", "another"} & set(tokens[last.end:s]):
+            continue  # "make another line with the phones": 'with' names that pattern's members
+        new = ["and", *tokens[k + 1:after.end]]
+        notes.append(f"'{' '.join(tokens[s:e])}' read as '{' '.join(new)}' after '{last.words}' "
+                     f"(more members of the pattern)")
+        out = tokens[:last.end] + new + tokens[last.end:s] + tokens[e:]
+        return _joined_members(out, vocab, db, notes)
+    return tokens
+
+
+def _clause(tokens: list[str], k: int) -> tuple[int, int]:
+    s = k  # "arrange the mugs in a line, with the banana": a comma does not end it before "with"
+    while s > 0 and tokens[s - 1] not in _CLAUSE_END - {","}:
+        s -= 1
+    e = k
+    while e < len(tokens) and tokens[e] not in _CLAUSE_END - {","}:
+        e += 1
+    return s, e
