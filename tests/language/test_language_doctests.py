@@ -9,7 +9,8 @@ import pytest
 
 MODULES = ["lgmcts.language", "lgmcts.language.base", "lgmcts.language.grounding", "lgmcts.language.lexicon",
            "lgmcts.language.offline", "lgmcts.language.priors_db", "lgmcts.language.prompt",
-           "lgmcts.language.spans", "lgmcts.cli.parse"]
+           "lgmcts.language.spans", "lgmcts.language.colloquial", "lgmcts.language.recall",
+           "lgmcts.language.towers", "lgmcts.language.typos", "lgmcts.cli.parse"]
 
 
 @pytest.mark.parametrize("name", MODULES)

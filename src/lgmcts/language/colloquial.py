@@ -142,6 +142,8 @@ def _joined_members(tokens: list[str], vocab: SceneVocabulary, db, notes: list[s
         patterns = {m.pattern for _, _, m in keys}
         if not (patterns & _WITH_PATTERNS or ("tower" in patterns and len(lead) == 2)) or "spatial" in patterns:
             continue
+        while after.end + 1 < len(tokens) and tokens[after.end] in ("and", ",") and after.end + 1 in starts:
+            after = starts[after.end + 1]  # "together with the heart and the star"
         last = max((r for r in refs if r.end <= s), key=lambda r: r.end)  # the members named before "with"
         tail = next((t for t in _JOIN_TAILS if tuple(tokens[after.end:after.end + len(t)]) == t), ())
         e = after.end + len(tail)

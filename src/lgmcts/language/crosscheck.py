@@ -30,7 +30,7 @@ from lgmcts.errors import ParseError
 from lgmcts.goals import GoalSet
 from lgmcts.language import lexicon as lx
 from lgmcts.language.discourse import _paraphrases, _refs
-from lgmcts.language.offline import _typo_words
+from lgmcts.language.prepare import _typo_words
 from lgmcts.language.priors_db import DIRECTION_CUES, OPPOSITE, prior_database
 from lgmcts.language.typos import correct_tokens
 from lgmcts.language.vocabulary import SceneVocabulary

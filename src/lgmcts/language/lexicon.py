@@ -172,7 +172,7 @@ COMMON_WORDS = frozenset((
     "fight", "sight", "tight", "eight", "facing", "faces", "face", "start", "started", "starting", "begin",
     "stare", "stir", "scar", "car", "bowling", "blocking", "height", "weight", "bend", "blend", "font", "frost", "tower", "power", "lower", "slower",
     "spread", "scatter", "scattered", "apart", "kind", "good", "bit", "tad", "touch", "tiny", "slightly", "roughly",
-    "somewhat", "approximately", "about", "needs", "ought", "nest", "nested", "nesting", "together", "close", "closely", "cross", "across",
+    "somewhat", "approximately", "about", "needs", "ought", "more", "less", "nest", "nested", "nesting", "together", "close", "closely", "cross", "across",
 ))
 
 # Adjectives and adverbs before a pattern noun that say how well, not which pattern: "an evenly

@@ -2,6 +2,9 @@
 
 How an instruction becomes goals:
 
+0. **Prepare** the whole instruction (:func:`lgmcts.language.prepare.prepare`: typos, colloquial
+   wording, "the same X", pronouns and the other rewrites that need context), and read off the
+   sentences with tower order words (:mod:`lgmcts.language.towers`).
 1. **Split** at sentence punctuation, ``;``, ``:`` and the words *then*, *while*, *also*,
    *meanwhile*, *additionally* (with any ``and``/``,`` around them). A piece that does not
    parse as one clause is split again at ``,``/``and`` where both sides parse
@@ -32,11 +35,9 @@ from __future__ import annotations
 from dataclasses import replace
 
 from lgmcts.errors import ParseError
-from lgmcts.language import lexicon as lx, taxonomy
+from lgmcts.language import lexicon as lx
 from lgmcts.language.base import ParseResult
-from lgmcts.language.colloquial import smooth
-from lgmcts.language.recall import recall
-from lgmcts.language.discourse import rewrite
+from lgmcts.language.prepare import prepare
 from lgmcts.language.grounding import ObjectRef
 from lgmcts.language.vocabulary import SceneVocabulary
 from lgmcts.language.negation import negation_words, read_keep
@@ -53,7 +54,6 @@ from lgmcts.language.spans import (
     widen_pattern,
     words_of,
 )
-from lgmcts.language.typos import correct_tokens
 from lgmcts.scene.model import Scene
 
 MAX_INSTRUCTION_CHARS = 4000  # longer instructions are refused, not truncated
@@ -94,7 +94,7 @@ class OfflineParser:
                              remedy="Say what to do, e.g. 'put all blocks in a line'.")
         vocab = SceneVocabulary(scene)
         antecedents: list[str] = []
-        tokens, notes = _prepare(tokens, vocab, db, antecedents)
+        tokens, notes = prepare(tokens, vocab, db, antecedents)
         tokens, towers = split_ordered_towers(tokens, vocab, db)
         drafts: list[Draft] = []
         for piece in _split_hard(tokens):
@@ -323,85 +323,6 @@ def _keep_tail(tokens: list[str]) -> str:
             if (len(tail) >= 2 or tail[0] in ("alone", "untouched", "unmoved")) and tuple(tokens[k:k + len(tail)]) == tail:
                 return " ".join(tail)
     return ""
-
-
-def _prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
-             antecedents: list[str] | None = None) -> tuple[list[str], list[str]]:
-    """Typo correction (:mod:`lgmcts.language.typos`), colloquial wording (:mod:`lgmcts.language.colloquial`),
-    then the rewrites that need the whole instruction (:mod:`lgmcts.language.discourse`); returns tokens and notes."""
-    targets, known = _typo_words(vocab, db)
-    colors, nouns = _typo_context(vocab, targets)
-    tokens, notes = correct_tokens(tokens, targets, known, colors=colors, nouns=nouns)
-    tokens, plain = smooth(tokens, vocab, db)
-    tokens, back = recall(tokens, vocab)
-    plain += back
-    tokens, more = rewrite(tokens, vocab, antecedents)
-    return tokens, notes + plain + more
-
-
-_TYPO_CACHE: dict[tuple, tuple] = {}
-_CONTEXT_CACHE: dict[tuple, tuple[frozenset[str], frozenset[str]]] = {}
-
-
-def _typo_context(vocab: SceneVocabulary, targets: frozenset[str]) -> tuple[frozenset[str], frozenset[str]]:
-    """``(colour words, noun words)`` among the typo targets: what may resolve a tie by grammar."""
-    hit = _CONTEXT_CACHE.get(vocab.key)
-    if hit is None:
-        hit = (frozenset(w for w in targets if vocab.match_color([w], 0) is not None),
-               frozenset(w for w in targets if vocab.match_noun([w], 0) is not None))
-        if len(_CONTEXT_CACHE) > 64:
-            _CONTEXT_CACHE.clear()
-        _CONTEXT_CACHE[vocab.key] = hit
-    return hit
-
-
-def _typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozenset[str], frozenset[str]]:
-    """``(words a typo may be corrected to, words never corrected)`` for this scene and database."""
-    ck = (vocab.key, id(db))
-    hit = _TYPO_CACHE.get(ck)
-    if hit is not None and hit[0] is db:
-        return hit[1]
-    out = _build_typo_words(vocab, db)
-    if len(_TYPO_CACHE) > 64:
-        _TYPO_CACHE.clear()
-    _TYPO_CACHE[ck] = (db, out)
-    return out
-
-
-def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozenset[str], frozenset[str]]:
-    known = set(lx.FILLERS) | set(lx.VERBS) | set(lx.MENTION_VERBS) | set(lx.NUMBER_WORDS) | set(lx.NEGATION_WORDS)
-    known |= set(lx.KEEP_NEGATED_VERBS) | set(lx.KEEP_STAY_VERBS) | set(lx.KEEP_LEAD_VERBS) | set(lx.RELATION_GLUE)
-    known |= {w for tail in lx.KEEP_TAILS for w in tail} | {w for p in lx.ELSE_PHRASES for w in p}
-    known |= set(lx.GENERIC_NOUNS_SG) | set(lx.GENERIC_NOUNS_PL) | set(lx.EVERYTHING_WORDS) | set(_EXTRA_KNOWN)
-    known |= set(lx.KIND_MODIFIERS)
-    content = set(vocab.content_words()) | set(lx.DIRECTION_WORDS) | set(lx.KNOWN_COLORS)
-    content |= set(lx.TOWER_BOTTOM_WORDS) | set(lx.TOWER_TOP_WORDS) | set(lx.TOWER_MIDDLE_WORDS)
-    glue = (set(lx.FILLERS) | set(lx.RELATION_GLUE)) - set(lx.DIRECTION_WORDS)
-    content |= {w for k in db.keys for w in k.phrase.split() if w not in glue}  # not "side", "of"
-    for w in taxonomy.category_words():
-        content.update(w.split())
-        content.add(lx.plural(w.split()[-1]))
-    content = {w for w in content if len(w) >= 3}
-    # typos are corrected to content words and verbs only: a real word the parser does not know
-    # ("hide") must stay unknown rather than become a filler or glue word ("side")
-    # function words ("from", "with") are no target: a typo is never read as one, since they carry no goal
-    content -= (set(_EXTRA_KNOWN) | set(lx.FILLERS)) - set(vocab.content_words()) - set(lx.DIRECTION_WORDS) \
-        - set(lx.PATTERN_NOUNS) - set(lx.PATTERN_WORD_FAMILIES) - set(lx.TOWER_TOP_WORDS) - set(lx.TOWER_BOTTOM_WORDS) \
-        - set(lx.TOWER_MIDDLE_WORDS) - {w for k in db.keys for w in k.phrase.split() if len(k.phrase.split()) == 1}
-    verbs = {w for w in (*lx.VERBS, *lx.MENTION_VERBS, *lx.KEEP_NEGATED_VERBS, *lx.KEEP_LEAD_VERBS, "please")
-             if len(w) >= 4} | {"the", "and"}  # "teh", "adn": swapped letters only (3-letter rule)
-    return frozenset(content | verbs), frozenset(known)
-
-
-_EXTRA_KNOWN = ("except", "but", "other", "than", "apart", "excluding", "besides", "save", "whose", "same",
-                "color", "colour", "colors", "colours", "colored", "coloured", "like", "identical", "equal", "match",
-                "matches", "matching", "share", "shares", "sharing", "which", "who", "has", "having", "with",
-                "every", "each", "both", "any", "either", "these", "those", "this", "or", "id", "ids", "obj",
-                "number", "numbers", "from", "through", "between", "next", "near", "beside", "besides", "around",
-                "top", "bottom", "middle", "then", "under", "below", "above", "over", "onto", "atop", "upon",
-                "tower", "stack", "row", "line", "ring", "circle", "pile", "square", "one", "another", "one",
-                "first", "last", "second", "third", "fourth", "order", "any", "where", "is", "are", "was", "were",
-                "matter", "matters", "regardless", "whatever", "whichever", "shade", "hue")
 
 
 def _split_hard(tokens: list[str]) -> list[list[str]]:

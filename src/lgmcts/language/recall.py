@@ -39,6 +39,8 @@ _SAME_LEADS = (("the", "very", "same"), ("that", "very", "same"), ("the", "same"
 _ANCHOR_BEFORE = frozenset(("of", "behind", "before", "beyond", "on", "onto", "atop", "upon", "under", "beneath",
                             "below", "than"))
 _ON_GAPS = (("on",), ("onto",), ("atop",), ("upon",), ("on", "top", "of"), ("on", "to"), ("on", "the", "top", "of"))
+_GAP_LEADS = frozenset(("goes", "go", "is", "be", "should", "must", "sits", "placed", "put", "set", "stacked",
+                        "then", "and", "now"))
 _THAT_PHRASES = (("that", "one"), ("this", "one"), ("the", "last", "one"), ("that",), ("this",))
 _ON_LEADS = (("on", "top", "of"), ("on", "the", "top", "of"), ("on",), ("onto",), ("atop",), ("upon",))
 
@@ -114,7 +116,7 @@ def _on_that(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> lis
         if that is None or (len(that) == 1 and vocab.match_noun(tokens, h + 1) is not None):
             continue  # "on that block" is a reference of its own
         refs = _refs(tokens[:k], vocab)
-        tops = [a for a, b in zip(refs, refs[1:]) if tuple(tokens[a.end:b.start]) in _ON_GAPS and _definite(a)]
+        tops = [a for a, b in zip(refs, refs[1:]) if _on_gap(tokens[a.end:b.start]) and _definite(a)]
         if not tops:
             continue
         top = tops[-1]
@@ -122,3 +124,11 @@ def _on_that(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> lis
         notes.append(f"'{' '.join(tokens[k:h + len(that)])}' -> '{' '.join([*lead, *new])}' (the object placed last)")
         return _on_that(tokens[:h] + new + tokens[h + len(that):], vocab, notes)
     return tokens
+
+
+def _on_gap(gap: list[str]) -> bool:
+    """The words between A and B say "A on B" ("on", "goes on top of", "should be stacked onto")."""
+    k = 0
+    while k < len(gap) - 1 and gap[k] in _GAP_LEADS:
+        k += 1
+    return tuple(gap[k:]) in _ON_GAPS
