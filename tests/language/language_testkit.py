@@ -35,7 +35,8 @@ SCENES_DIR = DATA / "parse_scenes"  # one lgmcts.scene/1 file per scene name (al
 CASE_FILES = ("parse_cases.jsonl", "parse_cases_heldback.jsonl", "parse_cases_fresh.jsonl", "parse_cases_v3.jsonl",
               "parse_cases_outsider.jsonl",  # outsider: first run 244/252 (96.8%), 0 silently wrong
               "parse_cases_outsider2.jsonl",  # second outsider: first run 180/193 (93.3%), 2 scored silently wrong
-              "parse_cases_v4.jsonl")  # new phrasing families, written before the code: first run 90/128 (70.3%)
+              "parse_cases_v4.jsonl",  # new phrasing families, written before the code: first run 90/128 (70.3%)
+              "parse_cases_v5.jsonl")  # a second round of families: first run 63/76 (82.9%)
 
 
 def load_case_scenes() -> dict:

@@ -21,6 +21,11 @@ evidence. Every rule is data (the tables below) plus the context that licenses i
    them") or no object after "with" leaves the words alone (refused as before). The joined
    members move next to the members named before them ("the phones should end up in a row
    together with the bottle" is "the phones and the bottle should end up in a row").
+6. **Objects added with "too"** after a relation's reference object move as well: "put the star
+   behind the bottle and the heart too" is "put the star and the heart behind the bottle".
+7. **Small forms**: a polite "if you can" / "if possible" is dropped, any other "if" is a condition
+   (a ParseError); "further left than X" is "left of X"; "infornt" is "in front"; an exclusion
+   between commas ("the mugs, except the blue one, behind ...") belongs to the phrase before it.
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> from lgmcts.language.vocabulary import SceneVocabulary
@@ -61,6 +66,16 @@ MODAL_PHRASES = ((r"\b(?:would|could|will) you be so (?:kind|good) as to\b", "")
                  (r"\b(?:needs|need|has|have|ought|got) to be\b", "be"),
                  (r"\b(?:needs|need|has|have|ought|got) to (?=(?:put|place|move|stack|line|arrange|go|sit|end))", ""))
 _MODAL_RES = tuple((re.compile(p), r) for p, r in MODAL_PHRASES)
+# "if you can", "if possible": politeness; any other "if" is a condition the parser cannot check
+_POLITE_IF = re.compile(r"(?:,? )?\bif (?:you (?:can|could|would|will|like|want|wish|please|do not mind|are able|"
+                        r"have time)|possible|at all possible|needed|necessary|that is (?:ok|okay|fine|alright)|"
+                        r"that works|you can manage)\b(?: ,)?")
+# Comparatives of a side: "further left than X" is "left of X"
+_FURTHER = re.compile(r"\b(?:further|farther|more) (?:to the )?(left|right) (?:than|of)\b")
+# "infornt", "infrnt": "infront" (lexicon) with one slip
+_IN_FRONT_SLIPS = re.compile(r"\bin(?:fornt|frnot|frnt|fron|fromt|frotn|ftont|frunt|froont|fronnt)\b")
+# An exclusion between commas belongs to the noun phrase before it: "the mugs, except the blue one, behind"
+_EXCEPT_COMMAS = re.compile(r", ((?:except for|except|apart from|other than|but not|excluding|save for) [a-z0-9 ]+?) ,")
 _NEITHER = re.compile(r"\b(?P<lead>(?:that|which|who) (?:is|are) |(?P<noun>[a-z]+) )neither (?P<a>[a-z]+) "
                       r"nor (?P<b>[a-z]+)\b")
 _OFF = re.compile(r"\b(left|right|front|side) off (?=the|a|an|one|object|its|their)\b")
@@ -80,6 +95,15 @@ def smooth(tokens: list[str], vocab: SceneVocabulary, db) -> tuple[list[str], li
         for m in pattern.finditer(text):
             notes.append(f"'{m.group(0)}' read as '{repl}'" if repl else f"'{m.group(0)}' dropped (a polite request)")
         text = re.sub(r"  +", " ", pattern.sub(repl, text)).strip()
+    for rx, repl, what in ((_POLITE_IF, "", "a polite 'if'"), (_FURTHER, r"\1 of", "a comparative of a side"),
+                           (_IN_FRONT_SLIPS, "in front", "a slip of 'infront'"), (_EXCEPT_COMMAS, r" \1 ",
+                                                                              "an exclusion between commas")):
+        for m in rx.finditer(text):
+            notes.append(f"'{m.group(0).strip(' ,')}' read as '{m.expand(repl).strip()}' ({what})")
+        text = re.sub(r"  +", " ", rx.sub(repl, text)).strip()
+    if re.search(r"\bif\b", text):
+        raise ParseError(f"'{text}' has a condition ('if ...'); the parser does not check conditions.",
+                         remedy="Say what to do without the condition, or check it yourself first.")
     if "neither" in text:
         text = _neither(text, vocab, notes)
     for m in _OFF.finditer(text):
@@ -88,7 +112,38 @@ def smooth(tokens: list[str], vocab: SceneVocabulary, db) -> tuple[list[str], li
     tokens = text.split()
     if "with" in tokens:
         tokens = _joined_members(tokens, vocab, db, notes)
+    if {"too", "also", "well"} & set(tokens):
+        tokens = _also_moved(tokens, vocab, notes)
     return tokens, notes
+
+
+def _also_moved(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"put the star behind the bottle and the heart too" -> "put the star and the heart behind the
+    bottle": an object added after the reference object with "too"/"as well" moves as well."""
+    try:
+        refs = find_refs(tokens, vocab, [False] * len(tokens))
+    except ParseError:
+        return tokens
+    for b, c in zip(refs, refs[1:]):
+        tail = next((t for t in _JOIN_TAILS if tuple(tokens[c.end:c.end + len(t)]) == t), ())
+        if not tail or tokens[b.end:c.start] not in (["and"], [","], [",", "and"]):
+            continue
+        e = c.end + len(tail)
+        if e < len(tokens) and tokens[e] not in _CLAUSE_END:
+            continue
+        s, _ = _clause(tokens, b.start)
+        while s > 0 and tokens[s - 1] == ",":  # the clause runs back over commas: "behind the bottle, the heart"
+            s, _ = _clause(tokens, s - 1)
+        sides = [k for k in range(s, b.start) if tokens[k] in lx.DIRECTION_WORDS]
+        movers = [r for r in refs if s <= r.start and sides and r.end <= sides[0]]
+        if not sides or not movers:
+            continue
+        a = movers[-1]
+        new = tokens[:a.end] + ["and", *tokens[c.start:c.end]] + tokens[a.end:b.end] + tokens[e:]
+        notes.append(f"'{' '.join(tokens[b.end:e])}' after the reference object read as 'and {c.words}' "
+                     f"moved too")
+        return _also_moved(new, vocab, notes)
+    return tokens
 
 
 def _hedges(text: str, notes: list[str]) -> str:

@@ -70,7 +70,8 @@ VERBS = frozenset((
     "sorting", "pushing", "sliding", "taking", "transferring", "dropping",
     "formulate", "align", "aligning", "goes", "go", "sit", "sits", "stand", "stands", "belong", "belongs",
     "end", "ends", "collect", "collecting", "assemble", "assembling", "construct", "constructing", "try",
-    "trying", "attempt",
+    "trying", "attempt", "pop", "stick", "plonk", "shove", "chuck", "park", "nudge", "scoot", "pull", "popping",
+    "sticking", "shoving", "parking",
 ))
 
 # Verbs that only bring an object into the conversation ("pick up the cup and put it ..."):
@@ -143,7 +144,8 @@ FILLERS = frozenset((
     "workspace", "area", "their", "positions", "position", "located", "placed", "put", "moved", "am", "have",
     "mind", "lets", "get", "end", "up", "should", "form", "arranged", "for", "ready", "quickly", "gently",
     "exactly", "really", "possible", "if", "could", "would", "might", "may", "shall", "everyone", "dear",
-    "u", "pls", "plz", "pleez", "thx", "ty", "ya", "yo", "asap", "does", "did", "this", "following", "hi", "hello", "alright", "allright", "very", "much",
+    "u", "pls", "plz", "pleez", "thx", "ty", "ya", "yo", "lol", "haha", "cheers", "mate", "buddy", "btw", "yeah",
+    "yep", "um", "uh", "hmm", "oh", "asap", "does", "did", "this", "following", "hi", "hello", "alright", "allright", "very", "much",
 ))
 
 # Ordinary English words that the typo corrector never changes: each is a real word, so it is no

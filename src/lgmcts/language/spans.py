@@ -37,7 +37,8 @@ _RELATION_START = frozenset(("to", "on", "at", "in", "directly", "just", "slight
                              "towards", "toward"))
 _RELATION_END = frozenset(("of", "side"))
 _RELATION_ADVERBS = frozenset(("directly", "just", "slightly", "immediately", "exactly", "somewhere"))
-_ON_PHRASES = (("on", "top", "of"), ("on", "to"), ("onto",), ("atop",), ("upon",), ("on",), ("over",))
+_ON_PHRASES = (("on", "top", "of"), ("on", "to"), ("onto",), ("atop",), ("upon",), ("on",), ("over",),
+               ("onto", "the", "top", "of"), ("on", "the", "top", "of"), ("onto", "top", "of"), ("up", "on"))
 _UNDER_PHRASES = (("under",), ("underneath",), ("beneath",), ("below",), ("directly", "under"),
                   ("directly", "beneath"), ("right", "under"), ("just", "under"))
 _ORDER = ("left", "right", "front", "behind")
