@@ -172,3 +172,47 @@ def test_a_tower_and_a_relation_in_one_clause_are_two_goals():
     got = goals_of("put the green block on the red block and put the heart in front of it", MIXED)
     assert any(g.pattern == "tower" and list(g.objects) == [0, 2] for g in got)
     assert all(list(g.objects) == [12] for g in got if g.pattern == "spatial")  # never the green block too
+
+
+# -- second round: objects added with "too", conditions, comparatives, slips --------------------------
+
+def test_an_object_added_with_too_after_the_reference_object_moves_as_well():
+    agree("place the heart in front of the red bowl and the star as well", [["spatial", [12, 13], ["front"], 4]])
+    agree("the red mug goes left of the plate, and the blue mug too", [["spatial", [0, 1], ["left"], 9]], OFFICE)
+
+
+def test_too_after_a_second_request_is_no_extra_mover():
+    agree("put the heart behind the bottle and line up the cups too",
+          [["spatial", [12], ["behind"], 9], ["line", [6, 7, 8]]])
+
+
+@pytest.mark.parametrize("text", ["stack the cups, if you could", "if possible, stack the cups",
+                                  "stack the cups if you don't mind"])
+def test_a_polite_if_asks_for_nothing(text):
+    agree(text, [["tower", [6, 7, 8]]], any_order=True)
+
+
+@pytest.mark.parametrize("text", ["stack the cups if the bottle is white", "if there is room, line up the phones",
+                                  "put the heart behind the star if it fits"])
+def test_a_condition_is_refused(text):
+    assert "condition" in refusal_of(text, MIXED)
+
+
+def test_a_comparative_of_a_side_is_that_side():
+    agree("move the heart farther to the right than the bottle", [["spatial", [12], ["right"], 9]])
+    agree("the star should end up more to the left than the red bowl", [["spatial", [13], ["left"], 4]])
+
+
+def test_slips_of_in_front_and_commas_around_an_exclusion():
+    agree("set the heart infrnt of the bottle", [["spatial", [12], ["front"], 9]])
+    agree("put the blocks, apart from the green one, behind the bottle", [["spatial", [0, 1, 3], ["behind"], 9]])
+
+
+@pytest.mark.parametrize("verb", ["pop", "stick", "plonk", "shove", "park", "nudge"])
+def test_placement_verbs_with_a_relation(verb):
+    agree(f"{verb} the heart behind the bottle", [["spatial", [12], ["behind"], 9]])
+
+
+def test_a_placement_verb_without_a_place_is_still_refused():
+    refusal_of("chuck the heart", MIXED)
+    refusal_of("throw the heart behind the bottle", MIXED)  # 'throw' is no placement verb here
