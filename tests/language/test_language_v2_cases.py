@@ -47,6 +47,11 @@ V4 = load_cases("parse_cases_v4.jsonl")
 # relabelled a refusal (a line has no order to keep it), one ill-formed case dropped. The miss still
 # refused is a strict xfail: "in a line with the stars" stays refused like "in a circle with the heart".
 V5 = load_cases("parse_cases_v5.jsonl")
+# a third round (result clauses, "do the same with X", "both go", "everything else" after "A on B",
+# colour groups, several sentences), written and scored before its rules: first run 49/53 (92.5%),
+# 0 silently wrong, 4 refused; one relabelled a refusal ("line up the cups, but leave the white one
+# where it is" reads like "stack the blocks but don't touch the red block", which the files refuse)
+V6 = load_cases("parse_cases_v6.jsonl")
 V5_MISSES = {k for k, c in enumerate(V5) if c["text"] == "put the hearts in a line with the stars"}
 
 
@@ -93,7 +98,8 @@ def check_case(case, *, keyword: bool):
 
 @pytest.mark.parametrize("case", V4 + [
     pytest.param(c, marks=pytest.mark.xfail(strict=True, reason="refused: a known miss")) if k in V5_MISSES else c
-    for k, c in enumerate(V5)],
-    ids=[f"v4-{k}:{c['text'][:40]}" for k, c in enumerate(V4)] + [f"v5-{k}:{c['text'][:40]}" for k, c in enumerate(V5)])
+    for k, c in enumerate(V5)] + V6,
+    ids=[f"v4-{k}:{c['text'][:40]}" for k, c in enumerate(V4)] + [f"v5-{k}:{c['text'][:40]}" for k, c in enumerate(V5)]
+    + [f"v6-{k}:{c['text'][:40]}" for k, c in enumerate(V6)])
 def test_phrasing_family_case(case):
     check_case(case, keyword=False)

@@ -216,3 +216,26 @@ def test_placement_verbs_with_a_relation(verb):
 def test_a_placement_verb_without_a_place_is_still_refused():
     refusal_of("chuck the heart", MIXED)
     refusal_of("throw the heart behind the bottle", MIXED)  # 'throw' is no placement verb here
+
+
+# -- third round: "do the same with X", "both", "everything else" after "A on B" ---------------------
+
+def test_do_the_same_with_x_repeats_the_clause_before_for_x():
+    agree("move the heart in front of the bottle and then do the same for the star",
+          [["spatial", [12], ["front"], 9], ["spatial", [13], ["front"], 9]])
+    agree("put the cups in a circle. The same with the blocks.", [["circle", [6, 7, 8]], ["circle", [0, 1, 2, 3]]])
+
+
+def test_do_the_same_without_a_clause_before_is_refused():
+    refusal_of("do the same with the heart", MIXED)
+
+
+def test_both_after_two_joined_objects_is_dropped_but_not_after_three():
+    agree("the white cup and the bottle both go to the right of the heart", [["spatial", [8, 9], ["right"], 12]])
+    refusal_of("the white cup, the bottle and the star both go right of the heart", MIXED)
+
+
+def test_everything_else_after_a_on_b_keeps_neither_of_them():
+    got = goals_of("put the blue block on the green block and leave everything else alone", MIXED)
+    kept = {i for g in got if g.pattern == "keep" for i in g.objects}
+    assert kept == set(range(14)) - {1, 2}

@@ -25,7 +25,8 @@ evidence. Every rule is data (the tables below) plus the context that licenses i
    behind the bottle and the heart too" is "put the star and the heart behind the bottle".
 7. **Small forms**: a polite "if you can" / "if possible" is dropped, any other "if" is a condition
    (a ParseError); "further left than X" is "left of X"; "infornt" is "in front"; an exclusion
-   between commas ("the mugs, except the blue one, behind ...") belongs to the phrase before it.
+   between commas ("the mugs, except the blue one, behind ...") belongs to the phrase before it;
+   "both" after two objects ("the star and the heart both go behind ...") is dropped.
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> from lgmcts.language.vocabulary import SceneVocabulary
@@ -114,7 +115,30 @@ def smooth(tokens: list[str], vocab: SceneVocabulary, db) -> tuple[list[str], li
         tokens = _joined_members(tokens, vocab, db, notes)
     if {"too", "also", "well"} & set(tokens):
         tokens = _also_moved(tokens, vocab, notes)
+    if "both" in tokens:
+        tokens = _floating_both(tokens, vocab, notes)
     return tokens, notes
+
+
+def _floating_both(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"the star and the heart both go behind the plate": a "both" after two objects joined by
+    "and" (or after a phrase naming exactly two) says nothing more; before a noun it stays."""
+    try:
+        refs = find_refs(tokens, vocab, [False] * len(tokens))
+    except ParseError:
+        return tokens
+    ends = {r.end: (j, r) for j, r in enumerate(refs)}
+    for k, t in enumerate(tokens):
+        if t != "both" or k not in ends or k + 1 in {r.start for r in refs}:
+            continue
+        j, r = ends[k]
+        def gap(a: int) -> list[str]:  # the words between refs[a - 1] and refs[a]
+            return tokens[refs[a - 1].end:refs[a].start] if a > 0 else []
+        pair = gap(j) == ["and"] and gap(j - 1) not in (["and"], [","])  # two objects, not a list of three
+        if pair or (r.mode == "all" and len(r.candidates) == 2):
+            notes.append(f"'both' after '{' '.join(tokens[(refs[j - 1].start if pair else r.start):k])}' dropped")
+            return _floating_both(tokens[:k] + tokens[k + 1:], vocab, notes)
+    return tokens
 
 
 def _also_moved(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:

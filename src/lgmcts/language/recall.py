@@ -14,6 +14,8 @@ before :mod:`lgmcts.language.discourse`) and returns new tokens and one note per
    one") after "A on B" is A, the object placed last: "stack the yellow block on the blue one,
    and the red block on top of that" -> "... on top of the yellow block" (one tower blue, yellow,
    red). Without an "A on B" before it the words stay, to be refused.
+3. **"do the same with X"** ("the same for X", "same goes for X") is the clause before with X in
+   place of its first object: "put the star behind the plate, then do the same with the heart".
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> from lgmcts.language.vocabulary import SceneVocabulary
@@ -52,7 +54,44 @@ def recall(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[s
         tokens = _the_same(tokens, vocab, notes)
     if "that" in tokens or "this" in tokens or "last" in tokens:
         tokens = _on_that(tokens, vocab, notes)
+    if "same" in tokens:
+        tokens = _do_the_same(tokens, vocab, notes)
     return tokens, notes
+
+
+_SAME_DO = (("do", "the", "same", "thing", "with"), ("do", "the", "same", "with"), ("do", "the", "same", "for"),
+            ("do", "the", "same", "to"), ("the", "same", "for"), ("the", "same", "with"), ("same", "for"),
+            ("same", "with"), ("same", "goes", "for"))
+_CLAUSE_STOPS = frozenset((",", ";", ".", "!", "?", ":", "then", "and"))
+
+
+def _do_the_same(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"put the star behind the plate, then do the same with the heart" -> "..., then put the heart
+    behind the plate": the clause before with its first object replaced."""
+    for k in range(len(tokens)):
+        lead = next((ld for ld in _SAME_DO if tuple(tokens[k:k + len(ld)]) == ld), None)
+        if lead is None:
+            continue
+        refs_after = _refs(tokens[k + len(lead):], vocab)
+        if not refs_after or refs_after[0].start != 0:
+            continue
+        new_obj = tokens[k + len(lead):k + len(lead) + refs_after[0].end]
+        e = k  # the clause before: back over the separators, then to the previous stop
+        while e > 0 and tokens[e - 1] in _CLAUSE_STOPS:
+            e -= 1
+        s = e
+        while s > 0 and tokens[s - 1] not in _CLAUSE_STOPS:
+            s -= 1
+        before = _refs(tokens[s:e], vocab)
+        if not before:
+            continue
+        first = before[0]
+        copy = tokens[s:s + first.start] + new_obj + tokens[s + first.end:e]
+        rest = k + len(lead) + refs_after[0].end
+        notes.append(f"'{' '.join(tokens[k:rest])}' read as '{' '.join(copy)}' (the clause before, for "
+                     f"{' '.join(new_obj)})")
+        return _do_the_same(tokens[:k] + copy + tokens[rest:], vocab, notes)
+    return tokens
 
 
 def _refs(tokens: list[str], vocab: SceneVocabulary) -> list[ObjectRef]:

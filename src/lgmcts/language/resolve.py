@@ -89,6 +89,8 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
         moved_ids.append(tuple(ids))
     all_moved = {i for k, ids in enumerate(moved_ids) if drafts[k].pattern != "keep" for i in ids}
     named = {i for ids in moved_ids for i in ids}  # moved or kept by another goal (anchors stay: kept)
+    named |= {i for d in drafts if d.pair_tower and d.anchor is not None and d.anchor.mode != "choose"
+              for i in _definite_ids(d.anchor, scene)}  # the bottom of "A on B" is in the tower, not kept
     for k, d in enumerate(drafts):
         if d.rest:
             moved_ids[k] = tuple(i for i in scene.ids if i not in named)
