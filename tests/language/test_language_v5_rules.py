@@ -239,3 +239,16 @@ def test_everything_else_after_a_on_b_keeps_neither_of_them():
     got = goals_of("put the blue block on the green block and leave everything else alone", MIXED)
     kept = {i for g in got if g.pattern == "keep" for i in g.objects}
     assert kept == set(range(14)) - {1, 2}
+
+
+# -- a distance to an object is no side ---------------------------------------------------------------
+
+@pytest.mark.parametrize("text", ["put the heart closer to the star", "bring the star nearer to the bottle",
+                                  "move the heart further from the star", "the star goes farther away from the cups"])
+def test_closer_to_an_object_is_refused_never_read_as_front_or_behind(text):
+    assert "how near" in refusal_of(text, MIXED)
+
+
+def test_closer_to_the_viewer_than_an_object_is_still_a_side():
+    agree("put the heart closer to me than the star", [["spatial", [12], ["front"], 13]])
+    agree("put the heart further from the robot than the star", [["spatial", [12], ["behind"], 13]])

@@ -26,7 +26,9 @@ evidence. Every rule is data (the tables below) plus the context that licenses i
 7. **Small forms**: a polite "if you can" / "if possible" is dropped, any other "if" is a condition
    (a ParseError); "further left than X" is "left of X"; "infornt" is "in front"; an exclusion
    between commas ("the mugs, except the blue one, behind ...") belongs to the phrase before it;
-   "both" after two objects ("the star and the heart both go behind ...") is dropped.
+   "both" after two objects ("the star and the heart both go behind ...") is dropped; "closer to the
+   star" / "further from the bowl" without "than" (and not the robot or the viewer) is a distance, not
+   a side: a ParseError (never read as front / behind).
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> from lgmcts.language.vocabulary import SceneVocabulary
@@ -73,6 +75,10 @@ _POLITE_IF = re.compile(r"(?:,? )?\bif (?:you (?:can|could|would|will|like|want|
                         r"that works|you can manage)\b(?: ,)?")
 # Comparatives of a side: "further left than X" is "left of X"
 _FURTHER = re.compile(r"\b(?:further|farther|more) (?:to the )?(left|right) (?:than|of)\b")
+# "closer to the star", "further from the bowl" (no "than", not the robot): a distance, never a side
+_VIEWER = r"(?:the robot|the camera|the viewer|me|you|us|yourself|the robot arm)\b"
+_NEARER_TO_OBJECT = re.compile(r"\b(?:closer|nearer|further|farther)(?: away)? (?:to|from) (?!" + _VIEWER +
+                               r")(?:(?!\bthan\b)[^,;.!?])*(?=[,;.!?]|$)")
 # "infornt", "infrnt": "infront" (lexicon) with one slip
 _IN_FRONT_SLIPS = re.compile(r"\bin(?:fornt|frnot|frnt|fron|fromt|frotn|ftont|frunt|froont|fronnt)\b")
 # An exclusion between commas belongs to the noun phrase before it: "the mugs, except the blue one, behind"
@@ -102,6 +108,11 @@ def smooth(tokens: list[str], vocab: SceneVocabulary, db) -> tuple[list[str], li
         for m in rx.finditer(text):
             notes.append(f"'{m.group(0).strip(' ,')}' read as '{m.expand(repl).strip()}' ({what})")
         text = re.sub(r"  +", " ", rx.sub(repl, text)).strip()
+    near = _NEARER_TO_OBJECT.search(text)
+    if near:
+        raise ParseError(f"'{near.group(0).strip()}' says how near, not on which side; the parser reads "
+                         f"'closer to me than X' / 'farther from the robot than X' (front / behind) but no distance "
+                         f"to an object.", remedy="Say the side: left of, right of, in front of or behind.")
     if re.search(r"\bif\b", text):
         raise ParseError(f"'{text}' has a condition ('if ...'); the parser does not check conditions.",
                          remedy="Say what to do without the condition, or check it yourself first.")
