@@ -252,3 +252,8 @@ def test_closer_to_an_object_is_refused_never_read_as_front_or_behind(text):
 def test_closer_to_the_viewer_than_an_object_is_still_a_side():
     agree("put the heart closer to me than the star", [["spatial", [12], ["front"], 13]])
     agree("put the heart further from the robot than the star", [["spatial", [12], ["behind"], 13]])
+
+
+def test_on_top_of_that_after_one_anaphora_points_at_the_last_placed():
+    agree("put the red block on the blue one, then the green one on top of that, and the yellow one on top of that",
+          [["tower", [1, 0, 2, 3]]])

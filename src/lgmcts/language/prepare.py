@@ -2,9 +2,10 @@
 
 :func:`prepare` is the first step of :class:`~lgmcts.language.offline.OfflineParser`: typos
 (:mod:`lgmcts.language.typos`, against the words this scene and the prior database make
-meaningful), then colloquial wording (:mod:`lgmcts.language.colloquial`), words that point back
-(:mod:`lgmcts.language.recall`) and the rewrites that need the whole instruction
-(:mod:`lgmcts.language.discourse`). It returns the new tokens and one note per change.
+meaningful), then colloquial wording (:mod:`lgmcts.language.colloquial`), the rewrites that need
+the whole instruction (:mod:`lgmcts.language.discourse`) and words that point back
+(:mod:`lgmcts.language.recall`, last: "the green one" is "the green block" by then). It returns
+the new tokens and one note per change.
 """
 
 from __future__ import annotations
@@ -26,10 +27,9 @@ def prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
     colors, nouns = _typo_context(vocab, targets)
     tokens, notes = correct_tokens(tokens, targets, known, colors=colors, nouns=nouns)
     tokens, plain = smooth(tokens, vocab, db)
-    tokens, back = recall(tokens, vocab)
-    plain += back
     tokens, more = rewrite(tokens, vocab, antecedents)
-    return tokens, notes + plain + more
+    tokens, back = recall(tokens, vocab)  # after "the green one" -> "the green block" (an object to point at)
+    return tokens, notes + plain + more + back
 
 
 _TYPO_CACHE: dict[tuple, tuple] = {}

@@ -1,7 +1,7 @@
 """Words that point back at an object named before: "the same X", "on top of that".
 
-:func:`recall` runs on the whole instruction's tokens (after :mod:`lgmcts.language.colloquial`,
-before :mod:`lgmcts.language.discourse`) and returns new tokens and one note per rewrite:
+:func:`recall` runs on the whole instruction's tokens (after :mod:`lgmcts.language.colloquial`
+and :mod:`lgmcts.language.discourse`) and returns new tokens and one note per rewrite:
 
 1. **"the same X"** ("that same X", "this same X", "the very same X"; X a scene noun) is the one
    object of kind X named before it by a definite phrase: "put the star behind the green mug and
