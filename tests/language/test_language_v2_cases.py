@@ -33,7 +33,26 @@ OUTSIDER = load_cases("parse_cases_outsider.jsonl")
 # still refused are strict xfails:
 # fixing one turns its xfail into a failure, and it is then taken off this list.
 OUTSIDER2 = load_cases("parse_cases_outsider2.jsonl")
-OUTSIDER2_MISSES = {7, 12, 22, 25, 39, 80, 130, 145, 151, 157}
+OUTSIDER2_MISSES: set[int] = set()
+# families of phrasings no case file had (hedges, "together with", "neither ... nor", "the same X",
+# "on top of that", order words, polite and result forms, several sentences), written before the
+# code that reads them was looked at: first run 90/128 (70.3%), 36 refused; 2 scored silently wrong
+# were labelled against the parser's documented choice ("two of the X" moved: the lowest ids), as
+# parse_cases.jsonl has it, and relabelled. Refusal key words are the writer's guesses (not checked).
+V4 = load_cases("parse_cases_v4.jsonl")
+# a second round of such families (chat fillers, placement verbs, comparatives of a side, "the
+# heart too", conditions, "onto the top of", exclusions between commas), written and scored before
+# the rules for them: first run 63/76 (82.9%), 12 refused, 1 scored silently wrong whose label was
+# wrong ("if you can" is politeness, not a condition), relabelled; "in alphabetical order in a row"
+# relabelled a refusal (a line has no order to keep it), one ill-formed case dropped. The miss still
+# refused is a strict xfail: "in a line with the stars" stays refused like "in a circle with the heart".
+V5 = load_cases("parse_cases_v5.jsonl")
+# a third round (result clauses, "do the same with X", "both go", "everything else" after "A on B",
+# colour groups, several sentences), written and scored before its rules: first run 49/53 (92.5%),
+# 0 silently wrong, 4 refused; one relabelled a refusal ("line up the cups, but leave the white one
+# where it is" reads like "stack the blocks but don't touch the red block", which the files refuse)
+V6 = load_cases("parse_cases_v6.jsonl")
+V5_MISSES = {k for k, c in enumerate(V5) if c["text"] == "put the hearts in a line with the stars"}
 
 
 def test_the_held_back_set_is_large_and_varied():
@@ -75,3 +94,12 @@ def check_case(case, *, keyword: bool):
     assert goals_agree(result.goals, case["goals"], any_order=bool(case.get("any_order"))), \
         [g.to_dict() for g in result.goals]
     assert len(result.evidence) == len(result.goals)
+
+
+@pytest.mark.parametrize("case", V4 + [
+    pytest.param(c, marks=pytest.mark.xfail(strict=True, reason="refused: a known miss")) if k in V5_MISSES else c
+    for k, c in enumerate(V5)] + V6,
+    ids=[f"v4-{k}:{c['text'][:40]}" for k, c in enumerate(V4)] + [f"v5-{k}:{c['text'][:40]}" for k, c in enumerate(V5)]
+    + [f"v6-{k}:{c['text'][:40]}" for k, c in enumerate(V6)])
+def test_phrasing_family_case(case):
+    check_case(case, keyword=False)
