@@ -6,6 +6,7 @@ import pytest
 
 import lgmcts
 from lgmcts.client import AuthError, Client, RequestError, ServiceUnavailableError
+from lgmcts.planner import plan_from_dict
 from servicekit import example, free_port
 
 DEMO = example("demo-unstack-relocate")
@@ -25,7 +26,7 @@ def test_client_round_trip_with_library_values(client, http):
     assert plan == http.post("/v1/plan", json={"scene": DEMO["scene"], "goal": parsed["goals"],
                                                "options": {"seed": 1}}).json() | {"stats": plan["stats"]}
     assert plan["status"] == "solved"
-    as_value = lgmcts.planner.plan_from_dict(plan)
+    as_value = plan_from_dict(plan)
     assert client.validate(scene, goals, as_value) == client.validate_plan(DEMO["scene"], parsed["goals"], plan) == {
         "ok": True, "action": None, "message": ""}
     run = client.execute(scene, plan, goals=goals, mode="fast")
