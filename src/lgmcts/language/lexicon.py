@@ -16,6 +16,8 @@ from __future__ import annotations
 import re
 import unicodedata
 
+from lgmcts.language import wordbook
+
 # Clause separators kept as their own tokens by tokenize().
 PUNCT_TOKENS = (";", ".", ",", "!", "?", ":")
 
@@ -41,7 +43,7 @@ SYNONYM_GROUPS: tuple[frozenset[str], ...] = tuple(frozenset(g) for g in (
 # single one out, and the scene does not know, so such a word is refused rather than dropped.
 KIND_MODIFIERS = frozenset(("soda", "coke", "drink", "drinks", "drinking", "water", "coffee", "tea", "juice",
                             "milk", "beer", "wine", "soup", "cereal", "dinner", "dessert", "salad", "serving",
-                            "mixing", "toy", "building", "cooking"))
+                            "mixing", "toy", "building", "cooking")) | frozenset(wordbook.builtin_list("kind_modifiers"))
 
 # Words that refer to objects of any kind ("all red objects", "the yellow things").
 GENERIC_NOUNS_SG = ("object", "thing", "item", "one", "piece", "toy")
@@ -71,7 +73,7 @@ VERBS = frozenset((
     "formulate", "align", "aligning", "goes", "go", "sit", "sits", "stand", "stands", "belong", "belongs",
     "end", "ends", "collect", "collecting", "assemble", "assembling", "construct", "constructing", "try",
     "trying", "attempt",
-))
+)) | frozenset(wordbook.builtin_list("verbs"))  # "pop the duck behind the towel"
 
 # Verbs that only bring an object into the conversation ("pick up the cup and put it ..."):
 # a clause made of one of them and object references sets up a pronoun and asks for nothing.
@@ -144,7 +146,7 @@ FILLERS = frozenset((
     "mind", "lets", "get", "end", "up", "should", "form", "arranged", "for", "ready", "quickly", "gently",
     "exactly", "really", "possible", "if", "could", "would", "might", "may", "shall", "everyone", "dear",
     "u", "pls", "plz", "pleez", "thx", "ty", "ya", "yo", "asap", "does", "did", "this", "following", "hi", "hello", "alright", "allright", "very", "much",
-))
+)) | frozenset(wordbook.builtin_list("fillers"))  # "um", "cheers": lgmcts/data/language_words.json
 
 # Ordinary English words that the typo corrector never changes: each is a real word, so it is no
 # misspelling of a lexicon word ("spaced" is not "stacked", "orderly" is not "order"). The parser
@@ -251,6 +253,8 @@ def name_tokens(name: str) -> tuple[str, ...]:
 
 def plural(word: str) -> str:
     """English plural of one word ("box" -> "boxes", "strawberry" -> "strawberries")."""
+    if wordbook.is_plural_only(word):  # "scissors": one object, and its plural
+        return word
     if word in _IRREGULAR_PLURALS:
         return _IRREGULAR_PLURALS[word]
     if re.search(r"(s|x|z|ch|sh)$", word):
@@ -262,6 +266,8 @@ def plural(word: str) -> str:
 
 def singular(word: str) -> str:
     """English singular of one word; the word itself when it does not look plural."""
+    if wordbook.is_plural_only(word):
+        return word
     if word in _IRREGULAR_SINGULARS:
         return _IRREGULAR_SINGULARS[word]
     if re.search(r"[^aeiou]ies$", word) and len(word) > 4:
@@ -274,8 +280,9 @@ def singular(word: str) -> str:
 
 
 def synonyms(noun: str) -> frozenset[str]:
-    """The noun and every word of its synonym group ("mug" -> {"mug", "cup"})."""
-    out = {noun}
+    """The noun, every word of its synonym group ("mug" -> {"mug", "cup"}) and its aliases
+    (:func:`lgmcts.language.wordbook.aliases`: "secateurs" -> "pruners", one way)."""
+    out = {noun} | wordbook.aliases(noun)
     for g in SYNONYM_GROUPS:
         if noun in g:
             out |= g

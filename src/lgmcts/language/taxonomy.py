@@ -46,35 +46,29 @@ class Category:
     mass: tuple[str, ...] = ()
 
 
-BUILTIN_CATEGORIES: tuple[Category, ...] = (
-    Category("utensil", ("utensil", "kitchen utensil", "eating utensil", "piece of cutlery"),
-             ("fork", "spoon", "knife", "teaspoon", "tablespoon", "spatula", "ladle", "whisk", "chopstick",
-              "chopsticks", "tongs"),
-             ("cutlery", "silverware", "flatware")),
-    Category("dish", ("dish", "plate or bowl"), ("plate", "bowl", "saucer", "platter", "dish"),
-             ("dishware", "crockery", "tableware")),
-    Category("drinkware", ("drinking vessel", "drink container"), ("cup", "mug", "glass", "tumbler", "goblet"),
-             ("drinkware", "glassware")),
-    Category("container", ("container", "receptacle", "holder"),
-             ("box", "basket", "bin", "crate", "jar", "can", "tin", "carton", "bucket", "tray", "pot")),
-    Category("fruit", ("fruit", "piece of fruit"),
-             ("apple", "banana", "lemon", "pear", "peach", "strawberry", "grape", "plum", "lime", "mango",
-              "kiwi", "cherry", "pineapple", "melon", "watermelon"),
-             ("fruit",)),
-    Category("vegetable", ("vegetable", "veggie", "veg"),
-             ("carrot", "tomato", "potato", "onion", "pepper", "cucumber", "broccoli", "corn", "eggplant"), ()),
-    Category("tool", ("tool",), ("hammer", "screwdriver", "wrench", "pliers", "scissors", "saw", "drill"), ()),
-    Category("kitting piece", ("kitting piece", "kitting object", "kit piece", "puzzle piece"),
-             ("heart", "star", "triangle", "hexagon", "pentagon", "cross", "diamond", "ring", "square", "disc",
-              "disk", "flower", "circle", "l block", "letter", "block", "moon", "oval"), ()),
-    # "the shapes" are the shaped pieces, not the letters and not a plain block (a letter is "a letter")
-    Category("shape", ("shape", "geometric shape"),
-             ("heart", "star", "triangle", "hexagon", "pentagon", "cross", "diamond", "ring", "square", "disc",
-              "disk", "flower", "circle", "l block", "moon", "oval"), ()),
-    Category("electronic", ("device", "gadget", "electronic"), ("phone", "cellphone", "laptop", "tablet",
-                                                                "remote", "camera"), ("electronics",)),
-)
+BUILTIN_PATH = Path(__file__).resolve().parent.parent / "data" / "language_categories.json"
 
+
+def _entries(raw, where: str) -> list[Category]:
+    """Categories of a parsed JSON document: a list of entries, or ``{"categories": [...]}``."""
+    if isinstance(raw, dict) and isinstance(raw.get("categories"), list):
+        raw = raw["categories"]
+    if not isinstance(raw, list):
+        raise ParseError(f"category file {where!r} must hold a JSON list.", remedy="Wrap the objects in [...].")
+    out = []
+    for item in raw:
+        if not isinstance(item, dict):
+            raise ParseError(f"category file {where!r}: {item!r} is not an object.",
+                             remedy="Each entry needs name, words and members.")
+        out.append(Category(str(item.get("name", "")), tuple(item.get("words", ())),
+                            tuple(item.get("members", ())), tuple(item.get("mass", ()))))
+    return out
+
+
+# The built-in taxonomy is data: lgmcts/data/language_categories.json (utensils, dishes, containers,
+# fruit, tools, kitting pieces, shapes, toiletries, stationery, ...).
+BUILTIN_CATEGORIES: tuple[Category, ...] = tuple(
+    _entries(json.loads(BUILTIN_PATH.read_text(encoding="utf-8")), str(BUILTIN_PATH)))
 _USER: list[Category] = []
 _VERSION = [0]
 
@@ -110,7 +104,8 @@ def unregister_user_categories() -> None:
 
 
 def load_categories(path: str | Path) -> int:
-    """Register the categories of a JSON file (a list of objects with name, words, members, mass).
+    """Register the categories of a JSON file (a list of objects with name, words, members, mass,
+    or an object whose ``categories`` is such a list, as the built-in file).
 
     Returns the number registered. Raises ParseError naming the file on malformed input.
     """
@@ -121,15 +116,10 @@ def load_categories(path: str | Path) -> int:
         raise ParseError(f"cannot read category file {str(p)!r}: {exc}.",
                          remedy="Give a JSON list such as [{\"name\": \"tool\", \"words\": [\"tool\"], "
                                 "\"members\": [\"hammer\"]}].") from None
-    if not isinstance(raw, list):
-        raise ParseError(f"category file {str(p)!r} must hold a JSON list.", remedy="Wrap the objects in [...].")
-    for item in raw:
-        if not isinstance(item, dict):
-            raise ParseError(f"category file {str(p)!r}: {item!r} is not an object.",
-                             remedy="Each entry needs name, words and members.")
-        register_category(Category(str(item.get("name", "")), tuple(item.get("words", ())),
-                                   tuple(item.get("members", ())), tuple(item.get("mass", ()))))
-    return len(raw)
+    entries = _entries(raw, str(p))
+    for c in entries:
+        register_category(c)
+    return len(entries)
 
 
 _cache: dict[str, object] = {}

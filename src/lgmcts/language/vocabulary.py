@@ -20,7 +20,7 @@ read the colour list and the head noun of a noun phrase.
 
 from __future__ import annotations
 
-from lgmcts.language import lexicon as lx, taxonomy
+from lgmcts.language import lexicon as lx, taxonomy, wordbook
 from lgmcts.language.taxonomy import category_table
 from lgmcts.scene.model import Scene
 
@@ -37,8 +37,8 @@ _TABLES: dict[tuple, tuple] = {}
 _TABLES_MAX = 64  # scenes (by names and colours) whose tables are kept
 
 
-def _taxonomy_version() -> int:
-    return taxonomy.version()
+def _taxonomy_version() -> tuple[int, int]:
+    return taxonomy.version(), wordbook.version()
 
 
 def _build_tables(scene: Scene) -> tuple:
@@ -56,6 +56,9 @@ def _build_tables(scene: Scene) -> tuple:
             continue
         add(exact, toks, "sg", o.id)
         add(exact, toks[:-1] + (lx.plural(toks[-1]),), "pl", o.id)
+        if len(toks) == 2 and all(len(t) >= _MIN_HEAD_WORD_LEN for t in toks):  # "flowerpots": one word
+            add(loose, ("".join(toks),), "sg", o.id)
+            add(loose, (toks[0] + lx.plural(toks[1]),), "pl", o.id)
         heads = {" ".join(toks)}
         if len(toks) > 1:
             heads |= {t for t in (toks[0], toks[-1]) if len(t) >= _MIN_HEAD_WORD_LEN}
@@ -128,6 +131,10 @@ class SceneVocabulary:
         means the cups only when the scene has cups, and the mugs when it has only mugs.
         Category words ("utensils", "the fruit") come last (:mod:`lgmcts.language.taxonomy`).
         """
+        if i + 1 < len(tokens) and len(tokens[i]) >= _MIN_HEAD_WORD_LEN and len(tokens[i + 1]) >= 2:
+            hit = self._exact.get((tokens[i] + tokens[i + 1],))  # "paint brushes": a "paintbrush"
+            if hit and (tokens[i], tokens[i + 1]) not in self._exact:
+                return i + 2, frozenset().union(*hit.values()), "both" if len(hit) > 1 else next(iter(hit))
         for n in range(min(self._max_noun, len(tokens) - i), 0, -1):
             form = tuple(tokens[i:i + n])
             for table in (self._exact, self._loose, self._category):
