@@ -2,7 +2,9 @@
 
 :func:`rephrase` runs on the whole instruction's tokens, after typo correction and before the
 rewrites of :mod:`lgmcts.language.discourse`; it returns new tokens and one note per change
-(for the evidence). Each rule is a change of wording that keeps the meaning:
+(for the evidence). It first rewords noun compounds and set phrases
+(:func:`lgmcts.language.compounds.reword`: "the plant pots", "the pots of paint", "on the far side of").
+Each rule is a change of wording that keeps the meaning:
 
 0. **Joiners**: "as well as" before a verb is "and", "after which" is "then".
 1. **Chatter**: "when you are done", "once you have finished" are dropped (they ask for
@@ -36,7 +38,8 @@ from __future__ import annotations
 import re
 
 from lgmcts.errors import ParseError
-from lgmcts.language import lexicon as lx
+from lgmcts.language import lexicon as lx, wordbook
+from lgmcts.language.compounds import reword
 from lgmcts.language.spans import find_refs
 from lgmcts.language.vocabulary import SceneVocabulary
 
@@ -68,7 +71,7 @@ _REST = re.compile(r"\b(?:all )?the (?:rest of the|remaining)(?= \w)")
 
 def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[str]]:
     """``(tokens, notes)`` with the rephrasings of the module docstring applied."""
-    notes: list[str] = []
+    tokens, notes = reword(tokens, vocab)  # noun compounds and set phrases (lgmcts.language.compounds)
     present = set(tokens)
     if "as" in present or "which" in present:  # "stack the bowls as well as line up the cups"
         tokens = _regex(tokens, _JOINERS, "and", notes)
@@ -80,7 +83,7 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
     if present & {"goal", "task", "instruction", "instructions", "job", "command", "request", "objective", "aim",
                   "state", "target", "result", "plan"}:
         tokens = _regex(tokens, _LABEL, "", notes)  # "Task: stack the bowls", "the goal is to ..."
-    if present & lx.KIND_MODIFIERS:
+    if present & (lx.KIND_MODIFIERS | wordbook.word_set("kind_modifiers")):
         tokens = _kind_words(tokens, vocab, notes)
     if "other" in present or "another" in present:
         tokens = _regex(tokens, _EACH_OTHER, "into a stack", notes)
@@ -132,7 +135,7 @@ def _regex(tokens: list[str], pattern: re.Pattern, repl: str, notes: list[str]) 
 def _kind_words(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
     out: list[str] = []
     for k, t in enumerate(tokens):
-        if t in lx.KIND_MODIFIERS and vocab.match_noun(tokens, k) is None and vocab.match_noun(tokens, k + 1) is not None \
+        if (t in lx.KIND_MODIFIERS or t in wordbook.word_set("kind_modifiers")) and vocab.match_noun(tokens, k) is None and vocab.match_noun(tokens, k + 1) is not None \
                 and vocab.match_color([t], 0) is None:
             notes.append(f"'{t} {tokens[k + 1]}' read as '{tokens[k + 1]}'")
             continue

@@ -1,0 +1,175 @@
+"""Noun compounds and set phrases, read before the clauses: "plant pots", "pots of paint", "far side of".
+
+:func:`reword` runs on the whole instruction's tokens (from :func:`lgmcts.language.rephrase.rephrase`)
+and returns new tokens and one note per change. Each rule keeps the meaning, and each draws its
+words from data (:mod:`lgmcts.language.wordbook`):
+
+1. **Colour suffixes**: "orange coloured pots", "greenish" (tokenised "green ish") -> "orange pots".
+2. **Measure words**: "the ball of string" -> "the string" (``measure_words``; never when the
+   measure word itself names an object of the scene).
+3. **"X of Y" for a name "Y X"**: "the pots of paint" -> "the paint pots", "a packet of seeds" ->
+   "a seed packet" (only when "Y X" is the name of an object in the scene).
+4. **Noun compounds**: a singular scene noun right before another scene noun says what kind of a
+   thing the second is, and is no object of its own: "the plant pots" (a scene with a "plant
+   label" and "flower pots") are the pots, never the pots and the label. Letters and short words
+   are not read so ("b c" are two letters).
+5. **Relation paraphrases** (``relation_paraphrases``): "on the far side of" -> "behind", "on the
+   robot's side of" -> "in front of".
+6. **Restated directions** (``restated_directions``): "behind the twine, away from the robot" ->
+   "behind the twine"; a restatement of another direction than its clause's relation ("in front
+   of the twine, away from the robot") is a :class:`ParseError`.
+7. **"both" after two objects**: "the shampoo and the lotion both behind the razor" -> without
+   "both"; after a number of objects other than two it is a ParseError (the count disagrees).
+
+>>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
+>>> from lgmcts.language.vocabulary import SceneVocabulary
+>>> objs = tuple(SceneObject(i, n, c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
+...              for i, (n, c) in enumerate([("flower pot", "red"), ("plant label", "white"), ("paint pot", "blue")]))
+>>> v = SceneVocabulary(Scene(Workspace(), objs))
+>>> " ".join(reword("line up the plant pots and the pots of paint".split(), v)[0])
+'line up the pots and the paint pots'
+"""
+
+from __future__ import annotations
+
+from lgmcts.errors import ParseError
+from lgmcts.language import lexicon as lx, wordbook
+from lgmcts.language.spans import find_refs
+from lgmcts.language.vocabulary import SceneVocabulary
+
+_MIN_COMPOUND_WORD = 3  # letters of a noun read as the modifier of a compound ("plant pots")
+_CLAUSE_BOUNDARY = frozenset((";", ".", "!", "?", ":", "then", "and", "but"))
+_NOT_AFTER_COLOUR_SUFFIX = frozenset(("like", "the", "as", "same", "of"))
+
+
+def reword(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[str]]:
+    """``(tokens, notes)`` with the rules of the module docstring applied."""
+    notes: list[str] = []
+    present = set(tokens)
+    if present & wordbook.word_set("colour_suffixes"):
+        tokens = _colour_suffixes(tokens, vocab, notes)
+    if "of" in present:
+        tokens = _of_phrases(tokens, vocab, notes)
+    tokens = _compounds(tokens, vocab, notes)
+    if "side" in present:
+        tokens = _paraphrases(tokens, notes)
+    tokens = _restated(tokens, notes)
+    if "both" in present:
+        tokens = _both(tokens, vocab, notes)
+    return tokens, notes
+
+
+def _colour_suffixes(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    out: list[str] = []
+    for k, t in enumerate(tokens):
+        nxt = tokens[k + 1] if k + 1 < len(tokens) else ""
+        if t in wordbook.word_set("colour_suffixes") and out and vocab.match_color([out[-1]], 0) is not None \
+                and nxt not in _NOT_AFTER_COLOUR_SUFFIX:
+            notes.append(f"'{out[-1]} {t}' read as '{out[-1]}'")
+            continue
+        out.append(t)
+    return out
+
+
+def _of_phrases(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    k = 1
+    while k < len(tokens) - 1:
+        if tokens[k] != "of":
+            k += 1
+            continue
+        x, y = tokens[k - 1], tokens[k + 1]
+        noun_after = vocab.match_noun(tokens, k + 1)
+        if x in wordbook.word_set("measure_words") and vocab.match_noun([x], 0) is None and noun_after is not None:
+            notes.append(f"'{x} of {y}' read as '{y}'")  # "the ball of string": the string
+            tokens = tokens[:k - 1] + tokens[k + 1:]
+            continue
+        name = (lx.singular(y), x)
+        m = vocab.match_noun(list(name), 0)
+        if m is not None and m[0] == 2 and vocab.match_noun([x], 0) is not None and (x, "of") != name:
+            notes.append(f"'{x} of {y}' read as '{' '.join(name)}'")  # "the pots of paint": the paint pots
+            tokens = tokens[:k - 1] + list(name) + tokens[k + 2:]
+            continue
+        k += 1
+    return tokens
+
+
+def _compounds(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    k = 0
+    while k < len(tokens) - 1:
+        first = vocab.match_noun(tokens, k)
+        if first is None or first[0] != k + 1 or first[2] != "sg" or len(tokens[k]) < _MIN_COMPOUND_WORD:
+            k += 1
+            continue
+        second = vocab.match_noun(tokens, k + 1)
+        if second is None or len(tokens[k + 1]) < _MIN_COMPOUND_WORD or not second[1]:
+            k += 1
+            continue
+        notes.append(f"'{' '.join(tokens[k:second[0]])}' read as '{' '.join(tokens[k + 1:second[0]])}' "
+                     f"('{tokens[k]}' says what kind of {lx.singular(tokens[second[0] - 1])} is meant)")
+        tokens = tokens[:k] + tokens[k + 1:]
+    return tokens
+
+
+def _paraphrases(tokens: list[str], notes: list[str]) -> list[str]:
+    text = f" {' '.join(tokens)} "
+    for phrase, rel in wordbook.relation_paraphrases():
+        if f" {phrase} " in text:
+            notes.append(f"'{phrase}' read as '{rel}'")
+            text = text.replace(f" {phrase} ", f" {rel} ")
+    return text.split()
+
+
+def _restated(tokens: list[str], notes: list[str]) -> list[str]:
+    for rel, phrases in wordbook.restated_directions().items():
+        for phrase in phrases:
+            words = phrase.split()
+            n = len(words)
+            k = 0
+            while k <= len(tokens) - n:
+                if tokens[k:k + n] != words:
+                    k += 1
+                    continue
+                s = k
+                while s > 0 and tokens[s - 1] not in _CLAUSE_BOUNDARY:
+                    s -= 1
+                said = [lx.DIRECTION_WORDS[t] for t in tokens[s:k] if t in lx.DIRECTION_WORDS]
+                if not said:  # no relation before it in its clause: left to the clause reader
+                    k += n
+                    continue
+                if said[-1] != rel:
+                    raise ParseError(f"'{' '.join(tokens[s:k + n])}': '{phrase}' says {rel}, but the relation "
+                                     f"before it says {said[-1]}; the parser will not pick one.",
+                                     remedy=f"Say one direction, e.g. '{' '.join(tokens[s:k]).rstrip(' ,')}'.")
+                e = k + n
+                if k > 0 and tokens[k - 1] == ",":
+                    k -= 1
+                notes.append(f"'{phrase}' restates '{rel}': dropped")
+                tokens = tokens[:k] + tokens[e:]
+    return tokens
+
+
+def _both(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    try:
+        refs = find_refs(tokens, vocab, [False] * len(tokens))
+    except ParseError:
+        return tokens
+    for k, t in enumerate(tokens):
+        if t != "both" or k == 0:
+            continue
+        ending = [r for r in refs if r.end == k]
+        if not ending or (k + 1 < len(tokens) and (tokens[k + 1] in ("of", "the") or vocab.match_noun(tokens, k + 1))):
+            continue  # "both" as a determiner ("both cups") is read with its noun phrase
+        unit = [ending[0]]
+        for r in reversed([r for r in refs if r.end <= unit[0].start]):
+            if set(tokens[r.end:unit[0].start]) <= {",", "and"} and r.end < unit[0].start:
+                unit.insert(0, r)
+            else:
+                break
+        count = sum((r.count if r.mode == "the" and r.count else len(r.candidates)) for r in unit)
+        said = " ".join(tokens[unit[0].start:k + 1])
+        if count != 2:
+            raise ParseError(f"'{said}': 'both' says two objects, but the words before it name {count}.",
+                             remedy="Name the two objects, or drop 'both'.")
+        notes.append(f"'both' after two objects ('{said}') dropped")
+        return _both(tokens[:k] + tokens[k + 1:], vocab, notes)
+    return tokens
