@@ -20,6 +20,8 @@ words from data (:mod:`lgmcts.language.wordbook`):
    of the twine, away from the robot") is a :class:`ParseError`.
 7. **"both" after two objects**: "the shampoo and the lotion both behind the razor" -> without
    "both"; after a number of objects other than two it is a ParseError (the count disagrees).
+8. **A keep tail before an exclusion**: "leave everything where it is except the duck" -> "leave
+   everything except the duck where it is" (the exclusion belongs to the kept objects).
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> from lgmcts.language.vocabulary import SceneVocabulary
@@ -34,6 +36,7 @@ from __future__ import annotations
 
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx, wordbook
+from lgmcts.language.grounding import match_reference
 from lgmcts.language.spans import find_refs
 from lgmcts.language.vocabulary import SceneVocabulary
 
@@ -56,6 +59,8 @@ def reword(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[s
     tokens = _restated(tokens, notes)
     if "both" in present:
         tokens = _both(tokens, vocab, notes)
+    if present & lx.KEEP_LEAD_VERBS:
+        tokens = _keep_except(tokens, vocab, notes)
     return tokens, notes
 
 
@@ -172,4 +177,33 @@ def _both(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[s
                              remedy="Name the two objects, or drop 'both'.")
         notes.append(f"'both' after two objects ('{said}') dropped")
         return _both(tokens[:k] + tokens[k + 1:], vocab, notes)
+    return tokens
+
+
+_EXCEPT_WORDS = (("except", "for"), ("apart", "from"), ("other", "than"), ("save", "for"), ("except",), ("but",),
+                 ("excluding",), ("besides",))
+
+
+def _keep_except(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    for k, t in enumerate(tokens):
+        if t not in lx.KEEP_LEAD_VERBS:
+            continue
+        for e in range(k + 2, len(tokens)):
+            tail = next((tl for tl in sorted(lx.KEEP_TAILS, key=len, reverse=True)
+                         if len(tl) >= 2 and tuple(tokens[e - len(tl):e]) == tl and e - len(tl) > k + 1), None)
+            if tail is None:
+                continue
+            ex = next((w for w in _EXCEPT_WORDS if tuple(tokens[e:e + len(w)]) == w), None)
+            if ex is None:
+                break
+            try:
+                ref = match_reference(tokens, e + len(ex), vocab, allow_postmodifiers=False)
+            except ParseError:
+                ref = None
+            if ref is None:
+                break
+            s = e - len(tail)
+            new = tokens[:s] + tokens[e:ref.end] + list(tail) + tokens[ref.end:]
+            notes.append(f"'{' '.join(tokens[s:ref.end])}' read as '{' '.join(new[s:ref.end])}'")
+            return new
     return tokens

@@ -49,6 +49,8 @@ import re
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
 from lgmcts.language.grounding import ObjectRef, match_reference
+from lgmcts.language.anaphora import other_noun, possessive_nouns
+from lgmcts.language.mentions import agrees_with_either, is_source
 from lgmcts.language.priors_db import prior_database
 from lgmcts.language.rephrase import rephrase
 from lgmcts.language.spans import find_pattern_keys, find_refs
@@ -90,6 +92,8 @@ def rewrite(tokens: list[str], vocab: SceneVocabulary,
         tokens = _colour_of(tokens, vocab, notes)
     if "other" in present:
         tokens = _the_other(tokens, vocab, notes)
+    if "its" in present or "their" in present:  # "the soap and its dish" (lgmcts.language.anaphora)
+        tokens = possessive_nouns(tokens, vocab, notes)
     if present & (lx.PRONOUNS_SG | lx.PRONOUNS_PL):
         tokens = _pronouns(tokens, vocab, notes, used)
     if present & {"left", "right"}:
@@ -205,6 +209,8 @@ def _one_anaphora(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -
         if vocab.match_noun(tokens, k + 1) is not None or nxt in ("of", "than"):
             continue
         noun = _last_noun(tokens, k - 1, vocab)
+        if prev == "other":  # "the towel and the other one": a noun that still has another member
+            noun = other_noun(tokens, k - 1, vocab) or noun
         if noun is None:
             continue
         if prev != "other":  # "the red block left of the red bowl, and the blue one": block or bowl?
@@ -314,6 +320,9 @@ def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str], used:
         plural = t in lx.PRONOUNS_PL
         start = _clause_start(tokens, p)
         units = _units(tokens, _refs(tokens[:start], vocab))
+        # "take the soap off the dish and put it ...": the dish is where the soap comes from, no antecedent;
+        # "the secateurs" (one object, a plural-only noun) agrees with "it" and "them"
+        units = [(a, b, plural if agrees_with_either(r) else pl, r) for a, b, pl, r in units if not is_source(tokens, a)]
         if not units:
             raise ParseError(f"'{t}' in '{' '.join(tokens[start:p + 2])}' has nothing to refer to: no object is "
                              "named before it.", remedy=f"Name the object instead of '{t}'.")

@@ -36,6 +36,7 @@ from lgmcts.language import lexicon as lx, taxonomy
 from lgmcts.language.base import ParseResult
 from lgmcts.language.discourse import rewrite
 from lgmcts.language.grounding import ObjectRef
+from lgmcts.language.mentions import is_mention_clause
 from lgmcts.language.vocabulary import SceneVocabulary
 from lgmcts.language.negation import negation_words, read_keep
 from lgmcts.language.towers import split_ordered_towers
@@ -190,9 +191,8 @@ class OfflineParser:
                                                         "where it is' for objects that must stay.")
         unplaced = [(k, t) for k, t in left_over if not lx.is_filler(t) and t not in lx.VERBS]
         rest = [t for _, t in left_over if not lx.is_filler(t)]
-        if refs and not pattern_spans and not relation_spans and pair is None and rest and all(
-                t in lx.MENTION_VERBS or t in lx.VERBS or t in ("up", "at", "of", "hold") for t in rest) and any(
-                t in lx.MENTION_VERBS for t in rest) and words_of(tokens[refs[0].start:refs[-1].end]) in antecedents:
+        if not pattern_spans and not relation_spans and pair is None and is_mention_clause(tokens, refs, rest,
+                                                                                            antecedents):
             return []  # "pick up the cup (and put it ...)": the objects come up again through a pronoun
 
         structural = [t for _, t in unplaced if t in lx.STRUCTURAL_WORDS or t in lx.PROXIMITY_CUES

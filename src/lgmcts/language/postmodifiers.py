@@ -27,6 +27,7 @@ import re
 from collections.abc import Callable
 
 from lgmcts.errors import ParseError
+from lgmcts.language.relational import read_support
 from lgmcts.language.vocabulary import SceneVocabulary, read_colors, read_head
 from lgmcts.scene.model import Scene
 
@@ -64,6 +65,9 @@ def read_postmodifiers(tokens: list[str], start: int, end: int, v: SceneVocabula
             :func:`lgmcts.language.grounding.match_reference`).
         comparisons: read comparisons and exclusions too (False inside one: no nesting).
     """
+    support = read_support(tokens, start, end, v, cands, notes, match)
+    if support is not None:  # "the packet that is on the tray" (lgmcts.language.relational)
+        end, cands = support
     m = _THAT_ARE_RE.match(" ".join(tokens[end:]) + " ")
     if m:  # "the cups that are white", "the blocks that are not red"
         k = end + len(m.group(0).split())

@@ -146,7 +146,7 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
             return
         seg = [toks[i] for i in segment]
         label, seg = _label(seg)
-        head = lx.singular(group.words.split()[-1]) if group is not None else ""
+        head = lx.singular(_head_word(group, vocab)) if group is not None else ""
         def droppable(t: str) -> bool:  # "a" alone may be the letter A ("B at the bottom, A on top")
             if t == "a" and vocab.word_letter("a") and len(seg) == 1:
                 return False
@@ -192,10 +192,13 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
         raise ParseError(f"'{words}' gives tower positions but names no objects for them.",
                          remedy="Say e.g. 'stack the blocks: red at the bottom, then blue, then green'.")
     ids: list[tuple[int, str | None]] = []
+    kinds = {_noun_ids(ref, vocab) for ref, _ in items} - {None}
     for ref, label in items:
         cands = ref.candidates
         if group is not None:
             cands = tuple(c for c in cands if c in group.candidates) or cands
+        elif len(kinds) == 1 and _noun_ids(ref, vocab) is None:  # "purple packet at the bottom, white on top"
+            cands = tuple(c for c in cands if c in next(iter(kinds))) or cands
         if len(cands) != 1:
             raise ParseError(f"'{ref.words}' in '{words}' is not one object: it matches {list(cands)}.",
                              remedy="Add a colour or use an id, e.g. 'object 3'.")
@@ -262,7 +265,7 @@ def _item(seg: list[str], vocab: SceneVocabulary, group: ObjectRef | None) -> Ob
     if ref is not None and ref.end == len(seg):
         return ref
     if group is not None:
-        head = group.words.split()[-1]
+        head = _head_word(group, vocab)
         for form in ([lx.singular(head), *seg], [*seg, lx.singular(head)]):
             try:
                 ref = match_reference(form, 0, vocab)
@@ -273,4 +276,24 @@ def _item(seg: list[str], vocab: SceneVocabulary, group: ObjectRef | None) -> Ob
     m = vocab.match_color(seg, 0)
     if m is not None and m[0] == len(seg):
         return ObjectRef(0, len(seg), " ".join(seg), tuple(sorted(m[2])), "the", 1)
+    return None
+
+
+def _head_word(group: ObjectRef, vocab: SceneVocabulary) -> str:
+    """The last word of the group's noun ("the packets that are not on the tray": "packets")."""
+    toks = group.words.split()
+    for k in range(len(toks)):
+        m = vocab.match_noun(toks, k)
+        if m is not None:
+            return toks[m[0] - 1]
+    return toks[-1]
+
+
+def _noun_ids(ref: ObjectRef, vocab: SceneVocabulary) -> frozenset[int] | None:
+    """Ids of the kind an item names ("the yellow packet": every packet), None for a bare colour."""
+    toks = ref.words.split()
+    for k in range(len(toks)):
+        m = vocab.match_noun(toks, k)
+        if m is not None:
+            return m[1]
     return None
