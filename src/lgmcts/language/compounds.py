@@ -22,6 +22,9 @@ words from data (:mod:`lgmcts.language.wordbook`):
    "both"; after a number of objects other than two it is a ParseError (the count disagrees).
 8. **A keep tail before an exclusion**: "leave everything where it is except the duck" -> "leave
    everything except the duck where it is" (the exclusion belongs to the kept objects).
+9. **"X on Y" among kept objects**: "keep the tray and the packet on it where they are" -> "... the
+   packet that is on it ..." (a keep clause has no tower goal: its "on" says which packet, read by
+   :mod:`lgmcts.language.relational`).
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> from lgmcts.language.vocabulary import SceneVocabulary
@@ -61,6 +64,8 @@ def reword(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[s
         tokens = _both(tokens, vocab, notes)
     if present & lx.KEEP_LEAD_VERBS:
         tokens = _keep_except(tokens, vocab, notes)
+        if "on" in present:
+            tokens = _keep_on(tokens, vocab, notes)
     return tokens, notes
 
 
@@ -206,4 +211,25 @@ def _keep_except(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) ->
             new = tokens[:s] + tokens[e:ref.end] + list(tail) + tokens[ref.end:]
             notes.append(f"'{' '.join(tokens[s:ref.end])}' read as '{' '.join(new[s:ref.end])}'")
             return new
+    return tokens
+
+
+def _keep_on(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    k = next((i for i, t in enumerate(tokens) if t in lx.KEEP_LEAD_VERBS), None)
+    if k is None:
+        return tokens
+    e = k + 1
+    while e < len(tokens) and tokens[e] not in (_CLAUSE_BOUNDARY | {","}) - {"and"} and not (
+            tokens[e] == "and" and e + 1 < len(tokens) and tokens[e + 1] in lx.VERBS):
+        e += 1
+    tail = next((q for q in range(k + 2, e) for tl in lx.KEEP_TAILS
+                 if len(tl) >= 2 and tuple(tokens[q:q + len(tl)]) == tl and q + len(tl) == e), None)
+    if tail is None:  # only a keep clause with its tail ("where they are") is sure to name objects only
+        return tokens
+    for q in range(k + 2, tail - 1):
+        if tokens[q] != "on" or vocab.match_noun(tokens, q - 1) is None or vocab.match_noun(tokens, q - 1)[0] != q:
+            continue
+        new = tokens[:q] + ["that", "is"] + tokens[q:]
+        notes.append(f"'{tokens[q - 1]} on' among kept objects read as '{tokens[q - 1]} that is on'")
+        return new
     return tokens

@@ -108,8 +108,11 @@ def split_ordered_towers(tokens: list[str], vocab: SceneVocabulary, db) -> tuple
                 start = key
                 while start > 0 and sentence[start - 1] not in (",", "and", "then", ":", "while", "also"):
                     start -= 1
-            towers.append(_read_tower(sentence[start:], key - start if key is not None else None, vocab, db))
+            stop = _tower_end(sentence, start)  # "..., and put the scissors behind the book": a clause of its own
+            towers.append(_read_tower(sentence[start:stop], key - start if key is not None else None, vocab, db))
             rest.extend(sentence[:start])
+            if stop < len(sentence):
+                rest.extend([";", *sentence[stop:]])
         else:
             rest.extend(sentence)
         rest.append(t)
@@ -119,6 +122,25 @@ def split_ordered_towers(tokens: list[str], vocab: SceneVocabulary, db) -> tuple
     if rest and not any(t not in lx.PUNCT_TOKENS and not lx.is_filler(t) for t in rest):
         rest = []
     return rest, towers
+
+
+_ORDER_WORDS = lx.TOWER_BOTTOM_WORDS | lx.TOWER_TOP_WORDS | lx.TOWER_MIDDLE_WORDS
+_CLAUSE_VERBS = lx.VERBS | lx.KEEP_LEAD_VERBS | frozenset(("line", "stack", "pile", "make", "build", "form"))
+
+
+def _tower_end(sentence: list[str], start: int) -> int:
+    """Where the tower part of a sentence ends: at ",", "and" or "then" before a verb, when no order
+    word follows ("stack the pots with red at the bottom then blue, and put the scissors behind the book")."""
+    for k in range(start + 1, len(sentence) - 1):
+        if sentence[k] not in (",", "and", "then"):
+            continue
+        j = k
+        while j < len(sentence) and sentence[j] in (",", "and", "then", "please"):
+            j += 1
+        if j < len(sentence) and sentence[j] in _CLAUSE_VERBS and any(t in _ORDER_WORDS for t in sentence[start:k]) \
+                and not any(t in _ORDER_WORDS for t in sentence[j:]):
+            return k
+    return len(sentence)
 
 
 def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) -> OrderedTower:

@@ -99,7 +99,8 @@ def _choose(token: str, targets: frozenset[str]) -> tuple[str | None, str, tuple
     same = [w for d, neg, w in scored if d == best_d and _lemma(w) == _lemma(best)]
     if len(same) > 1:  # "boxs": box or boxes; keep the plural when the token ends in s
         plural = [w for w in same if w != _lemma(w)]
-        best = plural[0] if token.endswith("s") and plural else _lemma(best)
+        swapped = [w for w in same if sorted(w) == sorted(token)]  # "packest": every letter of "packets"
+        best = swapped[0] if len(swapped) == 1 else plural[0] if token.endswith("s") and plural else _lemma(best)
     return best, f"'{token}' read as '{best}' ({best_d} edit{'s' if best_d != 1 else ''})", ()
 
 
