@@ -9,7 +9,10 @@ import pytest
 
 MODULES = ["lgmcts.language", "lgmcts.language.base", "lgmcts.language.grounding", "lgmcts.language.lexicon",
            "lgmcts.language.offline", "lgmcts.language.priors_db", "lgmcts.language.prompt",
-           "lgmcts.language.spans", "lgmcts.cli.parse"]
+           "lgmcts.language.spans", "lgmcts.cli.parse",
+           # the fifth round's modules
+           "lgmcts.language.wordbook", "lgmcts.language.compounds", "lgmcts.language.mentions",
+           "lgmcts.language.anaphora", "lgmcts.language.relational", "lgmcts.language.taxonomy"]
 
 
 @pytest.mark.parametrize("name", MODULES)
