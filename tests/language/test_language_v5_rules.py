@@ -209,3 +209,31 @@ def test_a_swap_typo_keeps_the_form_with_all_its_letters():
 
 def refused_any(text, scene) -> str:
     return refusal_of(text, scene)
+
+
+# -- more of the same families (second pass over new phrasings) ---------------------------------
+
+@pytest.mark.parametrize("text,scene,want", [
+    ("put the pair of brushes behind the jar", CRAFT, [spatial([9, 10], "behind", 13)]),
+    ("put the pot of yellow paint behind the jar", CRAFT, [spatial([7], "behind", 13)]),
+    ("put the coloured pencil left of the jar", CRAFT, [spatial([14], "left", 13)]),
+    ("put the plant label on the side of the tray away from the robot", GARDEN, [spatial([13], "behind", 3)]),
+    ("put the label at the side of the twine that is closest to the robot", GARDEN, [spatial([13], "front", 12)]),
+])
+def test_count_nouns_coloured_names_and_sides_named_by_the_robot(text, scene, want):
+    assert goals_of(text, scene) == want
+
+
+def test_a_count_noun_that_disagrees_and_a_side_without_a_direction_are_refused():
+    assert "ambiguous" in refused_any("put the pair of crayons behind the jar", CRAFT)  # four crayons
+    assert "names no side" in refused_any("put the label on the side of the tray", GARDEN)  # was read as right
+
+
+def test_a_compound_name_is_a_kind_of_its_last_word():
+    # the soap dish is a dish, not a toiletry (its first word is "soap"); the soap is one
+    got = goals_of("put the toiletries in a circle", VANITY)
+    assert got[0].pattern == "circle" and 3 in got[0].objects and 4 not in got[0].objects
+
+
+def test_leave_everything_alone_except_one_object():
+    assert goals_of("leave everything alone except the duck", VANITY) == [Goal("keep", tuple(range(14)))]

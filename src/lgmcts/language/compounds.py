@@ -6,9 +6,11 @@ words from data (:mod:`lgmcts.language.wordbook`):
 
 1. **Colour suffixes**: "orange coloured pots", "greenish" (tokenised "green ish") -> "orange pots".
 2. **Measure words**: "the ball of string" -> "the string" (``measure_words``; never when the
-   measure word itself names an object of the scene).
+   measure word itself names an object of the scene); a count noun says how many: "the pair of
+   gloves" -> "the two gloves" (``count_nouns``; the count is then checked against the scene).
 3. **"X of Y" for a name "Y X"**: "the pots of paint" -> "the paint pots", "a packet of seeds" ->
-   "a seed packet" (only when "Y X" is the name of an object in the scene).
+   "a seed packet", "the pot of red paint" -> "the red paint pot" (only when "Y X" is the name of an
+   object in the scene).
 4. **Noun compounds**: a singular scene noun right before another scene noun says what kind of a
    thing the second is, and is no object of its own: "the plant pots" (a scene with a "plant
    label" and "flower pots") are the pots, never the pots and the label. Letters and short words
@@ -17,7 +19,9 @@ words from data (:mod:`lgmcts.language.wordbook`):
    robot's side of" -> "in front of".
 6. **Restated directions** (``restated_directions``): "behind the twine, away from the robot" ->
    "behind the twine"; a restatement of another direction than its clause's relation ("in front
-   of the twine, away from the robot") is a :class:`ParseError`.
+   of the twine, away from the robot") is a :class:`ParseError`. The same phrases name a side:
+   "on the side of the tray (that is) away from the robot" -> "behind the tray"; "on the side of
+   the tray" with no such phrase names no side and is refused (an embedding match would pick one).
 7. **"both" after two objects**: "the shampoo and the lotion both behind the razor" -> without
    "both"; after a number of objects other than two it is a ParseError (the count disagrees).
 8. **A keep tail before an exclusion**: "leave everything where it is except the duck" -> "leave
@@ -43,6 +47,7 @@ from lgmcts.language.grounding import match_reference
 from lgmcts.language.spans import find_refs
 from lgmcts.language.vocabulary import SceneVocabulary
 
+_NUMBER_WORD = {v: k for k, v in lx.NUMBER_WORDS.items() if k not in ("a", "an", "single")}
 _MIN_COMPOUND_WORD = 3  # letters of a noun read as the modifier of a compound ("plant pots")
 _CLAUSE_BOUNDARY = frozenset((";", ".", "!", "?", ":", "then", "and", "but"))
 _NOT_AFTER_COLOUR_SUFFIX = frozenset(("like", "the", "as", "same", "of"))
@@ -59,6 +64,8 @@ def reword(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[s
     tokens = _compounds(tokens, vocab, notes)
     if "side" in present:
         tokens = _paraphrases(tokens, notes)
+    if "side" in present:
+        tokens = _side_of(tokens, vocab, notes)
     tokens = _restated(tokens, notes)
     if "both" in present:
         tokens = _both(tokens, vocab, notes)
@@ -93,11 +100,19 @@ def _of_phrases(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> 
             notes.append(f"'{x} of {y}' read as '{y}'")  # "the ball of string": the string
             tokens = tokens[:k - 1] + tokens[k + 1:]
             continue
+        if x in wordbook.count_nouns() and noun_after is not None and vocab.match_noun([x], 0) is None:
+            n = wordbook.count_nouns()[x]  # "the pair of gloves": the two gloves (the count is checked)
+            notes.append(f"'{x} of' read as '{_NUMBER_WORD[n]}'")
+            tokens = tokens[:k - 1] + [_NUMBER_WORD[n]] + tokens[k + 1:]
+            continue
+        colour = vocab.match_color(tokens, k + 1)  # "the pot of red paint": the red paint pot
+        c_end = colour[0] if colour is not None else k + 1
+        y = tokens[c_end] if c_end < len(tokens) else ""
         name = (lx.singular(y), x)
         m = vocab.match_noun(list(name), 0)
-        if m is not None and m[0] == 2 and vocab.match_noun([x], 0) is not None and (x, "of") != name:
-            notes.append(f"'{x} of {y}' read as '{' '.join(name)}'")  # "the pots of paint": the paint pots
-            tokens = tokens[:k - 1] + list(name) + tokens[k + 2:]
+        if y and m is not None and m[0] == 2 and vocab.match_noun([x], 0) is not None and (x, "of") != name:
+            notes.append(f"'{' '.join(tokens[k - 1:c_end + 1])}' read as '{' '.join([*tokens[k + 1:c_end], *name])}'")
+            tokens = tokens[:k - 1] + tokens[k + 1:c_end] + list(name) + tokens[c_end + 1:]
             continue
         k += 1
     return tokens
@@ -127,6 +142,33 @@ def _paraphrases(tokens: list[str], notes: list[str]) -> list[str]:
             notes.append(f"'{phrase}' read as '{rel}'")
             text = text.replace(f" {phrase} ", f" {rel} ")
     return text.split()
+
+
+_REL_WORDS = {"behind": ["behind"], "front": ["in", "front", "of"], "left": ["to", "the", "left", "of"],
+              "right": ["to", "the", "right", "of"]}
+
+
+def _side_of(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    for k in range(1, len(tokens) - 3):
+        if tokens[k - 1] not in ("on", "at", "to") or tokens[k:k + 3] != ["the", "side", "of"]:
+            continue
+        try:
+            ref = match_reference(tokens, k + 3, vocab, allow_postmodifiers=False)
+        except ParseError:
+            ref = None
+        if ref is None:
+            continue
+        e = ref.end + (2 if tokens[ref.end:ref.end + 2] in (["that", "is"], ["which", "is"]) else 0)
+        for rel, phrases in wordbook.restated_directions().items():
+            phrase = next((p for p in phrases if tokens[e:e + len(p.split())] == p.split()), None)
+            if phrase is None or rel not in _REL_WORDS:
+                continue
+            new = _REL_WORDS[rel] + tokens[ref.start:ref.end]
+            notes.append(f"'{' '.join(tokens[k - 1:e + len(phrase.split())])}' read as '{' '.join(new)}'")
+            return _side_of(tokens[:k - 1] + new + tokens[e + len(phrase.split()):], vocab, notes)
+        raise ParseError(f"'{' '.join(tokens[k - 1:ref.end])}' names no side of {ref.words}.",
+                         remedy=f"Say which side: left of, right of, in front of or behind {ref.words}.")
+    return tokens
 
 
 def _restated(tokens: list[str], notes: list[str]) -> list[str]:
@@ -185,6 +227,7 @@ def _both(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[s
     return tokens
 
 
+_ONE_WORD_TAILS = frozenset(("alone", "untouched", "unmoved"))  # "leave everything alone except the duck"
 _EXCEPT_WORDS = (("except", "for"), ("apart", "from"), ("other", "than"), ("save", "for"), ("except",), ("but",),
                  ("excluding",), ("besides",))
 
@@ -195,7 +238,8 @@ def _keep_except(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) ->
             continue
         for e in range(k + 2, len(tokens)):
             tail = next((tl for tl in sorted(lx.KEEP_TAILS, key=len, reverse=True)
-                         if len(tl) >= 2 and tuple(tokens[e - len(tl):e]) == tl and e - len(tl) > k + 1), None)
+                         if (len(tl) >= 2 or tl[0] in _ONE_WORD_TAILS) and tuple(tokens[e - len(tl):e]) == tl
+                         and e - len(tl) > k + 1), None)
             if tail is None:
                 continue
             ex = next((w for w in _EXCEPT_WORDS if tuple(tokens[e:e + len(w)]) == w), None)

@@ -176,8 +176,8 @@ def members_named(category: Category) -> frozenset[str]:
 def object_kinds(name: str) -> set[str]:
     toks = lx.name_tokens(name)
     kinds = {" ".join(toks)}
-    if len(toks) > 1:
-        kinds |= {toks[0], toks[-1]}
+    if len(toks) > 1:  # a compound is a kind of its last word ("soap dish": a dish, not soap), except
+        kinds.add(toks[-1] if len(toks[-1]) > 1 else toks[0])  # after a letter ("letter A": a letter)
     out: set[str] = set()
     for k in kinds:
         out |= set(lx.synonyms(k))

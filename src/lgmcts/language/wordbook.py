@@ -11,7 +11,8 @@ aliases extend the built-in ones). Sections:
   "the scissors" agrees with "it" and with "them".
 * ``kind_modifiers``: words that say what kind of a thing an object is, never which one
   ("the gardening gloves", "the hand towel"); dropped right before a scene noun.
-* ``measure_words``: "a ball of string", "the roll of tape": the noun after "of" is the object.
+* ``measure_words``: "a ball of string", "the roll of tape": the noun after "of" is the object;
+  ``count_nouns`` say how many ("pair": 2).
 * ``fillers`` and ``verbs``: chatter ("um", "cheers") and verbs that only say "move" ("pop").
   These two are read when the lexicon is imported (built-in file only).
 * ``colour_suffixes``: "orange-coloured", "greenish" after a colour word are the colour.
@@ -37,7 +38,8 @@ _LIST_SECTIONS = ("pluralia_tantum", "kind_modifiers", "measure_words", "fillers
 
 
 def _empty() -> dict:
-    return {"aliases": {}, **{s: [] for s in _LIST_SECTIONS}, "relation_paraphrases": [], "restated_directions": {}}
+    return {"aliases": {}, "count_nouns": {}, **{s: [] for s in _LIST_SECTIONS}, "relation_paraphrases": [],
+            "restated_directions": {}}
 
 
 def _read(path: Path) -> dict:
@@ -60,6 +62,11 @@ def _read(path: Path) -> dict:
             raise ParseError(f"word file {str(path)!r}: the aliases of {kind!r} must be a list of words.",
                              remedy='Write e.g. "secateurs": ["pruners", "clippers"].')
         out["aliases"][kind.strip().lower()] = [w.strip().lower() for w in words]
+    for word, n in raw.get("count_nouns", {}).items():
+        if not isinstance(n, int) or isinstance(n, bool) or n < 1:
+            raise ParseError(f"word file {str(path)!r}: the count of {word!r} must be a whole number >= 1.",
+                             remedy='Write e.g. "count_nouns": {"pair": 2}.')
+        out["count_nouns"][word.strip().lower()] = n
     for s in _LIST_SECTIONS:
         items = raw.get(s, [])
         if not isinstance(items, list) or not all(isinstance(w, str) for w in items):
@@ -132,6 +139,11 @@ def aliases(kind: str) -> frozenset[str]:
         hit = {k: frozenset(v) for k, v in table.items()}
         _cache["aliases"] = hit
     return hit.get(kind, frozenset())  # type: ignore[union-attr]
+
+
+def count_nouns() -> dict[str, int]:
+    """Nouns that say how many ("pair" -> 2: "the pair of gloves" are two gloves)."""
+    return {w: n for b in _books() for w, n in b["count_nouns"].items()}
 
 
 def is_plural_only(word: str) -> bool:
