@@ -4,7 +4,8 @@
 and returns new tokens and one note per change. Each rule keeps the meaning, and each draws its
 words from data (:mod:`lgmcts.language.wordbook`):
 
-1. **Colour suffixes**: "orange coloured pots", "greenish" (tokenised "green ish") -> "orange pots".
+1. **Colour suffixes**: "orange coloured pots" -> "orange pots"; "the coloured pencils" -> "the pencils"
+   (right after a determiner "coloured" is a kind word; "the same-coloured bowl" keeps it).
 2. **Measure words**: "the ball of string" -> "the string" (``measure_words``; never when the
    measure word itself names an object of the scene); a count noun says how many: "the pair of
    gloves" -> "the two gloves" (``count_nouns``; the count is then checked against the scene).
@@ -50,6 +51,7 @@ from lgmcts.language.vocabulary import SceneVocabulary
 _NUMBER_WORD = {v: k for k, v in lx.NUMBER_WORDS.items() if k not in ("a", "an", "single")}
 _MIN_COMPOUND_WORD = 3  # letters of a noun read as the modifier of a compound ("plant pots")
 _CLAUSE_BOUNDARY = frozenset((";", ".", "!", "?", ":", "then", "and", "but"))
+_DETERMINERS = frozenset(("the", "a", "an", "all", "every", "each", "both", "these", "those", "my", "your"))
 _NOT_AFTER_COLOUR_SUFFIX = frozenset(("like", "the", "as", "same", "of"))
 
 
@@ -83,6 +85,9 @@ def _colour_suffixes(tokens: list[str], vocab: SceneVocabulary, notes: list[str]
         if t in wordbook.word_set("colour_suffixes") and out and vocab.match_color([out[-1]], 0) is not None \
                 and nxt not in _NOT_AFTER_COLOUR_SUFFIX:
             notes.append(f"'{out[-1]} {t}' read as '{out[-1]}'")
+            continue
+        if t in ("coloured", "colored") and out and out[-1] in _DETERMINERS and vocab.match_noun(tokens, k + 1):
+            notes.append(f"'{t} {nxt}' read as '{nxt}' (a kind of {nxt}, no colour)")  # "the coloured pencils"
             continue
         out.append(t)
     return out
