@@ -237,3 +237,11 @@ def test_a_compound_name_is_a_kind_of_its_last_word():
 
 def test_leave_everything_alone_except_one_object():
     assert goals_of("leave everything alone except the duck", VANITY) == [Goal("keep", tuple(range(14)))]
+
+
+def test_a_possessive_far_or_near_side_and_aliases_through_synonyms():
+    kitchen, breakfast = SCENES["kitchen"], SCENES["breakfast"]
+    assert goals_of("put the pink cup on the grey plate's far side", breakfast) == [spatial([6], "behind", 2)]
+    assert goals_of("put the pink cup on the grey plate's near side", breakfast) == [spatial([6], "front", 2)]
+    # "tumbler" is an alias of cup, and a mug is a cup: the kitchen's mugs
+    assert goals_of("put the tumblers behind the box", kitchen) == [spatial([7, 8], "behind", 12)]

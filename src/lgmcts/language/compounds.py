@@ -153,7 +153,24 @@ _REL_WORDS = {"behind": ["behind"], "front": ["in", "front", "of"], "left": ["to
               "right": ["to", "the", "right", "of"]}
 
 
+_SIDE_WORDS = {"far": "behind", "farther": "behind", "further": "behind", "near": "front", "nearer": "front",
+               "closer": "front"}  # "on the tray's far side" (tokenised "on the tray far side")
+
+
 def _side_of(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    for k in range(1, len(tokens) - 2):
+        if tokens[k - 1] not in ("on", "at", "to") or tokens[k] in ("the", "far", "near") and tokens[k + 1] == "side":
+            continue
+        try:
+            ref = match_reference(tokens, k, vocab, allow_postmodifiers=False)
+        except ParseError:
+            ref = None
+        if ref is None or tokens[ref.end:ref.end + 1] not in [[w] for w in _SIDE_WORDS] \
+                or tokens[ref.end + 1:ref.end + 2] != ["side"]:
+            continue
+        new = _REL_WORDS[_SIDE_WORDS[tokens[ref.end]]] + tokens[ref.start:ref.end]
+        notes.append(f"'{' '.join(tokens[k - 1:ref.end + 2])}' read as '{' '.join(new)}'")
+        return _side_of(tokens[:k - 1] + new + tokens[ref.end + 2:], vocab, notes)
     for k in range(1, len(tokens) - 3):
         if tokens[k - 1] not in ("on", "at", "to") or tokens[k:k + 3] != ["the", "side", "of"]:
             continue

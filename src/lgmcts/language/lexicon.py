@@ -282,11 +282,11 @@ def singular(word: str) -> str:
 def synonyms(noun: str) -> frozenset[str]:
     """The noun, every word of its synonym group ("mug" -> {"mug", "cup"}) and its aliases
     (:func:`lgmcts.language.wordbook.aliases`: "secateurs" -> "pruners", one way)."""
-    out = {noun} | wordbook.aliases(noun)
+    out = {noun}
     for g in SYNONYM_GROUPS:
         if noun in g:
             out |= g
-    return frozenset(out)
+    return frozenset(out.union(*(wordbook.aliases(w) for w in out)))  # a mug is a "tumbler" too
 
 
 def is_filler(token: str) -> bool:
