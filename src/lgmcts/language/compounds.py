@@ -194,9 +194,12 @@ def _side_of(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> lis
 
 
 def _restated(tokens: list[str], notes: list[str]) -> list[str]:
+    present = set(tokens)
     for rel, phrases in wordbook.restated_directions().items():
         for phrase in phrases:
             words = phrase.split()
+            if not present.issuperset(words):
+                continue
             n = len(words)
             k = 0
             while k <= len(tokens) - n:

@@ -153,14 +153,22 @@ def is_plural_only(word: str) -> bool:
 
 def relation_paraphrases() -> tuple[tuple[str, str], ...]:
     """``(phrase, relation words)`` pairs, longest phrase first."""
-    pairs = {p: r for b in _books() for p, r in b["relation_paraphrases"]}
-    return tuple(sorted(pairs.items(), key=lambda pr: -len(pr[0])))
+    hit = _cache.get("paraphrases")
+    if hit is None:
+        pairs = {p: r for b in _books() for p, r in b["relation_paraphrases"]}
+        hit = tuple(sorted(pairs.items(), key=lambda pr: -len(pr[0])))
+        _cache["paraphrases"] = hit
+    return hit  # type: ignore[return-value]
 
 
 def restated_directions() -> dict[str, tuple[str, ...]]:
     """Relation -> phrases that restate it after the relation ("away from the robot" for behind)."""
-    out: dict[str, list[str]] = {}
-    for b in _books():
-        for rel, phrases in b["restated_directions"].items():
-            out.setdefault(rel, []).extend(phrases)
-    return {k: tuple(sorted(set(v), key=lambda p: -len(p))) for k, v in out.items()}
+    hit = _cache.get("restated")
+    if hit is None:
+        out: dict[str, list[str]] = {}
+        for b in _books():
+            for rel, phrases in b["restated_directions"].items():
+                out.setdefault(rel, []).extend(phrases)
+        hit = {k: tuple(sorted(set(v), key=lambda p: -len(p))) for k, v in out.items()}
+        _cache["restated"] = hit
+    return hit  # type: ignore[return-value]
