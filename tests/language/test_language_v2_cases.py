@@ -78,7 +78,7 @@ def check_case(case, *, keyword: bool):
 
 
 # a third outsider set (scenes garden, craft, vanity), written by a blind tester and scored once on
-# main: 211/259 (81.5%), 44 wrongly refused, 3 scored silently wrong. Two of those three (87, 173: "put A
+# main: 211/259 (81.5%), 44 wrongly refused, 3 scored silently wrong. Two of those three (87, 173, 0-based: "put A
 # behind B, then put C in front of it") were labelled refusals by the tester, but issue 12 and our own
 # case files read the pronoun as the most recent compatible noun phrase (B): their labels were changed
 # to that reading (disputed labels, see the README). The real silent wrong was 35 ("the plant pots" took
