@@ -245,3 +245,13 @@ def test_a_possessive_far_or_near_side_and_aliases_through_synonyms():
     assert goals_of("put the pink cup on the grey plate's near side", breakfast) == [spatial([6], "front", 2)]
     # "tumbler" is an alias of cup, and a mug is a cup: the kitchen's mugs
     assert goals_of("put the tumblers behind the box", kitchen) == [spatial([7, 8], "behind", 12)]
+
+
+def test_x_on_y_next_to_a_relation_is_never_two_moved_objects():
+    # the soap stands on the dish: "the soap on the dish" is the soap (it moved the dish too)
+    assert goals_of("put the soap on the dish behind the cup", VANITY) == [spatial([3], "behind", 10)]
+    # the comb does not: stack it, or move both? refused
+    assert "will not pick" in refused_any("put the comb on the dish behind the cup", VANITY)
+    # "A on B and C behind D" is a tower and a relation (it was one relation moving A, B and C)
+    assert goals_of("put the yellow packet on the tray and the purple packet behind the twine", GARDEN) == \
+        [Goal("tower", (3, 7)), spatial([8], "behind", 12)]

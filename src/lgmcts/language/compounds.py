@@ -27,6 +27,9 @@ words from data (:mod:`lgmcts.language.wordbook`):
    "both"; after a number of objects other than two it is a ParseError (the count disagrees).
 8. **A keep tail before an exclusion**: "leave everything where it is except the duck" -> "leave
    everything except the duck where it is" (the exclusion belongs to the kept objects).
+10. **"X on Y" before a relation**: "put the soap on the dish behind the cup" is "the soap that is on
+   the dish" when the soap stands on the dish; otherwise (stack it there, and put it behind the cup?)
+   it is a ParseError. Read as two objects joined by a filler, it moved the dish too.
 9. **"X on Y" among kept objects**: "keep the tray and the packet on it where they are" -> "... the
    packet that is on it ..." (a keep clause has no tower goal: its "on" says which packet, read by
    :mod:`lgmcts.language.relational`).
@@ -71,6 +74,8 @@ def reword(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[s
     tokens = _restated(tokens, notes)
     if "both" in present:
         tokens = _both(tokens, vocab, notes)
+    if present & {"on", "upon", "atop"} and present & set(lx.DIRECTION_WORDS):
+        tokens = _on_before_relation(tokens, vocab, notes)
     if present & lx.KEEP_LEAD_VERBS:
         tokens = _keep_except(tokens, vocab, notes)
         if "on" in present:
@@ -301,4 +306,33 @@ def _keep_on(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> lis
         new = tokens[:q] + ["that", "is"] + tokens[q:]
         notes.append(f"'{tokens[q - 1]} on' among kept objects read as '{tokens[q - 1]} that is on'")
         return new
+    return tokens
+
+
+_ON_WORDS = (("on", "top", "of"), ("on",), ("upon",), ("atop",))
+
+
+def _on_before_relation(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    try:
+        refs = find_refs(tokens, vocab, [False] * len(tokens))
+    except ParseError:
+        return tokens
+    scene = vocab.scene
+    for a, b in zip(refs, refs[1:]):
+        if tuple(tokens[a.end:b.start]) not in _ON_WORDS:
+            continue
+        after = tokens[b.end:b.end + 4]
+        k = 0
+        while k < len(after) and after[k] in lx.RELATION_GLUE and after[k] not in lx.DIRECTION_WORDS:
+            k += 1
+        if k >= len(after) or after[k] not in lx.DIRECTION_WORDS:
+            continue
+        on_b = [i for i in a.candidates if scene.obj(i).on in b.candidates]
+        said = " ".join(tokens[a.start:b.end])
+        if not on_b:
+            raise ParseError(f"'{said}' before '{' '.join(after[:k + 1])}': stack {a.words} on {b.words} and put "
+                             f"it there, or move both? The parser will not pick one.",
+                             remedy=f"Say it in two clauses: 'put {a.words} on {b.words}, then put it ...'.")
+        notes.append(f"'{said}' read as '{a.words} that is on {b.words}' ({a.words} stands on it)")
+        return _on_before_relation(tokens[:a.end] + ["that", "is"] + tokens[a.end:], vocab, notes)
     return tokens

@@ -37,6 +37,7 @@ from lgmcts.language.base import ParseResult
 from lgmcts.language.discourse import rewrite
 from lgmcts.language.grounding import ObjectRef
 from lgmcts.language.mentions import is_mention_clause
+from lgmcts.language.relational import on_between
 from lgmcts.language.vocabulary import SceneVocabulary
 from lgmcts.language.negation import negation_words, read_keep
 from lgmcts.language.towers import split_ordered_towers
@@ -171,6 +172,9 @@ class OfflineParser:
         relation_spans = find_relations(tokens, reserved, db)
         refs = find_refs(tokens, vocab, reserved)
         pair = find_on_pair(tokens, refs, reserved) if not relation_spans else None
+        if relation_spans and on_between(tokens, refs):  # "A on B and C behind D": "on" is never a filler
+            raise ParseError(f"'{clause}' has 'on' between two objects and a relation; the parser reads them "
+                             f"only in clauses of their own.", remedy="Split it: 'put A on B, then put C behind D'.")
         if not relation_spans and pair is None:
             refs = late_exclusion(tokens, refs, reserved, vocab)
 

@@ -4,7 +4,9 @@
 scene's stacking (``SceneObject.on``): ``that is on REF`` keeps the candidates standing on one of
 REF's objects, ``that are not on REF`` removes them, ``that is under REF`` keeps those REF stands
 on. The relative words are needed ("that is", "which are", "sitting", "lying", ...): a bare "on"
-after a noun phrase is the tower goal of "put the packet on the tray", never read here.
+after a noun phrase is the tower goal of "put the packet on the tray", never read here;
+:func:`on_between` finds such an "on" (the clause parser refuses one next to a relation, so that
+"A on B and C behind D" is split into its two goals instead of moving A, B and C behind D).
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> from lgmcts.language.grounding import match_reference
@@ -27,8 +29,8 @@ from collections.abc import Callable
 from lgmcts.language.vocabulary import SceneVocabulary
 
 _SUPPORT_RE = re.compile(
-    r"^(?:(?:that|which) (?:is|are)(?P<neg> not)?(?: (?:sitting|lying|resting|stacked|placed|standing|kept))?"
-    r"|(?:sitting|lying|resting|stacked|standing))"
+    r"^(?:(?:that|which) (?:is|are)(?P<neg> not)?(?: (?:sitting|lying|laying|resting|stacked|placed|standing|kept))?"
+    r"|(?:sitting|lying|laying|resting|stacked|standing))"
     r" (?P<rel>on top of|on|upon|atop|under|underneath|beneath|below)(?= )")
 _UNDER = frozenset(("under", "underneath", "beneath", "below"))
 
@@ -59,3 +61,11 @@ def read_support(tokens: list[str], start: int, end: int, v: SceneVocabulary, ca
     said = " ".join(tokens[start:ref.end])
     notes.append(f"'{said}': by what stands on what in the scene, {sorted(kept)}")
     return ref.end, frozenset(kept)
+
+
+_ON_WORDS = (("on", "top", "of"), ("on",), ("upon",), ("atop",), ("onto",))
+
+
+def on_between(tokens: list[str], refs) -> bool:
+    """True when "on" (or "on top of", "onto") stands right between two of ``refs`` ("A on B")."""
+    return any(tuple(tokens[a.end:b.start]) in _ON_WORDS for a, b in zip(refs, refs[1:]))
