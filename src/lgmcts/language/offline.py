@@ -39,6 +39,8 @@ from lgmcts.language import lexicon as lx
 from lgmcts.language.base import ParseResult
 from lgmcts.language.prepare import prepare
 from lgmcts.language.grounding import ObjectRef
+from lgmcts.language.mentions import is_mention_clause
+from lgmcts.language.relational import on_between
 from lgmcts.language.vocabulary import SceneVocabulary
 from lgmcts.language.negation import negation_words, read_keep
 from lgmcts.language.towers import split_ordered_towers
@@ -173,6 +175,9 @@ class OfflineParser:
         relation_spans = find_relations(tokens, reserved, db)
         refs = find_refs(tokens, vocab, reserved)
         pair = find_on_pair(tokens, refs, reserved) if not relation_spans else None
+        if relation_spans and on_between(tokens, refs):  # "A on B and C behind D": "on" is never a filler
+            raise ParseError(f"'{clause}' has 'on' between two objects and a relation; the parser reads them "
+                             f"only in clauses of their own.", remedy="Split it: 'put A on B, then put C behind D'.")
         if not relation_spans and pair is None:
             refs = late_exclusion(tokens, refs, reserved, vocab)
 
@@ -193,9 +198,8 @@ class OfflineParser:
                                                         "where it is' for objects that must stay.")
         unplaced = [(k, t) for k, t in left_over if not lx.is_filler(t) and t not in lx.VERBS]
         rest = [t for _, t in left_over if not lx.is_filler(t)]
-        if refs and not pattern_spans and not relation_spans and pair is None and rest and all(
-                t in lx.MENTION_VERBS or t in lx.VERBS or t in ("up", "at", "of", "hold") for t in rest) and any(
-                t in lx.MENTION_VERBS for t in rest) and words_of(tokens[refs[0].start:refs[-1].end]) in antecedents:
+        if not pattern_spans and not relation_spans and pair is None and is_mention_clause(tokens, refs, rest,
+                                                                                            antecedents):
             return []  # "pick up the cup (and put it ...)": the objects come up again through a pronoun
 
         structural = [t for _, t in unplaced if t in lx.STRUCTURAL_WORDS or t in lx.PROXIMITY_CUES

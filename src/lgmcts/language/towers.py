@@ -109,8 +109,11 @@ def split_ordered_towers(tokens: list[str], vocab: SceneVocabulary, db) -> tuple
                 start = key
                 while start > 0 and sentence[start - 1] not in (",", "and", "then", ":", "while", "also"):
                     start -= 1
-            towers.append(_read_tower(sentence[start:], key - start if key is not None else None, vocab, db))
+            stop = _tower_end(sentence, start)  # "..., and put the scissors behind the book": a clause of its own
+            towers.append(_read_tower(sentence[start:stop], key - start if key is not None else None, vocab, db))
             rest.extend(sentence[:start])
+            if stop < len(sentence):
+                rest.extend([";", *sentence[stop:]])
         else:
             rest.extend(sentence)
         rest.append(t)
@@ -120,6 +123,25 @@ def split_ordered_towers(tokens: list[str], vocab: SceneVocabulary, db) -> tuple
     if rest and not any(t not in lx.PUNCT_TOKENS and not lx.is_filler(t) for t in rest):
         rest = []
     return rest, towers
+
+
+_ORDER_WORDS = lx.TOWER_BOTTOM_WORDS | lx.TOWER_TOP_WORDS | lx.TOWER_MIDDLE_WORDS
+_CLAUSE_VERBS = lx.VERBS | lx.KEEP_LEAD_VERBS | frozenset(("line", "stack", "pile", "make", "build", "form"))
+
+
+def _tower_end(sentence: list[str], start: int) -> int:
+    """Where the tower part of a sentence ends: at ",", "and" or "then" before a verb, when no order
+    word follows ("stack the pots with red at the bottom then blue, and put the scissors behind the book")."""
+    for k in range(start + 1, len(sentence) - 1):
+        if sentence[k] not in (",", "and", "then"):
+            continue
+        j = k
+        while j < len(sentence) and sentence[j] in (",", "and", "then", "please"):
+            j += 1
+        if j < len(sentence) and sentence[j] in _CLAUSE_VERBS and any(t in _ORDER_WORDS for t in sentence[start:k]) \
+                and not any(t in _ORDER_WORDS for t in sentence[j:]):
+            return k
+    return len(sentence)
 
 
 def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) -> OrderedTower:
@@ -147,7 +169,7 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
             return
         seg = [toks[i] for i in segment]
         label, seg = _label(seg)
-        head = lx.singular(group.words.split()[-1]) if group is not None else ""
+        head = lx.singular(_head_word(group, vocab)) if group is not None else ""
         def droppable(t: str) -> bool:  # "a" alone may be the letter A ("B at the bottom, A on top")
             if t == "a" and vocab.word_letter("a") and len(seg) == 1:
                 return False
@@ -196,10 +218,13 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
                          remedy="Say e.g. 'stack the blocks: red at the bottom, then blue, then green'.")
     items = _merge_repeated(items, group, words)
     ids: list[tuple[int, str | None]] = []
+    kinds = {_noun_ids(ref, vocab) for ref, _ in items} - {None}
     for ref, label in items:
         cands = ref.candidates
         if group is not None:
             cands = tuple(c for c in cands if c in group.candidates) or cands
+        elif len(kinds) == 1 and _noun_ids(ref, vocab) is None:  # "purple packet at the bottom, white on top"
+            cands = tuple(c for c in cands if c in next(iter(kinds))) or cands
         if len(cands) != 1:
             raise ParseError(f"'{ref.words}' in '{words}' is not one object: it matches {list(cands)}.",
                              remedy="Add a colour or use an id, e.g. 'object 3'.")
@@ -266,7 +291,7 @@ def _item(seg: list[str], vocab: SceneVocabulary, group: ObjectRef | None) -> Ob
     if ref is not None and ref.end == len(seg):
         return ref
     if group is not None:
-        head = group.words.split()[-1]
+        head = _head_word(group, vocab)
         for form in ([lx.singular(head), *seg], [*seg, lx.singular(head)]):
             try:
                 ref = match_reference(form, 0, vocab)
@@ -314,3 +339,23 @@ def _merge_repeated(items: list[tuple[ObjectRef, str | None]], group: ObjectRef 
 
 def _bare(ref: ObjectRef) -> bool:
     return len(ref.words.split()) == 1
+
+
+def _head_word(group: ObjectRef, vocab: SceneVocabulary) -> str:
+    """The last word of the group's noun ("the packets that are not on the tray": "packets")."""
+    toks = group.words.split()
+    for k in range(len(toks)):
+        m = vocab.match_noun(toks, k)
+        if m is not None:
+            return toks[m[0] - 1]
+    return toks[-1]
+
+
+def _noun_ids(ref: ObjectRef, vocab: SceneVocabulary) -> frozenset[int] | None:
+    """Ids of the kind an item names ("the yellow packet": every packet), None for a bare colour."""
+    toks = ref.words.split()
+    for k in range(len(toks)):
+        m = vocab.match_noun(toks, k)
+        if m is not None:
+            return m[1]
+    return None
