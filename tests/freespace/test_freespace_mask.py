@@ -300,3 +300,30 @@ def test_obstacles_far_from_a_support_decide_none_of_its_cells(name, clearance):
             np.testing.assert_array_equal(fast, want_fast)
             np.testing.assert_array_equal(exact, want_exact)
     assert dropped > 0
+
+
+@pytest.mark.parametrize("clearance", [0.0, 0.003])
+def test_exact_cells_without_rasters_match_the_exact_mask(clearance):
+    """exact_cells (the exact test at every centre of a few cells, no rasters; sample_pose's
+    first look at a concentrated density) equals the raster-assisted exact mask on them."""
+    from lgmcts.freespace import _exact_mask
+    from lgmcts.freespace.masks import exact_cells
+
+    rng = np.random.default_rng(8)
+    some_free = some_blocked = 0
+    for name in ("crowded", "stacked", "concave", "nearly_full"):
+        scene = CATALOGUE[name]()
+        for oid in scene.ids[:3]:
+            yaw = float(rng.uniform(-math.pi, math.pi))
+            obstacles = obstacle_ids(scene, oid)
+            for side in (2, 5, 8):
+                for _ in range(4):
+                    where = np.zeros(GRID.shape, bool)
+                    i, j = rng.integers(0, GRID.ny - side), rng.integers(0, GRID.nx - side)
+                    where[i:i + side, j:j + side] = True
+                    got = exact_cells(scene, oid, obstacles, yaw, GRID, clearance, where)
+                    want = _exact_mask(scene, oid, obstacles, yaw, GRID, clearance, where=where)
+                    np.testing.assert_array_equal(got, want, err_msg=f"{name}, object {oid}")
+                    some_free += bool(got.any())
+                    some_blocked += bool((where & ~got).any())
+    assert some_free and some_blocked  # both outcomes were exercised

@@ -170,3 +170,40 @@ def test_exact_fallback_with_a_concentrated_density():
     pose = sample_pose(scene, 0, GRID, np.random.default_rng(0), yaw=0.0, density=density)
     assert pose is not None and _independent_free(scene, 0, pose)
     assert abs(pose.x - 0.5) < 0.01
+
+
+def test_a_blocked_concentrated_density_returns_none_without_drawing():
+    """A density on a few cells that all collide: None, and the generator is not consumed (the
+    exact look at the few cells decides it before any raster or draw)."""
+    scene = CATALOGUE["crowded"]()
+    other = scene.objects[1]
+    density = np.zeros(GRID.shape)
+    i, j = GRID.index_of(other.pose.x, other.pose.y)
+    density[i - 1:i + 2, j - 1:j + 2] = 1.0  # 9 cells right on top of another object
+    rng = np.random.default_rng(4)
+    before = rng.bit_generator.state
+    assert sample_pose(scene, scene.objects[0].id, GRID, rng, yaw=0.2, density=density, clearance_m=0.003) is None
+    assert rng.bit_generator.state == before
+
+
+def test_a_free_concentrated_density_samples_as_the_rasters_do():
+    """With the shortcut's threshold at 0 (never taken), the same seed gives the same pose."""
+    import lgmcts.freespace.sampling as sampling
+
+    scene = CATALOGUE["crowded"]()
+    oid = scene.objects[0].id
+    hits = 0
+    for k, (x, y) in enumerate(((0.36, -0.34), (0.64, 0.34), (0.5, 0.0), (0.42, 0.22))):
+        density = np.zeros(GRID.shape)  # 49 cells (under the threshold) of random weights
+        i, j = GRID.index_of(x, y)
+        density[i - 3:i + 4, j - 3:j + 4] = np.random.default_rng(k).random((7, 7))
+        got = sample_pose(scene, oid, GRID, np.random.default_rng(k), yaw=0.4, density=density, clearance_m=0.003)
+        saved = sampling.EXACT_FIRST_MAX_CELLS
+        sampling.EXACT_FIRST_MAX_CELLS = 0
+        try:
+            want = sample_pose(scene, oid, GRID, np.random.default_rng(k), yaw=0.4, density=density, clearance_m=0.003)
+        finally:
+            sampling.EXACT_FIRST_MAX_CELLS = saved
+        assert got == want
+        hits += got is not None
+    assert hits  # at least one density had room

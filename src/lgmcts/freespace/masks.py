@@ -149,13 +149,7 @@ def _exact_mask(scene: Scene, obj_id: int, obstacles, yaw: float, grid: Grid, cl
     elsewhere): sure cells from the rasters, the undecided band from shapely. ``occ``: the
     obstacles' :func:`occupancy` at ``clearance_m``, when the caller has it already."""
     shape = scene.obj(obj_id).shape
-    pts = Pose2D(0.0, 0.0, yaw).transform_points(footprint_vertices(shape))
-    ws, t = grid.workspace, CONTAINMENT_TOL
-    ok_x = (grid.xs + pts[:, 0].min() >= ws.x[0] - t) & (grid.xs + pts[:, 0].max() <= ws.x[1] + t)
-    ok_y = (grid.ys + pts[:, 1].min() >= ws.y[0] - t) & (grid.ys + pts[:, 1].max() <= ws.y[1] + t)
-    inside = ok_y[:, None] & ok_x[None, :]
-    if where is not None:
-        inside &= where
+    pts, inside = _centred_footprint(shape, yaw, grid, where)
     if occ is None:
         occ = occupancy(scene, obstacles, grid, clearance_m=clearance_m)
     if not occ.any() or not inside.any():
@@ -183,6 +177,30 @@ def _exact_mask(scene: Scene, obj_id: int, obstacles, yaw: float, grid: Grid, cl
         ii, jj = np.nonzero(inside & maybe & ~sure)
     if len(ii) == 0:
         return mask
+    free = _free_by_shapely(scene, pts, grid, ii, jj, obstacles, clearance_m)
+    mask[ii[free], jj[free]] = True
+    return mask
+
+
+def _centred_footprint(shape: Shape, yaw: float, grid: Grid, where: np.ndarray | None):
+    """``(pts, inside)``: the footprint's vertices at ``yaw`` about the origin ``(k, 2)``, and the
+    bool grid of cell centres (inside ``where``, if given) where it lies in the workspace."""
+    pts = Pose2D(0.0, 0.0, yaw).transform_points(footprint_vertices(shape))
+    ws, t = grid.workspace, CONTAINMENT_TOL
+    ok_x = (grid.xs + pts[:, 0].min() >= ws.x[0] - t) & (grid.xs + pts[:, 0].max() <= ws.x[1] + t)
+    ok_y = (grid.ys + pts[:, 1].min() >= ws.y[0] - t) & (grid.ys + pts[:, 1].max() <= ws.y[1] + t)
+    inside = ok_y[:, None] & ok_x[None, :]
+    if where is not None:
+        inside &= where
+    return pts, inside
+
+
+def _free_by_shapely(scene: Scene, pts: np.ndarray, grid: Grid, ii: np.ndarray, jj: np.ndarray, obstacles,
+                     clearance_m: float) -> np.ndarray:
+    """Bool array over the cells ``(ii, jj)``: the footprint ``pts`` centred there meets none of
+    ``obstacles`` (the exact overlap test, vectorised with an STRtree)."""
+    if len(obstacles) == 0:
+        return np.ones(len(ii), dtype=bool)
     centres = np.c_[grid.xs[jj], grid.ys[ii]]
     polys = shapely.polygons(pts[None, :, :] + centres[:, None, :])
     others = np.array([scene.obj(i).footprint for i in obstacles], dtype=object)
@@ -192,9 +210,27 @@ def _exact_mask(scene: Scene, obj_id: int, obstacles, yaw: float, grid: Grid, cl
     else:
         a, b = tree.query(polys, predicate="intersects")
     bad = overlapping(polys[a], others[b], clearance_m=clearance_m)
-    colliding = np.zeros(len(ii), dtype=bool)
-    colliding[a[bad]] = True
-    mask[ii[~colliding], jj[~colliding]] = True
+    free = np.ones(len(ii), dtype=bool)
+    free[a[bad]] = False
+    return free
+
+
+def exact_cells(scene: Scene, obj_id: int, obstacles, yaw: float, grid: Grid, clearance_m: float,
+                where: np.ndarray) -> np.ndarray:
+    """The exact mask (``free_mask(..., exact=True)`` restricted to ``where``) by the exact test at
+    every cell centre of ``where``, without rasters: cheaper than :func:`_exact_mask` for a few
+    cells whose rasters are not cached (a concentrated density at a new pose). Same values, since
+    the rasters of :func:`_exact_mask` only decide cells the exact test decides the same way.
+
+    Args:
+        obstacles: ids the footprint must keep clear of (as from :func:`obstacle_ids`).
+        where: bool grid ``(ny, nx)``: the cells to decide (False elsewhere in the result).
+    """
+    pts, inside = _centred_footprint(scene.obj(obj_id).shape, yaw, grid, where)
+    ii, jj = np.nonzero(inside)
+    mask = np.zeros(grid.shape, dtype=bool)
+    free = _free_by_shapely(scene, pts, grid, ii, jj, obstacles, clearance_m)
+    mask[ii[free], jj[free]] = True
     return mask
 
 

@@ -47,7 +47,7 @@ class PlanState:
         """
         scene = self.scene.with_pose(obj_id, pose, on)
         child = PlanState(scene, placed)
-        k = scene._index[obj_id]
+        k = scene.position_of(obj_id)
         o = scene.objects[k]
         parent = self.__dict__
         if "obstacle_table" in parent:
@@ -121,24 +121,24 @@ def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearanc
     """
     scene = state.scene
     obj = scene.obj(obj_id)
-    c, s_ = math.cos(pose.yaw), math.sin(pose.yaw)
-    v = _vertices(obj.shape)
-    world = np.empty_like(v)
-    world[:, 0] = pose.x + c * v[:, 0] - s_ * v[:, 1]
-    world[:, 1] = pose.y + s_ * v[:, 0] + c * v[:, 1]
-    ws, t = scene.workspace, CONTAINMENT_TOL
-    lo, hi = world.min(axis=0), world.max(axis=0)
-    if lo[0] < ws.x[0] - t or hi[0] > ws.x[1] + t or lo[1] < ws.y[0] - t or hi[1] > ws.y[1] + t:
-        return None
+    ws, t, r = scene.workspace, CONTAINMENT_TOL, obj.radius
+    world = None
+    if not (ws.x[0] <= pose.x - r and pose.x + r <= ws.x[1] and ws.y[0] <= pose.y - r and pose.y + r <= ws.y[1]):
+        # the bounding disc leaves the table: the exact vertex bounds decide (inside the disc
+        # every vertex is inside, rounding far below CONTAINMENT_TOL)
+        world = _world_vertices(obj.shape, pose)
+        lo, hi = world.min(axis=0), world.max(axis=0)
+        if lo[0] < ws.x[0] - t or hi[0] > ws.x[1] + t or lo[1] < ws.y[0] - t or hi[1] > ws.y[1] + t:
+            return None
     poly = None
     if ghosts:
-        poly = shapely.polygons(world)
+        poly = shapely.polygons(_world_vertices(obj.shape, pose) if world is None else world)
         if overlaps(poly, ghosts, clearance_m=clearance_m).any():
             return None
     # bounding discs first: most candidates are nowhere near most objects
     centres, radii = state.discs
     d = np.hypot(centres[:, 0] - pose.x, centres[:, 1] - pose.y)
-    near = np.flatnonzero(d < radii + obj.radius + clearance_m + CLEARANCE_TOL_M)
+    near = np.flatnonzero(d < radii + r + clearance_m + CLEARANCE_TOL_M)
     if len(near):
         skip = {obj_id, *ignore}
         skip.update(scene.above(obj_id))
@@ -146,12 +146,27 @@ def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearanc
         near = [k for k in near.tolist() if objs[k].id not in skip]
     if len(near) == 0:
         return ()
-    near = np.array(near, dtype=int)
     ids, polys, bounds = state.obstacle_table
     if poly is None:
-        poly = shapely.polygons(world)
+        poly = shapely.polygons(_world_vertices(obj.shape, pose) if world is None else world)
+    if clearance_m > CLEARANCE_TOL_M:
+        # overlaps()'s clearance test on the few near objects, without its bounding-box filter
+        # (a pair it would skip is farther apart than the clearance: the distance test fails too)
+        hits = shapely.distance(poly, polys[near]) < clearance_m - CLEARANCE_TOL_M
+        return tuple(int(ids[k]) for k, h in zip(near, hits) if h)
+    near = np.array(near, dtype=int)
     hits = overlaps(poly, polys[near], clearance_m=clearance_m, bounds=bounds[near])
     return tuple(int(i) for i in ids[near][hits])
+
+
+def _world_vertices(shape, pose: Pose2D) -> np.ndarray:
+    """Footprint vertices ``(k, 2)`` of ``shape`` at ``pose`` (world frame, m)."""
+    c, s_ = math.cos(pose.yaw), math.sin(pose.yaw)
+    v = _vertices(shape)
+    world = np.empty_like(v)
+    world[:, 0] = pose.x + c * v[:, 0] - s_ * v[:, 1]
+    world[:, 1] = pose.y + s_ * v[:, 0] + c * v[:, 1]
+    return world
 
 
 def top_of_pile(scene: Scene, obj_id: int, exclude: int | None = None) -> tuple[int, ...]:

@@ -124,6 +124,23 @@ class Scene:
     def has(self, obj_id: int) -> bool:
         return obj_id in self._index
 
+    def position_of(self, obj_id: int) -> int:
+        """Index of ``obj_id`` in ``objects`` (the file order); raises :class:`SceneError` if unknown.
+
+        >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
+        >>> blk = Box((0.05, 0.05, 0.05))
+        >>> Scene(Workspace(), (SceneObject(4, "block", "red", blk, Pose2D(0.4, 0.0)),
+        ...                     SceneObject(2, "block", "blue", blk, Pose2D(0.6, 0.0)))).position_of(2)
+        1
+        """
+        try:
+            return self._index[obj_id]
+        except KeyError:
+            raise SceneError(
+                f"unknown object id {obj_id!r}.",
+                remedy=f"Use one of the scene's ids: {list(self.ids)}.",
+            ) from None
+
     def obj(self, obj_id: int) -> SceneObject:
         try:
             return self.objects[self._index[obj_id]]
