@@ -271,7 +271,7 @@ def _second_density(key: tuple, grid: Grid) -> np.ndarray:
     ang = np.arctan2(uy, ux)
     step = 2.0 * math.pi / _EXTENT_TABLE_SIZE  # e0 from a table of directions; it changes <= r0 per rad
     table = half_extents_at(shape0, yaw0, -math.pi + step * np.arange(_EXTENT_TABLE_SIZE + 1))
-    e0 = table[np.rint((ang + math.pi) / step).astype(int)]
+    e0 = np.take(table, np.rint((ang + math.pi) / step).astype(int))
     safe = np.maximum(dist, 1e-9)
     slack = half * (1.0 + r0 / safe) + 0.5 * step * r0  # the gap's change over the cell (position and direction)
     gap = dist - e0 - e1
@@ -280,8 +280,7 @@ def _second_density(key: tuple, grid: Grid) -> np.ndarray:
     ok = (gap - slack >= SPACING_CLEARANCE_M) & (gap + slack <= LINE_MAX_GAP_M)
     if n_rest:  # the row tests, only at the cells still in (elementwise, so the same values)
         cells = np.flatnonzero(ok)
-        dist_c, gap_c, safe_c, slack_c = dist.ravel()[cells], gap.ravel()[cells], safe.ravel()[cells], slack.ravel()[cells]
-        ang_c = ang.ravel()[cells]
+        dist_c, gap_c, safe_c, slack_c, ang_c = (np.take(a, cells) for a in (dist, gap, safe, slack, ang))
         rep = repeat_gap(gap_c)
         full = dist_c + e1 + n_rest * rep + 2.0 * sum_e
         c, s = np.cos(ang_c), np.sin(ang_c)

@@ -343,7 +343,7 @@ class RearrangementProblem:
             r = t.region()
             if r is not None:
                 out = r.copy() if out is None else (out | r)
-        if out is not None and out.mean() > BUFFER_AVOID_MAX_FRACTION:
+        if out is not None and np.count_nonzero(out) / out.size > BUFFER_AVOID_MAX_FRACTION:  # out.mean(), exactly
             out = None  # most of the table: keeping out of it would leave nowhere to park
         memo["avoid"] = out
         return out

@@ -51,9 +51,11 @@ class GridPrior:
     """
 
     def __init__(self, density: np.ndarray):
-        density = np.where(density > DENSITY_FLOOR, density, 0.0)
+        positive = density > DENSITY_FLOOR
+        density = np.where(positive, density, 0.0)
         density.setflags(write=False)
         self.density = density
+        self._positive = positive  # density > DENSITY_FLOOR, the same cells after the floor as before
 
     @cached_property
     def _summary(self) -> tuple[np.ndarray | None, np.ndarray, float]:
@@ -73,15 +75,19 @@ class GridPrior:
         return self._summary[2]
 
     @cached_property
+    def _count(self) -> int:
+        return int(np.count_nonzero(self._positive))
+
+    @cached_property
     def empty(self) -> bool:
-        return not self.density.any()  # weights are 0 or above DENSITY_FLOOR: their sum is 0 only if all are 0
+        return self._count == 0  # weights are 0 or above DENSITY_FLOOR: their sum is 0 only if all are 0
 
     @cached_property
     def region(self) -> np.ndarray | None:
         """See :meth:`Target.region` (computed once per product, read-only)."""
-        mask = self.density > DENSITY_FLOOR
-        if not mask.mean() <= KEEP_OUT_MAX_FRACTION:
+        if not self._count / self._positive.size <= KEEP_OUT_MAX_FRACTION:  # the share mask.mean() gives
             return None
+        mask = self._positive
         mask.setflags(write=False)
         return mask
 
