@@ -104,3 +104,48 @@ def test_a_moved_state_reuses_its_parents_tables_with_the_moved_row_replaced():
         other = (oid + 1) % len(state.scene.objects)
         assert blockers(child, other, probe, clearance_m=0.003) == blockers(fresh, other, probe, clearance_m=0.003)
         state = child
+
+
+@pytest.mark.parametrize("shape", SHAPES)
+def test_inner_radius_is_a_disc_inside_the_footprint(shape):
+    from shapely.geometry import Point
+
+    from lgmcts.planner.state import inner_radius
+
+    r = inner_radius(shape)
+    fp = shape.footprint
+    if not fp.contains(Point(0.0, 0.0)):
+        assert r == 0.0
+        return
+    assert r > 0.0 and fp.buffer(1e-12).contains(Point(0.0, 0.0).buffer(r, quad_segs=64))
+    assert not fp.contains(Point(0.0, 0.0).buffer(r * 1.01, quad_segs=64))  # the largest such disc
+
+
+@pytest.mark.parametrize("clearance_m", (0.003, 0.02))
+def test_blockers_agree_with_the_overlap_test_at_close_range_and_at_the_table_edge(clearance_m):
+    """Poses right next to (and deep inside) other footprints, where the inner-disc shortcut
+    decides, and poses whose bounding disc crosses the table edge: the same answers as the
+    overlap test and the workspace test."""
+    from lgmcts.scene.geometry import footprint_inside
+
+    scene = _scene(seed=9)
+    state = PlanState(scene, ())
+    rng = np.random.default_rng(3)
+    outcomes = set()
+    for _ in range(300):
+        obj, other = (scene.obj(int(i)) for i in rng.choice(len(scene.objects), 2, replace=False))
+        gap = obj.radius + other.radius + float(rng.uniform(-0.06, 0.01))
+        ang = float(rng.uniform(-math.pi, math.pi))
+        pose = Pose2D(other.pose.x + gap * math.cos(ang), other.pose.y + gap * math.sin(ang), float(rng.uniform(-3, 3)))
+        if rng.random() < 0.3:  # at the edge of the table
+            pose = Pose2D(float(rng.choice([0.3, 0.7])) + float(rng.uniform(-0.03, 0.03)), pose.y, pose.yaw)
+        fp = footprint_at(obj.shape, pose)
+        got = blockers(state, obj.id, pose, clearance_m=clearance_m)
+        if not footprint_inside(scene.workspace, fp):
+            assert got is None
+            outcomes.add("outside")
+            continue
+        want = tuple(o.id for o in scene.objects if o.id != obj.id and _definition(fp, o.footprint, clearance_m))
+        assert got == want
+        outcomes.add("hit" if want else "free")
+    assert outcomes == {"outside", "hit", "free"}

@@ -15,11 +15,13 @@ from functools import cached_property, lru_cache
 
 import numpy as np
 import shapely
-from shapely.geometry import Polygon
+from shapely.geometry import Point, Polygon
 
 from lgmcts.scene.geometry import CLEARANCE_TOL_M, CONTAINMENT_TOL, overlaps
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
+
+SURE_HIT_SLACK_M = 1e-9  # m: inner discs this much closer than the clearance surely collide (rounding margin)
 
 Placed = tuple[tuple[tuple[int, Pose2D], ...], ...]  # per group: ((id, goal pose), ...) in placement order
 
@@ -61,6 +63,8 @@ class PlanState:
             centres = centres.copy()
             centres[k] = (o.pose.x, o.pose.y)
             child.__dict__["discs"] = (centres, radii)
+        if "inner_radii" in parent:  # shapes do not change
+            child.__dict__["inner_radii"] = parent["inner_radii"]
         return child
 
     @cached_property
@@ -93,6 +97,11 @@ class PlanState:
         return (np.array([(o.pose.x, o.pose.y) for o in objs], dtype=float).reshape(-1, 2),
                 np.array([o.radius for o in objs], dtype=float))
 
+    @cached_property
+    def inner_radii(self) -> np.ndarray:
+        """``(n,)`` radii (m) of the largest discs about each object's origin inside its footprint, scene order."""
+        return np.array([inner_radius(o.shape) for o in self.scene.objects], dtype=float)
+
 
 @lru_cache(maxsize=4096)
 def _vertices(shape) -> np.ndarray:
@@ -100,6 +109,15 @@ def _vertices(shape) -> np.ndarray:
     v = np.asarray(shape.footprint.exterior.coords)[:-1].copy()
     v.setflags(write=False)
     return v
+
+
+@lru_cache(maxsize=4096)
+def inner_radius(shape) -> float:
+    """Radius (m) of the largest disc about the object's origin inside its footprint (0 when the
+    origin is not inside it, e.g. an L). Two footprints whose such discs come closer than a
+    clearance are surely closer than it: :func:`blockers` needs no polygon for them."""
+    fp, origin = shape.footprint, Point(0.0, 0.0)
+    return float(fp.exterior.distance(origin)) if fp.contains(origin) else 0.0
 
 
 def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearance_m: float,
@@ -147,13 +165,23 @@ def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearanc
     if len(near) == 0:
         return ()
     ids, polys, bounds = state.obstacle_table
-    if poly is None:
-        poly = shapely.polygons(_world_vertices(obj.shape, pose) if world is None else world)
     if clearance_m > CLEARANCE_TOL_M:
         # overlaps()'s clearance test on the few near objects, without its bounding-box filter
-        # (a pair it would skip is farther apart than the clearance: the distance test fails too)
-        hits = shapely.distance(poly, polys[near]) < clearance_m - CLEARANCE_TOL_M
+        # (a pair it would skip is farther apart than the clearance: the distance test fails too);
+        # objects whose inner discs (inside both footprints) are already too close need no polygon
+        limit = clearance_m - CLEARANCE_TOL_M
+        gaps = d[near] - inner_radius(obj.shape) - state.inner_radii[near]
+        sure = gaps < limit - SURE_HIT_SLACK_M
+        hits = sure
+        if not sure.all():
+            if poly is None:
+                poly = shapely.polygons(_world_vertices(obj.shape, pose) if world is None else world)
+            todo = np.flatnonzero(~sure)
+            hits = sure.copy()
+            hits[todo] = shapely.distance(poly, polys[np.asarray(near)[todo]]) < limit
         return tuple(int(ids[k]) for k, h in zip(near, hits) if h)
+    if poly is None:
+        poly = shapely.polygons(_world_vertices(obj.shape, pose) if world is None else world)
     near = np.array(near, dtype=int)
     hits = overlaps(poly, polys[near], clearance_m=clearance_m, bounds=bounds[near])
     return tuple(int(i) for i in ids[near][hits])

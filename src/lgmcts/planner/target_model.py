@@ -51,11 +51,16 @@ class GridPrior:
     """
 
     def __init__(self, density: np.ndarray):
-        positive = density > DENSITY_FLOOR
-        density = np.where(positive, density, 0.0)
+        self._raw = density
+        self._positive = density > DENSITY_FLOOR  # the same cells after the floor as before
+
+    @cached_property
+    def density(self) -> np.ndarray:
+        """The floored density (formed when first asked for: regions and emptiness need only the mask)."""
+        density = np.where(self._positive, self._raw, 0.0)
         density.setflags(write=False)
-        self.density = density
-        self._positive = positive  # density > DENSITY_FLOOR, the same cells after the floor as before
+        self._raw = None
+        return density
 
     @cached_property
     def _summary(self) -> tuple[np.ndarray | None, np.ndarray, float]:
