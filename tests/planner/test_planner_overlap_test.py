@@ -149,3 +149,29 @@ def test_blockers_agree_with_the_overlap_test_at_close_range_and_at_the_table_ed
         assert got == want
         outcomes.add("hit" if want else "free")
     assert outcomes == {"outside", "hit", "free"}
+
+
+@pytest.mark.parametrize("clearance_m", (0.0, 0.003))
+def test_blockers_refuse_exactly_the_poses_that_meet_a_ghost(clearance_m):
+    """A pose that meets a ghost footprint (where another object is about to go) is unusable
+    (None); any other pose gets the same blockers as without ghosts."""
+    scene = _scene(seed=4)
+    state = PlanState(scene, ())
+    rng = np.random.default_rng(6)
+    ghosts = tuple(footprint_at(SHAPES[k], Pose2D(float(rng.uniform(0.36, 0.64)), float(rng.uniform(-0.2, 0.2)),
+                                                  float(rng.uniform(-3, 3)))) for k in range(3))
+    outcomes = set()
+    for _ in range(300):
+        obj = scene.obj(int(rng.integers(len(scene.objects))))
+        g = ghosts[int(rng.integers(3))]
+        c = g.centroid
+        pose = Pose2D(c.x + float(rng.uniform(-0.08, 0.08)), c.y + float(rng.uniform(-0.08, 0.08)), float(rng.uniform(-3, 3)))
+        fp = footprint_at(obj.shape, pose)
+        got = blockers(state, obj.id, pose, clearance_m=clearance_m, ghosts=ghosts)
+        if any(_definition(fp, q, clearance_m) for q in ghosts):
+            assert got is None
+            outcomes.add("ghost")
+        else:
+            assert got == blockers(state, obj.id, pose, clearance_m=clearance_m)
+            outcomes.add("clear of ghosts")
+    assert outcomes == {"ghost", "clear of ghosts"}

@@ -149,7 +149,7 @@ def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearanc
         if lo[0] < ws.x[0] - t or hi[0] > ws.x[1] + t or lo[1] < ws.y[0] - t or hi[1] > ws.y[1] + t:
             return None
     poly = None
-    if ghosts:
+    if ghosts and _near_bounds(pose, r + max(float(clearance_m), 0.0), ghosts):
         poly = shapely.polygons(_world_vertices(obj.shape, pose) if world is None else world)
         if overlaps(poly, ghosts, clearance_m=clearance_m).any():
             return None
@@ -185,6 +185,14 @@ def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearanc
     near = np.array(near, dtype=int)
     hits = overlaps(poly, polys[near], clearance_m=clearance_m, bounds=bounds[near])
     return tuple(int(i) for i in ids[near][hits])
+
+
+def _near_bounds(pose: Pose2D, reach_m: float, polys) -> bool:
+    """Whether any of ``polys`` has its bounding box within ``reach_m`` of the centre's box: when
+    none has, no footprint inside the bounding disc can meet them (overlaps() would skip them all)."""
+    b = shapely.bounds(np.asarray(polys, dtype=object).reshape(-1))
+    return bool(((b[:, 0] <= pose.x + reach_m) & (b[:, 2] >= pose.x - reach_m)
+                 & (b[:, 1] <= pose.y + reach_m) & (b[:, 3] >= pose.y - reach_m)).any())
 
 
 def _world_vertices(shape, pose: Pose2D) -> np.ndarray:
