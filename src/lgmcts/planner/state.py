@@ -98,9 +98,9 @@ class PlanState:
                 np.array([o.radius for o in objs], dtype=float))
 
     @cached_property
-    def inner_radii(self) -> np.ndarray:
-        """``(n,)`` radii (m) of the largest discs about each object's origin inside its footprint, scene order."""
-        return np.array([inner_radius(o.shape) for o in self.scene.objects], dtype=float)
+    def inner_radii(self) -> tuple[float, ...]:
+        """Radii (m) of the largest discs about each object's origin inside its footprint, scene order."""
+        return tuple(inner_radius(o.shape) for o in self.scene.objects)
 
 
 @lru_cache(maxsize=4096)
@@ -170,16 +170,16 @@ def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearanc
         # (a pair it would skip is farther apart than the clearance: the distance test fails too);
         # objects whose inner discs (inside both footprints) are already too close need no polygon
         limit = clearance_m - CLEARANCE_TOL_M
-        gaps = d[near] - inner_radius(obj.shape) - state.inner_radii[near]
-        sure = gaps < limit - SURE_HIT_SLACK_M
-        hits = sure
-        if not sure.all():
+        sure_below = limit - SURE_HIT_SLACK_M + inner_radius(obj.shape)
+        inner, dist = state.inner_radii, d.tolist()
+        todo = [k for k in near if not dist[k] - inner[k] < sure_below]
+        hit = set(near).difference(todo)
+        if todo:
             if poly is None:
                 poly = shapely.polygons(_world_vertices(obj.shape, pose) if world is None else world)
-            todo = np.flatnonzero(~sure)
-            hits = sure.copy()
-            hits[todo] = shapely.distance(poly, polys[np.asarray(near)[todo]]) < limit
-        return tuple(int(ids[k]) for k, h in zip(near, hits) if h)
+            close = shapely.distance(poly, polys[todo]) < limit
+            hit.update(k for k, c in zip(todo, close.tolist()) if c)
+        return tuple(int(ids[k]) for k in near if k in hit)
     if poly is None:
         poly = shapely.polygons(_world_vertices(obj.shape, pose) if world is None else world)
     near = np.array(near, dtype=int)
@@ -190,9 +190,11 @@ def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearanc
 def _near_bounds(pose: Pose2D, reach_m: float, polys) -> bool:
     """Whether any of ``polys`` has its bounding box within ``reach_m`` of the centre's box: when
     none has, no footprint inside the bounding disc can meet them (overlaps() would skip them all)."""
-    b = shapely.bounds(np.asarray(polys, dtype=object).reshape(-1))
-    return bool(((b[:, 0] <= pose.x + reach_m) & (b[:, 2] >= pose.x - reach_m)
-                 & (b[:, 1] <= pose.y + reach_m) & (b[:, 3] >= pose.y - reach_m)).any())
+    x, y = pose.x, pose.y
+    for minx, miny, maxx, maxy in (p.bounds for p in polys):  # a ghost or two: no arrays
+        if minx <= x + reach_m and maxx >= x - reach_m and miny <= y + reach_m and maxy >= y - reach_m:
+            return True
+    return False
 
 
 def _world_vertices(shape, pose: Pose2D) -> np.ndarray:
