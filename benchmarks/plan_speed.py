@@ -1,6 +1,6 @@
 """Planner speed: plan time and iterations over seeded scenes, and overlap counts.
 
-Run: ``.venv/bin/python benchmarks/plan_speed.py [--seeds N] [--profile SETTING] [--json FILE]``.
+Run: ``.venv/bin/python benchmarks/plan_speed.py [--seeds N] [--repeat N] [--profile SETTING] [--json FILE]``.
 
 Settings (objects drawn from a fixed catalogue of six object types, as in the benchmark
 suites, on the default 0.4 m x 0.8 m table; 5 mm grid; K = 5; 10,000 iterations):
@@ -27,7 +27,11 @@ Per setting it prints the share solved and, over solved plans, the plan time (ms
 iterations (median, p90, max), plan lengths, the number of plans with overlaps (the
 planner validates its plans, so this must be 0), and the median and largest CPU time (less
 sensitive than wall time to other processes on a busy machine). The first plan of the process (cold
-caches: imports, kernels, pattern priors) is timed separately.
+caches: imports, kernels, pattern priors) is timed separately. ``--repeat N`` runs each setting N
+times and also prints the median over the passes of their median CPU time, the range of the
+largest plan and the load average (the JSON lines gain ``cpu_ms.median_over_repeats``,
+``pass_medians`` and ``load_avg_1min``). On a shared machine even CPU time grows with the load
+(cores shared by hyperthreads, caches): compare before/after in alternating passes.
 """
 
 from __future__ import annotations
@@ -36,6 +40,7 @@ import argparse
 import cProfile
 import json
 import math
+import os
 import pstats
 import time
 import zlib
@@ -173,6 +178,9 @@ def main() -> None:
     ap.add_argument("--samples", type=int, default=5, help="K, samples per goal and node (default 5)")
     ap.add_argument("--cell", type=float, default=0.005, help="grid cell (m); 0.01 gives the authors' 40 x 80 grid")
     ap.add_argument("--refine", action="store_true", help="refine for shorter plans (200 extra iterations)")
+    ap.add_argument("--repeat", type=int, default=1, metavar="N",
+                    help="run each setting N times; print each pass's median CPU time and their median, "
+                         "and the load average (a shared machine: compare medians over repeats)")
     args = ap.parse_args()
     config = PlannerConfig(samples=args.samples, cell_m=args.cell, refine=args.refine, refine_iter=200)
     print(f"config: K = {config.samples}, cell {config.cell_m * 1000:.0f} mm, max_iter {config.max_iter}, "
@@ -195,12 +203,26 @@ def main() -> None:
     print(f"{'setting':10s} {'solved':>7s} {'t med':>8s} {'t p90':>8s} {'t max':>9s} {'it med':>7s} {'it p90':>7s} "
           f"{'it max':>7s} {'acts':>5s} {'overlaps':>8s} {'cpu med':>8s} {'cpu max':>8s}")
     for setting in args.settings.split(","):
-        r = run_setting(setting, args.seeds, config)
+        passes = [run_setting(setting, args.seeds, config) for _ in range(max(1, args.repeat))]
+        r = passes[len(passes) // 2] if len(passes) > 1 else passes[0]
+        if len(passes) > 1:
+            meds = sorted(p["cpu_ms"]["median"] for p in passes)
+            r = min(passes, key=lambda p: abs(p["cpu_ms"]["median"] - meds[len(meds) // 2]))
+            r["cpu_ms"]["median_over_repeats"] = meds[len(meds) // 2]
+            r["cpu_ms"]["pass_medians"] = [p["cpu_ms"]["median"] for p in passes]
+            r["cpu_ms"]["max_worst_pass"] = max(p["cpu_ms"]["max"] for p in passes)
+            r["cpu_ms"]["max_best_pass"] = min(p["cpu_ms"]["max"] for p in passes)
+        r["load_avg_1min"] = round(os.getloadavg()[0], 2)
         rows.append(r)
         t, it = r["time_ms"], r["iterations"]
         print(f"{setting:10s} {r['solved']:7.0%} {t['median']:7.1f}ms {t['p90']:7.1f}ms {t['max']:8.1f}ms "
               f"{it['median']:7.0f} {it['p90']:7.0f} {it['max']:7d} {r['actions']['median']:5.0f} "
               f"{r['plans_with_overlaps']:8d} {r['cpu_ms']['median']:6.1f}ms {r['cpu_ms']['max']:6.1f}ms   {r['statuses']}")
+        if "median_over_repeats" in r["cpu_ms"]:
+            c = r["cpu_ms"]
+            print(f"{'':10s} cpu median over {len(c['pass_medians'])} passes {c['median_over_repeats']:.2f} ms "
+                  f"(passes {', '.join(f'{m:.2f}' for m in c['pass_medians'])}); largest plan "
+                  f"{c['max_best_pass']:.1f}-{c['max_worst_pass']:.1f} ms; load average {r['load_avg_1min']}")
     if args.json:
         write_atomic(args.json, "".join(json.dumps(r) + "\n" for r in rows))
 
