@@ -204,7 +204,7 @@ def main() -> None:
           f"{'it max':>7s} {'acts':>5s} {'overlaps':>8s} {'cpu med':>8s} {'cpu max':>8s}")
     for setting in args.settings.split(","):
         passes = [run_setting(setting, args.seeds, config) for _ in range(max(1, args.repeat))]
-        r = passes[len(passes) // 2] if len(passes) > 1 else passes[0]
+        r = passes[0]
         if len(passes) > 1:
             meds = sorted(p["cpu_ms"]["median"] for p in passes)
             r = min(passes, key=lambda p: abs(p["cpu_ms"]["median"] - meds[len(meds) // 2]))
