@@ -83,8 +83,8 @@ def test_plan_to_poses_refuses_overlapping_targets_and_accepts_touching_ones():
 
 
 def test_a_moved_state_reuses_its_parents_tables_with_the_moved_row_replaced():
-    """PlanState.moved patches the parent's obstacle table and discs; they equal a fresh state's,
-    and blockers on a chain of moves name the same objects as on freshly built states."""
+    """PlanState.moved patches the parent's obstacle table (lazily) and discs; they equal a fresh
+    state's, and blockers on a chain of moves name the same objects as on freshly built states."""
     rng = np.random.default_rng(11)
     state = PlanState(_scene(seed=7), ((),))
     for _ in range(15):
@@ -93,7 +93,7 @@ def test_a_moved_state_reuses_its_parents_tables_with_the_moved_row_replaced():
         pose = Pose2D(float(rng.uniform(0.32, 0.68)), float(rng.uniform(-0.35, 0.35)), float(rng.uniform(-3, 3)))
         child = state.moved(oid, pose, None, ((),))
         fresh = PlanState(state.scene.with_pose(oid, pose, None), ((),))
-        assert "obstacle_table" in child.__dict__ and child.scene.pose(oid) == pose
+        assert "_table_from" in child.__dict__ and child.scene.pose(oid) == pose  # patched when first asked for
         for got, want in zip(child.obstacle_table, fresh.obstacle_table):
             assert got.shape == want.shape
             assert all(a.equals(b) for a, b in zip(got.ravel(), want.ravel())) if got.dtype == object else \
@@ -175,3 +175,20 @@ def test_blockers_refuse_exactly_the_poses_that_meet_a_ghost(clearance_m):
             assert got == blockers(state, obj.id, pose, clearance_m=clearance_m)
             outcomes.add("clear of ghosts")
     assert outcomes == {"ghost", "clear of ghosts"}
+
+
+def test_a_chain_of_moves_patches_the_tables_of_states_never_asked():
+    """States whose tables were never asked for pass the patch on: the last of a chain of moves
+    has the table of a freshly built state."""
+    rng = np.random.default_rng(12)
+    state = PlanState(_scene(seed=8), ((),))
+    state.obstacle_table
+    for _ in range(6):
+        oid = int(rng.integers(len(state.scene.objects)))
+        pose = Pose2D(float(rng.uniform(0.32, 0.68)), float(rng.uniform(-0.35, 0.35)), float(rng.uniform(-3, 3)))
+        state = state.moved(oid, pose, None, ((),))
+    assert "_table_from" in state.__dict__
+    fresh = PlanState(state.scene, ((),))
+    for got, want in zip(state.obstacle_table, fresh.obstacle_table):
+        assert all(a.equals(b) for a, b in zip(got.ravel(), want.ravel())) if got.dtype == object else \
+            np.array_equal(got, want)

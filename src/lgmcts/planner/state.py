@@ -45,19 +45,16 @@ class PlanState:
         """The child state with ``obj_id`` at ``pose`` on ``on`` and ``placed`` as its placed members.
 
         The obstacle table and discs the parent has computed are reused with the moved object's
-        row replaced (the other objects did not move), instead of being rebuilt from every object.
+        row replaced (the other objects did not move), instead of being rebuilt from every object;
+        the table (and so the moved footprint) only when the child's is first asked for.
         """
         scene = self.scene.with_pose(obj_id, pose, on)
         child = PlanState(scene, placed)
         k = scene.position_of(obj_id)
         o = scene.objects[k]
         parent = self.__dict__
-        if "obstacle_table" in parent:
-            ids, polys, bounds = parent["obstacle_table"]
-            polys, bounds = polys.copy(), bounds.copy()
-            polys[k] = o.footprint
-            bounds[k] = shapely.bounds(o.footprint)
-            child.__dict__["obstacle_table"] = (ids, polys, bounds)
+        if "obstacle_table" in parent or "_table_from" in parent:
+            child.__dict__["_table_from"] = (self, k)  # patched when first asked for: many states never are
         if "discs" in parent:
             centres, radii = parent["discs"]
             centres = centres.copy()
@@ -84,6 +81,15 @@ class PlanState:
     @cached_property
     def obstacle_table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(ids (n,), footprints (n,) object array, bounds (n, 4))`` of every object."""
+        source = self.__dict__.pop("_table_from", None)
+        if source is not None:  # the parent's table with the moved object's row replaced
+            parent, k = source
+            ids, polys, bounds = parent.obstacle_table
+            fp = self.scene.objects[k].footprint
+            polys, bounds = polys.copy(), bounds.copy()
+            polys[k] = fp
+            bounds[k] = shapely.bounds(fp)
+            return ids, polys, bounds
         objs = self.scene.objects
         ids = np.array([o.id for o in objs], dtype=int)
         polys = np.array([o.footprint for o in objs], dtype=object)
