@@ -110,7 +110,7 @@ def test_a_moved_state_reuses_its_parents_tables_with_the_moved_row_replaced():
 def test_inner_radius_is_a_disc_inside_the_footprint(shape):
     from shapely.geometry import Point
 
-    from lgmcts.planner.state import inner_radius
+    from lgmcts.scene.geometry import inner_radius
 
     r = inner_radius(shape)
     fp = shape.footprint

@@ -29,7 +29,8 @@ import shapely
 
 from lgmcts.freespace.raster import (_correlate, _correlate_at, _grid_key, _inner_obstacle_cells,
                                      _obstacle_cells, footprint_kernel, inner_footprint_kernel, yaw_bin)
-from lgmcts.scene.geometry import CONTAINMENT_TOL, footprint_at, footprint_inside, overlapping, overlaps
+from lgmcts.scene.geometry import (CLEARANCE_TOL_M, CONTAINMENT_TOL, SURE_HIT_SLACK_M, footprint_at, footprint_inside,
+                                   inner_radius, overlapping, overlaps)
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
@@ -226,9 +227,21 @@ def exact_cells(scene: Scene, obj_id: int, obstacles, yaw: float, grid: Grid, cl
         obstacles: ids the footprint must keep clear of (as from :func:`obstacle_ids`).
         where: bool grid ``(ny, nx)``: the cells to decide (False elsewhere in the result).
     """
-    pts, inside = _centred_footprint(scene.obj(obj_id).shape, yaw, grid, where)
+    shape = scene.obj(obj_id).shape
+    pts, inside = _centred_footprint(shape, yaw, grid, where)
     ii, jj = np.nonzero(inside)
     mask = np.zeros(grid.shape, dtype=bool)
+    if clearance_m > CLEARANCE_TOL_M and len(ii) and len(obstacles):
+        # a centre whose inner disc comes too close to an obstacle's collides for sure (the
+        # footprints contain both discs): no polygon for it (the usual case: a prior under an object)
+        obs = [scene.obj(i) for i in obstacles]
+        ox, oy = np.array([o.pose.x for o in obs]), np.array([o.pose.y for o in obs])
+        reach = clearance_m - CLEARANCE_TOL_M - SURE_HIT_SLACK_M + inner_radius(shape)
+        d = np.hypot(grid.xs[jj][:, None] - ox[None, :], grid.ys[ii][:, None] - oy[None, :])
+        sure = (d - np.array([inner_radius(o.shape) for o in obs])[None, :] < reach).any(axis=1)
+        ii, jj = ii[~sure], jj[~sure]
+        if len(ii) == 0:
+            return mask
     free = _free_by_shapely(scene, pts, grid, ii, jj, obstacles, clearance_m)
     mask[ii[free], jj[free]] = True
     return mask

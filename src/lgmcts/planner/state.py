@@ -15,13 +15,12 @@ from functools import cached_property, lru_cache
 
 import numpy as np
 import shapely
-from shapely.geometry import Point, Polygon
+from shapely.geometry import Polygon
 
-from lgmcts.scene.geometry import CLEARANCE_TOL_M, CONTAINMENT_TOL, overlaps
+from lgmcts.scene.geometry import (CLEARANCE_TOL_M, CONTAINMENT_TOL, SURE_HIT_SLACK_M, inner_radius,
+                                   overlaps)
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
-
-SURE_HIT_SLACK_M = 1e-9  # m: inner discs this much closer than the clearance surely collide (rounding margin)
 
 Placed = tuple[tuple[tuple[int, Pose2D], ...], ...]  # per group: ((id, goal pose), ...) in placement order
 
@@ -115,15 +114,6 @@ def _vertices(shape) -> np.ndarray:
     v = np.asarray(shape.footprint.exterior.coords)[:-1].copy()
     v.setflags(write=False)
     return v
-
-
-@lru_cache(maxsize=4096)
-def inner_radius(shape) -> float:
-    """Radius (m) of the largest disc about the object's origin inside its footprint (0 when the
-    origin is not inside it, e.g. an L). Two footprints whose such discs come closer than a
-    clearance are surely closer than it: :func:`blockers` needs no polygon for them."""
-    fp, origin = shape.footprint, Point(0.0, 0.0)
-    return float(fp.exterior.distance(origin)) if fp.contains(origin) else 0.0
 
 
 def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearance_m: float,

@@ -19,11 +19,12 @@ own support chain (it rests on them); any other overlap is a collision (:func:`f
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 import shapely
-from shapely.geometry import Polygon
+from shapely.geometry import Point, Polygon
 
 from lgmcts.scene.shapes import Shape, footprint_vertices
 
@@ -33,6 +34,7 @@ if TYPE_CHECKING:  # geometry sits below the scene model (the model's footprints
 OVERLAP_AREA_TOL = 1e-8  # m^2 (0.01 mm^2): intersection areas below this count as touching
 CLEARANCE_TOL_M = 1e-9  # m: with a clearance, distances this much below it still count as clear
 CONTAINMENT_TOL = 1e-6  # m: footprints may poke this far outside the workspace (rounding)
+SURE_HIT_SLACK_M = 1e-9  # m: inner discs this much closer than a clearance surely collide (rounding margin)
 
 
 def footprint_at(shape: Shape, pose) -> Polygon:
@@ -91,6 +93,21 @@ def overlaps(poly: Polygon, polys: Sequence[Polygon] | np.ndarray, *, clearance_
     if len(near):
         out[near] = overlapping(poly, polys[near], clearance_m=c)
     return out
+
+
+@lru_cache(maxsize=4096)
+def inner_radius(shape: Shape) -> float:
+    """Radius (m) of the largest disc about the object's origin inside its footprint (0 when the
+    origin is not inside it, e.g. an L). Two footprints whose such discs (at their poses) come
+    closer than ``clearance_m - CLEARANCE_TOL_M - SURE_HIT_SLACK_M`` surely collide with that
+    clearance: the exact test needs no polygon for them.
+
+    >>> from lgmcts.scene.shapes import Box
+    >>> round(inner_radius(Box((0.04, 0.06, 0.03))), 6)
+    0.02
+    """
+    fp, origin = shape.footprint, Point(0.0, 0.0)
+    return float(fp.exterior.distance(origin)) if fp.contains(origin) else 0.0
 
 
 def support_chain(scene: Scene, obj_id: int) -> tuple[int, ...]:
