@@ -83,8 +83,8 @@ def test_plan_to_poses_refuses_overlapping_targets_and_accepts_touching_ones():
 
 
 def test_a_moved_state_reuses_its_parents_tables_with_the_moved_row_replaced():
-    """PlanState.moved patches the parent's obstacle table and discs; they equal a fresh state's,
-    and blockers on a chain of moves name the same objects as on freshly built states."""
+    """PlanState.moved patches the parent's obstacle table (lazily) and discs; they equal a fresh
+    state's, and blockers on a chain of moves name the same objects as on freshly built states."""
     rng = np.random.default_rng(11)
     state = PlanState(_scene(seed=7), ((),))
     for _ in range(15):
@@ -93,7 +93,7 @@ def test_a_moved_state_reuses_its_parents_tables_with_the_moved_row_replaced():
         pose = Pose2D(float(rng.uniform(0.32, 0.68)), float(rng.uniform(-0.35, 0.35)), float(rng.uniform(-3, 3)))
         child = state.moved(oid, pose, None, ((),))
         fresh = PlanState(state.scene.with_pose(oid, pose, None), ((),))
-        assert "obstacle_table" in child.__dict__ and child.scene.pose(oid) == pose
+        assert "_table_from" in child.__dict__ and child.scene.pose(oid) == pose  # patched when first asked for
         for got, want in zip(child.obstacle_table, fresh.obstacle_table):
             assert got.shape == want.shape
             assert all(a.equals(b) for a, b in zip(got.ravel(), want.ravel())) if got.dtype == object else \
@@ -104,3 +104,91 @@ def test_a_moved_state_reuses_its_parents_tables_with_the_moved_row_replaced():
         other = (oid + 1) % len(state.scene.objects)
         assert blockers(child, other, probe, clearance_m=0.003) == blockers(fresh, other, probe, clearance_m=0.003)
         state = child
+
+
+@pytest.mark.parametrize("shape", SHAPES)
+def test_inner_radius_is_a_disc_inside_the_footprint(shape):
+    from shapely.geometry import Point
+
+    from lgmcts.scene.geometry import inner_radius
+
+    r = inner_radius(shape)
+    fp = shape.footprint
+    if not fp.contains(Point(0.0, 0.0)):
+        assert r == 0.0
+        return
+    assert r > 0.0 and fp.buffer(1e-12).contains(Point(0.0, 0.0).buffer(r, quad_segs=64))
+    assert not fp.contains(Point(0.0, 0.0).buffer(r * 1.01, quad_segs=64))  # the largest such disc
+
+
+@pytest.mark.parametrize("clearance_m", (0.003, 0.02))
+def test_blockers_agree_with_the_overlap_test_at_close_range_and_at_the_table_edge(clearance_m):
+    """Poses right next to (and deep inside) other footprints, where the inner-disc shortcut
+    decides, and poses whose bounding disc crosses the table edge: the same answers as the
+    overlap test and the workspace test."""
+    from lgmcts.scene.geometry import footprint_inside
+
+    scene = _scene(seed=9)
+    state = PlanState(scene, ())
+    rng = np.random.default_rng(3)
+    outcomes = set()
+    for _ in range(300):
+        obj, other = (scene.obj(int(i)) for i in rng.choice(len(scene.objects), 2, replace=False))
+        gap = obj.radius + other.radius + float(rng.uniform(-0.06, 0.01))
+        ang = float(rng.uniform(-math.pi, math.pi))
+        pose = Pose2D(other.pose.x + gap * math.cos(ang), other.pose.y + gap * math.sin(ang), float(rng.uniform(-3, 3)))
+        if rng.random() < 0.3:  # at the edge of the table
+            pose = Pose2D(float(rng.choice([0.3, 0.7])) + float(rng.uniform(-0.03, 0.03)), pose.y, pose.yaw)
+        fp = footprint_at(obj.shape, pose)
+        got = blockers(state, obj.id, pose, clearance_m=clearance_m)
+        if not footprint_inside(scene.workspace, fp):
+            assert got is None
+            outcomes.add("outside")
+            continue
+        want = tuple(o.id for o in scene.objects if o.id != obj.id and _definition(fp, o.footprint, clearance_m))
+        assert got == want
+        outcomes.add("hit" if want else "free")
+    assert outcomes == {"outside", "hit", "free"}
+
+
+@pytest.mark.parametrize("clearance_m", (0.0, 0.003))
+def test_blockers_refuse_exactly_the_poses_that_meet_a_ghost(clearance_m):
+    """A pose that meets a ghost footprint (where another object is about to go) is unusable
+    (None); any other pose gets the same blockers as without ghosts."""
+    scene = _scene(seed=4)
+    state = PlanState(scene, ())
+    rng = np.random.default_rng(6)
+    ghosts = tuple(footprint_at(SHAPES[k], Pose2D(float(rng.uniform(0.36, 0.64)), float(rng.uniform(-0.2, 0.2)),
+                                                  float(rng.uniform(-3, 3)))) for k in range(3))
+    outcomes = set()
+    for _ in range(300):
+        obj = scene.obj(int(rng.integers(len(scene.objects))))
+        g = ghosts[int(rng.integers(3))]
+        c = g.centroid
+        pose = Pose2D(c.x + float(rng.uniform(-0.08, 0.08)), c.y + float(rng.uniform(-0.08, 0.08)), float(rng.uniform(-3, 3)))
+        fp = footprint_at(obj.shape, pose)
+        got = blockers(state, obj.id, pose, clearance_m=clearance_m, ghosts=ghosts)
+        if any(_definition(fp, q, clearance_m) for q in ghosts):
+            assert got is None
+            outcomes.add("ghost")
+        else:
+            assert got == blockers(state, obj.id, pose, clearance_m=clearance_m)
+            outcomes.add("clear of ghosts")
+    assert outcomes == {"ghost", "clear of ghosts"}
+
+
+def test_a_chain_of_moves_patches_the_tables_of_states_never_asked():
+    """States whose tables were never asked for pass the patch on: the last of a chain of moves
+    has the table of a freshly built state."""
+    rng = np.random.default_rng(12)
+    state = PlanState(_scene(seed=8), ((),))
+    state.obstacle_table
+    for _ in range(6):
+        oid = int(rng.integers(len(state.scene.objects)))
+        pose = Pose2D(float(rng.uniform(0.32, 0.68)), float(rng.uniform(-0.35, 0.35)), float(rng.uniform(-3, 3)))
+        state = state.moved(oid, pose, None, ((),))
+    assert "_table_from" in state.__dict__
+    fresh = PlanState(state.scene, ((),))
+    for got, want in zip(state.obstacle_table, fresh.obstacle_table):
+        assert all(a.equals(b) for a, b in zip(got.ravel(), want.ravel())) if got.dtype == object else \
+            np.array_equal(got, want)

@@ -17,7 +17,8 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from lgmcts.scene.geometry import CLEARANCE_TOL_M, CONTAINMENT_TOL, overlaps
+from lgmcts.scene.geometry import (CLEARANCE_TOL_M, CONTAINMENT_TOL, SURE_HIT_SLACK_M, inner_radius,
+                                   overlaps)
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
 
@@ -43,24 +44,23 @@ class PlanState:
         """The child state with ``obj_id`` at ``pose`` on ``on`` and ``placed`` as its placed members.
 
         The obstacle table and discs the parent has computed are reused with the moved object's
-        row replaced (the other objects did not move), instead of being rebuilt from every object.
+        row replaced (the other objects did not move), instead of being rebuilt from every object;
+        the table (and so the moved footprint) only when the child's is first asked for.
         """
         scene = self.scene.with_pose(obj_id, pose, on)
         child = PlanState(scene, placed)
-        k = scene._index[obj_id]
+        k = scene.position_of(obj_id)
         o = scene.objects[k]
         parent = self.__dict__
-        if "obstacle_table" in parent:
-            ids, polys, bounds = parent["obstacle_table"]
-            polys, bounds = polys.copy(), bounds.copy()
-            polys[k] = o.footprint
-            bounds[k] = shapely.bounds(o.footprint)
-            child.__dict__["obstacle_table"] = (ids, polys, bounds)
+        if "obstacle_table" in parent or "_table_from" in parent:
+            child.__dict__["_table_from"] = (self, k)  # patched when first asked for: many states never are
         if "discs" in parent:
             centres, radii = parent["discs"]
             centres = centres.copy()
             centres[k] = (o.pose.x, o.pose.y)
             child.__dict__["discs"] = (centres, radii)
+        if "inner_radii" in parent:  # shapes do not change
+            child.__dict__["inner_radii"] = parent["inner_radii"]
         return child
 
     @cached_property
@@ -80,6 +80,15 @@ class PlanState:
     @cached_property
     def obstacle_table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(ids (n,), footprints (n,) object array, bounds (n, 4))`` of every object."""
+        source = self.__dict__.pop("_table_from", None)
+        if source is not None:  # the parent's table with the moved object's row replaced
+            parent, k = source
+            ids, polys, bounds = parent.obstacle_table
+            fp = self.scene.objects[k].footprint
+            polys, bounds = polys.copy(), bounds.copy()
+            polys[k] = fp
+            bounds[k] = shapely.bounds(fp)
+            return ids, polys, bounds
         objs = self.scene.objects
         ids = np.array([o.id for o in objs], dtype=int)
         polys = np.array([o.footprint for o in objs], dtype=object)
@@ -92,6 +101,11 @@ class PlanState:
         objs = self.scene.objects
         return (np.array([(o.pose.x, o.pose.y) for o in objs], dtype=float).reshape(-1, 2),
                 np.array([o.radius for o in objs], dtype=float))
+
+    @cached_property
+    def inner_radii(self) -> tuple[float, ...]:
+        """Radii (m) of the largest discs about each object's origin inside its footprint, scene order."""
+        return tuple(inner_radius(o.shape) for o in self.scene.objects)
 
 
 @lru_cache(maxsize=4096)
@@ -121,24 +135,24 @@ def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearanc
     """
     scene = state.scene
     obj = scene.obj(obj_id)
-    c, s_ = math.cos(pose.yaw), math.sin(pose.yaw)
-    v = _vertices(obj.shape)
-    world = np.empty_like(v)
-    world[:, 0] = pose.x + c * v[:, 0] - s_ * v[:, 1]
-    world[:, 1] = pose.y + s_ * v[:, 0] + c * v[:, 1]
-    ws, t = scene.workspace, CONTAINMENT_TOL
-    lo, hi = world.min(axis=0), world.max(axis=0)
-    if lo[0] < ws.x[0] - t or hi[0] > ws.x[1] + t or lo[1] < ws.y[0] - t or hi[1] > ws.y[1] + t:
-        return None
+    ws, t, r = scene.workspace, CONTAINMENT_TOL, obj.radius
+    world = None
+    if not (ws.x[0] <= pose.x - r and pose.x + r <= ws.x[1] and ws.y[0] <= pose.y - r and pose.y + r <= ws.y[1]):
+        # the bounding disc leaves the table: the exact vertex bounds decide (inside the disc
+        # every vertex is inside, rounding far below CONTAINMENT_TOL)
+        world = _world_vertices(obj.shape, pose)
+        lo, hi = world.min(axis=0), world.max(axis=0)
+        if lo[0] < ws.x[0] - t or hi[0] > ws.x[1] + t or lo[1] < ws.y[0] - t or hi[1] > ws.y[1] + t:
+            return None
     poly = None
-    if ghosts:
-        poly = shapely.polygons(world)
+    if ghosts and _near_bounds(pose, r + max(float(clearance_m), 0.0), ghosts):
+        poly = shapely.polygons(_world_vertices(obj.shape, pose) if world is None else world)
         if overlaps(poly, ghosts, clearance_m=clearance_m).any():
             return None
     # bounding discs first: most candidates are nowhere near most objects
     centres, radii = state.discs
     d = np.hypot(centres[:, 0] - pose.x, centres[:, 1] - pose.y)
-    near = np.flatnonzero(d < radii + obj.radius + clearance_m + CLEARANCE_TOL_M)
+    near = np.flatnonzero(d < radii + r + clearance_m + CLEARANCE_TOL_M)
     if len(near):
         skip = {obj_id, *ignore}
         skip.update(scene.above(obj_id))
@@ -146,12 +160,47 @@ def blockers(state: PlanState, obj_id: int, pose: Pose2D, *, ignore=(), clearanc
         near = [k for k in near.tolist() if objs[k].id not in skip]
     if len(near) == 0:
         return ()
-    near = np.array(near, dtype=int)
     ids, polys, bounds = state.obstacle_table
+    if clearance_m > CLEARANCE_TOL_M:
+        # overlaps()'s clearance test on the few near objects, without its bounding-box filter
+        # (a pair it would skip is farther apart than the clearance: the distance test fails too);
+        # objects whose inner discs (inside both footprints) are already too close need no polygon
+        limit = clearance_m - CLEARANCE_TOL_M
+        sure_below = limit - SURE_HIT_SLACK_M + inner_radius(obj.shape)
+        inner, dist = state.inner_radii, d.tolist()
+        todo = [k for k in near if not dist[k] - inner[k] < sure_below]
+        hit = set(near).difference(todo)
+        if todo:
+            if poly is None:
+                poly = shapely.polygons(_world_vertices(obj.shape, pose) if world is None else world)
+            close = shapely.distance(poly, polys[todo]) < limit
+            hit.update(k for k, c in zip(todo, close.tolist()) if c)
+        return tuple(int(ids[k]) for k in near if k in hit)
     if poly is None:
-        poly = shapely.polygons(world)
+        poly = shapely.polygons(_world_vertices(obj.shape, pose) if world is None else world)
+    near = np.array(near, dtype=int)
     hits = overlaps(poly, polys[near], clearance_m=clearance_m, bounds=bounds[near])
     return tuple(int(i) for i in ids[near][hits])
+
+
+def _near_bounds(pose: Pose2D, reach_m: float, polys) -> bool:
+    """Whether any of ``polys`` has its bounding box within ``reach_m`` of the centre's box: when
+    none has, no footprint inside the bounding disc can meet them (overlaps() would skip them all)."""
+    x, y = pose.x, pose.y
+    for minx, miny, maxx, maxy in (p.bounds for p in polys):  # a ghost or two: no arrays
+        if minx <= x + reach_m and maxx >= x - reach_m and miny <= y + reach_m and maxy >= y - reach_m:
+            return True
+    return False
+
+
+def _world_vertices(shape, pose: Pose2D) -> np.ndarray:
+    """Footprint vertices ``(k, 2)`` of ``shape`` at ``pose`` (world frame, m)."""
+    c, s_ = math.cos(pose.yaw), math.sin(pose.yaw)
+    v = _vertices(shape)
+    world = np.empty_like(v)
+    world[:, 0] = pose.x + c * v[:, 0] - s_ * v[:, 1]
+    world[:, 1] = pose.y + s_ * v[:, 0] + c * v[:, 1]
+    return world
 
 
 def top_of_pile(scene: Scene, obj_id: int, exclude: int | None = None) -> tuple[int, ...]:
