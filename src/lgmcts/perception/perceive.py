@@ -241,13 +241,15 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
     order = sorted(fits, key=lambda i: next(s.top_m for s in segs if s.id == i))
     top = {s.id: s.top_m for s in segs}
     support: dict[int, int | None] = {}
+    footprints = {j: _footprint(fits[j]) for j in order}  # each footprint made and buffered once, not per pair
+    reach = {j: fp.buffer(SUPPORT_REACH_M) for j, fp in footprints.items()}
     for i in order:
         c = Point(fits[i].pose.x, fits[i].pose.y)
         below = [j for j in order if top[j] < top[i] - HEIGHT_STEP_M
-                 and _footprint(fits[j]).buffer(SUPPORT_REACH_M).contains(c)]
+                 and reach[j].contains(c)]
         if not below:  # a centre just off a poorly fitted support: the lower object it overlaps most
-            fp = _footprint(fits[i])
-            share = {j: fp.intersection(_footprint(fits[j])).area / max(fp.area, 1e-12) for j in order
+            fp = footprints[i]
+            share = {j: fp.intersection(footprints[j]).area / max(fp.area, 1e-12) for j in order
                      if top[j] < top[i] - HEIGHT_STEP_M}
             below = [j for j in share if share[j] >= SUPPORT_MIN_SHARE]
         support[i] = max(below, key=lambda j: top[j]) if below else None
