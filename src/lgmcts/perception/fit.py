@@ -254,10 +254,10 @@ def corner_ratio(r: "Raster", covered_px: np.ndarray, name: str, scale: float, y
 
 def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.ndarray, yaws: np.ndarray):
     """World vertices (n, k, 2) and origins (n, 2) of an outline at each (scale, yaw), centroid fixed."""
-    cs, sn = np.cos(yaws), np.sin(yaws)
-    rot = np.stack([np.stack([cs, -sn], -1), np.stack([sn, cs], -1)], -2)  # (n, 2, 2)
-    origin = centroid - scales[:, None] * np.einsum("nij,j->ni", rot, tc)
-    world = scales[:, None, None] * np.einsum("nij,kj->nki", rot, verts) + origin[:, None, :]
+    cs, sn = np.cos(yaws)[:, None], np.sin(yaws)[:, None]  # rotations (c, -s; s, c), products written out
+    origin = centroid - scales[:, None] * np.hstack([cs * tc[0] + -sn * tc[1], sn * tc[0] + cs * tc[1]])
+    vx, vy = verts[:, 0], verts[:, 1]
+    world = scales[:, None, None] * np.stack([cs * vx + -sn * vy, sn * vx + cs * vy], -1) + origin[:, None, :]
     return world, origin
 
 
