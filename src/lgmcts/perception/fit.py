@@ -110,8 +110,8 @@ class Raster:
         h, w = (np.asarray(self.observed.shape) // factor) * factor
 
         def down(img):
-            return (img[:h, :w].reshape(h // factor, factor, w // factor, factor).mean(axis=(1, 3)) >= 0.5
-                    ).astype(np.uint8)
+            blocks = img[:h, :w].reshape(h // factor, factor, w // factor, factor).sum(axis=(1, 3), dtype=np.int32)
+            return (2 * blocks >= factor * factor).astype(np.uint8)  # mean >= 0.5, in integers
 
         return Raster(down(self.observed), down(self.unknown), self.origin, self.cell_m * factor)
 
@@ -283,11 +283,11 @@ def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray):
         verts, _, _, tc = _templates()[name]
         for step_deg, n_steps, scales in ((2.0, 5, SCALES), (FINE_STEP_DEG, 2, (1.0,)), (FINE_STEP_DEG / 3, 1, (1.0,))):
             fy = y + np.radians(np.arange(-n_steps, n_steps + 1) * step_deg)
-            grid_y, grid_s = np.meshgrid(fy, sc * np.asarray(scales))
-            world, origin = _placed(verts, tc, centroid, grid_s.ravel(), grid_y.ravel())
+            grid_y, grid_s = np.tile(fy, len(scales)), np.repeat(sc * np.asarray(scales), len(fy))  # a raveled meshgrid
+            world, origin = _placed(verts, tc, centroid, grid_s, grid_y)
             ious = r.ious(r.fill(world))
             k = int(np.argmax(ious))
-            y, sc = float(grid_y.ravel()[k]), float(grid_s.ravel()[k])
+            y, sc = float(grid_y[k]), float(grid_s[k])
         refined[name] = (float(ious[k]), sc, Pose2D(float(origin[k, 0]), float(origin[k, 1]), wrap_angle(y)))
         if ious[k] > best[0]:
             best = (float(ious[k]), name, *refined[name][1:])
