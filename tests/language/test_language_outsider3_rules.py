@@ -255,3 +255,11 @@ def test_x_on_y_next_to_a_relation_is_never_two_moved_objects():
     # "A on B and C behind D" is a tower and a relation (it was one relation moving A, B and C)
     assert goals_of("put the yellow packet on the tray and the purple packet behind the twine", GARDEN) == \
         [Goal("tower", (3, 7)), spatial([8], "behind", 12)]
+
+
+def test_on_a_possessive_direction_is_a_relation_not_a_stack():
+    mixed = SCENES["mixed"]  # the heart 12, the star 13
+    assert goals_of("Place the heart on the star's left", mixed) == [spatial([12], "left", 13)]
+    assert goals_of("put the heart on the star's right side", mixed) == [spatial([12], "right", 13)]
+    # "on the star left of ..." still asks to stack the heart on the star or move both: refused
+    assert "will not pick" in refused_any("put the heart on the star left of the white cup", mixed)

@@ -112,9 +112,9 @@ def test_phrasing_family_case(case):
 # to that reading (disputed labels, see the README). The real silent wrong was 35 ("the plant pots" took
 # the plant label too). Its misses were fixed by families (words and categories as data, compounds,
 # relation paraphrases, pronouns, relational references); those still refused are strict xfails:
-# 32, 120, 206 are hedges ("roughly", "a bit": another branch's family), 51 needs "in a line with".
+# 51 needs "in a line with" (its hedges 32, 120, 206 were read once the hedge rules were merged).
 OUTSIDER3 = load_cases("parse_cases_outsider3.jsonl")
-OUTSIDER3_MISSES = {32, 51, 120, 206}
+OUTSIDER3_MISSES = {51}
 
 
 @pytest.mark.parametrize("case", [

@@ -322,6 +322,8 @@ def _on_before_relation(tokens: list[str], vocab: SceneVocabulary, notes: list[s
         if tuple(tokens[a.end:b.start]) not in _ON_WORDS:
             continue
         after = tokens[b.end:b.end + 4]
+        if after and after[0] in ("left", "right") and after[1:2] != ["of"]:
+            continue  # "on the star's left" (tokenised "on the star left"): a possessive direction
         k = 0
         while k < len(after) and after[k] in lx.RELATION_GLUE and after[k] not in lx.DIRECTION_WORDS:
             k += 1
