@@ -36,6 +36,7 @@ CELL_M = 0.0025  # top-view grid cell
 HEIGHT_STEP_M = 0.006  # a larger step between neighbouring cells separates two objects
 COLOR_EDGE_DE = 14.0  # CIELAB distance (L weighted by 0.5) separating two objects' colours
 MIN_SEGMENT_CELLS = 24  # smaller plateaus are noise (1.5 cm^2)
+MIN_TOP_CORE_CELLS = 6  # a smaller core of cells off every height and colour edge is noise
 WORKSPACE_MARGIN_M = 0.01
 L_WEIGHT = 0.5  # shading changes lightness more than hue
 
@@ -170,12 +171,33 @@ def plateaus(tv: TopView) -> np.ndarray:
         cut = both & ((np.abs(hs[a] - hs[b]) > HEIGHT_STEP_M) | (_colour_distance(lab[a], lab[b]) > COLOR_EDGE_DE))
         edge[a] |= cut
         edge[b] |= cut
-    core = (occ & ~edge).astype(np.uint8)
-    n, labels = cv2.connectedComponents(core, connectivity=4)
+    core = occ & ~edge
+    n, labels = cv2.connectedComponents(core.astype(np.uint8), connectivity=4)
     labels = labels.astype(np.int32)
     sizes = np.bincount(labels.ravel(), minlength=n)
     labels[sizes[labels] < MIN_SEGMENT_CELLS] = 0  # slivers (a star's tip cut off by edge cells) rejoin below
-    # Cells on edges join the neighbouring plateau of the closest height (rounds of growth).
+    labels = _grow(labels, occ, hs)
+    # small cores left over with no plateau of their height next to them: the narrow top of a
+    # tower (its edge cells eat most of it) or an upper step of one; they seed plateaus of their own
+    rest = occ & (labels == 0)
+    if rest.any():
+        n_small, small = cv2.connectedComponents((core & rest).astype(np.uint8), connectivity=4)
+        sizes = np.bincount(small.ravel(), minlength=n_small)
+        keep = (small > 0) & (sizes[small] >= MIN_TOP_CORE_CELLS)
+        if keep.any():
+            labels[keep] = small[keep] + labels.max()
+            labels = _grow(labels, occ, hs)
+    rest = occ & (labels == 0)  # small pieces with no plateau of their height nearby
+    if rest.any():  # (a square's corners around the disc on top of it) stay, for merge_fragments
+        extra = _height_components(rest, hs)
+        labels[extra > 0] = extra[extra > 0] + labels.max()
+    return labels
+
+
+def _grow(labels: np.ndarray, occ: np.ndarray, hs: np.ndarray) -> np.ndarray:
+    """Unlabelled occupied cells join the neighbouring plateau of the closest height (within
+    ``HEIGHT_STEP_M``), in rounds of growth."""
+    labels = labels.copy()
     for _ in range(16):
         todo = occ & (labels == 0)
         if not todo.any():
@@ -196,11 +218,33 @@ def plateaus(tv: TopView) -> np.ndarray:
         if not pick[todo].any():
             break
         labels[todo] = pick[todo]
-    rest = (occ & (labels == 0)).astype(np.uint8)  # small pieces with no plateau of their height nearby
-    if rest.any():  # (a square's corners around the disc on top of it) stay, for merge_fragments
-        n_rest, extra = cv2.connectedComponents(rest, connectivity=8)
-        labels[extra > 0] = extra[extra > 0] + labels.max()
     return labels
+
+
+def _height_components(mask: np.ndarray, hs: np.ndarray) -> np.ndarray:
+    """Connected components (8-neighbours) of the ``mask`` cells, neighbours joined only when
+    their heights differ by at most ``HEIGHT_STEP_M`` (scipy's graph components): the visible
+    rim of a ring under a hexagon and the base square's top beside it stay apart."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    ny, nx = mask.shape
+    index = np.full(mask.shape, -1, np.int64)
+    cells = np.flatnonzero(mask.ravel())
+    index.ravel()[cells] = np.arange(len(cells))
+    src, dst = [], []
+    for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        a = (slice(0, ny - dr), slice(max(0, -dc), nx - max(0, dc)))
+        b = (slice(dr, ny), slice(max(0, dc), nx + min(0, dc)))
+        ok = mask[a] & mask[b] & (np.abs(hs[a] - hs[b]) <= HEIGHT_STEP_M)
+        src.append(index[a][ok])
+        dst.append(index[b][ok])
+    src, dst = np.concatenate(src), np.concatenate(dst)
+    graph = coo_matrix((np.ones(len(src), np.int8), (src, dst)), shape=(len(cells), len(cells)))
+    _, comp = connected_components(graph, directed=False)
+    out = np.zeros(mask.shape, np.int32)
+    out.ravel()[cells] = comp + 1
+    return out
 
 
 def merge_fragments(labels: np.ndarray, tv: TopView) -> np.ndarray:
