@@ -42,18 +42,18 @@ def test_catalogue_covers_every_shape_crowds_and_three_high_stacks(frames):
 
 
 # Measured on the test split, without masks (issue 14 targets not yet met; strict: the marks must go
-# when they are): scene 3 holds a 3-high tower of an orange bowl, a gray box and a blue plate whose
-# lower members are mostly hidden; the bowl is fitted as a heart, the box as an L-block, and one
-# plate of another stack (a blue plate on a black plate on a green bowl) is not found; in scene 7 a
-# hexagon far from the camera is read as a disc (its corners blur). Shape 96.3 %, support 97.6 %.
-TOWER_MISS = ("no masks: a 3-high bowl-box-plate tower of scene 3 is misfitted and one stacked plate missed; "
-              "a far hexagon of scene 7 is read as a disc")
+# when they are): every object is found and none invented, but scene 3 holds a 3-high tower of an
+# orange bowl, a gray box and a blue plate whose lower members are mostly hidden: the bowl is fitted
+# as a heart, the box as an L-block (their supports follow), and the plate on top takes the height of
+# the whole tower; in scene 7 a stacked hexagon is read as a disc. Shape 96.4 %, support 98.8 %.
+TOWER_MISS = ("no masks: the lower members of a 3-high bowl-box-plate tower of scene 3 are misfitted; "
+              "a stacked hexagon of scene 7 is read as a disc")
 NO_MASKS, MASKS = (pytest.param(False, id="no-masks", marks=pytest.mark.xfail(strict=True, reason=TOWER_MISS)),
                    pytest.param(True, id="masks"))
 BOTH = [pytest.param(False, id="no-masks"), pytest.param(True, id="masks")]
 
 
-@pytest.mark.parametrize("masks", [NO_MASKS, MASKS])
+@pytest.mark.parametrize("masks", BOTH)
 def test_every_object_found_none_invented(scored, masks):
     scores = scored[masks]
     assert [s.missed for s in scores] == [()] * N_SCENES

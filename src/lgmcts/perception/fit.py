@@ -363,9 +363,23 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores)
     poly = cv2.approxPolyDP(cont, POLY_SIMPLIFY_M / RASTER_M, True)[:, 0, :].astype(np.float64)
     pts = r.origin + (poly + 0.5) * RASTER_M
-    region = shapely.geometry.polygon.orient(shapely.make_valid(Polygon(pts)))
-    if region.geom_type != "Polygon" or region.area <= 0:
+    region = _largest_polygon(shapely.make_valid(Polygon(pts)) if len(pts) >= 3 else Polygon())
+    if region is None:
+        return None
+    region = shapely.geometry.polygon.orient(region)
+    iou = float(r.ious(r.rasterise(region)[None])[0])
+    if iou < MIN_FIT_IOU:
         return None
     cen = region.centroid
     verts = [(round(x - cen.x, 6), round(y - cen.y, 6)) for x, y in region.exterior.coords[:-1]]
-    return FootprintFit(Prism(tuple(verts), 1.0), Pose2D(cen.x, cen.y, 0.0), "polygon", best, scores)
+    return FootprintFit(Prism(tuple(verts), 1.0), Pose2D(cen.x, cen.y, 0.0), "polygon", iou, scores)
+
+
+def _largest_polygon(geom) -> Polygon | None:
+    """The largest polygon (holes dropped) of a geometry, e.g. of a simplified outline that
+    crosses itself (``make_valid`` cuts it in pieces at the crossings); None if it has none."""
+    polys = [g for g in getattr(geom, "geoms", [geom]) if g.geom_type == "Polygon" and g.area > 0]
+    polys += [p for g in getattr(geom, "geoms", []) if g.geom_type == "MultiPolygon" for p in g.geoms]
+    if not polys:
+        return None
+    return Polygon(max(polys, key=lambda g: g.area).exterior)

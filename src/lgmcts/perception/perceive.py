@@ -8,7 +8,8 @@ Steps (each in its own module):
 2. :mod:`~lgmcts.perception.segment`: object pixels (above the table, inside the workspace) in
    a top-view height map; one segment per instance mask, or per height/colour plateau.
    A plateau that no shape fits well and that falls apart where it is narrowest is split
-   (two touching objects of one colour and height) when every piece fits well.
+   (two touching objects of one colour and height) when every piece fits well, unless a
+   higher segment may cover part of it (then its pieces are one object seen around that one).
 3. Supports and heights: a segment whose centre lies over a lower segment's footprint (or,
    failing that, whose footprint overlaps a lower one's by ``SUPPORT_MIN_SHARE`` of its area)
    rests on it (``on``); its height is its top minus the support's top.
@@ -258,9 +259,13 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
     flat_depth = depth_m.ravel()
     fits: dict[int, FootprintFit] = {}
 
+    def covering(s: Segment) -> list:
+        """Regions of higher segments that may hide part of ``s``."""
+        return [regions[o.id] for o in segs if o.top_m > s.top_m + HEIGHT_STEP_M and regions[o.id] is not None
+                and regions[s.id] is not None and regions[o.id].distance(regions[s.id]) < COVER_REACH_M]
+
     def fit_segment(s: Segment) -> FootprintFit | None:
-        covered = [regions[o.id] for o in segs if o.top_m > s.top_m + HEIGHT_STEP_M and regions[o.id] is not None
-                   and regions[s.id] is not None and regions[o.id].distance(regions[s.id]) < COVER_REACH_M]
+        covered = covering(s)
         px = s.pixels[flat_h[s.pixels] < s.top_m + 2 * HEIGHT_STEP_M]
         spacing = float(np.median(flat_depth[px])) / cam.fx if len(px) else 0.002
         covered = shapely.union_all(covered) if covered else None
@@ -273,7 +278,8 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
 
     for s in list(segs):
         fit = fit_segment(s)
-        if masks is None and (fit is None or fit.iou < SPLIT_BELOW_IOU):
+        # (the pieces of an object seen around one on top of it are one object: not split)
+        if masks is None and (fit is None or fit.iou < SPLIT_BELOW_IOU) and not covering(s):
             parts = split_segment(s, tv, flat_pts, first_id=max(x.id for x in segs) + 1)
             if parts:
                 for p in parts:

@@ -39,6 +39,7 @@ MIN_SEGMENT_CELLS = 24  # smaller plateaus are noise (1.5 cm^2)
 MIN_TOP_CORE_CELLS = 6  # a smaller core of cells off every height and colour edge is noise
 WORKSPACE_MARGIN_M = 0.01
 L_WEIGHT = 0.5  # shading changes lightness more than hue
+GROW_COLOR_DE = 2 * COLOR_EDGE_DE  # edge cells join a neighbouring plateau only of a colour this close
 
 
 @dataclass(frozen=True)
@@ -176,7 +177,7 @@ def plateaus(tv: TopView) -> np.ndarray:
     labels = labels.astype(np.int32)
     sizes = np.bincount(labels.ravel(), minlength=n)
     labels[sizes[labels] < MIN_SEGMENT_CELLS] = 0  # slivers (a star's tip cut off by edge cells) rejoin below
-    labels = _grow(labels, occ, hs)
+    labels = _grow(labels, occ, hs, lab)
     # small cores left over with no plateau of their height next to them: the narrow top of a
     # tower (its edge cells eat most of it) or an upper step of one; they seed plateaus of their own
     rest = occ & (labels == 0)
@@ -186,17 +187,28 @@ def plateaus(tv: TopView) -> np.ndarray:
         keep = (small > 0) & (sizes[small] >= MIN_TOP_CORE_CELLS)
         if keep.any():
             labels[keep] = small[keep] + labels.max()
-            labels = _grow(labels, occ, hs)
+            labels = _grow(labels, occ, hs, lab)
+    # what is left: pieces of one height and colour (a thin object with no core, far away) are
+    # plateaus; specks (edge cells of blended colour) join the neighbour of the closest height
+    rest = occ & (labels == 0)
+    if rest.any():
+        extra = _height_components(rest, hs, lab)
+        sizes = np.bincount(extra.ravel())
+        keep = (extra > 0) & (sizes[extra] >= MIN_TOP_CORE_CELLS)
+        labels[keep] = extra[keep] + labels.max()
+        labels = _grow(labels, occ, hs, None)
     rest = occ & (labels == 0)  # small pieces with no plateau of their height nearby
     if rest.any():  # (a square's corners around the disc on top of it) stay, for merge_fragments
-        extra = _height_components(rest, hs)
+        extra = _height_components(rest, hs, None)
         labels[extra > 0] = extra[extra > 0] + labels.max()
     return labels
 
 
-def _grow(labels: np.ndarray, occ: np.ndarray, hs: np.ndarray) -> np.ndarray:
+def _grow(labels: np.ndarray, occ: np.ndarray, hs: np.ndarray, lab: np.ndarray | None) -> np.ndarray:
     """Unlabelled occupied cells join the neighbouring plateau of the closest height (within
-    ``HEIGHT_STEP_M``), in rounds of growth."""
+    ``HEIGHT_STEP_M``, and a colour within ``GROW_COLOR_DE`` of the neighbour's), in rounds of
+    growth: an object with no plateau of its own (thin, far, noisy) is not taken over by a
+    touching one of another colour. ``lab`` None: any colour."""
     labels = labels.copy()
     for _ in range(16):
         todo = occ & (labels == 0)
@@ -210,7 +222,9 @@ def _grow(labels: np.ndarray, occ: np.ndarray, hs: np.ndarray) -> np.ndarray:
                     continue
                 lab_n = np.roll(np.roll(labels, dr, 0), dc, 1)
                 h_n = np.roll(np.roll(hs, dr, 0), dc, 1)
-                d = np.where(lab_n > 0, np.abs(h_n - hs), np.inf)
+                near_colour = True if lab is None else \
+                    _colour_distance(np.roll(np.roll(lab, dr, 0), dc, 1), lab) <= GROW_COLOR_DE
+                d = np.where((lab_n > 0) & near_colour, np.abs(h_n - hs), np.inf)
                 d = np.where(d <= HEIGHT_STEP_M, d, np.inf)
                 better = todo & (d < best)
                 best[better] = d[better]
@@ -221,10 +235,11 @@ def _grow(labels: np.ndarray, occ: np.ndarray, hs: np.ndarray) -> np.ndarray:
     return labels
 
 
-def _height_components(mask: np.ndarray, hs: np.ndarray) -> np.ndarray:
+def _height_components(mask: np.ndarray, hs: np.ndarray, lab: np.ndarray | None) -> np.ndarray:
     """Connected components (8-neighbours) of the ``mask`` cells, neighbours joined only when
-    their heights differ by at most ``HEIGHT_STEP_M`` (scipy's graph components): the visible
-    rim of a ring under a hexagon and the base square's top beside it stay apart."""
+    their heights differ by at most ``HEIGHT_STEP_M`` and their colours by at most
+    ``GROW_COLOR_DE`` (scipy's graph components): the visible rim of a ring under a hexagon
+    and the base square's top beside it stay apart. ``lab`` None: any colour."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
@@ -237,6 +252,8 @@ def _height_components(mask: np.ndarray, hs: np.ndarray) -> np.ndarray:
         a = (slice(0, ny - dr), slice(max(0, -dc), nx - max(0, dc)))
         b = (slice(dr, ny), slice(max(0, dc), nx + min(0, dc)))
         ok = mask[a] & mask[b] & (np.abs(hs[a] - hs[b]) <= HEIGHT_STEP_M)
+        if lab is not None:
+            ok &= _colour_distance(lab[a], lab[b]) <= GROW_COLOR_DE
         src.append(index[a][ok])
         dst.append(index[b][ok])
     src, dst = np.concatenate(src), np.concatenate(dst)

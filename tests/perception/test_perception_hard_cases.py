@@ -1,0 +1,93 @@
+"""Hard cases of perception without masks: a 3-high tower whose top is narrower than its edge
+band, a thin far object touching one of another colour, hexagons far from the camera (sparse
+sample rows) beside far discs and rings; the last ones on elgr-v1 development tasks, seen as
+``lgmcts bench run --perceive realistic`` sees them."""
+
+import pytest
+from shapely.geometry import Polygon
+
+from lgmcts.bench.objects import kitting_shape
+from lgmcts.bench.registry import get_suite
+from lgmcts.perception.fit import _largest_polygon
+from lgmcts.perception.noise import add_realistic_noise
+from lgmcts.perception.perceive import perceive_frame
+from lgmcts.perception.render import render_frame
+from lgmcts.scene import Pose2D, Scene, SceneObject, Workspace
+
+SCENE = Scene(Workspace(), (
+    # a tower: a 46 mm square, a 33 mm pentagon on it, a 13 mm square on top (54 mm up)
+    SceneObject(0, "square", "gray", kitting_shape("square", 0.046), Pose2D(0.54, -0.22, 0.3)),
+    SceneObject(1, "pentagon", "white", kitting_shape("pentagon", 0.033), Pose2D(0.539, -0.22, 1.0), on=0),
+    SceneObject(2, "square", "yellow", kitting_shape("square", 0.013), Pose2D(0.541, -0.221, 0.1), on=1),
+    # far from the camera, a cross touching another cross of another colour
+    SceneObject(3, "cross", "cyan", kitting_shape("cross", 0.05), Pose2D(0.64, -0.093, 0.2)),
+    SceneObject(4, "cross", "brown", kitting_shape("cross", 0.05), Pose2D(0.63, -0.141, 0.5)),
+    # far hexagons and discs of the same sizes
+    SceneObject(5, "hexagon", "purple", kitting_shape("hexagon", 0.05), Pose2D(0.655, 0.3, 0.3)),
+    SceneObject(6, "hexagon", "orange", kitting_shape("hexagon", 0.042), Pose2D(0.665, 0.17, 0.1)),
+    SceneObject(7, "disc", "purple", kitting_shape("disc", 0.05), Pose2D(0.655, 0.05)),
+    SceneObject(8, "disc", "orange", kitting_shape("disc", 0.042), Pose2D(0.665, -0.3)),
+))
+
+
+@pytest.fixture(scope="module")
+def seen():
+    return perceive_frame(add_realistic_noise(render_frame(SCENE), seed=7)).scene
+
+
+def _at(seen, obj_id):
+    o = SCENE.obj(obj_id)
+    top = SCENE.base_z(obj_id) + o.height
+    return min(seen.objects, key=lambda q: q.pose.distance_to(o.pose) + abs(seen.base_z(q.id) + q.height - top))
+
+
+def test_nothing_missed_or_invented(seen):
+    assert len(seen.objects) == len(SCENE.objects)
+
+
+def test_a_three_high_tower_is_three_objects_each_on_the_one_below(seen):
+    base, middle, top = (_at(seen, i) for i in (0, 1, 2))
+    assert len({base.id, middle.id, top.id}) == 3
+    assert (base.on, middle.on, top.on) == (None, base.id, middle.id)
+    assert top.color == "yellow" and middle.color == "white"
+    assert abs(seen.base_z(top.id) + top.height - 0.054) < 0.004
+
+
+@pytest.fixture(scope="module")
+def dev_tasks():
+    """Development tasks of elgr-v1 (index: (true scene, perceived scene)), as the benchmark sees them."""
+    suite, out = get_suite("elgr-v1"), {}
+    for k in (26, 61, 98):
+        scene = suite.generate(k).scene
+        frame = add_realistic_noise(render_frame(scene), seed=k)
+        out[k] = (scene, perceive_frame(frame, workspace=scene.workspace).scene)
+    return out
+
+
+def _nearest(truth, seen, obj_id):
+    c = truth.obj(obj_id).footprint.centroid
+    return min(seen.objects, key=lambda q: q.footprint.centroid.distance(c))
+
+
+def test_a_thin_far_object_is_not_taken_over_by_a_touching_one_of_another_colour(dev_tasks):
+    truth, seen = dev_tasks[61]  # a cyan cross touching a brown one, 0.63 m out
+    for i in (3, 5):
+        p, o = _nearest(truth, seen, i), truth.obj(i)
+        assert (p.color, p.footprint.centroid.distance(o.footprint.centroid) < 0.008) == (o.color, True)
+
+
+def test_far_hexagons_keep_their_corners_and_far_rings_have_none(dev_tasks):
+    (t98, s98), (t26, s26) = dev_tasks[98], dev_tasks[26]
+    assert [_nearest(t98, s98, i).name for i in (2, 8)] == ["hexagon", "hexagon"]  # 0.65 m out
+    assert _nearest(t26, s26, 2).shape.type == "cylinder"  # a ring 0.68 m out
+
+
+def test_a_self_crossing_outline_keeps_its_largest_piece():
+    import shapely
+
+    bow_tie = shapely.make_valid(Polygon([(0, 0), (2, 2), (2, 0), (0, 2)]))  # two triangles
+    assert bow_tie.geom_type == "MultiPolygon"
+    lopsided = shapely.make_valid(Polygon([(0, 0), (3, 3), (3, 0), (0, 1)]))
+    piece = _largest_polygon(lopsided)
+    assert piece.geom_type == "Polygon" and abs(piece.area - max(g.area for g in lopsided.geoms)) < 1e-12
+    assert _largest_polygon(Polygon()) is None
