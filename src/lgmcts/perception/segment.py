@@ -10,7 +10,11 @@ extrusions, so an object seen from above is a region of constant height, and nei
 objects (touching ones, or one stacked on another) differ in height (a step of more than
 ``HEIGHT_STEP_M``) or in colour (a CIELAB distance over ``COLOR_EDGE_DE``). OpenCV labels the
 connected cells that have no such edge to a neighbour, and the cells along edges go to the
-neighbouring plateau of the closest height. Fragments of one partly covered object (the
+neighbouring plateau of the closest height (and a near colour: ``GROW_COLOR_DE``). Cores too small
+for a plateau (the narrow top of a 3-high tower, whose edge cells eat most of it) seed plateaus
+of their own when no plateau of their height took them; what is still left forms plateaus of one
+height and colour (``_height_components``), and specks join the neighbour of the closest height.
+Fragments of one partly covered object (the
 visible rim of a plate under a bowl cut in pieces) are merged when they share height and
 colour and touch the same higher plateau; neighbouring pieces of nearly the same height and
 colour (one surface cut by noisy edge cells) are merged too.
