@@ -12,7 +12,7 @@ from lgmcts.perception.fit import _largest_polygon
 from lgmcts.perception.noise import add_realistic_noise
 from lgmcts.perception.perceive import perceive_frame
 from lgmcts.perception.render import render_frame
-from lgmcts.scene import Pose2D, Scene, SceneObject, Workspace
+from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
 
 SCENE = Scene(Workspace(), (
     # a tower: a 46 mm square, a 33 mm pentagon on it, a 13 mm square on top (54 mm up)
@@ -28,11 +28,23 @@ SCENE = Scene(Workspace(), (
     SceneObject(7, "disc", "purple", kitting_shape("disc", 0.05), Pose2D(0.655, 0.05)),
     SceneObject(8, "disc", "orange", kitting_shape("disc", 0.042), Pose2D(0.665, -0.3)),
 ))
+# a disc on a flower only a little wider: the flower shows as the lower half of the walls
+TWO_TONE = Scene(Workspace(), (
+    SceneObject(0, "flower", "white", kitting_shape("flower", 0.042), Pose2D(0.66, -0.088, 0.3)),
+    SceneObject(1, "disc", "yellow", kitting_shape("disc", 0.037), Pose2D(0.661, -0.088), on=0),
+    SceneObject(2, "block", "blue", Box((0.04, 0.04, 0.036)), Pose2D(0.6, 0.1)),  # as tall, one colour
+    SceneObject(3, "cup", "red", kitting_shape("disc", 0.037, 0.036), Pose2D(0.45, -0.2)),
+))
 
 
 @pytest.fixture(scope="module")
-def seen():
-    return perceive_frame(add_realistic_noise(render_frame(SCENE), seed=7)).scene
+def result():
+    return perceive_frame(add_realistic_noise(render_frame(SCENE), seed=7))
+
+
+@pytest.fixture(scope="module")
+def seen(result):
+    return result.scene
 
 
 def _at(seen, obj_id):
@@ -43,6 +55,14 @@ def _at(seen, obj_id):
 
 def test_nothing_missed_or_invented(seen):
     assert len(seen.objects) == len(SCENE.objects)
+
+
+def test_walls_of_two_colours_tell_of_an_object_nearly_hidden_under_the_top():
+    res = perceive_frame(add_realistic_noise(render_frame(TWO_TONE), seed=3))
+    assert len(res.scene.objects) == 3  # the flower is not seen, and not made up
+    disc = min(res.scene.objects, key=lambda q: q.pose.distance_to(TWO_TONE.pose(1)))
+    assert disc.color == "yellow" and res.hidden_under == (disc.id,)  # the one-colour block and cup are not
+    assert any(w.startswith(f"object {disc.id} ") and "another colour" in w for w in res.warnings)
 
 
 def test_a_three_high_tower_is_three_objects_each_on_the_one_below(seen):

@@ -45,7 +45,7 @@ from lgmcts.perception.camera import CameraSpec
 from lgmcts.perception.cloud import PLANE_INLIER_M, Plane, back_project, fit_table_plane
 from lgmcts.perception.fit import FootprintFit, fit_footprint
 from lgmcts.perception.naming import color_name, shape_name
-from lgmcts.perception.segment import (CELL_M, HEIGHT_STEP_M, MIN_OBJECT_HEIGHT_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
+from lgmcts.perception.segment import (CELL_M, COLOR_EDGE_DE, HEIGHT_STEP_M, L_WEIGHT, MIN_OBJECT_HEIGHT_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
                                        object_pixels, plateaus, segments_from_masks, segments_from_plateaus,
                                        split_segment, top_view)
 from lgmcts.scene.model import Scene, SceneObject, Workspace
@@ -71,6 +71,7 @@ HIDDEN_MAX_TOP_M = 0.06  # objects whose top is higher are not checked
 SHORT_TOP_M, SHORT_GAP_M = 0.04, 0.004  # objects up to 40 mm tall: walls ending 4 mm above their rest
 HIDDEN_GAP_M = 0.002  # taller objects: walls ending this far above the percentile of walls reaching their rest
 UNSEEN_REACH_M = 0.03  # cells with no reading this close to a segment may hide part of it
+WALL_SPLIT_GAP_M = 0.003  # wall readings this close to half an object's height are in neither band
 
 
 @dataclass(frozen=True)
@@ -316,6 +317,7 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
     for x in segs:
         in_segment[x.pixels] = True
     loose_px = obj_px[~in_segment[obj_px]]  # e.g. the lowest wall readings of a tall object, cut off its plateau
+    two_tone = []  # (object, colour distance): walls of two colours, one object on another hidden under it
     for i in order:
         if top[i] > HIDDEN_MAX_TOP_M:  # tall walls are seen too sparsely near the table to tell
             continue
@@ -329,6 +331,8 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
             limit_m = rests_m + WALL_BASE_PERCENTILE / 100 * (top[i] - rests_m) + HIDDEN_GAP_M
         if walls is not None and walls > limit_m:
             hidden_under.append((i, walls))
+        elif support[i] is None and (step := wall_colour_step(seg_i, flat_h, lab.reshape(-1, 3))) is not None:
+            two_tone.append((i, step))
     id_of = {sid: (sid - 1 if masks is not None else k) for k, sid in enumerate(order)}
     if masks is None:
         id_of = {sid: k for k, sid in enumerate(sorted(fits))}
@@ -358,6 +362,11 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         warnings.append(f"object {id_of[i]} ({scene.obj(id_of[i]).describe()}): its walls end {walls * 1000:.0f} mm "
                         "above the table, so it rests on something the camera cannot see (an object hidden under "
                         "it); the scene lacks that object - move this one aside and look again")
+    for i, de in two_tone:
+        warnings.append(f"object {id_of[i]} ({scene.obj(id_of[i]).describe()}): the lower part of its walls has "
+                        f"another colour (CIELAB distance {de:.0f}), so it rests on an object it almost hides; "
+                        "the scene lacks that object - move this one aside and look again")
+    hidden_under += [(i, 0.0) for i, _ in two_tone]
     from lgmcts.scene.geometry import find_overlaps
 
     scene = _separate(scene, warnings)
@@ -413,6 +422,24 @@ def wall_base_m(seg: Segment, fit: FootprintFit, obj_px: np.ndarray, flat_pts: n
         return None
     near = h[shapely.distance(fp.boundary, shapely.points(flat_pts[px, :2])) < WALL_BAND_M]
     return float(np.percentile(near, WALL_BASE_PERCENTILE)) if len(near) >= MIN_WALL_PIXELS else None
+
+
+def wall_colour_step(seg: Segment, flat_h: np.ndarray, flat_lab: np.ndarray) -> float | None:
+    """The CIELAB distance between the lower and the upper band of an object's side walls (its
+    pixels below the top, split at half its height, ``WALL_SPLIT_GAP_M`` kept clear on each
+    side), when it exceeds ``COLOR_EDGE_DE``: an object seen as one tall plateau is then two,
+    the lower one nearly hidden under the upper one (a disc on a flower a little wider). Both
+    bands are walls, lit alike, so shading does not count. None: one colour, or fewer than
+    ``MIN_WALL_PIXELS`` in a band."""
+    h = flat_h[seg.pixels]
+    mid = seg.top_m / 2
+    low = seg.pixels[(h > MIN_OBJECT_HEIGHT_M) & (h < mid - WALL_SPLIT_GAP_M)]
+    high = seg.pixels[(h > mid + WALL_SPLIT_GAP_M) & (h < seg.top_m - HEIGHT_STEP_M)]
+    if len(low) < MIN_WALL_PIXELS or len(high) < MIN_WALL_PIXELS:
+        return None
+    d = np.median(flat_lab[low], axis=0) - np.median(flat_lab[high], axis=0)
+    de = float(np.sqrt((L_WEIGHT * d[0]) ** 2 + d[1] ** 2 + d[2] ** 2))
+    return de if de > COLOR_EDGE_DE else None
 
 
 def _separate(scene: Scene, warnings: list[str]) -> Scene:
