@@ -10,7 +10,9 @@ fitted, and scored by intersection over union (IoU) with the observed region:
   outlines within ``SHORTLIST_IOU`` of the best are refined on the 1 mm raster at 2 degree
   steps with three scales, then 1/2 and 1/6 degree) and placed by centroid;
   the best gives the name ("star") and the object frame of that shape. When no outline fits,
-  the observed outline itself, simplified (``cv2.approxPolyDP``), framed at its centroid.
+  the observed outline itself, simplified (``cv2.approxPolyDP``; its largest piece if it crosses
+  itself), framed at its centroid, unless objects on top hide much of it (then the object is
+  left out: the outline of its visible part is not its footprint).
 
 The simplest model within ``SIMPLER_MARGIN`` of the best IoU wins (box, then cylinder, then
 prism). A cylinder and a regular outline (hexagon, pentagon, ...) of ``n``-fold symmetry overlap
@@ -361,6 +363,8 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", scores["cylinder"], scores)
     if t_iou >= MIN_TEMPLATE_IOU:
         return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores)
+    if hidden:  # the outline of what is seen would be the visible part only, not the object
+        return None
     poly = cv2.approxPolyDP(cont, POLY_SIMPLIFY_M / RASTER_M, True)[:, 0, :].astype(np.float64)
     pts = r.origin + (poly + 0.5) * RASTER_M
     region = _largest_polygon(shapely.make_valid(Polygon(pts)) if len(pts) >= 3 else Polygon())
