@@ -11,8 +11,9 @@ fitted, and scored by intersection over union (IoU) with the observed region:
   steps with three scales, then 1/2 and 1/6 degree) and placed by centroid;
   the best gives the name ("star") and the object frame of that shape. When no outline fits,
   the observed outline itself, simplified (``cv2.approxPolyDP``; its largest piece if it crosses
-  itself), framed at its centroid, unless objects on top hide much of it (then the object is
-  left out: the outline of its visible part is not its footprint).
+  itself), framed at its centroid; when objects on top hide much of it, the outline of what is
+  seen together with the covered part of its convex hull (the visible part alone is not its
+  footprint).
 
 The simplest model within ``SIMPLER_MARGIN`` of the best IoU wins (box, then cylinder, then
 prism). A cylinder and a regular outline (hexagon, pentagon, ...) of ``n``-fold symmetry overlap
@@ -363,8 +364,9 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", scores["cylinder"], scores)
     if t_iou >= MIN_TEMPLATE_IOU:
         return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores)
-    if hidden:  # the outline of what is seen would be the visible part only, not the object
-        return None
+    if hidden:  # the outline of what is seen is the visible part only: add the covered part of its hull
+        found, _ = cv2.findContours(r.observed | hull, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+        cont = max(found, key=cv2.contourArea)
     poly = cv2.approxPolyDP(cont, POLY_SIMPLIFY_M / RASTER_M, True)[:, 0, :].astype(np.float64)
     pts = r.origin + (poly + 0.5) * RASTER_M
     region = _largest_polygon(shapely.make_valid(Polygon(pts)) if len(pts) >= 3 else Polygon())
