@@ -181,7 +181,8 @@ def plateaus(tv: TopView) -> np.ndarray:
     labels = labels.astype(np.int32)
     sizes = np.bincount(labels.ravel(), minlength=n)
     labels[sizes[labels] < MIN_SEGMENT_CELLS] = 0  # slivers (a star's tip cut off by edge cells) rejoin below
-    labels = _grow(labels, occ, hs, lab)
+    by_colour = _neighbour_steps(hs, lab)
+    labels = _grow(labels, occ, by_colour)
     # small cores left over with no plateau of their height next to them: the narrow top of a
     # tower (its edge cells eat most of it) or an upper step of one; they seed plateaus of their own
     rest = occ & (labels == 0)
@@ -191,7 +192,7 @@ def plateaus(tv: TopView) -> np.ndarray:
         keep = (small > 0) & (sizes[small] >= MIN_TOP_CORE_CELLS)
         if keep.any():
             labels[keep] = small[keep] + labels.max()
-            labels = _grow(labels, occ, hs, lab)
+            labels = _grow(labels, occ, by_colour)
     # what is left: pieces of one height and colour (a thin object with no core, far away) are
     # plateaus; specks (edge cells of blended colour) join the neighbour of the closest height
     rest = occ & (labels == 0)
@@ -200,7 +201,7 @@ def plateaus(tv: TopView) -> np.ndarray:
         sizes = np.bincount(extra.ravel())
         keep = (extra > 0) & (sizes[extra] >= MIN_TOP_CORE_CELLS)
         labels[keep] = extra[keep] + labels.max()
-        labels = _grow(labels, occ, hs, None)
+        labels = _grow(labels, occ, _neighbour_steps(hs, None))
     rest = occ & (labels == 0)  # small pieces with no plateau of their height nearby
     if rest.any():  # (a square's corners around the disc on top of it) stay, for merge_fragments
         extra = _height_components(rest, hs, None)
@@ -208,11 +209,28 @@ def plateaus(tv: TopView) -> np.ndarray:
     return labels
 
 
-def _grow(labels: np.ndarray, occ: np.ndarray, hs: np.ndarray, lab: np.ndarray | None) -> np.ndarray:
-    """Unlabelled occupied cells join the neighbouring plateau of the closest height (within
-    ``HEIGHT_STEP_M``, and a colour within ``GROW_COLOR_DE`` of the neighbour's), in rounds of
-    growth: an object with no plateau of its own (thin, far, noisy) is not taken over by a
-    touching one of another colour. ``lab`` None: any colour."""
+def _neighbour_steps(hs: np.ndarray, lab: np.ndarray | None) -> list[tuple[int, int, np.ndarray]]:
+    """Per neighbour direction ``(dr, dc)``: the height difference (m) of each cell to that
+    neighbour where a plateau may grow across it (within ``HEIGHT_STEP_M``, and a colour within
+    ``GROW_COLOR_DE`` unless ``lab`` is None), else inf. Computed once for all rounds of growth."""
+    out = []
+    for dr in (-1, 0, 1):
+        for dc in (-1, 0, 1):
+            if dr == 0 and dc == 0:
+                continue
+            d = np.abs(np.roll(np.roll(hs, dr, 0), dc, 1) - hs)
+            ok = d <= HEIGHT_STEP_M
+            if lab is not None:
+                ok &= _colour_distance(np.roll(np.roll(lab, dr, 0), dc, 1), lab) <= GROW_COLOR_DE
+            out.append((dr, dc, np.where(ok, d, np.inf).astype(np.float32)))
+    return out
+
+
+def _grow(labels: np.ndarray, occ: np.ndarray, steps: list[tuple[int, int, np.ndarray]]) -> np.ndarray:
+    """Unlabelled occupied cells join the neighbouring plateau of the closest height, across the
+    ``steps`` of :func:`_neighbour_steps` (within ``HEIGHT_STEP_M``, and with colour, a colour
+    within ``GROW_COLOR_DE`` of the neighbour's), in rounds of growth: an object with no plateau
+    of its own (thin, far, noisy) is not taken over by a touching one of another colour."""
     labels = labels.copy()
     for _ in range(16):
         todo = occ & (labels == 0)
@@ -220,19 +238,12 @@ def _grow(labels: np.ndarray, occ: np.ndarray, hs: np.ndarray, lab: np.ndarray |
             break
         best = np.full(occ.shape, np.inf, np.float32)
         pick = np.zeros(occ.shape, np.int32)
-        for dr in (-1, 0, 1):
-            for dc in (-1, 0, 1):
-                if dr == 0 and dc == 0:
-                    continue
-                lab_n = np.roll(np.roll(labels, dr, 0), dc, 1)
-                h_n = np.roll(np.roll(hs, dr, 0), dc, 1)
-                near_colour = True if lab is None else \
-                    _colour_distance(np.roll(np.roll(lab, dr, 0), dc, 1), lab) <= GROW_COLOR_DE
-                d = np.where((lab_n > 0) & near_colour, np.abs(h_n - hs), np.inf)
-                d = np.where(d <= HEIGHT_STEP_M, d, np.inf)
-                better = todo & (d < best)
-                best[better] = d[better]
-                pick[better] = lab_n[better]
+        for dr, dc, d_step in steps:
+            lab_n = np.roll(np.roll(labels, dr, 0), dc, 1)
+            d = np.where(lab_n > 0, d_step, np.inf)
+            better = todo & (d < best)
+            best[better] = d[better]
+            pick[better] = lab_n[better]
         if not pick[todo].any():
             break
         labels[todo] = pick[todo]
