@@ -20,8 +20,7 @@ prism). A cylinder and a regular outline (hexagon, pentagon, ...) of ``n``-fold 
 too well for IoU to tell them apart under a millimetre of edge noise; when their IoUs are within
 ``ROUND_GAP_IOU``, the outline's corners decide: the ``n``-th harmonic of the boundary's radius
 about the centre (a least-squares fit) is that of the outline (at least ``CORNER_FRACTION`` of
-it, more for sparser samples far from the camera; boundary next to hidden or unseen parts not
-counted) or that of a circle (noise only). The outer samples of a surface lie on average half a sample spacing inside its edge;
+it) or that of a circle (noise only). The outer samples of a surface lie on average half a sample spacing inside its edge;
 ``spacing_m`` (about depth / fx) corrects box and cylinder sizes for it.
 
 Where a higher object covers part of this one, the covered region is *unknown*, not empty:
@@ -58,9 +57,6 @@ POLY_SIMPLIFY_M = 0.0015
 ROUND_GAP_IOU = 0.04  # a cylinder and a regular outline this close in IoU: the corners decide
 ROUND_MIN_SYMMETRY = 5  # outlines of 5-fold or higher symmetry are round enough to be taken for a circle
 CORNER_FRACTION = 0.52  # of the outline's n-th harmonic (tuned on elgr-v1 dev tasks 0-59: discs <= 0.49, hexagons >= 0.56)
-CORNER_NEAR_SPACING_M = 0.0016  # ... up to this sample spacing; farther, sparser rows of samples
-CORNER_PER_SPACING = 240.0  # ... flatten a disc's sides: the fraction rises by this per metre of spacing
-# (tuned on elgr-v1 dev tasks 0-99 at 1.8-1.9 mm spacing: rings and discs <= 0.55, hexagons >= 0.61)
 MIN_BOUNDARY_SEEN = 0.7  # of the boundary not next to hidden parts, to judge corners
 
 
@@ -247,8 +243,7 @@ def corner_ratio(r: "Raster", covered_px: np.ndarray, name: str, scale: float, y
     if n == 0 or cont is None or len(cont) < 4 * n:
         return None
     px = cont[:, 0, :]
-    # boundary next to hidden parts (under objects on top, or unseen) is where the view ends, not the object
-    near = cv2.dilate(covered_px | r.unknown, np.ones((5, 5), np.uint8))[px[:, 1], px[:, 0]] > 0
+    near = cv2.dilate(covered_px, np.ones((5, 5), np.uint8))[px[:, 1], px[:, 0]] > 0
     if np.mean(~near) < MIN_BOUNDARY_SEEN:
         return None
     xy = r.origin + (px[~near] + 0.5) * RASTER_M
@@ -355,8 +350,7 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         ratios = {k: v for k, v in ratios.items() if v is not None}
         if ratios:
             name = max(ratios, key=ratios.get)
-            need = CORNER_FRACTION + CORNER_PER_SPACING * max(0.0, spacing_m - CORNER_NEAR_SPACING_M)
-            corners = name if ratios[name] >= need else False
+            corners = name if ratios[name] >= CORNER_FRACTION else False
     if corners:
         t_iou, t_scale, t_pose = refined[corners]
         return FootprintFit(kitting_shape(corners, t_scale, 1.0), t_pose, corners, t_iou, scores)
