@@ -10,7 +10,10 @@ fitted, and scored by intersection over union (IoU) with the observed region:
   outlines within ``SHORTLIST_IOU`` of the best are refined on the 1 mm raster at 2 degree
   steps with three scales, then 1/2 and 1/6 degree) and placed by centroid;
   the best gives the name ("star") and the object frame of that shape. When no outline fits,
-  the observed outline itself, simplified (``cv2.approxPolyDP``), framed at its centroid.
+  the observed outline itself, simplified (``cv2.approxPolyDP``; its largest piece if it crosses
+  itself), framed at its centroid; when objects on top hide much of it, the outline of what is
+  seen together with the covered part of its convex hull (the visible part alone is not its
+  footprint).
 
 The simplest model within ``SIMPLER_MARGIN`` of the best IoU wins (box, then cylinder, then
 prism). A cylinder and a regular outline (hexagon, pentagon, ...) of ``n``-fold symmetry overlap
@@ -355,11 +358,28 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", scores["cylinder"], scores)
     if t_iou >= MIN_TEMPLATE_IOU:
         return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores)
+    if hidden:  # the outline of what is seen is the visible part only: add the covered part of its hull
+        found, _ = cv2.findContours(r.observed | hull, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+        cont = max(found, key=cv2.contourArea)
     poly = cv2.approxPolyDP(cont, POLY_SIMPLIFY_M / RASTER_M, True)[:, 0, :].astype(np.float64)
     pts = r.origin + (poly + 0.5) * RASTER_M
-    region = shapely.geometry.polygon.orient(shapely.make_valid(Polygon(pts)))
-    if region.geom_type != "Polygon" or region.area <= 0:
+    region = _largest_polygon(shapely.make_valid(Polygon(pts)) if len(pts) >= 3 else Polygon())
+    if region is None:
+        return None
+    region = shapely.geometry.polygon.orient(region)
+    iou = float(r.ious(r.rasterise(region)[None])[0])
+    if iou < MIN_FIT_IOU:
         return None
     cen = region.centroid
     verts = [(round(x - cen.x, 6), round(y - cen.y, 6)) for x, y in region.exterior.coords[:-1]]
-    return FootprintFit(Prism(tuple(verts), 1.0), Pose2D(cen.x, cen.y, 0.0), "polygon", best, scores)
+    return FootprintFit(Prism(tuple(verts), 1.0), Pose2D(cen.x, cen.y, 0.0), "polygon", iou, scores)
+
+
+def _largest_polygon(geom) -> Polygon | None:
+    """The largest polygon (holes dropped) of a geometry, e.g. of a simplified outline that
+    crosses itself (``make_valid`` cuts it in pieces at the crossings); None if it has none."""
+    polys = [g for g in getattr(geom, "geoms", [geom]) if g.geom_type == "Polygon" and g.area > 0]
+    polys += [p for g in getattr(geom, "geoms", []) if g.geom_type == "MultiPolygon" for p in g.geoms]
+    if not polys:
+        return None
+    return Polygon(max(polys, key=lambda g: g.area).exterior)

@@ -10,7 +10,11 @@ extrusions, so an object seen from above is a region of constant height, and nei
 objects (touching ones, or one stacked on another) differ in height (a step of more than
 ``HEIGHT_STEP_M``) or in colour (a CIELAB distance over ``COLOR_EDGE_DE``). OpenCV labels the
 connected cells that have no such edge to a neighbour, and the cells along edges go to the
-neighbouring plateau of the closest height. Fragments of one partly covered object (the
+neighbouring plateau of the closest height (and a near colour: ``GROW_COLOR_DE``). Cores too small
+for a plateau (the narrow top of a 3-high tower, whose edge cells eat most of it) seed plateaus
+of their own when no plateau of their height took them; what is still left forms plateaus of one
+height and colour (``_height_components``), and specks join the neighbour of the closest height.
+Fragments of one partly covered object (the
 visible rim of a plate under a bowl cut in pieces) are merged when they share height and
 colour and touch the same higher plateau; neighbouring pieces of nearly the same height and
 colour (one surface cut by noisy edge cells) are merged too.
@@ -36,8 +40,10 @@ CELL_M = 0.0025  # top-view grid cell
 HEIGHT_STEP_M = 0.006  # a larger step between neighbouring cells separates two objects
 COLOR_EDGE_DE = 14.0  # CIELAB distance (L weighted by 0.5) separating two objects' colours
 MIN_SEGMENT_CELLS = 24  # smaller plateaus are noise (1.5 cm^2)
+MIN_TOP_CORE_CELLS = 6  # a smaller core of cells off every height and colour edge is noise
 WORKSPACE_MARGIN_M = 0.01
 L_WEIGHT = 0.5  # shading changes lightness more than hue
+GROW_COLOR_DE = 2 * COLOR_EDGE_DE  # edge cells join a neighbouring plateau only of a colour this close
 
 
 @dataclass(frozen=True)
@@ -170,37 +176,107 @@ def plateaus(tv: TopView) -> np.ndarray:
         cut = both & ((np.abs(hs[a] - hs[b]) > HEIGHT_STEP_M) | (_colour_distance(lab[a], lab[b]) > COLOR_EDGE_DE))
         edge[a] |= cut
         edge[b] |= cut
-    core = (occ & ~edge).astype(np.uint8)
-    n, labels = cv2.connectedComponents(core, connectivity=4)
+    core = occ & ~edge
+    n, labels = cv2.connectedComponents(core.astype(np.uint8), connectivity=4)
     labels = labels.astype(np.int32)
     sizes = np.bincount(labels.ravel(), minlength=n)
     labels[sizes[labels] < MIN_SEGMENT_CELLS] = 0  # slivers (a star's tip cut off by edge cells) rejoin below
-    # Cells on edges join the neighbouring plateau of the closest height (rounds of growth).
+    by_colour = _neighbour_steps(hs, lab)
+    labels = _grow(labels, occ, by_colour)
+    # small cores left over with no plateau of their height next to them: the narrow top of a
+    # tower (its edge cells eat most of it) or an upper step of one; they seed plateaus of their own
+    rest = occ & (labels == 0)
+    if rest.any():
+        n_small, small = cv2.connectedComponents((core & rest).astype(np.uint8), connectivity=4)
+        sizes = np.bincount(small.ravel(), minlength=n_small)
+        keep = (small > 0) & (sizes[small] >= MIN_TOP_CORE_CELLS)
+        if keep.any():
+            labels[keep] = small[keep] + labels.max()
+            labels = _grow(labels, occ, by_colour)
+    # what is left: pieces of one height and colour (a thin object with no core, far away) are
+    # plateaus; specks (edge cells of blended colour) join the neighbour of the closest height
+    rest = occ & (labels == 0)
+    if rest.any():
+        extra = _height_components(rest, hs, lab)
+        sizes = np.bincount(extra.ravel())
+        keep = (extra > 0) & (sizes[extra] >= MIN_TOP_CORE_CELLS)
+        labels[keep] = extra[keep] + labels.max()
+        labels = _grow(labels, occ, _neighbour_steps(hs, None))
+    rest = occ & (labels == 0)  # small pieces with no plateau of their height nearby
+    if rest.any():  # (a square's corners around the disc on top of it) stay, for merge_fragments
+        extra = _height_components(rest, hs, None)
+        labels[extra > 0] = extra[extra > 0] + labels.max()
+    return labels
+
+
+def _neighbour_steps(hs: np.ndarray, lab: np.ndarray | None) -> list[tuple[int, int, np.ndarray]]:
+    """Per neighbour direction ``(dr, dc)``: the height difference (m) of each cell to that
+    neighbour where a plateau may grow across it (within ``HEIGHT_STEP_M``, and a colour within
+    ``GROW_COLOR_DE`` unless ``lab`` is None), else inf. Computed once for all rounds of growth."""
+    out = []
+    for dr in (-1, 0, 1):
+        for dc in (-1, 0, 1):
+            if dr == 0 and dc == 0:
+                continue
+            d = np.abs(np.roll(np.roll(hs, dr, 0), dc, 1) - hs)
+            ok = d <= HEIGHT_STEP_M
+            if lab is not None:
+                ok &= _colour_distance(np.roll(np.roll(lab, dr, 0), dc, 1), lab) <= GROW_COLOR_DE
+            out.append((dr, dc, np.where(ok, d, np.inf).astype(np.float32)))
+    return out
+
+
+def _grow(labels: np.ndarray, occ: np.ndarray, steps: list[tuple[int, int, np.ndarray]]) -> np.ndarray:
+    """Unlabelled occupied cells join the neighbouring plateau of the closest height, across the
+    ``steps`` of :func:`_neighbour_steps` (within ``HEIGHT_STEP_M``, and with colour, a colour
+    within ``GROW_COLOR_DE`` of the neighbour's), in rounds of growth: an object with no plateau
+    of its own (thin, far, noisy) is not taken over by a touching one of another colour."""
+    labels = labels.copy()
     for _ in range(16):
         todo = occ & (labels == 0)
         if not todo.any():
             break
         best = np.full(occ.shape, np.inf, np.float32)
         pick = np.zeros(occ.shape, np.int32)
-        for dr in (-1, 0, 1):
-            for dc in (-1, 0, 1):
-                if dr == 0 and dc == 0:
-                    continue
-                lab_n = np.roll(np.roll(labels, dr, 0), dc, 1)
-                h_n = np.roll(np.roll(hs, dr, 0), dc, 1)
-                d = np.where(lab_n > 0, np.abs(h_n - hs), np.inf)
-                d = np.where(d <= HEIGHT_STEP_M, d, np.inf)
-                better = todo & (d < best)
-                best[better] = d[better]
-                pick[better] = lab_n[better]
+        for dr, dc, d_step in steps:
+            lab_n = np.roll(np.roll(labels, dr, 0), dc, 1)
+            d = np.where(lab_n > 0, d_step, np.inf)
+            better = todo & (d < best)
+            best[better] = d[better]
+            pick[better] = lab_n[better]
         if not pick[todo].any():
             break
         labels[todo] = pick[todo]
-    rest = (occ & (labels == 0)).astype(np.uint8)  # small pieces with no plateau of their height nearby
-    if rest.any():  # (a square's corners around the disc on top of it) stay, for merge_fragments
-        n_rest, extra = cv2.connectedComponents(rest, connectivity=8)
-        labels[extra > 0] = extra[extra > 0] + labels.max()
     return labels
+
+
+def _height_components(mask: np.ndarray, hs: np.ndarray, lab: np.ndarray | None) -> np.ndarray:
+    """Connected components (8-neighbours) of the ``mask`` cells, neighbours joined only when
+    their heights differ by at most ``HEIGHT_STEP_M`` and their colours by at most
+    ``GROW_COLOR_DE`` (scipy's graph components): the visible rim of a ring under a hexagon
+    and the base square's top beside it stay apart. ``lab`` None: any colour."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    ny, nx = mask.shape
+    index = np.full(mask.shape, -1, np.int64)
+    cells = np.flatnonzero(mask.ravel())
+    index.ravel()[cells] = np.arange(len(cells))
+    src, dst = [], []
+    for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        a = (slice(0, ny - dr), slice(max(0, -dc), nx - max(0, dc)))
+        b = (slice(dr, ny), slice(max(0, dc), nx + min(0, dc)))
+        ok = mask[a] & mask[b] & (np.abs(hs[a] - hs[b]) <= HEIGHT_STEP_M)
+        if lab is not None:
+            ok &= _colour_distance(lab[a], lab[b]) <= GROW_COLOR_DE
+        src.append(index[a][ok])
+        dst.append(index[b][ok])
+    src, dst = np.concatenate(src), np.concatenate(dst)
+    graph = coo_matrix((np.ones(len(src), np.int8), (src, dst)), shape=(len(cells), len(cells)))
+    _, comp = connected_components(graph, directed=False)
+    out = np.zeros(mask.shape, np.int32)
+    out.ravel()[cells] = comp + 1
+    return out
 
 
 def merge_fragments(labels: np.ndarray, tv: TopView) -> np.ndarray:
