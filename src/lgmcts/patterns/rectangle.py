@@ -59,6 +59,7 @@ _ES_STALL_MARGIN_M = 1e-3  # m: ... and is still this far above the tolerance
 # (from generation, m): give up once the best is still this far above the tolerance; twice the largest
 # excess at that generation of any stored case that went on to pass (tests/data/rectangle_fit_old_verdicts.json)
 _ES_GIVE_UP = ((2, 2e-3), (6, 1e-3), (10, 5e-4), (15, 2.5e-4))
+_GIVE_UP_M = [min((m for g, m in _ES_GIVE_UP if gen >= g), default=math.inf) for gen in range(_ES_ITERATIONS)]
 _ES_SEED = 20240611  # fixed: the fit is a deterministic function of the centres
 _BOUND_COS = np.cos(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))  # the lower bound's orientations
 _BOUND_SIN = np.sin(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))
@@ -195,21 +196,31 @@ def _scores(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
     """Scores of arbitrary rectangles ``x`` (K, 5) (centres may lie outside), shape (K,).
 
     The same quantity as :func:`_measure` (``max(boundary.max(), corner_gaps.max())``) plus
-    ``_SHORT_PENALTY`` times the shortfall of the sides below ``RECT_MIN_SIDE_M``.
+    ``_SHORT_PENALTY`` times the shortfall of the sides below ``RECT_MIN_SIDE_M``. Laid out for
+    few numpy calls on (side, axis, centre, rectangle) arrays; since ``sqrt`` is monotone, the
+    largest distance of a centre outside and the largest corner gap share one square root.
     """
-    theta, u0, u1, v0, v1 = x.T
-    c, s = np.cos(theta), np.sin(theta)
-    pu = pts[:, :1] * c + pts[:, 1:] * s  # (n, K): reductions over the leading axis are numpy's fastest
-    pv = pts[:, 1:] * c - pts[:, :1] * s
-    lo_u, hi_u, lo_v, hi_v = pu - u0, u1 - pu, pv - v0, v1 - pv
-    du, dv = np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)  # >= 0 inside the slab
-    out_u, out_v = np.maximum(-du, 0.0), np.maximum(-dv, 0.0)
-    boundary = np.where((du >= 0.0) & (dv >= 0.0), np.minimum(du, dv), np.sqrt(out_u * out_u + out_v * out_v))
-    lo_u2, hi_u2, lo_v2, hi_v2 = lo_u * lo_u, hi_u * hi_u, lo_v * lo_v, hi_v * hi_v
-    gap2 = np.maximum(np.maximum((lo_u2 + lo_v2).min(axis=0), (hi_u2 + lo_v2).min(axis=0)),
-                      np.maximum((hi_u2 + hi_v2).min(axis=0), (lo_u2 + hi_v2).min(axis=0)))
-    short = np.maximum(0.0, RECT_MIN_SIDE_M - (u1 - u0)) + np.maximum(0.0, RECT_MIN_SIDE_M - (v1 - v0))
-    return np.maximum(boundary.max(axis=0), np.sqrt(gap2)) + _SHORT_PENALTY * short
+    xt = x.T
+    c, s = np.cos(xt[0]), np.sin(xt[0])
+    px, py = pts[:, :1], pts[:, 1:]
+    off = np.empty((2, 2, len(pts), len(x)))  # (lo/hi, u/v, centre, rectangle); reductions over the centres
+    pu = px * c
+    pu += py * s
+    pv = py * c
+    pv -= px * s
+    np.subtract(pu, xt[1], out=off[0, 0])  # pu - u0
+    np.subtract(pv, xt[3], out=off[0, 1])  # pv - v0
+    np.subtract(xt[2], pu, out=off[1, 0])  # u1 - pu
+    np.subtract(xt[4], pv, out=off[1, 1])  # v1 - pv
+    d = np.minimum(off[0], off[1])  # (u/v, centre, rectangle): >= 0 inside the slab
+    inner = np.maximum(np.minimum(d[0], d[1]), 0.0).max(axis=0)  # deepest centre inside the rectangle
+    np.minimum(d, 0.0, out=d)
+    d *= d
+    out2 = (d[0] + d[1]).max(axis=0)  # squared distance of the farthest centre outside
+    off *= off
+    gap2 = (off[:, None, 0] + off[None, :, 1]).min(axis=2).reshape(4, len(x)).max(axis=0)  # worst corner
+    short = np.maximum(0.0, RECT_MIN_SIDE_M - (xt[2] - xt[1])) + np.maximum(0.0, RECT_MIN_SIDE_M - (xt[4] - xt[3]))
+    return np.maximum(inner, np.sqrt(np.maximum(out2, gap2))) + _SHORT_PENALTY * short
 
 
 @lru_cache(maxsize=64)
@@ -293,29 +304,38 @@ def _evolve(starts: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, n
     allows at this generation. Deterministic
     (a fixed seed): the same centres always give the same fit."""
     rng = np.random.default_rng(_ES_SEED)
-    x = np.array(starts, dtype=float)
-    f = _scores(x, pts)
-    sigma = np.tile(_ES_SIGMA0, (len(x), 1))
-    rows = np.arange(len(x))
-    history = [float(f.min())]
+    n_starts = len(starts)
+    x = np.array(starts, dtype=float).T.copy()  # (5, S): parameter-major, as _scores reads it
+    f = _scores(x.T, pts)
+    sigma = np.tile(_ES_SIGMA0[:, None], (1, n_starts))  # (5, S); the four offset rows stay equal
+    cand = np.empty((5, n_starts, _ES_OFFSPRING))
+    flat = cand.reshape(5, -1).T  # (S * offspring, 5), a view
+    cols = np.arange(n_starts)
+    best = float(f.min())
+    history = [best]
     for gen in range(_ES_ITERATIONS):
-        if f.min() <= tol_m or sigma[:, 1:].max() < _ES_SIGMA_MIN_M:  # a witness, or converged
+        if best <= tol_m or float(sigma[1].max()) < _ES_SIGMA_MIN_M:  # a witness, or converged
             break
-        if (gen >= _ES_STALL_GENERATIONS and history[-1] > tol_m + _ES_STALL_MARGIN_M
-                and history[-1 - _ES_STALL_GENERATIONS] - history[-1] < _ES_STALL_GAIN_M):
+        if (gen >= _ES_STALL_GENERATIONS and best > tol_m + _ES_STALL_MARGIN_M
+                and history[-1 - _ES_STALL_GENERATIONS] - best < _ES_STALL_GAIN_M):
             break  # stalled well above the tolerance: a failure
-        if history[-1] > tol_m + min((m for g, m in _ES_GIVE_UP if gen >= g), default=math.inf):
+        if best > tol_m + _GIVE_UP_M[gen]:
             break  # further above the tolerance than any search that went on to pass
-        cand = x[:, None, :] + sigma[:, None, :] * rng.standard_normal((len(x), _ES_OFFSPRING, 5))
-        fc = _scores(cand.reshape(-1, 5), pts).reshape(len(x), _ES_OFFSPRING)
+        z = rng.standard_normal((n_starts, _ES_OFFSPRING, 5)).transpose(2, 0, 1)  # the same draws, parameter-major
+        np.multiply(sigma[:, :, None], z, out=cand)
+        cand += x[:, :, None]
+        fc = _scores(flat, pts).reshape(n_starts, _ES_OFFSPRING)
         k = fc.argmin(axis=1)
-        better = fc[rows, k] < f
-        x = np.where(better[:, None], cand[rows, k], x)
-        f = np.where(better, fc[rows, k], f)
-        sigma *= np.where(better, 1.3, 0.6)[:, None]
-        history.append(float(f.min()))
+        fk = fc[cols, k]
+        better = fk < f
+        if better.any():
+            x[:, better] = cand[:, cols[better], k[better]]
+            f = np.minimum(fk, f)
+        sigma *= np.where(better, 1.3, 0.6)
+        best = float(f.min())
+        history.append(best)
     i = int(f.argmin())
-    return float(f[i]), x[i]
+    return float(f[i]), x[:, i].copy()
 
 
 def _refine(boxes: np.ndarray, order: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
