@@ -294,6 +294,17 @@ def _offsets_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
     return np.column_stack([thetas, off.T])
 
 
+@lru_cache(maxsize=8)
+def _es_normals(n_starts: int) -> np.ndarray:
+    """The evolution strategy's Gaussian steps for ``n_starts`` starts, every generation, shape
+    (generation, parameter, start, offspring): one fixed stream (seed ``_ES_SEED``), drawn once
+    (a new generator and its draws cost more than a generation's scores)."""
+    z = np.random.default_rng(_ES_SEED).standard_normal((_ES_ITERATIONS, n_starts, _ES_OFFSPRING, 5))
+    z = np.ascontiguousarray(z.transpose(0, 3, 1, 2))
+    z.setflags(write=False)
+    return z
+
+
 def _evolve(starts: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
     """A (1 + lambda) evolution strategy from each start (S, 5), all starts in one batch:
     ``_ES_ITERATIONS`` generations of ``_ES_OFFSPRING`` Gaussian steps, step sizes x1.3 after
@@ -303,8 +314,8 @@ def _evolve(starts: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, n
     ``_ES_STALL_GENERATIONS`` generations, or it is further above ``tol_m`` than ``_ES_GIVE_UP``
     allows at this generation. Deterministic
     (a fixed seed): the same centres always give the same fit."""
-    rng = np.random.default_rng(_ES_SEED)
     n_starts = len(starts)
+    normals = _es_normals(n_starts)
     x = np.array(starts, dtype=float).T.copy()  # (5, S): parameter-major, as _scores reads it
     f = _scores(x.T, pts)
     sigma = np.tile(_ES_SIGMA0[:, None], (1, n_starts))  # (5, S); the four offset rows stay equal
@@ -321,8 +332,7 @@ def _evolve(starts: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, n
             break  # stalled well above the tolerance: a failure
         if best > tol_m + _GIVE_UP_M[gen]:
             break  # further above the tolerance than any search that went on to pass
-        z = rng.standard_normal((n_starts, _ES_OFFSPRING, 5)).transpose(2, 0, 1)  # the same draws, parameter-major
-        np.multiply(sigma[:, :, None], z, out=cand)
+        np.multiply(sigma[:, :, None], normals[gen], out=cand)
         cand += x[:, :, None]
         fc = _scores(flat, pts).reshape(n_starts, _ES_OFFSPRING)
         k = fc.argmin(axis=1)
