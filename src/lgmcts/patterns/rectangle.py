@@ -305,8 +305,9 @@ def _es_normals(n_starts: int) -> np.ndarray:
     return z
 
 
-def _evolve(starts: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
-    """A (1 + lambda) evolution strategy from each start (S, 5), all starts in one batch:
+def _evolve(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
+    """A (1 + lambda) evolution strategy from each start (S, 5) with score ``f`` (S,) (as
+    :func:`_scores` gives it), all starts in one batch:
     ``_ES_ITERATIONS`` generations of ``_ES_OFFSPRING`` Gaussian steps, step sizes x1.3 after
     a success and x0.6 after a failure; stops once a score is within ``tol_m``, every
     offset step is below ``_ES_SIGMA_MIN_M``, or the best score, still more than
@@ -317,7 +318,6 @@ def _evolve(starts: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, n
     n_starts = len(starts)
     normals = _es_normals(n_starts)
     x = np.array(starts, dtype=float).T.copy()  # (5, S): parameter-major, as _scores reads it
-    f = _scores(x.T, pts)
     sigma = np.tile(_ES_SIGMA0[:, None], (1, n_starts))  # (5, S); the four offset rows stay equal
     cand = np.empty((5, n_starts, _ES_OFFSPRING))
     flat = cand.reshape(5, -1).T  # (S * offspring, 5), a view
@@ -356,9 +356,12 @@ def _refine(boxes: np.ndarray, order: np.ndarray, pts: np.ndarray, tol_m: float)
     x = _offsets_at(np.arange(_SCAN_ANGLES) * step, pts)
     top = x[np.argsort(_scores(x, pts), kind="stable")[:_SCAN_KEEP], 0]
     x = _offsets_at((top[:, None] + np.linspace(-step, step, _SCAN_FINE)[None, :]).ravel(), pts)
-    f = _scores(x, pts).reshape(_SCAN_KEEP, _SCAN_FINE)
-    starts = np.vstack([boxes[order[:_BOX_KEEP]], x.reshape(_SCAN_KEEP, _SCAN_FINE, 5)[np.arange(_SCAN_KEEP), f.argmin(axis=1)]])
-    return _evolve(starts, pts, tol_m)
+    kept = boxes[order[:_BOX_KEEP]]
+    f = _scores(np.vstack([kept, x]), pts)  # the fine scan and the kept boxes in one batch
+    fine = f[len(kept):].reshape(_SCAN_KEEP, _SCAN_FINE)
+    k, rows = fine.argmin(axis=1), np.arange(_SCAN_KEEP)
+    starts = np.vstack([kept, x.reshape(_SCAN_KEEP, _SCAN_FINE, 5)[rows, k]])
+    return _evolve(starts, np.concatenate([f[:len(kept)], fine[rows, k]]), pts, tol_m)
 
 
 def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
