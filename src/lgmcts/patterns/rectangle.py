@@ -63,6 +63,7 @@ _GIVE_UP_M = [min((m for g, m in _ES_GIVE_UP if gen >= g), default=math.inf) for
 _ES_SEED = 20240611  # fixed: the fit is a deterministic function of the centres
 _BOUND_COS = np.cos(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))  # the lower bound's orientations
 _BOUND_SIN = np.sin(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))
+_MIN, _MAX = np.minimum.reduce, np.maximum.reduce  # as ndarray.min/max, without their Python wrappers
 _CORNER_U = np.array([0, 1, 1, 0])  # side index (u0, u1) of each corner's u coordinate
 _CORNER_V = np.array([2, 2, 3, 3])  # side index (v0, v1) of each corner's v coordinate
 
@@ -157,10 +158,10 @@ def _measure(params: np.ndarray, pts: np.ndarray):
     c, s = math.cos(theta), math.sin(theta)
     pu = pts[:, 0] * c + pts[:, 1] * s
     pv = -pts[:, 0] * s + pts[:, 1] * c
-    out_u = np.maximum.reduce([u0 - pu, pu - u1, np.zeros_like(pu)])
-    out_v = np.maximum.reduce([v0 - pv, pv - v1, np.zeros_like(pv)])
+    out_u = np.maximum(np.maximum(u0 - pu, pu - u1), 0.0)
+    out_v = np.maximum(np.maximum(v0 - pv, pv - v1), 0.0)
     inside = (out_u == 0.0) & (out_v == 0.0)
-    d_in = np.minimum.reduce([pu - u0, u1 - pu, pv - v0, v1 - pv])
+    d_in = np.minimum(np.minimum(pu - u0, u1 - pu), np.minimum(pv - v0, v1 - pv))
     boundary = np.where(inside, d_in, np.hypot(out_u, out_v))
     cu = np.array([u0, u1, u1, u0])
     cv = np.array([v0, v0, v1, v1])
@@ -213,12 +214,12 @@ def _scores(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
     np.subtract(xt[2], pu, out=off[1, 0])  # u1 - pu
     np.subtract(xt[4], pv, out=off[1, 1])  # v1 - pv
     d = np.minimum(off[0], off[1])  # (u/v, centre, rectangle): >= 0 inside the slab
-    inner = np.maximum(np.minimum(d[0], d[1]), 0.0).max(axis=0)  # deepest centre inside the rectangle
+    inner = _MAX(np.maximum(np.minimum(d[0], d[1]), 0.0), axis=0)  # deepest centre inside the rectangle
     np.minimum(d, 0.0, out=d)
     d *= d
-    out2 = (d[0] + d[1]).max(axis=0)  # squared distance of the farthest centre outside
+    out2 = _MAX(d[0] + d[1], axis=0)  # squared distance of the farthest centre outside
     off *= off
-    gap2 = (off[:, None, 0] + off[None, :, 1]).min(axis=2).reshape(4, len(x)).max(axis=0)  # worst corner
+    gap2 = _MAX(_MIN(off[:, None, 0] + off[None, :, 1], axis=2).reshape(4, len(x)), axis=0)  # worst corner
     short = np.maximum(0.0, RECT_MIN_SIDE_M - (xt[2] - xt[1])) + np.maximum(0.0, RECT_MIN_SIDE_M - (xt[4] - xt[3]))
     return np.maximum(inner, np.sqrt(np.maximum(out2, gap2))) + _SHORT_PENALTY * short
 
@@ -281,16 +282,16 @@ def _offsets_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
     pu = pts[:, :1] * c + pts[:, 1:] * s  # (n, A)
     pv = pts[:, 1:] * c - pts[:, :1] * s
     vals = np.stack([pu, pu, pv, pv], axis=1)  # (n, side, A)
-    off = np.stack([pu.min(axis=0), pu.max(axis=0), pv.min(axis=0), pv.max(axis=0)])  # (side, A)
+    off = np.stack([_MIN(pu, axis=0), _MAX(pu, axis=0), _MIN(pv, axis=0), _MAX(pv, axis=0)])  # (side, A)
     cols = np.arange(len(thetas))
     for _ in range(_OFFSET_PASSES):  # members from the current sides, then the sides from the members
         dist = np.abs(vals - off)
-        member = dist == dist.min(axis=1, keepdims=True)
+        member = dist == _MIN(dist, axis=1, keepdims=True)
         # (corner, A): the centre nearest to each corner
         near = ((pu[:, None, :] - off[_CORNER_U]) ** 2 + (pv[:, None, :] - off[_CORNER_V]) ** 2).argmin(axis=0)
         member[near, _CORNER_U[:, None], cols] = True
         member[near, _CORNER_V[:, None], cols] = True
-        off = 0.5 * (np.where(member, vals, -np.inf).max(axis=0) + np.where(member, vals, np.inf).min(axis=0))
+        off = 0.5 * (_MAX(np.where(member, vals, -np.inf), axis=0) + _MIN(np.where(member, vals, np.inf), axis=0))
     return np.column_stack([thetas, off.T])
 
 
