@@ -174,7 +174,7 @@ def _boxes_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
     c, s = np.cos(thetas), np.sin(thetas)
     pu = pts[:, :1] * c + pts[:, 1:] * s  # (n, A): reductions over the leading axis are numpy's fastest
     pv = pts[:, 1:] * c - pts[:, :1] * s
-    return np.column_stack([thetas, pu.min(axis=0), pu.max(axis=0), pv.min(axis=0), pv.max(axis=0)])
+    return np.column_stack([thetas, _MIN(pu, axis=0), _MAX(pu, axis=0), _MIN(pv, axis=0), _MAX(pv, axis=0)])
 
 
 def _objectives(boxes: np.ndarray, pts: np.ndarray) -> np.ndarray:
@@ -185,10 +185,10 @@ def _objectives(boxes: np.ndarray, pts: np.ndarray) -> np.ndarray:
     pu = pts[:, :1] * c + pts[:, 1:] * s  # (n, A)
     pv = pts[:, 1:] * c - pts[:, :1] * s
     lo_u, hi_u, lo_v, hi_v = pu - u0, u1 - pu, pv - v0, v1 - pv
-    boundary = np.minimum(np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)).max(axis=0)
+    boundary = _MAX(np.minimum(np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)), axis=0)
     lo_u2, hi_u2, lo_v2, hi_v2 = lo_u * lo_u, hi_u * hi_u, lo_v * lo_v, hi_v * hi_v
-    gap2 = np.maximum(np.maximum((lo_u2 + lo_v2).min(axis=0), (hi_u2 + lo_v2).min(axis=0)),
-                      np.maximum((hi_u2 + hi_v2).min(axis=0), (lo_u2 + hi_v2).min(axis=0)))
+    gap2 = np.maximum(np.maximum(_MIN(lo_u2 + lo_v2, axis=0), _MIN(hi_u2 + lo_v2, axis=0)),
+                      np.maximum(_MIN(hi_u2 + hi_v2, axis=0), _MIN(lo_u2 + hi_v2, axis=0)))
     short = np.maximum(0.0, RECT_MIN_SIDE_M - (u1 - u0)) + np.maximum(0.0, RECT_MIN_SIDE_M - (v1 - v0))
     return np.maximum(boundary, np.sqrt(gap2)) + 10.0 * short
 
@@ -265,11 +265,11 @@ def _lower_bound(pts: np.ndarray) -> float:
     c, s = _BOUND_COS, _BOUND_SIN
     pu = centred[:, :1] * c + centred[:, 1:] * s  # (n, A)
     pv = centred[:, 1:] * c - centred[:, :1] * s
-    lo_u, hi_u = pu - pu.min(axis=0), pu.max(axis=0) - pu
-    lo_v, hi_v = pv - pv.min(axis=0), pv.max(axis=0) - pv
-    depth = np.minimum(np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)).max(axis=0)
-    corner = np.maximum(np.maximum(np.maximum(lo_u, lo_v).min(axis=0), np.maximum(hi_u, lo_v).min(axis=0)),
-                        np.maximum(np.maximum(hi_u, hi_v).min(axis=0), np.maximum(lo_u, hi_v).min(axis=0)))
+    lo_u, hi_u = pu - _MIN(pu, axis=0), _MAX(pu, axis=0) - pu
+    lo_v, hi_v = pv - _MIN(pv, axis=0), _MAX(pv, axis=0) - pv
+    depth = _MAX(np.minimum(np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)), axis=0)
+    corner = np.maximum(np.maximum(_MIN(np.maximum(lo_u, lo_v), axis=0), _MIN(np.maximum(hi_u, lo_v), axis=0)),
+                        np.maximum(_MIN(np.maximum(hi_u, hi_v), axis=0), _MIN(np.maximum(lo_u, hi_v), axis=0)))
     radius = float(np.sqrt((centred * centred).sum(axis=1).max()))
     return float(0.5 * np.maximum(depth, corner).min() - radius * h / 2.0)
 
@@ -326,7 +326,7 @@ def _evolve(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float) ->
     best = float(f.min())
     history = [best]
     for gen in range(_ES_ITERATIONS):
-        if best <= tol_m or float(sigma[1].max()) < _ES_SIGMA_MIN_M:  # a witness, or converged
+        if best <= tol_m or float(_MAX(sigma[1])) < _ES_SIGMA_MIN_M:  # a witness, or converged
             break
         if (gen >= _ES_STALL_GENERATIONS and best > tol_m + _ES_STALL_MARGIN_M
                 and history[-1 - _ES_STALL_GENERATIONS] - best < _ES_STALL_GAIN_M):
@@ -343,7 +343,7 @@ def _evolve(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float) ->
             x[:, better] = cand[:, cols[better], k[better]]
             f = np.minimum(fk, f)
         sigma *= np.where(better, 1.3, 0.6)
-        best = float(f.min())
+        best = float(_MIN(f))
         history.append(best)
     i = int(f.argmin())
     return float(f[i]), x[:, i].copy()
