@@ -340,9 +340,8 @@ def _evolve(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float) ->
         k = fc.argmin(axis=1)
         fk = fc[cols, k]
         better = fk < f
-        if better.any():
-            x[:, better] = cand[:, cols[better], k[better]]
-            f = np.minimum(fk, f)
+        np.copyto(x, cand[:, cols, k], where=better)  # each start's best offspring, where it is better
+        f = np.minimum(fk, f)
         sigma *= np.where(better, 1.3, 0.6)
         best = float(_MIN(f))
         history.append(best)
