@@ -132,3 +132,16 @@ def test_noisy_rectangles_within_the_tolerance_pass_with_a_witness(seed):
         fit = fit_rectangle(pts)
         assert passes(fit)
         assert_witness(pts, fit)
+
+
+def test_a_repeated_centre_keeps_the_lower_bound_and_the_verdict():
+    # the fit searches over the distinct centres; the lower bound keeps the mean of all of them
+    rng = np.random.default_rng(5)
+    for pts, _, _ in CASES[:60]:
+        stacked = np.vstack([pts, pts[:1], pts[-1:]])
+        distinct = rect_mod._distinct(stacked)
+        assert np.array_equal(distinct, pts) or len(np.unique(pts, axis=0)) < len(pts)
+        assert rect_mod._lower_bound(distinct, stacked.mean(axis=0)) == rect_mod._lower_bound(stacked)
+        order = rng.permutation(len(stacked))
+        fit, ref = fit_rectangle(stacked[order]), fit_rectangle(pts)
+        assert passes(fit) == passes(ref)

@@ -250,7 +250,7 @@ def _candidate_angles(pts: np.ndarray) -> np.ndarray:
     return a[np.concatenate(([True], a[1:] != a[:-1]))]  # np.unique without its first-call import of numpy.ma
 
 
-def _lower_bound(pts: np.ndarray) -> float:
+def _lower_bound(pts: np.ndarray, centre: np.ndarray | None = None) -> float:
     """A lower bound (m) on the score of every rectangle with sides of any length.
 
     At an orientation ``theta`` let ``[a_min, a_max] x [b_min, b_max]`` be the bounding box of
@@ -262,7 +262,7 @@ def _lower_bound(pts: np.ndarray) -> float:
     at least the smaller bound minus how far a centre moves in half a step (``R h / 2``).
     """
     h = math.pi / 2.0 / _BOUND_ANGLES
-    centred = pts - pts.mean(axis=0)
+    centred = pts - (pts.mean(axis=0) if centre is None else centre)  # centre: the mean (of all centres)
     c, s = _BOUND_COS, _BOUND_SIN
     pu = centred[:, :1] * c + centred[:, 1:] * s  # (n, A)
     pv = centred[:, 1:] * c - centred[:, :1] * s
@@ -365,6 +365,13 @@ def _refine(boxes: np.ndarray, order: np.ndarray, pts: np.ndarray, tol_m: float)
     return _evolve(starts, np.concatenate([f[:len(kept)], fine[rows, k]]), pts, tol_m)
 
 
+def _distinct(pts: np.ndarray) -> np.ndarray:
+    """``pts`` without rows equal to an earlier row (stacked members share a centre), in order."""
+    rows = pts.tolist()
+    keep = [i for i, r in enumerate(rows) if r not in rows[:i]]
+    return pts if len(keep) == len(rows) else pts[keep]
+
+
 def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     """The rectangle minimising (approximately) the worst boundary/corner distance of ``points`` (n, 2), n >= 1.
 
@@ -380,12 +387,13 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     ([0.2, 0.2], 0.0)
     """
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    boxes = _boxes_at(_candidate_angles(pts), pts)
-    scores = _objectives(boxes, pts)
+    distinct = _distinct(pts)  # the scores take maxima and minima over centres: a repeated centre changes none
+    boxes = _boxes_at(_candidate_angles(pts), distinct)
+    scores = _objectives(boxes, distinct)
     order = np.argsort(scores, kind="stable")
     best_f, best = float(scores[order[0]]), boxes[order[0]]
-    if tol_m < best_f <= _POLISH_FACTOR * tol_m and _lower_bound(pts) <= tol_m:
-        f, x = _refine(boxes, order, pts, tol_m)
+    if tol_m < best_f <= _POLISH_FACTOR * tol_m and _lower_bound(distinct, pts.mean(axis=0)) <= tol_m:
+        f, x = _refine(boxes, order, distinct, tol_m)
         if f < best_f:
             best_f, best = f, x
     boundary, gaps, nearest, cu, cv = _measure(best, pts)
