@@ -19,9 +19,9 @@ pair of centres, the principal axis); unless that settles it (a clear pass or fa
 lower bound above the tolerance), a scan of orientations with per-side minimax offsets and a
 short evolution strategy in all five parameters (at most ``_ES_ITERATIONS`` generations; it
 gives up early when far above the tolerance). A pass is always witnessed by the rectangle
-returned. Speed: ``benchmarks/check_speed.py`` (median ~0.13 ms, p99 ~0.6-0.9 ms; a search
-costs ~0.5 ms to set up and ~55 us per generation, so its slowest checks, which run 8 generations,
-take ~0.9-1.1 ms, and the stored near misses that run all 25 take up to ~2 ms).
+returned. Speed: ``benchmarks/check_speed.py`` (median ~0.13 ms, p99 ~0.6 ms, max ~0.85 ms at
+load ~1.5; a search costs ~0.4 ms to set up and ~55 us per generation; the stored near misses of
+tests/data that run all 25 generations take up to ~1.8 ms).
 """
 
 from __future__ import annotations
