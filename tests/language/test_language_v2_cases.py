@@ -44,15 +44,15 @@ V4 = load_cases("parse_cases_v4.jsonl")
 # heart too", conditions, "onto the top of", exclusions between commas), written and scored before
 # the rules for them: first run 63/76 (82.9%), 12 refused, 1 scored silently wrong whose label was
 # wrong ("if you can" is politeness, not a condition), relabelled; "in alphabetical order in a row"
-# relabelled a refusal (a line has no order to keep it), one ill-formed case dropped. The miss still
-# refused is a strict xfail: "in a line with the stars" stays refused like "in a circle with the heart".
+# relabelled a refusal (a line has no order to keep it), one ill-formed case dropped. Its one miss, "in a
+# line with the stars", is read since the sixth round (the stars join the line; "in a circle with" stays refused).
 V5 = load_cases("parse_cases_v5.jsonl")
 # a third round (result clauses, "do the same with X", "both go", "everything else" after "A on B",
 # colour groups, several sentences), written and scored before its rules: first run 49/53 (92.5%),
 # 0 silently wrong, 4 refused; one relabelled a refusal ("line up the cups, but leave the white one
 # where it is" reads like "stack the blocks but don't touch the red block", which the files refuse)
 V6 = load_cases("parse_cases_v6.jsonl")
-V5_MISSES = {k for k, c in enumerate(V5) if c["text"] == "put the hearts in a line with the stars"}
+V5_MISSES: set[int] = set()
 
 
 def test_the_held_back_set_is_large_and_varied():
@@ -112,9 +112,9 @@ def test_phrasing_family_case(case):
 # to that reading (disputed labels, see the README). The real silent wrong was 35 ("the plant pots" took
 # the plant label too). Its misses were fixed by families (words and categories as data, compounds,
 # relation paraphrases, pronouns, relational references); those still refused are strict xfails:
-# 51 needs "in a line with" (its hedges 32, 120, 206 were read once the hedge rules were merged).
+# 51 ("in a line with") is read since the sixth round (its hedges 32, 120, 206 since the hedge rules).
 OUTSIDER3 = load_cases("parse_cases_outsider3.jsonl")
-OUTSIDER3_MISSES = {51}
+OUTSIDER3_MISSES: set[int] = set()
 
 
 @pytest.mark.parametrize("case", [

@@ -231,6 +231,8 @@ class OfflineParser:
             unplaced = []
         if unplaced and len(matched) == 1 and not relation_spans:
             matched, unplaced = widen_pattern(matched[0], unplaced, tokens, covered, db)
+        if unplaced and _line_up_with(unplaced, matched, refs, tokens) and not relation_spans and pair is None:
+            unplaced = []  # "line the forks up with the spoon": the spoon joins the line
         if unplaced:
             raise_unplaced(unplaced, tokens, vocab, clause)
         if not matched and not relation_spans and pair is None:
@@ -302,6 +304,10 @@ class OfflineParser:
         s, e, pm, words = matched[0]
         before = [r.words for r in refs if r.end <= matched[0][0]]
         after = [r.words for r in refs if r.start >= matched[-1][1]]
+        if before and after and _joins_line(pm.pattern, words):
+            # "put the forks in a line with the spoon", "the jars lined up with the loaf": the spoon joins
+            # the line (three testers read it so); "in a circle with X" stays refused (X may be the centre)
+            return [Draft(clause, pm.pattern, (), words, pm.describe(), "", tuple(refs))]
         if before and after:  # "put the cups in a line on the red bowl": is the bowl in the line?
             raise ParseError(f"'{clause}' names objects before and after '{words}' ({', '.join(before)}; "
                              f"{', '.join(after)}); the parser cannot tell whether the later ones join the "
@@ -309,6 +315,23 @@ class OfflineParser:
                              remedy=f"Name all objects of the {pm.pattern} together, e.g. 'put the cups and the bowl "
                                     f"in a line', and say where with left of / behind / ... in a clause of its own.")
         return [Draft(clause, pm.pattern, (), words, pm.describe(), "", tuple(refs))]
+
+
+def _joins_line(pattern: str, words: str) -> bool:
+    """A line phrase ending in "with" ("in a line with", "in a row with", "lined up with") after the
+    line's objects: the objects after it join the line."""
+    return pattern == "line" and words.split()[-1:] == ["with"]
+
+
+def _line_up_with(unplaced, matched, refs, tokens: list[str]) -> bool:
+    """Only "with" left over, right after "line X up" (objects before and after it, one line verb
+    before them all): the objects after "with" join the line."""
+    if [t for _, t in unplaced] != ["with"] or len(matched) != 1 or matched[0][2].pattern != "line" or not refs:
+        return False
+    k = unplaced[0][0]
+    before = [r for r in refs if r.end <= k]
+    return bool(before) and any(r.start > k for r in refs) and matched[0][1] <= refs[0].start \
+        and all(t == "up" for t in tokens[before[-1].end:k]) and "up" in tokens[before[-1].end:k]
 
 
 _PATTERN_VERBS = frozenset(("stack", "pile", "line", "make", "build", "form", "create", "heap", "leave", "keep"))

@@ -1,0 +1,47 @@
+"""Unit tests of the sixth round of parser rules (issue 12, from the misses of the fourth outsider set):
+objects after "in a line with" / "lined up with" / "line X up with" join the line, a relation between two
+members of one tower is a contradiction, words as data (British and US names, fillers).
+
+The phrasings are new ones, not the texts of the case files; each family has cases that must still be
+refused."""
+
+from __future__ import annotations
+
+import pytest
+
+from language_testkit import goals_of, load_case_scenes, refusal_of
+
+from lgmcts.goals import Goal
+
+SCENES = load_case_scenes()
+DINNER, BOARD, BAKERY = SCENES["dinner"], SCENES["boardgame"], SCENES["bakery"]
+# dinner: plates white 0, 1, blue 2, white bowl 3 (on plate 0), red bowl 4, silver forks 5, 6, silver knife 7,
+#   black knife 8, silver spoon 9, red cup 10, white cup 11, yellow candle 12, red napkin 13, white salt
+#   shaker 14, black pepper shaker 15
+# boardgame: pawns red 0, 1, blue 2, 3, green 4, yellow 5, dice white 6, 7, red 8, blue card deck 9, gold coin
+#   10, silver coin 11, gold coin 12 (on the deck), orange hourglass 13, black dice cup 14, yellow score pad 15
+# bakery: croissants 0, 1, muffins brown 2, purple 3, yellow 4, donuts pink 5, 6, white 7, silver tray 8,
+#   pink cupcake 9 (on the tray), brown loaf 10, jars red 11, orange 12, white box 13, brown cookie 14 (on
+#   the box), brown paper bag 15
+
+
+def line(*ids):
+    return Goal("line", tuple(ids))
+
+
+# -- "in a line with X": X joins the line ---------------------------------------------------------
+@pytest.mark.parametrize("text", ["set the muffins in a row with the loaf", "the muffins should be lined up with the loaf",
+                                  "line the muffins up with the loaf", "could you put the muffins in a line with the loaf"])
+def test_objects_after_a_line_with_join_the_line(text):
+    assert goals_of(text, BAKERY) == [line(2, 3, 4, 10)]
+
+
+def test_line_with_joins_several_objects_and_keeps_exclusions():
+    assert goals_of("put the jars in a line with the box and the loaf", BAKERY) == [line(10, 11, 12, 13)]
+    assert goals_of("put every donut but the white one in a row with the tray", BAKERY) == [line(5, 6, 8)]
+
+
+@pytest.mark.parametrize("text", ["put the jars in a circle with the loaf", "put the jars in a line on the tray",
+                                  "stack the jars up with the loaf"])
+def test_other_patterns_with_objects_on_both_sides_stay_refused(text):
+    refusal_of(text, BAKERY)  # the loaf may be the circle's centre; the tray may say where the line goes
