@@ -45,3 +45,17 @@ def test_line_with_joins_several_objects_and_keeps_exclusions():
                                   "stack the jars up with the loaf"])
 def test_other_patterns_with_objects_on_both_sides_stay_refused(text):
     refusal_of(text, BAKERY)  # the loaf may be the circle's centre; the tray may say where the line goes
+
+
+# -- a relation between two objects of one tower is a contradiction ------------------------------
+@pytest.mark.parametrize("text", ["pile up the jars, then set the red jar behind the orange jar",
+                                  "stack the muffins, and put the purple muffin to the right of the yellow one",
+                                  "make a tower of the box and the loaf; the loaf goes in front of the box"])
+def test_a_side_relation_inside_one_tower_is_refused_naming_both_goals(text):
+    message = refusal_of(text, BAKERY)
+    assert "goal #1" in message and "goal #2" in message and "tower" in message
+
+
+def test_a_relation_to_a_tower_member_from_outside_the_tower_stays():
+    assert goals_of("stack the jars and put the loaf left of the red jar", BAKERY) == [
+        Goal("tower", (11, 12)), Goal("spatial", (10,), ("left",), 11)]

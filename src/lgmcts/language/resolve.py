@@ -150,6 +150,7 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
     goals, evidence = _merge_chained_towers(goals, evidence)
     goals, evidence = _merge_relation_pairs(goals, evidence)
     _refuse_shared_arrangements(goals, scene)
+    _refuse_relations_inside_towers(goals, scene)
     gs = GoalSet(tuple(goals))
     try:
         validate_goals(gs, scene)
@@ -160,6 +161,30 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
 
 
 _ARRANGEMENTS = ("line", "circle", "rectangle")
+_SIDES = frozenset(("left", "right", "front", "behind"))
+
+
+def _refuse_relations_inside_towers(goals: list[Goal], scene: Scene) -> None:
+    """"Stack the cups and put the red cup left of the white cup": two objects of one tower stand one on
+    the other, never side by side; a left/right/front/behind relation between them is a contradiction."""
+    for a, t in enumerate(goals):
+        if t.pattern != "tower":
+            continue
+        members = set(t.objects)
+        for b, g in enumerate(goals):
+            if g.pattern != "spatial" or not (set(g.relation) & _SIDES):
+                continue
+            refs = {g.anchor} if g.anchor is not None else set()
+            refs |= set(getattr(g, "anchors", ()) or ())
+            moved = sorted(set(g.objects) & members)
+            inside = sorted(refs & members)
+            if moved and inside:
+                raise ParseError(f"the instruction stacks {_labels(scene, sorted(members))} (goal #{a + 1}, a tower) "
+                                 f"but puts {_labels(scene, moved)} {'/'.join(g.relation)} of "
+                                 f"{_labels(scene, inside)} (goal #{b + 1}); objects of one tower stand on each other, "
+                                 f"never side by side.",
+                                 remedy="Take the objects of the relation out of the tower, or give the tower's order "
+                                        "with on top / at the bottom instead.")
 
 
 def _refuse_shared_arrangements(goals: list[Goal], scene: Scene) -> None:
