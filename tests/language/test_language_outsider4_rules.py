@@ -59,3 +59,32 @@ def test_a_side_relation_inside_one_tower_is_refused_naming_both_goals(text):
 def test_a_relation_to_a_tower_member_from_outside_the_tower_stays():
     assert goals_of("stack the jars and put the loaf left of the red jar", BAKERY) == [
         Goal("tower", (11, 12)), Goal("spatial", (10,), ("left",), 11)]
+
+
+# -- words as data: British and US names, fillers, opinions, "stays put" -----------------------------
+@pytest.mark.parametrize("text, scene, want", [
+    ("put the biscuit left of the loaf", "bakery", Goal("spatial", (14,), ("left",), 10)),
+    ("set the bread in front of the white box", "bakery", Goal("spatial", (10,), ("front",), 13)),
+    ("stack the doughnuts", "bakery", Goal("tower", (5, 6, 7))),
+    ("the egg timer goes behind the dice cup", "boardgame", Goal("spatial", (13,), ("behind",), 14)),
+    ("move the serviette to the right of the candle", "dinner", Goal("spatial", (13,), ("right",), 12))])
+def test_british_and_us_names_are_aliases(text, scene, want):
+    assert goals_of(text, SCENES[scene]) == [want]
+
+
+def test_an_alias_needs_its_object_in_the_scene():
+    refusal_of("put the biscuit left of the candle", DINNER)  # the dinner table has no cookie
+
+
+@pytest.mark.parametrize("text", ["perhaps stack the jars", "i reckon you could stack the jars, if that is ok",
+                                  "hmm, i suppose the jars would look good stacked", "maybe, stack the jars?"])
+def test_hedging_openers_and_looks_ask_for_the_pattern_itself(text):
+    assert goals_of(text, BAKERY) == [Goal("tower", (11, 12))]
+
+
+def test_a_condition_after_a_hedge_is_still_refused():
+    refusal_of("i think you should stack the jars if the tray is empty", BAKERY)
+
+
+def test_stays_put_is_a_keep_goal():
+    assert goals_of("stack the jars and the loaf stays put", BAKERY) == [Goal("tower", (11, 12)), Goal("keep", (10,))]
