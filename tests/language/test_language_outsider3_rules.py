@@ -69,14 +69,14 @@ def test_the_tool_category_and_its_modifiers():
 
 def test_a_user_word_file_extends_the_aliases(tmp_path):
     path = tmp_path / "words.json"
-    path.write_text(json.dumps({"format": "lgmcts.words/1", "aliases": {"trowel": ["scoop"]}}))
-    assert "scoop" in refused_any("put the blue scoop behind the tray", GARDEN)
+    path.write_text(json.dumps({"format": "lgmcts.words/1", "aliases": {"trowel": ["dibber"]}}))
+    assert "dibber" in refused_any("put the blue dibber behind the tray", GARDEN)
     try:
         wordbook.load_words(path)
-        assert goals_of("put the blue scoop behind the tray", GARDEN) == [spatial([14], "behind", 3)]
+        assert goals_of("put the blue dibber behind the tray", GARDEN) == [spatial([14], "behind", 3)]
     finally:
         wordbook.unload_user_words()
-    assert "scoop" in refused_any("put the blue scoop behind the tray", GARDEN)
+    assert "dibber" in refused_any("put the blue dibber behind the tray", GARDEN)
 
 
 def test_a_malformed_word_file_is_a_parse_error_with_a_remedy(tmp_path):
