@@ -88,3 +88,33 @@ def test_a_condition_after_a_hedge_is_still_refused():
 
 def test_stays_put_is_a_keep_goal():
     assert goals_of("stack the jars and the loaf stays put", BAKERY) == [Goal("tower", (11, 12)), Goal("keep", (10,))]
+
+
+# -- smaller forms: "one X on the other", a topic before a colon, "diagonally" -------------------------
+@pytest.mark.parametrize("text", ["pile one croissant on top of the other", "put one croissant onto the other one"])
+def test_one_x_on_the_other_is_a_tower_of_exactly_two(text):
+    assert goals_of(text, BAKERY) == [Goal("tower", (0, 1))]
+
+
+def test_one_x_on_the_other_needs_exactly_two():
+    refusal_of("stack one muffin on the other", BAKERY)  # three muffins: which two?
+
+
+@pytest.mark.parametrize("text", ["The loaf: move it behind the paper bag.", "the loaf : put it behind the paper bag please"])
+def test_a_noun_phrase_before_a_colon_is_the_antecedent_of_it(text):
+    assert goals_of(text, BAKERY) == [Goal("spatial", (10,), ("behind",), 15)]
+
+
+def test_a_colon_without_a_pronoun_after_it_is_not_a_topic():
+    refusal_of("the loaf: put the box behind the paper bag", BAKERY)
+
+
+@pytest.mark.parametrize("text", ["set the loaf diagonally in front of and to the right of the box",
+                                  "put the loaf diagonally right of and behind the box"])
+def test_diagonally_before_two_directions_is_dropped(text):
+    (goal,) = goals_of(text, BAKERY)
+    assert goal.pattern == "spatial" and goal.objects == (10,) and goal.anchor == 13 and len(goal.relation) == 2
+
+
+def test_diagonally_with_one_direction_stays_refused():
+    refusal_of("put the loaf diagonally behind the box", BAKERY)  # which diagonal?

@@ -25,7 +25,8 @@ evidence. Every rule is data (the tables below) plus the context that licenses i
    behind the bottle and the heart too" is "put the star and the heart behind the bottle".
 7. **Small forms**: a polite "if you can" / "if possible" is dropped, any other "if" is a condition
    (a ParseError); an opinion opener ("i think", "i reckon") is dropped and "would look nice in a
-   circle" is "would be in a circle"; "further left than X" is "left of X"; "infornt" is "in front"; an exclusion
+   circle" is "would be in a circle"; "diagonally" before two directions ("diagonally behind and to the
+   left of") is dropped; "further left than X" is "left of X"; "infornt" is "in front"; an exclusion
    between commas ("the mugs, except the blue one, behind ...") belongs to the phrase before it;
    "both" after two objects ("the star and the heart both go behind ...") is dropped; "closer to the
    star" / "further from the bowl" without "than" (and not the robot or the viewer) is a distance, not
@@ -78,6 +79,9 @@ _POLITE_IF = re.compile(r"(?:,? )?\bif (?:you (?:can|could|would|will|like|want|
 # said as how it looks is the result itself ("would be in a circle")
 _OPINION = re.compile(r"\b(?:i think|i guess|i reckon|i suppose|i feel like|i believe)(?: that)?\b(?: ,)?")
 _LOOKS = re.compile(r"\b(would|will|might|could) look (?:nice|good|great|lovely|better|neat|tidy|best)\b")
+# "diagonally behind and to the left of X": two directions already say the diagonal; the word is dropped
+_SIDE = r"(?:behind|in front(?: of)?|to the (?:left|right)(?: of)?|(?:left|right)(?: of)?)"
+_DIAGONALLY = re.compile(r"\bdiagonally (?=" + _SIDE + r" (?:and|,) " + _SIDE + r"\b)")
 # Comparatives of a side: "further left than X" is "left of X"
 _FURTHER = re.compile(r"\b(?:further|farther|more) (?:to the )?(left|right) (?:than|of)\b")
 # "closer to the star", "further from the bowl" (no "than", not the robot): a distance, never a side
@@ -107,7 +111,7 @@ def smooth(tokens: list[str], vocab: SceneVocabulary, db) -> tuple[list[str], li
         for m in pattern.finditer(text):
             notes.append(f"'{m.group(0)}' read as '{repl}'" if repl else f"'{m.group(0)}' dropped (a polite request)")
         text = re.sub(r"  +", " ", pattern.sub(repl, text)).strip()
-    for rx, repl, what in ((_OPINION, "", "an opinion opener"), (_LOOKS, r"\1 be", "a result said as a look"),
+    for rx, repl, what in ((_DIAGONALLY, "", "'diagonally' before two directions"), (_OPINION, "", "an opinion opener"), (_LOOKS, r"\1 be", "a result said as a look"),
                            (_POLITE_IF, "", "a polite 'if'"), (_FURTHER, r"\1 of", "a comparative of a side"),
                            (_IN_FRONT_SLIPS, "in front", "a slip of 'infront'"), (_EXCEPT_COMMAS, r" \1 ",
                                                                               "an exclusion between commas")):

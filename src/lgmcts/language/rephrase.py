@@ -51,6 +51,9 @@ _LABEL = re.compile(r"(?:^|(?<=[.;!?] ))(?:the |your |my )?(?:goal|task|instruct
                     r"(?: (?:here |now )?is(?: to)?| :)(?= )")
 _EACH_OTHER = re.compile(r"\b(?:one )?(?:on top of|on|onto|upon|atop) (?:each other|one another)\b"
                          r"|\bone (?:on top of|on|onto|upon|atop) (?:the other|another)\b(?! \w+ (?:on|onto|to|in)\b)")
+# "stack one red pawn on the other": the two red pawns (exactly two, as "the two" asks) in one tower
+_ONE_ON_OTHER = re.compile(r"\bone ((?:(?!(?:on|onto|upon|atop|top|of|the|other|and)\b)[a-z]+ ){1,4})"
+                           r"(?:on top of|on|onto|upon|atop) the other(?: one)?(?= *$| *[,;.!?]| and\b| then\b)")
 _ON = ("on", "onto", "upon", "atop")
 _JOINERS = re.compile(r"\bas well as(?= (?:put|place|move|stack|line|arrange|make|form|set|pile|build)\b)")
 _AFTER_WHICH = re.compile(r"\b(?:after which|and after which|after this|after that)\b")
@@ -86,6 +89,7 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
     if present & (lx.KIND_MODIFIERS | wordbook.word_set("kind_modifiers")):
         tokens = _kind_words(tokens, vocab, notes)
     if "other" in present or "another" in present:
+        tokens = _regex(tokens, _ONE_ON_OTHER, r"the two \1into a stack", notes)
         tokens = _regex(tokens, _EACH_OTHER, "into a stack", notes)
     if "matter" in present or "regardless" in present or "order" in present:
         tokens = _regex(tokens, _ANY_ORDER, "", notes)
@@ -93,9 +97,39 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
         tokens = _regex(tokens, _REST, "the other", notes)
     if "shaped" in present:  # "the L-shaped blocks" -> "the l blocks" (the name "L-block")
         tokens = _regex(tokens, re.compile(r"\b([a-z]) shaped (?=\w)"), r"\1 ", notes)
+    if ":" in present and present & {"it", "them"}:
+        tokens = _topic_colons(tokens, vocab, notes)
     if present & set(_ON):
         tokens = _on_chains(tokens, vocab, notes)
     return tokens, notes
+
+
+_PRONOUNS = ("it", "them")
+_SENTENCE_ENDS = (".", ";", "!", "?")
+
+
+def _topic_colons(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"The silver coin: put it on the tray": a sentence opening with one noun phrase and a colon,
+    then a request with a pronoun, names the pronoun's antecedent (read as "the silver coin, put it ...")."""
+    out = list(tokens)
+    start = 0
+    for c, t in enumerate(tokens):
+        if t in _SENTENCE_ENDS:
+            start = c + 1
+        if t != ":" or c == start or c + 1 >= len(tokens):
+            continue
+        head = tokens[start:c]
+        try:
+            refs = find_refs(head, vocab, [False] * len(head))
+        except ParseError:
+            continue
+        end = next((k for k in range(c + 1, len(tokens)) if tokens[k] in _SENTENCE_ENDS), len(tokens))
+        verb = tokens[c + 1] in lx.VERBS or tokens[c + 1] in _PATTERN_VERBS
+        if len(refs) == 1 and refs[0].start == 0 and refs[0].end == len(head) and verb \
+                and any(w in _PRONOUNS for w in tokens[c + 1:end]):
+            out[c] = ","
+            notes.append(f"'{' '.join(head)} :' read as the antecedent of the pronoun after it")
+    return out
 
 
 _OPENERS = (("first", "of", "all"), ("to", "begin", "with"), ("to", "start", "with"), ("to", "start"), ("to", "begin"),
@@ -128,7 +162,7 @@ _PATTERN_VERBS = frozenset(("stack", "line", "pile", "make", "build", "form", "c
 def _regex(tokens: list[str], pattern: re.Pattern, repl: str, notes: list[str]) -> list[str]:
     text = " ".join(tokens)
     for m in pattern.finditer(text):
-        notes.append(f"'{m.group(0)}' read as '{repl}'" if repl else f"'{m.group(0)}' dropped (it asks for nothing)")
+        notes.append(f"'{m.group(0)}' read as '{m.expand(repl).strip()}'" if repl else f"'{m.group(0)}' dropped (it asks for nothing)")
     return pattern.sub(repl, text).split()
 
 
