@@ -37,7 +37,8 @@ CASE_FILES = ("parse_cases.jsonl", "parse_cases_heldback.jsonl", "parse_cases_fr
               "parse_cases_outsider2.jsonl",  # second outsider: first run 180/193 (93.3%), 2 scored silently wrong
               "parse_cases_v4.jsonl",  # new phrasing families, written before the code: first run 90/128 (70.3%)
               "parse_cases_v5.jsonl",  # a second round of families: first run 63/76 (82.9%)
-              "parse_cases_v6.jsonl")  # a third round: first run 49/53 (92.5%)
+              "parse_cases_v6.jsonl",  # a third round: first run 49/53 (92.5%)
+              "parse_cases_outsider4.jsonl")  # fourth outsider: first run 269/296 (90.9%), 3 scored silently wrong
 
 
 def load_case_scenes() -> dict:
