@@ -118,3 +118,15 @@ def test_diagonally_before_two_directions_is_dropped(text):
 
 def test_diagonally_with_one_direction_stays_refused():
     refusal_of("put the loaf diagonally behind the box", BAKERY)  # which diagonal?
+
+
+# -- "the other one" keeps the colour of its antecedent when that leaves one object -------------------
+def test_the_other_one_after_a_coloured_reference_is_the_other_of_that_colour():
+    assert goals_of("move the gold coin that is on the card deck behind the score pad, and the other one in front "
+                    "of the score pad", BOARD) == [Goal("spatial", (12,), ("behind",), 15),
+                                                   Goal("spatial", (10,), ("front",), 15)]
+
+
+def test_the_other_one_is_still_refused_when_the_colour_leaves_none():
+    assert "could be any of" in refusal_of("put the silver coin behind the score pad and the other one in front of "
+                                           "the score pad", BOARD)  # two gold coins left: which?

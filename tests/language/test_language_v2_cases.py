@@ -129,15 +129,15 @@ def test_outsider3_case(case):
 # a fourth outsider set (scenes dinner, boardgame, bakery), written by a blind tester and scored once on
 # the integration branch: 269/296 (90.9%), 24 wrongly refused, 3 scored silently wrong: 98 a relation
 # between two members of one tower (real, now refused), 181 and 186 disputed (below). Fixed by families
-# ("in a line with X" joins X to the line, British/US names, hedges, "one X on the other", a topic before
-# a colon, "diagonally" before two directions); the remaining misses are strict xfails with reasons.
+# ("in a line with X" joins X to the line, British/US names, hedges, "one X on the other", "the other one"
+# of the same colour, a topic before a colon, "diagonally" before two directions); the remaining misses
+# are strict xfails with reasons.
 OUTSIDER4 = load_cases("parse_cases_outsider4.jsonl")
 OUTSIDER4_MISSES = {
     154: "refused: 'stack A on B, then C on top' (tower B, A, C) is not read",
     160: "refused: 'the pawns that match its colour' (a comparison with a pronoun) is not read",
     223: "refused: an order sentence after a stack sentence of the same objects is a second tower",
     253: "refused: 'the cupcake on it' inside one noun phrase ('it' is the tray before it) is not read",
-    295: "refused: 'the other one' after 'the gold coin' is not narrowed to the other gold coin",
     181: "disputed: the tester expects a refusal for a line of two; the goal format allows a line of two",
     186: "disputed: the tester expects a refusal (which three?); any three satisfy it, the parser takes the lowest ids by design",
 }

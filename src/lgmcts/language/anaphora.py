@@ -3,7 +3,9 @@
 * :func:`other_noun`: the noun "the other one" stands for. It is the most recent noun of the
   instruction that still has a member not named before ("the blue toothbrush left of the towel
   and the other one right of the towel": the scene has one towel, named, so "the other one" is
-  the other toothbrush). None when no noun before has such a member.
+  the other toothbrush). None when no noun before has such a member. When the last reference to that noun
+  has a colour that leaves exactly one member not named ("the gold coin ... and the other one", two
+  gold coins among more coins), it is that colour and the noun ("gold coin").
 * :func:`possessive_nouns`: "its N" / "their N" where N is a scene noun: the N stacked with the
   object(s) the possessive points back to (the most recent noun phrase before it): "the soap and
   its dish" is the dish the soap stands on. No such N stacked with them, or several for "its",
@@ -52,8 +54,26 @@ def other_noun(tokens: list[str], end: int, vocab: SceneVocabulary) -> str | Non
         k += 1
     for word, ids in reversed(nouns):
         if ids - named and ids & named:
-            return word
+            return _same_colour(tokens, end, vocab, word, ids, named)
     return None
+
+
+def _same_colour(tokens: list[str], end: int, vocab: SceneVocabulary, word: str, ids: frozenset[int],
+                 named: set[int]) -> str:
+    """"the gold coin ... and the other one": the other GOLD coin when the colour of the last reference to
+    the noun leaves exactly one member not named before (and the noun alone leaves several)."""
+    if len(ids - named) < 2:
+        return word
+    for r in reversed(_refs(tokens[:end], vocab)):
+        if not set(r.candidates) or not set(r.candidates) <= ids:
+            continue
+        words = r.words.split()
+        for i in range(len(words)):
+            m = vocab.match_color(words, i)
+            if m is not None and len((m[2] & ids) - named) == 1:
+                return f"{m[1]} {word}"
+        return word
+    return word
 
 
 def possessive_nouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:

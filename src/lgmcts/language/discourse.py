@@ -228,7 +228,7 @@ def _one_anaphora(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -
             form = noun
         out[k] = form
         notes.append(f"'{prev} {t}' read as '{prev} {form}'")
-    return out
+    return " ".join(out).split()  # a colour and a noun ("the other gold coin") are two tokens
 
 
 def _the_other(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
