@@ -130,3 +130,19 @@ def test_the_other_one_after_a_coloured_reference_is_the_other_of_that_colour():
 def test_the_other_one_is_still_refused_when_the_colour_leaves_none():
     assert "could be any of" in refusal_of("put the silver coin behind the score pad and the other one in front of "
                                            "the score pad", BOARD)  # two gold coins left: which?
+
+
+# -- towers said in two steps: "then C on top", an order sentence after a stack sentence ------------------
+def test_then_c_on_top_goes_on_the_object_stacked_before():
+    assert goals_of("put the hourglass onto the score pad, then the silver coin on top", BOARD) == [
+        Goal("tower", (15, 13, 11))]
+
+
+def test_an_order_sentence_after_a_stack_sentence_orders_that_tower():
+    assert goals_of("Pile up the jars and the box. The box at the bottom, the red jar on top.", BAKERY) == [
+        Goal("tower", (13, 12, 11))]
+
+
+def test_a_request_after_a_stack_sentence_is_its_own_goal():
+    assert goals_of("Stack the jars. Put the loaf on top of the box.", BAKERY) == [
+        Goal("tower", (11, 12)), Goal("tower", (13, 10))]

@@ -134,9 +134,7 @@ def test_outsider3_case(case):
 # are strict xfails with reasons.
 OUTSIDER4 = load_cases("parse_cases_outsider4.jsonl")
 OUTSIDER4_MISSES = {
-    154: "refused: 'stack A on B, then C on top' (tower B, A, C) is not read",
     160: "refused: 'the pawns that match its colour' (a comparison with a pronoun) is not read",
-    223: "refused: an order sentence after a stack sentence of the same objects is a second tower",
     253: "refused: 'the cupcake on it' inside one noun phrase ('it' is the tray before it) is not read",
     181: "disputed: the tester expects a refusal for a line of two; the goal format allows a line of two",
     186: "disputed: the tester expects a refusal (which three?); any three satisfy it, the parser takes the lowest ids by design",

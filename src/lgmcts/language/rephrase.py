@@ -22,7 +22,12 @@ Each rule is a change of wording that keeps the meaning:
    matter which order", "in any/whatever order" are dropped up to the clause's end (they ask
    for nothing, and their "on top" is no tower order).
 7. **Chains of "on"**: "C on B on A" -> "C on B and B on A" (one tower A, B, C: towers that
-   chain are one tower).
+   chain are one tower); "stack A on B, then C on top" -> "..., then put C on A".
+8. **Towers in two sentences and topics**: a sentence of order words without a verb right after a
+   stack sentence ("Stack the box, the loaf and the tray. Loaf on the bottom, tray on top.") orders
+   that tower; "one red pawn on the other" is "the two red pawn into a stack" (exactly two); a
+   sentence opening with one noun phrase and a colon ("The silver coin: put it on the tray") names
+   the antecedent of the pronoun after it.
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> from lgmcts.language.vocabulary import SceneVocabulary
@@ -97,11 +102,55 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
         tokens = _regex(tokens, _REST, "the other", notes)
     if "shaped" in present:  # "the L-shaped blocks" -> "the l blocks" (the name "L-block")
         tokens = _regex(tokens, re.compile(r"\b([a-z]) shaped (?=\w)"), r"\1 ", notes)
+    if "." in present and present & {"bottom", "top"} and present & {"stack", "pile", "tower", "stacked"}:
+        tokens = _order_sentences(tokens, notes)
+    if "then" in present and "top" in present:
+        tokens = _then_on_top(tokens, vocab, notes)
     if ":" in present and present & {"it", "them"}:
         tokens = _topic_colons(tokens, vocab, notes)
     if present & set(_ON):
         tokens = _on_chains(tokens, vocab, notes)
     return tokens, notes
+
+
+_ORDER_WORDS = frozenset(("bottom", "top"))
+_STACK_WORDS = frozenset(("stack", "pile", "tower", "stacked"))
+
+
+def _order_sentences(tokens: list[str], notes: list[str]) -> list[str]:
+    """"Stack the box, the loaf and the tray. Loaf on the bottom, tray on top.": a sentence of order words
+    without a verb right after a stack sentence orders that tower (read as "...: loaf on the bottom ...")."""
+    out = list(tokens)
+    start = 0
+    for c, t in enumerate(tokens):
+        if t not in _SENTENCE_ENDS:
+            continue
+        end = next((k for k in range(c + 1, len(tokens)) if tokens[k] in _SENTENCE_ENDS), len(tokens))
+        nxt = tokens[c + 1:end]
+        if t == "." and set(tokens[start:c]) & _STACK_WORDS and set(nxt) & _ORDER_WORDS \
+                and not any(w in lx.VERBS or w in _PATTERN_VERBS for w in nxt):
+            out[c] = ":"
+            notes.append(f"'{' '.join(nxt)}' read as the order of the tower before it")
+        start = c + 1
+    return out
+
+
+def _then_on_top(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"stack A on B, then C on top": C goes on A (read as "..., then put C on A"; one tower B, A, C)."""
+    try:
+        refs = find_refs(tokens, vocab, [False] * len(tokens))
+    except ParseError:
+        return tokens
+    for a, b, c in zip(refs, refs[1:], refs[2:]):
+        between = tokens[b.end:c.start]
+        if tokens[a.end:b.start] in (["on"], ["onto"], ["on", "top", "of"]) and between in (["then"], [",", "then"]) \
+                and tokens[c.end:c.end + 2] == ["on", "top"] and (c.end + 2 == len(tokens)
+                                                                    or tokens[c.end + 2] in _SENTENCE_ENDS + (",",)):
+            new = tokens[:c.start] + ["put"] + tokens[c.start:c.end] + ["on"] + tokens[a.start:a.end] + tokens[c.end + 2:]
+            notes.append(f"'{' '.join(tokens[c.start:c.end + 2])}' read as 'put {' '.join(tokens[c.start:c.end])} on "
+                         f"{' '.join(tokens[a.start:a.end])}'")
+            return new
+    return tokens
 
 
 _PRONOUNS = ("it", "them")
