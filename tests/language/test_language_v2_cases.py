@@ -44,15 +44,15 @@ V4 = load_cases("parse_cases_v4.jsonl")
 # heart too", conditions, "onto the top of", exclusions between commas), written and scored before
 # the rules for them: first run 63/76 (82.9%), 12 refused, 1 scored silently wrong whose label was
 # wrong ("if you can" is politeness, not a condition), relabelled; "in alphabetical order in a row"
-# relabelled a refusal (a line has no order to keep it), one ill-formed case dropped. The miss still
-# refused is a strict xfail: "in a line with the stars" stays refused like "in a circle with the heart".
+# relabelled a refusal (a line has no order to keep it), one ill-formed case dropped. Its one miss, "in a
+# line with the stars", is read since the sixth round (the stars join the line; "in a circle with" stays refused).
 V5 = load_cases("parse_cases_v5.jsonl")
 # a third round (result clauses, "do the same with X", "both go", "everything else" after "A on B",
 # colour groups, several sentences), written and scored before its rules: first run 49/53 (92.5%),
 # 0 silently wrong, 4 refused; one relabelled a refusal ("line up the cups, but leave the white one
 # where it is" reads like "stack the blocks but don't touch the red block", which the files refuse)
 V6 = load_cases("parse_cases_v6.jsonl")
-V5_MISSES = {k for k, c in enumerate(V5) if c["text"] == "put the hearts in a line with the stars"}
+V5_MISSES: set[int] = set()
 
 
 def test_the_held_back_set_is_large_and_varied():
@@ -112,9 +112,9 @@ def test_phrasing_family_case(case):
 # to that reading (disputed labels, see the README). The real silent wrong was 35 ("the plant pots" took
 # the plant label too). Its misses were fixed by families (words and categories as data, compounds,
 # relation paraphrases, pronouns, relational references); those still refused are strict xfails:
-# 51 needs "in a line with" (its hedges 32, 120, 206 were read once the hedge rules were merged).
+# 51 ("in a line with") is read since the sixth round (its hedges 32, 120, 206 since the hedge rules).
 OUTSIDER3 = load_cases("parse_cases_outsider3.jsonl")
-OUTSIDER3_MISSES = {51}
+OUTSIDER3_MISSES: set[int] = set()
 
 
 @pytest.mark.parametrize("case", [
@@ -122,5 +122,29 @@ OUTSIDER3_MISSES = {51}
     if k in OUTSIDER3_MISSES else c for k, c in enumerate(OUTSIDER3)],
     ids=[f"o3-{k}:{c['text'][:40]}" for k, c in enumerate(OUTSIDER3)])
 def test_outsider3_case(case):
+    """Scored like the other outsider files (refusals by any ParseError with a remedy)."""
+    check_case(case, keyword=False)
+
+
+# a fourth outsider set (scenes dinner, boardgame, bakery), written by a blind tester and scored once on
+# the integration branch: 269/296 (90.9%), 24 wrongly refused, 3 scored silently wrong: 98 a relation
+# between two members of one tower (real, now refused), 181 and 186 disputed (below). Fixed by families
+# ("in a line with X" joins X to the line, British/US names, hedges, "one X on the other", "the other one"
+# of the same colour, a topic before a colon, "diagonally" before two directions); the remaining misses
+# are strict xfails with reasons.
+OUTSIDER4 = load_cases("parse_cases_outsider4.jsonl")
+OUTSIDER4_MISSES = {
+    160: "refused: 'the pawns that match its colour' (a comparison with a pronoun) is not read",
+    253: "refused: 'the cupcake on it' inside one noun phrase ('it' is the tray before it) is not read",
+    181: "disputed: the tester expects a refusal for a line of two; the goal format allows a line of two",
+    186: "disputed: the tester expects a refusal (which three?); any three satisfy it, the parser takes the lowest ids by design",
+}
+
+
+@pytest.mark.parametrize("case", [
+    pytest.param(c, marks=pytest.mark.xfail(strict=True, reason=OUTSIDER4_MISSES[k])) if k in OUTSIDER4_MISSES else c
+    for k, c in enumerate(OUTSIDER4)],
+    ids=[f"o4-{k}:{c['text'][:40]}" for k, c in enumerate(OUTSIDER4)])
+def test_outsider4_case(case):
     """Scored like the other outsider files (refusals by any ParseError with a remedy)."""
     check_case(case, keyword=False)
