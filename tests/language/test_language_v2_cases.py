@@ -148,3 +148,33 @@ OUTSIDER4_MISSES = {
 def test_outsider4_case(case):
     """Scored like the other outsider files (refusals by any ParseError with a remedy)."""
     check_case(case, keyword=False)
+
+
+# a fifth outsider set (scenes sewing, fruitstall, electronics), written by a blind tester and scored once
+# on the final parser of this round: 235/249 (94.4%), 11 wrongly refused, 3 silently wrong, all real and
+# fixed by general rules: "can you ..." took the object called "can" (a tin), "far away from X" was read
+# as behind (a distance, now refused), and the fruit category lacked oranges (and "the orange fruit"
+# dropped the colour as a kind word). The wrong refusals stay as strict xfails.
+OUTSIDER5 = load_cases("parse_cases_outsider5.jsonl")
+OUTSIDER5_MISSES = {
+    21: "refused: 'the blue one' after 'the red spools' could be the blue spool or the blue tin",
+    22: "refused: 'it' after 'the pincushion and the other spools'",
+    28: "refused: 'objects whose colour is white'",
+    42: "refused: 'keep X where it is and put Y behind it' inside a polite question",
+    45: "refused: 'thread spools' (an unknown kind word)",
+    47: "refused: 'no need to move X' (a negation form not read)",
+    86: "refused: 'citrus fruit' (no such category)",
+    103: "refused: 'an orange' (the noun orange after 'an' read as a colour)",
+    109: "refused: 'the fruit coloured orange'",
+    118: "refused: 'its' after 'the melon and the other apples'",
+    186: "refused: 'keep X still' (no keep tail)",
+}
+
+
+@pytest.mark.parametrize("case", [
+    pytest.param(c, marks=pytest.mark.xfail(strict=True, reason=OUTSIDER5_MISSES[k])) if k in OUTSIDER5_MISSES else c
+    for k, c in enumerate(OUTSIDER5)],
+    ids=[f"o5-{k}:{c['text'][:40]}" for k, c in enumerate(OUTSIDER5)])
+def test_outsider5_case(case):
+    """Scored like the other outsider files (refusals by any ParseError with a remedy)."""
+    check_case(case, keyword=False)

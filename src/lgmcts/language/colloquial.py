@@ -69,7 +69,9 @@ _NOT_ALONE = {"over": re.compile(r"^ (?:to|on) ")}
 MODAL_PHRASES = ((r"\b(?:would|could|will) you be so (?:kind|good) as to\b", ""),
                  (r"\bbe so (?:kind|good) as to\b", ""),
                  (r"\b(?:needs|need|has|have|ought|got) to be\b", "be"),
-                 (r"\b(?:needs|need|has|have|ought|got) to (?=(?:put|place|move|stack|line|arrange|go|sit|end))", ""))
+                 (r"\b(?:needs|need|has|have|ought|got) to (?=(?:put|place|move|stack|line|arrange|go|sit|end))", ""),
+                 # "can you stack ...": the modal, never the object called "can" (a tin)
+                 (r"\bcan (?=(?:you|u|ya|we|i)\b)", ""))
 _MODAL_RES = tuple((re.compile(p), r) for p, r in MODAL_PHRASES)
 # "if you can", "if possible": politeness; any other "if" is a condition the parser cannot check
 _POLITE_IF = re.compile(r"(?:,? )?\bif (?:you (?:can|could|would|will|like|want|wish|please|do not mind|are able|"
@@ -84,9 +86,10 @@ _SIDE = r"(?:behind|in front(?: of)?|to the (?:left|right)(?: of)?|(?:left|right
 _DIAGONALLY = re.compile(r"\bdiagonally (?=" + _SIDE + r" (?:and|,) " + _SIDE + r"\b)")
 # Comparatives of a side: "further left than X" is "left of X"
 _FURTHER = re.compile(r"\b(?:further|farther|more) (?:to the )?(left|right) (?:than|of)\b")
-# "closer to the star", "further from the bowl" (no "than", not the robot): a distance, never a side
+# "closer to the star", "further from the bowl", "far away from the scissors" (no "than", not the robot):
+# a distance, never a side
 _VIEWER = r"(?:the robot|the camera|the viewer|me|you|us|yourself|the robot arm)\b"
-_NEARER_TO_OBJECT = re.compile(r"\b(?:closer|nearer|further|farther)(?: away)? (?:to|from) (?!" + _VIEWER +
+_NEARER_TO_OBJECT = re.compile(r"\b(?:(?:closer|nearer|further|farther)(?: away)? (?:to|from)|(?:far )?away from|far from) (?!" + _VIEWER +
                                r")(?:(?!\bthan\b)[^,;.!?])*(?=[,;.!?]|$)")
 # "infornt", "infrnt": "infront" (lexicon) with one slip
 _IN_FRONT_SLIPS = re.compile(r"\bin(?:fornt|frnot|frnt|fron|fromt|frotn|ftont|frunt|froont|fronnt)\b")

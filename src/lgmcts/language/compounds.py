@@ -136,7 +136,8 @@ def _compounds(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> l
             k += 1
             continue
         second = vocab.match_noun(tokens, k + 1)
-        if second is None or len(tokens[k + 1]) < _MIN_COMPOUND_WORD or not second[1]:
+        if second is None or len(tokens[k + 1]) < _MIN_COMPOUND_WORD or not second[1] \
+                or vocab.match_color(tokens, k) is not None:  # "the orange fruit": a colour, not the oranges' kind
             k += 1
             continue
         notes.append(f"'{' '.join(tokens[k:second[0]])}' read as '{' '.join(tokens[k + 1:second[0]])}' "
