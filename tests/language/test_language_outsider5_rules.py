@@ -50,3 +50,11 @@ def test_oranges_are_fruit_and_orange_before_a_noun_is_a_colour():
     assert goals_of("line up all the fruit except the melon and the pear", FRUIT) == [Goal("line", tuple(everything_but))]
     assert goals_of("put the orange fruit in a row", FRUIT) == [Goal("line", (3, 4))]
     assert goals_of("put the green fruit in a row", FRUIT) == [Goal("line", (1, 8, 10))]
+
+
+def test_citrus_is_a_category_and_thread_a_kind_word():
+    assert goals_of("arrange the citrus in a circle", FRUIT) == [Goal("circle", (3, 4, 5))]
+    assert goals_of("put the citrus fruits behind the scale", FRUIT) == [spatial([3, 4, 5], "behind", 12)]
+    # a kind word says which spools, it names no object of its own
+    assert goals_of("put the thread spools in a row", SEWING) == [Goal("line", (0, 1, 2))]
+    assert goals_of("put the sewing scissors in front of the tin", SEWING) == [spatial([4], "front", 8)]
