@@ -18,6 +18,16 @@ from lgmcts.errors import ParseError
 from lgmcts.language import parse
 
 SCENES = load_case_scenes()
+
+
+def marked(cases: list[dict], prefix: str, misses: dict[int, str] | None = None) -> list:
+    """``cases`` as pytest params with readable ids; those in ``misses`` (index -> reason) are strict
+    xfails, so a fix turns one into a failure until it is taken off the list."""
+    misses = misses or {}
+    return [pytest.param(c, id=f"{prefix}{k}:{c['text'][:40]}",
+                         marks=[pytest.mark.xfail(strict=True, reason=misses[k])] if k in misses else [])
+            for k, c in enumerate(cases)]
+
 CASES = load_cases("parse_cases_heldback.jsonl")
 # written after the parser changes and scored once before any fix (118/125, 0 silently wrong)
 FRESH = load_cases("parse_cases_fresh.jsonl")
@@ -30,10 +40,8 @@ OUTSIDER = load_cases("parse_cases_outsider.jsonl")
 # files, scored once on the parser that fixed the first set's misses: 180/193 (93.3%), 2 scored
 # silently wrong (a lateral and a depth relation to one anchor read as two goals, which no position
 # satisfies: now one diagonal goal) and 11 wrongly refused ("any order is fine" since fixed). The misses
-# still refused are strict xfails:
-# fixing one turns its xfail into a failure, and it is then taken off this list.
+# still refused were strict xfails until the fifth round read them all.
 OUTSIDER2 = load_cases("parse_cases_outsider2.jsonl")
-OUTSIDER2_MISSES: set[int] = set()
 # families of phrasings no case file had (hedges, "together with", "neither ... nor", "the same X",
 # "on top of that", order words, polite and result forms, several sentences), written before the
 # code that reads them was looked at: first run 90/128 (70.3%), 36 refused; 2 scored silently wrong
@@ -52,7 +60,6 @@ V5 = load_cases("parse_cases_v5.jsonl")
 # 0 silently wrong, 4 refused; one relabelled a refusal ("line up the cups, but leave the white one
 # where it is" reads like "stack the blocks but don't touch the red block", which the files refuse)
 V6 = load_cases("parse_cases_v6.jsonl")
-V5_MISSES: set[int] = set()
 
 
 def test_the_held_back_set_is_large_and_varied():
@@ -69,11 +76,7 @@ def test_held_back_case(case):
     check_case(case, keyword=True)
 
 
-@pytest.mark.parametrize("case", OUTSIDER + [
-    pytest.param(c, marks=pytest.mark.xfail(strict=True, reason="refused: a known miss of the second outsider set"))
-    if k in OUTSIDER2_MISSES else c for k, c in enumerate(OUTSIDER2)],
-    ids=[f"{k}:{c['text'][:40]}" for k, c in enumerate(OUTSIDER)] +
-        [f"o2-{k}:{c['text'][:40]}" for k, c in enumerate(OUTSIDER2)])
+@pytest.mark.parametrize("case", marked(OUTSIDER, "") + marked(OUTSIDER2, "o2-"))
 def test_outsider_case(case):
     """The outsider's ``error`` fields are the tester's own labels ("not found", "unsupported"), written
     without seeing the parser's messages, so a refusal case is scored as ``lgmcts bench parse`` scores
@@ -96,11 +99,7 @@ def check_case(case, *, keyword: bool):
     assert len(result.evidence) == len(result.goals)
 
 
-@pytest.mark.parametrize("case", V4 + [
-    pytest.param(c, marks=pytest.mark.xfail(strict=True, reason="refused: a known miss")) if k in V5_MISSES else c
-    for k, c in enumerate(V5)] + V6,
-    ids=[f"v4-{k}:{c['text'][:40]}" for k, c in enumerate(V4)] + [f"v5-{k}:{c['text'][:40]}" for k, c in enumerate(V5)]
-    + [f"v6-{k}:{c['text'][:40]}" for k, c in enumerate(V6)])
+@pytest.mark.parametrize("case", marked(V4, "v4-") + marked(V5, "v5-") + marked(V6, "v6-"))
 def test_phrasing_family_case(case):
     check_case(case, keyword=False)
 
@@ -111,19 +110,9 @@ def test_phrasing_family_case(case):
 # case files read the pronoun as the most recent compatible noun phrase (B): their labels were changed
 # to that reading (disputed labels, see the README). The real silent wrong was 35 ("the plant pots" took
 # the plant label too). Its misses were fixed by families (words and categories as data, compounds,
-# relation paraphrases, pronouns, relational references); those still refused are strict xfails:
+# relation paraphrases, pronouns, relational references):
 # 51 ("in a line with") is read since the sixth round (its hedges 32, 120, 206 since the hedge rules).
 OUTSIDER3 = load_cases("parse_cases_outsider3.jsonl")
-OUTSIDER3_MISSES: set[int] = set()
-
-
-@pytest.mark.parametrize("case", [
-    pytest.param(c, marks=pytest.mark.xfail(strict=True, reason="refused: a known miss of the third outsider set"))
-    if k in OUTSIDER3_MISSES else c for k, c in enumerate(OUTSIDER3)],
-    ids=[f"o3-{k}:{c['text'][:40]}" for k, c in enumerate(OUTSIDER3)])
-def test_outsider3_case(case):
-    """Scored like the other outsider files (refusals by any ParseError with a remedy)."""
-    check_case(case, keyword=False)
 
 
 # a fourth outsider set (scenes dinner, boardgame, bakery), written by a blind tester and scored once on
@@ -139,15 +128,6 @@ OUTSIDER4_MISSES = {
     181: "disputed: the tester expects a refusal for a line of two; the goal format allows a line of two",
     186: "disputed: the tester expects a refusal (which three?); any three satisfy it, the parser takes the lowest ids by design",
 }
-
-
-@pytest.mark.parametrize("case", [
-    pytest.param(c, marks=pytest.mark.xfail(strict=True, reason=OUTSIDER4_MISSES[k])) if k in OUTSIDER4_MISSES else c
-    for k, c in enumerate(OUTSIDER4)],
-    ids=[f"o4-{k}:{c['text'][:40]}" for k, c in enumerate(OUTSIDER4)])
-def test_outsider4_case(case):
-    """Scored like the other outsider files (refusals by any ParseError with a remedy)."""
-    check_case(case, keyword=False)
 
 
 # a fifth outsider set (scenes sewing, fruitstall, electronics), written by a blind tester and scored once
@@ -169,10 +149,8 @@ OUTSIDER5_MISSES = {
 }
 
 
-@pytest.mark.parametrize("case", [
-    pytest.param(c, marks=pytest.mark.xfail(strict=True, reason=OUTSIDER5_MISSES[k])) if k in OUTSIDER5_MISSES else c
-    for k, c in enumerate(OUTSIDER5)],
-    ids=[f"o5-{k}:{c['text'][:40]}" for k, c in enumerate(OUTSIDER5)])
-def test_outsider5_case(case):
+@pytest.mark.parametrize("case", marked(OUTSIDER3, "o3-") + marked(OUTSIDER4, "o4-", OUTSIDER4_MISSES)
+                         + marked(OUTSIDER5, "o5-", OUTSIDER5_MISSES))
+def test_later_outsider_case(case):
     """Scored like the other outsider files (refusals by any ParseError with a remedy)."""
     check_case(case, keyword=False)
