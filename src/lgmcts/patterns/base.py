@@ -134,3 +134,12 @@ class PatternSpec:
     def sample(self, ctx: PriorContext, rng: np.random.Generator) -> Pose2D:
         """Draw a pose for the next member directly from the prior (ignoring collisions)."""
         raise NotImplementedError
+
+    def slot_poses(self, goal: Goal, placed: tuple[tuple[int, Pose2D], ...], scene: Scene,
+                   obj_id: int) -> np.ndarray | None:
+        """Nominal poses ``(x, y, yaw)`` (m, rad; shape ``(n - k, 3)``) that member ``obj_id`` would
+        take at each place still open, once the ``k`` placed members (``(id, pose)`` in placement
+        order) fix those places; None while they are not fixed (a broad prior, a stack). The
+        planner reads them to see which placements of other goals stand in the way
+        (:meth:`lgmcts.planner.targets.PatternTargets.conflicts`)."""
+        return None

@@ -207,6 +207,14 @@ class CurvePattern(PatternSpec):
             return None
         return self.positions(placed[0][1].xy, placed[1][1].xy, ctx.n_total)[k]
 
+    def slot_poses(self, goal, placed, scene, obj_id) -> np.ndarray | None:
+        """``positions(p0, p1, n)[k:]`` at ``tangents(p0, p1, n)[k:]`` once two members are placed, else None."""
+        k = len(placed)
+        if k < 2:
+            return None
+        p0, p1, n = placed[0][1].xy, placed[1][1].xy, len(goal.objects)
+        return np.column_stack([self.positions(p0, p1, n)[k:], self.tangents(p0, p1, n)[k:]])
+
     def yaw_hint(self, ctx: PriorContext) -> float | None:
         placed = placed_without(ctx)
         k = len(placed)

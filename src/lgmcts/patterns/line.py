@@ -130,14 +130,32 @@ class LinePattern(CurvePattern):
         k = len(placed)
         if k < 2 or k >= ctx.n_total:
             return None
+        return self._row(placed, ctx.scene, (ctx.obj_id,))[0]
+
+    def slot_poses(self, goal, placed, scene, obj_id) -> np.ndarray | None:
+        """The nominal centres of the members not yet placed, taken in goal order (their order shifts
+        each centre by the differences of their extents), at ``obj_id``'s yaw in the row; None
+        until two are placed."""
+        if len(placed) < 2:
+            return None
+        done = {i for i, _ in placed}
+        centres = self._row(placed, scene, tuple(i for i in goal.objects if i not in done))
+        yaw = wrap_angle(self._direction(placed)[1] + side_by_side_offset(scene.obj(obj_id).shape))
+        return np.column_stack([centres, np.full(len(centres), yaw)])
+
+    def _row(self, placed, scene: Scene, rest: tuple[int, ...]) -> np.ndarray:
+        """Centres (m, shape ``(len(rest), 2)``) of ``rest`` placed in that order after ``placed`` (k >= 2)."""
         p0, ang, dist = self._direction(placed)
-        ext = [half_extent(ctx.scene.obj(i).shape, p.yaw, ang) for i, p in placed]
+        ext = [half_extent(scene.obj(i).shape, p.yaw, ang) for i, p in placed]
         gap = repeat_gap(dist - ext[0] - ext[1])
-        ext.append(along_extent(ctx.scene.obj(ctx.obj_id).shape))
-        s = dist
-        for j in range(2, k + 1):
+        ext.extend(along_extent(scene.obj(i).shape) for i in rest)
+        u = np.array([math.cos(ang), math.sin(ang)])
+        s, out = dist, []
+        for j in range(2, len(ext)):
             s += ext[j - 1] + ext[j] + gap
-        return p0 + s * np.array([math.cos(ang), math.sin(ang)])
+            if j >= len(placed):
+                out.append(p0 + s * u)
+        return np.array(out, dtype=float).reshape(-1, 2)
 
     def _offset(self, ctx: PriorContext) -> float:
         return side_by_side_offset(ctx.scene.obj(ctx.obj_id).shape)

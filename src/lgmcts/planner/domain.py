@@ -74,7 +74,15 @@ class RearrangementProblem:
     # -- the SearchProblem protocol -----------------------------------------------------
 
     def reward(self, state: PlanState) -> float:
-        return state.n_placed / self.model.n_requirements if self.model.n_requirements else 1.0
+        """Share of the requirements placed, less the placed members that must move again
+        (``model.conflicts``: placements in the way of where another goal's members must go)."""
+        if not self.model.n_requirements:
+            return 1.0
+        return (state.n_placed - self._conflicts(state)) / self.model.n_requirements
+
+    def _conflicts(self, state: PlanState) -> int:
+        conflicts = getattr(self.model, "conflicts", None)
+        return conflicts(state) if conflicts is not None else 0
 
     def is_solved(self, state: PlanState) -> bool:
         return state.n_placed == self.model.n_requirements
@@ -147,6 +155,8 @@ class RearrangementProblem:
             candidates = target.draw(self.grid, rng, self.config.rejection_tries)
         best_blocked, best_cost = None, None
         room = self._room(state, obj)
+        in_way = None  # a free goal move that puts placements in each other's way (used if nothing better)
+        before = self._conflicts(state)
         for pose in candidates:
             if room is not None and not room[self.grid.index_of(pose.x, pose.y)]:
                 continue  # an anchor here would leave its dependents no room
@@ -155,7 +165,11 @@ class RearrangementProblem:
                 continue
             if not blk:
                 if self._can_place(state, obj, pose, target.support):
-                    return self._goal_move(state, obj, pose, target.support)
+                    move = self._goal_move(state, obj, pose, target.support)
+                    if move is None or self._conflicts(move.state) <= before:
+                        return move
+                    in_way = in_way or move
+                    continue
                 if target.fixed is not None:
                     self._dead_end("unreachable", obj)
                     return EXHAUSTED  # the only pose there is cannot be reached by the arm
@@ -163,6 +177,8 @@ class RearrangementProblem:
             cost = self._clearing_cost(state, blk)
             if cost is not None and (best_cost is None or cost < best_cost):
                 best_blocked, best_cost = (pose, blk), cost
+        if in_way is not None:
+            return in_way
         if target.has_prior:
             if target.empty:
                 if self._movable_anchors(state, obj):

@@ -96,7 +96,7 @@ def _plan_goals(scene: Scene, goals: GoalSet, config: PlannerConfig | None, *, s
     reason = infeasibility(scene, goals, grid)
     if reason is not None:
         return _stopped(scene, goals, "infeasible", f"infeasible: {reason}", t0, config, seed)
-    model = PatternTargets(goals, grid)
+    model = PatternTargets(goals, grid, clearance_m=config.clearance_m)
     reason = prior_has_no_room(scene, goals, grid, model.fixed_ids)
     if reason is not None:
         return _stopped(scene, goals, "unsolved", f"unsolved: {reason}", t0, config, seed)

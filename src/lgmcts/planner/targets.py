@@ -23,15 +23,18 @@ The given-poses model of the PMCTS baseline is :class:`lgmcts.planner.pmcts.Pose
 from __future__ import annotations
 
 import numpy as np
+import shapely
 from shapely.geometry import Polygon
 
 from lgmcts.goals.model import GoalSet
 from lgmcts.patterns import check_goals, get_pattern, immovable_ids
 from lgmcts.patterns.base import PriorContext
 from lgmcts.patterns.spatial import relation_direction
+from lgmcts.scene.shapes import footprint_vertices
 from lgmcts.scene.grid import Grid
 from lgmcts.scene.model import Scene
 from lgmcts.scene.pose import Pose2D
+from lgmcts.planner.config import PLACEMENT_CLEARANCE_M
 from lgmcts.planner.state import PlanState
 from lgmcts.planner.target_model import SUPPORT_TOL_M, GridPrior, Target, over_support
 
@@ -52,8 +55,10 @@ def _truncate(placed, obj: int):
 class PatternTargets:
     """Targets from pattern goals: one requirement group per goal, priors from the registry."""
 
-    def __init__(self, goals: GoalSet, grid: Grid, *, fixed_ids: frozenset[int] = frozenset()):
+    def __init__(self, goals: GoalSet, grid: Grid, *, fixed_ids: frozenset[int] = frozenset(),
+                 clearance_m: float = PLACEMENT_CLEARANCE_M):
         self.goalset = goals
+        self.clearance_m = clearance_m  # m: the placement clearance, for :meth:`conflicts`
         self.goals = tuple(goals.goals)
         self.specs = tuple(get_pattern(g.pattern) for g in self.goals)
         self.grid = grid
@@ -234,6 +239,90 @@ class PatternTargets:
             self._density_cache[key] = hit
         return hit
 
+    # -- placements in each other's way --------------------------------------------------
+
+    def conflicts(self, state: PlanState) -> int:
+        """Placed members that must move again before every goal can hold: an estimate, 0 when none.
+
+        A goal whose placed members fix where the rest go (:meth:`PatternSpec.slot_poses`) has a
+        *blocked place* when every member still to place would, at that place's nominal pose,
+        come within ``clearance_m`` of the same obstacle: a placed member of another goal, an
+        object that must stay put, or a place of another such goal (blocked for every pair of
+        their members). Clearing it moves the obstacle (its goal loses it and every member placed
+        after it; a kept object cannot move) or the goal's first two members (it loses all): the
+        cheaper is the conflict's cost. The estimate is the largest cost over all conflicts, so no
+        member counts twice. Unplaced objects in the way cost nothing (they are moved anyway).
+        Cached per state.
+        """
+        memo = state.memo
+        if "conflicts" in memo:
+            return memo["conflicts"]
+        fixed = [f for f in (self._open_places(state, k) for k in range(len(self.goals))) if f is not None]
+        worst = 0
+        for a, (k, fps, centres, reach) in enumerate(fixed):
+            members, n_k = set(self.goals[k].objects), len(state.placed[k])
+            in_way = {i: n_k for i in self.fixed_ids if i not in members}  # object id -> cost
+            for j, p in enumerate(state.placed):
+                if j != k:
+                    for idx, (i, _) in enumerate(p):
+                        if i not in members:
+                            in_way[i] = min(in_way.get(i, n_k), len(p) - idx, n_k)
+            worst = max(worst, self._blocked_by(state, fps, centres, reach, in_way, worst))
+            for k2, fps2, centres2, reach2 in fixed[a + 1:]:
+                cost = min(n_k, len(state.placed[k2]))
+                if cost > worst and not set(self.goals[k2].objects) & members and \
+                        self._places_clash(fps, centres, reach, fps2, centres2, reach2):
+                    worst = cost
+        memo["conflicts"] = worst
+        return worst
+
+    def _open_places(self, state: PlanState, k: int):
+        """``(k, footprints (members, places) object array, centres (places, 2), reach m)`` of goal
+        ``k``'s open places when its placed members fix them (``reach``: the largest bounding
+        radius of its members still to place), else None."""
+        g, spec, placed = self.goals[k], self.specs[k], state.placed[k]
+        if spec.immovable or len(placed) < 2 or len(placed) >= len(g.objects):
+            return None
+        scene = state.scene
+        rest = [i for i in g.objects if i not in state.placed_ids[k]]
+        rows, centres = [], None
+        for m in rest:
+            poses = spec.slot_poses(g, placed, scene, m)
+            if poses is None or not len(poses):
+                return None
+            poses = np.asarray(poses, dtype=float)
+            rows.append(_footprints(scene.obj(m).shape, poses))
+            centres = poses[:, :2] if centres is None else centres
+        fps = np.empty((len(rows), len(rows[0])), dtype=object)
+        for r, row in enumerate(rows):
+            fps[r, :] = row
+        return k, fps, centres, max(scene.obj(m).radius for m in rest)
+
+    def _blocked_by(self, state: PlanState, fps, centres, reach: float, in_way: dict[int, int], worst: int) -> int:
+        """The largest cost (above ``worst``) of the objects of ``in_way`` (id -> cost) that block
+        an open place for every member (footprints ``fps``); ``worst`` when none does."""
+        scene = state.scene
+        disc_centres, radii = state.discs
+        polys = state.obstacle_table[1]
+        for i, cost in in_way.items():
+            if cost <= worst or not scene.has(i):
+                continue
+            pos = scene.position_of(i)
+            d = np.hypot(centres[:, 0] - disc_centres[pos, 0], centres[:, 1] - disc_centres[pos, 1])
+            near = np.flatnonzero(d <= radii[pos] + reach + self.clearance_m)
+            if len(near) and (shapely.distance(polys[pos], fps[:, near]) <= self.clearance_m).all(axis=0).any():
+                worst = cost
+        return worst
+
+    def _places_clash(self, fps, centres, reach, fps2, centres2, reach2) -> bool:
+        """Some open place of one goal and one of another are blocked for every pair of their members."""
+        gap = np.hypot(centres[:, None, 0] - centres2[None, :, 0], centres[:, None, 1] - centres2[None, :, 1])
+        for s, t in zip(*np.nonzero(gap <= reach + reach2 + self.clearance_m)):
+            d = shapely.distance(fps[:, s][:, None], fps2[:, t][None, :])
+            if (d <= self.clearance_m).all():
+                return True
+        return False
+
     # -- bookkeeping --------------------------------------------------------------------
 
     def apply(self, state: PlanState, obj: int, pose: Pose2D, on: int | None, purpose: str) -> PlanState:
@@ -261,3 +350,12 @@ class PatternTargets:
 
     def keep_out(self, state: PlanState, moving: int) -> tuple[Polygon, ...]:
         return ()
+
+
+def _footprints(shape, poses: np.ndarray) -> np.ndarray:
+    """Footprints (shapely polygons, shape ``(len(poses),)``) of ``shape`` at ``poses`` ``(m, 3)`` (x, y, yaw)."""
+    v = np.asarray(footprint_vertices(shape), dtype=float)  # (V, 2), object frame
+    c, s_ = np.cos(poses[:, 2])[:, None], np.sin(poses[:, 2])[:, None]
+    world = np.stack([poses[:, :1] + c * v[None, :, 0] - s_ * v[None, :, 1],
+                      poses[:, 1:2] + s_ * v[None, :, 0] + c * v[None, :, 1]], axis=-1)
+    return shapely.polygons(world)
