@@ -64,3 +64,24 @@ def test_first_member_density_keeps_footprint_inside():
     inside = (X - r > WS.x[0]) & (X + r < WS.x[1]) & (Y - r > WS.y[0]) & (Y + r < WS.y[1])
     assert d.sum() > 0.8 * inside.sum()
     assert not np.any(d[~inside])
+
+
+def test_first_member_prior_keeps_the_widest_member_inside():
+    # a narrow base (object 2, a 4 cm block) under a wide top (object 1, 8 x 3 cm): every member
+    # stands at the base's centre, so the base keeps the top's bounding disc on the table
+    from pattern_scenes import BLOCK
+    from lgmcts.scene import Box
+
+    spec = get_pattern("tower")
+    s = scene_at([(0.5, 0.0)] * 3, shapes=[BLOCK, Box((0.08, 0.03, 0.04)), BLOCK])
+    ctx = PriorContext(GOAL, 2, (), s)
+    grid = Grid(WS)
+    d = spec.density(ctx, grid)
+    X, Y = grid.mesh
+    r = max(s.obj(i).radius for i in GOAL.objects)
+    assert r > s.obj(2).radius + 0.01
+    inside = (X - r > WS.x[0]) & (X + r < WS.x[1]) & (Y - r > WS.y[0]) & (Y + r < WS.y[1])
+    assert d.sum() > 0.8 * inside.sum() and not np.any(d[~inside])
+    for seed in range(50):
+        p = spec.sample(ctx, np.random.default_rng(seed))
+        assert WS.x[0] + r <= p.x <= WS.x[1] - r and WS.y[0] + r <= p.y <= WS.y[1] - r

@@ -1,7 +1,7 @@
 """The ``tower`` pattern: members stacked bottom to top in the goal's list order.
 
-Prior: the first member (on the table) is uniform over the positions where its footprint
-fits in the workspace; every later member rests on the member below it
+Prior: the first member (on the table) is uniform over the positions where every member's
+bounding disc fits in the workspace (they all stand at its centre); every later member rests on the member below it
 (:meth:`TowerPattern.support`), its density is a delta on the grid cell holding the
 support's centre, and its yaw is the support's yaw. A member is :meth:`~TowerPattern.ready`
 only when every member below it is placed.
@@ -56,8 +56,8 @@ class TowerPattern(PatternSpec):
 
     def density(self, ctx: PriorContext, grid: Grid) -> np.ndarray:
         below = self.support(ctx)
-        if below is None:
-            return _table_density(ctx.scene.obj(ctx.obj_id).radius, grid)
+        if below is None:  # every member will stand at this centre: the widest must fit
+            return _table_density(max(ctx.scene.obj(i).radius for i in ctx.goal.objects), grid)
         p = ctx.scene.pose(below)
         return _delta_density(p.x, p.y, grid)
 
@@ -73,7 +73,7 @@ class TowerPattern(PatternSpec):
         below = self.support(ctx)
         if below is not None:
             return ctx.scene.pose(below)
-        ws, r = ctx.scene.workspace, ctx.scene.obj(ctx.obj_id).radius
+        ws, r = ctx.scene.workspace, max(ctx.scene.obj(i).radius for i in ctx.goal.objects)
         x = rng.uniform(ws.x[0] + r, max(ws.x[0] + r, ws.x[1] - r))
         y = rng.uniform(ws.y[0] + r, max(ws.y[0] + r, ws.y[1] - r))
         return Pose2D(float(x), float(y), self.yaw(ctx, x, y, rng))

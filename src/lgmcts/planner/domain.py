@@ -26,8 +26,8 @@
 Objects of ``keep`` goals (``model.immovable``) are never picked up: they are no
 requirement, and neither relocation nor unstacking chooses them.
 
-A chosen member with no possible target (its prior is empty from this state) makes the
-node a dead end (:data:`~lgmcts.search.EXHAUSTED`): no later move of another goal can
+A chosen member with no possible target (its prior is empty from this state, or its only
+pose, e.g. its support's centre, leaves the workspace) makes the node a dead end (:data:`~lgmcts.search.EXHAUSTED`): no later move of another goal can
 revive it except by disturbing placed members, which the planner never needs to do.
 """
 
@@ -162,6 +162,9 @@ class RearrangementProblem:
                 continue  # an anchor here would leave its dependents no room
             blk = blockers(state, obj, pose, ignore=chain, clearance_m=self.clearance)
             if blk is None:
+                if target.fixed is not None:
+                    self._dead_end("off-table", obj)
+                    return EXHAUSTED  # its only pose (e.g. on its support's centre) leaves the workspace
                 continue
             if not blk:
                 if self._can_place(state, obj, pose, target.support):

@@ -159,7 +159,8 @@ def run_model(scene: Scene, goals: GoalSet, model: TargetModel, grid: Grid, conf
         what = {"empty-prior": "its goals' prior is empty there (no position satisfies them)",
                 "no-target": "it cannot be stacked as asked (conflicting supports, or the support's "
                              "centre is not on its footprint)",
-                "unreachable": problem.reach_notes.get(obj, "the arm cannot reach it")}[why]
+                "unreachable": problem.reach_notes.get(obj, "the arm cannot reach it"),
+                "off-table": "its only pose (on its support's centre, or the one given) leaves the workspace"}[why]
         message += f" Most frequent dead end ({n} time(s)): object {obj} has nowhere to go: {what}."
     time_s = time.perf_counter() - t0
     stats["time_s"] = round(time_s, 6)

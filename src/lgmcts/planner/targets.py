@@ -22,6 +22,8 @@ The given-poses model of the PMCTS baseline is :class:`lgmcts.planner.pmcts.Pose
 
 from __future__ import annotations
 
+from functools import cached_property
+
 import numpy as np
 import shapely
 from shapely.geometry import Polygon
@@ -259,7 +261,8 @@ class PatternTargets:
             return memo["conflicts"]
         fixed = [f for f in (self._open_places(state, k) for k in range(len(self.goals))) if f is not None]
         worst = 0
-        for a, (k, fps, centres, reach) in enumerate(fixed):
+        for a, places in enumerate(fixed):
+            k = places.goal
             members, n_k = set(self.goals[k].objects), len(state.placed[k])
             in_way = {i: n_k for i in self.fixed_ids if i not in members}  # object id -> cost
             for j, p in enumerate(state.placed):
@@ -267,58 +270,56 @@ class PatternTargets:
                     for idx, (i, _) in enumerate(p):
                         if i not in members:
                             in_way[i] = min(in_way.get(i, n_k), len(p) - idx, n_k)
-            worst = max(worst, self._blocked_by(state, fps, centres, reach, in_way, worst))
-            for k2, fps2, centres2, reach2 in fixed[a + 1:]:
-                cost = min(n_k, len(state.placed[k2]))
-                if cost > worst and not set(self.goals[k2].objects) & members and \
-                        self._places_clash(fps, centres, reach, fps2, centres2, reach2):
+            worst = max(worst, self._blocked_by(state, places, in_way, worst))
+            for other in fixed[a + 1:]:
+                cost = min(n_k, len(state.placed[other.goal]))
+                if cost > worst and not set(self.goals[other.goal].objects) & members and \
+                        self._places_clash(places, other):
                     worst = cost
         memo["conflicts"] = worst
         return worst
 
-    def _open_places(self, state: PlanState, k: int):
-        """``(k, footprints (members, places) object array, centres (places, 2), reach m)`` of goal
-        ``k``'s open places when its placed members fix them (``reach``: the largest bounding
-        radius of its members still to place), else None."""
+    def _open_places(self, state: PlanState, k: int) -> "_OpenPlaces | None":
+        """Goal ``k``'s open places when its placed members fix them, else None."""
         g, spec, placed = self.goals[k], self.specs[k], state.placed[k]
         if spec.immovable or len(placed) < 2 or len(placed) >= len(g.objects):
             return None
-        scene = state.scene
-        rest = [i for i in g.objects if i not in state.placed_ids[k]]
-        rows, centres = [], None
-        for m in rest:
-            poses = spec.slot_poses(g, placed, scene, m)
-            if poses is None or not len(poses):
-                return None
-            poses = np.asarray(poses, dtype=float)
-            rows.append(_footprints(scene.obj(m).shape, poses))
-            centres = poses[:, :2] if centres is None else centres
-        fps = np.empty((len(rows), len(rows[0])), dtype=object)
-        for r, row in enumerate(rows):
-            fps[r, :] = row
-        return k, fps, centres, max(scene.obj(m).radius for m in rest)
+        rest = tuple(i for i in g.objects if i not in state.placed_ids[k])
+        poses = spec.slot_poses(g, placed, state.scene, rest[0])
+        if poses is None or not len(poses):
+            return None
+        return _OpenPlaces(k, spec, g, placed, state.scene, rest, np.asarray(poses, dtype=float))
 
-    def _blocked_by(self, state: PlanState, fps, centres, reach: float, in_way: dict[int, int], worst: int) -> int:
+    def _blocked_by(self, state: PlanState, places: "_OpenPlaces", in_way: dict[int, int], worst: int) -> int:
         """The largest cost (above ``worst``) of the objects of ``in_way`` (id -> cost) that block
-        an open place for every member (footprints ``fps``); ``worst`` when none does."""
+        an open place for every member; ``worst`` when none does."""
         scene = state.scene
+        todo = [(cost, scene.position_of(i)) for i, cost in in_way.items() if cost > worst and scene.has(i)]
+        if not todo:
+            return worst
         disc_centres, radii = state.discs
+        pos = np.array([p for _, p in todo])
+        c = places.centres
+        d = np.hypot(c[None, :, 0] - disc_centres[pos, 0][:, None], c[None, :, 1] - disc_centres[pos, 1][:, None])
+        near = d <= (radii[pos] + places.reach + self.clearance_m)[:, None]  # (objects, places)
+        if not near.any():
+            return worst  # no bounding disc comes near a place: the common case
         polys = state.obstacle_table[1]
-        for i, cost in in_way.items():
-            if cost <= worst or not scene.has(i):
+        for row in np.flatnonzero(near.any(axis=1)):
+            cost, p = todo[row]
+            if cost <= worst:
                 continue
-            pos = scene.position_of(i)
-            d = np.hypot(centres[:, 0] - disc_centres[pos, 0], centres[:, 1] - disc_centres[pos, 1])
-            near = np.flatnonzero(d <= radii[pos] + reach + self.clearance_m)
-            if len(near) and (shapely.distance(polys[pos], fps[:, near]) <= self.clearance_m).all(axis=0).any():
+            cols = np.flatnonzero(near[row])
+            if (shapely.distance(polys[p], places.footprints[:, cols]) <= self.clearance_m).all(axis=0).any():
                 worst = cost
         return worst
 
-    def _places_clash(self, fps, centres, reach, fps2, centres2, reach2) -> bool:
-        """Some open place of one goal and one of another are blocked for every pair of their members."""
-        gap = np.hypot(centres[:, None, 0] - centres2[None, :, 0], centres[:, None, 1] - centres2[None, :, 1])
-        for s, t in zip(*np.nonzero(gap <= reach + reach2 + self.clearance_m)):
-            d = shapely.distance(fps[:, s][:, None], fps2[:, t][None, :])
+    def _places_clash(self, a: "_OpenPlaces", b: "_OpenPlaces") -> bool:
+        """Some open place of ``a`` and one of ``b`` are blocked for every pair of their members."""
+        ca, cb = a.centres, b.centres
+        gap = np.hypot(ca[:, None, 0] - cb[None, :, 0], ca[:, None, 1] - cb[None, :, 1])
+        for s, t in zip(*np.nonzero(gap <= a.reach + b.reach + self.clearance_m)):
+            d = shapely.distance(a.footprints[:, s][:, None], b.footprints[:, t][None, :])
             if (d <= self.clearance_m).all():
                 return True
         return False
@@ -350,6 +351,27 @@ class PatternTargets:
 
     def keep_out(self, state: PlanState, moving: int) -> tuple[Polygon, ...]:
         return ()
+
+
+class _OpenPlaces:
+    """The open places of one goal: ``centres (places, 2)`` (m), ``reach`` (m, the largest bounding
+    radius of the members still to place) and, when first asked for, ``footprints``: the object
+    array ``(members, places)`` of each member still to place at each place's nominal pose."""
+
+    def __init__(self, goal_index, spec, goal, placed, scene, rest, first_poses: np.ndarray):
+        self.goal = goal_index
+        self.centres = first_poses[:, :2]
+        self.reach = max(scene.obj(m).radius for m in rest)
+        self._args = (spec, goal, placed, scene, rest, first_poses)
+
+    @cached_property
+    def footprints(self) -> np.ndarray:
+        spec, goal, placed, scene, rest, first = self._args
+        out = np.empty((len(rest), len(first)), dtype=object)
+        for r, m in enumerate(rest):
+            poses = first if r == 0 else np.asarray(spec.slot_poses(goal, placed, scene, m), dtype=float)
+            out[r, :] = _footprints(scene.obj(m).shape, poses)
+        return out
 
 
 def _footprints(shape, poses: np.ndarray) -> np.ndarray:
