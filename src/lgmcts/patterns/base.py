@@ -139,7 +139,8 @@ class PatternSpec:
                    obj_id: int) -> np.ndarray | None:
         """Nominal poses ``(x, y, yaw)`` (m, rad; shape ``(n - k, 3)``) that member ``obj_id`` would
         take at each place still open, once the ``k`` placed members (``(id, pose)`` in placement
-        order) fix those places; None while they are not fixed (a broad prior, a stack). The
-        planner reads them to see which placements of other goals stand in the way
+        order) fix those places; None while they are not fixed (a broad prior, a stack). They may
+        depend on the placed members' poses and on shapes only (the planner caches them by the
+        placed members). The planner reads them to see which placements of other goals stand in the way
         (:meth:`lgmcts.planner.targets.PatternTargets.conflicts`)."""
         return None

@@ -41,6 +41,7 @@ from lgmcts.planner.state import PlanState
 from lgmcts.planner.target_model import SUPPORT_TOL_M, GridPrior, Target, over_support
 
 DENSITY_CACHE_MAX = 8192  # product densities kept per planner run
+PLACES_CACHE_MAX = 8192  # goals' open places kept per planner run
 ROOM_GAP_M = 0.01  # m: smallest gap between an anchor and a member its spatial goals put next to it
 
 __all__ = ["PatternTargets", "SUPPORT_TOL_M", "Target", "over_support"]  # the last three re-exported from target_model
@@ -75,6 +76,7 @@ class PatternTargets:
             for o in g.objects:
                 self.goals_of[o] = self.goals_of.get(o, ()) + (k,)
         self._density_cache: dict = {}
+        self._places_cache: dict = {}  # (goal index, placed members) -> _OpenPlaces or None
         self._room_cache: dict = {}
 
     def root(self, scene: Scene) -> PlanState:
@@ -280,15 +282,23 @@ class PatternTargets:
         return worst
 
     def _open_places(self, state: PlanState, k: int) -> "_OpenPlaces | None":
-        """Goal ``k``'s open places when its placed members fix them, else None."""
+        """Goal ``k``'s open places when its placed members fix them, else None. They depend on the
+        placed members' poses and the members' shapes only: cached by ``(k, placed members)``."""
         g, spec, placed = self.goals[k], self.specs[k], state.placed[k]
         if spec.immovable or len(placed) < 2 or len(placed) >= len(g.objects):
             return None
+        key = (k, placed)
+        if key in self._places_cache:
+            return self._places_cache[key]
         rest = tuple(i for i in g.objects if i not in state.placed_ids[k])
         poses = spec.slot_poses(g, placed, state.scene, rest[0])
-        if poses is None or not len(poses):
-            return None
-        return _OpenPlaces(k, spec, g, placed, state.scene, rest, np.asarray(poses, dtype=float))
+        out = None
+        if poses is not None and len(poses):
+            out = _OpenPlaces(k, spec, g, placed, state.scene, rest, np.asarray(poses, dtype=float))
+        if len(self._places_cache) >= PLACES_CACHE_MAX:
+            self._places_cache.clear()
+        self._places_cache[key] = out
+        return out
 
     def _blocked_by(self, state: PlanState, places: "_OpenPlaces", in_way: dict[int, int], worst: int) -> int:
         """The largest cost (above ``worst``) of the objects of ``in_way`` (id -> cost) that block
