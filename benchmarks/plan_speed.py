@@ -30,7 +30,9 @@ sensitive than wall time to other processes on a busy machine). The first plan o
 caches: imports, kernels, pattern priors) is timed separately. ``--repeat N`` runs each setting N
 times and also prints the median over the passes of their median CPU time, the range of the
 largest plan and the load average (the JSON lines gain ``cpu_ms.median_over_repeats``,
-``pass_medians`` and ``load_avg_1min``). On a shared machine even CPU time grows with the load
+``pass_medians`` and ``load_avg_1min``). ``--recheck N`` plans the N slowest seeds of each setting
+(by CPU over all passes) three more times and names those whose fastest run is still over 100 ms
+(``recheck`` in the JSON lines; every line lists its ten ``slowest_cpu_ms`` as ``[ms, seed]``). On a shared machine even CPU time grows with the load
 (cores shared by hyperthreads, caches): compare before/after in alternating passes.
 """
 
@@ -67,6 +69,7 @@ PAIRS = (("line", "spatial"), ("circle", "spatial"), ("line", "tower"), ("rectan
          ("circle", "line"), ("rectangle", "line"), ("tower", "spatial"), ("line", "line"))
 SIZES = {"line": (3, 5), "circle": (3, 5), "rectangle": (4, 5), "tower": (2, 3), "spatial": (1, 1)}
 MIN_GAP_M = 0.005  # m between objects of a generated scene
+SLOW_PLAN_MS = 100.0  # ms CPU: the issue 9 target for n10s ("no plan over 100 ms")
 
 
 def random_scene(rng: np.random.Generator, n: int, ws: Workspace = Workspace()) -> Scene:
@@ -143,7 +146,7 @@ def pct(values, q):
 
 
 def run_setting(setting: str, seeds: int, config: PlannerConfig) -> dict:
-    times, cpu, iters, lengths, statuses, overlaps = [], [], [], [], {}, 0
+    times, cpu, iters, lengths, statuses, overlaps, by_seed = [], [], [], [], {}, 0, []
     for seed in range(seeds):
         scene, goals = case(setting, seed)
         t0, c0 = time.perf_counter(), time.process_time()
@@ -153,6 +156,7 @@ def run_setting(setting: str, seeds: int, config: PlannerConfig) -> dict:
         if res.status == "solved":
             times.append(dt * 1e3)
             cpu.append(dc * 1e3)
+            by_seed.append((dc * 1e3, seed))
             iters.append(res.iterations)
             lengths.append(len(res.plan.actions))
             if not validate_plan(scene, goals, res.plan).ok or find_overlaps(res.final_scene):
@@ -166,7 +170,22 @@ def run_setting(setting: str, seeds: int, config: PlannerConfig) -> dict:
         "actions": {"median": pct(lengths, 50), "mean": float(np.mean(lengths)) if lengths else float("nan"),
                     "max": max(lengths, default=0)},
         "plans_with_overlaps": overlaps,
+        "slowest_cpu_ms": [[round(c, 2), sd] for c, sd in sorted(by_seed, reverse=True)[:10]],
     }
+
+
+def recheck(setting: str, seeds: list[int], config: PlannerConfig, runs: int = 3) -> list[dict]:
+    """Plan each of ``seeds`` ``runs`` more times: CPU time (ms) of each run and iterations."""
+    out = []
+    for seed in seeds:
+        scene, goals = case(setting, seed)
+        cpu, res = [], None
+        for _ in range(runs):
+            c0 = time.process_time()
+            res = plan(scene, goals, config, seed=seed)
+            cpu.append((time.process_time() - c0) * 1e3)
+        out.append({"seed": seed, "iterations": res.iterations, "cpu_ms": [round(c, 2) for c in cpu]})
+    return out
 
 
 def main() -> None:
@@ -178,6 +197,9 @@ def main() -> None:
     ap.add_argument("--samples", type=int, default=5, help="K, samples per goal and node (default 5)")
     ap.add_argument("--cell", type=float, default=0.005, help="grid cell (m); 0.01 gives the authors' 40 x 80 grid")
     ap.add_argument("--refine", action="store_true", help="refine for shorter plans (200 extra iterations)")
+    ap.add_argument("--recheck", type=int, default=0, metavar="N",
+                    help="plan the N slowest seeds of each setting (by CPU, over all passes) 3 more times and "
+                         "count those whose fastest run is over 100 ms (a busy moment, or a slow plan)")
     ap.add_argument("--repeat", type=int, default=1, metavar="N",
                     help="run each setting N times; print each pass's median CPU time and their median, "
                          "and the load average (a shared machine: compare medians over repeats)")
@@ -218,6 +240,17 @@ def main() -> None:
         print(f"{setting:10s} {r['solved']:7.0%} {t['median']:7.1f}ms {t['p90']:7.1f}ms {t['max']:8.1f}ms "
               f"{it['median']:7.0f} {it['p90']:7.0f} {it['max']:7d} {r['actions']['median']:5.0f} "
               f"{r['plans_with_overlaps']:8d} {r['cpu_ms']['median']:6.1f}ms {r['cpu_ms']['max']:6.1f}ms   {r['statuses']}")
+        if args.recheck:
+            worst: dict[int, float] = {}
+            for p in passes:
+                for c, sd in p["slowest_cpu_ms"]:
+                    worst[sd] = max(worst.get(sd, 0.0), c)
+            picked = sorted(worst, key=lambda sd: -worst[sd])[:args.recheck]
+            r["recheck"] = recheck(setting, picked, config)
+            over = [x["seed"] for x in r["recheck"] if min(x["cpu_ms"]) > SLOW_PLAN_MS]
+            print(f"{'':10s} recheck of the {len(picked)} slowest: " + "; ".join(
+                f"seed {x['seed']} ({x['iterations']} it) {'/'.join(f'{c:.0f}' for c in x['cpu_ms'])} ms"
+                for x in r["recheck"]) + f"; fastest run over {SLOW_PLAN_MS:.0f} ms: {over or 'none'}")
         if "median_over_repeats" in r["cpu_ms"]:
             c = r["cpu_ms"]
             print(f"{'':10s} cpu median over {len(c['pass_medians'])} passes {c['median_over_repeats']:.2f} ms "
