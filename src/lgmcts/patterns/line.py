@@ -146,7 +146,7 @@ class LinePattern(CurvePattern):
     def _row(self, placed, scene: Scene, rest: tuple[int, ...]) -> np.ndarray:
         """Centres (m, shape ``(len(rest), 2)``) of ``rest`` placed in that order after ``placed`` (k >= 2)."""
         p0, ang, dist = self._direction(placed)
-        ext = [half_extent(scene.obj(i).shape, p.yaw, ang) for i, p in placed]
+        ext = [_placed_extent(scene.obj(i).shape, p.yaw, ang) for i, p in placed]
         gap = repeat_gap(dist - ext[0] - ext[1])
         ext.extend(along_extent(scene.obj(i).shape) for i in rest)
         u = np.array([math.cos(ang), math.sin(ang)])
@@ -219,6 +219,11 @@ class LinePattern(CurvePattern):
 
     def check(self, goal: Goal, scene: Scene) -> CheckResult:
         return check_line(goal, scene)
+
+
+# a placed member's extent along its row: the same (shape, yaw, direction) recurs for every state
+# that extends the same placed members (the prior's nominal centre and the planner's open places)
+_placed_extent = lru_cache(maxsize=4096)(half_extent)
 
 
 def repeat_gap(gap):
