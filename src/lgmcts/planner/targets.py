@@ -304,7 +304,15 @@ class PatternTargets:
         """The largest cost (above ``worst``) of the objects of ``in_way`` (id -> cost) that block
         an open place for every member; ``worst`` when none does."""
         scene = state.scene
-        todo = [(cost, scene.position_of(i)) for i, cost in in_way.items() if cost > worst and scene.has(i)]
+        x0, y0, x1, y1 = places.box
+        todo = []
+        for i, cost in in_way.items():
+            if cost <= worst or not scene.has(i):
+                continue
+            o = scene.obj(i)
+            x, y, r = o.pose.x, o.pose.y, o.radius + self.clearance_m
+            if x + r >= x0 and x - r <= x1 and y + r >= y0 and y - r <= y1:  # its disc meets the places' box
+                todo.append((cost, scene.position_of(i)))
         if not todo:
             return worst
         disc_centres, radii = state.discs
@@ -326,6 +334,8 @@ class PatternTargets:
 
     def _places_clash(self, a: "_OpenPlaces", b: "_OpenPlaces") -> bool:
         """Some open place of ``a`` and one of ``b`` are blocked for every pair of their members."""
+        if a.box[0] > b.box[2] or b.box[0] > a.box[2] or a.box[1] > b.box[3] or b.box[1] > a.box[3]:
+            return False
         ca, cb = a.centres, b.centres
         gap = np.hypot(ca[:, None, 0] - cb[None, :, 0], ca[:, None, 1] - cb[None, :, 1])
         for s, t in zip(*np.nonzero(gap <= a.reach + b.reach + self.clearance_m)):
@@ -365,13 +375,15 @@ class PatternTargets:
 
 class _OpenPlaces:
     """The open places of one goal: ``centres (places, 2)`` (m), ``reach`` (m, the largest bounding
-    radius of the members still to place) and, when first asked for, ``footprints``: the object
+    radius of the members still to place), ``box`` (their bounding discs' box, m) and, when first asked for, ``footprints``: the object
     array ``(members, places)`` of each member still to place at each place's nominal pose."""
 
     def __init__(self, goal_index, spec, goal, placed, scene, rest, first_poses: np.ndarray):
         self.goal = goal_index
         self.centres = first_poses[:, :2]
         self.reach = max(scene.obj(m).radius for m in rest)
+        lo, hi = self.centres.min(axis=0) - self.reach, self.centres.max(axis=0) + self.reach
+        self.box = (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))  # (m) every member's disc at a place
         self._args = (spec, goal, placed, scene, rest, first_poses)
 
     @cached_property
