@@ -169,3 +169,34 @@ def test_a_tower_base_is_placed_where_its_widest_member_fits():
         p = res.final_scene.pose(1)
         r = res.final_scene.obj(1).radius
         assert WS.x[0] + r <= p.x <= WS.x[1] - r and WS.y[0] + r <= p.y <= WS.y[1] - r
+
+
+@pytest.mark.parametrize("relation, roomless", [(("left",), True), (("right",), False)])
+def test_an_anchor_whose_open_places_leave_its_goal_no_room_is_a_conflict(relation, roomless):
+    # the row runs along +y towards the table's left edge (+y); its last member 3 anchors "4 <relation>
+    # of 3": at the open places (0.4, 0.34) and (0.4, 0.40) there is no room left of it, plenty right
+    scene = blocks(7)
+    goals = GoalSet((Goal("line", (0, 1, 2, 3)), Goal("spatial", (4,), relation, 3)))
+    model = PatternTargets(goals, Grid(WS))
+    s = model.root(scene)
+    s = model.apply(s, 0, Pose2D(0.4, 0.22, UP), None, "goal")
+    assert model.conflicts(s) == 0  # one member fixes nothing
+    s = model.apply(s, 1, Pose2D(0.4, 0.28, UP), None, "goal")
+    assert model.conflicts(s) == (2 if roomless else 0)
+
+
+@pytest.mark.parametrize("in_the_way", [True, False])
+def test_a_member_is_not_counted_as_placed_where_it_stands_in_another_goals_way(in_the_way):
+    # block 1 stands where the row from block 0 may continue (a second member's place); counting it
+    # as placed there fixes the row's next places, one of which block 4 (placed for its own line) holds
+    at = {"o1": (0.4, -0.14)}
+    scene = Scene(WS, tuple(o if o.id != 1 else o.moved(Pose2D(0.4, -0.14, UP)) for o in blocks(7, **at).objects))
+    goals = GoalSet((Goal("line", (0, 1, 2, 3)), Goal("line", (4, 5, 6))))
+    model = PatternTargets(goals, Grid(WS))
+    s = model.apply(model.root(scene), 0, Pose2D(0.4, -0.2, UP), None, "goal")
+    if in_the_way:
+        s = model.apply(s, 4, Pose2D(0.4, -0.08, 0.0), None, "goal")
+    problem = RearrangementProblem(model, Grid(WS), PlannerConfig(keep_prob=1.0))
+    kept = [problem.simulate(s, 1, np.random.default_rng(seed)) for seed in range(10)]
+    kept = [t for t in kept if t is not None and t.action is None]
+    assert len(kept) == (0 if in_the_way else 10)

@@ -244,8 +244,8 @@ class RearrangementProblem:
         """``obj`` counted as placed where it stands, without moving it (a transition whose action
         is None; the planner drops it from the plan), when that pose is one its goals could have
         drawn: with nothing on it, on the right support at its centre, or on the table inside the
-        prior (and at the prior's yaw), clear of every footprint by the placement clearance.
-        None otherwise."""
+        prior (and at the prior's yaw), clear of every footprint by the placement clearance, and
+        adding no conflict (``model.conflicts``). None otherwise."""
         o = state.scene.obj(obj)
         if not state.scene.is_clear(obj):
             return None  # a buried member is not arranged yet: what rests on it comes off first
@@ -266,6 +266,8 @@ class RearrangementProblem:
         new = self.model.apply(state, obj, o.pose, o.on, "goal")
         if not self.model.accepts(state, new) or not self._leaves_room(new, obj):
             return None
+        if self._conflicts(new) > self._conflicts(state):
+            return None  # where it stands it is in another goal's way (or that goal's in its): place it
         return Transition(None, new)
 
     def _leaves_room(self, new: PlanState, obj: int) -> bool:

@@ -77,6 +77,7 @@ class PatternTargets:
                 self.goals_of[o] = self.goals_of.get(o, ()) + (k,)
         self._density_cache: dict = {}
         self._places_cache: dict = {}  # (goal index, placed members) -> _OpenPlaces or None
+        self._anchor_ids = frozenset(g.anchor for g in self.goals if g.anchor is not None)
         self._room_cache: dict = {}
 
     def root(self, scene: Scene) -> PlanState:
@@ -254,8 +255,10 @@ class PatternTargets:
         object that must stay put, or a place of another such goal (blocked for every pair of
         their members). Clearing it moves the obstacle (its goal loses it and every member placed
         after it; a kept object cannot move) or the goal's first two members (it loses all): the
-        cheaper is the conflict's cost. The estimate is the largest cost over all conflicts, so no
-        member counts twice. Unplaced objects in the way cost nothing (they are moved anyway).
+        cheaper is the conflict's cost. A member still to place that anchors spatial goals and
+        finds no open place with room for them (:meth:`room_mask`) costs the goal all its
+        members. The estimate is the largest cost over all conflicts, so no member counts twice.
+        Unplaced objects in the way cost nothing (they are moved anyway).
         Cached per state.
         """
         memo = state.memo
@@ -273,6 +276,8 @@ class PatternTargets:
                         if i not in members:
                             in_way[i] = min(in_way.get(i, n_k), len(p) - idx, n_k)
             worst = max(worst, self._blocked_by(state, places, in_way, worst))
+            if n_k > worst and self._roomless(state, places):
+                worst = n_k
             for other in fixed[a + 1:]:
                 cost = min(n_k, len(state.placed[other.goal]))
                 if cost > worst and not set(self.goals[other.goal].objects) & members and \
@@ -332,6 +337,19 @@ class PatternTargets:
                 worst = cost
         return worst
 
+    def _roomless(self, state: PlanState, places: "_OpenPlaces") -> bool:
+        """A member still to place anchors spatial goals and no open place leaves them room
+        (:meth:`room_mask` false at every place's centre, or the centre is off the table)."""
+        ws = self.grid.workspace
+        for m in places.rest:
+            if m not in self._anchor_ids:
+                continue
+            room = self.room_mask(state.scene, m)
+            if room is not None and not any(ws.contains_xy(x, y) and room[self.grid.index_of(x, y)]
+                                            for x, y in places.centres.tolist()):
+                return True
+        return False
+
     def _places_clash(self, a: "_OpenPlaces", b: "_OpenPlaces") -> bool:
         """Some open place of ``a`` and one of ``b`` are blocked for every pair of their members."""
         if a.box[0] > b.box[2] or b.box[0] > a.box[2] or a.box[1] > b.box[3] or b.box[1] > a.box[3]:
@@ -374,12 +392,12 @@ class PatternTargets:
 
 
 class _OpenPlaces:
-    """The open places of one goal: ``centres (places, 2)`` (m), ``reach`` (m, the largest bounding
+    """The open places of one goal: ``rest`` (members still to place), ``centres (places, 2)`` (m), ``reach`` (m, the largest bounding
     radius of the members still to place), ``box`` (their bounding discs' box, m) and, when first asked for, ``footprints``: the object
     array ``(members, places)`` of each member still to place at each place's nominal pose."""
 
     def __init__(self, goal_index, spec, goal, placed, scene, rest, first_poses: np.ndarray):
-        self.goal = goal_index
+        self.goal, self.rest = goal_index, rest
         self.centres = first_poses[:, :2]
         self.reach = max(scene.obj(m).radius for m in rest)
         lo, hi = self.centres.min(axis=0) - self.reach, self.centres.max(axis=0) + self.reach
