@@ -22,6 +22,7 @@ The given-poses model of the PMCTS baseline is :class:`lgmcts.planner.pmcts.Pose
 
 from __future__ import annotations
 
+import math
 from functools import cached_property
 
 import numpy as np
@@ -310,30 +311,17 @@ class PatternTargets:
         an open place for every member; ``worst`` when none does."""
         scene = state.scene
         x0, y0, x1, y1 = places.box
-        todo = []
         for i, cost in in_way.items():
             if cost <= worst or not scene.has(i):
                 continue
             o = scene.obj(i)
             x, y, r = o.pose.x, o.pose.y, o.radius + self.clearance_m
-            if x + r >= x0 and x - r <= x1 and y + r >= y0 and y - r <= y1:  # its disc meets the places' box
-                todo.append((cost, scene.position_of(i)))
-        if not todo:
-            return worst
-        disc_centres, radii = state.discs
-        pos = np.array([p for _, p in todo])
-        c = places.centres
-        d = np.hypot(c[None, :, 0] - disc_centres[pos, 0][:, None], c[None, :, 1] - disc_centres[pos, 1][:, None])
-        near = d <= (radii[pos] + places.reach + self.clearance_m)[:, None]  # (objects, places)
-        if not near.any():
-            return worst  # no bounding disc comes near a place: the common case
-        polys = state.obstacle_table[1]
-        for row in np.flatnonzero(near.any(axis=1)):
-            cost, p = todo[row]
-            if cost <= worst:
-                continue
-            cols = np.flatnonzero(near[row])
-            if (shapely.distance(polys[p], places.footprints[:, cols]) <= self.clearance_m).all(axis=0).any():
+            if x + r < x0 or x - r > x1 or y + r < y0 or y - r > y1:
+                continue  # its disc misses the box of every member's disc at every place
+            reach = r + places.reach  # a few places: plain floats beat arrays
+            cols = [c for c, (cx, cy) in enumerate(places.centre_list) if math.hypot(cx - x, cy - y) <= reach]
+            if cols and (shapely.distance(state.obstacle_table[1][scene.position_of(i)],
+                                          places.footprints[:, cols]) <= self.clearance_m).all(axis=0).any():
                 worst = cost
         return worst
 
@@ -400,8 +388,10 @@ class _OpenPlaces:
         self.goal, self.rest = goal_index, rest
         self.centres = first_poses[:, :2]
         self.reach = max(scene.obj(m).radius for m in rest)
-        lo, hi = self.centres.min(axis=0) - self.reach, self.centres.max(axis=0) + self.reach
-        self.box = (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))  # (m) every member's disc at a place
+        self.centre_list = self.centres.tolist()
+        xs, ys = [c[0] for c in self.centre_list], [c[1] for c in self.centre_list]
+        r = self.reach
+        self.box = (min(xs) - r, min(ys) - r, max(xs) + r, max(ys) + r)  # (m) every member's disc at a place
         self._args = (spec, goal, placed, scene, rest, first_poses)
 
     @cached_property
