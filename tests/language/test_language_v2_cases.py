@@ -60,6 +60,35 @@ V5 = load_cases("parse_cases_v5.jsonl")
 # 0 silently wrong, 4 refused; one relabelled a refusal ("line up the cups, but leave the white one
 # where it is" reads like "stack the blocks but don't touch the red block", which the files refuse)
 V6 = load_cases("parse_cases_v6.jsonl")
+# the families of the fifth outsider's misses (pronouns after a conjunction, "its colour", "the X on it",
+# "the blue one", "whose colour is X" / "coloured X" / "in X", keep phrasings, colour words that are nouns),
+# written and scored before the code for them: first run 40/63 (63.5%), 0 silently wrong, 23 refused
+V7 = load_cases("parse_cases_v7.jsonl")
+V7_MISSES = {
+    14: "refused: 'the pawns of its colour'",
+    15: "refused: 'the deck that shares their colour'",
+    16: "refused: 'the bowl that matches its colour'",
+    17: "refused: 'the cupcake on it' inside a keep clause",
+    18: "refused: 'the sticker sheet on it' inside a negation",
+    19: "refused: 'the thimble on it' inside a negation",
+    30: "refused: 'whose colour is white'",
+    31: "refused: 'coloured white'",
+    32: "refused: 'the bowl in white'",
+    34: "refused: 'whose color is white'",
+    35: "refused: 'thats coloured blue'",
+    36: "refused: 'coloured red'",
+    37: "refused: 'the pawns in blue'",
+    38: "refused: 'whose colour is silver'",
+    40: "refused: 'there's no need to move X'",
+    42: "refused: 'leave X alone' inside a question",
+    47: "refused: 'no need to touch X'",
+    48: "refused: 'keep X still'",
+    49: "refused: 'leave X alone pls and ...'",
+    50: "refused: 'dont bother moving X'",
+    53: "refused: 'an orange' (the noun)",
+    56: "refused: 'an orange' (the noun)",
+    58: "refused: 'an orange' (the noun)",
+}
 
 
 def test_the_held_back_set_is_large_and_varied():
@@ -99,7 +128,8 @@ def check_case(case, *, keyword: bool):
     assert len(result.evidence) == len(result.goals)
 
 
-@pytest.mark.parametrize("case", marked(V4, "v4-") + marked(V5, "v5-") + marked(V6, "v6-"))
+@pytest.mark.parametrize("case", marked(V4, "v4-") + marked(V5, "v5-") + marked(V6, "v6-")
+                         + marked(V7, "v7-", V7_MISSES))
 def test_phrasing_family_case(case):
     check_case(case, keyword=False)
 
