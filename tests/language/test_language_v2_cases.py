@@ -62,33 +62,9 @@ V5 = load_cases("parse_cases_v5.jsonl")
 V6 = load_cases("parse_cases_v6.jsonl")
 # the families of the fifth outsider's misses (pronouns after a conjunction, "its colour", "the X on it",
 # "the blue one", "whose colour is X" / "coloured X" / "in X", keep phrasings, colour words that are nouns),
-# written and scored before the code for them: first run 40/63 (63.5%), 0 silently wrong, 23 refused
+# written and scored before the code for them: first run 40/63 (63.5%), 0 silently wrong, 23 refused; all read
+# since the seventh round (lang7)
 V7 = load_cases("parse_cases_v7.jsonl")
-V7_MISSES = {
-    14: "refused: 'the pawns of its colour'",
-    15: "refused: 'the deck that shares their colour'",
-    16: "refused: 'the bowl that matches its colour'",
-    17: "refused: 'the cupcake on it' inside a keep clause",
-    18: "refused: 'the sticker sheet on it' inside a negation",
-    19: "refused: 'the thimble on it' inside a negation",
-    30: "refused: 'whose colour is white'",
-    31: "refused: 'coloured white'",
-    32: "refused: 'the bowl in white'",
-    34: "refused: 'whose color is white'",
-    35: "refused: 'thats coloured blue'",
-    36: "refused: 'coloured red'",
-    37: "refused: 'the pawns in blue'",
-    38: "refused: 'whose colour is silver'",
-    40: "refused: 'there's no need to move X'",
-    42: "refused: 'leave X alone' inside a question",
-    47: "refused: 'no need to touch X'",
-    48: "refused: 'keep X still'",
-    49: "refused: 'leave X alone pls and ...'",
-    50: "refused: 'dont bother moving X'",
-    53: "refused: 'an orange' (the noun)",
-    56: "refused: 'an orange' (the noun)",
-    58: "refused: 'an orange' (the noun)",
-}
 
 
 def test_the_held_back_set_is_large_and_varied():
@@ -129,7 +105,7 @@ def check_case(case, *, keyword: bool):
 
 
 @pytest.mark.parametrize("case", marked(V4, "v4-") + marked(V5, "v5-") + marked(V6, "v6-")
-                         + marked(V7, "v7-", V7_MISSES))
+                         + marked(V7, "v7-"))
 def test_phrasing_family_case(case):
     check_case(case, keyword=False)
 
@@ -150,11 +126,9 @@ OUTSIDER3 = load_cases("parse_cases_outsider3.jsonl")
 # between two members of one tower (real, now refused), 181 and 186 disputed (below). Fixed by families
 # ("in a line with X" joins X to the line, British/US names, hedges, "one X on the other", "the other one"
 # of the same colour, a topic before a colon, "diagonally" before two directions); the remaining misses
-# are strict xfails with reasons.
+# were strict xfails until the seventh round read "that match its colour" (160) and "the cupcake on it" (253).
 OUTSIDER4 = load_cases("parse_cases_outsider4.jsonl")
 OUTSIDER4_MISSES = {
-    160: "refused: 'the pawns that match its colour' (a comparison with a pronoun) is not read",
-    253: "refused: 'the cupcake on it' inside one noun phrase ('it' is the tray before it) is not read",
     181: "disputed: the tester expects a refusal for a line of two; the goal format allows a line of two",
     186: "disputed: the tester expects a refusal (which three?); any three satisfy it, the parser takes the lowest ids by design",
 }
@@ -164,23 +138,14 @@ OUTSIDER4_MISSES = {
 # on the final parser of this round: 235/249 (94.4%), 11 wrongly refused, 3 silently wrong, all real and
 # fixed by general rules: "can you ..." took the object called "can" (a tin), "far away from X" was read
 # as behind (a distance, now refused), and the fruit category lacked oranges (and "the orange fruit"
-# dropped the colour as a kind word). The wrong refusals stay as strict xfails.
+# dropped the colour as a kind word). Its nine wrong refusals were read by the seventh round's families
+# (parse_cases_v7.jsonl): pronouns after a conjunction, "its colour", "the blue one", "whose colour is X",
+# keep phrasings, colour words that are nouns.
 OUTSIDER5 = load_cases("parse_cases_outsider5.jsonl")
-OUTSIDER5_MISSES = {
-    21: "refused: 'the blue one' after 'the red spools' could be the blue spool or the blue tin",
-    22: "refused: 'it' after 'the pincushion and the other spools'",
-    28: "refused: 'objects whose colour is white'",
-    42: "refused: 'keep X where it is and put Y behind it' inside a polite question",
-    47: "refused: 'no need to move X' (a negation form not read)",
-    103: "refused: 'an orange' (the noun orange after 'an' read as a colour)",
-    109: "refused: 'the fruit coloured orange'",
-    118: "refused: 'its' after 'the melon and the other apples'",
-    186: "refused: 'keep X still' (no keep tail)",
-}
 
 
 @pytest.mark.parametrize("case", marked(OUTSIDER3, "o3-") + marked(OUTSIDER4, "o4-", OUTSIDER4_MISSES)
-                         + marked(OUTSIDER5, "o5-", OUTSIDER5_MISSES))
+                         + marked(OUTSIDER5, "o5-"))
 def test_later_outsider_case(case):
     """Scored like the other outsider files (refusals by any ParseError with a remedy)."""
     check_case(case, keyword=False)

@@ -83,7 +83,6 @@ def test_an_elliptical_comparison_with_no_comparand_is_still_refused():
 
 
 @pytest.mark.parametrize("text", ["pick up the heart and put the bowl that matches it behind the bottle",
-                                  "put the heart behind the bowl sharing its colour",
                                   "put the bowl that matches behind the heart"])
 def test_a_comparison_through_a_pronoun_or_without_its_object_is_refused(text):
     # "it" may be the heart of the clause before, not the bottle of this one: never guessed

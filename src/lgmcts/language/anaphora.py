@@ -11,6 +11,15 @@
   its dish" is the dish the soap stands on. No such N stacked with them, or several for "its",
   is a :class:`ParseError`: the parser never guesses what "its" links.
 
+* :func:`colour_possessives`: "the pawns of its colour", "the deck that shares their colour": "its
+  colour" is "the colour of ANTE", ANTE the most recent noun phrase of the pronoun's number before
+  the phrase the comparison narrows (never that phrase itself). Two such phrases of different colours,
+  a closest phrase of the other number only, or one that names no definite object, is a
+  :class:`ParseError` listing the readings.
+* :func:`support_pronouns`: "the tray and the cupcake on it": "B on it" right after "A and/or" is
+  "B that is on A" when the scene has one of B standing on one of A (a description, not a tower: nothing
+  can be stacked on A and also be A's neighbour in a list).
+
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> from lgmcts.language.vocabulary import SceneVocabulary
 >>> dish = SceneObject(0, "soap dish", "white", Box((0.1, 0.1, 0.02)), Pose2D(0.5, 0.0, 0.0))
@@ -18,12 +27,15 @@
 >>> v = SceneVocabulary(Scene(Workspace(), (dish, soap)))
 >>> " ".join(possessive_nouns("leave the soap and its dish alone".split(), v, [])[0:])
 'leave the soap and object 0 alone'
+>>> " ".join(support_pronouns("leave the soap dish and the soap on it alone".split(), v, []))
+'leave the soap dish and the soap that is on the soap dish alone'
 """
 
 from __future__ import annotations
 
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
+from lgmcts.language.mentions import agrees_with_either
 from lgmcts.language.spans import find_refs
 from lgmcts.language.vocabulary import SceneVocabulary
 
@@ -104,4 +116,89 @@ def possessive_nouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str]
             ["objects", *" , ".join(str(i) for i in stacked).split()]
         notes.append(f"'{said}' -> {' '.join(new)} (stacked with '{before[-1].words}')")
         return possessive_nouns(tokens[:p] + new + tokens[m[0]:], vocab, notes)
+    return tokens
+
+
+_COLOUR_NOUNS = frozenset(("colour", "color", "colours", "colors", "shade", "hue"))
+# words between the narrowed phrase and "its colour": "the pawns (that match | of | in | sharing) its colour"
+_COMPARE_GLUE = frozenset(("that", "which", "who", "is", "are", "of", "in", "with", "match", "matches", "matching",
+                           "share", "shares", "sharing", "has", "have", "having", "the", "same", "as"))
+_COMPARE_LAST = frozenset(("of", "in", "with", "match", "matches", "matching", "share", "shares", "sharing", "has",
+                           "have", "having"))
+
+
+def _units(tokens: list[str], refs) -> list[tuple[int, int, bool, tuple]]:
+    """Phrases joined by "and"/"," as one plural unit: ``(start, end, plural, refs)``."""
+    units: list[list] = []
+    for r in refs:
+        gap = tokens[units[-1][-1].end:r.start] if units else []
+        if gap and set(gap) <= {"and", ","} and len(gap) <= 2:
+            units[-1].append(r)
+        else:
+            units.append([r])
+    return [(u[0].start, u[-1].end, len(u) > 1 or u[0].mode == "all" or (u[0].count or 1) > 1, tuple(u))
+            for u in units]
+
+
+def colour_possessives(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"of its colour" -> "of the colour of ANTE" (see the module docstring)."""
+    for p, t in enumerate(tokens):
+        if t not in ("its", "their") or p + 1 >= len(tokens) or tokens[p + 1] not in _COLOUR_NOUNS \
+                or p == 0 or tokens[p - 1] not in _COMPARE_LAST:
+            continue
+        s = p
+        while s > 0 and tokens[s - 1] not in _SENTENCE_END:
+            s -= 1
+        g = p
+        while g > s and tokens[g - 1] in _COMPARE_GLUE:
+            g -= 1
+        refs = _refs(tokens[s:g], vocab)  # up to the comparison ("that matches" alone is refused by the reader)
+        narrowed = refs[-1] if refs and refs[-1].end == g - s else None
+        if narrowed is None:
+            continue  # "its colour" narrows no phrase: left to the clause reader, which refuses it
+        plural = t == "their"
+        units = [u for u in _units(tokens[s:p], [r for r in refs if r.end <= narrowed.start])
+                 if u[2] == plural or any(agrees_with_either(r) for r in u[3])]
+        said = " ".join(tokens[p:p + 2])
+        if not units:
+            raise ParseError(f"'{said}' has no {'plural' if plural else 'singular'} phrase before "
+                             f"'{narrowed.words}' to refer to.", remedy=f"Name the object instead of '{t}'.")
+        colours = [frozenset(vocab.scene.obj(i).color for r in u[3] for i in r.candidates) for u in units]
+        rivals = [" ".join(tokens[s + u[0]:s + u[1]]) for u, c in zip(units, colours) if c != colours[-1]]
+        if rivals or any(r.mode == "choose" for r in units[-1][3]):
+            raise ParseError(f"'{said}' could be the colour of any of "
+                             f"{[' '.join(tokens[s + u[0]:s + u[1]]) for u in units]}; the parser will not pick one.",
+                             remedy=f"Say the colour, or 'the same colour as' the object, instead of '{said}'.")
+        ante = tokens[s + units[-1][0]:s + units[-1][1]]
+        new = ["the", "colour", "of", *ante]
+        notes.append(f"'{said}' -> '{' '.join(new)}'")
+        return colour_possessives(tokens[:p] + new + tokens[p + 2:], vocab, notes)
+    return tokens
+
+
+_SUPPORT_LEAD = (("that", "is"), ("which", "is"), ("that", "are"), ("which", "are"), ("sitting",), ("lying",),
+                 ("resting",), ("standing",), ("stacked",), ())
+_SUPPORT_ON = (("on", "top", "of"), ("on",), ("upon",), ("atop",))
+
+
+def support_pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"A and B on it" -> "A and B that is on A" (see the module docstring)."""
+    refs = _refs(tokens, vocab)
+    for a, b in zip(refs, refs[1:]):
+        if tokens[a.end:b.start] not in (["and"], ["or"], [","], ["nor"], ["as", "well", "as"], ["and", "also"]):
+            continue
+        k = b.end
+        lead = next((w for w in _SUPPORT_LEAD if tuple(tokens[k:k + len(w)]) == w), ())
+        k += len(lead)
+        on = next((w for w in _SUPPORT_ON if tuple(tokens[k:k + len(w)]) == w), None)
+        if on is None or k + len(on) >= len(tokens) or tokens[k + len(on)] not in ("it", "them"):
+            continue
+        base = frozenset(a.candidates)
+        if not any(vocab.scene.obj(i).on in base for i in b.candidates):
+            continue  # nothing of B stands on A: left to the clause reader ("put the cup on it": a tower)
+        if (tokens[k + len(on)] == "it") != (a.mode == "the" and a.count == 1):
+            continue  # "it" for a plural phrase (or "them" for one object): the pronoun reader refuses it
+        new = [*tokens[b.start:b.end], "that", "is", "on", *tokens[a.start:a.end]]
+        notes.append(f"'{' '.join(tokens[b.start:k + len(on) + 1])}' -> '{' '.join(new)}' (by what stands on what)")
+        return support_pronouns(tokens[:b.start] + new + tokens[k + len(on) + 1:], vocab, notes)
     return tokens

@@ -49,7 +49,7 @@ import re
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
 from lgmcts.language.grounding import ObjectRef, match_reference
-from lgmcts.language.anaphora import other_noun, possessive_nouns
+from lgmcts.language.anaphora import colour_possessives, other_noun, possessive_nouns, support_pronouns
 from lgmcts.language.mentions import agrees_with_either, is_source
 from lgmcts.language.priors_db import prior_database
 from lgmcts.language.rephrase import rephrase
@@ -94,6 +94,10 @@ def rewrite(tokens: list[str], vocab: SceneVocabulary,
         tokens = _the_other(tokens, vocab, notes)
     if "its" in present or "their" in present:  # "the soap and its dish" (lgmcts.language.anaphora)
         tokens = possessive_nouns(tokens, vocab, notes)
+        if present & {"colour", "color", "colours", "colors", "shade", "hue"}:
+            tokens = colour_possessives(tokens, vocab, notes)  # "the pawns of its colour"
+    if present & {"it", "them"} and present & {"on", "upon", "atop"}:
+        tokens = support_pronouns(tokens, vocab, notes)  # "the tray and the cupcake on it"
     if present & (lx.PRONOUNS_SG | lx.PRONOUNS_PL):
         tokens = _pronouns(tokens, vocab, notes, used)
     if present & {"left", "right"}:
@@ -218,6 +222,8 @@ def _one_anaphora(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -
             near = _nouns_with_color(tokens, _clause_start(tokens, k, _BOUNDARY - {"but"}), k - 1, prev, vocab)
             if near:  # "all stars except the brown one": a noun of its own clause comes first
                 fits = near[-1:]
+            if len(fits) > 1:  # "the red spools behind the tin and the blue one": a spool, the tin has no other colour
+                fits = _contrasting(fits, prev, vocab, notes) or fits
             if len(fits) > 1:
                 raise ParseError(f"'{prev} {t}' could be {' or '.join(f'the {prev} {w}' for w in fits)}; the parser "
                                  f"will not pick one of the readings.", remedy=f"Say the noun: 'the {prev} {fits[-1]}'.")
@@ -229,6 +235,20 @@ def _one_anaphora(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -
         out[k] = form
         notes.append(f"'{prev} {t}' read as '{prev} {form}'")
     return " ".join(out).split()  # a colour and a noun ("the other gold coin") are two tokens
+
+
+def _contrasting(nouns: list[str], color: str, vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """The nouns among ``nouns`` that also have members of another colour than ``color``: "the blue one"
+    picks a blue member out of several of a kind, which a noun whose members are all blue (one tin)
+    cannot be. The note names the readings dropped."""
+    colored = vocab.match_color([color], 0)
+    keep = [w for w in nouns if (m := vocab.match_noun([w], 0)) is not None and colored is not None
+            and m[1] - colored[2]]
+    if keep and len(keep) < len(nouns):
+        dropped = [w for w in nouns if w not in keep]
+        notes.append(f"'{color} one' is not the {' or the '.join(dropped)}: every {' and every '.join(dropped)} of the "
+                     f"scene is {color}, so 'one' singles out none of them")
+    return keep
 
 
 def _the_other(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
@@ -295,9 +315,15 @@ def _units(tokens: list[str], refs: list[ObjectRef]) -> list[tuple[int, int, boo
 
 def _clause_start(tokens: list[str], p: int, boundary: frozenset[str] = _BOUNDARY) -> int:
     k = p - 1
-    while k >= 0 and tokens[k] not in boundary:
+    while k >= 0 and (tokens[k] not in boundary or _in_id_list(tokens, k)):
         k -= 1
     return k + 1
+
+
+def _in_id_list(tokens: list[str], k: int) -> bool:
+    """Whether the ``,`` / "and" at ``k`` joins two ids of one reference ("objects 0 , 2", written by
+    "the other spools"): no clause ends there."""
+    return 0 < k < len(tokens) - 1 and tokens[k - 1].isdigit() and tokens[k + 1].isdigit()
 
 
 def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str], used: list[str]) -> list[str]:

@@ -233,6 +233,8 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
                                                 or tokens[j2] in lx.DIRECTION_WORDS or tokens[j2] in _AFTER_COLOUR):
             # "put the black behind the star": the one black object; never "the purple elephants"
             head = (j2, frozenset(v.scene.ids), "sg", True)  # (several: no reference, the colour is refused)
+        if head is None and colors:  # "an orange", "the red orange": the last colour word is the noun
+            j2, colors, head = _colour_as_noun(tokens, j, j2, v, colors)
         if head is None and j > i and tokens[i] == "a" and v.word_letter("a"):
             # "put A left of C": no noun phrase follows "a", so it is no article but the letter A
             j, mode, count, colors = i, "the", None, []
@@ -262,3 +264,15 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
     words = " ".join(tokens[i:end])
     return ObjectRef(i, end, words, tuple(sorted(cands)), mode, count, tuple(notes))
 
+
+def _colour_as_noun(tokens: list[str], j: int, j2: int, v: SceneVocabulary, colors: list) -> tuple:
+    """``(end of colours, colours, head)`` with the last colour word read as the scene noun it also is
+    ("an orange": a fruit named orange; "the plum" in a scene of plums), or the input and no head."""
+    for cut in range(j2 - 1, j - 1, -1):
+        end, before = read_colors(tokens[:cut], j, v)
+        if end != cut:
+            continue
+        head = read_head(tokens, cut, v)
+        if head is not None and not head[3] and head[0] >= j2:
+            return cut, before, head
+    return j2, colors, None

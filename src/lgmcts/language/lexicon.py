@@ -216,7 +216,9 @@ _IRREGULAR_SINGULARS = {v: k for k, v in _IRREGULAR_PLURALS.items()}
 
 _CONTRACTIONS = ((r"'nt\b", "n't"), (r"\b(do|does|did|is|are|was|were|should|must|could|would|has|have)nt\b", r"\1n't"),
                  (r"\bcant\b", "can't"), (r"\bcan't\b", "can not"), (r"\bwon't\b", "will not"), (r"n't\b", " not"),
-                 (r"\b(that|it|what|there|here|which|who)'s\b", r"\1 is"), (r"'d\b", " would"), (r"'ll\b", " will"), (r"'m\b", " am"),
+                 (r"\b(that|it|what|there|here|which|who)'s\b", r"\1 is"),
+                 (r"\b(that|there|what)s\b", r"\1 is"),  # "thats", "theres" typed without the apostrophe
+                 (r"'d\b", " would"), (r"'ll\b", " will"), (r"'m\b", " am"),
                  (r"'re\b", " are"), (r"'ve\b", " have"), (r"'s\b", ""))
 
 

@@ -33,11 +33,21 @@ from lgmcts.language.grounding import ObjectRef
 from lgmcts.language.vocabulary import SceneVocabulary
 from lgmcts.language.spans import find_refs
 
-_LEAD_FILLERS = frozenset(("and", "but", ",", "please", "also", "just", "however", "so", "kindly", "then", "while"))
-_TRAIL_FILLERS = frozenset(("please", "at", "all", "though", "either", ",", "!", ".", "anyway", "either"))
+_LEAD_FILLERS = frozenset(("and", "but", ",", "please", "pls", "plz", "also", "just", "however", "so", "kindly", "then",
+                           "while", "you", "now", "ok", "okay"))
+_TRAIL_FILLERS = frozenset(("please", "pls", "plz", "at", "all", "though", "either", ",", "!", ".", "?", "anyway",
+                            "for", "me", "thanks", "thank", "you"))
+# "could you / can you / would you (please)": a polite question around the keep clause ("can" alone may be an object)
+_QUESTION_MODALS = frozenset(("could", "can", "would", "will"))
 _NEGATORS = (("do", "not"), ("dont",), ("never",), ("please", "do", "not"), ("do", "never"), ("you", "must", "not"),
              ("must", "not"), ("should", "not"), ("try", "not", "to"), ("make", "sure", "not", "to"),
-             ("be", "careful", "not", "to"), ("careful", "not", "to"), ("not",))
+             ("be", "careful", "not", "to"), ("careful", "not", "to"), ("not",),
+             # "no need to move X", "there is no need to touch X", "do not bother moving X", "you need not move X"
+             ("no", "need", "to"), ("there", "is", "no", "need", "to"), ("there", "is", "no"), ("no",),
+             ("do", "not", "bother"), ("dont", "bother"), ("no", "point"), ("there", "is", "no", "point"),
+             ("do", "not", "need", "to"), ("need", "not"), ("you", "need", "not"), ("you", "do", "not", "need", "to"),
+             ("there", "is", "no", "need", "for", "you", "to"), ("no", "need", "for", "you", "to"),
+             ("do", "not", "have", "to"), ("you", "do", "not", "have", "to"))
 _MODALS = frozenset(("must", "should", "will", "has", "have", "to", "needs", "need", "can", "shall"))
 
 
@@ -58,7 +68,7 @@ class KeepClause:
 
 def _strip(tokens: list[str]) -> list[str]:
     toks = list(tokens)
-    while toks and toks[0] in _LEAD_FILLERS:
+    while toks and (toks[0] in _LEAD_FILLERS or (toks[0] in _QUESTION_MODALS and toks[1:2] == ["you"])):
         toks = toks[1:]
     while toks and toks[-1] in _TRAIL_FILLERS:
         toks = toks[:-1]

@@ -50,7 +50,10 @@ _BARE_MATCH = frozenset(("matches", "match", "matching", "with"))  # last word o
 _IN_COLOUR = (("in", "colour"), ("in", "color"), ("by", "colour"), ("by", "color"), ("colour", "wise"),
               ("color", "wise"), ("in", "colours"), ("in", "colors"))
 _EXCEPT_RE = re.compile(r"^(?:except for|except|but not|but|other than|apart from|excluding|besides|save for)(?= )")
-_THAT_ARE_RE = re.compile(r"^(?:that|which|who) (?:are|is)(?P<neg> not)?(?: colou?red| in| of colou?r)?(?= )")
+# "that are (not) white", "which is coloured white", "whose colour is white", "coloured white", "in white"
+# (the last three only before a colour: "in a line" stays a pattern, "coloured like" a comparison)
+_THAT_ARE_RE = re.compile(r"^(?:(?:that|which|who) (?:are|is)(?P<neg> not)?(?: colou?red| in| of colou?r)?"
+                          r"|(?P<col>(?:whose colou?rs? (?:is|are)(?P<neg2> not)?|(?:(?:that|which) )?colou?red|in)))(?= )")
 
 
 def read_postmodifiers(tokens: list[str], start: int, end: int, v: SceneVocabulary, cands: frozenset[int],
@@ -72,14 +75,17 @@ def read_postmodifiers(tokens: list[str], start: int, end: int, v: SceneVocabula
     if m:  # "the cups that are white", "the blocks that are not red"
         k = end + len(m.group(0).split())
         col = read_colors(tokens, k, v)
-        noun = read_head(tokens, k, v) if not col[1] else None
+        noun = read_head(tokens, k, v) if not col[1] and not m.group("col") else None
+        if col[1] and m.group("col") and col[0] < len(tokens) and read_head(tokens, col[0], v) is not None:
+            col = (col[0], [])  # "the cups in red bowls": the colour of another noun, no post-modifier
         if col[1] or (noun is not None and not noun[3]):
             ids = frozenset().union(*(ids for _, ids in col[1])) if col[1] else noun[1]
-            cands = cands - ids if m.group("neg") else cands & ids
+            neg = bool(m.group("neg") or m.group("neg2"))
+            cands = cands - ids if neg else cands & ids
             end = col[0] if col[1] else noun[0]
             if end < len(tokens) and tokens[end] in ("ones", "one", "colored", "coloured"):
                 end += 1
-            if m.group("neg"):
+            if neg:
                 notes.append(f"'{' '.join(tokens[start:end])}': the negation removed {sorted(ids)}")
     if comparisons:
         while True:

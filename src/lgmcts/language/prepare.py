@@ -94,4 +94,4 @@ _EXTRA_KNOWN = ("except", "but", "other", "than", "apart", "excluding", "besides
                 "top", "bottom", "middle", "then", "under", "below", "above", "over", "onto", "atop", "upon",
                 "tower", "stack", "row", "line", "ring", "circle", "pile", "square", "one", "another", "one",
                 "first", "last", "second", "third", "fourth", "order", "any", "where", "is", "are", "was", "were",
-                "matter", "matters", "regardless", "whatever", "whichever", "shade", "hue")
+                "matter", "matters", "regardless", "whatever", "whichever", "shade", "hue", "bother", "need", "point")
