@@ -68,8 +68,9 @@ class KeepClause:
 
 def _strip(tokens: list[str]) -> list[str]:
     toks = list(tokens)
-    while toks and (toks[0] in _LEAD_FILLERS or (toks[0] in _QUESTION_MODALS and toks[1:2] == ["you"])):
-        toks = toks[1:]
+    while toks and (toks[0] in _LEAD_FILLERS or (toks[0] in _QUESTION_MODALS and toks[1:2] == ["you"])
+                    or (toks[0] in _MODALS | _QUESTION_MODALS and toks[1:2] and toks[1] in lx.KEEP_LEAD_VERBS)):
+        toks = toks[1:]  # "could you ...", "(you) can leave X alone"
     while toks and toks[-1] in _TRAIL_FILLERS:
         toks = toks[:-1]
     return toks
@@ -88,7 +89,7 @@ def _objects(toks: list[str], vocab: SceneVocabulary) -> tuple[tuple[ObjectRef, 
     for r in refs:
         for k in range(r.start, r.end):
             covered[k] = True
-    if any(not c and t not in ("and", ",", "or") for t, c in zip(toks, covered)):
+    if any(not c and t not in ("and", ",", "or", "nor") for t, c in zip(toks, covered)):  # "do not move A nor B"
         return None
     return tuple(refs), False
 

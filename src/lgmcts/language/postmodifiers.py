@@ -52,6 +52,8 @@ _IN_COLOUR = (("in", "colour"), ("in", "color"), ("by", "colour"), ("by", "color
 _EXCEPT_RE = re.compile(r"^(?:except for|except|but not|but|other than|apart from|excluding|besides|save for)(?= )")
 # "that are (not) white", "which is coloured white", "whose colour is white", "coloured white", "in white"
 # (the last three only before a colour: "in a line" stays a pattern, "coloured like" a comparison)
+_ORDER_AFTER_COLOURS = frozenset(("order", "sequence", "then", "first", "last", "pattern", "colour", "color",
+                                  "colours", "colors"))
 _THAT_ARE_RE = re.compile(r"^(?:(?:that|which|who) (?:are|is)(?P<neg> not)?(?: colou?red| in| of colou?r)?"
                           r"|(?P<col>(?:whose colou?rs? (?:is|are)(?P<neg2> not)?|(?:(?:that|which) )?colou?red|in)))(?= )")
 
@@ -76,8 +78,10 @@ def read_postmodifiers(tokens: list[str], start: int, end: int, v: SceneVocabula
         k = end + len(m.group(0).split())
         col = read_colors(tokens, k, v)
         noun = read_head(tokens, k, v) if not col[1] and not m.group("col") else None
-        if col[1] and m.group("col") and col[0] < len(tokens) and read_head(tokens, col[0], v) is not None:
-            col = (col[0], [])  # "the cups in red bowls": the colour of another noun, no post-modifier
+        if col[1] and m.group("col") and col[0] < len(tokens) and (read_head(tokens, col[0], v) is not None
+                                                                 or tokens[col[0]] in _ORDER_AFTER_COLOURS):
+            # "the cups in red bowls": the colour of another noun; "in red, blue, green order": an order
+            col = (col[0], [])
         if col[1] or (noun is not None and not noun[3]):
             ids = frozenset().union(*(ids for _, ids in col[1])) if col[1] else noun[1]
             neg = bool(m.group("neg") or m.group("neg2"))
