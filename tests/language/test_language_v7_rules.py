@@ -172,3 +172,23 @@ def test_it_after_the_other_x_skips_the_ids_written_for_them():
     # "the other spools" becomes "objects 0 , 2": its comma ends no clause
     agree("put the blue spool behind the tin and the other spools in front of it",
           [["spatial", [1], ["behind"], 8], ["spatial", [0, 2], ["front"], 8]], SEWING)
+
+
+def test_a_colour_word_that_could_also_be_another_object_of_that_colour_is_refused():
+    # an orange fruit and an orange block: "the orange" may be the fruit or the block ("the orange [block]")
+    from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
+    objs = tuple(SceneObject(i, n, c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
+                 for i, (n, c) in enumerate([("orange", "orange"), ("block", "orange"), ("block", "blue")]))
+    msg = refusal_of("put the blue block left of an orange", Scene(Workspace(), objs))
+    assert "orange block (id 1)" in msg and "orange orange (id 0)" in msg
+
+
+def test_a_pronoun_skips_a_closer_phrase_of_the_other_number_when_one_phrase_agrees():
+    # "it" after "left of": the spools (several) cannot be "it", the tin is the only singular phrase
+    agree("put the buttons behind the tin, line up the spools and put the bobbin left of it",
+          [["spatial", [5, 6, 7], ["behind"], 8], ["line", [0, 1, 2]], ["spatial", [13], ["left"], 8]], SEWING)
+
+
+def test_a_pronoun_with_two_phrases_of_its_number_behind_a_closer_other_one_is_refused():
+    msg = refusal_of("put the pincushion left of the tin, then line up the spools and put the bobbin behind it", SEWING)
+    assert "'the pincushion'" in msg and "'the tin'" in msg

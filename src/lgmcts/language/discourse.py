@@ -366,6 +366,14 @@ def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str], used:
                 raise ParseError(f"'{t}' in '{' '.join(tokens[start:p + 2])}' could refer to any of "
                                  f"{[' '.join(tokens[u[0]:u[1]]) for u in rivals]}; the parser will not pick one.",
                                  remedy=f"Name the object instead of '{t}'.")
+        agreeing = [u for u in units if u[2] == plural]
+        if closest[2] != plural and len(agreeing) == 1 and (possessive or prev in _OBJECT_AFTER):
+            # "put the tin behind the spools and the buttons in front of it": the one phrase of its number (the
+            # tin); a second one ("the tin ... the pincushion ... the spools ... it") is refused below
+            notes.append(f"'{t}' skips '{' '.join(tokens[closest[0]:closest[1]])}' "
+                         f"({'several objects' if closest[2] else 'one object'}): the only phrase of its number is "
+                         f"'{' '.join(tokens[agreeing[0][0]:agreeing[0][1]])}'")
+            closest = agreeing[0]
         if closest[2] != plural:
             said = " ".join(tokens[closest[0]:closest[1]])
             raise ParseError(f"'{t}' cannot refer to '{said}' ({'several objects' if closest[2] else 'one object'}), "

@@ -267,12 +267,26 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
 
 def _colour_as_noun(tokens: list[str], j: int, j2: int, v: SceneVocabulary, colors: list) -> tuple:
     """``(end of colours, colours, head)`` with the last colour word read as the scene noun it also is
-    ("an orange": a fruit named orange; "the plum" in a scene of plums), or the input and no head."""
+    ("an orange": a fruit named orange), or the input and no head.
+
+    Raises:
+        ParseError: objects of that colour that are not such a noun exist too ("the blue block left of the
+            orange", an orange block and an orange fruit): the colour could stand for "the orange block".
+    """
     for cut in range(j2 - 1, j - 1, -1):
         end, before = read_colors(tokens[:cut], j, v)
         if end != cut:
             continue
         head = read_head(tokens, cut, v)
         if head is not None and not head[3] and head[0] >= j2:
+            as_colour = v.match_color(tokens, cut)
+            others = sorted(as_colour[2] - head[1]) if as_colour is not None else []
+            if others:
+                word = " ".join(tokens[cut:head[0]])
+                raise ParseError(f"'{word}' could be the {word} ({', '.join(v.scene.obj(k).describe() for k in sorted(head[1]))}) "
+                                 f"or a {as_colour[1]} object ({', '.join(v.scene.obj(k).describe() for k in others)}); "
+                                 "the parser will not pick one of the readings.",
+                                 remedy=f"Say the noun after the colour, e.g. 'the {as_colour[1]} "
+                                        f"{lx.name_tokens(v.scene.obj(others[0]).name)[-1]}', or use an id.")
             return cut, before, head
     return j2, colors, None
