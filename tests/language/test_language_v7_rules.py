@@ -100,7 +100,9 @@ def test_the_blue_one_of_two_kinds_with_several_colours_is_refused():
 # -- colour post-modifiers -------------------------------------------------------------------------
 
 @pytest.mark.parametrize("phrase", ["whose colour is white", "whose color is white", "coloured white",
-                                    "colored white", "in white", "that is coloured white", "thats coloured white"])
+                                    "colored white", "in white", "that is coloured white", "thats coloured white",
+                                    "with the colour white", "of colour white", "that are white in colour",
+                                    "coloured in white", "that have a white colour", "in the colour white"])
 def test_a_colour_after_the_noun_narrows_it(phrase):
     agree(f"put the buttons {phrase} in a row", [["line", [5, 7]]], SEWING)
 
@@ -112,6 +114,10 @@ def test_whose_colour_is_not_removes_that_colour():
 def test_in_a_colour_before_a_noun_or_an_order_is_no_post_modifier():
     refusal_of("stack the blocks in red, blue, green order")  # an order of colours, never "the red, blue, green blocks"
     refusal_of("put the cups in red bowls")  # the colour of another noun
+
+
+def test_in_a_coloured_pattern_does_not_narrow_the_objects():
+    agree("put the cups in a white circle", [["circle", [6, 7, 8]]])  # as before this round: the circle's colour
 
 
 def test_a_colour_post_modifier_that_matches_nothing_is_refused():

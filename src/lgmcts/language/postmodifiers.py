@@ -27,6 +27,7 @@ import re
 from collections.abc import Callable
 
 from lgmcts.errors import ParseError
+from lgmcts.language import lexicon as lx
 from lgmcts.language.relational import read_support
 from lgmcts.language.vocabulary import SceneVocabulary, read_colors, read_head
 from lgmcts.scene.model import Scene
@@ -50,12 +51,17 @@ _BARE_MATCH = frozenset(("matches", "match", "matching", "with"))  # last word o
 _IN_COLOUR = (("in", "colour"), ("in", "color"), ("by", "colour"), ("by", "color"), ("colour", "wise"),
               ("color", "wise"), ("in", "colours"), ("in", "colors"))
 _EXCEPT_RE = re.compile(r"^(?:except for|except|but not|but|other than|apart from|excluding|besides|save for)(?= )")
-# "that are (not) white", "which is coloured white", "whose colour is white", "coloured white", "in white"
-# (the last three only before a colour: "in a line" stays a pattern, "coloured like" a comparison)
-_ORDER_AFTER_COLOURS = frozenset(("order", "sequence", "then", "first", "last", "pattern", "colour", "color",
-                                  "colours", "colors"))
+# "that are (not) white", "which is coloured white", "whose colour is white", "coloured white" (the last two
+# only before a colour: "coloured like" is a comparison; "the cups in white" is rewritten to "that are white"
+# by lgmcts.language.rephrase, which sees what follows the colour)
+# "with the colour white", "of colour white", "coloured in white"; "that have a white colour" (group "after",
+# its colour word read after the colours); "that are white in colour" (a trailing "in colour" is read too)
+_ORDER_AFTER_COLOURS = frozenset(("order", "sequence", "then", "first", "last", "pattern"))
+_COLOUR_NOUNS = ("colour", "color", "colours", "colors")
 _THAT_ARE_RE = re.compile(r"^(?:(?:that|which|who) (?:are|is)(?P<neg> not)?(?: colou?red| in| of colou?r)?"
-                          r"|(?P<col>(?:whose colou?rs? (?:is|are)(?P<neg2> not)?|(?:(?:that|which) )?colou?red|in)))(?= )")
+                          r"|(?P<col>(?:whose colou?rs? (?:is|are)(?P<neg2> not)?|(?:(?:that|which) )?colou?red(?: in)?"
+                          r"|(?:(?:that|which) (?:has|have) |with |having |of |in )(?:the |a )?colou?r"
+                          r"|(?P<after>(?:(?:that|which) (?:has|have)|with|having) (?:a|the)))))(?= )")
 
 
 def read_postmodifiers(tokens: list[str], start: int, end: int, v: SceneVocabulary, cands: frozenset[int],
@@ -79,14 +85,20 @@ def read_postmodifiers(tokens: list[str], start: int, end: int, v: SceneVocabula
         col = read_colors(tokens, k, v)
         noun = read_head(tokens, k, v) if not col[1] and not m.group("col") else None
         if col[1] and m.group("col") and col[0] < len(tokens) and (read_head(tokens, col[0], v) is not None
-                                                                 or tokens[col[0]] in _ORDER_AFTER_COLOURS):
-            # "the cups in red bowls": the colour of another noun; "in red, blue, green order": an order
+                                                                 or tokens[col[0]] in _ORDER_AFTER_COLOURS
+                                                                 or tokens[col[0]] in lx.PATTERN_NOUNS):
+            # "the cups in red bowls": the colour of another noun; "in red, blue, green order": an order;
+            # "in a red circle": the pattern's colour, never the objects'
             col = (col[0], [])
+        if col[1] and m.group("after") and col[0] < len(tokens) and tokens[col[0]] in _COLOUR_NOUNS:
+            col = (col[0] + 1, col[1])  # "that have a white colour" (the rephrasing may have dropped "colour")
         if col[1] or (noun is not None and not noun[3]):
             ids = frozenset().union(*(ids for _, ids in col[1])) if col[1] else noun[1]
             neg = bool(m.group("neg") or m.group("neg2"))
             cands = cands - ids if neg else cands & ids
             end = col[0] if col[1] else noun[0]
+            if tuple(tokens[end:end + 2]) in _IN_COLOUR[:2] + _IN_COLOUR[6:]:  # "that are white in colour"
+                end += 2
             if end < len(tokens) and tokens[end] in ("ones", "one", "colored", "coloured"):
                 end += 1
             if neg:

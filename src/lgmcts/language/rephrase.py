@@ -46,7 +46,7 @@ from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx, wordbook
 from lgmcts.language.compounds import reword
 from lgmcts.language.spans import find_refs
-from lgmcts.language.vocabulary import SceneVocabulary
+from lgmcts.language.vocabulary import SceneVocabulary, read_colors
 
 _CHATTER = re.compile(r"\b(?:when|once|after|as soon as) (?:you are |you have |you re |youre |you |it is |that is )?"
                       r"(?:done|finished|through|ready)\b(?: (?:with (?:that|this|it)))?"
@@ -110,7 +110,33 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
         tokens = _topic_colons(tokens, vocab, notes)
     if present & set(_ON):
         tokens = _on_chains(tokens, vocab, notes)
+    if "in" in present:
+        tokens = _in_colour(tokens, vocab, notes)
     return tokens, notes
+
+
+_NOT_AFTER_IN_COLOUR = frozenset(("order", "sequence", "then", "first", "last", "pattern", "colour", "color", "colours",
+                                  "colors", "shade", "shades", "one", "ones"))
+
+
+def _in_colour(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"the buttons in white" -> "the buttons that are white": "in" right after a scene noun and before
+    colours that end the noun phrase (not before a noun, "the cups in red bowls"; a pattern noun, "in a red
+    circle"; or an order, "in red, blue, green order")."""
+    out = list(tokens)
+    for k in range(len(tokens) - 1, 0, -1):
+        if tokens[k] != "in" or not vocab.is_noun_word(tokens[k - 1]):
+            continue
+        end, colors = read_colors(tokens, k + 1, vocab)
+        if not colors:
+            continue
+        nxt = tokens[end] if end < len(tokens) else ""
+        if vocab.match_noun(tokens, end) is not None or nxt in lx.PATTERN_NOUNS or nxt in _NOT_AFTER_IN_COLOUR:
+            continue
+        out[k:k + 1] = ["that", "are"]
+        notes.append(f"'{tokens[k - 1]} in {' '.join(tokens[k + 1:end])}' read as "
+                     f"'{tokens[k - 1]} that are {' '.join(tokens[k + 1:end])}'")
+    return out
 
 
 _ORDER_WORDS = frozenset(("bottom", "top"))
