@@ -46,6 +46,16 @@ def test_its_colour_is_the_colour_of_the_phrase_before_the_narrowed_one(phrase):
     agree(f"put the red die in a line with the pawns {phrase}", [["line", [0, 1, 8]]], BOARD)
 
 
+@pytest.mark.parametrize("phrase", ["of the same colour as it", "that are the same colour as it", "that are its colour"])
+def test_the_same_colour_as_it_is_its_colour(phrase):
+    agree(f"put the red die in a line with the pawns {phrase}", [["line", [0, 1, 8]]], BOARD)
+
+
+def test_as_it_is_stays_a_keep_tail_next_to_the_same_colour_as_it():
+    agree("leave the deck as it is and line up the pawns with the same colour as it", [["keep", [9]], ["line", [2, 3]]],
+          BOARD)
+
+
 def test_their_colour_takes_a_plural_phrase():
     agree("put the red pawns in a line with the die that shares their colour", [["line", [0, 1, 8]]], BOARD)
 

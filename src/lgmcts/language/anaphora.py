@@ -11,7 +11,8 @@
   its dish" is the dish the soap stands on. No such N stacked with them, or several for "its",
   is a :class:`ParseError`: the parser never guesses what "its" links.
 
-* :func:`colour_possessives`: "the pawns of its colour", "the deck that shares their colour": "its
+* :func:`colour_possessives`: "the pawns of its colour" (or "of the same colour as it"), "the deck that
+  shares their colour": "its
   colour" is "the colour of ANTE", ANTE the most recent noun phrase of the pronoun's number before
   the phrase the comparison narrows (never that phrase itself). Two such phrases of different colours,
   a closest phrase of the other number only, or one that names no definite object, is a
@@ -32,6 +33,8 @@
 """
 
 from __future__ import annotations
+
+import re
 
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
@@ -124,7 +127,8 @@ _COLOUR_NOUNS = frozenset(("colour", "color", "colours", "colors", "shade", "hue
 _COMPARE_GLUE = frozenset(("that", "which", "who", "is", "are", "of", "in", "with", "match", "matches", "matching",
                            "share", "shares", "sharing", "has", "have", "having", "the", "same", "as"))
 _COMPARE_LAST = frozenset(("of", "in", "with", "match", "matches", "matching", "share", "shares", "sharing", "has",
-                           "have", "having"))
+                           "have", "having", "are", "is"))
+_SAME_AS_PRONOUN = re.compile(r"\b(?:the )?same (?:colou?r|shade|hue) as (it|them)\b(?! (?:is|are|was|were)\b)")
 
 
 def _units(tokens: list[str], refs) -> list[tuple[int, int, bool, tuple]]:
@@ -141,7 +145,13 @@ def _units(tokens: list[str], refs) -> list[tuple[int, int, bool, tuple]]:
 
 
 def colour_possessives(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
-    """"of its colour" -> "of the colour of ANTE" (see the module docstring)."""
+    """"of its colour" -> "of the colour of ANTE" (see the module docstring); "of the same colour as it"
+    is read as "of its colour" first."""
+    if "same" in tokens and ("it" in tokens or "them" in tokens):
+        text = " ".join(tokens)
+        for m in _SAME_AS_PRONOUN.finditer(text):
+            notes.append(f"'{m.group(0)}' read as '{'its' if m.group(1) == 'it' else 'their'} colour'")
+        tokens = _SAME_AS_PRONOUN.sub(lambda m: "its colour" if m.group(1) == "it" else "their colour", text).split()
     for p, t in enumerate(tokens):
         if t not in ("its", "their") or p + 1 >= len(tokens) or tokens[p + 1] not in _COLOUR_NOUNS \
                 or p == 0 or tokens[p - 1] not in _COMPARE_LAST:

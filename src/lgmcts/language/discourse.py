@@ -94,8 +94,8 @@ def rewrite(tokens: list[str], vocab: SceneVocabulary,
         tokens = _the_other(tokens, vocab, notes)
     if "its" in present or "their" in present:  # "the soap and its dish" (lgmcts.language.anaphora)
         tokens = possessive_nouns(tokens, vocab, notes)
-        if present & {"colour", "color", "colours", "colors", "shade", "hue"}:
-            tokens = colour_possessives(tokens, vocab, notes)  # "the pawns of its colour"
+    if present & {"its", "their", "same"} and present & {"colour", "color", "colours", "colors", "shade", "hue"}:
+        tokens = colour_possessives(tokens, vocab, notes)  # "the pawns of its colour", "... the same colour as it"
     if present & {"it", "them"} and present & {"on", "upon", "atop"}:
         tokens = support_pronouns(tokens, vocab, notes)  # "the tray and the cupcake on it"
     if present & (lx.PRONOUNS_SG | lx.PRONOUNS_PL):
