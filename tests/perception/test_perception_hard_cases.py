@@ -101,10 +101,8 @@ def test_far_rings_have_no_corners(dev_tasks):
     assert _nearest(t26, s26, 2).shape.type == "cylinder"  # a ring 0.68 m out
 
 
-# Far hexagons (0.65 m out) still lose their corners: judging the corners only on the boundary the
-# camera saw, with a larger share needed at sparser samples, named these two right on dev tasks 0-99
-# but read far rings and discs as hexagons on the test split (tasks 814, 878, 908); it was taken back.
-@pytest.mark.xfail(strict=True, reason="far hexagons read as discs: the corners blur at 1.8 mm sample spacing")
+# Far hexagons (0.75 m out, 1.8 mm between samples): neither the IoU gain over the circle nor
+# the corners alone tell them from discs there; their sum, each in units of its spread, does.
 def test_far_hexagons_keep_their_corners(dev_tasks):
     t98, s98 = dev_tasks[98]
     assert [_nearest(t98, s98, i).name for i in (2, 8)] == ["hexagon", "hexagon"]

@@ -17,10 +17,16 @@ fitted, and scored by intersection over union (IoU) with the observed region:
 
 The simplest model within ``SIMPLER_MARGIN`` of the best IoU wins (box, then cylinder, then
 prism). A cylinder and a regular outline (hexagon, pentagon, ...) of ``n``-fold symmetry overlap
-too well for IoU to tell them apart under a millimetre of edge noise; when their IoUs are within
-``ROUND_GAP_IOU``, the outline's corners decide: the ``n``-th harmonic of the boundary's radius
-about the centre (a least-squares fit) is that of the outline (at least ``CORNER_FRACTION`` of
-it) or that of a circle (noise only). The outer samples of a surface lie on average half a sample spacing inside its edge;
+too well for either score alone to tell them apart under a millimetre of edge noise; when their
+IoUs are within ``ROUND_GAP_IOU``, two pieces of evidence are added, each in units of its spread:
+the IoU gain of the outline over the circle, and its corners (the ``n``-th harmonic of the
+boundary's radius about the centre, a least-squares fit, as a fraction of the outline's: about 0
+for a circle, about 0.85 for an outline seen through the raster). ``ROUND_EVIDENCE`` holds the
+midpoint between the two classes and the spread of each measure within a class, measured on the
+development scenes (catalogue seed 1, elgr-v1 dev tasks 0-99: 152 discs and rings, 64 hexagons
+and pentagons). The outline wins when the sum is positive; when it lies within
+``ROUND_AMBIGUOUS_Z`` of 0 the fit names the other candidate in ``ambiguous`` (perception
+warns). The outer samples of a surface lie on average half a sample spacing inside its edge;
 ``spacing_m`` (about depth / fx) corrects box and cylinder sizes for it.
 
 Where a higher object covers part of this one, the covered region is *unknown*, not empty:
@@ -54,9 +60,12 @@ SCALES = (0.97, 1.0, 1.03)
 COARSE_FACTOR = 2  # the coarse yaw search runs on 2 mm cells
 SHORTLIST_IOU = 0.1  # outlines this far below the best at coarse yaw steps are not refined
 POLY_SIMPLIFY_M = 0.0015
-ROUND_GAP_IOU = 0.04  # a cylinder and a regular outline this close in IoU: the corners decide
+ROUND_GAP_IOU = 0.04  # a cylinder and a regular outline this close in IoU: the evidence below decides
 ROUND_MIN_SYMMETRY = 5  # outlines of 5-fold or higher symmetry are round enough to be taken for a circle
-CORNER_FRACTION = 0.52  # of the outline's n-th harmonic (tuned on elgr-v1 dev tasks 0-59: discs <= 0.49, hexagons >= 0.56)
+# (midpoint, spread within a class) of the outline's IoU gain over the circle (IoU points) and of
+# its corner ratio; dev means: discs and rings -1.3 and 0.10, hexagons and pentagons +2.6 and 0.83
+ROUND_EVIDENCE = {"iou_gain": (0.65, 0.8), "corners": (0.47, 0.18)}
+ROUND_AMBIGUOUS_Z = 1.0  # evidence sums closer to 0 than this: both names are reported
 MIN_BOUNDARY_SEEN = 0.7  # of the boundary not next to hidden parts, to judge corners
 
 
@@ -70,6 +79,10 @@ class FootprintFit:
         kind: "box", "cylinder", a catalogue outline name ("star"), or "polygon".
         iou: IoU of the fitted footprint with the observed region (covered parts left out).
         scores: IoU per model tried.
+        ambiguous: other kinds the evidence could not rule out (e.g. "cylinder" for a hexagon
+            whose corners are within noise); empty when the choice is clear.
+        circle_m: the circle fitted to the same points, (cx, cy, radius) (m), for a caller that
+            learns more (a hole through the middle: a ring, whatever its corners say).
     """
 
     shape: Shape
@@ -77,6 +90,19 @@ class FootprintFit:
     kind: str
     iou: float
     scores: dict
+    ambiguous: tuple[str, ...] = ()
+    circle_m: tuple[float, float, float] | None = None
+
+    @property
+    def round_outline(self) -> bool:
+        """A catalogue outline round enough (``ROUND_MIN_SYMMETRY``) to be taken for a circle."""
+        return self.kind in _templates() and _outline_harmonic(self.kind)[0] >= ROUND_MIN_SYMMETRY
+
+    def as_cylinder(self) -> "FootprintFit":
+        """The same fit with the circle (``circle_m``) as its footprint."""
+        cx, cy, rad = self.circle_m
+        return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", self.scores["cylinder"],
+                            self.scores, (), self.circle_m)
 
 
 @lru_cache(maxsize=1)
@@ -255,6 +281,20 @@ def corner_ratio(r: "Raster", covered_px: np.ndarray, name: str, scale: float, y
     return float(harmonic(xy, centre, n) @ ref) / (amp * amp * scale)
 
 
+def round_evidence(iou_gain: float, corners: float | None) -> float:
+    """The evidence for a round outline over a circle, in units of each measure's spread within
+    a class (``ROUND_EVIDENCE``): positive for the outline. ``iou_gain``: the outline's IoU minus
+    the circle's; ``corners``: :func:`corner_ratio` (None: the boundary is too hidden to judge,
+    and the IoU gain counts twice).
+
+    >>> round(round_evidence(0.026, 0.83), 1), round(round_evidence(-0.013, 0.10), 1)
+    (4.4, -4.5)
+    """
+    (d_mid, d_sd), (c_mid, c_sd) = ROUND_EVIDENCE["iou_gain"], ROUND_EVIDENCE["corners"]
+    z_iou = (100 * iou_gain - d_mid) / d_sd
+    return 2 * z_iou if corners is None else z_iou + (corners - c_mid) / c_sd
+
+
 def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.ndarray, yaws: np.ndarray):
     """World vertices (n, k, 2) and origins (n, 2) of an outline at each (scale, yaw), centroid fixed."""
     cs, sn = np.cos(yaws)[:, None], np.sin(yaws)[:, None]  # rotations (c, -s; s, c), products written out
@@ -342,22 +382,27 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     # round outlines (hexagon, pentagon, ...) as close to the circle as the best outline: the corners decide
     round_fits = {k: v for k, v in refined.items() if _outline_harmonic(k)[0] >= ROUND_MIN_SYMMETRY
                   and v[0] >= max(scores["cylinder"], t_iou) - ROUND_GAP_IOU}
-    corners = None
+    corners, ambiguous = None, ()
     if round_fits and scores["cylinder"] >= t_iou - ROUND_GAP_IOU:
         covered_px = r.rasterise(covered) if covered is not None and not covered.is_empty else \
             np.zeros_like(r.observed)
+        # the outline with the most of its own corners (by IoU when none can be judged) against the circle
         ratios = {k: corner_ratio(r, covered_px, k, v[1], v[2].yaw) for k, v in round_fits.items()}
-        ratios = {k: v for k, v in ratios.items() if v is not None}
-        if ratios:
-            name = max(ratios, key=ratios.get)
-            corners = name if ratios[name] >= CORNER_FRACTION else False
+        name = max(round_fits, key=lambda k: (ratios[k] is not None, ratios[k] or 0.0, round_fits[k][0]))
+        evidence = round_evidence(round_fits[name][0] - scores["cylinder"], ratios[name])
+        corners = name if evidence > 0 else False
+        if abs(evidence) < ROUND_AMBIGUOUS_Z:
+            ambiguous = ("cylinder",) if corners else (name,)
     if corners:
         t_iou, t_scale, t_pose = refined[corners]
-        return FootprintFit(kitting_shape(corners, t_scale, 1.0), t_pose, corners, t_iou, scores)
+        return FootprintFit(kitting_shape(corners, t_scale, 1.0), t_pose, corners, t_iou, scores, ambiguous,
+                            (cx, cy, rad))
     if corners is False or scores["cylinder"] >= best - margin["cylinder"]:
-        return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", scores["cylinder"], scores)
+        return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", scores["cylinder"], scores,
+                            ambiguous, (cx, cy, rad))
     if t_iou >= MIN_TEMPLATE_IOU:
-        return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores)
+        return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores,
+                            circle_m=(cx, cy, rad))
     if hidden:  # the outline of what is seen is the visible part only: add the covered part of its hull
         found, _ = cv2.findContours(r.observed | hull, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
         cont = max(found, key=cv2.contourArea)

@@ -298,7 +298,14 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         label = None
         if labels:
             label = labels.get(str(sid), labels.get(sid))
-        hole = centre_hole(tv, f.pose.x, f.pose.y, top[sid]) if f.kind == "cylinder" else False
+        hole = centre_hole(tv, f.pose.x, f.pose.y, top[sid]) if f.kind == "cylinder" or f.round_outline else False
+        if hole and f.kind != "cylinder":  # no catalogue outline has a hole: a ring whose edge looked cornered
+            f = fits[sid] = f.as_cylinder()
+            shape = _with_height(f.shape, height)
+        if f.ambiguous:
+            warnings.append(f"object {id_of[sid]}: {'a disc' if f.kind == 'cylinder' else f.kind} or "
+                            f"{'a disc' if f.ambiguous[0] == 'cylinder' else f.ambiguous[0]}: the outline's "
+                            "corners are within the noise of this view; named the likelier")
         if hole is None:
             warnings.append(f"object {id_of[sid]}: its centre is covered, so whether it has a hole (ring or disc) "
                             "cannot be seen")
