@@ -66,6 +66,10 @@ ROUND_MIN_SYMMETRY = 5  # outlines of 5-fold or higher symmetry are round enough
 # its corner ratio; dev means: discs and rings -1.3 and 0.10, hexagons and pentagons +2.6 and 0.83
 ROUND_EVIDENCE = {"iou_gain": (0.65, 0.8), "corners": (0.47, 0.18)}
 ROUND_AMBIGUOUS_Z = 1.0  # evidence sums closer to 0 than this: both names are reported
+OPEN_BOUNDARY = 0.25  # of the boundary next to unknown parts: the object may be larger than seen
+LOCAL_TOP = 2  # ... then the best refined outlines are moved locally:
+LOCAL_STEPS = ((0.002, 2.0, 0.04), (0.0007, 0.7, 0.015))  # (m, deg, scale) per round
+LOCAL_MAX_MOVES = 5
 MIN_BOUNDARY_SEEN = 0.7  # of the boundary not next to hidden parts, to judge corners
 
 
@@ -296,7 +300,8 @@ def round_evidence(iou_gain: float, corners: float | None) -> float:
 
 
 def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.ndarray, yaws: np.ndarray):
-    """World vertices (n, k, 2) and origins (n, 2) of an outline at each (scale, yaw), centroid fixed."""
+    """World vertices (n, k, 2) and origins (n, 2) of an outline at each (scale, yaw), its centroid
+    at ``centroid`` ((2,), or (n, 2): one each)."""
     cs, sn = np.cos(yaws)[:, None], np.sin(yaws)[:, None]  # rotations (c, -s; s, c), products written out
     origin = centroid - scales[:, None] * np.hstack([cs * tc[0] + -sn * tc[1], sn * tc[0] + cs * tc[1]])
     vx, vy = verts[:, 0], verts[:, 1]
@@ -304,11 +309,47 @@ def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.
     return world, origin
 
 
-def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray):
+def open_boundary(r: Raster) -> float:
+    """The share of the observed region's boundary that borders the unknown region (hidden
+    from the camera or covered): there the boundary is where the view ends, not the object."""
+    cont = r.contour()
+    if cont is None or not r.unknown.any():
+        return 0.0
+    px = cont[:, 0, :]
+    return float(np.mean(cv2.dilate(r.unknown, np.ones((3, 3), np.uint8))[px[:, 1], px[:, 0]] > 0))
+
+
+def _local_search(r: Raster, name: str, centroid: np.ndarray, iou: float, scale: float, yaw: float):
+    """Coordinate ascent of the IoU of outline ``name`` over its centroid, scale and yaw from a
+    start (``LOCAL_STEPS``, each step size until no move helps): a partly unseen object's
+    observed centroid and area are not its own. Returns (iou, scale, pose, centroid)."""
+    verts, _, _, tc = _templates()[name]
+    c = np.asarray(centroid, dtype=np.float64)
+    for step_m, step_deg, step_s in LOCAL_STEPS:
+        for _ in range(LOCAL_MAX_MOVES):
+            moves = np.array([(step_m, 0, 0, 0), (-step_m, 0, 0, 0), (0, step_m, 0, 0), (0, -step_m, 0, 0),
+                              (0, 0, step_s, 0), (0, 0, -step_s, 0), (0, 0, 0, math.radians(step_deg)),
+                              (0, 0, 0, -math.radians(step_deg))])
+            cents, scales, yaws = c + moves[:, :2], scale * (1 + moves[:, 2]), yaw + moves[:, 3]
+            world, _ = _placed(verts, tc, cents, scales, yaws)
+            ious = r.ious(r.fill(world))
+            k = int(np.argmax(ious))
+            if ious[k] <= iou + 1e-9:
+                break
+            iou, c, scale, yaw = float(ious[k]), cents[k], float(scales[k]), float(yaws[k])
+    _, origin = _placed(verts, tc, c, np.array([scale]), np.array([yaw]))
+    return iou, scale, Pose2D(float(origin[0, 0]), float(origin[0, 1]), wrap_angle(yaw)), c
+
+
+def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray, may_open: bool = True):
     """Best catalogue outline: (iou, name, scale, pose), and {name: (iou, scale, pose)} of
     every refined outline. Every outline is tried at coarse yaw
     steps on a ``COARSE_FACTOR`` times coarser raster; those within ``SHORTLIST_IOU`` of the
-    best coarse IoU are refined on the full raster."""
+    best coarse IoU are refined on the full raster. When over ``OPEN_BOUNDARY`` of the region's
+    boundary borders unknown parts and nothing lies on the object (``may_open``: with objects on
+    top, outlines free to move overfit what is left of the view), the object may be larger than what is seen and its centroid
+    elsewhere: the best ``LOCAL_TOP`` refined outlines are then moved, scaled and turned by
+    :func:`_local_search`."""
     coarse, rc = {}, r.coarse(COARSE_FACTOR)
     for name in _templates():  # all: Hu-moment shortlists (cv2.matchShapes) missed letters
         verts, area, period, tc = _templates()[name]
@@ -331,9 +372,15 @@ def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray):
             ious = r.ious(r.fill(world))
             k = int(np.argmax(ious))
             y, sc = float(grid_y[k]), float(grid_s[k])
-        refined[name] = (float(ious[k]), sc, Pose2D(float(origin[k, 0]), float(origin[k, 1]), wrap_angle(y)))
-        if ious[k] > best[0]:
-            best = (float(ious[k]), name, *refined[name][1:])
+        refined[name] = (float(ious[k]), sc, Pose2D(float(origin[k, 0]), float(origin[k, 1]), wrap_angle(y)), y)
+    if may_open and open_boundary(r) >= OPEN_BOUNDARY:
+        for name in sorted(refined, key=lambda n: -refined[n][0])[:LOCAL_TOP]:
+            iou, sc, _, y = refined[name]
+            refined[name] = _local_search(r, name, centroid, iou, sc, y)[:3] + (y,)
+    refined = {k: v[:3] for k, v in refined.items()}
+    for name, v in refined.items():
+        if v[0] > best[0]:
+            best = (v[0], name, *v[1:])
     return best, refined
 
 
@@ -368,7 +415,8 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     area_px = n_obs + np.count_nonzero(hull)
     ys, xs = np.nonzero(r.observed | hull)
     centroid = r.origin + (np.c_[xs, ys].mean(axis=0) + 0.5) * RASTER_M
-    (t_iou, t_name, t_scale, t_pose), refined = _template_fit(r, area_px * RASTER_M ** 2, centroid)
+    (t_iou, t_name, t_scale, t_pose), refined = _template_fit(r, area_px * RASTER_M ** 2, centroid,
+                                                               may_open=covered is None or covered.is_empty)
     scores["prism"] = t_iou
     best = max(scores.values())
     if best < MIN_FIT_IOU:
