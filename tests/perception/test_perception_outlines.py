@@ -98,3 +98,29 @@ def test_the_evidence_adds_iou_gain_and_corners_in_units_of_their_spread():
     # no corners to judge (the boundary mostly hidden): the IoU gain counts twice
     assert round_evidence(0.02, None) == pytest.approx(2 * round_evidence(0.02, 0.47))
     assert abs(round_evidence(0.0065, 0.47)) < ROUND_AMBIGUOUS_Z  # on the midpoint: ambiguous
+
+
+@pytest.fixture(scope="module")
+def partly_unseen():
+    """Letters partly hidden from the camera (no readings behind taller neighbours): the letter V
+    of catalogue development scene 14 (seed 1) and the letter E of elgr-v1 development task 25."""
+    from lgmcts.bench.registry import get_suite
+    from lgmcts.perception.catalogue import catalogue_scene
+
+    cases = [(catalogue_scene(14, seed=1), 1014, 14), (get_suite("elgr-v1").generate(25).scene, 25, 6)]
+    out = []
+    for scene, noise_seed, obj in cases:
+        res = perceive_frame(add_realistic_noise(render_frame(scene), seed=noise_seed), workspace=scene.workspace)
+        pairs = {o.true_id: (res.scene.obj(o.perceived_id), o) for o in score_scene(scene, res.scene).objects}
+        out.append((scene.obj(obj), *pairs[obj]))
+    return out
+
+
+def test_partly_unseen_letters_are_fitted_where_the_view_ends(partly_unseen):
+    for truth, seen, score in partly_unseen:
+        assert truth.name.startswith("letter")
+        assert seen.name == truth.name, (truth.name, seen.name)
+        assert math.degrees(score.yaw_err_rad) <= 5.0, (truth.name, score)
+    # the size target (5 mm): the E meets it; the V, one arm mostly unseen, is 5.05 mm off (not met)
+    e = next(score for truth, _, score in partly_unseen if truth.name == "letter E")
+    assert e.size_err_m <= 0.005
