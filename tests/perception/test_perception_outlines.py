@@ -124,3 +124,25 @@ def test_partly_unseen_letters_are_fitted_where_the_view_ends(partly_unseen):
     # the size target (5 mm): the E meets it; the V, one arm mostly unseen, is 5.05 mm off (not met)
     e = next(score for truth, _, score in partly_unseen if truth.name == "letter E")
     assert e.size_err_m <= 0.005
+
+
+@pytest.fixture(scope="module")
+def covered_round():
+    """Catalogue development scenes 7 and 31 (seed 1): a bowl under a box, a plate under a
+    ring, their outlines seen only around what is on top."""
+    from lgmcts.perception.catalogue import catalogue_scene
+
+    out = []
+    for i, obj in ((7, 0), (31, 3)):
+        scene = catalogue_scene(i, seed=1)
+        res = perceive_frame(add_realistic_noise(render_frame(scene), seed=1000 + i))
+        pairs = {o.true_id: (res.scene.obj(o.perceived_id), o) for o in score_scene(scene, res.scene).objects}
+        out.append((scene, scene.obj(obj), *pairs[obj]))
+    return out
+
+
+def test_partly_covered_bowls_and_plates_are_cylinders(covered_round):
+    for scene, truth, seen, score in covered_round:
+        assert truth.name in ("bowl", "plate") and scene.above(truth.id)  # something rests on it
+        assert seen.shape.type == "cylinder", (truth.name, seen.name, seen.shape.type)
+        assert score.size_err_m <= 0.005, (truth.name, score.size_err_m)

@@ -43,11 +43,12 @@ def test_catalogue_covers_every_shape_crowds_and_three_high_stacks(frames):
 
 # Measured on the test split, without masks (issue 14 targets not yet met; strict: the marks must go
 # when they are): every object is found and none invented, but scene 3 holds a 3-high tower of an
-# orange bowl, a gray box and a blue plate whose lower members are mostly hidden: the bowl is fitted
-# as a heart, the box as an L-block (their supports follow), and the plate on top takes the height of
+# orange bowl, a gray box and a blue plate whose lower members are mostly hidden: the box is fitted
+# as an L-block (the bowl, once a heart, is a cylinder since covered outlines that show a circle's
+# arc are cylinders; the shape type target is met), and the plate on top takes the height of
 # the whole tower; in scene 7 a stacked hexagon 0.72 m out is read as a pentagon (its yaw then off
 # by 10 degrees; it was read as a disc until the corners and the IoU gain were judged together).
-# Shape 97.6 %, support 98.8 %.
+# Support 98.8 %.
 TOWER_MISS = ("no masks: the lower members of a 3-high bowl-box-plate tower of scene 3 are misfitted; "
               "a stacked hexagon of scene 7 is read as a pentagon")
 NO_MASKS, MASKS = (pytest.param(False, id="no-masks", marks=pytest.mark.xfail(strict=True, reason=TOWER_MISS)),
@@ -78,7 +79,7 @@ def test_size_target(scored, masks):
     assert summarise(scored[masks])["size_max_mm"] <= 5.0
 
 
-@pytest.mark.parametrize("masks", [NO_MASKS, MASKS])
+@pytest.mark.parametrize("masks", BOTH)
 def test_shape_type_target(scored, masks):
     assert summarise(scored[masks])["shape_ok"] >= 0.98
 

@@ -13,7 +13,11 @@ fitted, and scored by intersection over union (IoU) with the observed region:
   the observed outline itself, simplified (``cv2.approxPolyDP``; its largest piece if it crosses
   itself), framed at its centroid; when objects on top hide much of it, the outline of what is
   seen together with the covered part of its convex hull (the visible part alone is not its
-  footprint).
+  footprint). A partly covered object whose visible outline (away from the covered and unseen
+  parts) is a circle's arc, to within ``ARC_MAX_RESIDUAL`` sample spacings (the median
+  residual: measured on the development scenes, 0.3 to 0.5 for covered cylinders, 0.55 and more
+  for covered hexagons, pentagons, letters and boxes) over at least ``ARC_MIN_SPAN_DEG``, is
+  that circle's cylinder.
 
 The simplest model within ``SIMPLER_MARGIN`` of the best IoU wins (box, then cylinder, then
 prism). A cylinder and a regular outline (hexagon, pentagon, ...) of ``n``-fold symmetry overlap
@@ -70,6 +74,9 @@ OPEN_BOUNDARY = 0.25  # of the boundary next to unknown parts: the object may be
 LOCAL_TOP = 2  # ... then the best refined outlines are moved locally:
 LOCAL_STEPS = ((0.002, 2.0, 0.04), (0.0007, 0.7, 0.015))  # (m, deg, scale) per round
 LOCAL_MAX_MOVES = 5
+ARC_MAX_RESIDUAL = 0.5  # sample spacings: the median residual of a partly covered cylinder's visible arc
+ARC_MIN_SPAN_DEG = 120.0  # ... which must span this much about its centre
+ARC_MIN_INSIDE = 0.97  # ... and hold this share of the observed region
 MIN_BOUNDARY_SEEN = 0.7  # of the boundary not next to hidden parts, to judge corners
 
 
@@ -319,6 +326,36 @@ def open_boundary(r: Raster) -> float:
     return float(np.mean(cv2.dilate(r.unknown, np.ones((3, 3), np.uint8))[px[:, 1], px[:, 0]] > 0))
 
 
+def visible_arc(r: Raster) -> tuple[float, float, float, float] | None:
+    """The circle through the visible boundary (the region's contour away from unknown parts):
+    (cx, cy, radius, median residual) (m), fitted by least squares twice, the second time
+    without the boundary pixels over three median residuals off (corners, a notch); None when
+    the kept boundary spans less than ``ARC_MIN_SPAN_DEG`` about the centre (a short arc fits
+    any outline) or the circle leaves out part of the observed region."""
+    cont = r.contour()
+    if cont is None:
+        return None
+    px = cont[:, 0, :]
+    free = cv2.dilate(r.unknown, np.ones((5, 5), np.uint8))[px[:, 1], px[:, 0]] == 0
+    xy = r.origin + (px[free] + 0.5) * RASTER_M
+    if len(xy) < 20:
+        return None
+    keep = np.ones(len(xy), bool)
+    for _ in range(2):
+        a = np.c_[2 * xy[keep], np.ones(int(keep.sum()))]
+        (cx, cy, c), *_ = np.linalg.lstsq(a, (xy[keep] ** 2).sum(axis=1), rcond=None)
+        rad = math.sqrt(max(c + cx * cx + cy * cy, 1e-12))
+        res = np.abs(np.hypot(xy[:, 0] - cx, xy[:, 1] - cy) - rad)
+        keep = res <= max(3 * float(np.median(res[keep])), 0.5 * RASTER_M)
+    th = np.sort(np.arctan2(xy[keep, 1] - cy, xy[keep, 0] - cx))
+    span = 2 * math.pi - float(np.max(np.diff(np.r_[th, th[0] + 2 * math.pi])))
+    ys, xs = np.nonzero(r.observed)
+    inside = np.hypot(r.origin[0] + (xs + 0.5) * RASTER_M - cx, r.origin[1] + (ys + 0.5) * RASTER_M - cy) <= rad + RASTER_M
+    if span < math.radians(ARC_MIN_SPAN_DEG) or np.mean(inside) < ARC_MIN_INSIDE:
+        return None
+    return float(cx), float(cy), float(rad), float(np.median(res[keep]))
+
+
 def _local_search(r: Raster, name: str, centroid: np.ndarray, iou: float, scale: float, yaw: float):
     """Coordinate ascent of the IoU of outline ``name`` over its centroid, scale and yaw from a
     start (``LOCAL_STEPS``, each step size until no move helps): a partly unseen object's
@@ -448,6 +485,12 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     if corners is False or scores["cylinder"] >= best - margin["cylinder"]:
         return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", scores["cylinder"], scores,
                             ambiguous, (cx, cy, rad))
+    if hidden and (arc := visible_arc(r)) is not None and arc[3] <= ARC_MAX_RESIDUAL * spacing_m:
+        # partly covered, and what is seen of the outline is a circle's arc: a cylinder (the IoU of a
+        # partial view favours outlines and polygons, free to take the shape of what is left)
+        ax, ay, arad = arc[:3]
+        iou = float(r.ious(r.fill([np.c_[ax + arad * np.cos(ang), ay + arad * np.sin(ang)]]))[0])
+        return FootprintFit(Cylinder(arad, 1.0), Pose2D(ax, ay, 0.0), "cylinder", iou, scores, (), arc[:3])
     if t_iou >= MIN_TEMPLATE_IOU:
         return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores,
                             circle_m=(cx, cy, rad))
