@@ -146,3 +146,18 @@ def test_partly_covered_bowls_and_plates_are_cylinders(covered_round):
         assert truth.name in ("bowl", "plate") and scene.above(truth.id)  # something rests on it
         assert seen.shape.type == "cylinder", (truth.name, seen.name, seen.shape.type)
         assert score.size_err_m <= 0.005, (truth.name, score.size_err_m)
+
+
+def test_a_star_that_fits_like_a_flower_is_reported_as_either():
+    # catalogue development scene 22 (seed 1): a star 0.73 m out whose thin tips are lost; star and
+    # flower fit within noise, so perception names the likelier and warns that it could be the other
+    from lgmcts.perception.catalogue import catalogue_scene
+
+    scene = catalogue_scene(22, seed=1)
+    res = perceive_frame(add_realistic_noise(render_frame(scene), seed=1022))
+    pairs = {o.true_id: o.perceived_id for o in score_scene(scene, res.scene).objects}
+    star = pairs[3]
+    assert scene.obj(3).name == "star"
+    named = {res.scene.obj(star).name}
+    said = [w for w in res.warnings if w.startswith(f"object {star}:")]
+    assert len(said) == 1 and {"star", "flower"} <= named | set(said[0].split(":")[1].split()), said

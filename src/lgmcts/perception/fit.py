@@ -77,6 +77,8 @@ LOCAL_MAX_MOVES = 5
 ARC_MAX_RESIDUAL = 0.5  # sample spacings: the median residual of a partly covered cylinder's visible arc
 ARC_MIN_SPAN_DEG = 120.0  # ... which must span this much about its centre
 ARC_MIN_INSIDE = 0.97  # ... and hold this share of the observed region
+OUTLINE_AMBIGUOUS_IOU = 0.01  # another outline this close to the best: both are reported (the spread of
+# the IoU difference of two outlines within a class on the development scenes: stars vs flowers 0.012 to 0.015)
 MIN_BOUNDARY_SEEN = 0.7  # of the boundary not next to hidden parts, to judge corners
 
 
@@ -492,8 +494,10 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         iou = float(r.ious(r.fill([np.c_[ax + arad * np.cos(ang), ay + arad * np.sin(ang)]]))[0])
         return FootprintFit(Cylinder(arad, 1.0), Pose2D(ax, ay, 0.0), "cylinder", iou, scores, (), arc[:3])
     if t_iou >= MIN_TEMPLATE_IOU:
-        return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores,
-                            circle_m=(cx, cy, rad))
+        close = tuple(k for k in sorted(refined, key=lambda k: -refined[k][0])
+                      if k != t_name and refined[k][0] >= t_iou - OUTLINE_AMBIGUOUS_IOU)
+        return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores, close[:1],
+                            (cx, cy, rad))
     if hidden:  # the outline of what is seen is the visible part only: add the covered part of its hull
         found, _ = cv2.findContours(r.observed | hull, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
         cont = max(found, key=cv2.contourArea)

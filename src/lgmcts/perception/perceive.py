@@ -304,8 +304,8 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
             shape = _with_height(f.shape, height)
         if f.ambiguous:
             warnings.append(f"object {id_of[sid]}: {'a disc' if f.kind == 'cylinder' else f.kind} or "
-                            f"{'a disc' if f.ambiguous[0] == 'cylinder' else f.ambiguous[0]}: the outline's "
-                            "corners are within the noise of this view; named the likelier")
+                            f"{'a disc' if f.ambiguous[0] == 'cylinder' else f.ambiguous[0]}: the outlines "
+                            "fit within the noise of this view; named the likelier")
         if hole is None:
             warnings.append(f"object {id_of[sid]}: its centre is covered, so whether it has a hole (ring or disc) "
                             "cannot be seen")
