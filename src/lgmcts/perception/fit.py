@@ -8,8 +8,11 @@ fitted, and scored by intersection over union (IoU) with the observed region:
 * prism: the outlines of the kitting catalogue (:mod:`lgmcts.scene.catalogue`), scaled to the
   observed area, turned over their symmetry period (8 degree steps on a 2 mm raster; the
   outlines within ``SHORTLIST_IOU`` of the best are refined on the 1 mm raster at 2 degree
-  steps with three scales, then 1/2 and 1/6 degree) and placed by centroid;
-  the best gives the name ("star") and the object frame of that shape. When no outline fits,
+  steps with three scales, then 1/2 and 1/6 degree) and placed by centroid (where
+  ``OPEN_BOUNDARY`` of the boundary is where the view ends, the best are then moved, scaled
+  and turned locally: the seen centroid and area are not the object's);
+  the best gives the name ("star") and the object frame of that shape, and another outline
+  within ``OUTLINE_AMBIGUOUS_IOU`` of it is named in ``ambiguous``. When no outline fits,
   the observed outline itself, simplified (``cv2.approxPolyDP``; its largest piece if it crosses
   itself), framed at its centroid; when objects on top hide much of it, the outline of what is
   seen together with the covered part of its convex hull (the visible part alone is not its
@@ -352,7 +355,8 @@ def visible_arc(r: Raster) -> tuple[float, float, float, float] | None:
     th = np.sort(np.arctan2(xy[keep, 1] - cy, xy[keep, 0] - cx))
     span = 2 * math.pi - float(np.max(np.diff(np.r_[th, th[0] + 2 * math.pi])))
     ys, xs = np.nonzero(r.observed)
-    inside = np.hypot(r.origin[0] + (xs + 0.5) * RASTER_M - cx, r.origin[1] + (ys + 0.5) * RASTER_M - cy) <= rad + RASTER_M
+    seen_xy = r.origin + (np.c_[xs, ys] + 0.5) * RASTER_M
+    inside = np.hypot(seen_xy[:, 0] - cx, seen_xy[:, 1] - cy) <= rad + RASTER_M
     if span < math.radians(ARC_MIN_SPAN_DEG) or np.mean(inside) < ARC_MIN_INSIDE:
         return None
     return float(cx), float(cy), float(rad), float(np.median(res[keep]))
@@ -386,9 +390,9 @@ def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray, may_open: boo
     steps on a ``COARSE_FACTOR`` times coarser raster; those within ``SHORTLIST_IOU`` of the
     best coarse IoU are refined on the full raster. When over ``OPEN_BOUNDARY`` of the region's
     boundary borders unknown parts and nothing lies on the object (``may_open``: with objects on
-    top, outlines free to move overfit what is left of the view), the object may be larger than what is seen and its centroid
-    elsewhere: the best ``LOCAL_TOP`` refined outlines are then moved, scaled and turned by
-    :func:`_local_search`."""
+    top, outlines free to move overfit what is left of the view), the object may be larger than
+    what is seen and its centroid elsewhere: the best ``LOCAL_TOP`` refined outlines are then
+    moved, scaled and turned by :func:`_local_search`."""
     coarse, rc = {}, r.coarse(COARSE_FACTOR)
     for name in _templates():  # all: Hu-moment shortlists (cv2.matchShapes) missed letters
         verts, area, period, tc = _templates()[name]
