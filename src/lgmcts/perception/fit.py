@@ -8,19 +8,32 @@ fitted, and scored by intersection over union (IoU) with the observed region:
 * prism: the outlines of the kitting catalogue (:mod:`lgmcts.scene.catalogue`), scaled to the
   observed area, turned over their symmetry period (8 degree steps on a 2 mm raster; the
   outlines within ``SHORTLIST_IOU`` of the best are refined on the 1 mm raster at 2 degree
-  steps with three scales, then 1/2 and 1/6 degree) and placed by centroid;
-  the best gives the name ("star") and the object frame of that shape. When no outline fits,
+  steps with three scales, then 1/2 and 1/6 degree) and placed by centroid (where
+  ``OPEN_BOUNDARY`` of the boundary is where the view ends, the best are then moved, scaled
+  and turned locally: the seen centroid and area are not the object's);
+  the best gives the name ("star") and the object frame of that shape, and another outline
+  within ``OUTLINE_AMBIGUOUS_IOU`` of it is named in ``ambiguous``. When no outline fits,
   the observed outline itself, simplified (``cv2.approxPolyDP``; its largest piece if it crosses
   itself), framed at its centroid; when objects on top hide much of it, the outline of what is
   seen together with the covered part of its convex hull (the visible part alone is not its
-  footprint).
+  footprint). A partly covered object whose visible outline (away from the covered and unseen
+  parts) is a circle's arc, to within ``ARC_MAX_RESIDUAL`` sample spacings (the median
+  residual: measured on the development scenes, 0.3 to 0.5 for covered cylinders, 0.55 and more
+  for covered hexagons, pentagons, letters and boxes) over at least ``ARC_MIN_SPAN_DEG``, is
+  that circle's cylinder.
 
 The simplest model within ``SIMPLER_MARGIN`` of the best IoU wins (box, then cylinder, then
 prism). A cylinder and a regular outline (hexagon, pentagon, ...) of ``n``-fold symmetry overlap
-too well for IoU to tell them apart under a millimetre of edge noise; when their IoUs are within
-``ROUND_GAP_IOU``, the outline's corners decide: the ``n``-th harmonic of the boundary's radius
-about the centre (a least-squares fit) is that of the outline (at least ``CORNER_FRACTION`` of
-it) or that of a circle (noise only). The outer samples of a surface lie on average half a sample spacing inside its edge;
+too well for either score alone to tell them apart under a millimetre of edge noise; when their
+IoUs are within ``ROUND_GAP_IOU``, two pieces of evidence are added, each in units of its spread:
+the IoU gain of the outline over the circle, and its corners (the ``n``-th harmonic of the
+boundary's radius about the centre, a least-squares fit, as a fraction of the outline's: about 0
+for a circle, about 0.85 for an outline seen through the raster). ``ROUND_EVIDENCE`` holds the
+midpoint between the two classes and the spread of each measure within a class, measured on the
+development scenes (catalogue seed 1, elgr-v1 dev tasks 0-99: 152 discs and rings, 64 hexagons
+and pentagons). The outline wins when the sum is positive; when it lies within
+``ROUND_AMBIGUOUS_Z`` of 0 the fit names the other candidate in ``ambiguous`` (perception
+warns). The outer samples of a surface lie on average half a sample spacing inside its edge;
 ``spacing_m`` (about depth / fx) corrects box and cylinder sizes for it.
 
 Where a higher object covers part of this one, the covered region is *unknown*, not empty:
@@ -54,9 +67,21 @@ SCALES = (0.97, 1.0, 1.03)
 COARSE_FACTOR = 2  # the coarse yaw search runs on 2 mm cells
 SHORTLIST_IOU = 0.1  # outlines this far below the best at coarse yaw steps are not refined
 POLY_SIMPLIFY_M = 0.0015
-ROUND_GAP_IOU = 0.04  # a cylinder and a regular outline this close in IoU: the corners decide
+ROUND_GAP_IOU = 0.04  # a cylinder and a regular outline this close in IoU: the evidence below decides
 ROUND_MIN_SYMMETRY = 5  # outlines of 5-fold or higher symmetry are round enough to be taken for a circle
-CORNER_FRACTION = 0.52  # of the outline's n-th harmonic (tuned on elgr-v1 dev tasks 0-59: discs <= 0.49, hexagons >= 0.56)
+# (midpoint, spread within a class) of the outline's IoU gain over the circle (IoU points) and of
+# its corner ratio; dev means: discs and rings -1.3 and 0.10, hexagons and pentagons +2.6 and 0.83
+ROUND_EVIDENCE = {"iou_gain": (0.65, 0.8), "corners": (0.47, 0.18)}
+ROUND_AMBIGUOUS_Z = 1.0  # evidence sums closer to 0 than this: both names are reported
+OPEN_BOUNDARY = 0.25  # of the boundary next to unknown parts: the object may be larger than seen
+LOCAL_TOP = 2  # ... then the best refined outlines are moved locally:
+LOCAL_STEPS = ((0.002, 2.0, 0.04), (0.0007, 0.7, 0.015))  # (m, deg, scale) per round
+LOCAL_MAX_MOVES = 5
+ARC_MAX_RESIDUAL = 0.5  # sample spacings: the median residual of a partly covered cylinder's visible arc
+ARC_MIN_SPAN_DEG = 120.0  # ... which must span this much about its centre
+ARC_MIN_INSIDE = 0.97  # ... and hold this share of the observed region
+OUTLINE_AMBIGUOUS_IOU = 0.01  # another outline this close to the best: both are reported (the spread of
+# the IoU difference of two outlines within a class on the development scenes: stars vs flowers 0.012 to 0.015)
 MIN_BOUNDARY_SEEN = 0.7  # of the boundary not next to hidden parts, to judge corners
 
 
@@ -70,6 +95,10 @@ class FootprintFit:
         kind: "box", "cylinder", a catalogue outline name ("star"), or "polygon".
         iou: IoU of the fitted footprint with the observed region (covered parts left out).
         scores: IoU per model tried.
+        ambiguous: other kinds the evidence could not rule out (e.g. "cylinder" for a hexagon
+            whose corners are within noise); empty when the choice is clear.
+        circle_m: the circle fitted to the same points, (cx, cy, radius) (m), for a caller that
+            learns more (a hole through the middle: a ring, whatever its corners say).
     """
 
     shape: Shape
@@ -77,6 +106,19 @@ class FootprintFit:
     kind: str
     iou: float
     scores: dict
+    ambiguous: tuple[str, ...] = ()
+    circle_m: tuple[float, float, float] | None = None
+
+    @property
+    def round_outline(self) -> bool:
+        """A catalogue outline round enough (``ROUND_MIN_SYMMETRY``) to be taken for a circle."""
+        return self.kind in _templates() and _outline_harmonic(self.kind)[0] >= ROUND_MIN_SYMMETRY
+
+    def as_cylinder(self) -> "FootprintFit":
+        """The same fit with the circle (``circle_m``) as its footprint."""
+        cx, cy, rad = self.circle_m
+        return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", self.scores["cylinder"],
+                            self.scores, (), self.circle_m)
 
 
 @lru_cache(maxsize=1)
@@ -255,8 +297,23 @@ def corner_ratio(r: "Raster", covered_px: np.ndarray, name: str, scale: float, y
     return float(harmonic(xy, centre, n) @ ref) / (amp * amp * scale)
 
 
+def round_evidence(iou_gain: float, corners: float | None) -> float:
+    """The evidence for a round outline over a circle, in units of each measure's spread within
+    a class (``ROUND_EVIDENCE``): positive for the outline. ``iou_gain``: the outline's IoU minus
+    the circle's; ``corners``: :func:`corner_ratio` (None: the boundary is too hidden to judge,
+    and the IoU gain counts twice).
+
+    >>> round(round_evidence(0.026, 0.83), 1), round(round_evidence(-0.013, 0.10), 1)
+    (4.4, -4.5)
+    """
+    (d_mid, d_sd), (c_mid, c_sd) = ROUND_EVIDENCE["iou_gain"], ROUND_EVIDENCE["corners"]
+    z_iou = (100 * iou_gain - d_mid) / d_sd
+    return 2 * z_iou if corners is None else z_iou + (corners - c_mid) / c_sd
+
+
 def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.ndarray, yaws: np.ndarray):
-    """World vertices (n, k, 2) and origins (n, 2) of an outline at each (scale, yaw), centroid fixed."""
+    """World vertices (n, k, 2) and origins (n, 2) of an outline at each (scale, yaw), its centroid
+    at ``centroid`` ((2,), or (n, 2): one each)."""
     cs, sn = np.cos(yaws)[:, None], np.sin(yaws)[:, None]  # rotations (c, -s; s, c), products written out
     origin = centroid - scales[:, None] * np.hstack([cs * tc[0] + -sn * tc[1], sn * tc[0] + cs * tc[1]])
     vx, vy = verts[:, 0], verts[:, 1]
@@ -264,11 +321,78 @@ def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.
     return world, origin
 
 
-def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray):
+def open_boundary(r: Raster) -> float:
+    """The share of the observed region's boundary that borders the unknown region (hidden
+    from the camera or covered): there the boundary is where the view ends, not the object."""
+    cont = r.contour()
+    if cont is None or not r.unknown.any():
+        return 0.0
+    px = cont[:, 0, :]
+    return float(np.mean(cv2.dilate(r.unknown, np.ones((3, 3), np.uint8))[px[:, 1], px[:, 0]] > 0))
+
+
+def visible_arc(r: Raster) -> tuple[float, float, float, float] | None:
+    """The circle through the visible boundary (the region's contour away from unknown parts):
+    (cx, cy, radius, median residual) (m), fitted by least squares twice, the second time
+    without the boundary pixels over three median residuals off (corners, a notch); None when
+    the kept boundary spans less than ``ARC_MIN_SPAN_DEG`` about the centre (a short arc fits
+    any outline) or the circle leaves out part of the observed region."""
+    cont = r.contour()
+    if cont is None:
+        return None
+    px = cont[:, 0, :]
+    free = cv2.dilate(r.unknown, np.ones((5, 5), np.uint8))[px[:, 1], px[:, 0]] == 0
+    xy = r.origin + (px[free] + 0.5) * RASTER_M
+    if len(xy) < 20:
+        return None
+    keep = np.ones(len(xy), bool)
+    for _ in range(2):
+        a = np.c_[2 * xy[keep], np.ones(int(keep.sum()))]
+        (cx, cy, c), *_ = np.linalg.lstsq(a, (xy[keep] ** 2).sum(axis=1), rcond=None)
+        rad = math.sqrt(max(c + cx * cx + cy * cy, 1e-12))
+        res = np.abs(np.hypot(xy[:, 0] - cx, xy[:, 1] - cy) - rad)
+        keep = res <= max(3 * float(np.median(res[keep])), 0.5 * RASTER_M)
+    th = np.sort(np.arctan2(xy[keep, 1] - cy, xy[keep, 0] - cx))
+    span = 2 * math.pi - float(np.max(np.diff(np.r_[th, th[0] + 2 * math.pi])))
+    ys, xs = np.nonzero(r.observed)
+    seen_xy = r.origin + (np.c_[xs, ys] + 0.5) * RASTER_M
+    inside = np.hypot(seen_xy[:, 0] - cx, seen_xy[:, 1] - cy) <= rad + RASTER_M
+    if span < math.radians(ARC_MIN_SPAN_DEG) or np.mean(inside) < ARC_MIN_INSIDE:
+        return None
+    return float(cx), float(cy), float(rad), float(np.median(res[keep]))
+
+
+def _local_search(r: Raster, name: str, centroid: np.ndarray, iou: float, scale: float, yaw: float):
+    """Coordinate ascent of the IoU of outline ``name`` over its centroid, scale and yaw from a
+    start (``LOCAL_STEPS``, each step size until no move helps): a partly unseen object's
+    observed centroid and area are not its own. Returns (iou, scale, pose, centroid)."""
+    verts, _, _, tc = _templates()[name]
+    c = np.asarray(centroid, dtype=np.float64)
+    for step_m, step_deg, step_s in LOCAL_STEPS:
+        for _ in range(LOCAL_MAX_MOVES):
+            moves = np.array([(step_m, 0, 0, 0), (-step_m, 0, 0, 0), (0, step_m, 0, 0), (0, -step_m, 0, 0),
+                              (0, 0, step_s, 0), (0, 0, -step_s, 0), (0, 0, 0, math.radians(step_deg)),
+                              (0, 0, 0, -math.radians(step_deg))])
+            cents, scales, yaws = c + moves[:, :2], scale * (1 + moves[:, 2]), yaw + moves[:, 3]
+            world, _ = _placed(verts, tc, cents, scales, yaws)
+            ious = r.ious(r.fill(world))
+            k = int(np.argmax(ious))
+            if ious[k] <= iou + 1e-9:
+                break
+            iou, c, scale, yaw = float(ious[k]), cents[k], float(scales[k]), float(yaws[k])
+    _, origin = _placed(verts, tc, c, np.array([scale]), np.array([yaw]))
+    return iou, scale, Pose2D(float(origin[0, 0]), float(origin[0, 1]), wrap_angle(yaw)), c
+
+
+def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray, may_open: bool = True):
     """Best catalogue outline: (iou, name, scale, pose), and {name: (iou, scale, pose)} of
     every refined outline. Every outline is tried at coarse yaw
     steps on a ``COARSE_FACTOR`` times coarser raster; those within ``SHORTLIST_IOU`` of the
-    best coarse IoU are refined on the full raster."""
+    best coarse IoU are refined on the full raster. When over ``OPEN_BOUNDARY`` of the region's
+    boundary borders unknown parts and nothing lies on the object (``may_open``: with objects on
+    top, outlines free to move overfit what is left of the view), the object may be larger than
+    what is seen and its centroid elsewhere: the best ``LOCAL_TOP`` refined outlines are then
+    moved, scaled and turned by :func:`_local_search`."""
     coarse, rc = {}, r.coarse(COARSE_FACTOR)
     for name in _templates():  # all: Hu-moment shortlists (cv2.matchShapes) missed letters
         verts, area, period, tc = _templates()[name]
@@ -291,9 +415,15 @@ def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray):
             ious = r.ious(r.fill(world))
             k = int(np.argmax(ious))
             y, sc = float(grid_y[k]), float(grid_s[k])
-        refined[name] = (float(ious[k]), sc, Pose2D(float(origin[k, 0]), float(origin[k, 1]), wrap_angle(y)))
-        if ious[k] > best[0]:
-            best = (float(ious[k]), name, *refined[name][1:])
+        refined[name] = (float(ious[k]), sc, Pose2D(float(origin[k, 0]), float(origin[k, 1]), wrap_angle(y)), y)
+    if may_open and open_boundary(r) >= OPEN_BOUNDARY:
+        for name in sorted(refined, key=lambda n: -refined[n][0])[:LOCAL_TOP]:
+            iou, sc, _, y = refined[name]
+            refined[name] = _local_search(r, name, centroid, iou, sc, y)[:3] + (y,)
+    refined = {k: v[:3] for k, v in refined.items()}
+    for name, v in refined.items():
+        if v[0] > best[0]:
+            best = (v[0], name, *v[1:])
     return best, refined
 
 
@@ -328,7 +458,8 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     area_px = n_obs + np.count_nonzero(hull)
     ys, xs = np.nonzero(r.observed | hull)
     centroid = r.origin + (np.c_[xs, ys].mean(axis=0) + 0.5) * RASTER_M
-    (t_iou, t_name, t_scale, t_pose), refined = _template_fit(r, area_px * RASTER_M ** 2, centroid)
+    (t_iou, t_name, t_scale, t_pose), refined = _template_fit(r, area_px * RASTER_M ** 2, centroid,
+                                                               may_open=covered is None or covered.is_empty)
     scores["prism"] = t_iou
     best = max(scores.values())
     if best < MIN_FIT_IOU:
@@ -342,22 +473,35 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     # round outlines (hexagon, pentagon, ...) as close to the circle as the best outline: the corners decide
     round_fits = {k: v for k, v in refined.items() if _outline_harmonic(k)[0] >= ROUND_MIN_SYMMETRY
                   and v[0] >= max(scores["cylinder"], t_iou) - ROUND_GAP_IOU}
-    corners = None
+    corners, ambiguous = None, ()
     if round_fits and scores["cylinder"] >= t_iou - ROUND_GAP_IOU:
         covered_px = r.rasterise(covered) if covered is not None and not covered.is_empty else \
             np.zeros_like(r.observed)
+        # the outline with the most of its own corners (by IoU when none can be judged) against the circle
         ratios = {k: corner_ratio(r, covered_px, k, v[1], v[2].yaw) for k, v in round_fits.items()}
-        ratios = {k: v for k, v in ratios.items() if v is not None}
-        if ratios:
-            name = max(ratios, key=ratios.get)
-            corners = name if ratios[name] >= CORNER_FRACTION else False
+        name = max(round_fits, key=lambda k: (ratios[k] is not None, ratios[k] or 0.0, round_fits[k][0]))
+        evidence = round_evidence(round_fits[name][0] - scores["cylinder"], ratios[name])
+        corners = name if evidence > 0 else False
+        if abs(evidence) < ROUND_AMBIGUOUS_Z:
+            ambiguous = ("cylinder",) if corners else (name,)
     if corners:
         t_iou, t_scale, t_pose = refined[corners]
-        return FootprintFit(kitting_shape(corners, t_scale, 1.0), t_pose, corners, t_iou, scores)
+        return FootprintFit(kitting_shape(corners, t_scale, 1.0), t_pose, corners, t_iou, scores, ambiguous,
+                            (cx, cy, rad))
     if corners is False or scores["cylinder"] >= best - margin["cylinder"]:
-        return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", scores["cylinder"], scores)
+        return FootprintFit(Cylinder(rad, 1.0), Pose2D(cx, cy, 0.0), "cylinder", scores["cylinder"], scores,
+                            ambiguous, (cx, cy, rad))
+    if hidden and (arc := visible_arc(r)) is not None and arc[3] <= ARC_MAX_RESIDUAL * spacing_m:
+        # partly covered, and what is seen of the outline is a circle's arc: a cylinder (the IoU of a
+        # partial view favours outlines and polygons, free to take the shape of what is left)
+        ax, ay, arad = arc[:3]
+        iou = float(r.ious(r.fill([np.c_[ax + arad * np.cos(ang), ay + arad * np.sin(ang)]]))[0])
+        return FootprintFit(Cylinder(arad, 1.0), Pose2D(ax, ay, 0.0), "cylinder", iou, scores, (), arc[:3])
     if t_iou >= MIN_TEMPLATE_IOU:
-        return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores)
+        close = tuple(k for k in sorted(refined, key=lambda k: -refined[k][0])
+                      if k != t_name and refined[k][0] >= t_iou - OUTLINE_AMBIGUOUS_IOU)
+        return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores, close[:1],
+                            (cx, cy, rad))
     if hidden:  # the outline of what is seen is the visible part only: add the covered part of its hull
         found, _ = cv2.findContours(r.observed | hull, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
         cont = max(found, key=cv2.contourArea)
