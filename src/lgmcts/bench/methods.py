@@ -123,8 +123,22 @@ def _planner_outcome(result, goals, t0, **kw) -> MethodOutcome:
                          plan_time_s=time.perf_counter() - t0, failure=failure, **kw)
 
 
+def planner_config(config: RunConfig):
+    """The planner's knobs for a run: its budget and, when the method sees a perceived scene,
+    the wider placement clearance that covers the perceived footprints' error
+    (:func:`lgmcts.perception.margins.perceived_clearance_m`)."""
+    from lgmcts.planner import PlannerConfig  # deferred: report/generate commands need no planner
+    from lgmcts.planner.config import PLACEMENT_CLEARANCE_M  # deferred: as above
+
+    if config.perceive == "none":
+        return PlannerConfig(max_iter=config.max_iter)
+    from lgmcts.perception.margins import perceived_clearance_m  # deferred: perception only for --perceive runs
+
+    return PlannerConfig(max_iter=config.max_iter, clearance_m=perceived_clearance_m(PLACEMENT_CLEARANCE_M))
+
+
 def run_lgmcts(task, config: RunConfig) -> MethodOutcome:
-    from lgmcts.planner import PlannerConfig, plan  # deferred: report/generate commands need no planner
+    from lgmcts.planner import plan  # deferred: report/generate commands need no planner
 
     t0 = time.perf_counter()
     parsed = {}
@@ -141,7 +155,7 @@ def run_lgmcts(task, config: RunConfig) -> MethodOutcome:
         parsed = dict(parse_ok=True, goal_match=goals_match(goals, task.goals, task.anchor_choices),
                       embedding_goals=sum("Sentence-BERT" in e.match for e in result.evidence))
     try:
-        result = plan(task.scene, goals, PlannerConfig(max_iter=config.max_iter), seed=config.seed)
+        result = plan(task.scene, goals, planner_config(config), seed=config.seed)
     except LgmctsError as exc:
         return MethodOutcome(goals, None, False, plan_time_s=time.perf_counter() - t0,
                              failure=f"goal: {exc.message}", **parsed)
@@ -149,14 +163,14 @@ def run_lgmcts(task, config: RunConfig) -> MethodOutcome:
 
 
 def run_pmcts(task, config: RunConfig) -> MethodOutcome:
-    from lgmcts.planner import PlannerConfig, plan_to_poses  # deferred: report/generate commands need no planner
+    from lgmcts.planner import plan_to_poses  # deferred: report/generate commands need no planner
 
     t0 = time.perf_counter()
     moved = task.goals.moved_objects
     targets = {i: task.target.pose(i) for i in moved}
     on = {i: task.target.obj(i).on for i in moved if task.target.obj(i).on is not None}
     try:
-        result = plan_to_poses(task.scene, targets, PlannerConfig(max_iter=config.max_iter), seed=config.seed, on=on)
+        result = plan_to_poses(task.scene, targets, planner_config(config), seed=config.seed, on=on)
     except LgmctsError as exc:
         return MethodOutcome(task.goals, None, False, plan_time_s=time.perf_counter() - t0,
                              failure=f"targets: {exc.message}")
@@ -199,6 +213,12 @@ class Evaluation:
     final_scene: object | None = None
 
 
+def _ungrounded(out: MethodOutcome) -> bool:
+    """The method could not use what the camera saw: the parse failed, or the perceived start
+    was not a valid arrangement."""
+    return out.parse_ok is False or (out.failure or "").startswith("infeasible: the start scene is not a valid")
+
+
 def evaluate(task, method: str, config: RunConfig) -> Evaluation:
     """Run ``method`` on ``task``, execute, judge against the ground truth. Never raises."""
     base = {"task": task.id, "suite": task.suite, "method": method}
@@ -211,6 +231,13 @@ def evaluate(task, method: str, config: RunConfig) -> Evaluation:
             look = perceive_task(task, config.perceive, seed=config.seed * 100_003 + task.index)
             seen = look.task
         out = get_method(method)(seen, config)
+        if seen is not task and _ungrounded(out):  # look again, after moving aside what may hide objects
+            from lgmcts.bench.perceived import look_again  # deferred: as above
+
+            again = look_again(task, look, config.perceive, seed=config.seed * 100_003 + task.index)
+            if again is not None:
+                look, seen = again, again.task
+                out = get_method(method)(seen, config)
         if seen is not task and out.plan is not None:  # (after the moves made to look under objects)
             from lgmcts.bench.perceived import plan_in_true_frames  # deferred: as above
 

@@ -42,6 +42,9 @@ PERCEIVE_MODES = ("none", "clean", "realistic", "labelled")
 MATCH_RADIUS_M = 0.03
 MAX_LOOKS = 2  # times the table is seen again after moving objects aside to look under them
 ASIDE_MARGIN_M = 0.02  # an object moved aside keeps this clear of every perceived object
+UNNAMED = "object"  # the name perception gives what it cannot name
+STACK_HEIGHT_RATIO = 1.8  # an object this many times as tall as the flattest may stand on a hidden one
+SECOND_LOOK_SEED = 50  # noise seeds of a second look start this far from the first look's
 
 
 def _compose(a: Pose2D, b: Pose2D) -> Pose2D:
@@ -149,28 +152,71 @@ def perceive_task(task, mode: str, *, seed: int = 0) -> Look:
     (to a free spot of the perceived table, an ``unstack`` move, in its true frame) and the
     table is seen again, at most ``MAX_LOOKS`` times; a lower object, mostly covered, is then
     seen whole. The moves are the plan's prelude."""
+    return _looks(task, task.scene, (), mode, seed=seed, rng=np.random.default_rng(seed))
+
+
+def _move_aside(ids, seen: Scene, truth: Scene, rng: np.random.Generator, purpose: str):
+    """(true-frame moves, true scene after them): ``ids`` (highest first) moved to free spots of the
+    perceived table; objects with something seen above them, or with no free spot, stay."""
     from lgmcts.planner import apply_plan
     from lgmcts.planner.plan import Action, Plan
 
-    truth, prelude = task.scene, []
-    rng = np.random.default_rng(seed)
+    moves, placed = [], seen
+    for i in sorted(ids, key=lambda k: -_top_m(seen, k)):  # the highest first
+        to = _aside(placed, i, rng) if not _under_something(seen, i) else None
+        if to is not None:
+            moves.append(Action(i, seen.pose(i), to, None, purpose))
+            placed = placed.with_pose(i, to)
+    if not moves:
+        return (), truth
+    moved = plan_in_true_frames(Plan("solved", tuple(moves)), seen, truth)
+    return moved.actions, apply_plan(truth, moved)
+
+
+def _looks(task, truth: Scene, prelude: tuple, mode: str, *, seed: int, rng: np.random.Generator) -> Look:
+    """See ``truth``, moving aside what is seen on top of others until nothing is (``MAX_LOOKS``)."""
+    prelude = list(prelude)
     for look in range(MAX_LOOKS + 1):
         seen, hidden = _perceive(truth, mode, seed=seed + look)
         tops = sorted(set(hidden) | {o.id for o in seen.objects if o.on is not None})
         if not tops or look == MAX_LOOKS:
             break
-        moves, placed = [], seen
-        for i in sorted(tops, key=lambda k: -_top_m(seen, k)):  # the highest first
-            to = _aside(placed, i, rng) if not _under_something(seen, i) else None
-            if to is not None:
-                moves.append(Action(i, seen.pose(i), to, None, "unstack"))
-                placed = placed.with_pose(i, to)
+        moves, truth = _move_aside(tops, seen, truth, rng, "unstack")
         if not moves:
             break
-        moved = plan_in_true_frames(Plan("solved", tuple(moves)), seen, truth)
-        prelude += list(moved.actions)
-        truth = apply_plan(truth, moved)
+        prelude += list(moves)
     return Look(replace(task, scene=seen), truth, tuple(prelude))
+
+
+def doubtful_objects(seen: Scene) -> tuple[int, ...]:
+    """Perceived objects that may hide or swallow others, the ones to move aside when the
+    instruction cannot be grounded in what was seen: objects the camera could not name
+    (``"object"``: often two touching objects of one colour seen as one), objects standing at
+    least ``STACK_HEIGHT_RATIO`` times as tall as the flattest one (perhaps one on top of a
+    hidden other), and objects whose perceived footprints overlap (one may rest on the other)."""
+    from lgmcts.scene.geometry import find_overlaps  # deferred: geometry with the moves it serves
+
+    if not seen.objects:
+        return ()
+    flattest = min(o.height for o in seen.objects)
+    out = {o.id for o in seen.objects if o.name == UNNAMED or o.height >= STACK_HEIGHT_RATIO * flattest}
+    for a, b, _ in find_overlaps(seen):
+        out |= {a, b}
+    return tuple(sorted(out))
+
+
+def look_again(task, look: Look, mode: str, *, seed: int) -> Look | None:
+    """A second look after the method could not use the first (its instruction named what the
+    camera did not see, or the perceived start was not a valid arrangement): the
+    :func:`doubtful_objects` are moved aside (``relocate`` moves, true frames, added to the prelude)
+    and the table is seen again (with the look under stacks of :func:`perceive_task`).
+    None when there is nothing doubtful or nothing could be moved."""
+    rng = np.random.default_rng([seed, 1])
+    seen = look.task.scene
+    moves, truth = _move_aside(doubtful_objects(seen), seen, look.truth, rng, "relocate")
+    if not moves:
+        return None
+    return _looks(task, truth, look.prelude + tuple(moves), mode, seed=seed + SECOND_LOOK_SEED, rng=rng)
 
 
 def plan_in_true_frames(plan, perceived: Scene, truth: Scene):

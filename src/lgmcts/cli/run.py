@@ -68,7 +68,9 @@ def run(args) -> int:
     from lgmcts.language import parse
     from lgmcts.perception.camera import load_camera
     from lgmcts.perception.io import atomic_write_text
+    from lgmcts.perception.margins import perceived_clearance_m
     from lgmcts.planner import PlannerConfig, plan, save_plan
+    from lgmcts.planner.config import PLACEMENT_CLEARANCE_M
     from lgmcts.scene.io import scene_to_dict
 
     perceived = perceive_args(args)
@@ -77,7 +79,9 @@ def run(args) -> int:
     scene = perceived.scene
     parsed = parse(args.instruction, scene, llm=args.llm, base_url=args.base_url)
     goals = parsed.goals
-    result = plan(scene, goals, PlannerConfig(max_iter=args.max_iter), seed=args.seed)
+    # the plan keeps the clearance that covers the perceived footprints' error (perception.margins)
+    result = plan(scene, goals, PlannerConfig(max_iter=args.max_iter,
+                                              clearance_m=perceived_clearance_m(PLACEMENT_CLEARANCE_M)), seed=args.seed)
     out = Path(args.out) if args.out else None
     report = {"perceived_objects": len(scene.objects), "warnings": list(perceived.warnings),
               "goals": [g.describe() for g in goals.goals], "plan": result.status,

@@ -1,0 +1,141 @@
+"""Why tasks fail when the planner sees the perceived scene: one line per failed task, with its cause.
+
+    MUJOCO_GL=egl python benchmarks/perceive_losses.py RUN_DIR [--true TRUE_RUN_DIR] [--json]
+
+RUN_DIR is a ``lgmcts bench run ... --perceive clean|realistic|labelled`` directory. For every
+failed record, the task is generated again and seen again exactly as the run saw it
+(:func:`lgmcts.bench.perceived.perceive_task`, same seed), and the failure is put in one of
+the causes of :data:`CAUSES`:
+
+* ``parse: missed``: an object the ground-truth goal names (member or anchor) was not perceived;
+* ``parse: misnamed``: such an object was perceived under another name or colour;
+* ``parse: other``: the parse failed although every goal object was perceived as it is;
+* ``wrong goal``: the parse succeeded but differs from the ground truth;
+* ``collision``: execution met another object (the fit error of the two footprints is printed:
+  how far the true outline reaches beyond the perceived one, in mm);
+* ``misfit pose``: the right goal, executed, but the true end misses it (the pose error of
+  the goal objects is printed);
+* ``unsettled``, ``other exec``, ``unsolved``, ``crash``: as the record says.
+
+With ``--true`` a run of the same tasks on true scenes is read too, and tasks that fail there
+as well are marked ``(fails on true scenes too)``. The counts per cause close the output.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import re
+import sys
+from collections import Counter
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+from lgmcts.bench import get_suite  # noqa: E402
+from lgmcts.bench.perceived import perceive_task  # noqa: E402
+from lgmcts.scene.geometry import object_footprint_at  # noqa: E402
+
+CAUSES = ("parse: missed", "parse: misnamed", "parse: other", "wrong goal", "collision", "misfit pose",
+          "unsettled", "other exec", "unsolved", "crash")
+
+
+def goal_objects(task) -> set[int]:
+    """Ids the ground-truth goal names: members, anchors and every acceptable "one X" anchor."""
+    ids = set()
+    for k, g in enumerate(task.goals.goals):
+        ids |= set(g.objects)
+        if g.anchor is not None:
+            ids |= set(task.anchor_choices.get(k, (g.anchor,)))
+    return ids
+
+
+def reach_beyond_mm(true_obj, seen_obj) -> float:
+    """How far (mm) the true outline reaches outside the perceived one (0 when inside)."""
+    t = object_footprint_at(true_obj, true_obj.pose)
+    s = object_footprint_at(seen_obj, seen_obj.pose)
+    return 1000.0 * t.hausdorff_distance(t.intersection(s)) if t.intersects(s) else math.inf
+
+
+def pose_error(true_obj, seen_obj) -> str:
+    d = math.hypot(true_obj.pose.x - seen_obj.pose.x, true_obj.pose.y - seen_obj.pose.y)
+    return f"{true_obj.id}:{d * 1000:.1f}mm"
+
+
+def classify(task, rec: dict, config: dict) -> tuple[str, str]:
+    """(cause, detail) of one failed record."""
+    failure = rec["failure"] or ""
+    kind = failure.split(":", 1)[0]
+    if kind == "crash":
+        return "crash", failure
+    if kind in ("unsolved", "goal", "budget", "infeasible"):
+        return "unsolved", failure
+    look = perceive_task(task, config["perceive"], seed=config["seed"] * 100_003 + task.index)
+    seen, truth = look.task.scene, look.truth
+    wanted = goal_objects(task)
+    missed = sorted(i for i in wanted if not seen.has(i))
+    misnamed = [(i, f"{truth.obj(i).color} {truth.obj(i).name}", f"{seen.obj(i).color} {seen.obj(i).name}")
+                for i in sorted(wanted) if seen.has(i) and (seen.obj(i).name, seen.obj(i).color)
+                != (truth.obj(i).name, truth.obj(i).color)]
+    invented = sorted(set(seen.ids) - set(truth.ids))
+    about = (f"missed {missed} " if missed else "") + \
+            (f"misnamed {['%d %s -> %s' % m for m in misnamed]} " if misnamed else "") + \
+            (f"invented {invented} " if invented else "")
+    if kind == "parse":
+        cause = "parse: missed" if missed else "parse: misnamed" if misnamed else "parse: other"
+        return cause, about + failure
+    if rec.get("goal_match") is False:
+        return "wrong goal", about + failure
+    if "collision" in failure:
+        named = [int(i) for i in re.findall(r"\(id (\d+)\)", failure)]
+        reach = [f"{i}:{reach_beyond_mm(truth.obj(i), seen.obj(i)):.2f}mm" for i in named
+                 if truth.has(i) and seen.has(i)]
+        return "collision", f"{failure} | true outline beyond perceived: {reach}"
+    if "unsettled" in failure:
+        return "unsettled", failure
+    if kind in ("semantic",):
+        errs = [pose_error(truth.obj(i), seen.obj(i)) for i in sorted(wanted) if seen.has(i) and truth.has(i)]
+        return "misfit pose", f"{failure} | start pose error {errs}"
+    return "other exec", failure
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run_dir")
+    ap.add_argument("--true", dest="true_dir", help="a run of the same tasks on true scenes")
+    ap.add_argument("--json", action="store_true", help="one JSON line per failed task")
+    args = ap.parse_args(argv)
+    history = json.load(open(os.path.join(args.run_dir, "run.json"), encoding="utf-8"))
+    config = (history[-1] if isinstance(history, list) else history)["config"]
+    if config.get("perceive", "none") == "none":
+        print("error: the run did not perceive (--perceive none)", file=sys.stderr)
+        return 2
+    recs = [json.loads(line) for line in open(os.path.join(args.run_dir, "results.jsonl"), encoding="utf-8")]
+    true_fail = set()
+    if args.true_dir:
+        for line in open(os.path.join(args.true_dir, "results.jsonl"), encoding="utf-8"):
+            r = json.loads(line)
+            if r["failure"]:
+                true_fail.add(r["task"])
+    counts = Counter()
+    for rec in recs:
+        if not rec["failure"]:
+            continue
+        suite = get_suite(rec["suite"])
+        task = suite.generate(int(rec["task"].rsplit("-", 1)[1]))
+        cause, detail = classify(task, rec, config)
+        counts[cause] += 1
+        both = " (fails on true scenes too)" if rec["task"] in true_fail else ""
+        if args.json:
+            print(json.dumps({"task": rec["task"], "cause": cause, "detail": detail, "true_fails": bool(both)}))
+        else:
+            print(f"{rec['task']}  [{cause}]{both}  {task.instruction!r}\n    {detail[:400]}")
+    done = len(recs)
+    print(f"{done} tasks, {done - sum(counts.values())} succeeded; failures by cause: "
+          + ", ".join(f"{c} {counts[c]}" for c in CAUSES if counts[c]))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
