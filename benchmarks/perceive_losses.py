@@ -1,6 +1,7 @@
 """Why tasks fail when the planner sees the perceived scene: one line per failed task, with its cause.
 
     MUJOCO_GL=egl python benchmarks/perceive_losses.py RUN_DIR [--true TRUE_RUN_DIR] [--json]
+    MUJOCO_GL=egl python benchmarks/perceive_losses.py --outline N [--split dev]
 
 RUN_DIR is a ``lgmcts bench run ... --perceive clean|realistic|labelled`` directory. For every
 failed record, the task is generated again and seen again exactly as the run saw it
@@ -16,6 +17,14 @@ the causes of :data:`CAUSES`:
 * ``misfit pose``: the right goal, executed, but the true end misses it (the pose error of
   the goal objects is printed);
 * ``unsettled``, ``other exec``, ``unsolved``, ``crash``: as the record says.
+
+A record whose first look left the instruction ungrounded is classified on the second look
+(:func:`lgmcts.bench.perceived.look_again`), as the run made it.
+
+``--outline N`` measures instead the outline error behind
+:data:`lgmcts.perception.margins.OUTLINE_ERROR_M`: over the first N tasks of the split, seen
+as ``realistic`` runs see them, how far each true footprint reaches outside its perceived one
+(objects seen whole: nothing above them, and named), as median, p90, p95, p99 and maximum.
 
 With ``--true`` a run of the same tasks on true scenes is read too, and tasks that fail there
 as well are marked ``(fails on true scenes too)``. The counts per cause close the output.
@@ -34,8 +43,11 @@ from collections import Counter
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 from lgmcts.bench import get_suite  # noqa: E402
-from lgmcts.bench.perceived import perceive_task  # noqa: E402
-from lgmcts.scene.geometry import object_footprint_at  # noqa: E402
+from lgmcts.bench.perceived import UNNAMED, look_again, perceive_task  # noqa: E402
+from lgmcts.perception.margins import outline_excess_m  # noqa: E402
+from lgmcts.errors import LgmctsError  # noqa: E402
+from lgmcts.language import parse  # noqa: E402
+from lgmcts.scene.geometry import arrangement_problems, object_footprint_at  # noqa: E402
 
 CAUSES = ("parse: missed", "parse: misnamed", "parse: other", "wrong goal", "collision", "misfit pose",
           "unsettled", "other exec", "unsolved", "crash")
@@ -55,12 +67,38 @@ def reach_beyond_mm(true_obj, seen_obj) -> float:
     """How far (mm) the true outline reaches outside the perceived one (0 when inside)."""
     t = object_footprint_at(true_obj, true_obj.pose)
     s = object_footprint_at(seen_obj, seen_obj.pose)
-    return 1000.0 * t.hausdorff_distance(t.intersection(s)) if t.intersects(s) else math.inf
+    return 1000.0 * outline_excess_m(t, s)
 
 
 def pose_error(true_obj, seen_obj) -> str:
     d = math.hypot(true_obj.pose.x - seen_obj.pose.x, true_obj.pose.y - seen_obj.pose.y)
     return f"{true_obj.id}:{d * 1000:.1f}mm"
+
+
+def grounded(task, seen) -> bool:
+    """Whether the instruction parses on the perceived scene and that scene is a valid arrangement
+    (otherwise :func:`lgmcts.bench.methods.evaluate` looks a second time)."""
+    try:
+        parse(task.instruction, seen)
+    except LgmctsError:
+        return False
+    return not arrangement_problems(seen)
+
+
+def outline_errors(split: str, n: int) -> list[float]:
+    """Outline errors (m) of the objects seen whole on the first ``n`` tasks of ``split``."""
+    suite = get_suite("elgr-v1")
+    out = []
+    for index in suite.split(split)[:n]:
+        task = suite.generate(index)
+        look = perceive_task(task, "realistic", seed=index)
+        seen, truth = look.task.scene, look.truth
+        for o in truth.objects:
+            if not seen.has(o.id) or truth.above(o.id) or seen.obj(o.id).name == UNNAMED:
+                continue
+            q = seen.obj(o.id)
+            out.append(outline_excess_m(object_footprint_at(o, o.pose), object_footprint_at(q, q.pose)))
+    return out
 
 
 def classify(task, rec: dict, config: dict) -> tuple[str, str]:
@@ -71,7 +109,10 @@ def classify(task, rec: dict, config: dict) -> tuple[str, str]:
         return "crash", failure
     if kind in ("unsolved", "goal", "budget", "infeasible"):
         return "unsolved", failure
-    look = perceive_task(task, config["perceive"], seed=config["seed"] * 100_003 + task.index)
+    seed = config["seed"] * 100_003 + task.index
+    look = perceive_task(task, config["perceive"], seed=seed)
+    if not grounded(task, look.task.scene):  # the run looked again, as evaluate() does
+        look = look_again(task, look, config["perceive"], seed=seed) or look
     seen, truth = look.task.scene, look.truth
     wanted = goal_objects(task)
     missed = sorted(i for i in wanted if not seen.has(i))
@@ -102,10 +143,22 @@ def classify(task, rec: dict, config: dict) -> tuple[str, str]:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("run_dir")
+    ap.add_argument("run_dir", nargs="?")
+    ap.add_argument("--outline", type=int, metavar="N", help="measure the outline error on N tasks instead")
+    ap.add_argument("--split", default="dev", choices=["dev", "test"])
     ap.add_argument("--true", dest="true_dir", help="a run of the same tasks on true scenes")
     ap.add_argument("--json", action="store_true", help="one JSON line per failed task")
     args = ap.parse_args(argv)
+    if args.outline:
+        import numpy as np
+
+        errs = np.array([e for e in outline_errors(args.split, args.outline) if math.isfinite(e)]) * 1000.0
+        q = np.percentile(errs, [50, 90, 95, 99, 100])
+        print(json.dumps({"split": args.split, "tasks": args.outline, "objects": len(errs),
+                          **{k: round(float(v), 2) for k, v in zip(("median_mm", "p90_mm", "p95_mm", "p99_mm", "max_mm"), q)}}))
+        return 0
+    if not args.run_dir:
+        ap.error("give RUN_DIR or --outline N")
     history = json.load(open(os.path.join(args.run_dir, "run.json"), encoding="utf-8"))
     config = (history[-1] if isinstance(history, list) else history)["config"]
     if config.get("perceive", "none") == "none":

@@ -16,9 +16,16 @@ the rigid motion planned for its perceived frame, which carries its true outline
 
 >>> round(perceived_clearance_m(0.003), 6)
 0.009
+>>> from shapely.geometry import box
+>>> round(outline_excess_m(box(0, 0, 0.05, 0.05), box(0.001, 0, 0.05, 0.05)), 6)  # 1 mm cut off one side
+0.001
 """
 
 from __future__ import annotations
+
+import math
+
+from shapely.geometry import Polygon
 
 OUTLINE_ERROR_M = 0.003  # m: ~p99 of how far a true outline reaches beyond its perceived footprint (realistic noise)
 
@@ -28,3 +35,12 @@ def perceived_clearance_m(clearance_m: float) -> float:
     planner keeps between true footprints) plus ``2 * OUTLINE_ERROR_M`` (each of the two
     footprints may be that much too small)."""
     return float(clearance_m) + 2.0 * OUTLINE_ERROR_M
+
+
+def outline_excess_m(true_fp: Polygon, seen_fp: Polygon) -> float:
+    """How far (m) the true footprint reaches outside the perceived one: the largest distance
+    from a point of ``true_fp`` to ``seen_fp`` (0 when it lies inside; inf when they do not meet).
+    Both in the world frame."""
+    if not true_fp.intersects(seen_fp):
+        return math.inf
+    return float(true_fp.hausdorff_distance(true_fp.intersection(seen_fp)))

@@ -1,0 +1,102 @@
+"""Planning on what the camera saw: the clearance that covers the fit error, and the second look
+when the instruction cannot be grounded in the first."""
+
+import math
+
+import numpy as np
+import pytest
+
+from lgmcts.bench import get_suite
+from lgmcts.bench.methods import MethodOutcome, RunConfig, _ungrounded, evaluate, planner_config
+from lgmcts.bench.perceived import doubtful_objects, look_again, perceive_task
+from lgmcts.perception.margins import OUTLINE_ERROR_M, outline_excess_m, perceived_clearance_m
+from lgmcts.planner.config import PLACEMENT_CLEARANCE_M
+from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
+from lgmcts.scene.geometry import object_footprint_at
+
+
+def test_plans_on_perceived_scenes_keep_twice_the_outline_error_more_clearance():
+    assert planner_config(RunConfig(perceive="none")).clearance_m == PLACEMENT_CLEARANCE_M
+    for mode in ("clean", "realistic", "labelled"):
+        got = planner_config(RunConfig(perceive=mode, max_iter=77))
+        assert got.max_iter == 77
+        assert math.isclose(got.clearance_m, PLACEMENT_CLEARANCE_M + 2 * OUTLINE_ERROR_M)
+    assert math.isclose(perceived_clearance_m(0.001), 0.001 + 2 * OUTLINE_ERROR_M)
+
+
+def test_outline_excess_is_how_far_the_truth_sticks_out():
+    from shapely.geometry import box
+
+    true_fp = box(0.0, 0.0, 0.04, 0.04)
+    assert outline_excess_m(true_fp, box(-0.01, -0.01, 0.05, 0.05)) == 0.0  # inside: nothing sticks out
+    assert math.isclose(outline_excess_m(true_fp, box(0.0, 0.0, 0.04, 0.037)), 0.003)
+    assert math.isclose(outline_excess_m(true_fp, box(0.002, 0.0, 0.04, 0.037)), math.hypot(0.002, 0.003))
+    assert outline_excess_m(true_fp, box(0.1, 0.1, 0.2, 0.2)) == math.inf
+
+
+@pytest.fixture(scope="module")
+def dev_looks():
+    suite = get_suite("elgr-v1")
+    return [(i, perceive_task(suite.generate(i), "realistic", seed=i)) for i in (1, 2, 3)]
+
+
+def test_the_documented_outline_error_covers_what_the_camera_gets_wrong(dev_looks):
+    errs = []
+    for _, look in dev_looks:
+        seen, truth = look.task.scene, look.truth
+        for o in truth.objects:
+            if seen.has(o.id) and not truth.above(o.id) and seen.obj(o.id).name != "object":
+                q = seen.obj(o.id)
+                errs.append(outline_excess_m(object_footprint_at(o, o.pose), object_footprint_at(q, q.pose)))
+    assert len(errs) >= 20
+    assert np.percentile(errs, 95) <= OUTLINE_ERROR_M  # the bound the clearance is made of
+    assert max(errs) <= 1.5 * OUTLINE_ERROR_M
+    assert np.median(errs) >= 0.2 * OUTLINE_ERROR_M  # not a bound far above the error (the margin costs room)
+
+
+def _obj(i, name, height, x, y, size=0.04):
+    return SceneObject(i, name, "red", Box((size, size, height)), Pose2D(x, y))
+
+
+def test_doubtful_objects_are_the_unnamed_the_tall_and_the_overlapping():
+    seen = Scene(Workspace(), (
+        _obj(0, "square", 0.018, 0.35, -0.2),
+        _obj(1, "object", 0.018, 0.45, -0.2),  # could not be named
+        _obj(2, "block", 0.036, 0.55, -0.2),  # twice as tall as the flattest: perhaps on a hidden one
+        _obj(3, "square", 0.03, 0.65, -0.2),  # taller, but less than STACK_HEIGHT_RATIO times
+        _obj(4, "square", 0.018, 0.45, 0.1),
+        _obj(5, "square", 0.018, 0.48, 0.1),  # overlaps 4 by 10 mm
+    ))
+    assert doubtful_objects(seen) == (1, 2, 4, 5)
+    assert doubtful_objects(Scene(Workspace(), (_obj(0, "square", 0.018, 0.4, 0.0),))) == ()
+
+
+def test_only_an_ungrounded_method_looks_again():
+    assert _ungrounded(MethodOutcome(parse_ok=False, failure="parse: no object in the scene is 'the stars'."))
+    assert _ungrounded(MethodOutcome(parse_ok=True, failure="infeasible: the start scene is not a valid "
+                                                           "arrangement and no goal moves the objects involved: x"))
+    assert not _ungrounded(MethodOutcome(parse_ok=True, failure="unsolved: budget"))
+    assert not _ungrounded(MethodOutcome(parse_ok=True, plan_ok=True))
+
+
+def test_a_square_standing_on_a_hidden_flower_is_moved_aside_on_the_second_look():
+    # dev task 304: a cyan square lies on a pink flower it hides whole; the camera sees one block,
+    # 36 mm tall, on the table, and "the flowers" are two: too few for a circle
+    task = get_suite("elgr-v1").generate(304)
+    assert task.scene.obj(2).on == 7
+    first = perceive_task(task, "realistic", seed=304)
+    assert not first.task.scene.has(7) and first.prelude == ()
+    again = look_again(task, first, "realistic", seed=304)
+    assert again is not None and [a.object for a in again.prelude] == [2]
+    assert again.truth.obj(2).on is None  # moved to the table, in its true frame
+    seen = again.task.scene
+    assert seen.has(7) and seen.obj(7).name == "flower" and seen.obj(7).color == "pink"
+
+
+@pytest.mark.parametrize("index", [572])
+def test_a_move_next_to_a_footprint_fitted_too_small_no_longer_collides(index):
+    # dev task 572: with the true scenes' 3 mm clearance, the olive cross was placed 3.05 mm from
+    # the perceived purple cross, and 0 mm from the true one (exec collision)
+    task = get_suite("elgr-v1").generate(index)
+    rec = evaluate(task, "lgmcts", RunConfig(execute="fast", perceive="realistic")).record
+    assert rec["exec_ok"] is True, rec["failure"]
