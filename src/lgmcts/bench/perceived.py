@@ -44,6 +44,7 @@ MAX_LOOKS = 2  # times the table is seen again after moving objects aside to loo
 ASIDE_MARGIN_M = 0.02  # an object moved aside keeps this clear of every perceived object
 UNNAMED = "object"  # the name perception gives what it cannot name
 STACK_HEIGHT_RATIO = 1.8  # an object this many times as tall as the flattest may stand on a hidden one
+POOR_FIT_IOU = 0.76  # a fit below this IoU with its region is doubtful (dev: merged pairs 0.69-0.75, whole objects >= 0.77)
 SECOND_LOOK_SEED = 50  # noise seeds of a second look start this far from the first look's
 
 
@@ -72,20 +73,27 @@ def match_ids(perceived: Scene, truth: Scene) -> dict[int, int]:
     return {p[r].id: t[c].id for r, c in zip(rows, cols) if cost[r, c] <= MATCH_RADIUS_M}
 
 
-def relabel(perceived: Scene, truth: Scene) -> Scene:
-    """The perceived scene with matched objects under their true ids (others get fresh ids)."""
+def _new_ids(perceived: Scene, truth: Scene) -> dict[int, int]:
+    """Perceived id -> id in the relabelled scene (:func:`relabel`)."""
     ids = match_ids(perceived, truth)
     fresh = max([o.id for o in truth.objects] + [-1]) + 1
     for o in perceived.objects:
         if o.id not in ids:
             ids[o.id] = fresh
             fresh += 1
+    return ids
+
+
+def relabel(perceived: Scene, truth: Scene) -> Scene:
+    """The perceived scene with matched objects under their true ids (others get fresh ids)."""
+    ids = _new_ids(perceived, truth)
     objs = [replace(o, id=ids[o.id], on=ids[o.on] if o.on is not None else None) for o in perceived.objects]
     return perceived.with_objects(objs)
 
 
 def _perceive(scene: Scene, mode: str, *, seed: int):
-    """(perceived scene with true ids, perceived ids of objects with something hidden under them)."""
+    """(perceived scene with true ids, ids of objects with something hidden under them, ids of
+    objects whose fit explains less than ``POOR_FIT_IOU`` of their region)."""
     # deferred: perception renders with MuJoCo (~0.8 s to import); only --perceive runs need it
     from lgmcts.perception.noise import apply_noise
     from lgmcts.perception.perceive import perceive_frame
@@ -100,7 +108,9 @@ def _perceive(scene: Scene, mode: str, *, seed: int):
     if mode == "labelled":  # names from a (simulated) object detector: the true name of each found object
         seen = seen.with_objects(replace(o, name=scene.obj(o.id).name) if scene.has(o.id) else o
                                  for o in seen.objects)
-    return seen, tuple(ids[i] for i in res.hidden_under if i in ids)
+    new = _new_ids(res.scene, scene)
+    poor = tuple(sorted(new[p.object_id] for p in res.objects if p.iou < POOR_FIT_IOU and p.object_id in new))
+    return seen, tuple(ids[i] for i in res.hidden_under if i in ids), poor
 
 
 def perceive_scene(scene: Scene, mode: str, *, seed: int = 0) -> Scene:
@@ -116,11 +126,14 @@ class Look:
         task: the task with the perceived start scene (the one after ``prelude``).
         truth: the true scene that was perceived (the task's start with ``prelude`` applied).
         prelude: moves made to look under objects (true frames), to run before the plan.
+        poor_fits: ids of objects in the last look whose outline fits their region poorly
+            (IoU below ``POOR_FIT_IOU``: often two touching objects seen as one).
     """
 
     task: object
     truth: Scene
     prelude: tuple = ()
+    poor_fits: tuple = ()
 
 
 def _top_m(scene: Scene, obj_id: int) -> float:
@@ -177,7 +190,7 @@ def _looks(task, truth: Scene, prelude: tuple, mode: str, *, seed: int, rng: np.
     """See ``truth``, moving aside what is seen on top of others until nothing is (``MAX_LOOKS``)."""
     prelude = list(prelude)
     for look in range(MAX_LOOKS + 1):
-        seen, hidden = _perceive(truth, mode, seed=seed + look)
+        seen, hidden, poor = _perceive(truth, mode, seed=seed + look)
         tops = sorted(set(hidden) | {o.id for o in seen.objects if o.on is not None})
         if not tops or look == MAX_LOOKS:
             break
@@ -185,21 +198,23 @@ def _looks(task, truth: Scene, prelude: tuple, mode: str, *, seed: int, rng: np.
         if not moves:
             break
         prelude += list(moves)
-    return Look(replace(task, scene=seen), truth, tuple(prelude))
+    return Look(replace(task, scene=seen), truth, tuple(prelude), poor)
 
 
-def doubtful_objects(seen: Scene) -> tuple[int, ...]:
+def doubtful_objects(seen: Scene, poor_fits=()) -> tuple[int, ...]:
     """Perceived objects that may hide or swallow others, the ones to move aside when the
     instruction cannot be grounded in what was seen: objects the camera could not name
     (``"object"``: often two touching objects of one colour seen as one), objects standing at
     least ``STACK_HEIGHT_RATIO`` times as tall as the flattest one (perhaps one on top of a
-    hidden other), and objects whose perceived footprints overlap (one may rest on the other)."""
+    hidden other), objects whose perceived footprints overlap (one may rest on the other), and
+    the ``poor_fits`` (ids whose outline explains their region poorly, as :class:`Look` lists them)."""
     from lgmcts.scene.geometry import find_overlaps  # deferred: geometry with the moves it serves
 
     if not seen.objects:
         return ()
     flattest = min(o.height for o in seen.objects)
     out = {o.id for o in seen.objects if o.name == UNNAMED or o.height >= STACK_HEIGHT_RATIO * flattest}
+    out |= {i for i in poor_fits if seen.has(i)}
     for a, b, _ in find_overlaps(seen):
         out |= {a, b}
     return tuple(sorted(out))
@@ -213,7 +228,7 @@ def look_again(task, look: Look, mode: str, *, seed: int) -> Look | None:
     None when there is nothing doubtful or nothing could be moved."""
     rng = np.random.default_rng([seed, 1])
     seen = look.task.scene
-    moves, truth = _move_aside(doubtful_objects(seen), seen, look.truth, rng, "relocate")
+    moves, truth = _move_aside(doubtful_objects(seen, look.poor_fits), seen, look.truth, rng, "relocate")
     if not moves:
         return None
     return _looks(task, truth, look.prelude + tuple(moves), mode, seed=seed + SECOND_LOOK_SEED, rng=rng)
