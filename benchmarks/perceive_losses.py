@@ -101,8 +101,9 @@ def outline_errors(split: str, n: int) -> list[float]:
     return out
 
 
-def classify(task, rec: dict, config: dict) -> tuple[str, str]:
-    """(cause, detail) of one failed record."""
+def classify(task, rec: dict, config: dict, *, second_look: bool = True) -> tuple[str, str]:
+    """(cause, detail) of one failed record (``second_look`` False: of a run made before the
+    benchmark looked a second time)."""
     failure = rec["failure"] or ""
     kind = failure.split(":", 1)[0]
     if kind == "crash":
@@ -111,7 +112,7 @@ def classify(task, rec: dict, config: dict) -> tuple[str, str]:
         return "unsolved", failure
     seed = config["seed"] * 100_003 + task.index
     look = perceive_task(task, config["perceive"], seed=seed)
-    if not grounded(task, look.task.scene):  # the run looked again, as evaluate() does
+    if second_look and not grounded(task, look.task.scene):  # the run looked again, as evaluate() does
         look = look_again(task, look, config["perceive"], seed=seed) or look
     seen, truth = look.task.scene, look.truth
     wanted = goal_objects(task)
@@ -148,6 +149,7 @@ def main(argv=None) -> int:
     ap.add_argument("--split", default="dev", choices=["dev", "test"])
     ap.add_argument("--true", dest="true_dir", help="a run of the same tasks on true scenes")
     ap.add_argument("--json", action="store_true", help="one JSON line per failed task")
+    ap.add_argument("--one-look", action="store_true", help="the run was made before the second look existed")
     args = ap.parse_args(argv)
     if args.outline:
         import numpy as np
@@ -177,7 +179,7 @@ def main(argv=None) -> int:
             continue
         suite = get_suite(rec["suite"])
         task = suite.generate(int(rec["task"].rsplit("-", 1)[1]))
-        cause, detail = classify(task, rec, config)
+        cause, detail = classify(task, rec, config, second_look=not args.one_look)
         counts[cause] += 1
         both = " (fails on true scenes too)" if rec["task"] in true_fail else ""
         if args.json:

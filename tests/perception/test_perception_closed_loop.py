@@ -100,3 +100,48 @@ def test_a_move_next_to_a_footprint_fitted_too_small_no_longer_collides(index):
     task = get_suite("elgr-v1").generate(index)
     rec = evaluate(task, "lgmcts", RunConfig(execute="fast", perceive="realistic")).record
     assert rec["exec_ok"] is True, rec["failure"]
+
+
+def _kit(i, name, x, y, yaw=0.0, across=0.05):
+    from lgmcts.bench.objects import kitting_shape
+
+    return SceneObject(i, name, "red", kitting_shape(name, across), Pose2D(x, y, yaw))
+
+
+def test_a_symmetric_outline_leaves_its_frame_in_doubt_when_the_origin_is_off_its_centroid():
+    from lgmcts.perception.margins import frame_alternatives
+    from lgmcts.scene.geometry import object_footprint_at
+
+    tri = _kit(0, "triangle", 0.5, 0.1, 0.4)
+    alts = frame_alternatives(tri)
+    assert len(alts) == 2  # three turns of 120 deg look alike
+    fp = object_footprint_at(tri, tri.pose)
+    c = tri.shape.footprint.centroid
+    for p in alts:
+        assert object_footprint_at(tri, p).symmetric_difference(fp).area < 1e-3 * fp.area  # looks the same
+        assert math.isclose(math.hypot(p.x - 0.5, p.y - 0.1), math.sqrt(3) * math.hypot(c.x, c.y), rel_tol=1e-6)
+    assert len(frame_alternatives(_kit(1, "star", 0.5, 0.1))) == 4
+    for name in ("hexagon", "cross", "square", "disc", "letter V", "heart"):  # origin at the centroid, or no turn
+        assert frame_alternatives(_kit(2, name, 0.5, 0.1)) == (), name
+
+
+def test_a_placement_near_the_edge_of_the_cone_is_not_robust_to_the_anchors_frame():
+    from lgmcts.goals import Goal, GoalSet
+    from lgmcts.patterns import check_goals
+    from lgmcts.perception.margins import holds_in_every_frame
+
+    goals = GoalSet((Goal("spatial", (1,), ("behind",), 0),))
+    for deg, robust in ((0.0, True), (38.0, False)):
+        a = math.radians(deg)
+        scene = Scene(Workspace(), (_kit(0, "triangle", 0.45, 0.0, 0.3, across=0.058),
+                                    _obj(1, "square", 0.018, 0.45 + 0.08 * math.cos(a), 0.08 * math.sin(a))))
+        assert check_goals(goals, scene).ok  # as planned, within 45 deg either way
+        assert holds_in_every_frame(scene, goals) is robust, deg
+
+
+def test_a_goal_placed_at_the_edge_of_its_tolerance_is_planned_again_with_margin():
+    # dev task 729: the diamond was placed 39.5 deg off 'behind' a star seen in another of its
+    # five frames (4.8 mm off the true origin) and ended 46 deg off (at most 45)
+    task = get_suite("elgr-v1").generate(729)
+    rec = evaluate(task, "lgmcts", RunConfig(execute="fast", perceive="realistic")).record
+    assert rec["exec_ok"] is True, rec["failure"]

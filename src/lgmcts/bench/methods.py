@@ -156,10 +156,35 @@ def run_lgmcts(task, config: RunConfig) -> MethodOutcome:
                       embedding_goals=sum("Sentence-BERT" in e.match for e in result.evidence))
     try:
         result = plan(task.scene, goals, planner_config(config), seed=config.seed)
+        if config.perceive != "none" and result.status == "solved":
+            result = _robust_plan(task.scene, goals, config, result)
     except LgmctsError as exc:
         return MethodOutcome(goals, None, False, plan_time_s=time.perf_counter() - t0,
                              failure=f"goal: {exc.message}", **parsed)
     return _planner_outcome(result, goals, t0, **parsed)
+
+
+ROBUST_PLAN_TRIES = 3  # plans drawn (seeds seed, seed + 1, ...) for one whose end holds in every perceived frame
+
+
+def _robust_plan(scene, goals, config: RunConfig, first):
+    """On a perceived scene: the first of up to ``ROBUST_PLAN_TRIES`` solved plans (the first is
+    ``first``, the others from the next seeds) whose planned end meets the goals whichever frame
+    the camera could not tell apart is each object's
+    (:func:`lgmcts.perception.margins.holds_in_every_frame`); ``first`` when none does."""
+    from lgmcts.perception.margins import holds_in_every_frame  # deferred: perception only for --perceive runs
+    from lgmcts.planner import plan  # deferred: as in run_lgmcts
+
+    result = first
+    for k in range(1, ROBUST_PLAN_TRIES + 1):
+        if holds_in_every_frame(result.final_scene, result.goals):
+            return result
+        if k == ROBUST_PLAN_TRIES:
+            break
+        result = plan(scene, goals, planner_config(config), seed=config.seed + k)
+        if result.status != "solved":
+            break
+    return first
 
 
 def run_pmcts(task, config: RunConfig) -> MethodOutcome:
