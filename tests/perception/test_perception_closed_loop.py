@@ -145,3 +145,15 @@ def test_a_goal_placed_at_the_edge_of_its_tolerance_is_planned_again_with_margin
     task = get_suite("elgr-v1").generate(729)
     rec = evaluate(task, "lgmcts", RunConfig(execute="fast", perceive="realistic")).record
     assert rec["exec_ok"] is True, rec["failure"]
+
+
+def test_two_touching_objects_seen_as_one_poorly_fitted_outline_are_parted_on_the_second_look():
+    # dev task 402: a blue letter E touching a blue disc is seen as one "spoon" (IoU 0.69), the
+    # disc not at all; moving the spoon aside (the E, in truth) shows both
+    task = get_suite("elgr-v1").generate(402)
+    first = perceive_task(task, "realistic", seed=402)
+    assert not first.task.scene.has(1) and 6 in first.poor_fits
+    again = look_again(task, first, "realistic", seed=402)
+    assert again is not None and 6 in [a.object for a in again.prelude]
+    seen = again.task.scene
+    assert seen.has(1) and seen.obj(1).name == "disc" and seen.obj(1).color == "blue"
