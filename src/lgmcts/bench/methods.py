@@ -13,6 +13,12 @@ A method is a function ``method(task, config) -> MethodOutcome`` registered unde
 * ``lfsp``: an LLM gives object ids and goal poses directly (:mod:`lgmcts.bench.lfsp`);
   not run without an endpoint.
 
+With ``config.perceive`` set, the method sees the perceived start (:mod:`lgmcts.bench.perceived`),
+looks a second time when it cannot use the first (:func:`_ungrounded`), and ``lgmcts`` / ``pmcts``
+plan with the clearance of :func:`lgmcts.perception.margins.perceived_clearance_m`; ``lgmcts``
+draws up to ``ROBUST_PLAN_TRIES`` plans for one whose end holds in every frame the camera cannot
+tell apart (:func:`lgmcts.perception.margins.holds_in_every_frame`).
+
 :func:`evaluate` runs a method on a task, executes its plan (``config.execute``), judges the
 final scene against the ground truth (:func:`lgmcts.bench.judge.judge`) and returns the fixed record of
 :mod:`lgmcts.bench.results`. It never raises: a crash becomes a failure record.

@@ -21,6 +21,16 @@ seen on top of another, or resting on something hidden (``PerceptionResult.hidde
 moved aside and the table is seen again; those moves (true frames) run before the plan and
 count in its actions.
 
+When the method cannot use the first look (the parse fails: the instruction names what the
+camera did not see; or the perceived start is not a valid arrangement), the robot looks a
+second time (:func:`look_again`, called by :func:`lgmcts.bench.methods.evaluate`): the
+:func:`doubtful_objects` (unnamed, tall enough to stand on a hidden object, overlapping
+another, or fitted poorly: IoU below ``POOR_FIT_IOU``, often two touching objects of one colour
+seen as one) are moved aside (``relocate`` moves in the prelude) and the table is seen again.
+
+A plan on a perceived scene keeps a wider clearance and a margin inside each goal's
+tolerance (:mod:`lgmcts.perception.margins`, applied by :mod:`lgmcts.bench.methods`).
+
 ``labelled`` is ``realistic`` with the names of a (simulated) object detector: each perceived
 object that matches a true one takes its true name, as a labels file would give it; geometry,
 colours and supports are still perceived. It separates the cost of naming from the rest.
