@@ -157,3 +157,21 @@ def test_two_touching_objects_seen_as_one_poorly_fitted_outline_are_parted_on_th
     assert again is not None and 6 in [a.object for a in again.prelude]
     seen = again.task.scene
     assert seen.has(1) and seen.obj(1).name == "disc" and seen.obj(1).color == "blue"
+
+
+def test_an_invented_object_is_not_moved_aside():
+    # test task 937 crashed here: a doubtful object with no true counterpart was "moved" in truth
+    from lgmcts.bench.perceived import Look
+    from lgmcts.bench.suite import Task
+    from lgmcts.goals import GoalSet
+
+    truth = Scene(Workspace(), (_obj(0, "square", 0.018, 0.4, -0.2),))
+    seen = Scene(Workspace(), (_obj(0, "square", 0.018, 0.401, -0.2), _obj(5, "object", 0.018, 0.6, 0.2)))
+    task = Task("elgr-v1", 0, "x", truth, GoalSet(), truth, "")
+    assert look_again(task, Look(replace_scene(task, seen), truth), "realistic", seed=0) is None
+
+
+def replace_scene(task, scene):
+    from dataclasses import replace
+
+    return replace(task, scene=scene)

@@ -180,12 +180,15 @@ def perceive_task(task, mode: str, *, seed: int = 0) -> Look:
 
 def _move_aside(ids, seen: Scene, truth: Scene, rng: np.random.Generator, purpose: str):
     """(true-frame moves, true scene after them): ``ids`` (highest first) moved to free spots of the
-    perceived table; objects with something seen above them, or with no free spot, stay."""
+    perceived table; objects with something seen above them, or with no free spot, stay, and so
+    do objects the camera invented (a gripper reaching for one finds nothing to pick)."""
     from lgmcts.planner import apply_plan
     from lgmcts.planner.plan import Action, Plan
 
     moves, placed = [], seen
     for i in sorted(ids, key=lambda k: -_top_m(seen, k)):  # the highest first
+        if not truth.has(i):
+            continue
         to = _aside(placed, i, rng) if not _under_something(seen, i) else None
         if to is not None:
             moves.append(Action(i, seen.pose(i), to, None, purpose))
