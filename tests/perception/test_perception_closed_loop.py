@@ -175,3 +175,20 @@ def replace_scene(task, scene):
     from dataclasses import replace
 
     return replace(task, scene=scene)
+
+
+def test_an_object_lifted_to_look_under_it_is_not_put_down_over_what_it_hid():
+    # dev task 600: a flower lifted off a letter E it hid was set down partly on the E
+    from lgmcts.bench.perceived import ASIDE_MARGIN_M, _aside
+    from lgmcts.scene.geometry import footprint_at
+
+    ws = Workspace((0.25, 0.55), (-0.15, 0.15))  # a small table: random spots often meet the object's own
+    seen = Scene(ws, (_obj(0, "square", 0.036, 0.4, 0.0, size=0.06),))
+    here = footprint_at(seen.obj(0).shape, seen.pose(0))
+    rng = np.random.default_rng(3)
+    spots = [_aside(seen, 0, rng) for _ in range(30)]
+    spots = [p for p in spots if p is not None]
+    assert len(spots) >= 10
+    for p in spots:
+        assert footprint_at(seen.obj(0).shape, p).distance(here) >= ASIDE_MARGIN_M - 0.02  # clear of it
+        assert not footprint_at(seen.obj(0).shape, p).intersects(here)

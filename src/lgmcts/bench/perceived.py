@@ -157,8 +157,10 @@ def _under_something(seen: Scene, obj_id: int) -> bool:
                                           o.footprint.intersects(fp) for o in seen.objects)
 
 
-def _aside(seen: Scene, obj_id: int, rng: np.random.Generator) -> Pose2D | None:
-    """A free pose on the table for ``obj_id``, ``ASIDE_MARGIN_M`` clear of every perceived object."""
+def _aside(seen: Scene, obj_id: int, rng: np.random.Generator, *, unseen=()) -> Pose2D | None:
+    """A free pose on the table for ``obj_id``, ``ASIDE_MARGIN_M`` clear of every perceived object
+    and of ``unseen`` (footprints, world frame: where objects lifted before it stood, and its own
+    footprint, under which what the camera could not see may lie)."""
     from lgmcts.bench.layout import Layout
     from lgmcts.scene.geometry import footprint_at
 
@@ -166,6 +168,9 @@ def _aside(seen: Scene, obj_id: int, rng: np.random.Generator) -> Pose2D | None:
     for o in seen.objects:
         if o.id != obj_id:
             lay.add(o.id, footprint_at(o.shape, o.pose))
+    here = footprint_at(seen.obj(obj_id).shape, seen.pose(obj_id))
+    for k, fp in enumerate((*unseen, here)):
+        lay.add(-1 - k, fp)
     return lay.random_free_pose(seen.obj(obj_id).shape, rng, margin_m=ASIDE_MARGIN_M)
 
 
@@ -185,12 +190,15 @@ def _move_aside(ids, seen: Scene, truth: Scene, rng: np.random.Generator, purpos
     from lgmcts.planner import apply_plan
     from lgmcts.planner.plan import Action, Plan
 
-    moves, placed = [], seen
+    from lgmcts.scene.geometry import footprint_at
+
+    moves, placed, lifted = [], seen, []
     for i in sorted(ids, key=lambda k: -_top_m(seen, k)):  # the highest first
         if not truth.has(i):
             continue
-        to = _aside(placed, i, rng) if not _under_something(seen, i) else None
+        to = _aside(placed, i, rng, unseen=tuple(lifted)) if not _under_something(seen, i) else None
         if to is not None:
+            lifted.append(footprint_at(seen.obj(i).shape, seen.pose(i)))
             moves.append(Action(i, seen.pose(i), to, None, purpose))
             placed = placed.with_pose(i, to)
     if not moves:
