@@ -136,7 +136,7 @@ def classify(task, rec: dict, config: dict, *, second_look: bool = True) -> tupl
         return "collision", f"{failure} | true outline beyond perceived: {reach}"
     if "unsettled" in failure:
         return "unsettled", failure
-    if kind in ("semantic",):
+    if kind == "semantic" or "goals_not_met" in failure:  # the right goal; the true end misses it
         errs = [pose_error(truth.obj(i), seen.obj(i)) for i in sorted(wanted) if seen.has(i) and truth.has(i)]
         return "misfit pose", f"{failure} | start pose error {errs}"
     return "other exec", failure

@@ -189,7 +189,6 @@ def _move_aside(ids, seen: Scene, truth: Scene, rng: np.random.Generator, purpos
     do objects the camera invented (a gripper reaching for one finds nothing to pick)."""
     from lgmcts.planner import apply_plan
     from lgmcts.planner.plan import Action, Plan
-
     from lgmcts.scene.geometry import footprint_at
 
     moves, placed, lifted = [], seen, []
