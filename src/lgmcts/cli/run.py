@@ -4,7 +4,9 @@
                [--workspace X0 X1 Y0 Y1] [--execute [--mode gripper|fast]] [--end-noise none|realistic]
                [--seed N] [--max-iter N] [--llm MODEL --base-url URL] [--out DIR] [--json]
 
-Perceive the start scene, parse the instruction on it, plan; with ``--execute``, execute the
+Perceive the start scene, parse the instruction on it, plan (with the clearance of
+:func:`lgmcts.perception.margins.perceived_clearance_m`, 9 mm, that covers the perceived
+footprints' error); with ``--execute``, execute the
 plan in simulation (a MuJoCo model of the *perceived* scene), render the end state from the
 same camera, perceive it again and check the goals on the perceived end scene: the check a
 real robot can make with its own camera. With ``--out DIR``: ``scene.json`` (perceived start),
