@@ -13,6 +13,12 @@ A method is a function ``method(task, config) -> MethodOutcome`` registered unde
 * ``lfsp``: an LLM gives object ids and goal poses directly (:mod:`lgmcts.bench.lfsp`);
   not run without an endpoint.
 
+With ``config.perceive`` set, the method sees the perceived start (:mod:`lgmcts.bench.perceived`),
+looks a second time when it cannot use the first (:func:`_ungrounded`), and ``lgmcts`` / ``pmcts``
+plan with the clearance of :func:`lgmcts.perception.margins.perceived_clearance_m`; ``lgmcts``
+draws up to ``ROBUST_PLAN_TRIES`` plans for one whose end holds in every frame the camera cannot
+tell apart (:func:`lgmcts.perception.margins.holds_in_every_frame`).
+
 :func:`evaluate` runs a method on a task, executes its plan (``config.execute``), judges the
 final scene against the ground truth (:func:`lgmcts.bench.judge.judge`) and returns the fixed record of
 :mod:`lgmcts.bench.results`. It never raises: a crash becomes a failure record.
@@ -123,8 +129,22 @@ def _planner_outcome(result, goals, t0, **kw) -> MethodOutcome:
                          plan_time_s=time.perf_counter() - t0, failure=failure, **kw)
 
 
+def planner_config(config: RunConfig):
+    """The planner's knobs for a run: its budget and, when the method sees a perceived scene,
+    the wider placement clearance that covers the perceived footprints' error
+    (:func:`lgmcts.perception.margins.perceived_clearance_m`)."""
+    from lgmcts.planner import PlannerConfig  # deferred: report/generate commands need no planner
+    from lgmcts.planner.config import PLACEMENT_CLEARANCE_M  # deferred: as above
+
+    if config.perceive == "none":
+        return PlannerConfig(max_iter=config.max_iter)
+    from lgmcts.perception.margins import perceived_clearance_m  # deferred: perception only for --perceive runs
+
+    return PlannerConfig(max_iter=config.max_iter, clearance_m=perceived_clearance_m(PLACEMENT_CLEARANCE_M))
+
+
 def run_lgmcts(task, config: RunConfig) -> MethodOutcome:
-    from lgmcts.planner import PlannerConfig, plan  # deferred: report/generate commands need no planner
+    from lgmcts.planner import plan  # deferred: report/generate commands need no planner
 
     t0 = time.perf_counter()
     parsed = {}
@@ -141,22 +161,47 @@ def run_lgmcts(task, config: RunConfig) -> MethodOutcome:
         parsed = dict(parse_ok=True, goal_match=goals_match(goals, task.goals, task.anchor_choices),
                       embedding_goals=sum("Sentence-BERT" in e.match for e in result.evidence))
     try:
-        result = plan(task.scene, goals, PlannerConfig(max_iter=config.max_iter), seed=config.seed)
+        result = plan(task.scene, goals, planner_config(config), seed=config.seed)
+        if config.perceive != "none" and result.status == "solved":
+            result = _robust_plan(task.scene, goals, config, result)
     except LgmctsError as exc:
         return MethodOutcome(goals, None, False, plan_time_s=time.perf_counter() - t0,
                              failure=f"goal: {exc.message}", **parsed)
     return _planner_outcome(result, goals, t0, **parsed)
 
 
+ROBUST_PLAN_TRIES = 3  # plans drawn (seeds seed, seed + 1, ...) for one whose end holds in every perceived frame
+
+
+def _robust_plan(scene, goals, config: RunConfig, first):
+    """On a perceived scene: the first of up to ``ROBUST_PLAN_TRIES`` solved plans (the first is
+    ``first``, the others from the next seeds) whose planned end meets the goals whichever frame
+    the camera could not tell apart is each object's
+    (:func:`lgmcts.perception.margins.holds_in_every_frame`); ``first`` when none does."""
+    from lgmcts.perception.margins import holds_in_every_frame  # deferred: perception only for --perceive runs
+    from lgmcts.planner import plan  # deferred: as in run_lgmcts
+
+    result = first
+    for k in range(1, ROBUST_PLAN_TRIES + 1):
+        if holds_in_every_frame(result.final_scene, result.goals):
+            return result
+        if k == ROBUST_PLAN_TRIES:
+            break
+        result = plan(scene, goals, planner_config(config), seed=config.seed + k)
+        if result.status != "solved":
+            break
+    return first
+
+
 def run_pmcts(task, config: RunConfig) -> MethodOutcome:
-    from lgmcts.planner import PlannerConfig, plan_to_poses  # deferred: report/generate commands need no planner
+    from lgmcts.planner import plan_to_poses  # deferred: report/generate commands need no planner
 
     t0 = time.perf_counter()
     moved = task.goals.moved_objects
     targets = {i: task.target.pose(i) for i in moved}
     on = {i: task.target.obj(i).on for i in moved if task.target.obj(i).on is not None}
     try:
-        result = plan_to_poses(task.scene, targets, PlannerConfig(max_iter=config.max_iter), seed=config.seed, on=on)
+        result = plan_to_poses(task.scene, targets, planner_config(config), seed=config.seed, on=on)
     except LgmctsError as exc:
         return MethodOutcome(task.goals, None, False, plan_time_s=time.perf_counter() - t0,
                              failure=f"targets: {exc.message}")
@@ -199,6 +244,12 @@ class Evaluation:
     final_scene: object | None = None
 
 
+def _ungrounded(out: MethodOutcome) -> bool:
+    """The method could not use what the camera saw: the parse failed, or the perceived start
+    was not a valid arrangement."""
+    return out.parse_ok is False or (out.failure or "").startswith("infeasible: the start scene is not a valid")
+
+
 def evaluate(task, method: str, config: RunConfig) -> Evaluation:
     """Run ``method`` on ``task``, execute, judge against the ground truth. Never raises."""
     base = {"task": task.id, "suite": task.suite, "method": method}
@@ -211,6 +262,13 @@ def evaluate(task, method: str, config: RunConfig) -> Evaluation:
             look = perceive_task(task, config.perceive, seed=config.seed * 100_003 + task.index)
             seen = look.task
         out = get_method(method)(seen, config)
+        if seen is not task and _ungrounded(out):  # look again, after moving aside what may hide objects
+            from lgmcts.bench.perceived import look_again  # deferred: as above
+
+            again = look_again(task, look, config.perceive, seed=config.seed * 100_003 + task.index)
+            if again is not None:
+                look, seen = again, again.task
+                out = get_method(method)(seen, config)
         if seen is not task and out.plan is not None:  # (after the moves made to look under objects)
             from lgmcts.bench.perceived import plan_in_true_frames  # deferred: as above
 

@@ -21,6 +21,16 @@ seen on top of another, or resting on something hidden (``PerceptionResult.hidde
 moved aside and the table is seen again; those moves (true frames) run before the plan and
 count in its actions.
 
+When the method cannot use the first look (the parse fails: the instruction names what the
+camera did not see; or the perceived start is not a valid arrangement), the robot looks a
+second time (:func:`look_again`, called by :func:`lgmcts.bench.methods.evaluate`): the
+:func:`doubtful_objects` (unnamed, tall enough to stand on a hidden object, overlapping
+another, or fitted poorly: IoU below ``POOR_FIT_IOU``, often two touching objects of one colour
+seen as one) are moved aside (``relocate`` moves in the prelude) and the table is seen again.
+
+A plan on a perceived scene keeps a wider clearance and a margin inside each goal's
+tolerance (:mod:`lgmcts.perception.margins`, applied by :mod:`lgmcts.bench.methods`).
+
 ``labelled`` is ``realistic`` with the names of a (simulated) object detector: each perceived
 object that matches a true one takes its true name, as a labels file would give it; geometry,
 colours and supports are still perceived. It separates the cost of naming from the rest.
@@ -42,6 +52,10 @@ PERCEIVE_MODES = ("none", "clean", "realistic", "labelled")
 MATCH_RADIUS_M = 0.03
 MAX_LOOKS = 2  # times the table is seen again after moving objects aside to look under them
 ASIDE_MARGIN_M = 0.02  # an object moved aside keeps this clear of every perceived object
+UNNAMED = "object"  # the name perception gives what it cannot name
+STACK_HEIGHT_RATIO = 1.8  # an object this many times as tall as the flattest may stand on a hidden one
+POOR_FIT_IOU = 0.76  # a fit below this IoU with its region is doubtful (dev: merged pairs 0.69-0.75, whole objects >= 0.77)
+SECOND_LOOK_SEED = 50  # noise seeds of a second look start this far from the first look's
 
 
 def _compose(a: Pose2D, b: Pose2D) -> Pose2D:
@@ -69,20 +83,27 @@ def match_ids(perceived: Scene, truth: Scene) -> dict[int, int]:
     return {p[r].id: t[c].id for r, c in zip(rows, cols) if cost[r, c] <= MATCH_RADIUS_M}
 
 
-def relabel(perceived: Scene, truth: Scene) -> Scene:
-    """The perceived scene with matched objects under their true ids (others get fresh ids)."""
+def _new_ids(perceived: Scene, truth: Scene) -> dict[int, int]:
+    """Perceived id -> id in the relabelled scene (:func:`relabel`)."""
     ids = match_ids(perceived, truth)
     fresh = max([o.id for o in truth.objects] + [-1]) + 1
     for o in perceived.objects:
         if o.id not in ids:
             ids[o.id] = fresh
             fresh += 1
+    return ids
+
+
+def relabel(perceived: Scene, truth: Scene) -> Scene:
+    """The perceived scene with matched objects under their true ids (others get fresh ids)."""
+    ids = _new_ids(perceived, truth)
     objs = [replace(o, id=ids[o.id], on=ids[o.on] if o.on is not None else None) for o in perceived.objects]
     return perceived.with_objects(objs)
 
 
 def _perceive(scene: Scene, mode: str, *, seed: int):
-    """(perceived scene with true ids, perceived ids of objects with something hidden under them)."""
+    """(perceived scene with true ids, ids of objects with something hidden under them, ids of
+    objects whose fit explains less than ``POOR_FIT_IOU`` of their region)."""
     # deferred: perception renders with MuJoCo (~0.8 s to import); only --perceive runs need it
     from lgmcts.perception.noise import apply_noise
     from lgmcts.perception.perceive import perceive_frame
@@ -97,7 +118,9 @@ def _perceive(scene: Scene, mode: str, *, seed: int):
     if mode == "labelled":  # names from a (simulated) object detector: the true name of each found object
         seen = seen.with_objects(replace(o, name=scene.obj(o.id).name) if scene.has(o.id) else o
                                  for o in seen.objects)
-    return seen, tuple(ids[i] for i in res.hidden_under if i in ids)
+    new = _new_ids(res.scene, scene)
+    poor = tuple(sorted(new[p.object_id] for p in res.objects if p.iou < POOR_FIT_IOU and p.object_id in new))
+    return seen, tuple(ids[i] for i in res.hidden_under if i in ids), poor
 
 
 def perceive_scene(scene: Scene, mode: str, *, seed: int = 0) -> Scene:
@@ -113,11 +136,14 @@ class Look:
         task: the task with the perceived start scene (the one after ``prelude``).
         truth: the true scene that was perceived (the task's start with ``prelude`` applied).
         prelude: moves made to look under objects (true frames), to run before the plan.
+        poor_fits: ids of objects in the last look whose outline fits their region poorly
+            (IoU below ``POOR_FIT_IOU``: often two touching objects seen as one).
     """
 
     task: object
     truth: Scene
     prelude: tuple = ()
+    poor_fits: tuple = ()
 
 
 def _top_m(scene: Scene, obj_id: int) -> float:
@@ -131,8 +157,10 @@ def _under_something(seen: Scene, obj_id: int) -> bool:
                                           o.footprint.intersects(fp) for o in seen.objects)
 
 
-def _aside(seen: Scene, obj_id: int, rng: np.random.Generator) -> Pose2D | None:
-    """A free pose on the table for ``obj_id``, ``ASIDE_MARGIN_M`` clear of every perceived object."""
+def _aside(seen: Scene, obj_id: int, rng: np.random.Generator, *, unseen=()) -> Pose2D | None:
+    """A free pose on the table for ``obj_id``, ``ASIDE_MARGIN_M`` clear of every perceived object
+    and of ``unseen`` (footprints, world frame: where objects lifted before it stood, and its own
+    footprint, under which what the camera could not see may lie)."""
     from lgmcts.bench.layout import Layout
     from lgmcts.scene.geometry import footprint_at
 
@@ -140,6 +168,9 @@ def _aside(seen: Scene, obj_id: int, rng: np.random.Generator) -> Pose2D | None:
     for o in seen.objects:
         if o.id != obj_id:
             lay.add(o.id, footprint_at(o.shape, o.pose))
+    here = footprint_at(seen.obj(obj_id).shape, seen.pose(obj_id))
+    for k, fp in enumerate((*unseen, here)):
+        lay.add(-1 - k, fp)
     return lay.random_free_pose(seen.obj(obj_id).shape, rng, margin_m=ASIDE_MARGIN_M)
 
 
@@ -149,28 +180,78 @@ def perceive_task(task, mode: str, *, seed: int = 0) -> Look:
     (to a free spot of the perceived table, an ``unstack`` move, in its true frame) and the
     table is seen again, at most ``MAX_LOOKS`` times; a lower object, mostly covered, is then
     seen whole. The moves are the plan's prelude."""
+    return _looks(task, task.scene, (), mode, seed=seed, rng=np.random.default_rng(seed))
+
+
+def _move_aside(ids, seen: Scene, truth: Scene, rng: np.random.Generator, purpose: str):
+    """(true-frame moves, true scene after them): ``ids`` (highest first) moved to free spots of the
+    perceived table; objects with something seen above them, or with no free spot, stay, and so
+    do objects the camera invented (a gripper reaching for one finds nothing to pick)."""
     from lgmcts.planner import apply_plan
     from lgmcts.planner.plan import Action, Plan
+    from lgmcts.scene.geometry import footprint_at
 
-    truth, prelude = task.scene, []
-    rng = np.random.default_rng(seed)
+    moves, placed, lifted = [], seen, []
+    for i in sorted(ids, key=lambda k: -_top_m(seen, k)):  # the highest first
+        if not truth.has(i):
+            continue
+        to = _aside(placed, i, rng, unseen=tuple(lifted)) if not _under_something(seen, i) else None
+        if to is not None:
+            lifted.append(footprint_at(seen.obj(i).shape, seen.pose(i)))
+            moves.append(Action(i, seen.pose(i), to, None, purpose))
+            placed = placed.with_pose(i, to)
+    if not moves:
+        return (), truth
+    moved = plan_in_true_frames(Plan("solved", tuple(moves)), seen, truth)
+    return moved.actions, apply_plan(truth, moved)
+
+
+def _looks(task, truth: Scene, prelude: tuple, mode: str, *, seed: int, rng: np.random.Generator) -> Look:
+    """See ``truth``, moving aside what is seen on top of others until nothing is (``MAX_LOOKS``)."""
+    prelude = list(prelude)
     for look in range(MAX_LOOKS + 1):
-        seen, hidden = _perceive(truth, mode, seed=seed + look)
+        seen, hidden, poor = _perceive(truth, mode, seed=seed + look)
         tops = sorted(set(hidden) | {o.id for o in seen.objects if o.on is not None})
         if not tops or look == MAX_LOOKS:
             break
-        moves, placed = [], seen
-        for i in sorted(tops, key=lambda k: -_top_m(seen, k)):  # the highest first
-            to = _aside(placed, i, rng) if not _under_something(seen, i) else None
-            if to is not None:
-                moves.append(Action(i, seen.pose(i), to, None, "unstack"))
-                placed = placed.with_pose(i, to)
+        moves, truth = _move_aside(tops, seen, truth, rng, "unstack")
         if not moves:
             break
-        moved = plan_in_true_frames(Plan("solved", tuple(moves)), seen, truth)
-        prelude += list(moved.actions)
-        truth = apply_plan(truth, moved)
-    return Look(replace(task, scene=seen), truth, tuple(prelude))
+        prelude += list(moves)
+    return Look(replace(task, scene=seen), truth, tuple(prelude), poor)
+
+
+def doubtful_objects(seen: Scene, poor_fits=()) -> tuple[int, ...]:
+    """Perceived objects that may hide or swallow others, the ones to move aside when the
+    instruction cannot be grounded in what was seen: objects the camera could not name
+    (``"object"``: often two touching objects of one colour seen as one), objects standing at
+    least ``STACK_HEIGHT_RATIO`` times as tall as the flattest one (perhaps one on top of a
+    hidden other), objects whose perceived footprints overlap (one may rest on the other), and
+    the ``poor_fits`` (ids whose outline explains their region poorly, as :class:`Look` lists them)."""
+    from lgmcts.scene.geometry import find_overlaps  # deferred: geometry with the moves it serves
+
+    if not seen.objects:
+        return ()
+    flattest = min(o.height for o in seen.objects)
+    out = {o.id for o in seen.objects if o.name == UNNAMED or o.height >= STACK_HEIGHT_RATIO * flattest}
+    out |= {i for i in poor_fits if seen.has(i)}
+    for a, b, _ in find_overlaps(seen):
+        out |= {a, b}
+    return tuple(sorted(out))
+
+
+def look_again(task, look: Look, mode: str, *, seed: int) -> Look | None:
+    """A second look after the method could not use the first (its instruction named what the
+    camera did not see, or the perceived start was not a valid arrangement): the
+    :func:`doubtful_objects` are moved aside (``relocate`` moves, true frames, added to the prelude)
+    and the table is seen again (with the look under stacks of :func:`perceive_task`).
+    None when there is nothing doubtful or nothing could be moved."""
+    rng = np.random.default_rng([seed, 1])
+    seen = look.task.scene
+    moves, truth = _move_aside(doubtful_objects(seen, look.poor_fits), seen, look.truth, rng, "relocate")
+    if not moves:
+        return None
+    return _looks(task, truth, look.prelude + tuple(moves), mode, seed=seed + SECOND_LOOK_SEED, rng=rng)
 
 
 def plan_in_true_frames(plan, perceived: Scene, truth: Scene):

@@ -4,7 +4,9 @@
                [--workspace X0 X1 Y0 Y1] [--execute [--mode gripper|fast]] [--end-noise none|realistic]
                [--seed N] [--max-iter N] [--llm MODEL --base-url URL] [--out DIR] [--json]
 
-Perceive the start scene, parse the instruction on it, plan; with ``--execute``, execute the
+Perceive the start scene, parse the instruction on it, plan (with the clearance of
+:func:`lgmcts.perception.margins.perceived_clearance_m`, 9 mm, that covers the perceived
+footprints' error); with ``--execute``, execute the
 plan in simulation (a MuJoCo model of the *perceived* scene), render the end state from the
 same camera, perceive it again and check the goals on the perceived end scene: the check a
 real robot can make with its own camera. With ``--out DIR``: ``scene.json`` (perceived start),
@@ -68,7 +70,9 @@ def run(args) -> int:
     from lgmcts.language import parse
     from lgmcts.perception.camera import load_camera
     from lgmcts.perception.io import atomic_write_text
+    from lgmcts.perception.margins import perceived_clearance_m
     from lgmcts.planner import PlannerConfig, plan, save_plan
+    from lgmcts.planner.config import PLACEMENT_CLEARANCE_M
     from lgmcts.scene.io import scene_to_dict
 
     perceived = perceive_args(args)
@@ -77,7 +81,9 @@ def run(args) -> int:
     scene = perceived.scene
     parsed = parse(args.instruction, scene, llm=args.llm, base_url=args.base_url)
     goals = parsed.goals
-    result = plan(scene, goals, PlannerConfig(max_iter=args.max_iter), seed=args.seed)
+    # the plan keeps the clearance that covers the perceived footprints' error (perception.margins)
+    result = plan(scene, goals, PlannerConfig(max_iter=args.max_iter,
+                                              clearance_m=perceived_clearance_m(PLACEMENT_CLEARANCE_M)), seed=args.seed)
     out = Path(args.out) if args.out else None
     report = {"perceived_objects": len(scene.objects), "warnings": list(perceived.warnings),
               "goals": [g.describe() for g in goals.goals], "plan": result.status,
