@@ -41,15 +41,9 @@ def test_catalogue_covers_every_shape_crowds_and_three_high_stacks(frames):
     assert {KINDS[i % 4] for i in range(N_SCENES)} == set(KINDS)
 
 
-# Measured on the test split, without masks (issue 14 targets not yet met; strict: the marks must go
-# when they are): every object is found and none invented, but scene 3 holds a 3-high tower of an
-# orange bowl, a gray box and a blue plate whose lower members are mostly hidden: the bowl is fitted
-# as a heart, the box as an L-block (their supports follow), and the plate on top takes the height of
-# the whole tower; in scene 7 a stacked hexagon is read as a disc. Shape 96.4 %, support 98.8 %.
-TOWER_MISS = ("no masks: the lower members of a 3-high bowl-box-plate tower of scene 3 are misfitted; "
-              "a stacked hexagon of scene 7 is read as a disc")
-NO_MASKS, MASKS = (pytest.param(False, id="no-masks", marks=pytest.mark.xfail(strict=True, reason=TOWER_MISS)),
-                   pytest.param(True, id="masks"))
+# The lower members of stacks (a 3-high bowl-box-plate tower of scene 3, mostly hidden; a stacked
+# hexagon of scene 7) are fitted from their visible ring with what rests on them filled in
+# (lgmcts.perception.stacks): every target holds on these scenes, with and without masks.
 BOTH = [pytest.param(False, id="no-masks"), pytest.param(True, id="masks")]
 
 
@@ -71,12 +65,12 @@ def test_centre_and_yaw_targets(scored, masks):
     assert m["yaw_max_deg"] <= 5.0, m  # modulo the footprint's symmetry
 
 
-@pytest.mark.parametrize("masks", [NO_MASKS, MASKS])
+@pytest.mark.parametrize("masks", BOTH)
 def test_size_target(scored, masks):
     assert summarise(scored[masks])["size_max_mm"] <= 5.0
 
 
-@pytest.mark.parametrize("masks", [NO_MASKS, MASKS])
+@pytest.mark.parametrize("masks", BOTH)
 def test_shape_type_target(scored, masks):
     assert summarise(scored[masks])["shape_ok"] >= 0.98
 
@@ -86,7 +80,7 @@ def test_colour_target(scored, masks):
     assert summarise(scored[masks])["color_ok"] >= 0.99
 
 
-@pytest.mark.parametrize("masks", [NO_MASKS, MASKS])
+@pytest.mark.parametrize("masks", BOTH)
 def test_support_target(scored, masks):
     assert summarise(scored[masks])["support_ok"] == 1.0
 

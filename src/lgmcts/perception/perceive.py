@@ -48,6 +48,7 @@ from lgmcts.perception.naming import color_name, shape_name
 from lgmcts.perception.segment import (CELL_M, COLOR_EDGE_DE, HEIGHT_STEP_M, L_WEIGHT, MIN_OBJECT_HEIGHT_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
                                        object_pixels, plateaus, segments_from_masks, segments_from_plateaus,
                                        split_segment, top_view)
+from lgmcts.perception.stacks import fit_lower, resting_on
 from lgmcts.perception.tabletop import find_table_top, table_workspace, unseen_cells
 from lgmcts.scene.model import Scene, SceneObject, Workspace
 from lgmcts.scene.pose import Pose2D
@@ -217,11 +218,14 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         covered = covering(s)
         px = s.pixels[flat_h[s.pixels] < s.top_m + 2 * HEIGHT_STEP_M]
         spacing = float(np.median(flat_depth[px])) / cam.fx if len(px) else 0.002
+        upper = resting_on(flat_pts[px, :2], covered) if len(px) >= 10 else []
         covered = shapely.union_all(covered) if covered else None
         unknown = covered
         if unseen is not None and regions[s.id] is not None:
             near = unseen.intersection(regions[s.id].buffer(UNSEEN_REACH_M))
             unknown = near if covered is None else shapely.union(covered, near)
+        if upper:  # a lower member of a stack: what rests on it is its own, the shadow behind unknown
+            return fit_lower(flat_pts[px, :2], spacing_m=spacing, upper=shapely.union_all(upper), unknown=unknown)
         return fit_footprint(flat_pts[px, :2], spacing_m=spacing, unknown=unknown,
                              covered=covered) if len(px) >= 10 else None
 

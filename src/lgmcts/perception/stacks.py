@@ -1,0 +1,123 @@
+"""The lower members of stacks: objects seen only around what rests on them.
+
+An object with others on it shows the camera a ring (its top around the upper object's base,
+and its side walls), often only the near half of it: the far side lies in the shadow of the
+upper object. Fitted to that ring alone, the footprint is too small, off centre, or not fitted
+at all (a thin rim scores under the fit threshold). What the camera tells is more than the
+ring: the part under the upper object is certainly the lower object's (it rests on it), and
+the part hidden behind it is unknown, neither object nor table.
+
+:func:`resting_on` picks, of the higher segments near a segment, those that rest on it (most of
+their region lies within the hull of its visible ring); :func:`fit_lower` fits the ring, with
+the regions of what rests on it filled in as observed and the unseen cells next to it left
+unknown, so the outline's size comes from the visible outer edges.
+"""
+
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+import shapely
+from shapely.geometry import MultiPoint
+
+from lgmcts.perception.fit import RASTER_M, FootprintFit, fit_footprint, observed_raster
+from lgmcts.scene.pose import Pose2D
+from lgmcts.scene.shapes import Cylinder
+
+REST_SHARE = 0.5  # of a higher segment's region within the lower one's visible hull: it rests on it
+REST_REACH_M = 0.003  # the hull is grown by this much (the ring's inner edge is the upper object's wall)
+MIN_RING_POINTS = 10
+EDGE_CLEAR_PX = 3  # outline pixels this close (1 mm raster) to the unknown part are not the object's edge
+MIN_EDGE_SPAN_DEG = 150.0  # a circle through less of the visible edge is not trusted
+MAX_GROW_M = 0.008  # the circle through the edges may be this much wider than the region fitted
+IOU_GIVE_UP = 0.02
+
+
+def resting_on(xy: np.ndarray, higher: list) -> list:
+    """The regions among ``higher`` (shapely polygons of higher segments near this one) that
+    rest on the object whose visible points are ``xy`` (N, 2): at least ``REST_SHARE`` of each
+    lies within the convex hull of ``xy`` grown by ``REST_REACH_M``."""
+    if len(xy) < 3 or not higher:
+        return []
+    hull = MultiPoint(np.asarray(xy, dtype=np.float64)).convex_hull.buffer(REST_REACH_M)
+    return [g for g in higher if g is not None and g.area > 0 and g.intersection(hull).area >= REST_SHARE * g.area]
+
+
+def fit_lower(xy: np.ndarray, *, spacing_m: float, upper, unknown=None) -> FootprintFit | None:
+    """The footprint of an object whose visible points are ``xy`` (N, 2, world m) with
+    ``upper`` (a shapely geometry: what rests on it) on top: the region under ``upper`` counts
+    as observed (it is the lower object's), ``unknown`` (the unseen cells near it) is not
+    penalised. None when no model fits (see :func:`lgmcts.perception.fit.fit_footprint`).
+
+    >>> from shapely.geometry import Point
+    >>> ang, r = np.meshgrid(np.linspace(0, 2 * np.pi, 240), np.linspace(0.031, 0.0395, 6))
+    >>> rim = np.c_[0.5 + (r * np.cos(ang)).ravel(), (r * np.sin(ang)).ravel()]  # a 4 cm disc around a 3 cm one
+    >>> fit = fit_lower(rim, spacing_m=0.001, upper=Point(0.5, 0.0).buffer(0.03))
+    >>> fit.kind, round(fit.shape.radius, 3)
+    ('cylinder', 0.04)
+    """
+    if len(xy) < MIN_RING_POINTS:
+        return None
+    fill = _grid_points(upper)
+    pts = np.vstack([np.asarray(xy, dtype=np.float64), fill]) if len(fill) else np.asarray(xy, dtype=np.float64)
+    rest = unknown.difference(upper) if unknown is not None and not unknown.is_empty else None
+    fit = fit_footprint(pts, spacing_m=spacing_m, unknown=rest)
+    if fit is not None and fit.kind == "cylinder":
+        fit = _circle_from_edges(fit, pts, spacing_m, rest, upper)
+    return fit
+
+
+def _known_edge(r, upper) -> np.ndarray | None:
+    """World points (K, 2) of the observed outline of raster ``r`` that border what the camera
+    saw empty: not within ``EDGE_CLEAR_PX`` of the unknown part, nor of ``upper`` (the outline
+    of what rests on the object is not the object's edge)."""
+    cont = r.contour()
+    if cont is None:
+        return None
+    px = cont[:, 0, :]
+    k = 2 * EDGE_CLEAR_PX + 1
+    blocked = r.unknown | r.rasterise(upper)
+    near = cv2.dilate(blocked, np.ones((k, k), np.uint8))[px[:, 1], px[:, 0]] > 0
+    return r.origin + (px[~near] + 0.5) * RASTER_M
+
+
+def _circle_from_edges(fit: FootprintFit, pts: np.ndarray, spacing_m: float, unknown, upper) -> FootprintFit:
+    """The circle through the visible edge of a lower member (its far side, in the shadow of
+    what rests on it, is not the edge): a least-squares circle through the known edge when it
+    spans at least ``MIN_EDGE_SPAN_DEG`` around the fitted centre and the circle holds what was
+    fitted (it only grows into the unknown part); else ``fit`` unchanged."""
+    r = observed_raster(pts, spacing_m, unknown)
+    edge = _known_edge(r, upper) if r is not None else None
+    if edge is None or len(edge) < 12:
+        return fit
+    c0 = np.array([fit.pose.x, fit.pose.y])
+    ang = np.sort(np.arctan2(edge[:, 1] - c0[1], edge[:, 0] - c0[0]))
+    gaps = np.diff(np.r_[ang, ang[0] + 2 * math.pi])
+    if math.degrees(2 * math.pi - gaps.max()) < MIN_EDGE_SPAN_DEG:
+        return fit
+    a = np.c_[2 * edge, np.ones(len(edge))]
+    (cx, cy, c), *_ = np.linalg.lstsq(a, (edge ** 2).sum(axis=1), rcond=None)
+    rad = math.sqrt(max(c + cx * cx + cy * cy, 1e-12)) + RASTER_M / 2
+    if not (fit.shape.radius - 0.5 * RASTER_M <= rad <= fit.shape.radius + MAX_GROW_M):
+        return fit
+    t = np.linspace(0, 2 * math.pi, 72, endpoint=False)
+    iou = float(r.ious(r.fill([np.c_[cx + rad * np.cos(t), cy + rad * np.sin(t)]]))[0])
+    if iou < fit.iou - IOU_GIVE_UP:
+        return fit
+    return FootprintFit(Cylinder(rad, 1.0), Pose2D(float(cx), float(cy), 0.0), "cylinder", iou, fit.scores)
+
+
+def _grid_points(geom) -> np.ndarray:
+    """Points on a ``RASTER_M`` grid inside ``geom`` (its boundary included, sampled)."""
+    if geom is None or geom.is_empty:
+        return np.zeros((0, 2))
+    x0, y0, x1, y1 = geom.bounds
+    gx, gy = np.meshgrid(np.arange(x0, x1 + RASTER_M, RASTER_M), np.arange(y0, y1 + RASTER_M, RASTER_M))
+    cand = np.c_[gx.ravel(), gy.ravel()]
+    inside = shapely.contains_xy(geom, cand[:, 0], cand[:, 1])
+    return cand[inside]
+
+
+__all__ = ["fit_lower", "resting_on"]
