@@ -214,18 +214,24 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         return [regions[o.id] for o in segs if o.top_m > s.top_m + HEIGHT_STEP_M and regions[o.id] is not None
                 and regions[s.id] is not None and regions[o.id].distance(regions[s.id]) < COVER_REACH_M]
 
+    def higher(s: Segment) -> list:
+        return [regions[o.id] for o in segs if o.top_m > s.top_m + HEIGHT_STEP_M and regions[o.id] is not None]
+
     def fit_segment(s: Segment) -> FootprintFit | None:
         covered = covering(s)
         px = s.pixels[flat_h[s.pixels] < s.top_m + 2 * HEIGHT_STEP_M]
         spacing = float(np.median(flat_depth[px])) / cam.fx if len(px) else 0.002
-        upper = resting_on(flat_pts[px, :2], covered) if len(px) >= 10 else []
         covered = shapely.union_all(covered) if covered else None
         unknown = covered
         if unseen is not None and regions[s.id] is not None:
             near = unseen.intersection(regions[s.id].buffer(UNSEEN_REACH_M))
             unknown = near if covered is None else shapely.union(covered, near)
+        upper = resting_on(flat_pts[px, :2], higher(s), COVER_REACH_M) if covered is not None and len(px) >= 10 else []
         if upper:  # a lower member of a stack: what rests on it is its own, the shadow behind unknown
-            return fit_lower(flat_pts[px, :2], spacing_m=spacing, upper=shapely.union_all(upper), unknown=unknown)
+            upper = shapely.union_all(upper)
+            if unseen is not None:
+                unknown = shapely.union(unknown, unseen.intersection(upper.buffer(UNSEEN_REACH_M)))
+            return fit_lower(flat_pts[px, :2], spacing_m=spacing, upper=upper, unknown=unknown)
         return fit_footprint(flat_pts[px, :2], spacing_m=spacing, unknown=unknown,
                              covered=covered) if len(px) >= 10 else None
 

@@ -35,14 +35,26 @@ MAX_GROW_M = 0.008  # the circle through the edges may be this much wider than t
 IOU_GIVE_UP = 0.02
 
 
-def resting_on(xy: np.ndarray, higher: list) -> list:
-    """The regions among ``higher`` (shapely polygons of higher segments near this one) that
-    rest on the object whose visible points are ``xy`` (N, 2): at least ``REST_SHARE`` of each
-    lies within the convex hull of ``xy`` grown by ``REST_REACH_M``."""
+def resting_on(xy: np.ndarray, higher: list, reach_m: float) -> list:
+    """The regions among ``higher`` (shapely polygons of the segments higher than this one) that
+    rest on the object whose visible points are ``xy`` (N, 2), directly or on one another: a
+    region within ``reach_m`` of the object or of one already found, at least ``REST_SHARE``
+    of which lies within the convex hull of ``xy`` and the regions found (grown by
+    ``REST_REACH_M``)."""
     if len(xy) < 3 or not higher:
         return []
-    hull = MultiPoint(np.asarray(xy, dtype=np.float64)).convex_hull.buffer(REST_REACH_M)
-    return [g for g in higher if g is not None and g.area > 0 and g.intersection(hull).area >= REST_SHARE * g.area]
+    todo = [g for g in higher if g is not None and g.area > 0]
+    found: list = []
+    near = MultiPoint(np.asarray(xy, dtype=np.float64))
+    while todo:
+        hull = shapely.union_all([near] + found).convex_hull.buffer(REST_REACH_M)
+        reached = shapely.union_all([near.convex_hull] + found)
+        new = [g for g in todo if g.distance(reached) < reach_m and g.intersection(hull).area >= REST_SHARE * g.area]
+        if not new:
+            break
+        found += new
+        todo = [g for g in todo if not any(g is n for n in new)]
+    return found
 
 
 def fit_lower(xy: np.ndarray, *, spacing_m: float, upper, unknown=None) -> FootprintFit | None:
