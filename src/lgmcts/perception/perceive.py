@@ -46,7 +46,7 @@ from lgmcts.perception.cloud import Plane
 from lgmcts.perception.fit import FootprintFit, fit_footprint
 from lgmcts.perception.naming import color_name, shape_name
 from lgmcts.perception.segment import (CELL_M, COLOR_EDGE_DE, HEIGHT_STEP_M, L_WEIGHT, MIN_OBJECT_HEIGHT_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
-                                       object_pixels, plateaus, segments_from_masks, segments_from_plateaus,
+                                       object_pixels, plateaus, segments_from_masks, segments_from_plateaus, shadow_split_pairs,
                                        split_segment, top_view)
 from lgmcts.perception.stacks import fit_lower, resting_on
 from lgmcts.perception.tabletop import find_table_top, table_workspace, unseen_cells
@@ -72,6 +72,7 @@ HIDDEN_MAX_TOP_M = 0.06  # objects whose top is higher are not checked
 SHORT_TOP_M, SHORT_GAP_M = 0.04, 0.004  # objects up to 40 mm tall: walls ending 4 mm above their rest
 HIDDEN_GAP_M = 0.002  # taller objects: walls ending this far above the percentile of walls reaching their rest
 UNSEEN_REACH_M = 0.03  # cells with no reading this close to a segment may hide part of it
+SHADOW_JOIN_MIN_IOU = 0.85  # pieces seen apart behind a taller object are one object if they fit one this well
 WALL_SPLIT_GAP_M = 0.003  # wall readings this close to half an object's height are in neither band
 
 
@@ -203,7 +204,8 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         for s in segs:
             cell_labels[s.cells[:, 0], s.cells[:, 1]] = s.id
     regions = {s.id: _cells_polygon(s.cells, tv) for s in segs}
-    unseen = _cells_polygon(unseen_cells(points, valid, tv.height.shape, tv.x0, tv.y0, CELL_M), tv)
+    unseen_rc = unseen_cells(points, valid, tv.height.shape, tv.x0, tv.y0, CELL_M)
+    unseen = _cells_polygon(unseen_rc, tv)
     flat_pts = points.reshape(-1, 3)
     flat_h = heights.ravel()
     flat_depth = depth_m.ravel()
@@ -254,6 +256,8 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
                             f"its {len(s.pixels)} pixel(s); left out")
             continue
         fits[s.id] = fit
+    if masks is None:  # one object cut in two by the shadow of a taller one in front of it
+        segs = _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, _cells_polygon)
     # supports: the highest lower object whose footprint holds this one's centre
     order = sorted(fits, key=lambda i: next(s.top_m for s in segs if s.id == i))
     top = {s.id: s.top_m for s in segs}
@@ -341,6 +345,33 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
     debug = {"top_view": tv, "pixel_labels": pixel_labels.reshape(depth_m.shape), "rgb": rgb}
     return PerceptionResult(scene, tuple(infos), tuple(warnings), plane, time.perf_counter() - t0, debug,
                             hidden_under=tuple(sorted(id_of[i] for i, _ in hidden_under)))
+
+
+def _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, cells_polygon):
+    """Join pairs of :func:`~lgmcts.perception.segment.shadow_split_pairs` whose union fits one
+    shape at least as well as the pieces do (by ``SHADOW_JOIN_MIN_IOU`` at least): the pieces of
+    one object seen on both sides of a taller one in front. ``fits`` and ``regions`` are
+    updated; the new list of segments is returned."""
+    unseen = np.zeros(tv.height.shape, bool)
+    unseen[unseen_rc[:, 0], unseen_rc[:, 1]] = True
+    live = {s.id: s for s in segs if s.id in fits}
+    for a, b in shadow_split_pairs(list(live.values()), tv, unseen):
+        if a not in live or b not in live:
+            continue
+        sa, sb = live[a], live[b]
+        cells = np.r_[sa.cells, sb.cells]
+        joined = Segment(id=a, pixels=np.r_[sa.pixels, sb.pixels], cells=cells,
+                         top_m=float(np.median(tv.height[cells[:, 0], cells[:, 1]])))
+        old_region = regions[a]
+        regions[a] = cells_polygon(cells, tv).convex_hull  # the unseen gap is near it: unknown, not empty
+        fit = fit_segment(joined)
+        if fit is None or fit.iou < max(SHADOW_JOIN_MIN_IOU, min(fits[a].iou, fits[b].iou)):
+            regions[a] = old_region
+            continue
+        live[a] = joined
+        fits[a] = fit
+        del live[b], fits[b]
+    return [live.get(s.id, s) for s in segs if s.id in live or s.id not in fits]
 
 
 def _balanced_lab(rgb: np.ndarray, pixels: np.ndarray, table_px: np.ndarray) -> np.ndarray:

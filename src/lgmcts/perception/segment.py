@@ -426,3 +426,51 @@ def split_segment(seg: Segment, tv: TopView, flat_points: np.ndarray, first_id: 
         out.append(Segment(id=first_id + n_part, pixels=px, cells=cells,
                            top_m=float(np.median(tv.height[cells[:, 0], cells[:, 1]]))))
     return out
+
+
+MAX_SHADOW_GAP_CELLS = 48  # pieces of one object apart by up to 120 mm of unseen cells (behind a can)
+
+
+def shadow_split_pairs(segs: list[Segment], tv: TopView, unseen: np.ndarray) -> list[tuple[int, int]]:
+    """Pairs of segment ids that may be one object cut in two by the shadow of a taller one in
+    front of it (a fork behind a can): nearly the same top height (within ``HEIGHT_STEP_M / 2``)
+    and colour (within ``COLOR_EDGE_DE / 2``), the gap between them made only of ``unseen``
+    cells ((ny, nx) bool: no reading of any surface, table included), at most
+    ``MAX_SHADOW_GAP_CELLS`` wide. The caller keeps a merge only if the pieces fit one shape well."""
+    if len(segs) < 2 or not unseen.any():
+        return []
+    col = {}
+    for s in segs:
+        c = tv.lab[s.cells[:, 0], s.cells[:, 1]]
+        col[s.id] = np.median(c, axis=0)
+    kernel = np.ones((3, 3), np.uint8)
+    ny, nx = tv.height.shape
+    out = []
+    for a_i, a in enumerate(segs):
+        for b in segs[a_i + 1:]:
+            if abs(a.top_m - b.top_m) >= HEIGHT_STEP_M / 2 or _colour_distance(col[a.id], col[b.id]) >= COLOR_EDGE_DE / 2:
+                continue
+            lo = np.minimum(a.cells.min(axis=0), b.cells.min(axis=0))
+            hi = np.maximum(a.cells.max(axis=0), b.cells.max(axis=0))
+            if np.any(np.maximum(a.cells.min(axis=0), b.cells.min(axis=0)) - np.minimum(a.cells.max(axis=0),
+                                                                                      b.cells.max(axis=0))
+                      > MAX_SHADOW_GAP_CELLS):
+                continue
+            r0, c0 = max(0, lo[0] - 1), max(0, lo[1] - 1)
+            r1, c1 = min(ny, hi[0] + 2), min(nx, hi[1] + 2)
+            free = unseen[r0:r1, c0:c1].astype(np.uint8)
+            front = np.zeros_like(free)
+            front[a.cells[:, 0] - r0, a.cells[:, 1] - c0] = 1
+            target = np.zeros(free.shape, bool)
+            target[b.cells[:, 0] - r0, b.cells[:, 1] - c0] = True
+            for _ in range(MAX_SHADOW_GAP_CELLS + 1):  # grow through unseen cells only
+                grown = cv2.dilate(front, kernel)
+                if (grown.astype(bool) & target).any():
+                    out.append((a.id, b.id))
+                    break
+                grown &= free
+                grown |= front
+                if (grown == front).all():
+                    break
+                front = grown
+    return out
