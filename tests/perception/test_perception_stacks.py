@@ -28,6 +28,10 @@ SCENE = Scene(Workspace(), (
     # a hexagon under a ring
     SceneObject(8, "hexagon", "cyan", kitting_shape("hexagon", 0.053), Pose2D(0.36, 0.2, 0.4)),
     SceneObject(9, "ring", "yellow", kitting_shape("ring", 0.038), Pose2D(0.36, 0.198), on=8),
+    # a 3-high tower whose top is a 10 mm square (16 cells of the top view, edge cells included)
+    SceneObject(10, "hexagon", "white", kitting_shape("hexagon", 0.046), Pose2D(0.47, 0.14, 0.2)),
+    SceneObject(11, "disc", "green", kitting_shape("disc", 0.03), Pose2D(0.471, 0.14), on=10),
+    SceneObject(12, "square", "olive", kitting_shape("square", 0.01), Pose2D(0.47, 0.141, 0.5), on=11),
 ))
 
 
@@ -60,10 +64,16 @@ def test_lower_members_are_sized_from_their_visible_edges(seen, obj_id):
     assert abs(got.height - SCENE.obj(obj_id).height) <= 0.005
 
 
-@pytest.mark.parametrize("obj_id", [1, 2, 4, 5, 9])
+@pytest.mark.parametrize("obj_id", [1, 2, 4, 5, 9, 11, 12])
 def test_supports_follow_the_stack(seen, obj_id):
     assert _match(seen, obj_id).on == _match(seen, SCENE.obj(obj_id).on).id
     assert abs(_match(seen, obj_id).height - SCENE.obj(obj_id).height) <= 0.005
+
+
+def test_the_small_top_of_a_tower_is_an_object(seen):
+    top = _match(seen, 12)
+    assert top.color == "olive" and top.pose.distance_to(SCENE.pose(12)) <= 0.004
+    assert max(top.shape.footprint.bounds[2:]) <= 0.01
 
 
 def test_an_object_cut_by_a_shadow_is_one_object(seen):

@@ -40,6 +40,7 @@ CELL_M = 0.0025  # top-view grid cell
 HEIGHT_STEP_M = 0.006  # a larger step between neighbouring cells separates two objects
 COLOR_EDGE_DE = 14.0  # CIELAB distance (L weighted by 0.5) separating two objects' colours
 MIN_SEGMENT_CELLS = 24  # smaller plateaus are noise (1.5 cm^2)
+MIN_TOP_PLATEAU_CELLS = 10  # a tower's top plateau may be this small (6 cm^2)
 MIN_TOP_CORE_CELLS = 6  # a smaller core of cells off every height and colour edge is noise
 WORKSPACE_MARGIN_M = 0.01
 L_WEIGHT = 0.5  # shading changes lightness more than hue
@@ -333,12 +334,39 @@ def segments_from_plateaus(labels: np.ndarray, tv: TopView, points: np.ndarray, 
     lab_px = np.zeros(len(idx), np.int32)
     lab_px[inside] = labels[row[inside], col[inside]]
     out = []
+    tops = _tower_tops(labels, tv)
     for i in [i for i in np.unique(labels) if i > 0]:
         cells = np.argwhere(labels == i)
-        if len(cells) < MIN_SEGMENT_CELLS:
+        if len(cells) < (MIN_TOP_PLATEAU_CELLS if i in tops else MIN_SEGMENT_CELLS):
             continue
         out.append(Segment(id=len(out) + 1, pixels=idx[lab_px == i], cells=cells,
                            top_m=float(np.median(tv.height[labels == i]))))
+    return out
+
+
+def _tower_tops(labels: np.ndarray, tv: TopView) -> set[int]:
+    """Plateaus of ``MIN_TOP_PLATEAU_CELLS`` to ``MIN_SEGMENT_CELLS`` cells higher than every
+    plateau around them by more than ``HEIGHT_STEP_M``, one of which they stand in: the small top
+    of a tower (a 10 mm square, 16 cells), not noise (noise is not a flat patch above its
+    surroundings)."""
+    sizes = np.bincount(labels.ravel())
+    small = [i for i in np.flatnonzero((sizes >= MIN_TOP_PLATEAU_CELLS) & (sizes < MIN_SEGMENT_CELLS)) if i > 0]
+    out = set()
+    kernel = np.ones((3, 3), np.uint8)
+    for i in small:
+        mine = (labels == i).astype(np.uint8)
+        x, y, w, h = cv2.boundingRect(mine)
+        sl = (slice(max(0, y - 3), y + h + 3), slice(max(0, x - 3), x + w + 3))
+        m = mine[sl]
+        ring = (cv2.dilate(m, kernel, iterations=2) > 0) & (m == 0)
+        around = labels[sl][ring]
+        around = around[around > 0]
+        if len(around) < ring.sum() / 2:  # mostly empty around: not standing in anything
+            continue
+        top = float(np.median(tv.height[labels == i]))
+        if all(top > float(np.median(tv.height[labels == j])) + HEIGHT_STEP_M for j in np.unique(around)
+               if sizes[j] >= MIN_TOP_CORE_CELLS):  # (specks of blended edge heights aside)
+            out.add(int(i))
     return out
 
 
