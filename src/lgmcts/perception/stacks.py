@@ -61,7 +61,10 @@ def fit_lower(xy: np.ndarray, *, spacing_m: float, upper, unknown=None) -> Footp
     """The footprint of an object whose visible points are ``xy`` (N, 2, world m) with
     ``upper`` (a shapely geometry: what rests on it) on top: the region under ``upper`` counts
     as observed (it is the lower object's), ``unknown`` (the unseen cells near it) is not
-    penalised. None when no model fits (see :func:`lgmcts.perception.fit.fit_footprint`).
+    penalised; the outline next to ``upper`` is not the object's edge, so it does not judge
+    corners (it is passed as ``covered``). A circle is then refitted through the visible edge
+    (:func:`_circle_from_edges`). None when no model fits (see
+    :func:`lgmcts.perception.fit.fit_footprint`).
 
     >>> from shapely.geometry import Point
     >>> ang, r = np.meshgrid(np.linspace(0, 2 * np.pi, 240), np.linspace(0.031, 0.0395, 6))
@@ -75,7 +78,7 @@ def fit_lower(xy: np.ndarray, *, spacing_m: float, upper, unknown=None) -> Footp
     fill = _grid_points(upper)
     pts = np.vstack([np.asarray(xy, dtype=np.float64), fill]) if len(fill) else np.asarray(xy, dtype=np.float64)
     rest = unknown.difference(upper) if unknown is not None and not unknown.is_empty else None
-    fit = fit_footprint(pts, spacing_m=spacing_m, unknown=rest)
+    fit = fit_footprint(pts, spacing_m=spacing_m, unknown=rest, covered=upper)
     if fit is not None and fit.kind == "cylinder":
         fit = _circle_from_edges(fit, pts, spacing_m, rest, upper)
     return fit
