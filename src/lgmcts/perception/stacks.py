@@ -30,7 +30,7 @@ REST_SHARE = 0.5  # of a higher segment's region within the lower one's visible 
 REST_REACH_M = 0.003  # the hull is grown by this much (the ring's inner edge is the upper object's wall)
 MIN_RING_POINTS = 10
 EDGE_CLEAR_PX = 3  # outline pixels this close (1 mm raster) to the unknown part are not the object's edge
-MIN_EDGE_SPAN_DEG = 150.0  # a circle through less of the visible edge is not trusted
+MIN_EDGE_SPAN_DEG = 120.0  # a circle through less of the visible edge is not trusted
 MAX_GROW_M = 0.008  # the circle through the edges may be this much wider than the region fitted
 IOU_GIVE_UP = 0.02
 
