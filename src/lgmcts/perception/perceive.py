@@ -349,9 +349,10 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
 
 def _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, cells_polygon):
     """Join pairs of :func:`~lgmcts.perception.segment.shadow_split_pairs` whose union fits one
-    shape at least as well as the pieces do (by ``SHADOW_JOIN_MIN_IOU`` at least): the pieces of
-    one object seen on both sides of a taller one in front. ``fits`` and ``regions`` are
-    updated; the new list of segments is returned."""
+    shape at least as well as the worse of the two pieces (and by ``SHADOW_JOIN_MIN_IOU`` at
+    least), the gap between them unknown: the pieces of one object seen on both sides of a
+    taller one in front. ``fits`` and ``regions`` are updated; the new list of segments is
+    returned."""
     unseen = np.zeros(tv.height.shape, bool)
     unseen[unseen_rc[:, 0], unseen_rc[:, 1]] = True
     live = {s.id: s for s in segs if s.id in fits}

@@ -478,12 +478,10 @@ def shadow_split_pairs(segs: list[Segment], tv: TopView, unseen: np.ndarray) -> 
         for b in segs[a_i + 1:]:
             if abs(a.top_m - b.top_m) >= HEIGHT_STEP_M / 2 or _colour_distance(col[a.id], col[b.id]) >= COLOR_EDGE_DE / 2:
                 continue
-            lo = np.minimum(a.cells.min(axis=0), b.cells.min(axis=0))
-            hi = np.maximum(a.cells.max(axis=0), b.cells.max(axis=0))
-            if np.any(np.maximum(a.cells.min(axis=0), b.cells.min(axis=0)) - np.minimum(a.cells.max(axis=0),
-                                                                                      b.cells.max(axis=0))
-                      > MAX_SHADOW_GAP_CELLS):
+            a_lo, a_hi, b_lo, b_hi = a.cells.min(axis=0), a.cells.max(axis=0), b.cells.min(axis=0), b.cells.max(axis=0)
+            if np.any(np.maximum(a_lo, b_lo) - np.minimum(a_hi, b_hi) > MAX_SHADOW_GAP_CELLS):  # boxes too far apart
                 continue
+            lo, hi = np.minimum(a_lo, b_lo), np.maximum(a_hi, b_hi)
             r0, c0 = max(0, lo[0] - 1), max(0, lo[1] - 1)
             r1, c1 = min(ny, hi[0] + 2), min(nx, hi[1] + 2)
             free = unseen[r0:r1, c0:c1].astype(np.uint8)

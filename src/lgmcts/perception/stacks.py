@@ -43,17 +43,24 @@ def resting_on(xy: np.ndarray, higher: list, reach_m: float) -> list:
     ``REST_REACH_M``)."""
     if len(xy) < 3 or not higher:
         return []
+    near = MultiPoint(np.asarray(xy, dtype=np.float64)).convex_hull
+    x0, y0, x1, y1 = near.bounds
     todo = [g for g in higher if g is not None and g.area > 0]
     found: list = []
-    near = MultiPoint(np.asarray(xy, dtype=np.float64))
     while todo:
-        hull = shapely.union_all([near] + found).convex_hull.buffer(REST_REACH_M)
-        reached = shapely.union_all([near.convex_hull] + found)
-        new = [g for g in todo if g.distance(reached) < reach_m and g.intersection(hull).area >= REST_SHARE * g.area]
+        # regions whose bounds are off the hull's cannot have REST_SHARE of their area inside it
+        cand = [g for g in todo if g.bounds[0] < x1 + REST_REACH_M and g.bounds[2] > x0 - REST_REACH_M
+                and g.bounds[1] < y1 + REST_REACH_M and g.bounds[3] > y0 - REST_REACH_M]
+        if not cand:
+            break
+        hull = shapely.union_all([near] + found).convex_hull.buffer(REST_REACH_M, quad_segs=2)
+        reached = shapely.union_all([near] + found)
+        new = [g for g in cand if g.distance(reached) < reach_m and g.intersection(hull).area >= REST_SHARE * g.area]
         if not new:
             break
         found += new
         todo = [g for g in todo if not any(g is n for n in new)]
+        x0, y0, x1, y1 = hull.bounds
     return found
 
 
