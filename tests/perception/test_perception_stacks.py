@@ -80,3 +80,23 @@ def test_an_object_cut_by_a_shadow_is_one_object(seen):
     fork = _match(seen, 7)
     assert fork.shape.type == "box" and fork.color == "gray"
     assert abs(max(fork.shape.size[:2]) - 0.188) <= 0.005 and abs(min(fork.shape.size[:2]) - 0.027) <= 0.005
+
+
+def test_what_rests_on_what_rests_on_a_lower_member_is_found_too():
+    """``resting_on`` on geometry alone: the visible near crescent of a plate (190 degrees of its
+    rim), the black plate on it (its region has a notch where a box on it stands), and the box at the
+    far side, outside the crescent's hull: the box rests on the plate that rests on the crescent's
+    object; a can beside the stack rests on neither."""
+    import numpy as np
+    from shapely.geometry import Point, box
+
+    from lgmcts.perception.stacks import resting_on
+
+    ang, r = np.meshgrid(np.radians(np.linspace(85, 275, 120)), np.linspace(0.0862, 0.0898, 4))
+    crescent = np.c_[(r * np.cos(ang)).ravel(), (r * np.sin(ang)).ravel()]
+    top_box = box(0.01, -0.02, 0.07, 0.02)
+    plate = Point(0, 0).buffer(0.0856).difference(top_box)
+    can = Point(0.125, 0.0).buffer(0.032)
+    found = resting_on(crescent, [can, top_box, plate], 0.006)
+    assert len(found) == 2 and any(g is top_box for g in found) and any(g is plate for g in found)
+    assert resting_on(crescent, [can], 0.006) == []
