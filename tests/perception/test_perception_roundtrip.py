@@ -41,18 +41,9 @@ def test_catalogue_covers_every_shape_crowds_and_three_high_stacks(frames):
     assert {KINDS[i % 4] for i in range(N_SCENES)} == set(KINDS)
 
 
-# Measured on the test split, without masks (issue 14 targets not yet met; strict: the marks must go
-# when they are): every object is found and none invented, but scene 3 holds a 3-high tower of an
-# orange bowl, a gray box and a blue plate whose lower members are mostly hidden: the box is fitted
-# as an L-block (the bowl, once a heart, is a cylinder since covered outlines that show a circle's
-# arc are cylinders; the shape type target is met), and the plate on top takes the height of
-# the whole tower; in scene 7 a stacked hexagon 0.72 m out is read as a pentagon (its yaw then off
-# by 10 degrees; it was read as a disc until the corners and the IoU gain were judged together).
-# Support 98.8 %.
-TOWER_MISS = ("no masks: the lower members of a 3-high bowl-box-plate tower of scene 3 are misfitted; "
-              "a stacked hexagon of scene 7 is read as a pentagon")
-NO_MASKS, MASKS = (pytest.param(False, id="no-masks", marks=pytest.mark.xfail(strict=True, reason=TOWER_MISS)),
-                   pytest.param(True, id="masks"))
+# The lower members of stacks (a 3-high bowl-box-plate tower of scene 3, mostly hidden; a stacked
+# hexagon of scene 7) are fitted from their visible ring with what rests on them filled in
+# (lgmcts.perception.stacks): every target holds on these scenes, with and without masks.
 BOTH = [pytest.param(False, id="no-masks"), pytest.param(True, id="masks")]
 
 
@@ -67,14 +58,14 @@ def test_no_object_invented_without_masks(scored):
     assert [s.invented for s in scored[False]] == [()] * N_SCENES
 
 
-@pytest.mark.parametrize("masks", [NO_MASKS, MASKS])
+@pytest.mark.parametrize("masks", BOTH)
 def test_centre_and_yaw_targets(scored, masks):
     m = summarise(scored[masks])
     assert m["centre_median_mm"] <= 3.0 and m["centre_p95_mm"] <= 8.0, m
     assert m["yaw_max_deg"] <= 5.0, m  # modulo the footprint's symmetry
 
 
-@pytest.mark.parametrize("masks", [NO_MASKS, MASKS])
+@pytest.mark.parametrize("masks", BOTH)
 def test_size_target(scored, masks):
     assert summarise(scored[masks])["size_max_mm"] <= 5.0
 
@@ -89,7 +80,7 @@ def test_colour_target(scored, masks):
     assert summarise(scored[masks])["color_ok"] >= 0.99
 
 
-@pytest.mark.parametrize("masks", [NO_MASKS, MASKS])
+@pytest.mark.parametrize("masks", BOTH)
 def test_support_target(scored, masks):
     assert summarise(scored[masks])["support_ok"] == 1.0
 

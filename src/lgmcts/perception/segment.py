@@ -40,6 +40,7 @@ CELL_M = 0.0025  # top-view grid cell
 HEIGHT_STEP_M = 0.006  # a larger step between neighbouring cells separates two objects
 COLOR_EDGE_DE = 14.0  # CIELAB distance (L weighted by 0.5) separating two objects' colours
 MIN_SEGMENT_CELLS = 24  # smaller plateaus are noise (1.5 cm^2)
+MIN_TOP_PLATEAU_CELLS = 10  # a tower's top plateau may be this small (6 cm^2)
 MIN_TOP_CORE_CELLS = 6  # a smaller core of cells off every height and colour edge is noise
 WORKSPACE_MARGIN_M = 0.01
 L_WEIGHT = 0.5  # shading changes lightness more than hue
@@ -333,12 +334,39 @@ def segments_from_plateaus(labels: np.ndarray, tv: TopView, points: np.ndarray, 
     lab_px = np.zeros(len(idx), np.int32)
     lab_px[inside] = labels[row[inside], col[inside]]
     out = []
+    tops = _tower_tops(labels, tv)
     for i in [i for i in np.unique(labels) if i > 0]:
         cells = np.argwhere(labels == i)
-        if len(cells) < MIN_SEGMENT_CELLS:
+        if len(cells) < (MIN_TOP_PLATEAU_CELLS if i in tops else MIN_SEGMENT_CELLS):
             continue
         out.append(Segment(id=len(out) + 1, pixels=idx[lab_px == i], cells=cells,
                            top_m=float(np.median(tv.height[labels == i]))))
+    return out
+
+
+def _tower_tops(labels: np.ndarray, tv: TopView) -> set[int]:
+    """Plateaus of ``MIN_TOP_PLATEAU_CELLS`` to ``MIN_SEGMENT_CELLS`` cells higher than every
+    plateau around them by more than ``HEIGHT_STEP_M``, one of which they stand in: the small top
+    of a tower (a 10 mm square, 16 cells), not noise (noise is not a flat patch above its
+    surroundings)."""
+    sizes = np.bincount(labels.ravel())
+    small = [i for i in np.flatnonzero((sizes >= MIN_TOP_PLATEAU_CELLS) & (sizes < MIN_SEGMENT_CELLS)) if i > 0]
+    out = set()
+    kernel = np.ones((3, 3), np.uint8)
+    for i in small:
+        mine = (labels == i).astype(np.uint8)
+        x, y, w, h = cv2.boundingRect(mine)
+        sl = (slice(max(0, y - 3), y + h + 3), slice(max(0, x - 3), x + w + 3))
+        m = mine[sl]
+        ring = (cv2.dilate(m, kernel, iterations=2) > 0) & (m == 0)
+        around = labels[sl][ring]
+        around = around[around > 0]
+        if len(around) < ring.sum() / 2:  # mostly empty around: not standing in anything
+            continue
+        top = float(np.median(tv.height[labels == i]))
+        if all(top > float(np.median(tv.height[labels == j])) + HEIGHT_STEP_M for j in np.unique(around)
+               if sizes[j] >= MIN_TOP_CORE_CELLS):  # (specks of blended edge heights aside)
+            out.add(int(i))
     return out
 
 
@@ -425,4 +453,50 @@ def split_segment(seg: Segment, tv: TopView, flat_points: np.ndarray, first_id: 
             return None
         out.append(Segment(id=first_id + n_part, pixels=px, cells=cells,
                            top_m=float(np.median(tv.height[cells[:, 0], cells[:, 1]]))))
+    return out
+
+
+MAX_SHADOW_GAP_CELLS = 48  # pieces of one object apart by up to 120 mm of unseen cells (behind a can)
+
+
+def shadow_split_pairs(segs: list[Segment], tv: TopView, unseen: np.ndarray) -> list[tuple[int, int]]:
+    """Pairs of segment ids that may be one object cut in two by the shadow of a taller one in
+    front of it (a fork behind a can): nearly the same top height (within ``HEIGHT_STEP_M / 2``)
+    and colour (within ``COLOR_EDGE_DE / 2``), the gap between them made only of ``unseen``
+    cells ((ny, nx) bool: no reading of any surface, table included), at most
+    ``MAX_SHADOW_GAP_CELLS`` wide. The caller keeps a merge only if the pieces fit one shape well."""
+    if len(segs) < 2 or not unseen.any():
+        return []
+    col = {}
+    for s in segs:
+        c = tv.lab[s.cells[:, 0], s.cells[:, 1]]
+        col[s.id] = np.median(c, axis=0)
+    kernel = np.ones((3, 3), np.uint8)
+    ny, nx = tv.height.shape
+    out = []
+    for a_i, a in enumerate(segs):
+        for b in segs[a_i + 1:]:
+            if abs(a.top_m - b.top_m) >= HEIGHT_STEP_M / 2 or _colour_distance(col[a.id], col[b.id]) >= COLOR_EDGE_DE / 2:
+                continue
+            a_lo, a_hi, b_lo, b_hi = a.cells.min(axis=0), a.cells.max(axis=0), b.cells.min(axis=0), b.cells.max(axis=0)
+            if np.any(np.maximum(a_lo, b_lo) - np.minimum(a_hi, b_hi) > MAX_SHADOW_GAP_CELLS):  # boxes too far apart
+                continue
+            lo, hi = np.minimum(a_lo, b_lo), np.maximum(a_hi, b_hi)
+            r0, c0 = max(0, lo[0] - 1), max(0, lo[1] - 1)
+            r1, c1 = min(ny, hi[0] + 2), min(nx, hi[1] + 2)
+            free = unseen[r0:r1, c0:c1].astype(np.uint8)
+            front = np.zeros_like(free)
+            front[a.cells[:, 0] - r0, a.cells[:, 1] - c0] = 1
+            target = np.zeros(free.shape, bool)
+            target[b.cells[:, 0] - r0, b.cells[:, 1] - c0] = True
+            for _ in range(MAX_SHADOW_GAP_CELLS + 1):  # grow through unseen cells only
+                grown = cv2.dilate(front, kernel)
+                if (grown.astype(bool) & target).any():
+                    out.append((a.id, b.id))
+                    break
+                grown &= free
+                grown |= front
+                if (grown == front).all():
+                    break
+                front = grown
     return out
