@@ -100,14 +100,15 @@ def test_the_fit_is_bounded(monkeypatch):
 
     monkeypatch.setattr(rect_mod, "_scores", counting)
     starts = rect_mod._SCAN_KEEP + rect_mod._BOX_KEEP
-    biggest = max(rect_mod._SCAN_ANGLES, rect_mod._SCAN_KEEP * rect_mod._SCAN_FINE, starts * rect_mod._ES_OFFSPRING)
+    biggest = max(rect_mod._BOX_KEEP * 2 + rect_mod._SCAN_ANGLES,
+                  starts * len(rect_mod._NEWTON_ACTIVE) * len(rect_mod._NEWTON_DAMPING))
     worst = 0
     for pts, _, _ in CASES:
         calls.clear()
         fit_rectangle(pts)
         worst = max(worst, len(calls))
         assert max(calls, default=0) <= biggest
-    assert 3 + rect_mod._ES_ITERATIONS >= worst > 3  # some case did search, none beyond the bound
+    assert 1 + rect_mod._NEWTON_ITERATIONS >= worst > 2  # some case did search, none beyond the bound
 
 
 def test_a_start_with_two_members_sharing_a_centre_is_judged_quickly_and_fails():

@@ -46,27 +46,28 @@ _POLISH_FACTOR = 3.0  # fits worse than this many tolerances are not refined (cl
 _BOUND_ANGLES = 360  # orientations of the lower bound over [0, pi/2)
 _SHORT_PENALTY = 100.0  # score per metre a side falls short of RECT_MIN_SIDE_M in the search
 _SCAN_ANGLES = 45  # orientations of the coarse scan over [0, pi/2) (2 deg apart)
-_SCAN_FINE = 11  # orientations of the fine scan across one coarse step either side of a kept one
 _OFFSET_PASSES = 1  # member/side alternations of the per-side fit
-_SCAN_KEEP = 4  # orientations of the coarse scan refined (each gives one start)
-_BOX_KEEP = 2  # best bounding boxes that also start the evolution strategy
-_ES_ITERATIONS = 25  # generations of the evolution strategy
-_ES_OFFSPRING = 24  # offspring per start and generation
-_ES_SIGMA0 = np.array([0.01, 0.003, 0.003, 0.003, 0.003])  # initial steps (rad, m, m, m, m)
-_ES_SIGMA_MIN_M = 2e-5  # m: the search has converged once every offset step is below this
-_ES_STALL_GENERATIONS = 5  # stop when the best improved less than _ES_STALL_GAIN_M in this many
-_ES_STALL_GAIN_M = 2e-4  # m
-_ES_STALL_MARGIN_M = 1e-3  # m: ... and is still this far above the tolerance
-# (from generation, m): give up once the best is still this far above the tolerance; twice the largest
-# excess at that generation of any stored case that went on to pass (tests/data/rectangle_fit_old_verdicts.json)
-_ES_GIVE_UP = ((2, 2e-3), (6, 1e-3), (10, 5e-4), (15, 2.5e-4))
-_GIVE_UP_M = [min((m for g, m in _ES_GIVE_UP if gen >= g), default=math.inf) for gen in range(_ES_ITERATIONS)]
-_ES_SEED = 20240611  # fixed: the fit is a deterministic function of the centres
+_SCAN_KEEP = 4  # orientations of the scan that start the polish
+_BOX_KEEP = 2  # best bounding boxes that also start the polish
+_NEWTON_ACTIVE = (2, 3, 4, 5, 6, 7, 8)  # numbers of largest terms a Gauss-Newton step equalises
+_NEWTON_M = np.array(_NEWTON_ACTIVE)
+_NEWTON_DAMPING = np.array([1.0, 0.5])  # fractions of each step tried
+_NEWTON_RIDGE = 1e-10  # regularises the normal equations of the steps (their rows are O(1))
+_NEWTON_ITERATIONS = 5  # at most this many Gauss-Newton iterations
+# give up before iteration i once the best is this far above the tolerance (m): twice the largest excess, at that
+# iteration, of any development-set search that went on to pass (the stored cases and 3,000 constructed sets)
+_NEWTON_GIVE_UP_M = (math.inf, 6.6e-3, 2e-3, 1.3e-3, 2e-5)
+_NEWTON_STALL_RATIO = 8.0  # twice the largest excess / (gain x iterations left) of a development search that passed
 _BOUND_COS = np.cos(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))  # the lower bound's orientations
 _BOUND_SIN = np.sin(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))
 _MIN, _MAX = np.minimum.reduce, np.maximum.reduce  # as ndarray.min/max, without their Python wrappers
 _CORNER_U = np.array([0, 1, 1, 0])  # side index (u0, u1) of each corner's u coordinate
 _CORNER_V = np.array([2, 2, 3, 3])  # side index (v0, v1) of each corner's v coordinate
+_SUM = np.add.reduce
+_SIDES = np.arange(4)[:, None, None]
+_SIDE_SIGN = np.array([-1.0, 1.0, -1.0, 1.0])[:, None, None]  # d e / d (u0, u1, v0, v1) of each side's offset
+_CORNER_U_MASK = (np.arange(4)[:, None] == _CORNER_U[None, :])[:, :, None].astype(float)  # (side, corner, 1)
+_CORNER_V_MASK = (np.arange(4)[:, None] == _CORNER_V[None, :])[:, :, None].astype(float)
 
 RECTANGLE_PHRASES = (
     "rectangle", "a rectangle", "in a rectangle", "arrange them in a rectangle", "form a rectangle",
@@ -296,73 +297,126 @@ def _offsets_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
     return np.column_stack([thetas, off.T])
 
 
-@lru_cache(maxsize=8)
-def _es_normals(n_starts: int) -> np.ndarray:
-    """The evolution strategy's Gaussian steps for ``n_starts`` starts, every generation, shape
-    (generation, parameter, start, offspring): one fixed stream (seed ``_ES_SEED``), drawn once
-    (a new generator and its draws cost more than a generation's scores)."""
-    z = np.random.default_rng(_ES_SEED).standard_normal((_ES_ITERATIONS, n_starts, _ES_OFFSPRING, 5))
-    z = np.ascontiguousarray(z.transpose(0, 3, 1, 2))
-    z.setflags(write=False)
-    return z
+def _terms(x: np.ndarray, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Every term of the score of rectangles ``x`` (S, 5) and its gradient.
+
+    The terms are each centre's distance to the boundary (n) and each corner's distance to its
+    nearest centre (4); the score is their maximum. Each term is ``e`` or ``hypot(e_u, e_v)``
+    of the signed offsets ``e`` of one centre from the sides (``pu - u0``, ``u1 - pu``,
+    ``pv - v0``, ``v1 - pv``), so its gradient in ``(theta, u0, u1, v0, v1)`` is exact where the
+    nearest side and the nearest centre do not change. Returns the values (S, n + 4) and the
+    rows ``[gradient, -1]`` (S, n + 4, 6) of the linearised minimax problem.
+    """
+    n, n_starts = len(pts), len(x)
+    c, s = np.cos(x[:, 0]), np.sin(x[:, 0])
+    px, py = pts[:, :1], pts[:, 1:]
+    pu = px * c + py * s  # (n, S)
+    pv = py * c - px * s
+    e = np.empty((4, n, n_starts))  # (side, centre, start)
+    np.subtract(pu, x[:, 1], out=e[0])
+    np.subtract(x[:, 2], pu, out=e[1])
+    np.subtract(pv, x[:, 3], out=e[2])
+    np.subtract(x[:, 4], pv, out=e[3])
+    de = np.empty_like(e)  # d e / d theta
+    de[0], de[2] = pv, -pu
+    np.negative(de[0], out=de[1])
+    np.negative(de[2], out=de[3])
+    # a centre inside: its nearest side; outside: hypot of the offsets below zero
+    neg = np.minimum(e, 0.0)
+    out = np.sqrt(_SUM(neg * neg, axis=0))
+    inside = out == 0.0
+    nearest = e.argmin(axis=0)
+    w_pts = np.where(inside, _SIDES == nearest, neg / np.where(inside, 1.0, out))  # d f / d e
+    f_pts = np.where(inside, _MIN(e, axis=0), out)
+    # each corner's nearest centre; the corner gap is hypot of its two offsets there
+    cu, cv = e[_CORNER_U], e[_CORNER_V]  # (corner, centre, start)
+    j = (cu * cu + cv * cv).argmin(axis=1)
+    ci, si = np.arange(4)[:, None], np.arange(n_starts)[None, :]
+    ea, eb = cu[ci, j, si], cv[ci, j, si]  # (corner, S)
+    gap = np.hypot(ea, eb)
+    safe = np.where(gap > 0.0, gap, 1.0)
+    ga, gb = ea / safe, eb / safe
+    th_cor = ga * de[_CORNER_U[:, None], j, si] + gb * de[_CORNER_V[:, None], j, si]
+    w_cor = ga * _CORNER_U_MASK + gb * _CORNER_V_MASK  # (side, corner, S)
+    rows = np.empty((n_starts, n + 4, 6))
+    rows[:, :n, 0] = _SUM(w_pts * de, axis=0).T
+    rows[:, n:, 0] = th_cor.T
+    rows[:, :n, 1:5] = (w_pts * _SIDE_SIGN).T
+    rows[:, n:, 1:5] = (w_cor * _SIDE_SIGN).T
+    rows[..., 5] = -1.0
+    return np.vstack([f_pts, gap]).T, rows
 
 
-def _evolve(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
-    """A (1 + lambda) evolution strategy from each start (S, 5) with score ``f`` (S,) (as
-    :func:`_scores` gives it), all starts in one batch:
-    ``_ES_ITERATIONS`` generations of ``_ES_OFFSPRING`` Gaussian steps, step sizes x1.3 after
-    a success and x0.6 after a failure; stops once a score is within ``tol_m``, every
-    offset step is below ``_ES_SIGMA_MIN_M``, or the best score, still more than
-    ``_ES_STALL_MARGIN_M`` above ``tol_m``, gained less than ``_ES_STALL_GAIN_M`` in the last
-    ``_ES_STALL_GENERATIONS`` generations, or it is further above ``tol_m`` than ``_ES_GIVE_UP``
-    allows at this generation. Deterministic
-    (a fixed seed): the same centres always give the same fit."""
-    n_starts = len(starts)
-    normals = _es_normals(n_starts)
-    x = np.array(starts, dtype=float).T.copy()  # (5, S): parameter-major, as _scores reads it
-    sigma = np.tile(_ES_SIGMA0[:, None], (1, n_starts))  # (5, S); the four offset rows stay equal
-    cand = np.empty((5, n_starts, _ES_OFFSPRING))
-    flat = cand.reshape(5, -1).T  # (S * offspring, 5), a view
-    cols = np.arange(n_starts)
-    best = float(f.min())
-    history = [best]
-    for gen in range(_ES_ITERATIONS):
-        if best <= tol_m or float(_MAX(sigma[1])) < _ES_SIGMA_MIN_M:  # a witness, or converged
+def _newton_steps(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Candidate rectangles (S * len(_NEWTON_ACTIVE) * len(_NEWTON_DAMPING), 5): from each of
+    ``x`` (S, 5), the least-squares (minimum-norm) solution ``d`` of the linearised minimax
+    problem on its ``m`` largest terms (``f_k + g_k . d = z`` for a common ``z``), for every
+    ``m`` of ``_NEWTON_ACTIVE``, taken whole and damped.
+
+    One Cholesky factor serves every ``m``: with ``A A^T + eps I = L L^T`` over the ``k``
+    largest terms (rows ``[g_k, -1]``), the solution on the first ``m`` rows is
+    ``A_m^T (A_m A_m^T + eps I)^-1 (-f_m) = sum_{i < m} q_i z_i`` with ``[z | Q] = L^-1 [-f | A]``
+    (the leading block of ``L`` factors the leading block of ``A A^T``).
+    """
+    f, rows = _terms(x, pts)
+    k = min(_NEWTON_ACTIVE[-1], f.shape[1])
+    top = np.argsort(-f, axis=1, kind="stable")[:, :k]  # (S, k)
+    si = np.arange(len(x))[:, None]
+    a = rows[si, top]  # (S, k, 6)
+    low = np.linalg.cholesky(a @ a.transpose(0, 2, 1) + _NEWTON_RIDGE * np.eye(k))
+    zq = np.linalg.solve(low, np.concatenate([-f[si, top][..., None], a], axis=2))  # (S, k, 7)
+    y = np.cumsum(zq[..., :1] * zq[..., 1:6], axis=1)[:, np.minimum(_NEWTON_M, k) - 1]  # (S, M, 5)
+    cand = (x[:, None, None, :] + y[:, :, None, :] * _NEWTON_DAMPING[:, None]).reshape(-1, 5)
+    # the linear model knows nothing of RECT_MIN_SIDE_M: a side stepped below it is widened
+    # about its middle (the score would charge _SHORT_PENALTY per metre short)
+    short = np.maximum(RECT_MIN_SIDE_M - (cand[:, 2::2] - cand[:, 1::2]), 0.0) * 0.5  # (N, 2): u, v
+    cand[:, 1::2] -= short
+    cand[:, 2::2] += short
+    return cand
+
+
+def _polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
+    """Gauss-Newton for the minimax score from each start (S, 5) with score ``f`` (S,), all
+    starts in one batch: each iteration scores every start's :func:`_newton_steps` and moves
+    the start to the best where that is better. At most ``_NEWTON_ITERATIONS`` iterations;
+    stops once a score is within ``tol_m`` (a witness), no start improves, the best is further
+    above ``tol_m`` than ``_NEWTON_GIVE_UP_M`` allows at this iteration, or further above it
+    than ``_NEWTON_STALL_RATIO`` times its last gain times the iterations left. Deterministic."""
+    x, f = np.array(starts, dtype=float), np.array(f, dtype=float)
+    per = len(_NEWTON_ACTIVE) * len(_NEWTON_DAMPING)
+    rows = np.arange(len(x))
+    best = float(_MIN(f))
+    for it in range(_NEWTON_ITERATIONS):
+        if best <= tol_m or best > tol_m + _NEWTON_GIVE_UP_M[it]:
             break
-        if (gen >= _ES_STALL_GENERATIONS and best > tol_m + _ES_STALL_MARGIN_M
-                and history[-1 - _ES_STALL_GENERATIONS] - best < _ES_STALL_GAIN_M):
-            break  # stalled well above the tolerance: a failure
-        if best > tol_m + _GIVE_UP_M[gen]:
-            break  # further above the tolerance than any search that went on to pass
-        np.multiply(sigma[:, :, None], normals[gen], out=cand)
-        cand += x[:, :, None]
-        fc = _scores(flat, pts).reshape(n_starts, _ES_OFFSPRING)
+        cand = _newton_steps(x, pts)
+        fc = _scores(cand, pts).reshape(len(x), per)
+        fc[np.isnan(fc)] = np.inf  # a degenerate step is never taken
         k = fc.argmin(axis=1)
-        fk = fc[cols, k]
+        fk = fc[rows, k]
         better = fk < f
-        np.copyto(x, cand[:, cols, k], where=better)  # each start's best offspring, where it is better
-        f = np.minimum(fk, f)
-        sigma *= np.where(better, 1.3, 0.6)
-        best = float(_MIN(f))
-        history.append(best)
+        if not better.any():
+            break
+        x[better] = cand.reshape(len(x), per, 5)[rows[better], k[better]]
+        f = np.where(better, fk, f)
+        gain, best = best - float(_MIN(f)), float(_MIN(f))
+        if best - tol_m > _NEWTON_STALL_RATIO * gain * (_NEWTON_ITERATIONS - 1 - it):
+            break  # at this pace the iterations left cannot reach the tolerance
     i = int(f.argmin())
-    return float(f[i]), x[:, i].copy()
+    return float(f[i]), x[i].copy()
 
 
 def _refine(boxes: np.ndarray, order: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
-    """The best rectangle found by a bounded search: a scan of ``_SCAN_ANGLES`` orientations
-    with per-side minimax offsets (:func:`_offsets_at`), a finer scan around the best
-    ``_SCAN_KEEP``, then :func:`_evolve` from those and the ``_BOX_KEEP`` best bounding boxes."""
-    step = math.pi / 2.0 / _SCAN_ANGLES
-    x = _offsets_at(np.arange(_SCAN_ANGLES) * step, pts)
-    top = x[np.argsort(_scores(x, pts), kind="stable")[:_SCAN_KEEP], 0]
-    x = _offsets_at((top[:, None] + np.linspace(-step, step, _SCAN_FINE)[None, :]).ravel(), pts)
+    """The best rectangle found by a bounded search: :func:`_polish` from the ``_BOX_KEEP``
+    best bounding boxes and the ``_SCAN_KEEP`` best rectangles with per-side minimax offsets
+    (:func:`_offsets_at`) at those boxes' orientations and ``_SCAN_ANGLES`` evenly spaced ones."""
     kept = boxes[order[:_BOX_KEEP]]
-    f = _scores(np.vstack([kept, x]), pts)  # the fine scan and the kept boxes in one batch
-    fine = f[len(kept):].reshape(_SCAN_KEEP, _SCAN_FINE)
-    k, rows = fine.argmin(axis=1), np.arange(_SCAN_KEEP)
-    starts = np.vstack([kept, x.reshape(_SCAN_KEEP, _SCAN_FINE, 5)[rows, k]])
-    return _evolve(starts, np.concatenate([f[:len(kept)], fine[rows, k]]), pts, tol_m)
+    thetas = np.concatenate([kept[:, 0], np.arange(_SCAN_ANGLES) * (math.pi / 2.0 / _SCAN_ANGLES)])
+    x = np.vstack([kept, _offsets_at(thetas, pts)])
+    f = _scores(x, pts)  # the kept boxes and the scan in one batch
+    top = len(kept) + np.argsort(f[len(kept):], kind="stable")[:_SCAN_KEEP]
+    starts = np.concatenate([np.arange(len(kept)), top])
+    return _polish(x[starts], f[starts], pts, tol_m)
 
 
 def _distinct(pts: np.ndarray) -> np.ndarray:
@@ -386,7 +440,9 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     >>> [round(v, 6) for v in fit.sides], round(fit.score, 9)
     ([0.2, 0.2], 0.0)
     """
-    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    world = np.asarray(points, dtype=float).reshape(-1, 2)
+    origin = world.mean(axis=0)
+    pts = world - origin  # rotations about the centroid: the orientation does not move the rectangle
     distinct = _distinct(pts)  # the scores take maxima and minima over centres: a repeated centre changes none
     boxes = _boxes_at(_candidate_angles(pts), distinct)
     scores = _objectives(boxes, distinct)
@@ -399,7 +455,7 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     boundary, gaps, nearest, cu, cv = _measure(best, pts)
     theta = float(best[0])
     c, s = math.cos(theta), math.sin(theta)
-    corners = np.column_stack([cu * c - cv * s, cu * s + cv * c])
+    corners = np.column_stack([cu * c - cv * s, cu * s + cv * c]) + origin
     return RectangleFit(corners, theta, (float(best[2] - best[1]), float(best[4] - best[3])), boundary, gaps,
                         nearest, float(max(boundary.max(), gaps.max())))
 
