@@ -51,13 +51,13 @@ _SCAN_KEEP = 4  # orientations of the scan that start the polish
 _BOX_KEEP = 2  # best bounding boxes that also start the polish
 _NEWTON_ACTIVE = (2, 3, 4, 5, 6, 7, 8)  # numbers of largest terms a Gauss-Newton step equalises
 _NEWTON_M = np.array(_NEWTON_ACTIVE)
-_NEWTON_DAMPING = np.array([1.0, 0.5])  # fractions of each step tried
+_NEWTON_DAMPING = np.array([1.0, 0.5, 0.25])  # fractions of each step tried
 _NEWTON_RIDGE = 1e-10  # regularises the normal equations of the steps (their rows are O(1))
 _NEWTON_ITERATIONS = 5  # at most this many Gauss-Newton iterations
 # give up before iteration i once the best is this far above the tolerance (m): twice the largest excess, at that
 # iteration, of any development-set search that went on to pass (the stored cases and 3,000 constructed sets)
-_NEWTON_GIVE_UP_M = (math.inf, 6.6e-3, 2e-3, 1.3e-3, 2e-5)
-_NEWTON_STALL_RATIO = 8.0  # twice the largest excess / (gain x iterations left) of a development search that passed
+_NEWTON_GIVE_UP_M = (math.inf, 6.6e-3, 2e-3, 1.3e-3, 1e-3)
+_NEWTON_STALL_RATIO = 24.0  # about twice the largest excess / (gain x iterations left) of a development search that passed
 _BOUND_COS = np.cos(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))  # the lower bound's orientations
 _BOUND_SIN = np.sin(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))
 _MIN, _MAX = np.minimum.reduce, np.maximum.reduce  # as ndarray.min/max, without their Python wrappers
