@@ -54,6 +54,8 @@ _NEWTON_M = np.array(_NEWTON_ACTIVE)
 _NEWTON_DAMPING = np.array([1.0, 0.5, 0.25])  # fractions of each step tried
 _NEWTON_RIDGE = 1e-10  # regularises the normal equations of the steps (their rows are O(1))
 _NEWTON_ITERATIONS = 5  # at most this many Gauss-Newton iterations
+_NEWTON_PRUNE_AT = 2  # from this iteration ...
+_NEWTON_KEEP = 2  # ... only this many best starts go on (fewer lose a stored near tie)
 # give up before iteration i once the best is this far above the tolerance (m): twice the largest excess, at that
 # iteration, of any development-set search that went on to pass (the stored cases and 3,000 constructed sets)
 _NEWTON_GIVE_UP_M = (math.inf, 6.6e-3, 2e-3, 1.3e-3, 1e-3)
@@ -389,6 +391,9 @@ def _polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float) ->
     for it in range(_NEWTON_ITERATIONS):
         if best <= tol_m or best > tol_m + _NEWTON_GIVE_UP_M[it]:
             break
+        if it == _NEWTON_PRUNE_AT:  # the later iterations refine only the best starts
+            keep = np.argsort(f, kind="stable")[:_NEWTON_KEEP]
+            x, f, rows = x[keep], f[keep], rows[:len(keep)]
         cand = _newton_steps(x, pts)
         fc = _scores(cand, pts).reshape(len(x), per)
         fc[np.isnan(fc)] = np.inf  # a degenerate step is never taken
