@@ -89,9 +89,9 @@ def hard_point_sets(n_sets: int, seed: int = 7):
         sides = rng.integers(0, 4, max(0, n - 4))
         extra = [corners[s] + rng.uniform(0.1, 0.9) * (corners[(s + 1) % 4] - corners[s]) for s in sides]
         pts = np.vstack([corners, np.array(extra).reshape(-1, 2)])
+        noise_m = rng.uniform(0.012, 0.03)
         ang = rng.uniform(0.0, 2.0 * math.pi, len(pts))
-        pts = pts + (rng.uniform(0.012, 0.03) * np.sqrt(rng.uniform(0.0, 1.0, len(pts))))[:, None] * np.c_[
-            np.cos(ang), np.sin(ang)]
+        pts = pts + (noise_m * np.sqrt(rng.uniform(0.0, 1.0, len(pts))))[:, None] * np.c_[np.cos(ang), np.sin(ang)]
         if kind == "stacked":
             for _ in range(int(rng.integers(1, 3))):
                 pts[int(rng.integers(1, len(pts)))] = pts[int(rng.integers(len(pts)))]
