@@ -14,14 +14,17 @@ neighbours is ``2 r + SPACING_CLEARANCE_M`` and the short side is at least
 Success: some rectangle (any orientation, both sides at least ``RECT_MIN_SIDE_M``) has every
 centre within ``RECT_TOL_M`` of its boundary and a centre within ``RECT_TOL_M`` of each of its
 four corners. :func:`fit_rectangle` looks for the rectangle minimising the worst of those
-distances with a bounded, vectorised search: bounding boxes at candidate orientations (every
-pair of centres, the principal axis); unless that settles it (a clear pass or failure, or a
-lower bound above the tolerance), a scan of orientations with per-side minimax offsets and a
-short evolution strategy in all five parameters (at most ``_ES_ITERATIONS`` generations; it
-gives up early when far above the tolerance). A pass is always witnessed by the rectangle
-returned. Speed: ``benchmarks/check_speed.py`` (median ~0.13 ms, p99 ~0.6 ms, max ~0.85 ms at
-load ~1.5; a search costs ~0.4 ms to set up and ~55 us per generation; the stored near misses of
-tests/data that run all 25 generations take up to ~1.8 ms).
+distances (the score) with a bounded, vectorised search, on the centres rotated about their
+centroid: bounding boxes at candidate orientations (every pair of centres, the principal axis);
+unless that settles it (a clear pass or failure, or a lower bound above the tolerance), a scan of
+orientations with per-side minimax offsets gives six starts and a batched Gauss-Newton polish of
+the minimax score moves them (each iteration: exact gradients of every term, the least-squares
+steps that equalise the 2 to 8 largest terms, whole and damped; at most ``_NEWTON_ITERATIONS``
+iterations, giving up early when far above the tolerance). A pass is always witnessed by the
+rectangle returned. Against the evolution strategy it replaced: no pass lost on the 360 stored
+cases, the 234 ``check_speed`` cases and 4,000 constructed hard sets; 22 of those failures now
+pass (tests/data/rectangle_fit_changed_verdicts.json, each witness checked with shapely).
+Speed: ``benchmarks/check_speed.py`` and its ``--hard`` option (docs/results.md).
 """
 
 from __future__ import annotations
