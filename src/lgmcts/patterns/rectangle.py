@@ -383,30 +383,38 @@ def _newton_steps(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
 def _polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
     """Gauss-Newton for the minimax score from each start (S, 5) with score ``f`` (S,), all
     starts in one batch: each iteration scores every start's :func:`_newton_steps` and moves
-    the start to the best where that is better. At most ``_NEWTON_ITERATIONS`` iterations;
-    stops once a score is within ``tol_m`` (a witness), no start improves, the best is further
-    above ``tol_m`` than ``_NEWTON_GIVE_UP_M`` allows at this iteration, or further above it
-    than ``_NEWTON_STALL_RATIO`` times its last gain times the iterations left. Deterministic."""
+    the start to the best where that is better; a start that did not move would compute the
+    same steps again, so it stops. From iteration ``_NEWTON_PRUNE_AT`` only the
+    ``_NEWTON_KEEP`` best starts go on. At most ``_NEWTON_ITERATIONS`` iterations; stops once a
+    score is within ``tol_m`` (a witness), no start moves, the best is further above ``tol_m``
+    than ``_NEWTON_GIVE_UP_M`` allows at this iteration, or further above it than
+    ``_NEWTON_STALL_RATIO`` times its last gain times the iterations left. Deterministic."""
     x, f = np.array(starts, dtype=float), np.array(f, dtype=float)
     per = len(_NEWTON_ACTIVE) * len(_NEWTON_DAMPING)
-    rows = np.arange(len(x))
+    alive = np.ones(len(x), dtype=bool)
     best = float(_MIN(f))
     for it in range(_NEWTON_ITERATIONS):
         if best <= tol_m or best > tol_m + _NEWTON_GIVE_UP_M[it]:
             break
         if it == _NEWTON_PRUNE_AT:  # the later iterations refine only the best starts
             keep = np.argsort(f, kind="stable")[:_NEWTON_KEEP]
-            x, f, rows = x[keep], f[keep], rows[:len(keep)]
-        cand = _newton_steps(x, pts)
-        fc = _scores(cand, pts).reshape(len(x), per)
+            x, f, alive = x[keep], f[keep], alive[keep]
+        idx = np.flatnonzero(alive)
+        if not len(idx):
+            break
+        cand = _newton_steps(x[idx], pts)
+        fc = _scores(cand, pts).reshape(len(idx), per)
         fc[np.isnan(fc)] = np.inf  # a degenerate step is never taken
         k = fc.argmin(axis=1)
+        rows = np.arange(len(idx))
         fk = fc[rows, k]
-        better = fk < f
+        better = fk < f[idx]
         if not better.any():
             break
-        x[better] = cand.reshape(len(x), per, 5)[rows[better], k[better]]
-        f = np.where(better, fk, f)
+        moved = idx[better]
+        x[moved] = cand.reshape(len(idx), per, 5)[rows[better], k[better]]
+        f[moved] = fk[better]
+        alive[idx[~better]] = False
         gain, best = best - float(_MIN(f)), float(_MIN(f))
         if best - tol_m > _NEWTON_STALL_RATIO * gain * (_NEWTON_ITERATIONS - 1 - it):
             break  # at this pace the iterations left cannot reach the tolerance
