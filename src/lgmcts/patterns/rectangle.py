@@ -352,6 +352,12 @@ def _terms(x: np.ndarray, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.vstack([f_pts, gap]).T, rows
 
 
+@lru_cache(maxsize=16)
+def _ridge(k: int) -> tuple[np.ndarray, np.ndarray]:
+    """``_NEWTON_RIDGE * I`` (k, k) and the last of the ``k`` largest terms of each ``m`` of ``_NEWTON_ACTIVE``."""
+    return _NEWTON_RIDGE * np.eye(k), np.minimum(_NEWTON_M, k) - 1
+
+
 def _newton_steps(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
     """Candidate rectangles (S * len(_NEWTON_ACTIVE) * len(_NEWTON_DAMPING), 5): from each of
     ``x`` (S, 5), the least-squares (minimum-norm) solution ``d`` of the linearised minimax
@@ -368,15 +374,18 @@ def _newton_steps(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
     top = np.argsort(-f, axis=1, kind="stable")[:, :k]  # (S, k)
     si = np.arange(len(x))[:, None]
     a = rows[si, top]  # (S, k, 6)
-    low = np.linalg.cholesky(a @ a.transpose(0, 2, 1) + _NEWTON_RIDGE * np.eye(k))
+    ridge, last = _ridge(k)
+    low = np.linalg.cholesky(a @ a.transpose(0, 2, 1) + ridge)
     zq = np.linalg.solve(low, np.concatenate([-f[si, top][..., None], a], axis=2))  # (S, k, 7)
-    y = np.cumsum(zq[..., :1] * zq[..., 1:6], axis=1)[:, np.minimum(_NEWTON_M, k) - 1]  # (S, M, 5)
+    y = np.cumsum(zq[..., :1] * zq[..., 1:6], axis=1)[:, last]  # (S, M, 5)
     cand = (x[:, None, None, :] + y[:, :, None, :] * _NEWTON_DAMPING[:, None]).reshape(-1, 5)
     # the linear model knows nothing of RECT_MIN_SIDE_M: a side stepped below it is widened
     # about its middle (the score would charge _SHORT_PENALTY per metre short)
-    short = np.maximum(RECT_MIN_SIDE_M - (cand[:, 2::2] - cand[:, 1::2]), 0.0) * 0.5  # (N, 2): u, v
-    cand[:, 1::2] -= short
-    cand[:, 2::2] += short
+    short = RECT_MIN_SIDE_M - (cand[:, 2::2] - cand[:, 1::2])  # (N, 2): u, v
+    if _MAX(short, axis=None) > 0.0:
+        short = np.maximum(short, 0.0) * 0.5
+        cand[:, 1::2] -= short
+        cand[:, 2::2] += short
     return cand
 
 
