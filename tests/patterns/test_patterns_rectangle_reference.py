@@ -99,7 +99,8 @@ def hard_set(kind: str, n: int, w: float, h: float, noise_m: float, seed: int) -
     elif kind == "huge":
         w, h = 4.0 * w, 4.0 * h
     corners = np.array([(0.0, 0.0), (w, 0.0), (w, h), (0.0, h)])
-    extra = [corners[k] + rng.uniform(0.1, 0.9) * (corners[(k + 1) % 4] - corners[k]) for k in rng.integers(0, 4, n - 4)]
+    extra = [corners[k] + rng.uniform(0.1, 0.9) * (corners[(k + 1) % 4] - corners[k])
+             for k in rng.integers(0, 4, n - 4)]
     pts = np.vstack([corners, np.array(extra).reshape(-1, 2)])
     ang = rng.uniform(0.0, 2.0 * math.pi, n)
     pts += (noise_m * np.sqrt(rng.uniform(0.0, 1.0, n)))[:, None] * np.c_[np.cos(ang), np.sin(ang)]

@@ -58,11 +58,12 @@ _NEWTON_DAMPING = np.array([1.0, 0.5, 0.25])  # fractions of each step tried
 _NEWTON_RIDGE = 1e-10  # regularises the normal equations of the steps (their rows are O(1))
 _NEWTON_ITERATIONS = 5  # at most this many Gauss-Newton iterations
 _NEWTON_PRUNE_AT = 2  # from this iteration ...
-_NEWTON_KEEP = 2  # ... only this many best starts go on (fewer lose a stored near tie)
-# give up before iteration i once the best is this far above the tolerance (m): twice the largest excess, at that
-# iteration, of any development-set search that went on to pass (the stored cases and 3,000 constructed sets)
+_NEWTON_KEEP = 2  # ... only this many best starts go on (earlier, or one start, loses near ties)
+# give up before iteration i once the best is this far above the tolerance (m): at least twice the largest excess,
+# at that iteration, of any development-set search that went on to pass (the stored cases and 3,000 constructed
+# sets, seed 11 of benchmarks/check_speed.py hard_point_sets)
 _NEWTON_GIVE_UP_M = (math.inf, 6.6e-3, 2e-3, 1.3e-3, 1e-3)
-_NEWTON_STALL_RATIO = 24.0  # about twice the largest excess / (gain x iterations left) of a development search that passed
+_NEWTON_STALL_RATIO = 24.0  # ~twice the largest excess / (gain x iterations left) of a development search that passed
 _BOUND_COS = np.cos(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))  # the lower bound's orientations
 _BOUND_SIN = np.sin(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))
 _MIN, _MAX = np.minimum.reduce, np.maximum.reduce  # as ndarray.min/max, without their Python wrappers
