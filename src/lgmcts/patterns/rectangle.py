@@ -34,6 +34,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from numpy.linalg import _umath_linalg as _linalg  # the gufuncs under np.linalg, without its ~5 us wrappers
 
 from lgmcts.goals.model import Goal
 from lgmcts.patterns.base import CheckResult
@@ -74,6 +75,9 @@ _SIDES = np.arange(4)[:, None, None]
 _SIDE_SIGN = np.array([-1.0, 1.0, -1.0, 1.0])[:, None, None]  # d e / d (u0, u1, v0, v1) of each side's offset
 _CORNER_U_MASK = (np.arange(4)[:, None] == _CORNER_U[None, :])[:, :, None].astype(float)  # (side, corner, 1)
 _CORNER_V_MASK = (np.arange(4)[:, None] == _CORNER_V[None, :])[:, :, None].astype(float)
+_CORNER_I, _CORNER_U_COL, _CORNER_V_COL = np.arange(4)[:, None], _CORNER_U[:, None], _CORNER_V[:, None]
+_DE_OF_SIDE = np.array([0, 0, 1, 1])  # d e / d theta of each side from (pv, pu) ...
+_DE_SIGN = np.array([1.0, -1.0, -1.0, 1.0])[:, None, None]  # ... times this sign
 
 RECTANGLE_PHRASES = (
     "rectangle", "a rectangle", "in a rectangle", "arrange them in a rectangle", "form a rectangle",
@@ -303,6 +307,44 @@ def _offsets_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
     return np.column_stack([thetas, off.T])
 
 
+def _term_rows(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """The terms of :func:`_terms` and their rows in one array (S, n + 4, 7): ``[f, gradient, -1]``."""
+    n, n_starts = len(pts), len(x)
+    xt = x.T
+    c, s = np.cos(xt[0]), np.sin(xt[0])
+    px, py = pts[:, :1], pts[:, 1:]
+    pu = px * c + py * s  # (n, S)
+    pv = py * c - px * s
+    e = np.empty((4, n, n_starts))  # (side, centre, start)
+    np.subtract(pu, xt[1], out=e[0])
+    np.subtract(xt[2], pu, out=e[1])
+    np.subtract(pv, xt[3], out=e[2])
+    np.subtract(xt[4], pv, out=e[3])
+    de = np.stack((pv, pu))[_DE_OF_SIDE] * _DE_SIGN  # d e / d theta: pv, -pv, -pu, pu
+    # a centre inside: its nearest side; outside: hypot of the offsets below zero
+    neg = np.minimum(e, 0.0)
+    out = np.sqrt(_SUM(neg * neg, axis=0))
+    inside = out == 0.0
+    w_pts = np.where(inside, _SIDES == e.argmin(axis=0), neg / np.where(inside, 1.0, out))  # d f / d e
+    buf = np.empty((n_starts, n + 4, 7))
+    buf[:, :n, 0] = np.where(inside, _MIN(e, axis=0), out).T
+    # each corner's nearest centre; the corner gap is hypot of its two offsets there
+    cu, cv = e[_CORNER_U], e[_CORNER_V]  # (corner, centre, start)
+    j = (cu * cu + cv * cv).argmin(axis=1)
+    si = np.arange(n_starts)
+    ea, eb = cu[_CORNER_I, j, si], cv[_CORNER_I, j, si]  # (corner, S)
+    gap = np.hypot(ea, eb)
+    buf[:, n:, 0] = gap.T
+    safe = np.where(gap > 0.0, gap, 1.0)
+    ga, gb = ea / safe, eb / safe
+    buf[:, n:, 1] = (ga * de[_CORNER_U_COL, j, si] + gb * de[_CORNER_V_COL, j, si]).T
+    buf[:, :n, 1] = _SUM(w_pts * de, axis=0).T
+    buf[:, :n, 2:6] = (w_pts * _SIDE_SIGN).T
+    buf[:, n:, 2:6] = ((ga * _CORNER_U_MASK + gb * _CORNER_V_MASK) * _SIDE_SIGN).T
+    buf[..., 6] = -1.0
+    return buf
+
+
 def _terms(x: np.ndarray, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Every term of the score of rectangles ``x`` (S, 5) and its gradient.
 
@@ -313,44 +355,8 @@ def _terms(x: np.ndarray, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     nearest side and the nearest centre do not change. Returns the values (S, n + 4) and the
     rows ``[gradient, -1]`` (S, n + 4, 6) of the linearised minimax problem.
     """
-    n, n_starts = len(pts), len(x)
-    c, s = np.cos(x[:, 0]), np.sin(x[:, 0])
-    px, py = pts[:, :1], pts[:, 1:]
-    pu = px * c + py * s  # (n, S)
-    pv = py * c - px * s
-    e = np.empty((4, n, n_starts))  # (side, centre, start)
-    np.subtract(pu, x[:, 1], out=e[0])
-    np.subtract(x[:, 2], pu, out=e[1])
-    np.subtract(pv, x[:, 3], out=e[2])
-    np.subtract(x[:, 4], pv, out=e[3])
-    de = np.empty_like(e)  # d e / d theta
-    de[0], de[2] = pv, -pu
-    np.negative(de[0], out=de[1])
-    np.negative(de[2], out=de[3])
-    # a centre inside: its nearest side; outside: hypot of the offsets below zero
-    neg = np.minimum(e, 0.0)
-    out = np.sqrt(_SUM(neg * neg, axis=0))
-    inside = out == 0.0
-    nearest = e.argmin(axis=0)
-    w_pts = np.where(inside, _SIDES == nearest, neg / np.where(inside, 1.0, out))  # d f / d e
-    f_pts = np.where(inside, _MIN(e, axis=0), out)
-    # each corner's nearest centre; the corner gap is hypot of its two offsets there
-    cu, cv = e[_CORNER_U], e[_CORNER_V]  # (corner, centre, start)
-    j = (cu * cu + cv * cv).argmin(axis=1)
-    ci, si = np.arange(4)[:, None], np.arange(n_starts)[None, :]
-    ea, eb = cu[ci, j, si], cv[ci, j, si]  # (corner, S)
-    gap = np.hypot(ea, eb)
-    safe = np.where(gap > 0.0, gap, 1.0)
-    ga, gb = ea / safe, eb / safe
-    th_cor = ga * de[_CORNER_U[:, None], j, si] + gb * de[_CORNER_V[:, None], j, si]
-    w_cor = ga * _CORNER_U_MASK + gb * _CORNER_V_MASK  # (side, corner, S)
-    rows = np.empty((n_starts, n + 4, 6))
-    rows[:, :n, 0] = _SUM(w_pts * de, axis=0).T
-    rows[:, n:, 0] = th_cor.T
-    rows[:, :n, 1:5] = (w_pts * _SIDE_SIGN).T
-    rows[:, n:, 1:5] = (w_cor * _SIDE_SIGN).T
-    rows[..., 5] = -1.0
-    return np.vstack([f_pts, gap]).T, rows
+    buf = _term_rows(x, pts)
+    return buf[..., 0], buf[..., 1:]
 
 
 @lru_cache(maxsize=16)
@@ -367,19 +373,21 @@ def _newton_steps(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
 
     One Cholesky factor serves every ``m``: with ``A A^T + eps I = L L^T`` over the ``k``
     largest terms (rows ``[g_k, -1]``), the solution on the first ``m`` rows is
-    ``A_m^T (A_m A_m^T + eps I)^-1 (-f_m) = sum_{i < m} q_i z_i`` with ``[z | Q] = L^-1 [-f | A]``
+    ``A_m^T (A_m A_m^T + eps I)^-1 (-f_m) = -sum_{i < m} q_i z_i`` with ``[z | Q] = L^-1 [f | A]``
     (the leading block of ``L`` factors the leading block of ``A A^T``).
     """
-    f, rows = _terms(x, pts)
-    k = min(_NEWTON_ACTIVE[-1], f.shape[1])
-    top = np.argsort(-f, axis=1, kind="stable")[:, :k]  # (S, k)
-    si = np.arange(len(x))[:, None]
-    a = rows[si, top]  # (S, k, 6)
+    buf = _term_rows(x, pts)
+    k = min(_NEWTON_ACTIVE[-1], buf.shape[1])
+    top = np.negative(buf[..., 0]).argsort(axis=1, kind="stable")[:, :k]  # (S, k)
+    fa = buf[np.arange(len(x))[:, None], top]  # (S, k, 7): [f, A]
+    a = fa[..., 1:]
     ridge, last = _ridge(k)
-    low = np.linalg.cholesky(a @ a.transpose(0, 2, 1) + ridge)
-    zq = np.linalg.solve(low, np.concatenate([-f[si, top][..., None], a], axis=2))  # (S, k, 7)
-    y = np.cumsum(zq[..., :1] * zq[..., 1:6], axis=1)[:, last]  # (S, M, 5)
-    cand = (x[:, None, None, :] + y[:, :, None, :] * _NEWTON_DAMPING[:, None]).reshape(-1, 5)
+    gram = np.matmul(a, a.transpose(0, 2, 1))
+    gram += ridge
+    with np.errstate(invalid="ignore"):  # a factor that fails is NaN: its steps score NaN and are never taken
+        zq = _linalg.solve(_linalg.cholesky_lo(gram, signature="d->d"), fa, signature="dd->d")  # (S, k, 7)
+    y = np.cumsum(zq[..., :1] * zq[..., 1:6], axis=1)[:, last]  # (S, M, 5): minus the steps
+    cand = (x[:, None, None, :] - y[:, :, None, :] * _NEWTON_DAMPING[:, None]).reshape(-1, 5)
     # the linear model knows nothing of RECT_MIN_SIDE_M: a side stepped below it is widened
     # about its middle (the score would charge _SHORT_PENALTY per metre short)
     short = RECT_MIN_SIDE_M - (cand[:, 2::2] - cand[:, 1::2])  # (N, 2): u, v
