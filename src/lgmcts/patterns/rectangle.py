@@ -181,28 +181,36 @@ def _measure(params: np.ndarray, pts: np.ndarray):
     return boundary, d.min(axis=1), d.argmin(axis=1), cu, cv
 
 
-def _boxes_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """Bounding boxes ``(theta, u0, u1, v0, v1)`` of ``pts`` in each frame, shape (A, 5)."""
-    c, s = np.cos(thetas), np.sin(thetas)
-    pu = pts[:, :1] * c + pts[:, 1:] * s  # (n, A): reductions over the leading axis are numpy's fastest
-    pv = pts[:, 1:] * c - pts[:, :1] * s
-    return np.column_stack([thetas, _MIN(pu, axis=0), _MAX(pu, axis=0), _MIN(pv, axis=0), _MAX(pv, axis=0)])
+def _frame(pts: np.ndarray) -> np.ndarray:
+    """``q`` (2, 2, n, 1) with ``q[0] = (px, py)`` and ``q[1] = (py, -px)``: the centres in the
+    frame at ``theta`` are ``q[0] * cos(theta) + q[1] * sin(theta)`` (``(pu, pv)``, :func:`_rotate`)."""
+    q = np.empty((2, 2, len(pts), 1))
+    q[0, :, :, 0] = pts.T
+    q[1, 0, :, 0] = pts[:, 1]
+    np.negative(pts[:, 0], out=q[1, 1, :, 0])
+    return q
 
 
-def _objectives(boxes: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """Scores of bounding boxes (every centre inside), vectorised, shape (A,); short sides
-    are penalised by ``10 * (RECT_MIN_SIDE_M - side)``."""
-    theta, u0, u1, v0, v1 = boxes.T
-    c, s = np.cos(theta), np.sin(theta)
-    pu = pts[:, :1] * c + pts[:, 1:] * s  # (n, A)
-    pv = pts[:, 1:] * c - pts[:, :1] * s
-    lo_u, hi_u, lo_v, hi_v = pu - u0, u1 - pu, pv - v0, v1 - pv
-    boundary = _MAX(np.minimum(np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)), axis=0)
-    lo_u2, hi_u2, lo_v2, hi_v2 = lo_u * lo_u, hi_u * hi_u, lo_v * lo_v, hi_v * hi_v
-    gap2 = np.maximum(np.maximum(_MIN(lo_u2 + lo_v2, axis=0), _MIN(hi_u2 + lo_v2, axis=0)),
-                      np.maximum(_MIN(hi_u2 + hi_v2, axis=0), _MIN(lo_u2 + hi_v2, axis=0)))
-    short = np.maximum(0.0, RECT_MIN_SIDE_M - (u1 - u0)) + np.maximum(0.0, RECT_MIN_SIDE_M - (v1 - v0))
-    return np.maximum(boundary, np.sqrt(gap2)) + 10.0 * short
+def _rotate(q: np.ndarray, thetas: np.ndarray) -> np.ndarray:
+    """``(pu, pv)`` (2, n, A) of the centres of frame ``q`` (:func:`_frame`) at each of ``thetas`` (A,)."""
+    return q[0] * np.cos(thetas) + q[1] * np.sin(thetas)  # pu = px c + py s, pv = py c - px s
+
+
+def _boxes_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Bounding boxes ``(theta, u0, u1, v0, v1)`` (A, 5) of the centres of frame ``q``
+    (:func:`_frame`) at each of ``thetas`` and their scores (A,) (every centre inside); short
+    sides are penalised by ``10 * (RECT_MIN_SIDE_M - side)``."""
+    p = _rotate(q, thetas)  # (u/v, centre, A): reductions over the centres
+    lo, hi = _MIN(p, axis=1), _MAX(p, axis=1)  # (u/v, A)
+    boxes = np.column_stack([thetas, lo[0], hi[0], lo[1], hi[1]])
+    off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, A)
+    np.subtract(p, lo[:, None], out=off[0])
+    np.subtract(hi[:, None], p, out=off[1])
+    boundary = _MAX(_MIN(_MIN(off, axis=0), axis=0), axis=0)  # deepest centre
+    off *= off
+    gap2 = _MAX(_MIN(off[:, None, 0] + off[None, :, 1], axis=2).reshape(4, len(thetas)), axis=0)  # worst corner
+    short = np.maximum(0.0, RECT_MIN_SIDE_M - (hi - lo))
+    return boxes, np.maximum(boundary, np.sqrt(gap2)) + 10.0 * (short[0] + short[1])
 
 
 def _scores(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
@@ -274,14 +282,12 @@ def _lower_bound(pts: np.ndarray, centre: np.ndarray | None = None) -> float:
     """
     h = math.pi / 2.0 / _BOUND_ANGLES
     centred = pts - (pts.mean(axis=0) if centre is None else centre)  # centre: the mean (of all centres)
-    c, s = _BOUND_COS, _BOUND_SIN
-    pu = centred[:, :1] * c + centred[:, 1:] * s  # (n, A)
-    pv = centred[:, 1:] * c - centred[:, :1] * s
-    lo_u, hi_u = pu - _MIN(pu, axis=0), _MAX(pu, axis=0) - pu
-    lo_v, hi_v = pv - _MIN(pv, axis=0), _MAX(pv, axis=0) - pv
-    depth = _MAX(np.minimum(np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)), axis=0)
-    corner = np.maximum(np.maximum(_MIN(np.maximum(lo_u, lo_v), axis=0), _MIN(np.maximum(hi_u, lo_v), axis=0)),
-                        np.maximum(_MIN(np.maximum(hi_u, hi_v), axis=0), _MIN(np.maximum(lo_u, hi_v), axis=0)))
+    p = (q := _frame(centred))[0] * _BOUND_COS + q[1] * _BOUND_SIN  # (u/v, centre, A)
+    off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, A): depths below the box's sides
+    np.subtract(p, _MIN(p, axis=1, keepdims=True), out=off[0])
+    np.subtract(_MAX(p, axis=1, keepdims=True), p, out=off[1])
+    depth = _MAX(_MIN(_MIN(off, axis=0), axis=0), axis=0)
+    corner = _MAX(_MIN(np.maximum(off[:, None, 0], off[None, :, 1]), axis=2).reshape(4, _BOUND_ANGLES), axis=0)
     radius = float(np.sqrt((centred * centred).sum(axis=1).max()))
     return float(0.5 * np.maximum(depth, corner).min() - radius * h / 2.0)
 
@@ -478,8 +484,7 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     origin = world.mean(axis=0)
     pts = world - origin  # rotations about the centroid: the orientation does not move the rectangle
     distinct = _distinct(pts)  # the scores take maxima and minima over centres: a repeated centre changes none
-    boxes = _boxes_at(_candidate_angles(pts), distinct)
-    scores = _objectives(boxes, distinct)
+    boxes, scores = _boxes_at(_candidate_angles(pts), _frame(distinct))
     order = np.argsort(scores, kind="stable")
     best_f, best = float(scores[order[0]]), boxes[order[0]]
     if tol_m < best_f <= _POLISH_FACTOR * tol_m and _lower_bound(distinct, pts.mean(axis=0)) <= tol_m:
