@@ -94,9 +94,9 @@ def test_the_fit_is_bounded(monkeypatch):
     calls = []
     real = rect_mod._scores
 
-    def counting(x, pts):
+    def counting(x, *args):
         calls.append(len(x))
-        return real(x, pts)
+        return real(x, *args)
 
     monkeypatch.setattr(rect_mod, "_scores", counting)
     starts = rect_mod._SCAN_KEEP + rect_mod._BOX_KEEP

@@ -50,6 +50,7 @@ _POLISH_FACTOR = 3.0  # fits worse than this many tolerances are not refined (cl
 _BOUND_ANGLES = 360  # orientations of the lower bound over [0, pi/2)
 _SHORT_PENALTY = 100.0  # score per metre a side falls short of RECT_MIN_SIDE_M in the search
 _SCAN_ANGLES = 45  # orientations of the coarse scan over [0, pi/2) (2 deg apart)
+_SCAN_THETAS = np.arange(_SCAN_ANGLES) * (math.pi / 2.0 / _SCAN_ANGLES)
 _OFFSET_PASSES = 1  # member/side alternations of the per-side fit
 _SCAN_KEEP = 4  # orientations of the scan that start the polish
 _BOX_KEEP = 2  # best bounding boxes that also start the polish
@@ -76,7 +77,8 @@ _SIDE_SIGN = np.array([-1.0, 1.0, -1.0, 1.0])[:, None, None]  # d e / d (u0, u1,
 _CORNER_U_MASK = (np.arange(4)[:, None] == _CORNER_U[None, :])[:, :, None].astype(float)  # (side, corner, 1)
 _CORNER_V_MASK = (np.arange(4)[:, None] == _CORNER_V[None, :])[:, :, None].astype(float)
 _CORNER_I, _CORNER_U_COL, _CORNER_V_COL = np.arange(4)[:, None], _CORNER_U[:, None], _CORNER_V[:, None]
-_DE_OF_SIDE = np.array([0, 0, 1, 1])  # d e / d theta of each side from (pv, pu) ...
+_DE_OF_SIDE = np.array([1, 1, 0, 0])  # d e / d theta of each side from (pu, pv) ...
+_AXIS_OF_SIDE = np.array([0, 0, 1, 1])  # the coordinate (pu, pv) each side bounds
 _DE_SIGN = np.array([1.0, -1.0, -1.0, 1.0])[:, None, None]  # ... times this sign
 
 RECTANGLE_PHRASES = (
@@ -213,8 +215,9 @@ def _boxes_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray
     return boxes, np.maximum(boundary, np.sqrt(gap2)) + 10.0 * (short[0] + short[1])
 
 
-def _scores(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """Scores of arbitrary rectangles ``x`` (K, 5) (centres may lie outside), shape (K,).
+def _scores(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None) -> np.ndarray:
+    """Scores of arbitrary rectangles ``x`` (K, 5) (centres may lie outside), shape (K,);
+    ``p``: the centres in their frames, ``_rotate(_frame(pts), x[:, 0])``, if the caller has them.
 
     The same quantity as :func:`_measure` (``max(boundary.max(), corner_gaps.max())``) plus
     ``_SHORT_PENALTY`` times the shortfall of the sides below ``RECT_MIN_SIDE_M``. Laid out for
@@ -222,17 +225,11 @@ def _scores(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
     largest distance of a centre outside and the largest corner gap share one square root.
     """
     xt = x.T
-    c, s = np.cos(xt[0]), np.sin(xt[0])
-    px, py = pts[:, :1], pts[:, 1:]
-    off = np.empty((2, 2, len(pts), len(x)))  # (lo/hi, u/v, centre, rectangle); reductions over the centres
-    pu = px * c
-    pu += py * s
-    pv = py * c
-    pv -= px * s
-    np.subtract(pu, xt[1], out=off[0, 0])  # pu - u0
-    np.subtract(pv, xt[3], out=off[0, 1])  # pv - v0
-    np.subtract(xt[2], pu, out=off[1, 0])  # u1 - pu
-    np.subtract(xt[4], pv, out=off[1, 1])  # v1 - pv
+    if p is None:
+        p = _rotate(_frame(pts), xt[0])
+    off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, rectangle); reductions over the centres
+    np.subtract(p, xt[1::2, None], out=off[0])  # pu - u0, pv - v0
+    np.subtract(xt[2::2, None], p, out=off[1])  # u1 - pu, v1 - pv
     d = np.minimum(off[0], off[1])  # (u/v, centre, rectangle): >= 0 inside the slab
     inner = _MAX(np.maximum(np.minimum(d[0], d[1]), 0.0), axis=0)  # deepest centre inside the rectangle
     np.minimum(d, 0.0, out=d)
@@ -292,41 +289,43 @@ def _lower_bound(pts: np.ndarray, centre: np.ndarray | None = None) -> float:
     return float(0.5 * np.maximum(depth, corner).min() - radius * h / 2.0)
 
 
-def _offsets_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
+def _offsets_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Rectangles ``(theta, u0, u1, v0, v1)`` (A, 5) at fixed angles, each side put midway
     between the extreme coordinates of its members: the centres nearest to it (from the
-    bounding box) and the centres nearest to its two corners (a minimax fit per side)."""
-    c, s = np.cos(thetas), np.sin(thetas)
-    pu = pts[:, :1] * c + pts[:, 1:] * s  # (n, A)
-    pv = pts[:, 1:] * c - pts[:, :1] * s
-    vals = np.stack([pu, pu, pv, pv], axis=1)  # (n, side, A)
-    off = np.stack([_MIN(pu, axis=0), _MAX(pu, axis=0), _MIN(pv, axis=0), _MAX(pv, axis=0)])  # (side, A)
+    bounding box) and the centres nearest to its two corners (a minimax fit per side); and the
+    centres of frame ``q`` (:func:`_frame`) at those angles (2, n, A)."""
+    p = _rotate(q, thetas)  # (u/v, centre, A)
+    pu, pv = p
+    vals = p[_AXIS_OF_SIDE]  # (side, centre, A)
+    lo, hi = _MIN(p, axis=1), _MAX(p, axis=1)
+    off = np.stack([lo[0], hi[0], lo[1], hi[1]])[:, None]  # (side, 1, A)
     cols = np.arange(len(thetas))
     for _ in range(_OFFSET_PASSES):  # members from the current sides, then the sides from the members
         dist = np.abs(vals - off)
-        member = dist == _MIN(dist, axis=1, keepdims=True)
+        member = dist == _MIN(dist, axis=0, keepdims=True)
         # (corner, A): the centre nearest to each corner
-        near = ((pu[:, None, :] - off[_CORNER_U]) ** 2 + (pv[:, None, :] - off[_CORNER_V]) ** 2).argmin(axis=0)
-        member[near, _CORNER_U[:, None], cols] = True
-        member[near, _CORNER_V[:, None], cols] = True
-        off = 0.5 * (_MAX(np.where(member, vals, -np.inf), axis=0) + _MIN(np.where(member, vals, np.inf), axis=0))
-    return np.column_stack([thetas, off.T])
+        near = ((pu[:, None, :] - off[_CORNER_U, 0]) ** 2 + (pv[:, None, :] - off[_CORNER_V, 0]) ** 2).argmin(axis=0)
+        member[_CORNER_U_COL, near, cols] = True
+        member[_CORNER_V_COL, near, cols] = True
+        off = 0.5 * (_MAX(np.where(member, vals, -np.inf), axis=1, keepdims=True)
+                     + _MIN(np.where(member, vals, np.inf), axis=1, keepdims=True))
+    return np.column_stack([thetas, off[:, 0].T]), p
 
 
-def _term_rows(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """The terms of :func:`_terms` and their rows in one array (S, n + 4, 7): ``[f, gradient, -1]``."""
+def _term_rows(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None) -> np.ndarray:
+    """The terms of :func:`_terms` and their rows in one array (S, n + 4, 7): ``[f, gradient, -1]``;
+    ``p`` as for :func:`_scores`."""
     n, n_starts = len(pts), len(x)
     xt = x.T
-    c, s = np.cos(xt[0]), np.sin(xt[0])
-    px, py = pts[:, :1], pts[:, 1:]
-    pu = px * c + py * s  # (n, S)
-    pv = py * c - px * s
+    if p is None:
+        p = _rotate(_frame(pts), xt[0])
+    pu, pv = p  # (n, S) each
     e = np.empty((4, n, n_starts))  # (side, centre, start)
     np.subtract(pu, xt[1], out=e[0])
     np.subtract(xt[2], pu, out=e[1])
     np.subtract(pv, xt[3], out=e[2])
     np.subtract(xt[4], pv, out=e[3])
-    de = np.stack((pv, pu))[_DE_OF_SIDE] * _DE_SIGN  # d e / d theta: pv, -pv, -pu, pu
+    de = p[_DE_OF_SIDE] * _DE_SIGN  # d e / d theta: pv, -pv, -pu, pu
     # a centre inside: its nearest side; outside: hypot of the offsets below zero
     neg = np.minimum(e, 0.0)
     out = np.sqrt(_SUM(neg * neg, axis=0))
@@ -371,7 +370,7 @@ def _ridge(k: int) -> tuple[np.ndarray, np.ndarray]:
     return _NEWTON_RIDGE * np.eye(k), np.minimum(_NEWTON_M, k) - 1
 
 
-def _newton_steps(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
+def _newton_steps(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None) -> np.ndarray:
     """Candidate rectangles (S * len(_NEWTON_ACTIVE) * len(_NEWTON_DAMPING), 5): from each of
     ``x`` (S, 5), the least-squares (minimum-norm) solution ``d`` of the linearised minimax
     problem on its ``m`` largest terms (``f_k + g_k . d = z`` for a common ``z``), for every
@@ -382,7 +381,7 @@ def _newton_steps(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
     ``A_m^T (A_m A_m^T + eps I)^-1 (-f_m) = -sum_{i < m} q_i z_i`` with ``[z | Q] = L^-1 [f | A]``
     (the leading block of ``L`` factors the leading block of ``A A^T``).
     """
-    buf = _term_rows(x, pts)
+    buf = _term_rows(x, pts, p)
     k = min(_NEWTON_ACTIVE[-1], buf.shape[1])
     top = np.negative(buf[..., 0]).argsort(axis=1, kind="stable")[:, :k]  # (S, k)
     fa = buf[np.arange(len(x))[:, None], top]  # (S, k, 7): [f, A]
@@ -404,7 +403,8 @@ def _newton_steps(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
     return cand
 
 
-def _polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
+def _polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float,
+            p: np.ndarray | None = None) -> tuple[float, np.ndarray]:
     """Gauss-Newton for the minimax score from each start (S, 5) with score ``f`` (S,), all
     starts in one batch: each iteration scores every start's :func:`_newton_steps` and moves
     the start to the best where that is better; a start that did not move would compute the
@@ -412,8 +412,11 @@ def _polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float) ->
     ``_NEWTON_KEEP`` best starts go on. At most ``_NEWTON_ITERATIONS`` iterations; stops once a
     score is within ``tol_m`` (a witness), no start moves, the best is further above ``tol_m``
     than ``_NEWTON_GIVE_UP_M`` allows at this iteration, or further above it than
-    ``_NEWTON_STALL_RATIO`` times its last gain times the iterations left. Deterministic."""
+    ``_NEWTON_STALL_RATIO`` times its last gain times the iterations left. Deterministic.
+    ``p``: the centres in the starts' frames (as for :func:`_scores`), if the caller has them."""
     x, f = np.array(starts, dtype=float), np.array(f, dtype=float)
+    q = _frame(pts)
+    p = _rotate(q, x[:, 0]) if p is None else p  # (u/v, centre, start): moves with its start
     per = len(_NEWTON_ACTIVE) * len(_NEWTON_DAMPING)
     alive = np.ones(len(x), dtype=bool)
     best = float(_MIN(f))
@@ -421,13 +424,14 @@ def _polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float) ->
         if best <= tol_m or best > tol_m + _NEWTON_GIVE_UP_M[it]:
             break
         if it == _NEWTON_PRUNE_AT:  # the later iterations refine only the best starts
-            keep = np.argsort(f, kind="stable")[:_NEWTON_KEEP]
-            x, f, alive = x[keep], f[keep], alive[keep]
-        idx = np.flatnonzero(alive)
+            keep = f.argsort(kind="stable")[:_NEWTON_KEEP]
+            x, f, alive, p = x[keep], f[keep], alive[keep], p[:, :, keep]
+        idx = alive.nonzero()[0]
         if not len(idx):
             break
-        cand = _newton_steps(x[idx], pts)
-        fc = _scores(cand, pts).reshape(len(idx), per)
+        cand = _newton_steps(x[idx], pts, p[:, :, idx])
+        pc = _rotate(q, cand[:, 0])
+        fc = _scores(cand, pts, pc).reshape(len(idx), per)
         fc[np.isnan(fc)] = np.inf  # a degenerate step is never taken
         k = fc.argmin(axis=1)
         rows = np.arange(len(idx))
@@ -435,8 +439,9 @@ def _polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float) ->
         better = fk < f[idx]
         if not better.any():
             break
-        moved = idx[better]
-        x[moved] = cand.reshape(len(idx), per, 5)[rows[better], k[better]]
+        moved, col = idx[better], (rows * per + k)[better]
+        x[moved] = cand[col]
+        p[:, :, moved] = pc[:, :, col]
         f[moved] = fk[better]
         alive[idx[~better]] = False
         gain, best = best - float(_MIN(f)), float(_MIN(f))
@@ -451,12 +456,14 @@ def _refine(boxes: np.ndarray, order: np.ndarray, pts: np.ndarray, tol_m: float)
     best bounding boxes and the ``_SCAN_KEEP`` best rectangles with per-side minimax offsets
     (:func:`_offsets_at`) at those boxes' orientations and ``_SCAN_ANGLES`` evenly spaced ones."""
     kept = boxes[order[:_BOX_KEEP]]
-    thetas = np.concatenate([kept[:, 0], np.arange(_SCAN_ANGLES) * (math.pi / 2.0 / _SCAN_ANGLES)])
-    x = np.vstack([kept, _offsets_at(thetas, pts)])
-    f = _scores(x, pts)  # the kept boxes and the scan in one batch
-    top = len(kept) + np.argsort(f[len(kept):], kind="stable")[:_SCAN_KEEP]
+    thetas = np.concatenate([kept[:, 0], _SCAN_THETAS])
+    scan, p = _offsets_at(thetas, _frame(pts))
+    x = np.vstack([kept, scan])
+    p = np.concatenate([p[:, :, :len(kept)], p], axis=2)  # the kept boxes' frames lead the scan's
+    f = _scores(x, pts, p)  # the kept boxes and the scan in one batch
+    top = len(kept) + f[len(kept):].argsort(kind="stable")[:_SCAN_KEEP]
     starts = np.concatenate([np.arange(len(kept)), top])
-    return _polish(x[starts], f[starts], pts, tol_m)
+    return _polish(x[starts], f[starts], pts, tol_m, p[:, :, starts])
 
 
 def _distinct(pts: np.ndarray) -> np.ndarray:
