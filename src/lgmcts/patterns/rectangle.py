@@ -74,12 +74,14 @@ _CORNER_V = np.array([2, 2, 3, 3])  # side index (v0, v1) of each corner's v coo
 _SUM = np.add.reduce
 _SIDES = np.arange(4)[:, None, None]
 _SIDE_SIGN = np.array([-1.0, 1.0, -1.0, 1.0])[:, None, None]  # d e / d (u0, u1, v0, v1) of each side's offset
-_CORNER_U_MASK = (np.arange(4)[:, None] == _CORNER_U[None, :])[:, :, None].astype(float)  # (side, corner, 1)
-_CORNER_V_MASK = (np.arange(4)[:, None] == _CORNER_V[None, :])[:, :, None].astype(float)
-_CORNER_I, _CORNER_U_COL, _CORNER_V_COL = np.arange(4)[:, None], _CORNER_U[:, None], _CORNER_V[:, None]
+_CORNER_U_COL, _CORNER_V_COL = _CORNER_U[:, None], _CORNER_V[:, None]
+_CORNER_UV = np.array([_CORNER_U, _CORNER_V])[:, :, None]  # (u/v, corner, 1): the sides at each corner
+_CORNER_ROW = np.tile(np.arange(-4, 0), 2)  # the corner terms are the last 4 rows of a term buffer ...
+_CORNER_COL = 2 + _CORNER_UV.ravel()  # ... and their sides' columns in it ...
+_CORNER_SIGN = np.array([-1.0, 1.0, -1.0, 1.0])[_CORNER_UV]  # ... with d e / d side
 _DE_OF_SIDE = np.array([1, 1, 0, 0])  # d e / d theta of each side from (pu, pv) ...
-_AXIS_OF_SIDE = np.array([0, 0, 1, 1])  # the coordinate (pu, pv) each side bounds
 _DE_SIGN = np.array([1.0, -1.0, -1.0, 1.0])[:, None, None]  # ... times this sign
+_AXIS_OF_SIDE = np.array([0, 0, 1, 1])  # the coordinate (pu, pv) each side bounds
 
 RECTANGLE_PHRASES = (
     "rectangle", "a rectangle", "in a rectangle", "arrange them in a rectangle", "form a rectangle",
@@ -319,33 +321,29 @@ def _term_rows(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None) -> n
     xt = x.T
     if p is None:
         p = _rotate(_frame(pts), xt[0])
-    pu, pv = p  # (n, S) each
     e = np.empty((4, n, n_starts))  # (side, centre, start)
-    np.subtract(pu, xt[1], out=e[0])
-    np.subtract(xt[2], pu, out=e[1])
-    np.subtract(pv, xt[3], out=e[2])
-    np.subtract(xt[4], pv, out=e[3])
+    np.subtract(p, xt[1::2, None], out=e[0::2])  # pu - u0, pv - v0
+    np.subtract(xt[2::2, None], p, out=e[1::2])  # u1 - pu, v1 - pv
     de = p[_DE_OF_SIDE] * _DE_SIGN  # d e / d theta: pv, -pv, -pu, pu
     # a centre inside: its nearest side; outside: hypot of the offsets below zero
     neg = np.minimum(e, 0.0)
     out = np.sqrt(_SUM(neg * neg, axis=0))
     inside = out == 0.0
     w_pts = np.where(inside, _SIDES == e.argmin(axis=0), neg / np.where(inside, 1.0, out))  # d f / d e
-    buf = np.empty((n_starts, n + 4, 7))
+    buf = np.zeros((n_starts, n + 4, 7))
     buf[:, :n, 0] = np.where(inside, _MIN(e, axis=0), out).T
-    # each corner's nearest centre; the corner gap is hypot of its two offsets there
-    cu, cv = e[_CORNER_U], e[_CORNER_V]  # (corner, centre, start)
-    j = (cu * cu + cv * cv).argmin(axis=1)
-    si = np.arange(n_starts)
-    ea, eb = cu[_CORNER_I, j, si], cv[_CORNER_I, j, si]  # (corner, S)
-    gap = np.hypot(ea, eb)
-    buf[:, n:, 0] = gap.T
-    safe = np.where(gap > 0.0, gap, 1.0)
-    ga, gb = ea / safe, eb / safe
-    buf[:, n:, 1] = (ga * de[_CORNER_U_COL, j, si] + gb * de[_CORNER_V_COL, j, si]).T
     buf[:, :n, 1] = _SUM(w_pts * de, axis=0).T
     buf[:, :n, 2:6] = (w_pts * _SIDE_SIGN).T
-    buf[:, n:, 2:6] = ((ga * _CORNER_U_MASK + gb * _CORNER_V_MASK) * _SIDE_SIGN).T
+    # each corner's nearest centre; the corner gap is hypot of its two offsets there
+    sq = e * e
+    j = (sq[_CORNER_U] + sq[_CORNER_V]).argmin(axis=1)  # (corner, S)
+    si = np.arange(n_starts)
+    g = e[_CORNER_UV, j, si]  # (u/v, corner, S): the offsets of the corner's nearest centre
+    gap = np.hypot(g[0], g[1])
+    buf[:, n:, 0] = gap.T
+    g /= np.where(gap > 0.0, gap, 1.0)  # d gap / d (e_u, e_v)
+    buf[:, n:, 1] = _SUM(g * de[_CORNER_UV, j, si], axis=0).T
+    buf[:, _CORNER_ROW, _CORNER_COL] = (g * _CORNER_SIGN).reshape(8, n_starts).T  # the corners' sides
     buf[..., 6] = -1.0
     return buf
 
