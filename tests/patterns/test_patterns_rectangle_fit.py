@@ -14,6 +14,7 @@ from shapely.geometry import Point, Polygon
 from lgmcts.goals import Goal
 from lgmcts.patterns import RECT_MIN_SIDE_M, RECT_TOL_M, check_rectangle, fit_rectangle
 from lgmcts.patterns import rectangle as rect_mod
+from lgmcts.patterns import rectangle_polish as rp
 
 from pattern_scenes import scene_at
 
@@ -92,23 +93,23 @@ def test_lower_bound_is_below_every_rectangle_score():
 
 def test_the_fit_is_bounded(monkeypatch):
     calls = []
-    real = rect_mod._scores
+    real = rp.scores
 
-    def counting(x, *args):
+    def counting(x, *args, **kwargs):
         calls.append(len(x))
-        return real(x, *args)
+        return real(x, *args, **kwargs)
 
-    monkeypatch.setattr(rect_mod, "_scores", counting)
+    monkeypatch.setattr(rp, "scores", counting)
     starts = rect_mod._SCAN_KEEP + rect_mod._BOX_KEEP
     biggest = max(rect_mod._BOX_KEEP * 2 + rect_mod._SCAN_ANGLES,
-                  starts * len(rect_mod._NEWTON_ACTIVE) * len(rect_mod._NEWTON_DAMPING))
+                  starts * len(rp.NEWTON_ACTIVE) * len(rp.NEWTON_DAMPING))
     worst = 0
     for pts, _, _ in CASES:
         calls.clear()
         fit_rectangle(pts)
         worst = max(worst, len(calls))
         assert max(calls, default=0) <= biggest
-    assert 1 + rect_mod._NEWTON_ITERATIONS >= worst > 2  # some case did search, none beyond the bound
+    assert 1 + rp.NEWTON_ITERATIONS >= worst > 2  # some case did search, none beyond the bound
 
 
 def test_a_start_with_two_members_sharing_a_centre_is_judged_quickly_and_fails():

@@ -21,7 +21,7 @@ from scipy.optimize import minimize
 from shapely.geometry import Point, Polygon
 
 from lgmcts.patterns import RECT_MIN_SIDE_M, RECT_TOL_M, fit_rectangle
-from lgmcts.patterns import rectangle as rect_mod
+from lgmcts.patterns import rectangle_polish as rp
 
 CHANGED = json.loads((Path(__file__).parents[1] / "data" / "rectangle_fit_changed_verdicts.json").read_text())
 REF_MARGIN_M = 1e-4  # the reference finds a rectangle this far inside the tolerance: the fit must pass
@@ -158,13 +158,13 @@ def test_the_term_gradients_match_finite_differences():
     for _ in range(20):
         pts = rng.uniform(-0.15, 0.15, (int(rng.integers(4, 13)), 2))
         x = np.array([rng.uniform(0, math.pi / 2), -0.1, 0.1, -0.08, 0.09]) + rng.normal(0, 0.02, (3, 5))
-        f, rows = rect_mod._terms(x, pts)
-        assert np.allclose(f.max(axis=1), rect_mod._scores(x, pts), rtol=0, atol=1e-12)
+        f, rows = rp.terms(x, pts)
+        assert np.allclose(f.max(axis=1), rp.scores(x, pts, min_side_m=RECT_MIN_SIDE_M), rtol=0, atol=1e-12)
         assert np.all(rows[..., 5] == -1.0)
         for j in range(5):
             dx = np.zeros(5)
             dx[j] = 1e-7
-            num = (rect_mod._terms(x + dx, pts)[0] - rect_mod._terms(x - dx, pts)[0]) / 2e-7
+            num = (rp.terms(x + dx, pts)[0] - rp.terms(x - dx, pts)[0]) / 2e-7
             assert np.allclose(num, rows[..., j], atol=1e-6)
 
 
@@ -172,15 +172,16 @@ def test_the_steps_are_the_least_squares_solutions_on_the_largest_terms():
     rng = np.random.default_rng(4)
     pts = rng.uniform(-0.15, 0.15, (9, 2))
     x = np.array([[0.4, -0.12, 0.1, -0.1, 0.11], [1.1, -0.09, 0.13, -0.12, 0.08]])
-    f, rows = rect_mod._terms(x, pts)
-    cand = rect_mod._newton_steps(x, pts).reshape(2, len(rect_mod._NEWTON_ACTIVE), len(rect_mod._NEWTON_DAMPING), 5)
+    f, rows = rp.terms(x, pts)
+    cand = rp.newton_steps(x, pts, min_side_m=RECT_MIN_SIDE_M)
+    cand = cand.reshape(2, len(rp.NEWTON_ACTIVE), len(rp.NEWTON_DAMPING), 5)
     for s in range(2):
         top = np.argsort(-f[s], kind="stable")
-        for i, m in enumerate(rect_mod._NEWTON_ACTIVE):
+        for i, m in enumerate(rp.NEWTON_ACTIVE):
             a = rows[s, top[:m]]
             y = np.linalg.lstsq(a, -f[s, top[:m]], rcond=None)[0][:5]  # minimum-norm least squares
             # (beyond 6 rows the steps solve the ridge-regularised system: within ~1e-5 of lstsq)
-            for j, t in enumerate(rect_mod._NEWTON_DAMPING):
+            for j, t in enumerate(rp.NEWTON_DAMPING):
                 want = x[s] + t * y
                 short = np.maximum(RECT_MIN_SIDE_M - (want[2::2] - want[1::2]), 0.0) / 2
                 want[1::2] -= short

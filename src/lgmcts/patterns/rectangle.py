@@ -19,11 +19,11 @@ centroid: bounding boxes at candidate orientations (every pair of centres, the p
 unless that settles it (a clear pass or failure, or a lower bound above the tolerance), a scan of
 orientations with per-side minimax offsets gives six starts and a batched Gauss-Newton polish of
 the minimax score moves them (each iteration: exact gradients of every term, the least-squares
-steps that equalise the 2 to 8 largest terms, whole and damped; at most ``_NEWTON_ITERATIONS``
-iterations, giving up early when far above the tolerance). A pass is always witnessed by the
-rectangle returned. Against the evolution strategy it replaced: no pass lost on the 360 stored
-cases, the 234 ``check_speed`` cases and 4,000 constructed hard sets; 22 of those failures now
-pass (tests/data/rectangle_fit_changed_verdicts.json, each witness checked with shapely).
+steps that equalise the 2 to 8 largest terms, whole and damped; at most
+``NEWTON_ITERATIONS`` iterations, giving up early when far above the tolerance; all in
+:mod:`lgmcts.patterns.rectangle_polish`). A pass is always witnessed by the rectangle returned.
+Against the evolution strategy it replaced: no pass lost on the 360 stored cases, the 234
+``check_speed`` cases and 4,000 constructed hard sets; 22 of those failures now pass (tests/data/rectangle_fit_changed_verdicts.json, each witness checked with shapely).
 Speed: ``benchmarks/check_speed.py`` and its ``--hard`` option (docs/results.md).
 """
 
@@ -34,10 +34,10 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from numpy.linalg import _umath_linalg as _linalg  # the gufuncs under np.linalg, without its ~5 us wrappers
 
 from lgmcts.goals.model import Goal
 from lgmcts.patterns.base import CheckResult
+from lgmcts.patterns import rectangle_polish as rp
 from lgmcts.patterns.curve import SPACING_CLEARANCE_M, CurvePattern, member_centres
 from lgmcts.scene.model import Scene
 
@@ -48,39 +48,16 @@ RECT_PRIOR_SIDE_MARGIN_M = 0.01  # m: the prior's short side stays this far abov
 RECT_SIDE_SPAN_M = 0.08  # m: width of the prior's band on |p1 - p0|
 _POLISH_FACTOR = 3.0  # fits worse than this many tolerances are not refined (clear failures)
 _BOUND_ANGLES = 360  # orientations of the lower bound over [0, pi/2)
-_SHORT_PENALTY = 100.0  # score per metre a side falls short of RECT_MIN_SIDE_M in the search
 _SCAN_ANGLES = 45  # orientations of the coarse scan over [0, pi/2) (2 deg apart)
 _SCAN_THETAS = np.arange(_SCAN_ANGLES) * (math.pi / 2.0 / _SCAN_ANGLES)
 _OFFSET_PASSES = 1  # member/side alternations of the per-side fit
 _SCAN_KEEP = 4  # orientations of the scan that start the polish
 _BOX_KEEP = 2  # best bounding boxes that also start the polish
-_NEWTON_ACTIVE = (2, 3, 4, 5, 6, 7, 8)  # numbers of largest terms a Gauss-Newton step equalises
-_NEWTON_M = np.array(_NEWTON_ACTIVE)
-_NEWTON_DAMPING = np.array([1.0, 0.5, 0.25])  # fractions of each step tried
-_NEWTON_RIDGE = 1e-10  # regularises the normal equations of the steps (their rows are O(1))
-_NEWTON_ITERATIONS = 5  # at most this many Gauss-Newton iterations
-_NEWTON_PRUNE_AT = 2  # from this iteration ...
-_NEWTON_KEEP = 2  # ... only this many best starts go on (earlier, or one start, loses near ties)
-# give up before iteration i once the best is this far above the tolerance (m): at least twice the largest excess,
-# at that iteration, of any development-set search that went on to pass (the stored cases and 3,000 constructed
-# sets, seed 11 of benchmarks/check_speed.py hard_point_sets)
-_NEWTON_GIVE_UP_M = (math.inf, 6.6e-3, 2e-3, 1.3e-3, 1e-3)
-_NEWTON_STALL_RATIO = 24.0  # ~twice the largest excess / (gain x iterations left) of a development search that passed
 _BOUND_COS = np.cos(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))  # the lower bound's orientations
 _BOUND_SIN = np.sin(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))
 _MIN, _MAX = np.minimum.reduce, np.maximum.reduce  # as ndarray.min/max, without their Python wrappers
-_CORNER_U = np.array([0, 1, 1, 0])  # side index (u0, u1) of each corner's u coordinate
-_CORNER_V = np.array([2, 2, 3, 3])  # side index (v0, v1) of each corner's v coordinate
-_SUM = np.add.reduce
-_SIDES = np.arange(4)[:, None, None]
-_SIDE_SIGN = np.array([-1.0, 1.0, -1.0, 1.0])[:, None, None]  # d e / d (u0, u1, v0, v1) of each side's offset
+_CORNER_U, _CORNER_V = rp.CORNER_U, rp.CORNER_V
 _CORNER_U_COL, _CORNER_V_COL = _CORNER_U[:, None], _CORNER_V[:, None]
-_CORNER_UV = np.array([_CORNER_U, _CORNER_V])[:, :, None]  # (u/v, corner, 1): the sides at each corner
-_CORNER_ROW = np.tile(np.arange(-4, 0), 2)  # the corner terms are the last 4 rows of a term buffer ...
-_CORNER_COL = 2 + _CORNER_UV.ravel()  # ... and their sides' columns in it ...
-_CORNER_SIGN = np.array([-1.0, 1.0, -1.0, 1.0])[_CORNER_UV]  # ... with d e / d side
-_DE_OF_SIDE = np.array([1, 1, 0, 0])  # d e / d theta of each side from (pu, pv) ...
-_DE_SIGN = np.array([1.0, -1.0, -1.0, 1.0])[:, None, None]  # ... times this sign
 _AXIS_OF_SIDE = np.array([0, 0, 1, 1])  # the coordinate (pu, pv) each side bounds
 
 RECTANGLE_PHRASES = (
@@ -185,26 +162,12 @@ def _measure(params: np.ndarray, pts: np.ndarray):
     return boundary, d.min(axis=1), d.argmin(axis=1), cu, cv
 
 
-def _frame(pts: np.ndarray) -> np.ndarray:
-    """``q`` (2, 2, n, 1) with ``q[0] = (px, py)`` and ``q[1] = (py, -px)``: the centres in the
-    frame at ``theta`` are ``q[0] * cos(theta) + q[1] * sin(theta)`` (``(pu, pv)``, :func:`_rotate`)."""
-    q = np.empty((2, 2, len(pts), 1))
-    q[0, :, :, 0] = pts.T
-    q[1, 0, :, 0] = pts[:, 1]
-    np.negative(pts[:, 0], out=q[1, 1, :, 0])
-    return q
-
-
-def _rotate(q: np.ndarray, thetas: np.ndarray) -> np.ndarray:
-    """``(pu, pv)`` (2, n, A) of the centres of frame ``q`` (:func:`_frame`) at each of ``thetas`` (A,)."""
-    return q[0] * np.cos(thetas) + q[1] * np.sin(thetas)  # pu = px c + py s, pv = py c - px s
-
-
 def _boxes_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Bounding boxes ``(theta, u0, u1, v0, v1)`` (A, 5) of the centres of frame ``q``
-    (:func:`_frame`) at each of ``thetas`` and their scores (A,) (every centre inside); short
+    (:func:`~lgmcts.patterns.rectangle_polish.frame`) at each of ``thetas`` and their scores (A,)
+    (every centre inside); short
     sides are penalised by ``10 * (RECT_MIN_SIDE_M - side)``."""
-    p = _rotate(q, thetas)  # (u/v, centre, A): reductions over the centres
+    p = rp.rotate(q, thetas)  # (u/v, centre, A): reductions over the centres
     lo, hi = _MIN(p, axis=1), _MAX(p, axis=1)  # (u/v, A)
     boxes = np.column_stack([thetas, lo[0], hi[0], lo[1], hi[1]])
     off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, A)
@@ -215,32 +178,6 @@ def _boxes_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray
     gap2 = _MAX(_MIN(off[:, None, 0] + off[None, :, 1], axis=2).reshape(4, len(thetas)), axis=0)  # worst corner
     short = np.maximum(0.0, RECT_MIN_SIDE_M - (hi - lo))
     return boxes, np.maximum(boundary, np.sqrt(gap2)) + 10.0 * (short[0] + short[1])
-
-
-def _scores(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None) -> np.ndarray:
-    """Scores of arbitrary rectangles ``x`` (K, 5) (centres may lie outside), shape (K,);
-    ``p``: the centres in their frames, ``_rotate(_frame(pts), x[:, 0])``, if the caller has them.
-
-    The same quantity as :func:`_measure` (``max(boundary.max(), corner_gaps.max())``) plus
-    ``_SHORT_PENALTY`` times the shortfall of the sides below ``RECT_MIN_SIDE_M``. Laid out for
-    few numpy calls on (side, axis, centre, rectangle) arrays; since ``sqrt`` is monotone, the
-    largest distance of a centre outside and the largest corner gap share one square root.
-    """
-    xt = x.T
-    if p is None:
-        p = _rotate(_frame(pts), xt[0])
-    off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, rectangle); reductions over the centres
-    np.subtract(p, xt[1::2, None], out=off[0])  # pu - u0, pv - v0
-    np.subtract(xt[2::2, None], p, out=off[1])  # u1 - pu, v1 - pv
-    d = np.minimum(off[0], off[1])  # (u/v, centre, rectangle): >= 0 inside the slab
-    inner = _MAX(np.maximum(np.minimum(d[0], d[1]), 0.0), axis=0)  # deepest centre inside the rectangle
-    np.minimum(d, 0.0, out=d)
-    d *= d
-    out2 = _MAX(d[0] + d[1], axis=0)  # squared distance of the farthest centre outside
-    off *= off
-    gap2 = _MAX(_MIN(off[:, None, 0] + off[None, :, 1], axis=2).reshape(4, len(x)), axis=0)  # worst corner
-    short = np.maximum(0.0, RECT_MIN_SIDE_M - (xt[2] - xt[1])) + np.maximum(0.0, RECT_MIN_SIDE_M - (xt[4] - xt[3]))
-    return np.maximum(inner, np.sqrt(np.maximum(out2, gap2))) + _SHORT_PENALTY * short
 
 
 @lru_cache(maxsize=64)
@@ -281,7 +218,7 @@ def _lower_bound(pts: np.ndarray, centre: np.ndarray | None = None) -> float:
     """
     h = math.pi / 2.0 / _BOUND_ANGLES
     centred = pts - (pts.mean(axis=0) if centre is None else centre)  # centre: the mean (of all centres)
-    p = (q := _frame(centred))[0] * _BOUND_COS + q[1] * _BOUND_SIN  # (u/v, centre, A)
+    p = (q := rp.frame(centred))[0] * _BOUND_COS + q[1] * _BOUND_SIN  # (u/v, centre, A)
     off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, A): depths below the box's sides
     np.subtract(p, _MIN(p, axis=1, keepdims=True), out=off[0])
     np.subtract(_MAX(p, axis=1, keepdims=True), p, out=off[1])
@@ -295,8 +232,8 @@ def _offsets_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarr
     """Rectangles ``(theta, u0, u1, v0, v1)`` (A, 5) at fixed angles, each side put midway
     between the extreme coordinates of its members: the centres nearest to it (from the
     bounding box) and the centres nearest to its two corners (a minimax fit per side); and the
-    centres of frame ``q`` (:func:`_frame`) at those angles (2, n, A)."""
-    p = _rotate(q, thetas)  # (u/v, centre, A)
+    centres of frame ``q`` (:func:`~lgmcts.patterns.rectangle_polish.frame`) at those angles (2, n, A)."""
+    p = rp.rotate(q, thetas)  # (u/v, centre, A)
     pu, pv = p
     vals = p[_AXIS_OF_SIDE]  # (side, centre, A)
     lo, hi = _MIN(p, axis=1), _MAX(p, axis=1)
@@ -314,154 +251,20 @@ def _offsets_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return np.column_stack([thetas, off[:, 0].T]), p
 
 
-def _term_rows(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None) -> np.ndarray:
-    """The terms of :func:`_terms` and their rows in one array (S, n + 4, 7): ``[f, gradient, -1]``;
-    ``p`` as for :func:`_scores`."""
-    n, n_starts = len(pts), len(x)
-    xt = x.T
-    if p is None:
-        p = _rotate(_frame(pts), xt[0])
-    e = np.empty((4, n, n_starts))  # (side, centre, start)
-    np.subtract(p, xt[1::2, None], out=e[0::2])  # pu - u0, pv - v0
-    np.subtract(xt[2::2, None], p, out=e[1::2])  # u1 - pu, v1 - pv
-    de = p[_DE_OF_SIDE] * _DE_SIGN  # d e / d theta: pv, -pv, -pu, pu
-    # a centre inside: its nearest side; outside: hypot of the offsets below zero
-    neg = np.minimum(e, 0.0)
-    out = np.sqrt(_SUM(neg * neg, axis=0))
-    inside = out == 0.0
-    w_pts = np.where(inside, _SIDES == e.argmin(axis=0), neg / np.where(inside, 1.0, out))  # d f / d e
-    buf = np.zeros((n_starts, n + 4, 7))
-    buf[:, :n, 0] = np.where(inside, _MIN(e, axis=0), out).T
-    buf[:, :n, 1] = _SUM(w_pts * de, axis=0).T
-    buf[:, :n, 2:6] = (w_pts * _SIDE_SIGN).T
-    # each corner's nearest centre; the corner gap is hypot of its two offsets there
-    sq = e * e
-    j = (sq[_CORNER_U] + sq[_CORNER_V]).argmin(axis=1)  # (corner, S)
-    si = np.arange(n_starts)
-    g = e[_CORNER_UV, j, si]  # (u/v, corner, S): the offsets of the corner's nearest centre
-    gap = np.hypot(g[0], g[1])
-    buf[:, n:, 0] = gap.T
-    g /= np.where(gap > 0.0, gap, 1.0)  # d gap / d (e_u, e_v)
-    buf[:, n:, 1] = _SUM(g * de[_CORNER_UV, j, si], axis=0).T
-    buf[:, _CORNER_ROW, _CORNER_COL] = (g * _CORNER_SIGN).reshape(8, n_starts).T  # the corners' sides
-    buf[..., 6] = -1.0
-    return buf
-
-
-def _terms(x: np.ndarray, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Every term of the score of rectangles ``x`` (S, 5) and its gradient.
-
-    The terms are each centre's distance to the boundary (n) and each corner's distance to its
-    nearest centre (4); the score is their maximum. Each term is ``e`` or ``hypot(e_u, e_v)``
-    of the signed offsets ``e`` of one centre from the sides (``pu - u0``, ``u1 - pu``,
-    ``pv - v0``, ``v1 - pv``), so its gradient in ``(theta, u0, u1, v0, v1)`` is exact where the
-    nearest side and the nearest centre do not change. Returns the values (S, n + 4) and the
-    rows ``[gradient, -1]`` (S, n + 4, 6) of the linearised minimax problem.
-    """
-    buf = _term_rows(x, pts)
-    return buf[..., 0], buf[..., 1:]
-
-
-@lru_cache(maxsize=16)
-def _ridge(k: int) -> tuple[np.ndarray, np.ndarray]:
-    """``_NEWTON_RIDGE * I`` (k, k) and the last of the ``k`` largest terms of each ``m`` of ``_NEWTON_ACTIVE``."""
-    return _NEWTON_RIDGE * np.eye(k), np.minimum(_NEWTON_M, k) - 1
-
-
-def _newton_steps(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None) -> np.ndarray:
-    """Candidate rectangles (S * len(_NEWTON_ACTIVE) * len(_NEWTON_DAMPING), 5): from each of
-    ``x`` (S, 5), the least-squares (minimum-norm) solution ``d`` of the linearised minimax
-    problem on its ``m`` largest terms (``f_k + g_k . d = z`` for a common ``z``), for every
-    ``m`` of ``_NEWTON_ACTIVE``, taken whole and damped.
-
-    One Cholesky factor serves every ``m``: with ``A A^T + eps I = L L^T`` over the ``k``
-    largest terms (rows ``[g_k, -1]``), the solution on the first ``m`` rows is
-    ``A_m^T (A_m A_m^T + eps I)^-1 (-f_m) = -sum_{i < m} q_i z_i`` with ``[z | Q] = L^-1 [f | A]``
-    (the leading block of ``L`` factors the leading block of ``A A^T``).
-    """
-    buf = _term_rows(x, pts, p)
-    k = min(_NEWTON_ACTIVE[-1], buf.shape[1])
-    top = np.negative(buf[..., 0]).argsort(axis=1, kind="stable")[:, :k]  # (S, k)
-    fa = buf[np.arange(len(x))[:, None], top]  # (S, k, 7): [f, A]
-    a = fa[..., 1:]
-    ridge, last = _ridge(k)
-    gram = np.matmul(a, a.transpose(0, 2, 1))
-    gram += ridge
-    with np.errstate(invalid="ignore"):  # a factor that fails is NaN: its steps score NaN and are never taken
-        zq = _linalg.solve(_linalg.cholesky_lo(gram, signature="d->d"), fa, signature="dd->d")  # (S, k, 7)
-    y = np.cumsum(zq[..., :1] * zq[..., 1:6], axis=1)[:, last]  # (S, M, 5): minus the steps
-    cand = (x[:, None, None, :] - y[:, :, None, :] * _NEWTON_DAMPING[:, None]).reshape(-1, 5)
-    # the linear model knows nothing of RECT_MIN_SIDE_M: a side stepped below it is widened
-    # about its middle (the score would charge _SHORT_PENALTY per metre short)
-    short = RECT_MIN_SIDE_M - (cand[:, 2::2] - cand[:, 1::2])  # (N, 2): u, v
-    if _MAX(short, axis=None) > 0.0:
-        short = np.maximum(short, 0.0) * 0.5
-        cand[:, 1::2] -= short
-        cand[:, 2::2] += short
-    return cand
-
-
-def _polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float,
-            p: np.ndarray | None = None) -> tuple[float, np.ndarray]:
-    """Gauss-Newton for the minimax score from each start (S, 5) with score ``f`` (S,), all
-    starts in one batch: each iteration scores every start's :func:`_newton_steps` and moves
-    the start to the best where that is better; a start that did not move would compute the
-    same steps again, so it stops. From iteration ``_NEWTON_PRUNE_AT`` only the
-    ``_NEWTON_KEEP`` best starts go on. At most ``_NEWTON_ITERATIONS`` iterations; stops once a
-    score is within ``tol_m`` (a witness), no start moves, the best is further above ``tol_m``
-    than ``_NEWTON_GIVE_UP_M`` allows at this iteration, or further above it than
-    ``_NEWTON_STALL_RATIO`` times its last gain times the iterations left. Deterministic.
-    ``p``: the centres in the starts' frames (as for :func:`_scores`), if the caller has them."""
-    x, f = np.array(starts, dtype=float), np.array(f, dtype=float)
-    q = _frame(pts)
-    p = _rotate(q, x[:, 0]) if p is None else p  # (u/v, centre, start): moves with its start
-    per = len(_NEWTON_ACTIVE) * len(_NEWTON_DAMPING)
-    alive = np.ones(len(x), dtype=bool)
-    best = float(_MIN(f))
-    for it in range(_NEWTON_ITERATIONS):
-        if best <= tol_m or best > tol_m + _NEWTON_GIVE_UP_M[it]:
-            break
-        if it == _NEWTON_PRUNE_AT:  # the later iterations refine only the best starts
-            keep = f.argsort(kind="stable")[:_NEWTON_KEEP]
-            x, f, alive, p = x[keep], f[keep], alive[keep], p[:, :, keep]
-        idx = alive.nonzero()[0]
-        if not len(idx):
-            break
-        cand = _newton_steps(x[idx], pts, p[:, :, idx])
-        pc = _rotate(q, cand[:, 0])
-        fc = _scores(cand, pts, pc).reshape(len(idx), per)
-        fc[np.isnan(fc)] = np.inf  # a degenerate step is never taken
-        k = fc.argmin(axis=1)
-        rows = np.arange(len(idx))
-        fk = fc[rows, k]
-        better = fk < f[idx]
-        if not better.any():
-            break
-        moved, col = idx[better], (rows * per + k)[better]
-        x[moved] = cand[col]
-        p[:, :, moved] = pc[:, :, col]
-        f[moved] = fk[better]
-        alive[idx[~better]] = False
-        gain, best = best - float(_MIN(f)), float(_MIN(f))
-        if best - tol_m > _NEWTON_STALL_RATIO * gain * (_NEWTON_ITERATIONS - 1 - it):
-            break  # at this pace the iterations left cannot reach the tolerance
-    i = int(f.argmin())
-    return float(f[i]), x[i].copy()
-
-
 def _refine(boxes: np.ndarray, order: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
-    """The best rectangle found by a bounded search: :func:`_polish` from the ``_BOX_KEEP``
+    """The best rectangle found by a bounded search: :func:`~lgmcts.patterns.rectangle_polish.polish`
+    from the ``_BOX_KEEP``
     best bounding boxes and the ``_SCAN_KEEP`` best rectangles with per-side minimax offsets
     (:func:`_offsets_at`) at those boxes' orientations and ``_SCAN_ANGLES`` evenly spaced ones."""
     kept = boxes[order[:_BOX_KEEP]]
     thetas = np.concatenate([kept[:, 0], _SCAN_THETAS])
-    scan, p = _offsets_at(thetas, _frame(pts))
+    scan, p = _offsets_at(thetas, rp.frame(pts))
     x = np.vstack([kept, scan])
     p = np.concatenate([p[:, :, :len(kept)], p], axis=2)  # the kept boxes' frames lead the scan's
-    f = _scores(x, pts, p)  # the kept boxes and the scan in one batch
+    f = rp.scores(x, pts, p, min_side_m=RECT_MIN_SIDE_M)  # the kept boxes and the scan in one batch
     top = len(kept) + f[len(kept):].argsort(kind="stable")[:_SCAN_KEEP]
     starts = np.concatenate([np.arange(len(kept)), top])
-    return _polish(x[starts], f[starts], pts, tol_m, p[:, :, starts])
+    return rp.polish(x[starts], f[starts], pts, tol_m, p[:, :, starts], min_side_m=RECT_MIN_SIDE_M)
 
 
 def _distinct(pts: np.ndarray) -> np.ndarray:
@@ -489,7 +292,7 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     origin = world.mean(axis=0)
     pts = world - origin  # rotations about the centroid: the orientation does not move the rectangle
     distinct = _distinct(pts)  # the scores take maxima and minima over centres: a repeated centre changes none
-    boxes, scores = _boxes_at(_candidate_angles(pts), _frame(distinct))
+    boxes, scores = _boxes_at(_candidate_angles(pts), rp.frame(distinct))
     order = np.argsort(scores, kind="stable")
     best_f, best = float(scores[order[0]]), boxes[order[0]]
     if tol_m < best_f <= _POLISH_FACTOR * tol_m and _lower_bound(distinct, pts.mean(axis=0)) <= tol_m:

@@ -1,0 +1,224 @@
+"""The score of a rectangle fit and its batched Gauss-Newton polish (used by :mod:`lgmcts.patterns.rectangle`).
+
+A rectangle is ``(theta, u0, u1, v0, v1)``: the sides ``u0 <= u <= u1`` and ``v0 <= v <= v1``
+in the frame at ``theta`` (``u = x cos theta + y sin theta``, ``v = y cos theta - x sin theta``).
+Its score for the centres ``pts`` (n, 2) is the worst of each centre's distance to the boundary
+and each corner's distance to its nearest centre, plus ``SHORT_PENALTY`` per metre a side falls
+short of ``min_side_m`` (:func:`scores`). :func:`polish` minimises it from a few starts at once:
+each iteration takes the exact gradients of every term (:func:`terms`), the least-squares steps
+that equalise the 2 to 8 largest terms, whole and damped (:func:`newton_steps`), and moves each
+start to its best candidate. For 4-12 centres the arrays are tiny and the cost is the number of
+numpy calls, not arithmetic: the centres' rotations are computed once per rectangle and passed
+along (``p``, :func:`rotate`), the term rows live in one buffer, and the 8 x 8 factorisations
+call LAPACK's gufuncs without numpy.linalg's wrappers.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+from numpy.linalg import _umath_linalg as _linalg  # the gufuncs under np.linalg, without its ~5 us wrappers
+
+SHORT_PENALTY = 100.0  # score per metre a side falls short of min_side_m in the search
+NEWTON_ACTIVE = (2, 3, 4, 5, 6, 7, 8)  # numbers of largest terms a Gauss-Newton step equalises
+NEWTON_M = np.array(NEWTON_ACTIVE)
+NEWTON_DAMPING = np.array([1.0, 0.5, 0.25])  # fractions of each step tried
+NEWTON_RIDGE = 1e-10  # regularises the normal equations of the steps (their rows are O(1))
+NEWTON_ITERATIONS = 5  # at most this many Gauss-Newton iterations
+NEWTON_PRUNE_AT = 2  # from this iteration ...
+NEWTON_KEEP = 2  # ... only this many best starts go on (earlier, or one start, loses near ties)
+# give up before iteration i once the best is this far above the tolerance (m): at least twice the largest excess,
+# at that iteration, of any development-set search that went on to pass (the stored cases and 3,000 constructed
+# sets, seed 11 of benchmarks/check_speed.py hard_point_sets)
+NEWTON_GIVE_UP_M = (math.inf, 6.6e-3, 2e-3, 1.3e-3, 1e-3)
+NEWTON_STALL_RATIO = 24.0  # ~twice the largest excess / (gain x iterations left) of a development search that passed
+_MIN, _MAX = np.minimum.reduce, np.maximum.reduce  # as ndarray.min/max, without their Python wrappers
+CORNER_U = np.array([0, 1, 1, 0])  # side index (u0, u1) of each corner's u coordinate
+CORNER_V = np.array([2, 2, 3, 3])  # side index (v0, v1) of each corner's v coordinate
+_SUM = np.add.reduce
+_SIDES = np.arange(4)[:, None, None]
+_SIDE_SIGN = np.array([-1.0, 1.0, -1.0, 1.0])[:, None, None]  # d e / d (u0, u1, v0, v1) of each side's offset
+_CORNER_UV = np.array([CORNER_U, CORNER_V])[:, :, None]  # (u/v, corner, 1): the sides at each corner
+_CORNER_ROW = np.tile(np.arange(-4, 0), 2)  # the corner terms are the last 4 rows of a term buffer ...
+_CORNER_COL = 2 + _CORNER_UV.ravel()  # ... and their sides' columns in it ...
+_CORNER_SIGN = np.array([-1.0, 1.0, -1.0, 1.0])[_CORNER_UV]  # ... with d e / d side
+_DE_OF_SIDE = np.array([1, 1, 0, 0])  # d e / d theta of each side from (pu, pv) ...
+_DE_SIGN = np.array([1.0, -1.0, -1.0, 1.0])[:, None, None]  # ... times this sign
+
+
+def frame(pts: np.ndarray) -> np.ndarray:
+    """``q`` (2, 2, n, 1) with ``q[0] = (px, py)`` and ``q[1] = (py, -px)``: the centres in the
+    frame at ``theta`` are ``q[0] * cos(theta) + q[1] * sin(theta)`` (``(pu, pv)``, :func:`rotate`)."""
+    q = np.empty((2, 2, len(pts), 1))
+    q[0, :, :, 0] = pts.T
+    q[1, 0, :, 0] = pts[:, 1]
+    np.negative(pts[:, 0], out=q[1, 1, :, 0])
+    return q
+
+
+def rotate(q: np.ndarray, thetas: np.ndarray) -> np.ndarray:
+    """``(pu, pv)`` (2, n, A) of the centres of frame ``q`` (:func:`frame`) at each of ``thetas`` (A,)."""
+    return q[0] * np.cos(thetas) + q[1] * np.sin(thetas)  # pu = px c + py s, pv = py c - px s
+
+
+def scores(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None, *, min_side_m: float) -> np.ndarray:
+    """Scores of arbitrary rectangles ``x`` (K, 5) (centres may lie outside), shape (K,);
+    ``p``: the centres in their frames, ``rotate(frame(pts), x[:, 0])``, if the caller has them.
+
+    The same quantity as :func:`_measure` (``max(boundary.max(), corner_gaps.max())``) plus
+    ``SHORT_PENALTY`` times the shortfall of the sides below ``min_side_m``. Laid out for
+    few numpy calls on (side, axis, centre, rectangle) arrays; since ``sqrt`` is monotone, the
+    largest distance of a centre outside and the largest corner gap share one square root.
+    """
+    xt = x.T
+    if p is None:
+        p = rotate(frame(pts), xt[0])
+    off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, rectangle); reductions over the centres
+    np.subtract(p, xt[1::2, None], out=off[0])  # pu - u0, pv - v0
+    np.subtract(xt[2::2, None], p, out=off[1])  # u1 - pu, v1 - pv
+    d = np.minimum(off[0], off[1])  # (u/v, centre, rectangle): >= 0 inside the slab
+    inner = _MAX(np.maximum(np.minimum(d[0], d[1]), 0.0), axis=0)  # deepest centre inside the rectangle
+    np.minimum(d, 0.0, out=d)
+    d *= d
+    out2 = _MAX(d[0] + d[1], axis=0)  # squared distance of the farthest centre outside
+    off *= off
+    gap2 = _MAX(_MIN(off[:, None, 0] + off[None, :, 1], axis=2).reshape(4, len(x)), axis=0)  # worst corner
+    short = np.maximum(0.0, min_side_m - (xt[2] - xt[1])) + np.maximum(0.0, min_side_m - (xt[4] - xt[3]))
+    return np.maximum(inner, np.sqrt(np.maximum(out2, gap2))) + SHORT_PENALTY * short
+
+
+def term_rows(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None) -> np.ndarray:
+    """The terms of :func:`terms` and their rows in one array (S, n + 4, 7): ``[f, gradient, -1]``;
+    ``p`` as for :func:`scores`."""
+    n, n_starts = len(pts), len(x)
+    xt = x.T
+    if p is None:
+        p = rotate(frame(pts), xt[0])
+    e = np.empty((4, n, n_starts))  # (side, centre, start)
+    np.subtract(p, xt[1::2, None], out=e[0::2])  # pu - u0, pv - v0
+    np.subtract(xt[2::2, None], p, out=e[1::2])  # u1 - pu, v1 - pv
+    de = p[_DE_OF_SIDE] * _DE_SIGN  # d e / d theta: pv, -pv, -pu, pu
+    # a centre inside: its nearest side; outside: hypot of the offsets below zero
+    neg = np.minimum(e, 0.0)
+    out = np.sqrt(_SUM(neg * neg, axis=0))
+    inside = out == 0.0
+    w_pts = np.where(inside, _SIDES == e.argmin(axis=0), neg / np.where(inside, 1.0, out))  # d f / d e
+    buf = np.zeros((n_starts, n + 4, 7))
+    buf[:, :n, 0] = np.where(inside, _MIN(e, axis=0), out).T
+    buf[:, :n, 1] = _SUM(w_pts * de, axis=0).T
+    buf[:, :n, 2:6] = (w_pts * _SIDE_SIGN).T
+    # each corner's nearest centre; the corner gap is hypot of its two offsets there
+    sq = e * e
+    j = (sq[CORNER_U] + sq[CORNER_V]).argmin(axis=1)  # (corner, S)
+    si = np.arange(n_starts)
+    g = e[_CORNER_UV, j, si]  # (u/v, corner, S): the offsets of the corner's nearest centre
+    gap = np.hypot(g[0], g[1])
+    buf[:, n:, 0] = gap.T
+    g /= np.where(gap > 0.0, gap, 1.0)  # d gap / d (e_u, e_v)
+    buf[:, n:, 1] = _SUM(g * de[_CORNER_UV, j, si], axis=0).T
+    buf[:, _CORNER_ROW, _CORNER_COL] = (g * _CORNER_SIGN).reshape(8, n_starts).T  # the corners' sides
+    buf[..., 6] = -1.0
+    return buf
+
+
+def terms(x: np.ndarray, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Every term of the score of rectangles ``x`` (S, 5) and its gradient.
+
+    The terms are each centre's distance to the boundary (n) and each corner's distance to its
+    nearest centre (4); the score is their maximum. Each term is ``e`` or ``hypot(e_u, e_v)``
+    of the signed offsets ``e`` of one centre from the sides (``pu - u0``, ``u1 - pu``,
+    ``pv - v0``, ``v1 - pv``), so its gradient in ``(theta, u0, u1, v0, v1)`` is exact where the
+    nearest side and the nearest centre do not change. Returns the values (S, n + 4) and the
+    rows ``[gradient, -1]`` (S, n + 4, 6) of the linearised minimax problem.
+    """
+    buf = term_rows(x, pts)
+    return buf[..., 0], buf[..., 1:]
+
+
+@lru_cache(maxsize=16)
+def _ridge(k: int) -> tuple[np.ndarray, np.ndarray]:
+    """``NEWTON_RIDGE * I`` (k, k) and the last of the ``k`` largest terms of each ``m`` of ``NEWTON_ACTIVE``."""
+    return NEWTON_RIDGE * np.eye(k), np.minimum(NEWTON_M, k) - 1
+
+
+def newton_steps(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None, *, min_side_m: float) -> np.ndarray:
+    """Candidate rectangles (S * len(NEWTON_ACTIVE) * len(NEWTON_DAMPING), 5): from each of
+    ``x`` (S, 5), the least-squares (minimum-norm) solution ``d`` of the linearised minimax
+    problem on its ``m`` largest terms (``f_k + g_k . d = z`` for a common ``z``), for every
+    ``m`` of ``NEWTON_ACTIVE``, taken whole and damped.
+
+    One Cholesky factor serves every ``m``: with ``A A^T + eps I = L L^T`` over the ``k``
+    largest terms (rows ``[g_k, -1]``), the solution on the first ``m`` rows is
+    ``A_m^T (A_m A_m^T + eps I)^-1 (-f_m) = -sum_{i < m} q_i z_i`` with ``[z | Q] = L^-1 [f | A]``
+    (the leading block of ``L`` factors the leading block of ``A A^T``).
+    """
+    buf = term_rows(x, pts, p)
+    k = min(NEWTON_ACTIVE[-1], buf.shape[1])
+    top = np.negative(buf[..., 0]).argsort(axis=1, kind="stable")[:, :k]  # (S, k)
+    fa = buf[np.arange(len(x))[:, None], top]  # (S, k, 7): [f, A]
+    a = fa[..., 1:]
+    ridge, last = _ridge(k)
+    gram = np.matmul(a, a.transpose(0, 2, 1))
+    gram += ridge
+    with np.errstate(invalid="ignore"):  # a factor that fails is NaN: its steps score NaN and are never taken
+        zq = _linalg.solve(_linalg.cholesky_lo(gram, signature="d->d"), fa, signature="dd->d")  # (S, k, 7)
+    y = np.cumsum(zq[..., :1] * zq[..., 1:6], axis=1)[:, last]  # (S, M, 5): minus the steps
+    cand = (x[:, None, None, :] - y[:, :, None, :] * NEWTON_DAMPING[:, None]).reshape(-1, 5)
+    # the linear model knows nothing of min_side_m: a side stepped below it is widened
+    # about its middle (the score would charge SHORT_PENALTY per metre short)
+    short = min_side_m - (cand[:, 2::2] - cand[:, 1::2])  # (N, 2): u, v
+    if _MAX(short, axis=None) > 0.0:
+        short = np.maximum(short, 0.0) * 0.5
+        cand[:, 1::2] -= short
+        cand[:, 2::2] += short
+    return cand
+
+
+def polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float,
+           p: np.ndarray | None = None, *, min_side_m: float) -> tuple[float, np.ndarray]:
+    """Gauss-Newton for the minimax score from each start (S, 5) with score ``f`` (S,), all
+    starts in one batch: each iteration scores every start's :func:`newton_steps` and moves
+    the start to the best where that is better; a start that did not move would compute the
+    same steps again, so it stops. From iteration ``NEWTON_PRUNE_AT`` only the
+    ``NEWTON_KEEP`` best starts go on. At most ``NEWTON_ITERATIONS`` iterations; stops once a
+    score is within ``tol_m`` (a witness), no start moves, the best is further above ``tol_m``
+    than ``NEWTON_GIVE_UP_M`` allows at this iteration, or further above it than
+    ``NEWTON_STALL_RATIO`` times its last gain times the iterations left. Deterministic.
+    ``p``: the centres in the starts' frames (as for :func:`scores`), if the caller has them."""
+    x, f = np.array(starts, dtype=float), np.array(f, dtype=float)
+    q = frame(pts)
+    p = rotate(q, x[:, 0]) if p is None else p  # (u/v, centre, start): moves with its start
+    per = len(NEWTON_ACTIVE) * len(NEWTON_DAMPING)
+    alive = np.ones(len(x), dtype=bool)
+    best = float(_MIN(f))
+    for it in range(NEWTON_ITERATIONS):
+        if best <= tol_m or best > tol_m + NEWTON_GIVE_UP_M[it]:
+            break
+        if it == NEWTON_PRUNE_AT:  # the later iterations refine only the best starts
+            keep = f.argsort(kind="stable")[:NEWTON_KEEP]
+            x, f, alive, p = x[keep], f[keep], alive[keep], p[:, :, keep]
+        idx = alive.nonzero()[0]
+        if not len(idx):
+            break
+        cand = newton_steps(x[idx], pts, p[:, :, idx], min_side_m=min_side_m)
+        pc = rotate(q, cand[:, 0])
+        fc = scores(cand, pts, pc, min_side_m=min_side_m).reshape(len(idx), per)
+        fc[np.isnan(fc)] = np.inf  # a degenerate step is never taken
+        k = fc.argmin(axis=1)
+        rows = np.arange(len(idx))
+        fk = fc[rows, k]
+        better = fk < f[idx]
+        if not better.any():
+            break
+        moved, col = idx[better], (rows * per + k)[better]
+        x[moved] = cand[col]
+        p[:, :, moved] = pc[:, :, col]
+        f[moved] = fk[better]
+        alive[idx[~better]] = False
+        gain, best = best - float(_MIN(f)), float(_MIN(f))
+        if best - tol_m > NEWTON_STALL_RATIO * gain * (NEWTON_ITERATIONS - 1 - it):
+            break  # at this pace the iterations left cannot reach the tolerance
+    i = int(f.argmin())
+    return float(f[i]), x[i].copy()
