@@ -55,7 +55,7 @@ _SCAN_KEEP = 4  # orientations of the scan that start the polish
 _BOX_KEEP = 2  # best bounding boxes that also start the polish
 _BOUND_COS = np.cos(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))  # the lower bound's orientations
 _BOUND_SIN = np.sin(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))
-_MIN, _MAX = np.minimum.reduce, np.maximum.reduce  # as ndarray.min/max, without their Python wrappers
+_MIN, _MAX, _SUM = np.minimum.reduce, np.maximum.reduce, np.add.reduce  # without the Python wrappers of min/max/sum
 _CORNER_U, _CORNER_V = rp.CORNER_U, rp.CORNER_V
 _CORNER_U_COL, _CORNER_V_COL = _CORNER_U[:, None], _CORNER_V[:, None]
 _AXIS_OF_SIDE = np.array([0, 0, 1, 1])  # the coordinate (pu, pv) each side bounds
@@ -169,7 +169,8 @@ def _boxes_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray
     sides are penalised by ``10 * (RECT_MIN_SIDE_M - side)``."""
     p = rp.rotate(q, thetas)  # (u/v, centre, A): reductions over the centres
     lo, hi = _MIN(p, axis=1), _MAX(p, axis=1)  # (u/v, A)
-    boxes = np.column_stack([thetas, lo[0], hi[0], lo[1], hi[1]])
+    boxes = np.empty((len(thetas), 5))
+    boxes[:, 0], boxes[:, 1::2], boxes[:, 2::2] = thetas, lo.T, hi.T
     off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, A)
     np.subtract(p, lo[:, None], out=off[0])
     np.subtract(hi[:, None], p, out=off[1])
@@ -178,6 +179,11 @@ def _boxes_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray
     gap2 = _MAX(_MIN(off[:, None, 0] + off[None, :, 1], axis=2).reshape(4, len(thetas)), axis=0)  # worst corner
     short = np.maximum(0.0, RECT_MIN_SIDE_M - (hi - lo))
     return boxes, np.maximum(boundary, np.sqrt(gap2)) + 10.0 * (short[0] + short[1])
+
+
+def _mean(pts: np.ndarray) -> np.ndarray:
+    """``pts.mean(axis=0)`` (the same sum and division) without its Python wrapper."""
+    return _SUM(pts, axis=0) / len(pts)
 
 
 @lru_cache(maxsize=64)
@@ -196,7 +202,7 @@ def _candidate_angles(pts: np.ndarray) -> np.ndarray:
     d = pts[j] - pts[i]
     d = d[(d * d).sum(axis=1) > 1e-12]
     angles = [np.arctan2(d[:, 1], d[:, 0]) % (math.pi / 2.0)]
-    centred = pts - pts.mean(axis=0)
+    centred = pts - _mean(pts)
     if np.any(centred):  # the principal axis, in closed form (as lgmcts.patterns.fitting.fit_line)
         x, y = centred[:, 0], centred[:, 1]
         angles.append(np.array([0.5 * math.atan2(2.0 * float(x @ y), float(x @ x) - float(y @ y)) % (math.pi / 2.0)]))
@@ -217,7 +223,7 @@ def _lower_bound(pts: np.ndarray, centre: np.ndarray | None = None) -> float:
     at least the smaller bound minus how far a centre moves in half a step (``R h / 2``).
     """
     h = math.pi / 2.0 / _BOUND_ANGLES
-    centred = pts - (pts.mean(axis=0) if centre is None else centre)  # centre: the mean (of all centres)
+    centred = pts - (_mean(pts) if centre is None else centre)  # centre: the mean (of all centres)
     p = (q := rp.frame(centred))[0] * _BOUND_COS + q[1] * _BOUND_SIN  # (u/v, centre, A)
     off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, A): depths below the box's sides
     np.subtract(p, _MIN(p, axis=1, keepdims=True), out=off[0])
@@ -248,7 +254,9 @@ def _offsets_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarr
         member[_CORNER_V_COL, near, cols] = True
         off = 0.5 * (_MAX(np.where(member, vals, -np.inf), axis=1, keepdims=True)
                      + _MIN(np.where(member, vals, np.inf), axis=1, keepdims=True))
-    return np.column_stack([thetas, off[:, 0].T]), p
+    x = np.empty((len(thetas), 5))
+    x[:, 0], x[:, 1:] = thetas, off[:, 0].T
+    return x, p
 
 
 def _refine(boxes: np.ndarray, order: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
@@ -289,13 +297,13 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     ([0.2, 0.2], 0.0)
     """
     world = np.asarray(points, dtype=float).reshape(-1, 2)
-    origin = world.mean(axis=0)
+    origin = _mean(world)
     pts = world - origin  # rotations about the centroid: the orientation does not move the rectangle
     distinct = _distinct(pts)  # the scores take maxima and minima over centres: a repeated centre changes none
     boxes, scores = _boxes_at(_candidate_angles(pts), rp.frame(distinct))
     order = np.argsort(scores, kind="stable")
     best_f, best = float(scores[order[0]]), boxes[order[0]]
-    if tol_m < best_f <= _POLISH_FACTOR * tol_m and _lower_bound(distinct, pts.mean(axis=0)) <= tol_m:
+    if tol_m < best_f <= _POLISH_FACTOR * tol_m and _lower_bound(distinct, _mean(pts)) <= tol_m:
         f, x = _refine(boxes, order, distinct, tol_m)
         if f < best_f:
             best_f, best = f, x
