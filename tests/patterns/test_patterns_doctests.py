@@ -4,7 +4,8 @@ import importlib
 import pytest
 
 MODULES = ["lgmcts.patterns", "lgmcts.patterns.fitting", "lgmcts.patterns.line", "lgmcts.patterns.registry",
-           "lgmcts.patterns.success", "lgmcts.patterns.spatial"]
+           "lgmcts.patterns.success", "lgmcts.patterns.spatial", "lgmcts.patterns.rectangle",
+           "lgmcts.patterns.rectangle_polish"]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -67,10 +67,15 @@ def scores(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None, *, min_s
     """Scores of arbitrary rectangles ``x`` (K, 5) (centres may lie outside), shape (K,);
     ``p``: the centres in their frames, ``rotate(frame(pts), x[:, 0])``, if the caller has them.
 
-    The same quantity as :func:`_measure` (``max(boundary.max(), corner_gaps.max())``) plus
+    The same quantity as ``rectangle._measure`` (``max(boundary.max(), corner_gaps.max())``) plus
     ``SHORT_PENALTY`` times the shortfall of the sides below ``min_side_m``. Laid out for
     few numpy calls on (side, axis, centre, rectangle) arrays; since ``sqrt`` is monotone, the
     largest distance of a centre outside and the largest corner gap share one square root.
+
+    >>> pts = np.array([[-0.1, -0.05], [0.1, -0.05], [0.1, 0.05], [-0.1, 0.05]])
+    >>> x = np.array([[0.0, -0.1, 0.1, -0.05, 0.05], [0.0, -0.1, 0.1, -0.06, 0.06]])
+    >>> [round(float(v), 9) for v in scores(x, pts, min_side_m=0.05)]
+    [0.0, 0.01]
     """
     xt = x.T
     if p is None:
