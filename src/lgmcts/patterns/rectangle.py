@@ -14,14 +14,17 @@ neighbours is ``2 r + SPACING_CLEARANCE_M`` and the short side is at least
 Success: some rectangle (any orientation, both sides at least ``RECT_MIN_SIDE_M``) has every
 centre within ``RECT_TOL_M`` of its boundary and a centre within ``RECT_TOL_M`` of each of its
 four corners. :func:`fit_rectangle` looks for the rectangle minimising the worst of those
-distances with a bounded, vectorised search: bounding boxes at candidate orientations (every
-pair of centres, the principal axis); unless that settles it (a clear pass or failure, or a
-lower bound above the tolerance), a scan of orientations with per-side minimax offsets and a
-short evolution strategy in all five parameters (at most ``_ES_ITERATIONS`` generations; it
-gives up early when far above the tolerance). A pass is always witnessed by the rectangle
-returned. Speed: ``benchmarks/check_speed.py`` (median ~0.13 ms, p99 ~0.6 ms, max ~0.85 ms at
-load ~1.5; a search costs ~0.4 ms to set up and ~55 us per generation; the stored near misses of
-tests/data that run all 25 generations take up to ~1.8 ms).
+distances (the score) with a bounded, vectorised search, on the centres rotated about their
+centroid: bounding boxes at candidate orientations (every pair of centres, the principal axis);
+unless that settles it (a clear pass or failure, or a lower bound above the tolerance), a scan of
+orientations with per-side minimax offsets gives six starts and a batched Gauss-Newton polish of
+the minimax score moves them (each iteration: exact gradients of every term, the least-squares
+steps that equalise the 2 to 8 largest terms, whole and damped; at most
+``NEWTON_ITERATIONS`` iterations, giving up early when far above the tolerance; all in
+:mod:`lgmcts.patterns.rectangle_polish`). A pass is always witnessed by the rectangle returned.
+Against the evolution strategy it replaced: no pass lost on the 360 stored cases, the 234
+``check_speed`` cases and 4,000 constructed hard sets; 22 of those failures now pass (tests/data/rectangle_fit_changed_verdicts.json, each witness checked with shapely).
+Speed: ``benchmarks/check_speed.py`` and its ``--hard`` option (docs/results.md).
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ import numpy as np
 
 from lgmcts.goals.model import Goal
 from lgmcts.patterns.base import CheckResult
+from lgmcts.patterns import rectangle_polish as rp
 from lgmcts.patterns.curve import SPACING_CLEARANCE_M, CurvePattern, member_centres
 from lgmcts.scene.model import Scene
 
@@ -44,29 +48,17 @@ RECT_PRIOR_SIDE_MARGIN_M = 0.01  # m: the prior's short side stays this far abov
 RECT_SIDE_SPAN_M = 0.08  # m: width of the prior's band on |p1 - p0|
 _POLISH_FACTOR = 3.0  # fits worse than this many tolerances are not refined (clear failures)
 _BOUND_ANGLES = 360  # orientations of the lower bound over [0, pi/2)
-_SHORT_PENALTY = 100.0  # score per metre a side falls short of RECT_MIN_SIDE_M in the search
 _SCAN_ANGLES = 45  # orientations of the coarse scan over [0, pi/2) (2 deg apart)
-_SCAN_FINE = 11  # orientations of the fine scan across one coarse step either side of a kept one
+_SCAN_THETAS = np.arange(_SCAN_ANGLES) * (math.pi / 2.0 / _SCAN_ANGLES)
 _OFFSET_PASSES = 1  # member/side alternations of the per-side fit
-_SCAN_KEEP = 4  # orientations of the coarse scan refined (each gives one start)
-_BOX_KEEP = 2  # best bounding boxes that also start the evolution strategy
-_ES_ITERATIONS = 25  # generations of the evolution strategy
-_ES_OFFSPRING = 24  # offspring per start and generation
-_ES_SIGMA0 = np.array([0.01, 0.003, 0.003, 0.003, 0.003])  # initial steps (rad, m, m, m, m)
-_ES_SIGMA_MIN_M = 2e-5  # m: the search has converged once every offset step is below this
-_ES_STALL_GENERATIONS = 5  # stop when the best improved less than _ES_STALL_GAIN_M in this many
-_ES_STALL_GAIN_M = 2e-4  # m
-_ES_STALL_MARGIN_M = 1e-3  # m: ... and is still this far above the tolerance
-# (from generation, m): give up once the best is still this far above the tolerance; twice the largest
-# excess at that generation of any stored case that went on to pass (tests/data/rectangle_fit_old_verdicts.json)
-_ES_GIVE_UP = ((2, 2e-3), (6, 1e-3), (10, 5e-4), (15, 2.5e-4))
-_GIVE_UP_M = [min((m for g, m in _ES_GIVE_UP if gen >= g), default=math.inf) for gen in range(_ES_ITERATIONS)]
-_ES_SEED = 20240611  # fixed: the fit is a deterministic function of the centres
+_SCAN_KEEP = 4  # orientations of the scan that start the polish
+_BOX_KEEP = 2  # best bounding boxes that also start the polish
 _BOUND_COS = np.cos(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))  # the lower bound's orientations
 _BOUND_SIN = np.sin(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))
-_MIN, _MAX = np.minimum.reduce, np.maximum.reduce  # as ndarray.min/max, without their Python wrappers
-_CORNER_U = np.array([0, 1, 1, 0])  # side index (u0, u1) of each corner's u coordinate
-_CORNER_V = np.array([2, 2, 3, 3])  # side index (v0, v1) of each corner's v coordinate
+_MIN, _MAX, _SUM = np.minimum.reduce, np.maximum.reduce, np.add.reduce  # without the Python wrappers of min/max/sum
+_CORNER_U, _CORNER_V = rp.CORNER_U, rp.CORNER_V
+_CORNER_U_COL, _CORNER_V_COL = _CORNER_U[:, None], _CORNER_V[:, None]
+_AXIS_OF_SIDE = np.array([0, 0, 1, 1])  # the coordinate (pu, pv) each side bounds
 
 RECTANGLE_PHRASES = (
     "rectangle", "a rectangle", "in a rectangle", "arrange them in a rectangle", "form a rectangle",
@@ -170,59 +162,28 @@ def _measure(params: np.ndarray, pts: np.ndarray):
     return boundary, d.min(axis=1), d.argmin(axis=1), cu, cv
 
 
-def _boxes_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """Bounding boxes ``(theta, u0, u1, v0, v1)`` of ``pts`` in each frame, shape (A, 5)."""
-    c, s = np.cos(thetas), np.sin(thetas)
-    pu = pts[:, :1] * c + pts[:, 1:] * s  # (n, A): reductions over the leading axis are numpy's fastest
-    pv = pts[:, 1:] * c - pts[:, :1] * s
-    return np.column_stack([thetas, _MIN(pu, axis=0), _MAX(pu, axis=0), _MIN(pv, axis=0), _MAX(pv, axis=0)])
-
-
-def _objectives(boxes: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """Scores of bounding boxes (every centre inside), vectorised, shape (A,); short sides
-    are penalised by ``10 * (RECT_MIN_SIDE_M - side)``."""
-    theta, u0, u1, v0, v1 = boxes.T
-    c, s = np.cos(theta), np.sin(theta)
-    pu = pts[:, :1] * c + pts[:, 1:] * s  # (n, A)
-    pv = pts[:, 1:] * c - pts[:, :1] * s
-    lo_u, hi_u, lo_v, hi_v = pu - u0, u1 - pu, pv - v0, v1 - pv
-    boundary = _MAX(np.minimum(np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)), axis=0)
-    lo_u2, hi_u2, lo_v2, hi_v2 = lo_u * lo_u, hi_u * hi_u, lo_v * lo_v, hi_v * hi_v
-    gap2 = np.maximum(np.maximum(_MIN(lo_u2 + lo_v2, axis=0), _MIN(hi_u2 + lo_v2, axis=0)),
-                      np.maximum(_MIN(hi_u2 + hi_v2, axis=0), _MIN(lo_u2 + hi_v2, axis=0)))
-    short = np.maximum(0.0, RECT_MIN_SIDE_M - (u1 - u0)) + np.maximum(0.0, RECT_MIN_SIDE_M - (v1 - v0))
-    return np.maximum(boundary, np.sqrt(gap2)) + 10.0 * short
-
-
-def _scores(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """Scores of arbitrary rectangles ``x`` (K, 5) (centres may lie outside), shape (K,).
-
-    The same quantity as :func:`_measure` (``max(boundary.max(), corner_gaps.max())``) plus
-    ``_SHORT_PENALTY`` times the shortfall of the sides below ``RECT_MIN_SIDE_M``. Laid out for
-    few numpy calls on (side, axis, centre, rectangle) arrays; since ``sqrt`` is monotone, the
-    largest distance of a centre outside and the largest corner gap share one square root.
-    """
-    xt = x.T
-    c, s = np.cos(xt[0]), np.sin(xt[0])
-    px, py = pts[:, :1], pts[:, 1:]
-    off = np.empty((2, 2, len(pts), len(x)))  # (lo/hi, u/v, centre, rectangle); reductions over the centres
-    pu = px * c
-    pu += py * s
-    pv = py * c
-    pv -= px * s
-    np.subtract(pu, xt[1], out=off[0, 0])  # pu - u0
-    np.subtract(pv, xt[3], out=off[0, 1])  # pv - v0
-    np.subtract(xt[2], pu, out=off[1, 0])  # u1 - pu
-    np.subtract(xt[4], pv, out=off[1, 1])  # v1 - pv
-    d = np.minimum(off[0], off[1])  # (u/v, centre, rectangle): >= 0 inside the slab
-    inner = _MAX(np.maximum(np.minimum(d[0], d[1]), 0.0), axis=0)  # deepest centre inside the rectangle
-    np.minimum(d, 0.0, out=d)
-    d *= d
-    out2 = _MAX(d[0] + d[1], axis=0)  # squared distance of the farthest centre outside
+def _boxes_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Bounding boxes ``(theta, u0, u1, v0, v1)`` (A, 5) of the centres of frame ``q``
+    (:func:`~lgmcts.patterns.rectangle_polish.frame`) at each of ``thetas`` and their scores (A,)
+    (every centre inside); short
+    sides are penalised by ``10 * (RECT_MIN_SIDE_M - side)``."""
+    p = rp.rotate(q, thetas)  # (u/v, centre, A): reductions over the centres
+    lo, hi = _MIN(p, axis=1), _MAX(p, axis=1)  # (u/v, A)
+    boxes = np.empty((len(thetas), 5))
+    boxes[:, 0], boxes[:, 1::2], boxes[:, 2::2] = thetas, lo.T, hi.T
+    off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, A)
+    np.subtract(p, lo[:, None], out=off[0])
+    np.subtract(hi[:, None], p, out=off[1])
+    boundary = _MAX(_MIN(_MIN(off, axis=0), axis=0), axis=0)  # deepest centre
     off *= off
-    gap2 = _MAX(_MIN(off[:, None, 0] + off[None, :, 1], axis=2).reshape(4, len(x)), axis=0)  # worst corner
-    short = np.maximum(0.0, RECT_MIN_SIDE_M - (xt[2] - xt[1])) + np.maximum(0.0, RECT_MIN_SIDE_M - (xt[4] - xt[3]))
-    return np.maximum(inner, np.sqrt(np.maximum(out2, gap2))) + _SHORT_PENALTY * short
+    gap2 = _MAX(_MIN(off[:, None, 0] + off[None, :, 1], axis=2).reshape(4, len(thetas)), axis=0)  # worst corner
+    short = np.maximum(0.0, RECT_MIN_SIDE_M - (hi - lo))
+    return boxes, np.maximum(boundary, np.sqrt(gap2)) + 10.0 * (short[0] + short[1])
+
+
+def _mean(pts: np.ndarray) -> np.ndarray:
+    """``pts.mean(axis=0)`` (the same sum and division) without its Python wrapper."""
+    return _SUM(pts, axis=0) / len(pts)
 
 
 @lru_cache(maxsize=64)
@@ -241,7 +202,7 @@ def _candidate_angles(pts: np.ndarray) -> np.ndarray:
     d = pts[j] - pts[i]
     d = d[(d * d).sum(axis=1) > 1e-12]
     angles = [np.arctan2(d[:, 1], d[:, 0]) % (math.pi / 2.0)]
-    centred = pts - pts.mean(axis=0)
+    centred = pts - _mean(pts)
     if np.any(centred):  # the principal axis, in closed form (as lgmcts.patterns.fitting.fit_line)
         x, y = centred[:, 0], centred[:, 1]
         angles.append(np.array([0.5 * math.atan2(2.0 * float(x @ y), float(x @ x) - float(y @ y)) % (math.pi / 2.0)]))
@@ -262,107 +223,56 @@ def _lower_bound(pts: np.ndarray, centre: np.ndarray | None = None) -> float:
     at least the smaller bound minus how far a centre moves in half a step (``R h / 2``).
     """
     h = math.pi / 2.0 / _BOUND_ANGLES
-    centred = pts - (pts.mean(axis=0) if centre is None else centre)  # centre: the mean (of all centres)
-    c, s = _BOUND_COS, _BOUND_SIN
-    pu = centred[:, :1] * c + centred[:, 1:] * s  # (n, A)
-    pv = centred[:, 1:] * c - centred[:, :1] * s
-    lo_u, hi_u = pu - _MIN(pu, axis=0), _MAX(pu, axis=0) - pu
-    lo_v, hi_v = pv - _MIN(pv, axis=0), _MAX(pv, axis=0) - pv
-    depth = _MAX(np.minimum(np.minimum(lo_u, hi_u), np.minimum(lo_v, hi_v)), axis=0)
-    corner = np.maximum(np.maximum(_MIN(np.maximum(lo_u, lo_v), axis=0), _MIN(np.maximum(hi_u, lo_v), axis=0)),
-                        np.maximum(_MIN(np.maximum(hi_u, hi_v), axis=0), _MIN(np.maximum(lo_u, hi_v), axis=0)))
+    centred = pts - (_mean(pts) if centre is None else centre)  # centre: the mean (of all centres)
+    p = (q := rp.frame(centred))[0] * _BOUND_COS + q[1] * _BOUND_SIN  # (u/v, centre, A)
+    off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, A): depths below the box's sides
+    np.subtract(p, _MIN(p, axis=1, keepdims=True), out=off[0])
+    np.subtract(_MAX(p, axis=1, keepdims=True), p, out=off[1])
+    depth = _MAX(_MIN(_MIN(off, axis=0), axis=0), axis=0)
+    corner = _MAX(_MIN(np.maximum(off[:, None, 0], off[None, :, 1]), axis=2).reshape(4, _BOUND_ANGLES), axis=0)
     radius = float(np.sqrt((centred * centred).sum(axis=1).max()))
     return float(0.5 * np.maximum(depth, corner).min() - radius * h / 2.0)
 
 
-def _offsets_at(thetas: np.ndarray, pts: np.ndarray) -> np.ndarray:
+def _offsets_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Rectangles ``(theta, u0, u1, v0, v1)`` (A, 5) at fixed angles, each side put midway
     between the extreme coordinates of its members: the centres nearest to it (from the
-    bounding box) and the centres nearest to its two corners (a minimax fit per side)."""
-    c, s = np.cos(thetas), np.sin(thetas)
-    pu = pts[:, :1] * c + pts[:, 1:] * s  # (n, A)
-    pv = pts[:, 1:] * c - pts[:, :1] * s
-    vals = np.stack([pu, pu, pv, pv], axis=1)  # (n, side, A)
-    off = np.stack([_MIN(pu, axis=0), _MAX(pu, axis=0), _MIN(pv, axis=0), _MAX(pv, axis=0)])  # (side, A)
+    bounding box) and the centres nearest to its two corners (a minimax fit per side); and the
+    centres of frame ``q`` (:func:`~lgmcts.patterns.rectangle_polish.frame`) at those angles (2, n, A)."""
+    p = rp.rotate(q, thetas)  # (u/v, centre, A)
+    pu, pv = p
+    vals = p[_AXIS_OF_SIDE]  # (side, centre, A)
+    lo, hi = _MIN(p, axis=1), _MAX(p, axis=1)
+    off = np.stack([lo[0], hi[0], lo[1], hi[1]])[:, None]  # (side, 1, A)
     cols = np.arange(len(thetas))
     for _ in range(_OFFSET_PASSES):  # members from the current sides, then the sides from the members
         dist = np.abs(vals - off)
-        member = dist == _MIN(dist, axis=1, keepdims=True)
+        member = dist == _MIN(dist, axis=0, keepdims=True)
         # (corner, A): the centre nearest to each corner
-        near = ((pu[:, None, :] - off[_CORNER_U]) ** 2 + (pv[:, None, :] - off[_CORNER_V]) ** 2).argmin(axis=0)
-        member[near, _CORNER_U[:, None], cols] = True
-        member[near, _CORNER_V[:, None], cols] = True
-        off = 0.5 * (_MAX(np.where(member, vals, -np.inf), axis=0) + _MIN(np.where(member, vals, np.inf), axis=0))
-    return np.column_stack([thetas, off.T])
-
-
-@lru_cache(maxsize=8)
-def _es_normals(n_starts: int) -> np.ndarray:
-    """The evolution strategy's Gaussian steps for ``n_starts`` starts, every generation, shape
-    (generation, parameter, start, offspring): one fixed stream (seed ``_ES_SEED``), drawn once
-    (a new generator and its draws cost more than a generation's scores)."""
-    z = np.random.default_rng(_ES_SEED).standard_normal((_ES_ITERATIONS, n_starts, _ES_OFFSPRING, 5))
-    z = np.ascontiguousarray(z.transpose(0, 3, 1, 2))
-    z.setflags(write=False)
-    return z
-
-
-def _evolve(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
-    """A (1 + lambda) evolution strategy from each start (S, 5) with score ``f`` (S,) (as
-    :func:`_scores` gives it), all starts in one batch:
-    ``_ES_ITERATIONS`` generations of ``_ES_OFFSPRING`` Gaussian steps, step sizes x1.3 after
-    a success and x0.6 after a failure; stops once a score is within ``tol_m``, every
-    offset step is below ``_ES_SIGMA_MIN_M``, or the best score, still more than
-    ``_ES_STALL_MARGIN_M`` above ``tol_m``, gained less than ``_ES_STALL_GAIN_M`` in the last
-    ``_ES_STALL_GENERATIONS`` generations, or it is further above ``tol_m`` than ``_ES_GIVE_UP``
-    allows at this generation. Deterministic
-    (a fixed seed): the same centres always give the same fit."""
-    n_starts = len(starts)
-    normals = _es_normals(n_starts)
-    x = np.array(starts, dtype=float).T.copy()  # (5, S): parameter-major, as _scores reads it
-    sigma = np.tile(_ES_SIGMA0[:, None], (1, n_starts))  # (5, S); the four offset rows stay equal
-    cand = np.empty((5, n_starts, _ES_OFFSPRING))
-    flat = cand.reshape(5, -1).T  # (S * offspring, 5), a view
-    cols = np.arange(n_starts)
-    best = float(f.min())
-    history = [best]
-    for gen in range(_ES_ITERATIONS):
-        if best <= tol_m or float(_MAX(sigma[1])) < _ES_SIGMA_MIN_M:  # a witness, or converged
-            break
-        if (gen >= _ES_STALL_GENERATIONS and best > tol_m + _ES_STALL_MARGIN_M
-                and history[-1 - _ES_STALL_GENERATIONS] - best < _ES_STALL_GAIN_M):
-            break  # stalled well above the tolerance: a failure
-        if best > tol_m + _GIVE_UP_M[gen]:
-            break  # further above the tolerance than any search that went on to pass
-        np.multiply(sigma[:, :, None], normals[gen], out=cand)
-        cand += x[:, :, None]
-        fc = _scores(flat, pts).reshape(n_starts, _ES_OFFSPRING)
-        k = fc.argmin(axis=1)
-        fk = fc[cols, k]
-        better = fk < f
-        np.copyto(x, cand[:, cols, k], where=better)  # each start's best offspring, where it is better
-        f = np.minimum(fk, f)
-        sigma *= np.where(better, 1.3, 0.6)
-        best = float(_MIN(f))
-        history.append(best)
-    i = int(f.argmin())
-    return float(f[i]), x[:, i].copy()
+        near = ((pu[:, None, :] - off[_CORNER_U, 0]) ** 2 + (pv[:, None, :] - off[_CORNER_V, 0]) ** 2).argmin(axis=0)
+        member[_CORNER_U_COL, near, cols] = True
+        member[_CORNER_V_COL, near, cols] = True
+        off = 0.5 * (_MAX(np.where(member, vals, -np.inf), axis=1, keepdims=True)
+                     + _MIN(np.where(member, vals, np.inf), axis=1, keepdims=True))
+    x = np.empty((len(thetas), 5))
+    x[:, 0], x[:, 1:] = thetas, off[:, 0].T
+    return x, p
 
 
 def _refine(boxes: np.ndarray, order: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
-    """The best rectangle found by a bounded search: a scan of ``_SCAN_ANGLES`` orientations
-    with per-side minimax offsets (:func:`_offsets_at`), a finer scan around the best
-    ``_SCAN_KEEP``, then :func:`_evolve` from those and the ``_BOX_KEEP`` best bounding boxes."""
-    step = math.pi / 2.0 / _SCAN_ANGLES
-    x = _offsets_at(np.arange(_SCAN_ANGLES) * step, pts)
-    top = x[np.argsort(_scores(x, pts), kind="stable")[:_SCAN_KEEP], 0]
-    x = _offsets_at((top[:, None] + np.linspace(-step, step, _SCAN_FINE)[None, :]).ravel(), pts)
+    """The best rectangle found by a bounded search: :func:`~lgmcts.patterns.rectangle_polish.polish`
+    from the ``_BOX_KEEP``
+    best bounding boxes and the ``_SCAN_KEEP`` best rectangles with per-side minimax offsets
+    (:func:`_offsets_at`) at those boxes' orientations and ``_SCAN_ANGLES`` evenly spaced ones."""
     kept = boxes[order[:_BOX_KEEP]]
-    f = _scores(np.vstack([kept, x]), pts)  # the fine scan and the kept boxes in one batch
-    fine = f[len(kept):].reshape(_SCAN_KEEP, _SCAN_FINE)
-    k, rows = fine.argmin(axis=1), np.arange(_SCAN_KEEP)
-    starts = np.vstack([kept, x.reshape(_SCAN_KEEP, _SCAN_FINE, 5)[rows, k]])
-    return _evolve(starts, np.concatenate([f[:len(kept)], fine[rows, k]]), pts, tol_m)
+    thetas = np.concatenate([kept[:, 0], _SCAN_THETAS])
+    scan, p = _offsets_at(thetas, rp.frame(pts))
+    x = np.vstack([kept, scan])
+    p = np.concatenate([p[:, :, :len(kept)], p], axis=2)  # the kept boxes' frames lead the scan's
+    f = rp.scores(x, pts, p, min_side_m=RECT_MIN_SIDE_M)  # the kept boxes and the scan in one batch
+    top = len(kept) + f[len(kept):].argsort(kind="stable")[:_SCAN_KEEP]
+    starts = np.concatenate([np.arange(len(kept)), top])
+    return rp.polish(x[starts], f[starts], pts, tol_m, p[:, :, starts], min_side_m=RECT_MIN_SIDE_M)
 
 
 def _distinct(pts: np.ndarray) -> np.ndarray:
@@ -386,20 +296,21 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     >>> [round(v, 6) for v in fit.sides], round(fit.score, 9)
     ([0.2, 0.2], 0.0)
     """
-    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    world = np.asarray(points, dtype=float).reshape(-1, 2)
+    origin = _mean(world)
+    pts = world - origin  # rotations about the centroid: the orientation does not move the rectangle
     distinct = _distinct(pts)  # the scores take maxima and minima over centres: a repeated centre changes none
-    boxes = _boxes_at(_candidate_angles(pts), distinct)
-    scores = _objectives(boxes, distinct)
+    boxes, scores = _boxes_at(_candidate_angles(pts), rp.frame(distinct))
     order = np.argsort(scores, kind="stable")
     best_f, best = float(scores[order[0]]), boxes[order[0]]
-    if tol_m < best_f <= _POLISH_FACTOR * tol_m and _lower_bound(distinct, pts.mean(axis=0)) <= tol_m:
+    if tol_m < best_f <= _POLISH_FACTOR * tol_m and _lower_bound(distinct, _mean(pts)) <= tol_m:
         f, x = _refine(boxes, order, distinct, tol_m)
         if f < best_f:
             best_f, best = f, x
     boundary, gaps, nearest, cu, cv = _measure(best, pts)
     theta = float(best[0])
     c, s = math.cos(theta), math.sin(theta)
-    corners = np.column_stack([cu * c - cv * s, cu * s + cv * c])
+    corners = np.column_stack([cu * c - cv * s, cu * s + cv * c]) + origin
     return RectangleFit(corners, theta, (float(best[2] - best[1]), float(best[4] - best[3])), boundary, gaps,
                         nearest, float(max(boundary.max(), gaps.max())))
 
