@@ -40,7 +40,8 @@ CASE_FILES = ("parse_cases.jsonl", "parse_cases_heldback.jsonl", "parse_cases_fr
               "parse_cases_v6.jsonl",  # a third round: first run 49/53 (92.5%)
               "parse_cases_outsider3.jsonl",  # third outsider: first run 211/259 (81.5%) on main
               "parse_cases_outsider4.jsonl",  # fourth outsider: first run 269/296 (90.9%), 3 scored silently wrong
-              "parse_cases_outsider5.jsonl")  # fifth outsider: first run 235/249 (94.4%), 3 silently wrong
+              "parse_cases_outsider5.jsonl",  # fifth outsider: first run 235/249 (94.4%), 3 silently wrong
+              "parse_cases_outsider6.jsonl")  # sixth outsider: first run 263/273 (96.3%), 3 scored silently wrong
 
 
 def load_case_scenes() -> dict:

@@ -149,8 +149,27 @@ OUTSIDER5_MISSES = {
 }
 
 
+# a sixth outsider set (scenes picnic, bathroom, pharmacy), written by a blind tester and scored once on
+# main: 263/273 (96.3%), 7 wrongly refused, 3 scored silently wrong: 270 and 272 real (the anchor named
+# among the moved objects was dropped from them), 89 disputed (below).
+OUTSIDER6 = load_cases("parse_cases_outsider6.jsonl")
+OUTSIDER6_MISSES = {
+    15: "refused: an ordered tower whose order words repeat the head nouns of the list named first",
+    33: "refused: 'everything that is the colour red'",
+    36: "refused: a result description 'the banana sitting behind the blue plate'",
+    89: "disputed: the tester expects a refusal for 'it' after 'in front of the thermos'; the parser reads "
+        "the most recent compatible noun phrase (the thermos), as issue 12 and the other files do",
+    124: "refused: 'everything coloured green' (another branch's family)",
+    145: "refused: 'the white and the blue bottle' (colours conjoined over one head noun)",
+    209: "refused: 'the pil bottles' (a typo in a short word)",
+    213: "refused: 'everything coloured orange' (another branch's family)",
+    270: "silently wrong: the anchor named among the moved objects is dropped from them",
+    272: "silently wrong: the anchor named among the moved objects is dropped from them",
+}
+
+
 @pytest.mark.parametrize("case", marked(OUTSIDER3, "o3-") + marked(OUTSIDER4, "o4-", OUTSIDER4_MISSES)
-                         + marked(OUTSIDER5, "o5-", OUTSIDER5_MISSES))
+                         + marked(OUTSIDER5, "o5-", OUTSIDER5_MISSES) + marked(OUTSIDER6, "o6-", OUTSIDER6_MISSES))
 def test_later_outsider_case(case):
     """Scored like the other outsider files (refusals by any ParseError with a remedy)."""
     check_case(case, keyword=False)
