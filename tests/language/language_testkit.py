@@ -41,7 +41,8 @@ CASE_FILES = ("parse_cases.jsonl", "parse_cases_heldback.jsonl", "parse_cases_fr
               "parse_cases_outsider3.jsonl",  # third outsider: first run 211/259 (81.5%) on main
               "parse_cases_outsider4.jsonl",  # fourth outsider: first run 269/296 (90.9%), 3 scored silently wrong
               "parse_cases_outsider5.jsonl",  # fifth outsider: first run 235/249 (94.4%), 3 silently wrong
-              "parse_cases_outsider6.jsonl")  # sixth outsider: first run 263/273 (96.3%), 3 scored silently wrong
+              "parse_cases_outsider6.jsonl",  # sixth outsider: first run 263/273 (96.3%), 3 scored silently wrong
+              "parse_cases_v8.jsonl")  # the sixth outsider's families, written before the code: first run 20/54 (37.0%)
 
 
 def load_case_scenes() -> dict:

@@ -99,7 +99,50 @@ def check_case(case, *, keyword: bool):
     assert len(result.evidence) == len(result.goals)
 
 
-@pytest.mark.parametrize("case", marked(V4, "v4-") + marked(V5, "v5-") + marked(V6, "v6-"))
+# the sixth outsider's families (the anchor among the moved objects, ordered towers repeating the head
+# nouns, result descriptions with a participle, colours conjoined over one noun, typos in short words,
+# "that is the colour X"), written as users type before the code was read: first run 20/54 (37.0%),
+# 6 silently wrong (all the anchor named among the moved objects), 28 refused.
+V8 = load_cases("parse_cases_v8.jsonl")
+V8_MISSES = {
+    0: 'silently wrong: the anchor named among the moved objects is dropped from them',
+    1: 'silently wrong: the anchor named among the moved objects is dropped from them',
+    2: 'silently wrong: the anchor named among the moved objects is dropped from them',
+    3: 'silently wrong: the anchor named among the moved objects is dropped from them',
+    4: 'silently wrong: the anchor named among the moved objects is dropped from them',
+    6: 'silently wrong: the anchor named among the moved objects is dropped from them',
+    9: "refused: an ordered tower whose order words repeat the list's head nouns",
+    10: "refused: an ordered tower whose order words repeat the list's head nouns",
+    11: "refused: an ordered tower whose order words repeat the list's head nouns",
+    13: "refused: an ordered tower whose order words repeat the list's head nouns",
+    15: "refused: an ordered tower whose order words repeat the list's head nouns",
+    17: "refused: an ordered tower whose order words repeat the list's head nouns",
+    18: "refused: a result description with a participle ('sitting behind')",
+    19: "refused: a result description with a participle ('sitting behind')",
+    20: "refused: a result description with a participle ('sitting behind')",
+    22: "refused: a result description with a participle ('sitting behind')",
+    23: "refused: a result description with a participle ('sitting behind')",
+    24: "refused: a result description with a participle ('sitting behind')",
+    26: "refused: a result description with a participle ('sitting behind')",
+    27: "refused: a result description with a participle ('sitting behind')",
+    28: 'refused: colours conjoined over one head noun',
+    30: 'refused: colours conjoined over one head noun',
+    31: 'refused: colours conjoined over one head noun',
+    34: 'refused: colours conjoined over one head noun',
+    38: 'refused: a typo in a short word',
+    40: 'refused: a typo in a short word',
+    45: 'refused: a typo in a short word',
+    46: "refused: 'that is the colour X'",
+    47: "refused: 'that is the colour X'",
+    48: "refused: 'that is the colour X'",
+    49: "refused: 'that is the colour X'",
+    50: "refused: 'that is the colour X'",
+    51: "refused: 'that is the colour X'",
+    52: "refused: 'that is the colour X'",
+}
+
+
+@pytest.mark.parametrize("case", marked(V4, "v4-") + marked(V5, "v5-") + marked(V6, "v6-") + marked(V8, "v8-", V8_MISSES))
 def test_phrasing_family_case(case):
     check_case(case, keyword=False)
 
