@@ -105,12 +105,6 @@ def check_case(case, *, keyword: bool):
 # 6 silently wrong (all the anchor named among the moved objects), 28 refused.
 V8 = load_cases("parse_cases_v8.jsonl")
 V8_MISSES = {
-    0: 'silently wrong: the anchor named among the moved objects is dropped from them',
-    1: 'silently wrong: the anchor named among the moved objects is dropped from them',
-    2: 'silently wrong: the anchor named among the moved objects is dropped from them',
-    3: 'silently wrong: the anchor named among the moved objects is dropped from them',
-    4: 'silently wrong: the anchor named among the moved objects is dropped from them',
-    6: 'silently wrong: the anchor named among the moved objects is dropped from them',
     9: "refused: an ordered tower whose order words repeat the list's head nouns",
     10: "refused: an ordered tower whose order words repeat the list's head nouns",
     11: "refused: an ordered tower whose order words repeat the list's head nouns",
@@ -194,7 +188,7 @@ OUTSIDER5_MISSES = {
 
 # a sixth outsider set (scenes picnic, bathroom, pharmacy), written by a blind tester and scored once on
 # main: 263/273 (96.3%), 7 wrongly refused, 3 scored silently wrong: 270 and 272 real (the anchor named
-# among the moved objects was dropped from them), 89 disputed (below).
+# among the moved objects was dropped from them; now refused, "itself"), 89 disputed (below).
 OUTSIDER6 = load_cases("parse_cases_outsider6.jsonl")
 OUTSIDER6_MISSES = {
     15: "refused: an ordered tower whose order words repeat the head nouns of the list named first",
@@ -206,8 +200,6 @@ OUTSIDER6_MISSES = {
     145: "refused: 'the white and the blue bottle' (colours conjoined over one head noun)",
     209: "refused: 'the pil bottles' (a typo in a short word)",
     213: "refused: 'everything coloured orange' (another branch's family)",
-    270: "silently wrong: the anchor named among the moved objects is dropped from them",
-    272: "silently wrong: the anchor named among the moved objects is dropped from them",
 }
 
 

@@ -20,7 +20,8 @@ How an instruction becomes goals:
 5. **Resolve** quantifiers deterministically and record every choice in the evidence:
    ``one X`` as an anchor lists every candidate this goal does not move (``anchors``: the
    planner chooses); ``two of the X`` moved takes the lowest ids not used elsewhere. An
-   anchor that is also among the moved objects of its goal is removed from them.
+   anchor that is also among the moved objects of its goal through a group word is removed
+   from them; one named on its own among them is refused ("it cannot be placed relative to itself").
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> objs = tuple(SceneObject(i, n, c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))

@@ -13,7 +13,9 @@ instruction into goals at once, because choices depend on the whole instruction:
   preferring objects that no goal moves and, among those, objects with room beyond them in
   the relation's direction for the moved objects (their largest diameter plus
   ``ANCHOR_ROOM_MARGIN_M``); the choice and the alternatives are recorded in the evidence;
-* an anchor that is among its goal's moved objects is removed from them.
+* an anchor that is among its goal's moved objects through a group word ("all the cups behind the
+  blue cup") is removed from them; an anchor named on its own among them ("the blue cup and the
+  banana behind the blue cup") is refused: no reading of that makes sense.
 
 The goals are checked with :func:`lgmcts.patterns.validate_goals`; a failure becomes a
 :class:`ParseError`.
@@ -112,6 +114,7 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
                             f"that lets it finish)")
         elif d.anchor is not None:
             anchor = _anchor(d.anchor, ids, all_moved, scene, notes[k], d.relation)
+            _refuse_named_anchor(d, anchor, scene)
             if anchor in ids:
                 ids = tuple(i for i in ids if i != anchor)
                 notes[k].append(f"the anchor {anchor} is not moved by this goal (removed from its objects)")
@@ -255,6 +258,19 @@ def _merge_relation_pairs(goals: list[Goal], evidence: list[GoalEvidence]):
             k += 1
     evidence = [replace(e, goal_index=i) for i, e in enumerate(evidence)]
     return goals, evidence
+
+
+def _refuse_named_anchor(d: Draft, anchor: int, scene: Scene) -> None:
+    """"Put the blue cup and the banana behind the blue cup": the anchor is named on its own among the
+    moved objects, which no reading makes sense of (dropping it from them, as for a group word that
+    includes it, "all the cups behind the blue cup", would act on a sentence the user did not say)."""
+    named = next((r for r in d.moved if r.mode == "the" and r.count == 1 and r.candidates == (anchor,)), None)
+    if named is None:
+        return
+    what = "on" if d.pair_tower and not d.pair_under else "under" if d.pair_tower else "/".join(d.relation)
+    raise ParseError(f"'{d.clause}': '{named.words}' ({_labels(scene, [anchor])}) is among the objects to move and "
+                     f"is also the reference object; it cannot be placed relative to itself ({what}).",
+                     remedy=f"Take '{named.words}' out of the objects to move, or name another reference object.")
 
 
 def _labels(scene: Scene, ids) -> str:
