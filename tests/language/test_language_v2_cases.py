@@ -105,34 +105,9 @@ def check_case(case, *, keyword: bool):
 # 6 silently wrong (all the anchor named among the moved objects), 28 refused.
 V8 = load_cases("parse_cases_v8.jsonl")
 V8_MISSES = {
-    9: "refused: an ordered tower whose order words repeat the list's head nouns",
-    10: "refused: an ordered tower whose order words repeat the list's head nouns",
-    11: "refused: an ordered tower whose order words repeat the list's head nouns",
-    13: "refused: an ordered tower whose order words repeat the list's head nouns",
-    15: "refused: an ordered tower whose order words repeat the list's head nouns",
-    17: "refused: an ordered tower whose order words repeat the list's head nouns",
-    18: "refused: a result description with a participle ('sitting behind')",
-    19: "refused: a result description with a participle ('sitting behind')",
-    20: "refused: a result description with a participle ('sitting behind')",
-    22: "refused: a result description with a participle ('sitting behind')",
-    23: "refused: a result description with a participle ('sitting behind')",
-    24: "refused: a result description with a participle ('sitting behind')",
-    26: "refused: a result description with a participle ('sitting behind')",
-    27: "refused: a result description with a participle ('sitting behind')",
-    28: 'refused: colours conjoined over one head noun',
-    30: 'refused: colours conjoined over one head noun',
-    31: 'refused: colours conjoined over one head noun',
-    34: 'refused: colours conjoined over one head noun',
-    38: 'refused: a typo in a short word',
-    40: 'refused: a typo in a short word',
-    45: 'refused: a typo in a short word',
-    46: "refused: 'that is the colour X'",
-    47: "refused: 'that is the colour X'",
-    48: "refused: 'that is the colour X'",
-    49: "refused: 'that is the colour X'",
-    50: "refused: 'that is the colour X'",
-    51: "refused: 'that is the colour X'",
-    52: "refused: 'that is the colour X'",
+    38: "refused by design: a substitution in a 3-letter word is never corrected ('cap' is no 'cup')",
+    40: "refused by design: a substitution in a 3-letter word is never corrected ('cap' is no 'cup')",
+    45: "refused by design: a substitution in a 3-letter word is never corrected ('cap' is no 'cup')",
 }
 
 
@@ -191,14 +166,9 @@ OUTSIDER5_MISSES = {
 # among the moved objects was dropped from them; now refused, "itself"), 89 disputed (below).
 OUTSIDER6 = load_cases("parse_cases_outsider6.jsonl")
 OUTSIDER6_MISSES = {
-    15: "refused: an ordered tower whose order words repeat the head nouns of the list named first",
-    33: "refused: 'everything that is the colour red'",
-    36: "refused: a result description 'the banana sitting behind the blue plate'",
     89: "disputed: the tester expects a refusal for 'it' after 'in front of the thermos'; the parser reads "
         "the most recent compatible noun phrase (the thermos), as issue 12 and the other files do",
     124: "refused: 'everything coloured green' (another branch's family)",
-    145: "refused: 'the white and the blue bottle' (colours conjoined over one head noun)",
-    209: "refused: 'the pil bottles' (a typo in a short word)",
     213: "refused: 'everything coloured orange' (another branch's family)",
 }
 

@@ -31,6 +31,12 @@ evidence. Every rule is data (the tables below) plus the context that licenses i
    "both" after two objects ("the star and the heart both go behind ...") is dropped; "closer to the
    star" / "further from the bowl" without "than" (and not the robot or the viewer) is a distance, not
    a side: a ParseError (never read as front / behind).
+8. **Result descriptions**: an opener at the start of a clause (``result_openers`` in the word book:
+   "the end result should be", "result:", "i would like to see", "what i want at the end is") says
+   that a description of the goal follows and is dropped; a participle of position
+   (``position_participles``: "sitting", "lying", "positioned") between an object and its relation or
+   pattern says the same as "put" and is dropped ("the banana sitting behind the plate", "the melon
+   should end up lying to the right of the scale"). Anywhere else they stay, to be read or refused.
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> from lgmcts.language.vocabulary import SceneVocabulary
@@ -49,7 +55,7 @@ from __future__ import annotations
 import re
 
 from lgmcts.errors import ParseError
-from lgmcts.language import lexicon as lx
+from lgmcts.language import lexicon as lx, wordbook
 from lgmcts.language.spans import find_pattern_keys, find_refs
 from lgmcts.language.vocabulary import SceneVocabulary
 
@@ -134,7 +140,10 @@ def smooth(tokens: list[str], vocab: SceneVocabulary, db) -> tuple[list[str], li
     for m in _OFF.finditer(text):
         notes.append(f"'{m.group(1)} off' read as '{m.group(1)} of'")
     text = _OFF.sub(r"\1 of ", text)
+    text = _result_openers(text, notes)
     tokens = text.split()
+    if set(tokens) & wordbook.word_set("position_participles"):
+        tokens = _position_participles(tokens, vocab, notes)
     if "with" in tokens:
         tokens = _joined_members(tokens, vocab, db, notes)
     if {"too", "also", "well"} & set(tokens):
@@ -142,6 +151,53 @@ def smooth(tokens: list[str], vocab: SceneVocabulary, db) -> tuple[list[str], li
     if "both" in tokens:
         tokens = _floating_both(tokens, vocab, notes)
     return tokens, notes
+
+
+_COPULA = r"(?: (?:should|will|would|must|needs to|has to|ought to) be| is| are| looks like| should look like)?"
+_PATTERN_AHEAD = r"(?:in|into|as) (?:a|an|one) \w+"
+_OPENER_CACHE: dict[frozenset[str], re.Pattern] = {}
+
+
+def _opener_re() -> re.Pattern:
+    words = wordbook.word_set("result_openers")
+    rx = _OPENER_CACHE.get(words)
+    if rx is None:
+        alts = "|".join(re.escape(w) for w in sorted(words, key=len, reverse=True))
+        rx = re.compile(r"(?:^|(?<=[.;!?:] ))(?:(?:the|my|your|our) )?(?:" + alts + r")" + _COPULA + r"(?: [:,])?(?= )")
+        _OPENER_CACHE.clear()
+        _OPENER_CACHE[words] = rx
+    return rx
+
+
+def _result_openers(text: str, notes: list[str]) -> str:
+    """"The end result should be the banana behind the plate", "result: ...": the opener is dropped."""
+    rx = _opener_re()
+    for m in rx.finditer(text):
+        notes.append(f"'{m.group(0).strip()}' dropped (a description of the result follows)")
+    return re.sub(r"  +", " ", rx.sub("", text)).strip()
+
+
+def _position_participles(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"the banana sitting behind the plate": a participle of position right before a relation or a
+    pattern phrase, after an object (and words that only say "be", "end up"), is dropped."""
+    try:
+        refs = find_refs(tokens, vocab, [False] * len(tokens))
+    except ParseError:
+        return tokens
+    ends = sorted(r.end for r in refs)
+    participles = wordbook.word_set("position_participles")
+    for k, t in enumerate(tokens):
+        if t not in participles:
+            continue
+        ahead = " ".join(tokens[k + 1:k + 6])
+        if not (re.match(_RELATION_AHEAD, ahead) or re.match(_PATTERN_AHEAD, ahead)):
+            continue
+        before = [e for e in ends if e <= k]
+        if not before or not all(lx.is_filler(w) or w in lx.VERBS for w in tokens[before[-1]:k]):
+            continue
+        notes.append(f"'{t}' between an object and its relation read as 'put' (dropped)")
+        return _position_participles(tokens[:k] + tokens[k + 1:], vocab, notes)
+    return tokens
 
 
 def _floating_both(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:

@@ -11,7 +11,8 @@ Supported forms (``REF``):
 
 * ids: ``object 3``, ``objects 1, 2 and 4``, ``id 7``;
 * determiner + colours + head: ``all red objects``, ``the blue block``, ``every letter``,
-  ``the red and green blocks``, ``two of the cups``, ``any bowl``, ``both bowls``, ``one cube``;
+  ``the red and green blocks``, ``the white and the blue bottle`` (one object of each colour),
+  ``two of the cups``, ``any bowl``, ``both bowls``, ``one cube``;
 * bare letters of a scene with letters: ``B``, ``the E``; ``a`` is the letter A only where no
   article fits (``put a heart left of a`` is the heart left of A; ``a block`` stays an article);
 * post-modifiers (:mod:`lgmcts.language.postmodifiers`): ``that are (not) X``;
@@ -193,6 +194,21 @@ def _name_list(tokens: list[str], end: int, v: SceneVocabulary, cands: frozenset
     return j, frozenset(ids)
 
 
+def _one_of_each_colour(tokens: list[str], i: int, end: int, head_at: int,
+                        colors: list[tuple[str, frozenset[int]]], head_ids: frozenset[int]) -> int:
+    """"the white and the blue bottle": colours joined by "and" over one singular noun name one object
+    each; the count of objects (one a colour), or a ParseError when a colour names none or several."""
+    noun = " ".join(tokens[head_at:end])
+    for name, ids in colors:
+        hit = sorted(ids & head_ids)
+        if len(hit) != 1:
+            said = " ".join(tokens[i:end])
+            what = f"no {name} {noun}" if not hit else f"{len(hit)} {name} {lx.plural(noun)} (ids {hit})"
+            raise ParseError(f"'{said}' names one {noun} of each colour, but the scene has {what}.",
+                             remedy=f"Name the objects one by one, e.g. 'the {name} {noun} and ...', or use ids.")
+    return len(colors)
+
+
 def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
                     allow_postmodifiers: bool = True) -> ObjectRef | None:
     """Read one object reference starting at ``tokens[i]``; None when there is none there.
@@ -240,6 +256,8 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
         if head is None:
             return None
         end, cands, number, generic = head
+        if len(colors) > 1 and number == "sg" and mode == "the" and count is None and "or" not in tokens[j:j2]:
+            count = _one_of_each_colour(tokens, i, end, j2, colors, cands)  # "the white and the blue bottle"
         if colors:
             cands = cands & frozenset().union(*(ids for _, ids in colors))
         if mode is None:

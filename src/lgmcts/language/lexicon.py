@@ -231,7 +231,7 @@ _FUSED = ((r"\binfrontof\b", "in front of"), (r"\binfront\b", "in front"), (r"\b
 
 def normalize(text: str) -> str:
     """Lower-case, strip accents, expand contractions ("I'd" -> "i would", "don't" -> "do not"),
-    turn hyphens/underscores/slashes into spaces."""
+    turn a dash between spaces (or an en/em dash) into a comma, other hyphens/underscores/slashes into spaces."""
     text = unicodedata.normalize("NFKD", text)
     text = "".join(c for c in text if not unicodedata.combining(c))
     text = text.lower().replace("\u2019", "'")
@@ -239,6 +239,7 @@ def normalize(text: str) -> str:
         text = re.sub(pattern, repl, text)
     text = re.sub(r"[ \t]*[\r\n]+[ \t]*(?:[-*\u2022]|\d+[.)])?", " ; ", text.strip())  # one item a line: a clause
     text = re.sub(r"^(?:[-*\u2022]|\d+[.)])\s+", "", text)  # "1. stack the cups", "- stack the cups"
+    text = re.sub(r"\s[-\u2013\u2014]+\s|\u2013|\u2014", " , ", text)  # a dash between words ("A - B"): a pause
     text = re.sub(r"[-_/]+", " ", text)
     for pattern, repl in _FUSED:
         text = re.sub(pattern, repl, text)

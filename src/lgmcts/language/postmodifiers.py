@@ -1,8 +1,8 @@
 """Post-modifiers of a noun phrase: "that are (not) X", "the same colour as Y", "except Z".
 
 :func:`read_postmodifiers` continues a noun phrase whose candidates are known ("the blocks")
-and narrows them: ``that are white`` keeps the white ones, ``that are not red`` removes the
-red ones, ``whose colour is the same as the heart`` (and the family of such comparisons:
+and narrows them: ``that are white`` (``that is the colour white``, ``that are white in colour``)
+keeps the white ones, ``that are not red`` removes the red ones, ``whose colour is the same as the heart`` (and the family of such comparisons:
 "coloured like", "matching the colour of", "that share the colour of", "that has the colour of",
 "that matches the heart (in colour)", "matching the heart", "which goes with the heart": in a
 scene of names and colours a match is one of colour) keeps those of the compared object's
@@ -50,7 +50,8 @@ _BARE_MATCH = frozenset(("matches", "match", "matching", "with"))  # last word o
 _IN_COLOUR = (("in", "colour"), ("in", "color"), ("by", "colour"), ("by", "color"), ("colour", "wise"),
               ("color", "wise"), ("in", "colours"), ("in", "colors"))
 _EXCEPT_RE = re.compile(r"^(?:except for|except|but not|but|other than|apart from|excluding|besides|save for)(?= )")
-_THAT_ARE_RE = re.compile(r"^(?:that|which|who) (?:are|is)(?P<neg> not)?(?: colou?red| in| of colou?r)?(?= )")
+_THAT_ARE_RE = re.compile(r"^(?:that|which|who) (?:are|is)(?P<neg> not)?(?: colou?red| in| of colou?r"
+                          r"| (?:of )?the colou?rs?| (?:of )?a colou?r)?(?= )")  # "that is (of) the colour red"
 
 
 def read_postmodifiers(tokens: list[str], start: int, end: int, v: SceneVocabulary, cands: frozenset[int],
@@ -79,6 +80,8 @@ def read_postmodifiers(tokens: list[str], start: int, end: int, v: SceneVocabula
             end = col[0] if col[1] else noun[0]
             if end < len(tokens) and tokens[end] in ("ones", "one", "colored", "coloured"):
                 end += 1
+            elif col[1] and tuple(tokens[end:end + 2]) in _IN_COLOUR:  # "that are red in colour"
+                end += 2
             if m.group("neg"):
                 notes.append(f"'{' '.join(tokens[start:end])}': the negation removed {sorted(ids)}")
     if comparisons:

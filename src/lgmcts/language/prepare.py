@@ -10,7 +10,7 @@ the new tokens and one note per change.
 
 from __future__ import annotations
 
-from lgmcts.language import lexicon as lx, taxonomy
+from lgmcts.language import lexicon as lx, taxonomy, wordbook
 from lgmcts.language.colloquial import smooth
 from lgmcts.language.discourse import rewrite
 from lgmcts.language.priors_db import PriorDatabase
@@ -25,7 +25,7 @@ def prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
     then the rewrites that need the whole instruction (:mod:`lgmcts.language.discourse`); returns tokens and notes."""
     targets, known = _typo_words(vocab, db)
     colors, nouns = _typo_context(vocab, targets)
-    tokens, notes = correct_tokens(tokens, targets, known, colors=colors, nouns=nouns)
+    tokens, notes = correct_tokens(tokens, targets, known, colors=colors, nouns=nouns, names=_name_pairs(vocab))
     tokens, plain = smooth(tokens, vocab, db)
     tokens, more = rewrite(tokens, vocab, antecedents)
     tokens, back = recall(tokens, vocab)  # after "the green one" -> "the green block" (an object to point at)
@@ -48,6 +48,25 @@ def _typo_context(vocab: SceneVocabulary, targets: frozenset[str]) -> tuple[froz
     return hit
 
 
+_PAIR_CACHE: dict[tuple, frozenset[tuple[str, str]]] = {}
+
+
+def _name_pairs(vocab: SceneVocabulary) -> frozenset[tuple[str, str]]:
+    """The first two words of the scene's names of two or more words, the second also in the plural."""
+    hit = _PAIR_CACHE.get(vocab.key)
+    if hit is None:
+        pairs = set()
+        for o in vocab.scene.objects:
+            words = lx.name_tokens(o.name)
+            if len(words) >= 2:
+                pairs |= {(words[0], words[1]), (words[0], lx.plural(words[1]))}
+        hit = frozenset(pairs)
+        if len(_PAIR_CACHE) > 64:
+            _PAIR_CACHE.clear()
+        _PAIR_CACHE[vocab.key] = hit
+    return hit
+
+
 def _typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozenset[str], frozenset[str]]:
     """``(words a typo may be corrected to, words never corrected)`` for this scene and database."""
     ck = (vocab.key, id(db))
@@ -66,7 +85,8 @@ def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozen
     known |= set(lx.KEEP_NEGATED_VERBS) | set(lx.KEEP_STAY_VERBS) | set(lx.KEEP_LEAD_VERBS) | set(lx.RELATION_GLUE)
     known |= {w for tail in lx.KEEP_TAILS for w in tail} | {w for p in lx.ELSE_PHRASES for w in p}
     known |= set(lx.GENERIC_NOUNS_SG) | set(lx.GENERIC_NOUNS_PL) | set(lx.EVERYTHING_WORDS) | set(_EXTRA_KNOWN)
-    known |= set(lx.KIND_MODIFIERS)
+    known |= set(lx.KIND_MODIFIERS) | set(wordbook.word_set("position_participles"))
+    known |= {w for phrase in wordbook.word_set("result_openers") for w in phrase.split()}  # "result" is no "rest"
     content = set(vocab.content_words()) | set(lx.DIRECTION_WORDS) | set(lx.KNOWN_COLORS)
     content |= set(lx.TOWER_BOTTOM_WORDS) | set(lx.TOWER_TOP_WORDS) | set(lx.TOWER_MIDDLE_WORDS)
     glue = (set(lx.FILLERS) | set(lx.RELATION_GLUE)) - set(lx.DIRECTION_WORDS)

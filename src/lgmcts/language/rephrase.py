@@ -102,7 +102,7 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
         tokens = _regex(tokens, _REST, "the other", notes)
     if "shaped" in present:  # "the L-shaped blocks" -> "the l blocks" (the name "L-block")
         tokens = _regex(tokens, re.compile(r"\b([a-z]) shaped (?=\w)"), r"\1 ", notes)
-    if "." in present and present & {"bottom", "top"} and present & {"stack", "pile", "tower", "stacked"}:
+    if present & {".", ";"} and present & {"bottom", "top"} and present & {"stack", "pile", "tower", "stacked"}:
         tokens = _order_sentences(tokens, notes)
     if "then" in present and "top" in present:
         tokens = _then_on_top(tokens, vocab, notes)
@@ -114,12 +114,14 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
 
 
 _ORDER_WORDS = frozenset(("bottom", "top"))
+_POSITION_VERBS = frozenset(("goes", "go", "sits", "sit", "stands", "stand"))  # "the bag goes at the bottom"
 _STACK_WORDS = frozenset(("stack", "pile", "tower", "stacked"))
 
 
 def _order_sentences(tokens: list[str], notes: list[str]) -> list[str]:
     """"Stack the box, the loaf and the tray. Loaf on the bottom, tray on top.": a sentence of order words
-    without a verb right after a stack sentence orders that tower (read as "...: loaf on the bottom ...")."""
+    without a verb (but "goes", "sits" of a position) right after a stack sentence orders that tower (read as
+    "...: loaf on the bottom ..."; "; the bag goes at the bottom, ..." too)."""
     out = list(tokens)
     start = 0
     for c, t in enumerate(tokens):
@@ -127,8 +129,8 @@ def _order_sentences(tokens: list[str], notes: list[str]) -> list[str]:
             continue
         end = next((k for k in range(c + 1, len(tokens)) if tokens[k] in _SENTENCE_ENDS), len(tokens))
         nxt = tokens[c + 1:end]
-        if t == "." and set(tokens[start:c]) & _STACK_WORDS and set(nxt) & _ORDER_WORDS \
-                and not any(w in lx.VERBS or w in _PATTERN_VERBS for w in nxt):
+        if t in (".", ";") and set(tokens[start:c]) & _STACK_WORDS and set(nxt) & _ORDER_WORDS \
+                and not any((w in lx.VERBS and w not in _POSITION_VERBS) or w in _PATTERN_VERBS for w in nxt):
             out[c] = ":"
             notes.append(f"'{' '.join(nxt)}' read as the order of the tower before it")
         start = c + 1

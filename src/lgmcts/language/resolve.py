@@ -114,13 +114,15 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
                             f"that lets it finish)")
         elif d.anchor is not None:
             anchor = _anchor(d.anchor, ids, all_moved, scene, notes[k], d.relation)
-            _refuse_named_anchor(d, anchor, scene)
+            if set(ids) != {anchor}:  # alone, it is the refusal below: nothing left to move
+                _refuse_named_anchor(d, anchor, scene)
             if anchor in ids:
                 ids = tuple(i for i in ids if i != anchor)
                 notes[k].append(f"the anchor {anchor} is not moved by this goal (removed from its objects)")
             if not ids:
                 raise ParseError(f"'{d.clause}': nothing is left to move once the reference object {anchor} "
-                                 f"is taken out.", remedy="Name other objects to move than the reference.")
+                                 f"is taken out (an object cannot be placed relative to itself).",
+                                 remedy="Name other objects to move than the reference.")
         if d.inherited:
             notes[k].append(f"'{d.clause}' names no objects to move: it moves those of the clause before")
         if d.pair_tower and d.pair_under:

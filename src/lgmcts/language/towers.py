@@ -13,8 +13,11 @@ Inside the tower part, the items are the pieces between ",", ":", "then", "and",
 with an optional position: bottom, middle (towers of odd height), top. Positioned items
 take their slots; the others fill the remaining slots bottom to top in the order written
 (reversed by "from top to bottom"); members of the group the words do not place come last,
-in id order (recorded). An item that is not exactly one object, two items for one slot, or
-words left over are a :class:`ParseError`, never a guess.
+in id order (recorded). When the order words run over objects listed before them a second time
+("stack the red box, the plate and the apple: box at the bottom, then the plate, and the apple on
+top"), an item naming a listed object again is that object, at the later mention's place. An item
+that is not exactly one object (or fits two listed ones), two items for one slot, or words left
+over are a :class:`ParseError`, never a guess.
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> from lgmcts.language.vocabulary import SceneVocabulary
@@ -316,11 +319,20 @@ def _merge_repeated(items: list[tuple[ObjectRef, str | None]], group: ObjectRef 
         return ref.candidates
 
     out = list(items)
+    second_run = _second_run(items, ids_of)
     k = 0
     while k < len(out):
         ref, label = out[k]
         listed = [j for j, (r, lab) in enumerate(out[:k]) if lab is None and len(ids_of(r)) == 1]
         fits = [j for j in listed if ids_of(out[j][0])[0] in ids_of(ref)]
+        if label is None and fits and second_run:
+            if len(fits) > 1:
+                raise ParseError(f"'{ref.words}' in '{words}' could be any of "
+                                 f"{[out[j][0].words for j in fits]}; the parser will not pick one.",
+                                 remedy="Name the object with its colour and noun, e.g. 'then the blue block'.")
+            out[k] = out[fits[0]]  # "A, B and C: A at the bottom, then B, C on top": the later mention's place
+            del out[fits[0]]
+            continue
         if label is None or not fits or (len(ids_of(ref)) == 1 and len(fits) == 1 and not _bare(ref)):
             if label is not None and len(fits) == 1 and len(ids_of(ref)) == 1:
                 out[fits[0]] = (out[fits[0]][0], label)  # "A and B, the B block at the bottom"
@@ -335,6 +347,16 @@ def _merge_repeated(items: list[tuple[ObjectRef, str | None]], group: ObjectRef 
         out[fits[0]] = (out[fits[0]][0], label)
         del out[k]
     return out
+
+
+def _second_run(items: list[tuple[ObjectRef, str | None]], ids_of) -> bool:
+    """The order words run over the objects listed before them a second time ("stack the red box, the
+    plate and the apple: box at the bottom, then the plate, and the apple on top"): a position word
+    names again an object listed, without one, before it. Then an item without a position that names a
+    listed object again is that object at the later place (never a second object)."""
+    firsts = [j for j, (r, lab) in enumerate(items) if lab is None and len(ids_of(r)) == 1]
+    return any(lab is not None and any(ids_of(items[j][0])[0] in ids_of(r) for j in firsts if j < q)
+               for q, (r, lab) in enumerate(items))
 
 
 def _bare(ref: ObjectRef) -> bool:

@@ -21,7 +21,8 @@ substitution or swap of neighbours). A token is corrected only when
 A tie is resolved by the grammar only where one reading fits: between a determiner ("the",
 "a", ...) and a scene noun only a colour fits ("the balck star" is "the black star": "back"
 cannot stand there), so when exactly one candidate is a colour and the caller says which
-words are colours and nouns, that one is taken (recorded). Right before "of" only a side fits
+words are colours and nouns, that one is taken (recorded); before the second word of a scene name only the name's first word
+fits ("the pil bottles": 'pill' or 'pile', and the scene has pill bottles). Right before "of" only a side fits
 ("to the lft of": 'left' or the verb 'lift'), so a direction word against rivals that are no
 colour and no noun is taken. Anywhere else ("move it balck", "to the balck of the cup": a colour
 rival) the tie stays refused.
@@ -55,15 +56,21 @@ def _lemma(word: str) -> str:
 
 
 def _tie_by_grammar(token: str, options: tuple[str, ...], prev: str, nxt: str, colors: frozenset[str],
-                    nouns: frozenset[str], note: str) -> tuple[str | None, str]:
+                    nouns: frozenset[str], note: str,
+                    names: frozenset[tuple[str, str]] = frozenset()) -> tuple[str | None, str]:
     """A tie between a determiner and a scene noun: the one colour among ``options``, if exactly one;
-    before "of", the one direction word when every rival is a verb (no colour or noun)."""
+    before "of", the one direction word when every rival is a verb (no colour or noun); before the
+    second word of a scene name, the one option that is its first word ("the pil bottles")."""
     if nxt == "of":  # "to the lft of": 'left' or the verb 'lift'; only a side stands before 'of'
         sides = [o for o in options if o in lx.DIRECTION_WORDS]
         if len(sides) == 1 and not any(o in colors or o in nouns for o in options):
             return sides[0], (f"'{token}' could be {' or '.join(repr(o) for o in options)}; before 'of' only "
                               f"the direction fits: read as '{sides[0]}'")
         return None, note
+    named = [o for o in options if (o, nxt) in names]
+    if len(named) == 1:  # "the pil bottles": 'pill' or 'pile'; only "pill bottles" names objects of the scene
+        return named[0], (f"'{token}' could be {' or '.join(repr(o) for o in options)}; before '{nxt}' only "
+                          f"'{named[0]} {nxt}' names objects of the scene: read as '{named[0]}'")
     if prev not in _DETERMINERS or nxt not in nouns:
         return None, note
     fits = [o for o in options if o in colors]
@@ -129,8 +136,8 @@ _DETERMINERS = frozenset(("the", "a", "an", "this", "that", "these", "those", "e
 
 
 def correct_tokens(tokens: list[str], targets: frozenset[str], known: frozenset[str] = frozenset(), *,
-                   colors: frozenset[str] = frozenset(),
-                   nouns: frozenset[str] = frozenset()) -> tuple[list[str], list[str]]:
+                   colors: frozenset[str] = frozenset(), nouns: frozenset[str] = frozenset(),
+                   names: frozenset[tuple[str, str]] = frozenset()) -> tuple[list[str], list[str]]:
     """Tokens with typos corrected, and one note per correction or refused correction.
 
     Args:
@@ -139,6 +146,9 @@ def correct_tokens(tokens: list[str], targets: frozenset[str], known: frozenset[
         known: further words that are never corrected (fillers, verbs, ...).
         colors, nouns: the scene's colour words and noun words (for a tie between a determiner
             and a noun, see the module docstring); empty: no tie is resolved.
+        names: the first two words of the scene's names of two or more words, the second also in
+            the plural (("pill", "bottle"), ("pill", "bottles")): a tie before a second word is
+            resolved to the one option that starts such a name.
     """
     out, notes = [], []
     cache: dict[str, tuple[str | None, str, tuple[str, ...]]] = {}
@@ -151,7 +161,7 @@ def correct_tokens(tokens: list[str], targets: frozenset[str], known: frozenset[
         fix, note, options = cache[t]
         if fix is None and options:
             fix, note = _tie_by_grammar(t, options, out[-1] if out else "",
-                                        tokens[k + 1] if k + 1 < len(tokens) else "", colors, nouns, note)
+                                        tokens[k + 1] if k + 1 < len(tokens) else "", colors, nouns, note, names)
         if note and note not in notes:
             notes.append(note)
         out.append(fix if fix is not None else t)

@@ -16,6 +16,10 @@ aliases extend the built-in ones). Sections:
 * ``fillers`` and ``verbs``: chatter ("um", "cheers") and verbs that only say "move" ("pop").
   These two are read when the lexicon is imported (built-in file only).
 * ``colour_suffixes``: "orange-coloured", "greenish" after a colour word are the colour.
+* ``position_participles``: "the banana sitting behind the plate": between an object and its
+  relation (or pattern) they say the same as "put".
+* ``result_openers``: "end result", "what i want", "i would like to see": at the start of a clause
+  (with "should be" / "is" / ":" after them) they say that a description of the goal follows.
 * ``relation_paraphrases``: fixed phrases read as a relation ("on the far side of" ->
   "behind"; the far side is the side away from the robot).
 * ``restated_directions``: a relation -> phrases that say it again ("behind the cup, away from
@@ -34,7 +38,8 @@ from lgmcts.errors import ParseError
 
 BUILTIN_PATH = Path(__file__).resolve().parent.parent / "data" / "language_words.json"
 FORMAT = "lgmcts.words/1"
-_LIST_SECTIONS = ("pluralia_tantum", "kind_modifiers", "measure_words", "fillers", "verbs", "colour_suffixes")
+_LIST_SECTIONS = ("pluralia_tantum", "kind_modifiers", "measure_words", "fillers", "verbs", "colour_suffixes",
+                  "position_participles", "result_openers")
 
 
 def _empty() -> dict:
