@@ -104,8 +104,20 @@ def check_case(case, *, keyword: bool):
     assert len(result.evidence) == len(result.goals)
 
 
-@pytest.mark.parametrize("case", marked(V4, "v4-") + marked(V5, "v5-") + marked(V6, "v6-")
-                         + marked(V7, "v7-"))
+# the sixth outsider's families (the anchor among the moved objects, ordered towers repeating the head
+# nouns, result descriptions with a participle, colours conjoined over one noun, typos in short words,
+# "that is the colour X"), written as users type before the code was read: first run 20/54 (37.0%),
+# 6 silently wrong (all the anchor named among the moved objects), 28 refused.
+V8 = load_cases("parse_cases_v8.jsonl")
+V8_MISSES = {
+    38: "refused by design: a substitution in a 3-letter word is never corrected ('cap' is no 'cup')",
+    40: "refused by design: a substitution in a 3-letter word is never corrected ('cap' is no 'cup')",
+    45: "refused by design: a substitution in a 3-letter word is never corrected ('cap' is no 'cup')",
+}
+
+
+@pytest.mark.parametrize("case", marked(V4, "v4-") + marked(V5, "v5-") + marked(V6, "v6-") + marked(V7, "v7-")
+                         + marked(V8, "v8-", V8_MISSES))
 def test_phrasing_family_case(case):
     check_case(case, keyword=False)
 
@@ -144,8 +156,18 @@ OUTSIDER4_MISSES = {
 OUTSIDER5 = load_cases("parse_cases_outsider5.jsonl")
 
 
+# a sixth outsider set (scenes picnic, bathroom, pharmacy), written by a blind tester and scored once on
+# main: 263/273 (96.3%), 7 wrongly refused, 3 scored silently wrong: 270 and 272 real (the anchor named
+# among the moved objects was dropped from them; now refused, "itself"), 89 disputed (below).
+OUTSIDER6 = load_cases("parse_cases_outsider6.jsonl")
+OUTSIDER6_MISSES = {
+    89: "disputed: the tester expects a refusal for 'it' after 'in front of the thermos'; the parser reads "
+        "the most recent compatible noun phrase (the thermos), as issue 12 and the other files do",
+}
+
+
 @pytest.mark.parametrize("case", marked(OUTSIDER3, "o3-") + marked(OUTSIDER4, "o4-", OUTSIDER4_MISSES)
-                         + marked(OUTSIDER5, "o5-"))
+                         + marked(OUTSIDER5, "o5-") + marked(OUTSIDER6, "o6-", OUTSIDER6_MISSES))
 def test_later_outsider_case(case):
     """Scored like the other outsider files (refusals by any ParseError with a remedy)."""
     check_case(case, keyword=False)

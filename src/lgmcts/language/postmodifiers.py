@@ -1,8 +1,8 @@
 """Post-modifiers of a noun phrase: "that are (not) X", "the same colour as Y", "except Z".
 
 :func:`read_postmodifiers` continues a noun phrase whose candidates are known ("the blocks")
-and narrows them: ``that are white`` keeps the white ones, ``that are not red`` removes the
-red ones, ``whose colour is the same as the heart`` (and the family of such comparisons:
+and narrows them: ``that are white`` (``that is the colour white``, ``that are white in colour``)
+keeps the white ones, ``that are not red`` removes the red ones, ``whose colour is the same as the heart`` (and the family of such comparisons:
 "coloured like", "matching the colour of", "that share the colour of", "that has the colour of",
 "that matches the heart (in colour)", "matching the heart", "which goes with the heart": in a
 scene of names and colours a match is one of colour) keeps those of the compared object's
@@ -58,7 +58,8 @@ _EXCEPT_RE = re.compile(r"^(?:except for|except|but not|but|other than|apart fro
 # its colour word read after the colours); "that are white in colour" (a trailing "in colour" is read too)
 _ORDER_AFTER_COLOURS = frozenset(("order", "sequence", "then", "first", "last", "pattern"))
 _COLOUR_NOUNS = ("colour", "color", "colours", "colors")
-_THAT_ARE_RE = re.compile(r"^(?:(?:that|which|who) (?:are|is)(?P<neg> not)?(?: colou?red| in| of colou?r)?"
+_THAT_ARE_RE = re.compile(r"^(?:(?:that|which|who) (?:are|is)(?P<neg> not)?(?: colou?red| in| of colou?r"
+                          r"| (?:of )?the colou?rs?| (?:of )?a colou?r)?"
                           r"|(?P<col>(?:whose colou?rs? (?:is|are)(?P<neg2> not)?|(?:(?:that|which) )?colou?red(?: in)?"
                           r"|(?:(?:that|which) (?:has|have) |with |having |of |in )(?:the |a )?colou?r"
                           r"|(?P<after>(?:(?:that|which) (?:has|have)|with|having) (?:a|the)))))(?= )")
