@@ -1,7 +1,7 @@
 """Perception accuracy on a seeded catalogue of rendered scenes (lgmcts.perception.catalogue).
 
     MUJOCO_GL=egl python benchmarks/perceive_accuracy.py [--n 40] [--seed 0] [--noise realistic] [--masks]
-        [--verbose]
+        [--verbose] [--cache DIR]
 
 Renders each scene from the default D455-like camera, adds seeded sensor noise, perceives it
 (without masks unless --masks: then the true instance masks are given) and prints the pooled
@@ -15,13 +15,13 @@ import argparse
 import json
 import os
 import sys
+from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 from lgmcts.perception.catalogue import KINDS, catalogue_scene, score_scene, summarise  # noqa: E402
-from lgmcts.perception.noise import apply_noise  # noqa: E402
 from lgmcts.perception.perceive import perceive_frame  # noqa: E402
-from lgmcts.perception.render import render_frame  # noqa: E402
+from perceive_errors import frame_of  # noqa: E402  (benchmarks/, beside this script)
 
 
 def main(argv=None) -> int:
@@ -32,11 +32,12 @@ def main(argv=None) -> int:
     ap.add_argument("--noise", default="realistic", choices=["none", "realistic"])
     ap.add_argument("--masks", action="store_true")
     ap.add_argument("--verbose", action="store_true")
+    ap.add_argument("--cache", type=Path, default=None, help="keep the rendered, noisy frames here (.npz)")
     args = ap.parse_args(argv)
     by_kind = {k: [] for k in KINDS}
     for i in range(args.start, args.start + args.n):
         scene = catalogue_scene(i, seed=args.seed)
-        frame = apply_noise(render_frame(scene), args.noise, seed=1000 * args.seed + i)
+        frame = frame_of(i, args.seed, args.noise, args.cache)
         res = perceive_frame(frame, masks=frame.segmentation if args.masks else None)
         sc = score_scene(scene, res.scene)
         by_kind[KINDS[i % len(KINDS)]].append(sc)

@@ -1,12 +1,12 @@
 """Every perception error of a round trip, one line each, with its likely cause.
 
     MUJOCO_GL=egl python benchmarks/perceive_errors.py [--n 40] [--seed 1] [--masks] [--cache DIR]
-        [--size-tol-mm 5] [--json]
+        [--size-tol-mm 5] [--yaw-tol-deg 5] [--json]
 
 Renders the scenes of :mod:`lgmcts.perception.catalogue` (realistic noise, as
 ``benchmarks/perceive_accuracy.py``), perceives them and lists, per scene, every true object
-missed, every perceived object invented, and every matched object whose support, shape or size
-(over ``--size-tol-mm``) is wrong: true vs perceived, and a cause read off the true instance
+missed, every perceived object invented, and every matched object whose support, shape, size
+(over ``--size-tol-mm``) or yaw (over ``--yaw-tol-deg``, modulo symmetry) is wrong: true vs perceived, and a cause read off the true instance
 masks of the render:
 
 * ``fully hidden``: no pixel of the object is visible in the true segmentation (what is on it
@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 from pathlib import Path
@@ -69,7 +70,8 @@ def _desc(o) -> str:
     return f"{o.id} {o.color} {o.name} {o.shape.type} {dims} mm on={o.on}"
 
 
-def diagnose(i: int, seed: int, noise: str, masks: bool, cache: Path | None, size_tol_m: float) -> list[dict]:
+def diagnose(i: int, seed: int, noise: str, masks: bool, cache: Path | None, size_tol_m: float,
+             yaw_tol_deg: float = 5.0) -> list[dict]:
     truth = catalogue_scene(i, seed=seed)
     frame = frame_of(i, seed, noise, cache)
     res = perceive_frame(frame, masks=frame.segmentation if masks else None)
@@ -140,6 +142,8 @@ def diagnose(i: int, seed: int, noise: str, masks: bool, cache: Path | None, siz
             kinds.append(f"size {o.size_err_m * 1000:.1f} mm")
         if not o.color_ok:
             kinds.append("colour")
+        if o.shape_ok and o.yaw_err_rad is not None and o.yaw_err_rad > math.radians(yaw_tol_deg):
+            kinds.append(f"yaw {math.degrees(o.yaw_err_rad):.1f} deg")
         for k in kinds:
             rows.append({"scene": i, "kind": k.split()[0], "what": k, "true": _desc(t), "perceived": _desc(p),
                          "cause": causes_true(t)})
@@ -155,11 +159,13 @@ def main(argv=None) -> int:
     ap.add_argument("--masks", action="store_true")
     ap.add_argument("--cache", type=Path, default=None)
     ap.add_argument("--size-tol-mm", type=float, default=5.0)
+    ap.add_argument("--yaw-tol-deg", type=float, default=5.0)
     ap.add_argument("--json", action="store_true", help="one JSON line per error")
     args = ap.parse_args(argv)
     tally: dict[str, int] = {}
     for i in range(args.start, args.start + args.n):
-        for row in diagnose(i, args.seed, args.noise, args.masks, args.cache, args.size_tol_mm / 1000):
+        for row in diagnose(i, args.seed, args.noise, args.masks, args.cache, args.size_tol_mm / 1000,
+                              args.yaw_tol_deg):
             tally[row["kind"]] = tally.get(row["kind"], 0) + 1
             if "fully hidden" in row["cause"]:
                 tally["fully hidden"] = tally.get("fully hidden", 0) + 1
