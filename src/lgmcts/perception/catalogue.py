@@ -12,7 +12,8 @@ least ``MIN_GAP_M`` apart.
 plus the difference of the tops: the objects of a stack share a centre, and the one seen on
 top must be the true one on top) and
 measures centre (of the footprint: a prism's object frame may sit anywhere inside it), yaw
-(modulo the footprint's symmetry about that centre), size, shape type, colour and support.
+(modulo the footprint's symmetry about that centre; a box's of its long side, whichever side its
+shape calls x), size, shape type, colour and support.
 """
 
 from __future__ import annotations
@@ -186,6 +187,14 @@ def _centred(shape):
     return Prism(tuple((x - c.x, y - c.y) for x, y in shape.polygon), shape.height)
 
 
+def _long_side_yaw(o: SceneObject) -> float:
+    """The yaw of a box's long side (a box 94 x 102 mm at yaw t is the footprint of one
+    102 x 94 mm at t + 90 degrees: yaw errors compare footprints); other shapes: their yaw."""
+    if isinstance(o.shape, Box) and o.shape.size[0] < o.shape.size[1]:
+        return o.pose.yaw + math.pi / 2
+    return o.pose.yaw
+
+
 def _colour(c: str) -> str:
     return "gray" if c == "grey" else c
 
@@ -210,7 +219,7 @@ def score_scene(truth: Scene, perceived: Scene) -> SceneScore:
         if same_type and not isinstance(a.shape, Cylinder):
             # about the footprint's centroid: a pentagon turned by 72 degrees about its centroid
             # is the same footprint, whatever point its object frame is at
-            yaw = yaw_error(_centred(a.shape), a.pose.yaw, b.pose.yaw)
+            yaw = yaw_error(_centred(a.shape), _long_side_yaw(a), _long_side_yaw(b))
             if isinstance(a.shape, Box) and abs(a.shape.size[0] - a.shape.size[1]) <= SQUARE_TOL_M:
                 yaw = min(yaw, yaw_error(Box((1.0, 1.0, 1.0)), a.pose.yaw, b.pose.yaw))
         da, db = _dims(a.shape), _dims(b.shape)
