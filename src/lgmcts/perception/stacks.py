@@ -30,9 +30,12 @@ REST_SHARE = 0.5  # of a higher segment's region within the lower one's visible 
 REST_REACH_M = 0.003  # the hull is grown by this much (the ring's inner edge is the upper object's wall)
 MIN_RING_POINTS = 10
 EDGE_CLEAR_PX = 3  # outline pixels this close (1 mm raster) to the unknown part are not the object's edge
-MIN_EDGE_SPAN_DEG = 120.0  # a circle through less of the visible edge is not trusted
+MIN_EDGE_SPAN_DEG = 110.0  # a circle through less of the visible edge is not trusted
 MAX_GROW_M = 0.008  # the circle through the edges may be this much wider than the region fitted
 IOU_GIVE_UP = 0.02
+OUTER_BIN_DEG = 3.0  # sectors about the centre in which the outermost visible points are the edge
+OUTER_PERCENTILE = 100  # of the radii in a sector: its outermost point (as the convex hull of a loose object)
+OUTER_MIN_POINTS = 4
 
 
 def resting_on(xy: np.ndarray, higher: list, reach_m: float) -> list:
@@ -87,7 +90,7 @@ def fit_lower(xy: np.ndarray, *, spacing_m: float, upper, unknown=None) -> Footp
     rest = unknown.difference(upper) if unknown is not None and not unknown.is_empty else None
     fit = fit_footprint(pts, spacing_m=spacing_m, unknown=rest, covered=upper)
     if fit is not None and fit.kind == "cylinder":
-        fit = _circle_from_edges(fit, pts, spacing_m, rest, upper)
+        fit = _circle_from_edges(fit, pts, spacing_m, rest, upper, seen=np.asarray(xy, dtype=np.float64))
     return fit
 
 
@@ -105,11 +108,14 @@ def _known_edge(r, upper) -> np.ndarray | None:
     return r.origin + (px[~near] + 0.5) * RASTER_M
 
 
-def _circle_from_edges(fit: FootprintFit, pts: np.ndarray, spacing_m: float, unknown, upper) -> FootprintFit:
+def _circle_from_edges(fit: FootprintFit, pts: np.ndarray, spacing_m: float, unknown, upper,
+                       seen: np.ndarray | None = None) -> FootprintFit:
     """The circle through the visible edge of a lower member (its far side, in the shadow of
     what rests on it, is not the edge): a least-squares circle through the known edge when it
     spans at least ``MIN_EDGE_SPAN_DEG`` around the fitted centre and the circle holds what was
-    fitted (it only grows into the unknown part); else ``fit`` unchanged."""
+    fitted (it only grows into the unknown part); else ``fit`` unchanged. With ``seen`` (the
+    visible points, (N, 2)), the edge is that of the points themselves (:func:`_outer_points`:
+    the raster's outline dips inside them where they thin out, next to the shadow)."""
     r = observed_raster(pts, spacing_m, unknown)
     edge = _known_edge(r, upper) if r is not None else None
     if edge is None or len(edge) < 12:
@@ -122,6 +128,14 @@ def _circle_from_edges(fit: FootprintFit, pts: np.ndarray, spacing_m: float, unk
     a = np.c_[2 * edge, np.ones(len(edge))]
     (cx, cy, c), *_ = np.linalg.lstsq(a, (edge ** 2).sum(axis=1), rcond=None)
     rad = math.sqrt(max(c + cx * cx + cy * cy, 1e-12)) + RASTER_M / 2
+    if seen is not None:
+        for _ in range(2):  # the outer points about the centre found, then about theirs
+            outer = _outer_points(seen, np.array([cx, cy]), edge)
+            if len(outer) < 12:
+                break
+            a = np.c_[2 * outer, np.ones(len(outer))]
+            (cx, cy, c), *_ = np.linalg.lstsq(a, (outer ** 2).sum(axis=1), rcond=None)
+            rad = math.sqrt(max(c + cx * cx + cy * cy, 1e-12)) + spacing_m / 2
     if not (fit.shape.radius - 0.5 * RASTER_M <= rad <= fit.shape.radius + MAX_GROW_M):
         return fit
     t = np.linspace(0, 2 * math.pi, 72, endpoint=False)
@@ -129,6 +143,29 @@ def _circle_from_edges(fit: FootprintFit, pts: np.ndarray, spacing_m: float, unk
     if iou < fit.iou - IOU_GIVE_UP:
         return fit
     return FootprintFit(Cylinder(rad, 1.0), Pose2D(float(cx), float(cy), 0.0), "cylinder", iou, fit.scores)
+
+
+def _outer_points(xy: np.ndarray, centre: np.ndarray, edge: np.ndarray) -> np.ndarray:
+    """Per ``OUTER_BIN_DEG`` sector about ``centre`` that holds a point of the known ``edge``,
+    the point of ``xy`` at the ``OUTER_PERCENTILE`` of the radii in that sector (the outermost
+    samples, a stray reading or two aside), placed at that radius along the sector's middle."""
+    d = xy - centre
+    rad = np.hypot(d[:, 0], d[:, 1])
+    n_bins = int(round(360 / OUTER_BIN_DEG))
+    b = (np.floor((np.arctan2(d[:, 1], d[:, 0]) + math.pi) / (2 * math.pi) * n_bins).astype(np.int64)) % n_bins
+    e = edge - centre
+    known = np.zeros(n_bins, bool)
+    known[(np.floor((np.arctan2(e[:, 1], e[:, 0]) + math.pi) / (2 * math.pi) * n_bins).astype(np.int64)) % n_bins] = True
+    order = np.lexsort((rad, b))
+    b_s, r_s = b[order], rad[order]
+    starts = np.searchsorted(b_s, np.arange(n_bins))
+    ends = np.searchsorted(b_s, np.arange(n_bins), side="right")
+    out = []
+    for k in np.flatnonzero(known & (ends - starts >= OUTER_MIN_POINTS)):
+        rk = r_s[starts[k] + int(OUTER_PERCENTILE / 100 * (ends[k] - starts[k] - 1))]
+        t = -math.pi + (k + 0.5) * 2 * math.pi / n_bins
+        out.append((centre[0] + rk * math.cos(t), centre[1] + rk * math.sin(t)))
+    return np.asarray(out).reshape(-1, 2)
 
 
 def _grid_points(geom) -> np.ndarray:
