@@ -20,7 +20,11 @@ Steps (each in its own module):
    there, so it is not in the scene; ``hidden_under`` and a warning name the object on top
    (move it aside and look again: :mod:`lgmcts.bench.perceived` does).
 4. :mod:`~lgmcts.perception.fit`: box / cylinder / prism footprint with yaw and size; parts
-   covered by objects on top count as unknown.
+   covered by objects on top count as unknown. A segment's readings within
+   ``LOWER_SURFACE_TOL_M`` of the top of a lower segment next to it, more than
+   ``LOWER_SURFACE_MIN_STEP_M`` below its own top, are left out of its fit: the top-view cells
+   of its walls also hold readings of the surface it stands on (a box on a plate took the
+   plate's top beside it and came out 5 mm too long).
 5. :mod:`~lgmcts.perception.naming`: colour in CIELAB against the palette; a name from the
    labels (``{"<mask id>": "bowl"}``) or from the shape and size.
 
@@ -73,6 +77,8 @@ SHORT_TOP_M, SHORT_GAP_M = 0.04, 0.004  # objects up to 40 mm tall: walls ending
 HIDDEN_GAP_M = 0.002  # taller objects: walls ending this far above the percentile of walls reaching their rest
 UNSEEN_REACH_M = 0.03  # cells with no reading this close to a segment may hide part of it
 SHADOW_JOIN_MIN_IOU = 0.85  # pieces seen apart behind a taller object are one object if they fit one this well
+LOWER_SURFACE_TOL_M = 0.003  # a segment's readings this close to the top of a lower one next to it are that one's
+LOWER_SURFACE_MIN_STEP_M = 0.03  # ... when it rises this far above it (a short part needs its few wall readings)
 WALL_SPLIT_GAP_M = 0.003  # wall readings this close to half an object's height are in neither band
 
 
@@ -219,9 +225,19 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
     def higher(s: Segment) -> list:
         return [regions[o.id] for o in segs if o.top_m > s.top_m + HEIGHT_STEP_M and regions[o.id] is not None]
 
+    def lower_tops(s: Segment) -> list[float]:
+        """Tops of the lower segments next to ``s`` (what it may rest on or stand beside)."""
+        return [o.top_m for o in segs if o.top_m < s.top_m - HEIGHT_STEP_M and regions[o.id] is not None
+                and regions[s.id] is not None and regions[o.id].distance(regions[s.id]) < COVER_REACH_M]
+
     def fit_segment(s: Segment) -> FootprintFit | None:
         covered = covering(s)
-        px = s.pixels[flat_h[s.pixels] < s.top_m + 2 * HEIGHT_STEP_M]
+        h_s = flat_h[s.pixels]
+        keep = h_s < s.top_m + 2 * HEIGHT_STEP_M
+        for top in lower_tops(s):  # readings of a lower surface in the cells of this one's tall walls
+            if s.top_m - top > LOWER_SURFACE_MIN_STEP_M:
+                keep &= np.abs(h_s - top) >= LOWER_SURFACE_TOL_M
+        px = s.pixels[keep]
         spacing = float(np.median(flat_depth[px])) / cam.fx if len(px) else 0.002
         covered = shapely.union_all(covered) if covered else None
         unknown = covered
