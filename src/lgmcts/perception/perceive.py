@@ -217,26 +217,36 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
     flat_depth = depth_m.ravel()
     fits: dict[int, FootprintFit] = {}
 
+    def near(a, b) -> bool:
+        """Are regions ``a`` and ``b`` within ``COVER_REACH_M`` (bounds first: most pairs are far apart)?"""
+        if a is None or b is None:
+            return False
+        ax0, ay0, ax1, ay1 = a.bounds
+        bx0, by0, bx1, by1 = b.bounds
+        if ax0 > bx1 + COVER_REACH_M or bx0 > ax1 + COVER_REACH_M or ay0 > by1 + COVER_REACH_M \
+                or by0 > ay1 + COVER_REACH_M:
+            return False
+        return a.distance(b) < COVER_REACH_M
+
     def covering(s: Segment) -> list:
         """Regions of higher segments that may hide part of ``s``."""
-        return [regions[o.id] for o in segs if o.top_m > s.top_m + HEIGHT_STEP_M and regions[o.id] is not None
-                and regions[s.id] is not None and regions[o.id].distance(regions[s.id]) < COVER_REACH_M]
+        return [regions[o.id] for o in segs if o.top_m > s.top_m + HEIGHT_STEP_M and near(regions[o.id], regions[s.id])]
 
     def higher(s: Segment) -> list:
         return [regions[o.id] for o in segs if o.top_m > s.top_m + HEIGHT_STEP_M and regions[o.id] is not None]
 
     def lower_tops(s: Segment) -> list[float]:
-        """Tops of the lower segments next to ``s`` (what it may rest on or stand beside)."""
-        return [o.top_m for o in segs if o.top_m < s.top_m - HEIGHT_STEP_M and regions[o.id] is not None
-                and regions[s.id] is not None and regions[o.id].distance(regions[s.id]) < COVER_REACH_M]
+        """Tops of the segments next to ``s`` more than ``LOWER_SURFACE_MIN_STEP_M`` lower (what
+        it may rest on or stand beside)."""
+        return [o.top_m for o in segs if o.top_m < s.top_m - LOWER_SURFACE_MIN_STEP_M
+                and near(regions[o.id], regions[s.id])]
 
     def fit_segment(s: Segment) -> FootprintFit | None:
         covered = covering(s)
         h_s = flat_h[s.pixels]
         keep = h_s < s.top_m + 2 * HEIGHT_STEP_M
         for top in lower_tops(s):  # readings of a lower surface in the cells of this one's tall walls
-            if s.top_m - top > LOWER_SURFACE_MIN_STEP_M:
-                keep &= np.abs(h_s - top) >= LOWER_SURFACE_TOL_M
+            keep &= np.abs(h_s - top) >= LOWER_SURFACE_TOL_M
         px = s.pixels[keep]
         spacing = float(np.median(flat_depth[px])) / cam.fx if len(px) else 0.002
         covered = shapely.union_all(covered) if covered else None
