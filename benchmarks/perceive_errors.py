@@ -21,7 +21,7 @@ masks of the render:
 * ``thin``, ``touching`` (a neighbour within 6 mm), ``far`` (more than 0.75 m from the camera).
 
 ``--cache DIR`` keeps the rendered, noisy frames (``.npz``) for the next run. Seed 1 is the
-development split; seed 0 the test split (report it, do not tune on it).
+development split (seeds 2 and 3 too, to widen it); seed 0 the test split (report it, do not tune on it).
 """
 
 from __future__ import annotations
