@@ -238,16 +238,23 @@ def _joined_members(tokens: list[str], vocab: SceneVocabulary, db, notes: list[s
         words = set(tokens[clause[0]:clause[1]])
         if words & set(lx.DIRECTION_WORDS) or words & {"same", "colour", "color", "matching"}:
             continue  # "with the bottle behind them", "the cups with the same colour as ...": not members
+        # read without "orderly", "neat" (dropped later): "form an orderly ring" is the pattern even in a
+        # scene with a ring, and its noun is then no member before "with"
+        kept = [j for j in range(clause[0], clause[1]) if tokens[j] not in lx.PATTERN_MODIFIERS]
         try:
-            keys = find_pattern_keys(tokens[clause[0]:clause[1]], vocab, db, [False] * (clause[1] - clause[0]))
+            keys = find_pattern_keys([tokens[j] for j in kept], vocab, db, [False] * len(kept))
         except ParseError:
             continue
         patterns = {m.pattern for _, _, m in keys}
         if not (patterns & _WITH_PATTERNS or ("tower" in patterns and len(lead) == 2)) or "spatial" in patterns:
             continue
+        said = {kept[j] for a, b, _ in keys for j in range(a, b)}
+        if not any(r.end <= s and not said & set(range(r.start, r.end)) for r in refs):
+            continue
         while after.end + 1 < len(tokens) and tokens[after.end] in ("and", ",") and after.end + 1 in starts:
             after = starts[after.end + 1]  # "together with the heart and the star"
-        last = max((r for r in refs if r.end <= s), key=lambda r: r.end)  # the members named before "with"
+        last = max((r for r in refs if r.end <= s and not said & set(range(r.start, r.end))),
+                   key=lambda r: r.end)  # the members named before "with"
         tail = next((t for t in _JOIN_TAILS if tuple(tokens[after.end:after.end + len(t)]) == t), ())
         e = after.end + len(tail)
         loose = tokens[s] == "," and bool(tail)  # "in a line, with the banana as well"

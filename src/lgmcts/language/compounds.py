@@ -216,7 +216,7 @@ def _restated(tokens: list[str], notes: list[str]) -> list[str]:
                 while s > 0 and tokens[s - 1] not in _CLAUSE_BOUNDARY:
                     s -= 1
                 said = [lx.DIRECTION_WORDS[t] for t in tokens[s:k] if t in lx.DIRECTION_WORDS]
-                if not said:  # no relation before it in its clause: left to the clause reader
+                if not said or tokens[k + n:k + n + 1] == ["than"]:  # "closer to the robot than X": its own relation  # no relation before it in its clause: left to the clause reader
                     k += n
                     continue
                 if said[-1] != rel:

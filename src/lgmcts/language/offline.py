@@ -334,13 +334,15 @@ def _line_up_with(unplaced, matched, refs, tokens: list[str]) -> bool:
         and all(t == "up" for t in tokens[before[-1].end:k]) and "up" in tokens[before[-1].end:k]
 
 
+# "..., and I'd like the cups in a row", "and please ...", "and could you ...": a new request begins
+_REQUEST_LEADS = frozenset(("i", "we", "please", "could", "can", "would", "let", "lets"))
 _PATTERN_VERBS = frozenset(("stack", "pile", "line", "make", "build", "form", "create", "heap", "leave", "keep"))
 
 
 def _second_verb(gap: list[str]) -> bool:
     """A second request between two pattern phrases: "another", or ","/"and" before a verb
     ("stack the cups and stack the bowls"); "stack A and B into a tower" has none."""
-    return "another" in gap or any(t in (",", "and") and nxt in (lx.VERBS | _PATTERN_VERBS)
+    return "another" in gap or any(t in (",", "and") and (nxt in (lx.VERBS | _PATTERN_VERBS) or nxt in _REQUEST_LEADS)
                                    for t, nxt in zip(gap, gap[1:]))
 
 
