@@ -18,7 +18,8 @@ evidence. Every rule is data (the tables below) plus the context that licenses i
    relation, "(together / along) with X (as well / too)" after the objects adds X to them ("line up
    the cups together with the bottle" is "line up the cups and the bottle"); "together with" and
    "along with" do so in a tower clause too. A relation in the clause ("with the bottle behind
-   them") or no object after "with" leaves the words alone (refused as before). The joined
+   them") or no object after "with" leaves the words alone (refused as before); the pattern's own
+   noun ("form an orderly ring with X" in a scene with a ring) is never a member. The joined
    members move next to the members named before them ("the phones should end up in a row
    together with the bottle" is "the phones and the bottle should end up in a row").
 6. **Objects added with "too"** after a relation's reference object move as well: "put the star

@@ -20,7 +20,8 @@ words from data (:mod:`lgmcts.language.wordbook`):
    robot's side of" -> "in front of".
 6. **Restated directions** (``restated_directions``): "behind the twine, away from the robot" ->
    "behind the twine"; a restatement of another direction than its clause's relation ("in front
-   of the twine, away from the robot") is a :class:`ParseError`. The same phrases name a side:
+   of the twine, away from the robot") is a :class:`ParseError`; followed by "than" ("closer to the
+   robot than the vase") the phrase is a relation of its own, never a restatement. The same phrases name a side:
    "on the side of the tray (that is) away from the robot" -> "behind the tray"; "on the side of
    the tray" with no such phrase names no side and is refused (an embedding match would pick one).
 7. **"both" after two objects**: "the shampoo and the lotion both behind the razor" -> without
@@ -216,7 +217,9 @@ def _restated(tokens: list[str], notes: list[str]) -> list[str]:
                 while s > 0 and tokens[s - 1] not in _CLAUSE_BOUNDARY:
                     s -= 1
                 said = [lx.DIRECTION_WORDS[t] for t in tokens[s:k] if t in lx.DIRECTION_WORDS]
-                if not said or tokens[k + n:k + n + 1] == ["than"]:  # "closer to the robot than X": its own relation  # no relation before it in its clause: left to the clause reader
+                # no relation before it in its clause, or "closer to the robot than X" (a relation of its
+                # own): left to the clause reader
+                if not said or tokens[k + n:k + n + 1] == ["than"]:
                     k += n
                     continue
                 if said[-1] != rel:

@@ -340,8 +340,9 @@ _PATTERN_VERBS = frozenset(("stack", "pile", "line", "make", "build", "form", "c
 
 
 def _second_verb(gap: list[str]) -> bool:
-    """A second request between two pattern phrases: "another", or ","/"and" before a verb
-    ("stack the cups and stack the bowls"); "stack A and B into a tower" has none."""
+    """A second request between two pattern phrases: "another", or ","/"and" before a verb or a request
+    lead ("stack the cups and stack the bowls", "..., and I'd like the bowls in a stack"); "stack A and B
+    into a tower" has none."""
     return "another" in gap or any(t in (",", "and") and (nxt in (lx.VERBS | _PATTERN_VERBS) or nxt in _REQUEST_LEADS)
                                    for t, nxt in zip(gap, gap[1:]))
 
