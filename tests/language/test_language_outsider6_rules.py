@@ -34,9 +34,20 @@ def test_an_anchor_named_among_the_moved_objects_is_refused(text, scene):
     assert "itself" in refusal_of(text, scene)
 
 
-def test_a_group_word_that_includes_the_anchor_moves_the_others():
-    assert goals_of("put the towels behind the blue towel", BATH) == [spatial([11, 12], "behind", 10)]
-    assert goals_of("put the jars and the sponge in front of the yellow jar", BATH) == [spatial([8, 14], "front", 9)]
+@pytest.mark.parametrize("text", [
+    "put the towels behind the blue towel",
+    "put the jars and the sponge in front of the yellow jar",
+    "could u move all the soap bars to the left of the green soap bar",
+])
+def test_a_group_word_that_includes_a_definite_anchor_is_refused_naming_the_others(text):
+    # the seventh outsider labelled "put the mugs in front of the red mug" a refusal ("itself"); no blind
+    # tester expected "the other mugs"; the refusal names that reading
+    message = refusal_of(text, BATH)
+    assert "itself" in message and "the others" in message
+
+
+def test_a_group_word_with_the_anchor_taken_out_or_chosen_moves_the_others():
+    assert goals_of("put the towels except the blue one behind the blue towel", BATH) == [spatial([11, 12], "behind", 10)]
     # "one cup" as the anchor of the cups: the one the goal does not move is the parser's pick
     assert goals_of("put the cups to the left of one cup", DINNER) == [spatial([11], "left", 10)]
 

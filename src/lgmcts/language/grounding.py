@@ -305,6 +305,6 @@ def _colour_as_noun(tokens: list[str], j: int, j2: int, v: SceneVocabulary, colo
                                  f"or a {as_colour[1]} object ({', '.join(v.scene.obj(k).describe() for k in others)}); "
                                  "the parser will not pick one of the readings.",
                                  remedy=f"Say the noun after the colour, e.g. 'the {as_colour[1]} "
-                                        f"{lx.name_tokens(v.scene.obj(others[0]).name)[-1]}', or use an id.")
+                                        f"{(lx.name_tokens(v.scene.obj(others[0]).name) or ['object'])[-1]}', or use an id.")
             return cut, before, head
     return j2, colors, None

@@ -14,8 +14,10 @@ instruction into goals at once, because choices depend on the whole instruction:
   the relation's direction for the moved objects (their largest diameter plus
   ``ANCHOR_ROOM_MARGIN_M``); the choice and the alternatives are recorded in the evidence;
 * an anchor that is among its goal's moved objects through a group word ("all the cups behind the
-  blue cup") is removed from them; an anchor named on its own among them ("the blue cup and the
-  banana behind the blue cup") is refused: no reading of that makes sense.
+  blue cup") is refused when the anchor is definite (naming the reading "the other cups"), and
+  removed from them when it is "one of" them ("the cups behind one cup"); an anchor named on its own
+  among them ("the blue cup and the banana behind the blue cup") is refused: no reading of that
+  makes sense.
 
 The goals are checked with :func:`lgmcts.patterns.validate_goals`; a failure becomes a
 :class:`ParseError`.
@@ -116,6 +118,8 @@ def resolve(drafts: list[Draft], scene: Scene) -> ParseResult:
             anchor = _anchor(d.anchor, ids, all_moved, scene, notes[k], d.relation)
             if set(ids) != {anchor}:  # alone, it is the refusal below: nothing left to move
                 _refuse_named_anchor(d, anchor, scene)
+            if anchor in ids and d.anchor.mode == "the" and not d.pair_tower and len(ids) > 1:
+                _refuse_group_anchor(d, anchor, ids, scene)
             if anchor in ids:
                 ids = tuple(i for i in ids if i != anchor)
                 notes[k].append(f"the anchor {anchor} is not moved by this goal (removed from its objects)")
@@ -273,6 +277,18 @@ def _refuse_named_anchor(d: Draft, anchor: int, scene: Scene) -> None:
     raise ParseError(f"'{d.clause}': '{named.words}' ({_labels(scene, [anchor])}) is among the objects to move and "
                      f"is also the reference object; it cannot be placed relative to itself ({what}).",
                      remedy=f"Take '{named.words}' out of the objects to move, or name another reference object.")
+
+
+def _refuse_group_anchor(d: Draft, anchor: int, ids: tuple[int, ...], scene: Scene) -> None:
+    """"Put the mugs in front of the red mug": the objects to move include the reference object through
+    a group word. Reading it as "the other mugs" guesses at a sentence the user did not write (blind
+    testers label it a refusal), so the parser names that reading and asks for it instead."""
+    others = [i for i in ids if i != anchor]
+    what = "/".join(d.relation)
+    raise ParseError(f"'{d.clause}': the objects to move ({_labels(scene, ids)}) include the reference object "
+                     f"{_labels(scene, [anchor])}, which cannot be placed relative to itself ({what}). "
+                     f"Readings considered: the others ({_labels(scene, others)}) {what} of it; or a slip.",
+                     remedy="Say which to move, e.g. 'all ... except the ... one', or name the objects to move.")
 
 
 def _labels(scene: Scene, ids) -> str:
