@@ -61,7 +61,10 @@ from lgmcts.scene.shapes import Box, Cylinder, Prism
 TOP_FACE_TOL_M = 0.004  # pixels this close to the top height are the top face (colour)
 SUPPORT_REACH_M = 0.003  # a stacked centre may lie this far outside its support's fitted footprint
 SUPPORT_MIN_SHARE = 0.3  # ... or the object's footprint overlaps its support's by this share of its area
-SATURATED = 250.0  # of 255
+SATURATED = 254.0  # of 255: a channel whose top-face median is this high was clipped by the camera
+# (the median of a clipped channel is 255; of an unclipped one at 250-253 under the 2.5-sigma
+# noise, its value: treating those as clipped, 255 beside channels divided by a gain > 1, tinted
+# a white object blue and named it silver, dev task 110)
 LOCAL_TABLE_PX = 25  # the table within this many pixels of an object sets its light
 TABLE_REFERENCE_RGB = (226.0, 204.0, 166.0)  # our table top under the model's lights (median of a clean render)
 COVER_REACH_M = 0.006  # higher segments this close to a segment may hide part of it
