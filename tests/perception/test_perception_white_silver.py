@@ -39,3 +39,15 @@ def _colour_at(seen_scene, obj):
 def test_white_silver_gray_keep_their_names(seen, obj_id):
     obj = SCENE.obj(obj_id)
     assert _colour_at(seen, obj) == obj.color
+
+
+def test_a_colour_between_white_and_silver_names_its_rival():
+    import numpy as np
+
+    from lgmcts.perception.naming import color_name, color_rival
+
+    # the blue-tinted white the old clipping rule made of dev task 110's white disc
+    lab = np.array([95.1, 3.1, -7.3])
+    assert color_name(lab) == "silver" and color_rival(lab)[0] == "white"
+    assert color_rival(np.array([100.0, 0.0, 0.0])) is None
+    assert color_rival(np.array([57.3, 0.0, 0.0])) is None  # gray itself

@@ -41,6 +41,7 @@ from lgmcts.scene.shapes import Box, Cylinder, Shape
 PALETTE_NAMES = tuple(dict.fromkeys(ELGR_COLORS + HOUSEHOLD_COLORS))  # 14 colours
 RENDER_GAIN = 1.08  # measured: the rendered table top is 8 % brighter than its RGBA (226, 204, 166 vs 209, 189, 153)
 L_WEIGHT = 0.5
+COLOR_MARGIN = 2.0  # weighted CIELAB: a second colour this close to the nearest is within the noise
 KITTING_HEIGHT_TOL_M = 0.005  # flat parts: height within this of 18 mm
 KITTING_MAX_ACROSS_M = 0.065
 BLOCK_MAX_SIDE_M = 0.065  # a small box about as tall as wide is a "block" (a toy cube)
@@ -70,6 +71,19 @@ def color_name(lab: np.ndarray) -> str:
     """The nearest palette colour of a CIELAB colour (3,)."""
     d = color_distances(lab)
     return min(d, key=d.get)
+
+
+def color_rival(lab: np.ndarray) -> tuple[str, float] | None:
+    """The second-nearest palette colour and how much farther it is than the nearest, when
+    that is under ``COLOR_MARGIN`` (the two lie within the noise of the light estimate), else
+    None.
+
+    >>> color_rival(np.array([100.0, 0.0, 0.0])) is None
+    True
+    """
+    d = sorted(color_distances(lab).items(), key=lambda kv: kv[1])
+    gap = d[1][1] - d[0][1]
+    return (d[1][0], gap) if gap < COLOR_MARGIN else None
 
 
 def _log_distance(value: float, lo: float, hi: float) -> float:

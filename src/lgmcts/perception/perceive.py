@@ -48,7 +48,7 @@ from lgmcts.errors import PerceptionError
 from lgmcts.perception.camera import CameraSpec
 from lgmcts.perception.cloud import Plane
 from lgmcts.perception.fit import FootprintFit, fit_footprint
-from lgmcts.perception.naming import color_name, shape_name
+from lgmcts.perception.naming import color_name, color_rival, shape_name
 from lgmcts.perception.segment import (CELL_M, COLOR_EDGE_DE, HEIGHT_STEP_M, L_WEIGHT, MIN_OBJECT_HEIGHT_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
                                        object_pixels, plateaus, segments_from_masks, segments_from_plateaus, shadow_split_pairs,
                                        split_segment, top_view)
@@ -337,7 +337,11 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         height = max(top[sid] - base, 1e-3)
         shape = _with_height(f.shape, height)
         face = s.pixels[np.abs(flat_h[s.pixels] - s.top_m) < TOP_FACE_TOL_M]
-        colour = color_name(_balanced_lab(rgb, face if len(face) else s.pixels, table_px))
+        lab_i = _balanced_lab(rgb, face if len(face) else s.pixels, table_px)
+        colour = color_name(lab_i)
+        if (rival := color_rival(lab_i)) is not None:
+            warnings.append(f"object {id_of[sid]}: {colour} or {rival[0]}: the two colours lie within the noise of "
+                            f"the light estimate here ({rival[1]:.1f} apart in CIELAB); named the nearer")
         label = None
         if labels:
             label = labels.get(str(sid), labels.get(sid))
