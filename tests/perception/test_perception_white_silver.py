@@ -23,6 +23,26 @@ SCENE = Scene(Workspace(), (
 ))
 
 
+# where dev task 54's white letter T was seen as silver (noise seed 54): the clean table there
+# is ~11 % brighter than usual, so the balance divides a clipped white down to L 90
+BRIGHT = Scene(Workspace(), (
+    SceneObject(0, "letter T", "white", kitting_shape("letter T", 0.045), Pose2D(0.379, 0.033, 0.104)),
+    SceneObject(1, "disc", "silver", kitting_shape("disc", 0.045), Pose2D(0.38, 0.12)),
+    SceneObject(2, "disc", "gray", kitting_shape("disc", 0.045), Pose2D(0.38, -0.06)),
+))
+
+
+@pytest.fixture(scope="module")
+def bright_seen():
+    return perceive_frame(add_realistic_noise(render_frame(BRIGHT), seed=54), workspace=BRIGHT.workspace).scene
+
+
+@pytest.mark.parametrize("obj_id", [0, 1, 2])
+def test_white_where_the_light_is_bright_stays_white(bright_seen, obj_id):
+    obj = BRIGHT.obj(obj_id)
+    assert _colour_at(bright_seen, obj) == obj.color
+
+
 @pytest.fixture(scope="module")
 def seen():
     return perceive_frame(add_realistic_noise(render_frame(SCENE), seed=110), workspace=SCENE.workspace).scene

@@ -41,6 +41,7 @@ from lgmcts.scene.shapes import Box, Cylinder, Shape
 PALETTE_NAMES = tuple(dict.fromkeys(ELGR_COLORS + HOUSEHOLD_COLORS))  # 14 colours
 RENDER_GAIN = 1.08  # measured: the rendered table top is 8 % brighter than its RGBA (226, 204, 166 vs 209, 189, 153)
 L_WEIGHT = 0.5
+LIGHT_RANGE = (0.8, 1.25)  # the local light relative to the table's typical one is taken within this
 COLOR_MARGIN = 2.0  # weighted CIELAB: a second colour this close to the nearest is within the noise
 KITTING_HEIGHT_TOL_M = 0.005  # flat parts: height within this of 18 mm
 KITTING_MAX_ACROSS_M = 0.065
@@ -48,32 +49,42 @@ BLOCK_MAX_SIDE_M = 0.065  # a small box about as tall as wide is a "block" (a to
 BLOCK_MIN_RATIO = 0.6
 
 
-@lru_cache(maxsize=1)
-def palette() -> dict[str, np.ndarray]:
+def palette(light: float = 1.0) -> dict[str, np.ndarray]:
     """Colour name -> CIELAB (L 0..100) of its rendered appearance, for the colours of our
-    object catalogues (``PALETTE_NAMES``)."""
+    object catalogues (``PALETTE_NAMES``), after colour balance, where the model's light is
+    ``light`` times its typical brightness: the render clips at full scale *before* the balance
+    divides the light out, so a colour clipped there (white: 0.95 x 1.08 > 1) looks darker by
+    ``1 / light`` after it (dev task 54: a white letter T where the table is 11 % brighter than
+    usual, balanced to L 90, nearer the plain palette's silver than its white)."""
+    return _palette(round(min(max(float(light), LIGHT_RANGE[0]), LIGHT_RANGE[1]), 2))
+
+
+@lru_cache(maxsize=64)
+def _palette(light: float) -> dict[str, np.ndarray]:
     names = list(PALETTE_NAMES)
-    rgb = np.array([[np.clip(np.asarray(COLOR_RGBA[n][:3]) * RENDER_GAIN, 0.0, 1.0) for n in names]], np.float32)
-    lab = cv2.cvtColor(rgb, cv2.COLOR_RGB2Lab)[0]
+    rgb = np.array([[np.clip(np.asarray(COLOR_RGBA[n][:3]) * RENDER_GAIN * light, 0.0, 1.0) / light
+                     for n in names]], np.float32)
+    lab = cv2.cvtColor(np.clip(rgb, 0.0, 1.0), cv2.COLOR_RGB2Lab)[0]
     return dict(zip(names, lab))
 
 
-def color_distances(lab: np.ndarray) -> dict[str, float]:
-    """Weighted CIELAB distance of ``lab`` (3,) to every palette colour."""
+def color_distances(lab: np.ndarray, *, light: float = 1.0) -> dict[str, float]:
+    """Weighted CIELAB distance of ``lab`` (3,) to every palette colour (:func:`palette`)."""
     out = {}
-    for name, ref in palette().items():
+    for name, ref in palette(light).items():
         d = np.asarray(lab, dtype=float) - ref
         out[name] = float(math.sqrt((L_WEIGHT * d[0]) ** 2 + d[1] ** 2 + d[2] ** 2))
     return out
 
 
-def color_name(lab: np.ndarray) -> str:
-    """The nearest palette colour of a CIELAB colour (3,)."""
-    d = color_distances(lab)
+def color_name(lab: np.ndarray, *, light: float = 1.0) -> str:
+    """The nearest palette colour of a CIELAB colour (3,) seen where the light is ``light``
+    times its typical brightness."""
+    d = color_distances(lab, light=light)
     return min(d, key=d.get)
 
 
-def color_rival(lab: np.ndarray) -> tuple[str, float] | None:
+def color_rival(lab: np.ndarray, *, light: float = 1.0) -> tuple[str, float] | None:
     """The second-nearest palette colour and how much farther it is than the nearest, when
     that is under ``COLOR_MARGIN`` (the two lie within the noise of the light estimate), else
     None.
@@ -81,7 +92,7 @@ def color_rival(lab: np.ndarray) -> tuple[str, float] | None:
     >>> color_rival(np.array([100.0, 0.0, 0.0])) is None
     True
     """
-    d = sorted(color_distances(lab).items(), key=lambda kv: kv[1])
+    d = sorted(color_distances(lab, light=light).items(), key=lambda kv: kv[1])
     gap = d[1][1] - d[0][1]
     return (d[1][0], gap) if gap < COLOR_MARGIN else None
 

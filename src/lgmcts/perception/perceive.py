@@ -63,8 +63,7 @@ SUPPORT_REACH_M = 0.003  # a stacked centre may lie this far outside its support
 SUPPORT_MIN_SHARE = 0.3  # ... or the object's footprint overlaps its support's by this share of its area
 SATURATED = 254.0  # of 255: a channel whose top-face median is this high was clipped by the camera
 # (the median of a clipped channel is 255; of an unclipped one at 250-253 under the 2.5-sigma
-# noise, its value: treating those as clipped, 255 beside channels divided by a gain > 1, tinted
-# a white object blue and named it silver, dev task 110)
+# noise, its value; see _balanced_lab for what a clipped channel is taken to be)
 LOCAL_TABLE_PX = 25  # the table within this many pixels of an object sets its light
 TABLE_REFERENCE_RGB = (226.0, 204.0, 166.0)  # our table top under the model's lights (median of a clean render)
 COVER_REACH_M = 0.006  # higher segments this close to a segment may hide part of it
@@ -337,9 +336,9 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         height = max(top[sid] - base, 1e-3)
         shape = _with_height(f.shape, height)
         face = s.pixels[np.abs(flat_h[s.pixels] - s.top_m) < TOP_FACE_TOL_M]
-        lab_i = _balanced_lab(rgb, face if len(face) else s.pixels, table_px)
-        colour = color_name(lab_i)
-        if (rival := color_rival(lab_i)) is not None:
+        lab_i, light_i = _balanced_lab(rgb, face if len(face) else s.pixels, table_px)
+        colour = color_name(lab_i, light=light_i)
+        if (rival := color_rival(lab_i, light=light_i)) is not None:
             warnings.append(f"object {id_of[sid]}: {colour} or {rival[0]}: the two colours lie within the noise of "
                             f"the light estimate here ({rival[1]:.1f} apart in CIELAB); named the nearer")
         label = None
@@ -415,10 +414,12 @@ def _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, cells_po
     return [live.get(s.id, s) for s in segs if s.id in live or s.id not in fits]
 
 
-def _balanced_lab(rgb: np.ndarray, pixels: np.ndarray, table_px: np.ndarray) -> np.ndarray:
+def _balanced_lab(rgb: np.ndarray, pixels: np.ndarray, table_px: np.ndarray) -> tuple[np.ndarray, float]:
     """Median CIELAB of ``pixels`` after dividing out the light: the table around the object,
     against ``TABLE_REFERENCE_RGB``, gives a gain per channel (colour constancy from a reference
-    surface: brighter or warmer light, and the light's fall-off across the table, cancel)."""
+    surface: brighter or warmer light, and the light's fall-off across the table, cancel); and
+    the local light relative to the whole table's (the place's brightness, for
+    :func:`lgmcts.perception.naming.palette`)."""
     h, w = table_px.shape
     rows, cols = np.divmod(pixels, w)
     r0, r1 = max(0, rows.min() - LOCAL_TABLE_PX), min(h, rows.max() + LOCAL_TABLE_PX + 1)
@@ -428,9 +429,20 @@ def _balanced_lab(rgb: np.ndarray, pixels: np.ndarray, table_px: np.ndarray) -> 
     gain = np.ones(3) if len(ref) == 0 else np.median(ref, axis=0) / np.asarray(TABLE_REFERENCE_RGB)
     px = rgb.reshape(-1, 3)[pixels].astype(np.float32)
     raw = np.median(px, axis=0)
-    # a clipped channel was at least this bright under any light: it stays at full scale
-    balanced = np.where(raw >= SATURATED, 255.0, np.clip(raw / np.maximum(gain, 0.2), 0, 255))
-    return lab_image(balanced.reshape(1, 1, 3).astype(np.uint8))[0, 0]
+    gain = np.maximum(gain, 0.2)
+    clipped = raw >= SATURATED
+    balanced = raw / gain
+    if clipped.all():  # brighter than the camera can tell in every channel: full scale
+        balanced = np.full(3, 255.0)
+    elif clipped.any():
+        # a clipped channel was at least 255 / gain bright, and (a near-white object, clipped where
+        # the light is bright) no less than the brightest unclipped one: keeping it at 255 beside
+        # channels divided by a gain > 1 tinted white objects blue, and named them silver
+        balanced[clipped] = np.maximum(255.0 / gain[clipped], balanced[~clipped].max())
+    balanced = np.clip(balanced, 0, 255)
+    whole = rgb[table_px]
+    light = 1.0 if len(ref) == 0 or len(whole) == 0 else float(np.mean(np.median(ref, axis=0) / np.median(whole, axis=0)))
+    return lab_image(balanced.reshape(1, 1, 3).astype(np.uint8))[0, 0], light
 
 
 def wall_base_m(seg: Segment, fit: FootprintFit, obj_px: np.ndarray, flat_pts: np.ndarray,
