@@ -38,7 +38,7 @@ import re
 
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
-from lgmcts.language.mentions import agrees_with_either
+from lgmcts.language.mentions import agrees_with_either, noun_units
 from lgmcts.language.spans import find_refs
 from lgmcts.language.vocabulary import SceneVocabulary
 
@@ -131,19 +131,6 @@ _COMPARE_LAST = frozenset(("of", "in", "with", "match", "matches", "matching", "
 _SAME_AS_PRONOUN = re.compile(r"\b(?:the )?same (?:colou?r|shade|hue) as (it|them)\b(?! (?:is|are|was|were)\b)")
 
 
-def _units(tokens: list[str], refs) -> list[tuple[int, int, bool, tuple]]:
-    """Phrases joined by "and"/"," as one plural unit: ``(start, end, plural, refs)``."""
-    units: list[list] = []
-    for r in refs:
-        gap = tokens[units[-1][-1].end:r.start] if units else []
-        if gap and set(gap) <= {"and", ","} and len(gap) <= 2:
-            units[-1].append(r)
-        else:
-            units.append([r])
-    return [(u[0].start, u[-1].end, len(u) > 1 or u[0].mode == "all" or (u[0].count or 1) > 1, tuple(u))
-            for u in units]
-
-
 def colour_possessives(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
     """"of its colour" -> "of the colour of ANTE" (see the module docstring); "of the same colour as it"
     is read as "of its colour" first."""
@@ -167,7 +154,7 @@ def colour_possessives(tokens: list[str], vocab: SceneVocabulary, notes: list[st
         if narrowed is None:
             continue  # "its colour" narrows no phrase: left to the clause reader, which refuses it
         plural = t == "their"
-        units = [u for u in _units(tokens[s:p], [r for r in refs if r.end <= narrowed.start])
+        units = [u for u in noun_units(tokens[s:p], [r for r in refs if r.end <= narrowed.start])
                  if u[2] == plural or any(agrees_with_either(r) for r in u[3])]
         said = " ".join(tokens[p:p + 2])
         if not units:

@@ -50,7 +50,7 @@ from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
 from lgmcts.language.grounding import ObjectRef, match_reference
 from lgmcts.language.anaphora import colour_possessives, other_noun, possessive_nouns, support_pronouns
-from lgmcts.language.mentions import agrees_with_either, is_source
+from lgmcts.language.mentions import agrees_with_either, is_source, noun_units
 from lgmcts.language.priors_db import prior_database
 from lgmcts.language.rephrase import rephrase
 from lgmcts.language.spans import find_pattern_keys, find_refs
@@ -294,23 +294,8 @@ def _safe(tokens, i, vocab) -> bool:
 
 
 def _units(tokens: list[str], refs: list[ObjectRef]) -> list[tuple[int, int, bool, ObjectRef | None]]:
-    """Noun phrases joined by "and"/"," are one plural unit: ``(start, end, plural, ref or None)``."""
-    units: list[list[ObjectRef]] = []
-    for r in refs:
-        gap = tokens[units[-1][-1].end:r.start] if units else []
-        if gap and set(gap) <= {"and", ","} and len(gap) <= 2:
-            units[-1].append(r)
-        else:
-            units.append([r])
-    out = []
-    for u in units:
-        if len(u) > 1:
-            out.append((u[0].start, u[-1].end, True, None))
-        else:
-            r = u[0]
-            plural = r.mode == "all" or (r.count or 1) > 1 or (r.mode == "choose" and (r.count or 1) > 1)
-            out.append((r.start, r.end, plural, r))
-    return out
+    """:func:`mentions.noun_units` with the one phrase of a unit (None for joined phrases)."""
+    return [(a, b, plural, u[0] if len(u) == 1 else None) for a, b, plural, u in noun_units(tokens, refs)]
 
 
 def _clause_start(tokens: list[str], p: int, boundary: frozenset[str] = _BOUNDARY) -> int:

@@ -73,3 +73,20 @@ def agrees_with_either(ref) -> bool:
     """True for one object named by a plural-only noun ("the secateurs"): "it" and "them" both fit."""
     return ref is not None and len(ref.candidates) == 1 and bool(ref.words) \
         and wordbook.is_plural_only(ref.words.split()[-1])
+
+
+def noun_units(tokens: list[str], refs) -> list[tuple[int, int, bool, tuple]]:
+    """Noun phrases joined by "and"/"," as one plural unit: ``(start, end, plural, refs)``.
+
+    ``refs`` are object references in order (``start``/``end`` token spans); a unit is plural when it
+    joins several phrases or its one phrase means several objects ("all", a number).
+    """
+    units: list[list] = []
+    for r in refs:
+        gap = tokens[units[-1][-1].end:r.start] if units else []
+        if gap and set(gap) <= {"and", ","} and len(gap) <= 2:
+            units[-1].append(r)
+        else:
+            units.append([r])
+    return [(u[0].start, u[-1].end, len(u) > 1 or u[0].mode == "all" or (u[0].count or 1) > 1, tuple(u))
+            for u in units]
