@@ -48,6 +48,8 @@ RECT_PRIOR_SIDE_MARGIN_M = 0.01  # m: the prior's short side stays this far abov
 RECT_SIDE_SPAN_M = 0.08  # m: width of the prior's band on |p1 - p0|
 _POLISH_FACTOR = 3.0  # fits worse than this many tolerances are not refined (clear failures)
 _BOUND_ANGLES = 360  # orientations of the lower bound over [0, pi/2)
+_BOUND_COARSE = 4  # the bound at every 4th of them first (:func:`_bound_exceeds`)
+_BOUND_ROUNDING_M = 1e-12  # m: rounding margin of the comparison of the coarse and the full bound
 _SCAN_ANGLES = 45  # orientations of the coarse scan over [0, pi/2) (2 deg apart)
 _SCAN_THETAS = np.arange(_SCAN_ANGLES) * (math.pi / 2.0 / _SCAN_ANGLES)
 _OFFSET_PASSES = 1  # member/side alternations of the per-side fit
@@ -211,7 +213,7 @@ def _candidate_angles(pts: np.ndarray) -> np.ndarray:
     return a[np.concatenate(([True], a[1:] != a[:-1]))]  # np.unique without its first-call import of numpy.ma
 
 
-def _lower_bound(pts: np.ndarray, centre: np.ndarray | None = None) -> float:
+def _lower_bound(pts: np.ndarray, centre: np.ndarray | None = None, step: int = 1) -> float:
     """A lower bound (m) on the score of every rectangle with sides of any length.
 
     At an orientation ``theta`` let ``[a_min, a_max] x [b_min, b_max]`` be the bounding box of
@@ -219,19 +221,42 @@ def _lower_bound(pts: np.ndarray, centre: np.ndarray | None = None) -> float:
     ``t`` of it, and a centre within ``t`` of its corners), and likewise for the other sides; so
     a centre deeper than ``2 t`` inside the box is farther than ``t`` from every side, and each
     box corner needs a centre within ``2 t`` in both coordinates. That gives a bound at each of
-    ``_BOUND_ANGLES`` orientations; a rectangle at an orientation between two of them scores
-    at least the smaller bound minus how far a centre moves in half a step (``R h / 2``).
+    ``_BOUND_ANGLES`` orientations (every ``step``-th of them); a rectangle at an orientation
+    between two of them scores at least the smaller bound minus how far a centre moves in half
+    a step (``R h / 2``).
     """
+    return _bound_and_radius(pts, centre, step)[0]
+
+
+def _bound_and_radius(pts: np.ndarray, centre: np.ndarray | None, step: int) -> tuple[float, float]:
+    """:func:`_lower_bound` and ``R``, the largest distance of a centre from ``centre`` (m)."""
     h = math.pi / 2.0 / _BOUND_ANGLES
+    if step != 1:
+        h *= step
     centred = pts - (_mean(pts) if centre is None else centre)  # centre: the mean (of all centres)
-    p = (q := rp.frame(centred))[0] * _BOUND_COS + q[1] * _BOUND_SIN  # (u/v, centre, A)
+    p = (q := rp.frame(centred))[0] * _BOUND_COS[::step] + q[1] * _BOUND_SIN[::step]  # (u/v, centre, A)
     off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, A): depths below the box's sides
     np.subtract(p, _MIN(p, axis=1, keepdims=True), out=off[0])
     np.subtract(_MAX(p, axis=1, keepdims=True), p, out=off[1])
     depth = _MAX(_MIN(_MIN(off, axis=0), axis=0), axis=0)
-    corner = _MAX(_MIN(np.maximum(off[:, None, 0], off[None, :, 1]), axis=2).reshape(4, _BOUND_ANGLES), axis=0)
+    corner = _MAX(_MIN(np.maximum(off[:, None, 0], off[None, :, 1]), axis=2).reshape(4, p.shape[2]), axis=0)
     radius = float(np.sqrt((centred * centred).sum(axis=1).max()))
-    return float(0.5 * np.maximum(depth, corner).min() - radius * h / 2.0)
+    return float(0.5 * np.maximum(depth, corner).min() - radius * h / 2.0), radius
+
+
+def _bound_exceeds(pts: np.ndarray, centre: np.ndarray, tol_m: float) -> bool:
+    """``_lower_bound(pts, centre) > tol_m``, the full bound computed only when needed.
+
+    The bound at every ``_BOUND_COARSE``-th orientation comes first (a quarter of the work). The
+    full bound's orientations include those, so its smallest per-orientation bound is no larger,
+    and its correction is smaller by ``(_BOUND_COARSE - 1) R h / 2``: when the coarse bound plus
+    that (and a rounding margin) is within ``tol_m``, so is the full bound, and the answer is no.
+    """
+    coarse, radius = _bound_and_radius(pts, centre, _BOUND_COARSE)
+    slack = (_BOUND_COARSE - 1) * radius * (math.pi / 2.0 / _BOUND_ANGLES) / 2.0
+    if coarse + slack + _BOUND_ROUNDING_M <= tol_m:
+        return False
+    return _lower_bound(pts, centre) > tol_m
 
 
 def _offsets_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -287,7 +312,7 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
 
     Bounded and deterministic: bounding boxes at the candidate orientations first; a best box
     within ``tol_m`` or worse than ``_POLISH_FACTOR * tol_m`` is the answer (a clear pass or a
-    clear failure); so is the box when :func:`_lower_bound` shows that no rectangle can score
+    clear failure); so is the box when :func:`_lower_bound` (:func:`_bound_exceeds`) shows that no rectangle can score
     within ``tol_m``. Otherwise :func:`_refine` searches; its
     result replaces the box if it scores lower. Every returned score is measured on the
     returned rectangle, so a passing fit is a witness.
@@ -303,7 +328,7 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     boxes, scores = _boxes_at(_candidate_angles(pts), rp.frame(distinct))
     order = np.argsort(scores, kind="stable")
     best_f, best = float(scores[order[0]]), boxes[order[0]]
-    if tol_m < best_f <= _POLISH_FACTOR * tol_m and _lower_bound(distinct, _mean(pts)) <= tol_m:
+    if tol_m < best_f <= _POLISH_FACTOR * tol_m and not _bound_exceeds(distinct, _mean(pts), tol_m):
         f, x = _refine(boxes, order, distinct, tol_m)
         if f < best_f:
             best_f, best = f, x

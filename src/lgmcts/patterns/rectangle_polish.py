@@ -37,15 +37,17 @@ NEWTON_STALL_RATIO = 24.0  # ~twice the largest excess / (gain x iterations left
 _MIN, _MAX = np.minimum.reduce, np.maximum.reduce  # as ndarray.min/max, without their Python wrappers
 CORNER_U = np.array([0, 1, 1, 0])  # side index (u0, u1) of each corner's u coordinate
 CORNER_V = np.array([2, 2, 3, 3])  # side index (v0, v1) of each corner's v coordinate
-_SUM = np.add.reduce
+_SUM, _ACCUMULATE = np.add.reduce, np.add.accumulate  # as sum and cumsum, without their Python wrappers
+_DAMPING = NEWTON_DAMPING[:, None]
 _SIDES = np.arange(4)[:, None, None]
 _SIDE_SIGN = np.array([-1.0, 1.0, -1.0, 1.0])[:, None, None]  # d e / d (u0, u1, v0, v1) of each side's offset
 _CORNER_UV = np.array([CORNER_U, CORNER_V])[:, :, None]  # (u/v, corner, 1): the sides at each corner
 _CORNER_ROW = np.tile(np.arange(-4, 0), 2)  # the corner terms are the last 4 rows of a term buffer ...
 _CORNER_COL = 2 + _CORNER_UV.ravel()  # ... and their sides' columns in it ...
 _CORNER_SIGN = np.array([-1.0, 1.0, -1.0, 1.0])[_CORNER_UV]  # ... with d e / d side
-_DE_OF_SIDE = np.array([1, 1, 0, 0])  # d e / d theta of each side from (pu, pv) ...
-_DE_SIGN = np.array([1.0, -1.0, -1.0, 1.0])[:, None, None]  # ... times this sign
+_PS_AXIS = np.array([0, 0, 1, 1, 1, 1, 0, 0])  # (pu, pv) of each side's offset, then of its d e / d theta ...
+_PS_SIGN = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0, -1.0, 1.0])[:, None, None]  # ... times this sign
+_X_SIGN = np.array([1.0, -1.0, 1.0, -1.0])  # (u0, -u1, v0, -v1): e = sign p - sign side
 
 
 def frame(pts: np.ndarray) -> np.ndarray:
@@ -94,38 +96,51 @@ def scores(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None, *, min_s
     return np.maximum(inner, np.sqrt(np.maximum(out2, gap2))) + SHORT_PENALTY * short
 
 
+def _offsets(x: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The signed offsets ``e`` (4, n, S) of the centres from the sides (``pu - u0``, ``u1 - pu``,
+    ``pv - v0``, ``v1 - pv``) and ``d e / d theta`` (4, n, S) of rectangles ``x`` (S, 5) from ``p``
+    (:func:`rotate`), in two products: ``u1 - pu`` is ``(-pu) - (-u1)``, the same rounding."""
+    ps = p[_PS_AXIS] * _PS_SIGN  # (pu, -pu, pv, -pv) and d e / d theta (pv, -pv, -pu, pu)
+    return ps[:4] - (x[:, 1:] * _X_SIGN).T[:, None], ps[4:]
+
+
 def term_rows(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None) -> np.ndarray:
     """The terms of :func:`terms` and their rows in one array (S, n + 4, 7): ``[f, gradient, -1]``;
-    ``p`` as for :func:`scores`."""
+    ``p`` as for :func:`scores`. A transposed view of a (7, n + 4, S) buffer: its rows are filled
+    whole, without transposes."""
     n, n_starts = len(pts), len(x)
-    xt = x.T
     if p is None:
-        p = rotate(frame(pts), xt[0])
-    e = np.empty((4, n, n_starts))  # (side, centre, start)
-    np.subtract(p, xt[1::2, None], out=e[0::2])  # pu - u0, pv - v0
-    np.subtract(xt[2::2, None], p, out=e[1::2])  # u1 - pu, v1 - pv
-    de = p[_DE_OF_SIDE] * _DE_SIGN  # d e / d theta: pv, -pv, -pu, pu
+        p = rotate(frame(pts), x[:, 0])
+    e, de = _offsets(x, p)  # (side, centre, start)
+    bt = np.zeros((7, n + 4, n_starts))  # (f / gradient / -1, term, start)
     # a centre inside: its nearest side; outside: hypot of the offsets below zero
     neg = np.minimum(e, 0.0)
     out = np.sqrt(_SUM(neg * neg, axis=0))
     inside = out == 0.0
     w_pts = np.where(inside, _SIDES == e.argmin(axis=0), neg / np.where(inside, 1.0, out))  # d f / d e
-    buf = np.zeros((n_starts, n + 4, 7))
-    buf[:, :n, 0] = np.where(inside, _MIN(e, axis=0), out).T
-    buf[:, :n, 1] = _SUM(w_pts * de, axis=0).T
-    buf[:, :n, 2:6] = (w_pts * _SIDE_SIGN).T
+    bt[0, :n] = np.where(inside, _MIN(e, axis=0), out)
+    _SUM(w_pts * de, axis=0, out=bt[1, :n])
+    np.multiply(w_pts, _SIDE_SIGN, out=bt[2:6, :n])
     # each corner's nearest centre; the corner gap is hypot of its two offsets there
     sq = e * e
     j = (sq[CORNER_U] + sq[CORNER_V]).argmin(axis=1)  # (corner, S)
-    si = np.arange(n_starts)
+    si = _arange(n_starts)
     g = e[_CORNER_UV, j, si]  # (u/v, corner, S): the offsets of the corner's nearest centre
     gap = np.hypot(g[0], g[1])
-    buf[:, n:, 0] = gap.T
+    bt[0, n:] = gap
     g /= np.where(gap > 0.0, gap, 1.0)  # d gap / d (e_u, e_v)
-    buf[:, n:, 1] = _SUM(g * de[_CORNER_UV, j, si], axis=0).T
-    buf[:, _CORNER_ROW, _CORNER_COL] = (g * _CORNER_SIGN).reshape(8, n_starts).T  # the corners' sides
-    buf[..., 6] = -1.0
-    return buf
+    _SUM(g * de[_CORNER_UV, j, si], axis=0, out=bt[1, n:])
+    bt[_CORNER_COL, _CORNER_ROW] = (g * _CORNER_SIGN).reshape(8, n_starts)  # the corners' sides
+    bt[6] = -1.0
+    return bt.transpose(2, 1, 0)
+
+
+@lru_cache(maxsize=32)
+def _arange(k: int) -> np.ndarray:
+    """``numpy.arange(k)``, cached and read-only."""
+    a = np.arange(k)
+    a.setflags(write=False)
+    return a
 
 
 def terms(x: np.ndarray, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -162,15 +177,15 @@ def newton_steps(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None, *,
     buf = term_rows(x, pts, p)
     k = min(NEWTON_ACTIVE[-1], buf.shape[1])
     top = np.negative(buf[..., 0]).argsort(axis=1, kind="stable")[:, :k]  # (S, k)
-    fa = buf[np.arange(len(x))[:, None], top]  # (S, k, 7): [f, A]
+    fa = buf[_arange(len(x))[:, None], top]  # (S, k, 7): [f, A]
     a = fa[..., 1:]
     ridge, last = _ridge(k)
     gram = np.matmul(a, a.transpose(0, 2, 1))
     gram += ridge
     with np.errstate(invalid="ignore"):  # a factor that fails is NaN: its steps score NaN and are never taken
         zq = _linalg.solve(_linalg.cholesky_lo(gram, signature="d->d"), fa, signature="dd->d")  # (S, k, 7)
-    y = np.cumsum(zq[..., :1] * zq[..., 1:6], axis=1)[:, last]  # (S, M, 5): minus the steps
-    cand = (x[:, None, None, :] - y[:, :, None, :] * NEWTON_DAMPING[:, None]).reshape(-1, 5)
+    y = _ACCUMULATE(zq[..., :1] * zq[..., 1:6], axis=1).take(last, axis=1)  # (S, M, 5): minus the steps
+    cand = (x[:, None, None, :] - y[:, :, None, :] * _DAMPING).reshape(-1, 5)
     # the linear model knows nothing of min_side_m: a side stepped below it is widened
     # about its middle (the score would charge SHORT_PENALTY per metre short)
     short = min_side_m - (cand[:, 2::2] - cand[:, 1::2])  # (N, 2): u, v
@@ -197,6 +212,7 @@ def polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float,
     p = rotate(q, x[:, 0]) if p is None else p  # (u/v, centre, start): moves with its start
     per = len(NEWTON_ACTIVE) * len(NEWTON_DAMPING)
     alive = np.ones(len(x), dtype=bool)
+    every = True  # all starts alive: no gathers
     best = float(_MIN(f))
     for it in range(NEWTON_ITERATIONS):
         if best <= tol_m or best > tol_m + NEWTON_GIVE_UP_M[it]:
@@ -204,24 +220,38 @@ def polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float,
         if it == NEWTON_PRUNE_AT:  # the later iterations refine only the best starts
             keep = f.argsort(kind="stable")[:NEWTON_KEEP]
             x, f, alive, p = x[keep], f[keep], alive[keep], p[:, :, keep]
-        idx = alive.nonzero()[0]
-        if not len(idx):
-            break
-        cand = newton_steps(x[idx], pts, p[:, :, idx], min_side_m=min_side_m)
+            every = bool(alive.all())
+        if every:
+            idx = _arange(len(x))
+            xi, pi, fi = x, p, f
+        else:
+            idx = alive.nonzero()[0]
+            if not len(idx):
+                break
+            xi, pi, fi = x[idx], p[:, :, idx], f[idx]
+        cand = newton_steps(xi, pts, pi, min_side_m=min_side_m)
         pc = rotate(q, cand[:, 0])
         fc = scores(cand, pts, pc, min_side_m=min_side_m).reshape(len(idx), per)
-        fc[np.isnan(fc)] = np.inf  # a degenerate step is never taken
         k = fc.argmin(axis=1)
-        rows = np.arange(len(idx))
+        rows = _arange(len(idx))
         fk = fc[rows, k]
-        better = fk < f[idx]
-        if not better.any():
+        if (fk != fk).any():  # argmin takes a NaN (a degenerate step): never take one
+            fc[np.isnan(fc)] = np.inf
+            k = fc.argmin(axis=1)
+            fk = fc[rows, k]
+        better = fk < fi
+        if better.all():
+            col = rows * per + k
+            x[idx], p[:, :, idx], f[idx] = cand[col], pc[:, :, col], fk
+        elif better.any():
+            moved, col = idx[better], (rows * per + k)[better]
+            x[moved] = cand[col]
+            p[:, :, moved] = pc[:, :, col]
+            f[moved] = fk[better]
+            alive[idx[~better]] = False
+            every = False
+        else:
             break
-        moved, col = idx[better], (rows * per + k)[better]
-        x[moved] = cand[col]
-        p[:, :, moved] = pc[:, :, col]
-        f[moved] = fk[better]
-        alive[idx[~better]] = False
         gain, best = best - float(_MIN(f)), float(_MIN(f))
         if best - tol_m > NEWTON_STALL_RATIO * gain * (NEWTON_ITERATIONS - 1 - it):
             break  # at this pace the iterations left cannot reach the tolerance
