@@ -61,6 +61,7 @@ _MIN, _MAX, _SUM = np.minimum.reduce, np.maximum.reduce, np.add.reduce  # withou
 _CORNER_U, _CORNER_V = rp.CORNER_U, rp.CORNER_V
 _CORNER_U_COL, _CORNER_V_COL = _CORNER_U[:, None], _CORNER_V[:, None]
 _AXIS_OF_SIDE = np.array([0, 0, 1, 1])  # the coordinate (pu, pv) each side bounds
+_KEPT = np.arange(_BOX_KEEP)  # the kept boxes lead the starts of the polish
 
 RECTANGLE_PHRASES = (
     "rectangle", "a rectangle", "in a rectangle", "arrange them in a rectangle", "form a rectangle",
@@ -202,15 +203,20 @@ def _candidate_angles(pts: np.ndarray) -> np.ndarray:
     the principal axis, and 0; sorted, duplicates (to 1e-12) removed."""
     i, j = _pairs(len(pts))
     d = pts[j] - pts[i]
-    d = d[(d * d).sum(axis=1) > 1e-12]
-    angles = [np.arctan2(d[:, 1], d[:, 0]) % (math.pi / 2.0)]
+    d = d[_SUM(d * d, axis=1) > 1e-12]
+    a = np.empty(len(d) + 2)  # the pairs, the principal axis (or a second 0) and 0
+    np.remainder(np.arctan2(d[:, 1], d[:, 0], out=a[:-2]), math.pi / 2.0, out=a[:-2])
+    a[-2:] = 0.0
     centred = pts - _mean(pts)
-    if np.any(centred):  # the principal axis, in closed form (as lgmcts.patterns.fitting.fit_line)
+    if centred.any():  # the principal axis, in closed form (as lgmcts.patterns.fitting.fit_line)
         x, y = centred[:, 0], centred[:, 1]
-        angles.append(np.array([0.5 * math.atan2(2.0 * float(x @ y), float(x @ x) - float(y @ y)) % (math.pi / 2.0)]))
-    angles.append(np.zeros(1))
-    a = np.sort(np.round(np.concatenate(angles), 12))
-    return a[np.concatenate(([True], a[1:] != a[:-1]))]  # np.unique without its first-call import of numpy.ma
+        a[-2] = 0.5 * math.atan2(2.0 * float(x @ y), float(x @ x) - float(y @ y)) % (math.pi / 2.0)
+    a = a.round(12)
+    a.sort()
+    keep = np.empty(len(a), dtype=bool)  # np.unique without its first-call import of numpy.ma
+    keep[0] = True
+    np.not_equal(a[1:], a[:-1], out=keep[1:])
+    return a[keep]
 
 
 def _lower_bound(pts: np.ndarray, centre: np.ndarray | None = None, step: int = 1) -> float:
@@ -268,7 +274,8 @@ def _offsets_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarr
     pu, pv = p
     vals = p[_AXIS_OF_SIDE]  # (side, centre, A)
     lo, hi = _MIN(p, axis=1), _MAX(p, axis=1)
-    off = np.stack([lo[0], hi[0], lo[1], hi[1]])[:, None]  # (side, 1, A)
+    off = np.empty((4, 1, len(thetas)))  # (side, 1, A): u0 u1 v0 v1
+    off[0::2, 0], off[1::2, 0] = lo, hi
     cols = np.arange(len(thetas))
     for _ in range(_OFFSET_PASSES):  # members from the current sides, then the sides from the members
         dist = np.abs(vals - off)
@@ -284,20 +291,24 @@ def _offsets_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return x, p
 
 
-def _refine(boxes: np.ndarray, order: np.ndarray, pts: np.ndarray, tol_m: float) -> tuple[float, np.ndarray]:
+def _refine(boxes: np.ndarray, order: np.ndarray, pts: np.ndarray, tol_m: float,
+            q: np.ndarray | None = None) -> tuple[float, np.ndarray]:
     """The best rectangle found by a bounded search: :func:`~lgmcts.patterns.rectangle_polish.polish`
     from the ``_BOX_KEEP``
     best bounding boxes and the ``_SCAN_KEEP`` best rectangles with per-side minimax offsets
-    (:func:`_offsets_at`) at those boxes' orientations and ``_SCAN_ANGLES`` evenly spaced ones."""
+    (:func:`_offsets_at`) at those boxes' orientations and ``_SCAN_ANGLES`` evenly spaced ones;
+    ``q``: ``rectangle_polish.frame(pts)``, if the caller has it."""
+    if q is None:
+        q = rp.frame(pts)
     kept = boxes[order[:_BOX_KEEP]]
-    thetas = np.concatenate([kept[:, 0], _SCAN_THETAS])
-    scan, p = _offsets_at(thetas, rp.frame(pts))
-    x = np.vstack([kept, scan])
-    p = np.concatenate([p[:, :, :len(kept)], p], axis=2)  # the kept boxes' frames lead the scan's
+    thetas = np.concatenate((kept[:, 0], _SCAN_THETAS))
+    scan, p = _offsets_at(thetas, q)
+    x = np.concatenate((kept, scan))
+    p = np.concatenate((p[:, :, :len(kept)], p), axis=2)  # the kept boxes' frames lead the scan's
     f = rp.scores(x, pts, p, min_side_m=RECT_MIN_SIDE_M)  # the kept boxes and the scan in one batch
     top = len(kept) + f[len(kept):].argsort(kind="stable")[:_SCAN_KEEP]
-    starts = np.concatenate([np.arange(len(kept)), top])
-    return rp.polish(x[starts], f[starts], pts, tol_m, p[:, :, starts], min_side_m=RECT_MIN_SIDE_M)
+    starts = np.concatenate((_KEPT[:len(kept)], top))
+    return rp.polish(x[starts], f[starts], pts, tol_m, p[:, :, starts], min_side_m=RECT_MIN_SIDE_M, q=q)
 
 
 def _distinct(pts: np.ndarray) -> np.ndarray:
@@ -325,19 +336,21 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     origin = _mean(world)
     pts = world - origin  # rotations about the centroid: the orientation does not move the rectangle
     distinct = _distinct(pts)  # the scores take maxima and minima over centres: a repeated centre changes none
-    boxes, scores = _boxes_at(_candidate_angles(pts), rp.frame(distinct))
+    q = rp.frame(distinct)
+    boxes, scores = _boxes_at(_candidate_angles(pts), q)
     order = np.argsort(scores, kind="stable")
     best_f, best = float(scores[order[0]]), boxes[order[0]]
     if tol_m < best_f <= _POLISH_FACTOR * tol_m and not _bound_exceeds(distinct, _mean(pts), tol_m):
-        f, x = _refine(boxes, order, distinct, tol_m)
+        f, x = _refine(boxes, order, distinct, tol_m, q)
         if f < best_f:
             best_f, best = f, x
-    boundary, gaps, nearest, cu, cv = _measure(best, pts)
-    theta = float(best[0])
+    boundary, gaps, nearest, _, _ = _measure(best, pts)
+    theta, u0, u1, v0, v1 = best.tolist()
     c, s = math.cos(theta), math.sin(theta)
-    corners = np.column_stack([cu * c - cv * s, cu * s + cv * c]) + origin
-    return RectangleFit(corners, theta, (float(best[2] - best[1]), float(best[4] - best[3])), boundary, gaps,
-                        nearest, float(max(boundary.max(), gaps.max())))
+    ox, oy = origin.tolist()
+    corners = np.array([[u * c - v * s + ox, u * s + v * c + oy] for u, v in ((u0, v0), (u1, v0), (u1, v1), (u0, v1))])
+    return RectangleFit(corners, theta, (u1 - u0, v1 - v0), boundary, gaps, nearest,
+                        max(float(_MAX(boundary)), float(_MAX(gaps))))
 
 
 def check_rectangle(goal: Goal, scene: Scene, tol_m: float = RECT_TOL_M) -> CheckResult:

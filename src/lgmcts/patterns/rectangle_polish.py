@@ -48,6 +48,8 @@ _CORNER_SIGN = np.array([-1.0, 1.0, -1.0, 1.0])[_CORNER_UV]  # ... with d e / d 
 _PS_AXIS = np.array([0, 0, 1, 1, 1, 1, 0, 0])  # (pu, pv) of each side's offset, then of its d e / d theta ...
 _PS_SIGN = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0, -1.0, 1.0])[:, None, None]  # ... times this sign
 _X_SIGN = np.array([1.0, -1.0, 1.0, -1.0])  # (u0, -u1, v0, -v1): e = sign p - sign side
+_UV_CORNER = np.array([0, 2, 3, 1])  # the corners in (u side, v side) order (u0 v0, u0 v1, u1 v0, u1 v1) -> 0..3
+_CORNER_PS = np.concatenate([_CORNER_UV, _CORNER_UV + 4])  # (4, corner, 1): rows of e, then of d e / d theta
 
 
 def frame(pts: np.ndarray) -> np.ndarray:
@@ -92,7 +94,7 @@ def scores(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None, *, min_s
     out2 = _MAX(d[0] + d[1], axis=0)  # squared distance of the farthest centre outside
     off *= off
     gap2 = _MAX(_MIN(off[:, None, 0] + off[None, :, 1], axis=2).reshape(4, len(x)), axis=0)  # worst corner
-    short = np.maximum(0.0, min_side_m - (xt[2] - xt[1])) + np.maximum(0.0, min_side_m - (xt[4] - xt[3]))
+    short = _SUM(np.maximum(min_side_m - (xt[2::2] - xt[1::2]), 0.0), axis=0)  # u and v sides
     return np.maximum(inner, np.sqrt(np.maximum(out2, gap2))) + SHORT_PENALTY * short
 
 
@@ -111,26 +113,26 @@ def term_rows(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None) -> np
     n, n_starts = len(pts), len(x)
     if p is None:
         p = rotate(frame(pts), x[:, 0])
-    e, de = _offsets(x, p)  # (side, centre, start)
+    ps = p[_PS_AXIS] * _PS_SIGN  # (pu, -pu, pv, -pv) and d e / d theta (pv, -pv, -pu, pu) (:func:`_offsets`)
+    ps[:4] -= (x[:, 1:] * _X_SIGN).T[:, None]
+    e, de = ps[:4], ps[4:]  # (side, centre, start)
     bt = np.zeros((7, n + 4, n_starts))  # (f / gradient / -1, term, start)
     # a centre inside: its nearest side; outside: hypot of the offsets below zero
     neg = np.minimum(e, 0.0)
-    out = np.sqrt(_SUM(neg * neg, axis=0))
+    out = np.sqrt(_SUM(neg * neg, axis=0), out=bt[0, :n])
     inside = out == 0.0
     w_pts = np.where(inside, _SIDES == e.argmin(axis=0), neg / np.where(inside, 1.0, out))  # d f / d e
-    bt[0, :n] = np.where(inside, _MIN(e, axis=0), out)
+    np.copyto(out, _MIN(e, axis=0), where=inside)  # the term of a centre inside: its nearest side
     _SUM(w_pts * de, axis=0, out=bt[1, :n])
     np.multiply(w_pts, _SIDE_SIGN, out=bt[2:6, :n])
     # each corner's nearest centre; the corner gap is hypot of its two offsets there
     sq = e * e
-    j = (sq[CORNER_U] + sq[CORNER_V]).argmin(axis=1)  # (corner, S)
-    si = _arange(n_starts)
-    g = e[_CORNER_UV, j, si]  # (u/v, corner, S): the offsets of the corner's nearest centre
-    gap = np.hypot(g[0], g[1])
-    bt[0, n:] = gap
-    g /= np.where(gap > 0.0, gap, 1.0)  # d gap / d (e_u, e_v)
-    _SUM(g * de[_CORNER_UV, j, si], axis=0, out=bt[1, n:])
-    bt[_CORNER_COL, _CORNER_ROW] = (g * _CORNER_SIGN).reshape(8, n_starts)  # the corners' sides
+    j = (sq[:2, None] + sq[None, 2:]).reshape(4, n, n_starts).argmin(axis=1)[_UV_CORNER]  # (corner, S)
+    g = ps[_CORNER_PS, j, _arange(n_starts)]  # (u/v offset, u/v d/dtheta, corner, S) of its nearest centre
+    gap = np.hypot(g[0], g[1], out=bt[0, n:])
+    np.divide(g[:2], gap, out=g[:2], where=gap > 0.0)  # d gap / d (e_u, e_v) (0 at a gap of 0)
+    _SUM(g[:2] * g[2:], axis=0, out=bt[1, n:])
+    bt[_CORNER_COL, _CORNER_ROW] = (g[:2] * _CORNER_SIGN).reshape(8, n_starts)  # the corners' sides
     bt[6] = -1.0
     return bt.transpose(2, 1, 0)
 
@@ -172,6 +174,7 @@ def newton_steps(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None, *,
     One Cholesky factor serves every ``m``: with ``A A^T + eps I = L L^T`` over the ``k``
     largest terms (rows ``[g_k, -1]``), the solution on the first ``m`` rows is
     ``A_m^T (A_m A_m^T + eps I)^-1 (-f_m) = -sum_{i < m} q_i z_i`` with ``[z | Q] = L^-1 [f | A]``
+    (``Q`` without its last column: the steps need only the gradient part)
     (the leading block of ``L`` factors the leading block of ``A A^T``).
     """
     buf = term_rows(x, pts, p)
@@ -183,8 +186,8 @@ def newton_steps(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None, *,
     gram = np.matmul(a, a.transpose(0, 2, 1))
     gram += ridge
     with np.errstate(invalid="ignore"):  # a factor that fails is NaN: its steps score NaN and are never taken
-        zq = _linalg.solve(_linalg.cholesky_lo(gram, signature="d->d"), fa, signature="dd->d")  # (S, k, 7)
-    y = _ACCUMULATE(zq[..., :1] * zq[..., 1:6], axis=1).take(last, axis=1)  # (S, M, 5): minus the steps
+        zq = _linalg.solve(_linalg.cholesky_lo(gram, signature="d->d"), fa[..., :6], signature="dd->d")  # (S, k, 6)
+    y = _ACCUMULATE(zq[..., :1] * zq[..., 1:], axis=1).take(last, axis=1)  # (S, M, 5): minus the steps
     cand = (x[:, None, None, :] - y[:, :, None, :] * _DAMPING).reshape(-1, 5)
     # the linear model knows nothing of min_side_m: a side stepped below it is widened
     # about its middle (the score would charge SHORT_PENALTY per metre short)
@@ -197,7 +200,7 @@ def newton_steps(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None, *,
 
 
 def polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float,
-           p: np.ndarray | None = None, *, min_side_m: float) -> tuple[float, np.ndarray]:
+           p: np.ndarray | None = None, *, min_side_m: float, q: np.ndarray | None = None) -> tuple[float, np.ndarray]:
     """Gauss-Newton for the minimax score from each start (S, 5) with score ``f`` (S,), all
     starts in one batch: each iteration scores every start's :func:`newton_steps` and moves
     the start to the best where that is better; a start that did not move would compute the
@@ -206,9 +209,10 @@ def polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float,
     score is within ``tol_m`` (a witness), no start moves, the best is further above ``tol_m``
     than ``NEWTON_GIVE_UP_M`` allows at this iteration, or further above it than
     ``NEWTON_STALL_RATIO`` times its last gain times the iterations left. Deterministic.
-    ``p``: the centres in the starts' frames (as for :func:`scores`), if the caller has them."""
+    ``p``: the centres in the starts' frames (as for :func:`scores`), and ``q``: ``frame(pts)``, if the caller has them."""
     x, f = np.array(starts, dtype=float), np.array(f, dtype=float)
-    q = frame(pts)
+    if q is None:
+        q = frame(pts)
     p = rotate(q, x[:, 0]) if p is None else p  # (u/v, centre, start): moves with its start
     per = len(NEWTON_ACTIVE) * len(NEWTON_DAMPING)
     alive = np.ones(len(x), dtype=bool)
@@ -235,7 +239,8 @@ def polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float,
         k = fc.argmin(axis=1)
         rows = _arange(len(idx))
         fk = fc[rows, k]
-        if (fk != fk).any():  # argmin takes a NaN (a degenerate step): never take one
+        total = _SUM(fk, axis=None)
+        if total != total:  # argmin takes a NaN (a degenerate step): never take one
             fc[np.isnan(fc)] = np.inf
             k = fc.argmin(axis=1)
             fk = fc[rows, k]
