@@ -247,7 +247,10 @@ def polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float,
         better = fk < fi
         if better.all():
             col = rows * per + k
-            x[idx], p[:, :, idx], f[idx] = cand[col], pc[:, :, col], fk
+            if every:  # every start moves: the winners are the new arrays
+                x, p, f = cand[col], pc[:, :, col], fk
+            else:
+                x[idx], p[:, :, idx], f[idx] = cand[col], pc[:, :, col], fk
         elif better.any():
             moved, col = idx[better], (rows * per + k)[better]
             x[moved] = cand[col]

@@ -1,0 +1,156 @@
+"""The fast paths of the rectangle fit against plain versions written here: the terms of the
+score (every centre's distance to the boundary, every corner's gap) from a per-centre loop, the
+polish against the loop its docstring describes (alive starts, pruning, every stop rule), and the
+two-stage lower bound against the full one."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from lgmcts.patterns import RECT_MIN_SIDE_M, RECT_TOL_M
+from lgmcts.patterns import rectangle as rect_mod
+from lgmcts.patterns import rectangle_polish as rp
+
+STORED = json.loads((Path(__file__).parents[1] / "data" / "rectangle_fit_old_verdicts.json").read_text())
+
+
+def plain_terms(x: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Every term (n + 4,) of rectangle ``x = (theta, u0, u1, v0, v1)``, one centre at a time."""
+    theta, u0, u1, v0, v1 = x
+    c, s = math.cos(theta), math.sin(theta)
+    uv = [(px * c + py * s, py * c - px * s) for px, py in pts]
+    out = []
+    for pu, pv in uv:
+        if u0 <= pu <= u1 and v0 <= pv <= v1:
+            out.append(min(pu - u0, u1 - pu, pv - v0, v1 - pv))
+        else:
+            out.append(math.hypot(max(u0 - pu, pu - u1, 0.0), max(v0 - pv, pv - v1, 0.0)))
+    for cu, cv in ((u0, v0), (u1, v0), (u1, v1), (u0, v1)):
+        out.append(min(math.hypot(pu - cu, pv - cv) for pu, pv in uv))
+    return np.array(out)
+
+
+def random_case(rng: np.random.Generator, n: int, n_starts: int) -> tuple[np.ndarray, np.ndarray]:
+    """Centres (some on a 1 cm grid, so some coincide) and rectangles around them, some of them
+    the bounding boxes (a centre on two sides at once: ties of the nearest side)."""
+    pts = rng.uniform(-0.15, 0.15, (n, 2))
+    if rng.uniform() < 0.3:
+        pts = np.round(pts, 2)
+    x = np.c_[rng.uniform(0.0, math.pi / 2, n_starts), -0.1 + rng.normal(0, 0.03, n_starts),
+              0.1 + rng.normal(0, 0.03, n_starts), -0.08 + rng.normal(0, 0.03, n_starts),
+              0.09 + rng.normal(0, 0.03, n_starts)]
+    if rng.uniform() < 0.3:
+        p = rp.rotate(rp.frame(pts), x[:, 0])
+        x[:, 1], x[:, 2], x[:, 3], x[:, 4] = p[0].min(0), p[0].max(0), p[1].min(0), p[1].max(0)
+    return pts, x
+
+
+def test_the_terms_are_every_centres_distance_and_every_corners_gap():
+    rng = np.random.default_rng(21)
+    for _ in range(300):
+        pts, x = random_case(rng, int(rng.integers(1, 13)), int(rng.integers(1, 7)))
+        f, rows = rp.terms(x, pts)
+        assert f.shape == (len(x), len(pts) + 4) and rows.shape == (len(x), len(pts) + 4, 6)
+        for k in range(len(x)):
+            assert np.allclose(f[k], plain_terms(x[k], pts), rtol=0.0, atol=1e-15)
+        assert np.all(rows[..., 5] == -1.0)
+        # a corner term depends on its own two sides only, a centre term on at most two sides
+        corner_sides = np.abs(rows[:, len(pts):, 1:5]) > 0
+        allowed = np.zeros((4, 4), dtype=bool)
+        allowed[np.arange(4), rp.CORNER_U] = allowed[np.arange(4), rp.CORNER_V] = True  # (corner, side)
+        assert not np.any(corner_sides & ~allowed)
+        assert np.all((np.abs(rows[:, :len(pts), 1:5]) > 0).sum(axis=2) <= 2)
+
+
+def plain_polish(starts, f, pts, tol_m):
+    """The loop of :func:`rectangle_polish.polish` as its docstring tells it, with an alive mask
+    and gathers throughout. Returns the best score and rectangle, and how many iterations moved
+    only some of the starts, and how many start-iterations it ran."""
+    x, f = np.array(starts, dtype=float), np.array(f, dtype=float)
+    per = len(rp.NEWTON_ACTIVE) * len(rp.NEWTON_DAMPING)
+    alive = np.ones(len(x), dtype=bool)
+    best, partial, rows = float(f.min()), 0, 0
+    for it in range(rp.NEWTON_ITERATIONS):
+        if best <= tol_m or best > tol_m + rp.NEWTON_GIVE_UP_M[it]:
+            break
+        if it == rp.NEWTON_PRUNE_AT:
+            keep = np.argsort(f, kind="stable")[:rp.NEWTON_KEEP]
+            x, f, alive = x[keep], f[keep], alive[keep]
+        idx = np.flatnonzero(alive)
+        if len(idx) == 0:
+            break
+        rows += len(idx)
+        cand = rp.newton_steps(x[idx], pts, min_side_m=RECT_MIN_SIDE_M)
+        fc = rp.scores(cand, pts, min_side_m=RECT_MIN_SIDE_M).reshape(len(idx), per)
+        fc[np.isnan(fc)] = np.inf
+        k = fc.argmin(axis=1)
+        fk = fc[np.arange(len(idx)), k]
+        better = fk < f[idx]
+        if not better.any():
+            break
+        partial += not better.all()
+        x[idx[better]] = cand[(np.arange(len(idx)) * per + k)[better]]
+        f[idx[better]] = fk[better]
+        alive[idx[~better]] = False
+        gain, best = best - float(f.min()), float(f.min())
+        if best - tol_m > rp.NEWTON_STALL_RATIO * gain * (rp.NEWTON_ITERATIONS - 1 - it):
+            break
+    i = int(np.argmin(f))
+    return float(f[i]), x[i], partial, rows
+
+
+def test_the_polish_is_the_loop_its_docstring_describes(monkeypatch):
+    # the polish as the fit calls it (its starts on the stored cases), and from random starts
+    calls = []
+    real = rp.polish
+
+    def recording(starts, f, pts, tol_m, p=None, **kwargs):
+        calls.append((np.array(starts), np.array(f), pts, tol_m))
+        return real(starts, f, pts, tol_m, p, **kwargs)
+
+    monkeypatch.setattr(rp, "polish", recording)
+    for case in STORED["cases"]:
+        rect_mod.fit_rectangle(np.array(case["points"]))
+    monkeypatch.undo()
+    rng = np.random.default_rng(22)
+    for _ in range(60):
+        pts, x = random_case(rng, int(rng.integers(4, 13)), int(rng.integers(1, 7)))
+        f = rp.scores(x, pts, min_side_m=RECT_MIN_SIDE_M)
+        calls += [(x, f, pts, RECT_TOL_M), (x, f, pts, 0.0)]
+        # a copy of the first start said to score what its best step scores: the first moves, the
+        # copy stops (its steps are no better) while the search goes on
+        first = rp.scores(rp.newton_steps(x[:1], pts, min_side_m=RECT_MIN_SIDE_M), pts, min_side_m=RECT_MIN_SIDE_M)
+        if first.min() < f[0]:
+            f2 = np.r_[f[0], first.min(), f[1:]]
+            calls.append((np.vstack([x[:1], x]), f2, pts, float(f2.min()) - 2e-3))  # a tolerance close by
+    partial = 0
+    steps = rp.newton_steps
+    for x, f, pts, tol_m in calls:
+        want, want_x, moved_some, want_rows = plain_polish(x, f, pts, tol_m)
+        rows = []
+        monkeypatch.setattr(rp, "newton_steps", lambda x, *a, **k: rows.append(len(x)) or steps(x, *a, **k))
+        got, got_x = rp.polish(x, f, pts, tol_m, min_side_m=RECT_MIN_SIDE_M)
+        monkeypatch.undo()
+        assert got == want and np.array_equal(got_x, want_x)
+        assert sum(rows) == want_rows  # a start that did not move is not stepped again
+        partial += moved_some
+    assert len(calls) > 200 and partial > 10  # the path where only some starts move was taken
+
+
+def test_the_two_stage_bound_decides_as_the_full_bound():
+    rng = np.random.default_rng(23)
+    sets = [np.array(c["points"]) for c in STORED["cases"][:120]]
+    sets += [rng.uniform(-0.2, 0.2, (int(rng.integers(3, 13)), 2)) for _ in range(60)]
+    for pts in sets:
+        centre = pts.mean(axis=0)
+        full = rect_mod._lower_bound(pts, centre)
+        for tol_m in (full - 1e-9, full + 1e-9, full - 1e-4, full + 1e-4, RECT_TOL_M):
+            assert rect_mod._bound_exceeds(pts, centre, tol_m) is bool(full > tol_m), (full, tol_m)
+        # the coarse bound is itself a bound: never above the full one plus its larger correction
+        coarse, radius = rect_mod._bound_and_radius(pts, centre, rect_mod._BOUND_COARSE)
+        h = math.pi / 2.0 / rect_mod._BOUND_ANGLES
+        assert full <= coarse + (rect_mod._BOUND_COARSE - 1) * radius * h / 2.0 + 1e-12
