@@ -177,7 +177,8 @@ def _boxes_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray
     off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, A)
     np.subtract(p, lo[:, None], out=off[0])
     np.subtract(hi[:, None], p, out=off[1])
-    boundary = _MAX(_MIN(_MIN(off, axis=0), axis=0), axis=0)  # deepest centre
+    d = np.minimum(off[0], off[1])  # (u/v, centre, A)
+    boundary = _MAX(np.minimum(d[0], d[1]), axis=0)  # deepest centre
     off *= off
     gap2 = _MAX(_MIN(off[:, None, 0] + off[None, :, 1], axis=2).reshape(4, len(thetas)), axis=0)  # worst corner
     short = np.maximum(0.0, RECT_MIN_SIDE_M - (hi - lo))
@@ -244,10 +245,11 @@ def _bound_and_radius(pts: np.ndarray, centre: np.ndarray | None, step: int) -> 
     off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, A): depths below the box's sides
     np.subtract(p, _MIN(p, axis=1, keepdims=True), out=off[0])
     np.subtract(_MAX(p, axis=1, keepdims=True), p, out=off[1])
-    depth = _MAX(_MIN(_MIN(off, axis=0), axis=0), axis=0)
+    d = np.minimum(off[0], off[1])  # (u/v, centre, A)
+    depth = _MAX(np.minimum(d[0], d[1]), axis=0)
     corner = _MAX(_MIN(np.maximum(off[:, None, 0], off[None, :, 1]), axis=2).reshape(4, p.shape[2]), axis=0)
-    radius = float(np.sqrt((centred * centred).sum(axis=1).max()))
-    return float(0.5 * np.maximum(depth, corner).min() - radius * h / 2.0), radius
+    radius = math.sqrt(float(_MAX(_SUM(centred * centred, axis=1))))
+    return float(0.5 * _MIN(np.maximum(depth, corner)) - radius * h / 2.0), radius
 
 
 def _bound_exceeds(pts: np.ndarray, centre: np.ndarray, tol_m: float) -> bool:
@@ -338,7 +340,7 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     distinct = _distinct(pts)  # the scores take maxima and minima over centres: a repeated centre changes none
     q = rp.frame(distinct)
     boxes, scores = _boxes_at(_candidate_angles(pts), q)
-    order = np.argsort(scores, kind="stable")
+    order = scores.argsort(kind="stable")
     best_f, best = float(scores[order[0]]), boxes[order[0]]
     if tol_m < best_f <= _POLISH_FACTOR * tol_m and not _bound_exceeds(distinct, _mean(pts), tol_m):
         f, x = _refine(boxes, order, distinct, tol_m, q)

@@ -87,15 +87,17 @@ def scores(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None, *, min_s
     off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, rectangle); reductions over the centres
     np.subtract(p, xt[1::2, None], out=off[0])  # pu - u0, pv - v0
     np.subtract(xt[2::2, None], p, out=off[1])  # u1 - pu, v1 - pv
+    n = p.shape[1]
     d = np.minimum(off[0], off[1])  # (u/v, centre, rectangle): >= 0 inside the slab
     inner = _MAX(np.maximum(np.minimum(d[0], d[1]), 0.0), axis=0)  # deepest centre inside the rectangle
     np.minimum(d, 0.0, out=d)
     d *= d
-    out2 = _MAX(d[0] + d[1], axis=0)  # squared distance of the farthest centre outside
+    sq = np.empty((n + 4, len(x)))  # squared distances: each centre outside, then each corner's gap
+    np.add(d[0], d[1], out=sq[:n])
     off *= off
-    gap2 = _MAX(_MIN(off[:, None, 0] + off[None, :, 1], axis=2).reshape(4, len(x)), axis=0)  # worst corner
-    short = _SUM(np.maximum(min_side_m - (xt[2::2] - xt[1::2]), 0.0), axis=0)  # u and v sides
-    return np.maximum(inner, np.sqrt(np.maximum(out2, gap2))) + SHORT_PENALTY * short
+    _MIN(off[:, None, 0] + off[None, :, 1], axis=2, out=sq[n:].reshape(2, 2, len(x)))
+    short = np.maximum(min_side_m - (xt[2::2] - xt[1::2]), 0.0)  # u and v sides
+    return np.maximum(inner, np.sqrt(_MAX(sq, axis=0))) + SHORT_PENALTY * (short[0] + short[1])
 
 
 def _offsets(x: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -239,19 +241,21 @@ def polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float,
         k = fc.argmin(axis=1)
         rows = _arange(len(idx))
         fk = fc[rows, k]
-        total = _SUM(fk, axis=None)
-        if total != total:  # argmin takes a NaN (a degenerate step): never take one
+        fkl = fk.tolist()  # (the few starts' bookkeeping in Python: cheaper than numpy calls)
+        if any(v != v for v in fkl):  # argmin takes a NaN (a degenerate step): never take one
             fc[np.isnan(fc)] = np.inf
             k = fc.argmin(axis=1)
             fk = fc[rows, k]
-        better = fk < fi
-        if better.all():
+            fkl = fk.tolist()
+        moves = [a < b for a, b in zip(fkl, fi.tolist())]
+        if all(moves):
             col = rows * per + k
             if every:  # every start moves: the winners are the new arrays
                 x, p, f = cand[col], pc[:, :, col], fk
             else:
                 x[idx], p[:, :, idx], f[idx] = cand[col], pc[:, :, col], fk
-        elif better.any():
+        elif any(moves):
+            better = np.array(moves)
             moved, col = idx[better], (rows * per + k)[better]
             x[moved] = cand[col]
             p[:, :, moved] = pc[:, :, col]
@@ -260,7 +264,8 @@ def polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float,
             every = False
         else:
             break
-        gain, best = best - float(_MIN(f)), float(_MIN(f))
+        low = float(_MIN(f))
+        gain, best = best - low, low
         if best - tol_m > NEWTON_STALL_RATIO * gain * (NEWTON_ITERATIONS - 1 - it):
             break  # at this pace the iterations left cannot reach the tolerance
     i = int(f.argmin())
