@@ -154,3 +154,22 @@ def test_the_two_stage_bound_decides_as_the_full_bound():
         coarse, radius = rect_mod._bound_and_radius(pts, centre, rect_mod._BOUND_COARSE)
         h = math.pi / 2.0 / rect_mod._BOUND_ANGLES
         assert full <= coarse + (rect_mod._BOUND_COARSE - 1) * radius * h / 2.0 + 1e-12
+
+
+def test_the_public_linear_algebra_gives_the_same_steps(monkeypatch):
+    # numpy's private gufuncs and its public functions: the same numbers; a factor that fails is NaN
+    rng = np.random.default_rng(24)
+    a = rng.normal(size=(5, 8, 6))
+    gram = a @ a.transpose(0, 2, 1) + 1e-10 * np.eye(8)
+    gram[2] = -np.eye(8)  # not positive definite
+    rhs = rng.normal(size=(5, 8, 6))
+    private = rp._cholesky_solve(gram, rhs)
+    public = rp._public_cholesky_solve(gram, rhs)
+    assert np.isnan(private[2]).all() and np.isnan(public[2]).all()
+    keep = [0, 1, 3, 4]
+    assert np.array_equal(private[keep], public[keep]) and np.isfinite(public[keep]).all()
+    pts, x = random_case(rng, 9, 4)
+    want = rp.newton_steps(x, pts, min_side_m=RECT_MIN_SIDE_M)
+    monkeypatch.setattr(rp, "_LAPACK", None)
+    assert np.array_equal(rp.newton_steps(x, pts, min_side_m=RECT_MIN_SIDE_M), want)
+    assert np.array_equal(rp._public_cholesky_solve(gram[keep], rhs[keep]), private[keep])  # no failure: one batch

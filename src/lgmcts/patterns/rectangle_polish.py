@@ -10,7 +10,8 @@ that equalise the 2 to 8 largest terms, whole and damped (:func:`newton_steps`),
 start to its best candidate. For 4-12 centres the arrays are tiny and the cost is the number of
 numpy calls, not arithmetic: the centres' rotations are computed once per rectangle and passed
 along (``p``, :func:`rotate`), the term rows live in one buffer, and the 8 x 8 factorisations
-call LAPACK's gufuncs without numpy.linalg's wrappers.
+call LAPACK's gufuncs without numpy.linalg's wrappers (numpy's private ``_umath_linalg``;
+without it, the public functions, same numbers).
 """
 
 from __future__ import annotations
@@ -19,7 +20,10 @@ import math
 from functools import lru_cache
 
 import numpy as np
-from numpy.linalg import _umath_linalg as _linalg  # the gufuncs under np.linalg, without its ~5 us wrappers
+try:  # the gufuncs under numpy.linalg, without its ~5 us wrappers (private: see _public_cholesky_solve)
+    from numpy.linalg import _umath_linalg as _LAPACK
+except ImportError:  # pragma: no cover - a numpy without the module takes the public functions
+    _LAPACK = None
 
 SHORT_PENALTY = 100.0  # score per metre a side falls short of min_side_m in the search
 NEWTON_ACTIVE = (2, 3, 4, 5, 6, 7, 8)  # numbers of largest terms a Gauss-Newton step equalises
@@ -161,6 +165,31 @@ def terms(x: np.ndarray, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return buf[..., 0], buf[..., 1:]
 
 
+def _cholesky_solve(gram: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """``L^-1 rhs`` with ``L L^T = gram``, for (S, k, k) and (S, k, c); NaN where a ``gram`` is
+    not positive definite (LAPACK's gufuncs, as numpy.linalg calls them)."""
+    if _LAPACK is None:
+        return _public_cholesky_solve(gram, rhs)
+    with np.errstate(invalid="ignore"):
+        return _LAPACK.solve(_LAPACK.cholesky_lo(gram, signature="d->d"), rhs, signature="dd->d")
+
+
+def _public_cholesky_solve(gram: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """:func:`_cholesky_solve` through numpy.linalg's public functions (the same gufuncs, so the
+    same numbers), for a numpy without the private module: a factor that fails raises there, so
+    the batch is redone one matrix at a time and a failed one is NaN."""
+    try:
+        return np.linalg.solve(np.linalg.cholesky(gram), rhs)
+    except np.linalg.LinAlgError:
+        out = np.full(rhs.shape, np.nan)
+        for i in range(len(gram)):
+            try:
+                out[i] = np.linalg.solve(np.linalg.cholesky(gram[i]), rhs[i])
+            except np.linalg.LinAlgError:
+                pass
+        return out
+
+
 @lru_cache(maxsize=16)
 def _ridge(k: int) -> tuple[np.ndarray, np.ndarray]:
     """``NEWTON_RIDGE * I`` (k, k) and the last of the ``k`` largest terms of each ``m`` of ``NEWTON_ACTIVE``."""
@@ -187,8 +216,7 @@ def newton_steps(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None, *,
     ridge, last = _ridge(k)
     gram = np.matmul(a, a.transpose(0, 2, 1))
     gram += ridge
-    with np.errstate(invalid="ignore"):  # a factor that fails is NaN: its steps score NaN and are never taken
-        zq = _linalg.solve(_linalg.cholesky_lo(gram, signature="d->d"), fa[..., :6], signature="dd->d")  # (S, k, 6)
+    zq = _cholesky_solve(gram, fa[..., :6])  # (S, k, 6); a factor that fails is NaN: its steps are never taken
     y = _ACCUMULATE(zq[..., :1] * zq[..., 1:], axis=1).take(last, axis=1)  # (S, M, 5): minus the steps
     cand = (x[:, None, None, :] - y[:, :, None, :] * _DAMPING).reshape(-1, 5)
     # the linear model knows nothing of min_side_m: a side stepped below it is widened
