@@ -273,7 +273,7 @@ def _offsets_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarr
     bounding box) and the centres nearest to its two corners (a minimax fit per side); and the
     centres of frame ``q`` (:func:`~lgmcts.patterns.rectangle_polish.frame`) at those angles (2, n, A)."""
     p = rp.rotate(q, thetas)  # (u/v, centre, A)
-    pu, pv = p
+    pu = p[0]
     vals = p[_AXIS_OF_SIDE]  # (side, centre, A)
     lo, hi = _MIN(p, axis=1), _MAX(p, axis=1)
     off = np.empty((4, 1, len(thetas)))  # (side, 1, A): u0 u1 v0 v1
@@ -282,8 +282,9 @@ def _offsets_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarr
     for _ in range(_OFFSET_PASSES):  # members from the current sides, then the sides from the members
         dist = np.abs(vals - off)
         member = dist == _MIN(dist, axis=0, keepdims=True)
-        # (corner, A): the centre nearest to each corner
-        near = ((pu[:, None, :] - off[_CORNER_U, 0]) ** 2 + (pv[:, None, :] - off[_CORNER_V, 0]) ** 2).argmin(axis=0)
+        # (corner, A): the centre nearest to each corner (squared offsets from its u side plus its v side)
+        sq = dist * dist
+        near = (sq[:2, None] + sq[None, 2:]).reshape(4, len(pu), len(thetas)).argmin(axis=1)[rp.UV_CORNER]
         member[_CORNER_U_COL, near, cols] = True
         member[_CORNER_V_COL, near, cols] = True
         off = 0.5 * (_MAX(np.where(member, vals, -np.inf), axis=1, keepdims=True)

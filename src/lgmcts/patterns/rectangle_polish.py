@@ -52,7 +52,7 @@ _CORNER_SIGN = np.array([-1.0, 1.0, -1.0, 1.0])[_CORNER_UV]  # ... with d e / d 
 _PS_AXIS = np.array([0, 0, 1, 1, 1, 1, 0, 0])  # (pu, pv) of each side's offset, then of its d e / d theta ...
 _PS_SIGN = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0, -1.0, 1.0])[:, None, None]  # ... times this sign
 _X_SIGN = np.array([1.0, -1.0, 1.0, -1.0])  # (u0, -u1, v0, -v1): e = sign p - sign side
-_UV_CORNER = np.array([0, 2, 3, 1])  # the corners in (u side, v side) order (u0 v0, u0 v1, u1 v0, u1 v1) -> 0..3
+UV_CORNER = np.array([0, 2, 3, 1])  # the corners in (u side, v side) order (u0 v0, u0 v1, u1 v0, u1 v1) -> 0..3
 _CORNER_PS = np.concatenate([_CORNER_UV, _CORNER_UV + 4])  # (4, corner, 1): rows of e, then of d e / d theta
 
 
@@ -133,7 +133,7 @@ def term_rows(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None) -> np
     np.multiply(w_pts, _SIDE_SIGN, out=bt[2:6, :n])
     # each corner's nearest centre; the corner gap is hypot of its two offsets there
     sq = e * e
-    j = (sq[:2, None] + sq[None, 2:]).reshape(4, n, n_starts).argmin(axis=1)[_UV_CORNER]  # (corner, S)
+    j = (sq[:2, None] + sq[None, 2:]).reshape(4, n, n_starts).argmin(axis=1)[UV_CORNER]  # (corner, S)
     g = ps[_CORNER_PS, j, _arange(n_starts)]  # (u/v offset, u/v d/dtheta, corner, S) of its nearest centre
     gap = np.hypot(g[0], g[1], out=bt[0, n:])
     np.divide(g[:2], gap, out=g[:2], where=gap > 0.0)  # d gap / d (e_u, e_v) (0 at a gap of 0)
