@@ -104,14 +104,6 @@ def scores(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None, *, min_s
     return np.maximum(inner, np.sqrt(_MAX(sq, axis=0))) + SHORT_PENALTY * (short[0] + short[1])
 
 
-def _offsets(x: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The signed offsets ``e`` (4, n, S) of the centres from the sides (``pu - u0``, ``u1 - pu``,
-    ``pv - v0``, ``v1 - pv``) and ``d e / d theta`` (4, n, S) of rectangles ``x`` (S, 5) from ``p``
-    (:func:`rotate`), in two products: ``u1 - pu`` is ``(-pu) - (-u1)``, the same rounding."""
-    ps = p[_PS_AXIS] * _PS_SIGN  # (pu, -pu, pv, -pv) and d e / d theta (pv, -pv, -pu, pu)
-    return ps[:4] - (x[:, 1:] * _X_SIGN).T[:, None], ps[4:]
-
-
 def term_rows(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None) -> np.ndarray:
     """The terms of :func:`terms` and their rows in one array (S, n + 4, 7): ``[f, gradient, -1]``;
     ``p`` as for :func:`scores`. A transposed view of a (7, n + 4, S) buffer: its rows are filled
@@ -119,8 +111,8 @@ def term_rows(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None) -> np
     n, n_starts = len(pts), len(x)
     if p is None:
         p = rotate(frame(pts), x[:, 0])
-    ps = p[_PS_AXIS] * _PS_SIGN  # (pu, -pu, pv, -pv) and d e / d theta (pv, -pv, -pu, pu) (:func:`_offsets`)
-    ps[:4] -= (x[:, 1:] * _X_SIGN).T[:, None]
+    ps = p[_PS_AXIS] * _PS_SIGN  # (pu, -pu, pv, -pv) and d e / d theta (pv, -pv, -pu, pu)
+    ps[:4] -= (x[:, 1:] * _X_SIGN).T[:, None]  # u1 - pu as (-pu) - (-u1): the same rounding
     e, de = ps[:4], ps[4:]  # (side, centre, start)
     bt = np.zeros((7, n + 4, n_starts))  # (f / gradient / -1, term, start)
     # a centre inside: its nearest side; outside: hypot of the offsets below zero
