@@ -173,3 +173,42 @@ def test_the_public_linear_algebra_gives_the_same_steps(monkeypatch):
     monkeypatch.setattr(rp, "_LAPACK", None)
     assert np.array_equal(rp.newton_steps(x, pts, min_side_m=RECT_MIN_SIDE_M), want)
     assert np.array_equal(rp._public_cholesky_solve(gram[keep], rhs[keep]), private[keep])  # no failure: one batch
+
+
+def test_the_lower_bound_is_at_most_half_of_any_bounding_boxs_score():
+    # the reason the fit asks the bound only above _BOUND_BOX_RATIO tolerances
+    rng = np.random.default_rng(25)
+    sets = [np.array(c["points"]) for c in STORED["cases"][:150]]
+    sets += [rng.uniform(-s, s, (int(rng.integers(3, 13)), 2)) for s in (0.05, 0.2, 0.8) for _ in range(40)]
+    closest = math.inf
+    for pts in sets:
+        centred = pts - pts.mean(axis=0)
+        bound = rect_mod._lower_bound(centred, centred.mean(axis=0))
+        thetas = np.concatenate([rect_mod._candidate_angles(centred), rng.uniform(0.0, math.pi / 2.0, 40)])
+        _, box_scores = rect_mod._boxes_at(thetas, rp.frame(centred))
+        assert bound <= box_scores.min() / rect_mod._BOUND_BOX_RATIO + 1e-12
+        closest = min(closest, box_scores.min() / rect_mod._BOUND_BOX_RATIO - bound)
+    assert closest < 2e-3  # the inequality is nearly tight on some sets: the ratio could not be smaller
+
+
+def test_skipping_the_bound_below_twice_the_tolerance_changes_no_fit(monkeypatch):
+    rng = np.random.default_rng(26)
+    sets = [np.array(c["points"]) for c in STORED["cases"]]
+    for _ in range(300):  # rectangles 6-30 cm with every centre moved up to 1-6 cm: the band of the bound
+        w, h = rng.uniform(0.06, 0.3, 2)
+        n = int(rng.integers(4, 11))
+        t = rng.uniform(0.0, 4.0, n)
+        t[:4] = (0.0, 1.0, 2.0, 3.0)
+        side, f = t.astype(int) % 4, t % 1.0
+        start = np.array([(0.0, 0.0), (w, 0.0), (w, h), (0.0, h)])
+        pts = start[side] + f[:, None] * (start[(side + 1) % 4] - start[side])
+        sets.append(pts + rng.uniform(0.01, 0.06) * rng.uniform(-1.0, 1.0, pts.shape))
+    fits = [rect_mod.fit_rectangle(p) for p in sets]
+    asked = []
+    real = rect_mod._bound_exceeds
+    monkeypatch.setattr(rect_mod, "_BOUND_BOX_RATIO", 0.0)  # always ask the bound
+    monkeypatch.setattr(rect_mod, "_bound_exceeds", lambda *a: asked.append(real(*a)) or asked[-1])
+    for pts, fit in zip(sets, fits):
+        want = rect_mod.fit_rectangle(pts)
+        assert want.score == fit.score and np.array_equal(want.corners, fit.corners)
+    assert sum(asked) > 5  # the bound did decide some fits (above twice the tolerance)

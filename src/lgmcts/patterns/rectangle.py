@@ -49,7 +49,8 @@ RECT_SIDE_SPAN_M = 0.08  # m: width of the prior's band on |p1 - p0|
 _POLISH_FACTOR = 3.0  # fits worse than this many tolerances are not refined (clear failures)
 _BOUND_ANGLES = 360  # orientations of the lower bound over [0, pi/2)
 _BOUND_COARSE = 4  # the bound at every 4th of them first (:func:`_bound_exceeds`)
-_BOUND_ROUNDING_M = 1e-12  # m: rounding margin of the comparison of the coarse and the full bound
+_BOUND_ROUNDING_M = 1e-12  # m: rounding margin of the comparisons of the bounds (coarse, full, the box's)
+_BOUND_BOX_RATIO = 2.0  # the lower bound is at most half the best box's score (:func:`_lower_bound`)
 _SCAN_ANGLES = 45  # orientations of the coarse scan over [0, pi/2) (2 deg apart)
 _SCAN_THETAS = np.arange(_SCAN_ANGLES) * (math.pi / 2.0 / _SCAN_ANGLES)
 _OFFSET_PASSES = 1  # member/side alternations of the per-side fit
@@ -231,6 +232,14 @@ def _lower_bound(pts: np.ndarray, centre: np.ndarray | None = None, step: int = 
     ``_BOUND_ANGLES`` orientations (every ``step``-th of them); a rectangle at an orientation
     between two of them scores at least the smaller bound minus how far a centre moves in half
     a step (``R h / 2``).
+
+    It is never above half the score of a bounding box (:func:`_boxes_at`) at any orientation
+    ``theta``: at the nearest of its orientations (at most ``h / 2`` away, the box's sides
+    taken in turn every ``pi / 2``) every depth below a side moves by at most ``2 R h / 2``,
+    the box's deepest centre is that bound's depth and its corner gaps (Euclidean) are at least
+    their largest coordinate offsets, so the bound there is at most half the box's score plus
+    ``R h / 2``, which its correction takes off. So :func:`fit_rectangle` skips it when the best
+    box scores within ``_BOUND_BOX_RATIO * tol_m``: it could not exceed ``tol_m``.
     """
     return _bound_and_radius(pts, centre, step)[0]
 
@@ -327,7 +336,8 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     Bounded and deterministic: bounding boxes at the candidate orientations first; a best box
     within ``tol_m`` or worse than ``_POLISH_FACTOR * tol_m`` is the answer (a clear pass or a
     clear failure); so is the box when :func:`_lower_bound` (:func:`_bound_exceeds`) shows that no rectangle can score
-    within ``tol_m``. Otherwise :func:`_refine` searches; its
+    within ``tol_m`` (asked only when the box scores above ``_BOUND_BOX_RATIO * tol_m``; below, the
+    bound, at most half the box's score, cannot). Otherwise :func:`_refine` searches; its
     result replaces the box if it scores lower. Every returned score is measured on the
     returned rectangle, so a passing fit is a witness.
 
@@ -343,7 +353,8 @@ def fit_rectangle(points, tol_m: float = RECT_TOL_M) -> RectangleFit:
     boxes, scores = _boxes_at(_candidate_angles(pts), q)
     order = scores.argsort(kind="stable")
     best_f, best = float(scores[order[0]]), boxes[order[0]]
-    if tol_m < best_f <= _POLISH_FACTOR * tol_m and not _bound_exceeds(distinct, _mean(pts), tol_m):
+    if tol_m < best_f <= _POLISH_FACTOR * tol_m and not (
+            best_f > _BOUND_BOX_RATIO * tol_m - _BOUND_ROUNDING_M and _bound_exceeds(distinct, _mean(pts), tol_m)):
         f, x = _refine(boxes, order, distinct, tol_m, q)
         if f < best_f:
             best_f, best = f, x
