@@ -43,14 +43,12 @@ def test_catalogue_covers_every_shape_crowds_and_three_high_stacks(frames):
 
 # The lower members of stacks (a 3-high bowl-box-plate tower of scene 3, mostly hidden; a stacked
 # hexagon of scene 7) are fitted from their visible ring with what rests on them filled in
-# (lgmcts.perception.stacks): every target holds on these scenes, with and without masks.
+# (lgmcts.perception.stacks): every target holds on these scenes, with and without masks. (The
+# strict xfail of the yaw without masks, a stacked hexagon of scene 7 read as a pentagon 10
+# degrees off, went when the fit left out a lower top's readings beside a kitting part and gave
+# regular outlines the yaw of their corners: test_perception_fit_yaw.)
 BOTH = [pytest.param(False, id="no-masks"), pytest.param(True, id="masks")]
-# Strict (the mark must go when the target holds): without masks a stacked hexagon 0.72 m out in
-# scene 7 is read as a pentagon, its yaw then 10 degrees off (it was read as a disc, whose yaw is
-# not judged, before corners and the IoU gain were judged together).
-YAW_MISS = "no masks: a stacked hexagon of scene 7 is read as a pentagon (yaw 10 degrees off)"
-YAW = [pytest.param(False, id="no-masks", marks=pytest.mark.xfail(strict=True, reason=YAW_MISS)),
-       pytest.param(True, id="masks")]
+YAW = BOTH
 
 
 @pytest.mark.parametrize("masks", BOTH)

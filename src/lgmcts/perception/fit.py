@@ -83,7 +83,10 @@ ARC_MIN_INSIDE = 0.97  # ... and hold this share of the observed region
 OUTLINE_AMBIGUOUS_IOU = 0.01  # another outline this close to the best: both are reported (the spread of
 # the IoU difference of two outlines within a class on the development scenes: stars vs flowers 0.012 to 0.015)
 MIN_BOUNDARY_SEEN = 0.7  # of the boundary not next to hidden parts, to judge corners
-
+REGULAR_OUTLINES = ("triangle", "pentagon", "hexagon")  # their yaw: the phase of the boundary's n-th harmonic
+HARMONIC_MIN_SEEN = 0.5  # of the boundary away from covered and unknown parts, to take the yaw from it
+HARMONIC_MIN_AMP_M = 0.0006  # the outline's n-th harmonic at its fitted scale: smaller corners are below the
+# raster's resolution and the IoU yaw is kept (dev scenes: hexagons under 25 mm across, pentagons under 15 mm)
 
 @dataclass(frozen=True)
 class FootprintFit:
@@ -311,6 +314,56 @@ def round_evidence(iou_gain: float, corners: float | None) -> float:
     return 2 * z_iou if corners is None else z_iou + (corners - c_mid) / c_sd
 
 
+def boundary_harmonic(r: "Raster", blocked_px: np.ndarray, n: int) -> np.ndarray | None:
+    """(a, b) (m) of :func:`harmonic` of the observed region's boundary about its centroid,
+    the boundary next to ``blocked_px`` (raster 0/1: covered or unknown parts, where it is not
+    the object's edge) left out; None when less than ``HARMONIC_MIN_SEEN`` of it is kept."""
+    cont = r.contour()
+    if cont is None or len(cont) < 4 * n:
+        return None
+    px = cont[:, 0, :]
+    near = cv2.dilate(blocked_px, np.ones((5, 5), np.uint8))[px[:, 1], px[:, 0]] > 0
+    if np.mean(~near) < HARMONIC_MIN_SEEN or np.count_nonzero(~near) < 4 * n:
+        return None
+    xy = r.origin + (px[~near] + 0.5) * RASTER_M
+    ys, xs = np.nonzero(r.observed)
+    centre = r.origin + (np.c_[xs, ys].mean(axis=0) + 0.5) * RASTER_M
+    return harmonic(xy, centre, n)
+
+
+def harmonic_pose(r: "Raster", blocked_px: np.ndarray, name: str, scale: float, pose: Pose2D) -> Pose2D:
+    """The pose of regular outline ``name`` (``REGULAR_OUTLINES``) fitted at ``scale`` and
+    ``pose`` (by IoU), turned about its centroid to the yaw of its corners on the observed
+    boundary: the phase of the boundary's n-th harmonic against the outline's
+    (:func:`boundary_harmonic`), the representative nearest the IoU yaw. The IoU of a
+    region grown by a sample spacing on the side the camera sees the walls of turns the
+    outline towards that side; the phase of the corners does not move with a shift or a
+    uniform growth (the mean radius and the first harmonic take them up). ``pose`` unchanged
+    when the outline's corners at this scale are under ``HARMONIC_MIN_AMP_M`` or too little
+    of the boundary is seen.
+
+    >>> from lgmcts.scene.shapes import footprint_at
+    >>> fp = footprint_at(kitting_shape("hexagon", 0.04), Pose2D(0.0, 0.0, 0.3))
+    >>> g = np.mgrid[-0.025:0.025:0.001, -0.025:0.025:0.001].reshape(2, -1).T
+    >>> r = observed_raster(g[shapely.contains_xy(fp, g[:, 0], g[:, 1])], 0.001)
+    >>> round(harmonic_pose(r, np.zeros_like(r.observed), "hexagon", 0.04, Pose2D(0.0, 0.0, 0.4)).yaw, 1)
+    0.3
+    """
+    n, a0, b0 = _outline_harmonic(name)
+    if math.hypot(a0, b0) * scale < HARMONIC_MIN_AMP_M:
+        return pose
+    h = boundary_harmonic(r, blocked_px, n)
+    if h is None:
+        return pose
+    yaw_h = (math.atan2(h[1], h[0]) - math.atan2(b0, a0)) / n
+    yaw = pose.yaw + wrap_angle(n * (yaw_h - pose.yaw)) / n  # the representative nearest the IoU yaw
+    verts, _, _, tc = _templates()[name]
+    cs, sn = math.cos(pose.yaw), math.sin(pose.yaw)
+    centroid = np.array([pose.x, pose.y]) + scale * np.array([cs * tc[0] - sn * tc[1], sn * tc[0] + cs * tc[1]])
+    _, origin = _placed(verts, tc, centroid, np.array([scale]), np.array([yaw]))
+    return Pose2D(float(origin[0, 0]), float(origin[0, 1]), wrap_angle(yaw))
+
+
 def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.ndarray, yaws: np.ndarray):
     """World vertices (n, k, 2) and origins (n, 2) of an outline at each (scale, yaw), its centroid
     at ``centroid`` ((2,), or (n, 2): one each)."""
@@ -484,8 +537,13 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         corners = name if evidence > 0 else False
         if abs(evidence) < ROUND_AMBIGUOUS_Z:
             ambiguous = ("cylinder",) if corners else (name,)
+    blocked_px = r.unknown.copy()  # where the observed boundary is not the object's edge
+    if covered is not None and not covered.is_empty:
+        blocked_px |= r.rasterise(covered)
     if corners:
         t_iou, t_scale, t_pose = refined[corners]
+        if corners in REGULAR_OUTLINES:
+            t_pose = harmonic_pose(r, blocked_px, corners, t_scale, t_pose)
         return FootprintFit(kitting_shape(corners, t_scale, 1.0), t_pose, corners, t_iou, scores, ambiguous,
                             (cx, cy, rad))
     if corners is False or scores["cylinder"] >= best - margin["cylinder"]:
@@ -498,6 +556,8 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         iou = float(r.ious(r.fill([np.c_[ax + arad * np.cos(ang), ay + arad * np.sin(ang)]]))[0])
         return FootprintFit(Cylinder(arad, 1.0), Pose2D(ax, ay, 0.0), "cylinder", iou, scores, (), arc[:3])
     if t_iou >= MIN_TEMPLATE_IOU:
+        if t_name in REGULAR_OUTLINES:
+            t_pose = harmonic_pose(r, blocked_px, t_name, t_scale, t_pose)
         close = tuple(k for k in sorted(refined, key=lambda k: -refined[k][0])
                       if k != t_name and refined[k][0] >= t_iou - OUTLINE_AMBIGUOUS_IOU)
         return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores, close[:1],
@@ -517,6 +577,7 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     cen = region.centroid
     verts = [(round(x - cen.x, 6), round(y - cen.y, 6)) for x, y in region.exterior.coords[:-1]]
     return FootprintFit(Prism(tuple(verts), 1.0), Pose2D(cen.x, cen.y, 0.0), "polygon", iou, scores)
+
 
 
 def _largest_polygon(geom) -> Polygon | None:

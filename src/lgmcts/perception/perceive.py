@@ -24,7 +24,8 @@ Steps (each in its own module):
    ``LOWER_SURFACE_TOL_M`` of the top of a lower segment next to it, more than
    ``LOWER_SURFACE_MIN_STEP_M`` below its own top, are left out of its fit: the top-view cells
    of its walls also hold readings of the surface it stands on (a box on a plate took the
-   plate's top beside it and came out 5 mm too long).
+   plate's top beside it and came out 5 mm too long; a hexagon on a hexagon turned 10 degrees
+   towards the lower one's readings beside it).
 5. :mod:`~lgmcts.perception.naming`: colour in CIELAB against the palette; a name from the
    labels (``{"<mask id>": "bowl"}``) or from the shape and size.
 
@@ -80,7 +81,8 @@ HIDDEN_GAP_M = 0.002  # taller objects: walls ending this far above the percenti
 UNSEEN_REACH_M = 0.03  # cells with no reading this close to a segment may hide part of it
 SHADOW_JOIN_MIN_IOU = 0.85  # pieces seen apart behind a taller object are one object if they fit one this well
 LOWER_SURFACE_TOL_M = 0.003  # a segment's readings this close to the top of a lower one next to it are that one's
-LOWER_SURFACE_MIN_STEP_M = 0.03  # ... when it rises this far above it (a short part needs its few wall readings)
+LOWER_SURFACE_MIN_STEP_M = 0.012  # ... when it rises this far above it: a kitting part (18 mm) on another took
+# the lower top's readings in its wall cells, up to a cell (2.5 mm) outside its edge, and turned towards them
 WALL_SPLIT_GAP_M = 0.003  # wall readings this close to half an object's height are in neither band
 
 
