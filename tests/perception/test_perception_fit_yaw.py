@@ -11,7 +11,8 @@ masks, and on synthetic regions:
   hexagon on a pentagon turned towards them;
 * a regular outline (triangle, pentagon, hexagon) takes its yaw from the phase of its corners
   on the observed boundary (``fit.harmonic_pose``), not from the IoU alone, which the side the
-  camera sees the walls of pulls round.
+  camera sees the walls of pulls round; a pentagon and a hexagon close in IoU are told apart
+  by how much of each one's corners the boundary holds (``fit.regular_choice``).
 """
 
 import math
@@ -30,7 +31,7 @@ from lgmcts.scene.pose import Pose2D
 from lgmcts.scene.shapes import footprint_at
 
 # (catalogue seed, scene): the dev scenes these rules were found on
-DEV_SCENES = ((2, 11), (2, 35), (1, 3), (6, 7), (2, 22))
+DEV_SCENES = ((2, 11), (2, 35), (1, 3), (6, 7), (2, 22), (2, 31))
 
 
 @pytest.fixture(scope="module")
@@ -68,6 +69,14 @@ def test_regular_outlines_take_the_yaw_of_their_corners(dev, seed, i, obj_id):
     o, t = _obj(dev, seed, i, obj_id)
     assert o.shape_ok and t.name in ("hexagon", "triangle")
     assert math.degrees(o.yaw_err_rad) <= 5.0
+
+
+def test_a_hexagon_whose_iou_favours_a_pentagon_is_named_by_its_corners(dev):
+    # a 30 mm hexagon under another: IoU 0.846 as a pentagon, 0.812 as a hexagon, but the
+    # boundary holds 1.19 of a hexagon's corners and 0.58 of a pentagon's
+    o, t = _obj(dev, 2, 31, 1)
+    assert t.name == "hexagon" and t.on is not None
+    assert o.shape_ok and math.degrees(o.yaw_err_rad) <= 5.0
 
 
 def _region(name, across_m, yaw, blocked_side=None):

@@ -33,7 +33,15 @@ midpoint between the two classes and the spread of each measure within a class, 
 development scenes (catalogue seed 1, elgr-v1 dev tasks 0-99: 152 discs and rings, 64 hexagons
 and pentagons). The outline wins when the sum is positive; when it lies within
 ``ROUND_AMBIGUOUS_Z`` of 0 the fit names the other candidate in ``ambiguous`` (perception
-warns). The outer samples of a surface lie on average half a sample spacing inside its edge;
+warns).
+
+A regular outline (``REGULAR_OUTLINES``: triangle, pentagon, hexagon) fitted by IoU is then
+turned about its centroid to the phase of its corners on the observed boundary, the boundary next
+to covered or unknown parts left out (:func:`harmonic_pose`): the walls the camera sees on the near
+side widen the observed region there by up to a sample spacing, and the IoU turns the outline
+towards them; the phase of the n-th harmonic does not move with a shift or a uniform growth. A
+pentagon and a hexagon within ``REGULAR_GAP_IOU`` are named by their corner ratios
+(:func:`regular_choice`). The outer samples of a surface lie on average half a sample spacing inside its edge;
 ``spacing_m`` (about depth / fx) corrects box and cylinder sizes for it.
 
 Where a higher object covers part of this one, the covered region is *unknown*, not empty:
@@ -87,6 +95,10 @@ REGULAR_OUTLINES = ("triangle", "pentagon", "hexagon")  # their yaw: the phase o
 HARMONIC_MIN_SEEN = 0.5  # of the boundary away from covered and unknown parts, to take the yaw from it
 HARMONIC_MIN_AMP_M = 0.0006  # the outline's n-th harmonic at its fitted scale: smaller corners are below the
 # raster's resolution and the IoU yaw is kept (dev scenes: hexagons under 25 mm across, pentagons under 15 mm)
+REGULAR_GAP_IOU = 0.04  # a pentagon and a hexagon this close in IoU: their corners on the boundary decide ...
+REGULAR_CORNER_MARGIN = 0.12  # ... when the other's corner ratio beats the best's by this much (dev scenes,
+# seeds 1 and 2, 58 pentagons and hexagons: the other's ratio was at most 0.03 above for the 56 named right,
+# 0.21 and 0.61 above for the two named wrong; the midpoint)
 
 @dataclass(frozen=True)
 class FootprintFit:
@@ -331,6 +343,27 @@ def boundary_harmonic(r: "Raster", blocked_px: np.ndarray, n: int) -> np.ndarray
     return harmonic(xy, centre, n)
 
 
+def regular_choice(r: "Raster", blocked_px: np.ndarray, name: str, refined: dict) -> str:
+    """Pentagon or hexagon: the IoU's choice ``name`` unless the other is within
+    ``REGULAR_GAP_IOU`` of it in ``refined`` (name -> (iou, scale, pose)) and has more of its own
+    corners on the observed boundary, by ``REGULAR_CORNER_MARGIN``: the n-th harmonic of the
+    boundary (:func:`boundary_harmonic`) over the outline's at its scale (about 1 for the
+    outline itself, 0.1 to 0.4 for the other). Corners under ``HARMONIC_MIN_AMP_M`` keep the
+    IoU's choice."""
+    other = {"pentagon": "hexagon", "hexagon": "pentagon"}.get(name)
+    if other not in refined or refined[other][0] < refined[name][0] - REGULAR_GAP_IOU:
+        return name
+    ratios = []
+    for k in (name, other):
+        n, a0, b0 = _outline_harmonic(k)
+        amp = math.hypot(a0, b0) * refined[k][1]
+        h = boundary_harmonic(r, blocked_px, n) if amp >= HARMONIC_MIN_AMP_M else None
+        if h is None:
+            return name
+        ratios.append(math.hypot(*h) / amp)
+    return other if ratios[1] >= ratios[0] + REGULAR_CORNER_MARGIN else name
+
+
 def harmonic_pose(r: "Raster", blocked_px: np.ndarray, name: str, scale: float, pose: Pose2D) -> Pose2D:
     """The pose of regular outline ``name`` (``REGULAR_OUTLINES``) fitted at ``scale`` and
     ``pose`` (by IoU), turned about its centroid to the yaw of its corners on the observed
@@ -543,6 +576,8 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     if corners:
         t_iou, t_scale, t_pose = refined[corners]
         if corners in REGULAR_OUTLINES:
+            corners = regular_choice(r, blocked_px, corners, refined)
+            t_iou, t_scale, t_pose = refined[corners]
             t_pose = harmonic_pose(r, blocked_px, corners, t_scale, t_pose)
         return FootprintFit(kitting_shape(corners, t_scale, 1.0), t_pose, corners, t_iou, scores, ambiguous,
                             (cx, cy, rad))
@@ -557,6 +592,8 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         return FootprintFit(Cylinder(arad, 1.0), Pose2D(ax, ay, 0.0), "cylinder", iou, scores, (), arc[:3])
     if t_iou >= MIN_TEMPLATE_IOU:
         if t_name in REGULAR_OUTLINES:
+            t_name = regular_choice(r, blocked_px, t_name, refined)
+            t_iou, t_scale, t_pose = refined[t_name]
             t_pose = harmonic_pose(r, blocked_px, t_name, t_scale, t_pose)
         close = tuple(k for k in sorted(refined, key=lambda k: -refined[k][0])
                       if k != t_name and refined[k][0] >= t_iou - OUTLINE_AMBIGUOUS_IOU)
