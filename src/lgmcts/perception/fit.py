@@ -41,7 +41,9 @@ to covered or unknown parts left out (:func:`harmonic_pose`): the walls the came
 side widen the observed region there by up to a sample spacing, and the IoU turns the outline
 towards them; the phase of the n-th harmonic does not move with a shift or a uniform growth. A
 pentagon and a hexagon within ``REGULAR_GAP_IOU`` are named by their corner ratios
-(:func:`regular_choice`). The outer samples of a surface lie on average half a sample spacing inside its edge;
+(:func:`regular_choice`).
+
+The outer samples of a surface lie on average half a sample spacing inside its edge;
 ``spacing_m`` (about depth / fx) corrects box and cylinder sizes for it.
 
 Where a higher object covers part of this one, the covered region is *unknown*, not empty:
@@ -99,6 +101,7 @@ REGULAR_GAP_IOU = 0.04  # a pentagon and a hexagon this close in IoU: their corn
 REGULAR_CORNER_MARGIN = 0.12  # ... when the other's corner ratio beats the best's by this much (dev scenes,
 # seeds 1 and 2, 58 pentagons and hexagons: the other's ratio was at most 0.03 above for the 56 named right,
 # 0.21 and 0.61 above for the two named wrong; the midpoint)
+
 
 @dataclass(frozen=True)
 class FootprintFit:
@@ -614,7 +617,6 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     cen = region.centroid
     verts = [(round(x - cen.x, 6), round(y - cen.y, 6)) for x, y in region.exterior.coords[:-1]]
     return FootprintFit(Prism(tuple(verts), 1.0), Pose2D(cen.x, cen.y, 0.0), "polygon", iou, scores)
-
 
 
 def _largest_polygon(geom) -> Polygon | None:
