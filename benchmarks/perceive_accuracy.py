@@ -7,7 +7,7 @@ Renders each scene from the default D455-like camera, adds seeded sensor noise, 
 (without masks unless --masks: then the true instance masks are given) and prints the pooled
 figures of lgmcts.perception.catalogue.summarise, per scene kind and overall, as JSON lines.
 Seeds 1, 2 and 3 are development splits the thresholds were tuned on (5 and 6 too, for the footprint
-fits of branch percfit); seed 0 is the test split.
+fits); seed 0 is the test split.
 """
 
 from __future__ import annotations
