@@ -11,7 +11,8 @@ masks, and on synthetic regions:
   hexagon on a pentagon turned towards them;
 * a regular outline (triangle, pentagon, hexagon) takes its yaw from the phase of its corners
   on the observed boundary (``fit.harmonic_pose``), not from the IoU alone, which the side the
-  camera sees the walls of pulls round; a pentagon and a hexagon close in IoU are told apart
+  camera sees the walls of pulls round (the mean of the phases of the whole region's boundary
+  and of the top face's alone, ``perceive.FACE_FIT_TOL_M``); a pentagon and a hexagon close in IoU are told apart
   by how much of each one's corners the boundary holds (``fit.regular_choice``).
 """
 
@@ -31,7 +32,7 @@ from lgmcts.scene.pose import Pose2D
 from lgmcts.scene.shapes import footprint_at
 
 # (catalogue seed, scene): the dev scenes these rules were found on
-DEV_SCENES = ((2, 11), (2, 35), (1, 3), (6, 7), (2, 22), (2, 31))
+DEV_SCENES = ((2, 11), (2, 35), (1, 3), (6, 7), (2, 22), (2, 31), (1, 36), (5, 24))
 
 
 @pytest.fixture(scope="module")
@@ -68,6 +69,15 @@ def test_regular_outlines_take_the_yaw_of_their_corners(dev, seed, i, obj_id):
     # hexagons of 33 and 25 mm on towers (6.0 and 8.7 degrees off by IoU), a 54 mm triangle (5.1)
     o, t = _obj(dev, seed, i, obj_id)
     assert o.shape_ok and t.name in ("hexagon", "triangle")
+    assert math.degrees(o.yaw_err_rad) <= 5.0
+
+
+@pytest.mark.parametrize("seed, i, obj_id", [(1, 36, 0), (5, 24, 5)])
+def test_a_hexagon_alone_takes_the_phase_of_its_whole_outline_and_of_its_top_face(dev, seed, i, obj_id):
+    # 45 and 39 mm hexagons on the table: 7.8 and under 5 degrees off by IoU, 5.3 and 6.2 by the
+    # whole region's corners alone (the near walls widen it), under 5 with the top face's too
+    o, t = _obj(dev, seed, i, obj_id)
+    assert t.name == "hexagon" and t.on is None and o.shape_ok
     assert math.degrees(o.yaw_err_rad) <= 5.0
 
 

@@ -39,7 +39,8 @@ A regular outline (``REGULAR_OUTLINES``: triangle, pentagon, hexagon) fitted by 
 turned about its centroid to the phase of its corners on the observed boundary, the boundary next
 to covered or unknown parts left out (:func:`harmonic_pose`): the walls the camera sees on the near
 side widen the observed region there by up to a sample spacing, and the IoU turns the outline
-towards them; the phase of the n-th harmonic does not move with a shift or a uniform growth. A
+towards them; the phase of the n-th harmonic does not move with a shift or a uniform growth
+(with the top face's points, ``face_xy``, the mean of its phase and the whole region's). A
 pentagon and a hexagon within ``REGULAR_GAP_IOU`` are named by their corner ratios
 (:func:`regular_choice`).
 
@@ -367,16 +368,30 @@ def regular_choice(r: "Raster", blocked_px: np.ndarray, name: str, refined: dict
     return other if ratios[1] >= ratios[0] + REGULAR_CORNER_MARGIN else name
 
 
-def harmonic_pose(r: "Raster", blocked_px: np.ndarray, name: str, scale: float, pose: Pose2D) -> Pose2D:
+def circular_mean_phase(yaw_a: float, yaw_b: float, n: int) -> float:
+    """The mean of two yaws of an outline of n-fold symmetry (rad), taken modulo ``2 pi / n``
+    (the representative of ``yaw_b`` nearest ``yaw_a``).
+
+    >>> round(math.degrees(circular_mean_phase(math.radians(2.0), math.radians(58.0), 6)), 6)
+    0.0
+    """
+    return yaw_a + 0.5 * wrap_angle(n * (yaw_b - yaw_a)) / n
+
+
+def harmonic_pose(r: "Raster", blocked_px: np.ndarray, name: str, scale: float, pose: Pose2D,
+                  face: tuple["Raster", np.ndarray] | None = None) -> Pose2D:
     """The pose of regular outline ``name`` (``REGULAR_OUTLINES``) fitted at ``scale`` and
     ``pose`` (by IoU), turned about its centroid to the yaw of its corners on the observed
     boundary: the phase of the boundary's n-th harmonic against the outline's
     (:func:`boundary_harmonic`), the representative nearest the IoU yaw. The IoU of a
     region grown by a sample spacing on the side the camera sees the walls of turns the
     outline towards that side; the phase of the corners does not move with a shift or a
-    uniform growth (the mean radius and the first harmonic take them up). ``pose`` unchanged
-    when the outline's corners at this scale are under ``HARMONIC_MIN_AMP_M`` or too little
-    of the boundary is seen.
+    uniform growth (the mean radius and the first harmonic take them up). With ``face`` (the
+    raster of the top face's readings alone and its blocked part), the phase is the mean of the
+    two boundaries' (:func:`circular_mean_phase`): the whole region's is widened by the walls on
+    the near side, the top face's is sparser, half a spacing inside its edge; their errors differ.
+    ``pose`` unchanged when the outline's corners at this scale are under ``HARMONIC_MIN_AMP_M``
+    or too little of the boundary is seen.
 
     >>> from lgmcts.scene.shapes import footprint_at
     >>> fp = footprint_at(kitting_shape("hexagon", 0.04), Pose2D(0.0, 0.0, 0.3))
@@ -392,6 +407,10 @@ def harmonic_pose(r: "Raster", blocked_px: np.ndarray, name: str, scale: float, 
     if h is None:
         return pose
     yaw_h = (math.atan2(h[1], h[0]) - math.atan2(b0, a0)) / n
+    h_face = boundary_harmonic(*face, n) if face is not None else None
+    if h_face is not None:
+        yaw_face = (math.atan2(h_face[1], h_face[0]) - math.atan2(b0, a0)) / n
+        yaw_h = circular_mean_phase(yaw_h, yaw_face, n)
     yaw = pose.yaw + wrap_angle(n * (yaw_h - pose.yaw)) / n  # the representative nearest the IoU yaw
     verts, _, _, tc = _templates()[name]
     cs, sn = math.cos(pose.yaw), math.sin(pose.yaw)
@@ -516,12 +535,15 @@ def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray, may_open: boo
     return best, refined
 
 
-def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=None) -> FootprintFit | None:
+def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=None,
+                  face_xy: np.ndarray | None = None) -> FootprintFit | None:
     """The best of box, cylinder and prism for the points ``xy`` (N, 2) (world, m); None when no
     model reaches ``MIN_FIT_IOU`` (the caller reports it). ``unknown``: a shapely geometry of
     what is hidden from the camera near the object (covered by objects on top, or unseen), where
     a model is not penalised; ``covered``: the part of it under objects on top, which counts
-    towards the object's area and centroid.
+    towards the object's area and centroid; ``face_xy``: the points (K, 2) of the top face alone,
+    when known (a regular outline's yaw then also takes the phase of its corners, see
+    :func:`harmonic_pose`).
 
     Heights are not known here: shapes come with height 1 and the caller replaces it.
     """
@@ -576,12 +598,21 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     blocked_px = r.unknown.copy()  # where the observed boundary is not the object's edge
     if covered is not None and not covered.is_empty:
         blocked_px |= r.rasterise(covered)
+
+    def top_face():
+        """The top face alone (made when a regular outline needs it): its raster and where its
+        boundary is not the object's edge; None without ``face_xy``."""
+        rf = observed_raster(face_xy, spacing_m, unknown) if face_xy is not None and len(face_xy) >= 10 else None
+        if rf is None:
+            return None
+        return rf, (rf.unknown | rf.rasterise(covered) if covered is not None and not covered.is_empty else rf.unknown)
+
     if corners:
         t_iou, t_scale, t_pose = refined[corners]
         if corners in REGULAR_OUTLINES:
             corners = regular_choice(r, blocked_px, corners, refined)
             t_iou, t_scale, t_pose = refined[corners]
-            t_pose = harmonic_pose(r, blocked_px, corners, t_scale, t_pose)
+            t_pose = harmonic_pose(r, blocked_px, corners, t_scale, t_pose, top_face())
         return FootprintFit(kitting_shape(corners, t_scale, 1.0), t_pose, corners, t_iou, scores, ambiguous,
                             (cx, cy, rad))
     if corners is False or scores["cylinder"] >= best - margin["cylinder"]:
@@ -597,7 +628,7 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         if t_name in REGULAR_OUTLINES:
             t_name = regular_choice(r, blocked_px, t_name, refined)
             t_iou, t_scale, t_pose = refined[t_name]
-            t_pose = harmonic_pose(r, blocked_px, t_name, t_scale, t_pose)
+            t_pose = harmonic_pose(r, blocked_px, t_name, t_scale, t_pose, top_face())
         close = tuple(k for k in sorted(refined, key=lambda k: -refined[k][0])
                       if k != t_name and refined[k][0] >= t_iou - OUTLINE_AMBIGUOUS_IOU)
         return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores, close[:1],

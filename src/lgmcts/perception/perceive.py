@@ -60,6 +60,7 @@ from lgmcts.scene.pose import Pose2D
 from lgmcts.scene.shapes import Box, Cylinder, Prism
 
 TOP_FACE_TOL_M = 0.004  # pixels this close to the top height are the top face (colour)
+FACE_FIT_TOL_M = 0.0025  # ... and this close, its top face for the phase of a regular outline's corners
 SUPPORT_REACH_M = 0.003  # a stacked centre may lie this far outside its support's fitted footprint
 SUPPORT_MIN_SHARE = 0.3  # ... or the object's footprint overlaps its support's by this share of its area
 SATURATED = 254.0  # of 255: a channel whose top-face median is this high was clipped by the camera
@@ -264,8 +265,9 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
             if unseen is not None:
                 unknown = shapely.union(unknown, unseen.intersection(upper.buffer(UNSEEN_REACH_M)))
             return fit_lower(flat_pts[px, :2], spacing_m=spacing, upper=upper, unknown=unknown)
+        face_xy = flat_pts[px[np.abs(flat_h[px] - s.top_m) < FACE_FIT_TOL_M], :2]
         return fit_footprint(flat_pts[px, :2], spacing_m=spacing, unknown=unknown,
-                             covered=covered) if len(px) >= 10 else None
+                             covered=covered, face_xy=face_xy) if len(px) >= 10 else None
 
     for s in list(segs):
         fit = fit_segment(s)
