@@ -33,7 +33,18 @@ midpoint between the two classes and the spread of each measure within a class, 
 development scenes (catalogue seed 1, elgr-v1 dev tasks 0-99: 152 discs and rings, 64 hexagons
 and pentagons). The outline wins when the sum is positive; when it lies within
 ``ROUND_AMBIGUOUS_Z`` of 0 the fit names the other candidate in ``ambiguous`` (perception
-warns). The outer samples of a surface lie on average half a sample spacing inside its edge;
+warns).
+
+A regular outline (``REGULAR_OUTLINES``: triangle, pentagon, hexagon) fitted by IoU is then
+turned about its centroid to the phase of its corners on the observed boundary, the boundary next
+to covered or unknown parts left out (:func:`harmonic_pose`): the walls the camera sees on the near
+side widen the observed region there by up to a sample spacing, and the IoU turns the outline
+towards them; the phase of the n-th harmonic does not move with a shift or a uniform growth
+(with the top face's points, ``face_xy``, the mean of its phase and the whole region's). A
+pentagon and a hexagon within ``REGULAR_GAP_IOU`` are named by their corner ratios
+(:func:`regular_choice`).
+
+The outer samples of a surface lie on average half a sample spacing inside its edge;
 ``spacing_m`` (about depth / fx) corrects box and cylinder sizes for it.
 
 Where a higher object covers part of this one, the covered region is *unknown*, not empty:
@@ -83,6 +94,14 @@ ARC_MIN_INSIDE = 0.97  # ... and hold this share of the observed region
 OUTLINE_AMBIGUOUS_IOU = 0.01  # another outline this close to the best: both are reported (the spread of
 # the IoU difference of two outlines within a class on the development scenes: stars vs flowers 0.012 to 0.015)
 MIN_BOUNDARY_SEEN = 0.7  # of the boundary not next to hidden parts, to judge corners
+REGULAR_OUTLINES = ("triangle", "pentagon", "hexagon")  # their yaw: the phase of the boundary's n-th harmonic
+HARMONIC_MIN_SEEN = 0.5  # of the boundary away from covered and unknown parts, to take the yaw from it
+HARMONIC_MIN_AMP_M = 0.0006  # the outline's n-th harmonic at its fitted scale: smaller corners are below the
+# raster's resolution and the IoU yaw is kept (dev scenes: hexagons under 25 mm across, pentagons under 15 mm)
+REGULAR_GAP_IOU = 0.04  # a pentagon and a hexagon this close in IoU: their corners on the boundary decide ...
+REGULAR_CORNER_MARGIN = 0.12  # ... when the other's corner ratio beats the best's by this much (dev scenes,
+# seeds 1 and 2, 58 pentagons and hexagons: the other's ratio was at most 0.03 above for the 56 named right,
+# 0.21 and 0.61 above for the two named wrong; the midpoint)
 
 
 @dataclass(frozen=True)
@@ -311,6 +330,95 @@ def round_evidence(iou_gain: float, corners: float | None) -> float:
     return 2 * z_iou if corners is None else z_iou + (corners - c_mid) / c_sd
 
 
+def boundary_harmonic(r: "Raster", blocked_px: np.ndarray, n: int) -> np.ndarray | None:
+    """(a, b) (m) of :func:`harmonic` of the observed region's boundary about its centroid,
+    the boundary next to ``blocked_px`` (raster 0/1: covered or unknown parts, where it is not
+    the object's edge) left out; None when less than ``HARMONIC_MIN_SEEN`` of it is kept."""
+    cont = r.contour()
+    if cont is None or len(cont) < 4 * n:
+        return None
+    px = cont[:, 0, :]
+    near = cv2.dilate(blocked_px, np.ones((5, 5), np.uint8))[px[:, 1], px[:, 0]] > 0
+    if np.mean(~near) < HARMONIC_MIN_SEEN or np.count_nonzero(~near) < 4 * n:
+        return None
+    xy = r.origin + (px[~near] + 0.5) * RASTER_M
+    ys, xs = np.nonzero(r.observed)
+    centre = r.origin + (np.c_[xs, ys].mean(axis=0) + 0.5) * RASTER_M
+    return harmonic(xy, centre, n)
+
+
+def regular_choice(r: "Raster", blocked_px: np.ndarray, name: str, refined: dict) -> str:
+    """Pentagon or hexagon: the IoU's choice ``name`` unless the other is within
+    ``REGULAR_GAP_IOU`` of it in ``refined`` (name -> (iou, scale, pose)) and has more of its own
+    corners on the observed boundary, by ``REGULAR_CORNER_MARGIN``: the n-th harmonic of the
+    boundary (:func:`boundary_harmonic`) over the outline's at its scale (about 1 for the
+    outline itself, 0.1 to 0.4 for the other). Corners under ``HARMONIC_MIN_AMP_M`` keep the
+    IoU's choice."""
+    other = {"pentagon": "hexagon", "hexagon": "pentagon"}.get(name)
+    if other not in refined or refined[other][0] < refined[name][0] - REGULAR_GAP_IOU:
+        return name
+    ratios = []
+    for k in (name, other):
+        n, a0, b0 = _outline_harmonic(k)
+        amp = math.hypot(a0, b0) * refined[k][1]
+        h = boundary_harmonic(r, blocked_px, n) if amp >= HARMONIC_MIN_AMP_M else None
+        if h is None:
+            return name
+        ratios.append(math.hypot(*h) / amp)
+    return other if ratios[1] >= ratios[0] + REGULAR_CORNER_MARGIN else name
+
+
+def circular_mean_phase(yaw_a: float, yaw_b: float, n: int) -> float:
+    """The mean of two yaws of an outline of n-fold symmetry (rad), taken modulo ``2 pi / n``
+    (the representative of ``yaw_b`` nearest ``yaw_a``).
+
+    >>> round(math.degrees(circular_mean_phase(math.radians(2.0), math.radians(58.0), 6)), 6)
+    0.0
+    """
+    return yaw_a + 0.5 * wrap_angle(n * (yaw_b - yaw_a)) / n
+
+
+def harmonic_pose(r: "Raster", blocked_px: np.ndarray, name: str, scale: float, pose: Pose2D,
+                  face: tuple["Raster", np.ndarray] | None = None) -> Pose2D:
+    """The pose of regular outline ``name`` (``REGULAR_OUTLINES``) fitted at ``scale`` and
+    ``pose`` (by IoU), turned about its centroid to the yaw of its corners on the observed
+    boundary: the phase of the boundary's n-th harmonic against the outline's
+    (:func:`boundary_harmonic`), the representative nearest the IoU yaw. The IoU of a
+    region grown by a sample spacing on the side the camera sees the walls of turns the
+    outline towards that side; the phase of the corners does not move with a shift or a
+    uniform growth (the mean radius and the first harmonic take them up). With ``face`` (the
+    raster of the top face's readings alone and its blocked part), the phase is the mean of the
+    two boundaries' (:func:`circular_mean_phase`): the whole region's is widened by the walls on
+    the near side, the top face's is sparser, half a spacing inside its edge; their errors differ.
+    ``pose`` unchanged when the outline's corners at this scale are under ``HARMONIC_MIN_AMP_M``
+    or too little of the boundary is seen.
+
+    >>> from lgmcts.scene.shapes import footprint_at
+    >>> fp = footprint_at(kitting_shape("hexagon", 0.04), Pose2D(0.0, 0.0, 0.3))
+    >>> g = np.mgrid[-0.025:0.025:0.001, -0.025:0.025:0.001].reshape(2, -1).T
+    >>> r = observed_raster(g[shapely.contains_xy(fp, g[:, 0], g[:, 1])], 0.001)
+    >>> round(harmonic_pose(r, np.zeros_like(r.observed), "hexagon", 0.04, Pose2D(0.0, 0.0, 0.4)).yaw, 1)
+    0.3
+    """
+    n, a0, b0 = _outline_harmonic(name)
+    if math.hypot(a0, b0) * scale < HARMONIC_MIN_AMP_M:
+        return pose
+    h = boundary_harmonic(r, blocked_px, n)
+    if h is None:
+        return pose
+    yaw_h = (math.atan2(h[1], h[0]) - math.atan2(b0, a0)) / n
+    h_face = boundary_harmonic(*face, n) if face is not None else None
+    if h_face is not None:
+        yaw_face = (math.atan2(h_face[1], h_face[0]) - math.atan2(b0, a0)) / n
+        yaw_h = circular_mean_phase(yaw_h, yaw_face, n)
+    yaw = pose.yaw + wrap_angle(n * (yaw_h - pose.yaw)) / n  # the representative nearest the IoU yaw
+    verts, _, _, tc = _templates()[name]
+    cs, sn = math.cos(pose.yaw), math.sin(pose.yaw)
+    centroid = np.array([pose.x, pose.y]) + scale * np.array([cs * tc[0] - sn * tc[1], sn * tc[0] + cs * tc[1]])
+    _, origin = _placed(verts, tc, centroid, np.array([scale]), np.array([yaw]))
+    return Pose2D(float(origin[0, 0]), float(origin[0, 1]), wrap_angle(yaw))
+
+
 def _placed(verts: np.ndarray, tc: np.ndarray, centroid: np.ndarray, scales: np.ndarray, yaws: np.ndarray):
     """World vertices (n, k, 2) and origins (n, 2) of an outline at each (scale, yaw), its centroid
     at ``centroid`` ((2,), or (n, 2): one each)."""
@@ -427,12 +535,15 @@ def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray, may_open: boo
     return best, refined
 
 
-def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=None) -> FootprintFit | None:
+def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=None,
+                  face_xy: np.ndarray | None = None) -> FootprintFit | None:
     """The best of box, cylinder and prism for the points ``xy`` (N, 2) (world, m); None when no
     model reaches ``MIN_FIT_IOU`` (the caller reports it). ``unknown``: a shapely geometry of
     what is hidden from the camera near the object (covered by objects on top, or unseen), where
     a model is not penalised; ``covered``: the part of it under objects on top, which counts
-    towards the object's area and centroid.
+    towards the object's area and centroid; ``face_xy``: the points (K, 2) of the top face alone,
+    when known (a regular outline's yaw then also takes the phase of its corners, see
+    :func:`harmonic_pose`).
 
     Heights are not known here: shapes come with height 1 and the caller replaces it.
     """
@@ -484,8 +595,24 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         corners = name if evidence > 0 else False
         if abs(evidence) < ROUND_AMBIGUOUS_Z:
             ambiguous = ("cylinder",) if corners else (name,)
+    blocked_px = r.unknown.copy()  # where the observed boundary is not the object's edge
+    if covered is not None and not covered.is_empty:
+        blocked_px |= r.rasterise(covered)
+
+    def top_face():
+        """The top face alone (made when a regular outline needs it): its raster and where its
+        boundary is not the object's edge; None without ``face_xy``."""
+        rf = observed_raster(face_xy, spacing_m, unknown) if face_xy is not None and len(face_xy) >= 10 else None
+        if rf is None:
+            return None
+        return rf, (rf.unknown | rf.rasterise(covered) if covered is not None and not covered.is_empty else rf.unknown)
+
     if corners:
         t_iou, t_scale, t_pose = refined[corners]
+        if corners in REGULAR_OUTLINES:
+            corners = regular_choice(r, blocked_px, corners, refined)
+            t_iou, t_scale, t_pose = refined[corners]
+            t_pose = harmonic_pose(r, blocked_px, corners, t_scale, t_pose, top_face())
         return FootprintFit(kitting_shape(corners, t_scale, 1.0), t_pose, corners, t_iou, scores, ambiguous,
                             (cx, cy, rad))
     if corners is False or scores["cylinder"] >= best - margin["cylinder"]:
@@ -498,6 +625,10 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         iou = float(r.ious(r.fill([np.c_[ax + arad * np.cos(ang), ay + arad * np.sin(ang)]]))[0])
         return FootprintFit(Cylinder(arad, 1.0), Pose2D(ax, ay, 0.0), "cylinder", iou, scores, (), arc[:3])
     if t_iou >= MIN_TEMPLATE_IOU:
+        if t_name in REGULAR_OUTLINES:
+            t_name = regular_choice(r, blocked_px, t_name, refined)
+            t_iou, t_scale, t_pose = refined[t_name]
+            t_pose = harmonic_pose(r, blocked_px, t_name, t_scale, t_pose, top_face())
         close = tuple(k for k in sorted(refined, key=lambda k: -refined[k][0])
                       if k != t_name and refined[k][0] >= t_iou - OUTLINE_AMBIGUOUS_IOU)
         return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores, close[:1],
