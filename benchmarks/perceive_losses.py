@@ -18,8 +18,9 @@ the causes of :data:`CAUSES`:
   the goal objects is printed);
 * ``unsettled``, ``other exec``, ``unsolved``, ``crash``: as the record says.
 
-A record whose first look left the instruction ungrounded is classified on the second look
-(:func:`lgmcts.bench.perceived.look_again`), as the run made it.
+A record whose first look left the instruction ungrounded, or named objects whose names the
+camera could not settle (:func:`lgmcts.bench.perceived.names_in_doubt`), is classified on the
+second look (:func:`lgmcts.bench.perceived.look_again`), as the run made it.
 
 ``--outline N`` measures instead the outline error behind
 :data:`lgmcts.perception.margins.OUTLINE_ERROR_M`: over the first N tasks of the split, seen
@@ -43,7 +44,7 @@ from collections import Counter
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 from lgmcts.bench import get_suite  # noqa: E402
-from lgmcts.bench.perceived import UNNAMED, look_again, perceive_task  # noqa: E402
+from lgmcts.bench.perceived import UNNAMED, look_again, names_in_doubt, perceive_task  # noqa: E402
 from lgmcts.perception.margins import outline_excess_m  # noqa: E402
 from lgmcts.errors import LgmctsError  # noqa: E402
 from lgmcts.language import parse  # noqa: E402
@@ -114,6 +115,9 @@ def classify(task, rec: dict, config: dict, *, second_look: bool = True) -> tupl
     look = perceive_task(task, config["perceive"], seed=seed)
     if second_look and not grounded(task, look.task.scene):  # the run looked again, as evaluate() does
         look = look_again(task, look, config["perceive"], seed=seed) or look
+    elif second_look and (doubts := names_in_doubt(look, task.instruction)):  # ... at names in doubt too
+        again = look_again(task, look, config["perceive"], seed=seed, ids=doubts)
+        look = again if again is not None and grounded(task, again.task.scene) else look
     seen, truth = look.task.scene, look.truth
     wanted = goal_objects(task)
     missed = sorted(i for i in wanted if not seen.has(i))

@@ -262,13 +262,17 @@ def evaluate(task, method: str, config: RunConfig) -> Evaluation:
             look = perceive_task(task, config.perceive, seed=config.seed * 100_003 + task.index)
             seen = look.task
         out = get_method(method)(seen, config)
-        if seen is not task and _ungrounded(out):  # look again, after moving aside what may hide objects
-            from lgmcts.bench.perceived import look_again  # deferred: as above
+        if seen is not task:  # look again, after moving aside what may hide objects or is named in doubt
+            from lgmcts.bench.perceived import look_again, names_in_doubt  # deferred: as above
 
-            again = look_again(task, look, config.perceive, seed=config.seed * 100_003 + task.index)
+            ungrounded = _ungrounded(out)
+            doubts = () if ungrounded else names_in_doubt(look, task.instruction)
+            again = look_again(task, look, config.perceive, seed=config.seed * 100_003 + task.index,
+                               ids=doubts or None) if ungrounded or doubts else None
             if again is not None:
-                look, seen = again, again.task
-                out = get_method(method)(seen, config)
+                out_again = get_method(method)(again.task, config)
+                if ungrounded or not _ungrounded(out_again):  # a usable first look is kept over an unusable second
+                    look, seen, out = again, again.task, out_again
         if seen is not task and out.plan is not None:  # (after the moves made to look under objects)
             from lgmcts.bench.perceived import plan_in_true_frames  # deferred: as above
 

@@ -39,6 +39,7 @@ colours and supports are still perceived. It separates the cost of naming from t
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -56,6 +57,7 @@ UNNAMED = "object"  # the name perception gives what it cannot name
 STACK_HEIGHT_RATIO = 1.8  # an object this many times as tall as the flattest may stand on a hidden one
 POOR_FIT_IOU = 0.76  # a fit below this IoU with its region is doubtful (dev: merged pairs 0.69-0.75, whole objects >= 0.77)
 SECOND_LOOK_SEED = 50  # noise seeds of a second look start this far from the first look's
+NEAR_CAMERA_DRAWS = 8  # free spots drawn for an object whose name is in doubt; the nearest the camera is taken
 
 
 def _compose(a: Pose2D, b: Pose2D) -> Pose2D:
@@ -120,12 +122,39 @@ def _perceive(scene: Scene, mode: str, *, seed: int):
                                  for o in seen.objects)
     new = _new_ids(res.scene, scene)
     poor = tuple(sorted(new[p.object_id] for p in res.objects if p.iou < POOR_FIT_IOU and p.object_id in new))
-    return seen, tuple(ids[i] for i in res.hidden_under if i in ids), poor
+    doubts = () if mode == "labelled" else \
+        tuple(sorted((new[p.object_id], p.alternatives) for p in res.objects if p.alternatives and p.object_id in new))
+    return seen, tuple(ids[i] for i in res.hidden_under if i in ids), poor, doubts
 
 
 def perceive_scene(scene: Scene, mode: str, *, seed: int = 0) -> Scene:
     """What the default camera perceives of ``scene`` (ids matched to the true ones)."""
     return _perceive(scene, mode, seed=seed)[0]
+
+
+def mentions(instruction: str, name: str) -> bool:
+    """Whether ``instruction`` names objects called ``name``, in the singular or the plural
+    (the catalogue's plurals), as a whole word.
+
+    >>> mentions("Put all stars in a line.", "star"), mentions("Put the flower left of it.", "star")
+    (True, False)
+    """
+    from lgmcts.scene.catalogue import HOUSEHOLD, KITTING  # deferred: the catalogue with the names it serves
+
+    plural = KITTING.get(name) or (HOUSEHOLD[name].plural if name in HOUSEHOLD else name + "s")
+    words = "|".join(re.escape(w) for w in (name, plural))
+    return re.search(rf"\b(?:{words})\b", instruction, flags=re.IGNORECASE) is not None
+
+
+def names_in_doubt(look: "Look", instruction: str) -> tuple[int, ...]:
+    """Ids of the objects whose names the camera could not settle (``Look.name_doubts``: a star
+    that fits a flower within the noise of its view) where the doubt matters: the instruction
+    names the perceived name or one of the alternatives. The robot should look again at them
+    (:func:`look_again`) before trusting the parse: a star taken for a flower may leave a
+    pattern short of a member, or put it in the wrong group without a word of complaint."""
+    seen = look.task.scene
+    return tuple(sorted(i for i, alternatives in look.name_doubts if seen.has(i) and any(
+        mentions(instruction, n) for n in (seen.obj(i).name, *alternatives))))
 
 
 @dataclass(frozen=True)
@@ -138,12 +167,15 @@ class Look:
         prelude: moves made to look under objects (true frames), to run before the plan.
         poor_fits: ids of objects in the last look whose outline fits their region poorly
             (IoU below ``POOR_FIT_IOU``: often two touching objects seen as one).
+        name_doubts: ``(id, alternatives)`` of the objects in the last look whose names the
+            view could not settle (:attr:`lgmcts.perception.PerceivedObject.alternatives`).
     """
 
     task: object
     truth: Scene
     prelude: tuple = ()
     poor_fits: tuple = ()
+    name_doubts: tuple = ()
 
 
 def _top_m(scene: Scene, obj_id: int) -> float:
@@ -183,9 +215,21 @@ def perceive_task(task, mode: str, *, seed: int = 0) -> Look:
     return _looks(task, task.scene, (), mode, seed=seed, rng=np.random.default_rng(seed))
 
 
-def _move_aside(ids, seen: Scene, truth: Scene, rng: np.random.Generator, purpose: str):
+def _near_camera(seen: Scene, obj_id: int, rng: np.random.Generator, *, unseen=()) -> Pose2D | None:
+    """Of ``NEAR_CAMERA_DRAWS`` free poses (:func:`_aside`), the one nearest the camera's foot on
+    the table (the default camera's): there its samples lie closest together, and an outline in
+    doubt is seen best."""
+    from lgmcts.perception.camera import default_camera  # deferred: as in _perceive
+
+    foot = np.asarray(default_camera(seen.workspace).position_m[:2])
+    draws = [p for p in (_aside(seen, obj_id, rng, unseen=unseen) for _ in range(NEAR_CAMERA_DRAWS)) if p is not None]
+    return min(draws, key=lambda p: float(np.hypot(*(np.asarray(p.xy) - foot)))) if draws else None
+
+
+def _move_aside(ids, seen: Scene, truth: Scene, rng: np.random.Generator, purpose: str, near=()):
     """(true-frame moves, true scene after them): ``ids`` (highest first) moved to free spots of the
-    perceived table; objects with something seen above them, or with no free spot, stay, and so
+    perceived table (those in ``near``: to the free spot nearest the camera of a few drawn);
+    objects with something seen above them, or with no free spot, stay, and so
     do objects the camera invented (a gripper reaching for one finds nothing to pick)."""
     from lgmcts.planner import apply_plan
     from lgmcts.planner.plan import Action, Plan
@@ -195,7 +239,8 @@ def _move_aside(ids, seen: Scene, truth: Scene, rng: np.random.Generator, purpos
     for i in sorted(ids, key=lambda k: -_top_m(seen, k)):  # the highest first
         if not truth.has(i):
             continue
-        to = _aside(placed, i, rng, unseen=tuple(lifted)) if not _under_something(seen, i) else None
+        spot = _near_camera if i in near else _aside
+        to = spot(placed, i, rng, unseen=tuple(lifted)) if not _under_something(seen, i) else None
         if to is not None:
             lifted.append(footprint_at(seen.obj(i).shape, seen.pose(i)))
             moves.append(Action(i, seen.pose(i), to, None, purpose))
@@ -210,7 +255,7 @@ def _looks(task, truth: Scene, prelude: tuple, mode: str, *, seed: int, rng: np.
     """See ``truth``, moving aside what is seen on top of others until nothing is (``MAX_LOOKS``)."""
     prelude = list(prelude)
     for look in range(MAX_LOOKS + 1):
-        seen, hidden, poor = _perceive(truth, mode, seed=seed + look)
+        seen, hidden, poor, doubts = _perceive(truth, mode, seed=seed + look)
         tops = sorted(set(hidden) | {o.id for o in seen.objects if o.on is not None})
         if not tops or look == MAX_LOOKS:
             break
@@ -218,16 +263,18 @@ def _looks(task, truth: Scene, prelude: tuple, mode: str, *, seed: int, rng: np.
         if not moves:
             break
         prelude += list(moves)
-    return Look(replace(task, scene=seen), truth, tuple(prelude), poor)
+    return Look(replace(task, scene=seen), truth, tuple(prelude), poor, doubts)
 
 
-def doubtful_objects(seen: Scene, poor_fits=()) -> tuple[int, ...]:
+def doubtful_objects(seen: Scene, poor_fits=(), name_doubts=()) -> tuple[int, ...]:
     """Perceived objects that may hide or swallow others, the ones to move aside when the
     instruction cannot be grounded in what was seen: objects the camera could not name
     (``"object"``: often two touching objects of one colour seen as one), objects standing at
     least ``STACK_HEIGHT_RATIO`` times as tall as the flattest one (perhaps one on top of a
-    hidden other), objects whose perceived footprints overlap (one may rest on the other), and
-    the ``poor_fits`` (ids whose outline explains their region poorly, as :class:`Look` lists them)."""
+    hidden other), objects whose perceived footprints overlap (one may rest on the other),
+    the ``poor_fits`` (ids whose outline explains their region poorly, as :class:`Look` lists them)
+    and the objects of ``name_doubts`` (``(id, alternatives)``: a star that may be a flower, the
+    one the instruction names perhaps)."""
     from lgmcts.scene.geometry import find_overlaps  # deferred: geometry with the moves it serves
 
     if not seen.objects:
@@ -235,20 +282,25 @@ def doubtful_objects(seen: Scene, poor_fits=()) -> tuple[int, ...]:
     flattest = min(o.height for o in seen.objects)
     out = {o.id for o in seen.objects if o.name == UNNAMED or o.height >= STACK_HEIGHT_RATIO * flattest}
     out |= {i for i in poor_fits if seen.has(i)}
+    out |= {i for i, _ in name_doubts if seen.has(i)}
     for a, b, _ in find_overlaps(seen):
         out |= {a, b}
     return tuple(sorted(out))
 
 
-def look_again(task, look: Look, mode: str, *, seed: int) -> Look | None:
+def look_again(task, look: Look, mode: str, *, seed: int, ids=None) -> Look | None:
     """A second look after the method could not use the first (its instruction named what the
     camera did not see, or the perceived start was not a valid arrangement): the
-    :func:`doubtful_objects` are moved aside (``relocate`` moves, true frames, added to the prelude)
+    :func:`doubtful_objects` (or only ``ids``: the :func:`names_in_doubt` of a first look the
+    method could use) are moved aside (``relocate`` moves, true frames, added to the prelude;
+    objects whose names are in doubt to the free spot nearest the camera of ``NEAR_CAMERA_DRAWS``)
     and the table is seen again (with the look under stacks of :func:`perceive_task`).
     None when there is nothing doubtful or nothing could be moved."""
     rng = np.random.default_rng([seed, 1])
     seen = look.task.scene
-    moves, truth = _move_aside(doubtful_objects(seen, look.poor_fits), seen, look.truth, rng, "relocate")
+    ids = doubtful_objects(seen, look.poor_fits, look.name_doubts) if ids is None else tuple(ids)
+    near = {i for i, _ in look.name_doubts}
+    moves, truth = _move_aside(ids, seen, look.truth, rng, "relocate", near=near)
     if not moves:
         return None
     return _looks(task, truth, look.prelude + tuple(moves), mode, seed=seed + SECOND_LOOK_SEED, rng=rng)

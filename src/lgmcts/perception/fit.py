@@ -12,7 +12,9 @@ fitted, and scored by intersection over union (IoU) with the observed region:
   ``OPEN_BOUNDARY`` of the boundary is where the view ends, the best are then moved, scaled
   and turned locally: the seen centroid and area are not the object's);
   the best gives the name ("star") and the object frame of that shape, and another outline
-  within ``OUTLINE_AMBIGUOUS_IOU`` of it is named in ``ambiguous``. When no outline fits,
+  within ``OUTLINE_AMBIGUOUS_IOU`` of it is named in ``ambiguous``; between outlines that look
+  alike through the camera (a star and a flower) :func:`lgmcts.perception.outlines.choose_outline`
+  weighs the IoU gain against what the view does to each (and the region's solidity). When no outline fits,
   the observed outline itself, simplified (``cv2.approxPolyDP``; its largest piece if it crosses
   itself), framed at its centroid; when objects on top hide much of it, the outline of what is
   seen together with the covered part of its convex hull (the visible part alone is not its
@@ -51,6 +53,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
+from lgmcts.perception.outlines import OPEN_SOLIDITY, OUTLINE_AMBIGUOUS_IOU, choose_outline, solidity  # noqa: F401
 from lgmcts.scene.catalogue import KITTING, kitting_shape
 from lgmcts.physics.checks import yaw_period
 from lgmcts.scene.pose import Pose2D, wrap_angle
@@ -80,8 +83,6 @@ LOCAL_MAX_MOVES = 5
 ARC_MAX_RESIDUAL = 0.5  # sample spacings: the median residual of a partly covered cylinder's visible arc
 ARC_MIN_SPAN_DEG = 120.0  # ... which must span this much about its centre
 ARC_MIN_INSIDE = 0.97  # ... and hold this share of the observed region
-OUTLINE_AMBIGUOUS_IOU = 0.01  # another outline this close to the best: both are reported (the spread of
-# the IoU difference of two outlines within a class on the development scenes: stars vs flowers 0.012 to 0.015)
 MIN_BOUNDARY_SEEN = 0.7  # of the boundary not next to hidden parts, to judge corners
 
 
@@ -99,6 +100,10 @@ class FootprintFit:
             whose corners are within noise); empty when the choice is clear.
         circle_m: the circle fitted to the same points, (cx, cy, radius) (m), for a caller that
             learns more (a hole through the middle: a ring, whatever its corners say).
+        outline: for a box chosen as the simpler model although a catalogue outline fitted
+            better, that outline's fit, for a caller that learns more (the height: a flat part
+            of kitting height is a kitting outline unless it is square,
+            :func:`lgmcts.perception.naming.box_has_name`); else None.
     """
 
     shape: Shape
@@ -108,6 +113,7 @@ class FootprintFit:
     scores: dict
     ambiguous: tuple[str, ...] = ()
     circle_m: tuple[float, float, float] | None = None
+    outline: "FootprintFit | None" = None
 
     @property
     def round_outline(self) -> bool:
@@ -469,7 +475,9 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     if hidden and max(scores["box"], scores["cylinder"]) >= best - HIDDEN_MARGIN:
         best = max(scores["box"], scores["cylinder"])  # the better simple model, not the first one
     if scores["box"] >= best - margin["box"] and (not hidden or scores["box"] >= scores["cylinder"]):
-        return FootprintFit(Box((sx, sy, 1.0)), pose_b, "box", scores["box"], scores)
+        outline = FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores, (), (cx, cy, rad)) \
+            if t_name is not None and t_iou > scores["box"] and t_iou >= MIN_TEMPLATE_IOU else None
+        return FootprintFit(Box((sx, sy, 1.0)), pose_b, "box", scores["box"], scores, outline=outline)
     # round outlines (hexagon, pentagon, ...) as close to the circle as the best outline: the corners decide
     round_fits = {k: v for k, v in refined.items() if _outline_harmonic(k)[0] >= ROUND_MIN_SYMMETRY
                   and v[0] >= max(scores["cylinder"], t_iou) - ROUND_GAP_IOU}
@@ -497,10 +505,11 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         ax, ay, arad = arc[:3]
         iou = float(r.ious(r.fill([np.c_[ax + arad * np.cos(ang), ay + arad * np.sin(ang)]]))[0])
         return FootprintFit(Cylinder(arad, 1.0), Pose2D(ax, ay, 0.0), "cylinder", iou, scores, (), arc[:3])
-    if t_iou >= MIN_TEMPLATE_IOU:
-        close = tuple(k for k in sorted(refined, key=lambda k: -refined[k][0])
-                      if k != t_name and refined[k][0] >= t_iou - OUTLINE_AMBIGUOUS_IOU)
-        return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores, close[:1],
+    if t_iou >= MIN_TEMPLATE_IOU:  # which of near outlines (a star or a flower): lgmcts.perception.outlines
+        sol = solidity(r.observed) if not hidden and open_boundary(r) < OPEN_SOLIDITY else None
+        t_name, close = choose_outline({k: v[0] for k, v in refined.items()}, solidity=sol)
+        t_iou, t_scale, t_pose = refined[t_name]
+        return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores, close,
                             (cx, cy, rad))
     if hidden:  # the outline of what is seen is the visible part only: add the covered part of its hull
         found, _ = cv2.findContours(r.observed | hull, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)

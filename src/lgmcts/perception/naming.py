@@ -45,6 +45,7 @@ LIGHT_RANGE = (0.8, 1.25)  # the local light relative to the table's typical one
 COLOR_MARGIN = 2.0  # weighted CIELAB: a second colour this close to the nearest is within the noise
 KITTING_HEIGHT_TOL_M = 0.005  # flat parts: height within this of 18 mm
 KITTING_MAX_ACROSS_M = 0.065
+SQUARE_MIN_RATIO = 0.8  # a flat kitting box is a "square" when its short side is at least this share of its long one
 BLOCK_MAX_SIDE_M = 0.065  # a small box about as tall as wide is a "block" (a toy cube)
 BLOCK_MIN_RATIO = 0.6
 
@@ -106,6 +107,23 @@ def _log_distance(value: float, lo: float, hi: float) -> float:
     return 0.0
 
 
+def box_has_name(shape: Box) -> bool:
+    """Whether a box of this size is one of our categories: False for a flat part of kitting
+    height and size (18 mm tall, at most 65 mm across) that is not square (its short side under
+    0.8 of its long one): no kitting part is such a box (the kitting square is square, and blocks
+    and household boxes are far taller), so it is a kitting outline (a diamond, a letter E) whose
+    box happened to fit its noisy view about as well.
+
+    >>> box_has_name(Box((0.04, 0.038, 0.018))), box_has_name(Box((0.04, 0.025, 0.018)))
+    (True, False)
+    >>> box_has_name(Box((0.05, 0.03, 0.04)))  # a block
+    True
+    """
+    sx, sy = sorted(shape.size[:2], reverse=True)
+    flat = abs(shape.height - ELGR_HEIGHT_M) <= KITTING_HEIGHT_TOL_M and sx <= KITTING_MAX_ACROSS_M
+    return not flat or sy >= SQUARE_MIN_RATIO * sx
+
+
 def shape_name(shape: Shape, *, hole: bool = False) -> str:
     """A category name from the shape and size alone (see the module docstring); ``hole``: a
     hole was seen through the middle of a cylinder."""
@@ -118,7 +136,7 @@ def shape_name(shape: Shape, *, hole: bool = False) -> str:
     elif isinstance(shape, Box):
         sx, sy = sorted(shape.size[:2], reverse=True)
         if (abs(h - ELGR_HEIGHT_M) <= KITTING_HEIGHT_TOL_M and sx <= KITTING_MAX_ACROSS_M
-                and sy >= 0.8 * sx):
+                and sy >= SQUARE_MIN_RATIO * sx):
             return "square"
         if sx <= BLOCK_MAX_SIDE_M and min(sy, h) >= BLOCK_MIN_RATIO * max(sx, h):
             return "block"

@@ -48,7 +48,7 @@ from lgmcts.errors import PerceptionError
 from lgmcts.perception.camera import CameraSpec
 from lgmcts.perception.cloud import Plane
 from lgmcts.perception.fit import FootprintFit, fit_footprint
-from lgmcts.perception.naming import color_name, color_rival, shape_name
+from lgmcts.perception.naming import box_has_name, color_name, color_rival, shape_name
 from lgmcts.perception.segment import (CELL_M, COLOR_EDGE_DE, HEIGHT_STEP_M, L_WEIGHT, MIN_OBJECT_HEIGHT_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
                                        object_pixels, plateaus, segments_from_masks, segments_from_plateaus, shadow_split_pairs,
                                        split_segment, top_view)
@@ -95,6 +95,11 @@ class PerceivedObject:
         iou: fit quality (IoU with the observed region).
         top_m: top height above the table (m).
         n_pixels: image pixels of the object.
+        alternatives: other names the view could not rule out (the scene names the likelier:
+            ``("flower",)`` for an object named "star" whose outline fits a flower within the
+            noise of this view; ``("disc",)`` for a hexagon whose corners are in doubt); empty
+            when the name is clear. A caller whose instruction names one of them should look
+            again (:mod:`lgmcts.bench.perceived` does) or ask, rather than trust the name.
     """
 
     object_id: int
@@ -103,6 +108,7 @@ class PerceivedObject:
     iou: float
     top_m: float
     n_pixels: int
+    alternatives: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -348,18 +354,26 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         if hole and f.kind != "cylinder":  # no catalogue outline has a hole: a ring whose edge looked cornered
             f = fits[sid] = f.as_cylinder()
             shape = _with_height(f.shape, height)
+        if f.kind == "box" and f.outline is not None and not box_has_name(shape):  # a flat oblong box: an outline
+            f = fits[sid] = f.outline
+            shape = _with_height(f.shape, height)
+        alternatives = tuple(k if k != "cylinder" else  # the circle fitted to the same points, named by its size
+                             shape_name(Cylinder(f.circle_m[2] if f.circle_m else f.shape.radius, height), hole=bool(hole))
+                             for k in f.ambiguous)
         if f.ambiguous:
             warnings.append(f"object {id_of[sid]}: {'a disc' if f.kind == 'cylinder' else f.kind} or "
                             f"{'a disc' if f.ambiguous[0] == 'cylinder' else f.ambiguous[0]}: the outlines "
                             "fit within the noise of this view; named the likelier")
         if hole is None:
+            alternatives += ("ring",)  # a disc as far as can be seen
             warnings.append(f"object {id_of[sid]}: its centre is covered, so whether it has a hole (ring or disc) "
                             "cannot be seen")
         name = str(label) if label else (f.kind if f.kind not in ("box", "cylinder", "polygon")
                                          else shape_name(shape, hole=bool(hole)))
         on = id_of[support[sid]] if support[sid] is not None else None
         objects.append(SceneObject(id_of[sid], name, colour, shape, f.pose, on))
-        infos.append(PerceivedObject(id_of[sid], sid, f.kind, round(f.iou, 4), round(top[sid], 4), len(s.pixels)))
+        infos.append(PerceivedObject(id_of[sid], sid, f.kind, round(f.iou, 4), round(top[sid], 4), len(s.pixels),
+                                     () if label else tuple(a for a in alternatives if a != name)))
     scene = Scene(workspace, tuple(objects))
     for i, walls in hidden_under:
         warnings.append(f"object {id_of[i]} ({scene.obj(id_of[i]).describe()}): its walls end {walls * 1000:.0f} mm "
