@@ -10,8 +10,7 @@ from lgmcts.bench.perceived import Look, doubtful_objects, mentions, names_in_do
 from lgmcts.perception.catalogue import score_scene
 from lgmcts.perception.naming import box_has_name
 from lgmcts.perception.noise import add_realistic_noise
-from lgmcts.perception.outlines import NEAR_AMBIGUOUS_Z, OUTLINE_AMBIGUOUS_IOU, choose_outline, \
-    near_outline_evidence, solidity
+from lgmcts.perception.outlines import NEAR_AMBIGUOUS_Z, OUTLINE_AMBIGUOUS_IOU, choose_outline, near_outline_evidence
 from lgmcts.perception.perceive import perceive_frame
 from lgmcts.perception.render import render_frame
 from lgmcts.scene.catalogue import kitting_shape
@@ -54,41 +53,29 @@ def test_a_star_or_flower_name_is_never_wrong_without_its_rival_reported(far_sta
         assert seen == truth or truth in alternatives, (truth, seen, alternatives)
 
 
-def test_the_star_flower_evidence_weighs_iou_gain_and_solidity():
+def test_the_star_flower_evidence_is_the_iou_gain_about_its_measured_midpoint():
     # the class means (dev): clear either way, and the same in either order
-    assert near_outline_evidence("star", "flower", iou_gain=0.02, solidity=0.61) > 3
-    assert near_outline_evidence("star", "flower", iou_gain=-0.05, solidity=0.70) < -3
-    assert near_outline_evidence("flower", "star", iou_gain=0.05, solidity=0.70) == \
-        pytest.approx(-near_outline_evidence("star", "flower", iou_gain=-0.05, solidity=0.70))
+    assert near_outline_evidence("star", "flower", iou_gain=0.02) > 2
+    assert near_outline_evidence("star", "flower", iou_gain=-0.05) < -2
+    assert near_outline_evidence("flower", "star", iou_gain=0.05) == \
+        pytest.approx(-near_outline_evidence("star", "flower", iou_gain=-0.05))
     # a flower's IoU a little higher than a star's is what a blurred star looks like: a star
-    assert near_outline_evidence("star", "flower", iou_gain=-0.005, solidity=0.61) > NEAR_AMBIGUOUS_Z
-    # ... unless its region is as solid as a flower's
-    assert near_outline_evidence("star", "flower", iou_gain=-0.005, solidity=0.70) < 0
-    # no solidity to judge (the view ends along the boundary): the IoU gain counts twice
-    assert near_outline_evidence("star", "flower", iou_gain=0.0, solidity=None) == \
-        pytest.approx(2 * near_outline_evidence("star", "flower", iou_gain=0.0, solidity=0.653))
+    assert near_outline_evidence("star", "flower", iou_gain=-0.005) > 0
+    # ... a star's IoU as high as a flower's, clearly one
+    assert near_outline_evidence("star", "flower", iou_gain=0.0) > NEAR_AMBIGUOUS_Z
 
 
 def test_choose_outline_names_the_likelier_and_reports_the_other_when_in_doubt():
-    assert choose_outline({"flower": 0.81, "star": 0.80, "pentagon": 0.75}, solidity=0.60) == ("star", ())
-    assert choose_outline({"flower": 0.86, "star": 0.80}, solidity=0.70) == ("flower", ())
-    name, doubt = choose_outline({"flower": 0.805, "star": 0.80}, solidity=0.66)
-    assert doubt == ({"star": "flower", "flower": "star"}[name],)
-    # a flower far ahead in IoU is not overturned by a star-like solidity
-    assert choose_outline({"flower": 0.90, "star": 0.80}, solidity=0.50) == ("flower", ())
+    assert choose_outline({"flower": 0.80, "star": 0.805, "pentagon": 0.75}) == ("star", ())
+    assert choose_outline({"flower": 0.86, "star": 0.80}) == ("flower", ())
+    assert choose_outline({"flower": 0.81, "star": 0.80}) == ("star", ("flower",))  # behind, but below the midpoint
+    assert choose_outline({"flower": 0.825, "star": 0.80}) == ("flower", ("star",))
+    # the pair is weighed even with another outline between them
+    assert choose_outline({"flower": 0.80, "pentagon": 0.799, "star": 0.798})[0] == "star"
     # other pairs keep the IoU rule: the best, the other reported when within OUTLINE_AMBIGUOUS_IOU
-    assert choose_outline({"hexagon": 0.90, "pentagon": 0.90 - OUTLINE_AMBIGUOUS_IOU / 2}, solidity=0.6) == \
+    assert choose_outline({"hexagon": 0.90, "pentagon": 0.90 - OUTLINE_AMBIGUOUS_IOU / 2}) == \
         ("hexagon", ("pentagon",))
-    assert choose_outline({"hexagon": 0.90, "pentagon": 0.85}, solidity=0.6) == ("hexagon", ())
-
-
-def test_solidity_is_area_over_hull():
-    img = np.zeros((40, 40), np.uint8)
-    img[5:35, 5:35] = 1
-    full = solidity(img)
-    img[5:25, 15:25] = 0  # a notch
-    assert solidity(img) < full - 0.15
-    assert solidity(np.zeros((5, 5), np.uint8)) is None
+    assert choose_outline({"hexagon": 0.90, "pentagon": 0.85}) == ("hexagon", ())
 
 
 def test_only_flat_oblong_boxes_of_kitting_size_have_no_name():
@@ -132,3 +119,37 @@ def test_mentions_is_by_whole_words_singular_or_plural():
     assert mentions("Put the Letter E left of it.", "letter E")
     assert mentions("Put the boxes in a row.", "box") and mentions("Line up the knives.", "knife")
     assert not mentions("Put the starfish down.", "star") and not mentions("Place the disco ball.", "disc")
+
+
+def test_a_run_looks_again_at_a_star_in_doubt_before_planning_on_a_parse_that_worked():
+    # far small stars and flowers (layout 2): the camera calls one star a flower, with the star as
+    # its alternative; "the stars" parse on that view (three of them), but the flower in doubt is
+    # what the instruction names, so the robot moves it nearer the camera and looks again
+    from dataclasses import replace
+
+    from lgmcts.bench import get_suite
+    from lgmcts.bench.methods import RunConfig, evaluate
+    from lgmcts.language import parse
+
+    rng = np.random.default_rng(2)
+    objs = []
+    for k, (x, y) in enumerate(FAR_SPOTS):
+        name = ("star", "flower")[k % 2]
+        objs.append(SceneObject(k, name, str(rng.choice(["red", "blue", "green", "yellow"])),
+                                kitting_shape(name, float(rng.uniform(0.036, 0.046))),
+                                Pose2D(x, y, float(rng.uniform(-math.pi, math.pi)))))
+    scene = Scene(Workspace(), tuple(objs))
+    text = "Put the stars in a line."
+    task = replace(get_suite("elgr-v1").generate(0), index=2, scene=scene, instruction=text, target=scene,
+                   goals=parse(text, scene).goals, meta={})
+    ev = evaluate(task, "lgmcts", RunConfig(perceive="realistic", execute="none", max_iter=2000))
+    assert ev.record["parse_ok"] and ev.plan is not None, ev.record
+    moved = [a for a in ev.plan.actions if a.purpose == "relocate"]
+    assert [scene.obj(a.object).name for a in moved] == ["star"], ev.record
+    # seen again nearer the camera, it is a star (the second look is a fresh draw of the noise: here
+    # another far star, clear in the first look, reads as a flower in it; a limit of this camera)
+    from lgmcts.bench.perceived import look_again, perceive_task
+
+    first = perceive_task(task, "realistic", seed=2)
+    again = look_again(task, first, "realistic", seed=2, ids=[a.object for a in moved])
+    assert again.task.scene.obj(moved[0].object).name == "star"

@@ -14,7 +14,7 @@ fitted, and scored by intersection over union (IoU) with the observed region:
   the best gives the name ("star") and the object frame of that shape, and another outline
   within ``OUTLINE_AMBIGUOUS_IOU`` of it is named in ``ambiguous``; between outlines that look
   alike through the camera (a star and a flower) :func:`lgmcts.perception.outlines.choose_outline`
-  weighs the IoU gain against what the view does to each (and the region's solidity). When no outline fits,
+  weighs the IoU gain about the midpoint measured between the two classes, not 0. When no outline fits,
   the observed outline itself, simplified (``cv2.approxPolyDP``; its largest piece if it crosses
   itself), framed at its centroid; when objects on top hide much of it, the outline of what is
   seen together with the covered part of its convex hull (the visible part alone is not its
@@ -53,7 +53,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from lgmcts.perception.outlines import OPEN_SOLIDITY, OUTLINE_AMBIGUOUS_IOU, choose_outline, solidity  # noqa: F401
+from lgmcts.perception.outlines import OUTLINE_AMBIGUOUS_IOU, choose_outline  # noqa: F401
 from lgmcts.scene.catalogue import KITTING, kitting_shape
 from lgmcts.physics.checks import yaw_period
 from lgmcts.scene.pose import Pose2D, wrap_angle
@@ -506,8 +506,7 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         iou = float(r.ious(r.fill([np.c_[ax + arad * np.cos(ang), ay + arad * np.sin(ang)]]))[0])
         return FootprintFit(Cylinder(arad, 1.0), Pose2D(ax, ay, 0.0), "cylinder", iou, scores, (), arc[:3])
     if t_iou >= MIN_TEMPLATE_IOU:  # which of near outlines (a star or a flower): lgmcts.perception.outlines
-        sol = solidity(r.observed) if not hidden and open_boundary(r) < OPEN_SOLIDITY else None
-        t_name, close = choose_outline({k: v[0] for k, v in refined.items()}, solidity=sol)
+        t_name, close = choose_outline({k: v[0] for k, v in refined.items()})
         t_iou, t_scale, t_pose = refined[t_name]
         return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores, close,
                             (cx, cy, rad))

@@ -188,10 +188,11 @@ def write_debug(result, out_dir: str | Path) -> list[str]:
 
 
 def perception_report(result) -> dict:
-    """A JSON-able summary: per object the fit and top height, the plane, the objects resting on
-    something hidden (``hidden_under``), warnings, time."""
+    """A JSON-able summary: per object the fit, top height and the other names its view could not
+    rule out (``alternatives``), the plane, the objects resting on something hidden
+    (``hidden_under``), warnings, time."""
     return {"objects": [{"id": i.object_id, "segment": i.segment_id, "kind": i.kind, "iou": i.iou, "top_m": i.top_m,
-                         "pixels": i.n_pixels} for i in result.objects],
+                         "pixels": i.n_pixels, "alternatives": list(i.alternatives)} for i in result.objects],
             "plane": {"normal": [round(float(v), 5) for v in result.plane.normal],
                       "offset_m": round(result.plane.offset, 5),
                       "inlier_fraction": round(result.plane.inlier_fraction, 3)},
