@@ -146,10 +146,25 @@ def test_a_run_looks_again_at_a_star_in_doubt_before_planning_on_a_parse_that_wo
     assert ev.record["parse_ok"] and ev.plan is not None, ev.record
     moved = [a for a in ev.plan.actions if a.purpose == "relocate"]
     assert [scene.obj(a.object).name for a in moved] == ["star"], ev.record
-    # seen again nearer the camera, it is a star (the second look is a fresh draw of the noise: here
-    # another far star, clear in the first look, reads as a flower in it; a limit of this camera)
-    from lgmcts.bench.perceived import look_again, perceive_task
+    # seen again nearer the camera, it is a star; the other objects keep the names the first look
+    # gave them without doubt (in this second draw of the noise another far star reads as a flower)
+    assert ev.record["goal_match"] is True, ev.record  # all four stars in the line
 
-    first = perceive_task(task, "realistic", seed=2)
-    again = look_again(task, first, "realistic", seed=2, ids=[a.object for a in moved])
-    assert again.task.scene.obj(moved[0].object).name == "star"
+
+def test_a_disc_whose_corners_are_in_doubt_is_seen_again_nearer_the_camera():
+    # elgr-v1 dev task 133, as `bench run --perceive realistic --seed 1` sees it: a small far disc
+    # reads as a hexagon (round evidence +2.2: within ROUND_AMBIGUOUS_Z), and the parse on that view
+    # silently leaves it out of "all discs except the purple one"
+    from lgmcts.bench import get_suite
+    from lgmcts.bench.perceived import look_again, perceive_task
+    from lgmcts.language import parse
+
+    task = get_suite("elgr-v1").generate(133)
+    look = perceive_task(task, "realistic", seed=100_003 + 133)
+    assert (task.scene.obj(6).name, look.task.scene.obj(6).name) == ("disc", "hexagon")
+    assert dict(look.name_doubts)[6] == ("disc",)
+    assert parse(task.instruction, look.task.scene).goals != task.goals  # the silent wrong goal
+    assert names_in_doubt(look, task.instruction) == (6,)
+    again = look_again(task, look, "realistic", seed=100_003 + 133, ids=(6,))
+    assert again.task.scene.obj(6).name == "disc"
+    assert parse(task.instruction, again.task.scene).goals == task.goals

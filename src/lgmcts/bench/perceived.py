@@ -295,15 +295,26 @@ def look_again(task, look: Look, mode: str, *, seed: int, ids=None) -> Look | No
     method could use) are moved aside (``relocate`` moves, true frames, added to the prelude;
     objects whose names are in doubt to the free spot nearest the camera of ``NEAR_CAMERA_DRAWS``)
     and the table is seen again (with the look under stacks of :func:`perceive_task`).
+    With ``ids``, the first look was usable and only those objects were in question: every other
+    object the first look named without doubt keeps that name (the robot tracks what it did not
+    touch; a fresh draw of the noise would otherwise put other far stars in doubt again).
     None when there is nothing doubtful or nothing could be moved."""
     rng = np.random.default_rng([seed, 1])
     seen = look.task.scene
+    recheck = ids is not None
     ids = doubtful_objects(seen, look.poor_fits, look.name_doubts) if ids is None else tuple(ids)
     near = {i for i, _ in look.name_doubts}
     moves, truth = _move_aside(ids, seen, look.truth, rng, "relocate", near=near)
     if not moves:
         return None
-    return _looks(task, truth, look.prelude + tuple(moves), mode, seed=seed + SECOND_LOOK_SEED, rng=rng)
+    again = _looks(task, truth, look.prelude + tuple(moves), mode, seed=seed + SECOND_LOOK_SEED, rng=rng)
+    if not recheck:
+        return again
+    settled = {o.id: o.name for o in seen.objects if o.id not in near and o.id not in {m.object for m in moves}}
+    now = again.task.scene
+    kept = now.with_objects(replace(o, name=settled.get(o.id, o.name)) for o in now.objects)
+    return replace(again, task=replace(again.task, scene=kept),
+                   name_doubts=tuple(d for d in again.name_doubts if d[0] not in settled))
 
 
 def plan_in_true_frames(plan, perceived: Scene, truth: Scene):

@@ -75,7 +75,8 @@ ROUND_MIN_SYMMETRY = 5  # outlines of 5-fold or higher symmetry are round enough
 # (midpoint, spread within a class) of the outline's IoU gain over the circle (IoU points) and of
 # its corner ratio; dev means: discs and rings -1.3 and 0.10, hexagons and pentagons +2.6 and 0.83
 ROUND_EVIDENCE = {"iou_gain": (0.65, 0.8), "corners": (0.47, 0.18)}
-ROUND_AMBIGUOUS_Z = 1.0  # evidence sums closer to 0 than this: both names are reported
+ROUND_AMBIGUOUS_Z = 2.5  # evidence sums closer to 0 than this: both names are reported (dev, elgr-v1 tasks
+# 0-199, noise seed 2: 14 of 242 round parts; the misnamed hexagons and discs of the dev runs lay at -1.97 to +2.16)
 OPEN_BOUNDARY = 0.25  # of the boundary next to unknown parts: the object may be larger than seen
 LOCAL_TOP = 2  # ... then the best refined outlines are moved locally:
 LOCAL_STEPS = ((0.002, 2.0, 0.04), (0.0007, 0.7, 0.015))  # (m, deg, scale) per round
