@@ -168,3 +168,27 @@ def test_a_disc_whose_corners_are_in_doubt_is_seen_again_nearer_the_camera():
     again = look_again(task, look, "realistic", seed=100_003 + 133, ids=(6,))
     assert again.task.scene.obj(6).name == "disc"
     assert parse(task.instruction, again.task.scene).goals == task.goals
+
+
+def test_lgmcts_run_warns_when_the_instruction_names_an_object_whose_name_is_in_doubt(tmp_path, capsys):
+    # far small stars and flowers (layout 2, noise seed 2): one of them is named in doubt between the two
+    import json
+
+    from lgmcts.cli import main
+    from lgmcts.perception.render import write_frame
+
+    rng = np.random.default_rng(2)
+    objs = []
+    for k, (x, y) in enumerate(FAR_SPOTS):
+        name = ("star", "flower")[k % 2]
+        objs.append(SceneObject(k, name, str(rng.choice(["red", "blue", "green", "yellow"])),
+                                kitting_shape(name, float(rng.uniform(0.036, 0.046))),
+                                Pose2D(x, y, float(rng.uniform(-math.pi, math.pi)))))
+    write_frame(add_realistic_noise(render_frame(Scene(Workspace(), tuple(objs))), seed=2), tmp_path / "cam")
+    cam = tmp_path / "cam"
+    base = ["run", "--rgb", str(cam / "rgb.png"), "--depth", str(cam / "depth.npy"), "--camera", str(cam / "camera.json")]
+    assert main(base + ["Put the stars in a line.", "--max-iter", "300", "--json"]) in (0, 1)
+    report = json.loads(capsys.readouterr().out)
+    assert len(report["name_doubts"]) == 1 and "'star'" in report["name_doubts"][0], report
+    doubt = report["name_doubts"][0]
+    assert ("may be a star" in doubt or "may be a flower" in doubt) and "--labels" in doubt

@@ -64,6 +64,25 @@ def check_on_camera(final_scene, goals, cam, *, noise: str, seed: int):
     return frame, seen, check_goals(goals, seen)
 
 
+def names_in_doubt(perceived, instruction: str) -> list[str]:
+    """One line per perceived object whose name the view could not settle
+    (``PerceivedObject.alternatives``) where the instruction names it or an alternative: the plan
+    trusts the likelier name, and the person should check it (a star taken for a flower leaves
+    "the stars" one short without a word of complaint)."""
+    from lgmcts.bench.perceived import mentions  # deferred: the bench's word test, with the catalogue's plurals
+
+    out = []
+    for p in perceived.objects:
+        obj = perceived.scene.obj(p.object_id)
+        named = [n for n in (obj.name, *p.alternatives) if mentions(instruction, n)]
+        if p.alternatives and named:
+            out.append(f"the instruction names {', '.join(repr(n) for n in named)}, and the {obj.describe()} "
+                       f"may be a {' or a '.join(p.alternatives)}: its outline fits both within the noise of "
+                       "this view; the plan trusts the likelier name. Check it: move the object nearer the camera "
+                       "and take another picture, or give its name (--masks with --labels)")
+    return out
+
+
 def run(args) -> int:
     from lgmcts.cli.perceive import describe, perceive_args
     from lgmcts.goals import save_goals
@@ -79,13 +98,16 @@ def run(args) -> int:
     for w in perceived.warnings:
         print(f"warning: {w}", file=sys.stderr)
     scene = perceived.scene
+    doubts = names_in_doubt(perceived, args.instruction)
+    for w in doubts:
+        print(f"warning: {w}", file=sys.stderr)
     parsed = parse(args.instruction, scene, llm=args.llm, base_url=args.base_url)
     goals = parsed.goals
     # the plan keeps the clearance that covers the perceived footprints' error (perception.margins)
     result = plan(scene, goals, PlannerConfig(max_iter=args.max_iter,
                                               clearance_m=perceived_clearance_m(PLACEMENT_CLEARANCE_M)), seed=args.seed)
     out = Path(args.out) if args.out else None
-    report = {"perceived_objects": len(scene.objects), "warnings": list(perceived.warnings),
+    report = {"perceived_objects": len(scene.objects), "warnings": list(perceived.warnings), "name_doubts": doubts,
               "goals": [g.describe() for g in goals.goals], "plan": result.status,
               "actions": len(result.plan.actions)}
     if out is not None:
