@@ -12,7 +12,9 @@ fitted, and scored by intersection over union (IoU) with the observed region:
   ``OPEN_BOUNDARY`` of the boundary is where the view ends, the best are then moved, scaled
   and turned locally: the seen centroid and area are not the object's);
   the best gives the name ("star") and the object frame of that shape, and another outline
-  within ``OUTLINE_AMBIGUOUS_IOU`` of it is named in ``ambiguous``. When no outline fits,
+  within ``OUTLINE_AMBIGUOUS_IOU`` of it is named in ``ambiguous``; between outlines that look
+  alike through the camera (a star and a flower) :func:`lgmcts.perception.outlines.choose_outline`
+  weighs the IoU gain about the midpoint measured between the two classes, not 0. When no outline fits,
   the observed outline itself, simplified (``cv2.approxPolyDP``; its largest piece if it crosses
   itself), framed at its centroid; when objects on top hide much of it, the outline of what is
   seen together with the covered part of its convex hull (the visible part alone is not its
@@ -62,6 +64,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
+from lgmcts.perception.outlines import OUTLINE_AMBIGUOUS_IOU, choose_outline  # noqa: F401
 from lgmcts.scene.catalogue import KITTING, kitting_shape
 from lgmcts.physics.checks import yaw_period
 from lgmcts.scene.pose import Pose2D, wrap_angle
@@ -83,7 +86,8 @@ ROUND_MIN_SYMMETRY = 5  # outlines of 5-fold or higher symmetry are round enough
 # (midpoint, spread within a class) of the outline's IoU gain over the circle (IoU points) and of
 # its corner ratio; dev means: discs and rings -1.3 and 0.10, hexagons and pentagons +2.6 and 0.83
 ROUND_EVIDENCE = {"iou_gain": (0.65, 0.8), "corners": (0.47, 0.18)}
-ROUND_AMBIGUOUS_Z = 1.0  # evidence sums closer to 0 than this: both names are reported
+ROUND_AMBIGUOUS_Z = 2.5  # evidence sums closer to 0 than this: both names are reported (dev, elgr-v1 tasks
+# 0-199, noise seed 2: 14 of 242 round parts; the misnamed hexagons and discs of the dev runs lay at -1.97 to +2.16)
 OPEN_BOUNDARY = 0.25  # of the boundary next to unknown parts: the object may be larger than seen
 LOCAL_TOP = 2  # ... then the best refined outlines are moved locally:
 LOCAL_STEPS = ((0.002, 2.0, 0.04), (0.0007, 0.7, 0.015))  # (m, deg, scale) per round
@@ -91,8 +95,6 @@ LOCAL_MAX_MOVES = 5
 ARC_MAX_RESIDUAL = 0.5  # sample spacings: the median residual of a partly covered cylinder's visible arc
 ARC_MIN_SPAN_DEG = 120.0  # ... which must span this much about its centre
 ARC_MIN_INSIDE = 0.97  # ... and hold this share of the observed region
-OUTLINE_AMBIGUOUS_IOU = 0.01  # another outline this close to the best: both are reported (the spread of
-# the IoU difference of two outlines within a class on the development scenes: stars vs flowers 0.012 to 0.015)
 MIN_BOUNDARY_SEEN = 0.7  # of the boundary not next to hidden parts, to judge corners
 REGULAR_OUTLINES = ("triangle", "pentagon", "hexagon")  # their yaw: the phase of the boundary's n-th harmonic
 HARMONIC_MIN_SEEN = 0.5  # of the boundary away from covered and unknown parts, to take the yaw from it
@@ -118,6 +120,10 @@ class FootprintFit:
             whose corners are within noise); empty when the choice is clear.
         circle_m: the circle fitted to the same points, (cx, cy, radius) (m), for a caller that
             learns more (a hole through the middle: a ring, whatever its corners say).
+        outline: for a box chosen as the simpler model although a catalogue outline fitted
+            better, that outline's fit, for a caller that learns more (the height: a flat part
+            of kitting height is a kitting outline unless it is square,
+            :func:`lgmcts.perception.naming.box_has_name`); else None.
     """
 
     shape: Shape
@@ -127,6 +133,7 @@ class FootprintFit:
     scores: dict
     ambiguous: tuple[str, ...] = ()
     circle_m: tuple[float, float, float] | None = None
+    outline: "FootprintFit | None" = None
 
     @property
     def round_outline(self) -> bool:
@@ -580,7 +587,9 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     if hidden and max(scores["box"], scores["cylinder"]) >= best - HIDDEN_MARGIN:
         best = max(scores["box"], scores["cylinder"])  # the better simple model, not the first one
     if scores["box"] >= best - margin["box"] and (not hidden or scores["box"] >= scores["cylinder"]):
-        return FootprintFit(Box((sx, sy, 1.0)), pose_b, "box", scores["box"], scores)
+        outline = FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores, (), (cx, cy, rad)) \
+            if t_name is not None and t_iou > scores["box"] and t_iou >= MIN_TEMPLATE_IOU else None
+        return FootprintFit(Box((sx, sy, 1.0)), pose_b, "box", scores["box"], scores, outline=outline)
     # round outlines (hexagon, pentagon, ...) as close to the circle as the best outline: the corners decide
     round_fits = {k: v for k, v in refined.items() if _outline_harmonic(k)[0] >= ROUND_MIN_SYMMETRY
                   and v[0] >= max(scores["cylinder"], t_iou) - ROUND_GAP_IOU}
@@ -624,14 +633,17 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         ax, ay, arad = arc[:3]
         iou = float(r.ious(r.fill([np.c_[ax + arad * np.cos(ang), ay + arad * np.sin(ang)]]))[0])
         return FootprintFit(Cylinder(arad, 1.0), Pose2D(ax, ay, 0.0), "cylinder", iou, scores, (), arc[:3])
-    if t_iou >= MIN_TEMPLATE_IOU:
+    if t_iou >= MIN_TEMPLATE_IOU:  # which of near outlines (a star or a flower): lgmcts.perception.outlines
+        t_name, close = choose_outline({k: v[0] for k, v in refined.items()})
         if t_name in REGULAR_OUTLINES:
-            t_name = regular_choice(r, blocked_px, t_name, refined)
-            t_iou, t_scale, t_pose = refined[t_name]
+            chosen = regular_choice(r, blocked_px, t_name, refined)
+            if chosen != t_name:  # the corners overruled the IoU: the IoU's choice stays a credible reading
+                close = (t_name,) + tuple(k for k in close if k != chosen)
+                t_name = chosen
+        t_iou, t_scale, t_pose = refined[t_name]
+        if t_name in REGULAR_OUTLINES:
             t_pose = harmonic_pose(r, blocked_px, t_name, t_scale, t_pose, top_face())
-        close = tuple(k for k in sorted(refined, key=lambda k: -refined[k][0])
-                      if k != t_name and refined[k][0] >= t_iou - OUTLINE_AMBIGUOUS_IOU)
-        return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores, close[:1],
+        return FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores, close,
                             (cx, cy, rad))
     if hidden:  # the outline of what is seen is the visible part only: add the covered part of its hull
         found, _ = cv2.findContours(r.observed | hull, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
