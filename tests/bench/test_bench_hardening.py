@@ -66,12 +66,24 @@ def alive(pid: int) -> bool:
 @pytest.mark.parametrize("argv,flag", [
     (["--max-iter", "0"], "--max-iter"), (["--max-iter", "-1"], "--max-iter"), (["--seed", "-1"], "--seed"),
     (["--every", "0"], "--every"), (["--limit", "-1"], "--limit"), (["--limit", "0"], "--limit"),
+    (["--start", "-1"], "--start"),
     (["--workers", "0"], "--workers"), (["--method", "nope"], "nope"), (["--dask-timeout-s", "nan"], "--dask"),
 ])
 def test_bench_run_arguments_are_validated(tmp_path, capsys, argv, flag):
     code, _, err = run(capsys, *QUICK, "--out", tmp_path / "r", *argv)
     assert_bad_input(code, err, flag)
     assert not (tmp_path / "r").exists()
+
+
+def test_bench_run_start_skips_the_first_tasks_of_the_split(tmp_path, capsys):
+    from lgmcts.bench import get_suite
+    from lgmcts.bench.suite import task_id
+
+    test = get_suite("structformer-v1").split("test")
+    code, _, err = run(capsys, *QUICK, "--split", "test", "--start", "5", "--limit", "2", "--out", tmp_path / "r")
+    assert code == 0, err
+    assert sorted({r["task"] for r in records(tmp_path / "r")}) == sorted(task_id("structformer-v1", i)
+                                                                          for i in test[5:7])
 
 
 def test_bench_generate_limit_is_validated(tmp_path, capsys):

@@ -28,6 +28,9 @@ def register(subparsers) -> None:
     r.add_argument("--method", default="lgmcts",
                    help="lgmcts, pmcts, sequential, lfsp, or a comma-separated list (default lgmcts)")
     r.add_argument("--split", choices=("dev", "test"), default=None, help=SPLIT_HELP)
+    r.add_argument("--start", type=argtypes.index, default=0,
+                   help="skip the first N tasks (of the split, with --split) before --limit and --every: a part "
+                        "of a split not looked at before, e.g. --split test --start 200 --limit 200")
     r.add_argument("--limit", type=argtypes.count, default=None, help="only the first N tasks (of the split, with --split)")
     r.add_argument("--every", type=argtypes.count, default=1,
                    help="only every k-th task, a deterministic subset (elgr-v1 cycles its 10 pattern pairs by "
@@ -91,9 +94,11 @@ def _generate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _indices(suite, split: str | None, limit: int | None, every: int = 1) -> list[int]:
-    """The task indices: the split (or the whole suite), its first ``limit``, every ``every``-th."""
+def _indices(suite, split: str | None, limit: int | None, every: int = 1, start: int = 0) -> list[int]:
+    """The task indices: the split (or the whole suite) from its ``start``-th, the first ``limit`` of
+    those, every ``every``-th."""
     pool = suite.split(split) if split else list(range(suite.size))
+    pool = pool[start:]
     if limit is not None:
         pool = pool[:max(0, limit)]
     return pool[::max(1, every)]
@@ -112,7 +117,7 @@ def _run(args: argparse.Namespace) -> int:
         raise BenchmarkError("--dask-timeout-s only applies with --dask.", remedy="Add --dask ADDRESS, or drop it.")
     config = RunConfig(execute=args.execute or suite.default_execute, max_iter=args.max_iter, seed=args.seed,
                        llm=args.llm, base_url=args.base_url, perceive=args.perceive)
-    indices = _indices(suite, args.split, args.limit, args.every)
+    indices = _indices(suite, args.split, args.limit, args.every, args.start)
     methods = tuple(m.strip() for m in args.method.split(",") if m.strip())
     try:
         summary = run_suite(suite.id, methods=methods, out_dir=args.out, indices=indices, limit=args.limit,
