@@ -47,12 +47,13 @@ from shapely.geometry import Point, Polygon
 from lgmcts.errors import PerceptionError
 from lgmcts.perception.camera import CameraSpec
 from lgmcts.perception.cloud import Plane
+from lgmcts.perception.evidence import FLAT_TOP_SPREAD_M, same_level_pairs, too_little, top_spread_m
 from lgmcts.perception.fit import FootprintFit, fit_footprint
 from lgmcts.perception.naming import color_name, color_rival, shape_name
 from lgmcts.perception.segment import (CELL_M, COLOR_EDGE_DE, HEIGHT_STEP_M, L_WEIGHT, MIN_OBJECT_HEIGHT_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
                                        object_pixels, plateaus, segments_from_masks, segments_from_plateaus, shadow_split_pairs,
                                        split_segment, top_view)
-from lgmcts.perception.stacks import fit_lower, resting_on
+from lgmcts.perception.stacks import REST_SHARE, fit_lower, resting_on, rim_of
 from lgmcts.perception.tabletop import find_table_top, table_workspace, unseen_cells
 from lgmcts.scene.model import Scene, SceneObject, Workspace
 from lgmcts.scene.pose import Pose2D
@@ -81,7 +82,10 @@ UNSEEN_REACH_M = 0.03  # cells with no reading this close to a segment may hide 
 SHADOW_JOIN_MIN_IOU = 0.85  # pieces seen apart behind a taller object are one object if they fit one this well
 LOWER_SURFACE_TOL_M = 0.003  # a segment's readings this close to the top of a lower one next to it are that one's
 LOWER_SURFACE_MIN_STEP_M = 0.03  # ... when it rises this far above it (a short part needs its few wall readings)
-WALL_SPLIT_GAP_M = 0.003  # wall readings this close to half an object's height are in neither band
+WALL_SPLIT_GAP_M = 0.003
+SAME_LEVEL_IOU_LOSS = 0.05  # a whole refitted with its piece keeps the refit unless it fits this much worse
+RIM_MIN_IOU = 0.8  # a rim fitted with what rests on it filled in must fit this well ...
+RIM_HOLDS_SHARE = 0.9  # ... and hold this share of what rests on it  # wall readings this close to half an object's height are in neither band
 
 
 @dataclass(frozen=True)
@@ -262,8 +266,36 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
             if unseen is not None:
                 unknown = shapely.union(unknown, unseen.intersection(upper.buffer(UNSEEN_REACH_M)))
             return fit_lower(flat_pts[px, :2], spacing_m=spacing, upper=upper, unknown=unknown)
-        return fit_footprint(flat_pts[px, :2], spacing_m=spacing, unknown=unknown,
-                             covered=covered) if len(px) >= 10 else None
+        fit = fit_footprint(flat_pts[px, :2], spacing_m=spacing, unknown=unknown,
+                            covered=covered) if len(px) >= 10 else None
+        if fit is None and covered is not None and len(px) >= 10:
+            fit = fit_rim(s, flat_pts[px, :2], spacing, unknown)
+        return fit
+
+    def fit_rim(s: Segment, xy: np.ndarray, spacing: float, unknown) -> FootprintFit | None:
+        """A segment too little to fit alone that hugs higher ones (``stacks.rim_of``): the rim
+        of their support, fitted with them filled in (``fit_lower``); kept only when it fits
+        (``RIM_MIN_IOU``) and holds ``RIM_HOLDS_SHARE`` of what rests on it. Its top must be flat
+        (``evidence.top_spread_m`` within ``FLAT_TOP_SPREAD_M``): a band of wall readings along the
+        edge of what is higher also hugs it."""
+        if top_spread_m(s, tv) > FLAT_TOP_SPREAD_M:
+            return None
+        hugged = rim_of(regions[s.id], [regions[o.id] for o in segs if o.top_m > s.top_m + HEIGHT_STEP_M
+                                         and near(regions[o.id], regions[s.id])])
+        if not hugged:
+            return None
+        # with what rests on them in turn (a box on the plate: the plate's region is a ring around it)
+        hull = shapely.union_all(hugged).convex_hull
+        upper = shapely.union_all(hugged + [g for g in higher(s) if g.intersection(hull).area >= REST_SHARE * g.area])
+        upper = upper.convex_hull
+        if unseen is not None:
+            unknown = shapely.union(unknown, unseen.intersection(upper.buffer(UNSEEN_REACH_M)))
+        fit = fit_lower(xy, spacing_m=spacing, upper=upper, unknown=unknown)
+        if fit is None or fit.iou < RIM_MIN_IOU:
+            return None
+        if _footprint(fit).intersection(upper).area < RIM_HOLDS_SHARE * upper.area:
+            return None
+        return fit
 
     for s in list(segs):
         fit = fit_segment(s)
@@ -286,6 +318,12 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         fits[s.id] = fit
     if masks is None:  # one object cut in two by the shadow of a taller one in front of it
         segs = _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, _cells_polygon)
+        segs = _join_same_level(segs, fits, regions, tv, fit_segment, _cells_polygon)
+    for s in segs:  # minimum evidence: a footprint too thin or too small for any object is none
+        if s.id in fits and (why := too_little(fits[s.id])) is not None:
+            warnings.append(f"{'mask' if masks is not None else 'segment'} {s.id}: {why}: too little evidence of "
+                            f"an object in its {len(s.pixels)} pixel(s); left out")
+            del fits[s.id]
     # supports: the highest lower object whose footprint holds this one's centre
     order = sorted(fits, key=lambda i: next(s.top_m for s in segs if s.id == i))
     top = {s.id: s.top_m for s in segs}
@@ -411,6 +449,30 @@ def _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, cells_po
         live[a] = joined
         fits[a] = fit
         del live[b], fits[b]
+    return [live.get(s.id, s) for s in segs if s.id in live or s.id not in fits]
+
+
+def _join_same_level(segs, fits, regions, tv, fit_segment, cells_polygon):
+    """Join each piece of :func:`~lgmcts.perception.evidence.same_level_pairs` to the segment
+    whose footprint holds it at its level (two solids do not fill one place at one height): the
+    joined segment is refitted, and keeps the whole's fit when the refit is worse. ``fits`` and
+    ``regions`` are updated; the new list of segments is returned."""
+    live = {s.id: s for s in segs if s.id in fits}
+    for a, b in same_level_pairs(list(live.values()), fits, regions, tv):
+        if a not in live or b not in live:
+            continue
+        sa, sb = live[a], live[b]
+        joined = Segment(id=b, pixels=np.r_[sb.pixels, sa.pixels], cells=np.r_[sb.cells, sa.cells], top_m=sb.top_m)
+        old_region = regions[b]
+        regions[b] = cells_polygon(joined.cells, tv)
+        fit = fit_segment(joined)
+        if fit is not None and fit.iou >= fits[b].iou - SAME_LEVEL_IOU_LOSS:
+            fits[b] = fit
+            live[b] = joined
+        else:  # the piece is the whole's all the same; its fit stays
+            regions[b] = old_region
+            live[b] = Segment(id=b, pixels=joined.pixels, cells=sb.cells, top_m=sb.top_m)
+        del live[a], fits[a]
     return [live.get(s.id, s) for s in segs if s.id in live or s.id not in fits]
 
 

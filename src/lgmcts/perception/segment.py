@@ -14,6 +14,9 @@ neighbouring plateau of the closest height (and a near colour: ``GROW_COLOR_DE``
 for a plateau (the narrow top of a 3-high tower, whose edge cells eat most of it) seed plateaus
 of their own when no plateau of their height took them; what is still left forms plateaus of one
 height and colour (``_height_components``), and specks join the neighbour of the closest height.
+Plateaus smaller than ``MIN_SEGMENT_CELLS`` are segments only when they top everything around
+them (a tower's top) or stand free on the table (a small object on its own: cells are a physical
+grid, so a far object keeps its cell count while its pixels fall).
 Fragments of one partly covered object (the
 visible rim of a plate under a bowl cut in pieces) are merged when they share height and
 colour and touch the same higher plateau; neighbouring pieces of nearly the same height and
@@ -156,7 +159,8 @@ def _fill_holes(tv: TopView) -> tuple[np.ndarray, np.ndarray]:
     return height, lab
 
 
-def _colour_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def colour_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """CIELAB distance of ``a`` and ``b`` (..., 3), lightness weighted by ``L_WEIGHT``."""
     d = a - b
     return np.sqrt((L_WEIGHT * d[..., 0]) ** 2 + d[..., 1] ** 2 + d[..., 2] ** 2)
 
@@ -174,7 +178,7 @@ def plateaus(tv: TopView) -> np.ndarray:
         a = (slice(None, -dr or None) if dr else slice(None), slice(None, -dc) if dc > 0 else slice(-dc or None, None))
         b = (slice(dr, None) if dr else slice(None), slice(dc, None) if dc > 0 else slice(None, dc or None))
         both = occ[a] & occ[b]
-        cut = both & ((np.abs(hs[a] - hs[b]) > HEIGHT_STEP_M) | (_colour_distance(lab[a], lab[b]) > COLOR_EDGE_DE))
+        cut = both & ((np.abs(hs[a] - hs[b]) > HEIGHT_STEP_M) | (colour_distance(lab[a], lab[b]) > COLOR_EDGE_DE))
         edge[a] |= cut
         edge[b] |= cut
     core = occ & ~edge
@@ -222,7 +226,7 @@ def _neighbour_steps(hs: np.ndarray, lab: np.ndarray | None) -> list[tuple[int, 
             d = np.abs(np.roll(np.roll(hs, dr, 0), dc, 1) - hs)
             ok = d <= HEIGHT_STEP_M
             if lab is not None:
-                ok &= _colour_distance(np.roll(np.roll(lab, dr, 0), dc, 1), lab) <= GROW_COLOR_DE
+                ok &= colour_distance(np.roll(np.roll(lab, dr, 0), dc, 1), lab) <= GROW_COLOR_DE
             out.append((dr, dc, np.where(ok, d, np.inf).astype(np.float32)))
     return out
 
@@ -269,7 +273,7 @@ def _height_components(mask: np.ndarray, hs: np.ndarray, lab: np.ndarray | None)
         b = (slice(dr, ny), slice(max(0, dc), nx + min(0, dc)))
         ok = mask[a] & mask[b] & (np.abs(hs[a] - hs[b]) <= HEIGHT_STEP_M)
         if lab is not None:
-            ok &= _colour_distance(lab[a], lab[b]) <= GROW_COLOR_DE
+            ok &= colour_distance(lab[a], lab[b]) <= GROW_COLOR_DE
         src.append(index[a][ok])
         dst.append(index[b][ok])
     src, dst = np.concatenate(src), np.concatenate(dst)
@@ -310,7 +314,7 @@ def merge_fragments(labels: np.ndarray, tv: TopView) -> np.ndarray:
         for b in ids:
             if a >= b:
                 continue
-            dh, de = abs(top[a] - top[b]), float(_colour_distance(col[a], col[b]))
+            dh, de = abs(top[a] - top[b]), float(colour_distance(col[a], col[b]))
             # pieces of one surface cut apart by noisy edge cells, or around the same object on top
             if (b in neighbours[a] and dh < HEIGHT_STEP_M / 2 and de < COLOR_EDGE_DE / 2) or \
                     (touches[a] & touches[b] and dh < HEIGHT_STEP_M and de < COLOR_EDGE_DE):
@@ -334,7 +338,7 @@ def segments_from_plateaus(labels: np.ndarray, tv: TopView, points: np.ndarray, 
     lab_px = np.zeros(len(idx), np.int32)
     lab_px[inside] = labels[row[inside], col[inside]]
     out = []
-    tops = _tower_tops(labels, tv)
+    tops = _tower_tops(labels, tv) | _free_standing(labels)
     for i in [i for i in np.unique(labels) if i > 0]:
         cells = np.argwhere(labels == i)
         if len(cells) < (MIN_TOP_PLATEAU_CELLS if i in tops else MIN_SEGMENT_CELLS):
@@ -366,6 +370,30 @@ def _tower_tops(labels: np.ndarray, tv: TopView) -> set[int]:
         top = float(np.median(tv.height[labels == i]))
         if all(top > float(np.median(tv.height[labels == j])) + HEIGHT_STEP_M for j in np.unique(around)
                if sizes[j] >= MIN_TOP_CORE_CELLS):  # (specks of blended edge heights aside)
+            out.add(int(i))
+    return out
+
+
+FREE_MAX_AROUND = 0.2  # of the cells around a small plateau that hold another object: at most this, it stands free
+
+
+def _free_standing(labels: np.ndarray) -> set[int]:
+    """Plateaus of ``MIN_TOP_PLATEAU_CELLS`` to ``MIN_SEGMENT_CELLS`` cells with the table
+    around them (at most ``FREE_MAX_AROUND`` of the cells two cells out hold another plateau): a
+    small object on its own (a 12 mm disc, 113 mm^2, 18 cells, whatever its distance from the
+    camera), not noise (the table's noise is a quarter of ``MIN_OBJECT_HEIGHT_M``, and the
+    specks of blended heights at an object's edge lie against that object)."""
+    sizes = np.bincount(labels.ravel())
+    small = [i for i in np.flatnonzero((sizes >= MIN_TOP_PLATEAU_CELLS) & (sizes < MIN_SEGMENT_CELLS)) if i > 0]
+    out = set()
+    kernel = np.ones((3, 3), np.uint8)
+    for i in small:
+        mine = (labels == i).astype(np.uint8)
+        x, y, w, h = cv2.boundingRect(mine)
+        sl = (slice(max(0, y - 3), y + h + 3), slice(max(0, x - 3), x + w + 3))
+        m = mine[sl]
+        ring = (cv2.dilate(m, kernel, iterations=2) > 0) & (m == 0)
+        if np.count_nonzero(labels[sl][ring] > 0) <= FREE_MAX_AROUND * np.count_nonzero(ring):
             out.add(int(i))
     return out
 
@@ -476,7 +504,7 @@ def shadow_split_pairs(segs: list[Segment], tv: TopView, unseen: np.ndarray) -> 
     out = []
     for a_i, a in enumerate(segs):
         for b in segs[a_i + 1:]:
-            if abs(a.top_m - b.top_m) >= HEIGHT_STEP_M / 2 or _colour_distance(col[a.id], col[b.id]) >= COLOR_EDGE_DE / 2:
+            if abs(a.top_m - b.top_m) >= HEIGHT_STEP_M / 2 or colour_distance(col[a.id], col[b.id]) >= COLOR_EDGE_DE / 2:
                 continue
             a_lo, a_hi, b_lo, b_hi = a.cells.min(axis=0), a.cells.max(axis=0), b.cells.min(axis=0), b.cells.max(axis=0)
             if np.any(np.maximum(a_lo, b_lo) - np.minimum(a_hi, b_hi) > MAX_SHADOW_GAP_CELLS):  # boxes too far apart

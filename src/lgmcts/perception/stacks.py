@@ -36,6 +36,8 @@ IOU_GIVE_UP = 0.02
 OUTER_BIN_DEG = 3.0  # sectors about the centre in which the outermost visible points are the edge
 OUTER_PERCENTILE = 100  # of the radii in a sector: its outermost point (as the convex hull of a loose object)
 OUTER_MIN_POINTS = 4
+RIM_BAND_M = 0.01  # a lower member's visible rim lies within this of what rests on it (its inset is 4 mm or more)
+RIM_MIN_SHARE = 0.8  # of a segment's region within RIM_BAND_M of higher ones: it is their support's rim
 
 
 def resting_on(xy: np.ndarray, higher: list, reach_m: float) -> list:
@@ -65,6 +67,27 @@ def resting_on(xy: np.ndarray, higher: list, reach_m: float) -> list:
         todo = [g for g in todo if not any(g is n for n in new)]
         x0, y0, x1, y1 = hull.bounds
     return found
+
+
+def rim_of(region, higher: list, band_m: float = RIM_BAND_M) -> list:
+    """The regions among ``higher`` (shapely polygons of the segments higher than this one,
+    touching it) whose support ``region`` may be when it is too little to fit on its own: the
+    visible rim of a bowl under a plate a little narrower than it (4 mm wide, often only the
+    arc on the camera's side), which :func:`resting_on` does not find because the arc's hull
+    holds little of the plate. ``region`` hugs them: at least ``RIM_MIN_SHARE`` of its area
+    lies within ``band_m`` of their union; they are returned, else ``[]``.
+
+    >>> from shapely.geometry import Point
+    >>> plate = Point(0, 0).buffer(0.072)
+    >>> arc = Point(0, 0).buffer(0.076).difference(plate).intersection(Point(-0.07, 0).buffer(0.03))
+    >>> len(rim_of(arc, [plate])), len(rim_of(Point(-0.1, 0).buffer(0.02), [plate]))
+    (1, 0)
+    """
+    cand = [g for g in higher if g is not None and not g.is_empty]
+    if region is None or region.is_empty or not cand or region.area <= 0:
+        return []
+    band = shapely.union_all(cand).buffer(band_m, quad_segs=4)
+    return cand if region.intersection(band).area >= RIM_MIN_SHARE * region.area else []
 
 
 def fit_lower(xy: np.ndarray, *, spacing_m: float, upper, unknown=None) -> FootprintFit | None:
@@ -179,4 +202,4 @@ def _grid_points(geom) -> np.ndarray:
     return cand[inside]
 
 
-__all__ = ["fit_lower", "resting_on"]
+__all__ = ["fit_lower", "resting_on", "rim_of"]

@@ -1,0 +1,104 @@
+"""Which segments are objects: the evidence a segment must carry, and pieces of one object.
+
+Segmentation (:mod:`lgmcts.perception.segment`) finds regions of one height and colour; not
+every region is an object. Two rules here, both physical (sizes in metres from the fitted
+footprint, never pixel counts, which fall with distance from the camera):
+
+* **Minimum evidence** (:func:`too_little`): a fitted footprint narrower than
+  ``MIN_OBJECT_WIDTH_M`` or smaller than ``MIN_OBJECT_AREA_M2`` is not an object: the band of
+  wall readings along a box's edge (1 mm wide), the few pixels a mask keeps of an object hidden
+  behind another. The smallest objects we stack or lay out are 10 mm across (a tower's top
+  square, 100 mm^2; knives are 18 mm wide); a real small object far from the camera has few
+  pixels but its footprint keeps its size. Such a segment is reported by its id and left out.
+* **One object per place and level** (:func:`same_level_pairs`): two solids cannot fill the
+  same place at the same height. A segment whose region lies for the most part
+  (``INSIDE_SHARE``) inside another's fitted footprint, its top within ``HEIGHT_STEP_M / 2``
+  of that one's and of a near colour (``GROW_COLOR_DE``: the two sides of a rim differ in shading), is a piece of it: the rim of a bowl
+  seen in two pieces either side of the box on it, one of them cut off by unseen cells.
+
+>>> from lgmcts.perception.fit import FootprintFit
+>>> from lgmcts.scene.pose import Pose2D
+>>> from lgmcts.scene.shapes import Box, Cylinder
+>>> sliver = FootprintFit(Box((0.001, 0.103, 1.0)), Pose2D(0.3, 0.0, 0.0), "box", 0.63, {})
+>>> too_little(sliver)
+'its fitted footprint is 1 mm wide (no object is narrower than 6 mm)'
+>>> too_little(FootprintFit(Cylinder(0.0065, 1.0), Pose2D(0.6, 0.3, 0.0), "cylinder", 0.9, {})) is None
+True
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+
+from lgmcts.perception.fit import FootprintFit
+from lgmcts.perception.segment import GROW_COLOR_DE, HEIGHT_STEP_M, Segment, TopView, colour_distance
+from lgmcts.scene.shapes import footprint_at
+
+MIN_OBJECT_WIDTH_M = 0.006  # narrower footprints are wall bands or slivers (objects are 10 mm across or more)
+MIN_OBJECT_AREA_M2 = 50e-6  # smaller footprints (an 8 mm disc) are too little evidence of an object
+INSIDE_SHARE = 0.6  # of a segment's region inside another's footprint at its level: a piece of it
+FLAT_TOP_SPREAD_M = 0.005  # interquartile range of a flat top's cell heights: <= 2.5 mm on rims (dev), 13 mm on a wall band
+
+
+def top_spread_m(seg: Segment, tv: TopView) -> float:
+    """The interquartile range (m) of the heights of the segment's top-view cells: a millimetre
+    or two on a flat top (every shape we perceive is flat-topped), centimetres on a band of wall
+    readings, whose cells hold whatever height of the wall was seen highest."""
+    h = tv.height[seg.cells[:, 0], seg.cells[:, 1]]
+    q25, q75 = np.percentile(h, [25, 75])
+    return float(q75 - q25)
+
+
+def footprint_width_m(fit: FootprintFit) -> float:
+    """The narrowest width (m) of the fitted footprint: the short side of its minimum-area
+    rectangle (a box's short side, a disc's diameter)."""
+    fp = footprint_at(fit.shape, fit.pose)
+    rect = fp.minimum_rotated_rectangle
+    xy = np.asarray(rect.exterior.coords)[:4]
+    sides = np.hypot(*(np.roll(xy, -1, axis=0) - xy).T)
+    return float(sides.min())
+
+
+def too_little(fit: FootprintFit) -> str | None:
+    """Why the fitted footprint is too little to be an object (a phrase for the warning), or
+    None when it may be one: narrower than ``MIN_OBJECT_WIDTH_M`` or smaller in area than
+    ``MIN_OBJECT_AREA_M2``."""
+    width = footprint_width_m(fit)
+    if width < MIN_OBJECT_WIDTH_M:
+        return (f"its fitted footprint is {width * 1000:.0f} mm wide (no object is narrower than "
+                f"{MIN_OBJECT_WIDTH_M * 1000:.0f} mm)")
+    area = footprint_at(fit.shape, fit.pose).area
+    if area < MIN_OBJECT_AREA_M2:
+        return (f"its fitted footprint is {area * 1e6:.0f} mm^2 (no object is smaller than "
+                f"{MIN_OBJECT_AREA_M2 * 1e6:.0f} mm^2)")
+    return None
+
+
+def same_level_pairs(segs: list[Segment], fits: dict, regions: dict, tv: TopView) -> list[tuple[int, int]]:
+    """Pairs ``(piece, whole)`` of segment ids (both in ``fits``) where ``piece`` is part of
+    ``whole``: ``INSIDE_SHARE`` of the piece's region (``regions``: shapely polygons by id) lies
+    inside the whole's fitted footprint, their tops are within ``HEIGHT_STEP_M / 2`` and their
+    median colours within ``GROW_COLOR_DE``; the whole is the larger region. Each piece is
+    listed once (with the largest whole), largest wholes first."""
+    live = [s for s in segs if s.id in fits and regions.get(s.id) is not None]
+    col = {s.id: np.median(tv.lab[s.cells[:, 0], s.cells[:, 1]], axis=0) for s in live}
+    fps = {s.id: footprint_at(fits[s.id].shape, fits[s.id].pose) for s in live}
+    best: dict[int, int] = {}
+    for a in live:
+        ra = regions[a.id]
+        for b in live:
+            rb = regions[b.id]
+            if a.id == b.id or rb.area <= ra.area or abs(a.top_m - b.top_m) >= HEIGHT_STEP_M / 2:
+                continue
+            if float(colour_distance(col[a.id], col[b.id])) >= GROW_COLOR_DE:
+                continue
+            if not shapely.intersects(ra, fps[b.id]) or ra.intersection(fps[b.id]).area < INSIDE_SHARE * ra.area:
+                continue
+            if a.id not in best or regions[best[a.id]].area < rb.area:
+                best[a.id] = b.id
+    return sorted(best.items(), key=lambda p: -regions[p[1]].area)
+
+
+__all__ = ["FLAT_TOP_SPREAD_M", "MIN_OBJECT_AREA_M2", "MIN_OBJECT_WIDTH_M", "footprint_width_m", "same_level_pairs",
+           "too_little", "top_spread_m"]
