@@ -33,7 +33,7 @@ def _dev(seed: int, index: int):
 def seen():
     """Perceived (without masks) and scored dev scenes, by (seed, index)."""
     out = {}
-    for key in ((2, 7), (6, 23), (3, 49), (2, 55)):
+    for key in ((2, 7), (6, 23), (3, 49), (2, 55), (5, 55), (3, 55), (6, 78), (2, 30)):
         truth, frame = _dev(*key)
         res = perceive_frame(frame)
         out[key] = (truth, res, score_scene(truth, res.scene))
@@ -59,12 +59,31 @@ def test_a_bowl_seen_only_as_a_rim_around_the_plate_on_it_is_found(seen):
 
 
 def test_pieces_of_one_rim_either_side_of_what_rests_on_it_are_one_object(seen):
-    for key, lower in (((6, 23), 4), ((2, 55), 1)):  # a bowl under a box; a plate under a plate
+    for key, lower in (((6, 23), 4), ((2, 55), 1), ((5, 55), 3)):  # a bowl under a box; a plate under a
+        # plate; a 37 mm ring under a 25 mm square, its rim in two pieces of two shades
         truth, res, sc = seen[key]
         assert (sc.missed, sc.invented) == ((), ()), key
         got = _match(truth, res.scene, lower)
         above = [o for o in res.scene.objects if o.on == got.id]
         assert len(above) == 1, key  # one object rests on it, and nothing else sits at its level there
+
+
+def test_a_rim_in_small_pieces_around_what_rests_on_it_is_the_support(seen):
+    truth, res, sc = seen[(3, 55)]  # a 31 mm ring under a 23 mm hexagon: two flat pieces of 18 and 19 cells
+    assert (sc.missed, sc.invented) == ((), ())
+    ring, hexagon = _match(truth, res.scene, 4), _match(truth, res.scene, 5)
+    assert hexagon.on == ring.id and abs(hexagon.height - 0.018) < 0.004  # not a 36 mm cup on the base
+    assert not any("cannot see" in w for w in res.warnings)
+
+
+def test_a_far_spoon_seen_in_two_pieces_either_side_of_a_shadow_is_one(seen):
+    truth, res, sc = seen[(6, 78)]  # 0.77 m out: pieces fit 0.92 and 0.93, their union 0.918
+    assert (sc.missed, sc.invented) == ((), ())
+
+
+def test_a_piece_of_an_object_beside_unseen_cells_does_not_stand_free(seen):
+    truth, res, sc = seen[(2, 30)]  # a letter T's 20-cell piece, the rest of it in a stereo shadow
+    assert (sc.missed, sc.invented) == ((), ())
 
 
 def test_a_band_of_wall_readings_is_reported_and_not_invented(seen):

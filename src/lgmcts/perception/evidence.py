@@ -75,12 +75,17 @@ def too_little(fit: FootprintFit) -> str | None:
     return None
 
 
-def same_level_pairs(segs: list[Segment], fits: dict, regions: dict, tv: TopView) -> list[tuple[int, int]]:
+def same_level_pairs(segs: list[Segment], fits: dict, regions: dict, tv: TopView,
+                     hugs: dict | None = None) -> list[tuple[int, int]]:
     """Pairs ``(piece, whole)`` of segment ids (both in ``fits``) where ``piece`` is part of
-    ``whole``: ``INSIDE_SHARE`` of the piece's region (``regions``: shapely polygons by id) lies
-    inside the whole's fitted footprint, their tops are within ``HEIGHT_STEP_M / 2`` and their
-    median colours within ``GROW_COLOR_DE``; the whole is the larger region. Each piece is
+    ``whole``: their tops are within ``HEIGHT_STEP_M / 2``, their median colours within
+    ``GROW_COLOR_DE``, and ``INSIDE_SHARE`` of the piece's region (``regions``: shapely polygons
+    by id) lies inside the whole's fitted footprint, or both are rims of the same higher segment
+    (``hugs``: segment id -> ids of the higher segments whose rim it is, as
+    :func:`lgmcts.perception.stacks.rim_of` finds; two pieces of a ring's rim either side of the
+    square on it, their fits each off the other). The whole is the larger region. Each piece is
     listed once (with the largest whole), largest wholes first."""
+    hugs = hugs or {}
     live = [s for s in segs if s.id in fits and regions.get(s.id) is not None]
     col = {s.id: np.median(tv.lab[s.cells[:, 0], s.cells[:, 1]], axis=0) for s in live}
     fps = {s.id: footprint_at(fits[s.id].shape, fits[s.id].pose) for s in live}
@@ -93,7 +98,9 @@ def same_level_pairs(segs: list[Segment], fits: dict, regions: dict, tv: TopView
                 continue
             if float(colour_distance(col[a.id], col[b.id])) >= GROW_COLOR_DE:
                 continue
-            if not shapely.intersects(ra, fps[b.id]) or ra.intersection(fps[b.id]).area < INSIDE_SHARE * ra.area:
+            one_rim = bool(set(hugs.get(a.id, ())) & set(hugs.get(b.id, ())))
+            if not one_rim and (not shapely.intersects(ra, fps[b.id])
+                                or ra.intersection(fps[b.id]).area < INSIDE_SHARE * ra.area):
                 continue
             if a.id not in best or regions[best[a.id]].area < rb.area:
                 best[a.id] = b.id

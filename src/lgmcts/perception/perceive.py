@@ -80,6 +80,7 @@ SHORT_TOP_M, SHORT_GAP_M = 0.04, 0.004  # objects up to 40 mm tall: walls ending
 HIDDEN_GAP_M = 0.002  # taller objects: walls ending this far above the percentile of walls reaching their rest
 UNSEEN_REACH_M = 0.03  # cells with no reading this close to a segment may hide part of it
 SHADOW_JOIN_MIN_IOU = 0.85  # pieces seen apart behind a taller object are one object if they fit one this well
+SHADOW_JOIN_IOU_SLACK = 0.02  # ... and at most this much worse than the worse piece (the union has more outline)
 LOWER_SURFACE_TOL_M = 0.003  # a segment's readings this close to the top of a lower one next to it are that one's
 LOWER_SURFACE_MIN_STEP_M = 0.03  # ... when it rises this far above it (a short part needs its few wall readings)
 WALL_SPLIT_GAP_M = 0.003
@@ -211,12 +212,16 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
             cell_labels[s.cells[:, 0], s.cells[:, 1]] = s.id
     else:
         cell_labels = merge_fragments(plateaus(tv), tv)
-        segs = segments_from_plateaus(cell_labels, tv, points, obj_mask)
+        unseen_rc = unseen_cells(points, valid, tv.height.shape, tv.x0, tv.y0, CELL_M)
+        unseen_img = np.zeros(tv.height.shape, bool)
+        unseen_img[unseen_rc[:, 0], unseen_rc[:, 1]] = True
+        segs = segments_from_plateaus(cell_labels, tv, points, obj_mask, unseen_img)
         cell_labels = np.zeros(tv.height.shape, np.int32)
         for s in segs:
             cell_labels[s.cells[:, 0], s.cells[:, 1]] = s.id
     regions = {s.id: _cells_polygon(s.cells, tv) for s in segs}
-    unseen_rc = unseen_cells(points, valid, tv.height.shape, tv.x0, tv.y0, CELL_M)
+    if masks is not None:
+        unseen_rc = unseen_cells(points, valid, tv.height.shape, tv.x0, tv.y0, CELL_M)
     unseen = _cells_polygon(unseen_rc, tv)
     flat_pts = points.reshape(-1, 3)
     flat_h = heights.ravel()
@@ -426,8 +431,9 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
 
 def _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, cells_polygon):
     """Join pairs of :func:`~lgmcts.perception.segment.shadow_split_pairs` whose union fits one
-    shape at least as well as the worse of the two pieces (and by ``SHADOW_JOIN_MIN_IOU`` at
-    least), the gap between them unknown: the pieces of one object seen on both sides of a
+    shape about as well as the worse of the two pieces (within ``SHADOW_JOIN_IOU_SLACK``: a far
+    spoon's two pieces fit 0.922 and 0.932, their union 0.918) and by ``SHADOW_JOIN_MIN_IOU`` at
+    least, the gap between them unknown: the pieces of one object seen on both sides of a
     taller one in front. ``fits`` and ``regions`` are updated; the new list of segments is
     returned."""
     unseen = np.zeros(tv.height.shape, bool)
@@ -443,7 +449,7 @@ def _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, cells_po
         old_region = regions[a]
         regions[a] = cells_polygon(cells, tv).convex_hull  # the unseen gap is near it: unknown, not empty
         fit = fit_segment(joined)
-        if fit is None or fit.iou < max(SHADOW_JOIN_MIN_IOU, min(fits[a].iou, fits[b].iou)):
+        if fit is None or fit.iou < max(SHADOW_JOIN_MIN_IOU, min(fits[a].iou, fits[b].iou) - SHADOW_JOIN_IOU_SLACK):
             regions[a] = old_region
             continue
         live[a] = joined
@@ -458,7 +464,14 @@ def _join_same_level(segs, fits, regions, tv, fit_segment, cells_polygon):
     joined segment is refitted, and keeps the whole's fit when the refit is worse. ``fits`` and
     ``regions`` are updated; the new list of segments is returned."""
     live = {s.id: s for s in segs if s.id in fits}
-    for a, b in same_level_pairs(list(live.values()), fits, regions, tv):
+    hugs = {}  # the higher segments each one is a rim of (within COVER_REACH_M of it)
+    for s in live.values():
+        if regions[s.id] is None:
+            continue
+        zone = regions[s.id].buffer(COVER_REACH_M)
+        hugs[s.id] = [o.id for o in live.values() if o.top_m > s.top_m + HEIGHT_STEP_M and regions[o.id] is not None
+                      and regions[o.id].intersects(zone) and rim_of(regions[s.id], [regions[o.id]])]
+    for a, b in same_level_pairs(list(live.values()), fits, regions, tv, hugs):
         if a not in live or b not in live:
             continue
         sa, sb = live[a], live[b]

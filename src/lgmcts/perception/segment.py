@@ -15,8 +15,10 @@ for a plateau (the narrow top of a 3-high tower, whose edge cells eat most of it
 of their own when no plateau of their height took them; what is still left forms plateaus of one
 height and colour (``_height_components``), and specks join the neighbour of the closest height.
 Plateaus smaller than ``MIN_SEGMENT_CELLS`` are segments only when they top everything around
-them (a tower's top) or stand free on the table (a small object on its own: cells are a physical
-grid, so a far object keeps its cell count while its pixels fall).
+them (a tower's top), stand free on the table (a small object on its own: cells are a physical
+grid, so a far object keeps its cell count while its pixels fall), or are flat pieces at the
+foot of a higher plateau (a support's 4 mm rim around what rests on it; perception keeps them
+only when they fit as that support).
 Fragments of one partly covered object (the
 visible rim of a plate under a bowl cut in pieces) are merged when they share height and
 colour and touch the same higher plateau; neighbouring pieces of nearly the same height and
@@ -325,8 +327,11 @@ def merge_fragments(labels: np.ndarray, tv: TopView) -> np.ndarray:
     return out
 
 
-def segments_from_plateaus(labels: np.ndarray, tv: TopView, points: np.ndarray, mask: np.ndarray) -> list[Segment]:
+def segments_from_plateaus(labels: np.ndarray, tv: TopView, points: np.ndarray, mask: np.ndarray,
+                           unseen: np.ndarray | None = None) -> list[Segment]:
     """One :class:`Segment` per plateau of at least ``MIN_SEGMENT_CELLS`` cells, numbered 1, 2, ...
+    (smaller ones: a tower's top, or one standing free on the table, where ``unseen``, (ny, nx)
+    bool of cells with no reading, is not table seen).
 
     An object pixel belongs to the plateau of its cell; side-wall pixels project onto their own
     object's outline, so they go with it."""
@@ -338,7 +343,7 @@ def segments_from_plateaus(labels: np.ndarray, tv: TopView, points: np.ndarray, 
     lab_px = np.zeros(len(idx), np.int32)
     lab_px[inside] = labels[row[inside], col[inside]]
     out = []
-    tops = _tower_tops(labels, tv) | _free_standing(labels)
+    tops = _tower_tops(labels, tv) | _free_standing(labels, unseen) | _rim_pieces(labels, tv)
     for i in [i for i in np.unique(labels) if i > 0]:
         cells = np.argwhere(labels == i)
         if len(cells) < (MIN_TOP_PLATEAU_CELLS if i in tops else MIN_SEGMENT_CELLS):
@@ -377,12 +382,13 @@ def _tower_tops(labels: np.ndarray, tv: TopView) -> set[int]:
 FREE_MAX_AROUND = 0.2  # of the cells around a small plateau that hold another object: at most this, it stands free
 
 
-def _free_standing(labels: np.ndarray) -> set[int]:
+def _free_standing(labels: np.ndarray, unseen: np.ndarray | None = None) -> set[int]:
     """Plateaus of ``MIN_TOP_PLATEAU_CELLS`` to ``MIN_SEGMENT_CELLS`` cells with the table
-    around them (at most ``FREE_MAX_AROUND`` of the cells two cells out hold another plateau): a
-    small object on its own (a 12 mm disc, 113 mm^2, 18 cells, whatever its distance from the
-    camera), not noise (the table's noise is a quarter of ``MIN_OBJECT_HEIGHT_M``, and the
-    specks of blended heights at an object's edge lie against that object)."""
+    seen around them (at most ``FREE_MAX_AROUND`` of the cells two cells out hold another
+    plateau or, in ``unseen``, no reading at all): a small object on its own (a 12 mm disc,
+    113 mm^2, 18 cells, whatever its distance from the camera), not noise (the table's noise is a
+    quarter of ``MIN_OBJECT_HEIGHT_M``, and the specks of blended heights at an object's edge lie
+    against that object), nor a piece of a larger object the rest of which the camera does not see."""
     sizes = np.bincount(labels.ravel())
     small = [i for i in np.flatnonzero((sizes >= MIN_TOP_PLATEAU_CELLS) & (sizes < MIN_SEGMENT_CELLS)) if i > 0]
     out = set()
@@ -393,7 +399,42 @@ def _free_standing(labels: np.ndarray) -> set[int]:
         sl = (slice(max(0, y - 3), y + h + 3), slice(max(0, x - 3), x + w + 3))
         m = mine[sl]
         ring = (cv2.dilate(m, kernel, iterations=2) > 0) & (m == 0)
-        if np.count_nonzero(labels[sl][ring] > 0) <= FREE_MAX_AROUND * np.count_nonzero(ring):
+        taken = labels[sl][ring] > 0
+        if unseen is not None:
+            taken |= unseen[sl][ring]
+        if np.count_nonzero(taken) <= FREE_MAX_AROUND * np.count_nonzero(ring):
+            out.add(int(i))
+    return out
+
+
+RIM_MIN_HIGHER = 0.25  # of the cells around a small plateau in a higher one: it may be a support's rim
+RIM_MAX_SPREAD_M = 0.005  # ... if flat (interquartile range of its heights; wall bands spread by centimetres)
+
+
+def _rim_pieces(labels: np.ndarray, tv: TopView) -> set[int]:
+    """Plateaus of ``MIN_TOP_PLATEAU_CELLS`` to ``MIN_SEGMENT_CELLS`` cells, flat (within
+    ``RIM_MAX_SPREAD_M``), with at least ``RIM_MIN_HIGHER`` of the cells two cells out in a
+    plateau higher by more than ``HEIGHT_STEP_M``: pieces of the 4 mm rim that a support shows
+    around what rests on it (a 31 mm ring under a 23 mm hexagon). Perception keeps one only when
+    it fits as that support's rim (:func:`lgmcts.perception.stacks.rim_of`)."""
+    sizes = np.bincount(labels.ravel())
+    small = [i for i in np.flatnonzero((sizes >= MIN_TOP_PLATEAU_CELLS) & (sizes < MIN_SEGMENT_CELLS)) if i > 0]
+    out = set()
+    kernel = np.ones((3, 3), np.uint8)
+    for i in small:
+        mine = (labels == i).astype(np.uint8)
+        h_i = tv.height[mine > 0]
+        q25, q50, q75 = np.percentile(h_i, [25, 50, 75])
+        if q75 - q25 > RIM_MAX_SPREAD_M:
+            continue
+        x, y, w, h = cv2.boundingRect(mine)
+        sl = (slice(max(0, y - 3), y + h + 3), slice(max(0, x - 3), x + w + 3))
+        m = mine[sl]
+        ring = (cv2.dilate(m, kernel, iterations=2) > 0) & (m == 0)
+        around = labels[sl][ring]
+        higher = [j for j in np.unique(around) if j > 0 and j != i and sizes[j] >= MIN_TOP_CORE_CELLS
+                  and float(np.median(tv.height[labels == j])) > q50 + HEIGHT_STEP_M]
+        if higher and np.count_nonzero(np.isin(around, higher)) >= RIM_MIN_HIGHER * np.count_nonzero(ring):
             out.add(int(i))
     return out
 
