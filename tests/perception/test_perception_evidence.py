@@ -33,7 +33,7 @@ def _dev(seed: int, index: int):
 def seen():
     """Perceived (without masks) and scored dev scenes, by (seed, index)."""
     out = {}
-    for key in ((2, 7), (6, 23), (3, 49), (2, 55), (5, 55), (3, 55), (6, 78), (2, 30)):
+    for key in ((2, 7), (6, 23), (3, 49), (2, 55), (5, 55), (3, 55), (6, 78), (2, 30), (1, 67)):
         truth, frame = _dev(*key)
         res = perceive_frame(frame)
         out[key] = (truth, res, score_scene(truth, res.scene))
@@ -74,6 +74,13 @@ def test_a_rim_in_small_pieces_around_what_rests_on_it_is_the_support(seen):
     ring, hexagon = _match(truth, res.scene, 4), _match(truth, res.scene, 5)
     assert hexagon.on == ring.id and abs(hexagon.height - 0.018) < 0.004  # not a 36 mm cup on the base
     assert not any("cannot see" in w for w in res.warnings)
+
+
+def test_a_small_rim_piece_of_another_shade_joins_the_rest_of_its_rim(seen):
+    truth, res, sc = seen[(1, 67)]  # a 39 mm disc under a 31 mm ring: a 12-cell piece, its colour blended
+    assert (sc.missed, sc.invented) == ((), ())
+    disc, ring = _match(truth, res.scene, 6), _match(truth, res.scene, 7)
+    assert ring.on == disc.id and [o.id for o in res.scene.objects if o.on == disc.id] == [ring.id]
 
 
 def test_a_far_spoon_seen_in_two_pieces_either_side_of_a_shadow_is_one(seen):

@@ -28,10 +28,10 @@ SCENE = Scene(Workspace(), (
     SceneObject(7, "disc", "purple", kitting_shape("disc", 0.05), Pose2D(0.655, 0.05)),
     SceneObject(8, "disc", "orange", kitting_shape("disc", 0.042), Pose2D(0.665, -0.3)),
 ))
-# a disc on a flower only a little wider: the flower shows as the lower half of the walls
+# a disc on a disc only 1.5 mm wider each side: the lower one shows only as the lower half of the walls
 TWO_TONE = Scene(Workspace(), (
-    SceneObject(0, "flower", "white", kitting_shape("flower", 0.042), Pose2D(0.66, -0.088, 0.3)),
-    SceneObject(1, "disc", "yellow", kitting_shape("disc", 0.037), Pose2D(0.661, -0.088), on=0),
+    SceneObject(0, "disc", "white", kitting_shape("disc", 0.04), Pose2D(0.66, -0.088, 0.3)),
+    SceneObject(1, "disc", "yellow", kitting_shape("disc", 0.037), Pose2D(0.66, -0.088), on=0),
     SceneObject(2, "block", "blue", Box((0.04, 0.04, 0.036)), Pose2D(0.6, 0.1)),  # as tall, one colour
     SceneObject(3, "cup", "red", kitting_shape("disc", 0.037, 0.036), Pose2D(0.45, -0.2)),
 ))
@@ -59,10 +59,25 @@ def test_nothing_missed_or_invented(seen):
 
 def test_walls_of_two_colours_tell_of_an_object_nearly_hidden_under_the_top():
     res = perceive_frame(add_realistic_noise(render_frame(TWO_TONE), seed=3))
-    assert len(res.scene.objects) == 3  # the flower is not seen, and not made up
+    assert len(res.scene.objects) == 3  # the lower disc is not seen, and not made up
     disc = min(res.scene.objects, key=lambda q: q.pose.distance_to(TWO_TONE.pose(1)))
     assert disc.color == "yellow" and res.hidden_under == (disc.id,)  # the one-colour block and cup are not
     assert any(w.startswith(f"object {disc.id} ") and "another colour" in w for w in res.warnings)
+
+
+def test_a_flower_under_a_disc_is_found_by_its_petal_tips():
+    # the petals reach 2.5 mm beyond the disc: small flat pieces at its foot (Segment.rim_only), the
+    # rim of its support (it was left out before, with a warning that something was hidden under the disc)
+    scene = Scene(Workspace(), TWO_TONE.objects[2:] + (
+        SceneObject(0, "flower", "white", kitting_shape("flower", 0.042), Pose2D(0.66, -0.088, 0.3)),
+        SceneObject(1, "disc", "yellow", kitting_shape("disc", 0.037), Pose2D(0.661, -0.088), on=0)))
+    res = perceive_frame(add_realistic_noise(render_frame(scene), seed=3))
+    assert len(res.scene.objects) == 4 and res.hidden_under == ()
+    disc = min(res.scene.objects, key=lambda q: q.pose.distance_to(scene.pose(1)) + abs(q.height - 0.018)
+               + (0 if q.color == "yellow" else 1))
+    flower = res.scene.obj(disc.on)
+    assert flower.footprint.centroid.distance(scene.obj(0).footprint.centroid) < 0.005
+    assert abs(flower.height - 0.018) < 0.004 and abs(disc.height - 0.018) < 0.004
 
 
 def test_a_three_high_tower_is_three_objects_each_on_the_one_below(seen):

@@ -14,7 +14,10 @@ footprint, never pixel counts, which fall with distance from the camera):
   same place at the same height. A segment whose region lies for the most part
   (``INSIDE_SHARE``) inside another's fitted footprint, its top within ``HEIGHT_STEP_M / 2``
   of that one's and of a near colour (``GROW_COLOR_DE``: the two sides of a rim differ in shading), is a piece of it: the rim of a bowl
-  seen in two pieces either side of the box on it, one of them cut off by unseen cells.
+  seen in two pieces either side of the box on it, one of them cut off by unseen cells. Two
+  such segments that are both rims of the same higher one are pieces of one rim, and a small
+  rim piece (``Segment.rim_only``) joins whatever its colour (its few cells blend with the wall
+  below them).
 
 >>> from lgmcts.perception.fit import FootprintFit
 >>> from lgmcts.scene.pose import Pose2D
@@ -76,16 +79,19 @@ def too_little(fit: FootprintFit) -> str | None:
 
 
 def same_level_pairs(segs: list[Segment], fits: dict, regions: dict, tv: TopView,
-                     hugs: dict | None = None) -> list[tuple[int, int]]:
+                     hugs: dict | None = None, any_colour: set | None = None) -> list[tuple[int, int]]:
     """Pairs ``(piece, whole)`` of segment ids (both in ``fits``) where ``piece`` is part of
     ``whole``: their tops are within ``HEIGHT_STEP_M / 2``, their median colours within
     ``GROW_COLOR_DE``, and ``INSIDE_SHARE`` of the piece's region (``regions``: shapely polygons
     by id) lies inside the whole's fitted footprint, or both are rims of the same higher segment
     (``hugs``: segment id -> ids of the higher segments whose rim it is, as
     :func:`lgmcts.perception.stacks.rim_of` finds; two pieces of a ring's rim either side of the
-    square on it, their fits each off the other). The whole is the larger region. Each piece is
-    listed once (with the largest whole), largest wholes first."""
+    square on it, their fits each off the other). The whole is the larger region. Pieces in
+    ``any_colour`` (weak evidence: a small rim piece, its colour blended with the wall below it)
+    join whatever their colour. Each piece is listed once (with the largest whole), largest
+    wholes first."""
     hugs = hugs or {}
+    any_colour = any_colour or set()
     live = [s for s in segs if s.id in fits and regions.get(s.id) is not None]
     col = {s.id: np.median(tv.lab[s.cells[:, 0], s.cells[:, 1]], axis=0) for s in live}
     fps = {s.id: footprint_at(fits[s.id].shape, fits[s.id].pose) for s in live}
@@ -96,7 +102,7 @@ def same_level_pairs(segs: list[Segment], fits: dict, regions: dict, tv: TopView
             rb = regions[b.id]
             if a.id == b.id or rb.area <= ra.area or abs(a.top_m - b.top_m) >= HEIGHT_STEP_M / 2:
                 continue
-            if float(colour_distance(col[a.id], col[b.id])) >= GROW_COLOR_DE:
+            if a.id not in any_colour and float(colour_distance(col[a.id], col[b.id])) >= GROW_COLOR_DE:
                 continue
             one_rim = bool(set(hugs.get(a.id, ())) & set(hugs.get(b.id, ())))
             if not one_rim and (not shapely.intersects(ra, fps[b.id])

@@ -265,6 +265,8 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         if unseen is not None and regions[s.id] is not None:
             near = unseen.intersection(regions[s.id].buffer(UNSEEN_REACH_M))
             unknown = near if covered is None else shapely.union(covered, near)
+        if s.rim_only:  # no object of its own: at most the rim of a support
+            return fit_rim(s, flat_pts[px, :2], spacing, unknown) if covered is not None and len(px) >= 10 else None
         upper = resting_on(flat_pts[px, :2], higher(s), COVER_REACH_M) if covered is not None and len(px) >= 10 else []
         if upper:  # a lower member of a stack: what rests on it is its own, the shadow behind unknown
             upper = shapely.union_all(upper)
@@ -471,7 +473,8 @@ def _join_same_level(segs, fits, regions, tv, fit_segment, cells_polygon):
         zone = regions[s.id].buffer(COVER_REACH_M)
         hugs[s.id] = [o.id for o in live.values() if o.top_m > s.top_m + HEIGHT_STEP_M and regions[o.id] is not None
                       and regions[o.id].intersects(zone) and rim_of(regions[s.id], [regions[o.id]])]
-    for a, b in same_level_pairs(list(live.values()), fits, regions, tv, hugs):
+    weak = {s.id for s in live.values() if s.rim_only}
+    for a, b in same_level_pairs(list(live.values()), fits, regions, tv, hugs, any_colour=weak):
         if a not in live or b not in live:
             continue
         sa, sb = live[a], live[b]

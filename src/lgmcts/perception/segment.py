@@ -61,12 +61,15 @@ class Segment:
         pixels: (N,) flat indices into the image of the pixels that belong to the object.
         cells: (M, 2) top-view cells (row, col) where this object is the highest surface.
         top_m: height (m) of the object's top above the table (median of its top cells).
+        rim_only: a small plateau whose only evidence of an object is lying at the foot of a
+            higher one (:func:`_rim_pieces`): it is kept only as the rim of that one's support.
     """
 
     id: int
     pixels: np.ndarray
     cells: np.ndarray
     top_m: float
+    rim_only: bool = False
 
 
 @dataclass(frozen=True)
@@ -343,13 +346,15 @@ def segments_from_plateaus(labels: np.ndarray, tv: TopView, points: np.ndarray, 
     lab_px = np.zeros(len(idx), np.int32)
     lab_px[inside] = labels[row[inside], col[inside]]
     out = []
-    tops = _tower_tops(labels, tv) | _free_standing(labels, unseen) | _rim_pieces(labels, tv)
+    tops = _tower_tops(labels, tv) | _free_standing(labels, unseen)
+    rims = _rim_pieces(labels, tv) - tops
     for i in [i for i in np.unique(labels) if i > 0]:
         cells = np.argwhere(labels == i)
-        if len(cells) < (MIN_TOP_PLATEAU_CELLS if i in tops else MIN_SEGMENT_CELLS):
+        if len(cells) < (MIN_TOP_PLATEAU_CELLS if i in tops or i in rims else MIN_SEGMENT_CELLS):
             continue
         out.append(Segment(id=len(out) + 1, pixels=idx[lab_px == i], cells=cells,
-                           top_m=float(np.median(tv.height[labels == i]))))
+                           top_m=float(np.median(tv.height[labels == i])),
+                           rim_only=bool(i in rims and len(cells) < MIN_SEGMENT_CELLS)))
     return out
 
 
