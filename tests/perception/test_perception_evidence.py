@@ -33,7 +33,7 @@ def _dev(seed: int, index: int):
 def seen():
     """Perceived (without masks) and scored dev scenes, by (seed, index)."""
     out = {}
-    for key in ((2, 7), (6, 23), (3, 49), (2, 55), (5, 55), (3, 55), (6, 78), (2, 30), (1, 67)):
+    for key in ((2, 7), (6, 23), (3, 49), (2, 55), (5, 55), (3, 55), (6, 78), (2, 30), (1, 67), (6, 27)):
         truth, frame = _dev(*key)
         res = perceive_frame(frame)
         out[key] = (truth, res, score_scene(truth, res.scene))
@@ -81,6 +81,13 @@ def test_a_small_rim_piece_of_another_shade_joins_the_rest_of_its_rim(seen):
     assert (sc.missed, sc.invented) == ((), ())
     disc, ring = _match(truth, res.scene, 6), _match(truth, res.scene, 7)
     assert ring.on == disc.id and [o.id for o in res.scene.objects if o.on == disc.id] == [ring.id]
+
+
+def test_a_rim_under_a_ring_of_its_own_colour_is_its_support(seen):
+    truth, res, sc = seen[(6, 27)]  # a 21 mm ring under a 13 mm ring, both olive: a 22-cell rim piece
+    assert (sc.missed, sc.invented) == ((), ())
+    lower, upper = _match(truth, res.scene, 6), _match(truth, res.scene, 7)
+    assert upper.on == lower.id and abs(upper.height - 0.018) < 0.004  # not one 36 mm object
 
 
 def test_a_far_spoon_seen_in_two_pieces_either_side_of_a_shadow_is_one(seen):

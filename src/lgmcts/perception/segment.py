@@ -412,7 +412,7 @@ def _free_standing(labels: np.ndarray, unseen: np.ndarray | None = None) -> set[
     return out
 
 
-RIM_MIN_HIGHER = 0.25  # of the cells around a small plateau in a higher one: it may be a support's rim
+RIM_MIN_HIGHER = 0.2  # of the cells around a small plateau in a higher one: it may be a support's rim
 RIM_MAX_SPREAD_M = 0.005  # ... if flat (interquartile range of its heights; wall bands spread by centimetres)
 
 
