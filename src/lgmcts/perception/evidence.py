@@ -36,11 +36,13 @@ import shapely
 
 from lgmcts.perception.fit import FootprintFit
 from lgmcts.perception.segment import GROW_COLOR_DE, HEIGHT_STEP_M, Segment, TopView, colour_distance
+from lgmcts.perception.stacks import rim_of
 from lgmcts.scene.shapes import footprint_at
 
 MIN_OBJECT_WIDTH_M = 0.006  # narrower footprints are wall bands or slivers (objects are 10 mm across or more)
 MIN_OBJECT_AREA_M2 = 50e-6  # smaller footprints (an 8 mm disc) are too little evidence of an object
 INSIDE_SHARE = 0.6  # of a segment's region inside another's footprint at its level: a piece of it
+SAME_LEVEL_IOU_LOSS = 0.05  # a whole refitted with its piece keeps the refit unless it fits this much worse
 FLAT_TOP_SPREAD_M = 0.005  # interquartile range of a flat top's cell heights: <= 2.5 mm on rims (dev), 13 mm on a wall band
 
 
@@ -113,5 +115,41 @@ def same_level_pairs(segs: list[Segment], fits: dict, regions: dict, tv: TopView
     return sorted(best.items(), key=lambda p: -regions[p[1]].area)
 
 
-__all__ = ["FLAT_TOP_SPREAD_M", "MIN_OBJECT_AREA_M2", "MIN_OBJECT_WIDTH_M", "footprint_width_m", "same_level_pairs",
-           "too_little", "top_spread_m"]
+def join_same_level(segs: list[Segment], fits: dict, regions: dict, tv: TopView, fit_segment, cells_polygon, *,
+                    reach_m: float) -> list[Segment]:
+    """Join each piece of :func:`same_level_pairs` to the segment whose footprint holds it at its
+    level (two solids do not fill one place at one height): the joined segment is refitted by
+    ``fit_segment`` (Segment -> FootprintFit | None), its region made by ``cells_polygon``
+    ((M, 2) cells, TopView -> polygon), and keeps the whole's fit when the refit is more than
+    ``SAME_LEVEL_IOU_LOSS`` worse. A segment is a rim of the higher ones within ``reach_m`` that
+    :func:`~lgmcts.perception.stacks.rim_of` finds it hugs. ``fits`` and ``regions`` (by segment id)
+    are updated; the new list of segments is returned."""
+    live = {s.id: s for s in segs if s.id in fits}
+    hugs = {}  # the higher segments each one is a rim of
+    for s in live.values():
+        if regions[s.id] is None:
+            continue
+        zone = regions[s.id].buffer(reach_m)
+        hugs[s.id] = [o.id for o in live.values() if o.top_m > s.top_m + HEIGHT_STEP_M and regions[o.id] is not None
+                      and regions[o.id].intersects(zone) and rim_of(regions[s.id], [regions[o.id]])]
+    weak = {s.id for s in live.values() if s.rim_only}
+    for a, b in same_level_pairs(list(live.values()), fits, regions, tv, hugs, any_colour=weak):
+        if a not in live or b not in live:
+            continue
+        sa, sb = live[a], live[b]
+        joined = Segment(id=b, pixels=np.r_[sb.pixels, sa.pixels], cells=np.r_[sb.cells, sa.cells], top_m=sb.top_m)
+        old_region = regions[b]
+        regions[b] = cells_polygon(joined.cells, tv)
+        fit = fit_segment(joined)
+        if fit is not None and fit.iou >= fits[b].iou - SAME_LEVEL_IOU_LOSS:
+            fits[b] = fit
+            live[b] = joined
+        else:  # the piece is the whole's all the same; its fit stays
+            regions[b] = old_region
+            live[b] = Segment(id=b, pixels=joined.pixels, cells=sb.cells, top_m=sb.top_m)
+        del live[a], fits[a]
+    return [live.get(s.id, s) for s in segs if s.id in live or s.id not in fits]
+
+
+__all__ = ["FLAT_TOP_SPREAD_M", "MIN_OBJECT_AREA_M2", "MIN_OBJECT_WIDTH_M", "footprint_width_m", "join_same_level",
+           "same_level_pairs", "too_little", "top_spread_m"]

@@ -47,7 +47,7 @@ from shapely.geometry import Point, Polygon
 from lgmcts.errors import PerceptionError
 from lgmcts.perception.camera import CameraSpec
 from lgmcts.perception.cloud import Plane
-from lgmcts.perception.evidence import FLAT_TOP_SPREAD_M, same_level_pairs, too_little, top_spread_m
+from lgmcts.perception.evidence import FLAT_TOP_SPREAD_M, join_same_level, too_little, top_spread_m
 from lgmcts.perception.fit import FootprintFit, fit_footprint
 from lgmcts.perception.naming import color_name, color_rival, shape_name
 from lgmcts.perception.segment import (CELL_M, COLOR_EDGE_DE, HEIGHT_STEP_M, L_WEIGHT, MIN_OBJECT_HEIGHT_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
@@ -84,7 +84,6 @@ SHADOW_JOIN_IOU_SLACK = 0.02  # ... and at most this much worse than the worse p
 LOWER_SURFACE_TOL_M = 0.003  # a segment's readings this close to the top of a lower one next to it are that one's
 LOWER_SURFACE_MIN_STEP_M = 0.03  # ... when it rises this far above it (a short part needs its few wall readings)
 WALL_SPLIT_GAP_M = 0.003
-SAME_LEVEL_IOU_LOSS = 0.05  # a whole refitted with its piece keeps the refit unless it fits this much worse
 RIM_MIN_IOU = 0.8  # a rim fitted with what rests on it filled in must fit this well ...
 RIM_HOLDS_SHARE = 0.9  # ... and hold this share of what rests on it  # wall readings this close to half an object's height are in neither band
 
@@ -325,7 +324,7 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         fits[s.id] = fit
     if masks is None:  # one object cut in two by the shadow of a taller one in front of it
         segs = _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, _cells_polygon)
-        segs = _join_same_level(segs, fits, regions, tv, fit_segment, _cells_polygon)
+        segs = join_same_level(segs, fits, regions, tv, fit_segment, _cells_polygon, reach_m=COVER_REACH_M)
     for s in segs:  # minimum evidence: a footprint too thin or too small for any object is none
         if s.id in fits and (why := too_little(fits[s.id])) is not None:
             warnings.append(f"{'mask' if masks is not None else 'segment'} {s.id}: {why}: too little evidence of "
@@ -457,38 +456,6 @@ def _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, cells_po
         live[a] = joined
         fits[a] = fit
         del live[b], fits[b]
-    return [live.get(s.id, s) for s in segs if s.id in live or s.id not in fits]
-
-
-def _join_same_level(segs, fits, regions, tv, fit_segment, cells_polygon):
-    """Join each piece of :func:`~lgmcts.perception.evidence.same_level_pairs` to the segment
-    whose footprint holds it at its level (two solids do not fill one place at one height): the
-    joined segment is refitted, and keeps the whole's fit when the refit is worse. ``fits`` and
-    ``regions`` are updated; the new list of segments is returned."""
-    live = {s.id: s for s in segs if s.id in fits}
-    hugs = {}  # the higher segments each one is a rim of (within COVER_REACH_M of it)
-    for s in live.values():
-        if regions[s.id] is None:
-            continue
-        zone = regions[s.id].buffer(COVER_REACH_M)
-        hugs[s.id] = [o.id for o in live.values() if o.top_m > s.top_m + HEIGHT_STEP_M and regions[o.id] is not None
-                      and regions[o.id].intersects(zone) and rim_of(regions[s.id], [regions[o.id]])]
-    weak = {s.id for s in live.values() if s.rim_only}
-    for a, b in same_level_pairs(list(live.values()), fits, regions, tv, hugs, any_colour=weak):
-        if a not in live or b not in live:
-            continue
-        sa, sb = live[a], live[b]
-        joined = Segment(id=b, pixels=np.r_[sb.pixels, sa.pixels], cells=np.r_[sb.cells, sa.cells], top_m=sb.top_m)
-        old_region = regions[b]
-        regions[b] = cells_polygon(joined.cells, tv)
-        fit = fit_segment(joined)
-        if fit is not None and fit.iou >= fits[b].iou - SAME_LEVEL_IOU_LOSS:
-            fits[b] = fit
-            live[b] = joined
-        else:  # the piece is the whole's all the same; its fit stays
-            regions[b] = old_region
-            live[b] = Segment(id=b, pixels=joined.pixels, cells=sb.cells, top_m=sb.top_m)
-        del live[a], fits[a]
     return [live.get(s.id, s) for s in segs if s.id in live or s.id not in fits]
 
 
