@@ -126,10 +126,10 @@ def _fit(shape, pose=Pose2D(0.5, 0.0, 0.3)):
 
 @pytest.mark.parametrize("shape, why", [
     (Box((0.001, 0.103, 1.0)), "wide"),  # a wall band
-    (Box((0.005, 0.03, 1.0)), "wide"),
-    (Cylinder(0.0028, 1.0), "wide"),
-    (Box((0.0065, 0.0065, 1.0)), "mm^2"),  # wide enough, too small
-    (Box((0.01, 0.01, 1.0)), None),  # a tower's smallest top
+    (Box((0.0025, 0.03, 1.0)), "wide"),
+    (Cylinder(0.0012, 1.0), "wide"),
+    (Box((0.0032, 0.0032, 1.0)), "mm^2"),  # wide enough, too small
+    (Box((0.004, 0.004, 1.0)), None),  # the smallest tower top of the catalogue (dev seed 2, scene 103)
     (Box((0.018, 0.2, 1.0)), None),  # a knife
     (Cylinder(0.0065, 1.0), None),  # the 13 mm ring atop a tower
 ])
@@ -143,7 +143,7 @@ def test_minimum_evidence_is_a_physical_size(shape, why):
 def test_footprint_width_is_the_narrowest_side():
     assert math.isclose(footprint_width_m(_fit(Box((0.02, 0.05, 1.0)), Pose2D(0.4, 0.1, 0.7))), 0.02, abs_tol=1e-9)
     assert math.isclose(footprint_width_m(_fit(Cylinder(0.01, 1.0))), 0.02, rel_tol=0.01)
-    assert MIN_OBJECT_WIDTH_M ** 2 < MIN_OBJECT_AREA_M2 < 0.01 ** 2
+    assert MIN_OBJECT_WIDTH_M ** 2 < MIN_OBJECT_AREA_M2 < 0.004 ** 2
 
 
 def _top_view(ny=80, nx=80):

@@ -7,9 +7,10 @@ footprint, never pixel counts, which fall with distance from the camera):
 * **Minimum evidence** (:func:`too_little`): a fitted footprint narrower than
   ``MIN_OBJECT_WIDTH_M`` or smaller than ``MIN_OBJECT_AREA_M2`` is not an object: the band of
   wall readings along a box's edge (1 mm wide), the few pixels a mask keeps of an object hidden
-  behind another. The smallest objects we stack or lay out are 10 mm across (a tower's top
-  square, 100 mm^2; knives are 18 mm wide); a real small object far from the camera has few
-  pixels but its footprint keeps its size. Such a segment is reported by its id and left out.
+  behind another. The smallest objects in our catalogue are the tops of towers, scaled to fit
+  within what they stand on: down to a 4 mm square (16 mm^2, fitted about 6 x 6 mm); a real
+  small object far from the camera has few pixels but its footprint keeps its size. Such a
+  segment is reported by its id and left out.
 * **One object per place and level** (:func:`same_level_pairs`): two solids cannot fill the
   same place at the same height. A segment whose region lies for the most part
   (``INSIDE_SHARE``) inside another's fitted footprint, its top within ``HEIGHT_STEP_M / 2``
@@ -24,8 +25,8 @@ footprint, never pixel counts, which fall with distance from the camera):
 >>> from lgmcts.scene.shapes import Box, Cylinder
 >>> sliver = FootprintFit(Box((0.001, 0.103, 1.0)), Pose2D(0.3, 0.0, 0.0), "box", 0.63, {})
 >>> too_little(sliver)
-'its fitted footprint is 1 mm wide (no object is narrower than 6 mm)'
->>> too_little(FootprintFit(Cylinder(0.0065, 1.0), Pose2D(0.6, 0.3, 0.0), "cylinder", 0.9, {})) is None
+'its fitted footprint is 1 mm wide (no object is narrower than 3 mm)'
+>>> too_little(FootprintFit(Box((0.004, 0.004, 1.0)), Pose2D(0.6, 0.3, 0.0), "box", 0.9, {})) is None
 True
 """
 
@@ -39,8 +40,8 @@ from lgmcts.perception.segment import GROW_COLOR_DE, HEIGHT_STEP_M, Segment, Top
 from lgmcts.perception.stacks import rim_of
 from lgmcts.scene.shapes import footprint_at
 
-MIN_OBJECT_WIDTH_M = 0.006  # narrower footprints are wall bands or slivers (objects are 10 mm across or more)
-MIN_OBJECT_AREA_M2 = 50e-6  # smaller footprints (an 8 mm disc) are too little evidence of an object
+MIN_OBJECT_WIDTH_M = 0.003  # narrower footprints are wall bands or slivers (a tower's top may be a 4 mm square)
+MIN_OBJECT_AREA_M2 = 12e-6  # smaller footprints (a 4 mm disc) are too little evidence of an object
 INSIDE_SHARE = 0.6  # of a segment's region inside another's footprint at its level: a piece of it
 SAME_LEVEL_IOU_LOSS = 0.05  # a whole refitted with its piece keeps the refit unless it fits this much worse
 FLAT_TOP_SPREAD_M = 0.005  # interquartile range of a flat top's cell heights: <= 2.5 mm on rims (dev), 13 mm on a wall band
