@@ -48,12 +48,13 @@ from shapely.geometry import Point, Polygon
 from lgmcts.errors import PerceptionError
 from lgmcts.perception.camera import CameraSpec
 from lgmcts.perception.cloud import Plane
+from lgmcts.perception.evidence import FLAT_TOP_SPREAD_M, join_same_level, too_little, top_spread_m
 from lgmcts.perception.fit import FootprintFit, fit_footprint
 from lgmcts.perception.naming import box_has_name, color_name, color_rival, shape_name
 from lgmcts.perception.segment import (CELL_M, COLOR_EDGE_DE, HEIGHT_STEP_M, L_WEIGHT, MIN_OBJECT_HEIGHT_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
                                        object_pixels, plateaus, segments_from_masks, segments_from_plateaus, shadow_split_pairs,
                                        split_segment, top_view)
-from lgmcts.perception.stacks import fit_lower, resting_on
+from lgmcts.perception.stacks import REST_SHARE, fit_lower, resting_on, rim_of
 from lgmcts.perception.tabletop import find_table_top, table_workspace, unseen_cells
 from lgmcts.scene.model import Scene, SceneObject, Workspace
 from lgmcts.scene.pose import Pose2D
@@ -81,10 +82,13 @@ SHORT_TOP_M, SHORT_GAP_M = 0.04, 0.004  # objects up to 40 mm tall: walls ending
 HIDDEN_GAP_M = 0.002  # taller objects: walls ending this far above the percentile of walls reaching their rest
 UNSEEN_REACH_M = 0.03  # cells with no reading this close to a segment may hide part of it
 SHADOW_JOIN_MIN_IOU = 0.85  # pieces seen apart behind a taller object are one object if they fit one this well
+SHADOW_JOIN_IOU_SLACK = 0.02  # ... and at most this much worse than the worse piece (the union has more outline)
 LOWER_SURFACE_TOL_M = 0.003  # a segment's readings this close to the top of a lower one next to it are that one's
 LOWER_SURFACE_MIN_STEP_M = 0.012  # ... when it rises this far above it: a kitting part (18 mm) on another took
 # the lower top's readings in its wall cells, up to a cell (2.5 mm) outside its edge, and turned towards them
 WALL_SPLIT_GAP_M = 0.003  # wall readings this close to half an object's height are in neither band
+RIM_MIN_IOU = 0.8  # a rim fitted with what rests on it filled in must fit this well ...
+RIM_HOLDS_SHARE = 0.9  # ... and hold this share of what rests on it
 
 
 @dataclass(frozen=True)
@@ -216,12 +220,16 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
             cell_labels[s.cells[:, 0], s.cells[:, 1]] = s.id
     else:
         cell_labels = merge_fragments(plateaus(tv), tv)
-        segs = segments_from_plateaus(cell_labels, tv, points, obj_mask)
+        unseen_rc = unseen_cells(points, valid, tv.height.shape, tv.x0, tv.y0, CELL_M)
+        unseen_img = np.zeros(tv.height.shape, bool)
+        unseen_img[unseen_rc[:, 0], unseen_rc[:, 1]] = True
+        segs = segments_from_plateaus(cell_labels, tv, points, obj_mask, unseen_img)
         cell_labels = np.zeros(tv.height.shape, np.int32)
         for s in segs:
             cell_labels[s.cells[:, 0], s.cells[:, 1]] = s.id
     regions = {s.id: _cells_polygon(s.cells, tv) for s in segs}
-    unseen_rc = unseen_cells(points, valid, tv.height.shape, tv.x0, tv.y0, CELL_M)
+    if masks is not None:
+        unseen_rc = unseen_cells(points, valid, tv.height.shape, tv.x0, tv.y0, CELL_M)
     unseen = _cells_polygon(unseen_rc, tv)
     flat_pts = points.reshape(-1, 3)
     flat_h = heights.ravel()
@@ -265,6 +273,8 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         if unseen is not None and regions[s.id] is not None:
             near = unseen.intersection(regions[s.id].buffer(UNSEEN_REACH_M))
             unknown = near if covered is None else shapely.union(covered, near)
+        if s.rim_only:  # no object of its own: at most the rim of a support
+            return fit_rim(s, flat_pts[px, :2], spacing, unknown) if covered is not None and len(px) >= 10 else None
         upper = resting_on(flat_pts[px, :2], higher(s), COVER_REACH_M) if covered is not None and len(px) >= 10 else []
         if upper:  # a lower member of a stack: what rests on it is its own, the shadow behind unknown
             upper = shapely.union_all(upper)
@@ -272,8 +282,36 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
                 unknown = shapely.union(unknown, unseen.intersection(upper.buffer(UNSEEN_REACH_M)))
             return fit_lower(flat_pts[px, :2], spacing_m=spacing, upper=upper, unknown=unknown)
         face_xy = flat_pts[px[np.abs(flat_h[px] - s.top_m) < FACE_FIT_TOL_M], :2]
-        return fit_footprint(flat_pts[px, :2], spacing_m=spacing, unknown=unknown,
-                             covered=covered, face_xy=face_xy) if len(px) >= 10 else None
+        fit = fit_footprint(flat_pts[px, :2], spacing_m=spacing, unknown=unknown,
+                            covered=covered, face_xy=face_xy) if len(px) >= 10 else None
+        if fit is None and covered is not None and len(px) >= 10:
+            fit = fit_rim(s, flat_pts[px, :2], spacing, unknown)
+        return fit
+
+    def fit_rim(s: Segment, xy: np.ndarray, spacing: float, unknown) -> FootprintFit | None:
+        """A segment too little to fit alone that hugs higher ones (``stacks.rim_of``): the rim
+        of their support, fitted with them filled in (``fit_lower``); kept only when it fits
+        (``RIM_MIN_IOU``) and holds ``RIM_HOLDS_SHARE`` of what rests on it. Its top must be flat
+        (``evidence.top_spread_m`` within ``FLAT_TOP_SPREAD_M``): a band of wall readings along the
+        edge of what is higher also hugs it."""
+        if top_spread_m(s, tv) > FLAT_TOP_SPREAD_M:
+            return None
+        hugged = rim_of(regions[s.id], [regions[o.id] for o in segs if o.top_m > s.top_m + HEIGHT_STEP_M
+                                         and near(regions[o.id], regions[s.id])])
+        if not hugged:
+            return None
+        # with what rests on them in turn (a box on the plate: the plate's region is a ring around it)
+        hull = shapely.union_all(hugged).convex_hull
+        upper = shapely.union_all(hugged + [g for g in higher(s) if g.intersection(hull).area >= REST_SHARE * g.area])
+        upper = upper.convex_hull
+        if unseen is not None:
+            unknown = shapely.union(unknown, unseen.intersection(upper.buffer(UNSEEN_REACH_M)))
+        fit = fit_lower(xy, spacing_m=spacing, upper=upper, unknown=unknown)
+        if fit is None or fit.iou < RIM_MIN_IOU:
+            return None
+        if _footprint(fit).intersection(upper).area < RIM_HOLDS_SHARE * upper.area:
+            return None
+        return fit
 
     for s in list(segs):
         fit = fit_segment(s)
@@ -296,6 +334,12 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         fits[s.id] = fit
     if masks is None:  # one object cut in two by the shadow of a taller one in front of it
         segs = _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, _cells_polygon)
+        segs = join_same_level(segs, fits, regions, tv, fit_segment, _cells_polygon, reach_m=COVER_REACH_M)
+    for s in segs:  # minimum evidence: a footprint too thin or too small for any object is none
+        if s.id in fits and (why := too_little(fits[s.id])) is not None:
+            warnings.append(f"{'mask' if masks is not None else 'segment'} {s.id}: {why}: too little evidence of "
+                            f"an object in its {len(s.pixels)} pixel(s); left out")
+            del fits[s.id]
     # supports: the highest lower object whose footprint holds this one's centre
     order = sorted(fits, key=lambda i: next(s.top_m for s in segs if s.id == i))
     top = {s.id: s.top_m for s in segs}
@@ -406,8 +450,9 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
 
 def _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, cells_polygon):
     """Join pairs of :func:`~lgmcts.perception.segment.shadow_split_pairs` whose union fits one
-    shape at least as well as the worse of the two pieces (and by ``SHADOW_JOIN_MIN_IOU`` at
-    least), the gap between them unknown: the pieces of one object seen on both sides of a
+    shape about as well as the worse of the two pieces (within ``SHADOW_JOIN_IOU_SLACK``: a far
+    spoon's two pieces fit 0.922 and 0.932, their union 0.918) and by ``SHADOW_JOIN_MIN_IOU`` at
+    least, the gap between them unknown: the pieces of one object seen on both sides of a
     taller one in front. ``fits`` and ``regions`` are updated; the new list of segments is
     returned."""
     unseen = np.zeros(tv.height.shape, bool)
@@ -423,7 +468,7 @@ def _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, cells_po
         old_region = regions[a]
         regions[a] = cells_polygon(cells, tv).convex_hull  # the unseen gap is near it: unknown, not empty
         fit = fit_segment(joined)
-        if fit is None or fit.iou < max(SHADOW_JOIN_MIN_IOU, min(fits[a].iou, fits[b].iou)):
+        if fit is None or fit.iou < max(SHADOW_JOIN_MIN_IOU, min(fits[a].iou, fits[b].iou) - SHADOW_JOIN_IOU_SLACK):
             regions[a] = old_region
             continue
         live[a] = joined

@@ -14,6 +14,11 @@ neighbouring plateau of the closest height (and a near colour: ``GROW_COLOR_DE``
 for a plateau (the narrow top of a 3-high tower, whose edge cells eat most of it) seed plateaus
 of their own when no plateau of their height took them; what is still left forms plateaus of one
 height and colour (``_height_components``), and specks join the neighbour of the closest height.
+Plateaus smaller than ``MIN_SEGMENT_CELLS`` are segments only when they top everything around
+them (a tower's top), stand free on the table (a small object on its own: cells are a physical
+grid, so a far object keeps its cell count while its pixels fall), or are flat pieces at the
+foot of a higher plateau (a support's 4 mm rim around what rests on it; perception keeps them
+only when they fit as that support).
 Fragments of one partly covered object (the
 visible rim of a plate under a bowl cut in pieces) are merged when they share height and
 colour and touch the same higher plateau; neighbouring pieces of nearly the same height and
@@ -56,12 +61,15 @@ class Segment:
         pixels: (N,) flat indices into the image of the pixels that belong to the object.
         cells: (M, 2) top-view cells (row, col) where this object is the highest surface.
         top_m: height (m) of the object's top above the table (median of its top cells).
+        rim_only: a small plateau whose only evidence of an object is lying at the foot of a
+            higher one (:func:`_rim_pieces`): it is kept only as the rim of that one's support.
     """
 
     id: int
     pixels: np.ndarray
     cells: np.ndarray
     top_m: float
+    rim_only: bool = False
 
 
 @dataclass(frozen=True)
@@ -156,7 +164,8 @@ def _fill_holes(tv: TopView) -> tuple[np.ndarray, np.ndarray]:
     return height, lab
 
 
-def _colour_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def colour_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """CIELAB distance of ``a`` and ``b`` (..., 3), lightness weighted by ``L_WEIGHT``."""
     d = a - b
     return np.sqrt((L_WEIGHT * d[..., 0]) ** 2 + d[..., 1] ** 2 + d[..., 2] ** 2)
 
@@ -174,7 +183,7 @@ def plateaus(tv: TopView) -> np.ndarray:
         a = (slice(None, -dr or None) if dr else slice(None), slice(None, -dc) if dc > 0 else slice(-dc or None, None))
         b = (slice(dr, None) if dr else slice(None), slice(dc, None) if dc > 0 else slice(None, dc or None))
         both = occ[a] & occ[b]
-        cut = both & ((np.abs(hs[a] - hs[b]) > HEIGHT_STEP_M) | (_colour_distance(lab[a], lab[b]) > COLOR_EDGE_DE))
+        cut = both & ((np.abs(hs[a] - hs[b]) > HEIGHT_STEP_M) | (colour_distance(lab[a], lab[b]) > COLOR_EDGE_DE))
         edge[a] |= cut
         edge[b] |= cut
     core = occ & ~edge
@@ -222,7 +231,7 @@ def _neighbour_steps(hs: np.ndarray, lab: np.ndarray | None) -> list[tuple[int, 
             d = np.abs(np.roll(np.roll(hs, dr, 0), dc, 1) - hs)
             ok = d <= HEIGHT_STEP_M
             if lab is not None:
-                ok &= _colour_distance(np.roll(np.roll(lab, dr, 0), dc, 1), lab) <= GROW_COLOR_DE
+                ok &= colour_distance(np.roll(np.roll(lab, dr, 0), dc, 1), lab) <= GROW_COLOR_DE
             out.append((dr, dc, np.where(ok, d, np.inf).astype(np.float32)))
     return out
 
@@ -269,7 +278,7 @@ def _height_components(mask: np.ndarray, hs: np.ndarray, lab: np.ndarray | None)
         b = (slice(dr, ny), slice(max(0, dc), nx + min(0, dc)))
         ok = mask[a] & mask[b] & (np.abs(hs[a] - hs[b]) <= HEIGHT_STEP_M)
         if lab is not None:
-            ok &= _colour_distance(lab[a], lab[b]) <= GROW_COLOR_DE
+            ok &= colour_distance(lab[a], lab[b]) <= GROW_COLOR_DE
         src.append(index[a][ok])
         dst.append(index[b][ok])
     src, dst = np.concatenate(src), np.concatenate(dst)
@@ -310,7 +319,7 @@ def merge_fragments(labels: np.ndarray, tv: TopView) -> np.ndarray:
         for b in ids:
             if a >= b:
                 continue
-            dh, de = abs(top[a] - top[b]), float(_colour_distance(col[a], col[b]))
+            dh, de = abs(top[a] - top[b]), float(colour_distance(col[a], col[b]))
             # pieces of one surface cut apart by noisy edge cells, or around the same object on top
             if (b in neighbours[a] and dh < HEIGHT_STEP_M / 2 and de < COLOR_EDGE_DE / 2) or \
                     (touches[a] & touches[b] and dh < HEIGHT_STEP_M and de < COLOR_EDGE_DE):
@@ -321,8 +330,11 @@ def merge_fragments(labels: np.ndarray, tv: TopView) -> np.ndarray:
     return out
 
 
-def segments_from_plateaus(labels: np.ndarray, tv: TopView, points: np.ndarray, mask: np.ndarray) -> list[Segment]:
+def segments_from_plateaus(labels: np.ndarray, tv: TopView, points: np.ndarray, mask: np.ndarray,
+                           unseen: np.ndarray | None = None) -> list[Segment]:
     """One :class:`Segment` per plateau of at least ``MIN_SEGMENT_CELLS`` cells, numbered 1, 2, ...
+    (smaller ones: a tower's top, or one standing free on the table, where ``unseen``, (ny, nx)
+    bool of cells with no reading, is not table seen).
 
     An object pixel belongs to the plateau of its cell; side-wall pixels project onto their own
     object's outline, so they go with it."""
@@ -334,13 +346,15 @@ def segments_from_plateaus(labels: np.ndarray, tv: TopView, points: np.ndarray, 
     lab_px = np.zeros(len(idx), np.int32)
     lab_px[inside] = labels[row[inside], col[inside]]
     out = []
-    tops = _tower_tops(labels, tv)
+    tops = _tower_tops(labels, tv) | _free_standing(labels, unseen)
+    rims = _rim_pieces(labels, tv) - tops
     for i in [i for i in np.unique(labels) if i > 0]:
         cells = np.argwhere(labels == i)
-        if len(cells) < (MIN_TOP_PLATEAU_CELLS if i in tops else MIN_SEGMENT_CELLS):
+        if len(cells) < (MIN_TOP_PLATEAU_CELLS if i in tops or i in rims else MIN_SEGMENT_CELLS):
             continue
         out.append(Segment(id=len(out) + 1, pixels=idx[lab_px == i], cells=cells,
-                           top_m=float(np.median(tv.height[labels == i]))))
+                           top_m=float(np.median(tv.height[labels == i])),
+                           rim_only=bool(i in rims and len(cells) < MIN_SEGMENT_CELLS)))
     return out
 
 
@@ -366,6 +380,66 @@ def _tower_tops(labels: np.ndarray, tv: TopView) -> set[int]:
         top = float(np.median(tv.height[labels == i]))
         if all(top > float(np.median(tv.height[labels == j])) + HEIGHT_STEP_M for j in np.unique(around)
                if sizes[j] >= MIN_TOP_CORE_CELLS):  # (specks of blended edge heights aside)
+            out.add(int(i))
+    return out
+
+
+FREE_MAX_AROUND = 0.2  # of the cells around a small plateau that hold another object: at most this, it stands free
+
+
+def _free_standing(labels: np.ndarray, unseen: np.ndarray | None = None) -> set[int]:
+    """Plateaus of ``MIN_TOP_PLATEAU_CELLS`` to ``MIN_SEGMENT_CELLS`` cells with the table
+    seen around them (at most ``FREE_MAX_AROUND`` of the cells two cells out hold another
+    plateau or, in ``unseen``, no reading at all): a small object on its own (a 12 mm disc,
+    113 mm^2, 18 cells, whatever its distance from the camera), not noise (the table's noise is a
+    quarter of ``MIN_OBJECT_HEIGHT_M``, and the specks of blended heights at an object's edge lie
+    against that object), nor a piece of a larger object the rest of which the camera does not see."""
+    sizes = np.bincount(labels.ravel())
+    small = [i for i in np.flatnonzero((sizes >= MIN_TOP_PLATEAU_CELLS) & (sizes < MIN_SEGMENT_CELLS)) if i > 0]
+    out = set()
+    kernel = np.ones((3, 3), np.uint8)
+    for i in small:
+        mine = (labels == i).astype(np.uint8)
+        x, y, w, h = cv2.boundingRect(mine)
+        sl = (slice(max(0, y - 3), y + h + 3), slice(max(0, x - 3), x + w + 3))
+        m = mine[sl]
+        ring = (cv2.dilate(m, kernel, iterations=2) > 0) & (m == 0)
+        taken = labels[sl][ring] > 0
+        if unseen is not None:
+            taken |= unseen[sl][ring]
+        if np.count_nonzero(taken) <= FREE_MAX_AROUND * np.count_nonzero(ring):
+            out.add(int(i))
+    return out
+
+
+RIM_MIN_HIGHER = 0.2  # of the cells around a small plateau in a higher one: it may be a support's rim
+RIM_MAX_SPREAD_M = 0.005  # ... if flat (interquartile range of its heights; wall bands spread by centimetres)
+
+
+def _rim_pieces(labels: np.ndarray, tv: TopView) -> set[int]:
+    """Plateaus of ``MIN_TOP_PLATEAU_CELLS`` to ``MIN_SEGMENT_CELLS`` cells, flat (within
+    ``RIM_MAX_SPREAD_M``), with at least ``RIM_MIN_HIGHER`` of the cells two cells out in a
+    plateau higher by more than ``HEIGHT_STEP_M``: pieces of the 4 mm rim that a support shows
+    around what rests on it (a 31 mm ring under a 23 mm hexagon). Perception keeps one only when
+    it fits as that support's rim (:func:`lgmcts.perception.stacks.rim_of`)."""
+    sizes = np.bincount(labels.ravel())
+    small = [i for i in np.flatnonzero((sizes >= MIN_TOP_PLATEAU_CELLS) & (sizes < MIN_SEGMENT_CELLS)) if i > 0]
+    out = set()
+    kernel = np.ones((3, 3), np.uint8)
+    for i in small:
+        mine = (labels == i).astype(np.uint8)
+        h_i = tv.height[mine > 0]
+        q25, q50, q75 = np.percentile(h_i, [25, 50, 75])
+        if q75 - q25 > RIM_MAX_SPREAD_M:
+            continue
+        x, y, w, h = cv2.boundingRect(mine)
+        sl = (slice(max(0, y - 3), y + h + 3), slice(max(0, x - 3), x + w + 3))
+        m = mine[sl]
+        ring = (cv2.dilate(m, kernel, iterations=2) > 0) & (m == 0)
+        around = labels[sl][ring]
+        higher = [j for j in np.unique(around) if j > 0 and j != i and sizes[j] >= MIN_TOP_CORE_CELLS
+                  and float(np.median(tv.height[labels == j])) > q50 + HEIGHT_STEP_M]
+        if higher and np.count_nonzero(np.isin(around, higher)) >= RIM_MIN_HIGHER * np.count_nonzero(ring):
             out.add(int(i))
     return out
 
@@ -476,7 +550,7 @@ def shadow_split_pairs(segs: list[Segment], tv: TopView, unseen: np.ndarray) -> 
     out = []
     for a_i, a in enumerate(segs):
         for b in segs[a_i + 1:]:
-            if abs(a.top_m - b.top_m) >= HEIGHT_STEP_M / 2 or _colour_distance(col[a.id], col[b.id]) >= COLOR_EDGE_DE / 2:
+            if abs(a.top_m - b.top_m) >= HEIGHT_STEP_M / 2 or colour_distance(col[a.id], col[b.id]) >= COLOR_EDGE_DE / 2:
                 continue
             a_lo, a_hi, b_lo, b_hi = a.cells.min(axis=0), a.cells.max(axis=0), b.cells.min(axis=0), b.cells.max(axis=0)
             if np.any(np.maximum(a_lo, b_lo) - np.minimum(a_hi, b_hi) > MAX_SHADOW_GAP_CELLS):  # boxes too far apart
