@@ -171,14 +171,11 @@ OUTSIDER6_MISSES = {
 # the templates' rules merged): 257/264 (97.3%), 4 wrongly refused, 3 scored silently wrong, all one kind:
 # "put the mugs in front of the red mug" (a group word holding a definite anchor) read as the other mugs,
 # where the tester expects a refusal ("itself"); no blind tester ever expected the others, so it is now
-# refused with that reading named (260/264). The refusals stay as strict xfails.
+# refused with that reading named (260/264). Its four refusals ("the tin mugs", chat sentences before the
+# request, "so I can grab them") were strict xfails until the tenth round read their kinds (descriptions,
+# asides).
 OUTSIDER7 = load_cases("parse_cases_outsider7.jsonl")
-OUTSIDER7_MISSES = {
-    2: "refused: 'the tin mugs' (a material word the scene does not record)",
-    45: "refused: chat before the request ('ok so we're setting up camp. first thing, ...')",
-    132: "refused: 'so I can grab them easily' (a purpose clause with a pronoun)",
-    220: "refused: chat before the request ('ok class is over, time to tidy up.')",
-}
+OUTSIDER7_MISSES: dict[int, str] = {}  # its four refusals (2, 45, 132, 220) are read since the tenth round
 
 
 @pytest.mark.parametrize("case", marked(OUTSIDER3, "o3-") + marked(OUTSIDER4, "o4-", OUTSIDER4_MISSES)
@@ -186,4 +183,29 @@ OUTSIDER7_MISSES = {
                          + marked(OUTSIDER7, "o7-", OUTSIDER7_MISSES))
 def test_later_outsider_case(case):
     """Scored like the other outsider files (refusals by any ParseError with a remedy)."""
+    check_case(case, keyword=False)
+
+
+# the tenth round's families (descriptions the scene does not record: materials, looks, sizes, states; chat
+# sentences; purpose and reason clauses; alternatives turned down: "rather than", "instead of", "not X but Y",
+# "A, not B"; quantifiers and numbers against the scene; ordinals; comparatives; conditions; "except" after
+# joined groups), written as users type before the code was read: first run 51/111 (45.9%), 1 silently wrong
+# ("the mugs and the pots except the red ones" left out the red pot only; now refused naming both readings),
+# 59 wrongly refused. The remaining misses are refusals (corrections said after the request, and a negated
+# pattern followed by the one meant).
+V9 = load_cases("parse_cases_v9.jsonl")
+V9_MISSES = {
+    63: "refused: a correction after the request ('Actually, make it a circle instead')",
+    64: "refused: a correction after the request ('no wait, in front of it')",
+    70: "refused naming both readings: 'except the red ones' after two joined groups",
+    82: "refused: 'except the black one' after two joined groups",
+    87: "refused: 'but the green one should go behind the plate instead' (an exception said as a correction)",
+    95: "refused: a negated pattern followed by the pattern meant ('Don't stack the blocks, put them in a line')",
+    96: "refused: 'instead of stacking the blocks, line them up' (the pronoun's antecedent is in the rejected part)",
+    107: "refused: a correction inside the relation ('next to, no, behind')",
+}
+
+
+@pytest.mark.parametrize("case", marked(V9, "v9-", V9_MISSES))
+def test_tenth_round_case(case):
     check_case(case, keyword=False)

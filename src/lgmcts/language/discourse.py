@@ -201,6 +201,23 @@ def _nouns_with_color(tokens: list[str], start: int, end: int, color: str, vocab
     return list(kinds.values())
 
 
+_EXCLUDING = frozenset(("except", "excluding", "besides", "but", "than", "from", "without"))
+_GROUP_GLUE = frozenset(("the", "and", ",", "all", "both", "every", "of"))
+
+
+def _excluded_from(tokens: list[str], color_at: int, color: str, vocab: SceneVocabulary) -> list[str]:
+    """The nouns with a ``color`` member of the phrases joined by "and" right before an exclusion word
+    ending at ``color_at`` ("the mugs and the pots except the red"); empty when no exclusion word."""
+    j = next((i for i in range(color_at - 1, max(-1, color_at - 3), -1) if tokens[i] in _EXCLUDING), None)
+    if j is None:
+        return []
+    s = j
+    while s > 0 and (tokens[s - 1] in _GROUP_GLUE or vocab.is_noun_word(tokens[s - 1])
+                     or vocab.match_color([tokens[s - 1]], 0) is not None):
+        s -= 1
+    return _nouns_with_color(tokens, s, j, color, vocab)
+
+
 def _one_anaphora(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
     out = list(tokens)
     for k, t in enumerate(tokens):
@@ -220,6 +237,14 @@ def _one_anaphora(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -
         if prev != "other":  # "the red block left of the red bowl, and the blue one": block or bowl?
             fits = _nouns_with_color(tokens, 0, k - 1, prev, vocab)
             near = _nouns_with_color(tokens, _clause_start(tokens, k, _BOUNDARY - {"but"}), k - 1, prev, vocab)
+            group = _excluded_from(tokens, k - 1, prev, vocab)
+            if len(group) > 1:  # "the mugs and the pots except the red ones": the red pot, or the red mug and pot?
+                near = group
+                raise ParseError(f"'{' '.join(tokens[k - 3:k + 1])}' after {' and '.join(f'the {lx.plural(w)}' for w in near)}: "
+                                 f"it could leave out the {prev} {near[-1]} only, or the {prev} objects of every "
+                                 f"group; the parser will not pick one of the readings.",
+                                 remedy=f"Say the noun after each group: 'the {lx.plural(near[0])} except the {prev} "
+                                        f"{near[0]} and the {lx.plural(near[-1])} except the {prev} {near[-1]}'.")
             if near:  # "all stars except the brown one": a noun of its own clause comes first
                 fits = near[-1:]
             if len(fits) > 1:  # "the red spools behind the tin and the blue one": a spool, the tin has no other colour

@@ -37,6 +37,7 @@ from dataclasses import replace
 
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
+from lgmcts.language.asides import chat_piece
 from lgmcts.language.base import ParseResult
 from lgmcts.language.prepare import prepare
 from lgmcts.language.grounding import ObjectRef
@@ -100,8 +101,19 @@ class OfflineParser:
         tokens, notes = prepare(tokens, vocab, db, antecedents)
         tokens, towers = split_ordered_towers(tokens, vocab, db)
         drafts: list[Draft] = []
+        failed: list[tuple[list[str], ParseError]] = []
         for piece in _split_hard(tokens):
-            drafts.extend(self._parse_piece(piece, vocab, db, frozenset(antecedents)))
+            try:
+                drafts.extend(self._parse_piece(piece, vocab, db, frozenset(antecedents)))
+            except ParseError as err:
+                lead = self._chat_lead(piece, vocab, db, frozenset(antecedents))
+                if lead is None:
+                    failed.append((piece, err))
+                else:  # "cooking tonight, need the jars in a circle"
+                    notes = list(notes) + [lead[0]]
+                    drafts.extend(lead[1])
+        if failed:  # chat sentences are skipped only when other sentences give goals
+            notes = list(notes) + [self._chat(p, e, vocab, db, drafts) for p, e in failed]
         for t in towers:
             refs = tuple(ObjectRef(0, 0, t.words, (i,), "the", 1, t.notes if k == 0 else ())
                          for k, i in enumerate(t.ids))
@@ -111,6 +123,42 @@ class OfflineParser:
                              remedy="Say what to do, e.g. 'put all blocks in a line'.")
         result = resolve(drafts, scene)
         return replace(result, notes=tuple(notes) + result.notes) if notes else result
+
+    @staticmethod
+    def _chat(piece: list[str], err: ParseError, vocab: SceneVocabulary, db: PriorDatabase,
+              drafts: list[Draft]) -> str:
+        """The note for skipping the sentence ``piece`` as chat, or raise ``err`` (its own error)."""
+        if not drafts:
+            raise err
+        reserved = [False] * len(piece)
+        try:
+            keys = bool(find_pattern_keys(piece, vocab, db, reserved) or find_relations(piece, reserved, db))
+            refs = find_refs(piece, vocab, reserved)
+        except ParseError:
+            raise err from None
+        later = frozenset(r.words for d in drafts for r in (*d.moved, *((d.anchor,) if d.anchor else ())))
+        note = chat_piece(piece, refs, keys, later)
+        if note is None:
+            raise err
+        return note
+
+    def _chat_lead(self, piece: list[str], vocab: SceneVocabulary, db: PriorDatabase,
+                   antecedents: frozenset[str]) -> tuple[str, list[Draft]] | None:
+        """A sentence opening with chat up to a comma, and a request after it: ``(note, drafts)``."""
+        for k, t in enumerate(piece):
+            if t != "," or k == 0:
+                continue
+            head = piece[:k]
+            reserved = [False] * len(head)
+            try:
+                keys = bool(find_pattern_keys(head, vocab, db, reserved) or find_relations(head, reserved, db))
+                if keys or find_refs(head, vocab, reserved) or chat_piece(head, [], keys, frozenset()) is None:
+                    continue
+                return chat_piece(head, [], keys, frozenset()), self._parse_piece(piece[k + 1:], vocab, db,
+                                                                                  antecedents)
+            except ParseError:
+                continue
+        return None
 
     # -- splitting -----------------------------------------------------------------------
     def _parse_piece(self, tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,

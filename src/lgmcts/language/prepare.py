@@ -2,7 +2,7 @@
 
 :func:`prepare` is the first step of :class:`~lgmcts.language.offline.OfflineParser`: typos
 (:mod:`lgmcts.language.typos`, against the words this scene and the prior database make
-meaningful), then colloquial wording (:mod:`lgmcts.language.colloquial`), the rewrites that need
+meaningful), reasons and purposes (:func:`lgmcts.language.asides.drop_reasons`), then colloquial wording (:mod:`lgmcts.language.colloquial`), the rewrites that need
 the whole instruction (:mod:`lgmcts.language.discourse`) and words that point back
 (:mod:`lgmcts.language.recall`, last: "the green one" is "the green block" by then). It returns
 the new tokens and one note per change.
@@ -11,7 +11,9 @@ the new tokens and one note per change.
 from __future__ import annotations
 
 from lgmcts.language import lexicon as lx, taxonomy, wordbook
+from lgmcts.language.asides import KNOWN_WORDS as _ASIDE_WORDS, drop_reasons
 from lgmcts.language.colloquial import smooth
+from lgmcts.language.contrasts import drop_rejected
 from lgmcts.language.discourse import rewrite
 from lgmcts.language.priors_db import PriorDatabase
 from lgmcts.language.recall import recall
@@ -26,7 +28,9 @@ def prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
     targets, known = _typo_words(vocab, db)
     colors, nouns = _typo_context(vocab, targets)
     tokens, notes = correct_tokens(tokens, targets, known, colors=colors, nouns=nouns, names=_name_pairs(vocab))
+    tokens, notes = drop_reasons(tokens, notes)  # "so I can grab them", "because ...": before the pronouns
     tokens, plain = smooth(tokens, vocab, db)
+    tokens, plain = drop_rejected(tokens, vocab, plain)  # "rather than B", "not X but Y", "A, not B"
     tokens, more = rewrite(tokens, vocab, antecedents)
     tokens, back = recall(tokens, vocab)  # after "the green one" -> "the green block" (an object to point at)
     return tokens, notes + plain + more + back
@@ -86,6 +90,7 @@ def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozen
     known |= {w for tail in lx.KEEP_TAILS for w in tail} | {w for p in lx.ELSE_PHRASES for w in p}
     known |= set(lx.GENERIC_NOUNS_SG) | set(lx.GENERIC_NOUNS_PL) | set(lx.EVERYTHING_WORDS) | set(_EXTRA_KNOWN)
     known |= set(lx.KIND_MODIFIERS) | set(wordbook.word_set("position_participles"))
+    known |= set(wordbook.word_set("look_words")) | set(wordbook.word_set("selecting_words")) | set(_ASIDE_WORDS)
     known |= {w for phrase in wordbook.word_set("result_openers") for w in phrase.split()}  # "result" is no "rest"
     content = set(vocab.content_words()) | set(lx.DIRECTION_WORDS) | set(lx.KNOWN_COLORS)
     content |= set(lx.TOWER_BOTTOM_WORDS) | set(lx.TOWER_TOP_WORDS) | set(lx.TOWER_MIDDLE_WORDS)
@@ -114,4 +119,5 @@ _EXTRA_KNOWN = ("except", "but", "other", "than", "apart", "excluding", "besides
                 "top", "bottom", "middle", "then", "under", "below", "above", "over", "onto", "atop", "upon",
                 "tower", "stack", "row", "line", "ring", "circle", "pile", "square", "one", "another", "one",
                 "first", "last", "second", "third", "fourth", "order", "any", "where", "is", "are", "was", "were",
-                "matter", "matters", "regardless", "whatever", "whichever", "shade", "hue", "bother", "need", "point")
+                "matter", "matters", "regardless", "whatever", "whichever", "shade", "hue", "bother", "need", "point",
+                "rather", "instead", "because", "cause")

@@ -11,8 +11,8 @@ Each rule is a change of wording that keeps the meaning:
    nothing; "when the cup is ..." is a condition and stays, to be refused), and so is a label
    before the request ("Task: ...", "the goal is to ...", "end state: ...").
 2. **Kind words before a scene noun**: "the soda can" -> "the can", "the coffee mug" -> "the
-   mug" (:data:`~lgmcts.language.lexicon.KIND_MODIFIERS`; never a size or a material, which
-   could single one object out).
+   mug" (:data:`~lgmcts.language.lexicon.KIND_MODIFIERS`); materials, looks, sizes and states by
+   :mod:`lgmcts.language.descriptions` (a size or state only where it cannot single one object out).
 3. **"on top of each other"** and its variants become "into a stack", so that "stack the boxes
    on top of each other" is one tower, read like "stack the boxes into a stack".
 4. **"the rest of the X"**, **"the remaining X"** -> "the other X" (read by discourse: the X not
@@ -45,6 +45,7 @@ import re
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx, wordbook
 from lgmcts.language.compounds import reword
+from lgmcts.language.descriptions import drop_descriptions
 from lgmcts.language.spans import find_refs
 from lgmcts.language.vocabulary import SceneVocabulary, read_colors
 
@@ -93,6 +94,7 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
         tokens = _regex(tokens, _LABEL, "", notes)  # "Task: stack the bowls", "the goal is to ..."
     if present & (lx.KIND_MODIFIERS | wordbook.word_set("kind_modifiers")):
         tokens = _kind_words(tokens, vocab, notes)
+    tokens = drop_descriptions(tokens, vocab, notes)  # "the tin mugs", "the little stapler"
     if "other" in present or "another" in present:
         tokens = _regex(tokens, _ONE_ON_OTHER, r"the two \1into a stack", notes)
         tokens = _regex(tokens, _EACH_OTHER, "into a stack", notes)
@@ -209,7 +211,7 @@ def _topic_colons(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -
     return out
 
 
-_OPENERS = (("first", "of", "all"), ("to", "begin", "with"), ("to", "start", "with"), ("to", "start"), ("to", "begin"),
+_OPENERS = (("first", "things", "first"), ("first", "thing"), ("first", "off"), ("first", "of", "all"), ("to", "begin", "with"), ("to", "start", "with"), ("to", "start"), ("to", "begin"),
             ("firstly",), ("first",))
 
 

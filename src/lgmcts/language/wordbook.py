@@ -11,6 +11,10 @@ aliases extend the built-in ones). Sections:
   "the scissors" agrees with "it" and with "them".
 * ``kind_modifiers``: words that say what kind of a thing an object is, never which one
   ("the gardening gloves", "the hand towel"); dropped right before a scene noun.
+* ``look_words`` and ``selecting_words``: descriptions a scene does not record. Materials and looks
+  ("the tin mugs", "the shiny fork") describe the objects the noun names and are dropped before it;
+  sizes and states ("the big bowl", "the dirty plates") could single some out, so they are dropped
+  only when the noun names one object, and refused otherwise (:mod:`lgmcts.language.descriptions`).
 * ``measure_words``: "a ball of string", "the roll of tape": the noun after "of" is the object;
   ``count_nouns`` say how many ("pair": 2).
 * ``fillers`` and ``verbs``: chatter ("um", "cheers") and verbs that only say "move" ("pop").
@@ -38,8 +42,8 @@ from lgmcts.errors import ParseError
 
 BUILTIN_PATH = Path(__file__).resolve().parent.parent / "data" / "language_words.json"
 FORMAT = "lgmcts.words/1"
-_LIST_SECTIONS = ("pluralia_tantum", "kind_modifiers", "measure_words", "fillers", "verbs", "colour_suffixes",
-                  "position_participles", "result_openers")
+_LIST_SECTIONS = ("pluralia_tantum", "kind_modifiers", "look_words", "selecting_words", "measure_words", "fillers",
+                  "verbs", "colour_suffixes", "position_participles", "result_openers")
 
 
 def _empty() -> dict:
