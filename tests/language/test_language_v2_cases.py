@@ -191,13 +191,14 @@ def test_later_outsider_case(case):
 # "A, not B"; quantifiers and numbers against the scene; ordinals; comparatives; conditions; "except" after
 # joined groups), written as users type before the code was read: first run 51/111 (45.9%), 1 silently wrong
 # ("the mugs and the pots except the red ones" left out the red pot only; now refused naming both readings),
-# 59 wrongly refused. The remaining misses are refusals (corrections said after the request, and a negated
-# pattern followed by the one meant).
+# 59 wrongly refused; 102 after the fixes. The remaining misses are refusals (corrections said after the request, a negated
+# pattern followed by the one meant, and "if there is room", a condition since the fifth round).
 V9 = load_cases("parse_cases_v9.jsonl")
 V9_MISSES = {
     63: "refused: a correction after the request ('Actually, make it a circle instead')",
     64: "refused: a correction after the request ('no wait, in front of it')",
     70: "refused naming both readings: 'except the red ones' after two joined groups",
+    73: "disputed label: 'if there is room' is a condition since the fifth round (refused, test_language_v5_rules)",
     82: "refused: 'except the black one' after two joined groups",
     87: "refused: 'but the green one should go behind the plate instead' (an exception said as a correction)",
     95: "refused: a negated pattern followed by the pattern meant ('Don't stack the blocks, put them in a line')",

@@ -27,6 +27,8 @@ space"). Two readers, both sound: they drop words only when nothing of the goal 
 
 from __future__ import annotations
 
+import re
+
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
 
@@ -55,7 +57,8 @@ _CHAT_MARKERS = frozenset(("i", "we", "you", "he", "she", "it", "they", "there",
                            "now", "soon", "later", "ahead", "my", "our", "guys", "everyone", "nice", "great", "guests",
                            "friends", "kids", "people", "family"))
 # never "corrected" by the typo reader ("morning" is no "moving")
-KNOWN_WORDS = _CHAT_MARKERS | frozenset(("because", "cause", "room", "space", "order", "reach", "grab"))
+KNOWN_WORDS = _CHAT_MARKERS | frozenset(("because", "cause", "room", "space", "order", "reach", "grab", "best",
+                                         "awesome", "amazing", "brilliant", "perfect", "thanks", "cool"))
 _BLOCKERS = frozenset().union(lx.VERBS, lx.DIRECTION_WORDS, lx.NEGATION_WORDS, lx.KEEP_NEGATED_VERBS,
                                lx.KEEP_STAY_VERBS, lx.KEEP_LEAD_VERBS, lx.PATTERN_NOUNS, lx.EVERYTHING_WORDS,
                                lx.GENERIC_NOUNS_PL, lx.KNOWN_COLORS, lx.PROXIMITY_CUES,
@@ -130,7 +133,16 @@ def _reason_end(tokens: list[str], k: int, start: bool) -> int | None:
     return j
 
 
-def chat_piece(tokens: list[str], refs, keys: bool, later_words: frozenset[str]) -> str | None:
+_TYPO_NOTE = re.compile(r"^'[a-z]+' read as '([a-z]+)' \(\d+ edits?\)$")  # lgmcts.language.typos' notes
+
+
+def typo_products(notes) -> frozenset[str]:
+    """The words typo correction turned other words into ("'lake' read as 'take' (1 edit)" -> "take")."""
+    return frozenset(m.group(1) for n in notes if (m := _TYPO_NOTE.match(n)))
+
+
+def chat_piece(tokens: list[str], refs, keys: bool, later_words: frozenset[str],
+               guessed: frozenset[str] = frozenset()) -> str | None:
     """Why the sentence ``tokens`` is chat (a note), None when it is not, or a ParseError to raise.
 
     Args:
@@ -155,6 +167,8 @@ def chat_piece(tokens: list[str], refs, keys: bool, later_words: frozenset[str])
             continue  # "class is over": no object after it
         if t in lx.VERBS and t.endswith("ing") and k and tokens[k - 1] in _BE and not real:
             continue  # "we are setting up camp": narration, no request
+        if t in guessed and (t in lx.VERBS or t in lx.MENTION_VERBS or t in lx.KEEP_NEGATED_VERBS) and not real:
+            continue
         return None
     if not any(t in _CHAT_MARKERS for t in words):
         return None  # "the kettles too": a fragment of a request, never chat

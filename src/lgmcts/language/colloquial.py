@@ -24,7 +24,7 @@ evidence. Every rule is data (the tables below) plus the context that licenses i
    together with the bottle" is "the phones and the bottle should end up in a row").
 6. **Objects added with "too"** after a relation's reference object move as well: "put the star
    behind the bottle and the heart too" is "put the star and the heart behind the bottle".
-7. **Small forms**: a polite "if you can" / "if possible" / "if there is room" is dropped, any other "if" is a condition
+7. **Small forms**: a polite "if you can" / "if possible" is dropped, any other "if" is a condition
    (a ParseError); an opinion opener ("i think", "i reckon") is dropped and "would look nice in a
    circle" is "would be in a circle"; "diagonally" before two directions ("diagonally behind and to the
    left of") is dropped; "further left than X" is "left of X"; "infornt" is "in front"; an exclusion
@@ -80,12 +80,10 @@ MODAL_PHRASES = ((r"\b(?:would|could|will) you be so (?:kind|good) as to\b", "")
                  # "can you stack ...": the modal, never the object called "can" (a tin)
                  (r"\bcan (?=(?:you|u|ya|we|i)\b)", ""))
 _MODAL_RES = tuple((re.compile(p), r) for p, r in MODAL_PHRASES)
-# "if you can", "if possible", "if there is room": politeness (the planner finds out whether there is room);
-# any other "if" is a condition the parser cannot check
+# "if you can", "if possible": politeness; any other "if" is a condition the parser cannot check
 _POLITE_IF = re.compile(r"(?:,? )?\bif (?:you (?:can|could|would|will|like|want|wish|please|do not mind|are able|"
                         r"have time)|possible|at all possible|needed|necessary|that is (?:ok|okay|fine|alright)|"
-                        r"that works|you can manage|there is (?:enough |some )?(?:room|space)|(?:it|they) fits?|"
-                        r"space allows)\b(?: ,)?")
+                        r"that works|you can manage)\b(?: ,)?")
 # "i think the plates would look nice in a circle": an opinion opener asks for nothing, and a result
 # said as how it looks is the result itself ("would be in a circle")
 _OPINION = re.compile(r"\b(?:i think|i guess|i reckon|i suppose|i feel like|i believe)(?: that)?\b(?: ,)?")

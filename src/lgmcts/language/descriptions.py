@@ -13,8 +13,11 @@ none of them can pick the wrong object:
   parser cannot see which: they are dropped only when the noun phrase names one object of the scene
   and is singular ("the little stapler" with one stapler). Otherwise ("the big bowl" among two, "the
   empty mugs") the instruction is refused, naming the candidates.
-* **Contrasts**: two different such words on the same kind of object in one instruction ("the
-  plastic water bottle and the metal water bottle") are refused: the scene cannot tell them apart.
+* **Contrasts**: two different such words on phrases that share objects ("the plastic water bottle
+  and the metal water bottle") are refused: the scene cannot tell them apart. Phrases a colour tells
+  apart ("the small red block on the big blue block") are read.
+* **Generic nouns** ("the shiny things", "the wooden toys") are left alone, to be refused: there the
+  word is all that says which objects are meant.
 
 A word that is part of a scene name or colour ("the tin" in a sewing scene, "the rubber duck", "the
 gold coin") is never touched.
@@ -43,7 +46,7 @@ def drop_descriptions(tokens: list[str], vocab: SceneVocabulary, notes: list[str
     if not present:
         return tokens
     content = vocab.content_words()
-    described: dict[frozenset[int], tuple[str, str]] = {}  # kind ids -> (word, phrase)
+    described: list[tuple[frozenset[int], str, str]] = []  # (ids, word, phrase)
     out: list[str] = []
     for k, t in enumerate(tokens):
         if t not in present or t in content or vocab.match_color([t], 0) is not None \
@@ -54,26 +57,26 @@ def drop_descriptions(tokens: list[str], vocab: SceneVocabulary, notes: list[str
         if head is None:  # no scene noun follows: left for the clause reader (refused there)
             out.append(t)
             continue
-        kind, ids, number, end = head
+        ids, number, end = head
         phrase = " ".join(tokens[k:end])
         if t in selecting and (number == "pl" or len(ids) != 1):
             which = ", ".join(str(i) for i in sorted(ids))
             raise ParseError(f"'{phrase}': the scene records no size or state, so '{t}' could single out any of "
                              f"the objects [{which}] or mean all of them; the parser will not guess.",
                              remedy="Name the objects by colour or id, e.g. 'the red bowl' or 'object 3'.")
-        before = described.get(kind)
-        if before is not None and before[0] != t:
-            raise ParseError(f"'{before[1]}' and '{phrase}': the scene records no material, look, size or state, "
+        before = next((b for b in described if b[0] & ids and b[1] != t), None)
+        if before is not None:  # the colour does not tell them apart ("the small red block ... the big blue block" does)
+            raise ParseError(f"'{before[2]}' and '{phrase}': the scene records no material, look, size or state, "
                              f"so the parser cannot tell these objects apart.",
                              remedy="Name them by colour or id, e.g. 'the blue water bottle' or 'object 9'.")
-        described[kind] = (t, phrase)
+        described.append((ids, t, phrase))
         notes.append(f"'{t}' dropped: the scene records no {'size or state' if t in selecting else 'material or look'},"
                      f" and '{' '.join(tokens[k + 1:end])}' names the objects without it")
     return out
 
 
 def _head(tokens: list[str], j: int, vocab: SceneVocabulary, words: frozenset[str]):
-    """The scene noun after description and colour words from ``j``: ``(kind ids, ids, number, end)``."""
+    """The scene noun after description and colour words from ``j``: ``(ids, number, end)``."""
     colour_ids = None
     while j < len(tokens):
         if tokens[j] in words:
@@ -90,4 +93,4 @@ def _head(tokens: list[str], j: int, vocab: SceneVocabulary, words: frozenset[st
     if m is None:
         return None
     end, kind, number = m
-    return kind, kind if colour_ids is None else kind & colour_ids, number, end
+    return kind if colour_ids is None else kind & colour_ids, number, end

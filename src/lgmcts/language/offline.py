@@ -37,7 +37,7 @@ from dataclasses import replace
 
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
-from lgmcts.language.asides import chat_piece
+from lgmcts.language.asides import chat_piece, typo_products
 from lgmcts.language.base import ParseResult
 from lgmcts.language.prepare import prepare
 from lgmcts.language.grounding import ObjectRef
@@ -113,7 +113,8 @@ class OfflineParser:
                     notes = list(notes) + [lead[0]]
                     drafts.extend(lead[1])
         if failed:  # chat sentences are skipped only when other sentences give goals
-            notes = list(notes) + [self._chat(p, e, vocab, db, drafts) for p, e in failed]
+            guessed = typo_products(notes)
+            notes = list(notes) + [self._chat(p, e, vocab, db, drafts, guessed) for p, e in failed]
         for t in towers:
             refs = tuple(ObjectRef(0, 0, t.words, (i,), "the", 1, t.notes if k == 0 else ())
                          for k, i in enumerate(t.ids))
@@ -126,7 +127,7 @@ class OfflineParser:
 
     @staticmethod
     def _chat(piece: list[str], err: ParseError, vocab: SceneVocabulary, db: PriorDatabase,
-              drafts: list[Draft]) -> str:
+              drafts: list[Draft], guessed: frozenset[str] = frozenset()) -> str:
         """The note for skipping the sentence ``piece`` as chat, or raise ``err`` (its own error)."""
         if not drafts:
             raise err
@@ -137,7 +138,7 @@ class OfflineParser:
         except ParseError:
             raise err from None
         later = frozenset(r.words for d in drafts for r in (*d.moved, *((d.anchor,) if d.anchor else ())))
-        note = chat_piece(piece, refs, keys, later)
+        note = chat_piece(piece, refs, keys, later, guessed)
         if note is None:
             raise err
         return note

@@ -106,6 +106,8 @@ def split_ordered_towers(tokens: list[str], vocab: SceneVocabulary, db) -> tuple
             sentence.append(t)
             continue
         key = _tower_key_start(sentence, vocab, db) if sentence else None
+        if sentence and key is None:
+            _refuse_unordered(sentence, vocab, db)
         if sentence and _is_order_sentence(sentence, key is not None):
             start = 0
             if key is not None:
@@ -126,6 +128,28 @@ def split_ordered_towers(tokens: list[str], vocab: SceneVocabulary, db) -> tuple
     if rest and not any(t not in lx.PUNCT_TOKENS and not lx.is_filler(t) for t in rest):
         rest = []
     return rest, towers
+
+
+def _refuse_unordered(sentence: list[str], vocab: SceneVocabulary, db) -> None:
+    """A sentence of a line, circle or rectangle (no tower word) with order words for its members
+    ("put the mugs in a line, the red one in the middle"; "..., red first"): those patterns keep no
+    order, so the order words would be lost. A ParseError, never a tower and never a silent drop."""
+    spans = find_pattern_keys(sentence, vocab, db, [False] * len(sentence))
+    kinds = {m.pattern for _, _, m in spans if m.pattern not in ("tower", "spatial")}
+    if not kinds:
+        return
+    middle = [t for t in sentence if t in lx.TOWER_MIDDLE_WORDS or t in lx.TOWER_BOTTOM_WORDS]
+    ends = [t for k, t in enumerate(sentence) if t in ("first", "last", "lastly") and k > 0
+            and (vocab.match_color([sentence[k - 1]], 0) is not None or vocab.is_noun_word(sentence[k - 1])
+                 or sentence[k - 1] in ("one", "ones"))]
+    said = (middle or ends)[:1]
+    if said:
+        pattern = sorted(kinds)[0]
+        raise ParseError(f"'{' '.join(t for t in sentence if t not in lx.PUNCT_TOKENS)}': '{said[0]}' gives the "
+                         f"{pattern} an order, and a {pattern} goal keeps no order of its members; the parser will "
+                         f"not drop the order words.",
+                         remedy=f"Leave the order out ('put the mugs in a {pattern}'), or place the objects one by "
+                                f"one with left of / behind / ... .")
 
 
 _ORDER_WORDS = lx.TOWER_BOTTOM_WORDS | lx.TOWER_TOP_WORDS | lx.TOWER_MIDDLE_WORDS
