@@ -103,6 +103,8 @@ def test_so_before_a_request_is_a_sentence_boundary():
     ("Thanks so much. Stack the pots. You're the best!", [["tower", [5, 6]]]),
     ("evening, stack the pots", [["tower", [5, 6]]]),
     ("The pots are a mess. Stack them.", [["tower", [5, 6]]]),
+    ("the red mug is the nicest. Put it behind the stove.", [["spatial", [2], ["behind"], 4]]),
+    ("the lantern is mine. stack the pots and the lantern.", [["tower", [0, 5, 6]]]),
 ])
 def test_a_chat_sentence_is_skipped_when_other_sentences_give_goals(text, want):
     agree(text, want, any_order=True)
@@ -111,6 +113,7 @@ def test_a_chat_sentence_is_skipped_when_other_sentences_give_goals(text, want):
 @pytest.mark.parametrize("text", [
     "The stove is hot. Stack the pots.",            # about the stove, which no clause names again
     "The red mug is chipped. Line up the mugs.",    # the red mug is among the mugs: keep it out?
+    "the red mug is the nicest. Put the blue mugs behind the stove.",
 ])
 def test_a_statement_about_an_object_no_clause_names_again_is_refused(text):
     assert "asks for nothing" in refusal_of(text, CAMP)
