@@ -165,3 +165,19 @@ def test_except_after_one_group_is_still_read():
 ])
 def test_order_words_in_a_line_or_circle_are_refused_never_a_tower(text):
     assert "keeps no order" in refusal_of(text, CAMP)
+
+
+# -- ordinal words in a noun phrase ----------------------------------------------------------------------
+
+@pytest.mark.parametrize("text", [
+    "put the first two mugs in a line",        # was read as the two lowest ids
+    "put the first of the mugs behind the stove",  # was read as all the mugs ("first" a filler)
+    "move the next pot behind the plate",
+])
+def test_an_ordinal_in_a_noun_phrase_is_refused(text):
+    assert "order the scene does not have" in refusal_of(text, CAMP)
+
+
+def test_first_as_a_sequence_word_is_still_read():
+    agree("first put the mugs in a line", [["line", [1, 2, 3]]])
+    agree("put the mugs in a line first", [["line", [1, 2, 3]]])

@@ -19,6 +19,9 @@ none of them can pick the wrong object:
 * **Generic nouns** ("the shiny things", "the wooden toys") are left alone, to be refused: there the
   word is all that says which objects are meant.
 
+Ordinal words in a noun phrase ("the first two mugs", "the first of the mugs", "the last plate") pick
+objects by an order the scene does not have: refused (never dropped as the filler "first" is elsewhere).
+
 A word that is part of a scene name or colour ("the tin" in a sewing scene, "the rubber duck", "the
 gold coin") is never touched.
 
@@ -34,13 +37,14 @@ gold coin") is never touched.
 from __future__ import annotations
 
 from lgmcts.errors import ParseError
-from lgmcts.language import wordbook
+from lgmcts.language import lexicon as lx, wordbook
 from lgmcts.language.vocabulary import SceneVocabulary
 
 
 def drop_descriptions(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
     """``tokens`` without the look and selecting words before scene nouns (see the module docstring);
     appends one note per dropped word to ``notes``; raises ParseError where a word could select."""
+    _refuse_ordinals(tokens, vocab)
     looks, selecting = wordbook.word_set("look_words"), wordbook.word_set("selecting_words")
     present = set(tokens) & (looks | selecting)
     if not present:
@@ -73,6 +77,25 @@ def drop_descriptions(tokens: list[str], vocab: SceneVocabulary, notes: list[str
         notes.append(f"'{t}' dropped: the scene records no {'size or state' if t in selecting else 'material or look'},"
                      f" and '{' '.join(tokens[k + 1:end])}' names the objects without it")
     return out
+
+
+_ORDINALS = frozenset(("first", "second", "third", "fourth", "fifth", "last", "next", "final", "penultimate"))
+_DETERMINERS = frozenset(("the", "a", "an", "this", "that", "my", "your", "our"))
+
+
+def _refuse_ordinals(tokens: list[str], vocab: SceneVocabulary) -> None:
+    """"the first two mugs", "the first of the mugs": an order of objects the scene does not have (first by
+    what?). A ParseError; "first" is otherwise a filler ("first, stack the cups") and would be dropped."""
+    for k, t in enumerate(tokens[1:-1], start=1):
+        if t not in _ORDINALS or tokens[k - 1] not in _DETERMINERS:
+            continue
+        nxt = tokens[k + 1]
+        if nxt in ("of", "one", "ones") or lx.parse_number(nxt) is not None or vocab.match_noun(tokens, k + 1) \
+                is not None or vocab.match_color([nxt], 0) is not None:
+            phrase = " ".join(tokens[k - 1:k + 2])
+            raise ParseError(f"'{phrase}': '{t}' picks objects by an order the scene does not have (first from "
+                             f"where?); the parser will not guess one.",
+                             remedy="Name the objects by colour or id, e.g. 'the red mug' or 'object 2'.")
 
 
 def _head(tokens: list[str], j: int, vocab: SceneVocabulary, words: frozenset[str]):
