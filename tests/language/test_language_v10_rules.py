@@ -162,6 +162,8 @@ def test_except_after_one_group_is_still_read():
 @pytest.mark.parametrize("text", [
     "put the mugs in a circle with the red one in the middle",
     "line up the water bottles, green first",
+    "put the matchboxes and the pots in a row alternately",  # was absorbed into the pattern phrase
+    "put the pots in a descending line",
 ])
 def test_order_words_in_a_line_or_circle_are_refused_never_a_tower(text):
     assert "keeps no order" in refusal_of(text, CAMP)

@@ -130,9 +130,15 @@ def split_ordered_towers(tokens: list[str], vocab: SceneVocabulary, db) -> tuple
     return rest, towers
 
 
+_ORDER_ADVERBS = frozenset(("alternately", "alternating", "alternate", "ascending", "descending", "increasing",
+                            "decreasing", "sorted", "ordered", "reversed", "alphabetically", "alphabetical",
+                            "respectively"))
+
+
 def _refuse_unordered(sentence: list[str], vocab: SceneVocabulary, db) -> None:
     """A sentence of a line, circle or rectangle (no tower word) with order words for its members
-    ("put the mugs in a line, the red one in the middle"; "..., red first"): those patterns keep no
+    ("put the mugs in a line, the red one in the middle"; "..., red first"; "alternately", "in a
+    descending line"): those patterns keep no
     order, so the order words would be lost. A ParseError, never a tower and never a silent drop."""
     spans = find_pattern_keys(sentence, vocab, db, [False] * len(sentence))
     kinds = {m.pattern for _, _, m in spans if m.pattern not in ("tower", "spatial")}
@@ -142,7 +148,8 @@ def _refuse_unordered(sentence: list[str], vocab: SceneVocabulary, db) -> None:
     ends = [t for k, t in enumerate(sentence) if t in ("first", "last", "lastly") and k > 0
             and (vocab.match_color([sentence[k - 1]], 0) is not None or vocab.is_noun_word(sentence[k - 1])
                  or sentence[k - 1] in ("one", "ones"))]
-    said = (middle or ends)[:1]
+    sorting = [t for t in sentence if t in _ORDER_ADVERBS]  # never absorbed into the pattern phrase
+    said = (middle or ends or sorting)[:1]
     if said:
         pattern = sorted(kinds)[0]
         raise ParseError(f"'{' '.join(t for t in sentence if t not in lx.PUNCT_TOKENS)}': '{said[0]}' gives the "
