@@ -44,7 +44,9 @@ CASE_FILES = ("parse_cases.jsonl", "parse_cases_heldback.jsonl", "parse_cases_fr
               "parse_cases_v7.jsonl",  # the fifth outsider's families, written before the code: first run 40/63 (63.5%)
               "parse_cases_outsider6.jsonl",  # sixth outsider: first run 263/273 (96.3%), 3 scored silently wrong
               "parse_cases_v8.jsonl",  # the sixth outsider's families, written before the code: first run 20/54 (37.0%)
-              "parse_cases_outsider7.jsonl")  # seventh outsider, scored once on the round's final parser: 257/264 (97.3%)
+              "parse_cases_outsider7.jsonl",  # seventh outsider, scored once on the round's final parser: 257/264 (97.3%)
+              "parse_cases_outsider8.jsonl",  # eighth outsider (a development set): first run on main 240/261 (92.0%)
+              "parse_cases_v10.jsonl")  # the eighth outsider's families, written before the code: first run 33/61 (54.1%)
 
 
 def load_case_scenes() -> dict:

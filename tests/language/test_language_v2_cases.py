@@ -181,6 +181,66 @@ OUTSIDER7_MISSES = {
 }
 
 
+# an eighth outsider set (scenes tea_party, car_garage_workbench, post_office_counter), written by a blind
+# tester and scored once on main: 240/261 (92.0%), 18 wrongly refused, 3 scored silently wrong, all one kind:
+# "put A in front of B, then put C behind it" read as B, where this tester and the third expect a refusal
+# (A or B?); now refused for a new step (after "then", a sentence end or a verb of its own), while "... and C
+# behind it" (no verb, no "then") stays B as the fourth and fifth testers read it. A development set: its
+# families were written first as parse_cases_v10.jsonl.
+OUTSIDER8 = load_cases("parse_cases_outsider8.jsonl")
+OUTSIDER8_MISSES = {
+    49: "not read yet",
+    51: "not read yet",
+    56: "not read yet",
+    111: "not read yet",
+    137: "not read yet",
+    138: "not read yet",
+    142: "not read yet",
+    144: "not read yet",
+    187: "not read yet",
+    199: "not read yet",
+    221: "not read yet",
+    225: "not read yet",
+    227: "not read yet",
+    229: "not read yet",
+    230: "not read yet",
+    231: "not read yet",
+}
+# the eighth outsider's families (the pronoun of a new step, "the only X", run-on keep clauses, "stays put",
+# result openers, polite leads, text speak, size words, British names), written as users type before the code
+# was read: first run 33/61 (54.1%), 4 silently wrong (all the pronoun of a new step), 24 refused.
+V10 = load_cases("parse_cases_v10.jsonl")
+V10_MISSES = {
+    8: "not read yet",
+    11: "not read yet",
+    12: "not read yet",
+    16: "not read yet",
+    17: "not read yet",
+    18: "not read yet",
+    19: "not read yet",
+    20: "not read yet",
+    28: "not read yet",
+    29: "not read yet",
+    30: "not read yet",
+    32: "not read yet",
+    35: "not read yet",
+    39: "not read yet",
+    40: "not read yet",
+    45: "not read yet",
+    47: "not read yet",
+    49: "not read yet",
+    51: "not read yet",
+    52: "not read yet",
+    54: "not read yet",
+    55: "not read yet",
+}
+
+
+@pytest.mark.parametrize("case", marked(OUTSIDER8, "o8-", OUTSIDER8_MISSES) + marked(V10, "v10-", V10_MISSES))
+def test_eighth_outsider_case(case):
+    check_case(case, keyword=False)
+
+
 @pytest.mark.parametrize("case", marked(OUTSIDER3, "o3-") + marked(OUTSIDER4, "o4-", OUTSIDER4_MISSES)
                          + marked(OUTSIDER5, "o5-") + marked(OUTSIDER6, "o6-", OUTSIDER6_MISSES)
                          + marked(OUTSIDER7, "o7-", OUTSIDER7_MISSES))

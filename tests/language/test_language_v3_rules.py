@@ -134,8 +134,10 @@ def test_a_pronoun_object_is_refused_when_the_clause_before_names_two_candidates
     msg = refused("put the white cup on the red bowl and then put it left of the star")
     assert "the white cup" in msg and "the red bowl" in msg
     assert goals("take the red heart and place it to the left of the star") == [Goal("spatial", (12,), ("left",), 13)]
-    assert goals("put the heart behind the star and then put the bottle behind it") == \
-        [Goal("spatial", (12,), ("behind",), 13), Goal("spatial", (9,), ("behind",), 13)]
+    # the reference object of a new step is refused too (the third and eighth outsiders read it as either;
+    # tests/language/test_language_v10_rules.py): the heart or the star?
+    msg = refused("put the heart behind the star and then put the bottle behind it")
+    assert "the heart" in msg and "the star" in msg
 
 
 def test_the_colour_one_is_refused_when_two_earlier_nouns_have_that_colour():

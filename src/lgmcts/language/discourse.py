@@ -338,10 +338,12 @@ def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str], used:
             raise ParseError(f"'{t}' in '{' '.join(tokens[start:p + 2])}' has nothing to refer to: no object is "
                              "named before it.", remedy=f"Name the object instead of '{t}'.")
         closest = units[-1]
-        if not possessive and prev not in _OBJECT_AFTER:
-            # "put the heart behind the star, then move it left of the phone": the object moved (the heart)
-            # or the last one named (the star)? The object of a verb is refused when the clause before
-            # names two phrases of its number.
+        # "put the heart behind the star, then move it left of the phone": the object moved (the heart)
+        # or the last one named (the star)? The object of a verb is refused when the clause before
+        # names two phrases of its number; so is the reference object of a new step that moves objects of
+        # its own ("put the teapot in front of the bowl, then put the cake behind it": two blind testers
+        # read it as either, see _new_step)
+        if (not possessive and prev not in _OBJECT_AFTER) or _new_step(tokens, start, p, vocab):
             q = start
             while q > 0 and tokens[q - 1] in _BOUNDARY:
                 q -= 1
@@ -394,6 +396,31 @@ def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str], used:
         notes.append(f"'{t}' -> '{' '.join(ante)}'")
         p += len(ante)
     return tokens
+
+
+_SEQUENCE_MARKS = frozenset(("then", ".", ";", "!", "?", ":"))
+_STACK_WORDS = frozenset(("on", "onto", "atop", "upon"))
+
+
+def _new_step(tokens: list[str], start: int, p: int, vocab: SceneVocabulary) -> bool:
+    """Whether the clause of the pronoun at ``p`` (from ``start``) is a new step that moves objects of its
+    own ("..., then put the cake behind it", "... and put the plate right of it", "... . Put the banana on
+    it"): after "then", a sentence end or with a verb of its own. A clause that only continues the one
+    before ("put the fork left of the plate and the knife to its right": the parallel reference object, the
+    plate, as every tester read it) or moves nothing new ("put A behind B and to the left of it") is none."""
+    own = _refs(tokens[start:p], vocab)
+    if not own:
+        return False
+    q = start
+    while q > 0 and tokens[q - 1] in _BOUNDARY:
+        q -= 1
+    prev = tokens[_clause_start(tokens, q):q]
+    before = _refs(prev, vocab)
+    if len(before) == 2 and set(prev[before[0].end:before[1].start]) & _STACK_WORDS:
+        return False  # "put A on B, then put C in front of it": A stands on B, either is the same place
+    if set(tokens[q:start]) & _SEQUENCE_MARKS:
+        return True
+    return any(t in lx.VERBS or t in ("after", "afterwards", "next") for t in tokens[start:start + own[0].start])
 
 
 def _possessive_directions(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
