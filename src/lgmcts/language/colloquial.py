@@ -57,6 +57,7 @@ import re
 
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx, wordbook
+from lgmcts.language.grounding import match_reference
 from lgmcts.language.spans import find_pattern_keys, find_refs
 from lgmcts.language.vocabulary import SceneVocabulary
 
@@ -83,7 +84,9 @@ _MODAL_RES = tuple((re.compile(p), r) for p, r in MODAL_PHRASES)
 # "if you can", "if possible": politeness; any other "if" is a condition the parser cannot check
 _POLITE_IF = re.compile(r"(?:,? )?\bif (?:you (?:can|could|would|will|like|want|wish|please|do not mind|are able|"
                         r"have time)|possible|at all possible|needed|necessary|that is (?:ok|okay|fine|alright)|"
-                        r"that works|you can manage)\b(?: ,)?")
+                        r"that works|you can manage|"
+                        r"it is (?:not (?:too much |much |a |any )?|no (?:big )?)(?:trouble|bother|problem)(?: for you)?|"
+                        r"it is (?:ok|okay|fine|alright) with you)\b(?: ,)?")
 # "i think the plates would look nice in a circle": an opinion opener asks for nothing, and a result
 # said as how it looks is the result itself ("would be in a circle")
 _OPINION = re.compile(r"\b(?:i think|i guess|i reckon|i suppose|i feel like|i believe)(?: that)?\b(?: ,)?")
@@ -154,8 +157,11 @@ def smooth(tokens: list[str], vocab: SceneVocabulary, db) -> tuple[list[str], li
     return tokens, notes
 
 
-_COPULA = r"(?: (?:should|will|would|must|needs to|has to|ought to) be| is| are| looks like| should look like)?"
+_COPULA = (r"(?: (?:should|will|would|must|needs to|has to|ought to) (?:be|have)| is| are| has| looks like"
+           r"| should look like)?")
+_AT_THE_END = r"(?: (?:at|by|in) the end(?: of it| of this)?)"  # "what i would like to see at the end:"
 _PATTERN_AHEAD = r"(?:in|into|as) (?:a|an|one) \w+"
+_ON_AHEAD = r"(?:on top of|on|onto|atop|upon) (?:the|object)\b"  # "the postcard lying on the white parcel"
 _OPENER_CACHE: dict[frozenset[str], re.Pattern] = {}
 
 
@@ -164,7 +170,8 @@ def _opener_re() -> re.Pattern:
     rx = _OPENER_CACHE.get(words)
     if rx is None:
         alts = "|".join(re.escape(w) for w in sorted(words, key=len, reverse=True))
-        rx = re.compile(r"(?:^|(?<=[.;!?:] ))(?:(?:the|my|your|our) )?(?:" + alts + r")" + _COPULA + r"(?: [:,])?(?= )")
+        rx = re.compile(r"(?:^|(?<=[.;!?:] ))(?:(?:at|by|in) the end(?: ,)? )?(?:(?:the|my|your|our) )?(?:" + alts
+                        + r")" + _AT_THE_END + "?" + _COPULA + r"(?: [:,])?(?= )")
         _OPENER_CACHE.clear()
         _OPENER_CACHE[words] = rx
     return rx
@@ -191,6 +198,10 @@ def _position_participles(tokens: list[str], vocab: SceneVocabulary, notes: list
         if t not in participles:
             continue
         ahead = " ".join(tokens[k + 1:k + 6])
+        if re.match(_ON_AHEAD, ahead) and _described_on(tokens, k, vocab):
+            notes.append(f"'{t} on' after an object, the whole clause a description of the result: read as 'on' "
+                         f"(a tower)")
+            return _position_participles(tokens[:k] + tokens[k + 1:], vocab, notes)
         if not (re.match(_RELATION_AHEAD, ahead) or re.match(_PATTERN_AHEAD, ahead)):
             continue
         before = [e for e in ends if e <= k]
@@ -199,6 +210,33 @@ def _position_participles(tokens: list[str], vocab: SceneVocabulary, notes: list
         notes.append(f"'{t}' between an object and its relation read as 'put' (dropped)")
         return _position_participles(tokens[:k] + tokens[k + 1:], vocab, notes)
     return tokens
+
+
+_CLAUSE_ENDS = frozenset((".", ";", "!", "?", ":", ",", "and", "then"))
+
+
+def _described_on(tokens: list[str], k: int, vocab: SceneVocabulary) -> bool:
+    """"(what I'd like to see:) the postcard lying on the white parcel": the participle at ``k`` follows the
+    clause's one object (only fillers before it) and the object after "on" ends the clause, so the clause
+    describes the result (a tower) rather than which postcard ("put the postcard lying on the parcel behind
+    the scale" keeps its description)."""
+    s = k
+    while s > 0 and tokens[s - 1] not in _CLAUSE_ENDS:
+        s -= 1
+    try:
+        subject = find_refs(tokens[s:k], vocab, [False] * (k - s))
+    except ParseError:
+        return False
+    if len(subject) != 1 or subject[0].end != k - s or not all(lx.is_filler(w) for w in tokens[s:s + subject[0].start]):
+        return False
+    m = k + 1
+    while m < len(tokens) and tokens[m] in ("on", "top", "of", "onto", "atop", "upon"):
+        m += 1
+    try:
+        under = match_reference(tokens, m, vocab, allow_postmodifiers=False)
+    except ParseError:
+        return False
+    return under is not None and (under.end == len(tokens) or tokens[under.end] in _CLAUSE_ENDS)
 
 
 def _floating_both(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:

@@ -86,6 +86,8 @@ def rewrite(tokens: list[str], vocab: SceneVocabulary,
         tokens = _modifiers(tokens, notes)
     if present & {"farther", "further", "closer", "nearer"}:
         tokens = _paraphrases(tokens, notes)
+    if "only" in present:
+        tokens = _the_only(tokens, vocab, notes)
     if present & {"one", "ones"}:
         tokens = _one_anaphora(tokens, vocab, notes)
     if present & {"colour", "color", "colours", "colors"}:
@@ -109,6 +111,30 @@ def rewrite(tokens: list[str], vocab: SceneVocabulary,
 
 _LAY_VERBS = frozenset(("lay", "lays", "laying", "set", "sets", "setting", "line", "lines", "lining", "spread",
                         "spreads", "spreading", "space", "spacing", "put", "puts", "putting", "place", "placing"))
+
+
+def _the_only(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"the only red object", "the only blue thing that isn't a jar": "the" and the description when it fits
+    exactly one object of the scene; a ParseError naming what it fits when that is none or several (the
+    speaker believes it is one: the parser never picks). Plural and other uses of "only" are left alone."""
+    for k in range(len(tokens) - 2):
+        if tokens[k] != "the" or tokens[k + 1] != "only":
+            continue
+        rest = tokens[:k + 1] + tokens[k + 2:]
+        try:
+            ref = match_reference(rest, k, vocab)
+        except ParseError:
+            ref = None
+        if ref is None or ref.mode != "the" or ref.count != 1:
+            continue  # "the only two cups", no description: refused by the clause reader as before
+        said = " ".join(["the", "only", *rest[k + 1:ref.end]])
+        if len(ref.candidates) != 1:
+            fits = ", ".join(vocab.scene.obj(i).describe() for i in ref.candidates) or "no object of the scene"
+            raise ParseError(f"'{said}' should name one object, but it fits {fits}.",
+                             remedy="Add a colour or name, or use an id ('object 3').")
+        notes.append(f"'{said}' is {vocab.scene.obj(ref.candidates[0]).describe()}, the one object it fits")
+        return _the_only(rest, vocab, notes)
+    return tokens
 
 
 def _modifiers(tokens: list[str], notes: list[str]) -> list[str]:

@@ -39,6 +39,7 @@ from dataclasses import dataclass
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
 from lgmcts.language.postmodifiers import definite_ids, read_postmodifiers
+from lgmcts.language.sizes import SIZE_WORDS, pick_by_size
 from lgmcts.language.vocabulary import SceneVocabulary, read_colors, read_head
 
 __all__ = ["ObjectRef", "SceneVocabulary", "definite_ids", "match_reference"]
@@ -225,6 +226,9 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
     all_ids = frozenset(v.scene.ids)
     j, mode, count = _determiner(tokens, i)
     notes: list[str] = []
+    size = None  # "the big brown parcel": picks by volume once the rest is read (lgmcts.language.sizes)
+    if j + 1 < len(tokens) and tokens[j] in SIZE_WORDS and tokens[j + 1] not in SIZE_WORDS:
+        size, j = tokens[j], j + 1
     if j < len(tokens) and tokens[j] in lx.EVERYTHING_WORDS:
         end, colors = read_colors(tokens, j + 1, v)  # "everything red": every red object
         cands, number, generic = all_ids, "pl", True
@@ -258,6 +262,9 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
         if head is None:
             return None
         end, cands, number, generic = head
+        if size is not None and (number != "sg" or mode not in (None, "the") or count not in (None, 1)):
+            raise ParseError(f"'{' '.join(tokens[i:end])}': the parser reads '{size}' only for one object "
+                             f"('the {size} parcel').", remedy="Name the objects by colour or id.")
         if len(colors) > 1 and number == "sg" and mode == "the" and count is None and "or" not in tokens[j:j2]:
             count = _one_of_each_colour(tokens, i, end, j2, colors, cands)  # "the white and the blue bottle"
         if colors:
@@ -279,6 +286,10 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
         end, cands = _name_list(tokens, end, v, cands, notes)
     end, cands = read_postmodifiers(tokens, i, end, v, cands, notes, match_reference,
                                     comparisons=allow_postmodifiers)
+    if size is not None:  # after "that is brown" / "except ...": the size picks among what is left
+        cands, note = pick_by_size(size, cands, v.scene)
+        if note:
+            notes.append(note)
     words = " ".join(tokens[i:end])
     return ObjectRef(i, end, words, tuple(sorted(cands)), mode, count, tuple(notes))
 

@@ -121,6 +121,8 @@ class OfflineParser:
             raise ParseError(f"one sentence joins {len(splits)} parts with commas or 'and' "
                              f"(limit {MAX_SPLIT_POINTS}): '{words_of(tokens)[:80]}...'.",
                              remedy="Separate the clauses with ';' or '.'.")
+        # (position, width): "," / "and" are dropped at a split; a run-on clause start is kept
+        cuts = sorted([(k, 1) for k in splits] + [(k, 0) for k in _run_on_starts(tokens, vocab)])
 
         def span(a: int, b: int) -> list[Draft] | ParseError:
             if (a, b) in memo:
@@ -129,20 +131,22 @@ class OfflineParser:
                 out: list[Draft] | ParseError = self._parse_clause(tokens[a:b], vocab, db, antecedents)
             except ParseError as direct:
                 out = direct
-                for k in splits:
-                    if not a < k < b - 1:
+                for k, width in cuts:
+                    if not a < k < b - width:
                         continue
                     left = span(a, k)
-                    if isinstance(left, ParseError):
+                    if isinstance(left, ParseError) or (not width and not _complete(left)):
                         continue
-                    right = span(k + 1, b)
+                    right = span(k + width, b)
+                    if not width and not isinstance(right, ParseError) and not _complete(right):
+                        continue  # a run-on start needs whole clauses on both sides ("stack" | "the cups ...")
                     if isinstance(right, ParseError) and "needs an object after it" in right.message \
                             and left[-1].pattern == "spatial" and left[-1].anchor is not None \
                             and left[-1].anchor.mode != "choose":  # "one block ... and B in front": the same block?
                         # "the fork left of the plate and the knife on the right": right of the plate too
                         try:
-                            right = self._parse_clause(tokens[k + 1:b] + left[-1].anchor.words.split(), vocab, db,
-                                                       antecedents)
+                            right = self._parse_clause(tokens[k + width:b] + left[-1].anchor.words.split(), vocab,
+                                                       db, antecedents)
                         except ParseError as again:
                             right = again
                     if isinstance(right, ParseError):
@@ -316,6 +320,33 @@ class OfflineParser:
                              remedy=f"Name all objects of the {pm.pattern} together, e.g. 'put the cups and the bowl "
                                     f"in a line', and say where with left of / behind / ... in a clause of its own.")
         return [Draft(clause, pm.pattern, (), words, pm.describe(), "", tuple(refs))]
+
+
+MAX_RUN_ON_STARTS = 8  # clause starts without punctuation tried per sentence (the search is quadratic)
+_TAIL_LAST = frozenset(tail[-1] for tail in lx.KEEP_TAILS) - {"put", "be", "still"}  # "... where it is", "... alone"
+_NOUN_LEADS = frozenset(("a", "an", "one", "the", "single"))
+
+
+def _run_on_starts(tokens: list[str], vocab: SceneVocabulary) -> list[int]:
+    """Where a clause may begin without punctuation ("put the pens in a row put the card on the scale", "the
+    bear goes in front of the plate the jug goes left of the bowl"): an imperative verb or "the" right after
+    the end of an object reference or a pattern noun. Only tried when the whole piece does not parse, and only
+    kept when both sides parse."""
+    try:
+        ends = {r.end for r in find_refs(tokens, vocab, [False] * len(tokens))}
+    except ParseError:
+        return []
+    out = [k for k in range(1, len(tokens))
+           if (tokens[k] in lx.VERBS or tokens[k] in _PATTERN_VERBS or tokens[k] == "the")
+           and (k in ends or tokens[k - 1] in _TAIL_LAST
+                or (tokens[k - 1] in lx.PATTERN_NOUNS and k >= 2 and tokens[k - 2] in _NOUN_LEADS)  # "in a row"
+                or (tokens[k - 1] == "put" and k >= 2 and tokens[k - 2] in lx.KEEP_STAY_VERBS))]  # "stays put"
+    return out[:MAX_RUN_ON_STARTS]
+
+
+def _complete(drafts: list[Draft]) -> bool:
+    """Whether every draft names the objects it moves (or is a keep goal of "the rest")."""
+    return bool(drafts) and all(d.moved or d.rest for d in drafts)
 
 
 def _joins_line(pattern: str, words: str) -> bool:

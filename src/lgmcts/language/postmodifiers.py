@@ -83,6 +83,9 @@ def read_postmodifiers(tokens: list[str], start: int, end: int, v: SceneVocabula
     m = _THAT_ARE_RE.match(" ".join(tokens[end:]) + " ")
     if m:  # "the cups that are white", "the blocks that are not red"
         k = end + len(m.group(0).split())
+        if not m.group("col") and k + 1 < len(tokens) and tokens[k] in ("a", "an") \
+                and read_head(tokens, k + 1, v) is not None:
+            k += 1  # "the blue thing that is not a jar": the kind, as "that are not jars"
         col = read_colors(tokens, k, v)
         noun = read_head(tokens, k, v) if not col[1] and not m.group("col") else None
         if col[1] and m.group("col") and col[0] < len(tokens) and (read_head(tokens, col[0], v) is not None

@@ -15,6 +15,7 @@ from lgmcts.language.colloquial import smooth
 from lgmcts.language.discourse import rewrite
 from lgmcts.language.priors_db import PriorDatabase
 from lgmcts.language.recall import recall
+from lgmcts.language.sizes import SIZE_WORDS
 from lgmcts.language.typos import correct_tokens
 from lgmcts.language.vocabulary import SceneVocabulary
 
@@ -85,6 +86,7 @@ def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozen
     known |= set(lx.KEEP_NEGATED_VERBS) | set(lx.KEEP_STAY_VERBS) | set(lx.KEEP_LEAD_VERBS) | set(lx.RELATION_GLUE)
     known |= {w for tail in lx.KEEP_TAILS for w in tail} | {w for p in lx.ELSE_PHRASES for w in p}
     known |= set(lx.GENERIC_NOUNS_SG) | set(lx.GENERIC_NOUNS_PL) | set(lx.EVERYTHING_WORDS) | set(_EXTRA_KNOWN)
+    known |= SIZE_WORDS  # "small" is no "scale", "big" no "bin"
     known |= set(lx.KIND_MODIFIERS) | set(wordbook.word_set("position_participles"))
     known |= {w for phrase in wordbook.word_set("result_openers") for w in phrase.split()}  # "result" is no "rest"
     content = set(vocab.content_words()) | set(lx.DIRECTION_WORDS) | set(lx.KNOWN_COLORS)
