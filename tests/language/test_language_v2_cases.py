@@ -189,50 +189,15 @@ OUTSIDER7_MISSES = {
 # families were written first as parse_cases_v10.jsonl.
 OUTSIDER8 = load_cases("parse_cases_outsider8.jsonl")
 OUTSIDER8_MISSES = {
-    49: "not read yet",
-    51: "not read yet",
-    56: "not read yet",
-    111: "not read yet",
-    137: "not read yet",
-    138: "not read yet",
-    142: "not read yet",
-    144: "not read yet",
-    187: "not read yet",
-    199: "not read yet",
-    221: "not read yet",
-    225: "not read yet",
-    227: "not read yet",
-    229: "not read yet",
-    230: "not read yet",
-    231: "not read yet",
+    51: "refused: chat before the request ('We're having a tea party for the kids!'), branch lang10's kind",
+    144: "refused: chat before the request ('Cleaning up my bench today.'), branch lang10's kind",
+    231: "refused: chat before the request ('Busy day at the counter!'), branch lang10's kind",
 }
 # the eighth outsider's families (the pronoun of a new step, "the only X", run-on keep clauses, "stays put",
 # result openers, polite leads, text speak, size words, British names), written as users type before the code
 # was read: first run 33/61 (54.1%), 4 silently wrong (all the pronoun of a new step), 24 refused.
 V10 = load_cases("parse_cases_v10.jsonl")
-V10_MISSES = {
-    8: "not read yet",
-    11: "not read yet",
-    12: "not read yet",
-    16: "not read yet",
-    17: "not read yet",
-    18: "not read yet",
-    19: "not read yet",
-    20: "not read yet",
-    28: "not read yet",
-    29: "not read yet",
-    30: "not read yet",
-    32: "not read yet",
-    35: "not read yet",
-    39: "not read yet",
-    40: "not read yet",
-    45: "not read yet",
-    47: "not read yet",
-    49: "not read yet",
-    51: "not read yet",
-    52: "not read yet",
-    54: "not read yet",
-    55: "not read yet",
+V10_MISSES: dict[int, str] = {
 }
 
 

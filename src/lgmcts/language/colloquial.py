@@ -37,7 +37,8 @@ evidence. Every rule is data (the tables below) plus the context that licenses i
    that a description of the goal follows and is dropped; a participle of position
    (``position_participles``: "sitting", "lying", "positioned") between an object and its relation or
    pattern says the same as "put" and is dropped ("the banana sitting behind the plate", "the melon
-   should end up lying to the right of the scale"). Anywhere else they stay, to be read or refused.
+   should end up lying to the right of the scale"), and before "on" when the clause is only "X lying on Y"
+   (a tower). Anywhere else they stay, to be read or refused.
 
 >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
 >>> from lgmcts.language.vocabulary import SceneVocabulary
@@ -76,6 +77,10 @@ _NOT_ALONE = {"over": re.compile(r"^ (?:to|on) ")}
 # Requests said with a modal: the same as the plain verb.
 MODAL_PHRASES = ((r"\b(?:would|could|will) you be so (?:kind|good) as to\b", ""),
                  (r"\bbe so (?:kind|good) as to\b", ""),
+                 # "would you mind not touching the stove": a keep request, as "without touching the stove"
+                 (r"\b(?:would|do|will) (?:you|u) mind not (?=(?:" + "|".join(sorted(w for w in lx.KEEP_NEGATED_VERBS
+                                                                              if w.endswith("ing"))) + r")\b)",
+                  "without "),
                  (r"\b(?:needs|need|has|have|ought|got) to be\b", "be"),
                  (r"\b(?:needs|need|has|have|ought|got) to (?=(?:put|place|move|stack|line|arrange|go|sit|end))", ""),
                  # "can you stack ...": the modal, never the object called "can" (a tin)

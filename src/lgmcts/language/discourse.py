@@ -10,6 +10,7 @@ per rewrite, for the evidence. It first applies :func:`lgmcts.language.rephrase.
 1. **Fixed paraphrases** of relations that the embedding model confuses with their
    opposites: "farther from the robot than" -> "behind", "closer to the robot than" ->
    "in front of" (with "me", "you", "the camera", "away").
+1b. **"the only X"**: "the" X when the description fits exactly one object, else a ParseError.
 2. **"one" standing for a noun** after a colour or "other": "the white one" -> "the white
    cup" with the most recent noun of the instruction ("put the cups in a circle, but leave
    the white one where it is").
@@ -20,7 +21,10 @@ per rewrite, for the evidence. It first applies :func:`lgmcts.language.rephrase.
    relation, "to its left"): the most recent noun phrase before the pronoun's clause with
    the same number (several phrases joined by "and" are plural). No such phrase, or a
    closer one of the other number, is a ParseError listing what was considered; a pronoun
-   pointing at a phrase that only says "a/one/any X" is refused too (no object is chosen yet).
+   pointing at a phrase that only says "a/one/any X" is refused too (no object is chosen yet). The
+   reference object of a new step ("..., then put the cake behind it": after "then", a sentence end or a
+   verb of its own) is refused when the clause before names two phrases of its number (the object
+   moved or its anchor?); "... and the cake behind it" is the parallel anchor.
 5. **Possessive directions**: "to the bowl's left" -> "to the left of the bowl".
 6. **Colour comparisons with the object in front**: "that share the green cup's colour"
    -> "with the same colour as the green cup".

@@ -8,7 +8,9 @@ How an instruction becomes goals:
 1. **Split** at sentence punctuation, ``;``, ``:`` and the words *then*, *while*, *also*,
    *meanwhile*, *additionally* (with any ``and``/``,`` around them). A piece that does not
    parse as one clause is split again at ``,``/``and`` where both sides parse
-   ("put the bowls in a line and the cups in a circle").
+   ("put the bowls in a line and the cups in a circle"), or where a clause runs on without
+   punctuation (a verb or "the" after an object or "a row": "put the pens in a row put the card on
+   the scale"), kept only when both sides are whole clauses.
 2. **Mark pattern words** in a clause: keys of the prior database ("in a row", "stack",
    "on top of each other", any key of a user-registered pattern), spatial relation phrases
    (runs of direction words such as "behind and to the right of"), and "on (top of)" between
