@@ -96,6 +96,8 @@ def test_the_only_x_is_refused_naming_what_it_fits_when_that_is_not_one(text, fi
      [["spatial", [12], ["behind"], 13], ["spatial", [9], ["left"], 4], ["keep", [5]]]),
     ("the heart goes in front of the star and the blue bowl stays put",
      [["spatial", [12], ["front"], 13], ["keep", [5]]]),
+    ("line up the cups put the heart on the red block dont move the phones",
+     [["line", [6, 7, 8]], ["tower", [0, 12]], ["keep", [10, 11]]]),
 ])
 def test_run_on_clauses_are_read_one_by_one_and_the_keep_clause_as_keep(text, want):
     agree(text, want)

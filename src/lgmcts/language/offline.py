@@ -339,7 +339,8 @@ def _run_on_starts(tokens: list[str], vocab: SceneVocabulary) -> list[int]:
     except ParseError:
         return []
     out = [k for k in range(1, len(tokens))
-           if (tokens[k] in lx.VERBS or tokens[k] in _PATTERN_VERBS or tokens[k] == "the")
+           if (tokens[k] in lx.VERBS or tokens[k] in _PATTERN_VERBS or tokens[k] == "the"
+               or tokens[k:k + 2] == ["do", "not"])  # "... on the box dont move the cup"
            and (k in ends or tokens[k - 1] in _TAIL_LAST
                 or (tokens[k - 1] in lx.PATTERN_NOUNS and k >= 2 and tokens[k - 2] in _NOUN_LEADS)  # "in a row"
                 or (tokens[k - 1] == "put" and k >= 2 and tokens[k - 2] in lx.KEEP_STAY_VERBS))]  # "stays put"
