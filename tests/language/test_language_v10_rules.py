@@ -103,6 +103,11 @@ def test_run_on_clauses_are_read_one_by_one_and_the_keep_clause_as_keep(text, wa
     agree(text, want)
 
 
+def test_a_pronoun_inside_a_run_on_sentence_is_refused_naming_the_readings():
+    msg = refusal_of("put the heart behind the star put it in front of the white bottle", MIXED)
+    assert "the heart" in msg and "the star" in msg
+
+
 def test_a_run_on_start_needs_whole_clauses_on_both_sides():
     # "stack" | "the cups ..." would leave a tower without objects: the comma split reads it
     agree("stack the blocks, and put the white cup behind the star", [["tower", [0, 1, 2, 3]],

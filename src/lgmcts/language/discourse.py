@@ -365,6 +365,11 @@ def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str], used:
         # "the secateurs" (one object, a plural-only noun) agrees with "it" and "them"
         units = [(a, b, plural if agrees_with_either(r) else pl, r) for a, b, pl, r in units if not is_source(tokens, a)]
         if not units:
+            inside = [r.words for r in _refs(tokens[start:p], vocab)]  # a clause run on without punctuation
+            if inside:
+                raise ParseError(f"'{t}' in '{' '.join(tokens[start:p + 2])}' points back into a clause run on without "
+                                 f"punctuation (the readings considered: {inside}); the parser will not guess.",
+                                 remedy=f"Name the object instead of '{t}', or end the clause before it with ','.")
             raise ParseError(f"'{t}' in '{' '.join(tokens[start:p + 2])}' has nothing to refer to: no object is "
                              "named before it.", remedy=f"Name the object instead of '{t}'.")
         closest = units[-1]
