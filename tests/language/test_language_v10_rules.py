@@ -169,3 +169,14 @@ def test_a_size_word_is_refused_when_the_sizes_do_not_clearly_differ():
     assert "blue sandwich box (id 0)" in msg and "red sandwich box (id 1)" in msg
     agree("put the small sandwich box behind the thermos", [["spatial", [2], ["behind"], 9]], PICNIC)
     assert "one object" in refusal_of("put the big parcels in a row", PARCELS)
+
+
+def test_a_size_word_that_begins_a_scene_name_stays_the_name():
+    from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
+
+    objs = (SceneObject(0, "mini fridge", "white", Box((0.1, 0.1, 0.1)), Pose2D(0.4, 0.0, 0.0)),
+            SceneObject(1, "fridge", "white", Box((0.2, 0.2, 0.2)), Pose2D(0.6, 0.2, 0.0)),
+            SceneObject(2, "cup", "red", Box((0.04, 0.04, 0.04)), Pose2D(0.6, -0.2, 0.0)))
+    scene = Scene(Workspace(), objs)
+    agree("put the cup behind the mini fridge", [["spatial", [2], ["behind"], 0]], scene)
+    agree("put the cup behind the big fridge", [["spatial", [2], ["behind"], 1]], scene)

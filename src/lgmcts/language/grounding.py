@@ -227,7 +227,8 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
     j, mode, count = _determiner(tokens, i)
     notes: list[str] = []
     size = None  # "the big brown parcel": picks by volume once the rest is read (lgmcts.language.sizes)
-    if j + 1 < len(tokens) and tokens[j] in SIZE_WORDS and tokens[j + 1] not in SIZE_WORDS:
+    if j + 1 < len(tokens) and tokens[j] in SIZE_WORDS and tokens[j + 1] not in SIZE_WORDS \
+            and v.match_noun(tokens, j) is None:  # "the mini fridge": a name of the scene, no size word
         size, j = tokens[j], j + 1
     if j < len(tokens) and tokens[j] in lx.EVERYTHING_WORDS:
         end, colors = read_colors(tokens, j + 1, v)  # "everything red": every red object
