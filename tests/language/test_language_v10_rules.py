@@ -180,3 +180,13 @@ def test_a_size_word_that_begins_a_scene_name_stays_the_name():
     scene = Scene(Workspace(), objs)
     agree("put the cup behind the mini fridge", [["spatial", [2], ["behind"], 0]], scene)
     agree("put the cup behind the big fridge", [["spatial", [2], ["behind"], 1]], scene)
+
+
+def test_two_object_names_in_a_row_are_refused_as_a_list_without_its_comma():
+    # "knife fork" was read as a kind of fork, and the knife silently dropped from the row
+    kitchen = SCENES["kitchen"]
+    msg = refusal_of("put the knife fork and spoon in a row", kitchen)
+    assert "'knife fork'" in msg and "comma" in msg
+    agree("put the knife, fork and spoon in a row", [["line", [4, 5, 6]]], kitchen)
+    # "plant" is no whole name in the garden ("plant label"): "the plant pots" stay the pots
+    agree("put the plant pots in a row", [["line", [0, 1, 2]]], SCENES["garden"])

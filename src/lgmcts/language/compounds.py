@@ -141,6 +141,12 @@ def _compounds(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> l
                 or vocab.match_color(tokens, k) is not None:  # "the orange fruit": a colour, not the oranges' kind
             k += 1
             continue
+        if vocab.is_name(tokens[k]):  # "the knife fork and spoon": a list without its comma, or a kind of fork?
+            said = " ".join(tokens[k:second[0]])
+            raise ParseError(f"'{said}' could be two objects ('{tokens[k]}' is an object of the scene, and a comma "
+                             f"may be missing) or a kind of {lx.singular(tokens[second[0] - 1])}; the parser will "
+                             f"not pick one.", remedy=f"Separate the objects with ',' or 'and': '{tokens[k]}, "
+                                                      f"{' '.join(tokens[k + 1:second[0]])}'.")
         notes.append(f"'{' '.join(tokens[k:second[0]])}' read as '{' '.join(tokens[k + 1:second[0]])}' "
                      f"('{tokens[k]}' says what kind of {lx.singular(tokens[second[0] - 1])} is meant)")
         tokens = tokens[:k] + tokens[k + 1:]

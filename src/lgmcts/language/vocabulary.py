@@ -121,6 +121,11 @@ class SceneVocabulary:
          self._word_letters) = tables
         self.key = key
 
+    def is_name(self, token: str) -> bool:
+        """Whether ``token`` alone is the whole name of an object of the scene ("knife", never "plant" of
+        "plant label")."""
+        return (token,) in self._exact
+
     def is_noun_word(self, token: str) -> bool:
         return any(token in k for k in self._exact) or any(token in k for k in self._loose)
 
