@@ -135,7 +135,7 @@ def test_a_pronoun_object_is_refused_when_the_clause_before_names_two_candidates
     assert "the white cup" in msg and "the red bowl" in msg
     assert goals("take the red heart and place it to the left of the star") == [Goal("spatial", (12,), ("left",), 13)]
     # the reference object of a new step is refused too (the third and eighth outsiders read it as either;
-    # tests/language/test_language_v10_rules.py): the heart or the star?
+    # tests/language/test_language_outsider8_rules.py): the heart or the star?
     msg = refused("put the heart behind the star and then put the bottle behind it")
     assert "the heart" in msg and "the star" in msg
 

@@ -1,4 +1,4 @@
-"""Unit tests of the tenth language round (issue 12, from the eighth outsider's misses): a pronoun that is
+"""Unit tests of the eighth outsider round (issue 12, from the eighth outsider's misses): a pronoun that is
 the reference object of a new step ("..., then put C behind it") after a clause with two phrases of its
 number is refused naming both; "the only X"; a keep clause at the end of a run-on instruction; "stays
 put"; result openers ("by the end", "the final layout should have"); polite leads ("would you mind",
