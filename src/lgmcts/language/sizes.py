@@ -50,8 +50,8 @@ def pick_by_size(word: str, cands: frozenset[int], scene: Scene) -> tuple[frozen
     if lo <= 0 or hi / lo < CLEAR_RATIO:
         listed = ", ".join(f"{scene.obj(i).describe()} {_measure(word, scene, i) * (1e2 if word in _TALL else 1e6):.0f}"
                            f" {'cm' if word in _TALL else 'cm3'}" for i in sorted(cands))
-        raise ParseError(f"'{word}' does not pick one object: the {what}s of {listed} do not clearly differ "
-                         f"(the parser needs {CLEAR_RATIO:g} times).",
+        raise ParseError(f"'{word}' could single out any of {listed}: their {what}s do not clearly differ "
+                         f"(the parser needs {CLEAR_RATIO:g} times), and it will not guess.",
                          remedy="Name the object by colour, position or id ('object 3').")
     return frozenset({ranked[0]}), (f"'{word}': {scene.obj(ranked[0]).describe()} has the "
                                     f"{'largest' if big else 'smallest'} {what} of {sorted(cands)}")
