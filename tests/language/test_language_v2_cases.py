@@ -178,6 +178,31 @@ OUTSIDER7 = load_cases("parse_cases_outsider7.jsonl")
 OUTSIDER7_MISSES: dict[int, str] = {}  # its four refusals (2, 45, 132, 220) are read since the tenth round
 
 
+# an eighth outsider set (scenes tea_party, car_garage_workbench, post_office_counter), written by a blind
+# tester and scored once on main: 240/261 (92.0%), 18 wrongly refused, 3 scored silently wrong, all one kind:
+# "put A in front of B, then put C behind it" read as B, where this tester and the third expect a refusal
+# (A or B?); now refused for a new step (after "then", a sentence end or a verb of its own), while "... and C
+# behind it" (no verb, no "then") stays B as the fourth and fifth testers read it. A development set: its
+# families were written first as parse_cases_v10.jsonl.
+OUTSIDER8 = load_cases("parse_cases_outsider8.jsonl")
+OUTSIDER8_MISSES = {
+    144: "refused: chat before the request ('Cleaning up my bench today.'), branch lang10's kind",
+    231: "refused: chat before the request ('Busy day at the counter!'), branch lang10's kind",
+}
+# (51, chat before the request, is read since branch lang10's chat sentences; 144 and 231 are chat it still refuses)
+# the eighth outsider's families (the pronoun of a new step, "the only X", run-on keep clauses, "stays put",
+# result openers, polite leads, text speak, size words, British names), written as users type before the code
+# was read: first run 33/61 (54.1%), 4 silently wrong (all the pronoun of a new step), 24 refused.
+V10 = load_cases("parse_cases_v10.jsonl")
+V10_MISSES: dict[int, str] = {
+}
+
+
+@pytest.mark.parametrize("case", marked(OUTSIDER8, "o8-", OUTSIDER8_MISSES) + marked(V10, "v10-", V10_MISSES))
+def test_eighth_outsider_case(case):
+    check_case(case, keyword=False)
+
+
 @pytest.mark.parametrize("case", marked(OUTSIDER3, "o3-") + marked(OUTSIDER4, "o4-", OUTSIDER4_MISSES)
                          + marked(OUTSIDER5, "o5-") + marked(OUTSIDER6, "o6-", OUTSIDER6_MISSES)
                          + marked(OUTSIDER7, "o7-", OUTSIDER7_MISSES))

@@ -9,7 +9,9 @@ none of them can pick the wrong object:
   the noun names: right before a scene noun (colour words may stand between) they are dropped, with a
   note. The noun phrase must still name its objects on its own: "the tin mug" among three mugs stays
   ambiguous and is refused as before.
-* **Selecting words** (``selecting_words``: sizes and states) may single some objects out, and the
+* **Sizes** the scene's shapes tell apart ("the big brown parcel") are left to the reference reader
+  (:mod:`lgmcts.language.sizes`: the clearly largest or smallest by volume, else refused).
+* **Selecting words** (``selecting_words``: other sizes and states) may single some objects out, and the
   parser cannot see which: they are dropped only when the noun phrase names one object of the scene
   and is singular ("the little stapler" with one stapler). Otherwise ("the big bowl" among two, "the
   empty mugs") the instruction is refused, naming the candidates.
@@ -37,6 +39,7 @@ gold coin") is never touched.
 from __future__ import annotations
 
 from lgmcts.errors import ParseError
+from lgmcts.language.sizes import SIZE_WORDS
 from lgmcts.language import lexicon as lx, wordbook
 from lgmcts.language.vocabulary import SceneVocabulary
 
@@ -54,7 +57,7 @@ def drop_descriptions(tokens: list[str], vocab: SceneVocabulary, notes: list[str
     out: list[str] = []
     for k, t in enumerate(tokens):
         if t not in present or t in content or vocab.match_color([t], 0) is not None \
-                or vocab.match_noun(tokens, k) is not None:
+                or vocab.match_noun(tokens, k) is not None or t in SIZE_WORDS:  # sizes: the shapes say (sizes.py)
             out.append(t)
             continue
         head = _head(tokens, k + 1, vocab, looks | selecting)

@@ -10,6 +10,7 @@ per rewrite, for the evidence. It first applies :func:`lgmcts.language.rephrase.
 1. **Fixed paraphrases** of relations that the embedding model confuses with their
    opposites: "farther from the robot than" -> "behind", "closer to the robot than" ->
    "in front of" (with "me", "you", "the camera", "away").
+1b. **"the only X"**: "the" X when the description fits exactly one object, else a ParseError.
 2. **"one" standing for a noun** after a colour or "other": "the white one" -> "the white
    cup" with the most recent noun of the instruction ("put the cups in a circle, but leave
    the white one where it is").
@@ -20,7 +21,10 @@ per rewrite, for the evidence. It first applies :func:`lgmcts.language.rephrase.
    relation, "to its left"): the most recent noun phrase before the pronoun's clause with
    the same number (several phrases joined by "and" are plural). No such phrase, or a
    closer one of the other number, is a ParseError listing what was considered; a pronoun
-   pointing at a phrase that only says "a/one/any X" is refused too (no object is chosen yet).
+   pointing at a phrase that only says "a/one/any X" is refused too (no object is chosen yet). The
+   reference object of a new step ("..., then put the cake behind it": after "then", a sentence end or a
+   verb of its own) is refused when the clause before names two phrases of its number (the object
+   moved or its anchor?); "... and the cake behind it" is the parallel anchor.
 5. **Possessive directions**: "to the bowl's left" -> "to the left of the bowl".
 6. **Colour comparisons with the object in front**: "that share the green cup's colour"
    -> "with the same colour as the green cup".
@@ -86,6 +90,8 @@ def rewrite(tokens: list[str], vocab: SceneVocabulary,
         tokens = _modifiers(tokens, notes)
     if present & {"farther", "further", "closer", "nearer"}:
         tokens = _paraphrases(tokens, notes)
+    if "only" in present:
+        tokens = _the_only(tokens, vocab, notes)
     if present & {"one", "ones"}:
         tokens = _one_anaphora(tokens, vocab, notes)
     if present & {"colour", "color", "colours", "colors"}:
@@ -109,6 +115,30 @@ def rewrite(tokens: list[str], vocab: SceneVocabulary,
 
 _LAY_VERBS = frozenset(("lay", "lays", "laying", "set", "sets", "setting", "line", "lines", "lining", "spread",
                         "spreads", "spreading", "space", "spacing", "put", "puts", "putting", "place", "placing"))
+
+
+def _the_only(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"the only red object", "the only blue thing that isn't a jar": "the" and the description when it fits
+    exactly one object of the scene; a ParseError naming what it fits when that is none or several (the
+    speaker believes it is one: the parser never picks). Plural and other uses of "only" are left alone."""
+    for k in range(len(tokens) - 2):
+        if tokens[k] != "the" or tokens[k + 1] != "only":
+            continue
+        rest = tokens[:k + 1] + tokens[k + 2:]
+        try:
+            ref = match_reference(rest, k, vocab)
+        except ParseError:
+            ref = None
+        if ref is None or ref.mode != "the" or ref.count != 1:
+            continue  # "the only two cups", no description: refused by the clause reader as before
+        said = " ".join(["the", "only", *rest[k + 1:ref.end]])
+        if len(ref.candidates) != 1:
+            fits = ", ".join(vocab.scene.obj(i).describe() for i in ref.candidates) or "no object of the scene"
+            raise ParseError(f"'{said}' should name one object, but it fits {fits}.",
+                             remedy="Add a colour or name, or use an id ('object 3').")
+        notes.append(f"'{said}' is {vocab.scene.obj(ref.candidates[0]).describe()}, the one object it fits")
+        return _the_only(rest, vocab, notes)
+    return tokens
 
 
 def _modifiers(tokens: list[str], notes: list[str]) -> list[str]:
@@ -360,13 +390,20 @@ def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str], used:
         # "the secateurs" (one object, a plural-only noun) agrees with "it" and "them"
         units = [(a, b, plural if agrees_with_either(r) else pl, r) for a, b, pl, r in units if not is_source(tokens, a)]
         if not units:
+            inside = [r.words for r in _refs(tokens[start:p], vocab)]  # a clause run on without punctuation
+            if inside:
+                raise ParseError(f"'{t}' in '{' '.join(tokens[start:p + 2])}' points back into a clause run on without "
+                                 f"punctuation (the readings considered: {inside}); the parser will not guess.",
+                                 remedy=f"Name the object instead of '{t}', or end the clause before it with ','.")
             raise ParseError(f"'{t}' in '{' '.join(tokens[start:p + 2])}' has nothing to refer to: no object is "
                              "named before it.", remedy=f"Name the object instead of '{t}'.")
         closest = units[-1]
-        if not possessive and prev not in _OBJECT_AFTER:
-            # "put the heart behind the star, then move it left of the phone": the object moved (the heart)
-            # or the last one named (the star)? The object of a verb is refused when the clause before
-            # names two phrases of its number.
+        # "put the heart behind the star, then move it left of the phone": the object moved (the heart)
+        # or the last one named (the star)? The object of a verb is refused when the clause before
+        # names two phrases of its number; so is the reference object of a new step that moves objects of
+        # its own ("put the teapot in front of the bowl, then put the cake behind it": two blind testers
+        # read it as either, see _new_step)
+        if (not possessive and prev not in _OBJECT_AFTER) or _new_step(tokens, start, p, vocab):
             q = start
             while q > 0 and tokens[q - 1] in _BOUNDARY:
                 q -= 1
@@ -419,6 +456,31 @@ def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str], used:
         notes.append(f"'{t}' -> '{' '.join(ante)}'")
         p += len(ante)
     return tokens
+
+
+_SEQUENCE_MARKS = frozenset(("then", ".", ";", "!", "?", ":"))
+_STACK_WORDS = frozenset(("on", "onto", "atop", "upon"))
+
+
+def _new_step(tokens: list[str], start: int, p: int, vocab: SceneVocabulary) -> bool:
+    """Whether the clause of the pronoun at ``p`` (from ``start``) is a new step that moves objects of its
+    own ("..., then put the cake behind it", "... and put the plate right of it", "... . Put the banana on
+    it"): after "then", a sentence end or with a verb of its own. A clause that only continues the one
+    before ("put the fork left of the plate and the knife to its right": the parallel reference object, the
+    plate, as every tester read it) or moves nothing new ("put A behind B and to the left of it") is none."""
+    own = _refs(tokens[start:p], vocab)
+    if not own:
+        return False
+    q = start
+    while q > 0 and tokens[q - 1] in _BOUNDARY:
+        q -= 1
+    prev = tokens[_clause_start(tokens, q):q]
+    before = _refs(prev, vocab)
+    if len(before) == 2 and set(prev[before[0].end:before[1].start]) & _STACK_WORDS:
+        return False  # "put A on B, then put C in front of it": A stands on B, either is the same place
+    if set(tokens[q:start]) & _SEQUENCE_MARKS:
+        return True
+    return any(t in lx.VERBS or t in ("after", "afterwards", "next") for t in tokens[start:start + own[0].start])
 
 
 def _possessive_directions(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:

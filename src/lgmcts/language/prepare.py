@@ -17,6 +17,7 @@ from lgmcts.language.contrasts import drop_rejected
 from lgmcts.language.discourse import rewrite
 from lgmcts.language.priors_db import PriorDatabase
 from lgmcts.language.recall import recall
+from lgmcts.language.sizes import SIZE_WORDS
 from lgmcts.language.typos import correct_tokens
 from lgmcts.language.vocabulary import SceneVocabulary
 
@@ -89,6 +90,7 @@ def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozen
     known |= set(lx.KEEP_NEGATED_VERBS) | set(lx.KEEP_STAY_VERBS) | set(lx.KEEP_LEAD_VERBS) | set(lx.RELATION_GLUE)
     known |= {w for tail in lx.KEEP_TAILS for w in tail} | {w for p in lx.ELSE_PHRASES for w in p}
     known |= set(lx.GENERIC_NOUNS_SG) | set(lx.GENERIC_NOUNS_PL) | set(lx.EVERYTHING_WORDS) | set(_EXTRA_KNOWN)
+    known |= SIZE_WORDS  # "small" is no "scale", "big" no "bin"
     known |= set(lx.KIND_MODIFIERS) | set(wordbook.word_set("position_participles"))
     known |= set(wordbook.word_set("look_words")) | set(wordbook.word_set("selecting_words")) | set(_ASIDE_WORDS)
     known |= {w for phrase in wordbook.word_set("result_openers") for w in phrase.split()}  # "result" is no "rest"
