@@ -198,6 +198,36 @@ V10_MISSES: dict[int, str] = {
 }
 
 
+# a ninth outsider set (scenes hotel_room_desk, music_studio, florists_bench), written by a blind tester at
+# the same time as the eighth and held back: scored once, on the final parser of session 5 (the eighth's, the
+# tenth round's rules merged): 238/251 (94.8%), 10 wrongly refused, 3 scored silently wrong, all one kind:
+# "the picks behind one of the picks" (every candidate anchor among the moved group) read as the others,
+# where the tester expects a refusal (itself). Not changed: the original cases (which must keep passing)
+# read "put all blocks to the left of one block" that way, so the label is disputed. Its misses stay strict
+# xfails (non-strict would hide a change).
+OUTSIDER9 = load_cases("parse_cases_outsider9.jsonl")
+OUTSIDER9_MISSES = {
+    27: "refused: two typos in one short sentence ('Lnie up the pnes': 'pnes' is 2 edits from 'pens')",
+    46: "DISPUTED, read as the others: 'the pens in a line in front of one of the pens', the tester expects a refusal (itself); the original cases read 'put all blocks to the left of one block' as the others",
+    102: "refused: 'headphones' is one object, so 'them' finds no plural phrase (a plural-form name)",
+    124: "DISPUTED, read as the others: 'the picks behind one of the picks', the tester expects a refusal (itself); see 46",
+    145: "refused: 'them' for 'the headphones', one object with a plural-form name",
+    158: "refused: 'but not the yellow one' after a pattern is read as a negated clause",
+    178: "refused: 'the flowers' as a category of the rose and the tulip (no flower category in the taxonomy)",
+    179: "refused: 'the flowers' as a category (see 178)",
+    205: "DISPUTED, read as the others: 'the vases in a line behind one of the vases', the tester expects a refusal (itself); see 46",
+    211: "refused: a trailing remark ('the colour order doesn't matter')",
+    214: "refused: 'the flowers' as a category (see 178)",
+    221: "refused: 'the flowers' as a category (see 178)",
+    222: "refused: 'the flowers' as a category (see 178)",
+}
+
+
+@pytest.mark.parametrize("case", marked(OUTSIDER9, "o9-", OUTSIDER9_MISSES))
+def test_ninth_outsider_case(case):
+    check_case(case, keyword=False)
+
+
 @pytest.mark.parametrize("case", marked(OUTSIDER8, "o8-", OUTSIDER8_MISSES) + marked(V10, "v10-", V10_MISSES))
 def test_eighth_outsider_case(case):
     check_case(case, keyword=False)

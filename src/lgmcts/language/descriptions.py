@@ -13,7 +13,7 @@ none of them can pick the wrong object:
   (:mod:`lgmcts.language.sizes`: the clearly largest or smallest by volume, else refused).
 * **Selecting words** (``selecting_words``: other sizes and states) may single some objects out, and the
   parser cannot see which: they are dropped only when the noun phrase names one object of the scene
-  and is singular ("the little stapler" with one stapler). Otherwise ("the big bowl" among two, "the
+  and is singular ("the dirty stapler" with one stapler). Otherwise ("the big bowl" among two, "the
   empty mugs") the instruction is refused, naming the candidates.
 * **Contrasts**: two different such words on phrases that share objects ("the plastic water bottle
   and the metal water bottle") are refused: the scene cannot tell them apart. Phrases a colour tells
@@ -32,7 +32,7 @@ gold coin") is never touched.
 >>> objs = tuple(SceneObject(i, n, c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
 ...              for i, (n, c) in enumerate([("mug", "red"), ("mug", "blue"), ("stapler", "black")]))
 >>> v = SceneVocabulary(Scene(Workspace(), objs))
->>> " ".join(drop_descriptions("put the tin mugs left of the little stapler".split(), v, []))
+>>> " ".join(drop_descriptions("put the tin mugs left of the dirty stapler".split(), v, []))
 'put the mugs left of the stapler'
 """
 
