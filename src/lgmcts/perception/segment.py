@@ -358,21 +358,28 @@ def segments_from_plateaus(labels: np.ndarray, tv: TopView, points: np.ndarray, 
     return out
 
 
+def _small_plateau_rings(labels: np.ndarray, sizes: np.ndarray):
+    """(label, window, ring) of each plateau of ``MIN_TOP_PLATEAU_CELLS`` to ``MIN_SEGMENT_CELLS``
+    cells: ``ring`` marks the cells up to two out from it within the window ``labels[window]``."""
+    kernel = np.ones((3, 3), np.uint8)
+    for i in np.flatnonzero((sizes >= MIN_TOP_PLATEAU_CELLS) & (sizes < MIN_SEGMENT_CELLS)):
+        if i == 0:
+            continue
+        mine = (labels == i).astype(np.uint8)
+        x, y, w, h = cv2.boundingRect(mine)
+        sl = (slice(max(0, y - 3), y + h + 3), slice(max(0, x - 3), x + w + 3))
+        m = mine[sl]
+        yield int(i), sl, (cv2.dilate(m, kernel, iterations=2) > 0) & (m == 0)
+
+
 def _tower_tops(labels: np.ndarray, tv: TopView) -> set[int]:
     """Plateaus of ``MIN_TOP_PLATEAU_CELLS`` to ``MIN_SEGMENT_CELLS`` cells higher than every
     plateau around them by more than ``HEIGHT_STEP_M``, one of which they stand in: the small top
     of a tower (a 10 mm square, 16 cells), not noise (noise is not a flat patch above its
     surroundings)."""
     sizes = np.bincount(labels.ravel())
-    small = [i for i in np.flatnonzero((sizes >= MIN_TOP_PLATEAU_CELLS) & (sizes < MIN_SEGMENT_CELLS)) if i > 0]
     out = set()
-    kernel = np.ones((3, 3), np.uint8)
-    for i in small:
-        mine = (labels == i).astype(np.uint8)
-        x, y, w, h = cv2.boundingRect(mine)
-        sl = (slice(max(0, y - 3), y + h + 3), slice(max(0, x - 3), x + w + 3))
-        m = mine[sl]
-        ring = (cv2.dilate(m, kernel, iterations=2) > 0) & (m == 0)
+    for i, sl, ring in _small_plateau_rings(labels, sizes):
         around = labels[sl][ring]
         around = around[around > 0]
         if len(around) < ring.sum() / 2:  # mostly empty around: not standing in anything
@@ -394,16 +401,8 @@ def _free_standing(labels: np.ndarray, unseen: np.ndarray | None = None) -> set[
     113 mm^2, 18 cells, whatever its distance from the camera), not noise (the table's noise is a
     quarter of ``MIN_OBJECT_HEIGHT_M``, and the specks of blended heights at an object's edge lie
     against that object), nor a piece of a larger object the rest of which the camera does not see."""
-    sizes = np.bincount(labels.ravel())
-    small = [i for i in np.flatnonzero((sizes >= MIN_TOP_PLATEAU_CELLS) & (sizes < MIN_SEGMENT_CELLS)) if i > 0]
     out = set()
-    kernel = np.ones((3, 3), np.uint8)
-    for i in small:
-        mine = (labels == i).astype(np.uint8)
-        x, y, w, h = cv2.boundingRect(mine)
-        sl = (slice(max(0, y - 3), y + h + 3), slice(max(0, x - 3), x + w + 3))
-        m = mine[sl]
-        ring = (cv2.dilate(m, kernel, iterations=2) > 0) & (m == 0)
+    for i, sl, ring in _small_plateau_rings(labels, np.bincount(labels.ravel())):
         taken = labels[sl][ring] > 0
         if unseen is not None:
             taken |= unseen[sl][ring]
