@@ -22,7 +22,8 @@ FAR_SPOTS = ((0.66, -0.32), (0.66, -0.16), (0.66, 0.0), (0.66, 0.16), (0.66, 0.3
              (0.58, 0.08), (0.58, 0.24))  # 0.72 to 0.80 m from the camera: 1.8 to 2.1 mm between samples
 
 
-def _stars_and_flowers(seed):
+def _far_scene(seed):
+    """Stars and flowers (36 to 46 mm, alternating) on ``FAR_SPOTS``, seeded."""
     rng = np.random.default_rng(seed)
     objs = []
     for k, (x, y) in enumerate(FAR_SPOTS):
@@ -30,7 +31,12 @@ def _stars_and_flowers(seed):
         objs.append(SceneObject(k, name, str(rng.choice(["red", "blue", "green", "yellow"])),
                                 kitting_shape(name, float(rng.uniform(0.036, 0.046))),
                                 Pose2D(x, y, float(rng.uniform(-math.pi, math.pi)))))
-    scene = Scene(Workspace(), tuple(objs))
+    return Scene(Workspace(), tuple(objs))
+
+
+def _stars_and_flowers(seed):
+    scene = _far_scene(seed)
+    objs = scene.objects
     res = perceive_frame(add_realistic_noise(render_frame(scene), seed=seed))
     pairs = {o.true_id: o.perceived_id for o in score_scene(scene, res.scene).objects}
     info = {p.object_id: p for p in res.objects}
@@ -131,14 +137,7 @@ def test_a_run_looks_again_at_a_star_in_doubt_before_planning_on_a_parse_that_wo
     from lgmcts.bench.methods import RunConfig, evaluate
     from lgmcts.language import parse
 
-    rng = np.random.default_rng(2)
-    objs = []
-    for k, (x, y) in enumerate(FAR_SPOTS):
-        name = ("star", "flower")[k % 2]
-        objs.append(SceneObject(k, name, str(rng.choice(["red", "blue", "green", "yellow"])),
-                                kitting_shape(name, float(rng.uniform(0.036, 0.046))),
-                                Pose2D(x, y, float(rng.uniform(-math.pi, math.pi)))))
-    scene = Scene(Workspace(), tuple(objs))
+    scene = _far_scene(2)
     text = "Put the stars in a line."
     task = replace(get_suite("elgr-v1").generate(0), index=2, scene=scene, instruction=text, target=scene,
                    goals=parse(text, scene).goals, meta={})
@@ -177,14 +176,7 @@ def test_lgmcts_run_warns_when_the_instruction_names_an_object_whose_name_is_in_
     from lgmcts.cli import main
     from lgmcts.perception.render import write_frame
 
-    rng = np.random.default_rng(2)
-    objs = []
-    for k, (x, y) in enumerate(FAR_SPOTS):
-        name = ("star", "flower")[k % 2]
-        objs.append(SceneObject(k, name, str(rng.choice(["red", "blue", "green", "yellow"])),
-                                kitting_shape(name, float(rng.uniform(0.036, 0.046))),
-                                Pose2D(x, y, float(rng.uniform(-math.pi, math.pi)))))
-    write_frame(add_realistic_noise(render_frame(Scene(Workspace(), tuple(objs))), seed=2), tmp_path / "cam")
+    write_frame(add_realistic_noise(render_frame(_far_scene(2)), seed=2), tmp_path / "cam")
     cam = tmp_path / "cam"
     base = ["run", "--rgb", str(cam / "rgb.png"), "--depth", str(cam / "depth.npy"), "--camera", str(cam / "camera.json")]
     assert main(base + ["Put the stars in a line.", "--max-iter", "300", "--json"]) in (0, 1)

@@ -12,7 +12,7 @@ fitted, and scored by intersection over union (IoU) with the observed region:
   ``OPEN_BOUNDARY`` of the boundary is where the view ends, the best are then moved, scaled
   and turned locally: the seen centroid and area are not the object's);
   the best gives the name ("star") and the object frame of that shape, and another outline
-  within ``OUTLINE_AMBIGUOUS_IOU`` of it is named in ``ambiguous``; between outlines that look
+  within ``outlines.OUTLINE_AMBIGUOUS_IOU`` of it is named in ``ambiguous``; between outlines that look
   alike through the camera (a star and a flower) :func:`lgmcts.perception.outlines.choose_outline`
   weighs the IoU gain about the midpoint measured between the two classes, not 0. When no outline fits,
   the observed outline itself, simplified (``cv2.approxPolyDP``; its largest piece if it crosses
@@ -64,7 +64,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from lgmcts.perception.outlines import OUTLINE_AMBIGUOUS_IOU, choose_outline  # noqa: F401
+from lgmcts.perception.outlines import choose_outline
 from lgmcts.scene.catalogue import KITTING, kitting_shape
 from lgmcts.physics.checks import yaw_period
 from lgmcts.scene.pose import Pose2D, wrap_angle

@@ -36,7 +36,6 @@ out and named in ``warnings``: perception never invents an object.
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 
