@@ -54,6 +54,10 @@ _PS_SIGN = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0, -1.0, 1.0])[:, None, None]
 _X_SIGN = np.array([1.0, -1.0, 1.0, -1.0])  # (u0, -u1, v0, -v1): e = sign p - sign side
 UV_CORNER = np.array([0, 2, 3, 1])  # the corners in (u side, v side) order (u0 v0, u0 v1, u1 v0, u1 v1) -> 0..3
 _CORNER_PS = np.concatenate([_CORNER_UV, _CORNER_UV + 4])  # (4, corner, 1): rows of e, then of d e / d theta
+_ZERO = np.zeros(())  # 0-d zero: cheaper in ufunc calls than a Python float
+_CORNER_MASK = np.zeros((2, 2, 4, 1))  # (u/v, side of that axis, corner, 1): d side / d e of each corner's gap
+_CORNER_MASK[0, CORNER_U, np.arange(4), 0] = [-1.0, 1.0, 1.0, -1.0]
+_CORNER_MASK[1, CORNER_V - 2, np.arange(4), 0] = [-1.0, -1.0, 1.0, 1.0]
 
 
 def frame(pts: np.ndarray) -> np.ndarray:
@@ -88,20 +92,24 @@ def scores(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None, *, min_s
     xt = x.T
     if p is None:
         p = rotate(frame(pts), xt[0])
+    n, k = p.shape[1], len(x)
     off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, rectangle); reductions over the centres
     np.subtract(p, xt[1::2, None], out=off[0])  # pu - u0, pv - v0
     np.subtract(xt[2::2, None], p, out=off[1])  # u1 - pu, v1 - pv
-    n = p.shape[1]
     d = np.minimum(off[0], off[1])  # (u/v, centre, rectangle): >= 0 inside the slab
-    inner = _MAX(np.maximum(np.minimum(d[0], d[1]), 0.0), axis=0)  # deepest centre inside the rectangle
-    np.minimum(d, 0.0, out=d)
+    inner = _MAX(np.minimum(d[0], d[1]), axis=0)  # deepest centre inside (< 0: none; the root below is >= 0)
+    np.minimum(d, _ZERO, out=d)
     d *= d
-    sq = np.empty((n + 4, len(x)))  # squared distances: each centre outside, then each corner's gap
+    sq = np.empty((n + 4, k))  # squared distances: each centre outside, then each corner's gap
     np.add(d[0], d[1], out=sq[:n])
     off *= off
-    _MIN(off[:, None, 0] + off[None, :, 1], axis=2, out=sq[n:].reshape(2, 2, len(x)))
-    short = np.maximum(min_side_m - (xt[2::2] - xt[1::2]), 0.0)  # u and v sides
-    return np.maximum(inner, np.sqrt(_MAX(sq, axis=0))) + SHORT_PENALTY * (short[0] + short[1])
+    _MIN(off[:, None, 0] + off[None, :, 1], axis=2, out=sq[n:].reshape(2, 2, k))
+    f = np.maximum(inner, np.sqrt(_MAX(sq, axis=0)))
+    short = min_side_m - (xt[2::2] - xt[1::2])  # u and v sides
+    if not _MAX(short, axis=None) <= 0.0:  # (NaN too)
+        np.maximum(short, _ZERO, out=short)
+        f += SHORT_PENALTY * (short[0] + short[1])
+    return f
 
 
 def term_rows(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None) -> np.ndarray:
@@ -111,26 +119,32 @@ def term_rows(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None) -> np
     n, n_starts = len(pts), len(x)
     if p is None:
         p = rotate(frame(pts), x[:, 0])
-    ps = p[_PS_AXIS] * _PS_SIGN  # (pu, -pu, pv, -pv) and d e / d theta (pv, -pv, -pu, pu)
-    ps[:4] -= (x[:, 1:] * _X_SIGN).T[:, None]  # u1 - pu as (-pu) - (-u1): the same rounding
+    xt = x.T
+    ps = np.empty((8, n, n_starts))  # e (pu - u0, u1 - pu, pv - v0, v1 - pv), then d e / d theta (pv, -pv, -pu, pu)
+    np.subtract(p, xt[1::2, None], out=ps[0:4:2])
+    np.subtract(xt[2::2, None], p, out=ps[1:4:2])  # as (-pu) - (-u1): the same rounding
+    ps[4:8:3] = p[::-1]
+    np.negative(p[::-1], out=ps[5:7])
     e, de = ps[:4], ps[4:]  # (side, centre, start)
-    bt = np.zeros((7, n + 4, n_starts))  # (f / gradient / -1, term, start)
+    bt = np.empty((7, n + 4, n_starts))  # (f / gradient / -1, term, start)
     # a centre inside: its nearest side; outside: hypot of the offsets below zero
-    neg = np.minimum(e, 0.0)
-    out = np.sqrt(_SUM(neg * neg, axis=0), out=bt[0, :n])
+    neg = np.minimum(e, _ZERO)
+    sq = neg * neg
+    out = np.sqrt(_SUM(sq, axis=0), out=bt[0, :n])
     inside = out == 0.0
-    w_pts = np.where(inside, _SIDES == e.argmin(axis=0), neg / np.where(inside, 1.0, out))  # d f / d e
+    w_pts = np.divide(neg, out, out=sq, where=~inside)  # d f / d e outside ...
+    np.equal(_SIDES, e.argmin(axis=0), out=w_pts, where=inside)  # ... and inside: the nearest side
     np.copyto(out, _MIN(e, axis=0), where=inside)  # the term of a centre inside: its nearest side
     _SUM(w_pts * de, axis=0, out=bt[1, :n])
     np.multiply(w_pts, _SIDE_SIGN, out=bt[2:6, :n])
     # each corner's nearest centre; the corner gap is hypot of its two offsets there
     sq = e * e
-    j = (sq[:2, None] + sq[None, 2:]).reshape(4, n, n_starts).argmin(axis=1)[UV_CORNER]  # (corner, S)
+    j = (sq[:2, None] + sq[None, 2:]).reshape(4, n, n_starts).argmin(axis=1).take(UV_CORNER, axis=0)  # (corner, S)
     g = ps[_CORNER_PS, j, _arange(n_starts)]  # (u/v offset, u/v d/dtheta, corner, S) of its nearest centre
     gap = np.hypot(g[0], g[1], out=bt[0, n:])
     np.divide(g[:2], gap, out=g[:2], where=gap > 0.0)  # d gap / d (e_u, e_v) (0 at a gap of 0)
     _SUM(g[:2] * g[2:], axis=0, out=bt[1, n:])
-    bt[_CORNER_COL, _CORNER_ROW] = (g[:2] * _CORNER_SIGN).reshape(8, n_starts)  # the corners' sides
+    np.multiply(g[:2, None], _CORNER_MASK, out=bt[2:6, n:].reshape(2, 2, 4, n_starts))  # the corners' own sides
     bt[6] = -1.0
     return bt.transpose(2, 1, 0)
 
@@ -232,61 +246,51 @@ def polish(starts: np.ndarray, f: np.ndarray, pts: np.ndarray, tol_m: float,
     than ``NEWTON_GIVE_UP_M`` allows at this iteration, or further above it than
     ``NEWTON_STALL_RATIO`` times its last gain times the iterations left. Deterministic.
     ``p``: the centres in the starts' frames (as for :func:`scores`), and ``q``: ``frame(pts)``, if the caller has them."""
-    x, f = np.array(starts, dtype=float), np.array(f, dtype=float)
+    x = np.array(starts, dtype=float)
+    fl = np.asarray(f, dtype=float).tolist()  # the few starts' bookkeeping in Python: cheaper than numpy calls
     if q is None:
         q = frame(pts)
     p = rotate(q, x[:, 0]) if p is None else p  # (u/v, centre, start): moves with its start
     per = len(NEWTON_ACTIVE) * len(NEWTON_DAMPING)
-    alive = np.ones(len(x), dtype=bool)
-    every = True  # all starts alive: no gathers
-    best = float(_MIN(f))
+    idx = list(range(len(x)))  # the starts still moving
+    best = min(fl)
     for it in range(NEWTON_ITERATIONS):
         if best <= tol_m or best > tol_m + NEWTON_GIVE_UP_M[it]:
             break
         if it == NEWTON_PRUNE_AT:  # the later iterations refine only the best starts
-            keep = f.argsort(kind="stable")[:NEWTON_KEEP]
-            x, f, alive, p = x[keep], f[keep], alive[keep], p[:, :, keep]
-            every = bool(alive.all())
-        if every:
-            idx = _arange(len(x))
-            xi, pi, fi = x, p, f
-        else:
-            idx = alive.nonzero()[0]
-            if not len(idx):
-                break
-            xi, pi, fi = x[idx], p[:, :, idx], f[idx]
+            keep = sorted(range(len(fl)), key=fl.__getitem__)[:NEWTON_KEEP]  # a stable argsort
+            x, p = x.take(keep, axis=0), p.take(keep, axis=2)
+            idx = [r for r, i in enumerate(keep) if i in idx]
+            fl = [fl[i] for i in keep]
+        if not idx:
+            break
+        every = len(idx) == len(fl)
+        xi, pi = (x, p) if every else (x.take(idx, axis=0), p.take(idx, axis=2))
         cand = newton_steps(xi, pts, pi, min_side_m=min_side_m)
         pc = rotate(q, cand[:, 0])
         fc = scores(cand, pts, pc, min_side_m=min_side_m).reshape(len(idx), per)
-        k = fc.argmin(axis=1)
-        rows = _arange(len(idx))
-        fk = fc[rows, k]
-        fkl = fk.tolist()  # (the few starts' bookkeeping in Python: cheaper than numpy calls)
-        if any(v != v for v in fkl):  # argmin takes a NaN (a degenerate step): never take one
-            fc[np.isnan(fc)] = np.inf
-            k = fc.argmin(axis=1)
-            fk = fc[rows, k]
-            fkl = fk.tolist()
-        moves = [a < b for a, b in zip(fkl, fi.tolist())]
-        if all(moves):
-            col = rows * per + k
-            if every:  # every start moves: the winners are the new arrays
-                x, p, f = cand[col], pc[:, :, col], fk
-            else:
-                x[idx], p[:, :, idx], f[idx] = cand[col], pc[:, :, col], fk
-        elif any(moves):
-            better = np.array(moves)
-            moved, col = idx[better], (rows * per + k)[better]
-            x[moved] = cand[col]
-            p[:, :, moved] = pc[:, :, col]
-            f[moved] = fk[better]
-            alive[idx[~better]] = False
-            every = False
-        else:
+        k = fc.argmin(axis=1).tolist()
+        rows = fc.tolist()
+        fk = [row[c] for row, c in zip(rows, k)]
+        if any(v != v for v in fk):  # argmin takes a NaN (a degenerate step): never take one
+            rows = [[math.inf if v != v else v for v in row] for row in rows]
+            k = [row.index(min(row)) for row in rows]
+            fk = [row[c] for row, c in zip(rows, k)]
+        moved = [(s, r * per + c, v) for r, (s, c, v) in enumerate(zip(idx, k, fk)) if v < fl[s]]
+        if not moved:
             break
-        low = float(_MIN(f))
+        col = [m[1] for m in moved]
+        if len(moved) == len(fl):  # every start moves: the winners are the new arrays
+            x, p = cand.take(col, axis=0), pc.take(col, axis=2)
+        else:
+            to = [m[0] for m in moved]
+            x[to], p[:, :, to] = cand.take(col, axis=0), pc.take(col, axis=2)
+        for s, _, v in moved:
+            fl[s] = v
+        idx = [m[0] for m in moved]
+        low = min(fl)
         gain, best = best - low, low
         if best - tol_m > NEWTON_STALL_RATIO * gain * (NEWTON_ITERATIONS - 1 - it):
             break  # at this pace the iterations left cannot reach the tolerance
-    i = int(f.argmin())
-    return float(f[i]), x[i].copy()
+    i = fl.index(min(fl))
+    return fl[i], x[i].copy()
