@@ -58,6 +58,7 @@ _SCAN_KEEP = 4  # orientations of the scan that start the polish
 _BOX_KEEP = 2  # best bounding boxes that also start the polish
 _BOUND_COS = np.cos(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))  # the lower bound's orientations
 _BOUND_SIN = np.sin(np.arange(_BOUND_ANGLES) * (math.pi / 2.0 / _BOUND_ANGLES))
+_NEAR_COARSE = np.arange(1 - _BOUND_COARSE, _BOUND_COARSE)  # the full bound's orientations round a coarse one
 _MIN, _MAX, _SUM = np.minimum.reduce, np.maximum.reduce, np.add.reduce  # without the Python wrappers of min/max/sum
 _CORNER_U, _CORNER_V = rp.CORNER_U, rp.CORNER_V
 _CORNER_U_COL, _CORNER_V_COL = _CORNER_U[:, None], _CORNER_V[:, None]
@@ -250,15 +251,23 @@ def _bound_and_radius(pts: np.ndarray, centre: np.ndarray | None, step: int) -> 
     if step != 1:
         h *= step
     centred = pts - (_mean(pts) if centre is None else centre)  # centre: the mean (of all centres)
-    p = (q := rp.frame(centred))[0] * _BOUND_COS[::step] + q[1] * _BOUND_SIN[::step]  # (u/v, centre, A)
+    worst = _bound_terms(rp.frame(centred), _BOUND_COS[::step], _BOUND_SIN[::step])
+    radius = math.sqrt(float(_MAX(_SUM(centred * centred, axis=1))))
+    return float(0.5 * _MIN(worst) - radius * h / 2.0), radius
+
+
+def _bound_terms(q: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
+    """Twice the bound of :func:`_lower_bound` at each orientation ``(cos, sin)`` (A,), before its
+    correction: the deeper of the deepest centre and the worst box corner (A,); ``q``: the
+    centres (about ``centre``) as :func:`~lgmcts.patterns.rectangle_polish.frame` lays them out."""
+    p = q[0] * cos + q[1] * sin  # (u/v, centre, A)
     off = np.empty((2,) + p.shape)  # (lo/hi, u/v, centre, A): depths below the box's sides
     np.subtract(p, _MIN(p, axis=1, keepdims=True), out=off[0])
     np.subtract(_MAX(p, axis=1, keepdims=True), p, out=off[1])
     d = np.minimum(off[0], off[1])  # (u/v, centre, A)
     depth = _MAX(np.minimum(d[0], d[1]), axis=0)
     corner = _MAX(_MIN(np.maximum(off[:, None, 0], off[None, :, 1]), axis=2).reshape(4, p.shape[2]), axis=0)
-    radius = math.sqrt(float(_MAX(_SUM(centred * centred, axis=1))))
-    return float(0.5 * _MIN(np.maximum(depth, corner)) - radius * h / 2.0), radius
+    return np.maximum(depth, corner)
 
 
 def _bound_exceeds(pts: np.ndarray, centre: np.ndarray, tol_m: float) -> bool:
@@ -268,10 +277,22 @@ def _bound_exceeds(pts: np.ndarray, centre: np.ndarray, tol_m: float) -> bool:
     full bound's orientations include those, so its smallest per-orientation bound is no larger,
     and its correction is smaller by ``(_BOUND_COARSE - 1) R h / 2``: when the coarse bound plus
     that (and a rounding margin) is within ``tol_m``, so is the full bound, and the answer is no.
+    Otherwise the full bound's orientations next to the coarse bound's smallest come next (a
+    fiftieth of the work): the full bound is the smallest over its orientations, each computed
+    as there, and the bound is monotone in it, so one of them within ``tol_m`` also says no.
+    Only then the full bound.
     """
-    coarse, radius = _bound_and_radius(pts, centre, _BOUND_COARSE)
-    slack = (_BOUND_COARSE - 1) * radius * (math.pi / 2.0 / _BOUND_ANGLES) / 2.0
-    if coarse + slack + _BOUND_ROUNDING_M <= tol_m:
+    centred = pts - centre
+    q = rp.frame(centred)
+    coarse = _bound_terms(q, _BOUND_COS[::_BOUND_COARSE], _BOUND_SIN[::_BOUND_COARSE])
+    radius = math.sqrt(float(_MAX(_SUM(centred * centred, axis=1))))
+    h = math.pi / 2.0 / _BOUND_ANGLES
+    if float(0.5 * _MIN(coarse) - radius * (h * _BOUND_COARSE) / 2.0) + (_BOUND_COARSE - 1) * radius * h / 2.0 \
+            + _BOUND_ROUNDING_M <= tol_m:
+        return False
+    near = _NEAR_COARSE + int(coarse.argmin()) * _BOUND_COARSE  # (mod _BOUND_ANGLES: any full orientations will do)
+    if float(0.5 * _MIN(_bound_terms(q, _BOUND_COS.take(near, mode="wrap"), _BOUND_SIN.take(near, mode="wrap")))
+             - radius * h / 2.0) <= tol_m:
         return False
     return _lower_bound(pts, centre) > tol_m
 
