@@ -152,19 +152,22 @@ class RectangleFit:
 def _measure(params: np.ndarray, pts: np.ndarray):
     """Boundary distance of each centre (n,), each corner's gap to its nearest centre (4,), that
     centre's index (4,) and the corners in the frame of ``params = (theta, u0, u1, v0, v1)``."""
-    theta, u0, u1, v0, v1 = params
+    theta, u0, u1, v0, v1 = (float(v) for v in params)
     c, s = math.cos(theta), math.sin(theta)
-    pu = pts[:, 0] * c + pts[:, 1] * s
-    pv = -pts[:, 0] * s + pts[:, 1] * c
-    out_u = np.maximum(np.maximum(u0 - pu, pu - u1), 0.0)
-    out_v = np.maximum(np.maximum(v0 - pv, pv - v1), 0.0)
-    inside = (out_u == 0.0) & (out_v == 0.0)
-    d_in = np.minimum(np.minimum(pu - u0, u1 - pu), np.minimum(pv - v0, v1 - pv))
-    boundary = np.where(inside, d_in, np.hypot(out_u, out_v))
-    cu = np.array([u0, u1, u1, u0])
-    cv = np.array([v0, v0, v1, v1])
-    d = np.hypot(pu[None, :] - cu[:, None], pv[None, :] - cv[:, None])  # (4, n)
-    return boundary, d.min(axis=1), d.argmin(axis=1), cu, cv
+    x, y = pts[:, 0], pts[:, 1]
+    p = np.empty((2, len(pts)))  # (pu, pv)
+    np.add(x * c, y * s, out=p[0])
+    np.add(-x * s, y * c, out=p[1])
+    sides = np.array([[[u0], [v0]], [[u1], [v1]]])
+    ab = np.empty((2, 2, len(pts)))  # (pu - u0, pv - v0), (u1 - pu, v1 - pv): depths below the sides
+    np.subtract(p, sides[0], out=ab[0])
+    np.subtract(sides[1], p, out=ab[1])
+    m = np.minimum(ab[0], ab[1])  # (u/v, centre): below the nearer side of each axis, < 0 outside its slab
+    d_in = np.minimum(m[0], m[1])
+    out = np.minimum(m, 0.0)  # minus the offsets outside (hypot takes either sign)
+    boundary = np.where(d_in >= 0.0, d_in, np.hypot(out[0], out[1]))
+    d = np.hypot(ab[_CORNER_U, 0], ab[_CORNER_V - 2, 1])  # (4, n): each corner's offsets (up to sign)
+    return boundary, _MIN(d, axis=1), d.argmin(axis=1), sides[_CORNER_U, 0, 0], sides[_CORNER_V - 2, 1, 0]
 
 
 def _boxes_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -205,7 +208,7 @@ def _candidate_angles(pts: np.ndarray) -> np.ndarray:
     """Orientations (rad, in [0, pi/2)) worth a bounding box: every pair of distinct centres,
     the principal axis, and 0; sorted, duplicates (to 1e-12) removed."""
     i, j = _pairs(len(pts))
-    d = pts[j] - pts[i]
+    d = pts.take(j, axis=0) - pts.take(i, axis=0)
     d = d[_SUM(d * d, axis=1) > 1e-12]
     a = np.empty(len(d) + 2)  # the pairs, the principal axis (or a second 0) and 0
     np.remainder(np.arctan2(d[:, 1], d[:, 0], out=a[:-2]), math.pi / 2.0, out=a[:-2])
@@ -395,12 +398,12 @@ def check_rectangle(goal: Goal, scene: Scene, tol_m: float = RECT_TOL_M) -> Chec
         return CheckResult(False, f"a rectangle needs at least 4 objects, the goal has {len(pts)}", {})
     fit = fit_rectangle(pts, tol_m)
     metrics = {"score_m": fit.score, "sides_m": list(fit.sides), "angle_rad": fit.angle,
-               "max_boundary_m": float(fit.boundary.max()), "max_corner_gap_m": float(fit.corner_gaps.max())}
+               "max_boundary_m": float(_MAX(fit.boundary)), "max_corner_gap_m": float(_MAX(fit.corner_gaps))}
     if min(fit.sides) < RECT_MIN_SIDE_M - 1e-9:
         return CheckResult(False, f"the centres span only {min(fit.sides):.4f} m across; a rectangle needs sides "
                                   f"of at least {RECT_MIN_SIDE_M:.3f} m", metrics)
-    worst = int(np.argmax(fit.boundary))
-    corner = int(np.argmax(fit.corner_gaps))
+    worst = int(fit.boundary.argmax())
+    corner = int(fit.corner_gaps.argmax())
     if fit.boundary[worst] > tol_m and fit.boundary[worst] >= fit.corner_gaps[corner]:
         return CheckResult(False, f"object {goal.objects[worst]} is {fit.boundary[worst]:.4f} m from the boundary "
                                   f"of the best-fitting rectangle (tolerance {tol_m:.3f} m)", metrics)

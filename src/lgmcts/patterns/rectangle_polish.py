@@ -227,9 +227,9 @@ def newton_steps(x: np.ndarray, pts: np.ndarray, p: np.ndarray | None = None, *,
     cand = (x[:, None, None, :] - y[:, :, None, :] * _DAMPING).reshape(-1, 5)
     # the linear model knows nothing of min_side_m: a side stepped below it is widened
     # about its middle (the score would charge SHORT_PENALTY per metre short)
-    short = min_side_m - (cand[:, 2::2] - cand[:, 1::2])  # (N, 2): u, v
-    if _MAX(short, axis=None) > 0.0:
-        short = np.maximum(short, 0.0) * 0.5
+    width = cand[:, 2::2] - cand[:, 1::2]  # (N, 2): u, v
+    if float(_MIN(width.ravel())) < min_side_m:  # (a NaN: no widening, as no width is below it)
+        short = np.maximum(min_side_m - width, 0.0) * 0.5
         cand[:, 1::2] -= short
         cand[:, 2::2] += short
     return cand
