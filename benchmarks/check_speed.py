@@ -1,14 +1,17 @@
 """Success-check speed: every pattern's check on starts, targets and near misses of benchmark tasks.
 
-Run: ``.venv/bin/python benchmarks/check_speed.py [--tasks N] [--near K] [--hard M] [--json FILE]``.
+Run: ``.venv/bin/python benchmarks/check_speed.py [--tasks N] [--near K] [--hard M] [--clock C] [--json FILE]``.
 
 Scenes: for ``N`` tasks of each suite (elgr-v1 and structformer-v1, spread over the suite),
 the start, the ground-truth target and ``K`` near misses of the target (one member of one goal
 moved 1-4 cm in a random direction); plus ``N`` rectangle starts with two members stacked (one
 centre shared, as on a start with a stack), the case that used to take ~0.45 s. Each check is
-timed ``--repeat`` times in CPU time (``time.process_time``) and the fastest run kept (wall
-time on a shared machine mostly measures the other processes). Prints, per pattern, the number of checks, the median, p99 and max time (ms), the
-number over 1 ms, and the share that pass.
+timed ``--repeat`` times and the fastest run kept, in the clock of ``--clock``: ``thread`` (CPU
+time of this thread, ``time.thread_time``; the default: on a shared machine wall time mostly
+measures the other processes), ``process`` (``time.process_time``, the clock before) or ``wall``
+(``time.perf_counter``); the other two clocks' figures of the same runs are printed below (each
+run is timed in all three). Prints, per pattern, the number of checks, the median, p99 and max
+time (ms), the number over 1 ms, and the share that pass.
 
 ``--hard M`` times the hard point sets instead: the 360 stored cases of
 tests/data/rectangle_fit_old_verdicts.json (near misses of the old fit, the ones that used to run
@@ -130,14 +133,21 @@ def hard_cases(n_sets: int):
             yield Goal(pattern, tuple(range(len(pts)))), scene, kind
 
 
-def time_check(goal: Goal, scene: Scene, repeat: int) -> tuple[float, bool]:
+CLOCKS = {"thread": time.thread_time, "process": time.process_time, "wall": time.perf_counter}
+
+
+def time_check(goal: Goal, scene: Scene, repeat: int) -> tuple[dict[str, float], bool]:
+    """The fastest of ``repeat`` runs of the goal's check in each of :data:`CLOCKS` (ms), and its verdict."""
     spec = get_pattern(goal.pattern)
-    best, ok = math.inf, False
+    best, ok = dict.fromkeys(CLOCKS, math.inf), False
+    thread, process, wall = time.thread_time, time.process_time, time.perf_counter
     for _ in range(repeat):
-        t0 = time.process_time()
+        w0, p0, t0 = wall(), process(), thread()
         ok = spec.check(goal, scene).ok
-        best = min(best, time.process_time() - t0)
-    return best * 1e3, ok
+        t1, p1, w1 = thread(), process(), wall()
+        for name, dt in (("thread", t1 - t0), ("process", p1 - p0), ("wall", w1 - w0)):
+            best[name] = min(best[name], dt)
+    return {name: v * 1e3 for name, v in best.items()}, ok
 
 
 def main() -> None:
@@ -147,28 +157,43 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3, help="timed runs per check; the fastest counts (default 3)")
     ap.add_argument("--hard", type=int, metavar="M", default=0,
                     help="time the stored rectangle cases and M constructed hard sets instead (e.g. 800)")
+    ap.add_argument("--clock", choices=sorted(CLOCKS), default="thread",
+                    help="the clock of the table (default thread: this thread's CPU time)")
     ap.add_argument("--json", metavar="FILE", help="also write one JSON line per pattern here")
     args = ap.parse_args()
     rows: dict[str, list[tuple[float, bool, str]]] = {}
+    others: dict[str, dict[str, list[float]]] = {}
     slowest: list[tuple[float, str, str]] = []
     if args.hard:
         cases = list(hard_cases(args.hard))
     else:
         cases = list(task_cases(args.tasks, args.near)) + list(stacked_rectangle_starts(args.tasks))
     for goal, scene, kind in cases:
-        ms, ok = time_check(goal, scene, args.repeat)
+        times, ok = time_check(goal, scene, args.repeat)
+        ms = times[args.clock]
         rows.setdefault(goal.pattern, []).append((ms, ok, kind))
+        for name, v in times.items():
+            others.setdefault(goal.pattern, {}).setdefault(name, []).append(v)
         slowest.append((ms, goal.pattern, kind))
     out = []
+    print(f"clock: {args.clock}")
     print(f"{'pattern':10s} {'checks':>6s} {'med ms':>7s} {'p99 ms':>7s} {'max ms':>7s} {'>1 ms':>5s} {'pass':>5s}")
     for pattern, vals in sorted(rows.items()):
         t = np.array([v[0] for v in vals])
         r = {"pattern": pattern, "checks": len(vals), "median_ms": float(np.median(t)),
              "p99_ms": float(np.percentile(t, 99)), "max_ms": float(t.max()), "over_1ms": int((t > 1.0).sum()),
-             "pass_share": float(np.mean([v[1] for v in vals]))}
+             "pass_share": float(np.mean([v[1] for v in vals])), "clock": args.clock}
+        for name, v in others[pattern].items():
+            if name != args.clock:
+                r[f"{name}_p99_ms"], r[f"{name}_max_ms"] = float(np.percentile(v, 99)), float(np.max(v))
+                r[f"{name}_over_1ms"] = int((np.array(v) > 1.0).sum())
         out.append(r)
         print(f"{pattern:10s} {r['checks']:6d} {r['median_ms']:7.3f} {r['p99_ms']:7.3f} {r['max_ms']:7.3f} "
               f"{r['over_1ms']:5d} {r['pass_share']:5.0%}")
+    for r in out:
+        print(f"{r['pattern']:10s} " + ", ".join(
+            f"{name} p99 {r[f'{name}_p99_ms']:.3f} max {r[f'{name}_max_ms']:.3f} >1 ms {r[f'{name}_over_1ms']}"
+            for name in CLOCKS if name != args.clock))
     print("slowest:", ", ".join(f"{p} {k} {ms:.2f} ms" for ms, p, k in sorted(slowest, reverse=True)[:5]))
     if args.json:
         write_atomic(args.json, "".join(json.dumps(r) + "\n" for r in out))

@@ -307,7 +307,7 @@ def _offsets_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarr
     centres of frame ``q`` (:func:`~lgmcts.patterns.rectangle_polish.frame`) at those angles (2, n, A)."""
     p = rp.rotate(q, thetas)  # (u/v, centre, A)
     pu = p[0]
-    vals = p[_AXIS_OF_SIDE]  # (side, centre, A)
+    vals = p.take(_AXIS_OF_SIDE, axis=0)  # (side, centre, A)
     lo, hi = _MIN(p, axis=1), _MAX(p, axis=1)
     off = np.empty((4, 1, len(thetas)))  # (side, 1, A): u0 u1 v0 v1
     off[0::2, 0], off[1::2, 0] = lo, hi
@@ -317,7 +317,7 @@ def _offsets_at(thetas: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarr
         member = dist == _MIN(dist, axis=0, keepdims=True)
         # (corner, A): the centre nearest to each corner (squared offsets from its u side plus its v side)
         sq = dist * dist
-        near = (sq[:2, None] + sq[None, 2:]).reshape(4, len(pu), len(thetas)).argmin(axis=1)[rp.UV_CORNER]
+        near = (sq[:2, None] + sq[None, 2:]).reshape(4, len(pu), len(thetas)).argmin(axis=1).take(rp.UV_CORNER, axis=0)
         member[_CORNER_U_COL, near, cols] = True
         member[_CORNER_V_COL, near, cols] = True
         off = 0.5 * (_MAX(np.where(member, vals, -np.inf), axis=1, keepdims=True)
@@ -344,7 +344,8 @@ def _refine(boxes: np.ndarray, order: np.ndarray, pts: np.ndarray, tol_m: float,
     f = rp.scores(x, pts, p, min_side_m=RECT_MIN_SIDE_M)  # the kept boxes and the scan in one batch
     top = len(kept) + f[len(kept):].argsort(kind="stable")[:_SCAN_KEEP]
     starts = np.concatenate((_KEPT[:len(kept)], top))
-    return rp.polish(x[starts], f[starts], pts, tol_m, p[:, :, starts], min_side_m=RECT_MIN_SIDE_M, q=q)
+    return rp.polish(x.take(starts, axis=0), f.take(starts), pts, tol_m, p.take(starts, axis=2),
+                     min_side_m=RECT_MIN_SIDE_M, q=q)
 
 
 def _distinct(pts: np.ndarray) -> np.ndarray:
