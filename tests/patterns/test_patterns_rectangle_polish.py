@@ -212,3 +212,61 @@ def test_skipping_the_bound_below_twice_the_tolerance_changes_no_fit(monkeypatch
         want = rect_mod.fit_rectangle(pts)
         assert want.score == fit.score and np.array_equal(want.corners, fit.corners)
     assert sum(asked) > 5  # the bound did decide some fits (above twice the tolerance)
+
+
+def test_the_measure_of_a_fit_is_the_plain_terms():
+    # rect_mod._measure (the returned fit's distances) against the per-centre loop: centres inside,
+    # outside, on a side (the bounding boxes), repeated; rectangles inverted (u1 < u0) too
+    rng = np.random.default_rng(27)
+    for _ in range(300):
+        pts, x = random_case(rng, int(rng.integers(1, 13)), 3)
+        x[2] = x[2, [0, 2, 1, 4, 3]]  # sides swapped: an inverted rectangle
+        for params in x:
+            boundary, gaps, nearest, cu, cv = rect_mod._measure(params, pts)
+            want = plain_terms(params, pts)
+            assert np.allclose(boundary, want[:len(pts)], rtol=0, atol=1e-12)
+            assert np.allclose(gaps, want[len(pts):], rtol=0, atol=1e-12)
+            uv = rp.rotate(rp.frame(pts), np.array([params[0]]))[:, :, 0]
+            corner_gaps = np.hypot(uv[0][None] - cu[:, None], uv[1][None] - cv[:, None])
+            assert np.array_equal(cu, params[[1, 2, 2, 1]]) and np.array_equal(cv, params[[3, 3, 4, 4]])
+            assert np.allclose(corner_gaps[np.arange(4), nearest], gaps, rtol=0, atol=1e-12)  # its nearest centre
+
+
+def test_the_scores_are_the_largest_term_plus_the_shortfall_penalty():
+    # the penalty is added only when a side is short: rectangles with none, one or both sides short
+    rng = np.random.default_rng(28)
+    seen = set()
+    for _ in range(300):
+        pts, x = random_case(rng, int(rng.integers(1, 13)), 6)
+        width = rng.uniform(0.0, 2.0 * RECT_MIN_SIDE_M, (len(x), 2)) * (rng.uniform(size=(len(x), 2)) < 0.3)
+        short = width > 0.0
+        x[:, 2::2] = np.where(short, x[:, 1::2] + width, x[:, 2::2])
+        want = [plain_terms(r, pts).max() + rp.SHORT_PENALTY * np.maximum(RECT_MIN_SIDE_M - (r[2::2] - r[1::2]), 0.0).sum()
+                for r in x]
+        got = rp.scores(x, pts, min_side_m=RECT_MIN_SIDE_M)
+        assert np.allclose(got, want, rtol=0, atol=1e-12)
+        seen.add(bool((x[:, 2::2] - x[:, 1::2] < RECT_MIN_SIDE_M).any()))
+    assert seen == {True, False}  # batches with and without a short side
+
+
+def test_the_bound_near_the_coarse_minimum_answers_as_the_full_bound(monkeypatch):
+    # _bound_exceeds asks the full orientations round the coarse bound's smallest before the full
+    # bound: every answer is the full bound's, and some are given without it
+    rng = np.random.default_rng(29)
+    sets = [np.array(c["points"]) for c in STORED["cases"][:120]]
+    sets += [rng.uniform(-0.2, 0.2, (int(rng.integers(3, 13)), 2)) for _ in range(60)]
+    full_asked = []
+    real = rect_mod._lower_bound
+    monkeypatch.setattr(rect_mod, "_lower_bound", lambda *a: full_asked.append(1) or real(*a))
+    early = 0
+    for pts in sets:
+        centre = pts.mean(axis=0)
+        full = real(pts, centre)
+        coarse, radius = rect_mod._bound_and_radius(pts, centre, rect_mod._BOUND_COARSE)
+        slack = (rect_mod._BOUND_COARSE - 1) * radius * (math.pi / 2.0 / rect_mod._BOUND_ANGLES) / 2.0
+        for tol_m in (full - 1e-9, full, full + 1e-9, full + 1e-5, full - 1e-5):
+            before = len(full_asked)
+            assert rect_mod._bound_exceeds(pts, centre, tol_m) is bool(full > tol_m), (full, tol_m)
+            # not settled by the coarse bound, and yet no full bound: the neighbourhood said no
+            early += coarse + slack + rect_mod._BOUND_ROUNDING_M > tol_m and len(full_asked) == before
+    assert early > 50
