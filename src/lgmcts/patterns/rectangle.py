@@ -290,8 +290,8 @@ def _bound_exceeds(pts: np.ndarray, centre: np.ndarray, tol_m: float) -> bool:
     coarse = _bound_terms(q, _BOUND_COS[::_BOUND_COARSE], _BOUND_SIN[::_BOUND_COARSE])
     radius = math.sqrt(float(_MAX(_SUM(centred * centred, axis=1))))
     h = math.pi / 2.0 / _BOUND_ANGLES
-    if float(0.5 * _MIN(coarse) - radius * (h * _BOUND_COARSE) / 2.0) + (_BOUND_COARSE - 1) * radius * h / 2.0 \
-            + _BOUND_ROUNDING_M <= tol_m:
+    coarse_bound = float(0.5 * _MIN(coarse) - radius * (h * _BOUND_COARSE) / 2.0)  # as _bound_and_radius's
+    if coarse_bound + (_BOUND_COARSE - 1) * radius * h / 2.0 + _BOUND_ROUNDING_M <= tol_m:
         return False
     near = _NEAR_COARSE + int(coarse.argmin()) * _BOUND_COARSE  # (mod _BOUND_ANGLES: any full orientations will do)
     if float(0.5 * _MIN(_bound_terms(q, _BOUND_COS.take(near, mode="wrap"), _BOUND_SIN.take(near, mode="wrap")))
