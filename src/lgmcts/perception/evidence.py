@@ -19,6 +19,16 @@ footprint, never pixel counts, which fall with distance from the camera):
   such segments that are both rims of the same higher one are pieces of one rim, and a small
   rim piece (``Segment.rim_only``) joins whatever its colour (its few cells blend with the wall
   below them).
+* **Wall bands** (:func:`wall_band`): a segment whose top spreads over centimetres of height and
+  that hugs a higher one is that one's side wall, seen in its own colour (in shade): left out.
+* **Overlapping at one level** (:func:`overlapping_pairs`): two segments at one level and of a near
+  colour whose fitted footprints overlap by more than ``OVERLAP_JOIN_M2`` (more than a fit error:
+  ``perceive`` pushes smaller overlaps apart) cannot both be solids there. When their union fits
+  one shape about as well as the worse of the two (``OVERLAP_JOIN_MIN_IOU``,
+  ``OVERLAP_JOIN_IOU_SLACK``) they are one object (a far knife cut across by noisy colour edges
+  into a 125 mm and a 100 mm piece); otherwise both stay and the overlap is warned about. Footprints
+  that mostly coincide (IoU ``SAME_PLACE_IOU``) are candidates whatever their colours (the two
+  sides of a bowl's rim under a bowl on it, one in shade, named orange and brown).
 
 >>> from lgmcts.perception.fit import FootprintFit
 >>> from lgmcts.scene.pose import Pose2D
@@ -44,7 +54,12 @@ MIN_OBJECT_WIDTH_M = 0.003  # narrower footprints are wall bands or slivers (a t
 MIN_OBJECT_AREA_M2 = 12e-6  # smaller footprints (a 4 mm disc) are too little evidence of an object
 INSIDE_SHARE = 0.6  # of a segment's region inside another's footprint at its level: a piece of it
 SAME_LEVEL_IOU_LOSS = 0.05  # a whole refitted with its piece keeps the refit unless it fits this much worse
+OVERLAP_JOIN_M2 = 60e-6  # fitted footprints at one level overlapping more than this (past fit error) ...
+OVERLAP_JOIN_MIN_IOU = 0.85  # ... are one object when their union fits this well ...
+OVERLAP_JOIN_IOU_SLACK = 0.02  # ... and at most this much worse than the worse of the two
+SAME_PLACE_IOU = 0.5  # footprints at one level overlapping this much (IoU) are candidates whatever their colours
 FLAT_TOP_SPREAD_M = 0.005  # interquartile range of a flat top's cell heights: <= 2.5 mm on rims (dev), 13 mm on a wall band
+WALL_BAND_SPREAD_M = 2 * FLAT_TOP_SPREAD_M  # a segment spreading more along a higher one is its wall readings
 
 
 def top_spread_m(seg: Segment, tv: TopView) -> float:
@@ -79,6 +94,20 @@ def too_little(fit: FootprintFit) -> str | None:
         return (f"its fitted footprint is {area * 1e6:.0f} mm^2 (no object is smaller than "
                 f"{MIN_OBJECT_AREA_M2 * 1e6:.0f} mm^2)")
     return None
+
+
+def wall_band(seg: Segment, tv: TopView, region, higher: list) -> str | None:
+    """Why ``seg`` is a band of wall readings along a higher segment (a phrase for the warning),
+    or None: its top-view cells spread by more than ``WALL_BAND_SPREAD_M`` (interquartile range;
+    every shape we perceive is flat-topped, a wall's cells hold whatever height of it was seen
+    highest) and ``region`` hugs the regions ``higher`` (:func:`~lgmcts.perception.stacks.rim_of`):
+    the shaded side of the ring on a tower, read as a 19 x 10 mm object at 29 mm between the 18 mm
+    and 36 mm tops."""
+    spread = top_spread_m(seg, tv)
+    if spread <= WALL_BAND_SPREAD_M or region is None or not rim_of(region, higher):
+        return None
+    return (f"its top spreads over {spread * 1000:.0f} mm of height (a flat top spreads under "
+            f"{FLAT_TOP_SPREAD_M * 1000:.0f} mm) along a higher segment")
 
 
 def same_level_pairs(segs: list[Segment], fits: dict, regions: dict, tv: TopView,
@@ -152,5 +181,56 @@ def join_same_level(segs: list[Segment], fits: dict, regions: dict, tv: TopView,
     return [live.get(s.id, s) for s in segs if s.id in live or s.id not in fits]
 
 
-__all__ = ["FLAT_TOP_SPREAD_M", "MIN_OBJECT_AREA_M2", "MIN_OBJECT_WIDTH_M", "footprint_width_m", "join_same_level",
-           "same_level_pairs", "too_little", "top_spread_m"]
+def overlapping_pairs(segs: list[Segment], fits: dict, regions: dict, tv: TopView) -> list[tuple[int, int]]:
+    """Pairs ``(a, b)`` of fitted segment ids (``a`` the smaller region) whose tops are within
+    ``HEIGHT_STEP_M / 2``, median colours within ``GROW_COLOR_DE`` (any colours when the footprints'
+    IoU is ``SAME_PLACE_IOU`` or more) and fitted footprints overlap by more than
+    ``OVERLAP_JOIN_M2``, largest overlaps first: candidates for one object
+    (:func:`join_overlapping` keeps a join only when the union fits)."""
+    live = [s for s in segs if s.id in fits and regions.get(s.id) is not None]
+    col = {s.id: np.median(tv.lab[s.cells[:, 0], s.cells[:, 1]], axis=0) for s in live}
+    fps = {s.id: footprint_at(fits[s.id].shape, fits[s.id].pose) for s in live}
+    out = []
+    for i, a in enumerate(live):
+        for b in live[i + 1:]:
+            if abs(a.top_m - b.top_m) >= HEIGHT_STEP_M / 2 or not shapely.intersects(fps[a.id], fps[b.id]):
+                continue
+            area = fps[a.id].intersection(fps[b.id]).area
+            same_place = area >= SAME_PLACE_IOU * fps[a.id].union(fps[b.id]).area
+            if not same_place and float(colour_distance(col[a.id], col[b.id])) >= GROW_COLOR_DE:
+                continue
+            if area > OVERLAP_JOIN_M2:
+                small, big = (a.id, b.id) if regions[a.id].area <= regions[b.id].area else (b.id, a.id)
+                out.append((area, small, big))
+    return [(x, y) for _, x, y in sorted(out, key=lambda t: -t[0])]
+
+
+def join_overlapping(segs: list[Segment], fits: dict, regions: dict, tv: TopView, fit_segment,
+                     cells_polygon) -> list[Segment]:
+    """Join each pair of :func:`overlapping_pairs` whose union, refitted by ``fit_segment``, fits
+    by ``OVERLAP_JOIN_MIN_IOU`` and within ``OVERLAP_JOIN_IOU_SLACK`` of the worse piece; other
+    pairs stay apart. ``fits`` and ``regions`` are updated; the new list of segments is returned
+    (arguments as :func:`join_same_level`)."""
+    live = {s.id: s for s in segs if s.id in fits}
+    for a, b in overlapping_pairs(list(live.values()), fits, regions, tv):
+        if a not in live or b not in live:
+            continue
+        sa, sb = live[a], live[b]
+        cells = np.r_[sb.cells, sa.cells]
+        joined = Segment(id=b, pixels=np.r_[sb.pixels, sa.pixels], cells=cells,
+                         top_m=float(np.median(tv.height[cells[:, 0], cells[:, 1]])))
+        old_region = regions[b]
+        regions[b] = cells_polygon(cells, tv)
+        fit = fit_segment(joined)
+        if fit is None or fit.iou < max(OVERLAP_JOIN_MIN_IOU, min(fits[a].iou, fits[b].iou) - OVERLAP_JOIN_IOU_SLACK):
+            regions[b] = old_region
+            continue
+        fits[b] = fit
+        live[b] = joined
+        del live[a], fits[a]
+    return [live.get(s.id, s) for s in segs if s.id in live or s.id not in fits]
+
+
+__all__ = ["FLAT_TOP_SPREAD_M", "MIN_OBJECT_AREA_M2", "MIN_OBJECT_WIDTH_M", "footprint_width_m", "join_overlapping",
+           "join_same_level", "overlapping_pairs", "same_level_pairs", "too_little", "top_spread_m",
+           "wall_band"]

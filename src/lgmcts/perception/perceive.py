@@ -47,7 +47,8 @@ from shapely.geometry import Point, Polygon
 from lgmcts.errors import PerceptionError
 from lgmcts.perception.camera import CameraSpec
 from lgmcts.perception.cloud import Plane
-from lgmcts.perception.evidence import FLAT_TOP_SPREAD_M, join_same_level, too_little, top_spread_m
+from lgmcts.perception.evidence import (FLAT_TOP_SPREAD_M, join_overlapping, join_same_level, too_little, top_spread_m,
+                                        wall_band)
 from lgmcts.perception.fit import FootprintFit, fit_footprint
 from lgmcts.perception.naming import box_has_name, color_name, color_rival, shape_name
 from lgmcts.perception.segment import (CELL_M, COLOR_EDGE_DE, HEIGHT_STEP_M, L_WEIGHT, MIN_OBJECT_HEIGHT_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
@@ -88,6 +89,12 @@ LOWER_SURFACE_MIN_STEP_M = 0.012  # ... when it rises this far above it: a kitti
 WALL_SPLIT_GAP_M = 0.003  # wall readings this close to half an object's height are in neither band
 RIM_MIN_IOU = 0.8  # a rim fitted with what rests on it filled in must fit this well ...
 RIM_HOLDS_SHARE = 0.9  # ... and hold this share of what rests on it
+WALL_REST_TOL_M = 0.004  # an object's walls ending above the table rest on a lower one whose top is at most this below
+RIM_PREFERRED_BELOW_IOU = 0.8  # a segment beside higher ones fitted alone worse than this is tried as their
+# support's rim (a 37 mm disc's 4 mm crescent in front of the 29 mm disc on it fitted alone a 25 mm polygon, 0.77)
+SPARSE_RETRY_FACTOR = 1.25  # a segment no model fits is fitted again at its rows' spacing along the view, this
+# much wider for the readings noise drops (dev seed 104 scene 35: a far 21 mm ring fits from 1.2 to 1.6 times)
+MIN_VIEW_ELEVATION_SIN = 0.3  # (the sine of the view's elevation is taken no lower: a 3.3 times wider spacing)
 
 
 @dataclass(frozen=True)
@@ -259,7 +266,8 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         return [o.top_m for o in segs if o.top_m < s.top_m - LOWER_SURFACE_MIN_STEP_M
                 and near(regions[o.id], regions[s.id])]
 
-    def fit_segment(s: Segment) -> FootprintFit | None:
+    def fit_segment(s: Segment, rests=None) -> FootprintFit | None:
+        """The fit of segment ``s``; ``rests``: a geometry known to rest on it (a lower member's upper)."""
         covered = covering(s)
         h_s = flat_h[s.pixels]
         keep = h_s < s.top_m + 2 * HEIGHT_STEP_M
@@ -275,6 +283,8 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         if s.rim_only:  # no object of its own: at most the rim of a support
             return fit_rim(s, flat_pts[px, :2], spacing, unknown) if covered is not None and len(px) >= 10 else None
         upper = resting_on(flat_pts[px, :2], higher(s), COVER_REACH_M) if covered is not None and len(px) >= 10 else []
+        if rests is not None and len(px) >= 10:
+            upper = [rests]
         if upper:  # a lower member of a stack: what rests on it is its own, the shadow behind unknown
             upper = shapely.union_all(upper)
             if unseen is not None:
@@ -283,8 +293,12 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         face_xy = flat_pts[px[np.abs(flat_h[px] - s.top_m) < FACE_FIT_TOL_M], :2]
         fit = fit_footprint(flat_pts[px, :2], spacing_m=spacing, unknown=unknown,
                             covered=covered, face_xy=face_xy) if len(px) >= 10 else None
-        if fit is None and covered is not None and len(px) >= 10:
-            fit = fit_rim(s, flat_pts[px, :2], spacing, unknown)
+        if fit is None and len(px) >= 10:  # rows far apart on a far top: its region at their spacing
+            sparse = SPARSE_RETRY_FACTOR * along_view_spacing_m(flat_pts[px], cam, spacing)
+            fit = fit_footprint(flat_pts[px, :2], spacing_m=sparse, unknown=unknown, covered=covered, face_xy=face_xy)
+        if (fit is None or fit.iou < RIM_PREFERRED_BELOW_IOU) and covered is not None and len(px) >= 10:
+            # fitted alone poorly or not at all beside higher ones: the rim of their support, if it fits as one
+            fit = fit_rim(s, flat_pts[px, :2], spacing, unknown) or fit
         return fit
 
     def fit_rim(s: Segment, xy: np.ndarray, spacing: float, unknown) -> FootprintFit | None:
@@ -334,17 +348,25 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
     if masks is None:  # one object cut in two by the shadow of a taller one in front of it
         segs = _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, _cells_polygon)
         segs = join_same_level(segs, fits, regions, tv, fit_segment, _cells_polygon, reach_m=COVER_REACH_M)
+        segs = join_overlapping(segs, fits, regions, tv, fit_segment, _cells_polygon)
     for s in segs:  # minimum evidence: a footprint too thin or too small for any object is none
         if s.id in fits and (why := too_little(fits[s.id])) is not None:
             warnings.append(f"{'mask' if masks is not None else 'segment'} {s.id}: {why}: too little evidence of "
                             f"an object in its {len(s.pixels)} pixel(s); left out")
             del fits[s.id]
+    if masks is None:  # a band of wall readings along a higher object is none
+        for s in segs:
+            if s.id in fits and (why := wall_band(s, tv, regions[s.id], [regions[o.id] for o in segs if o.id in fits
+                                                  and o.top_m > s.top_m + HEIGHT_STEP_M and near(regions[o.id], regions[s.id])])):
+                warnings.append(f"segment {s.id}: {why}: the side wall of that one, not an object; left out")
+                del fits[s.id]
     # supports: the highest lower object whose footprint holds this one's centre
     order = sorted(fits, key=lambda i: next(s.top_m for s in segs if s.id == i))
     top = {s.id: s.top_m for s in segs}
     support: dict[int, int | None] = {}
     footprints = {j: _footprint(fits[j]) for j in order}  # each footprint made and buffered once, not per pair
     reach = {j: fp.buffer(SUPPORT_REACH_M) for j, fp in footprints.items()}
+    skipped = []  # (object, the middle member it rests on, found by overlap)
     for i in order:
         c = Point(fits[i].pose.x, fits[i].pose.y)
         below = [j for j in order if top[j] < top[i] - HEIGHT_STEP_M
@@ -355,6 +377,23 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
                      if top[j] < top[i] - HEIGHT_STEP_M}
             below = [j for j in share if share[j] >= SUPPORT_MIN_SHARE]
         support[i] = max(below, key=lambda j: top[j]) if below else None
+        if support[i] is not None and (j := _rests_on(i, top[support[i]] + HEIGHT_STEP_M + WALL_REST_TOL_M, order,
+                                                      top, footprints)) is not None and top[j] > top[support[i]]:
+            support[i] = j  # a middle member overlapping it (fitted off centre) lies between it and the one found
+            skipped.append((i, j))
+
+    def refit_under(i: int, j: int) -> None:
+        """Refit ``j`` as the lower member that ``i`` (and what rests on ``i``) rests on, when the
+        refit holds ``i``'s centre."""
+        above_i = [k for k in order if k == i or i in _chain(k, support)]
+        rests = shapely.union_all([regions[k] for k in above_i if regions[k] is not None])
+        refit = fit_segment(next(x for x in segs if x.id == j), rests=rests)
+        if refit is not None and _footprint(refit).buffer(SUPPORT_REACH_M).contains(Point(fits[i].pose.x, fits[i].pose.y)):
+            fits[j] = refit
+            footprints[j] = _footprint(refit)
+
+    for i, j in skipped:
+        refit_under(i, j)
     # an object whose walls end well above what it was seen to rest on: something hidden under it
     hidden_under = []
     obj_px = np.flatnonzero(obj_mask.ravel())
@@ -374,6 +413,13 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
             limit_m = rests_m + SHORT_GAP_M
         else:
             limit_m = rests_m + WALL_BASE_PERCENTILE / 100 * (top[i] - rests_m) + HIDDEN_GAP_M
+        if walls is not None and walls > limit_m and support[i] is None and \
+                (j := _rests_on(i, walls, order, top, footprints)) is not None:
+            # walls ending at the top of a lower object under it: it rests on that one, seen only around
+            # it (a crescent in front, fitted alone off centre): refitted as a stack's lower member
+            support[i] = j
+            refit_under(i, j)
+            continue
         if walls is not None and walls > limit_m:
             hidden_under.append((i, walls))
         elif support[i] is None and (step := wall_colour_step(seg_i, flat_h, lab.reshape(-1, 3))) is not None:
@@ -447,6 +493,26 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
                             hidden_under=tuple(sorted(id_of[i] for i, _ in hidden_under)))
 
 
+def _chain(k: int, support: dict) -> list[int]:
+    """The supports under ``k``, nearest first."""
+    out = []
+    while (k := support.get(k)) is not None and k not in out:
+        out.append(k)
+    return out
+
+
+def _rests_on(i: int, walls_m: float, order: list, top: dict, footprints: dict) -> int | None:
+    """The segment object ``i`` rests on when its side walls end ``walls_m`` above the table (or,
+    for an object found on a support, when its base lies at least ``walls_m`` up): the highest
+    lower one (by ``HEIGHT_STEP_M``) whose top reaches up to within ``WALL_REST_TOL_M`` of that
+    height and whose fitted footprint overlaps ``i``'s by more than ``SEPARATE_MAX_M2`` (more than
+    a fit error: two solids do not interpenetrate, so ``i`` lies on it). None: none."""
+    fp = footprints[i]
+    cand = [j for j in order if j != i and top[j] < top[i] - HEIGHT_STEP_M and top[j] >= walls_m - WALL_REST_TOL_M
+            and fp.intersects(footprints[j]) and fp.intersection(footprints[j]).area > SEPARATE_MAX_M2]
+    return max(cand, key=lambda j: top[j]) if cand else None
+
+
 def _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, cells_polygon):
     """Join pairs of :func:`~lgmcts.perception.segment.shadow_split_pairs` whose union fits one
     shape about as well as the worse of the two pieces (within ``SHADOW_JOIN_IOU_SLACK``: a far
@@ -505,6 +571,18 @@ def _balanced_lab(rgb: np.ndarray, pixels: np.ndarray, table_px: np.ndarray) -> 
     whole = rgb[table_px]
     light = 1.0 if len(ref) == 0 or len(whole) == 0 else float(np.mean(np.median(ref, axis=0) / np.median(whole, axis=0)))
     return lab_image(balanced.reshape(1, 1, 3).astype(np.uint8))[0, 0], light
+
+
+def along_view_spacing_m(xyz: np.ndarray, cam: CameraSpec, spacing_m: float) -> float:
+    """The spacing (m) of the samples on a flat top at the points ``xyz`` (N, 3, world) along the
+    view: ``spacing_m`` (the pixel spacing at their depth) over the sine of the view ray's
+    elevation there (a top seen at 50 degrees has its rows 1.3 times farther apart than its
+    columns). Far small objects, whose few rows the raster of
+    :func:`lgmcts.perception.fit.observed_raster` does not close at ``spacing_m``, are fitted
+    again at this spacing (a 21 mm ring 0.66 m away, 99 readings, fitted nothing)."""
+    d = np.asarray(cam.position_m, dtype=np.float64) - xyz.mean(axis=0)
+    sin_elev = float(d[2] / max(np.linalg.norm(d), 1e-9))
+    return spacing_m / max(sin_elev, MIN_VIEW_ELEVATION_SIN)
 
 
 def wall_base_m(seg: Segment, fit: FootprintFit, obj_px: np.ndarray, flat_pts: np.ndarray,

@@ -47,6 +47,7 @@ COLOR_EDGE_DE = 14.0  # CIELAB distance (L weighted by 0.5) separating two objec
 MIN_SEGMENT_CELLS = 24  # smaller plateaus are noise (1.5 cm^2)
 MIN_TOP_PLATEAU_CELLS = 10  # a tower's top plateau may be this small (6 cm^2)
 MIN_TOP_CORE_CELLS = 6  # a smaller core of cells off every height and colour edge is noise
+MIN_TOWER_TOP_CELLS = 6  # a plateau topping all around it may be this small (a 6 mm square on a tower, far)
 WORKSPACE_MARGIN_M = 0.01
 L_WEIGHT = 0.5  # shading changes lightness more than hue
 GROW_COLOR_DE = 2 * COLOR_EDGE_DE  # edge cells join a neighbouring plateau only of a colour this close
@@ -350,7 +351,8 @@ def segments_from_plateaus(labels: np.ndarray, tv: TopView, points: np.ndarray, 
     rims = _rim_pieces(labels, tv) - tops
     for i in [i for i in np.unique(labels) if i > 0]:
         cells = np.argwhere(labels == i)
-        if len(cells) < (MIN_TOP_PLATEAU_CELLS if i in tops or i in rims else MIN_SEGMENT_CELLS):
+        if len(cells) < (MIN_TOWER_TOP_CELLS if i in tops else MIN_TOP_PLATEAU_CELLS if i in rims
+                         else MIN_SEGMENT_CELLS):
             continue
         out.append(Segment(id=len(out) + 1, pixels=idx[lab_px == i], cells=cells,
                            top_m=float(np.median(tv.height[labels == i])),
@@ -358,11 +360,11 @@ def segments_from_plateaus(labels: np.ndarray, tv: TopView, points: np.ndarray, 
     return out
 
 
-def _small_plateau_rings(labels: np.ndarray, sizes: np.ndarray):
-    """(label, window, ring) of each plateau of ``MIN_TOP_PLATEAU_CELLS`` to ``MIN_SEGMENT_CELLS``
-    cells: ``ring`` marks the cells up to two out from it within the window ``labels[window]``."""
+def _small_plateau_rings(labels: np.ndarray, sizes: np.ndarray, min_cells: int = MIN_TOP_PLATEAU_CELLS):
+    """(label, window, ring) of each plateau of ``min_cells`` to ``MIN_SEGMENT_CELLS`` cells:
+    ``ring`` marks the cells up to two out from it within the window ``labels[window]``."""
     kernel = np.ones((3, 3), np.uint8)
-    for i in np.flatnonzero((sizes >= MIN_TOP_PLATEAU_CELLS) & (sizes < MIN_SEGMENT_CELLS)):
+    for i in np.flatnonzero((sizes >= min_cells) & (sizes < MIN_SEGMENT_CELLS)):
         if i == 0:
             continue
         mine = (labels == i).astype(np.uint8)
@@ -373,13 +375,14 @@ def _small_plateau_rings(labels: np.ndarray, sizes: np.ndarray):
 
 
 def _tower_tops(labels: np.ndarray, tv: TopView) -> set[int]:
-    """Plateaus of ``MIN_TOP_PLATEAU_CELLS`` to ``MIN_SEGMENT_CELLS`` cells higher than every
+    """Plateaus of ``MIN_TOWER_TOP_CELLS`` to ``MIN_SEGMENT_CELLS`` cells higher than every
     plateau around them by more than ``HEIGHT_STEP_M``, one of which they stand in: the small top
-    of a tower (a 10 mm square, 16 cells), not noise (noise is not a flat patch above its
-    surroundings)."""
+    of a tower (a 10 mm square, 16 cells; a 6 mm one far from the camera, 9), not noise (noise is
+    not a flat patch above its surroundings: a reading blended between two surfaces lies below
+    the higher one)."""
     sizes = np.bincount(labels.ravel())
     out = set()
-    for i, sl, ring in _small_plateau_rings(labels, sizes):
+    for i, sl, ring in _small_plateau_rings(labels, sizes, MIN_TOWER_TOP_CELLS):
         around = labels[sl][ring]
         around = around[around > 0]
         if len(around) < ring.sum() / 2:  # mostly empty around: not standing in anything
@@ -411,7 +414,7 @@ def _free_standing(labels: np.ndarray, unseen: np.ndarray | None = None) -> set[
     return out
 
 
-RIM_MIN_HIGHER = 0.2  # of the cells around a small plateau in a higher one: it may be a support's rim
+RIM_MIN_HIGHER = 0.15  # of the cells around a small plateau in a higher one: it may be a support's rim
 RIM_MAX_SPREAD_M = 0.005  # ... if flat (interquartile range of its heights; wall bands spread by centimetres)
 
 
@@ -535,7 +538,8 @@ MAX_SHADOW_GAP_CELLS = 48  # pieces of one object apart by up to 120 mm of unsee
 def shadow_split_pairs(segs: list[Segment], tv: TopView, unseen: np.ndarray) -> list[tuple[int, int]]:
     """Pairs of segment ids that may be one object cut in two by the shadow of a taller one in
     front of it (a fork behind a can): nearly the same top height (within ``HEIGHT_STEP_M / 2``)
-    and colour (within ``COLOR_EDGE_DE / 2``), the gap between them made only of ``unseen``
+    and colour (closer than an object edge, ``COLOR_EDGE_DE``: a far knife's pieces either side of a can
+    differ by 9.5 in its light), the gap between them made only of ``unseen``
     cells ((ny, nx) bool: no reading of any surface, table included), at most
     ``MAX_SHADOW_GAP_CELLS`` wide. The caller keeps a merge only if the pieces fit one shape well."""
     if len(segs) < 2 or not unseen.any():
@@ -549,7 +553,7 @@ def shadow_split_pairs(segs: list[Segment], tv: TopView, unseen: np.ndarray) -> 
     out = []
     for a_i, a in enumerate(segs):
         for b in segs[a_i + 1:]:
-            if abs(a.top_m - b.top_m) >= HEIGHT_STEP_M / 2 or colour_distance(col[a.id], col[b.id]) >= COLOR_EDGE_DE / 2:
+            if abs(a.top_m - b.top_m) >= HEIGHT_STEP_M / 2 or colour_distance(col[a.id], col[b.id]) >= COLOR_EDGE_DE:
                 continue
             a_lo, a_hi, b_lo, b_hi = a.cells.min(axis=0), a.cells.max(axis=0), b.cells.min(axis=0), b.cells.max(axis=0)
             if np.any(np.maximum(a_lo, b_lo) - np.minimum(a_hi, b_hi) > MAX_SHADOW_GAP_CELLS):  # boxes too far apart
