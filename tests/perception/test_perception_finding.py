@@ -14,7 +14,7 @@ from lgmcts.perception.perceive import perceive_frame
 from lgmcts.perception.render import render_frame
 
 CASES = ((105, 23), (104, 35), (110, 26), (107, 39), (112, 3), (102, 7), (3, 15), (105, 15), (105, 31), (104, 31),
-         (115, 18))
+         (100, 35), (115, 18))
 
 
 @pytest.fixture(scope="module")
@@ -98,6 +98,9 @@ def test_the_shaded_wall_of_a_ring_on_a_tower_is_no_object(seen):
     truth, res, sc = seen[(104, 31)]  # a 26 mm ring on a 39 mm hexagon: its brown-shaded wall, 29 mm high
     assert (sc.missed, sc.invented) == ((), ())
     assert any("side wall" in w for w in res.warnings)
+    truth, res, sc = seen[(100, 35)]  # a plate's rim and walls around the plate on it spread as much: it stays
+    assert (sc.missed, sc.invented) == ((), ())
+    assert _on(truth, res, sc, 2) == 1 and _on(truth, res, sc, 1) == 0
 
 
 def test_the_pieces_of_a_knife_either_side_of_a_can_are_one_object(seen):

@@ -19,8 +19,9 @@ footprint, never pixel counts, which fall with distance from the camera):
   such segments that are both rims of the same higher one are pieces of one rim, and a small
   rim piece (``Segment.rim_only``) joins whatever its colour (its few cells blend with the wall
   below them).
-* **Wall bands** (:func:`wall_band`): a segment whose top spreads over centimetres of height and
-  that hugs a higher one is that one's side wall, seen in its own colour (in shade): left out.
+* **Wall bands** (:func:`wall_band`): a segment whose top spreads over centimetres of height, that
+  hugs a higher one and whose highest cells reach that one's top is that one's side wall, seen in
+  a colour of its own (in shade): left out.
 * **Overlapping at one level** (:func:`overlapping_pairs`): two segments at one level and of a near
   colour whose fitted footprints overlap by more than ``OVERLAP_JOIN_M2`` (more than a fit error:
   ``perceive`` pushes smaller overlaps apart) cannot both be solids there. When their union fits
@@ -59,7 +60,8 @@ OVERLAP_JOIN_MIN_IOU = 0.85  # ... are one object when their union fits this wel
 OVERLAP_JOIN_IOU_SLACK = 0.02  # ... and at most this much worse than the worse of the two
 SAME_PLACE_IOU = 0.5  # footprints at one level overlapping this much (IoU) are candidates whatever their colours
 FLAT_TOP_SPREAD_M = 0.005  # interquartile range of a flat top's cell heights: <= 2.5 mm on rims (dev), 13 mm on a wall band
-WALL_BAND_SPREAD_M = 2 * FLAT_TOP_SPREAD_M  # a segment spreading more along a higher one is its wall readings
+WALL_BAND_SPREAD_M = 2 * FLAT_TOP_SPREAD_M  # a segment spreading more along a higher one ...
+BAND_TOP_PERCENTILE = 90  # ... whose highest cells reach that one's top is its wall readings
 
 
 def top_spread_m(seg: Segment, tv: TopView) -> float:
@@ -98,16 +100,26 @@ def too_little(fit: FootprintFit) -> str | None:
 
 def wall_band(seg: Segment, tv: TopView, region, higher: list) -> str | None:
     """Why ``seg`` is a band of wall readings along a higher segment (a phrase for the warning),
-    or None: its top-view cells spread by more than ``WALL_BAND_SPREAD_M`` (interquartile range;
-    every shape we perceive is flat-topped, a wall's cells hold whatever height of it was seen
-    highest) and ``region`` hugs the regions ``higher`` (:func:`~lgmcts.perception.stacks.rim_of`):
-    the shaded side of the ring on a tower, read as a 19 x 10 mm object at 29 mm between the 18 mm
-    and 36 mm tops."""
+    or None. ``higher``: (region, top m) of the segments higher than it nearby. A band: its
+    top-view cells spread by more than ``WALL_BAND_SPREAD_M`` (interquartile range; every shape we
+    perceive is flat-topped, a wall's cells hold whatever height of it was seen highest),
+    ``region`` hugs those regions (:func:`~lgmcts.perception.stacks.rim_of`) and the highest of its
+    cells (the ``BAND_TOP_PERCENTILE``) reach the top of one it hugs, within ``HEIGHT_STEP_M``:
+    the shaded side of a ring on a tower, read as a 19 x 10 mm object at 29 mm between the 18 mm
+    and 36 mm tops, its highest cells at 37 mm. A support's rim with its walls below spreads as
+    much, but its highest cells are its own top, below what rests on it (a plate's at 72 mm
+    under a plate at 89 mm)."""
     spread = top_spread_m(seg, tv)
-    if spread <= WALL_BAND_SPREAD_M or region is None or not rim_of(region, higher):
+    if spread <= WALL_BAND_SPREAD_M or region is None:
+        return None
+    hugged = rim_of(region, [g for g, _ in higher])
+    if not hugged:
+        return None
+    high = float(np.percentile(tv.height[seg.cells[:, 0], seg.cells[:, 1]], BAND_TOP_PERCENTILE))
+    if not any(abs(high - t) <= HEIGHT_STEP_M for g, t in higher if any(g is h for h in hugged)):
         return None
     return (f"its top spreads over {spread * 1000:.0f} mm of height (a flat top spreads under "
-            f"{FLAT_TOP_SPREAD_M * 1000:.0f} mm) along a higher segment")
+            f"{FLAT_TOP_SPREAD_M * 1000:.0f} mm) up to the top of a higher segment it lies along")
 
 
 def same_level_pairs(segs: list[Segment], fits: dict, regions: dict, tv: TopView,

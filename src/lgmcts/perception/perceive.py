@@ -356,8 +356,9 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
             del fits[s.id]
     if masks is None:  # a band of wall readings along a higher object is none
         for s in segs:
-            if s.id in fits and (why := wall_band(s, tv, regions[s.id], [regions[o.id] for o in segs if o.id in fits
-                                                  and o.top_m > s.top_m + HEIGHT_STEP_M and near(regions[o.id], regions[s.id])])):
+            if s.id in fits and (why := wall_band(s, tv, regions[s.id], [(regions[o.id], o.top_m) for o in segs
+                                                  if o.id in fits and o.top_m > s.top_m + HEIGHT_STEP_M
+                                                  and near(regions[o.id], regions[s.id])])):
                 warnings.append(f"segment {s.id}: {why}: the side wall of that one, not an object; left out")
                 del fits[s.id]
     # supports: the highest lower object whose footprint holds this one's centre
