@@ -12,12 +12,19 @@ Steps (each in its own module):
    higher segment may cover part of it (then its pieces are one object seen around that one).
 3. Supports and heights: a segment whose centre lies over a lower segment's footprint (or,
    failing that, whose footprint overlaps a lower one's by ``SUPPORT_MIN_SHARE`` of its area)
-   rests on it (``on``); its height is its top minus the support's top.
+   rests on it (``on``); its height is its top minus the support's top. Solids do not
+   interpenetrate: an object whose fitted footprint overlaps a lower one's by more than
+   ``SEPARATE_MAX_M2`` lies on it, so a middle member fitted off centre (seen only around what is
+   on it) is the support rather than the one below it, and an object seen on the table whose side
+   walls end at the top of a lower one it overlaps (within ``WALL_REST_TOL_M``) rests on that one;
+   the support is then refitted as a stack's lower member.
    An object whose side walls end well above what it rests on (the table or its support: the
    ``WALL_BASE_PERCENTILE`` of its wall readings lies more than ``SHORT_GAP_M`` above it for
    objects up to ``SHORT_TOP_M`` tall, else more than ``HIDDEN_GAP_M`` above that percentile
-   of walls reaching down to it) stands on something the camera cannot see, fully hidden under it: no camera sees it from
-   there, so it is not in the scene; ``hidden_under`` and a warning name the object on top
+   of walls reaching down to it) and overlapping no lower object that reaches up there stands on something the
+   camera cannot see, fully hidden under it: no camera sees it from there, so it is not in the scene (its top height
+   and a bound on its footprint are all that is known: no shape, colour or name, so it is not reported as an
+   object); ``hidden_under`` and a warning name the object on top
    (move it aside and look again: :mod:`lgmcts.bench.perceived` does).
 4. :mod:`~lgmcts.perception.fit`: box / cylinder / prism footprint with yaw and size; parts
    covered by objects on top count as unknown. A segment's readings within

@@ -15,7 +15,7 @@ for a plateau (the narrow top of a 3-high tower, whose edge cells eat most of it
 of their own when no plateau of their height took them; what is still left forms plateaus of one
 height and colour (``_height_components``), and specks join the neighbour of the closest height.
 Plateaus smaller than ``MIN_SEGMENT_CELLS`` are segments only when they top everything around
-them (a tower's top), stand free on the table (a small object on its own: cells are a physical
+them (a tower's top, from ``MIN_TOWER_TOP_CELLS``), stand free on the table (a small object on its own: cells are a physical
 grid, so a far object keeps its cell count while its pixels fall), or are flat pieces at the
 foot of a higher plateau (a support's 4 mm rim around what rests on it; perception keeps them
 only when they fit as that support).
