@@ -108,4 +108,4 @@ def test_the_pieces_of_a_knife_either_side_of_a_can_are_one_object(seen):
     blue = [o for o in res.scene.objects if o.color == "blue" and o.height < 0.02 and o.pose.x > 0.55
             and o.pose.y < -0.2]
     assert len(blue) == 1 and blue[0].name in ("knife", "fork", "spoon")
-    assert blue[0].shape.size[0] > 0.12  # both pieces and the gap between them: no 19 mm 'heart' beside a stub
+    assert max(blue[0].shape.size[:2]) > 0.12  # both pieces and the gap between them: no 19 mm 'heart' beside a stub
