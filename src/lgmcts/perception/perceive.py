@@ -61,7 +61,7 @@ from lgmcts.perception.naming import box_has_name, color_name, color_rival, shap
 from lgmcts.perception.segment import (CELL_M, COLOR_EDGE_DE, HEIGHT_STEP_M, L_WEIGHT, MIN_OBJECT_HEIGHT_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
                                        object_pixels, plateaus, segments_from_masks, segments_from_plateaus, shadow_split_pairs,
                                        split_segment, top_view)
-from lgmcts.perception.stacks import REST_SHARE, fit_lower, resting_on, rim_of
+from lgmcts.perception.stacks import REST_SHARE, WALL_REST_TOL_M, fit_lower, resting_on, resting_place, rim_of, supports_under
 from lgmcts.perception.tabletop import find_table_top, table_workspace, unseen_cells
 from lgmcts.scene.model import Scene, SceneObject, Workspace
 from lgmcts.scene.pose import Pose2D
@@ -96,7 +96,6 @@ LOWER_SURFACE_MIN_STEP_M = 0.012  # ... when it rises this far above it: a kitti
 WALL_SPLIT_GAP_M = 0.003  # wall readings this close to half an object's height are in neither band
 RIM_MIN_IOU = 0.8  # a rim fitted with what rests on it filled in must fit this well ...
 RIM_HOLDS_SHARE = 0.9  # ... and hold this share of what rests on it
-WALL_REST_TOL_M = 0.004  # an object's walls ending above the table rest on a lower one whose top is at most this below
 RIM_PREFERRED_BELOW_IOU = 0.8  # a segment beside higher ones fitted alone worse than this is tried as their
 # support's rim (a 37 mm disc's 4 mm crescent in front of the 29 mm disc on it fitted alone a 25 mm polygon, 0.77)
 SPARSE_RETRY_FACTOR = 1.25  # a segment no model fits is fitted again at its rows' spacing along the view, this
@@ -385,15 +384,16 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
                      if top[j] < top[i] - HEIGHT_STEP_M}
             below = [j for j in share if share[j] >= SUPPORT_MIN_SHARE]
         support[i] = max(below, key=lambda j: top[j]) if below else None
-        if support[i] is not None and (j := _rests_on(i, top[support[i]] + HEIGHT_STEP_M + WALL_REST_TOL_M, order,
-                                                      top, footprints)) is not None and top[j] > top[support[i]]:
+        above_support_m = top[support[i]] + HEIGHT_STEP_M + WALL_REST_TOL_M if support[i] is not None else None
+        if above_support_m is not None and (j := resting_place(i, above_support_m, order, top, footprints,
+                                                                SEPARATE_MAX_M2)) is not None and top[j] > top[support[i]]:
             support[i] = j  # a middle member overlapping it (fitted off centre) lies between it and the one found
             skipped.append((i, j))
 
     def refit_under(i: int, j: int) -> None:
         """Refit ``j`` as the lower member that ``i`` (and what rests on ``i``) rests on, when the
         refit holds ``i``'s centre."""
-        above_i = [k for k in order if k == i or i in _chain(k, support)]
+        above_i = [k for k in order if k == i or i in supports_under(k, support)]
         rests = shapely.union_all([regions[k] for k in above_i if regions[k] is not None])
         refit = fit_segment(next(x for x in segs if x.id == j), rests=rests)
         if refit is not None and _footprint(refit).buffer(SUPPORT_REACH_M).contains(Point(fits[i].pose.x, fits[i].pose.y)):
@@ -422,7 +422,7 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         else:
             limit_m = rests_m + WALL_BASE_PERCENTILE / 100 * (top[i] - rests_m) + HIDDEN_GAP_M
         if walls is not None and walls > limit_m and support[i] is None and \
-                (j := _rests_on(i, walls, order, top, footprints)) is not None:
+                (j := resting_place(i, walls, order, top, footprints, SEPARATE_MAX_M2)) is not None:
             # walls ending at the top of a lower object under it: it rests on that one, seen only around
             # it (a crescent in front, fitted alone off centre): refitted as a stack's lower member
             support[i] = j
@@ -499,26 +499,6 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
     debug = {"top_view": tv, "pixel_labels": pixel_labels.reshape(depth_m.shape), "rgb": rgb}
     return PerceptionResult(scene, tuple(infos), tuple(warnings), plane, time.perf_counter() - t0, debug,
                             hidden_under=tuple(sorted(id_of[i] for i, _ in hidden_under)))
-
-
-def _chain(k: int, support: dict) -> list[int]:
-    """The supports under ``k``, nearest first."""
-    out = []
-    while (k := support.get(k)) is not None and k not in out:
-        out.append(k)
-    return out
-
-
-def _rests_on(i: int, walls_m: float, order: list, top: dict, footprints: dict) -> int | None:
-    """The segment object ``i`` rests on when its side walls end ``walls_m`` above the table (or,
-    for an object found on a support, when its base lies at least ``walls_m`` up): the highest
-    lower one (by ``HEIGHT_STEP_M``) whose top reaches up to within ``WALL_REST_TOL_M`` of that
-    height and whose fitted footprint overlaps ``i``'s by more than ``SEPARATE_MAX_M2`` (more than
-    a fit error: two solids do not interpenetrate, so ``i`` lies on it). None: none."""
-    fp = footprints[i]
-    cand = [j for j in order if j != i and top[j] < top[i] - HEIGHT_STEP_M and top[j] >= walls_m - WALL_REST_TOL_M
-            and fp.intersects(footprints[j]) and fp.intersection(footprints[j]).area > SEPARATE_MAX_M2]
-    return max(cand, key=lambda j: top[j]) if cand else None
 
 
 def _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, cells_polygon):

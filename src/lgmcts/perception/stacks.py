@@ -11,6 +11,11 @@ the part hidden behind it is unknown, neither object nor table.
 their region lies within the hull of its visible ring); :func:`fit_lower` fits the ring, with
 the regions of what rests on it filled in as observed and the unseen cells next to it left
 unknown, so the outline's size comes from the visible outer edges.
+
+:func:`resting_place` names what an object rests on when the support found under its centre is
+not the whole story: solids do not interpenetrate, so a lower object its footprint overlaps beyond
+a fit error, reaching up to where its walls end, holds it (a middle member fitted off centre, or a
+support seen only as a crescent in front of it).
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ import shapely
 from shapely.geometry import MultiPoint
 
 from lgmcts.perception.fit import RASTER_M, FootprintFit, fit_footprint, observed_raster
+from lgmcts.perception.segment import HEIGHT_STEP_M
 from lgmcts.scene.pose import Pose2D
 from lgmcts.scene.shapes import Cylinder
 
@@ -38,6 +44,7 @@ OUTER_PERCENTILE = 100  # of the radii in a sector: its outermost point (as the 
 OUTER_MIN_POINTS = 4
 RIM_BAND_M = 0.01  # a lower member's visible rim lies within this of what rests on it (its inset is 4 mm or more)
 RIM_MIN_SHARE = 0.8  # of a segment's region within RIM_BAND_M of higher ones: it is their support's rim
+WALL_REST_TOL_M = 0.004  # an object's walls ending above the table rest on a lower one whose top is at most this below
 
 
 def resting_on(xy: np.ndarray, higher: list, reach_m: float) -> list:
@@ -115,6 +122,35 @@ def fit_lower(xy: np.ndarray, *, spacing_m: float, upper, unknown=None) -> Footp
     if fit is not None and fit.kind == "cylinder":
         fit = _circle_from_edges(fit, pts, spacing_m, rest, upper, seen=np.asarray(xy, dtype=np.float64))
     return fit
+
+
+def supports_under(k: int, support: dict) -> list[int]:
+    """The supports under object ``k`` (``support``: id -> id or None), nearest first."""
+    out = []
+    while (k := support.get(k)) is not None and k not in out:
+        out.append(k)
+    return out
+
+
+def resting_place(i: int, base_m: float, order: list, top: dict, footprints: dict, min_overlap_m2: float) -> int | None:
+    """The object ``i`` rests on when its base lies at least ``base_m`` above the table (where its
+    side walls end, or above the support found for it): of ``order`` (ids), the highest one lower
+    than ``i`` by ``HEIGHT_STEP_M`` (``top``: id -> top height, m) whose top reaches up to within
+    ``WALL_REST_TOL_M`` of ``base_m`` and whose footprint (``footprints``: id -> shapely polygon)
+    overlaps ``i``'s by more than ``min_overlap_m2`` (more than a fit error: two solids do not
+    interpenetrate, so ``i`` lies on it). None: none.
+
+    >>> from shapely.geometry import Point
+    >>> fps = {0: Point(0, 0).buffer(0.02), 1: Point(0.012, 0).buffer(0.012), 2: Point(0.05, 0).buffer(0.01)}
+    >>> resting_place(1, 0.015, [0, 1, 2], {0: 0.018, 1: 0.036, 2: 0.018}, fps, 60e-6)
+    0
+    >>> resting_place(1, 0.030, [0, 1, 2], {0: 0.018, 1: 0.036, 2: 0.018}, fps, 60e-6) is None
+    True
+    """
+    fp = footprints[i]
+    cand = [j for j in order if j != i and top[j] < top[i] - HEIGHT_STEP_M and top[j] >= base_m - WALL_REST_TOL_M
+            and fp.intersects(footprints[j]) and fp.intersection(footprints[j]).area > min_overlap_m2]
+    return max(cand, key=lambda j: top[j]) if cand else None
 
 
 def _known_edge(r, upper) -> np.ndarray | None:
@@ -202,4 +238,4 @@ def _grid_points(geom) -> np.ndarray:
     return cand[inside]
 
 
-__all__ = ["fit_lower", "resting_on", "rim_of"]
+__all__ = ["WALL_REST_TOL_M", "fit_lower", "resting_on", "resting_place", "rim_of", "supports_under"]
