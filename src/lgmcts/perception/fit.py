@@ -8,7 +8,10 @@ fitted, and scored by intersection over union (IoU) with the observed region:
 * prism: the outlines of the kitting catalogue (:mod:`lgmcts.scene.catalogue`), scaled to the
   observed area, turned over their symmetry period (8 degree steps on a 2 mm raster; the
   outlines within ``SHORTLIST_IOU`` of the best are refined on the 1 mm raster at 2 degree
-  steps with three scales, then 1/2 and 1/6 degree) and placed by centroid (where
+  steps with three scales, then 1/2 and 1/6 degree) and placed by centroid (a round outline
+  under objects on top also at the centre of the circle fitted to its points, the better kept: the
+  seen centroid of a tower's lower member lies off its own, away from the shadow of what rests
+  on it, and the outline placed there fitted worse than the circle); where
   ``OPEN_BOUNDARY`` of the boundary is where the view ends, the best are then moved, scaled
   and turned locally: the seen centroid and area are not the object's);
   the best gives the name ("star") and the object frame of that shape, and another outline
@@ -25,7 +28,9 @@ fitted, and scored by intersection over union (IoU) with the observed region:
   that circle's cylinder.
 
 The simplest model within ``SIMPLER_MARGIN`` of the best IoU wins (box, then cylinder, then
-prism). A cylinder and a regular outline (hexagon, pentagon, ...) of ``n``-fold symmetry overlap
+prism), but a box within ``FACE_CHECK_GAP`` of the circle must also beat it on the top face alone
+(:func:`face_rejects_box`): where no table reading surrounds an object, its box's corners are
+unknown, not empty, and cost the box nothing. A cylinder and a regular outline (hexagon, pentagon, ...) of ``n``-fold symmetry overlap
 too well for either score alone to tell them apart under a millimetre of edge noise; when their
 IoUs are within ``ROUND_GAP_IOU``, two pieces of evidence are added, each in units of its spread:
 the IoU gain of the outline over the circle, and its corners (the ``n``-th harmonic of the
@@ -81,6 +86,10 @@ SCALES = (0.97, 1.0, 1.03)
 COARSE_FACTOR = 2  # the coarse yaw search runs on 2 mm cells
 SHORTLIST_IOU = 0.1  # outlines this far below the best at coarse yaw steps are not refined
 POLY_SIMPLIFY_M = 0.0015
+FACE_CHECK_GAP = 0.03  # a box leading the circle by less than this is checked against the top face alone ...
+FACE_MIN_POINTS = 200  # ... when it has this many readings (about a 23 mm square at 1.6 mm spacing: smaller faces
+# lose their corners to the raster; dev seed 2 scene 11, a 12 mm square on a hexagon, read as a disc with 40)
+CENTRE_CANDIDATE_M = 0.0005  # a round outline is also placed at the circle's centre when it lies this far from the centroid
 ROUND_GAP_IOU = 0.04  # a cylinder and a regular outline this close in IoU: the evidence below decides
 ROUND_MIN_SYMMETRY = 5  # outlines of 5-fold or higher symmetry are round enough to be taken for a circle
 # (midpoint, spread within a class) of the outline's IoU gain over the circle (IoU points) and of
@@ -499,7 +508,8 @@ def _local_search(r: Raster, name: str, centroid: np.ndarray, iou: float, scale:
     return iou, scale, Pose2D(float(origin[0, 0]), float(origin[0, 1]), wrap_angle(yaw)), c
 
 
-def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray, may_open: bool = True):
+def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray, may_open: bool = True,
+                  circle_xy: np.ndarray | None = None):
     """Best catalogue outline: (iou, name, scale, pose), and {name: (iou, scale, pose)} of
     every refined outline. Every outline is tried at coarse yaw
     steps on a ``COARSE_FACTOR`` times coarser raster; those within ``SHORTLIST_IOU`` of the
@@ -513,33 +523,56 @@ def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray, may_open: boo
         verts, area, period, tc = _templates()[name]
         s0 = math.sqrt(area_m2 / area)
         yaws = np.radians(np.arange(0.0, math.degrees(period), COARSE_STEP_DEG))
-        world, _ = _placed(verts, tc, centroid, np.full(len(yaws), s0), yaws)
-        ious = rc.ious(rc.fill(world))
-        k = int(np.argmax(ious))
-        coarse[name] = (float(ious[k]), float(yaws[k]), s0)
+        centres = [np.asarray(centroid, dtype=np.float64)]
+        if circle_xy is not None and _outline_harmonic(name)[0] >= ROUND_MIN_SYMMETRY \
+                and float(np.hypot(*(np.asarray(circle_xy) - centroid))) > CENTRE_CANDIDATE_M:
+            centres.append(np.asarray(circle_xy, dtype=np.float64))
+        for cen in centres:
+            world, _ = _placed(verts, tc, cen, np.full(len(yaws), s0), yaws)
+            ious = rc.ious(rc.fill(world))
+            k = int(np.argmax(ious))
+            if name not in coarse or ious[k] > coarse[name][0]:
+                coarse[name] = (float(ious[k]), float(yaws[k]), s0, cen)
     top = max(v[0] for v in coarse.values())
     best, refined = (0.0, None, 1.0, None), {}
-    for name, (c_iou, y, sc) in coarse.items():
+    for name, (c_iou, y, sc, cen) in coarse.items():
         if c_iou < top - SHORTLIST_IOU:
             continue
         verts, _, _, tc = _templates()[name]
         for step_deg, n_steps, scales in ((2.0, 5, SCALES), (FINE_STEP_DEG, 2, (1.0,)), (FINE_STEP_DEG / 3, 1, (1.0,))):
             fy = y + np.radians(np.arange(-n_steps, n_steps + 1) * step_deg)
             grid_y, grid_s = np.tile(fy, len(scales)), np.repeat(sc * np.asarray(scales), len(fy))  # a raveled meshgrid
-            world, origin = _placed(verts, tc, centroid, grid_s, grid_y)
+            world, origin = _placed(verts, tc, cen, grid_s, grid_y)
             ious = r.ious(r.fill(world))
             k = int(np.argmax(ious))
             y, sc = float(grid_y[k]), float(grid_s[k])
-        refined[name] = (float(ious[k]), sc, Pose2D(float(origin[k, 0]), float(origin[k, 1]), wrap_angle(y)), y)
+        refined[name] = (float(ious[k]), sc, Pose2D(float(origin[k, 0]), float(origin[k, 1]), wrap_angle(y)), y, cen)
     if may_open and open_boundary(r) >= OPEN_BOUNDARY:
         for name in sorted(refined, key=lambda n: -refined[n][0])[:LOCAL_TOP]:
-            iou, sc, _, y = refined[name]
-            refined[name] = _local_search(r, name, centroid, iou, sc, y)[:3] + (y,)
+            iou, sc, _, y, cen = refined[name]
+            refined[name] = _local_search(r, name, cen, iou, sc, y)[:3] + (y,)
     refined = {k: v[:3] for k, v in refined.items()}
     for name, v in refined.items():
         if v[0] > best[0]:
             best = (v[0], name, *v[1:])
     return best, refined
+
+
+def face_rejects_box(face_xy: np.ndarray | None, spacing_m: float, unknown, box_xy: np.ndarray,
+                     circ_xy: np.ndarray, scores: dict) -> bool:
+    """Whether the top face alone (``face_xy``, (K, 2)) says a box that fits the whole region
+    about as well as the circle (within ``FACE_CHECK_GAP``) is a cylinder: the circle fits the
+    face better. Where the camera saw no table around an object (a tall can, its surroundings in
+    the dropouts along its edges: unknown, not penalised), the box's corners go unpunished and
+    the simpler box wins; the top face of a cylinder has no corners. False without at least
+    ``FACE_MIN_POINTS`` face points."""
+    if face_xy is None or len(face_xy) < FACE_MIN_POINTS or scores["box"] - scores["cylinder"] > FACE_CHECK_GAP:
+        return False
+    rf = observed_raster(face_xy, spacing_m, unknown)
+    if rf is None:
+        return False
+    box_iou, circle_iou = rf.ious(rf.fill([box_xy, circ_xy]))
+    return bool(circle_iou > box_iou)
 
 
 def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=None,
@@ -577,7 +610,9 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     ys, xs = np.nonzero(r.observed | hull)
     centroid = r.origin + (np.c_[xs, ys].mean(axis=0) + 0.5) * RASTER_M
     (t_iou, t_name, t_scale, t_pose), refined = _template_fit(r, area_px * RASTER_M ** 2, centroid,
-                                                               may_open=covered is None or covered.is_empty)
+                                                               may_open=covered is None or covered.is_empty,
+                                                               circle_xy=None if covered is None or covered.is_empty
+                                                               else np.array([cx, cy]))
     scores["prism"] = t_iou
     best = max(scores.values())
     if best < MIN_FIT_IOU:
@@ -586,7 +621,10 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
     margin = {k: (HIDDEN_MARGIN if hidden else v) for k, v in SIMPLER_MARGIN.items()}
     if hidden and max(scores["box"], scores["cylinder"]) >= best - HIDDEN_MARGIN:
         best = max(scores["box"], scores["cylinder"])  # the better simple model, not the first one
-    if scores["box"] >= best - margin["box"] and (not hidden or scores["box"] >= scores["cylinder"]):
+    if not hidden and scores["box"] >= best - margin["box"] and face_rejects_box(face_xy, spacing_m, unknown, box_xy,
+                                                                                circ_xy, scores):
+        best = max(scores["cylinder"], scores["prism"])  # the box's corners are not on the top face: not a box
+    elif scores["box"] >= best - margin["box"] and (not hidden or scores["box"] >= scores["cylinder"]):
         outline = FootprintFit(kitting_shape(t_name, t_scale, 1.0), t_pose, t_name, t_iou, scores, (), (cx, cy, rad)) \
             if t_name is not None and t_iou > scores["box"] and t_iou >= MIN_TEMPLATE_IOU else None
         return FootprintFit(Box((sx, sy, 1.0)), pose_b, "box", scores["box"], scores, outline=outline)

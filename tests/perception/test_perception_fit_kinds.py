@@ -1,0 +1,62 @@
+"""Shape types of single footprint fits on constructed views (issue 14: shape type >= 98% right).
+
+Each case is a kind of error seen on the development scenes (catalogue seeds 1-6, not the test
+seeds 0, 4, 7), rebuilt from sample points on a lattice at the camera's spacing, so that it
+needs no render:
+
+* a tall cylinder whose surroundings the camera did not see (the table around a can lay in the
+  dropouts along its edges, unknown to the fit): over the whole region its minimum-area box
+  fitted as well as its circle and won as the simpler model; its top face has no corners
+  (``fit.face_rejects_box``);
+* a pentagon or hexagon at the bottom of a tower, seen as a ring around what rests on it with
+  the far side in that one's shadow: the centroid of what is seen lies off the object's, and the
+  outline placed there fitted worse than the circle (read as a disc); placed at the circle's
+  centre as well, it fits (rendered dev scenes, realistic noise, no masks).
+"""
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import Point
+
+from lgmcts.perception.catalogue import catalogue_scene, score_scene
+from lgmcts.perception.fit import fit_footprint
+from lgmcts.perception.noise import add_realistic_noise
+from lgmcts.perception.perceive import perceive_frame
+from lgmcts.perception.render import render_frame
+
+SPACING_M = 0.0016  # the default camera's sample spacing at 0.62 m
+
+
+def _lattice(geom, spacing_m=SPACING_M, phase=(0.3, 0.7)):
+    x0, y0, x1, y1 = geom.bounds
+    gx, gy = np.meshgrid(np.arange(x0 + phase[0] * spacing_m, x1, spacing_m),
+                         np.arange(y0 + phase[1] * spacing_m, y1, spacing_m))
+    pts = np.c_[gx.ravel(), gy.ravel()]
+    return pts[shapely.contains_xy(geom, pts[:, 0], pts[:, 1])]
+
+
+def test_a_tall_cylinder_with_unseen_surroundings_is_not_a_box():
+    # dev seed 1 scene 2 (a 65 mm can) and seed 3 scene 9 (a 100 mm mug): fitted as boxes
+    disc = Point(0.5, 0.1).buffer(0.0325, quad_segs=64)
+    unseen = Point(0.5, 0.1).buffer(0.055).difference(disc)  # no reading around it, out past the box's corners
+    xy = _lattice(disc)
+    face = xy[np.hypot(xy[:, 0] - 0.5, xy[:, 1] - 0.1) < 0.0325 - 0.0008]
+    whole = fit_footprint(xy, spacing_m=SPACING_M, unknown=unseen)
+    assert whole.scores["box"] >= whole.scores["cylinder"] - 0.01  # the whole region cannot tell them apart
+    fit = fit_footprint(xy, spacing_m=SPACING_M, unknown=unseen, face_xy=face)
+    assert fit.kind == "cylinder"
+    assert math.isclose(fit.shape.radius, 0.0325, abs_tol=0.002)
+
+
+@pytest.mark.parametrize("seed, i, obj_id", [(1, 27, 0), (2, 35, 3), (6, 39, 1)])
+def test_a_round_outline_under_a_tower_is_not_read_as_a_disc(seed, i, obj_id):
+    # a 38 mm pentagon under two parts, a 52 mm pentagon and a 37 mm hexagon under one
+    scene = catalogue_scene(i, seed=seed)
+    res = perceive_frame(add_realistic_noise(render_frame(scene), seed=1000 * seed + i))
+    o = {s.true_id: s for s in score_scene(scene, res.scene).objects}[obj_id]
+    t = scene.obj(obj_id)
+    assert t.name in ("pentagon", "hexagon") and scene.above(obj_id)
+    assert o.shape_ok and res.scene.obj(o.perceived_id).name == t.name
