@@ -11,7 +11,10 @@ needs no render:
 * a pentagon or hexagon at the bottom of a tower, seen as a ring around what rests on it with
   the far side in that one's shadow: the centroid of what is seen lies off the object's, and the
   outline placed there fitted worse than the circle (read as a disc); placed at the circle's
-  centre as well, it fits (rendered dev scenes, realistic noise, no masks).
+  centre as well, it fits (rendered dev scenes, realistic noise, no masks);
+* a pentagon or hexagon with something resting on it is not a ring because its middle shows no
+  readings: that is the shadow of what rests on it (``perceive``: only an outline that carries
+  nothing becomes a ring through a hole in its middle).
 """
 
 import math
@@ -60,3 +63,13 @@ def test_a_round_outline_under_a_tower_is_not_read_as_a_disc(seed, i, obj_id):
     t = scene.obj(obj_id)
     assert t.name in ("pentagon", "hexagon") and scene.above(obj_id)
     assert o.shape_ok and res.scene.obj(o.perceived_id).name == t.name
+
+
+@pytest.mark.parametrize("seed, i, obj_id", [(1, 27, 3), (2, 3, 3)])
+def test_a_round_outline_carrying_another_is_not_a_ring_for_the_shadow_on_its_middle(seed, i, obj_id):
+    # a 53 mm and a 57 mm hexagon, each under one part: fitted as hexagons, then named rings
+    scene = catalogue_scene(i, seed=seed)
+    res = perceive_frame(add_realistic_noise(render_frame(scene), seed=1000 * seed + i))
+    o = {s.true_id: s for s in score_scene(scene, res.scene).objects}[obj_id]
+    assert scene.obj(obj_id).name == "hexagon" and scene.above(obj_id)
+    assert o.shape_ok and res.scene.obj(o.perceived_id).name == "hexagon"

@@ -398,7 +398,8 @@ def perceive(rgb: np.ndarray, depth_m: np.ndarray, cam: CameraSpec, *, masks: np
         if labels:
             label = labels.get(str(sid), labels.get(sid))
         hole = centre_hole(tv, f.pose.x, f.pose.y, top[sid]) if f.kind == "cylinder" or f.round_outline else False
-        if hole and f.kind != "cylinder":  # no catalogue outline has a hole: a ring whose edge looked cornered
+        carries = any(v == sid for v in support.values())  # the shadow of what rests on it is no hole
+        if hole and f.kind != "cylinder" and not carries:  # no catalogue outline has a hole: a ring whose edge looked cornered
             f = fits[sid] = f.as_cylinder()
             shape = _with_height(f.shape, height)
         if f.kind == "box" and f.outline is not None and not box_has_name(shape):  # a flat oblong box: an outline
