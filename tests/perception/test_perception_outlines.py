@@ -92,12 +92,13 @@ def test_a_ring_on_a_square_is_a_ring_whatever_its_edge_looks_like():
 
 
 def test_the_evidence_adds_iou_gain_and_corners_in_units_of_their_spread():
-    assert round_evidence(0.026, 0.85) > 3 and round_evidence(-0.013, 0.1) < -3  # typical hexagon, disc
+    # typical hexagon, disc (the gain over the circle refined by IoU: dev means +0.013 and -0.022)
+    assert round_evidence(0.013, 0.85) > 3 and round_evidence(-0.022, 0.1) < -3
     # a small IoU gain with weak corners is not enough; the same gain with clear corners is
-    assert round_evidence(0.008, 0.38) < 0 < round_evidence(0.008, 0.7)
+    assert round_evidence(-0.002, 0.38) < 0 < round_evidence(-0.002, 0.7)
     # no corners to judge (the boundary mostly hidden): the IoU gain counts twice
     assert round_evidence(0.02, None) == pytest.approx(2 * round_evidence(0.02, 0.47))
-    assert abs(round_evidence(0.0065, 0.47)) < ROUND_AMBIGUOUS_Z  # on the midpoint: ambiguous
+    assert abs(round_evidence(-0.005, 0.47)) < ROUND_AMBIGUOUS_Z  # on the midpoint: ambiguous
 
 
 @pytest.fixture(scope="module")

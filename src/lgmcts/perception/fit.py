@@ -33,12 +33,15 @@ prism), but a box within ``FACE_CHECK_GAP`` of the circle must also beat it on t
 unknown, not empty, and cost the box nothing. A cylinder and a regular outline (hexagon, pentagon, ...) of ``n``-fold symmetry overlap
 too well for either score alone to tell them apart under a millimetre of edge noise; when their
 IoUs are within ``ROUND_GAP_IOU``, two pieces of evidence are added, each in units of its spread:
-the IoU gain of the outline over the circle, and its corners (the ``n``-th harmonic of the
+the IoU gain of the outline over the circle (the circle's centre and radius first moved by IoU,
+:func:`refined_circle_iou`, as the outline's pose is), and its corners (the ``n``-th harmonic of the
 boundary's radius about the centre, a least-squares fit, as a fraction of the outline's: about 0
 for a circle, about 0.85 for an outline seen through the raster). ``ROUND_EVIDENCE`` holds the
 midpoint between the two classes and the spread of each measure within a class, measured on the
-development scenes (catalogue seed 1, elgr-v1 dev tasks 0-99: 152 discs and rings, 64 hexagons
-and pentagons). The outline wins when the sum is positive; when it lies within
+development scenes (the corners: catalogue seed 1, elgr-v1 dev tasks 0-99: 152 discs and rings,
+64 hexagons and pentagons; the IoU gain over the refined circle: catalogue seeds 1, 2, 3, 5 and 6,
+kitting, crowded and stacks scenes: 181 discs and rings, 86 hexagons and pentagons, a third of
+them in towers). The outline wins when the sum is positive; when it lies within
 ``ROUND_AMBIGUOUS_Z`` of 0 the fit names the other candidate in ``ambiguous`` (perception
 warns).
 
@@ -89,12 +92,15 @@ POLY_SIMPLIFY_M = 0.0015
 FACE_CHECK_GAP = 0.03  # a box leading the circle by less than this is checked against the top face alone ...
 FACE_MIN_POINTS = 200  # ... when it has this many readings (about a 23 mm square at 1.6 mm spacing: smaller faces
 # lose their corners to the raster; dev seed 2 scene 11, a 12 mm square on a hexagon, read as a disc with 40)
+CIRCLE_STEPS_M = (0.001, 0.0005)  # the circle's centre and radius moved by IoU before it is weighed against outlines
 CENTRE_CANDIDATE_M = 0.0005  # a round outline is also placed at the circle's centre when it lies this far from the centroid
 ROUND_GAP_IOU = 0.04  # a cylinder and a regular outline this close in IoU: the evidence below decides
 ROUND_MIN_SYMMETRY = 5  # outlines of 5-fold or higher symmetry are round enough to be taken for a circle
-# (midpoint, spread within a class) of the outline's IoU gain over the circle (IoU points) and of
-# its corner ratio; dev means: discs and rings -1.3 and 0.10, hexagons and pentagons +2.6 and 0.83
-ROUND_EVIDENCE = {"iou_gain": (0.65, 0.8), "corners": (0.47, 0.18)}
+# (midpoint, spread within a class) of the outline's IoU gain over the refined circle (IoU points) and
+# of its corner ratio; dev means: discs and rings -2.2 (sd 1.2) and 0.10, hexagons and pentagons +1.3
+# (sd 1.4; under objects on top +0.1) and 0.83. The midpoint -0.5 named 14 of the 267 round parts
+# wrong, against 24 with the least-squares circle's gain about its own midpoint (0.65, spread 0.8)
+ROUND_EVIDENCE = {"iou_gain": (-0.5, 1.0), "corners": (0.47, 0.18)}
 ROUND_AMBIGUOUS_Z = 2.5  # evidence sums closer to 0 than this: both names are reported (dev, elgr-v1 tasks
 # 0-199, noise seed 2: 14 of 242 round parts; the misnamed hexagons and discs of the dev runs lay at -1.97 to +2.16)
 OPEN_BOUNDARY = 0.25  # of the boundary next to unknown parts: the object may be larger than seen
@@ -338,8 +344,8 @@ def round_evidence(iou_gain: float, corners: float | None) -> float:
     the circle's; ``corners``: :func:`corner_ratio` (None: the boundary is too hidden to judge,
     and the IoU gain counts twice).
 
-    >>> round(round_evidence(0.026, 0.83), 1), round(round_evidence(-0.013, 0.10), 1)
-    (4.4, -4.5)
+    >>> round(round_evidence(0.013, 0.83), 1), round(round_evidence(-0.022, 0.10), 1)  # the dev means
+    (3.8, -3.8)
     """
     (d_mid, d_sd), (c_mid, c_sd) = ROUND_EVIDENCE["iou_gain"], ROUND_EVIDENCE["corners"]
     z_iou = (100 * iou_gain - d_mid) / d_sd
@@ -558,6 +564,25 @@ def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray, may_open: boo
     return best, refined
 
 
+def refined_circle_iou(r: Raster, cx: float, cy: float, rad: float, iou: float) -> float:
+    """The IoU of the circle ``(cx, cy, rad)`` (IoU ``iou``) after a coordinate ascent over its
+    centre and radius (``CIRCLE_STEPS_M``, up to ``LOCAL_MAX_MOVES`` moves per step size): the
+    outlines it is weighed against are placed by IoU, the least-squares circle is not, and under
+    objects on top (its hull filled in) or in the shadow of one it gives away more than an outline."""
+    ang = np.linspace(0, 2 * math.pi, 72, endpoint=False)
+    unit = np.c_[np.cos(ang), np.sin(ang)]
+    c = np.array([cx, cy, rad], dtype=np.float64)
+    for step in CIRCLE_STEPS_M:
+        for _ in range(LOCAL_MAX_MOVES):
+            cand = c + step * np.array([(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)])
+            ious = r.ious(r.fill(cand[:, None, :2] + cand[:, None, 2:] * unit[None]))
+            k = int(np.argmax(ious))
+            if ious[k] <= iou + 1e-9:
+                break
+            iou, c = float(ious[k]), cand[k]
+    return iou
+
+
 def face_rejects_box(face_xy: np.ndarray | None, spacing_m: float, unknown, box_xy: np.ndarray,
                      circ_xy: np.ndarray, scores: dict) -> bool:
     """Whether the top face alone (``face_xy``, (K, 2)) says a box that fits the whole region
@@ -638,7 +663,8 @@ def fit_footprint(xy: np.ndarray, *, spacing_m: float, unknown=None, covered=Non
         # the outline with the most of its own corners (by IoU when none can be judged) against the circle
         ratios = {k: corner_ratio(r, covered_px, k, v[1], v[2].yaw) for k, v in round_fits.items()}
         name = max(round_fits, key=lambda k: (ratios[k] is not None, ratios[k] or 0.0, round_fits[k][0]))
-        evidence = round_evidence(round_fits[name][0] - scores["cylinder"], ratios[name])
+        evidence = round_evidence(round_fits[name][0] - refined_circle_iou(r, cx, cy, rad, scores["cylinder"]),
+                                  ratios[name])
         corners = name if evidence > 0 else False
         if abs(evidence) < ROUND_AMBIGUOUS_Z:
             ambiguous = ("cylinder",) if corners else (name,)
