@@ -14,7 +14,10 @@ needs no render:
   centre as well, it fits (rendered dev scenes, realistic noise, no masks);
 * a pentagon or hexagon with something resting on it is not a ring because its middle shows no
   readings: that is the shadow of what rests on it (``perceive``: only an outline that carries
-  nothing becomes a ring through a hole in its middle).
+  nothing becomes a ring through a hole in its middle);
+* a round outline against a circle: the outline is placed by IoU, the least-squares circle was
+  not, and the outline's IoU gain named discs in towers hexagons; the circle is moved by IoU too
+  (``fit.refined_circle_iou``) and the gain weighed about its dev midpoint.
 """
 
 import math
@@ -73,3 +76,12 @@ def test_a_round_outline_carrying_another_is_not_a_ring_for_the_shadow_on_its_mi
     o = {s.true_id: s for s in score_scene(scene, res.scene).objects}[obj_id]
     assert scene.obj(obj_id).name == "hexagon" and scene.above(obj_id)
     assert o.shape_ok and res.scene.obj(o.perceived_id).name == "hexagon"
+
+
+@pytest.mark.parametrize("seed, i, obj_id", [(1, 12, 5), (2, 15, 4), (5, 7, 4)])
+def test_round_parts_are_named_by_the_gain_over_a_circle_placed_by_iou_too(seed, i, obj_id):
+    # a 38 mm hexagon alone (read as a disc), a 35 mm ring and a 21 mm disc in towers (read as hexagons)
+    scene = catalogue_scene(i, seed=seed)
+    res = perceive_frame(add_realistic_noise(render_frame(scene), seed=1000 * seed + i))
+    o = {s.true_id: s for s in score_scene(scene, res.scene).objects}[obj_id]
+    assert o.shape_ok  # (a ring under another may be named a disc: its hole is covered)
