@@ -57,9 +57,10 @@ def test_a_tall_cylinder_with_unseen_surroundings_is_not_a_box():
     assert math.isclose(fit.shape.radius, 0.0325, abs_tol=0.002)
 
 
-@pytest.mark.parametrize("seed, i, obj_id", [(1, 27, 0), (2, 35, 3), (6, 39, 1)])
+@pytest.mark.parametrize("seed, i, obj_id", [(1, 27, 0), (2, 35, 3), (6, 39, 1), (3, 11, 0), (5, 3, 0), (6, 19, 3)])
 def test_a_round_outline_under_a_tower_is_not_read_as_a_disc(seed, i, obj_id):
-    # a 38 mm pentagon under two parts, a 52 mm pentagon and a 37 mm hexagon under one
+    # a 38 mm pentagon under two parts, a 52 mm pentagon and a 37 mm hexagon under one; hexagons of
+    # 45, 50 and 49 mm under two (these also need the local moves of the outline, as the circle has)
     scene = catalogue_scene(i, seed=seed)
     res = perceive_frame(add_realistic_noise(render_frame(scene), seed=1000 * seed + i))
     o = {s.true_id: s for s in score_scene(scene, res.scene).objects}[obj_id]

@@ -92,7 +92,7 @@ def test_a_ring_on_a_square_is_a_ring_whatever_its_edge_looks_like():
 
 
 def test_the_evidence_adds_iou_gain_and_corners_in_units_of_their_spread():
-    # typical hexagon, disc (the gain over the circle refined by IoU: dev means +0.013 and -0.022)
+    # typical hexagon, disc (the gain over the circle refined by IoU: dev means +0.016 and -0.021)
     assert round_evidence(0.013, 0.85) > 3 and round_evidence(-0.022, 0.1) < -3
     # a small IoU gain with weak corners is not enough; the same gain with clear corners is
     assert round_evidence(-0.002, 0.38) < 0 < round_evidence(-0.002, 0.7)

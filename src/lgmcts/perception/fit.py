@@ -11,7 +11,8 @@ fitted, and scored by intersection over union (IoU) with the observed region:
   steps with three scales, then 1/2 and 1/6 degree) and placed by centroid (a round outline
   under objects on top also at the centre of the circle fitted to its points, the better kept: the
   seen centroid of a tower's lower member lies off its own, away from the shadow of what rests
-  on it, and the outline placed there fitted worse than the circle); where
+  on it, and the outline placed there fitted worse than the circle; such outlines are then
+  moved, scaled and turned locally, as the circle they are weighed against is); where
   ``OPEN_BOUNDARY`` of the boundary is where the view ends, the best are then moved, scaled
   and turned locally: the seen centroid and area are not the object's);
   the best gives the name ("star") and the object frame of that shape, and another outline
@@ -97,10 +98,10 @@ CENTRE_CANDIDATE_M = 0.0005  # a round outline is also placed at the circle's ce
 ROUND_GAP_IOU = 0.04  # a cylinder and a regular outline this close in IoU: the evidence below decides
 ROUND_MIN_SYMMETRY = 5  # outlines of 5-fold or higher symmetry are round enough to be taken for a circle
 # (midpoint, spread within a class) of the outline's IoU gain over the refined circle (IoU points) and
-# of its corner ratio; dev means: discs and rings -2.2 (sd 1.2) and 0.10, hexagons and pentagons +1.3
-# (sd 1.4; under objects on top +0.1) and 0.83. The midpoint -0.5 named 14 of the 267 round parts
-# wrong, against 24 with the least-squares circle's gain about its own midpoint (0.65, spread 0.8)
-ROUND_EVIDENCE = {"iou_gain": (-0.5, 1.0), "corners": (0.47, 0.18)}
+# of its corner ratio; dev means: discs and rings -2.1 (sd 1.2) and 0.10, hexagons and pentagons +1.6
+# (sd 1.2) and 0.83. The midpoint -0.25 named 9 of the 270 round parts wrong, against 24 with the
+# least-squares circle's gain about its own midpoint (0.65, spread 0.8)
+ROUND_EVIDENCE = {"iou_gain": (-0.25, 1.0), "corners": (0.47, 0.18)}
 ROUND_AMBIGUOUS_Z = 2.5  # evidence sums closer to 0 than this: both names are reported (dev, elgr-v1 tasks
 # 0-199, noise seed 2: 14 of 242 round parts; the misnamed hexagons and discs of the dev runs lay at -1.97 to +2.16)
 OPEN_BOUNDARY = 0.25  # of the boundary next to unknown parts: the object may be larger than seen
@@ -344,8 +345,8 @@ def round_evidence(iou_gain: float, corners: float | None) -> float:
     the circle's; ``corners``: :func:`corner_ratio` (None: the boundary is too hidden to judge,
     and the IoU gain counts twice).
 
-    >>> round(round_evidence(0.013, 0.83), 1), round(round_evidence(-0.022, 0.10), 1)  # the dev means
-    (3.8, -3.8)
+    >>> round(round_evidence(0.016, 0.83), 1), round(round_evidence(-0.021, 0.10), 1)  # the dev means
+    (3.9, -3.9)
     """
     (d_mid, d_sd), (c_mid, c_sd) = ROUND_EVIDENCE["iou_gain"], ROUND_EVIDENCE["corners"]
     z_iou = (100 * iou_gain - d_mid) / d_sd
@@ -555,6 +556,10 @@ def _template_fit(r: Raster, area_m2: float, centroid: np.ndarray, may_open: boo
         refined[name] = (float(ious[k]), sc, Pose2D(float(origin[k, 0]), float(origin[k, 1]), wrap_angle(y)), y, cen)
     if may_open and open_boundary(r) >= OPEN_BOUNDARY:
         for name in sorted(refined, key=lambda n: -refined[n][0])[:LOCAL_TOP]:
+            iou, sc, _, y, cen = refined[name]
+            refined[name] = _local_search(r, name, cen, iou, sc, y)[:3] + (y,)
+    elif circle_xy is not None:  # under objects on top: round outlines moved locally, as the circle is
+        for name in [n for n in refined if _outline_harmonic(n)[0] >= ROUND_MIN_SYMMETRY]:
             iou, sc, _, y, cen = refined[name]
             refined[name] = _local_search(r, name, cen, iou, sc, y)[:3] + (y,)
     refined = {k: v[:3] for k, v in refined.items()}
