@@ -204,27 +204,37 @@ V10_MISSES: dict[int, str] = {
 # "the picks behind one of the picks" (every candidate anchor among the moved group) read as the others,
 # where the tester expects a refusal (itself). Not changed: the original cases (which must keep passing)
 # read "put all blocks to the left of one block" that way, so the label is disputed. Its misses stay strict
-# xfails (non-strict would hide a change).
+# xfails (non-strict would hide a change). Its ten refusals are read since the eleventh round (248/251): a
+# flower category, plural-form names of one object ("the headphones ... them"), "but not the yellow one"
+# after a pattern, "the colour order doesn't matter", a swap of two letters ("pnes").
 OUTSIDER9 = load_cases("parse_cases_outsider9.jsonl")
 OUTSIDER9_MISSES = {
-    27: "refused: two typos in one short sentence ('Lnie up the pnes': 'pnes' is 2 edits from 'pens')",
     46: "DISPUTED, read as the others: 'the pens in a line in front of one of the pens', the tester expects a refusal (itself); the original cases read 'put all blocks to the left of one block' as the others",
-    102: "refused: 'headphones' is one object, so 'them' finds no plural phrase (a plural-form name)",
     124: "DISPUTED, read as the others: 'the picks behind one of the picks', the tester expects a refusal (itself); see 46",
-    145: "refused: 'them' for 'the headphones', one object with a plural-form name",
-    158: "refused: 'but not the yellow one' after a pattern is read as a negated clause",
-    178: "refused: 'the flowers' as a category of the rose and the tulip (no flower category in the taxonomy)",
-    179: "refused: 'the flowers' as a category (see 178)",
     205: "DISPUTED, read as the others: 'the vases in a line behind one of the vases', the tester expects a refusal (itself); see 46",
-    211: "refused: a trailing remark ('the colour order doesn't matter')",
-    214: "refused: 'the flowers' as a category (see 178)",
-    221: "refused: 'the flowers' as a category (see 178)",
-    222: "refused: 'the flowers' as a category (see 178)",
 }
 
 
 @pytest.mark.parametrize("case", marked(OUTSIDER9, "o9-", OUTSIDER9_MISSES))
 def test_ninth_outsider_case(case):
+    check_case(case, keyword=False)
+
+
+# the eleventh round's own cases (new scenes beach, cocktail_bar, bedroom_dresser: categories such as clothes,
+# plural-form names of one object, "but not the X one", remarks that leave order or spot free, typos in the verb),
+# written as users type before the code was read: first run 72/95 (75.8%), 0 silently wrong, 23 refused (two
+# labels changed after: a circle of two shells is refused by design, and "but leave the pink one where it is" after
+# the group that holds it is a contradiction, as six blind testers labelled it).
+V11 = load_cases("parse_cases_v11.jsonl")
+V11_MISSES = {
+    23: "refused: 'n' for 'and' in text speak ('line up all the shells n stack the buckets')",
+    27: "refused: 'but not the pink shell' after two joined groups ('the shells and the buckets')",
+    92: "refused: a remark with a pronoun after the request ('they dont need to touch it')",
+}
+
+
+@pytest.mark.parametrize("case", marked(V11, "v11-", V11_MISSES))
+def test_eleventh_round_case(case):
     check_case(case, keyword=False)
 
 

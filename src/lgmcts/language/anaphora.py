@@ -155,7 +155,7 @@ def colour_possessives(tokens: list[str], vocab: SceneVocabulary, notes: list[st
             continue  # "its colour" narrows no phrase: left to the clause reader, which refuses it
         plural = t == "their"
         units = [u for u in noun_units(tokens[s:p], [r for r in refs if r.end <= narrowed.start])
-                 if u[2] == plural or any(agrees_with_either(r) for r in u[3])]
+                 if u[2] == plural or any(agrees_with_either(r, vocab.scene) for r in u[3])]
         said = " ".join(tokens[p:p + 2])
         if not units:
             raise ParseError(f"'{said}' has no {'plural' if plural else 'singular'} phrase before "

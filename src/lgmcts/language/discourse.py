@@ -388,7 +388,7 @@ def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str], used:
         units = _units(tokens, _refs(tokens[:start], vocab))
         # "take the soap off the dish and put it ...": the dish is where the soap comes from, no antecedent;
         # "the secateurs" (one object, a plural-only noun) agrees with "it" and "them"
-        units = [(a, b, plural if agrees_with_either(r) else pl, r) for a, b, pl, r in units if not is_source(tokens, a)]
+        units = [(a, b, plural if agrees_with_either(r, vocab.scene) else pl, r) for a, b, pl, r in units if not is_source(tokens, a)]
         if not units:
             inside = [r.words for r in _refs(tokens[start:p], vocab)]  # a clause run on without punctuation
             if inside:

@@ -270,6 +270,8 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
             count = _one_of_each_colour(tokens, i, end, j2, colors, cands)  # "the white and the blue bottle"
         if colors:
             cands = cands & frozenset().union(*(ids for _, ids in colors))
+        _refuse_unclear_category(tokens, j2, end, v, cands,
+                                 frozenset().union(*(ids for _, ids in colors)) if colors else None)
         if mode is None:
             mode = "all" if number == "pl" else "the"
     if mode == "the" and count is None:
@@ -293,6 +295,26 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
             notes.append(note)
     words = " ".join(tokens[i:end])
     return ObjectRef(i, end, words, tuple(sorted(cands)), mode, count, tuple(notes))
+
+
+def _refuse_unclear_category(tokens: list[str], start: int, end: int, v: SceneVocabulary, cands: frozenset[int],
+                             coloured: frozenset[int] | None) -> None:
+    """Refuse a category word (``tokens[start:end]``) when the scene holds objects that may or may not count as
+    members ("the clothes" with a shirt and a hat; of the colours said, ``coloured`` ids, if any): the parser
+    does not decide for the user."""
+    unclear = v.unclear_members(tuple(tokens[start:end]))
+    if coloured is not None:
+        unclear = unclear & coloured
+    if not unclear:
+        return
+    word = " ".join(tokens[start:end])
+    desc = ", ".join(v.scene.obj(k).describe() for k in sorted(unclear))
+    clear = ", ".join(v.scene.obj(k).describe() for k in sorted(cands)) or "none"
+    raise ParseError(f"'{word}': it is unclear whether {desc} count{'s' if len(unclear) == 1 else ''} as {word} "
+                     f"(the readings considered: with {'it' if len(unclear) == 1 else 'them'}, or only {clear}); "
+                     "the parser will not pick one.",
+                     remedy=f"Name the objects meant, e.g. 'the {v.scene.obj(min(cands or unclear)).name} and the "
+                            f"{v.scene.obj(min(unclear)).name}', or use ids.")
 
 
 def _colour_as_noun(tokens: list[str], j: int, j2: int, v: SceneVocabulary, colors: list) -> tuple:

@@ -160,7 +160,7 @@ COMMON_WORDS = frozenset((
     "another", "outline", "border", "lined", "lining", "laid", "lays", "made", "makes", "making", "forms",
     "formed", "forming", "share", "shared", "stacks", "stocked", "stuck", "stick", "sticks", "black", "block",
     "locks", "lock", "stake", "steak", "snack", "slack", "track", "tracks", "rock", "rocks", "sock", "socks",
-    "bell", "bill", "pill", "fill", "full", "hall",
+    "bell", "bill", "pill", "fill", "full", "hall", "closing", "closed", "close", "planet", "plans", "planned",
     "wall", "wool", "tall", "tell", "till", "toll", "role", "roll", "pole", "hole", "whole", "sole", "rule",
     "arrow", "narrow", "crow", "grow", "brow", "throw", "through", "thorough", "thought", "though", "tough",
     "alone", "along", "among", "long", "line", "lone", "lane", "lime", "mine", "nine", "pine", "fine",

@@ -69,10 +69,22 @@ def is_mention_clause(tokens: list[str], refs, rest: list[str], antecedents: fro
     return refs[0].words in antecedents and all(is_source(tokens, r.start) for r in refs[1:])
 
 
-def agrees_with_either(ref) -> bool:
-    """True for one object named by a plural-only noun ("the secateurs"): "it" and "them" both fit."""
-    return ref is not None and len(ref.candidates) == 1 and bool(ref.words) \
-        and wordbook.is_plural_only(ref.words.split()[-1])
+def agrees_with_either(ref, scene=None) -> bool:
+    """True for one object named by a plural-form noun: "it" and "them" both fit.
+
+    The noun is plural-only (:func:`lgmcts.language.wordbook.is_plural_only`: "the secateurs"), or,
+    given the ``scene``, the object's own name ends in the plural-form word written ("the headphones",
+    "the flip flops": a scene object named so is one thing with a plural name).
+    """
+    if ref is None or len(ref.candidates) != 1 or not ref.words:
+        return False
+    last = ref.words.split()[-1]
+    if wordbook.is_plural_only(last):
+        return True
+    if scene is None:
+        return False
+    name = lx.name_tokens(scene.obj(ref.candidates[0]).name)
+    return bool(name) and name[-1] == last and lx.singular(last) != last
 
 
 def noun_units(tokens: list[str], refs) -> list[tuple[int, int, bool, tuple]]:

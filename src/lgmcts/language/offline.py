@@ -67,6 +67,8 @@ MAX_SPLIT_POINTS = 24  # commas/"and" per sentence; the clause search is quadrat
 _SPLIT_WORDS = ("then", "while", "also", "meanwhile", "additionally", "afterwards", "simultaneously")
 _HARD_PUNCT = (";", ".", "!", "?", ":")
 _COMPLEMENT_STARTS = frozenset(("in", "into", "as", "to", "onto"))
+# "but not" before these starts a noun phrase taken out of the group before it ("but not the red one")
+_EXCLUDED_STARTS = frozenset(("the", "this", "that", "these", "those", "any", "either", "both", "object", "objects"))
 _ON_WORDS = frozenset(("on", "onto", "atop", "upon", "under", "beneath", "underneath", "below"))
 
 
@@ -442,13 +444,18 @@ def _keep_tail(tokens: list[str]) -> str:
 def _split_hard(tokens: list[str]) -> list[list[str]]:
     """Split at punctuation and separator words, dropping ``and``/``,`` next to a split.
 
-    "but" splits before a verb or a negation ("line up the blocks but don't move the cup");
+    "but" splits before a verb or a negation ("line up the blocks but don't move the cup"), except "but not"
+    before a noun phrase: an exclusion from the group before it ("line up the cups but not the red one",
+    read by :func:`lgmcts.language.spans.late_exclusion`, or refused with the clause);
     "without" splits before a verb of a keep goal ("stack them without touching the cup").
     """
     pieces: list[list[str]] = [[]]
     for k, t in enumerate(tokens):
         nxt = tokens[k + 1] if k + 1 < len(tokens) else ""
-        if (t == "but" and (nxt in lx.VERBS or nxt in lx.NEGATION_WORDS or nxt in ("do", "please", "leave", "keep"))) \
+        after = tokens[k + 2] if k + 2 < len(tokens) else ""
+        excluding = nxt == "not" and after in _EXCLUDED_STARTS
+        if (t == "but" and not excluding
+                and (nxt in lx.VERBS or nxt in lx.NEGATION_WORDS or nxt in ("do", "please", "leave", "keep"))) \
                 or (t == "without" and nxt in lx.KEEP_NEGATED_VERBS and pieces[-1]):
             while pieces[-1] and pieces[-1][-1] in (",", "and"):
                 pieces[-1].pop()

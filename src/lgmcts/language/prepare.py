@@ -19,7 +19,7 @@ from lgmcts.language.priors_db import PriorDatabase
 from lgmcts.language.recall import recall
 from lgmcts.language.sizes import SIZE_WORDS
 from lgmcts.language.typos import correct_tokens
-from lgmcts.language.vocabulary import SceneVocabulary
+from lgmcts.language.vocabulary import MIN_CATEGORY_TYPO_LEN, SceneVocabulary
 
 
 def prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
@@ -98,9 +98,10 @@ def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozen
     content |= set(lx.TOWER_BOTTOM_WORDS) | set(lx.TOWER_TOP_WORDS) | set(lx.TOWER_MIDDLE_WORDS)
     glue = (set(lx.FILLERS) | set(lx.RELATION_GLUE)) - set(lx.DIRECTION_WORDS)
     content |= {w for k in db.keys for w in k.phrase.split() if w not in glue}  # not "side", "of"
-    for w in taxonomy.category_words():
-        content.update(w.split())
-        content.add(lx.plural(w.split()[-1]))
+    for w in taxonomy.category_words():  # as SceneVocabulary.content_words: "art supply" makes no target "art"
+        content.update(x for x in w.split() if len(x) >= MIN_CATEGORY_TYPO_LEN)
+        if len(w.split()[-1]) >= MIN_CATEGORY_TYPO_LEN:
+            content.add(lx.plural(w.split()[-1]))
     content = {w for w in content if len(w) >= 3}
     # typos are corrected to content words and verbs only: a real word the parser does not know
     # ("hide") must stay unknown rather than become a filler or glue word ("side")
@@ -109,7 +110,7 @@ def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozen
         - set(lx.PATTERN_NOUNS) - set(lx.PATTERN_WORD_FAMILIES) - set(lx.TOWER_TOP_WORDS) - set(lx.TOWER_BOTTOM_WORDS) \
         - set(lx.TOWER_MIDDLE_WORDS) - {w for k in db.keys for w in k.phrase.split() if len(k.phrase.split()) == 1}
     verbs = {w for w in (*lx.VERBS, *lx.MENTION_VERBS, *lx.KEEP_NEGATED_VERBS, *lx.KEEP_LEAD_VERBS, "please")
-             if len(w) >= 4} | {"the", "and"}  # "teh", "adn": swapped letters only (3-letter rule)
+             if len(w) >= 4} | {"the", "and", "put"}  # "teh", "adn", "ptu": swapped letters only (3-letter rule); "pput"
     return frozenset(content | verbs), frozenset(known)
 
 

@@ -66,9 +66,19 @@ _AFTER_WHICH = re.compile(r"\b(?:after which|and after which|after this|after th
 # "it doesn't matter which goes on top", "the order does not matter", "no matter which order", "in
 # whatever order", "in any order", "any order is fine", "the order is up to you": a tail saying the order is free asks for nothing (a tower's order
 # is only fixed by order words); it is dropped up to the clause's end, with its "on top"
+# The subject may name what is free: "the colour order", "the order of the colours", "the exact spot", "the spacing"
+_FREE_SUBJECT = (r"(?:it|this|that|which one|which|(?:the |which |what )?(?:exact |precise |particular |specific )?"
+                 r"(?:colou?r )?(?:order|sequence|spot|position|positions|place|placement|spacing|arrangement|distance|"
+                 r"gap|gaps|layout|orientation)(?: of (?:the )?[a-z]+)?)")
 _ANY_ORDER = re.compile(
-    r"(?:(?:,|and|but|;) )*(?:(?:it|the order|order|which one|which) )?(?:does not|do not|did not|need not|will not|"
-    r"would not|should not) matter(?: (?:which|what|who|how|in which|in what)\b(?: (?!(?:and|then|but|also)\b)[a-z0-9]+)*)?"
+    r"(?:(?:,|and|but|;) )*(?:" + _FREE_SUBJECT + r" )?(?:does not|do not|did not|need not|will not|"
+    r"would not|should not) matter(?: (?:which|what|who|how|where|in which|in what)\b(?: (?!(?:and|then|but|also)\b)[a-z0-9]+)*)?"
+    r"|(?:(?:,|and|but|;) )*" + _FREE_SUBJECT + r" (?:is|are) (?:not important|unimportant|up to you|your choice)\b"
+    r"|(?:(?:,|and|but|;) )*(?:whichever|either one|either|any one) (?:goes )?(?:on top|at the bottom)"
+    r"(?: is (?:fine|ok|okay))?(?= *$| *[,;.!?])"
+    r"|\bin (?:whatever|whichever|any) colou?r order\b"
+    r"|(?:(?:,|and|but|;) )*(?:anywhere|wherever|any spot|any place|any position) (?:is|will be|would be|works)"
+    r"(?: (?:fine|ok|okay|good|alright|all right))?(?= *$| *[,;.!?])"
     r"|(?:(?:,|and|but|;) )*no matter (?:which|what|the) ?(?:order|one|way)?(?: (?!(?:and|then|but|also)\b)[a-z0-9]+)*"
     r"|(?:(?:,|and|but|;) )*regardless of (?:the )?order\b"
     r"|\bin (?:whatever|whichever|either|any|no particular) order\b"
@@ -98,7 +108,8 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
     if "other" in present or "another" in present:
         tokens = _regex(tokens, _ONE_ON_OTHER, r"the two \1into a stack", notes)
         tokens = _regex(tokens, _EACH_OTHER, "into a stack", notes)
-    if "matter" in present or "regardless" in present or "order" in present:
+    if present & {"matter", "regardless", "order", "whichever", "either", "anywhere", "wherever", "important",
+                  "unimportant", "choice"}:
         tokens = _regex(tokens, _ANY_ORDER, "", notes)
     if "rest" in present or "remaining" in present:  # "the rest of the blocks": those not named before
         tokens = _regex(tokens, _REST, "the other", notes)

@@ -3,11 +3,14 @@
 A :class:`Category` names a group of object kinds (``members``, matched against an object's
 name, its head words and their synonyms) and the words that refer to the group
 (``words``; plural forms are derived, ``mass`` words such as "cutlery" or "fruit" are
-plural in meaning although singular in form). The built-in taxonomy is
+plural in meaning although singular in form). Kinds whose membership people disagree on are
+``unclear`` ("the clothes" and a hat, "the flowers" and a potted cactus): a category word in a
+scene that holds such an object is refused, naming it (:func:`unclear_table`). The built-in taxonomy is
 :data:`BUILTIN_CATEGORIES`; users add their own with :func:`register_category` or from a
 JSON file with :func:`load_categories`::
 
-    [{"name": "tool", "words": ["tool", "tools"], "mass": [], "members": ["hammer", "wrench"]}]
+    [{"name": "tool", "words": ["tool", "tools"], "mass": [], "members": ["hammer", "wrench"],
+      "unclear": ["flashlight"]}]
 
 An object's own name always wins over a category word (a scene with an object called
 "fruit" means that object by "the fruit").
@@ -38,12 +41,15 @@ class Category:
         mass: words naming the whole group in the singular ("cutlery", "fruit").
         members: object kinds in the category ("fork", "spoon"); an object belongs when its
             name, the first or last word of its name, or a synonym of these is a member.
+        unclear: kinds some people count in the category and others do not ("hat" for clothing);
+            an object of such a kind (and of no member kind) makes the category word a refusal.
     """
 
     name: str
     words: tuple[str, ...]
     members: tuple[str, ...]
     mass: tuple[str, ...] = ()
+    unclear: tuple[str, ...] = ()
 
 
 BUILTIN_PATH = Path(__file__).resolve().parent.parent / "data" / "language_categories.json"
@@ -61,7 +67,8 @@ def _entries(raw, where: str) -> list[Category]:
             raise ParseError(f"category file {where!r}: {item!r} is not an object.",
                              remedy="Each entry needs name, words and members.")
         out.append(Category(str(item.get("name", "")), tuple(item.get("words", ())),
-                            tuple(item.get("members", ())), tuple(item.get("mass", ()))))
+                            tuple(item.get("members", ())), tuple(item.get("mass", ())),
+                            tuple(item.get("unclear", ()))))
     return out
 
 
@@ -90,7 +97,8 @@ def register_category(category: Category) -> None:
                          remedy='Use Category("tool", ("tool",), ("hammer", "wrench")).')
     norm = Category(category.name.strip().lower(), tuple(w.strip().lower() for w in category.words),
                     tuple(m.strip().lower() for m in category.members),
-                    tuple(w.strip().lower() for w in category.mass))
+                    tuple(w.strip().lower() for w in category.mass),
+                    tuple(u.strip().lower() for u in category.unclear))
     _USER.append(norm)
     _cache.clear()
     _VERSION[0] += 1
@@ -173,6 +181,12 @@ def members_named(category: Category) -> frozenset[str]:
     return frozenset(m for c in all_categories() if c.name == category.name for m in c.members)
 
 
+def unclear_named(category: Category) -> frozenset[str]:
+    """Every unclear kind of every registered category called ``category.name`` (members excluded)."""
+    return frozenset(u for c in all_categories() if c.name == category.name for u in c.unclear) \
+        - members_named(category)
+
+
 def object_kinds(name: str) -> set[str]:
     toks = lx.name_tokens(name)
     kinds = {" ".join(toks)}
@@ -200,3 +214,29 @@ def category_table(scene) -> dict[tuple[str, ...], dict[str, frozenset[int]]]:
         table.setdefault(form, {})["sg"] = ids
         table.setdefault(form[:-1] + (lx.plural(form[-1]),), {})["pl"] = ids
     return table
+
+
+def unclear_table(scene) -> dict[tuple[str, ...], frozenset[int]]:
+    """Category words (token tuples, singular and plural) -> ids of ``scene``'s objects whose membership is
+    unclear (of an ``unclear`` kind and of no member kind); only words with such objects are listed.
+
+    >>> from lgmcts.scene import Box, Pose2D, SceneObject, Scene, Workspace
+    >>> objs = tuple(SceneObject(i, n, "red", Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.08 * i, 0.0, 0.0))
+    ...              for i, n in enumerate(["shirt", "hat"]))
+    >>> unclear_table(Scene(Workspace(), objs))[("clothes",)]
+    frozenset({1})
+    """
+    kinds = {o.id: object_kinds(o.name) for o in scene.objects}
+    out: dict[tuple[str, ...], frozenset[int]] = {}
+    for word in category_words():
+        cat = category_for_word(word)
+        unclear = unclear_named(cat)
+        if not unclear:
+            continue
+        members = members_named(cat)
+        ids = frozenset(i for i, ks in kinds.items() if ks & unclear and not ks & members)
+        if ids:
+            form = tuple(word.split())
+            out[form] = ids
+            out[form[:-1] + (lx.plural(form[-1]),)] = ids
+    return out

@@ -10,6 +10,9 @@ substitution or swap of neighbours). A token is corrected only when
 * it has at least ``MIN_TYPO_LEN`` letters and is no number (a 3-letter token only when
   two letters are swapped or one is left out: "teh", "pnk", never "cap" for "cup");
 * the best target is within ``max_edits(len)`` edits (1 up to 5 letters, 2 from 6);
+* one word that is the token with two neighbouring letters swapped wins over rivals by other edits
+  ("plaets" is "plates", not "plants"; "pnes" is "pens", not "phones"), unless a rival is a direction
+  word and it is not, or the other way round;
 * no rival (another word, not merely another form of the same word) comes close: a rival
   at the same distance whose similarity (rapidfuzz ``fuzz.ratio``) is within
   ``RIVAL_MARGIN`` of the best one (any rival at the same distance when one of the two is a
@@ -105,6 +108,12 @@ def _choose(token: str, targets: frozenset[str]) -> tuple[str | None, str, tuple
     if best_d > limit or (len(token) == MIN_TYPO_LEN and best_d > 0 and sorted(token) != sorted(best)
                           and not _dropped_letter(token, best)):
         return None, "", ()  # 3-letter tokens: only swapped letters ("teh") or one dropped letter ("pnk")
+    swaps = [(d, neg, w) for d, neg, w in scored if d == 1 and _swapped_neighbours(token, w)]
+    if best_d == 1 and len({_lemma(w) for _, _, w in swaps}) == 1:
+        # one word with two neighbouring letters swapped ("plaets": "plates", not "plants" by a changed letter;
+        # "pnes": "pens", not "phones" by two added ones) is the reading, unless a rival's stakes differ
+        best_d, best_neg_ratio, best = swaps[0]
+        scored = [swaps[0]] + [x for x in scored if x != swaps[0] and (x in swaps or _stakes(best, x[2]))]
     best_ratio = -best_neg_ratio
     rivals = [w for d, neg, w in scored[1:] if _lemma(w) != _lemma(best) and (
         (d == best_d and (-neg >= best_ratio - RIVAL_MARGIN or _stakes(best, w)))
@@ -124,6 +133,12 @@ def _stakes(best: str, rival: str) -> bool:
     """A direction word against a word of another kind ("balck": "back" or "black"): a tie at the
     same distance whatever the letters say, since reading the wrong one moves objects elsewhere."""
     return (best in lx.DIRECTION_WORDS) != (rival in lx.DIRECTION_WORDS)
+
+
+def _swapped_neighbours(token: str, word: str) -> bool:
+    """``token`` is ``word`` with two neighbouring letters swapped ("pnes" for "pens")."""
+    return len(token) == len(word) and any(
+        token[:k] + token[k + 1] + token[k] + token[k + 2:] == word for k in range(len(token) - 1))
 
 
 def _dropped_letter(token: str, word: str) -> bool:

@@ -21,7 +21,7 @@ read the colour list and the head noun of a noun phrase.
 from __future__ import annotations
 
 from lgmcts.language import lexicon as lx, taxonomy, wordbook
-from lgmcts.language.taxonomy import category_table
+from lgmcts.language.taxonomy import category_table, unclear_table
 from lgmcts.scene.model import Scene
 
 _CONJ = (",", "and", "or")
@@ -33,6 +33,8 @@ WORD_LETTERS = frozenset(("a", "i"))
 _NEVER_BARE = frozenset(("u",))
 
 
+# Words of category nouns shorter than this are no typo targets ("hart" is no "art" of "art supplies").
+MIN_CATEGORY_TYPO_LEN = 5
 _TABLES: dict[tuple, tuple] = {}
 _TABLES_MAX = 64  # scenes (by names and colours) whose tables are kept
 
@@ -102,7 +104,7 @@ def _build_tables(scene: Scene) -> tuple:
     colors_t = {k: frozenset(v) for k, v in colors.items()}
     max_noun = max((len(k) for k in [*exact_t, *loose_t, *category_t]), default=1)
     max_color = max(len(k) for k in colors_t)
-    return exact_t, loose_t, category_t, colors_t, max_noun, max_color, letters_t
+    return exact_t, loose_t, category_t, colors_t, max_noun, max_color, letters_t, unclear_table(scene)
 
 
 class SceneVocabulary:
@@ -118,7 +120,7 @@ class SceneVocabulary:
                 _TABLES.pop(next(iter(_TABLES)))
             _TABLES[key] = tables
         (self._exact, self._loose, self._category, self._colors, self._max_noun, self._max_color,
-         self._word_letters) = tables
+         self._word_letters, self._unclear) = tables
         self.key = key
 
     def is_name(self, token: str) -> bool:
@@ -150,6 +152,13 @@ class SceneVocabulary:
                     return i + n, ids, number
         return None
 
+    def unclear_members(self, form: tuple[str, ...]) -> frozenset[int]:
+        """Ids of objects that may or may not belong to the category the noun ``form`` names ("clothes" and a
+        hat); empty when ``form`` is no category word or a name of the scene (names win)."""
+        if form in self._exact or form in self._loose:
+            return frozenset()
+        return self._unclear.get(form, frozenset())
+
     def word_letter(self, token: str) -> frozenset[int]:
         """Ids of the letters named by ``token`` when it is also an English word ("a"), else empty."""
         return self._word_letters.get((token,), frozenset())
@@ -157,9 +166,11 @@ class SceneVocabulary:
     def content_words(self) -> frozenset[str]:
         """Every word of a noun or colour the vocabulary knows (for typo correction)."""
         out: set[str] = set()
-        for table in (self._exact, self._loose, self._category, self._colors):
+        for table in (self._exact, self._loose, self._colors):
             for form in table:
                 out.update(form)
+        for form in self._category:  # "art supplies", "baked goods": no target "art" or "good"
+            out.update(w for w in form if len(w) >= MIN_CATEGORY_TYPO_LEN)
         return frozenset(out)
 
     def match_color(self, tokens: list[str], i: int) -> tuple[int, str, frozenset[int]] | None:
