@@ -102,11 +102,21 @@ def test_every_builtin_unclear_kind_is_no_member_of_its_own_category():
     ("take the jeans and put them behind the sweater", [["spatial", [0], ["behind"], 4]], DRESSER),
     ("grab the pyjamas and stack them on the shirt", [["tower", [3, 10]]], DRESSER),
     ("pick up the sunglasses and put them left of the book", [["spatial", [4], ["left"], 14]], BEACH),
+    # an alias ("pajamas" for the pyjamas): the word list says it is plural-only
+    ("take the pajamas and put them behind the dress", [["spatial", [10], ["behind"], 13]], DRESSER),
     # no word list knows "flip flops": the scene names one object so
     ("take the flip flops and put them in front of the book", [["spatial", [15], ["front"], 14]], BEACH),
 ])
 def test_them_refers_to_one_object_with_a_plural_name(text, want, scene):
     agree(text, want, scene)
+
+
+def test_it_between_a_plural_named_object_and_a_plain_singular_is_refused_naming_both():
+    msg = refusal_of("put the sweater behind the jeans and the socks in front of it", DRESSER)
+    assert "'the jeans'" in msg and "'the sweater'" in msg
+    # the closest phrase of the pronoun's own number stays the reading
+    agree("put the jeans behind the sweater and the socks in front of it",
+          [["spatial", [0], ["behind"], 4], ["spatial", [1, 2], ["front"], 4]])
 
 
 def test_them_for_one_object_with_a_singular_name_is_still_refused():
@@ -176,3 +186,27 @@ def test_typos_in_the_verb_and_the_noun_of_one_short_sentence(text, want):
 
 def test_hart_is_heart_again_now_that_art_supplies_are_a_category():
     agree("put the hart behind the star", [["spatial", [12], ["behind"], 13]], SCENES["mixed"])
+
+
+# -- "n" / "&" for "and"; "the pieces" among game pieces ----------------------------------------------------
+
+def test_text_speak_n_and_ampersand_join_like_and():
+    agree("line up the shells n stack the buckets", [["line", [7, 8, 9]], ["tower", [0, 1]]], BEACH, any_order=True)
+    agree("put the shells & the buckets in a line", [["line", [0, 1, 7, 8, 9]]], BEACH)
+
+
+def test_n_stays_a_letter_in_a_scene_with_a_letter_n():
+    agree("put m n in a line", [["line", [9, 10]]], SCENES["workshop"])  # letters M and N
+
+
+def test_the_pieces_among_game_pieces_and_other_objects_is_refused_naming_both():
+    msg = refusal_of("put the pieces in a line", SCENES["boardgame"])
+    assert "game pieces" in msg and "pawn" in msg
+    agree("put the red pieces in a line", [["line", [0, 4, 10, 13]]], SCENES["kitting"])  # a kit: any object
+
+
+def test_a_category_word_that_is_the_first_word_of_a_name_names_the_category_members():
+    scene = scene_of(("flower pot", "red"), ("flower pot", "blue"), ("rose", "red"), ("tulip", "yellow"))
+    agree("put the flowers in a line", [["line", [2, 3]]], scene)
+    agree("put the flower pots in a line", [["line", [0, 1]]], scene)
+    agree("put the flowers in a line", [["line", [0, 1, 2]]], SCENES["garden"])  # no flowers: the flower pots

@@ -186,10 +186,10 @@ OUTSIDER7_MISSES: dict[int, str] = {}  # its four refusals (2, 45, 132, 220) are
 # families were written first as parse_cases_v10.jsonl.
 OUTSIDER8 = load_cases("parse_cases_outsider8.jsonl")
 OUTSIDER8_MISSES = {
-    144: "refused: chat before the request ('Cleaning up my bench today.'), branch lang10's kind",
     231: "refused: chat before the request ('Busy day at the counter!'), branch lang10's kind",
 }
-# (51, chat before the request, is read since branch lang10's chat sentences; 144 and 231 are chat it still refuses)
+# (51, chat before the request, is read since branch lang10's chat sentences; 231 is chat it still refuses; 144 is
+# read since the eleventh round: "cleaning" is a word of the taxonomy now, no typo of "leaving")
 # the eighth outsider's families (the pronoun of a new step, "the only X", run-on keep clauses, "stays put",
 # result openers, polite leads, text speak, size words, British names), written as users type before the code
 # was read: first run 33/61 (54.1%), 4 silently wrong (all the pronoun of a new step), 24 refused.
@@ -227,7 +227,6 @@ def test_ninth_outsider_case(case):
 # the group that holds it is a contradiction, as six blind testers labelled it).
 V11 = load_cases("parse_cases_v11.jsonl")
 V11_MISSES = {
-    23: "refused: 'n' for 'and' in text speak ('line up all the shells n stack the buckets')",
     27: "refused: 'but not the pink shell' after two joined groups ('the shells and the buckets')",
     92: "refused: a remark with a pronoun after the request ('they dont need to touch it')",
 }

@@ -388,7 +388,10 @@ def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str], used:
         units = _units(tokens, _refs(tokens[:start], vocab))
         # "take the soap off the dish and put it ...": the dish is where the soap comes from, no antecedent;
         # "the secateurs" (one object, a plural-only noun) agrees with "it" and "them"
-        units = [(a, b, plural if agrees_with_either(r, vocab.scene) else pl, r) for a, b, pl, r in units if not is_source(tokens, a)]
+        units = [u for u in units if not is_source(tokens, u[0])]
+        either = {u[0] for u in units if agrees_with_either(u[3], vocab.scene)}  # "the jeans": "it" or "them"
+        strict = [u for u in units if u[0] not in either and u[2] == plural]  # phrases of the pronoun's own number
+        units = [(a, b, plural if a in either else pl, r) for a, b, pl, r in units]
         if not units:
             inside = [r.words for r in _refs(tokens[start:p], vocab)]  # a clause run on without punctuation
             if inside:
@@ -430,6 +433,14 @@ def _pronouns(tokens: list[str], vocab: SceneVocabulary, notes: list[str], used:
         if closest[3] is not None and closest[3].mode == "choose":
             raise ParseError(f"'{t}' refers to '{closest[3].words}', which does not name one definite object.",
                              remedy="Name the object by colour or id, e.g. 'the red cup'.")
+        if closest[0] in either and strict and not possessive:
+            # "put the sweater behind the jeans and the socks in front of it": the jeans fit "it" only as a
+            # plural-form name of one object; the sweater fits it plainly. Both readings are named.
+            rival = strict[-1]
+            raise ParseError(f"'{t}' in '{' '.join(tokens[start:p + 2])}' could refer to "
+                             f"'{' '.join(tokens[closest[0]:closest[1]])}' (one object with a plural name) or "
+                             f"'{' '.join(tokens[rival[0]:rival[1]])}'; the parser will not pick one.",
+                             remedy=f"Name the object instead of '{t}'.")
         ante = tokens[closest[0]:closest[1]]
         used.append(" ".join(ante))
         if plural and p >= 2 and tokens[p - 1] == "of" and tokens[p - 2] in _PARTITIVES:

@@ -272,6 +272,8 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
             cands = cands & frozenset().union(*(ids for _, ids in colors))
         _refuse_unclear_category(tokens, j2, end, v, cands,
                                  frozenset().union(*(ids for _, ids in colors)) if colors else None)
+        if generic and j2 < len(tokens) and tokens[j2] in _PIECE_WORDS:
+            _refuse_pieces_among_game_pieces(tokens[j2], v, cands)
         if mode is None:
             mode = "all" if number == "pl" else "the"
     if mode == "the" and count is None:
@@ -295,6 +297,20 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
             notes.append(note)
     words = " ".join(tokens[i:end])
     return ObjectRef(i, end, words, tuple(sorted(cands)), mode, count, tuple(notes))
+
+
+_PIECE_WORDS = frozenset(("piece", "pieces"))
+
+
+def _refuse_pieces_among_game_pieces(word: str, v: SceneVocabulary, cands: frozenset[int]) -> None:
+    """"the pieces" is any object ("the red pieces" of a kit), but in a scene with game pieces (pawns, dice) it
+    could mean those only: refused naming both readings when the two differ."""
+    hit = v.match_noun(["game", lx.plural("piece")], 0)
+    game = (hit[1] if hit is not None and hit[0] == 2 else frozenset()) & cands
+    if game and game != cands:
+        raise ParseError(f"'{word}' could mean every object named ({len(cands)}) or only the game pieces "
+                         f"({', '.join(v.scene.obj(k).describe() for k in sorted(game))}); the parser will not "
+                         "pick one.", remedy="Say 'the game pieces', 'the pawns' or 'all the objects'.")
 
 
 def _refuse_unclear_category(tokens: list[str], start: int, end: int, v: SceneVocabulary, cands: frozenset[int],

@@ -161,6 +161,7 @@ COMMON_WORDS = frozenset((
     "formed", "forming", "share", "shared", "stacks", "stocked", "stuck", "stick", "sticks", "black", "block",
     "locks", "lock", "stake", "steak", "snack", "slack", "track", "tracks", "rock", "rocks", "sock", "socks",
     "bell", "bill", "pill", "fill", "full", "hall", "closing", "closed", "close", "planet", "plans", "planned",
+    "create", "creates", "creating", "candle", "candles", "sheet", "sheets", "paints", "cookie", "cookies",
     "wall", "wool", "tall", "tell", "till", "toll", "role", "roll", "pole", "hole", "whole", "sole", "rule",
     "arrow", "narrow", "crow", "grow", "brow", "throw", "through", "thorough", "thought", "though", "tough",
     "alone", "along", "among", "long", "line", "lone", "lane", "lime", "mine", "nine", "pine", "fine",
@@ -243,6 +244,7 @@ def normalize(text: str) -> str:
     text = re.sub(r"^(?:[-*\u2022]|\d+[.)])\s+", "", text)  # "1. stack the cups", "- stack the cups"
     text = re.sub(r"\s[-\u2013\u2014]+\s|\u2013|\u2014", " , ", text)  # a dash between words ("A - B"): a pause
     text = re.sub(r"[-_/]+", " ", text)
+    text = re.sub(r"\s*&\s*", " and ", text)  # "the cups & the bowls"
     for pattern, repl in _FUSED:
         text = re.sub(pattern, repl, text)
     return text

@@ -26,6 +26,7 @@ def prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
              antecedents: list[str] | None = None) -> tuple[list[str], list[str]]:
     """Typo correction (:mod:`lgmcts.language.typos`), colloquial wording (:mod:`lgmcts.language.colloquial`),
     then the rewrites that need the whole instruction (:mod:`lgmcts.language.discourse`); returns tokens and notes."""
+    tokens, spoken = _text_speak_and(tokens, vocab)
     targets, known = _typo_words(vocab, db)
     colors, nouns = _typo_context(vocab, targets)
     tokens, notes = correct_tokens(tokens, targets, known, colors=colors, nouns=nouns, names=_name_pairs(vocab))
@@ -34,7 +35,17 @@ def prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
     tokens, plain = drop_rejected(tokens, vocab, plain)  # "rather than B", "not X but Y", "A, not B"
     tokens, more = rewrite(tokens, vocab, antecedents)
     tokens, back = recall(tokens, vocab)  # after "the green one" -> "the green block" (an object to point at)
-    return tokens, notes + plain + more + back
+    return tokens, spoken + notes + plain + more + back
+
+
+def _text_speak_and(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[str]]:
+    """"the shells n the buckets": text speak "n" between two words is "and", unless the scene has a letter N
+    (then "n" may name it and stays, for the grammar to read or refuse)."""
+    if "n" not in tokens or vocab.match_noun(["n"], 0) is not None or vocab.word_letter("n"):
+        return tokens, []
+    out = [("and" if t == "n" and 0 < k < len(tokens) - 1 and tokens[k - 1].isalpha() and tokens[k + 1].isalpha()
+            else t) for k, t in enumerate(tokens)]
+    return out, (["text speak 'n' read as 'and'"] if out != tokens else [])
 
 
 _TYPO_CACHE: dict[tuple, tuple] = {}

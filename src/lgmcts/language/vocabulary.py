@@ -34,7 +34,7 @@ _NEVER_BARE = frozenset(("u",))
 
 
 # Words of category nouns shorter than this are no typo targets ("hart" is no "art" of "art supplies").
-MIN_CATEGORY_TYPO_LEN = 5
+MIN_CATEGORY_TYPO_LEN = 4
 _TABLES: dict[tuple, tuple] = {}
 _TABLES_MAX = 64  # scenes (by names and colours) whose tables are kept
 
@@ -52,6 +52,7 @@ def _build_tables(scene: Scene) -> tuple:
         if form:
             table.setdefault(form, {}).setdefault(number, set()).add(oid)
 
+    category_t = category_table(scene)
     for o in scene.objects:
         toks = lx.name_tokens(o.name)
         if not toks:
@@ -62,8 +63,9 @@ def _build_tables(scene: Scene) -> tuple:
             add(loose, ("".join(toks),), "sg", o.id)
             add(loose, (toks[0] + lx.plural(toks[1]),), "pl", o.id)
         heads = {" ".join(toks)}
-        if len(toks) > 1:
-            heads |= {t for t in (toks[0], toks[-1]) if len(t) >= _MIN_HEAD_WORD_LEN}
+        if len(toks) > 1:  # a first word that is a category of other objects here names them, not this one
+            heads |= {t for t in (toks[0], toks[-1]) if len(t) >= _MIN_HEAD_WORD_LEN
+                      and (t == toks[-1] or not _names_members(category_t, t, o.id))}
         for h in heads:
             for syn in lx.synonyms(h):
                 form = tuple(syn.split())
@@ -90,7 +92,6 @@ def _build_tables(scene: Scene) -> tuple:
             letters_t[form] = frozenset().union(*d.values())
         else:
             loose_t.setdefault(form, {n: frozenset(s) for n, s in d.items()})
-    category_t = category_table(scene)
     colors: dict[tuple[str, ...], set[int]] = {}
     for o in scene.objects:
         ct = lx.name_tokens(o.color)
@@ -105,6 +106,12 @@ def _build_tables(scene: Scene) -> tuple:
     max_noun = max((len(k) for k in [*exact_t, *loose_t, *category_t]), default=1)
     max_color = max(len(k) for k in colors_t)
     return exact_t, loose_t, category_t, colors_t, max_noun, max_color, letters_t, unclear_table(scene)
+
+
+def _names_members(category_t: dict, word: str, oid: int) -> bool:
+    """Whether the category word ``word`` (or its plural) names objects of the scene other than ``oid``: then
+    "the flowers" are the rose and the tulip, not the flower pot (whose first word it is)."""
+    return any(ids - {oid} for form in ((word,), (lx.plural(word),)) for ids in category_t.get(form, {}).values())
 
 
 class SceneVocabulary:
@@ -169,7 +176,7 @@ class SceneVocabulary:
         for table in (self._exact, self._loose, self._colors):
             for form in table:
                 out.update(form)
-        for form in self._category:  # "art supplies", "baked goods": no target "art" or "good"
+        for form in self._category:  # "art supplies": no target "art"
             out.update(w for w in form if len(w) >= MIN_CATEGORY_TYPO_LEN)
         return frozenset(out)
 
