@@ -210,3 +210,27 @@ def test_a_category_word_that_is_the_first_word_of_a_name_names_the_category_mem
     agree("put the flowers in a line", [["line", [2, 3]]], scene)
     agree("put the flower pots in a line", [["line", [0, 1]]], scene)
     agree("put the flowers in a line", [["line", [0, 1, 2]]], SCENES["garden"])  # no flowers: the flower pots
+
+
+# -- ", not B" that turns down what the sentence asks for ------------------------------------------------------
+
+BAR = SCENES["cocktail_bar"]  # silver shaker 0, ..., blue/green/white glass 5-7, yellow lemon 9, red jar 15
+
+
+@pytest.mark.parametrize("text", [
+    "line up the glasses, but not in a straight line",   # was read as the line it turns down
+    "put the glasses in a line, not in a row",
+    "stack the coasters, not in a pile",
+    "put the lemon behind the jar, not behind it",
+])
+def test_a_turned_down_alternative_that_is_the_goal_itself_is_refused(text):
+    assert "turns down" in refusal_of(text, BAR)
+
+
+@pytest.mark.parametrize("text,want", [
+    ("put the glasses in a line, not in a circle", [["line", [5, 6, 7]]]),
+    ("put the lemon behind the jar, not behind the shaker", [["spatial", [9], ["behind"], 15]]),
+    ("put the lemon behind the jar, not in front of it", [["spatial", [9], ["behind"], 15]]),
+])
+def test_a_turned_down_alternative_that_differs_is_still_dropped(text, want):
+    agree(text, want, BAR)

@@ -126,11 +126,43 @@ def _comma_not(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> l
         if part[0] not in _RELATION_STARTS:
             if not _objects_apart(tokens, lead, part, vocab):
                 continue
+        else:
+            _refuse_same_as_kept(tokens, lead, k, end, vocab)
         drop_to = end + 1 if end < len(tokens) and tokens[end] == "," and end + 1 < len(tokens) \
             and tokens[end + 1] not in _END else end
         notes.append(f"'{' '.join(tokens[k:end])}' dropped (an alternative turned down)")
         return _comma_not(tokens[:lead] + tokens[drop_to:], vocab, notes)
     return tokens
+
+
+# Pattern words of one arrangement: a turned-down "not in a row" after "in a line" turns down the line itself
+_SAME_PATTERN = {w: fam for fam, words in (
+    ("line", ("line", "lines", "lined", "row", "rows", "straight", "up")),
+    ("circle", ("circle", "circles", "circular", "ring", "round")),
+    ("tower", ("stack", "stacked", "stacks", "tower", "pile", "piled", "heap", "top")),
+    ("rectangle", ("rectangle", "rectangular", "square", "grid", "box")),
+) for w in words}
+
+
+def _refuse_same_as_kept(tokens: list[str], lead: int, k: int, end: int, vocab: SceneVocabulary) -> None:
+    """Refuse ", not B" when B turns down an arrangement that the sentence before it asks for ("put the cups in a
+    line, not in a row"), or its direction with no other object ("put the cup behind the bowl, not behind it";
+    "..., not behind the plate" turns down another reference object and is dropped)."""
+    first = max([j + 1 for j in range(lead) if tokens[j] in _END], default=0)
+    before, part = tokens[first:lead], tokens[k + 1:end]
+    try:
+        names_other = bool(find_refs(part, vocab, [False] * len(part)))
+    except ParseError:
+        names_other = True  # left to the clause reader
+    dirs = set() if names_other else {lx.DIRECTION_WORDS[t] for t in part if t in lx.DIRECTION_WORDS} & \
+        {lx.DIRECTION_WORDS[t] for t in before if t in lx.DIRECTION_WORDS}
+    fams = {_SAME_PATTERN[t] for t in part if t in _SAME_PATTERN and t != "up"} & \
+        {_SAME_PATTERN[t] for t in before if t in _SAME_PATTERN}
+    if dirs or fams:
+        said = " ".join(part)
+        raise ParseError(f"'not {said}' turns down {'the ' + sorted(fams)[0] if fams else sorted(dirs)[0]} that the "
+                         f"words before it ask for; the parser will not guess which is meant.",
+                         remedy="Say only the arrangement or side you want.")
 
 
 def _objects_apart(tokens: list[str], lead: int, part: list[str], vocab: SceneVocabulary) -> bool:
