@@ -141,6 +141,23 @@ def test_but_not_that_takes_nothing_out_is_refused(text, word):
     assert word in refusal_of(text, BEACH)
 
 
+@pytest.mark.parametrize("text,want,scene", [
+    ("put the shells and the buckets in a circle but not the pink shell", [["circle", [0, 1, 7, 9]]], BEACH),
+    ("put the shells and the buckets in a line except the white ones", [["line", [0, 1, 8]]], BEACH),
+    ("put the mugs and the pots in a row except the black one", [["line", [1, 2, 3, 6]]], SCENES["camping"]),
+])
+def test_an_exclusion_after_joined_groups_takes_from_the_one_group_holding_it(text, want, scene):
+    agree(text, want, scene)
+
+
+@pytest.mark.parametrize("text", [
+    "put the mugs and the pots in a line except the red ones",  # the red mug too? (a red mug and a red pot)
+    "put the mugs and the pots in a row except the red pot",    # said of the pots, but a mug is red as well
+])
+def test_an_exclusion_after_joined_groups_whose_colour_is_in_another_group_is_refused(text):
+    assert "except" in refusal_of(text, SCENES["camping"])
+
+
 def test_but_do_not_move_is_still_a_keep_goal():
     agree("line up the shells but do not move the book", [["line", [7, 8, 9]], ["keep", [14]]], BEACH)
 

@@ -227,7 +227,6 @@ def test_ninth_outsider_case(case):
 # the group that holds it is a contradiction, as six blind testers labelled it).
 V11 = load_cases("parse_cases_v11.jsonl")
 V11_MISSES = {
-    27: "refused: 'but not the pink shell' after two joined groups ('the shells and the buckets')",
     92: "refused: a remark with a pronoun after the request ('they dont need to touch it')",
 }
 
@@ -263,7 +262,6 @@ V9_MISSES = {
     64: "refused: a correction after the request ('no wait, in front of it')",
     70: "refused naming both readings: 'except the red ones' after two joined groups",
     73: "disputed label: 'if there is room' is a condition since the fifth round (refused, test_language_v5_rules)",
-    82: "refused: 'except the black one' after two joined groups",
     87: "refused: 'but the green one should go behind the plate instead' (an exception said as a correction)",
     95: "refused: a negated pattern followed by the pattern meant ('Don't stack the blocks, put them in a line')",
     96: "refused: 'instead of stacking the blocks, line them up' (the pronoun's antecedent is in the rejected part)",

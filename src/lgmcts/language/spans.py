@@ -210,7 +210,9 @@ def late_exclusion(tokens, refs: list[ObjectRef], reserved: list[bool], vocab: S
     removes its objects from the one reference before it; the exclusion words are marked reserved.
 
     Only in a clause with one reference before the exclusion, whose candidates include all the
-    excluded ones; anything else is left alone (and refused later, naming the words).
+    excluded ones, or several joined by "and" of which exactly one holds the excluded objects ("the shells
+    and the buckets in a circle but not the pink shell"; "except the red ones" after joined groups is refused
+    before, by :mod:`lgmcts.language.discourse`); anything else is left alone (and refused later, naming the words).
     """
     for k in range(len(tokens)):
         for words in _LATE_EXCEPT:
@@ -219,9 +221,11 @@ def late_exclusion(tokens, refs: list[ObjectRef], reserved: list[bool], vocab: S
                 continue
             before = [r for r in refs if r.end <= k]
             after = [r for r in refs if r.start >= k + n]
-            if len(before) != 1 or not after or after[0].start != k + n or before[0].mode != "all":
+            if not before or not after or after[0].start != k + n or any(r.mode != "all" for r in before):
                 return refs
-            head, ex = before[0], [after[0]]
+            if len(before) > 1 and not _one_unit(tokens, before):
+                return refs
+            head, ex = before[-1], [after[0]]
             j = ex[-1].end
             for r in after[1:]:  # "except the red one and the blue one"
                 if all(t in (",", "and") for t in tokens[j:r.start]) and r.start > j:
@@ -230,6 +234,16 @@ def late_exclusion(tokens, refs: list[ObjectRef], reserved: list[bool], vocab: S
                 else:
                     break
             removed = set().union(*(r.candidates for r in ex))
+            if len(before) > 1:  # "the shells and the buckets ... but not the pink shell": the one group holding it,
+                # when no other group has an object of the excluded colour ("the mugs and the pots except the red
+                # ones", read "the red pots" by the one-anaphora, could mean the red mug too: left to be refused)
+                holders = [r for r in before if removed & set(r.candidates)]
+                if len(holders) != 1:
+                    return refs
+                head = holders[0]
+                colours = {vocab.scene.obj(i).color for i in removed}
+                if any(vocab.scene.obj(i).color in colours for r in before if r is not head for i in r.candidates):
+                    return refs
             if not removed or not removed <= set(head.candidates) or not set(head.candidates) - removed:
                 return refs
             for i in range(k, k + n):
@@ -243,6 +257,11 @@ def late_exclusion(tokens, refs: list[ObjectRef], reserved: list[bool], vocab: S
             new_head = replace(head, candidates=left, notes=head.notes + (note,))
             return [new_head if r is head else r for r in refs if r not in ex]
     return refs
+
+
+def _one_unit(tokens, refs: list[ObjectRef]) -> bool:
+    """Whether ``refs`` are noun phrases joined by "and" / "," only ("the shells and the buckets")."""
+    return all(r.start > p.end and set(tokens[p.end:r.start]) <= {"and", ","} for p, r in zip(refs, refs[1:]))
 
 
 def find_on_pair(tokens, refs: list[ObjectRef], reserved: list[bool]) -> tuple[int, int, bool] | None:
