@@ -251,3 +251,16 @@ def test_a_turned_down_alternative_that_is_the_goal_itself_is_refused(text):
 ])
 def test_a_turned_down_alternative_that_differs_is_still_dropped(text, want):
     agree(text, want, BAR)
+
+
+# -- "in the box" with no box in the scene --------------------------------------------------------------------
+
+@pytest.mark.parametrize("text", ["put the shells in a box", "put the shells in the bin", "put the hat into the bag"])
+def test_inside_a_container_the_scene_lacks_is_refused_not_read_as_a_rectangle(text):
+    assert "inside" in refusal_of(text, BEACH)
+
+
+@pytest.mark.parametrize("text", ["put the shells and the buckets in a box shape",
+                                  "arrange the shells and the buckets into a box shape"])
+def test_a_box_shape_is_still_a_rectangle(text):
+    agree(text, [["rectangle", [0, 1, 7, 8, 9]]], BEACH)

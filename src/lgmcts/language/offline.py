@@ -277,6 +277,7 @@ class OfflineParser:
         if unplaced and not pattern_spans and not relation_spans and pair is None:
             phrase_idx = [k for k, t in left_over if t not in lx.VERBS and t not in lx.PUNCT_TOKENS]
             phrase = words_of(tokens[k] for k in phrase_idx)
+            _refuse_containment(phrase)
             m = db.match(phrase)
             s, e = phrase_idx[0], phrase_idx[-1] + 1
             if m.pattern == "spatial":
@@ -470,6 +471,23 @@ def _split_hard(tokens: list[str]) -> list[list[str]]:
             continue
         pieces[-1].append(t)
     return [p for p in pieces if any(not lx.is_filler(t) for t in p)]
+
+
+# "put the toys in the box" with no box in the scene: a place inside a container, which no pattern is (the
+# embedding would match "in a box" to the rectangle's "in a box shape")
+_CONTAINERS = frozenset(("box", "boxes", "bag", "bags", "basket", "baskets", "bin", "bins", "drawer", "drawers", "jar",
+                         "jars", "bucket", "buckets", "crate", "crates", "container", "containers", "case", "tray",
+                         "pocket", "cupboard", "cabinet", "shelf", "fridge", "sink", "dishwasher", "bowl", "cup", "pot"))
+_INSIDE = frozenset(("in", "into", "inside", "within"))
+
+
+def _refuse_containment(phrase: str) -> None:
+    words = phrase.split()
+    if set(words) & _INSIDE and set(words) & _CONTAINERS and not set(words) & {"shape", "shaped", "form", "formation", "outline", "pattern", "layout", "arrangement"}:
+        noun = next(w for w in words if w in _CONTAINERS)
+        raise ParseError(f"'{phrase}' asks to put objects inside a {lx.singular(noun)}, which is no pattern of the "
+                         "parser (and no such object is in the scene).",
+                         remedy="Say an arrangement ('in a line', 'stack') or a side of an object of the scene.")
 
 
 def _is_missing_pattern(err: ParseError) -> bool:
