@@ -270,6 +270,10 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
             count = _one_of_each_colour(tokens, i, end, j2, colors, cands)  # "the white and the blue bottle"
         if colors:
             cands = cands & frozenset().union(*(ids for _, ids in colors))
+        _refuse_unclear_category(tokens, j2, end, v, cands,
+                                 frozenset().union(*(ids for _, ids in colors)) if colors else None)
+        if generic and j2 < len(tokens) and tokens[j2] in _PIECE_WORDS:
+            _refuse_pieces_among_game_pieces(tokens[j2], v, cands)
         if mode is None:
             mode = "all" if number == "pl" else "the"
     if mode == "the" and count is None:
@@ -293,6 +297,40 @@ def match_reference(tokens: list[str], i: int, v: SceneVocabulary, *,
             notes.append(note)
     words = " ".join(tokens[i:end])
     return ObjectRef(i, end, words, tuple(sorted(cands)), mode, count, tuple(notes))
+
+
+_PIECE_WORDS = frozenset(("piece", "pieces"))
+
+
+def _refuse_pieces_among_game_pieces(word: str, v: SceneVocabulary, cands: frozenset[int]) -> None:
+    """"the pieces" is any object ("the red pieces" of a kit), but in a scene with game pieces (pawns, dice) it
+    could mean those only: refused naming both readings when the two differ."""
+    hit = v.match_noun(["game", lx.plural("piece")], 0)
+    game = (hit[1] if hit is not None and hit[0] == 2 else frozenset()) & cands
+    if game and game != cands:
+        raise ParseError(f"'{word}' could mean every object named ({len(cands)}) or only the game pieces "
+                         f"({', '.join(v.scene.obj(k).describe() for k in sorted(game))}); the parser will not "
+                         "pick one.", remedy="Say 'the game pieces', 'the pawns' or 'all the objects'.")
+
+
+def _refuse_unclear_category(tokens: list[str], start: int, end: int, v: SceneVocabulary, cands: frozenset[int],
+                             coloured: frozenset[int] | None) -> None:
+    """Refuse a category word (``tokens[start:end]``) when the scene holds objects that may or may not count as
+    members ("the clothes" with a shirt and a hat; of the colours said, ``coloured`` ids, if any): the parser
+    does not decide for the user."""
+    unclear = v.unclear_members(tuple(tokens[start:end]))
+    if coloured is not None:
+        unclear = unclear & coloured
+    if not unclear:
+        return
+    word = " ".join(tokens[start:end])
+    desc = ", ".join(v.scene.obj(k).describe() for k in sorted(unclear))
+    clear = ", ".join(v.scene.obj(k).describe() for k in sorted(cands)) or "none"
+    raise ParseError(f"'{word}': it is unclear whether {desc} count{'s' if len(unclear) == 1 else ''} as {word} "
+                     f"(the readings considered: with {'it' if len(unclear) == 1 else 'them'}, or only {clear}); "
+                     "the parser will not pick one.",
+                     remedy=f"Name the objects meant, e.g. 'the {v.scene.obj(min(cands or unclear)).name} and the "
+                            f"{v.scene.obj(min(unclear)).name}', or use ids.")
 
 
 def _colour_as_noun(tokens: list[str], j: int, j2: int, v: SceneVocabulary, colors: list) -> tuple:

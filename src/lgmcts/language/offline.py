@@ -67,6 +67,8 @@ MAX_SPLIT_POINTS = 24  # commas/"and" per sentence; the clause search is quadrat
 _SPLIT_WORDS = ("then", "while", "also", "meanwhile", "additionally", "afterwards", "simultaneously")
 _HARD_PUNCT = (";", ".", "!", "?", ":")
 _COMPLEMENT_STARTS = frozenset(("in", "into", "as", "to", "onto"))
+# "but not" before these starts a noun phrase taken out of the group before it ("but not the red one")
+_EXCLUDED_STARTS = frozenset(("the", "this", "that", "these", "those", "any", "either", "both", "object", "objects"))
 _ON_WORDS = frozenset(("on", "onto", "atop", "upon", "under", "beneath", "underneath", "below"))
 
 
@@ -275,6 +277,7 @@ class OfflineParser:
         if unplaced and not pattern_spans and not relation_spans and pair is None:
             phrase_idx = [k for k, t in left_over if t not in lx.VERBS and t not in lx.PUNCT_TOKENS]
             phrase = words_of(tokens[k] for k in phrase_idx)
+            _refuse_containment(phrase)
             m = db.match(phrase)
             s, e = phrase_idx[0], phrase_idx[-1] + 1
             if m.pattern == "spatial":
@@ -442,13 +445,18 @@ def _keep_tail(tokens: list[str]) -> str:
 def _split_hard(tokens: list[str]) -> list[list[str]]:
     """Split at punctuation and separator words, dropping ``and``/``,`` next to a split.
 
-    "but" splits before a verb or a negation ("line up the blocks but don't move the cup");
+    "but" splits before a verb or a negation ("line up the blocks but don't move the cup"), except "but not"
+    before a noun phrase: an exclusion from the group before it ("line up the cups but not the red one",
+    read by :func:`lgmcts.language.spans.late_exclusion`, or refused with the clause);
     "without" splits before a verb of a keep goal ("stack them without touching the cup").
     """
     pieces: list[list[str]] = [[]]
     for k, t in enumerate(tokens):
         nxt = tokens[k + 1] if k + 1 < len(tokens) else ""
-        if (t == "but" and (nxt in lx.VERBS or nxt in lx.NEGATION_WORDS or nxt in ("do", "please", "leave", "keep"))) \
+        after = tokens[k + 2] if k + 2 < len(tokens) else ""
+        excluding = nxt == "not" and after in _EXCLUDED_STARTS
+        if (t == "but" and not excluding
+                and (nxt in lx.VERBS or nxt in lx.NEGATION_WORDS or nxt in ("do", "please", "leave", "keep"))) \
                 or (t == "without" and nxt in lx.KEEP_NEGATED_VERBS and pieces[-1]):
             while pieces[-1] and pieces[-1][-1] in (",", "and"):
                 pieces[-1].pop()
@@ -463,6 +471,23 @@ def _split_hard(tokens: list[str]) -> list[list[str]]:
             continue
         pieces[-1].append(t)
     return [p for p in pieces if any(not lx.is_filler(t) for t in p)]
+
+
+# "put the toys in the box" with no box in the scene: a place inside a container, which no pattern is (the
+# embedding would match "in a box" to the rectangle's "in a box shape")
+_CONTAINERS = frozenset(("box", "boxes", "bag", "bags", "basket", "baskets", "bin", "bins", "drawer", "drawers", "jar",
+                         "jars", "bucket", "buckets", "crate", "crates", "container", "containers", "case", "tray",
+                         "pocket", "cupboard", "cabinet", "shelf", "fridge", "sink", "dishwasher", "bowl", "cup", "pot"))
+_INSIDE = frozenset(("in", "into", "inside", "within"))
+
+
+def _refuse_containment(phrase: str) -> None:
+    words = phrase.split()
+    if set(words) & _INSIDE and set(words) & _CONTAINERS and not set(words) & {"shape", "shaped", "form", "formation", "outline", "pattern", "layout", "arrangement"}:
+        noun = next(w for w in words if w in _CONTAINERS)
+        raise ParseError(f"'{phrase}' asks to put objects inside a {lx.singular(noun)}, which is no pattern of the "
+                         "parser (and no such object is in the scene).",
+                         remedy="Say an arrangement ('in a line', 'stack') or a side of an object of the scene.")
 
 
 def _is_missing_pattern(err: ParseError) -> bool:

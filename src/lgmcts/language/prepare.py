@@ -19,13 +19,14 @@ from lgmcts.language.priors_db import PriorDatabase
 from lgmcts.language.recall import recall
 from lgmcts.language.sizes import SIZE_WORDS
 from lgmcts.language.typos import correct_tokens
-from lgmcts.language.vocabulary import SceneVocabulary
+from lgmcts.language.vocabulary import MIN_CATEGORY_TYPO_LEN, SceneVocabulary
 
 
 def prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
              antecedents: list[str] | None = None) -> tuple[list[str], list[str]]:
     """Typo correction (:mod:`lgmcts.language.typos`), colloquial wording (:mod:`lgmcts.language.colloquial`),
     then the rewrites that need the whole instruction (:mod:`lgmcts.language.discourse`); returns tokens and notes."""
+    tokens, spoken = _text_speak_and(tokens, vocab)
     targets, known = _typo_words(vocab, db)
     colors, nouns = _typo_context(vocab, targets)
     tokens, notes = correct_tokens(tokens, targets, known, colors=colors, nouns=nouns, names=_name_pairs(vocab))
@@ -34,7 +35,17 @@ def prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
     tokens, plain = drop_rejected(tokens, vocab, plain)  # "rather than B", "not X but Y", "A, not B"
     tokens, more = rewrite(tokens, vocab, antecedents)
     tokens, back = recall(tokens, vocab)  # after "the green one" -> "the green block" (an object to point at)
-    return tokens, notes + plain + more + back
+    return tokens, spoken + notes + plain + more + back
+
+
+def _text_speak_and(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list[str]]:
+    """"the shells n the buckets": text speak "n" between two words is "and", unless the scene has a letter N
+    (then "n" may name it and stays, for the grammar to read or refuse)."""
+    if "n" not in tokens or vocab.match_noun(["n"], 0) is not None or vocab.word_letter("n"):
+        return tokens, []
+    out = [("and" if t == "n" and 0 < k < len(tokens) - 1 and tokens[k - 1].isalpha() and tokens[k + 1].isalpha()
+            else t) for k, t in enumerate(tokens)]
+    return out, (["text speak 'n' read as 'and'"] if out != tokens else [])
 
 
 _TYPO_CACHE: dict[tuple, tuple] = {}
@@ -98,9 +109,10 @@ def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozen
     content |= set(lx.TOWER_BOTTOM_WORDS) | set(lx.TOWER_TOP_WORDS) | set(lx.TOWER_MIDDLE_WORDS)
     glue = (set(lx.FILLERS) | set(lx.RELATION_GLUE)) - set(lx.DIRECTION_WORDS)
     content |= {w for k in db.keys for w in k.phrase.split() if w not in glue}  # not "side", "of"
-    for w in taxonomy.category_words():
-        content.update(w.split())
-        content.add(lx.plural(w.split()[-1]))
+    for w in taxonomy.category_words():  # as SceneVocabulary.content_words: "art supply" makes no target "art"
+        content.update(x for x in w.split() if len(x) >= MIN_CATEGORY_TYPO_LEN)
+        if len(w.split()[-1]) >= MIN_CATEGORY_TYPO_LEN:
+            content.add(lx.plural(w.split()[-1]))
     content = {w for w in content if len(w) >= 3}
     # typos are corrected to content words and verbs only: a real word the parser does not know
     # ("hide") must stay unknown rather than become a filler or glue word ("side")
@@ -109,7 +121,7 @@ def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozen
         - set(lx.PATTERN_NOUNS) - set(lx.PATTERN_WORD_FAMILIES) - set(lx.TOWER_TOP_WORDS) - set(lx.TOWER_BOTTOM_WORDS) \
         - set(lx.TOWER_MIDDLE_WORDS) - {w for k in db.keys for w in k.phrase.split() if len(k.phrase.split()) == 1}
     verbs = {w for w in (*lx.VERBS, *lx.MENTION_VERBS, *lx.KEEP_NEGATED_VERBS, *lx.KEEP_LEAD_VERBS, "please")
-             if len(w) >= 4} | {"the", "and"}  # "teh", "adn": swapped letters only (3-letter rule)
+             if len(w) >= 4} | {"the", "and", "put"}  # "teh", "adn", "ptu": swapped letters only (3-letter rule); "pput"
     return frozenset(content | verbs), frozenset(known)
 
 
