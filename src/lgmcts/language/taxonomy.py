@@ -43,6 +43,8 @@ class Category:
             name, the first or last word of its name, or a synonym of these is a member.
         unclear: kinds some people count in the category and others do not ("hat" for clothing);
             an object of such a kind (and of no member kind) makes the category word a refusal.
+        modifiers: first words that make any longer name a member ("toy": a "toy mouse" is a toy),
+            unlike a first word in general ("flower pot" is no flower).
     """
 
     name: str
@@ -50,6 +52,7 @@ class Category:
     members: tuple[str, ...]
     mass: tuple[str, ...] = ()
     unclear: tuple[str, ...] = ()
+    modifiers: tuple[str, ...] = ()
 
 
 BUILTIN_PATH = Path(__file__).resolve().parent.parent / "data" / "language_categories.json"
@@ -68,7 +71,7 @@ def _entries(raw, where: str) -> list[Category]:
                              remedy="Each entry needs name, words and members.")
         out.append(Category(str(item.get("name", "")), tuple(item.get("words", ())),
                             tuple(item.get("members", ())), tuple(item.get("mass", ())),
-                            tuple(item.get("unclear", ()))))
+                            tuple(item.get("unclear", ())), tuple(item.get("modifiers", ()))))
     return out
 
 
@@ -98,7 +101,8 @@ def register_category(category: Category) -> None:
     norm = Category(category.name.strip().lower(), tuple(w.strip().lower() for w in category.words),
                     tuple(m.strip().lower() for m in category.members),
                     tuple(w.strip().lower() for w in category.mass),
-                    tuple(u.strip().lower() for u in category.unclear))
+                    tuple(u.strip().lower() for u in category.unclear),
+                    tuple(m.strip().lower() for m in category.modifiers))
     _USER.append(norm)
     _cache.clear()
     _VERSION[0] += 1
@@ -181,6 +185,30 @@ def members_named(category: Category) -> frozenset[str]:
     return frozenset(m for c in all_categories() if c.name == category.name for m in c.members)
 
 
+def modifiers_named(category: Category) -> frozenset[str]:
+    """Every modifier word of every registered category called ``category.name``."""
+    return frozenset(m for c in all_categories() if c.name == category.name for m in c.modifiers)
+
+
+def is_member(name: str, category: Category) -> bool:
+    """Whether an object called ``name`` belongs to ``category``: one of its kinds is a member, or its name
+    is longer than one word and its first word is a modifier of the category ("toy mouse": a toy).
+
+    >>> toy = category_for_word("toy")
+    >>> is_member("toy mouse", toy), is_member("ball", toy), is_member("toy", toy), is_member("mouse", toy)
+    (True, True, False, False)
+    """
+    return bool(object_kinds(name) & members_named(category)) or _modified(name, category)
+
+
+def _modified(name: str, category: Category) -> bool:
+    toks = lx.name_tokens(name)
+    if len(toks) < 2:
+        return False
+    return any(toks[:len(m.split())] == tuple(m.split()) and len(toks) > len(m.split())
+               for m in modifiers_named(category))
+
+
 def unclear_named(category: Category) -> frozenset[str]:
     """Every unclear kind of every registered category called ``category.name`` (members excluded)."""
     return frozenset(u for c in all_categories() if c.name == category.name for u in c.unclear) \
@@ -205,7 +233,8 @@ def category_table(scene) -> dict[tuple[str, ...], dict[str, frozenset[int]]]:
     for word in category_words():
         cat = category_for_word(word)
         members = members_named(cat)
-        ids = frozenset(i for i, ks in kinds.items() if ks & members)
+        modified = {o.id for o in scene.objects if _modified(o.name, cat)}
+        ids = frozenset(i for i, ks in kinds.items() if ks & members or i in modified)
         form = tuple(word.split())
         if is_mass_word(word):
             table.setdefault(form, {})["pl"] = ids
@@ -234,7 +263,8 @@ def unclear_table(scene) -> dict[tuple[str, ...], frozenset[int]]:
         if not unclear:
             continue
         members = members_named(cat)
-        ids = frozenset(i for i, ks in kinds.items() if ks & unclear and not ks & members)
+        ids = frozenset(o.id for o in scene.objects if kinds[o.id] & unclear and not kinds[o.id] & members
+                        and not _modified(o.name, cat))
         if ids:
             form = tuple(word.split())
             out[form] = ids

@@ -1,0 +1,77 @@
+"""Unit tests of the twelfth language round (issue 12): a category's modifier words ("toy mouse" is a toy, where
+"flower pot" is no flower), and the tenth and eleventh outsiders' kinds of wrong refusals.
+
+Each rule is tested both ways: where it reads the words, and where reading them could pick something else.
+The phrasings are new ones, not the texts of parse_cases_outsider10.jsonl or parse_cases_outsider11.jsonl.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from language_testkit import goals_of, load_case_scenes, refusal_of
+
+from lgmcts.language import taxonomy
+from lgmcts.scene import Box, Pose2D, Scene, SceneObject, Workspace
+
+SCENES = load_case_scenes()
+PETSHOP = SCENES["petshop"]
+# petshop: red bowl 0, blue bowl 1, red bowl 2, green can 3, green can 4, yellow can 5, yellow ball 6, blue ball 7,
+# red collar 8, black leash 9, orange treat box 10, blue treat box 11, black brush 12, grey toy mouse 13,
+# white toy mouse 14, red can 15
+
+
+def scene_of(*objects: tuple[str, str]) -> Scene:
+    return Scene(Workspace(), tuple(SceneObject(i, n, c, Box((0.04, 0.04, 0.04)), Pose2D(0.35 + 0.07 * i, 0.0, 0.0))
+                                    for i, (n, c) in enumerate(objects)))
+
+
+def ids(goal) -> list[int]:
+    return sorted(goal.objects)
+
+
+# --- a category's modifier words: "toy X" is a toy ------------------------------------------------------------
+
+def test_toy_modifier_makes_any_toy_name_a_toy():
+    scene = scene_of(("toy giraffe", "yellow"), ("ball", "red"), ("toy rocket", "blue"), ("cup", "white"))
+    (goal,) = goals_of("line the toys up", scene)
+    assert goal.pattern == "line" and ids(goal) == [0, 1, 2]
+
+
+def test_toy_modifier_in_the_petshop_joins_mice_and_balls():
+    (goal,) = goals_of("arrange every toy in a circle", PETSHOP)
+    assert goal.pattern == "circle" and ids(goal) == [6, 7, 13, 14]
+
+
+def test_toy_modifier_excluded_by_apart_from():
+    (goal,) = goals_of("move the toys except for the balls behind the leash", PETSHOP)
+    assert goal.pattern == "spatial" and ids(goal) == [13, 14] and goal.anchor == 9
+
+
+def test_first_word_of_a_name_without_modifier_stays_no_member():
+    # "flower pot" is no flower: the category word at the start of a name is no modifier of its category
+    scene = scene_of(("flower pot", "red"), ("rose", "red"), ("tulip", "yellow"))
+    (goal,) = goals_of("put the flowers in a row", scene)
+    assert ids(goal) == [1, 2]
+
+
+def test_modifier_alone_is_no_member_and_needs_a_longer_name():
+    toy = taxonomy.category_for_word("toy")
+    assert taxonomy.is_member("toy mouse", toy)
+    assert not taxonomy.is_member("mouse", toy)
+    assert not taxonomy.is_member("toy", toy)  # a one-word name is judged by its kinds only
+    assert not taxonomy.is_member("mouse toy box", taxonomy.category_for_word("flower"))
+
+
+def test_user_category_modifiers_are_data():
+    try:
+        taxonomy.register_category(taxonomy.Category("gadget", ("gadget",), ("phone",), modifiers=("smart",)))
+        scene = scene_of(("smart speaker", "black"), ("phone", "white"), ("cup", "grey"))
+        (goal,) = goals_of("put the gadgets in a line", scene)
+        assert ids(goal) == [0, 1]
+    finally:
+        taxonomy.unregister_user_categories()
+
+
+def test_singular_toy_among_several_is_refused():
+    assert "ambiguous" in refusal_of("put the toy behind the brush", PETSHOP)
