@@ -75,3 +75,73 @@ def test_user_category_modifiers_are_data():
 
 def test_singular_toy_among_several_is_refused():
     assert "ambiguous" in refusal_of("put the toy behind the brush", PETSHOP)
+
+
+# --- sign-offs after a request ("no rush", "ok") ----------------------------------------------------------------
+
+@pytest.mark.parametrize("text", ["put the collar behind the leash, no rush", "put the collar behind the leash no hurry.",
+                                  "put the collar behind the leash ok", "put the collar behind the leash, take your time"])
+def test_sign_off_after_a_request_is_dropped(text):
+    (goal,) = goals_of(text, PETSHOP)
+    assert goal.pattern == "spatial" and ids(goal) == [8] and goal.anchor == 9
+
+
+def test_sign_off_after_a_keep_clause_keeps_it():
+    goals = goals_of("line up the balls and dont move the treat boxes ok", PETSHOP)
+    assert [g.pattern for g in goals] == ["line", "keep"] and ids(goals[1]) == [10, 11]
+
+
+def test_sign_off_words_are_no_typos_of_scene_words():
+    # "rush" must not become "brush" (an object here), and "no rush" must not be read as a negation
+    (goal,) = goals_of("put the leash in front of the collar no rush", PETSHOP)
+    assert ids(goal) == [9] and goal.anchor == 8
+
+
+def test_sign_off_alone_asks_for_nothing():
+    refusal_of("no rush", PETSHOP)
+
+
+def test_negation_before_an_object_is_no_sign_off():
+    goals = goals_of("put the balls in a line, no moving the brush", PETSHOP)
+    assert [g.pattern for g in goals] == ["line", "keep"] and ids(goals[1]) == [12]
+
+
+# --- "side by side": a line -----------------------------------------------------------------------------------
+
+def test_side_by_side_is_a_line():
+    (goal,) = goals_of("set the treat boxes side by side", PETSHOP)
+    assert goal.pattern == "line" and ids(goal) == [10, 11]
+
+
+# --- a tower item whose name is also a filler ("the yellow can") -----------------------------------------------
+
+def test_tower_item_named_can_is_the_object_not_the_modal():
+    (goal,) = goals_of("stack the red can at the bottom, then the yellow can, and the white toy mouse on top", PETSHOP)
+    assert goal.pattern == "tower" and list(goal.objects) == [15, 5, 14]
+
+
+def test_tower_item_colour_alone_stays_ambiguous():
+    assert "not one object" in refusal_of("stack the blue bowl at the bottom, then the yellow, then the brush on top",
+                                          PETSHOP)
+
+
+# --- a wish for the result is no condition ----------------------------------------------------------------------
+
+@pytest.mark.parametrize("text", ["i'd love it if the collar ended up behind the leash",
+                                  "It would be great if the collar was behind the leash.",
+                                  "we would really like it if the collar were behind the leash, thanks"])
+def test_wish_for_the_result_is_a_request(text):
+    (goal,) = goals_of(text, PETSHOP)
+    assert goal.pattern == "spatial" and ids(goal) == [8] and goal.anchor == 9
+
+
+def test_real_condition_is_still_refused():
+    assert "condition" in refusal_of("if the collar is red put it behind the leash", PETSHOP)
+    assert "condition" in refusal_of("it would be great if the collar went behind the leash if the brush is black",
+                                     PETSHOP)
+
+
+def test_sign_off_inside_a_clause_stays_for_its_reader():
+    # "if that is ok" is a polite "if" (read by colloquial), never a dangling "if that is"
+    (goal,) = goals_of("put the collar behind the leash, if that is ok", PETSHOP)
+    assert ids(goal) == [8] and goal.anchor == 9

@@ -30,7 +30,7 @@ from __future__ import annotations
 import re
 
 from lgmcts.errors import ParseError
-from lgmcts.language import lexicon as lx
+from lgmcts.language import lexicon as lx, wordbook
 
 _SUBJECTS = frozenset(("i", "we", "you", "they", "it", "he", "she", "everything", "nothing", "everyone", "the",
                        "my", "our", "your", "there", "that", "people", "guests", "kids", "nobody"))
@@ -65,6 +65,53 @@ _BLOCKERS = frozenset().union(lx.VERBS, lx.DIRECTION_WORDS, lx.NEGATION_WORDS, l
                                set(lx.STRUCTURAL_WORDS) - {"that", "when", "more", "less", "some"})
 _BE = frozenset(("am", "are", "is", "was", "were"))
 _GENERIC_ONLY = frozenset(("the", "a", "this", "that")) | frozenset(lx.GENERIC_NOUNS_SG)
+
+
+_LINKED = frozenset(("is", "are", "was", "be", "been", "seems", "sounds", "feels", "looks", "that", "if", "it", "all",
+                     "not", "s"))
+
+
+def drop_sign_offs(tokens: list[str], notes: list[str]) -> tuple[list[str], list[str]]:
+    """``(tokens, notes)`` without sign-off remarks (the wordbook's ``sign_offs``: "no rush", "ok") at the end of a
+    sentence that asks for something before them (a comma before them may stay out too).
+
+    >>> " ".join(drop_sign_offs("line up the cups , no rush".split(), [])[0])
+    'line up the cups'
+    >>> " ".join(drop_sign_offs("do not touch the gloves ok".split(), [])[0])
+    'do not touch the gloves'
+    >>> " ".join(drop_sign_offs("no rush".split(), [])[0])
+    'no rush'
+    """
+    phrases = sorted((tuple(p.split()) for p in wordbook.word_set("sign_offs")), key=len, reverse=True)
+    if not phrases or not set(tokens) & {w for p in phrases for w in p}:
+        return tokens, notes
+    out = list(tokens)
+    k = len(out)
+    while k > 0:
+        if k < len(out) and out[k] not in _SENTENCE_END:
+            k -= 1
+            continue
+        end = k  # a sentence ends at ``end`` (exclusive)
+        hit = next((p for p in phrases if end - len(p) > 0 and tuple(out[end - len(p):end]) == p), None)
+        if hit is not None:
+            start = end - len(hit)
+            before = start - 1 if out[start - 1] == "," else start
+            if out[start - 1] in _LINKED:  # "if that is ok": the remark is part of a clause (read elsewhere)
+                k -= 1
+                continue
+            words = [w for w in out[:before][::-1]]
+            sentence = []
+            for w in words:
+                if w in _SENTENCE_END:
+                    break
+                sentence.append(w)
+            if any(not lx.is_filler(w) for w in sentence):
+                notes.append(f"'{' '.join(hit)}' dropped (a remark that asks for nothing)")
+                del out[before:end]
+                k = before
+                continue
+        k -= 1
+    return out, notes
 
 
 def drop_reasons(tokens: list[str], notes: list[str]) -> tuple[list[str], list[str]]:

@@ -92,6 +92,32 @@ _POLITE_IF = re.compile(r"(?:,? )?\bif (?:you (?:can|could|would|will|like|want|
                         r"that works|you can manage|"
                         r"it is (?:not (?:too much |much |a |any )?|no (?:big )?)(?:trouble|bother|problem)(?: for you)?|"
                         r"it is (?:ok|okay|fine|alright) with you)\b(?: ,)?")
+# "i would love it if the cups ended up in a ring", "it would be great if ...": a wish for the end state, no
+# condition; at the start of a sentence the opener is dropped and the rest is read as a description of the result
+_WISH_IF = re.compile(r"(?:^|(?<=[.;!?:] ))(?:(?:so|and|oh|ok|okay|hey|hi) (?:, )?)?(?:(?:i|we) (?:would|do|really) "
+                      r"(?:really |so |just )?(?:love|like|prefer|appreciate|enjoy) it|it would (?:really |just )?be "
+                      r"(?:really |so |very |super )?(?:great|nice|lovely|good|awesome|perfect|ideal|cool|brilliant|"
+                      r"amazing|fantastic|wonderful|helpful)) if\b(?: ,)?")
+_WISH_VERB = re.compile(r"\b(?:ended up|end up|ends up|were|was|would be|could be|would end up|could end up|got|"
+                        r"went|would go|could go|sat|stood)\b")
+
+
+def _wishes(text: str, notes: list[str]) -> str:
+    """"i would love it if the cups ended up in a ring": the wish opener is dropped, and the first verb of the result
+    after it ("ended up", "were") too; the rest is read as any clause."""
+    out = text
+    for m in reversed(list(_WISH_IF.finditer(text))):
+        rest = out[m.end():]
+        end = re.search(r"[.;!?]", rest)
+        clause, tail = (rest[:end.start()], rest[end.start():]) if end else (rest, "")
+        verb = _WISH_VERB.search(clause)
+        if verb is not None:
+            clause = clause[:verb.start()] + clause[verb.end():]
+        notes.append(f"'{m.group(0).strip(' ,')}' dropped (a wish for the result, no condition)")
+        out = out[:m.start()] + clause + tail
+    return re.sub(r"  +", " ", out).strip()
+
+
 # "i think the plates would look nice in a circle": an opinion opener asks for nothing, and a result
 # said as how it looks is the result itself ("would be in a circle")
 _OPINION = re.compile(r"\b(?:i think|i guess|i reckon|i suppose|i feel like|i believe)(?: that)?\b(?: ,)?")
@@ -125,6 +151,8 @@ def smooth(tokens: list[str], vocab: SceneVocabulary, db) -> tuple[list[str], li
     notes: list[str] = []
     text = " ".join(tokens)
     text = _hedges(text, notes)
+    if "if" in tokens:
+        text = _wishes(text, notes)
     for pattern, repl in _MODAL_RES:
         for m in pattern.finditer(text):
             notes.append(f"'{m.group(0)}' read as '{repl}'" if repl else f"'{m.group(0)}' dropped (a polite request)")

@@ -11,7 +11,7 @@ the new tokens and one note per change.
 from __future__ import annotations
 
 from lgmcts.language import lexicon as lx, taxonomy, wordbook
-from lgmcts.language.asides import KNOWN_WORDS as _ASIDE_WORDS, drop_reasons
+from lgmcts.language.asides import KNOWN_WORDS as _ASIDE_WORDS, drop_reasons, drop_sign_offs
 from lgmcts.language.colloquial import smooth
 from lgmcts.language.contrasts import drop_rejected
 from lgmcts.language.discourse import rewrite
@@ -30,6 +30,7 @@ def prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
     targets, known = _typo_words(vocab, db)
     colors, nouns = _typo_context(vocab, targets)
     tokens, notes = correct_tokens(tokens, targets, known, colors=colors, nouns=nouns, names=_name_pairs(vocab))
+    tokens, notes = drop_sign_offs(tokens, notes)  # "..., no rush", "... ok": remarks that end a request
     tokens, notes = drop_reasons(tokens, notes)  # "so I can grab them", "because ...": before the pronouns
     tokens, plain = smooth(tokens, vocab, db)
     tokens, plain = drop_rejected(tokens, vocab, plain)  # "rather than B", "not X but Y", "A, not B"
@@ -104,6 +105,7 @@ def _build_typo_words(vocab: SceneVocabulary, db: PriorDatabase) -> tuple[frozen
     known |= SIZE_WORDS  # "small" is no "scale", "big" no "bin"
     known |= set(lx.KIND_MODIFIERS) | set(wordbook.word_set("position_participles"))
     known |= set(wordbook.word_set("look_words")) | set(wordbook.word_set("selecting_words")) | set(_ASIDE_WORDS)
+    known |= {w for phrase in wordbook.word_set("sign_offs") for w in phrase.split()}  # "rush" is no "brush"
     known |= {w for phrase in wordbook.word_set("result_openers") for w in phrase.split()}  # "result" is no "rest"
     content = set(vocab.content_words()) | set(lx.DIRECTION_WORDS) | set(lx.KNOWN_COLORS)
     content |= set(lx.TOWER_BOTTOM_WORDS) | set(lx.TOWER_TOP_WORDS) | set(lx.TOWER_MIDDLE_WORDS)

@@ -42,7 +42,7 @@ MODEL_NAME = "all-MiniLM-L6-v2"
 PATTERN_PARAPHRASES: dict[str, tuple[str, ...]] = {
     "line": ("line", "row", "column", "straight line", "queue", "line up", "align", "file", "single file",
              "lined up", "straight row", "horizontal line", "vertical line", "in a line", "in a row",
-             "in line", "in a column", "lining up", "aligned"),
+             "in line", "in a column", "lining up", "aligned", "side by side"),
     "circle": ("circle", "ring", "round", "circular shape", "circular", "around in a circle", "in a circle",
                "circle shape", "in a ring"),
     "rectangle": ("rectangle", "square", "box shape", "frame", "rectangular shape", "rectangular",

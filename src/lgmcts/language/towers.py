@@ -178,6 +178,17 @@ def _tower_end(sentence: list[str], start: int) -> int:
     return len(sentence)
 
 
+def _ends_in_name(seg: list[str], vocab: SceneVocabulary) -> bool:
+    """Whether the last word of ``seg`` ends a name of the scene after a colour or determiner ("the yellow can",
+    where "can" is also a filler): then it is the object, not a modal."""
+    for j in range(len(seg)):
+        m = vocab.match_noun(seg, j)
+        if m is not None and m[0] == len(seg):
+            return j == 0 or seg[j - 1] in _DETERMINERS or any(
+                (vocab.match_color(seg, i) or (None,))[0] == j for i in range(j))
+    return False
+
+
 def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) -> OrderedTower:
     words = " ".join(t for t in toks if t not in lx.PUNCT_TOKENS)
     reserved = [False] * len(toks)
@@ -212,7 +223,7 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
 
         while seg and droppable(seg[0]):  # fillers and verbs around the item, not inside it
             seg = seg[1:]
-        while seg and droppable(seg[-1]):
+        while seg and droppable(seg[-1]) and not _ends_in_name(seg, vocab):  # "the yellow can": the object
             seg = seg[:-1]
         seg = [t for t in seg if t not in ("one", "ones")] if seg and seg[-1] in ("one", "ones") and len(seg) > 1 else seg
         if not seg:

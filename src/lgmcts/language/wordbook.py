@@ -24,6 +24,8 @@ aliases extend the built-in ones). Sections:
   relation (or pattern) they say the same as "put".
 * ``result_openers``: "end result", "what i want", "i would like to see": at the start of a clause
   (with "should be" / "is" / ":" after them) they say that a description of the goal follows.
+* ``sign_offs``: "no rush", "ok", "take your time": remarks that end a request (at its end, or before a
+  sentence end) and ask for nothing; they are dropped with a note.
 * ``relation_paraphrases``: fixed phrases read as a relation ("on the far side of" ->
   "behind"; the far side is the side away from the robot).
 * ``restated_directions``: a relation -> phrases that say it again ("behind the cup, away from
@@ -43,7 +45,7 @@ from lgmcts.errors import ParseError
 BUILTIN_PATH = Path(__file__).resolve().parent.parent / "data" / "language_words.json"
 FORMAT = "lgmcts.words/1"
 _LIST_SECTIONS = ("pluralia_tantum", "kind_modifiers", "look_words", "selecting_words", "measure_words", "fillers",
-                  "verbs", "colour_suffixes", "position_participles", "result_openers")
+                  "verbs", "colour_suffixes", "position_participles", "result_openers", "sign_offs")
 
 
 def _empty() -> dict:
