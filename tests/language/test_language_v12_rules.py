@@ -145,3 +145,41 @@ def test_sign_off_inside_a_clause_stays_for_its_reader():
     # "if that is ok" is a polite "if" (read by colloquial), never a dangling "if that is"
     (goal,) = goals_of("put the collar behind the leash, if that is ok", PETSHOP)
     assert ids(goal) == [8] and goal.anchor == 9
+
+
+# --- a list of names before a postposed tower phrase with order words ----------------------------------------
+
+STATIONERY = SCENES["stationery"]
+# stationery: blue notebook 0, red notebook 1, green notebook 2, blue pen 3, black pen 4, red pen 5, yellow pencil 6,
+# pink eraser 7, black stapler 8, red scissors 9, white glue stick 10, green ruler 11, black pencil cup 12, ...
+
+
+def test_comma_list_before_on_top_of_each_other_with_order_words():
+    (goal,) = goals_of("set the pink eraser, the blue pen and the green ruler one on top of the other, "
+                       "the ruler at the bottom and the eraser on top", STATIONERY)
+    assert goal.pattern == "tower" and list(goal.objects) == [11, 3, 7]
+
+
+def test_list_does_not_swallow_an_earlier_clause():
+    goals = goals_of("put the stapler in front of the ruler, and the red pen and the pencil on top of each other, "
+                     "the red pen on top", STATIONERY)
+    assert [g.pattern for g in goals] == ["spatial", "tower"]
+    assert ids(goals[0]) == [8] and goals[0].anchor == 11 and list(goals[1].objects) == [6, 5]
+
+
+# --- "with" joining a pattern and a relation clause ------------------------------------------------------------
+
+def test_with_after_a_pattern_before_a_relation_is_a_second_clause():
+    goals = goals_of("i want the bowls in a row with the brush to the left of the leash", PETSHOP)
+    assert [g.pattern for g in goals] == ["line", "spatial"]
+    assert ids(goals[0]) == [0, 1, 2] and ids(goals[1]) == [12] and goals[1].anchor == 9
+
+
+def test_with_before_a_pronoun_anchor_is_not_split():
+    # "with the brush behind them": behind the bowls or behind the brush's own place? left to the pronoun reader
+    assert "them" in refusal_of("put the bowls in a row with the brush behind them", PETSHOP)
+
+
+def test_circle_with_more_objects_stays_refused():
+    # "in a ring with the balls" may join the ring or say what it surrounds: refused, as before
+    assert "cannot tell" in refusal_of("arrange the bowls in a ring with the balls", PETSHOP)

@@ -272,3 +272,31 @@ V9_MISSES = {
 @pytest.mark.parametrize("case", marked(V9, "v9-", V9_MISSES))
 def test_tenth_round_case(case):
     check_case(case, keyword=False)
+
+
+# the tenth and eleventh outsider sets (scenes pottery, petshop, cocktailbar; nursery, hardware, stationery), written
+# by blind testers and held back: scored once on the merged parser of the eleventh round: 261/273 (95.6%) and 260/266
+# (97.7%), 3 + 3 scored silently wrong. Silently wrong for real: "the toys" left out the petshop's toy mice (a
+# category's modifier word, "toy mouse" is a toy, now data in the taxonomy). Disputed, kept: "Put A behind B and C in
+# front of it" read as B (20+ earlier blind cases read it so; these testers labelled a pronoun refusal). Read since
+# the twelfth round: sign-offs ("no rush", "ok"), "side by side", "the yellow can" in a tower, a wish ("I'd love it
+# if X ended up ..."), a comma list before "on top of each other" with order words, "with" before a relation clause.
+OUTSIDER10 = load_cases("parse_cases_outsider10.jsonl")
+OUTSIDER10_MISSES = {
+    150: "refused by design: 'the toy mice in a ring with the balls' (join the ring, or what it surrounds?)",
+    151: "refused: chat before the request with a particle ('knocked stuff over lol') and 'put the toys back in a line'",
+    177: "DISPUTED, read as B: 'Put A behind B and C in front of it', the tester expects a pronoun refusal; 20+ earlier "
+         "blind cases read 'it' as B (no verb, no 'then')",
+}
+OUTSIDER11 = load_cases("parse_cases_outsider11.jsonl")
+OUTSIDER11_MISSES = {
+    257: "DISPUTED, read as B: 'Put A behind B and C on it', the tester expects a pronoun refusal; see outsider10 177",
+    259: "DISPUTED, read as B: 'Put A behind B and C on it'; see outsider10 177",
+    265: "DISPUTED, read as B: 'Put A to the right of B and C behind it'; see outsider10 177",
+}
+
+
+@pytest.mark.parametrize("case", marked(OUTSIDER10, "o10-", OUTSIDER10_MISSES) + marked(OUTSIDER11, "o11-",
+                                                                                        OUTSIDER11_MISSES))
+def test_tenth_and_eleventh_outsider_case(case):
+    check_case(case, keyword=False)

@@ -59,7 +59,7 @@ import re
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx, wordbook
 from lgmcts.language.grounding import match_reference
-from lgmcts.language.spans import find_pattern_keys, find_refs
+from lgmcts.language.spans import find_pattern_keys, find_refs, find_relations
 from lgmcts.language.vocabulary import SceneVocabulary
 
 # Hedges: how far, never which side. Dropped only right before a relation (see _RELATION_AHEAD).
@@ -181,6 +181,8 @@ def smooth(tokens: list[str], vocab: SceneVocabulary, db) -> tuple[list[str], li
     tokens = text.split()
     if set(tokens) & wordbook.word_set("position_participles"):
         tokens = _position_participles(tokens, vocab, notes)
+    if "with" in tokens:
+        tokens = _with_relation(tokens, vocab, db, notes)
     if "with" in tokens:
         tokens = _joined_members(tokens, vocab, db, notes)
     if {"too", "also", "well"} & set(tokens):
@@ -344,6 +346,48 @@ def _neither(text: str, vocab: SceneVocabulary, notes: list[str]) -> str:
         notes.append(f"'neither {a} nor {b}' read as 'not {a} or {b}'")
         return f"{lead}not {a} or {b}"
     return _NEITHER.sub(fix, text)
+
+
+def _with_relation(tokens: list[str], vocab: SceneVocabulary, db, notes: list[str]) -> list[str]:
+    """"the mugs in a circle with the jug behind the bucket": "with" right after a line, circle or rectangle phrase,
+    before an object, a relation phrase and another named object (no pronoun), joins a second clause: read as
+    ", and". "with the bottle behind them" (a pronoun) and "in a line with the bowl" are left to the other readers."""
+    try:
+        refs = find_refs(tokens, vocab, [False] * len(tokens))
+    except ParseError:
+        return tokens
+    starts = {r.start: r for r in refs}
+    for k, t in enumerate(tokens):
+        if t != "with" or k == 0 or k + 1 not in starts:
+            continue
+        clause = _clause(tokens, k)
+        head = tokens[clause[0]:k]
+        try:
+            keys = find_pattern_keys(head, vocab, db, [False] * len(head))
+        except ParseError:
+            continue
+        if not keys or max(b for _, b, _ in keys) != len(head) or \
+                not {m.pattern for _, _, m in keys} & _WITH_PATTERNS or "spatial" in {m.pattern for _, _, m in keys}:
+            continue  # the pattern phrase must end right before "with"
+        if not any(r.end <= clause[0] + min(a for a, _, _ in keys) and r.start >= clause[0] for r in refs):
+            continue  # its members are named before it
+        member = starts[k + 1]
+        tail = tokens[member.end:clause[1]]
+        try:
+            rels = find_relations(tail, [False] * len(tail), db)
+        except ParseError:
+            continue
+        if len(rels) != 1 or rels[0][0] != 0:
+            continue
+        anchor = starts.get(member.end + rels[0][1])
+        if anchor is None or anchor.end != clause[1] or tokens[anchor.start] in _POINTING:
+            continue
+        notes.append(f"'with' after '{' '.join(head)}' read as ', and' (a relation of its own follows)")
+        return _with_relation(tokens[:k] + [",", "and"] + tokens[k + 1:], vocab, db, notes)
+    return tokens
+
+
+_POINTING = frozenset(("it", "them", "its", "their", "this", "that", "these", "those", "each", "one"))
 
 
 def _joined_members(tokens: list[str], vocab: SceneVocabulary, db, notes: list[str]) -> list[str]:

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 from lgmcts.errors import ParseError
 from lgmcts.language import lexicon as lx
 from lgmcts.language.grounding import ObjectRef, match_reference
-from lgmcts.language.spans import find_pattern_keys, find_refs
+from lgmcts.language.spans import find_pattern_keys, find_refs, find_relations
 from lgmcts.language.vocabulary import SceneVocabulary
 
 _SENTENCE_END = (".", ";", "!", "?")
@@ -114,6 +114,7 @@ def split_ordered_towers(tokens: list[str], vocab: SceneVocabulary, db) -> tuple
                 start = key
                 while start > 0 and sentence[start - 1] not in (",", "and", "then", ":", "while", "also"):
                     start -= 1
+                start = _listed_before(sentence, start, vocab, db)
             stop = _tower_end(sentence, start)  # "..., and put the scissors behind the book": a clause of its own
             towers.append(_read_tower(sentence[start:stop], key - start if key is not None else None, vocab, db))
             rest.extend(sentence[:start])
@@ -128,6 +129,37 @@ def split_ordered_towers(tokens: list[str], vocab: SceneVocabulary, db) -> tuple
     if rest and not any(t not in lx.PUNCT_TOKENS and not lx.is_filler(t) for t in rest):
         rest = []
     return rest, towers
+
+
+def _listed_before(sentence: list[str], start: int, vocab: SceneVocabulary, db) -> int:
+    """Where the tower's objects begin when a list of names ("the black pen, the red pen and the pencil on top of
+    each other") runs back from ``start`` over commas and "and": each earlier part only names objects (and a verb or
+    fillers), with no pattern or relation of its own. Otherwise ``start``."""
+    out = start
+    while out > 0 and sentence[out - 1] in (",", "and"):
+        j = out - 1
+        lo = j
+        while lo > 0 and sentence[lo - 1] not in (",", "and", "then", ":", ";", "while", "also"):
+            lo -= 1
+        part = sentence[lo:j]
+        if not part or not _only_names(part, vocab, db):
+            break
+        out = lo
+    return out
+
+
+def _only_names(part: list[str], vocab: SceneVocabulary, db) -> bool:
+    reserved = [False] * len(part)
+    try:
+        if find_pattern_keys(part, vocab, db, reserved) or find_relations(part, reserved, db):
+            return False
+        refs = find_refs(part, vocab, reserved)
+    except ParseError:
+        return False
+    if not refs:
+        return False
+    covered = {k for r in refs for k in range(r.start, r.end)}
+    return all(k in covered or lx.is_filler(t) or t in lx.VERBS for k, t in enumerate(part))
 
 
 _ORDER_ADVERBS = frozenset(("alternately", "alternating", "alternate", "ascending", "descending", "increasing",
