@@ -183,3 +183,16 @@ def test_with_before_a_pronoun_anchor_is_not_split():
 def test_circle_with_more_objects_stays_refused():
     # "in a ring with the balls" may join the ring or say what it surrounds: refused, as before
     assert "cannot tell" in refusal_of("arrange the bowls in a ring with the balls", PETSHOP)
+
+
+# --- "back" (again) before a pattern phrase ---------------------------------------------------------------------
+
+def test_back_before_a_pattern_means_again():
+    (goal,) = goals_of("could you put the bowls back into a neat row", PETSHOP)
+    assert goal.pattern == "line" and ids(goal) == [0, 1, 2]
+
+
+def test_back_as_a_side_is_kept():
+    (goal,) = goals_of("put the balls in back of the brush", PETSHOP)
+    assert goal.pattern == "spatial" and goal.anchor == 12 and goal.relation == ("behind",)
+    refusal_of("put the brush at the back in a line", PETSHOP)

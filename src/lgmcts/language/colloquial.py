@@ -138,6 +138,10 @@ _IN_FRONT_SLIPS = re.compile(r"\bin(?:fornt|frnot|frnt|fron|fromt|frotn|ftont|fr
 _EXCEPT_COMMAS = re.compile(r", ((?:except for|except|apart from|other than|but not|excluding|save for) [a-z0-9 ]+?) ,")
 _NEITHER = re.compile(r"\b(?P<lead>(?:that|which|who) (?:is|are) |(?P<noun>[a-z]+) )neither (?P<a>[a-z]+) "
                       r"nor (?P<b>[a-z]+)\b")
+# "put the toys back in a line": "back" (again, as before) right before a pattern phrase is no side ("at the back in a
+# line", "in back of" keep it)
+_BACK_AGAIN = re.compile(r"(?<!\bthe )(?<!\bat )(?<!\bto )(?<!\bin )\bback (?=(?:in|into|to) (?:a|an|one) (?:(?:nice|neat|"
+                         r"straight|single|tidy|big|small) )?(?:" + "|".join(sorted(lx.PATTERN_NOUNS)) + r")\b)")
 _OFF = re.compile(r"\b(left|right|front|side) off (?=the|a|an|one|object|its|their)\b")
 _WITH_PATTERNS = frozenset(("line", "circle", "rectangle"))
 _JOIN_LEADS = (("together", "with"), ("along", "with"), ("with",))
@@ -158,7 +162,7 @@ def smooth(tokens: list[str], vocab: SceneVocabulary, db) -> tuple[list[str], li
             notes.append(f"'{m.group(0)}' read as '{repl}'" if repl else f"'{m.group(0)}' dropped (a polite request)")
         text = re.sub(r"  +", " ", pattern.sub(repl, text)).strip()
     for rx, repl, what in ((_DIAGONALLY, "", "'diagonally' before two directions"), (_OPINION, "", "an opinion opener"), (_LOOKS, r"\1 be", "a result said as a look"),
-                           (_POLITE_IF, "", "a polite 'if'"), (_FURTHER, r"\1 of", "a comparative of a side"),
+                           (_POLITE_IF, "", "a polite 'if'"), (_BACK_AGAIN, "", "'back' (again) before a pattern"), (_FURTHER, r"\1 of", "a comparative of a side"),
                            (_IN_FRONT_SLIPS, "in front", "a slip of 'infront'"), (_EXCEPT_COMMAS, r" \1 ",
                                                                               "an exclusion between commas")):
         for m in rx.finditer(text):
