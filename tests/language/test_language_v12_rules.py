@@ -196,3 +196,11 @@ def test_back_as_a_side_is_kept():
     (goal,) = goals_of("put the balls in back of the brush", PETSHOP)
     assert goal.pattern == "spatial" and goal.anchor == 12 and goal.relation == ("behind",)
     refusal_of("put the brush at the back in a line", PETSHOP)
+
+
+def test_modifier_before_a_container_word_is_no_member():
+    # a "toy box" holds toys: the category's not_modified words keep it out
+    scene = scene_of(("toy car", "red"), ("toy box", "blue"), ("doll", "pink"))
+    (goal,) = goals_of("put the toys in a row", scene)
+    assert ids(goal) == [0, 2]
+    assert not taxonomy.is_member("toy boxes", taxonomy.category_for_word("toy"))

@@ -45,6 +45,7 @@ class Category:
             an object of such a kind (and of no member kind) makes the category word a refusal.
         modifiers: first words that make any longer name a member ("toy": a "toy mouse" is a toy),
             unlike a first word in general ("flower pot" is no flower).
+        not_modified: last words that keep a name with a modifier out ("box": a "toy box" holds toys).
     """
 
     name: str
@@ -53,6 +54,7 @@ class Category:
     mass: tuple[str, ...] = ()
     unclear: tuple[str, ...] = ()
     modifiers: tuple[str, ...] = ()
+    not_modified: tuple[str, ...] = ()
 
 
 BUILTIN_PATH = Path(__file__).resolve().parent.parent / "data" / "language_categories.json"
@@ -71,7 +73,8 @@ def _entries(raw, where: str) -> list[Category]:
                              remedy="Each entry needs name, words and members.")
         out.append(Category(str(item.get("name", "")), tuple(item.get("words", ())),
                             tuple(item.get("members", ())), tuple(item.get("mass", ())),
-                            tuple(item.get("unclear", ())), tuple(item.get("modifiers", ()))))
+                            tuple(item.get("unclear", ())), tuple(item.get("modifiers", ())),
+                            tuple(item.get("not_modified", ()))))
     return out
 
 
@@ -102,7 +105,8 @@ def register_category(category: Category) -> None:
                     tuple(m.strip().lower() for m in category.members),
                     tuple(w.strip().lower() for w in category.mass),
                     tuple(u.strip().lower() for u in category.unclear),
-                    tuple(m.strip().lower() for m in category.modifiers))
+                    tuple(m.strip().lower() for m in category.modifiers),
+                    tuple(m.strip().lower() for m in category.not_modified))
     _USER.append(norm)
     _cache.clear()
     _VERSION[0] += 1
@@ -195,7 +199,7 @@ def is_member(name: str, category: Category) -> bool:
     is longer than one word and its first word is a modifier of the category ("toy mouse": a toy).
 
     >>> toy = category_for_word("toy")
-    >>> is_member("toy mouse", toy), is_member("ball", toy), is_member("toy", toy), is_member("mouse", toy)
+    >>> is_member("toy mouse", toy), is_member("ball", toy), is_member("toy", toy), is_member("toy box", toy)
     (True, True, False, False)
     """
     return bool(object_kinds(name) & members_named(category)) or _modified(name, category)
@@ -205,6 +209,8 @@ def _modified(name: str, category: Category) -> bool:
     toks = lx.name_tokens(name)
     if len(toks) < 2:
         return False
+    if lx.singular(toks[-1]) in {w for c in all_categories() if c.name == category.name for w in c.not_modified}:
+        return False  # "toy box": a box for toys
     return any(toks[:len(m.split())] == tuple(m.split()) and len(toks) > len(m.split())
                for m in modifiers_named(category))
 
