@@ -51,7 +51,8 @@ CASE_FILES = ("parse_cases.jsonl", "parse_cases_heldback.jsonl", "parse_cases_fr
               "parse_cases_outsider9.jsonl",  # ninth outsider, held back, scored once on the final parser: 238/251 (94.8%)
               "parse_cases_v11.jsonl",  # the eleventh round's own cases on new scenes, written first: first run 72/95 (75.8%)
               "parse_cases_outsider10.jsonl",  # tenth outsider, held back, scored once: 261/273 (95.6%), 3 silently wrong
-              "parse_cases_outsider11.jsonl")  # eleventh outsider, held back, scored once: 260/266 (97.7%), 3 silently wrong
+              "parse_cases_outsider11.jsonl",  # eleventh outsider, held back, scored once: 260/266 (97.7%), 3 silently wrong
+              "parse_cases_outsider12.jsonl")  # twelfth outsider, held back, scored once: 239/251 (95.2%), 1 silently wrong
 
 
 def load_case_scenes() -> dict:

@@ -300,3 +300,28 @@ OUTSIDER11_MISSES = {
                                                                                         OUTSIDER11_MISSES))
 def test_tenth_and_eleventh_outsider_case(case):
     check_case(case, keyword=False)
+
+
+# the twelfth outsider set (scenes dentist, bikerepair, sushibar), written by a blind tester and held back: scored
+# once on the merged parser of the twelfth round: 239/251 (95.2%), 1 scored silently wrong (165, disputed, kept).
+OUTSIDER12 = load_cases("parse_cases_outsider12.jsonl")
+OUTSIDER12_MISSES = {
+    3: "refused: 'the silver instruments' (dental mirror, probe, scaler, forceps are not known as instruments)",
+    13: "refused: 'Circle of the silver tools' (dental instruments are not known as tools)",
+    31: "refused: 'the silver tools in a ring' (dental instruments are not known as tools)",
+    52: "refused: a hedging adverb in a polite question ('Could you possibly put ...')",
+    58: "refused: 'X goes at the bottom, Y on X' as a tower order",
+    131: "refused: 'left alone' as a keep phrase",
+    134: "refused: 'in that order from the bottom' after a tower list",
+    142: "refused: a list after a colon ('in a row: A, B, C')",
+    165: "DISPUTED, read as a tower [screwdriver, rag]: 'Put the screwdriver under the rag', the tester expects a "
+         "refusal; 'under' is read as the other object on top (kept)",
+    207: "refused: 'Stack these in order: A, B, C on top'",
+    221: "refused: a leading '<noun>-wise,' remark ('Colour-wise, ...')",
+    226: "refused: 'a stack with X at the bottom and Y on it'",
+}
+
+
+@pytest.mark.parametrize("case", marked(OUTSIDER12, "o12-", OUTSIDER12_MISSES))
+def test_twelfth_outsider_case(case):
+    check_case(case, keyword=False)
