@@ -114,6 +114,27 @@ def drop_sign_offs(tokens: list[str], notes: list[str]) -> tuple[list[str], list
     return out, notes
 
 
+def drop_wise_remarks(tokens: list[str], notes: list[str]) -> tuple[list[str], list[str]]:
+    """``(tokens, notes)`` without a leading "<word>-wise," remark ("colour-wise, ...", "space-wise, ..."), which
+    says what the request is about and asks for nothing: only at the start of a sentence and before a comma.
+
+    >>> " ".join(drop_wise_remarks("size wise , stack the boxes".split(), [])[0])
+    'stack the boxes'
+    >>> " ".join(drop_wise_remarks("stack the wise , boxes".split(), [])[0])
+    'stack the wise , boxes'
+    """
+    out = list(tokens)
+    k = 0
+    while k + 2 < len(out):
+        if (k == 0 or out[k - 1] in _SENTENCE_END) and out[k + 1] == "wise" and out[k + 2] == "," \
+                and out[k].isalpha():
+            notes.append(f"'{out[k]}-wise' dropped (a remark that asks for nothing)")
+            del out[k:k + 3]
+            continue
+        k += 1
+    return out, notes
+
+
 def drop_reasons(tokens: list[str], notes: list[str]) -> tuple[list[str], list[str]]:
     """``(tokens, notes)`` without purpose and reason clauses (see the module docstring)."""
     if not set(tokens) & {"so", "because", "cause", "to", "order"}:

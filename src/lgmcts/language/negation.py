@@ -101,6 +101,30 @@ def _tail_at(toks: list[str], k: int) -> int | None:
     return None
 
 
+# a wish before objects and a keep tail: "i would like X left alone", "we want X (kept) where they are"
+_WISH_LEADS = (("i", "would", "like"), ("i", "would", "prefer"), ("i", "want"), ("we", "want"), ("we", "would", "like"),
+               ("i", "need"), ("we", "need"), ("i", "would", "love"))
+_WISH_PARTICIPLES = frozenset(("left", "kept"))
+
+
+def _wished_kept(toks: list[str], vocab: SceneVocabulary) -> KeepClause | None:
+    """"i would like X left alone": a wish whose object is kept, when a participle ("left", "kept") or the tail
+    itself ("untouched", "where they are") follows the objects and the tail ends the clause."""
+    lead = next((w for w in _WISH_LEADS if tuple(toks[:len(w)]) == w), None)
+    if lead is None:
+        return None
+    for k in range(len(toks) - 1, len(lead), -1):
+        if _tail_at(toks, k) != len(toks):
+            continue
+        end = k - 1 if toks[k - 1] in _WISH_PARTICIPLES else k
+        if toks[end:k] == [] and toks[k] in ("put", "be", "still"):
+            continue  # "i want X put ...", "i want X still": no keep without the participle
+        got = _objects(toks[len(lead):end], vocab)
+        if got is not None:
+            return KeepClause(got[0], got[1], " ".join((*lead, *toks[end:])))
+    return None
+
+
 def read_keep(tokens: list[str], vocab: SceneVocabulary) -> KeepClause | None:
     """The clause as a keep goal, or None when it is not one (see the module docstring)."""
     toks = _strip(tokens)
@@ -131,6 +155,9 @@ def read_keep(tokens: list[str], vocab: SceneVocabulary) -> KeepClause | None:
                 got = _objects(toks[1:k], vocab)
                 if got is not None:
                     return KeepClause(got[0], got[1], f"{toks[0]} ... {' '.join(toks[k:])}")
+    wished = _wished_kept(toks, vocab)
+    if wished is not None:
+        return wished
     subject = _subject_negated(toks, vocab)
     if subject is not None:
         return subject

@@ -11,7 +11,7 @@ the new tokens and one note per change.
 from __future__ import annotations
 
 from lgmcts.language import lexicon as lx, taxonomy, wordbook
-from lgmcts.language.asides import KNOWN_WORDS as _ASIDE_WORDS, drop_reasons, drop_sign_offs
+from lgmcts.language.asides import KNOWN_WORDS as _ASIDE_WORDS, drop_reasons, drop_sign_offs, drop_wise_remarks
 from lgmcts.language.colloquial import smooth
 from lgmcts.language.contrasts import drop_rejected
 from lgmcts.language.discourse import rewrite
@@ -30,6 +30,7 @@ def prepare(tokens: list[str], vocab: SceneVocabulary, db: PriorDatabase,
     targets, known = _typo_words(vocab, db)
     colors, nouns = _typo_context(vocab, targets)
     tokens, notes = correct_tokens(tokens, targets, known, colors=colors, nouns=nouns, names=_name_pairs(vocab))
+    tokens, notes = drop_wise_remarks(tokens, notes)  # "colour-wise, ...": a remark on what the request is about
     tokens, notes = drop_sign_offs(tokens, notes)  # "..., no rush", "... ok": remarks that end a request
     tokens, notes = drop_reasons(tokens, notes)  # "so I can grab them", "because ...": before the pronouns
     tokens, plain = smooth(tokens, vocab, db)
