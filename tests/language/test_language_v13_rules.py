@@ -63,3 +63,19 @@ def test_wish_with_kept_where_they_are_is_a_keep_goal():
 def test_wish_without_a_keep_tail_is_no_keep_goal():
     goals = goals_of("I want the red things in a line", SHED)
     assert [g.pattern for g in goals] == ["line"]
+
+
+# --- a tower item resting on the item before it: "X at the bottom, Y on X" ------------------------------------
+
+def test_tower_item_on_the_item_before_it():
+    (goal,) = goals_of("the plate goes at the bottom, then the bowl on the plate, and the cup on the bowl", SHED)
+    assert goal.pattern == "tower" and goal.objects == (3, 4, 5)
+
+
+def test_tower_item_on_it_after_a_bottom_item():
+    (goal,) = goals_of("make a pile with the plate at the bottom and the mug on it", SHED)
+    assert goal.pattern == "tower" and goal.objects == (3, 2)
+
+
+def test_tower_item_on_an_earlier_item_that_is_the_top_is_refused():
+    refusal_of("stack them: the plate at the bottom, the cup on top, the bowl on the cup", SHED)

@@ -264,6 +264,8 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
                                  remedy="Say which object goes there, e.g. 'the red block at the bottom'.")
             return
         ref = _item(seg, vocab, group)
+        if ref is None and label is None:
+            ref = _on_previous(seg, vocab, group, items)
         if ref is None:
             raise ParseError(f"'{words}': could not read '{' '.join(seg)}' as one object of the tower.",
                              remedy="Name each object of the tower, e.g. 'red block at the bottom, then the "
@@ -338,6 +340,25 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
         raise ParseError(f"'{words}' makes a tower of one object.", remedy="Name at least two objects to stack.")
     notes.append(f"tower bottom to top as the order words say: {slots}")
     return OrderedTower(tuple(int(s) for s in slots), words, tuple(notes))
+
+
+def _on_previous(seg: list[str], vocab: SceneVocabulary, group: ObjectRef | None,
+                 items: list[tuple[ObjectRef, str | None]]) -> ObjectRef | None:
+    """"the blue cup on the timer" right after the timer's item: the object, on the level above the item before it
+    (its free slot comes next, bottom to top). Only when what it rests on is exactly the item just before, and that
+    item is not the top (the words would contradict the order)."""
+    if not items or items[-1][1] == "top":
+        return None
+    below = items[-1][0]
+    for p, t in enumerate(seg):
+        if t not in ("on", "onto", "atop") or p == 0:
+            continue
+        rest = seg[p + 1:]
+        rest = rest[2:] if rest[:2] == ["top", "of"] else rest
+        under = _item(rest, vocab, group) if rest else None
+        if under is not None and set(under.candidates) == set(below.candidates) and len(under.candidates) == 1:
+            return _item(seg[:p], vocab, group)
+    return None
 
 
 def _label(seg: list[str]) -> tuple[str | None, list[str]]:
