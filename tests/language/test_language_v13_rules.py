@@ -79,3 +79,24 @@ def test_tower_item_on_it_after_a_bottom_item():
 
 def test_tower_item_on_an_earlier_item_that_is_the_top_is_refused():
     refusal_of("stack them: the plate at the bottom, the cup on top, the bowl on the cup", SHED)
+
+
+# --- "in that order from the bottom / top" after a tower list; "these" standing for a list after a colon ----------
+
+def test_tower_list_in_that_order_from_the_bottom():
+    (goal,) = goals_of("pile up the plate, the bowl and the cup in this order, from the bottom", SHED)
+    assert goal.pattern == "tower" and goal.objects == (3, 4, 5)
+
+
+def test_tower_list_from_the_top_is_read_downwards():
+    (goal,) = goals_of("pile up the plate, the bowl and the cup in this order from the top", SHED)
+    assert goal.pattern == "tower" and goal.objects == (5, 4, 3)
+
+
+def test_pronoun_before_a_colon_stands_for_the_list():
+    (goal,) = goals_of("stack those in order: the cup at the bottom, the bowl, the plate", SHED)
+    assert goal.pattern == "tower" and goal.objects == (5, 4, 3)
+
+
+def test_pronoun_without_a_list_is_still_refused():
+    refusal_of("stack these with the cup at the bottom", SHED)

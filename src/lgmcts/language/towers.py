@@ -49,7 +49,8 @@ _LABEL_GLUE = frozenset(("at", "on", "in", "the", "as", "of", "to", "goes", "go"
 _DIRECTION_PHRASES = {("from", "bottom", "to", "top"): "up", ("bottom", "to", "top"): "up",
                       ("from", "top", "to", "bottom"): "down", ("top", "to", "bottom"): "down",
                       ("from", "the", "bottom", "up"): "up", ("from", "the", "top", "down"): "down",
-                      ("bottom", "up"): "up", ("top", "down"): "down"}
+                      ("bottom", "up"): "up", ("top", "down"): "down",
+                      ("from", "the", "bottom"): "up", ("from", "the", "top"): "down"}  # not before "of"
 
 
 @dataclass(frozen=True)
@@ -229,7 +230,7 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
     k = 0
     while k < len(toks):
         for phrase, d in _DIRECTION_PHRASES.items():
-            if tuple(toks[k:k + len(phrase)]) == phrase:
+            if tuple(toks[k:k + len(phrase)]) == phrase and toks[k + len(phrase):k + len(phrase) + 1] != ["of"]:
                 direction = d
                 for j in range(k, k + len(phrase)):
                     reserved[j] = True
@@ -258,6 +259,8 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
         while seg and droppable(seg[-1]) and not _ends_in_name(seg, vocab):  # "the yellow can": the object
             seg = seg[:-1]
         seg = [t for t in seg if t not in ("one", "ones")] if seg and seg[-1] in ("one", "ones") and len(seg) > 1 else seg
+        if seg in (["these"], ["those"], ["them"]) and ":" in toks[segment[-1] + 1:] and not items and label is None:
+            return  # "stack these in order: A, B, C": the pronoun stands for the list after the colon
         if not seg:
             if label is not None:
                 raise ParseError(f"'{words}': the position '{label}' names no object.",
