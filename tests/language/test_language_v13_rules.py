@@ -100,3 +100,14 @@ def test_pronoun_before_a_colon_stands_for_the_list():
 
 def test_pronoun_without_a_list_is_still_refused():
     refusal_of("stack these with the cup at the bottom", SHED)
+
+
+# --- a list after a colon: "in a ring: A, B, C" ------------------------------------------------------------------
+
+def test_list_after_a_pattern_and_a_colon():
+    (goal,) = goals_of("arrange in a ring: the plate, the bowl and the mug", SHED)
+    assert goal.pattern == "circle" and ids(goal) == [2, 3, 4]
+
+
+def test_colon_list_with_a_relation_after_it_is_not_joined():
+    refusal_of("in a row: the plate, the bowl, the mug behind the cup", SHED)

@@ -309,7 +309,6 @@ OUTSIDER12_MISSES = {
     3: "refused: 'the silver instruments' (dental mirror, probe, scaler, forceps are not known as instruments)",
     13: "refused: 'Circle of the silver tools' (dental instruments are not known as tools)",
     31: "refused: 'the silver tools in a ring' (dental instruments are not known as tools)",
-    142: "refused: a list after a colon ('in a row: A, B, C')",
     165: "DISPUTED, read as a tower [screwdriver, rag]: 'Put the screwdriver under the rag', the tester expects a "
          "refusal; 'under' is read as the other object on top (kept)",
 }

@@ -121,6 +121,8 @@ def rephrase(tokens: list[str], vocab: SceneVocabulary) -> tuple[list[str], list
         tokens = _then_on_top(tokens, vocab, notes)
     if ":" in present and present & {"it", "them"}:
         tokens = _topic_colons(tokens, vocab, notes)
+    if ":" in present and present & _FLAT_PATTERN_NOUNS:
+        tokens = _pattern_colons(tokens, vocab, notes)
     if present & set(_ON):
         tokens = _on_chains(tokens, vocab, notes)
     if "in" in present:
@@ -219,6 +221,37 @@ def _topic_colons(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -
                 and any(w in _PRONOUNS for w in tokens[c + 1:end]):
             out[c] = ","
             notes.append(f"'{' '.join(head)} :' read as the antecedent of the pronoun after it")
+    return out
+
+
+_FLAT_PATTERN_NOUNS = frozenset(lx.PATTERN_NOUNS) - {"pile", "stack", "tower", "column"}  # towers read colons
+
+
+def _pattern_colons(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"in a row: A, B, C": a sentence part with a (flat) pattern noun and no object before a colon, and only object
+    names after it, is one clause (read as "in a row, A, B, C")."""
+    out = list(tokens)
+    start = 0
+    for c, t in enumerate(tokens):
+        if t in _SENTENCE_ENDS:
+            start = c + 1
+        if t != ":" or c == start or c + 1 >= len(tokens):
+            continue
+        head = tokens[start:c]
+        end = next((k for k in range(c + 1, len(tokens)) if tokens[k] in _SENTENCE_ENDS + (":",)), len(tokens))
+        tail = tokens[c + 1:end]
+        if not set(head) & _FLAT_PATTERN_NOUNS or set(tail) & (set(lx.PATTERN_NOUNS) | set(lx.VERBS) | set(lx.DIRECTION_WORDS)):
+            continue
+        try:
+            if find_refs(head, vocab, [False] * len(head)):
+                continue
+            refs = find_refs(tail, vocab, [False] * len(tail))
+        except ParseError:
+            continue
+        covered = {k for r in refs for k in range(r.start, r.end)}
+        if len(refs) >= 2 and all(k in covered or w in (",", "and") or lx.is_filler(w) for k, w in enumerate(tail)):
+            out[c] = ","
+            notes.append(f"'{' '.join(head)} :' read as the pattern of the objects listed after it")
     return out
 
 
