@@ -304,6 +304,8 @@ def test_tenth_and_eleventh_outsider_case(case):
 
 # the twelfth outsider set (scenes dentist, bikerepair, sushibar), written by a blind tester and held back: scored
 # once on the merged parser of the twelfth round: 239/251 (95.2%), 1 scored silently wrong (165, disputed, kept).
+# Read since the thirteenth round (test_language_v13_rules): "possibly", "<word>-wise,", "I'd like X left alone",
+# "Y on X" after X's tower item, "from the bottom" after a tower list, "these" before a colon list, "in a row: A, B, C".
 OUTSIDER12 = load_cases("parse_cases_outsider12.jsonl")
 OUTSIDER12_MISSES = {
     3: "refused: 'the silver instruments' (dental mirror, probe, scaler, forceps are not known as instruments)",
