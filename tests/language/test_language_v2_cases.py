@@ -300,3 +300,22 @@ OUTSIDER11_MISSES = {
                                                                                         OUTSIDER11_MISSES))
 def test_tenth_and_eleventh_outsider_case(case):
     check_case(case, keyword=False)
+
+
+# the twelfth outsider set (scenes dentist, bikerepair, sushibar), written by a blind tester and held back: scored
+# once on the merged parser of the twelfth round: 239/251 (95.2%), 1 scored silently wrong (165, disputed, kept).
+# Read since the thirteenth round (test_language_v13_rules): "possibly", "<word>-wise,", "I'd like X left alone",
+# "Y on X" after X's tower item, "from the bottom" after a tower list, "these" before a colon list, "in a row: A, B, C".
+OUTSIDER12 = load_cases("parse_cases_outsider12.jsonl")
+OUTSIDER12_MISSES = {
+    3: "refused: 'the silver instruments' (dental mirror, probe, scaler, forceps are not known as instruments)",
+    13: "refused: 'Circle of the silver tools' (dental instruments are not known as tools)",
+    31: "refused: 'the silver tools in a ring' (dental instruments are not known as tools)",
+    165: "DISPUTED, read as a tower [screwdriver, rag]: 'Put the screwdriver under the rag', the tester expects a "
+         "refusal; 'under' is read as the other object on top (kept)",
+}
+
+
+@pytest.mark.parametrize("case", marked(OUTSIDER12, "o12-", OUTSIDER12_MISSES))
+def test_twelfth_outsider_case(case):
+    check_case(case, keyword=False)

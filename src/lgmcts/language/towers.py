@@ -49,7 +49,8 @@ _LABEL_GLUE = frozenset(("at", "on", "in", "the", "as", "of", "to", "goes", "go"
 _DIRECTION_PHRASES = {("from", "bottom", "to", "top"): "up", ("bottom", "to", "top"): "up",
                       ("from", "top", "to", "bottom"): "down", ("top", "to", "bottom"): "down",
                       ("from", "the", "bottom", "up"): "up", ("from", "the", "top", "down"): "down",
-                      ("bottom", "up"): "up", ("top", "down"): "down"}
+                      ("bottom", "up"): "up", ("top", "down"): "down",
+                      ("from", "the", "bottom"): "up", ("from", "the", "top"): "down"}  # not before "of"
 
 
 @dataclass(frozen=True)
@@ -229,7 +230,7 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
     k = 0
     while k < len(toks):
         for phrase, d in _DIRECTION_PHRASES.items():
-            if tuple(toks[k:k + len(phrase)]) == phrase:
+            if tuple(toks[k:k + len(phrase)]) == phrase and toks[k + len(phrase):k + len(phrase) + 1] != ["of"]:
                 direction = d
                 for j in range(k, k + len(phrase)):
                     reserved[j] = True
@@ -258,12 +259,16 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
         while seg and droppable(seg[-1]) and not _ends_in_name(seg, vocab):  # "the yellow can": the object
             seg = seg[:-1]
         seg = [t for t in seg if t not in ("one", "ones")] if seg and seg[-1] in ("one", "ones") and len(seg) > 1 else seg
+        if seg in (["these"], ["those"], ["them"]) and ":" in toks[segment[-1] + 1:] and not items and label is None:
+            return  # "stack these in order: A, B, C": the pronoun stands for the list after the colon
         if not seg:
             if label is not None:
                 raise ParseError(f"'{words}': the position '{label}' names no object.",
                                  remedy="Say which object goes there, e.g. 'the red block at the bottom'.")
             return
         ref = _item(seg, vocab, group)
+        if ref is None and label is None:
+            ref = _on_previous(seg, vocab, group, items)
         if ref is None:
             raise ParseError(f"'{words}': could not read '{' '.join(seg)}' as one object of the tower.",
                              remedy="Name each object of the tower, e.g. 'red block at the bottom, then the "
@@ -338,6 +343,25 @@ def _read_tower(toks: list[str], key: int | None, vocab: SceneVocabulary, db) ->
         raise ParseError(f"'{words}' makes a tower of one object.", remedy="Name at least two objects to stack.")
     notes.append(f"tower bottom to top as the order words say: {slots}")
     return OrderedTower(tuple(int(s) for s in slots), words, tuple(notes))
+
+
+def _on_previous(seg: list[str], vocab: SceneVocabulary, group: ObjectRef | None,
+                 items: list[tuple[ObjectRef, str | None]]) -> ObjectRef | None:
+    """"the blue cup on the timer" right after the timer's item: the object, on the level above the item before it
+    (its free slot comes next, bottom to top). Only when what it rests on is exactly the item just before, and that
+    item is not the top (the words would contradict the order)."""
+    if not items or items[-1][1] == "top":
+        return None
+    below = items[-1][0]
+    for p, t in enumerate(seg):
+        if t not in ("on", "onto", "atop") or p == 0:
+            continue
+        rest = seg[p + 1:]
+        rest = rest[2:] if rest[:2] == ["top", "of"] else rest
+        under = _item(rest, vocab, group) if rest else None
+        if under is not None and set(under.candidates) == set(below.candidates) and len(under.candidates) == 1:
+            return _item(seg[:p], vocab, group)
+    return None
 
 
 def _label(seg: list[str]) -> tuple[str | None, list[str]]:
