@@ -227,22 +227,35 @@ def join_overlapping(segs: list[Segment], fits: dict, regions: dict, tv: TopView
     for a, b in overlapping_pairs(list(live.values()), fits, regions, tv):
         if a not in live or b not in live:
             continue
-        sa, sb = live[a], live[b]
-        cells = np.r_[sb.cells, sa.cells]
-        joined = Segment(id=b, pixels=np.r_[sb.pixels, sa.pixels], cells=cells,
-                         top_m=float(np.median(tv.height[cells[:, 0], cells[:, 1]])))
-        old_region = regions[b]
-        regions[b] = cells_polygon(cells, tv)
-        fit = fit_segment(joined)
-        if fit is None or fit.iou < max(OVERLAP_JOIN_MIN_IOU, min(fits[a].iou, fits[b].iou) - OVERLAP_JOIN_IOU_SLACK):
-            regions[b] = old_region
-            continue
-        fits[b] = fit
-        live[b] = joined
-        del live[a], fits[a]
+        join_if_it_fits(live, fits, regions, b, a, tv, fit_segment, cells_polygon,
+                        min_iou=OVERLAP_JOIN_MIN_IOU, slack=OVERLAP_JOIN_IOU_SLACK)
     return [live.get(s.id, s) for s in segs if s.id in live or s.id not in fits]
 
 
-__all__ = ["FLAT_TOP_SPREAD_M", "MIN_OBJECT_AREA_M2", "MIN_OBJECT_WIDTH_M", "footprint_width_m", "join_overlapping",
+def join_if_it_fits(live: dict, fits: dict, regions: dict, keep: int, drop: int, tv: TopView, fit_segment,
+                    cells_polygon, *, min_iou: float, slack: float, hull: bool = False) -> bool:
+    """Join segment ``drop`` into ``keep`` (the union keeps ``keep``'s id) when the union, refitted by
+    ``fit_segment``, fits by ``min_iou`` and within ``slack`` of the worse of the two pieces; ``live``,
+    ``fits`` and ``regions`` (by segment id) are updated in place, and nothing changes otherwise.
+    ``hull``: the union's region is its convex hull (the gap between the pieces is unseen: unknown,
+    not empty). Returns whether the pieces were joined."""
+    sk, sd = live[keep], live[drop]
+    cells = np.r_[sk.cells, sd.cells]
+    joined = Segment(id=keep, pixels=np.r_[sk.pixels, sd.pixels], cells=cells,
+                     top_m=float(np.median(tv.height[cells[:, 0], cells[:, 1]])))
+    old_region = regions[keep]
+    region = cells_polygon(cells, tv)
+    regions[keep] = region.convex_hull if hull else region
+    fit = fit_segment(joined)
+    if fit is None or fit.iou < max(min_iou, min(fits[keep].iou, fits[drop].iou) - slack):
+        regions[keep] = old_region
+        return False
+    fits[keep] = fit
+    live[keep] = joined
+    del live[drop], fits[drop]
+    return True
+
+
+__all__ = ["FLAT_TOP_SPREAD_M", "MIN_OBJECT_AREA_M2", "MIN_OBJECT_WIDTH_M", "footprint_width_m", "join_if_it_fits", "join_overlapping",
            "join_same_level", "overlapping_pairs", "same_level_pairs", "too_little", "top_spread_m",
            "wall_band"]

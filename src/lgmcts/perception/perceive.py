@@ -54,8 +54,8 @@ from shapely.geometry import Point, Polygon
 from lgmcts.errors import PerceptionError
 from lgmcts.perception.camera import CameraSpec
 from lgmcts.perception.cloud import Plane
-from lgmcts.perception.evidence import (FLAT_TOP_SPREAD_M, join_overlapping, join_same_level, too_little, top_spread_m,
-                                        wall_band)
+from lgmcts.perception.evidence import (FLAT_TOP_SPREAD_M, join_if_it_fits, join_overlapping, join_same_level, too_little,
+                                        top_spread_m, wall_band)
 from lgmcts.perception.fit import FootprintFit, fit_footprint
 from lgmcts.perception.naming import box_has_name, color_name, color_rival, shape_name
 from lgmcts.perception.segment import (CELL_M, COLOR_EDGE_DE, HEIGHT_STEP_M, L_WEIGHT, MIN_OBJECT_HEIGHT_M, Segment, TopView, centre_hole, lab_image, merge_fragments,
@@ -515,19 +515,8 @@ def _join_shadow_split(segs, fits, regions, tv, unseen_rc, fit_segment, cells_po
     for a, b in shadow_split_pairs(list(live.values()), tv, unseen):
         if a not in live or b not in live:
             continue
-        sa, sb = live[a], live[b]
-        cells = np.r_[sa.cells, sb.cells]
-        joined = Segment(id=a, pixels=np.r_[sa.pixels, sb.pixels], cells=cells,
-                         top_m=float(np.median(tv.height[cells[:, 0], cells[:, 1]])))
-        old_region = regions[a]
-        regions[a] = cells_polygon(cells, tv).convex_hull  # the unseen gap is near it: unknown, not empty
-        fit = fit_segment(joined)
-        if fit is None or fit.iou < max(SHADOW_JOIN_MIN_IOU, min(fits[a].iou, fits[b].iou) - SHADOW_JOIN_IOU_SLACK):
-            regions[a] = old_region
-            continue
-        live[a] = joined
-        fits[a] = fit
-        del live[b], fits[b]
+        join_if_it_fits(live, fits, regions, a, b, tv, fit_segment, cells_polygon,  # the unseen gap: unknown
+                        min_iou=SHADOW_JOIN_MIN_IOU, slack=SHADOW_JOIN_IOU_SLACK, hull=True)
     return [live.get(s.id, s) for s in segs if s.id in live or s.id not in fits]
 
 
