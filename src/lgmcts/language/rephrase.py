@@ -200,25 +200,31 @@ _PRONOUNS = ("it", "them")
 _SENTENCE_ENDS = (".", ";", "!", "?")
 
 
-def _topic_colons(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
-    """"The silver coin: put it on the tray": a sentence opening with one noun phrase and a colon,
-    then a request with a pronoun, names the pronoun's antecedent (read as "the silver coin, put it ...")."""
-    out = list(tokens)
+def _colon_parts(tokens: list[str], stops: tuple[str, ...]):
+    """For each colon with words before it in its sentence and after it: the colon's index, the
+    sentence part before it, and the words after it up to the next of ``stops``."""
     start = 0
     for c, t in enumerate(tokens):
         if t in _SENTENCE_ENDS:
             start = c + 1
         if t != ":" or c == start or c + 1 >= len(tokens):
             continue
-        head = tokens[start:c]
+        end = next((k for k in range(c + 1, len(tokens)) if tokens[k] in stops), len(tokens))
+        yield c, tokens[start:c], tokens[c + 1:end]
+
+
+def _topic_colons(tokens: list[str], vocab: SceneVocabulary, notes: list[str]) -> list[str]:
+    """"The silver coin: put it on the tray": a sentence opening with one noun phrase and a colon,
+    then a request with a pronoun, names the pronoun's antecedent (read as "the silver coin, put it ...")."""
+    out = list(tokens)
+    for c, head, tail in _colon_parts(tokens, _SENTENCE_ENDS):
         try:
             refs = find_refs(head, vocab, [False] * len(head))
         except ParseError:
             continue
-        end = next((k for k in range(c + 1, len(tokens)) if tokens[k] in _SENTENCE_ENDS), len(tokens))
-        verb = tokens[c + 1] in lx.VERBS or tokens[c + 1] in _PATTERN_VERBS
+        verb = tokens[c + 1] in lx.VERBS or tokens[c + 1] in _PATTERN_VERBS  # (tail is empty before a stop)
         if len(refs) == 1 and refs[0].start == 0 and refs[0].end == len(head) and verb \
-                and any(w in _PRONOUNS for w in tokens[c + 1:end]):
+                and any(w in _PRONOUNS for w in tail):
             out[c] = ","
             notes.append(f"'{' '.join(head)} :' read as the antecedent of the pronoun after it")
     return out
@@ -231,15 +237,7 @@ def _pattern_colons(tokens: list[str], vocab: SceneVocabulary, notes: list[str])
     """"in a row: A, B, C": a sentence part with a (flat) pattern noun and no object before a colon, and only object
     names after it, is one clause (read as "in a row, A, B, C")."""
     out = list(tokens)
-    start = 0
-    for c, t in enumerate(tokens):
-        if t in _SENTENCE_ENDS:
-            start = c + 1
-        if t != ":" or c == start or c + 1 >= len(tokens):
-            continue
-        head = tokens[start:c]
-        end = next((k for k in range(c + 1, len(tokens)) if tokens[k] in _SENTENCE_ENDS + (":",)), len(tokens))
-        tail = tokens[c + 1:end]
+    for c, head, tail in _colon_parts(tokens, _SENTENCE_ENDS + (":",)):
         if not set(head) & _FLAT_PATTERN_NOUNS or set(tail) & (set(lx.PATTERN_NOUNS) | set(lx.VERBS) | set(lx.DIRECTION_WORDS)):
             continue
         try:
