@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from lgmcts.perception.catalogue import catalogue_scene, score_scene
-from lgmcts.perception.evidence import (MIN_OBJECT_AREA_M2, MIN_OBJECT_WIDTH_M, footprint_width_m, same_level_pairs,
-                                        too_little)
+from lgmcts.perception.evidence import (MIN_OBJECT_AREA_M2, MIN_OBJECT_WIDTH_M, footprint_width_m, join_if_it_fits,
+                                        same_level_pairs, too_little)
 from lgmcts.perception.fit import FootprintFit
 from lgmcts.perception.noise import add_realistic_noise
 from lgmcts.perception.perceive import perceive_frame
@@ -208,3 +208,42 @@ def test_a_flat_top_has_little_spread_a_wall_band_much():
     tv.height[band[:, 0], band[:, 1]] = rng.uniform(0.02, 0.044, len(band))  # the highest wall reading per cell
     wall = Segment(2, np.arange(len(band)), band, 0.038)
     assert top_spread_m(flat, tv) < FLAT_TOP_SPREAD_M < top_spread_m(wall, tv)
+
+
+def test_two_pieces_are_joined_only_when_their_union_fits_about_as_well_as_the_worse():
+    """join_if_it_fits: the union keeps the first id and its refit; one fitting worse than the worse
+    piece by more than the slack (or under the minimum) leaves everything as it was; ``hull`` makes
+    the union's region its convex hull."""
+    from types import SimpleNamespace
+
+    from shapely.geometry import MultiPoint, Polygon
+
+    tv = SimpleNamespace(height=np.full((10, 10), 0.03))
+
+    def state():
+        segs = {1: Segment(id=1, pixels=np.array([0, 1]), cells=np.array([[0, 0], [0, 1]]), top_m=0.03),
+                2: Segment(id=2, pixels=np.array([5]), cells=np.array([[3, 3]]), top_m=0.03)}
+        fits = {1: SimpleNamespace(iou=0.90), 2: SimpleNamespace(iou=0.80)}
+        return segs, fits, {1: Polygon([(0, 0), (1, 0), (1, 1)]), 2: Polygon([(3, 3), (4, 3), (4, 4)])}
+
+    def region(cells, _tv):
+        return MultiPoint([tuple(c) for c in cells.tolist()]).buffer(0.5)
+
+    for union_iou, joined in ((0.79, True), (0.77, False), (0.60, False)):  # the worse piece: 0.80
+        segs, fits, regions = state()
+        before = regions[1]
+        ok = join_if_it_fits(segs, fits, regions, 1, 2, tv, lambda seg: SimpleNamespace(iou=union_iou, seg=seg),
+                             region, min_iou=0.7, slack=0.02)
+        assert ok is joined
+        if joined:
+            assert set(segs) == set(fits) == {1} and fits[1].iou == union_iou
+            assert segs[1].id == 1 and len(segs[1].cells) == 3 and list(segs[1].pixels) == [0, 1, 5]
+            assert regions[1].equals(region(segs[1].cells, tv))
+        else:
+            assert set(segs) == set(fits) == {1, 2} and fits[1].iou == 0.90 and regions[1] is before
+    segs, fits, regions = state()
+    assert join_if_it_fits(segs, fits, regions, 1, 2, tv, lambda seg: SimpleNamespace(iou=0.85), region,
+                           min_iou=0.7, slack=0.02, hull=True)
+    assert regions[1].equals(region(segs[1].cells, tv).convex_hull)
+    segs, fits, regions = state()
+    assert not join_if_it_fits(segs, fits, regions, 1, 2, tv, lambda seg: None, region, min_iou=0.7, slack=0.02)
